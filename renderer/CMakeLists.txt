@@ -1,0 +1,17 @@
+# The voxel-space core: no GDAL, no HTTP, no file formats beyond PNG (and the dataset manifest).
+add_library(voxel_renderer
+  src/camera.cpp
+  src/png.cpp
+  src/tile_cache.cpp
+  src/map_pair.cpp
+  src/dataset.cpp
+  src/quality.cpp
+  src/level_view.cpp
+  src/sweep.cpp
+  src/reference.cpp
+  src/render.cpp
+  src/thread_pool.cpp
+)
+target_include_directories(voxel_renderer PUBLIC include PRIVATE src)
+target_link_libraries(voxel_renderer PUBLIC nlohmann_json::nlohmann_json PRIVATE PNG::PNG Threads::Threads)
+target_compile_definitions(voxel_renderer PUBLIC VOXEL_VERSION="${VOXEL_VERSION_STRING}")

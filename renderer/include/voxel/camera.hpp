@@ -1,0 +1,56 @@
+#pragma once
+// The camera contract of DESIGN.md (see docs/camera.md), as value types.
+//
+// World coordinates are map cells of level 0: sample (i, j) covers [i, i+1) x [j, j+1); x grows
+// east (with the column), y grows south (with the row), z grows up, all in cells.
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace voxel {
+
+struct Camera {
+  double x = 0, y = 0;       // position in cells; any finite value (periodic maps wrap it)
+  double z = 0;              // altitude in cells (callers convert from metres); any finite value
+  double heading_deg = 0;    // clockwise from north (north is -y); any finite value
+  double pitch_deg = 0;      // positive looks up; (-90, 90)
+  double fov_deg = 90;       // horizontal field of view; (0, 180)
+  int width = 640, height = 480;  // output pixels; >= 1 each, width * height <= limits.max_pixels
+  double distance = 1000;    // draw distance d_far in cells (depth along f); > 0
+  double near = 0.05;        // d_near in cells; (0, distance]; clamped to distance when larger
+};
+
+struct CameraLimits {
+  std::int64_t max_pixels = std::int64_t(8192) * 8192;
+  int max_side = 16384;
+  double max_distance = 1e7;  // cells
+};
+
+// Throws voxel::Error naming the first bad field ("camera.fov", "camera.width", ...).
+void validate(const Camera& camera, const CameraLimits& limits = {});
+
+// Quantities derived from a camera, exactly as the contract writes them.
+struct View {
+  double fx, fy;    // forward f = (sin psi, -cos psi)
+  double rx, ry;    // right   r = (cos psi,  sin psi)
+  double focal;     // F = (Wi / 2) / tan(phi / 2), pixels
+  double horizon;   // y_h = Hi / 2 + F * tan(theta), rows from the top
+
+  explicit View(const Camera& c);
+  // u for a column position given in pixels from the left edge (column c's centre is c + 0.5).
+  double u_at(double column_x, int width) const { return (column_x - 0.5 * width) / focal; }
+  // Slope of the ray through a row position (row r's centre is r + 0.5): z rises by slope * d.
+  double slope_at(double row_y) const { return (horizon - row_y) / focal; }
+  // Screen row of a terrain point of height z at depth d.
+  double row_of(double z, double z_cam, double d) const { return horizon - focal * (z - z_cam) / d; }
+};
+
+// Reduces a coordinate into [0, period) exactly (fmod is exact in binary floating point).
+inline double wrap_coordinate(double v, double period) {
+  double w = std::fmod(v, period);
+  if (w < 0) w += period;
+  if (w >= period) w = 0;  // -tiny + period rounds to period
+  return w;
+}
+
+}  // namespace voxel

@@ -1,0 +1,40 @@
+#pragma once
+// Images in memory: 8-bit RGB colour (row-major, row 0 at the top) and a float depth buffer.
+#include <cstdint>
+#include <vector>
+
+namespace voxel {
+
+struct Rgb {
+  std::uint8_t r = 0, g = 0, b = 0;
+  friend bool operator==(const Rgb&, const Rgb&) = default;
+};
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  // width * height * 3 bytes
+
+  Image() = default;
+  Image(int w, int h) : width(w), height(h), rgb(std::size_t(w) * std::size_t(h) * 3, 0) {}
+  std::uint8_t* pixel(int c, int r) { return rgb.data() + (std::size_t(r) * width + c) * 3; }
+  const std::uint8_t* pixel(int c, int r) const { return rgb.data() + (std::size_t(r) * width + c) * 3; }
+  Rgb at(int c, int r) const { auto p = pixel(c, r); return {p[0], p[1], p[2]}; }
+};
+
+// Depth along the camera's forward axis f, in cells, per pixel; +infinity where the pixel shows sky.
+struct DepthImage {
+  int width = 0, height = 0;
+  std::vector<float> depth;
+  DepthImage() = default;
+  DepthImage(int w, int h);
+  float at(int c, int r) const { return depth[std::size_t(r) * width + c]; }
+};
+
+// Grey raster of 8- or 16-bit values (heights). `bits` is 8 or 16; values are stored widened.
+struct GreyImage {
+  int width = 0, height = 0, bits = 8;
+  std::vector<std::uint16_t> value;
+  std::uint16_t at(int c, int r) const { return value[std::size_t(r) * width + c]; }
+};
+
+}  // namespace voxel

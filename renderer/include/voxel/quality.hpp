@@ -1,0 +1,27 @@
+#pragma once
+// Quality presets: named sets of knobs over the sweep. See docs/accuracy.md for each preset's
+// measured time and error against `reference`.
+#include <string>
+#include <vector>
+
+namespace voxel {
+
+enum class Sampling { nearest, bilinear };
+
+struct Quality {
+  std::string name = "custom";
+  bool reference = false;     // the exact image: Lipschitz-safe march + bisection, double precision
+  Sampling sampling = Sampling::nearest;
+  double step_min = 1.0;      // depth step near the camera, cells
+  double step_growth = 0.02;  // the step grows as max(step_min, step_growth * d)
+  int supersample = 1;        // n: n x n samples per pixel
+  bool span_interpolation = false;  // blend colour/depth along a span between two depth samples
+  double lod_bias = 0.0;      // level = floor(log2(d / F * 2^bias)); large negative = always level 0
+  bool fixed_point = false;   // 32.32 fixed point ground-line stepping instead of double
+};
+
+// "fast", "balanced", "high", "reference"; throws Error naming `quality` otherwise.
+Quality quality_preset(const std::string& name);
+std::vector<std::string> quality_names();
+
+}  // namespace voxel

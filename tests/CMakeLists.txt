@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# Where the tests find the shared real data (skipped with a message when absent).
+set(VOXEL_SHARED_DATA "${VOXEL_SOURCE_DIR}/../shared/data" CACHE PATH "shared test data folder")
+
+add_library(voxel_test_support INTERFACE)
+target_include_directories(voxel_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(voxel_test_support INTERFACE
+  VOXEL_SHARED_DATA="${VOXEL_SHARED_DATA}"
+  VOXEL_SOURCE_DIR="${VOXEL_SOURCE_DIR}"
+  VOXEL_BINARY="$<TARGET_FILE:voxel>")
+
+foreach(part renderer ingest flyover server bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
