@@ -6,6 +6,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "voxel/dataset.hpp"
 
@@ -16,6 +17,11 @@ class GeoRef {
   // Empty when the manifest has no crs/geotransform (a classic map pair, an ungeoreferenced DEM).
   // Throws Error naming "manifest.crs" when the WKT is present but unusable.
   static std::optional<GeoRef> from_manifest(const Manifest& manifest);
+  // From a CRS (WKT or anything OGRSpatialReference::SetFromUserInput takes, e.g. "EPSG:25833"),
+  // a GDAL geotransform and the level-0 size in cells. epsg 0: identified from the CRS if possible.
+  // Throws Error("manifest.crs" / "manifest.geotransform") when unusable.
+  static GeoRef make(const std::string& wkt, const std::array<double, 6>& geotransform, int width,
+                     int height, int epsg = 0);
   ~GeoRef();
   GeoRef(GeoRef&&) noexcept;
   GeoRef& operator=(GeoRef&&) noexcept;
@@ -27,6 +33,9 @@ class GeoRef {
   // Grid convergence gamma in degrees at a point: the angle from true north to grid north
   // (the dataset's -y direction), positive clockwise. A true heading h becomes the grid heading
   // h - gamma. Zero for a north-up geographic grid.
+  // Computed numerically from the CRS (central difference over 2e-4 degree of latitude), so it is
+  // right for any projection and for rotated/flipped geotransforms; matches GeographicLib's UTM
+  // gamma to < 1e-6 degree (tested). Thread-safe (all members are).
   double convergence_deg(double lon, double lat) const;
   bool geographic() const;
   int epsg() const;  // 0 when unknown
