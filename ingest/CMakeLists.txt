@@ -1,7 +1,21 @@
 # GDAL/GeographicLib side: GeoTIFF DEM + imagery -> tiled dataset; georeferencing helpers.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # sha256 of the sources (libssl-dev)
 add_library(voxel_ingest
   src/cli_ingest.cpp
   src/georef.cpp
+  src/ingest.cpp
+  src/gdal_util.cpp
+  src/dem_reader.cpp
+  src/void_fill.cpp
+  src/hillshade.cpp
+  src/imagery.cpp
+  src/colorize.cpp
+  src/periodic.cpp
+  src/pyramid.cpp
+  src/dataset_output.cpp
+  src/sha256.cpp
 )
-target_include_directories(voxel_ingest PUBLIC include)
-target_link_libraries(voxel_ingest PUBLIC voxel_renderer CLI11::CLI11 GDAL::GDAL voxel_geographiclib)
+target_include_directories(voxel_ingest PUBLIC include PRIVATE src)
+target_link_libraries(voxel_ingest
+  PUBLIC voxel_renderer CLI11::CLI11 GDAL::GDAL voxel_geographiclib
+  PRIVATE OpenSSL::Crypto)

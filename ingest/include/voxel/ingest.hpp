@@ -1,0 +1,69 @@
+#pragma once
+// `voxel ingest` as a library call: a DEM that GDAL reads (+ optional imagery) becomes a tiled,
+// hillshaded dataset per the dataset contract of DESIGN.md (manifest.json, L<k>/height, L<k>/color).
+//
+// Conventions: heights in metres (the DEM's vertical unit is taken as metres); angles in degrees;
+// azimuth clockwise from grid north (-y), as gdaldem does; altitude above the horizon in (0, 90].
+// A projected DEM without target_crs/resolution keeps its grid: level-0 sample (i, j) is source
+// pixel (i, j). A geographic DEM is warped (bilinear) to the UTM/UPS zone of its centre
+// (GeographicLib UTMUPS::StandardZone) unless target_crs is given.
+//
+// Memory: the level-0 grid is held whole (about 16 bytes per sample with imagery, 12 without:
+// float height, float shade, RGB colour, plus imagery RGBA while warping), plus a third more for
+// the pyramid. Inputs above kMaxIngestSamples are refused before any pixel is read.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace voxel {
+
+inline constexpr std::int64_t kMaxIngestSamples = std::int64_t(1) << 30;  // ~16 GiB of work memory
+
+enum class HillshadeAlgorithm { horn, zevenbergen_thorne, multidirectional };
+enum class ColorMode { automatic, imagery, tint, shade };  // automatic: imagery if given, else tint
+enum class LodHeight { mean, max };
+
+struct IngestOptions {
+  std::string dem;                   // path of the DEM (any raster GDAL opens, e.g. GeoTIFF, VRT)
+  std::vector<std::string> imagery;  // RGB(A), grey or palette rasters; later files win where both cover
+  std::string out;                   // target dataset folder (its parent must exist and be writable)
+  int bits = 16;                     // 8 or 16
+  int tile = 256;                    // tile side in samples, [16, 4096]
+  bool periodic = false;             // blend a border band so the map tiles seamlessly
+  HillshadeAlgorithm hillshade = HillshadeAlgorithm::horn;
+  double azimuth = 315;              // degrees clockwise from north, any value (wrapped)
+  double altitude = 45;              // degrees, (0, 90]
+  double z_factor = 1;               // > 0, multiplies heights for shading only (as gdaldem -z)
+  ColorMode color = ColorMode::automatic;
+  bool shadows = false;              // cast shadows: march from each sample towards the sun
+  double exaggeration = 1;           // > 0, vertical exaggeration for shading/shadows; recorded
+  std::string target_crs;            // anything OGR's SetFromUserInput takes ("EPSG:32633", WKT)
+  std::optional<double> resolution;  // target cell size in metres (> 0); warps the DEM
+  std::optional<double> cell_size;   // cell size in metres for a DEM with no georeferencing
+  LodHeight lod_height = LodHeight::mean;
+  bool force = false;                // replace an existing dataset at `out`
+};
+
+struct IngestResult {
+  std::string out;
+  int width = 0, height = 0, levels = 0, tiles = 0;
+  double scale = 1, offset = 0, min_m = 0, max_m = 0;
+  double max_quantisation_error_m = 0;  // measured over level 0; <= scale / 2
+  std::int64_t voids_filled = 0;
+  double seconds = 0;
+  nlohmann::json manifest;  // the manifest written
+  nlohmann::json summary() const;  // what `--json` prints
+};
+
+// fraction in [0, 1]; stage names the current step ("read", "hillshade", "tiles L0", ...).
+using ProgressFn = std::function<void(double fraction, const std::string& stage)>;
+
+// Throws voxel::Error naming the file or option that is wrong; on any error no dataset (and no
+// temporary folder) is left at or beside `out`.
+IngestResult ingest(const IngestOptions& options, const ProgressFn& progress = {});
+
+}  // namespace voxel

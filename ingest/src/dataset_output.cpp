@@ -1,0 +1,119 @@
+#include "dataset_output.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace voxel::ingest_detail {
+
+namespace {
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+// Tile path relative to the dataset folder, as the renderer names it.
+std::string relative_tile(int level, int tx, int ty, bool color) {
+  std::string p = tile_path(".", level, tx, ty, color);
+  if (p.rfind("./", 0) == 0) p = p.substr(2);
+  return p;
+}
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+int levels_for(int width, int height, int tile_size) {
+  int k = 0;
+  while ((((std::int64_t(width) + (std::int64_t(1) << k) - 1) >> k) > tile_size) ||
+         (((std::int64_t(height) + (std::int64_t(1) << k) - 1) >> k) > tile_size))
+    ++k;
+  return k + 1;
+}
+
+int write_level(DatasetWriter& writer, int level, int tile_size, const Raster<float>& z, const RgbRaster& rgb,
+                const Quantizer& q, double& max_error_m) {
+  const int tx_n = (z.width + tile_size - 1) / tile_size, ty_n = (z.height + tile_size - 1) / tile_size;
+  for (int ty = 0; ty < ty_n; ++ty) {
+    for (int tx = 0; tx < tx_n; ++tx) {
+      const int x0 = tx * tile_size, y0 = ty * tile_size;
+      const int w = std::min(tile_size, z.width - x0), h = std::min(tile_size, z.height - y0);
+      GreyImage heights;
+      heights.width = w;
+      heights.height = h;
+      heights.bits = q.bits;
+      heights.value.resize(std::size_t(w) * h);
+      Image colors(w, h);
+      for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+          const double m = z.at(x0 + c, y0 + r);
+          const std::uint16_t code = q.code(m);
+          heights.value[std::size_t(r) * w + c] = code;
+          max_error_m = std::max(max_error_m, std::abs(q.metres(code) - m));
+          const std::uint8_t* s = rgb.px(x0 + c, y0 + r);
+          std::uint8_t* d = colors.pixel(c, r);
+          d[0] = s[0];
+          d[1] = s[1];
+          d[2] = s[2];
+        }
+      }
+      writer.write_tile(level, tx, ty, heights, colors);
+    }
+  }
+  return tx_n * ty_n;
+}
+
+std::string level0_vrt(const Manifest& m, const Grid& grid, bool color) {
+  std::ostringstream x;
+  x << "<VRTDataset rasterXSize=\"" << m.width << "\" rasterYSize=\"" << m.height << "\">\n";
+  if (!grid.wkt.empty())
+    x << "  <SRS dataAxisToSRSAxisMapping=\"1,2\">" << xml_escape(grid.wkt) << "</SRS>\n";
+  x << "  <GeoTransform>";
+  for (int k = 0; k < 6; ++k) x << (k ? ", " : "") << num(grid.gt[k]);
+  x << "</GeoTransform>\n";
+  const int tx_n = (m.width + m.tile_size - 1) / m.tile_size, ty_n = (m.height + m.tile_size - 1) / m.tile_size;
+  const int bands = color ? 3 : 1;
+  static const char* interp[] = {"Red", "Green", "Blue"};
+  for (int b = 1; b <= bands; ++b) {
+    x << "  <VRTRasterBand dataType=\"" << (color || m.bits == 8 ? "Byte" : "UInt16") << "\" band=\"" << b << "\">\n";
+    if (color) {
+      x << "    <ColorInterp>" << interp[b - 1] << "</ColorInterp>\n";
+    } else {
+      x << "    <Description>elevation code; metres = Offset + Scale * code</Description>\n";
+      x << "    <Offset>" << num(m.offset) << "</Offset>\n    <Scale>" << num(m.scale) << "</Scale>\n";
+      x << "    <UnitType>m</UnitType>\n";
+    }
+    for (int ty = 0; ty < ty_n; ++ty) {
+      for (int tx = 0; tx < tx_n; ++tx) {
+        const int w = std::min(m.tile_size, m.width - tx * m.tile_size);
+        const int h = std::min(m.tile_size, m.height - ty * m.tile_size);
+        x << "    <SimpleSource>\n      <SourceFilename relativeToVRT=\"1\">"
+          << xml_escape(relative_tile(0, tx, ty, color)) << "</SourceFilename>\n"
+          << "      <SourceBand>" << b << "</SourceBand>\n"
+          << "      <SrcRect xOff=\"0\" yOff=\"0\" xSize=\"" << w << "\" ySize=\"" << h << "\"/>\n"
+          << "      <DstRect xOff=\"" << tx * m.tile_size << "\" yOff=\"" << ty * m.tile_size << "\" xSize=\"" << w
+          << "\" ySize=\"" << h << "\"/>\n    </SimpleSource>\n";
+      }
+    }
+    x << "  </VRTRasterBand>\n";
+  }
+  x << "</VRTDataset>\n";
+  return x.str();
+}
+
+}  // namespace voxel::ingest_detail

@@ -1,0 +1,22 @@
+#pragma once
+// Cutting one level into tiles for the DatasetWriter, and the GDAL VRTs over level 0
+// (level0.vrt: heights with Offset/Scale so GDAL/QGIS read metres; level0_color.vrt: RGB).
+#include <string>
+
+#include "grid.hpp"
+#include "quantize.hpp"
+#include "voxel/dataset.hpp"
+
+namespace voxel::ingest_detail {
+
+// Writes every tile of `level`; returns the number of tiles. max_error_m is raised to the
+// largest |decoded - true| height error seen.
+int write_level(DatasetWriter& writer, int level, int tile_size, const Raster<float>& z, const RgbRaster& rgb,
+                const Quantizer& q, double& max_error_m);
+
+std::string level0_vrt(const Manifest& m, const Grid& grid, bool color);
+
+// Number of levels so that the last one fits in one tile.
+int levels_for(int width, int height, int tile_size);
+
+}  // namespace voxel::ingest_detail

@@ -1,0 +1,186 @@
+#include "dem_reader.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <GeographicLib/UTMUPS.hpp>
+#include <gdal_utils.h>
+#include <gdalwarper.h>
+#include <ogr_spatialref.h>
+
+#include "gdal_util.hpp"
+#include "voxel/error.hpp"
+
+namespace voxel::ingest_detail {
+
+namespace {
+
+struct SrsPtr {
+  OGRSpatialReferenceH h = nullptr;
+  SrsPtr() : h(OSRNewSpatialReference(nullptr)) {}
+  ~SrsPtr() { OSRDestroySpatialReference(h); }
+  SrsPtr(const SrsPtr&) = delete;
+  SrsPtr& operator=(const SrsPtr&) = delete;
+};
+
+// Centre of the raster as lon/lat on its own geographic CRS.
+std::array<double, 2> centre_lonlat(GDALDatasetH ds, OGRSpatialReferenceH srs, const double* gt) {
+  const double cx = GDALGetRasterXSize(ds) / 2.0, cy = GDALGetRasterYSize(ds) / 2.0;
+  double x = gt[0] + gt[1] * cx + gt[2] * cy, y = gt[3] + gt[4] * cx + gt[5] * cy;
+  if (OSRIsGeographic(srs)) return {x, y};
+  SrsPtr geo;
+  OSRCopyGeogCSFrom(geo.h, srs);
+  OSRSetAxisMappingStrategy(geo.h, OAMS_TRADITIONAL_GIS_ORDER);
+  auto ct = OCTNewCoordinateTransformation(srs, geo.h);
+  if (!ct || !OCTTransform(ct, 1, &x, &y, nullptr)) {
+    if (ct) OCTDestroyCoordinateTransformation(ct);
+    throw Error("--target-crs", "cannot find the DEM centre in geographic coordinates" + last_gdal_error());
+  }
+  OCTDestroyCoordinateTransformation(ct);
+  return {x, y};
+}
+
+std::string zone_name(int epsg) {
+  if (epsg == 32661) return "UPS north";
+  if (epsg == 32761) return "UPS south";
+  const int zone = epsg % 100;
+  return "UTM " + std::to_string(zone) + (epsg / 100 == 326 ? "N" : "S");
+}
+
+// Runs GDALWarp into a virtual (VRT) dataset; pixels are computed when read.
+DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::string& target_wkt,
+                   std::optional<double> resolution) {
+  std::vector<std::string> args = {"-of", "VRT", "-t_srs", target_wkt, "-r", "bilinear",
+                                   "-ot", "Float32", "-dstnodata", "nan", "-et", "0"};
+  if (resolution) {
+    const std::string r = std::to_string(*resolution);
+    args.insert(args.end(), {"-tr", r, r});
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  GDALWarpAppOptions* opts = GDALWarpAppOptionsNew(argv.data(), nullptr);
+  int usage_error = 0;
+  GDALDatasetH srcs[] = {src};
+  CPLErrorReset();
+  DatasetPtr out(GDALWarp("", nullptr, 1, srcs, opts, &usage_error));
+  GDALWarpAppOptionsFree(opts);
+  if (!out) throw Error(dem_path, "cannot be warped to the target CRS" + last_gdal_error());
+  return out;
+}
+
+}  // namespace
+
+int utm_epsg_for(double lon, double lat) {
+  const int zone = GeographicLib::UTMUPS::StandardZone(lat, lon);
+  const bool north = lat >= 0;
+  if (zone == GeographicLib::UTMUPS::UPS) return north ? 32661 : 32761;
+  return (north ? 32600 : 32700) + zone;
+}
+
+Dem read_dem(const IngestOptions& o) {
+  DatasetPtr src = open_raster(o.dem);
+  GDALDatasetH ds = src.get();
+  const int sw = GDALGetRasterXSize(ds), sh = GDALGetRasterYSize(ds);
+  if (sw < 2 || sh < 2)
+    throw Error(o.dem, "is " + std::to_string(sw) + " x " + std::to_string(sh) +
+                           " samples; a DEM needs at least 2 x 2");
+
+  double gt[6];
+  const bool has_gt = GDALGetGeoTransform(ds, gt) == CE_None;
+  OGRSpatialReferenceH srs = GDALGetSpatialRef(ds);
+  Dem dem;
+  dem.georef = nlohmann::json::object();
+  DatasetPtr warped;
+
+  if (!srs || !has_gt) {
+    if (!o.cell_size)
+      throw Error(o.dem, "has no georeferencing (no CRS or geotransform); pass --cell-size METRES "
+                         "to ingest it as a local grid");
+    if (!o.target_crs.empty() || o.resolution)
+      throw Error("--target-crs", "cannot warp a DEM that has no georeferencing");
+    dem.grid.gt = {0, *o.cell_size, 0, 0, 0, -*o.cell_size};
+    dem.grid.cell_m = {*o.cell_size, *o.cell_size};
+    dem.georef = {{"method", "local"}, {"cell_size_m", *o.cell_size}};
+  } else {
+    if (o.cell_size) throw Error("--cell-size", "only applies to a DEM without georeferencing; " + o.dem + " has a CRS");
+    const bool geographic = OSRIsGeographic(srs);
+    const bool north_up = gt[2] == 0 && gt[4] == 0 && gt[1] > 0 && gt[5] < 0;
+    std::string target_wkt;
+    std::string reason;
+    if (!o.target_crs.empty()) {
+      SrsPtr t;
+      if (OSRSetFromUserInput(t.h, o.target_crs.c_str()) != OGRERR_NONE)
+        throw Error("--target-crs", "'" + o.target_crs + "' is not a CRS GDAL knows" + last_gdal_error());
+      if (!OSRIsProjected(t.h))
+        throw Error("--target-crs", "'" + o.target_crs + "' must be a projected CRS (metres)");
+      target_wkt = srs_wkt(t.h);
+      reason = "warped to --target-crs";
+    } else if (geographic) {
+      const auto c = centre_lonlat(ds, srs, gt);
+      const int epsg = utm_epsg_for(c[0], c[1]);
+      SrsPtr t;
+      OSRImportFromEPSG(t.h, epsg);
+      target_wkt = srs_wkt(t.h);
+      reason = "geographic DEM warped to the " + zone_name(epsg) +
+               " zone of its centre (GeographicLib UTMUPS::StandardZone)";
+    } else if (o.resolution || !north_up) {
+      target_wkt = srs_wkt(srs);
+      reason = o.resolution ? "resampled to --resolution" : "rotated/flipped grid warped north-up";
+    }
+    if (!target_wkt.empty()) {
+      if (o.resolution && !(*o.resolution > 0))
+        throw Error("--resolution", std::to_string(*o.resolution) + " must be > 0 metres");
+      warped = warp_to(ds, o.dem, target_wkt, o.resolution);
+      ds = warped.get();
+      GDALGetGeoTransform(ds, gt);
+      dem.georef = {{"method", "warped"}, {"reason", reason}, {"resampling", "bilinear"},
+                    {"source_crs", OSRGetName(srs) ? OSRGetName(srs) : ""},
+                    {"source_epsg", srs_epsg(srs)}};
+      srs = GDALGetSpatialRef(ds);
+    } else {
+      dem.georef = {{"method", "kept"}, {"reason", "projected north-up DEM: level-0 sample (i, j) is source pixel (i, j)"}};
+    }
+    const double unit = OSRGetLinearUnits(srs, nullptr);
+    std::copy(gt, gt + 6, dem.grid.gt.begin());
+    dem.grid.cell_m = {std::abs(gt[1]) * unit, std::abs(gt[5]) * unit};
+    dem.grid.wkt = srs_wkt(srs);
+    dem.grid.epsg = srs_epsg(srs);
+  }
+
+  const int w = GDALGetRasterXSize(ds), h = GDALGetRasterYSize(ds);
+  if (std::int64_t(w) * h > kMaxIngestSamples)
+    throw Error(o.resolution ? std::string("--resolution") : o.dem,
+                "the ingest grid would be " + std::to_string(w) + " x " + std::to_string(h) +
+                    " samples, more than the limit of " + std::to_string(kMaxIngestSamples));
+  dem.grid.width = w;
+  dem.grid.height = h;
+
+  GDALRasterBandH band = GDALGetRasterBand(ds, 1);
+  dem.z = Raster<float>(w, h);
+  Raster<std::uint8_t> mask(w, h);
+  CPLErrorReset();
+  if (GDALRasterIO(band, GF_Read, 0, 0, w, h, dem.z.v.data(), w, h, GDT_Float32, 0, 0) != CE_None ||
+      GDALRasterIO(GDALGetMaskBand(band), GF_Read, 0, 0, w, h, mask.v.data(), w, h, GDT_Byte, 0, 0) != CE_None)
+    throw Error(o.dem, "cannot be read" + last_gdal_error());
+  // The band's own scale/offset (if any) turns stored values into metres.
+  int has_scale = 0, has_offset = 0;
+  const double bscale = GDALGetRasterScale(band, &has_scale), boffset = GDALGetRasterOffset(band, &has_offset);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::int64_t voids = 0;
+  for (std::size_t k = 0; k < dem.z.v.size(); ++k) {
+    float& z = dem.z.v[k];
+    if (mask.v[k] == 0 || !std::isfinite(z)) {
+      z = nan;
+      ++voids;
+    } else if (has_scale || has_offset) {
+      z = float(boffset + bscale * z);
+    }
+  }
+  if (voids == std::int64_t(dem.z.v.size()))
+    throw Error(o.dem, "has no valid elevation samples (all nodata or NaN)");
+  dem.voids = voids;
+  return dem;
+}
+
+}  // namespace voxel::ingest_detail

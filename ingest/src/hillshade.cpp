@@ -1,0 +1,135 @@
+#include "hillshade.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace voxel::ingest_detail {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// The 3 x 3 window around (c, r) in gdaldem's order: 0 1 2 / 3 4 5 / 6 7 8 (row 0 is north).
+void window(const Raster<float>& z, int c, int r, bool periodic, double win[9]) {
+  const int w = z.width, h = z.height;
+  for (int dr = -1; dr <= 1; ++dr) {
+    for (int dc = -1; dc <= 1; ++dc) {
+      int cc = c + dc, rr = r + dr;
+      double v;
+      if (periodic) {
+        v = z.at((cc + w) % w, (rr + h) % h);
+      } else {
+        // Outside the grid: continue the plane through the edge sample and its inner neighbour.
+        const int ic = std::clamp(cc, 0, w - 1), ir = std::clamp(rr, 0, h - 1);
+        const int oc = ic + (ic - cc), orr = ir + (ir - rr);  // mirror inward
+        v = z.at(ic, ir);
+        if (cc != ic || rr != ir) v = 2.0 * v - z.at(std::clamp(oc, 0, w - 1), std::clamp(orr, 0, h - 1));
+      }
+      win[(dr + 1) * 3 + (dc + 1)] = v;
+    }
+  }
+}
+
+void gradient(const double* a, HillshadeAlgorithm alg, double inv_ewres, double inv_nsres, double& x,
+              double& y) {
+  if (alg == HillshadeAlgorithm::zevenbergen_thorne) {
+    x = (a[3] - a[5]) * inv_ewres;
+    y = (a[7] - a[1]) * inv_nsres;
+  } else {
+    x = ((a[0] + a[3] + a[3] + a[6]) - (a[2] + a[5] + a[5] + a[8])) * inv_ewres;
+    y = ((a[6] + a[7] + a[7] + a[8]) - (a[0] + a[1] + a[1] + a[2])) * inv_nsres;
+  }
+}
+
+}  // namespace
+
+Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const ShadeParams& p) {
+  Raster<float> out(z.width, z.height);
+  // gdaldem: inv_ewres = 1 / gt[1], inv_nsres = 1 / gt[5] (negative on a north-up grid);
+  // z_factor = z / 8 (Horn) or z / 2 (Zevenbergen-Thorne) turns the kernel sums into slopes.
+  const double inv_ewres = 1.0 / dx_m, inv_nsres = -1.0 / dy_m;
+  const double zf = p.z / (p.algorithm == HillshadeAlgorithm::zevenbergen_thorne ? 2.0 : 8.0);
+  const double sin_alt = std::sin(p.altitude * kDeg), cos_alt_z = std::cos(p.altitude * kDeg) * zf;
+  const double az = p.azimuth * kDeg;
+  const double cos_az = std::cos(az) * cos_alt_z, sin_az = std::sin(az) * cos_alt_z;
+  const double square_z = zf * zf;
+  const double c225 = std::cos(225 * kDeg) * cos_alt_z;
+  const HillshadeAlgorithm grad = p.algorithm == HillshadeAlgorithm::zevenbergen_thorne
+                                      ? HillshadeAlgorithm::zevenbergen_thorne
+                                      : HillshadeAlgorithm::horn;
+  double win[9];
+  for (int r = 0; r < z.height; ++r) {
+    for (int c = 0; c < z.width; ++c) {
+      window(z, c, r, p.periodic, win);
+      double x, y;
+      gradient(win, grad, inv_ewres, inv_nsres, x, y);
+      const double xx_plus_yy = x * x + y * y;
+      double shade;
+      if (p.algorithm != HillshadeAlgorithm::multidirectional) {
+        const double cang = (sin_alt - (y * cos_az - x * sin_az)) / std::sqrt(1 + square_z * xx_plus_yy);
+        shade = cang <= 0 ? 1.0 : 1.0 + 254.0 * cang;
+      } else if (xx_plus_yy == 0.0) {
+        shade = 1.0 + 254.0 * sin_alt;
+      } else {
+        // USGS multidirectional oblique weighting (Mark 1992), as gdaldem -multidirectional.
+        const double v225 = std::max(0.0, sin_alt + (x - y) * c225);
+        const double v270 = std::max(0.0, sin_alt - x * cos_alt_z);
+        const double v315 = std::max(0.0, sin_alt + (x + y) * c225);
+        const double v360 = std::max(0.0, sin_alt - y * cos_alt_z);
+        const double w225 = 0.5 * xx_plus_yy - x * y, w270 = x * x, w315 = xx_plus_yy - w225, w360 = y * y;
+        const double cang = (w225 * v225 + w270 * v270 + w315 * v315 + w360 * v360) / xx_plus_yy /
+                            std::sqrt(1 + square_z * xx_plus_yy);
+        shade = 1.0 + 127.0 * cang;
+      }
+      out.at(c, r) = float(shade);
+    }
+  }
+  return out;
+}
+
+Raster<std::uint8_t> cast_shadows(const Raster<float>& z, double dx_m, double dy_m, const ShadeParams& p) {
+  Raster<std::uint8_t> shadow(z.width, z.height, 0);
+  const int w = z.width, h = z.height;
+  const double az = p.azimuth * kDeg;
+  const double sx = std::sin(az), sy = -std::cos(az);  // towards the sun, in cells (north is -y)
+  const double step_m = std::hypot(sx * dx_m, sy * dy_m);
+  const double rise = std::tan(p.altitude * kDeg) * step_m;  // metres the sun line rises per step
+  const float zmax = *std::max_element(z.v.begin(), z.v.end());
+  auto sample = [&](double x, double y, bool& inside) {
+    // Bilinear between sample centres; cell (i, j) has its centre at (i + 0.5, j + 0.5).
+    x -= 0.5;
+    y -= 0.5;
+    if (!p.periodic && (x < 0 || y < 0 || x > w - 1 || y > h - 1)) {
+      inside = false;
+      return 0.0;
+    }
+    const double fx = std::floor(x), fy = std::floor(y);
+    const double tx = x - fx, ty = y - fy;
+    auto at = [&](long i, long j) {
+      if (p.periodic) return double(z.at(int(((i % w) + w) % w), int(((j % h) + h) % h)));
+      return double(z.at(int(std::min<long>(i, w - 1)), int(std::min<long>(j, h - 1))));
+    };
+    const long i = long(fx), j = long(fy);
+    inside = true;
+    return (at(i, j) * (1 - tx) + at(i + 1, j) * tx) * (1 - ty) + (at(i, j + 1) * (1 - tx) + at(i + 1, j + 1) * tx) * ty;
+  };
+  if (!(rise > 0)) return shadow;
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const double z0 = z.at(c, r) * p.z;
+      const int max_steps = int(std::min(1e6, std::ceil((zmax * p.z - z0) / rise)));
+      for (int t = 1; t <= max_steps; ++t) {
+        bool inside = true;
+        const double zt = sample(c + 0.5 + t * sx, r + 0.5 + t * sy, inside) * p.z;
+        if (!inside) break;
+        if (zt > z0 + t * rise) {
+          shadow.at(c, r) = 1;
+          break;
+        }
+      }
+    }
+  }
+  return shadow;
+}
+
+}  // namespace voxel::ingest_detail
