@@ -1,0 +1,120 @@
+// Ground envelope along a path (see ground_envelope.hpp for why it bounds the ground).
+#include "ground_envelope.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <deque>
+
+#include "voxel/render.hpp"
+
+namespace voxel::flyover {
+
+GroundBound::GroundBound(const Terrain& terrain, double exaggeration)
+    : terrain_(terrain), info_(terrain.info()), exaggeration_(exaggeration) {}
+
+double GroundBound::code_to_cells(double code) const {
+  return metres_to_cells(info_, info_.offset + info_.scale * code, exaggeration_);
+}
+
+int GroundBound::sample_code(long long i, long long j) {
+  const long long w = info_.width, h = info_.height;
+  if (info_.periodic) {
+    i = ((i % w) + w) % w;
+    j = ((j % h) + h) % h;
+  } else {
+    i = std::clamp(i, 0LL, w - 1);
+    j = std::clamp(j, 0LL, h - 1);
+  }
+  const int ts = info_.tile_size;
+  const long long tx = i / ts, ty = j / ts, key = ty * 1000003LL + tx;
+  std::shared_ptr<const Tile> tile;
+  for (std::size_t k = 0; k < recent_key_.size(); ++k)
+    if (recent_key_[k] == key) tile = recent_[k];
+  if (!tile) {
+    tile = terrain_.tile(0, int(tx), int(ty));
+    if (recent_.size() >= 16) {  // keep memory small on long paths over big datasets
+      recent_.erase(recent_.begin());
+      recent_key_.erase(recent_key_.begin());
+    }
+    recent_.push_back(tile);
+    recent_key_.push_back(key);
+  }
+  return tile->code[std::size_t(j - ty * ts) * tile->w + std::size_t(i - tx * ts)];
+}
+
+double GroundBound::max_over_box(double x0, double y0, double x1, double y1) {
+  // Bilinear patch (i, j) spans sample centres i + 0.5 .. i + 1.5; a point x lies in patch
+  // floor(x - 0.5), whose corner samples are that index and the next.
+  const long long i0 = (long long)std::floor(std::min(x0, x1) - 0.5);
+  const long long i1 = (long long)std::floor(std::max(x0, x1) - 0.5) + 1;
+  const long long j0 = (long long)std::floor(std::min(y0, y1) - 0.5);
+  const long long j1 = (long long)std::floor(std::max(y0, y1) - 0.5) + 1;
+  int lo = 1 << 30, hi = -1;
+  for (long long j = j0; j <= j1; ++j)
+    for (long long i = i0; i <= i1; ++i) {
+      const int c = sample_code(i, j);
+      lo = std::min(lo, c);
+      hi = std::max(hi, c);
+    }
+  // max of both ends: correct whatever the sign of the manifest's scale
+  return std::max(code_to_cells(lo), code_to_cells(hi));
+}
+
+double GroundEnvelope::at(double t) const {
+  const std::size_t n = value.size();
+  if (n == 1 || t1 <= t0) return value.front();
+  const double u = std::clamp((t - t0) / (t1 - t0), 0.0, 1.0) * double(n - 1);
+  const std::size_t i = std::min(std::size_t(u), n - 2);
+  const double f = u - double(i);
+  return value[i] + f * (value[i + 1] - value[i]);
+}
+
+GroundEnvelope ground_envelope(const std::vector<std::array<double, 2>>& xy, double t0, double t1,
+                               double window_cells, GroundBound& bound) {
+  const std::size_t n = xy.size();
+  // Per piece j (between samples j and j+1): the bound over its bounding box, padded for the curve's
+  // bulge off the chord (tiny at the sample spacing used) and a little rounding.
+  std::vector<double> piece(n - 1), s(n, 0.0);
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    const double step = std::hypot(xy[j + 1][0] - xy[j][0], xy[j + 1][1] - xy[j][1]);
+    const double pad = 0.05 + 0.1 * step;
+    piece[j] = bound.max_over_box(std::min(xy[j][0], xy[j + 1][0]) - pad, std::min(xy[j][1], xy[j + 1][1]) - pad,
+                                  std::max(xy[j][0], xy[j + 1][0]) + pad, std::max(xy[j][1], xy[j + 1][1]) + pad);
+    s[j + 1] = s[j] + step;
+  }
+  std::vector<double> floor_at(n);
+  for (std::size_t j = 0; j < n; ++j)
+    floor_at[j] = std::max(j > 0 ? piece[j - 1] : -1e300, j + 1 < n ? piece[j] : -1e300);
+
+  // Running maximum over |s_k - s_j| <= W (both window ends move forward: a monotone deque).
+  std::vector<double> run_max(n);
+  std::deque<std::size_t> dq;
+  std::size_t next = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    while (next < n && s[next] <= s[j] + window_cells) {
+      while (!dq.empty() && floor_at[dq.back()] <= floor_at[next]) dq.pop_back();
+      dq.push_back(next++);
+    }
+    while (s[dq.front()] < s[j] - window_cells) dq.pop_front();
+    run_max[j] = floor_at[dq.front()];
+  }
+  // Moving mean of the running maximum over the same window (prefix sums relative to the first
+  // value to keep rounding small); clamped to the sample's own floor against the last ulp.
+  std::vector<double> prefix(n + 1, 0.0);
+  for (std::size_t j = 0; j < n; ++j) prefix[j + 1] = prefix[j] + (run_max[j] - run_max[0]);
+  GroundEnvelope e;
+  e.t0 = t0;
+  e.t1 = t1;
+  e.value.resize(n);
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    while (s[lo] < s[j] - window_cells) ++lo;
+    while (hi < n && s[hi] <= s[j] + window_cells) ++hi;
+    const double mean = run_max[0] + (prefix[hi] - prefix[lo]) / double(hi - lo);
+    e.value[j] = std::max(mean, floor_at[j]);
+  }
+  return e;
+}
+
+}  // namespace voxel::flyover

@@ -1,0 +1,142 @@
+// plan_flyover: spec -> validated plan with one camera per frame (frame k at time k / fps).
+#include <cmath>
+
+#include "camera_path.hpp"
+#include "hash.hpp"
+#include "spec.hpp"
+#include "voxel/error.hpp"
+#include "voxel/flyover.hpp"
+
+#ifndef VOXEL_VERSION
+#define VOXEL_VERSION "unknown"
+#endif
+
+namespace voxel {
+
+using nlohmann::json;
+
+namespace {
+
+json quality_json(const Quality& q) {
+  return {{"name", q.name}, {"reference", q.reference}, {"bilinear", q.sampling == Sampling::bilinear},
+          {"step_min", q.step_min}, {"step_growth", q.step_growth}, {"supersample", q.supersample},
+          {"span_interpolation", q.span_interpolation}, {"lod_bias", q.lod_bias},
+          {"fixed_point", q.fixed_point}};
+}
+
+json scene_json(const Scene& s) {
+  auto rgb = [](const Rgb& c) { return json::array({c.r, c.g, c.b}); };
+  return {{"sky_flat", s.sky_flat ? rgb(*s.sky_flat) : json()},
+          {"sky_horizon", rgb(s.sky_horizon)}, {"sky_zenith", rgb(s.sky_zenith)},
+          {"fog", s.fog_distance ? json(*s.fog_distance) : json()},
+          {"vertical_exaggeration", s.vertical_exaggeration}};
+}
+
+json camera_json(const Camera& c) {
+  return {{"x", c.x}, {"y", c.y}, {"z", c.z}, {"heading", c.heading_deg}, {"pitch", c.pitch_deg},
+          {"fov", c.fov_deg}, {"width", c.width}, {"height", c.height}, {"distance", c.distance},
+          {"near", c.near}};
+}
+
+struct Timing {
+  double fps;
+  int count;
+};
+
+Timing frame_timing(const flyover::Spec& spec, double duration, const FlyoverLimits& limits) {
+  if (spec.frame_count) return {double(*spec.frame_count - 1) / duration, *spec.frame_count};
+  const double frames = std::floor(duration * *spec.fps + 1e-9) + 1;
+  if (frames > limits.max_frames) {
+    std::string why = std::to_string((long long)frames) + " frames (" + std::to_string(duration) +
+                      " s at " + std::to_string(*spec.fps) + " fps) is over the limit of " +
+                      std::to_string(limits.max_frames);
+    throw Error("/fps", why);
+  }
+  return {*spec.fps, int(frames)};
+}
+
+struct Prepared {
+  flyover::Spec spec;
+  Quality quality;
+  Scene scene;
+};
+
+Prepared prepare(const json& j, const FlyoverLimits& limits) {
+  Prepared p;
+  p.spec = flyover::parse_spec(j, limits);
+  try {
+    p.quality = quality_preset(p.spec.render.quality);
+  } catch (const Error& e) {
+    throw Error("/render/quality", e.what());
+  }
+  p.scene.sky_flat = p.spec.render.sky;
+  p.scene.fog_distance = p.spec.render.fog;
+  p.scene.vertical_exaggeration = p.spec.render.vertical_exaggeration;
+  return p;
+}
+
+}  // namespace
+
+json parse_flyover_json(const std::string& text, const std::string& subject) {
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw Error(subject, std::string("is not JSON (a flyover spec must be a JSON object): ") + e.what());
+  }
+}
+
+FlyoverPlan plan_flyover(const json& spec, const Terrain& terrain, const GeoRef* georef,
+                         const FlyoverLimits& limits) {
+  Prepared p = prepare(spec, limits);
+  flyover::CameraPath path(p.spec, terrain, georef);
+  const Timing timing = frame_timing(p.spec, path.duration(), limits);
+
+  FlyoverPlan plan;
+  plan.spec = spec;
+  plan.quality = p.quality;
+  plan.scene = p.scene;
+  plan.fps = timing.fps;
+  plan.duration = path.duration();
+  plan.keyframe_times = path.keyframe_times();
+  plan.contact_sheet = p.spec.contact_sheet;
+  const TerrainInfo& info = terrain.info();
+  plan.dataset_name = info.name;
+  plan.dataset_version = info.version;
+
+  const json common = {{"scene", scene_json(plan.scene)}, {"quality", quality_json(plan.quality)},
+                       {"dataset", info.name}, {"dataset_version", info.version},
+                       {"renderer", VOXEL_VERSION}};
+  plan.frames.reserve(timing.count);
+  for (int k = 0; k < timing.count; ++k) {
+    FlyoverFrame f = path.camera_at(k / timing.fps);
+    f.index = k;
+    try {
+      validate(f.camera);
+    } catch (const Error& e) {
+      throw Error("/render", "frame " + std::to_string(k) + ": " + e.what());
+    }
+    json id = common;
+    id["camera"] = camera_json(f.camera);
+    f.hash = flyover::content_hash(id.dump());
+    plan.frames.push_back(std::move(f));
+  }
+  json whole = common;
+  whole["spec"] = spec;
+  plan.settings_hash = flyover::content_hash(whole.dump());
+  return plan;
+}
+
+std::vector<FlyoverFrame> sample_flyover_path(const json& spec, const Terrain& terrain, const GeoRef* georef,
+                                              const std::vector<double>& times, const FlyoverLimits& limits) {
+  Prepared p = prepare(spec, limits);
+  flyover::CameraPath path(p.spec, terrain, georef);
+  std::vector<FlyoverFrame> out;
+  out.reserve(times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    out.push_back(path.camera_at(times[i]));
+    out.back().index = int(i);
+  }
+  return out;
+}
+
+}  // namespace voxel

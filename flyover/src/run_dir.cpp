@@ -1,0 +1,149 @@
+// Rendering a plan into a folder with resume.
+//
+// A frame on disk is kept when the record of an earlier run says it was rendered with the same
+// frame hash and its PNG is there with the right size. Records: frames.json (written at the end
+// of a run) and .flyover-progress.jsonl, one line appended right after each frame's PNG is
+// renamed into place, so an interrupted run loses at most the frame being rendered.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <system_error>
+
+#include "voxel/error.hpp"
+#include "voxel/flyover.hpp"
+#include "voxel/png.hpp"
+
+namespace voxel {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kProgressLog = ".flyover-progress.jsonl";
+
+struct Record {
+  std::string hash;
+  double ms = -1;
+};
+
+// index -> record, from frames.json then the progress log (later lines win). Unreadable or
+// malformed records are ignored: the frames they describe are simply rendered again.
+std::map<int, Record> read_records(const fs::path& dir) {
+  std::map<int, Record> out;
+  auto take = [&](const json& f) {
+    if (!f.is_object() || !f.contains("index") || !f["index"].is_number_integer() || !f.contains("hash") ||
+        !f["hash"].is_string())
+      return;
+    Record r{f["hash"].get<std::string>(), -1};
+    if (f.contains("render_ms") && f["render_ms"].is_number()) r.ms = f["render_ms"].get<double>();
+    out[f["index"].get<int>()] = r;
+  };
+  std::ifstream frames(dir / "frames.json");
+  if (frames) {
+    try {
+      const json j = json::parse(frames);
+      if (j.contains("frames") && j["frames"].is_array())
+        for (const auto& f : j["frames"]) take(f);
+    } catch (const json::exception&) {
+    }
+  }
+  std::ifstream log(dir / kProgressLog);
+  std::string line;
+  while (std::getline(log, line)) {
+    try {
+      take(json::parse(line));
+    } catch (const json::exception&) {  // a line cut short by the interruption
+    }
+  }
+  return out;
+}
+
+bool frame_on_disk(const fs::path& file, const Camera& c) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return false;
+  try {
+    const PngHeader h = read_png_header(file.string());
+    return h.width == c.width && h.height == c.height;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+void write_text_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) throw Error(path.string(), "cannot be written");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw Error(path.string(), "cannot be renamed into place: " + ec.message());
+}
+
+}  // namespace
+
+FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terrain,
+                                    const FlyoverRunOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  const FrameRange range = resolve_frame_range(options.range, int(plan.frames.size()));
+  const fs::path dir(options.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir, ec))
+    throw Error("--out", options.out_dir + " is not a folder and cannot be created" +
+                             (ec ? ": " + ec.message() : std::string()));
+
+  std::map<int, Record> records = read_records(dir);
+  std::ofstream log(dir / kProgressLog, std::ios::app);
+  if (!log) throw Error("--out", (dir / kProgressLog).string() + " cannot be written");
+
+  FlyoverRunResult result;
+  const int total = range.last - range.first + 1;
+  for (int k = range.first; k <= range.last; ++k) {
+    const FlyoverFrame& f = plan.frames[std::size_t(k)];
+    const fs::path file = dir / flyover_frame_name(k);
+    auto rec = records.find(k);
+    const bool keep = rec != records.end() && rec->second.hash == f.hash && frame_on_disk(file, f.camera);
+    if (keep) {
+      ++result.kept;
+    } else {
+      RenderOutput out = render_flyover_frame(plan, terrain, k, options.threads);
+      write_png(file.string(), out.image);
+      records[k] = {f.hash, out.stats.ms};
+      log << json{{"index", k}, {"hash", f.hash}, {"render_ms", out.stats.ms}}.dump() << '\n' << std::flush;
+      ++result.rendered;
+      result.render_ms_total += out.stats.ms;
+    }
+    if (options.on_frame) options.on_frame(k - range.first + 1, total, keep);
+  }
+
+  // frames.json: every frame of this plan present with a matching record, inside the range or not.
+  std::vector<int> present;
+  std::vector<double> ms;
+  for (const auto& [k, rec] : records) {
+    if (k < 0 || k >= int(plan.frames.size()) || rec.hash != plan.frames[std::size_t(k)].hash) continue;
+    const bool in_range = k >= range.first && k <= range.last;
+    if (!in_range && !frame_on_disk(dir / flyover_frame_name(k), plan.frames[std::size_t(k)].camera)) continue;
+    present.push_back(k);
+    ms.push_back(rec.ms);
+  }
+  result.frames_json_path = (dir / "frames.json").string();
+  write_text_atomically(result.frames_json_path, flyover_frames_json(plan, present, ms).dump(1) + "\n");
+  log.close();
+  fs::remove(dir / kProgressLog, ec);  // its records are in frames.json now
+
+  const std::vector<int> shown = contact_sheet_frames(range, plan.contact_sheet.count);
+  if (!shown.empty() && !options.contact_sheet_name.empty()) {
+    std::vector<Image> thumbs;
+    for (int k : shown) thumbs.push_back(read_png_rgb((dir / flyover_frame_name(k)).string()));
+    result.contact_sheet_path = (dir / options.contact_sheet_name).string();
+    write_png(result.contact_sheet_path, make_contact_sheet(thumbs, plan.contact_sheet));
+  }
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace voxel

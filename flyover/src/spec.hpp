@@ -1,0 +1,76 @@
+#pragma once
+// The flyover spec as typed values, parsed from JSON with every error naming its JSON pointer.
+// Parsing knows nothing of the terrain; plan.cpp checks the spec against it.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "voxel/flyover.hpp"
+
+namespace voxel::flyover {
+
+enum class Interpolation { linear, catmull_rom, geodesic };
+enum class AngleMode { keyframes, fixed, path, target };
+
+struct Place {  // a point given in cells or geographically
+  bool geographic = false;
+  double x = 0, y = 0;      // cells
+  double lat = 0, lon = 0;  // degrees
+};
+
+struct KeyframeSpec {
+  Place place;
+  double alt_m = 0;
+  bool agl = false;
+  std::optional<double> t, heading, pitch;
+};
+
+struct AngleSpec {
+  AngleMode mode = AngleMode::keyframes;
+  double value = 0;  // fixed: the angle; path/target: an offset added to it
+};
+
+struct TargetSpec {
+  Place place;
+  std::optional<double> alt_m;  // needed for pitch "target"
+  bool agl = false;
+};
+
+struct ClearanceSpec {
+  bool enabled = false;
+  double min_m = 10;         // camera stays at least this far above the ground
+  double smoothing_m = 250;  // half-width of the smoothing window along the path, horizontal metres
+};
+
+struct RenderSpec {
+  int width = 640, height = 480;
+  std::string quality = "balanced";
+  double fov = 90, distance = 1000;  // degrees, cells
+  std::optional<double> fog;         // cells
+  std::optional<Rgb> sky;
+  double vertical_exaggeration = 1;
+};
+
+struct Spec {
+  std::vector<KeyframeSpec> keyframes;
+  bool geographic = false;  // all keyframes geographic (mixing is an error)
+  Interpolation interpolation = Interpolation::catmull_rom;
+  std::optional<double> fps;
+  std::optional<int> frame_count;
+  std::optional<double> speed_mps;
+  AngleSpec heading, pitch;
+  std::optional<TargetSpec> target;
+  ClearanceSpec clearance;
+  RenderSpec render;
+  ContactSheetSettings contact_sheet;
+};
+
+// Structural checks only (types, domains, counts, increasing times, known names).
+Spec parse_spec(const nlohmann::json& j, const FlyoverLimits& limits);
+
+std::string pointer(const std::string& base, const std::string& key);
+std::string pointer(const std::string& base, std::size_t index);
+
+}  // namespace voxel::flyover
