@@ -1,4 +1,32 @@
 # cpp-httplib service: request parsing, limits, caching, metrics, the web viewer.
-add_library(voxel_server src/cli_serve.cpp)
-target_include_directories(voxel_server PUBLIC include)
-target_link_libraries(voxel_server PUBLIC voxel_renderer voxel_config CLI11::CLI11)
+
+# The viewer page is compiled in; re-generated whenever server/web/index.html changes.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html VIEWER_HTML)
+configure_file(src/viewer_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cpp @ONLY)
+
+add_library(voxel_server
+  src/cli_serve.cpp
+  src/server.cpp
+  src/context.cpp
+  src/router.cpp
+  src/query.cpp
+  src/render_request.cpp
+  src/camera_resolve.cpp
+  src/catalog.cpp
+  src/etag.cpp
+  src/render_gate.cpp
+  src/metrics.cpp
+  src/access_log.cpp
+  src/routes_render.cpp
+  src/routes_datasets.cpp
+  src/routes_ops.cpp
+  src/routes_flyover.cpp
+  src/openapi.cpp
+  src/viewer.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cpp
+)
+target_include_directories(voxel_server PUBLIC include PRIVATE src)
+target_link_libraries(voxel_server
+  PUBLIC voxel_renderer voxel_config CLI11::CLI11
+  PRIVATE voxel_ingest voxel_flyover PkgConfig::HTTPLIB Threads::Threads)

@@ -1,0 +1,192 @@
+// ServerConfig <-> JSON with strict validation: every key checked, unknown keys refused.
+#include <cctype>
+#include <cmath>
+#include <set>
+
+#include "voxel/config.hpp"
+#include "voxel/error.hpp"
+
+namespace voxel {
+namespace {
+
+using nlohmann::json;
+
+// Reads the keys of one JSON object, remembering which were seen so unknown ones can be refused.
+class ObjectReader {
+ public:
+  ObjectReader(const json& j, std::string path, std::string source)
+      : j_(j), path_(std::move(path)), source_(std::move(source)) {
+    if (!j_.is_object()) fail(path_.empty() ? "config" : path_, "must be a JSON object");
+  }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
+    throw Error(key, message + " (in " + source_ + ")");
+  }
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  const json* find(const std::string& key) {
+    seen_.insert(key);
+    auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+
+  template <class Int>
+  void integer(const std::string& key, Int& out, std::int64_t lo, std::int64_t hi) {
+    const json* v = find(key);
+    if (!v) return;
+    if (!v->is_number_integer() && !(v->is_number_float() && std::floor(v->get<double>()) == v->get<double>()))
+      fail(key_path(key), "must be an integer, got " + v->dump());
+    double d = v->get<double>();
+    if (d < double(lo) || d > double(hi))
+      fail(key_path(key), v->dump() + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    out = Int(v->get<std::int64_t>());
+  }
+
+  void number(const std::string& key, double& out, double lo, double hi) {
+    const json* v = find(key);
+    if (!v) return;
+    if (!v->is_number()) fail(key_path(key), "must be a number, got " + v->dump());
+    double d = v->get<double>();
+    if (!(d > lo) || d > hi)
+      fail(key_path(key), v->dump() + " is outside (" + json(lo).dump() + ", " + json(hi).dump() + "]");
+    out = d;
+  }
+
+  void string(const std::string& key, std::string& out) {
+    const json* v = find(key);
+    if (!v) return;
+    if (!v->is_string()) fail(key_path(key), "must be a string, got " + v->dump());
+    out = v->get<std::string>();
+  }
+
+  void choice(const std::string& key, std::string& out, const std::set<std::string>& allowed) {
+    string(key, out);
+    if (!allowed.count(out)) {
+      std::string list;
+      for (auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(key_path(key), "\"" + out + "\" is not one of " + list);
+    }
+  }
+
+  // Call last: any key not read by now is unknown.
+  void refuse_unknown() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it)
+      if (!seen_.count(it.key()) && it.key() != "$comment") fail(key_path(it.key()), "unknown key");
+  }
+
+ private:
+  const json& j_;
+  std::string path_, source_;
+  std::set<std::string> seen_;
+};
+
+constexpr std::int64_t kIntMax = 2147483647;
+
+void read_limits(ObjectReader r, ServerLimits& l) {
+  r.integer("max_width", l.max_width, 1, 65536);
+  r.integer("max_height", l.max_height, 1, 65536);
+  r.integer("max_pixels", l.max_pixels, 1, std::int64_t(1) << 28);
+  r.number("max_distance", l.max_distance, 0, 1e7);
+  r.integer("max_concurrent_renders", l.max_concurrent_renders, 1, 1024);
+  r.integer("max_queued_renders", l.max_queued_renders, 0, 65536);
+  r.integer("queue_wait_ms", l.queue_wait_ms, 0, 600000);
+  r.integer("max_flyover_frames", l.max_flyover_frames, 1, 100000);
+  r.integer("max_flyover_pixels", l.max_flyover_pixels, 1, std::int64_t(1) << 28);
+  r.integer("max_body_bytes", l.max_body_bytes, 1, std::int64_t(1) << 30);
+  r.refuse_unknown();
+}
+
+void read_timeouts(ObjectReader r, ServerTimeouts& t) {
+  r.integer("read_s", t.read_s, 1, 3600);
+  r.integer("write_s", t.write_s, 1, 3600);
+  r.integer("keep_alive_s", t.keep_alive_s, 1, 3600);
+  r.integer("body_ms", t.body_ms, 1, 3600000);
+  r.integer("drain_s", t.drain_s, 0, 3600);
+  r.refuse_unknown();
+}
+
+void read_png(ObjectReader r, PngServeOptions& p) {
+  r.integer("zlib_level", p.zlib_level, 0, 9);
+  std::string filter = p.filter_none ? "none" : "adaptive";
+  r.choice("filter", filter, {"none", "adaptive"});
+  p.filter_none = filter == "none";
+  r.refuse_unknown();
+}
+
+// Names become URL path segments and must not reach outside the datasets folder.
+bool valid_map_name(const std::string& name) {
+  if (name.empty() || name.size() > 128 || name == "." || name == "..") return false;
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) return false;
+  return name.find("..") == std::string::npos;
+}
+
+void read_maps(const json& list, const std::string& source, std::vector<MapPairConfig>& out) {
+  if (!list.is_array()) throw Error("maps", "must be an array of {name, color, height} (in " + source + ")");
+  out.clear();
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    ObjectReader r(list[i], "maps[" + std::to_string(i) + "]", source);
+    MapPairConfig m;
+    r.string("name", m.name);
+    r.string("color", m.color);
+    r.string("height", m.height);
+    r.refuse_unknown();
+    if (!valid_map_name(m.name))
+      r.fail(r.key_path("name"), "\"" + m.name + "\" must be 1-128 of [A-Za-z0-9._-] without \"..\"");
+    if (m.color.empty()) r.fail(r.key_path("color"), "missing colour PNG path");
+    if (m.height.empty()) r.fail(r.key_path("height"), "missing height PNG path");
+    if (!names.insert(m.name).second) r.fail(r.key_path("name"), "\"" + m.name + "\" is used twice");
+    out.push_back(m);
+  }
+}
+
+}  // namespace
+
+ServerConfig config_from_json(const json& j, const std::string& source) {
+  ServerConfig c;
+  ObjectReader r(j, "", source);
+  r.string("bind", c.bind);
+  if (c.bind.empty()) r.fail("bind", "must not be empty");
+  r.integer("port", c.port, 0, 65535);
+  r.string("datasets", c.datasets);
+  if (const json* maps = r.find("maps")) read_maps(*maps, source, c.maps);
+  r.integer("threads", c.threads, 1, 1024);
+  r.integer("render_threads", c.render_threads, 0, 256);
+  r.integer("tile_cache_mb", c.tile_cache_mb, 1, 1048576);
+  r.integer("cache_max_age_s", c.cache_max_age_s, 0, kIntMax);
+  r.choice("log_level", c.log_level, {"debug", "info", "warn", "error", "off"});
+  r.string("instance", c.instance);
+  if (const json* p = r.find("png")) read_png(ObjectReader(*p, "png", source), c.png);
+  if (const json* l = r.find("limits")) read_limits(ObjectReader(*l, "limits", source), c.limits);
+  if (const json* t = r.find("timeouts")) read_timeouts(ObjectReader(*t, "timeouts", source), c.timeouts);
+  r.refuse_unknown();
+  if (c.limits.max_pixels < 1) r.fail("limits.max_pixels", "must be >= 1");
+  return c;
+}
+
+json config_to_json(const ServerConfig& c) {
+  json maps = json::array();
+  for (auto& m : c.maps) maps.push_back({{"name", m.name}, {"color", m.color}, {"height", m.height}});
+  const auto& l = c.limits;
+  const auto& t = c.timeouts;
+  return {
+      {"bind", c.bind}, {"port", c.port}, {"datasets", c.datasets}, {"maps", maps},
+      {"threads", c.threads}, {"render_threads", c.render_threads}, {"tile_cache_mb", c.tile_cache_mb},
+      {"cache_max_age_s", c.cache_max_age_s}, {"log_level", c.log_level}, {"instance", c.instance},
+      {"png", {{"zlib_level", c.png.zlib_level}, {"filter", c.png.filter_none ? "none" : "adaptive"}}},
+      {"limits",
+       {{"max_width", l.max_width}, {"max_height", l.max_height}, {"max_pixels", l.max_pixels},
+        {"max_distance", l.max_distance}, {"max_concurrent_renders", l.max_concurrent_renders},
+        {"max_queued_renders", l.max_queued_renders}, {"queue_wait_ms", l.queue_wait_ms},
+        {"max_flyover_frames", l.max_flyover_frames}, {"max_flyover_pixels", l.max_flyover_pixels},
+        {"max_body_bytes", l.max_body_bytes}}},
+      {"timeouts",
+       {{"read_s", t.read_s}, {"write_s", t.write_s}, {"keep_alive_s", t.keep_alive_s},
+        {"body_ms", t.body_ms}, {"drain_s", t.drain_s}}},
+  };
+}
+
+json default_config_json() { return config_to_json(ServerConfig{}); }
+
+}  // namespace voxel

@@ -1,0 +1,56 @@
+#pragma once
+// The datasets a server answers for: the sub-folders of the datasets folder (opened lazily, on
+// first use, reopened when their manifest changes) and the classic map pairs named in the config
+// (opened at start-up). All share one TileCache.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "voxel/config.hpp"
+#include "voxel/dataset.hpp"
+#include "voxel/georef.hpp"
+#include "voxel/terrain.hpp"
+#include "voxel/tile_cache.hpp"
+
+namespace voxel::server {
+
+struct DatasetEntry {
+  std::string name;
+  std::string kind;  // "dataset" or "map_pair"
+  std::shared_ptr<Terrain> terrain;
+  std::optional<Manifest> manifest;  // datasets only
+  std::optional<GeoRef> georef;      // datasets with a usable CRS and geotransform
+  std::filesystem::file_time_type manifest_time{};
+  // GDAL coordinate transformations are not thread-safe: conversions hold this lock.
+  mutable std::mutex georef_mutex;
+};
+
+// 1-128 of [A-Za-z0-9._-], not starting with '.', no "..": never a path outside the folder.
+bool valid_dataset_name(const std::string& name);
+
+class Catalog {
+ public:
+  // Opens the map pairs; throws Error naming the config key when one cannot be opened.
+  Catalog(const ServerConfig& config, std::shared_ptr<TileCache> cache);
+
+  // Throws HttpError 400 for a malformed name, 404 for an unknown one, 500 for a broken dataset.
+  std::shared_ptr<const DatasetEntry> get(const std::string& name, const std::string& param = "dataset");
+  // Every dataset folder (with a manifest.json) and map pair, sorted by name.
+  std::vector<std::string> names() const;
+  const TileCache& cache() const { return *cache_; }
+
+ private:
+  std::shared_ptr<const DatasetEntry> open_folder(const std::string& name, const std::filesystem::path& dir);
+
+  std::filesystem::path datasets_dir_;
+  std::shared_ptr<TileCache> cache_;
+  std::map<std::string, std::shared_ptr<const DatasetEntry>> maps_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const DatasetEntry>> opened_;
+};
+
+}  // namespace voxel::server

@@ -1,0 +1,35 @@
+#pragma once
+// Everything the routes share: the config, the datasets, the limits, the metrics and the log.
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "access_log.hpp"
+#include "catalog.hpp"
+#include "metrics.hpp"
+#include "render_gate.hpp"
+#include "render_request.hpp"
+#include "voxel/config.hpp"
+#include "voxel/png.hpp"
+#include "voxel/tile_cache.hpp"
+
+namespace voxel::server {
+
+struct ServerContext {
+  ServerConfig config;
+  std::string instance;  // replica name: config.instance, or host:port
+  std::shared_ptr<TileCache> cache;
+  std::unique_ptr<Catalog> catalog;
+  Metrics metrics;
+  RenderGate gate;
+  Logger logger;
+  RenderDefaults defaults;
+  PngOptions png;
+  std::atomic<bool> ready{false};  // false while starting and while draining (readyz answers 503)
+
+  ServerContext(ServerConfig c, std::string instance_name, std::ostream* log);
+  // Identifies everything besides the request and the dataset that changes the bytes of a PNG.
+  std::string render_settings() const;
+};
+
+}  // namespace voxel::server

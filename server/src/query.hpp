@@ -1,0 +1,37 @@
+#pragma once
+// Strict reading of query parameters: each at most once, numbers finite and whole, ranges checked,
+// unknown parameters refused. Every failure is an HttpError(400) naming the parameter.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+
+namespace voxel::server {
+
+class QueryReader {
+ public:
+  explicit QueryReader(const std::multimap<std::string, std::string>& params) : params_(params) {}
+
+  bool has(const std::string& name) const { return params_.count(name) > 0; }
+  // The value, or nullopt when absent; repeated parameters are refused.
+  std::optional<std::string> text(const std::string& name);
+  std::string required_text(const std::string& name);
+  // A finite decimal number (no NaN, no infinity, no trailing text).
+  std::optional<double> number(const std::string& name);
+  double required_number(const std::string& name);
+  // An integer in [lo, hi]; the limit error says which bound.
+  std::optional<std::int64_t> integer(const std::string& name);
+  // Call last: any parameter not asked for is unknown.
+  void refuse_unknown() const;
+
+ private:
+  const std::multimap<std::string, std::string>& params_;
+  std::set<std::string> asked_;
+};
+
+// Throws HttpError(400, name, ...) unless lo < v < hi (open) or lo <= v <= hi (closed).
+void check_open_range(const std::string& name, double v, double lo, double hi, const std::string& unit);
+void check_closed_range(const std::string& name, double v, double lo, double hi, const std::string& unit);
+
+}  // namespace voxel::server

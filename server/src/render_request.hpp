@@ -1,0 +1,48 @@
+#pragma once
+// GET /v1/render parameters, parsed and checked against the server limits, before any dataset is
+// touched. Cell mode: x, y in map cells, heading from grid north. Geographic mode: lat, lon
+// (WGS 84 degrees), heading from true north. alt is metres in both, above mean sea level (the
+// dataset's vertical datum) or above the ground under the camera (alt_ref=agl).
+#include <optional>
+#include <string>
+
+#include "voxel/config.hpp"
+#include "voxel/image.hpp"
+#include "query.hpp"
+
+namespace voxel::server {
+
+// The defaults of the optional camera parameters; the same as `voxel render`'s flags.
+struct RenderDefaults {
+  double heading = 0, pitch = 0, fov = 90, distance = 1000;
+  int width = 640, height = 480;
+  std::string quality = "balanced";
+};
+
+struct RenderRequest {
+  std::string dataset;
+  bool geographic = false;
+  double x = 0, y = 0;        // cells (cell mode)
+  double lat = 0, lon = 0;    // degrees (geographic mode)
+  double alt_m = 0;
+  bool alt_agl = false;
+  double heading = 0, pitch = 0, fov = 90, distance = 1000;  // degrees, degrees, degrees, cells
+  int width = 640, height = 480;
+  std::string quality = "balanced";
+  std::optional<Rgb> sky;
+  std::optional<double> fog;  // cells
+  bool depth = false;         // format=depth
+
+  // Every effective value in a fixed order with exact number formatting: equal requests (however
+  // their query strings were ordered or spelled) give equal strings. The ETag hashes it.
+  std::string canonical() const;
+};
+
+// Throws HttpError: 400 naming the parameter for bad values, 413 for a request over a limit.
+RenderRequest parse_render_request(QueryReader& query, const ServerLimits& limits,
+                                   const RenderDefaults& defaults = {});
+
+// "RRGGBB" (six hex digits, an optional leading '#') or throws HttpError(400, param).
+Rgb parse_rgb_hex(const std::string& text, const std::string& param);
+
+}  // namespace voxel::server

@@ -1,0 +1,67 @@
+// The route wrapper: route labels, JSON errors (see router.hpp).
+#include "router.hpp"
+
+#include "http_error.hpp"
+#include "voxel/error.hpp"
+
+namespace voxel::server {
+
+std::string& current_route() {
+  thread_local std::string route;
+  return route;
+}
+
+void send_error(httplib::Response& res, int status, const std::string& param, const std::string& message) {
+  std::string retry = res.get_header_value("Retry-After");
+  res.headers.clear();
+  if (!retry.empty()) res.set_header("Retry-After", retry);
+  res.status = status;
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(error_body(status, param, message).dump() + "\n", "application/json");
+}
+
+void guarded(ServerContext& ctx, httplib::Response& res, const std::function<void()>& body) {
+  try {
+    body();
+  } catch (const HttpError& e) {
+    send_error(res, e.status, e.param, e.what());
+  } catch (const Error& e) {
+    // The renderer names fields "camera.fov", "scene.fog_distance": give the query parameter.
+    std::string param = e.subject();
+    if (param.rfind("camera.", 0) == 0) param = param.substr(7);
+    if (param == "scene.fog_distance") param = "fog";
+    send_error(res, 400, param, e.what());
+  } catch (const std::exception& e) {
+    ctx.logger.log(LogLevel::error, {{"msg", "unexpected exception"}, {"what", e.what()}});
+    send_error(res, 500, "", std::string("internal error: ") + e.what());
+  }
+}
+
+void Router::get(const std::string& path, const std::string& regex, Handler handler) {
+  routes_.push_back({"GET", path});
+  http_.Get(regex, [this, path, handler](const httplib::Request& req, httplib::Response& res) {
+    current_route() = path;
+    guarded(ctx_, res, [&] { handler(req, res); });
+  });
+}
+
+void Router::post(const std::string& path, const std::string& regex, Handler handler) {
+  routes_.push_back({"POST", path});
+  http_.Post(regex, [this, path, handler](const httplib::Request& req, httplib::Response& res) {
+    current_route() = path;
+    guarded(ctx_, res, [&] { handler(req, res); });
+  });
+}
+
+void Router::post_streaming(const std::string& path, const std::string& regex,
+                            std::function<void(const httplib::Request&, httplib::Response&,
+                                               const httplib::ContentReader&)> handler) {
+  routes_.push_back({"POST", path});
+  http_.Post(regex, [this, path, handler](const httplib::Request& req, httplib::Response& res,
+                                          const httplib::ContentReader& reader) {
+    current_route() = path;
+    guarded(ctx_, res, [&] { handler(req, res, reader); });
+  });
+}
+
+}  // namespace voxel::server

@@ -1,0 +1,95 @@
+// GET /v1/datasets and /v1/datasets/{name}: what can be rendered, and where it is on Earth.
+#include <algorithm>
+#include <cmath>
+
+#include "http_error.hpp"
+#include "router.hpp"
+#include "voxel/error.hpp"
+
+namespace voxel::server {
+namespace {
+
+using nlohmann::json;
+
+// Lon/lat box of the map's outline, sampled along its four edges (a projected grid's edges are
+// curves in lon/lat, so the corners alone are not enough).
+json lonlat_bounds(const DatasetEntry& d) {
+  if (!d.georef) return nullptr;
+  const TerrainInfo& info = d.terrain->info();
+  double west = 1e9, east = -1e9, south = 1e9, north = -1e9;
+  constexpr int kSteps = 16;
+  std::lock_guard lock(d.georef_mutex);
+  try {
+    for (int i = 0; i <= kSteps; ++i) {
+      double t = double(i) / kSteps;
+      const double points[4][2] = {{t * info.width, 0}, {t * info.width, double(info.height)},
+                                   {0, t * info.height}, {double(info.width), t * info.height}};
+      for (auto& p : points) {
+        auto ll = d.georef->cells_to_lonlat(p[0], p[1]);
+        west = std::min(west, ll[0]);
+        east = std::max(east, ll[0]);
+        south = std::min(south, ll[1]);
+        north = std::max(north, ll[1]);
+      }
+    }
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+  return {{"west", west}, {"south", south}, {"east", east}, {"north", north}};
+}
+
+json summary(const DatasetEntry& d) {
+  const TerrainInfo& info = d.terrain->info();
+  return {{"name", d.name}, {"kind", d.kind}, {"width", info.width}, {"height", info.height},
+          {"periodic", info.periodic}, {"geographic", d.georef.has_value()}};
+}
+
+json details(const DatasetEntry& d) {
+  const TerrainInfo& info = d.terrain->info();
+  json j = summary(d);
+  j["levels"] = info.levels;
+  j["tile_size"] = info.tile_size;
+  j["cell_size_m"] = info.cell_size_m;
+  j["height_range_m"] = {{"min", info.min_m}, {"max", info.max_m}};
+  j["version"] = info.version;
+  j["bounds"] = lonlat_bounds(d);
+  if (d.manifest && d.manifest->extra.contains("crs") && d.manifest->extra["crs"].contains("epsg"))
+    j["epsg"] = d.manifest->extra["crs"]["epsg"];
+  else
+    j["epsg"] = nullptr;
+  // A camera that sees something: the map centre, a little above the highest point.
+  j["suggested_camera"] = {{"x", info.width / 2.0}, {"y", info.height / 2.0},
+                           {"alt", info.max_m + 50 * info.cell_size_m}, {"heading", 0}, {"pitch", -10},
+                           {"distance", std::min(2000.0, std::max(100.0, double(std::max(info.width, info.height))))}};
+  return j;
+}
+
+}  // namespace
+
+void add_dataset_routes(Router& router) {
+  ServerContext& ctx = router.context();
+  router.get("/v1/datasets", "/v1/datasets", [&ctx](const httplib::Request& req, httplib::Response& res) {
+    QueryReader(req.params).refuse_unknown();
+    json list = json::array();
+    for (const auto& name : ctx.catalog->names()) {
+      try {
+        list.push_back(summary(*ctx.catalog->get(name)));
+      } catch (const HttpError& e) {
+        // A broken dataset is reported, not hidden, and does not break the list.
+        list.push_back({{"name", name}, {"error", e.what()}});
+      }
+    }
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(json{{"datasets", list}}.dump() + "\n", "application/json");
+  });
+  // (.+) rather than ([^/]+): a name with '/' must be refused with 400, not fall through to 404.
+  router.get("/v1/datasets/{name}", R"(/v1/datasets/(.+))",
+             [&ctx](const httplib::Request& req, httplib::Response& res) {
+               QueryReader(req.params).refuse_unknown();
+               auto d = ctx.catalog->get(req.matches[1].str(), "name");
+               res.set_header("Cache-Control", "no-cache");
+               res.set_content(details(*d).dump() + "\n", "application/json");
+             });
+}
+
+}  // namespace voxel::server

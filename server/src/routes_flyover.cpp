@@ -1,0 +1,95 @@
+// POST /v1/flyover?dataset=NAME[&frames=A-B]: a flyover spec (JSON body, docs/flyover.md) in,
+// a streamed ZIP of PNG frames out. The body is bounded in size and in time; the frame count and
+// frame size by the limits; the whole stream holds one render slot.
+#include <chrono>
+
+#include "http_error.hpp"
+#include "router.hpp"
+#include "voxel/flyover.hpp"
+
+namespace voxel::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Reads the body, refusing more than max_bytes (413) or slower than timeout (408).
+std::string read_body(const httplib::ContentReader& reader, std::int64_t max_bytes, std::chrono::milliseconds timeout) {
+  std::string body;
+  auto deadline = Clock::now() + timeout;
+  bool too_large = false, too_slow = false;
+  bool ok = reader([&](const char* data, std::size_t n) {
+    if (std::int64_t(body.size() + n) > max_bytes) return !(too_large = true);
+    if (Clock::now() > deadline) return !(too_slow = true);
+    body.append(data, n);
+    return true;
+  });
+  if (too_large) throw HttpError(413, "body", "request body exceeds the server limit max_body_bytes = " + std::to_string(max_bytes));
+  if (too_slow) throw HttpError(408, "body", "request body did not arrive within " + std::to_string(timeout.count()) + " ms");
+  if (!ok) throw HttpError(400, "body", "request body could not be read");
+  return body;
+}
+
+void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Response& res,
+                    const httplib::ContentReader& reader) {
+  QueryReader query(req.params);
+  std::string name = query.required_text("dataset");
+  auto frames_text = query.text("frames");
+  query.refuse_unknown();
+  auto dataset = ctx.catalog->get(name);
+
+  std::string body = read_body(reader, ctx.config.limits.max_body_bytes, std::chrono::milliseconds(ctx.config.timeouts.body_ms));
+  nlohmann::json spec;
+  try {
+    spec = nlohmann::json::parse(body);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw HttpError(400, "body", std::string("not valid JSON: ") + e.what());
+  }
+
+  FlyoverLimits limits;
+  limits.max_frames = ctx.config.limits.max_flyover_frames;
+  limits.max_pixels_per_frame = ctx.config.limits.max_flyover_pixels;
+  auto plan = std::make_shared<FlyoverPlan>([&] {
+    std::unique_lock<std::mutex> lock;
+    if (dataset->georef) lock = std::unique_lock(dataset->georef_mutex);
+    return plan_flyover(spec, *dataset->terrain, dataset->georef ? &*dataset->georef : nullptr, limits);
+  }());
+  int count = int(plan->frames.size());
+  if (count > limits.max_frames)  // plan_flyover enforces it too; the server limit must hold regardless
+    throw HttpError(413, "body", std::to_string(count) + " frames exceed the server limit max_flyover_frames = " +
+                                     std::to_string(limits.max_frames));
+  FrameRange range = frames_text ? parse_frame_range(*frames_text, count) : FrameRange{0, count - 1};
+
+  std::shared_ptr<RenderGate::Permit> permit = ctx.gate.try_enter();
+  if (!permit) {
+    ctx.metrics.count_rejected();
+    res.set_header("Retry-After", "1");
+    throw HttpError(503, "", "server busy: every render slot is taken; retry after 1 s");
+  }
+  res.set_header("Content-Disposition", "attachment; filename=\"flyover.zip\"");
+  res.set_header("X-Voxel-Frames", std::to_string(count));
+  res.set_chunked_content_provider("application/zip",
+                                   [plan, dataset, range, permit](std::size_t, httplib::DataSink& sink) {
+                                     try {
+                                       write_flyover_zip(*plan, *dataset->terrain, range,
+                                                         [&](const void* data, std::size_t n) {
+                                                           return sink.write(static_cast<const char*>(data), n);
+                                                         });
+                                     } catch (const std::exception&) {
+                                       return false;  // headers are gone: abort the stream
+                                     }
+                                     sink.done();
+                                     return true;
+                                   });
+}
+
+}  // namespace
+
+void add_flyover_routes(Router& router) {
+  ServerContext& ctx = router.context();
+  router.post_streaming("/v1/flyover", "/v1/flyover",
+                        [&ctx](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& r) {
+                          handle_flyover(ctx, req, res, r);
+                        });
+}
+
+}  // namespace voxel::server

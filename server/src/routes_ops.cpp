@@ -1,0 +1,32 @@
+// Operations: liveness, readiness and Prometheus metrics.
+#include "router.hpp"
+
+namespace voxel::server {
+
+void add_ops_routes(Router& router) {
+  ServerContext& ctx = router.context();
+  // Alive as long as the process answers at all.
+  router.get("/healthz", "/healthz", [&ctx](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(nlohmann::json{{"status", "ok"}, {"instance", ctx.instance}}.dump() + "\n", "application/json");
+  });
+  // Ready while accepting traffic; 503 while starting or draining, so balancers stop sending.
+  router.get("/readyz", "/readyz", [&ctx](const httplib::Request&, httplib::Response& res) {
+    bool ready = ctx.ready.load();
+    res.status = ready ? 200 : 503;
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(nlohmann::json{{"status", ready ? "ready" : "not ready"}, {"instance", ctx.instance}}.dump() + "\n",
+                    "application/json");
+  });
+  router.get("/metrics", "/metrics", [&ctx](const httplib::Request&, httplib::Response& res) {
+    GaugeValues g;
+    g.renders_running = ctx.gate.running();
+    g.renders_waiting = ctx.gate.waiting();
+    g.ready = ctx.ready.load();
+    g.cache = ctx.cache->stats();
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(ctx.metrics.prometheus_text(g), "text/plain; version=0.0.4; charset=utf-8");
+  });
+}
+
+}  // namespace voxel::server

@@ -1,0 +1,162 @@
+// RenderServer: the httplib server, its limits and timeouts, logs and metrics per request.
+#include "voxel/server.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <ostream>
+
+#include "router.hpp"
+#include "voxel/error.hpp"
+
+namespace voxel {
+
+using namespace voxel::server;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// When the request on this thread reached routing (headers read); unset for requests httplib
+// refused before routing (malformed, too long).
+std::optional<Clock::time_point>& request_start() {
+  thread_local std::optional<Clock::time_point> start;
+  return start;
+}
+
+std::string default_instance(const ServerConfig& c) {
+  if (!c.instance.empty()) return c.instance;
+  char host[256] = {0};
+  if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "voxel");
+  return std::string(host) + ":" + std::to_string(c.port);
+}
+
+std::string default_error_message(const httplib::Request& req, int status) {
+  switch (status) {
+    case 404: return "no route " + req.method + " " + req.path;
+    case 413: return "request body over the server limit max_body_bytes";
+    case 414: return "request URI too long";
+    case 408: return "request timed out";
+    case 400: return "malformed request";
+    default: return "HTTP status " + std::to_string(status);
+  }
+}
+
+}  // namespace
+
+struct RenderServer::Impl {
+  ServerContext ctx;
+  httplib::Server http;
+  Router router;
+  int port = -1;
+
+  Impl(ServerConfig config, std::ostream* log)
+      : ctx(config, default_instance(config), log), router(http, ctx) {
+    configure();
+    add_render_routes(router);
+    add_dataset_routes(router);
+    add_flyover_routes(router);
+    add_ops_routes(router);
+    add_openapi_route(router);
+    add_viewer_routes(router);
+  }
+
+  void configure() {
+    const auto& c = ctx.config;
+    const int threads = c.threads;
+    http.new_task_queue = [threads] { return new httplib::ThreadPool(std::size_t(threads)); };
+    http.set_tcp_nodelay(true);
+    http.set_read_timeout(c.timeouts.read_s);
+    http.set_write_timeout(c.timeouts.write_s);
+    http.set_keep_alive_timeout(c.timeouts.keep_alive_s);
+    http.set_keep_alive_max_count(1000);
+    http.set_payload_max_length(std::size_t(c.limits.max_body_bytes));
+    http.set_default_headers({{"X-Voxel-Instance", ctx.instance}});
+    http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
+      request_start() = Clock::now();
+      current_route() = "unmatched";
+      return httplib::Server::HandlerResponse::Unhandled;
+    });
+    // Every error without a body (unknown route, body too large, ...) becomes the JSON error.
+    http.set_error_handler(httplib::Server::HandlerWithResponse(
+        [](const httplib::Request& req, httplib::Response& res) {
+          if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+          send_error(res, res.status, "", default_error_message(req, res.status));
+          return httplib::Server::HandlerResponse::Handled;
+        }));
+    http.set_exception_handler([this](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+      std::string what = "unknown";
+      try {
+        std::rethrow_exception(ep);
+      } catch (const std::exception& e) {
+        what = e.what();
+      } catch (...) {
+      }
+      ctx.logger.log(LogLevel::error, {{"msg", "unhandled exception"}, {"what", what}});
+      send_error(res, 500, "", "internal error");
+    });
+    http.set_logger([this](const httplib::Request& req, const httplib::Response& res) { log_request(req, res); });
+  }
+
+  void log_request(const httplib::Request& req, const httplib::Response& res) {
+    double ms = request_start() ? std::chrono::duration<double, std::milli>(Clock::now() - *request_start()).count() : 0.0;
+    std::string route = request_start() ? current_route() : "unmatched";
+    request_start().reset();
+    ctx.metrics.observe_request(route, res.status, ms / 1000);
+    LogLevel level = res.status >= 500 ? LogLevel::error : res.status >= 400 ? LogLevel::warn : LogLevel::info;
+    if (!ctx.logger.enabled(level)) return;
+    nlohmann::json line = {{"msg", "request"}, {"method", req.method}, {"path", req.path},
+                           {"route", route}, {"status", res.status}, {"ms", std::round(ms * 1000) / 1000},
+                           {"bytes", res.body.size()}, {"remote", req.remote_addr}};
+    if (!req.params.empty()) line["query"] = req.target.substr(req.target.find('?') + 1);
+    if (res.status >= 400 && res.body.size() < 2048) line["error"] = nlohmann::json::parse(res.body, nullptr, false);
+    ctx.logger.log(level, line);
+  }
+};
+
+RenderServer::RenderServer(ServerConfig config, std::ostream* log)
+    : impl_(std::make_unique<Impl>(std::move(config), log)) {}
+
+RenderServer::~RenderServer() = default;
+
+int RenderServer::bind() {
+  const auto& c = impl_->ctx.config;
+  int port = c.port;
+  if (port == 0) {
+    port = impl_->http.bind_to_any_port(c.bind);
+  } else if (!impl_->http.bind_to_port(c.bind, port)) {
+    port = -1;
+  }
+  if (port <= 0) throw Error("port", "cannot listen on " + c.bind + ":" + std::to_string(c.port) + " (in use, or a bad address)");
+  impl_->port = port;
+  return port;
+}
+
+void RenderServer::run() {
+  auto& ctx = impl_->ctx;
+  ctx.ready = true;
+  ctx.logger.log(LogLevel::info, {{"msg", "listening"}, {"bind", ctx.config.bind}, {"port", impl_->port},
+                                  {"datasets", ctx.catalog->names()}});
+  impl_->http.listen_after_bind();  // returns after stop(), once the worker threads have finished
+  ctx.ready = false;
+  ctx.logger.event(LogLevel::info, "stopped: every in-flight request answered");
+}
+
+void RenderServer::stop() {
+  impl_->ctx.ready = false;
+  impl_->http.stop();
+}
+
+bool RenderServer::running() const { return impl_->http.is_running(); }
+int RenderServer::port() const { return impl_->port; }
+
+std::vector<ServedRoute> RenderServer::routes() const {
+  std::vector<ServedRoute> out;
+  for (auto& r : impl_->router.routes()) out.push_back({r.method, r.path});
+  return out;
+}
+
+}  // namespace voxel
