@@ -1,0 +1,13 @@
+# Flyover tests: paths, spec errors, plans, frames/ZIP output, geographic paths, the CLI.
+add_executable(test_flyover
+  test_path.cpp
+  test_spec_errors.cpp
+  test_plan.cpp
+  test_output.cpp
+  test_geographic.cpp
+  test_cli.cpp
+)
+target_link_libraries(test_flyover PRIVATE voxel_flyover voxel_ingest voxel_geographiclib
+  GTest::gtest_main voxel_test_support)
+add_dependencies(test_flyover voxel)  # test_cli runs the real executable
+gtest_discover_tests(test_flyover PROPERTIES LABELS "flyover" DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,179 @@
+// `voxel flyover` as users call it: the fixed interface, exit codes, and that bad input stops
+// before any frame is written.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "flyover_test_util.hpp"
+#include "voxel/dataset.hpp"
+#include "voxel/png.hpp"
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::pair<int, std::string> run(const std::string& args) {
+  std::string out;
+  FILE* p = popen((std::string(VOXEL_BINARY) + " " + args + " 2>&1").c_str(), "r");
+  if (!p) return {-1, ""};
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string smallest_spec() {
+  return R"({"fps": 10, "render": {"width": 320, "height": 200, "quality": "fast", "fov": 90, "distance": 800},
+    "keyframes": [{"t": 0, "x": 100, "y": 100, "alt": 200, "heading": 0, "pitch": 0},
+                  {"t": 2, "x": 100, "y": -100, "alt": 200, "heading": 0, "pitch": 0}]})";
+}
+
+int count_frames(const fs::path& dir) {
+  int n = 0;
+  if (!fs::exists(dir)) return 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    n += e.path().filename().string().rfind("frame_", 0) == 0;
+  return n;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // A classic map pair (periodic) and a small non-periodic dataset, both generated.
+    const int w = 128;
+    voxel::Image color(w, w);
+    voxel::GreyImage height{w, w, 8, std::vector<std::uint16_t>(std::size_t(w) * w)};
+    for (int j = 0; j < w; ++j)
+      for (int i = 0; i < w; ++i) {
+        const auto v = std::uint8_t(60 + 50 * std::sin(i * 0.1) * std::cos(j * 0.13));
+        height.value[std::size_t(j) * w + i] = v;
+        auto* p = color.pixel(i, j);
+        p[0] = v;
+        p[1] = std::uint8_t(255 - v);
+        p[2] = 90;
+      }
+    voxel::write_png((dir.path / "c.png").string(), color);
+    voxel::write_png((dir.path / "h.png").string(), height);
+    map = "--map " + (dir.path / "c.png").string() + ":" + (dir.path / "h.png").string();
+
+    voxel::Manifest m;
+    m.width = m.height = m.tile_size = w;
+    m.levels = 1;
+    m.bits = 16;
+    m.scale = 1;
+    m.min_m = 10;
+    m.max_m = 110;
+    m.periodic = false;
+    voxel::GreyImage codes{w, w, 16, std::vector<std::uint16_t>(height.value.begin(), height.value.end())};
+    voxel::DatasetWriter writer((dir.path / "ds").string(), m, true);
+    writer.write_tile(0, 0, 0, codes, color);
+    writer.commit(m);
+    dataset = "--dataset " + (dir.path / "ds").string();
+  }
+
+  std::string spec_file(const std::string& name, const std::string& text) {
+    const fs::path p = dir.path / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+  flyover_test::ScratchDir dir{"cli"};
+  std::string map, dataset;
+};
+
+}  // namespace
+
+TEST_F(Cli, TheSmallestSpecRendersNumberedFramesAndFramesJson) {
+  const auto spec = spec_file("min.json", smallest_spec());
+  const fs::path out = dir.path / "out";
+  auto [code, text] = run("flyover " + spec + " " + map + " --out " + out.string());
+  ASSERT_EQ(code, 0) << text;
+  EXPECT_EQ(count_frames(out), 21);
+  EXPECT_TRUE(fs::exists(out / "frame_00000.png"));
+  EXPECT_TRUE(fs::exists(out / "frame_00020.png"));
+  EXPECT_TRUE(fs::exists(out / "contact.png"));
+  const json fj = json::parse(std::ifstream(out / "frames.json"));
+  EXPECT_EQ(fj["frames"].size(), 21u);
+  EXPECT_EQ(voxel::read_png_header((out / "frame_00007.png").string()).width, 320);
+  EXPECT_EQ(text.find('\r'), std::string::npos) << "progress bar drawn into a pipe";
+  // a rerun keeps everything
+  std::tie(code, text) = run("flyover " + spec + " " + map + " --out " + out.string());
+  ASSERT_EQ(code, 0) << text;
+  EXPECT_NE(text.find("rendered 0, kept 21"), std::string::npos) << text;
+}
+
+TEST_F(Cli, FrameRangeRendersOnlyThoseFrames) {
+  const auto spec = spec_file("min.json", smallest_spec());
+  const fs::path out = dir.path / "range";
+  auto [code, text] = run("flyover " + spec + " " + map + " --out " + out.string() + " --frames 3-5");
+  ASSERT_EQ(code, 0) << text;
+  EXPECT_EQ(count_frames(out), 3);
+  EXPECT_TRUE(fs::exists(out / "frame_00003.png"));
+  EXPECT_TRUE(fs::exists(out / "frame_00005.png"));
+  std::tie(code, text) = run("flyover " + spec + " " + map + " --out " + out.string() + " --frames 20-21");
+  EXPECT_EQ(code, 2) << text;
+  EXPECT_NE(text.find("frames"), std::string::npos) << text;
+}
+
+TEST_F(Cli, BadInputExitsWithCode2NamingTheFieldBeforeAnyFrame) {
+  struct Case {
+    const char* name;
+    std::string spec;
+    const char* pointer;
+    bool on_dataset;
+  };
+  json two = json::parse(smallest_spec());
+  json one = two;
+  one["keyframes"].erase(1);
+  json times = two;
+  times["keyframes"][1]["t"] = 0;
+  json interp = two;
+  interp["interpolation"] = "bezier";
+  json many = two;
+  many["fps"] = 6000;
+  json on_map = two;
+  on_map["keyframes"][1]["y"] = 50;
+  json off_map = on_map;
+  off_map["keyframes"][0]["x"] = 500;
+  const Case cases[] = {
+      {"notjson", "{\"fps\": 10, keyframes: []}", "notjson.json", false},
+      {"one", one.dump(), "/keyframes", false},
+      {"times", times.dump(), "/keyframes/1/t", false},
+      {"interp", interp.dump(), "/interpolation", false},
+      {"many", many.dump(), "/fps", false},
+      {"offmap", off_map.dump(), "/keyframes/0/x", true},
+  };
+  for (const auto& c : cases) {
+    const auto spec = spec_file(std::string(c.name) + ".json", c.spec);
+    const fs::path out = dir.path / (std::string("bad_") + c.name);
+    auto [code, text] = run("flyover " + spec + " " + (c.on_dataset ? dataset : map) + " --out " + out.string());
+    EXPECT_EQ(code, 2) << c.name << ": " << text;
+    EXPECT_NE(text.find(c.pointer), std::string::npos) << c.name << ": " << text;
+    EXPECT_EQ(count_frames(out), 0) << c.name;
+  }
+  // the same on-map spec works on the bounded dataset
+  const auto spec = spec_file("onmap.json", on_map.dump());
+  auto [code, text] = run("flyover " + spec + " " + dataset + " --out " + (dir.path / "ok").string() + " --frames 0-1");
+  EXPECT_EQ(code, 0) << text;
+}
+
+TEST_F(Cli, OptionsAreChecked) {
+  const auto spec = spec_file("min.json", smallest_spec());
+  auto [code, text] = run("flyover " + spec + " --out " + (dir.path / "x").string());
+  EXPECT_EQ(code, 2) << text;  // neither --dataset nor --map
+  std::tie(code, text) = run("flyover " + spec + " " + map + " " + dataset + " --out " + (dir.path / "x").string());
+  EXPECT_NE(code, 0) << text;  // both
+  std::tie(code, text) = run("flyover " + spec + " " + map);
+  EXPECT_NE(code, 0) << text;  // no --out
+  std::tie(code, text) = run("flyover " + (dir.path / "missing.json").string() + " " + map + " --out " +
+                             (dir.path / "x").string());
+  EXPECT_EQ(code, 2) << text;
+  EXPECT_NE(text.find("missing.json"), std::string::npos) << text;
+  std::tie(code, text) = run("flyover " + spec + " " + map + " --out " + (dir.path / "x").string() + " --max-frames 20");
+  EXPECT_EQ(code, 2) << text;  // 21 frames
+}

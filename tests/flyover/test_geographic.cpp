@@ -1,0 +1,147 @@
+// Geographic keyframes over a real ingested DEM (Longyearbyen, ETRS89 / UTM 33N, 20 m cells):
+// geodesic interpolation lands where GeographicLib's direct solution says, true headings become
+// grid headings, an agl path never dips below the ground plus the clearance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <GeographicLib/Geodesic.hpp>
+
+#include "flyover_test_util.hpp"
+#include "voxel/dataset.hpp"
+#include "voxel/error.hpp"
+#include "voxel/flyover.hpp"
+#include "voxel/georef.hpp"
+#include "voxel/ingest.hpp"
+#include "voxel/render.hpp"
+
+using nlohmann::json;
+
+namespace {
+
+std::string dem_path() { return std::string(VOXEL_SHARED_DATA) + "/geotiff/longyearbyen_DEM_1995.tif"; }
+
+class Geographic : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!std::filesystem::exists(dem_path())) return;
+    scratch_ = new flyover_test::ScratchDir("geo");
+    voxel::IngestOptions o;
+    o.dem = dem_path();
+    o.out = (scratch_->path / "longyearbyen").string();
+    voxel::ingest(o);
+    terrain_ = voxel::open_dataset(o.out, std::make_shared<voxel::TileCache>(std::uint64_t(256) << 20));
+    georef_ = new std::optional<voxel::GeoRef>(voxel::GeoRef::from_manifest(voxel::read_manifest(o.out)));
+  }
+  static void TearDownTestSuite() {
+    terrain_.reset();
+    delete georef_;
+    delete scratch_;
+  }
+  void SetUp() override {
+    if (!terrain_) GTEST_SKIP() << "real DEM not found: " << dem_path();
+    ASSERT_TRUE(georef_->has_value()) << "the ingested dataset has no georeferencing";
+  }
+  const voxel::GeoRef* georef() const { return &**georef_; }
+
+  static json spec() {
+    return {{"fps", 2},
+            {"interpolation", "geodesic"},
+            {"render", {{"width", 80}, {"height", 50}, {"quality", "fast"}, {"distance", 600}}},
+            {"keyframes", json::array({
+                {{"t", 0}, {"lat", 78.00}, {"lon", 15.25}, {"alt", 1500}, {"heading", 0}, {"pitch", -10}},
+                {{"t", 30}, {"lat", 78.12}, {"lon", 16.10}, {"alt", 1200}, {"heading", 45}, {"pitch", -10}},
+                {{"t", 50}, {"lat", 78.05}, {"lon", 15.70}, {"alt", 1400}, {"heading", 200}, {"pitch", -5}}})}};
+  }
+
+  static inline flyover_test::ScratchDir* scratch_ = nullptr;
+  static inline std::shared_ptr<voxel::Terrain> terrain_;
+  static inline std::optional<voxel::GeoRef>* georef_ = nullptr;
+};
+
+}  // namespace
+
+TEST_F(Geographic, GeodesicFramesFollowGeographicLibDirect) {
+  const auto plan = voxel::plan_flyover(spec(), *terrain_, georef());
+  ASSERT_EQ(plan.frames.size(), 101u);
+  const auto& g = GeographicLib::Geodesic::WGS84();
+  const auto& keys = spec()["keyframes"];
+  for (const auto& f : plan.frames) {
+    const int seg = f.t < 30 ? 0 : 1;
+    const double t0 = seg == 0 ? 0 : 30, t1 = seg == 0 ? 30 : 50;
+    const double lat1 = keys[seg]["lat"], lon1 = keys[seg]["lon"];
+    const double lat2 = keys[seg + 1]["lat"], lon2 = keys[seg + 1]["lon"];
+    double s12, azi1, azi2, lat, lon;
+    g.Inverse(lat1, lon1, lat2, lon2, s12, azi1, azi2);
+    g.Direct(lat1, lon1, azi1, s12 * (f.t - t0) / (t1 - t0), lat, lon);
+    ASSERT_TRUE(f.lat && f.lon);
+    EXPECT_NEAR(*f.lat, lat, 1e-9) << f.index;
+    EXPECT_NEAR(*f.lon, lon, 1e-9) << f.index;
+    const auto cells = georef()->lonlat_to_cells(lon, lat);
+    EXPECT_NEAR(f.camera.x, cells[0], 1e-6) << f.index;
+    EXPECT_NEAR(f.camera.y, cells[1], 1e-6) << f.index;
+  }
+  // 20 m cells: 1500 m is 75 cells
+  EXPECT_NEAR(plan.frames[0].camera.z, 75, 1e-9);
+  EXPECT_NEAR(plan.frames[0].alt_m, 1500, 1e-9);
+}
+
+TEST_F(Geographic, TrueHeadingsBecomeGridHeadings) {
+  const auto plan = voxel::plan_flyover(spec(), *terrain_, georef());
+  const auto& f = plan.frames[0];
+  const double gamma = georef()->convergence_deg(15.25, 78.00);
+  EXPECT_GT(std::abs(gamma), 0.1);  // east of the central meridian 15 E at 78 N: about 0.24 degrees
+  double expected = std::fmod(0 - gamma + 360, 360);
+  EXPECT_NEAR(f.camera.heading_deg, expected, 1e-9);
+}
+
+TEST_F(Geographic, SpeedUsesGeodesicDistance) {
+  json s = spec();
+  s["speed"] = 100;
+  for (auto& k : s["keyframes"]) k.erase("t");
+  const auto plan = voxel::plan_flyover(s, *terrain_, georef());
+  const double d = voxel::geodesic_distance_m(78.00, 15.25, 78.12, 16.10);
+  EXPECT_NEAR(plan.keyframe_times[1], std::hypot(d, 300) / 100, 1e-9);
+}
+
+TEST_F(Geographic, AglPathOverARealDemNeverBelowGroundPlusClearance) {
+  json s = spec();
+  for (auto& k : s["keyframes"]) {
+    k["alt"] = 5;
+    k["alt_ref"] = "agl";
+  }
+  s["clearance"] = {{"min_m", 60}, {"smoothing_m", 400}};
+  std::vector<double> times;
+  for (int k = 0; k <= 30000; ++k) times.push_back(50.0 * k / 30000);
+  const auto samples = voxel::sample_flyover_path(s, *terrain_, georef(), times);
+  const double clearance_cells = voxel::metres_to_cells(terrain_->info(), 60);
+  double worst = 1e300;
+  for (const auto& f : samples) {
+    const double ground = voxel::terrain_height_cells(*terrain_, f.camera.x, f.camera.y);
+    ASSERT_TRUE(std::isfinite(ground)) << "path left the map at sample " << f.index;
+    worst = std::min(worst, f.camera.z - ground - clearance_cells);
+  }
+  EXPECT_GE(worst, -1e-9);
+  EXPECT_LT(worst, 40.0) << "cells: the path hugs the ground, it is not simply high";
+}
+
+TEST_F(Geographic, KeyframeOffTheMapIsNamed) {
+  json s = spec();
+  s["keyframes"][1]["lat"] = 78.5;  // north of the DEM
+  try {
+    voxel::plan_flyover(s, *terrain_, georef());
+    FAIL() << "no error";
+  } catch (const voxel::Error& e) {
+    EXPECT_EQ(e.subject(), "/keyframes/1/lat") << e.what();
+  }
+}
+
+TEST_F(Geographic, CatmullRomOverGeographicKeyframesPassesThem) {
+  json s = spec();
+  s["interpolation"] = "catmull-rom";
+  s["heading"] = "path";
+  const auto plan = voxel::plan_flyover(s, *terrain_, georef());
+  const auto c = georef()->lonlat_to_cells(16.10, 78.12);
+  EXPECT_NEAR(plan.frames[60].camera.x, c[0], 1e-6);  // t = 30 s at 2 fps
+  EXPECT_NEAR(plan.frames[60].camera.y, c[1], 1e-6);
+}
