@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <tuple>
 #include <optional>
 #include <string>
 #include <vector>
@@ -121,9 +123,14 @@ struct DatasetReader {
   voxel::Manifest m;
   explicit DatasetReader(std::string d) : dir(std::move(d)), m(voxel::read_manifest(dir)) {}
   int code(int level, int i, int j) const {
-    auto img = voxel::read_png_grey(voxel::tile_path(dir, level, i / m.tile_size, j / m.tile_size, false));
-    return img.at(i % m.tile_size, j % m.tile_size);
+    const auto key = std::make_tuple(level, i / m.tile_size, j / m.tile_size);
+    auto it = tiles_.find(key);
+    if (it == tiles_.end())
+      it = tiles_.emplace(key, voxel::read_png_grey(voxel::tile_path(dir, level, i / m.tile_size, j / m.tile_size, false)))
+               .first;
+    return it->second.at(i % m.tile_size, j % m.tile_size);
   }
+  mutable std::map<std::tuple<int, int, int>, voxel::GreyImage> tiles_;  // decoded height tiles
   double metres(int level, int i, int j) const { return m.offset + m.scale * code(level, i, j); }
   // Whole level-0 colour map (channel ch) assembled from its tiles.
   GdalGrid color0(int ch = 0) const {
