@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <unistd.h>
 
 #include "colorize.hpp"
@@ -62,7 +63,20 @@ void check_target(const IngestOptions& o) {
     throw Error(o.out, "already exists; pass --force to replace it");
   const fs::path parent = target.parent_path();
   if (!fs::is_directory(parent, ec)) throw Error(o.out, "parent folder " + parent.string() + " does not exist");
-  if (::access(parent.c_str(), W_OK) != 0) throw Error(o.out, "parent folder " + parent.string() + " is not writable");
+  // A real probe rather than access(2): root passes access() on folders it still cannot write.
+  const fs::path probe = parent / (".voxel-ingest-probe-" + std::to_string(::getpid()));
+  if (!fs::create_directory(probe, ec) || ec)
+    throw Error(o.out, "parent folder " + parent.string() + " is not writable (" + ec.message() + ")");
+  fs::remove(probe, ec);
+}
+
+// The renderer's writer, with its errors re-said about --out.
+std::unique_ptr<DatasetWriter> open_writer(const IngestOptions& o, const Manifest& m) {
+  try {
+    return std::make_unique<DatasetWriter>(o.out, m, o.force);
+  } catch (const Error& e) {
+    throw Error(o.out, std::string("cannot be written: ") + e.what());
+  }
 }
 
 }  // namespace
@@ -85,6 +99,15 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   report(0.0, "read");
   Dem dem = read_dem(o);
   const Grid& grid = dem.grid;
+  Manifest m;
+  m.width = grid.width;
+  m.height = grid.height;
+  m.tile_size = o.tile;
+  m.levels = levels_for(grid.width, grid.height, o.tile);
+  m.bits = o.bits;
+  m.cell_size_m = grid.cell_m;
+  m.periodic = o.periodic;
+  auto writer = open_writer(o, m);  // before the pixel work: a target that cannot be written fails fast
   const std::int64_t voids = fill_voids(dem.z);
   report(0.15, "fill");
 
@@ -126,19 +149,11 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   imagery = {};
 
   // Manifest (DESIGN.md keys; the rest in extra).
-  Manifest m;
-  m.width = grid.width;
-  m.height = grid.height;
-  m.tile_size = o.tile;
-  m.levels = levels_for(grid.width, grid.height, o.tile);
-  m.bits = o.bits;
   m.scale = q.scale;
   m.offset = q.offset;
   m.min_m = min_m;
   m.max_m = max_m;
   m.voids_filled = voids;
-  m.cell_size_m = grid.cell_m;
-  m.periodic = periodic;
   auto& x = m.extra;
   if (!grid.wkt.empty()) x["crs"] = {{"wkt", grid.wkt}, {"epsg", grid.epsg}};
   x["geotransform"] = grid.gt;
@@ -162,23 +177,22 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   x["generator"] = std::string("voxel ") + VOXEL_VERSION;
   x["files"] = {{"level0_vrt", "level0.vrt"}, {"level0_color_vrt", "level0_color.vrt"}};
 
-  DatasetWriter writer(o.out, m, o.force);
   IngestResult result;
   double max_err = 0, level0_err = 0;
   int tiles = 0;
   Raster<float> z = std::move(dem.z);
   for (int k = 0; k < m.levels; ++k) {
     report(0.55 + 0.4 * k / m.levels, ("tiles L" + std::to_string(k)).c_str());
-    tiles += write_level(writer, k, o.tile, z, color, q, k == 0 ? level0_err : max_err);
+    tiles += write_level(*writer, k, o.tile, z, color, q, k == 0 ? level0_err : max_err);
     if (k + 1 < m.levels) {
       z = downsample(z, o.lod_height);
       color = downsample(color);
     }
   }
-  writer.write_file("level0.vrt", level0_vrt(m, grid, false));
-  writer.write_file("level0_color.vrt", level0_vrt(m, grid, true));
+  writer->write_file("level0.vrt", level0_vrt(m, grid, false));
+  writer->write_file("level0_color.vrt", level0_vrt(m, grid, true));
   x["quantisation"] = {{"max_error_m", level0_err}, {"bound_m", q.scale / 2}};
-  writer.commit(m);
+  writer->commit(m);
   report(1.0, "done");
 
   result.out = o.out;

@@ -1,0 +1,183 @@
+// Bad input: each is a voxel::Error whose subject names the file or option, and nothing is left
+// at (or beside) the target folder.
+#include <fstream>
+#include <unistd.h>
+
+#include "ingest_test_support.hpp"
+#include "voxel/error.hpp"
+
+namespace {
+
+using namespace ingest_test;
+
+class BadInput : public Scratch {
+ protected:
+  // Runs ingest expecting an Error whose subject is `subject`; returns its message.
+  std::string expect_error(const voxel::IngestOptions& o, const std::string& subject) {
+    try {
+      voxel::ingest(o);
+    } catch (const voxel::Error& e) {
+      EXPECT_EQ(e.subject(), subject) << e.what();
+      return e.what();
+    }
+    ADD_FAILURE() << "no error for subject " << subject;
+    return {};
+  }
+  // Nothing named like the target (dataset or temporary folder) exists in the scratch folder.
+  void expect_no_dataset(const std::string& name) {
+    for (const auto& entry : fs::directory_iterator(dir_))
+      EXPECT_EQ(entry.path().filename().string().find(name), std::string::npos) << entry.path();
+  }
+  voxel::IngestOptions options(const std::string& dem) {
+    voxel::IngestOptions o;
+    o.dem = dem;
+    o.out = path("ds");
+    return o;
+  }
+  std::string good_dem() {
+    const std::string dem = path("good.tif");
+    write_dem(dem, 40, 30, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int i, int j) { return i + j; });
+    return dem;
+  }
+};
+
+TEST_F(BadInput, MissingFile) {
+  auto msg = expect_error(options(path("nope.tif")), path("nope.tif"));
+  EXPECT_NE(msg.find("does not exist"), std::string::npos);
+  expect_no_dataset("ds");
+}
+
+TEST_F(BadInput, NotARaster) {
+  std::ofstream(path("notes.tif")) << "this is text, not a GeoTIFF\n";
+  auto msg = expect_error(options(path("notes.tif")), path("notes.tif"));
+  EXPECT_NE(msg.find("not a raster"), std::string::npos);
+  expect_no_dataset("ds");
+}
+
+TEST_F(BadInput, NoGeoreferencingWithoutCellSize) {
+  write_dem(path("plain.tif"), 10, 10, {}, "", [](int i, int) { return i; });
+  auto msg = expect_error(options(path("plain.tif")), path("plain.tif"));
+  EXPECT_NE(msg.find("--cell-size"), std::string::npos);
+  expect_no_dataset("ds");
+}
+
+TEST_F(BadInput, CellSizeOnAGeoreferencedDem) {
+  auto o = options(good_dem());
+  o.cell_size = 5;
+  expect_error(o, "--cell-size");
+}
+
+TEST_F(BadInput, ImageryThatDoesNotOverlapTheDem) {
+  auto o = options(good_dem());
+  // Same CRS, 100 km east of the DEM.
+  write_rgb(path("far.tif"), 20, 20, {600000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int, int) { return 0x804020u; });
+  o.imagery = {path("far.tif")};
+  auto msg = expect_error(o, path("far.tif"));
+  EXPECT_NE(msg.find("does not overlap"), std::string::npos);
+  expect_no_dataset("ds");
+}
+
+TEST_F(BadInput, ImageryWithoutGeoreferencing) {
+  auto o = options(good_dem());
+  write_dem(path("img.tif"), 10, 10, {}, "", [](int, int) { return 7; }, std::nullopt, GDT_Byte);
+  o.imagery = {path("img.tif")};
+  expect_error(o, path("img.tif"));
+}
+
+TEST_F(BadInput, AllNodataDem) {
+  write_dem(path("void.tif"), 20, 20, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int, int) { return -9999; }, -9999.0);
+  auto msg = expect_error(options(path("void.tif")), path("void.tif"));
+  EXPECT_NE(msg.find("no valid elevation"), std::string::npos);
+  expect_no_dataset("ds");
+}
+
+TEST_F(BadInput, AllNanDem) {
+  write_dem(path("nan.tif"), 20, 20, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int, int) { return std::nan(""); });
+  expect_error(options(path("nan.tif")), path("nan.tif"));
+}
+
+TEST_F(BadInput, OneByOneDem) {
+  write_dem(path("dot.tif"), 1, 1, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int, int) { return 5; });
+  auto msg = expect_error(options(path("dot.tif")), path("dot.tif"));
+  EXPECT_NE(msg.find("1 x 1"), std::string::npos);
+  expect_no_dataset("ds");
+}
+
+TEST_F(BadInput, GridLargerThanTheLimit) {
+  auto o = options(good_dem());
+  o.resolution = 0.001;  // 400 m x 300 m at 1 mm: 1.2e11 samples
+  auto msg = expect_error(o, "--resolution");
+  EXPECT_NE(msg.find("limit"), std::string::npos);
+  expect_no_dataset("ds");
+}
+
+TEST_F(BadInput, OutputParentMissingOrAFile) {
+  auto o = options(good_dem());
+  o.out = path("no/such/folder/ds");
+  expect_error(o, o.out);
+  std::ofstream(path("file")) << "x";
+  o.out = path("file/ds");
+  expect_error(o, o.out);
+  expect_no_dataset("ds");
+}
+
+TEST_F(BadInput, UnwritableOutputFolder) {
+  auto o = options(good_dem());
+  fs::create_directories(path("locked"));
+  fs::permissions(path("locked"), fs::perms::owner_read | fs::perms::owner_exec);
+  o.out = path("locked/ds");
+  if (::access(path("locked").c_str(), W_OK) == 0) {
+    // root ignores permission bits: use a folder no one can create entries in instead.
+    o.out = "/proc/voxel_ingest_test_ds";
+  }
+  try {
+    voxel::ingest(o);
+    ADD_FAILURE() << "no error";
+  } catch (const voxel::Error& e) {
+    EXPECT_EQ(e.subject(), o.out) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.out));
+  fs::permissions(path("locked"), fs::perms::owner_all);
+  EXPECT_TRUE(fs::is_empty(path("locked")));
+}
+
+TEST_F(BadInput, ExistingDatasetWithoutForce) {
+  auto o = options(good_dem());
+  voxel::ingest(o);
+  auto msg = expect_error(o, o.out);
+  EXPECT_NE(msg.find("--force"), std::string::npos);
+}
+
+TEST_F(BadInput, OptionsOutsideTheirDomain) {
+  const std::string dem = good_dem();
+  auto o = options(dem);
+  o.bits = 12;
+  expect_error(o, "--bits");
+  o = options(dem);
+  o.tile = 8;
+  expect_error(o, "--tile");
+  o = options(dem);
+  o.altitude = 0;
+  expect_error(o, "--altitude");
+  o = options(dem);
+  o.altitude = 91;
+  expect_error(o, "--altitude");
+  o = options(dem);
+  o.z_factor = -1;
+  expect_error(o, "--z-factor");
+  o = options(dem);
+  o.exaggeration = 0;
+  expect_error(o, "--exaggeration");
+  o = options(dem);
+  o.target_crs = "EPSG:999999";
+  expect_error(o, "--target-crs");
+  o = options(dem);
+  o.target_crs = "EPSG:4326";  // geographic: not a metric grid
+  expect_error(o, "--target-crs");
+  o = options(dem);
+  o.color = voxel::ColorMode::imagery;
+  expect_error(o, "--color");
+  expect_no_dataset("ds");
+}
+
+}  // namespace
