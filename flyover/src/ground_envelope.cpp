@@ -70,6 +70,25 @@ double GroundEnvelope::at(double t) const {
   return value[i] + f * (value[i + 1] - value[i]);
 }
 
+namespace {
+
+// Mean of v over the samples k with |s_k - s_j| <= half, for each j (s non-decreasing). Prefix
+// sums are taken relative to v[0] to keep rounding small.
+std::vector<double> box_mean(const std::vector<double>& v, const std::vector<double>& s, double half) {
+  const std::size_t n = v.size();
+  std::vector<double> prefix(n + 1, 0.0), out(n);
+  for (std::size_t j = 0; j < n; ++j) prefix[j + 1] = prefix[j] + (v[j] - v[0]);
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    while (s[lo] < s[j] - half) ++lo;
+    while (hi < n && s[hi] <= s[j] + half) ++hi;
+    out[j] = v[0] + (prefix[hi] - prefix[lo]) / double(hi - lo);
+  }
+  return out;
+}
+
+}  // namespace
+
 GroundEnvelope ground_envelope(const std::vector<std::array<double, 2>>& xy, double t0, double t1,
                                double window_cells, GroundBound& bound) {
   const std::size_t n = xy.size();
@@ -99,21 +118,13 @@ GroundEnvelope ground_envelope(const std::vector<std::array<double, 2>>& xy, dou
     while (s[dq.front()] < s[j] - window_cells) dq.pop_front();
     run_max[j] = floor_at[dq.front()];
   }
-  // Moving mean of the running maximum over the same window (prefix sums relative to the first
-  // value to keep rounding small); clamped to the sample's own floor against the last ulp.
-  std::vector<double> prefix(n + 1, 0.0);
-  for (std::size_t j = 0; j < n; ++j) prefix[j + 1] = prefix[j] + (run_max[j] - run_max[0]);
+  // Two moving means over +-W/2 each (a triangular kernel of reach W, so the envelope has a
+  // continuous slope): every value they average is a maximum over a window holding sample j.
   GroundEnvelope e;
   e.t0 = t0;
   e.t1 = t1;
-  e.value.resize(n);
-  std::size_t lo = 0, hi = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    while (s[lo] < s[j] - window_cells) ++lo;
-    while (hi < n && s[hi] <= s[j] + window_cells) ++hi;
-    const double mean = run_max[0] + (prefix[hi] - prefix[lo]) / double(hi - lo);
-    e.value[j] = std::max(mean, floor_at[j]);
-  }
+  e.value = box_mean(box_mean(run_max, s, window_cells / 2), s, window_cells / 2);
+  for (std::size_t j = 0; j < n; ++j) e.value[j] = std::max(e.value[j], floor_at[j]);  // last-ulp guard
   return e;
 }
 

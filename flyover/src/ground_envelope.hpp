@@ -6,8 +6,9 @@
 // above (bilinear values are convex combinations of the four corners). A running maximum over a
 // window of +-W (arc length) followed by a moving mean over the same window keeps that bound at
 // every sample (each value averaged is a maximum over a window containing the sample), and
-// linear interpolation between samples keeps it between them. The moving mean makes the
-// envelope smooth: its slope is at most (range of heights) / (2 W) per cell of path.
+// linear interpolation between samples keeps it between them. Two moving means of +-W/2 (a
+// triangular kernel of reach W, still inside the maximum's window) make the envelope smooth:
+// its slope changes continuously and is at most (range of heights) / W per cell of path.
 #include <vector>
 
 #include "voxel/terrain.hpp"

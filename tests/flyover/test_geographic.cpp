@@ -11,6 +11,7 @@
 #include "voxel/dataset.hpp"
 #include "voxel/error.hpp"
 #include "voxel/flyover.hpp"
+#include "voxel/flyover_path.hpp"
 #include "voxel/georef.hpp"
 #include "voxel/ingest.hpp"
 #include "voxel/render.hpp"
@@ -65,7 +66,8 @@ TEST_F(Geographic, GeodesicFramesFollowGeographicLibDirect) {
   const auto plan = voxel::plan_flyover(spec(), *terrain_, georef());
   ASSERT_EQ(plan.frames.size(), 101u);
   const auto& g = GeographicLib::Geodesic::WGS84();
-  const auto& keys = spec()["keyframes"];
+  const json given = spec();
+  const auto& keys = given["keyframes"];
   for (const auto& f : plan.frames) {
     const int seg = f.t < 30 ? 0 : 1;
     const double t0 = seg == 0 ? 0 : 30, t1 = seg == 0 ? 30 : 50;

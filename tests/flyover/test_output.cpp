@@ -39,10 +39,6 @@ std::pair<int, std::string> run(const std::string& cmd) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-std::vector<std::uint8_t> file_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 class Output : public ::testing::Test {
  protected:
@@ -88,12 +84,13 @@ TEST_F(Output, ZipStopsWhenTheSinkGivesUp) {
   const auto plan = voxel::plan_flyover(spec_of(4), *terrain, nullptr);
   int calls = 0;
   try {
-    voxel::write_flyover_zip(plan, *terrain, {}, [&](const void*, std::size_t) { return ++calls < 2; });
+    // the small frames fit one 64 KiB block: the first write is the first the sink sees
+    voxel::write_flyover_zip(plan, *terrain, {}, [&](const void*, std::size_t) { return ++calls > 1; });
     FAIL() << "no error";
   } catch (const voxel::Error& e) {
     EXPECT_EQ(e.subject(), "zip");
   }
-  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(calls, 1);
   EXPECT_THROW(voxel::write_flyover_zip(plan, *terrain, {3, 99}, [](const void*, std::size_t) { return true; }),
                voxel::Error);
 }

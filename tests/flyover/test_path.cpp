@@ -106,7 +106,9 @@ TEST(ScalarPath, MonotoneCubicNeverOvershootsItsKeyframes) {
     const double v = s.at(t);
     EXPECT_GE(v, -1e-9);
     EXPECT_LE(v, 90 + 1e-9);
-    if (t >= 2 && t <= 3) EXPECT_NEAR(v, 90, 1e-9);  // flat between equal keyframes
+    if (t >= 2 && t <= 3) {
+      EXPECT_NEAR(v, 90, 1e-9);  // flat between equal keyframes
+    }
   }
   EXPECT_NEAR(s.at(2), 90, 1e-12);
 }

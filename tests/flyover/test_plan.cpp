@@ -175,14 +175,22 @@ TEST_F(Plan, ClearanceSmoothingRemovesJitter) {
   s["fps"] = 50;
   s["keyframes"] = json::array({keyframe(0, 10, 128, 0), keyframe(10, 250, 128, 0)});
   for (auto& k : s["keyframes"]) k["alt_ref"] = "agl";
-  s["clearance"] = {{"min_m", 20}, {"smoothing_m", 30}};
-  const auto plan = voxel::plan_flyover(s, *terrain, nullptr);
-  std::vector<double> z, ground;
-  for (const auto& f : plan.frames) {
-    z.push_back(f.camera.z);
-    ground.push_back(voxel::terrain_height_cells(*terrain, f.camera.x, f.camera.y));
-  }
-  EXPECT_LT(roughness(z), 0.1 * roughness(ground)) << roughness(z) << " vs ground " << roughness(ground);
+  auto altitudes = [&](double smoothing_m) {
+    s["clearance"] = {{"min_m", 20}, {"smoothing_m", smoothing_m}};
+    const auto plan = voxel::plan_flyover(s, *terrain, nullptr);
+    std::vector<double> z, ground;
+    for (const auto& f : plan.frames) {
+      z.push_back(f.camera.z);
+      ground.push_back(voxel::terrain_height_cells(*terrain, f.camera.x, f.camera.y));
+    }
+    return std::pair{roughness(z), roughness(ground)};
+  };
+  const auto [raw, ground] = altitudes(0);
+  const auto [smooth, ground_again] = altitudes(30);
+  const auto [smoother, ground_too] = altitudes(120);
+  EXPECT_LT(smooth, 0.2 * ground) << smooth << " vs ground " << ground;
+  EXPECT_LT(smooth, 0.5 * raw) << smooth << " vs unsmoothed " << raw;
+  EXPECT_LT(smoother, 0.5 * smooth) << smoother << " vs " << smooth;
 }
 
 TEST_F(Plan, AglPathOverTheRealComancheMap) {
