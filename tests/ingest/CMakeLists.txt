@@ -7,3 +7,9 @@ add_executable(test_ingest
 )
 target_link_libraries(test_ingest PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
 gtest_discover_tests(test_ingest PROPERTIES LABELS "ingest" DISCOVERY_TIMEOUT 60)
+
+# The CLI tests run the real `voxel` executable.
+add_executable(test_ingest_cli test_cli.cpp)
+target_link_libraries(test_ingest_cli PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
+add_dependencies(test_ingest_cli voxel)
+gtest_discover_tests(test_ingest_cli PROPERTIES LABELS "ingest" DISCOVERY_TIMEOUT 60)

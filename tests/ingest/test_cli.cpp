@@ -1,0 +1,137 @@
+// `voxel ingest` as users run it: exit status, messages naming the file or option, --json,
+// no progress bar when stderr is not a terminal, and a SIGKILL mid-ingest leaving no dataset.
+#include <csignal>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+#include "ingest_test_support.hpp"
+
+namespace {
+
+using namespace ingest_test;
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+class Cli : public Scratch {
+ protected:
+  CliRun voxel(const std::string& args) {
+    CliRun r;
+    const std::string cmd = std::string("'") + VOXEL_BINARY + "' " + args + " > '" + path("stdout") + "' 2> '" +
+                            path("stderr") + "'";
+    const int rc = std::system(cmd.c_str());
+    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    r.out = slurp(path("stdout"));
+    r.err = slurp(path("stderr"));
+    return r;
+  }
+  static std::string slurp(const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  std::string dem() {
+    const std::string d = path("dem.tif");
+    write_dem(d, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int i, int j) { return 3 * i - j; });
+    return d;
+  }
+};
+
+TEST_F(Cli, IngestWritesADatasetAndJsonSummary) {
+  auto r = voxel("ingest '" + dem() + "' --out '" + path("ds") + "' --json --bits 8 --tile 32");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 64);
+  EXPECT_EQ(j["levels"], 2);
+  EXPECT_EQ(j["tiles"], 4 + 1);
+  EXPECT_LE(j["max_quantisation_error_m"].get<double>(), j["scale"].get<double>() / 2 + 1e-12);
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);  // no progress bar: stderr is a file
+  EXPECT_EQ(DatasetReader(path("ds")).m.bits, 8);
+}
+
+TEST_F(Cli, EveryFlagOfTheInterfaceIsAccepted) {
+  const std::string img = path("img.tif");
+  write_rgb(img, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int i, int j) { return unsigned(i * 4) << 16 | unsigned(j * 5); });
+  auto r = voxel("ingest '" + dem() + "' --imagery '" + img + "' --out '" + path("ds") +
+                 "' --bits 16 --tile 64 --periodic --hillshade zevenbergen-thorne --azimuth 100 --altitude 30"
+                 " --z-factor 2 --color imagery --shadows --exaggeration 1.5 --target-crs EPSG:32633"
+                 " --resolution 20 --force --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  DatasetReader ds(path("ds"));
+  EXPECT_TRUE(ds.m.periodic);
+  EXPECT_NEAR(ds.m.cell_size_m[0], 20, 1e-9);
+  EXPECT_EQ(ds.m.extra["hillshade"]["algorithm"], "zevenbergen-thorne");
+  EXPECT_EQ(ds.m.extra["vertical_exaggeration"], 1.5);
+}
+
+TEST_F(Cli, BadInputsExitNonZeroNamingTheFileOrOption) {
+  const std::string good = dem();
+  std::ofstream(path("text.tif")) << "hello";
+  write_dem(path("dot.tif"), 1, 1, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int, int) { return 1; });
+  write_dem(path("void.tif"), 8, 8, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int, int) { return -1; }, -1.0);
+  write_dem(path("plain.tif"), 8, 8, {}, "", [](int, int) { return 1; });
+  write_rgb(path("far.tif"), 8, 8, {900000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int, int) { return 0u; });
+  struct Case { std::string args, must_name; };
+  const Case cases[] = {
+      {"'" + path("text.tif") + "'", path("text.tif")},
+      {"'" + path("dot.tif") + "'", path("dot.tif")},
+      {"'" + path("void.tif") + "'", path("void.tif")},
+      {"'" + path("plain.tif") + "'", "--cell-size"},
+      {"'" + good + "' --imagery '" + path("far.tif") + "'", path("far.tif")},
+      {"'" + good + "' --altitude 95", "--altitude"},
+      {"'" + good + "' --bits 12", "--bits"},
+      {"'" + good + "' --hillshade phong", "--hillshade"},
+      {"'" + good + "' --target-crs NOT_A_CRS", "--target-crs"},
+  };
+  for (const auto& c : cases) {
+    auto r = voxel("ingest " + c.args + " --out '" + path("ds") + "'");
+    EXPECT_NE(r.status, 0) << c.args;
+    EXPECT_NE(r.err.find(c.must_name), std::string::npos) << c.args << "\nstderr: " << r.err;
+    EXPECT_FALSE(fs::exists(path("ds"))) << c.args;
+  }
+  // Existing dataset: refused without --force, replaced with it.
+  ASSERT_EQ(voxel("ingest '" + good + "' --out '" + path("ds") + "'").status, 0);
+  auto again = voxel("ingest '" + good + "' --out '" + path("ds") + "'");
+  EXPECT_NE(again.status, 0);
+  EXPECT_NE(again.err.find("--force"), std::string::npos);
+  EXPECT_EQ(voxel("ingest '" + good + "' --out '" + path("ds") + "' --force").status, 0);
+}
+
+TEST_F(Cli, SigkillMidIngestLeavesNoDatasetAndTheNextRunSucceeds) {
+  // A DEM big enough that ingest runs for a while (about a second on a 2-core VM).
+  const std::string big = path("big.tif");
+  write_dem(big, 2000, 1500, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+            [](int i, int j) { return 500 + 200 * std::sin(i * 0.01) * std::cos(j * 0.013); });
+  const std::string out = path("ds");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (!freopen("/dev/null", "w", stderr)) _exit(126);
+    execl(VOXEL_BINARY, VOXEL_BINARY, "ingest", big.c_str(), "--out", out.c_str(), "--shadows", (char*)nullptr);
+    _exit(127);
+  }
+  // Kill once the temporary folder exists (the writer has started), or after 3 s at most.
+  bool started = false;
+  for (int k = 0; k < 300 && !started; ++k) {
+    for (const auto& e : fs::directory_iterator(dir_))
+      if (e.is_directory() && e.path().filename().string() != "ds") started = true;
+    if (!started) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "ingest finished before it could be killed; make the DEM bigger";
+  EXPECT_FALSE(fs::exists(out + "/manifest.json"));
+  EXPECT_FALSE(fs::exists(out));
+  auto r = voxel("ingest '" + big + "' --out '" + out + "'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out + "/manifest.json"));
+}
+
+}  // namespace
