@@ -64,8 +64,8 @@ CameraPath::CameraPath(const Spec& spec, const Terrain& terrain, const GeoRef* g
 }
 
 void CameraPath::resolve_keyframes() {
-  // Cells of a place; checks it lies on a non-periodic map. `base` is its JSON pointer.
-  auto to_cells = [&](const Place& p, const std::string& base) -> std::array<double, 2> {
+  // Cells of a place; checks it lies on a non-periodic map when asked. `base` is its JSON pointer.
+  auto to_cells = [&](const Place& p, const std::string& base, bool on_map) -> std::array<double, 2> {
     std::array<double, 2> c{p.x, p.y};
     if (p.geographic) {
       if (!georef_)
@@ -78,7 +78,7 @@ void CameraPath::resolve_keyframes() {
         throw Error(pointer(base, "lat"), e.what());
       }
     }
-    if (!info_.periodic) {
+    if (on_map && !info_.periodic) {
       const char* kx = p.geographic ? "lon" : "x";
       const char* ky = p.geographic ? "lat" : "y";
       const std::string where = p.geographic ? " (lat " + show(p.lat) + ", lon " + show(p.lon) +
@@ -95,14 +95,15 @@ void CameraPath::resolve_keyframes() {
   };
   for (std::size_t i = 0; i < spec_.keyframes.size(); ++i) {
     const auto& k = spec_.keyframes[i];
-    const auto c = to_cells(k.place, pointer("/keyframes", i));
+    const auto c = to_cells(k.place, pointer("/keyframes", i), true);
     const double h = metres_to_cells(info_, k.alt_m, exaggeration_);
     cells_.push_back({c[0], c[1], h});
     geo_.push_back({k.place.lat, k.place.lon, h});
   }
   if (spec_.target) {
     const auto& t = *spec_.target;
-    const auto c = to_cells(t.place, "/target");
+    // A target may lie beyond the map (a distant peak), unless its altitude is above that ground.
+    const auto c = to_cells(t.place, "/target", t.agl);
     double z = metres_to_cells(info_, t.alt_m.value_or(0), exaggeration_);
     if (t.agl) z += terrain_height_cells(terrain_, c[0], c[1], exaggeration_);
     target_ = Vec3{c[0], c[1], z};

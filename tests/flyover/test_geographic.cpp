@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include <GeographicLib/Geodesic.hpp>
 
@@ -146,4 +147,14 @@ TEST_F(Geographic, CatmullRomOverGeographicKeyframesPassesThem) {
   const auto c = georef()->lonlat_to_cells(16.10, 78.12);
   EXPECT_NEAR(plan.frames[60].camera.x, c[0], 1e-6);  // t = 30 s at 2 fps
   EXPECT_NEAR(plan.frames[60].camera.y, c[1], 1e-6);
+}
+
+TEST_F(Geographic, TheLongyearbyenExamplePlans) {
+  const std::string path = std::string(VOXEL_SOURCE_DIR) + "/config/flyover/longyearbyen_valley.json";
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path;
+  const json spec = voxel::parse_flyover_json(std::string(std::istreambuf_iterator<char>(in), {}), path);
+  const auto plan = voxel::plan_flyover(spec, *terrain_, georef());
+  EXPECT_GT(plan.frames.size(), 100u);
+  for (const auto& f : plan.frames) EXPECT_GE(f.alt_m, f.ground_m + 80 - 1e-6) << f.index;
 }

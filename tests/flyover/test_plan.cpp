@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "flyover_test_util.hpp"
 #include "voxel/error.hpp"
@@ -248,4 +249,16 @@ TEST(FrameRange, ParsesAndChecks) {
   }
   EXPECT_EQ(voxel::flyover_frame_name(0), "frame_00000.png");
   EXPECT_EQ(voxel::flyover_frame_name(123456), "frame_123456.png");
+}
+
+TEST(ExampleSpecs, CellExamplesPlanOnAPeriodicMap) {
+  const auto terrain = flyover_test::rough_terrain(1024, 1024, true);
+  for (const char* name : {"minimal.json", "comanche_loop.json"}) {
+    const std::string path = std::string(VOXEL_SOURCE_DIR) + "/config/flyover/" + name;
+    std::ifstream in(path);
+    ASSERT_TRUE(in) << path;
+    const json spec = voxel::parse_flyover_json(std::string(std::istreambuf_iterator<char>(in), {}), path);
+    const auto plan = voxel::plan_flyover(spec, *terrain, nullptr);
+    EXPECT_GT(plan.frames.size(), 10u) << name;
+  }
 }
