@@ -8,26 +8,33 @@ namespace voxel::ingest_detail {
 
 namespace {
 
-// One 1-D line of n samples read/written through accessors; removes the wrap excess.
+// One 1-D line of n samples read/written through accessors. The line is seen as a circle with a
+// jump J in value and a mismatch in slope at the wrap (between n-1 and 0). A correction that is
+// odd about the wrap removes both: value part (e/2) * phi(t) with phi the quintic smootherstep
+// complement (phi(0) = 1, phi' = phi'' = 0 at both ends, so the correction is flat at the seam
+// and joins the untouched interior with continuous slope and curvature), and slope part
+// a * band * psi(t), psi(t) = t (1 - t)^3 (psi(0) = 0, psi'(0) = 1, psi(1) = psi'(1) = 0).
+// t = k / band on the left (k = 0 at column 0) and t = m / band on the right (m = 0 at n - 1).
 void blend_line(int n, int band, const std::function<double(int)>& get, const std::function<void(int, double)>& set) {
   if (n < 4) return;
-  band = std::min(band, n / 2);
-  const double jump = get(0) - get(n - 1);  // difference across the wrap
-  const double inner = 0.5 * ((get(1) - get(0)) + (get(n - 1) - get(n - 2)));
-  // After the correction the wrap difference should look like an interior step: -inner... but with
-  // opposite orientation: going from n-1 to 0 the step should be ~ inner.
-  const double excess = jump - inner;  // what to remove so that get(0) - get(n-1) == inner
+  band = std::max(2, std::min(band, n / 2));
+  const double s_left = get(1) - get(0), s_right = get(n - 1) - get(n - 2);
+  const double target_step = 0.5 * (s_left + s_right);   // the step the seam should have
+  const double e = (get(0) - get(n - 1)) - target_step;  // value excess to remove at the seam
+  const double a = 0.5 * (s_right - s_left);              // slope change on both sides
+  auto phi = [](double t) { return 1.0 - t * t * t * (t * (t * 6 - 15) + 10); };
+  auto psi = [](double t) { return t * (1 - t) * (1 - t) * (1 - t); };
   for (int k = 0; k < band; ++k) {
-    const double w = 0.5 * (1.0 - double(k) / band);  // 0.5 at the edge down to 0 inside
-    set(k, get(k) - excess * w);
-    set(n - 1 - k, get(n - 1 - k) + excess * w);
+    const double t = double(k) / band;
+    set(k, get(k) - 0.5 * e * phi(t) + a * band * psi(t));
+    set(n - 1 - k, get(n - 1 - k) + 0.5 * e * phi(t) + a * band * psi(t));
   }
 }
 
 }  // namespace
 
 int periodic_band(int width, int height) {
-  const int b = std::max(4, std::min(width, height) / 16);
+  const int b = std::max(4, std::min(width, height) / 4);
   return std::min(b, std::min(width, height) / 2);
 }
 
