@@ -1,7 +1,10 @@
 // Strict query parameter parsing (see query.hpp).
 #include "query.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 
 #include "http_error.hpp"
@@ -20,11 +23,44 @@ std::string format_number(double v) {
   return buf;
 }
 
+// Percent-decoding of a query key ('+' is a space in form encoding).
+std::string decode_key(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '+') {
+      out += ' ';
+    } else if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
+               std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
+      out += char(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+QueryReader::QueryReader(const std::multimap<std::string, std::string>& params, const std::string& raw_target)
+    : params_(params) {
+  auto q = raw_target.find('?');
+  if (q == std::string::npos) return;
+  std::string query = raw_target.substr(q + 1);
+  std::size_t start = 0;
+  while (start <= query.size()) {
+    auto amp = query.find('&', start);
+    std::string pair = query.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
+    if (!pair.empty()) ++raw_counts_[decode_key(pair.substr(0, pair.find('=')))];
+    if (amp == std::string::npos) break;
+    start = amp + 1;
+  }
+}
 
 std::optional<std::string> QueryReader::text(const std::string& name) {
   asked_.insert(name);
-  auto n = params_.count(name);
+  std::size_t n = params_.count(name);
+  if (auto it = raw_counts_.find(name); it != raw_counts_.end()) n = std::max(n, std::size_t(it->second));
   if (n == 0) return std::nullopt;
   if (n > 1) throw HttpError(400, name, "given " + std::to_string(n) + " times; give it once");
   return params_.find(name)->second;

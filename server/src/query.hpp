@@ -11,7 +11,9 @@ namespace voxel::server {
 
 class QueryReader {
  public:
-  explicit QueryReader(const std::multimap<std::string, std::string>& params) : params_(params) {}
+  // `raw_target` is the request target as sent ("/path?a=1&a=1"): httplib drops a repeated
+  // identical key=value pair from `params`, so repetitions are counted from the raw text.
+  QueryReader(const std::multimap<std::string, std::string>& params, const std::string& raw_target);
 
   bool has(const std::string& name) const { return params_.count(name) > 0; }
   // The value, or nullopt when absent; repeated parameters are refused.
@@ -27,6 +29,7 @@ class QueryReader {
 
  private:
   const std::multimap<std::string, std::string>& params_;
+  std::map<std::string, int> raw_counts_;
   std::set<std::string> asked_;
 };
 

@@ -69,7 +69,7 @@ json details(const DatasetEntry& d) {
 void add_dataset_routes(Router& router) {
   ServerContext& ctx = router.context();
   router.get("/v1/datasets", "/v1/datasets", [&ctx](const httplib::Request& req, httplib::Response& res) {
-    QueryReader(req.params).refuse_unknown();
+    QueryReader(req.params, req.target).refuse_unknown();
     json list = json::array();
     for (const auto& name : ctx.catalog->names()) {
       try {
@@ -85,7 +85,7 @@ void add_dataset_routes(Router& router) {
   // (.+) rather than ([^/]+): a name with '/' must be refused with 400, not fall through to 404.
   router.get("/v1/datasets/{name}", R"(/v1/datasets/(.+))",
              [&ctx](const httplib::Request& req, httplib::Response& res) {
-               QueryReader(req.params).refuse_unknown();
+               QueryReader(req.params, req.target).refuse_unknown();
                auto d = ctx.catalog->get(req.matches[1].str(), "name");
                res.set_header("Cache-Control", "no-cache");
                res.set_content(details(*d).dump() + "\n", "application/json");

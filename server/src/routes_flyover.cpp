@@ -13,7 +13,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // Reads the body, refusing more than max_bytes (413) or slower than timeout (408).
-std::string read_body(const httplib::ContentReader& reader, std::int64_t max_bytes, std::chrono::milliseconds timeout) {
+std::string read_body(const httplib::ContentReader& reader, const httplib::Response& res, std::int64_t max_bytes,
+                      std::chrono::milliseconds timeout) {
   std::string body;
   auto deadline = Clock::now() + timeout;
   bool too_large = false, too_slow = false;
@@ -23,7 +24,8 @@ std::string read_body(const httplib::ContentReader& reader, std::int64_t max_byt
     body.append(data, n);
     return true;
   });
-  if (too_large) throw HttpError(413, "body", "request body exceeds the server limit max_body_bytes = " + std::to_string(max_bytes));
+  // httplib itself refuses a body longer than the payload limit (it sets 413 and stops reading).
+  if (too_large || res.status == 413) throw HttpError(413, "body", "request body exceeds the server limit max_body_bytes = " + std::to_string(max_bytes));
   if (too_slow) throw HttpError(408, "body", "request body did not arrive within " + std::to_string(timeout.count()) + " ms");
   if (!ok) throw HttpError(400, "body", "request body could not be read");
   return body;
@@ -31,13 +33,13 @@ std::string read_body(const httplib::ContentReader& reader, std::int64_t max_byt
 
 void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Response& res,
                     const httplib::ContentReader& reader) {
-  QueryReader query(req.params);
+  QueryReader query(req.params, req.target);
   std::string name = query.required_text("dataset");
   auto frames_text = query.text("frames");
   query.refuse_unknown();
   auto dataset = ctx.catalog->get(name);
 
-  std::string body = read_body(reader, ctx.config.limits.max_body_bytes, std::chrono::milliseconds(ctx.config.timeouts.body_ms));
+  std::string body = read_body(reader, res, ctx.config.limits.max_body_bytes, std::chrono::milliseconds(ctx.config.timeouts.body_ms));
   nlohmann::json spec;
   try {
     spec = nlohmann::json::parse(body);
@@ -57,6 +59,10 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
   if (count > limits.max_frames)  // plan_flyover enforces it too; the server limit must hold regardless
     throw HttpError(413, "body", std::to_string(count) + " frames exceed the server limit max_flyover_frames = " +
                                      std::to_string(limits.max_frames));
+  for (const auto& f : plan->frames)
+    if (f.camera.distance > ctx.config.limits.max_distance)
+      throw HttpError(413, "/render/distance", "exceeds the server limit max_distance = " +
+                                                   std::to_string(ctx.config.limits.max_distance) + " cells");
   FrameRange range = frames_text ? parse_frame_range(*frames_text, count) : FrameRange{0, count - 1};
 
   std::shared_ptr<RenderGate::Permit> permit = ctx.gate.try_enter();

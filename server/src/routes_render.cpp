@@ -17,9 +17,9 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::string number(double v) {
+std::string number(double v, const char* format = "%.17g") {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::snprintf(buf, sizeof buf, format, v);
   return buf;
 }
 
@@ -45,7 +45,7 @@ std::string camera_header(const ResolvedView& v) {
 }
 
 void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
-  QueryReader query(req.params);
+  QueryReader query(req.params, req.target);
   RenderRequest request = parse_render_request(query, ctx.config.limits, ctx.defaults);
   auto dataset = ctx.catalog->get(request.dataset);
 
@@ -84,8 +84,8 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   ctx.metrics.observe_encode(encode_s);
 
   res.set_header("X-Voxel-Camera", camera_header(view));
-  res.set_header("X-Voxel-Render-Ms", number(out.stats.ms));
-  res.set_header("X-Voxel-Encode-Ms", number(encode_s * 1000));
+  res.set_header("X-Voxel-Render-Ms", number(out.stats.ms, "%.3f"));
+  res.set_header("X-Voxel-Encode-Ms", number(encode_s * 1000, "%.3f"));
   if (request.depth) res.set_header("X-Voxel-Depth-Scale", number(view.camera.distance / 65534.0));
   res.set_content(reinterpret_cast<const char*>(png.data()), png.size(), "image/png");
 }

@@ -98,7 +98,10 @@ struct RenderServer::Impl {
       ctx.logger.log(LogLevel::error, {{"msg", "unhandled exception"}, {"what", what}});
       send_error(res, 500, "", "internal error");
     });
-    http.set_logger([this](const httplib::Request& req, const httplib::Response& res) { log_request(req, res); });
+    // Runs for every response just before it is written (after the error handler): counting here
+    // rather than in httplib's logger, which runs after the write, means a client that has its
+    // answer already sees it in /metrics.
+    http.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) { log_request(req, res); });
   }
 
   void log_request(const httplib::Request& req, const httplib::Response& res) {
@@ -112,7 +115,10 @@ struct RenderServer::Impl {
                            {"route", route}, {"status", res.status}, {"ms", std::round(ms * 1000) / 1000},
                            {"bytes", res.body.size()}, {"remote", req.remote_addr}};
     if (!req.params.empty()) line["query"] = req.target.substr(req.target.find('?') + 1);
-    if (res.status >= 400 && res.body.size() < 2048) line["error"] = nlohmann::json::parse(res.body, nullptr, false);
+    if (res.status >= 400 && res.body.size() < 2048) {
+      auto body = nlohmann::json::parse(res.body, nullptr, false);
+      if (body.is_object() && body.contains("error")) line["error"] = body["error"];
+    }
     ctx.logger.log(level, line);
   }
 };

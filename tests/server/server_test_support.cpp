@@ -1,0 +1,242 @@
+// Test helpers (see server_test_support.hpp).
+#include "server_test_support.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "voxel/dataset.hpp"
+#include "voxel/png.hpp"
+
+extern char** environ;
+
+namespace voxel::test {
+
+namespace fs = std::filesystem;
+
+TempDir::TempDir() {
+  char tmpl[] = "/tmp/voxel-server-test-XXXXXX";
+  if (!mkdtemp(tmpl)) throw std::runtime_error("mkdtemp failed");
+  path_ = tmpl;
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+namespace {
+
+double hill_height_m(double x, double y) {
+  return 60 + 35 * std::sin(x * 0.05) * std::cos(y * 0.07) + 25 * std::sin((x + 2 * y) * 0.013);
+}
+
+}  // namespace
+
+void write_generated_dataset(const std::string& dir, const GeneratedDataset& spec) {
+  Manifest m;
+  m.width = spec.width;
+  m.height = spec.height;
+  m.tile_size = spec.tile_size;
+  m.levels = spec.levels;
+  m.bits = 16;
+  m.scale = 0.01;
+  m.offset = 0;
+  m.min_m = 0;
+  m.max_m = 120;
+  m.cell_size_m = {spec.cell_size_m, spec.cell_size_m};
+  m.periodic = false;
+  m.extra = spec.extra;
+  DatasetWriter writer(dir, m, true);
+  TerrainInfo info = m.info("generated");
+  for (int k = 0; k < m.levels; ++k) {
+    const int lw = info.level_width(k), lh = info.level_height(k);
+    for (int ty = 0; ty < info.tiles_y(k); ++ty)
+      for (int tx = 0; tx < info.tiles_x(k); ++tx) {
+        const int w = std::min(m.tile_size, lw - tx * m.tile_size), h = std::min(m.tile_size, lh - ty * m.tile_size);
+        GreyImage heights;
+        heights.width = w;
+        heights.height = h;
+        heights.bits = 16;
+        heights.value.resize(std::size_t(w) * h);
+        Image colors(w, h);
+        for (int j = 0; j < h; ++j)
+          for (int i = 0; i < w; ++i) {
+            // Sample centre of level k in level-0 cells.
+            double x = (tx * m.tile_size + i + 0.5) * (1 << k), y = (ty * m.tile_size + j + 0.5) * (1 << k);
+            double metres = hill_height_m(x, y);
+            heights.value[std::size_t(j) * w + i] = std::uint16_t(std::lround(metres / m.scale));
+            auto* p = colors.pixel(i, j);
+            p[0] = std::uint8_t(40 + metres);
+            p[1] = std::uint8_t(90 + metres);
+            p[2] = std::uint8_t(int(x + y) % 64 + 20);
+          }
+        writer.write_tile(k, tx, ty, heights, colors);
+      }
+  }
+  writer.commit(m);
+}
+
+ServerConfig test_config(const std::string& datasets_dir) {
+  ServerConfig c;
+  c.bind = "127.0.0.1";
+  c.port = 0;
+  c.datasets = datasets_dir;
+  c.threads = 8;
+  c.render_threads = 1;
+  c.tile_cache_mb = 64;
+  c.instance = "test";
+  c.limits.max_width = 2000;
+  c.limits.max_height = 2000;
+  c.limits.max_pixels = 1000000;
+  c.limits.max_distance = 5000;
+  c.limits.max_body_bytes = 64 * 1024;
+  c.timeouts.read_s = 2;
+  c.timeouts.keep_alive_s = 1;
+  c.timeouts.body_ms = 1000;
+  return c;
+}
+
+LiveServer::LiveServer(ServerConfig config, std::ostream* log)
+    : server_(std::make_unique<RenderServer>(std::move(config), log)) {
+  port_ = server_->bind();
+  thread_ = std::thread([this] { server_->run(); });
+  if (!wait_for_http(port_, "/healthz", std::chrono::seconds(10))) throw std::runtime_error("server did not start");
+}
+
+LiveServer::~LiveServer() { stop(); }
+
+void LiveServer::stop() {
+  if (!thread_.joinable()) return;
+  server_->stop();
+  thread_.join();
+}
+
+httplib::Client LiveServer::client() const {
+  httplib::Client c("127.0.0.1", port_);
+  c.set_connection_timeout(5);
+  c.set_read_timeout(30);
+  return c;
+}
+
+ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::map<std::string, std::string>& extra_env,
+                           const std::string& stderr_path) {
+  int pipefd[2];
+  if (pipe(pipefd) != 0) throw std::runtime_error("pipe failed");
+  pid_ = fork();
+  if (pid_ < 0) throw std::runtime_error("fork failed");
+  if (pid_ == 0) {
+    dup2(pipefd[1], 1);
+    int err = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (err >= 0) dup2(err, 2);
+    close(pipefd[0]);
+    close(pipefd[1]);
+    for (auto& [k, v] : extra_env) setenv(k.c_str(), v.c_str(), 1);
+    // Signals blocked by the test runner must not stay blocked in the child.
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    std::vector<char*> args;
+    for (auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  close(pipefd[1]);
+  out_fd_ = pipefd[0];
+}
+
+ChildProcess::~ChildProcess() {
+  if (!status_ && pid_ > 0) {
+    kill(pid_, SIGKILL);
+    wait(std::chrono::seconds(10));
+  }
+  if (out_fd_ >= 0) close(out_fd_);
+}
+
+std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds timeout) {
+  auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    auto nl = buffer_.find('\n');
+    if (nl != std::string::npos) {
+      std::string line = buffer_.substr(0, nl);
+      buffer_.erase(0, nl + 1);
+      return line;
+    }
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return std::nullopt;
+    pollfd p{out_fd_, POLLIN, 0};
+    if (poll(&p, 1, int(left.count())) <= 0) return std::nullopt;
+    char buf[4096];
+    ssize_t n = ::read(out_fd_, buf, sizeof buf);
+    if (n <= 0) return std::nullopt;
+    buffer_.append(buf, std::size_t(n));
+  }
+}
+
+void ChildProcess::signal(int sig) {
+  if (!status_) kill(pid_, sig);
+}
+
+std::optional<int> ChildProcess::wait(std::chrono::milliseconds timeout) {
+  if (status_) return status_;
+  auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    int st = 0;
+    pid_t r = waitpid(pid_, &st, WNOHANG);
+    if (r == pid_) {
+      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      return status_;
+    }
+    if (std::chrono::steady_clock::now() > deadline) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+int start_voxel_serve(ChildProcess& process) {
+  for (int i = 0; i < 5; ++i) {
+    auto line = process.read_line(std::chrono::seconds(20));
+    if (!line) break;
+    auto at = line->find("listening on http://");
+    if (at == std::string::npos) continue;
+    auto colon = line->rfind(':');
+    return std::stoi(line->substr(colon + 1));
+  }
+  throw std::runtime_error("voxel serve did not report its port");
+}
+
+Image decode_png_rgb(const std::string& bytes) {
+  TempDir dir;
+  std::ofstream(dir / "x.png", std::ios::binary) << bytes;
+  return read_png_rgb(dir / "x.png");
+}
+
+GreyImage decode_png_grey(const std::string& bytes) {
+  TempDir dir;
+  std::ofstream(dir / "x.png", std::ios::binary) << bytes;
+  return read_png_grey(dir / "x.png");
+}
+
+bool wait_for_http(int port, const std::string& path, std::chrono::milliseconds timeout) {
+  auto deadline = std::chrono::steady_clock::now() + timeout;
+  httplib::Client c("127.0.0.1", port);
+  c.set_connection_timeout(1);
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto r = c.Get(path.c_str());
+    if (r && r->status == 200) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+nlohmann::json parse_json(const std::string& body) { return nlohmann::json::parse(body, nullptr, false); }
+
+}  // namespace voxel::test

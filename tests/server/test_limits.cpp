@@ -1,0 +1,192 @@
+// Limits against a real server: concurrency (503 + Retry-After, no unbounded queue), request
+// bodies too large or too slow, stalled headers, and the flyover route's frame limits.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <future>
+
+#include "http_fixture.hpp"
+
+using voxel::test::expect_json_error;
+using voxel::test::hills_query;
+
+namespace {
+
+// A raw loopback connection, for requests no well-behaved client sends.
+class RawSocket {
+ public:
+  explicit RawSocket(int port) {
+    fd_ = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(std::uint16_t(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+    timeval tv{10, 0};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  }
+  ~RawSocket() { close(fd_); }
+  bool connected() const { return connected_; }
+  bool send_text(const std::string& s) { return ::send(fd_, s.data(), s.size(), MSG_NOSIGNAL) == ssize_t(s.size()); }
+  // Everything until the server closes the connection (or 10 s pass).
+  std::string read_all() {
+    std::string out;
+    char buf[4096];
+    ssize_t n;
+    while ((n = recv(fd_, buf, sizeof buf, 0)) > 0) out.append(buf, std::size_t(n));
+    return out;
+  }
+
+ private:
+  int fd_ = -1;
+  bool connected_ = false;
+};
+
+const char* kFlyoverSpec = R"({"frame_count": 3, "render": {"width": 48, "height": 32, "quality": "fast", "distance": 300},
+  "keyframes": [{"t": 0, "x": 150, "y": 190, "alt": 150, "pitch": -10}, {"t": 1, "x": 150, "y": 120, "alt": 160, "pitch": -10}]})";
+
+}  // namespace
+
+class Limits : public voxel::test::HttpSuite {};
+
+TEST_F(Limits, BodyOverTheLimitIs413Json) {
+  auto c = client();
+  std::string big(100 * 1024, 'x');  // test_config: max_body_bytes = 64 KiB
+  auto res = c.Post("/v1/flyover?dataset=hills", big, "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 413);
+  auto j = voxel::test::parse_json(res->body);
+  EXPECT_EQ(j["error"]["status"], 413) << res->body;
+}
+
+TEST_F(Limits, SlowBodyIsCutOffWith408) {
+  RawSocket s(port());
+  ASSERT_TRUE(s.connected());
+  ASSERT_TRUE(s.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                          "Content-Length: 400\r\n\r\n{"));
+  // test_config: body_ms = 1000, read_s = 2: each piece arrives within the read timeout, but
+  // the whole body does not arrive within body_ms.
+  auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 8; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    if (!s.send_text(std::string(10, ' '))) break;
+  }
+  std::string reply = s.read_all();
+  EXPECT_NE(reply.find("HTTP/1.1 408"), std::string::npos) << reply;
+  EXPECT_NE(reply.find("\"param\":\"body\""), std::string::npos) << reply;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(8));
+}
+
+TEST_F(Limits, StalledHeadersAreDroppedAfterTheReadTimeout) {
+  RawSocket s(port());
+  ASSERT_TRUE(s.connected());
+  ASSERT_TRUE(s.send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n"));  // never finishes the headers
+  auto start = std::chrono::steady_clock::now();
+  std::string reply = s.read_all();  // returns when the server closes
+  auto waited = std::chrono::steady_clock::now() - start;
+  EXPECT_EQ(reply.find("200 OK"), std::string::npos) << reply;
+  // test_config: read_s = 2, keep_alive_s = 1.
+  EXPECT_LT(waited, std::chrono::seconds(5)) << "server kept a stalled connection open";
+}
+
+TEST_F(Limits, HugeHeaderOrUriIsRefused) {
+  auto c = client();
+  std::string long_uri = "/v1/render?dataset=" + std::string(20000, 'a');
+  auto res = c.Get(long_uri.c_str());
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 414);
+  EXPECT_EQ(voxel::test::parse_json(res->body)["error"]["status"], 414) << res->body;
+}
+
+TEST_F(Limits, FlyoverStreamsAZipOfFrames) {
+  auto c = client();
+  auto res = c.Post("/v1/flyover?dataset=hills", kFlyoverSpec, "application/json");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  EXPECT_EQ(res->get_header_value("Content-Type"), "application/zip");
+  EXPECT_EQ(res->get_header_value("X-Voxel-Frames"), "3");
+  ASSERT_GT(res->body.size(), 100u);
+  EXPECT_EQ(res->body.substr(0, 2), "PK");
+  // A frame range gives a smaller archive.
+  auto part = c.Post("/v1/flyover?dataset=hills&frames=1-1", kFlyoverSpec, "application/json");
+  ASSERT_TRUE(part);
+  ASSERT_EQ(part->status, 200) << part->body;
+  EXPECT_LT(part->body.size(), res->body.size());
+}
+
+TEST_F(Limits, FlyoverErrorsAreJson) {
+  auto c = client();
+  expect_json_error(c.Post("/v1/flyover", kFlyoverSpec, "application/json"), 400, "dataset", "no dataset");
+  expect_json_error(c.Post("/v1/flyover?dataset=nope", kFlyoverSpec, "application/json"), 404, "dataset", "unknown");
+  expect_json_error(c.Post("/v1/flyover?dataset=hills", "{not json", "application/json"), 400, "body", "bad json");
+  expect_json_error(c.Post("/v1/flyover?dataset=hills", R"({"frame_count": 3})", "application/json"), 400,
+                    "/keyframes", "no keyframes");
+  expect_json_error(c.Post("/v1/flyover?dataset=hills&frames=2-9", kFlyoverSpec, "application/json"), 400, "frames",
+                    "range");
+  std::string many = std::string(kFlyoverSpec).replace(std::string(kFlyoverSpec).find("3"), 1, "100000");
+  auto res = c.Post("/v1/flyover?dataset=hills", many, "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_GE(res->status, 400);
+  EXPECT_LT(res->status, 500);
+  EXPECT_NE(res->body.find("600"), std::string::npos) << res->body;  // names the limit
+}
+
+TEST(Concurrency, PastTheLimitAnswers503WithRetryAfter) {
+  voxel::test::TempDir dir;
+  std::filesystem::create_directories(dir / "datasets");
+  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  auto config = voxel::test::test_config(dir / "datasets");
+  config.limits.max_concurrent_renders = 1;
+  config.limits.max_queued_renders = 0;
+  voxel::test::LiveServer server(config);
+  // A slow render (reference quality) holds the only slot while the others arrive.
+  const std::string slow = "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=320&height=240&quality=reference";
+  constexpr int kRequests = 6;
+  std::vector<std::future<std::pair<int, std::string>>> replies;
+  for (int i = 0; i < kRequests; ++i)
+    replies.push_back(std::async(std::launch::async, [&, i] {
+      auto c = server.client();
+      auto r = c.Get((slow + "&fov=" + std::to_string(80 + i)).c_str());
+      if (!r) return std::make_pair(-1, std::string());
+      return std::make_pair(r->status, r->status == 503 ? r->get_header_value("Retry-After") + "|" + r->body : "");
+    }));
+  int ok = 0, busy = 0;
+  for (auto& f : replies) {
+    auto [status, detail] = f.get();
+    if (status == 200) ++ok;
+    if (status == 503) {
+      ++busy;
+      EXPECT_EQ(detail.substr(0, 2), "1|") << detail;
+      EXPECT_NE(detail.find("\"status\":503"), std::string::npos) << detail;
+    }
+    EXPECT_TRUE(status == 200 || status == 503) << status;
+  }
+  EXPECT_GE(ok, 1);
+  EXPECT_GE(busy, 1);
+  auto m = server.client().Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_NE(m->body.find("voxel_renders_rejected_total " + std::to_string(busy)), std::string::npos) << m->body;
+}
+
+TEST(Concurrency, BoundedQueueWaitsThenServes) {
+  voxel::test::TempDir dir;
+  std::filesystem::create_directories(dir / "datasets");
+  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  auto config = voxel::test::test_config(dir / "datasets");
+  config.limits.max_concurrent_renders = 1;
+  config.limits.max_queued_renders = 4;
+  config.limits.queue_wait_ms = 20000;
+  voxel::test::LiveServer server(config);
+  std::vector<std::future<int>> replies;
+  for (int i = 0; i < 3; ++i)
+    replies.push_back(std::async(std::launch::async, [&, i] {
+      auto c = server.client();
+      auto r = c.Get(hills_query("&fov=" + std::to_string(60 + i)).c_str());
+      return r ? r->status : -1;
+    }));
+  for (auto& f : replies) EXPECT_EQ(f.get(), 200);
+}
