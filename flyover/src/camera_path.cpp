@@ -174,8 +174,8 @@ Vec3 CameraPath::position_at(double t) const {
   const Base b = base_at(t);
   double z = b.h;
   if (envelope_) {
-    const double ground = envelope_->at(t);
-    z = std::max(b.h + agl_weight_->at(t) * ground, ground + clearance_cells_);
+    // agl keyframes ride on the smoothed ground; nothing goes below the upper envelope + clearance.
+    z = std::max(b.h + agl_weight_->at(t) * envelope_->mean_at(t), envelope_->at(t) + clearance_cells_);
   }
   return {b.x, b.y, z};
 }

@@ -61,7 +61,7 @@ double GroundBound::max_over_box(double x0, double y0, double x1, double y1) {
   return std::max(code_to_cells(lo), code_to_cells(hi));
 }
 
-double GroundEnvelope::at(double t) const {
+double GroundEnvelope::interpolate(const std::vector<double>& value, double t) const {
   const std::size_t n = value.size();
   if (n == 1 || t1 <= t0) return value.front();
   const double u = std::clamp((t - t0) / (t1 - t0), 0.0, 1.0) * double(n - 1);
@@ -125,6 +125,13 @@ GroundEnvelope ground_envelope(const std::vector<std::array<double, 2>>& xy, dou
   e.t1 = t1;
   e.value = box_mean(box_mean(run_max, s, window_cells / 2), s, window_cells / 2);
   for (std::size_t j = 0; j < n; ++j) e.value[j] = std::max(e.value[j], floor_at[j]);  // last-ulp guard
+  // The smoothed ground: bilinear heights at the samples (off a bounded map: the bound there).
+  std::vector<double> ground(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double g = terrain_height_cells(bound.terrain(), xy[j][0], xy[j][1], bound.exaggeration());
+    ground[j] = std::isfinite(g) ? g : floor_at[j];
+  }
+  e.mean = box_mean(box_mean(ground, s, window_cells / 2), s, window_cells / 2);
   return e;
 }
 

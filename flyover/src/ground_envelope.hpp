@@ -9,6 +9,7 @@
 // linear interpolation between samples keeps it between them. Two moving means of +-W/2 (a
 // triangular kernel of reach W, still inside the maximum's window) make the envelope smooth:
 // its slope changes continuously and is at most (range of heights) / W per cell of path.
+// The same kernel over the ground itself gives the smoothed ground that agl altitudes are above.
 #include <vector>
 
 #include "voxel/terrain.hpp"
@@ -21,6 +22,8 @@ class GroundBound {
  public:
   GroundBound(const Terrain& terrain, double exaggeration);
   double max_over_box(double x0, double y0, double x1, double y1);
+  const Terrain& terrain() const { return terrain_; }
+  double exaggeration() const { return exaggeration_; }
 
  private:
   double code_to_cells(double code) const;
@@ -34,8 +37,11 @@ class GroundBound {
 
 struct GroundEnvelope {
   double t0 = 0, t1 = 0;       // seconds; samples are uniform in time over [t0, t1]
-  std::vector<double> value;   // cells, at each sample
-  double at(double t) const;   // linear between samples, clamped outside
+  std::vector<double> value;   // cells, at each sample: the upper envelope (never below the ground)
+  std::vector<double> mean;    // cells: the ground smoothed by the same kernel (what agl is above)
+  double at(double t) const { return interpolate(value, t); }       // linear between samples
+  double mean_at(double t) const { return interpolate(mean, t); }
+  double interpolate(const std::vector<double>& v, double t) const;  // clamped outside [t0, t1]
 };
 
 // xy: the path's horizontal position (cells) at n >= 2 times uniform over [t0, t1].

@@ -262,3 +262,21 @@ TEST(ExampleSpecs, CellExamplesPlanOnAPeriodicMap) {
     EXPECT_GT(plan.frames.size(), 10u) << name;
   }
 }
+
+TEST(AglAltitude, IsAboveTheGroundOnFlatTerrain) {
+  // 50 m everywhere: agl 100 is 150 m; the clearance of 10 m does not lift it.
+  const auto flat = voxel::make_memory_terrain(64, 64, std::vector<std::uint16_t>(64 * 64, 5000),
+                                               std::vector<voxel::Rgb>(64 * 64, voxel::Rgb{90, 120, 60}), 0.01, 0,
+                                               true, "flat");
+  json s = base_spec();
+  for (auto& k : s["keyframes"]) {
+    k["alt"] = 100;
+    k["alt_ref"] = "agl";
+  }
+  s["keyframes"][1]["alt"] = 300;  // climbs to 300 agl
+  s["clearance"] = {{"min_m", 10}};
+  const auto plan = voxel::plan_flyover(s, *flat, nullptr);
+  EXPECT_NEAR(plan.frames.front().alt_m, 150, 1e-9);
+  EXPECT_NEAR(plan.frames.back().alt_m, 350, 1e-9);
+  EXPECT_NEAR(plan.frames.front().ground_m, 50, 1e-9);
+}
