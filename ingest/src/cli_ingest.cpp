@@ -15,7 +15,7 @@ namespace {
 
 struct IngestFlags {
   IngestOptions o;
-  std::string hillshade = "horn", color = "auto", lod = "mean";
+  std::string hillshade = "horn", color = "auto", lod = "max";
   double resolution = 0, cell_size = 0;
   bool json = false;
 };

@@ -15,3 +15,7 @@ add_executable(test_ingest_cli test_cli.cpp)
 target_link_libraries(test_ingest_cli PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
 add_dependencies(test_ingest_cli voxel)
 gtest_discover_tests(test_ingest_cli PROPERTIES LABELS "ingest" DISCOVERY_TIMEOUT 60)
+
+# Not a test: measures mean vs max pyramid heights against the reference renderer (docs/ingest.md).
+add_executable(measure_lod_height measure_lod_height.cpp)
+target_link_libraries(measure_lod_height PRIVATE voxel_ingest)

@@ -86,9 +86,11 @@ TEST_F(Dataset, PyramidHalvesDownToOneTileWithMeanHeightsAndAreaMeanColour) {
   o.dem = dem;
   o.out = path("ds");
   o.tile = 64;
+  o.lod_height = voxel::LodHeight::mean;
   auto r = voxel::ingest(o);
   DatasetReader ds(o.out);
   ASSERT_EQ(ds.m.levels, 4);
+  EXPECT_EQ(ds.m.extra["pyramid"]["height"], "mean");
   EXPECT_EQ(r.tiles, 5 * 4 + 3 * 2 + 2 * 1 + 1);
   const int lw[] = {300, 150, 75, 38}, lh[] = {200, 100, 50, 25};
   for (int k = 0; k < 4; ++k) {
@@ -113,6 +115,31 @@ TEST_F(Dataset, PyramidHalvesDownToOneTileWithMeanHeightsAndAreaMeanColour) {
                                     c0.pixel(2 * i, 2 * j + 1)[ch] + c0.pixel(2 * i + 1, 2 * j + 1)[ch]);
         EXPECT_NEAR(c1.pixel(i, j)[ch], mean, 0.5 + 1e-9);
       }
+}
+
+TEST_F(Dataset, DefaultPyramidKeepsTheMaximumHeight) {
+  const std::string dem = path("bumps.tif");
+  write_dem(dem, 90, 70, {0, 10, 0, 0, 0, -10}, "EPSG:32633",
+            [](int i, int j) { return 20 * std::sin(i * 0.7) * std::cos(j * 0.9) + ((i * 7 + j * 3) % 5); });
+  voxel::IngestOptions o;
+  o.dem = dem;
+  o.out = path("ds");
+  o.tile = 16;
+  voxel::ingest(o);
+  DatasetReader ds(o.out);
+  EXPECT_EQ(ds.m.extra["pyramid"]["height"], "max");
+  for (int k = 1; k < ds.m.levels; ++k) {
+    const int w = (90 + (1 << k) - 1) >> k, h = (70 + (1 << k) - 1) >> k;
+    const int pw = (90 + (1 << (k - 1)) - 1) >> (k - 1), ph = (70 + (1 << (k - 1)) - 1) >> (k - 1);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        int mx = 0;
+        for (int dj = 0; dj < 2; ++dj)
+          for (int di = 0; di < 2; ++di)
+            if (2 * i + di < pw && 2 * j + dj < ph) mx = std::max(mx, ds.code(k - 1, 2 * i + di, 2 * j + dj));
+        ASSERT_EQ(ds.code(k, i, j), mx) << "level " << k << " at " << i << "," << j;  // rounding is monotonic
+      }
+  }
 }
 
 TEST_F(Dataset, Level0VrtOpensInGdalAndReadsMetres) {

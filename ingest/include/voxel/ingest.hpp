@@ -44,7 +44,7 @@ struct IngestOptions {
   std::string target_crs;            // anything OGR's SetFromUserInput takes ("EPSG:32633", WKT)
   std::optional<double> resolution;  // target cell size in metres (> 0); warps the DEM
   std::optional<double> cell_size;   // cell size in metres for a DEM with no georeferencing
-  LodHeight lod_height = LodHeight::mean;
+  LodHeight lod_height = LodHeight::max;  // measured slightly better than mean (docs/ingest.md)
   bool force = false;                // replace an existing dataset at `out`
 };
 
