@@ -8,7 +8,9 @@ add_executable(test_server
   test_render_api.cpp
   test_routes.cpp
   test_limits.cpp
+  test_geo.cpp
+  test_process.cpp
 )
-target_link_libraries(test_server PRIVATE voxel_server_test_support GTest::gtest_main)
+target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_geographiclib GTest::gtest_main)
 add_dependencies(test_server voxel)
 gtest_discover_tests(test_server PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,126 @@
+// Geographic requests: lat/lon through the dataset's CRS, the heading turned by the grid
+// convergence, checked against GeographicLib's TransverseMercator near the east edge of UTM zone 33.
+#include <GeographicLib/TransverseMercator.hpp>
+#include <gtest/gtest.h>
+
+#include "http_fixture.hpp"
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kCell = 30;            // metres
+constexpr double kLat = 60.0, kLon = 17.9;  // zone 33 spans 12..18 E: 2.9 degrees east of its meridian
+constexpr double kCentralMeridian = 15;
+
+struct Utm {
+  double easting, northing, gamma, k;
+};
+
+Utm utm33(double lat, double lon) {
+  const auto& tm = GeographicLib::TransverseMercator::UTM();
+  Utm u{};
+  tm.Forward(kCentralMeridian, lat, lon, u.easting, u.northing, u.gamma, u.k);
+  u.easting += 500000;  // UTM false easting (north: no false northing)
+  return u;
+}
+
+}  // namespace
+
+class Geo : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new voxel::test::TempDir();
+    Utm centre = utm33(kLat, kLon);
+    // 300 x 200 cells of 30 m with the point of interest at cell (150, 100).
+    origin_x_ = centre.easting - 150 * kCell;
+    origin_y_ = centre.northing + 100 * kCell;
+    voxel::test::GeneratedDataset spec;
+    spec.cell_size_m = kCell;
+    spec.extra = {{"crs", {{"wkt", "EPSG:32633"}, {"epsg", 32633}}},
+                  {"geotransform", {origin_x_, kCell, 0, origin_y_, 0, -kCell}}};
+    std::filesystem::create_directories(*dir_ / "datasets");
+    voxel::test::write_generated_dataset(*dir_ / "datasets/utm", spec);
+    server_ = new voxel::test::LiveServer(voxel::test::test_config(*dir_ / "datasets"));
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    delete dir_;
+  }
+  static voxel::test::TempDir* dir_;
+  static voxel::test::LiveServer* server_;
+  static double origin_x_, origin_y_;
+};
+
+voxel::test::TempDir* Geo::dir_ = nullptr;
+voxel::test::LiveServer* Geo::server_ = nullptr;
+double Geo::origin_x_ = 0, Geo::origin_y_ = 0;
+
+TEST_F(Geo, PositionAndConvergenceMatchGeographicLib) {
+  auto c = server_->client();
+  for (double dlat : {-0.01, 0.0, 0.012})
+    for (double dlon : {-0.02, 0.0, 0.025}) {
+      const double lat = kLat + dlat, lon = kLon + dlon, heading = 30;
+      std::string q = "/v1/render?dataset=utm&lat=" + std::to_string(lat) + "&lon=" + std::to_string(lon) +
+                      "&alt=500&heading=30&width=32&height=24&quality=fast";
+      auto res = c.Get(q.c_str());
+      ASSERT_TRUE(res);
+      ASSERT_EQ(res->status, 200) << res->body;
+      json cam = voxel::test::parse_json(res->get_header_value("X-Voxel-Camera"));
+      // std::to_string rounds to 6 decimals: use the values actually sent.
+      Utm u = utm33(std::stod(std::to_string(lat)), std::stod(std::to_string(lon)));
+      EXPECT_GT(u.gamma, 2.0) << "the test point must be far from the central meridian";
+      EXPECT_NEAR(cam["x"].get<double>(), (u.easting - origin_x_) / kCell, 1e-4) << q;
+      EXPECT_NEAR(cam["y"].get<double>(), (origin_y_ - u.northing) / kCell, 1e-4) << q;
+      EXPECT_NEAR(cam["convergence"].get<double>(), u.gamma, 1e-5) << q;
+      EXPECT_NEAR(cam["heading"].get<double>(), heading - u.gamma, 1e-5) << q;
+      EXPECT_DOUBLE_EQ(cam["z"].get<double>(), 500 / kCell);
+    }
+}
+
+TEST_F(Geo, GeographicRequestRendersTheSamePixelsAsItsCellCamera) {
+  auto c = server_->client();
+  auto geo = c.Get("/v1/render?dataset=utm&lat=60&lon=17.9&alt=2000&heading=200&pitch=-20&width=80&height=60");
+  ASSERT_TRUE(geo);
+  ASSERT_EQ(geo->status, 200) << geo->body;
+  json cam = voxel::test::parse_json(geo->get_header_value("X-Voxel-Camera"));
+  char q[512];
+  std::snprintf(q, sizeof q, "/v1/render?dataset=utm&x=%.17g&y=%.17g&alt=2000&heading=%.17g&pitch=-20&width=80&height=60",
+                cam["x"].get<double>(), cam["y"].get<double>(), cam["heading"].get<double>());
+  auto cells = c.Get(q);
+  ASSERT_TRUE(cells);
+  ASSERT_EQ(cells->status, 200) << cells->body;
+  auto a = voxel::test::decode_png_rgb(geo->body), b = voxel::test::decode_png_rgb(cells->body);
+  EXPECT_EQ(a.rgb, b.rgb);
+  // and the view really differs from one looking along grid north instead of true north
+  auto grid = c.Get("/v1/render?dataset=utm&lat=60&lon=17.9&alt=2000&heading=197&pitch=-20&width=80&height=60");
+  ASSERT_TRUE(grid);
+  EXPECT_NE(voxel::test::decode_png_rgb(grid->body).rgb, a.rgb);
+}
+
+TEST_F(Geo, AglAddsTheGroundAndOutsideTheMapIsAnError) {
+  auto c = server_->client();
+  auto res = c.Get("/v1/render?dataset=utm&lat=60&lon=17.9&alt=100&alt_ref=agl&width=16&height=16");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  double z = voxel::test::parse_json(res->get_header_value("X-Voxel-Camera"))["z"];
+  EXPECT_GT(z, 100 / kCell);                // above the 0..120 m hills ...
+  EXPECT_LT(z, (100 + 120) / kCell + 1e-9);  // ... by 100 m
+  voxel::test::expect_json_error(c.Get("/v1/render?dataset=utm&lat=10&lon=17.9&alt=100&alt_ref=agl"), 400, "lat",
+                                 "far outside the map");
+}
+
+TEST_F(Geo, DatasetBoundsAreInLonLat) {
+  auto res = server_->client().Get("/v1/datasets/utm");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200);
+  json d = voxel::test::parse_json(res->body);
+  ASSERT_TRUE(d["bounds"].is_object()) << res->body;
+  EXPECT_EQ(d["epsg"], 32633);
+  EXPECT_LT(d["bounds"]["west"].get<double>(), kLon);
+  EXPECT_GT(d["bounds"]["east"].get<double>(), kLon);
+  EXPECT_LT(d["bounds"]["south"].get<double>(), kLat);
+  EXPECT_GT(d["bounds"]["north"].get<double>(), kLat);
+  // 300 cells of 30 m at 60 N span about 9 km / (111.4 km * cos 60) = 0.16 degrees of longitude.
+  EXPECT_NEAR(d["bounds"]["east"].get<double>() - d["bounds"]["west"].get<double>(), 0.163, 0.01);
+}
