@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
 #include <system_error>
 
@@ -102,22 +103,48 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
 
   FlyoverRunResult result;
   const int total = range.last - range.first + 1;
-  for (int k = range.first; k <= range.last; ++k) {
-    const FlyoverFrame& f = plan.frames[std::size_t(k)];
-    const fs::path file = dir / flyover_frame_name(k);
-    auto rec = records.find(k);
-    const bool keep = rec != records.end() && rec->second.hash == f.hash && frame_on_disk(file, f.camera);
-    if (keep) {
-      ++result.kept;
-    } else {
-      RenderOutput out = render_flyover_frame(plan, terrain, k, options.threads);
-      write_png(file.string(), out.image);
-      records[k] = {f.hash, out.stats.ms};
-      log << json{{"index", k}, {"hash", f.hash}, {"render_ms", out.stats.ms}}.dump() << '\n' << std::flush;
-      ++result.rendered;
-      result.render_ms_total += out.stats.ms;
+  // A frame's PNG is encoded and written on a second thread while the next frame renders
+  // (encoding costs about as much as rendering at 1280x720). Its record is logged once written.
+  struct Pending {
+    std::future<void> done;
+    int index = -1;
+    double ms = 0;
+  } pending;
+  auto finish_pending = [&] {
+    if (!pending.done.valid()) return;
+    pending.done.get();  // rethrows a write error
+    const FlyoverFrame& f = plan.frames[std::size_t(pending.index)];
+    records[pending.index] = {f.hash, pending.ms};
+    log << json{{"index", pending.index}, {"hash", f.hash}, {"render_ms", pending.ms}}.dump() << '\n' << std::flush;
+  };
+  try {
+    for (int k = range.first; k <= range.last; ++k) {
+      const FlyoverFrame& f = plan.frames[std::size_t(k)];
+      const fs::path file = dir / flyover_frame_name(k);
+      auto rec = records.find(k);
+      const bool keep = rec != records.end() && rec->second.hash == f.hash && frame_on_disk(file, f.camera);
+      if (keep) {
+        ++result.kept;
+      } else {
+        RenderOutput out = render_flyover_frame(plan, terrain, k, options.threads);
+        finish_pending();
+        pending.index = k;
+        pending.ms = out.stats.ms;
+        pending.done = std::async(std::launch::async, [image = std::move(out.image), path = file.string(), &plan] {
+          write_png(path, image, plan.png);
+        });
+        ++result.rendered;
+        result.render_ms_total += out.stats.ms;
+      }
+      if (options.on_frame) options.on_frame(k - range.first + 1, total, keep);
     }
-    if (options.on_frame) options.on_frame(k - range.first + 1, total, keep);
+    finish_pending();
+  } catch (...) {
+    try {
+      finish_pending();  // an interruption keeps the frame already rendered
+    } catch (...) {
+    }
+    throw;
   }
 
   // frames.json: every frame of this plan present with a matching record, inside the range or not.
@@ -140,7 +167,7 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
     std::vector<Image> thumbs;
     for (int k : shown) thumbs.push_back(read_png_rgb((dir / flyover_frame_name(k)).string()));
     result.contact_sheet_path = (dir / options.contact_sheet_name).string();
-    write_png(result.contact_sheet_path, make_contact_sheet(thumbs, plan.contact_sheet));
+    write_png(result.contact_sheet_path, make_contact_sheet(thumbs, plan.contact_sheet), plan.png);
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;

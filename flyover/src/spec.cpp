@@ -311,7 +311,7 @@ void check_angle_sources(const Spec& s) {
 Spec parse_spec(const json& j, const FlyoverLimits& limits) {
   require_object(j, "");
   check_keys(j, "", {"description", "name", "fps", "frame_count", "speed", "interpolation", "heading",
-                     "pitch", "target", "clearance", "render", "contact_sheet", "keyframes"});
+                     "pitch", "target", "clearance", "render", "contact_sheet", "png_level", "keyframes"});
   Spec s;
   if (!j.contains("keyframes")) throw Error("/keyframes", "is missing (an array of at least two keyframes)");
   const json& keys = j["keyframes"];
@@ -361,6 +361,8 @@ Spec parse_spec(const json& j, const FlyoverLimits& limits) {
   s.clearance = parse_clearance(j, any_agl);
   s.render = parse_render(j, limits);
   s.contact_sheet = parse_contact_sheet(j);
+  s.png_level = int(opt_integer(j, "", "png_level").value_or(s.png_level));
+  check_range(s.png_level, 0, 9, false, false, "/png_level", "(zlib level)");
   return s;
 }
 

@@ -65,6 +65,7 @@ struct Spec {
   ClearanceSpec clearance;
   RenderSpec render;
   ContactSheetSettings contact_sheet;
+  int png_level = 1;  // zlib level of the frames, 0..9
 };
 
 // Structural checks only (types, domains, counts, increasing times, known names).

@@ -74,7 +74,7 @@ void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRan
   std::vector<double> ms;
   for (int k = range.first; k <= range.last; ++k) {
     RenderOutput out = render_flyover_frame(plan, terrain, k);
-    const std::vector<std::uint8_t> png = encode_png(out.image);
+    const std::vector<std::uint8_t> png = encode_png(out.image, plan.png);
     add_entry(a.get(), flyover_frame_name(k), png.data(), png.size(), state);
     indices.push_back(k);
     ms.push_back(out.stats.ms);

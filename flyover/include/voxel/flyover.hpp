@@ -16,6 +16,7 @@
 
 #include "voxel/camera.hpp"
 #include "voxel/image.hpp"
+#include "voxel/png.hpp"
 #include "voxel/quality.hpp"
 #include "voxel/render.hpp"
 #include "voxel/terrain.hpp"
@@ -59,6 +60,7 @@ struct FlyoverPlan {
   double duration = 0;          // seconds from the first to the last keyframe
   std::vector<double> keyframe_times;  // seconds (given, or derived from speed)
   ContactSheetSettings contact_sheet;
+  PngOptions png;               // frame encoding (spec "png_level", default 1: encoding dominates otherwise)
   std::string dataset_name, dataset_version;
 };
 
