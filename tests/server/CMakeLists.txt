@@ -10,6 +10,7 @@ add_executable(test_server
   test_limits.cpp
   test_geo.cpp
   test_process.cpp
+  test_replicas.cpp
 )
 target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_geographiclib GTest::gtest_main)
 add_dependencies(test_server voxel)
