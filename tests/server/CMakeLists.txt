@@ -15,3 +15,10 @@ add_executable(test_server
 target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_geographiclib GTest::gtest_main)
 add_dependencies(test_server voxel)
 gtest_discover_tests(test_server PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
+
+# The browser test: the viewer in Debian's headless Chromium via playwright-core (npm ci on demand).
+add_executable(voxel_test_make_dataset make_dataset_main.cpp)
+target_link_libraries(voxel_test_make_dataset PRIVATE voxel_server_test_support)
+add_test(NAME server.viewer_in_chromium
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
+set_tests_properties(server.viewer_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 120)
