@@ -1,6 +1,11 @@
 #include "dataset_output.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -49,8 +54,18 @@ int levels_for(int width, int height, int tile_size) {
 int write_level(DatasetWriter& writer, int level, int tile_size, const Raster<float>& z, const RgbRaster& rgb,
                 const Quantizer& q, double& max_error_m) {
   const int tx_n = (z.width + tile_size - 1) / tile_size, ty_n = (z.height + tile_size - 1) / tile_size;
-  for (int ty = 0; ty < ty_n; ++ty) {
-    for (int tx = 0; tx < tx_n; ++tx) {
+  const int tiles = tx_n * ty_n;
+  // PNG encoding dominates ingest time, so tiles are cut and written on several threads; each
+  // thread writes whole tiles (distinct files), and DatasetWriter::write_tile touches no shared state
+  // beyond creating the (same) level folders, which tolerates concurrent creation.
+  std::atomic<int> next{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  double worst = 0;
+  auto work = [&] {
+    double local_worst = 0;
+    for (int t = next++; t < tiles; t = next++) {
+      const int tx = t % tx_n, ty = t / tx_n;
       const int x0 = tx * tile_size, y0 = ty * tile_size;
       const int w = std::min(tile_size, z.width - x0), h = std::min(tile_size, z.height - y0);
       GreyImage heights;
@@ -64,7 +79,7 @@ int write_level(DatasetWriter& writer, int level, int tile_size, const Raster<fl
           const double m = z.at(x0 + c, y0 + r);
           const std::uint16_t code = q.code(m);
           heights.value[std::size_t(r) * w + c] = code;
-          max_error_m = std::max(max_error_m, std::abs(q.metres(code) - m));
+          local_worst = std::max(local_worst, std::abs(q.metres(code) - m));
           const std::uint8_t* s = rgb.px(x0 + c, y0 + r);
           std::uint8_t* d = colors.pixel(c, r);
           d[0] = s[0];
@@ -72,10 +87,25 @@ int write_level(DatasetWriter& writer, int level, int tile_size, const Raster<fl
           d[2] = s[2];
         }
       }
-      writer.write_tile(level, tx, ty, heights, colors);
+      try {
+        writer.write_tile(level, tx, ty, heights, colors);
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = tiles;  // stop the others
+      }
     }
-  }
-  return tx_n * ty_n;
+    std::lock_guard lock(mutex);
+    worst = std::max(worst, local_worst);
+  };
+  const int threads = std::max(1, std::min<int>(int(std::thread::hardware_concurrency()), std::min(tiles, 8)));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  max_error_m = std::max(max_error_m, worst);
+  return tiles;
 }
 
 std::string level0_vrt(const Manifest& m, const Grid& grid, bool color) {

@@ -62,7 +62,10 @@ void check_target(const IngestOptions& o) {
   if (fs::exists(target, ec) && !o.force)
     throw Error(o.out, "already exists; pass --force to replace it");
   const fs::path parent = target.parent_path();
-  if (!fs::is_directory(parent, ec)) throw Error(o.out, "parent folder " + parent.string() + " does not exist");
+  // Like DatasetWriter, create missing parents (`--out out/datasets/x` on a fresh checkout).
+  fs::create_directories(parent, ec);
+  if (!fs::is_directory(parent))
+    throw Error(o.out, "parent folder " + parent.string() + " cannot be created" + (ec ? " (" + ec.message() + ")" : ""));
   // A real probe rather than access(2): root passes access() on folders it still cannot write.
   const fs::path probe = parent / (".voxel-ingest-probe-" + std::to_string(::getpid()));
   if (!fs::create_directory(probe, ec) || ec)

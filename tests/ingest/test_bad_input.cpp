@@ -111,10 +111,8 @@ TEST_F(BadInput, GridLargerThanTheLimit) {
   expect_no_dataset("ds");
 }
 
-TEST_F(BadInput, OutputParentMissingOrAFile) {
+TEST_F(BadInput, OutputParentIsAFile) {
   auto o = options(good_dem());
-  o.out = path("no/such/folder/ds");
-  expect_error(o, o.out);
   std::ofstream(path("file")) << "x";
   o.out = path("file/ds");
   expect_error(o, o.out);

@@ -233,6 +233,16 @@ TEST_F(Dataset, UngeoreferencedDemWithExplicitCellSizeIsALocalGrid) {
   EXPECT_NEAR(ds.metres(0, 29, 19), 29 * 19, ds.m.scale / 2 + 1e-9);
 }
 
+TEST_F(Dataset, MissingParentFoldersAreCreated) {
+  const std::string dem = path("a.tif");
+  write_dem(dem, 20, 20, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int i, int) { return i; });
+  voxel::IngestOptions o;
+  o.dem = dem;
+  o.out = path("out/datasets/a");
+  voxel::ingest(o);
+  EXPECT_EQ(DatasetReader(o.out).m.width, 20);
+}
+
 TEST_F(Dataset, ForceReplacesAnExistingDataset) {
   const std::string dem = path("a.tif");
   write_dem(dem, 20, 20, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int i, int) { return i; });
