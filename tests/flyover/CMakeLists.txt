@@ -11,3 +11,8 @@ target_link_libraries(test_flyover PRIVATE voxel_flyover voxel_ingest voxel_geog
   GTest::gtest_main voxel_test_support)
 add_dependencies(test_flyover voxel)  # test_cli runs the real executable
 gtest_discover_tests(test_flyover PROPERTIES LABELS "flyover" DISCOVERY_TIMEOUT 60)
+
+# Numeric extremes get their own executable so they carry the "extremes" label too.
+add_executable(test_flyover_extremes test_extremes.cpp)
+target_link_libraries(test_flyover_extremes PRIVATE voxel_flyover voxel_geographiclib GTest::gtest_main voxel_test_support)
+gtest_discover_tests(test_flyover_extremes PROPERTIES LABELS "flyover;extremes" DISCOVERY_TIMEOUT 60)

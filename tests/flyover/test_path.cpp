@@ -142,11 +142,3 @@ TEST(Geodesic, LongPathFollowsGeographicLibDirect) {
   EXPECT_LT(worst, 1e-3) << "metres off the direct solution";
   EXPECT_NEAR(path.segment_length_m(3), 5.5e6, 1e-3);
 }
-
-TEST(Geodesic, CrossesTheAntimeridianAndStaysOnTheShortWay) {
-  voxel::GeodesicPath path({0, 10}, {{60, 179, 0}, {60, -179, 0}});
-  const Vec3 mid = path.at(5);
-  EXPECT_NEAR(std::abs(mid[1]), 180, 1e-6);
-  EXPECT_GT(mid[0], 60);  // a geodesic bows towards the pole
-  EXPECT_NEAR(voxel::geodesic_distance_m(60, 179, 60, -179), 111.7e3, 1e3);
-}

@@ -102,14 +102,6 @@ TEST_F(SpecErrors, FrameCountOverTheLimit) {
   EXPECT_EQ(error_subject(s, *periodic), "/frame_count");
 }
 
-TEST_F(SpecErrors, HugeFpsIsRefusedBeforeAllocatingFrames) {
-  json s = minimal_spec();
-  s["fps"] = 1e300;
-  EXPECT_EQ(error_subject(s, *periodic), "/fps");
-  s["fps"] = 5000;  // 10001 frames > default 10000
-  EXPECT_EQ(error_subject(s, *periodic), "/fps");
-}
-
 TEST_F(SpecErrors, SpecThatIsNotJson) {
   try {
     voxel::parse_flyover_json("{\"fps\": 10, \"keyframes\": [", "path.json");
