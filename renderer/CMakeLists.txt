@@ -4,6 +4,7 @@ add_library(voxel_renderer
   src/png.cpp
   src/tile_cache.cpp
   src/map_pair.cpp
+  src/pyramid.cpp
   src/dataset.cpp
   src/quality.cpp
   src/level_view.cpp

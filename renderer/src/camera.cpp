@@ -1,0 +1,66 @@
+#include "voxel/camera.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "voxel/error.hpp"
+#include "voxel/image.hpp"
+
+namespace voxel {
+
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::string str(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+void require_finite(double v, const char* name) {
+  if (!std::isfinite(v)) throw Error(name, str(v) + " is not a finite number");
+}
+}  // namespace
+
+DepthImage::DepthImage(int w, int h)
+    : width(w), height(h), depth(std::size_t(w) * std::size_t(h), INFINITY) {}
+
+void validate(const Camera& c, const CameraLimits& limits) {
+  require_finite(c.x, "x");
+  require_finite(c.y, "y");
+  require_finite(c.z, "alt");
+  require_finite(c.heading_deg, "heading");
+  require_finite(c.pitch_deg, "pitch");
+  require_finite(c.fov_deg, "fov");
+  require_finite(c.distance, "distance");
+  require_finite(c.near, "near");
+  if (!(c.pitch_deg > -90 && c.pitch_deg < 90))
+    throw Error("pitch", str(c.pitch_deg) + " is outside (-90, 90) degrees");
+  if (!(c.fov_deg > 0 && c.fov_deg < 180))
+    throw Error("fov", str(c.fov_deg) + " is outside (0, 180) degrees");
+  if (!(c.distance > 0)) throw Error("distance", str(c.distance) + " must be > 0 cells");
+  if (c.distance > limits.max_distance)
+    throw Error("distance", str(c.distance) + " is over the limit of " + str(limits.max_distance) + " cells");
+  if (!(c.near > 0)) throw Error("near", str(c.near) + " must be > 0 cells");
+  if (c.width < 1 || c.width > limits.max_side)
+    throw Error("width", std::to_string(c.width) + " is outside [1, " + std::to_string(limits.max_side) + "]");
+  if (c.height < 1 || c.height > limits.max_side)
+    throw Error("height", std::to_string(c.height) + " is outside [1, " + std::to_string(limits.max_side) + "]");
+  if (std::int64_t(c.width) * c.height > limits.max_pixels)
+    throw Error("width", std::to_string(c.width) + "x" + std::to_string(c.height) + " is over the limit of " +
+                             std::to_string(limits.max_pixels) + " pixels");
+}
+
+View::View(const Camera& c) {
+  // Reduced into [0, 360) first (exactly), so that 0, 360 and -720 give bit-identical images.
+  const double psi = wrap_coordinate(c.heading_deg, 360.0) * kDeg;
+  fx = std::sin(psi);
+  fy = -std::cos(psi);
+  rx = std::cos(psi);
+  ry = std::sin(psi);
+  focal = (c.width / 2.0) / std::tan(c.fov_deg * kDeg / 2.0);
+  horizon = c.height / 2.0 + focal * std::tan(c.pitch_deg * kDeg);
+}
+
+}  // namespace voxel

@@ -1,0 +1,312 @@
+#include "voxel/dataset.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "voxel/error.hpp"
+#include "voxel/png.hpp"
+
+namespace fs = std::filesystem;
+
+namespace voxel {
+
+namespace {
+
+constexpr int kMaxDatasetSide = 1 << 24;  // 16.7 M samples a side: tile indices stay in int range
+
+const nlohmann::json& need(const nlohmann::json& j, const char* key, const std::string& where,
+                           const std::string& source) {
+  if (!j.is_object() || !j.contains(key)) throw Error(source, "manifest key '" + where + key + "' is missing");
+  return j.at(key);
+}
+
+double need_number(const nlohmann::json& j, const char* key, const std::string& where, const std::string& source) {
+  const auto& v = need(j, key, where, source);
+  if (!v.is_number()) throw Error(source, "manifest key '" + where + key + "' must be a number");
+  double d = v.get<double>();
+  if (!std::isfinite(d)) throw Error(source, "manifest key '" + where + key + "' is not finite");
+  return d;
+}
+
+int need_int(const nlohmann::json& j, const char* key, const std::string& where, const std::string& source,
+             std::int64_t lo, std::int64_t hi) {
+  const auto& v = need(j, key, where, source);
+  if (!v.is_number_integer()) throw Error(source, "manifest key '" + where + key + "' must be an integer");
+  auto n = v.get<std::int64_t>();
+  if (n < lo || n > hi)
+    throw Error(source, "manifest key '" + where + key + "' = " + std::to_string(n) + " is outside [" +
+                            std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return int(n);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error(path, std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string fnv_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// Levels a map of w x h can have: down to 1 x 1.
+int max_levels(int w, int h) {
+  int n = 1;
+  while ((std::max(w, h) - 1) >> (n - 1) >= 1) ++n;
+  return n;
+}
+
+}  // namespace
+
+nlohmann::json Manifest::to_json() const {
+  nlohmann::json j = extra.is_object() ? extra : nlohmann::json::object();
+  j["format"] = "voxel-dataset";
+  j["version"] = 1;
+  j["width"] = width;
+  j["height"] = height;
+  j["tile_size"] = tile_size;
+  j["levels"] = levels;
+  nlohmann::json e = j.contains("elevation") && j["elevation"].is_object() ? j["elevation"] : nlohmann::json::object();
+  e["bits"] = bits;
+  e["scale"] = scale;
+  e["offset"] = offset;
+  e["min_m"] = min_m;
+  e["max_m"] = max_m;
+  e["voids_filled"] = voids_filled;
+  j["elevation"] = e;
+  j["cell_size_m"] = {cell_size_m[0], cell_size_m[1]};
+  j["periodic"] = periodic;
+  if (!j.contains("generator")) j["generator"] = std::string("voxel ") + VOXEL_VERSION;
+  return j;
+}
+
+Manifest Manifest::from_json(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object()) throw Error(source, "manifest is not a JSON object");
+  Manifest m;
+  const auto& format = need(j, "format", "", source);
+  if (format != "voxel-dataset") throw Error(source, "manifest 'format' must be \"voxel-dataset\"");
+  need_int(j, "version", "", source, 1, 1);
+  m.width = need_int(j, "width", "", source, 1, kMaxDatasetSide);
+  m.height = need_int(j, "height", "", source, 1, kMaxDatasetSide);
+  m.tile_size = need_int(j, "tile_size", "", source, 1, 1 << 14);
+  m.levels = need_int(j, "levels", "", source, 1, max_levels(m.width, m.height));
+  const auto& e = need(j, "elevation", "", source);
+  m.bits = need_int(e, "bits", "elevation.", source, 8, 16);
+  if (m.bits != 8 && m.bits != 16) throw Error(source, "manifest key 'elevation.bits' must be 8 or 16");
+  m.scale = need_number(e, "scale", "elevation.", source);
+  if (!(m.scale > 0)) throw Error(source, "manifest key 'elevation.scale' must be > 0");
+  m.offset = need_number(e, "offset", "elevation.", source);
+  m.min_m = e.contains("min_m") ? need_number(e, "min_m", "elevation.", source) : m.offset;
+  m.max_m = e.contains("max_m") ? need_number(e, "max_m", "elevation.", source)
+                                : m.offset + m.scale * ((1 << m.bits) - 1);
+  if (e.contains("voids_filled") && e["voids_filled"].is_number_integer()) m.voids_filled = e["voids_filled"];
+  const auto& cs = need(j, "cell_size_m", "", source);
+  if (cs.is_number()) {
+    m.cell_size_m = {cs.get<double>(), cs.get<double>()};
+  } else if (cs.is_array() && cs.size() == 2 && cs[0].is_number() && cs[1].is_number()) {
+    m.cell_size_m = {cs[0].get<double>(), cs[1].get<double>()};
+  } else {
+    throw Error(source, "manifest key 'cell_size_m' must be [dx, dy] in metres");
+  }
+  for (double c : m.cell_size_m)
+    if (!(std::isfinite(c) && c > 0)) throw Error(source, "manifest key 'cell_size_m' must be positive metres");
+  const auto& p = need(j, "periodic", "", source);
+  if (!p.is_boolean()) throw Error(source, "manifest key 'periodic' must be true or false");
+  m.periodic = p.get<bool>();
+  m.extra = j;
+  return m;
+}
+
+TerrainInfo Manifest::info(const std::string& name) const {
+  TerrainInfo t;
+  t.name = name;
+  t.width = width;
+  t.height = height;
+  t.tile_size = tile_size;
+  t.levels = levels;
+  t.periodic = periodic;
+  t.bits = bits;
+  t.scale = scale;
+  t.offset = offset;
+  t.cell_size_m = cell_size_m[0];
+  t.min_m = min_m;
+  t.max_m = max_m;
+  return t;
+}
+
+Manifest read_manifest(const std::string& dataset_dir) {
+  std::string path = (fs::path(dataset_dir) / "manifest.json").string();
+  if (!fs::is_directory(dataset_dir)) throw Error(dataset_dir, "not a dataset folder (no such directory)");
+  std::string text = read_text(path);
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw Error(path, "manifest is not valid JSON");
+  return Manifest::from_json(j, path);
+}
+
+std::string tile_path(const std::string& dataset_dir, int level, int tx, int ty, bool color) {
+  return (fs::path(dataset_dir) / ("L" + std::to_string(level)) / (color ? "color" : "height") /
+          (std::to_string(tx) + "_" + std::to_string(ty) + ".png"))
+      .string();
+}
+
+namespace {
+
+class DatasetTerrain final : public Terrain {
+ public:
+  DatasetTerrain(std::string dir, std::shared_ptr<TileCache> cache) : dir_(std::move(dir)), cache_(std::move(cache)) {
+    manifest_ = read_manifest(dir_);
+    std::string name = fs::path(dir_).filename().string();
+    if (name.empty()) name = fs::path(dir_).parent_path().filename().string();
+    info_ = manifest_.info(name);
+    info_.version = fnv_hex(read_text((fs::path(dir_) / "manifest.json").string()));
+    if (!cache_) cache_ = std::make_shared<TileCache>();
+  }
+  const TerrainInfo& info() const override { return info_; }
+  std::uint64_t tiles_loaded() const override { return loaded_.load(); }
+
+  std::shared_ptr<const Tile> tile(int level, int tx, int ty) const override {
+    if (level < 0 || level >= info_.levels || tx < 0 || ty < 0 || tx >= info_.tiles_x(level) ||
+        ty >= info_.tiles_y(level))
+      throw Error(dir_, "no tile L" + std::to_string(level) + " " + std::to_string(tx) + "_" + std::to_string(ty) +
+                            " in this dataset");
+    std::string key = dir_ + "|" + info_.version + "|" + std::to_string(level) + "/" + std::to_string(tx) + "/" +
+                      std::to_string(ty);
+    return cache_->get(key, [&] { return load(level, tx, ty); });
+  }
+
+ private:
+  std::shared_ptr<const Tile> load(int level, int tx, int ty) const {
+    const int ts = info_.tile_size;
+    const int w = std::min(ts, info_.level_width(level) - tx * ts);
+    const int h = std::min(ts, info_.level_height(level) - ty * ts);
+    std::string hp = tile_path(dir_, level, tx, ty, false), cp = tile_path(dir_, level, tx, ty, true);
+    GreyImage heights = read_png_grey(hp);
+    auto expect = std::to_string(w) + "x" + std::to_string(h);
+    if (heights.width != w || heights.height != h)
+      throw Error(hp, "tile is " + std::to_string(heights.width) + "x" + std::to_string(heights.height) +
+                          " but the manifest implies " + expect);
+    if (heights.bits != info_.bits)
+      throw Error(hp, "tile is " + std::to_string(heights.bits) + "-bit but the manifest says " +
+                          std::to_string(info_.bits));
+    Image colors = read_png_rgb(cp);
+    if (colors.width != w || colors.height != h)
+      throw Error(cp, "tile is " + std::to_string(colors.width) + "x" + std::to_string(colors.height) +
+                          " but the manifest implies " + expect);
+    auto t = std::make_shared<Tile>();
+    t->w = w;
+    t->h = h;
+    t->code = std::move(heights.value);
+    t->color.resize(std::size_t(w) * h);
+    std::memcpy(t->color.data(), colors.rgb.data(), colors.rgb.size());
+    ++loaded_;
+    return t;
+  }
+
+  std::string dir_;
+  std::shared_ptr<TileCache> cache_;
+  Manifest manifest_;
+  TerrainInfo info_;
+  mutable std::atomic<std::uint64_t> loaded_{0};
+};
+
+}  // namespace
+
+std::shared_ptr<Terrain> open_dataset(const std::string& dataset_dir, std::shared_ptr<TileCache> cache) {
+  return std::make_shared<DatasetTerrain>(dataset_dir, std::move(cache));
+}
+
+// ---- writing ----
+
+DatasetWriter::DatasetWriter(std::string target_dir, Manifest manifest, bool overwrite)
+    : target_(std::move(target_dir)), manifest_(std::move(manifest)), overwrite_(overwrite) {
+  fs::path target = fs::absolute(target_);
+  if (target.filename().empty()) target = target.parent_path();
+  target_ = target.string();
+  if (fs::exists(target) && !overwrite_)
+    throw Error(target_, "already exists (use --force to replace it)");
+  std::error_code ec;
+  fs::create_directories(target.parent_path(), ec);
+  if (ec) throw Error(target.parent_path().string(), "cannot create the output folder: " + ec.message());
+  std::mt19937_64 rng(std::random_device{}() ^ std::uint64_t(::getpid()) ^
+                      std::uint64_t(std::chrono::steady_clock::now().time_since_epoch().count()));
+  char suffix[32];
+  std::snprintf(suffix, sizeof suffix, "%08llx", static_cast<unsigned long long>(rng() & 0xffffffffu));
+  temp_dir_ = (target.parent_path() / ("." + target.filename().string() + ".partial-" + suffix)).string();
+  if (!fs::create_directory(temp_dir_, ec) || ec)
+    throw Error(target.parent_path().string(), "cannot write here: " + (ec ? ec.message() : std::string("exists")));
+}
+
+DatasetWriter::~DatasetWriter() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove_all(temp_dir_, ec);
+  }
+}
+
+void DatasetWriter::write_tile(int level, int tx, int ty, const GreyImage& heights, const Image& colors) {
+  TerrainInfo info = manifest_.info("");
+  const int ts = info.tile_size;
+  if (level < 0 || level >= info.levels || tx < 0 || ty < 0 || tx >= info.tiles_x(level) || ty >= info.tiles_y(level))
+    throw Error(target_, "tile L" + std::to_string(level) + " " + std::to_string(tx) + "_" + std::to_string(ty) +
+                             " is outside the dataset");
+  const int w = std::min(ts, info.level_width(level) - tx * ts);
+  const int h = std::min(ts, info.level_height(level) - ty * ts);
+  if (heights.width != w || heights.height != h || colors.width != w || colors.height != h)
+    throw Error(target_, "tile L" + std::to_string(level) + " " + std::to_string(tx) + "_" + std::to_string(ty) +
+                             " must be " + std::to_string(w) + "x" + std::to_string(h));
+  if (heights.bits != manifest_.bits) throw Error(target_, "tile height bits differ from the manifest");
+  std::string hp = tile_path(temp_dir_, level, tx, ty, false), cp = tile_path(temp_dir_, level, tx, ty, true);
+  std::error_code ec;
+  fs::create_directories(fs::path(hp).parent_path(), ec);
+  fs::create_directories(fs::path(cp).parent_path(), ec);
+  if (ec) throw Error(temp_dir_, "cannot create tile folders: " + ec.message());
+  write_png(hp, heights);
+  write_png(cp, colors);
+}
+
+void DatasetWriter::write_file(const std::string& relative_path, const std::string& content) {
+  fs::path p = fs::path(temp_dir_) / relative_path;
+  std::error_code ec;
+  fs::create_directories(p.parent_path(), ec);
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  f << content;
+  f.flush();
+  if (!f) throw Error(p.string(), "write failed (disk full?)");
+}
+
+void DatasetWriter::commit(const Manifest& final_manifest) {
+  manifest_ = final_manifest;
+  write_file("manifest.json", manifest_.to_json().dump(2) + "\n");
+  std::error_code ec;
+  std::string old;
+  if (fs::exists(target_)) {
+    if (!overwrite_) throw Error(target_, "already exists (use --force to replace it)");
+    old = temp_dir_ + ".old";
+    fs::rename(target_, old, ec);
+    if (ec) throw Error(target_, "cannot move the old dataset aside: " + ec.message());
+  }
+  fs::rename(temp_dir_, target_, ec);
+  if (ec) {
+    if (!old.empty()) fs::rename(old, target_, ec);
+    throw Error(target_, "cannot rename the finished dataset into place: " + ec.message());
+  }
+  committed_ = true;
+  if (!old.empty()) fs::remove_all(old, ec);
+}
+
+}  // namespace voxel

@@ -1,0 +1,267 @@
+#include "level_view.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <set>
+
+#include "voxel/error.hpp"
+
+namespace voxel {
+
+namespace {
+
+using Point = std::array<double, 2>;
+
+// Clips a convex polygon to lo <= p[axis] <= hi (Sutherland-Hodgman, one slab).
+std::vector<Point> clip_slab(const std::vector<Point>& poly, int axis, double lo, double hi) {
+  auto clip = [&](const std::vector<Point>& in, double bound, bool keep_greater) {
+    std::vector<Point> out;
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      const Point& a = in[i];
+      const Point& b = in[(i + 1) % in.size()];
+      bool ain = keep_greater ? a[axis] >= bound : a[axis] <= bound;
+      bool bin = keep_greater ? b[axis] >= bound : b[axis] <= bound;
+      if (ain) out.push_back(a);
+      if (ain != bin) {
+        double t = (bound - a[axis]) / (b[axis] - a[axis]);
+        out.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])});
+      }
+    }
+    return out;
+  };
+  if (poly.empty()) return poly;
+  auto p = clip(poly, lo, true);
+  if (p.empty()) return p;
+  return clip(p, hi, false);
+}
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+}  // namespace
+
+PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View& view, const Quality& quality,
+                       double exaggeration, int samples_per_side)
+    : info_(&terrain.info()) {
+  const TerrainInfo& info = *info_;
+  z_scale_ = info.scale * exaggeration / info.cell_size_m;
+  z_offset_ = info.offset * exaggeration / info.cell_size_m;
+  z_max_ = info.max_m * exaggeration / info.cell_size_m;
+  z_min_ = info.min_m * exaggeration / info.cell_size_m;
+  const double focal = view.focal * samples_per_side;
+  inv_focal_ = 1.0 / focal;
+  lod_bias_ = quality.lod_bias;
+  grids_.resize(info.levels);
+  for (int k = 0; k < info.levels; ++k) {
+    LevelGrid& g = grids_[k];
+    g.level = k;
+    g.w = info.level_width(k);
+    g.h = info.level_height(k);
+    g.tile_size = info.tile_size;
+    g.tiles_x = info.tiles_x(k);
+    g.tiles_y = info.tiles_y(k);
+    g.tile_shift = (info.tile_size & (info.tile_size - 1)) == 0 ? int(std::log2(info.tile_size)) : -1;
+    g.inv_cell = std::ldexp(1.0, -k);
+    auto pow2 = [](int v) { return v > 0 && (v & (v - 1)) == 0; };
+    if (pow2(g.w) && pow2(g.h)) {
+      g.wmask = g.w - 1;
+      g.hmask = g.h - 1;
+    }
+    g.tiles.assign(std::size_t(g.tiles_x) * g.tiles_y, nullptr);
+  }
+  // Each level over the depths that read it; the coarsest is also the fallback, so pin it whole
+  // when small.
+  const double near = std::min(camera.near, camera.distance), far = camera.distance;
+  for (int k = 0; k < info.levels; ++k) {
+    double d0 = near, d1 = far;
+    if (lod_bias_ >= -1e6) {
+      if (k > 0) d0 = std::max(near, focal * std::exp2(k - lod_bias_));
+      if (k + 1 < info.levels) d1 = std::min(far, focal * std::exp2(k + 1 - lod_bias_));
+    } else if (k > 0) {
+      continue;
+    }
+    if (d0 <= d1) pin_level(terrain, k, d0 * 0.999, d1 * 1.001 + 1, camera, view);
+  }
+  const int last = info.levels - 1;
+  if (grids_[last].tiles.size() <= 16) pin_all(terrain, last);
+}
+
+void PinnedView::pin_all(const Terrain& terrain, int k) {
+  LevelGrid& g = grids_[k];
+  for (int ty = 0; ty < g.tiles_y; ++ty)
+    for (int tx = 0; tx < g.tiles_x; ++tx) {
+      auto& slot = g.tiles[std::size_t(ty) * g.tiles_x + tx];
+      if (slot) continue;
+      pinned_.push_back(terrain.tile(k, tx, ty));
+      slot = pinned_.back().get();
+    }
+}
+
+void PinnedView::pin_level(const Terrain& terrain, int k, double d0, double d1, const Camera& camera,
+                           const View& view) {
+  LevelGrid& g = grids_[k];
+  const double u0 = view.u_at(0, camera.width), u1 = view.u_at(camera.width, camera.width);
+  auto at = [&](double d, double u) -> Point {
+    return {(camera.x + d * (view.fx + u * view.rx)) * g.inv_cell, (camera.y + d * (view.fy + u * view.ry)) * g.inv_cell};
+  };
+  std::vector<Point> poly = {at(d0, u0), at(d0, u1), at(d1, u1), at(d1, u0)};
+  // The camera's own cell too (near rows look straight down).
+  poly.insert(poly.begin(), {camera.x * g.inv_cell, camera.y * g.inv_cell});
+  const double margin = 2.0;
+  double ymin = 1e300, ymax = -1e300;
+  for (auto& p : poly) ymin = std::min(ymin, p[1]), ymax = std::max(ymax, p[1]);
+  ymin -= margin;
+  ymax += margin;
+  const std::int64_t ts = g.tile_size;
+  std::set<std::pair<int, int>> want;  // (tx, ty)
+
+  auto mark_columns = [&](int ty, double xlo, double xhi) {
+    if (!info_->periodic) {
+      std::int64_t a = std::max<std::int64_t>(0, std::int64_t(std::floor(xlo)));
+      std::int64_t b = std::min<std::int64_t>(g.w - 1, std::int64_t(std::floor(xhi)));
+      for (std::int64_t tx = a / ts; a <= b && tx <= b / ts; ++tx) want.insert({int(tx), ty});
+      return;
+    }
+    if (xhi - xlo >= g.w) {
+      for (int tx = 0; tx < g.tiles_x; ++tx) want.insert({tx, ty});
+      return;
+    }
+    // Unwrapped sample range -> wrapped tiles, period by period.
+    std::int64_t a = std::int64_t(std::floor(xlo)), b = std::int64_t(std::floor(xhi));
+    for (std::int64_t q = floor_div(a, g.w); q <= floor_div(b, g.w); ++q) {
+      std::int64_t lo = std::max(a - q * g.w, std::int64_t(0)), hi = std::min(b - q * g.w, std::int64_t(g.w - 1));
+      for (std::int64_t tx = lo / ts; lo <= hi && tx <= hi / ts; ++tx) want.insert({int(tx), ty});
+    }
+  };
+
+  auto band = [&](int ty, double y_lo, double y_hi) {
+    auto part = clip_slab(poly, 1, y_lo - margin, y_hi + margin);
+    if (part.empty()) return;
+    double xlo = 1e300, xhi = -1e300;
+    for (auto& p : part) xlo = std::min(xlo, p[0]), xhi = std::max(xhi, p[0]);
+    mark_columns(ty, xlo - margin, xhi + margin);
+  };
+
+  if (!info_->periodic) {
+    double a = std::max(ymin, 0.0), b = std::min(ymax, double(g.h) - 1e-9);
+    if (a > b) return;
+    for (std::int64_t ty = std::int64_t(a) / ts; ty <= std::int64_t(b) / ts; ++ty)
+      band(int(ty), double(ty * ts), double(std::min<std::int64_t>((ty + 1) * ts, g.h)));
+  } else if (ymax - ymin >= g.h + 2 * ts) {
+    // Over a whole period in y: every tile row, each with the polygon's full x range.
+    double xlo = 1e300, xhi = -1e300;
+    for (auto& p : poly) xlo = std::min(xlo, p[0]), xhi = std::max(xhi, p[0]);
+    for (int ty = 0; ty < g.tiles_y; ++ty) mark_columns(ty, xlo - margin, xhi + margin);
+  } else {
+    std::int64_t ya = std::int64_t(std::floor(ymin)), yb = std::int64_t(std::floor(ymax));
+    for (std::int64_t q = floor_div(ya, g.h); q <= floor_div(yb, g.h); ++q)
+      for (int ty = 0; ty < g.tiles_y; ++ty) {
+        double lo = double(q * g.h + std::int64_t(ty) * ts);
+        double hi = double(q * g.h + std::min<std::int64_t>((std::int64_t(ty) + 1) * ts, g.h));
+        if (hi < ymin || lo > ymax) continue;
+        band(ty, lo, hi);
+      }
+  }
+  for (auto [tx, ty] : want) {
+    auto& slot = g.tiles[std::size_t(ty) * g.tiles_x + tx];
+    if (slot) continue;
+    pinned_.push_back(terrain.tile(k, tx, ty));
+    slot = pinned_.back().get();
+  }
+}
+
+bool PinnedView::fetch_fallback(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const {
+  const int last = int(grids_.size()) - 1;
+  if (level == last) return false;
+  const int shift = last - level;
+  return fetch(last, i >> shift, j >> shift, code, color);
+}
+
+bool PinnedView::exact(double x, double y, double& z, double rgb[3]) const {
+  if (!info_->periodic && (x < 0 || y < 0 || x >= info_->width || y >= info_->height)) return false;
+  const double u = x - 0.5, v = y - 0.5;
+  const double fu = std::floor(u), fv = std::floor(v);
+  const std::int64_t i = std::int64_t(fu), j = std::int64_t(fv);
+  const double ax = u - fu, ay = v - fv;
+  std::uint16_t c[4];
+  Rgb k[4];
+  if (!fetch_clamped(0, i, j, c[0], k[0]) || !fetch_clamped(0, i + 1, j, c[1], k[1]) ||
+      !fetch_clamped(0, i, j + 1, c[2], k[2]) || !fetch_clamped(0, i + 1, j + 1, c[3], k[3]))
+    return false;
+  const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+  z = z_offset_ + z_scale_ * (w[0] * c[0] + w[1] * c[1] + w[2] * c[2] + w[3] * c[3]);
+  rgb[0] = w[0] * k[0].r + w[1] * k[1].r + w[2] * k[2].r + w[3] * k[3].r;
+  rgb[1] = w[0] * k[0].g + w[1] * k[1].g + w[2] * k[2].g + w[3] * k[3].g;
+  rgb[2] = w[0] * k[0].b + w[1] * k[1].b + w[2] * k[2].b + w[3] * k[3].b;
+  return true;
+}
+
+// Largest code difference between horizontal and between vertical neighbours, per block of
+// kSlopeBlock x kSlopeBlock level-0 samples (reading one sample past the block's right and bottom
+// edges). The bilinear surface's gradient in a cell is at most sqrt(dx^2 + dy^2) of its corners.
+void PinnedView::build_slope_blocks() {
+  const LevelGrid& g = grids_[0];
+  const int B = kSlopeBlock;
+  blocks_x_ = (g.w + B - 1) / B;
+  blocks_y_ = (g.h + B - 1) / B;
+  std::vector<float> own(std::size_t(blocks_x_) * blocks_y_, -1.0f);
+  float pinned_max = 0;
+  for (int ty = 0; ty < g.tiles_y; ++ty)
+    for (int tx = 0; tx < g.tiles_x; ++tx) {
+      if (!g.tiles[std::size_t(ty) * g.tiles_x + tx]) continue;
+      const std::int64_t i0 = std::int64_t(tx) * g.tile_size, j0 = std::int64_t(ty) * g.tile_size;
+      const std::int64_t i1 = std::min<std::int64_t>(i0 + g.tile_size, g.w), j1 = std::min<std::int64_t>(j0 + g.tile_size, g.h);
+      for (std::int64_t j = j0; j < j1; ++j)
+        for (std::int64_t i = i0; i < i1; ++i) {
+          std::uint16_t c, r, b;
+          Rgb unused;
+          fetch_clamped(0, i, j, c, unused);
+          if (!fetch_clamped(0, i + 1, j, r, unused)) r = c;
+          if (!fetch_clamped(0, i, j + 1, b, unused)) b = c;
+          const double dx = std::abs(int(r) - int(c)), dy = std::abs(int(b) - int(c));
+          float& slot = own[std::size_t(j / B) * blocks_x_ + i / B];
+          float v = float(z_scale_ * std::sqrt(dx * dx + dy * dy));
+          // Horizontal and vertical maxima could sit in different cells; summing them is safe.
+          slot = std::max(slot, v);
+          pinned_max = std::max(pinned_max, v);
+        }
+    }
+  // Blocks the view never pinned read the coarsest level: bound them by the largest seen.
+  for (auto& v : own)
+    if (v < 0) v = pinned_max;
+  block_slope_.assign(own.size(), 0.0f);
+  for (int by = 0; by < blocks_y_; ++by)
+    for (int bx = 0; bx < blocks_x_; ++bx) {
+      float m = 0;
+      for (int oy = -1; oy <= 1; ++oy)
+        for (int ox = -1; ox <= 1; ++ox) {
+          int nx = bx + ox, ny = by + oy;
+          if (info_->periodic) {
+            nx = (nx + blocks_x_) % blocks_x_;
+            ny = (ny + blocks_y_) % blocks_y_;
+          } else if (nx < 0 || ny < 0 || nx >= blocks_x_ || ny >= blocks_y_) {
+            continue;
+          }
+          m = std::max(m, own[std::size_t(ny) * blocks_x_ + nx]);
+        }
+      block_slope_[std::size_t(by) * blocks_x_ + bx] = m * std::sqrt(2.0f) + 1e-6f;
+    }
+}
+
+double PinnedView::lipschitz() const {
+  return block_slope_.empty() ? 0.0 : *std::max_element(block_slope_.begin(), block_slope_.end());
+}
+
+double PinnedView::local_lipschitz(double x, double y) const {
+  std::int64_t bx = std::int64_t(std::floor(x)) / kSlopeBlock, by = std::int64_t(std::floor(y)) / kSlopeBlock;
+  if (info_->periodic) {
+    bx = ((bx % blocks_x_) + blocks_x_) % blocks_x_;
+    by = ((by % blocks_y_) + blocks_y_) % blocks_y_;
+  } else {
+    bx = std::clamp<std::int64_t>(bx, 0, blocks_x_ - 1);
+    by = std::clamp<std::int64_t>(by, 0, blocks_y_ - 1);
+  }
+  return block_slope_[std::size_t(by) * blocks_x_ + bx];
+}
+
+}  // namespace voxel

@@ -1,0 +1,227 @@
+// PNG I/O over libpng. Reading errors never escape as longjmp: each call owns its setjmp frame and
+// converts libpng's message into a voxel::Error naming the file.
+#include "voxel/png.hpp"
+
+#include <png.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "voxel/error.hpp"
+
+namespace voxel {
+
+namespace {
+
+struct File {
+  std::FILE* f = nullptr;
+  explicit File(const std::string& path) : f(std::fopen(path.c_str(), "rb")) {}
+  ~File() { if (f) std::fclose(f); }
+};
+
+void check_size(const std::string& path, std::uint32_t w, std::uint32_t h) {
+  if (w == 0 || h == 0) throw Error(path, "PNG has zero width or height");
+  if (w > std::uint32_t(kMaxPngSide) || h > std::uint32_t(kMaxPngSide) ||
+      std::int64_t(w) * h > kMaxPngPixels)
+    throw Error(path, "PNG is " + std::to_string(w) + "x" + std::to_string(h) +
+                          ", over the limit of " + std::to_string(kMaxPngSide) + " per side / " +
+                          std::to_string(kMaxPngPixels) + " pixels");
+}
+
+void open_check(const std::string& path, const File& file) {
+  if (!file.f) throw Error(path, std::string("cannot open: ") + std::strerror(errno));
+  unsigned char sig[8];
+  std::size_t n = std::fread(sig, 1, 8, file.f);
+  if (n < 8 || png_sig_cmp(sig, 0, 8) != 0) throw Error(path, "not a PNG file (bad signature)");
+  std::rewind(file.f);
+}
+
+// libpng's error callback: keep the message, then longjmp back into the reader.
+void on_png_error(png_structp png, png_const_charp msg) {
+  auto* out = static_cast<std::string*>(png_get_error_ptr(png));
+  if (out) *out = msg;
+  png_longjmp(png, 1);
+}
+void on_png_warning(png_structp, png_const_charp) {}
+
+}  // namespace
+
+PngHeader read_png_header(const std::string& path) {
+  File file(path);
+  open_check(path, file);
+  std::string message;
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, on_png_error, on_png_warning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) throw Error(path, "out of memory creating a PNG reader");
+  PngHeader header;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw Error(path, "corrupt PNG: " + message);
+  }
+  png_init_io(png, file.f);
+  png_read_info(png, info);
+  header.width = int(png_get_image_width(png, info));
+  header.height = int(png_get_image_height(png, info));
+  header.bit_depth = png_get_bit_depth(png, info);
+  header.color_type = png_get_color_type(png, info);
+  png_destroy_read_struct(&png, &info, nullptr);
+  return header;
+}
+
+Image read_png_rgb(const std::string& path) {
+  {
+    File file(path);
+    open_check(path, file);
+  }
+  PngHeader header = read_png_header(path);
+  check_size(path, std::uint32_t(header.width), std::uint32_t(header.height));
+  png_image img;
+  std::memset(&img, 0, sizeof img);
+  img.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&img, path.c_str()))
+    throw Error(path, std::string("corrupt PNG: ") + img.message);
+  img.format = PNG_FORMAT_RGB;
+  Image out(int(img.width), int(img.height));
+  if (!png_image_finish_read(&img, nullptr, out.rgb.data(), 0, nullptr)) {
+    std::string msg = img.message;
+    png_image_free(&img);
+    throw Error(path, "corrupt or truncated PNG: " + msg);
+  }
+  return out;
+}
+
+GreyImage read_png_grey(const std::string& path) {
+  File file(path);
+  open_check(path, file);
+  std::string message;
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, on_png_error, on_png_warning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) throw Error(path, "out of memory creating a PNG reader");
+  GreyImage out;
+  std::vector<png_bytep> rows;
+  std::vector<std::uint8_t> raw;
+  std::string refusal;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw Error(path, "corrupt or truncated PNG: " + message);
+  }
+  png_init_io(png, file.f);
+  png_read_info(png, info);
+  png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+  int depth = png_get_bit_depth(png, info), type = png_get_color_type(png, info);
+  if (type != PNG_COLOR_TYPE_GRAY && type != PNG_COLOR_TYPE_GRAY_ALPHA)
+    refusal = "height PNG must be greyscale (8 or 16 bit), this one is colour type " + std::to_string(type);
+  else if (w == 0 || h == 0 || w > std::uint32_t(kMaxPngSide) || h > std::uint32_t(kMaxPngSide) ||
+           std::int64_t(w) * h > kMaxPngPixels)
+    refusal = "PNG is " + std::to_string(w) + "x" + std::to_string(h) + ", outside the size limits";
+  if (!refusal.empty()) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw Error(path, refusal);
+  }
+  if (depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  if (type == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_strip_alpha(png);
+  if (depth == 16) png_set_swap(png);  // little-endian uint16 in memory
+  png_read_update_info(png, info);
+  const int bytes = depth == 16 ? 2 : 1;
+  raw.resize(std::size_t(w) * h * bytes);
+  rows.resize(h);
+  for (png_uint_32 r = 0; r < h; ++r) rows[r] = raw.data() + std::size_t(r) * w * bytes;
+  png_read_image(png, rows.data());
+  png_read_end(png, nullptr);
+  png_destroy_read_struct(&png, &info, nullptr);
+  out.width = int(w);
+  out.height = int(h);
+  out.bits = depth == 16 ? 16 : 8;
+  out.value.resize(std::size_t(w) * h);
+  if (bytes == 2)
+    std::memcpy(out.value.data(), raw.data(), raw.size());
+  else
+    for (std::size_t i = 0; i < out.value.size(); ++i) out.value[i] = raw[i];
+  return out;
+}
+
+namespace {
+
+void append_bytes(png_structp png, png_bytep data, png_size_t n) {
+  auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + n);
+}
+void no_flush(png_structp) {}
+
+// Encodes rows of `bytes_per_row` bytes; type/depth are libpng's.
+std::vector<std::uint8_t> encode(int w, int h, int type, int depth, const std::uint8_t* data,
+                                 std::size_t bytes_per_row, const PngOptions& options, bool swap16) {
+  std::vector<std::uint8_t> out;
+  std::string message;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &message, on_png_error, on_png_warning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) throw Error("png", "out of memory creating a PNG writer");
+  std::vector<png_const_bytep> rows(h);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw Error("png", "encoding failed: " + message);
+  }
+  png_set_write_fn(png, &out, append_bytes, no_flush);
+  png_set_IHDR(png, info, w, h, depth, type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, options.zlib_level);
+  if (options.filter_none) png_set_filter(png, 0, PNG_FILTER_NONE);
+  png_write_info(png, info);
+  if (swap16) png_set_swap(png);
+  for (int r = 0; r < h; ++r) rows[r] = data + std::size_t(r) * bytes_per_row;
+  png_write_image(png, const_cast<png_bytepp>(rows.data()));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
+void write_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw Error(path, std::string("cannot write: ") + std::strerror(errno));
+    f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    f.flush();
+    if (!f) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw Error(path, "write failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw Error(path, "cannot rename into place: " + ec.message());
+  }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options) {
+  return encode(image.width, image.height, PNG_COLOR_TYPE_RGB, 8, image.rgb.data(),
+                std::size_t(image.width) * 3, options, false);
+}
+
+std::vector<std::uint8_t> encode_png(const GreyImage& image, const PngOptions& options) {
+  if (image.bits == 16)
+    return encode(image.width, image.height, PNG_COLOR_TYPE_GRAY, 16,
+                  reinterpret_cast<const std::uint8_t*>(image.value.data()), std::size_t(image.width) * 2,
+                  options, true);
+  std::vector<std::uint8_t> bytes(image.value.size());
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = std::uint8_t(std::min<std::uint16_t>(image.value[i], 255));
+  return encode(image.width, image.height, PNG_COLOR_TYPE_GRAY, 8, bytes.data(), std::size_t(image.width),
+                options, false);
+}
+
+void write_png(const std::string& path, const Image& image, const PngOptions& options) {
+  write_atomically(path, encode_png(image, options));
+}
+void write_png(const std::string& path, const GreyImage& image, const PngOptions& options) {
+  write_atomically(path, encode_png(image, options));
+}
+
+}  // namespace voxel

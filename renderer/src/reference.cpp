@@ -1,0 +1,124 @@
+// The exact image of the camera contract: for every sample, the smallest depth d in
+// [d_near, d_far] where the bilinear surface reaches the sample's ray, found by a march that
+// cannot step over a crossing and then refined by bisection, all in double precision.
+//
+// Why the march is safe: along column u the ground point moves |f + u r| cells per unit of d and
+// the surface's slope is at most L (PinnedView::lipschitz), so the gap between ray and surface,
+// gap(d) = z_cam + s d - z(P(d)), falls at most at rate L |f + u r| - s. A step of gap / rate can
+// therefore not pass a zero of gap; a floor of 1e-3 cells keeps the march moving at tangencies
+// (a crossing shorter than that can be missed: the only approximation, far below a pixel).
+// L is taken locally where possible (per 8 x 8 block, valid for a step that stays within one block
+// of here) and globally otherwise, so flat valleys are crossed in long steps.
+#include <cmath>
+#include <limits>
+
+#include "strip.hpp"
+
+namespace voxel {
+
+namespace {
+
+template <class Writer>
+std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, Writer& out) {
+  const PinnedView& terrain = *cx.terrain;
+  const Camera& cam = *cx.camera;
+  const View& view = *cx.view;
+  const int n = cx.n;
+  const int rows = cam.height * n;
+  const double F = view.focal * n, yh = view.horizon * n, zc = cam.z;
+  const double zmax = terrain.z_max();
+  const double W = terrain.info().width, H = terrain.info().height;
+  std::uint64_t steps = 0;
+
+  for (int s = s0; s < s1; ++s) {
+    const double u = (s + 0.5 - 0.5 * cam.width * n) / F;
+    const double vx = view.fx + u * view.rx, vy = view.fy + u * view.ry;
+    const double speed = std::hypot(vx, vy);
+    double lo = std::min(cam.near, cam.distance), hi = cam.distance;
+    if (!terrain.periodic()) {  // march only where the ground line is over the map
+      auto slab = [&](double p, double v, double size) {
+        if (std::abs(v) < 1e-300) {
+          if (p < 0 || p >= size) hi = -1;
+          return;
+        }
+        double t1 = (0 - p) / v, t2 = (size * (1 - 1e-15) - p) / v;
+        lo = std::max(lo, std::min(t1, t2));
+        hi = std::min(hi, std::max(t1, t2));
+      };
+      slab(cx.cam_x, vx, W);
+      slab(cx.cam_y, vy, H);
+    }
+    int r = rows - 1;  // the lowest empty row: the next to be hit
+    double z = 0, rgb[3];
+    auto surface = [&](double d) {
+      ++steps;
+      return terrain.exact(cx.cam_x + d * vx, cx.cam_y + d * vy, z, rgb);
+    };
+    auto gap = [&](double d, double slope) {
+      return surface(d) ? zc + slope * d - z : std::numeric_limits<double>::infinity();
+    };
+    double d = lo, bracket = lo;  // no row below r crosses before `bracket`
+    bool first = true;
+    while (r >= 0 && lo <= hi) {
+      const double slope = (yh - (r + 0.5)) / F;
+      const double g = gap(d, slope);
+      if (g <= 0) {
+        double hit = d;
+        if (!first && d > bracket) {
+          // Illinois false position on [bracket, d]: gap > 0 at a, <= 0 at b; converges in a few
+          // steps where plain bisection would take ~40, and keeps the root bracketed.
+          double a = bracket, b = d, ga = gap(a, slope), gb = g;
+          int side = 0;
+          for (int i = 0; i < 60 && b - a > 1e-9 * (1 + b); ++i) {
+            double m = (ga > 0 && gb <= 0 && ga - gb > 0) ? b - gb * (b - a) / (gb - ga) : 0.5 * (a + b);
+            if (!(m > a && m < b)) m = 0.5 * (a + b);
+            double gm = gap(m, slope);
+            if (gm <= 0) {
+              b = m, gb = gm;
+              if (side == -1) ga *= 0.5;
+              side = -1;
+            } else {
+              a = m, ga = gm;
+              if (side == 1) gb *= 0.5;
+              side = 1;
+            }
+          }
+          hit = b;
+        }
+        surface(hit);
+        out.put(s, r, Rgb{std::uint8_t(rgb[0] + 0.5), std::uint8_t(rgb[1] + 0.5), std::uint8_t(rgb[2] + 0.5)}, hit);
+        bracket = hit;
+        --r;
+        continue;
+      }
+      first = false;
+      if (d >= hi) break;
+      const double ray = zc + slope * d;
+      if (slope >= 0 && ray > zmax) break;  // this ray and every higher one climb away from the terrain
+      // Within one slope block of here the local bound holds; further, only the global one.
+      const double local = terrain.local_lipschitz(cx.cam_x + d * vx, cx.cam_y + d * vy);
+      const double reach = PinnedView::kSlopeBlock / speed;
+      const double rate_local = local * speed - slope, rate = lipschitz * speed - slope;
+      double step = rate > 0 ? g / rate : std::numeric_limits<double>::infinity();
+      double step_local = rate_local > 0 ? g / rate_local : std::numeric_limits<double>::infinity();
+      step = std::max(step, std::min(step_local, reach));
+      if (slope < 0 && ray > zmax) step = std::max(step, (zmax - ray) / slope);  // fly down to z_max
+      step = std::max(step, 1e-3 + 1e-9 * d);
+      bracket = d;
+      d = std::min(d + step, hi);
+    }
+    for (; r >= 0; --r) out.sky(s, r);
+  }
+  return steps;
+}
+
+}  // namespace
+
+std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, SupersampleWriter& out) {
+  return march(cx, s0, s1, lipschitz, out);
+}
+std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, DirectWriter& out) {
+  return march(cx, s0, s1, lipschitz, out);
+}
+
+}  // namespace voxel

@@ -1,0 +1,133 @@
+#include "voxel/render.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "strip.hpp"
+#include "thread_pool.hpp"
+#include "voxel/error.hpp"
+
+namespace voxel {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void validate_scene(const Scene& scene) {
+  if (scene.fog_distance && !(std::isfinite(*scene.fog_distance) && *scene.fog_distance > 0))
+    throw Error("fog", "must be a distance > 0 cells");
+  if (!(std::isfinite(scene.vertical_exaggeration) && scene.vertical_exaggeration > 0))
+    throw Error("exaggeration", "must be > 0");
+}
+
+// Sky per sample row: flat, or from the horizon colour up to the zenith colour at 60 degrees.
+std::vector<Rgb> sky_rows(const Scene& scene, const View& view, int rows, int n) {
+  std::vector<Rgb> sky(rows);
+  for (int r = 0; r < rows; ++r) {
+    if (scene.sky_flat) {
+      sky[r] = *scene.sky_flat;
+      continue;
+    }
+    const double slope = (view.horizon * n - (r + 0.5)) / (view.focal * n);
+    const double t = std::clamp(std::atan(slope) / (kPi / 3), 0.0, 1.0);
+    auto m = [&](std::uint8_t a, std::uint8_t b) { return std::uint8_t(a + (b - a) * t + 0.5); };
+    sky[r] = {m(scene.sky_horizon.r, scene.sky_zenith.r), m(scene.sky_horizon.g, scene.sky_zenith.g),
+              m(scene.sky_horizon.b, scene.sky_zenith.b)};
+  }
+  return sky;
+}
+
+}  // namespace
+
+double metres_to_cells(const TerrainInfo& info, double metres, double exaggeration) {
+  return metres * exaggeration / info.cell_size_m;
+}
+
+RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene& scene, const Quality& quality,
+                    const RenderOptions& options) {
+  validate(camera_in, options.limits);
+  validate_scene(scene);
+  if (quality.supersample < 1 || quality.supersample > 8) throw Error("supersample", "must be in [1, 8]");
+  if (!quality.reference && !(quality.step_min > 0 || quality.step_growth > 0))
+    throw Error("quality", "step_min or step_growth must be > 0");
+  const auto start = std::chrono::steady_clock::now();
+  const TerrainInfo& info = terrain.info();
+
+  Camera camera = camera_in;
+  // Periodic maps: reduce the position into the map first (exact), so x = 1e12 renders as x mod W.
+  if (info.periodic) {
+    camera.x = wrap_coordinate(camera.x, info.width);
+    camera.y = wrap_coordinate(camera.y, info.height);
+  }
+  const View view(camera);
+  const int n = quality.supersample;
+  PinnedView pinned(terrain, camera, view, quality, scene.vertical_exaggeration, n);
+
+  RenderContext cx;
+  cx.terrain = &pinned;
+  cx.camera = &camera;
+  cx.view = &view;
+  cx.scene = &scene;
+  cx.quality = &quality;
+  cx.n = n;
+  cx.cam_x = camera.x;
+  cx.cam_y = camera.y;
+  cx.sky = sky_rows(scene, view, camera.height * n, n);
+  cx.fog_color = scene.sky_flat ? *scene.sky_flat : scene.sky_horizon;
+  if (scene.fog_distance) cx.inv_fog2 = 1.0 / (*scene.fog_distance * *scene.fog_distance);
+
+  RenderOutput result;
+  result.image = Image(camera.width, camera.height);
+  if (options.want_depth) result.depth = DepthImage(camera.width, camera.height);
+  DepthImage* depth = options.want_depth ? &result.depth : nullptr;
+  double lipschitz = 0;
+  if (quality.reference) {
+    pinned.build_slope_blocks();
+    lipschitz = pinned.lipschitz();
+  }
+
+  // Strips of output columns, several per core so that uneven strips balance out.
+  const int strip = std::max(8, camera.width / 32);
+  const int strips = (camera.width + strip - 1) / strip;
+  std::vector<std::uint64_t> steps(strips, 0);
+  parallel_for(strips, options.threads, [&](int i) {
+    const int c0 = i * strip, c1 = std::min(camera.width, c0 + strip);
+    if (n == 1) {
+      DirectWriter out(cx, result.image, depth);
+      steps[i] = quality.reference ? reference_strip(cx, c0, c1, lipschitz, out) : sweep_strip(cx, c0, c1, out);
+    } else {
+      SupersampleWriter out(cx, result.image, depth, c0, c1);
+      steps[i] = quality.reference ? reference_strip(cx, c0 * n, c1 * n, lipschitz, out)
+                                   : sweep_strip(cx, c0 * n, c1 * n, out);
+      out.finish();
+    }
+  });
+  for (auto s : steps) result.stats.depth_steps += s;
+  result.stats.tiles_used = pinned.tiles_pinned();
+  result.stats.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+double terrain_height_cells(const Terrain& terrain, double x, double y, double exaggeration) {
+  const TerrainInfo& info = terrain.info();
+  if (!std::isfinite(x) || !std::isfinite(y)) return NAN;
+  if (info.periodic) {
+    x = wrap_coordinate(x, info.width);
+    y = wrap_coordinate(y, info.height);
+  }
+  // A one-pixel camera looking at the point pins exactly the tiles around it.
+  Camera c;
+  c.x = x;
+  c.y = y;
+  c.width = 1;
+  c.height = 1;
+  c.distance = 1;
+  Quality q;
+  q.lod_bias = -1e9;
+  View view(c);
+  PinnedView pinned(terrain, c, view, q, exaggeration, 1);
+  double z, rgb[3];
+  return pinned.exact(x, y, z, rgb) ? z : NAN;
+}
+
+}  // namespace voxel

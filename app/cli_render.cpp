@@ -1,0 +1,45 @@
+// voxel render: one PNG still from a camera given by flags or a JSON camera file.
+#include <iostream>
+
+#include "commands.hpp"
+#include "voxel/error.hpp"
+#include "voxel/png.hpp"
+
+namespace voxel {
+
+void add_render_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("render", "render a PNG still");
+  auto flags = std::make_shared<ViewFlags>();
+  auto out = std::make_shared<std::string>();
+  auto depth_out = std::make_shared<std::string>();
+  flags->add_to(*cmd);
+  cmd->add_option("--out", *out, "output PNG")->required();
+  cmd->add_option("--depth-out", *depth_out, "also write depth as a 16-bit PNG (depth / distance * 65535; sky 65535)");
+  cmd->callback([flags, out, depth_out] {
+    Quality quality = quality_preset(flags->quality);
+    Scene scene = flags->scene();
+    auto terrain = flags->open_terrain();
+    Camera camera = flags->camera(*terrain);
+    RenderOptions options;
+    options.threads = flags->threads;
+    options.want_depth = !depth_out->empty();
+    RenderOutput result = render(*terrain, camera, scene, quality, options);
+    write_png(*out, result.image);
+    if (!depth_out->empty()) {
+      GreyImage d;
+      d.width = result.depth.width;
+      d.height = result.depth.height;
+      d.bits = 16;
+      d.value.resize(result.depth.depth.size());
+      for (std::size_t i = 0; i < d.value.size(); ++i) {
+        double v = result.depth.depth[i] / camera.distance;
+        d.value[i] = std::uint16_t(std::isfinite(v) ? std::clamp(v, 0.0, 1.0) * 65534 + 0.5 : 65535);
+      }
+      write_png(*depth_out, d);
+    }
+    std::cout << *out << "  (" << camera.width << "x" << camera.height << ", " << quality.name << ", "
+              << result.stats.ms << " ms, " << result.stats.tiles_used << " tiles)\n";
+  });
+}
+
+}  // namespace voxel

@@ -1,0 +1,38 @@
+#pragma once
+// The renderer-side subcommands of `voxel`, and what render and bench share: opening a terrain
+// from --map/--dataset and building a camera from flags or a JSON camera file.
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "voxel/camera.hpp"
+#include "voxel/quality.hpp"
+#include "voxel/render.hpp"
+#include "voxel/terrain.hpp"
+
+namespace voxel {
+
+void add_render_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+
+// Flags shared by `render` and `bench`. Unset camera values fall back to the camera file, then to
+// defaults (map centre, 50 m above the highest point, heading 0, pitch 0, fov 90, 640x480, 1000).
+struct ViewFlags {
+  std::string map, dataset, camera_file;
+  std::optional<double> x, y, alt, heading, pitch, fov, distance, fog, exaggeration;
+  std::optional<int> width, height;
+  std::string quality = "balanced", sky;
+  int threads = 0;
+
+  void add_to(CLI::App& cmd);
+  std::shared_ptr<Terrain> open_terrain() const;  // notices go to stderr
+  Camera camera(const Terrain& terrain) const;
+  Scene scene() const;
+};
+
+// "RRGGBB" or "#RRGGBB" -> colour; throws Error(param).
+Rgb parse_hex_color(const std::string& text, const std::string& param);
+
+}  // namespace voxel

@@ -1,0 +1,33 @@
+// voxel: the one executable users meet. Each subcommand is registered by its component.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.hpp"
+#include "voxel/error.hpp"
+#include "voxel/flyover_cli.hpp"
+#include "voxel/ingest_cli.hpp"
+#include "voxel/serve_cli.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"voxel: Voxel Space terrain rendering (render, ingest, serve, flyover, info, bench)"};
+  app.set_version_flag("--version", std::string("voxel ") + VOXEL_VERSION);
+  app.require_subcommand(1);
+  voxel::add_render_command(app);
+  voxel::add_info_command(app);
+  voxel::add_bench_command(app);
+  voxel::add_ingest_command(app);
+  voxel::add_serve_command(app);
+  voxel::add_flyover_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const voxel::Error& e) {
+    std::cerr << "voxel: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "voxel: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The main job on the data shipped in data/: builds, ingests the demo DEMs into datasets, renders
+# stills and a short flyover, starts the server and renders a view through it. Prints where
+# everything is. Usage: bash scripts/demo.sh   (PORT=8080 by default)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+bash scripts/deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc)" --target voxel
+VOXEL=$ROOT/build/app/voxel
+OUT=$ROOT/out
+mkdir -p "$OUT/stills" "$OUT/datasets"
+
+echo "== ingest"
+"$VOXEL" ingest data/rmnp_dem.tif --imagery data/rmnp_rgb.tif --out "$OUT/datasets/rmnp" --force
+"$VOXEL" ingest data/longyearbyen_DEM_1995.tif --out "$OUT/datasets/longyearbyen" --force
+"$VOXEL" info "$OUT/datasets/rmnp"
+
+echo "== stills"
+# RMNP: 152 x 187 cells of ~234 m; looking north-west over the Continental Divide.
+"$VOXEL" render --dataset "$OUT/datasets/rmnp" --x 120 --y 180 --alt 4200 --heading 320 --pitch -12 \
+  --fov 75 --width 1280 --height 720 --distance 400 --quality high --out "$OUT/stills/rmnp_high.png"
+"$VOXEL" render --dataset "$OUT/datasets/rmnp" --x 120 --y 180 --alt 4200 --heading 320 --pitch -12 \
+  --fov 75 --width 1280 --height 720 --distance 400 --quality fast --out "$OUT/stills/rmnp_fast.png"
+# Longyearbyen: 1332 x 985 cells of 20 m; over Adventdalen towards the fjord.
+"$VOXEL" render --dataset "$OUT/datasets/longyearbyen" --x 900 --y 900 --alt 900 --heading 300 --pitch -10 \
+  --fov 80 --width 1280 --height 720 --distance 1500 --quality high --out "$OUT/stills/longyearbyen_high.png"
+
+echo "== flyover"
+"$VOXEL" flyover config/flyover/demo_rmnp.json --dataset "$OUT/datasets/rmnp" --out "$OUT/flyover"
+
+echo "== server"
+PORT=${PORT:-8080}
+"$VOXEL" serve --config config/voxel.json --port "$PORT" --datasets "$OUT/datasets" >"$OUT/server.log" 2>&1 &
+SERVER=$!
+for _ in $(seq 1 50); do curl -fs "http://127.0.0.1:$PORT/readyz" >/dev/null 2>&1 && break; sleep 0.2; done
+curl -fsS -o "$OUT/stills/rmnp_http.png" \
+  "http://127.0.0.1:$PORT/v1/render?dataset=rmnp&x=120&y=180&alt=4200&heading=320&pitch=-12&fov=75&width=960&height=540&distance=400&quality=balanced"
+
+echo
+echo "stills:   $OUT/stills/ ($(ls "$OUT/stills" | tr '\n' ' '))"
+echo "flyover:  $OUT/flyover/ (frames, frames.json, contact sheet)"
+echo "datasets: $OUT/datasets/"
+echo "server:   http://127.0.0.1:$PORT/  (viewer; pid $SERVER, log $OUT/server.log; stop with: kill $SERVER)"

@@ -1,0 +1,154 @@
+// Scenes whose image the contract gives in closed form: flat ground seen from a height, and a
+// single wall at a known depth. Every quality is held to the formula; `reference` to the pixel.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "image_metrics.hpp"
+#include "test_terrain.hpp"
+#include "voxel/render.hpp"
+
+using namespace voxel;
+using namespace voxel::test;
+
+namespace {
+
+Quality reference_one_sample() {
+  Quality q = quality_preset("reference");
+  q.supersample = 1;
+  return q;
+}
+
+// First ground row per the contract for flat ground at height h: the smallest r whose ray meets
+// the plane within [near, far].
+int first_ground_row(const Camera& c, double h) {
+  View v(c);
+  for (int r = 0; r < c.height; ++r) {
+    double s = v.slope_at(r + 0.5);
+    if (s >= 0) continue;
+    double d = (h - c.z) / s;
+    if (d >= c.near && d <= c.distance) return r;
+  }
+  return c.height;
+}
+
+}  // namespace
+
+struct FlatCase {
+  double pitch, fov;
+};
+
+class FlatGround : public ::testing::TestWithParam<FlatCase> {};
+
+TEST_P(FlatGround, GroundAndSkyRowsMatchTheFormula) {
+  auto terrain = flat_terrain(512, 512, 20, true);
+  Scene scene;
+  scene.sky_flat = kSky;
+  Camera c;
+  c.x = 100.3;
+  c.y = 200.7;
+  c.z = 70;
+  c.heading_deg = 37;
+  c.pitch_deg = GetParam().pitch;
+  c.fov_deg = GetParam().fov;
+  c.width = 160;
+  c.height = 120;
+  c.distance = 900;
+  const int expected = first_ground_row(c, 20);
+  for (const std::string name : {"fast", "balanced", "high", "reference-1spp"}) {
+    Quality q = name == "reference-1spp" ? reference_one_sample() : quality_preset(name);
+    Image img = render(*terrain, c, scene, q).image;
+    // `reference` is exact; the sweeps stop at their last depth step before `far`, which can
+    // move the far edge of the ground by at most one row here.
+    const int tolerance = q.reference ? 0 : 1;
+    for (int col = 0; col < c.width; col += 7) {
+      int first = c.height;
+      for (int r = 0; r < c.height; ++r)
+        if (!same_color(img.pixel(col, r), kSky, 2)) {
+          first = r;
+          break;
+        }
+      EXPECT_NEAR(first, expected, tolerance) << name << " column " << col;
+      // With n x n samples per pixel the boundary row is a blend of sky and ground.
+      for (int r = first + (q.supersample > 1 ? 1 : 0); r < c.height; ++r)
+        ASSERT_TRUE(same_color(img.pixel(col, r), kGround, 1)) << name << " row " << r << " column " << col;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PitchesAndFovs, FlatGround,
+                         ::testing::Values(FlatCase{0, 90}, FlatCase{-20, 90}, FlatCase{15, 90}, FlatCase{0, 30},
+                                           FlatCase{-10, 150}, FlatCase{-45, 60}),
+                         [](const auto& info) {
+                           return "pitch" + std::to_string(int(info.param.pitch + 100)) + "_fov" +
+                                  std::to_string(int(info.param.fov));
+                         });
+
+TEST(FlatGround, HorizonRowIsTheContractsForAFarDrawDistance) {
+  auto terrain = flat_terrain(256, 256, 0, true);
+  Scene scene;
+  scene.sky_flat = kSky;
+  Camera c;
+  c.z = 10;
+  c.width = 64;
+  c.height = 200;
+  c.pitch_deg = 5;
+  c.distance = 1e6;
+  View v(c);
+  Image img = render(*terrain, c, scene, reference_one_sample()).image;
+  // Rows whose centre is below the horizon row show ground; above it, sky.
+  const int horizon_row = int(std::floor(v.horizon));
+  for (int r = 0; r < c.height; ++r) {
+    bool ground = r + 0.5 > v.horizon + c.z * v.focal / c.distance;
+    EXPECT_EQ(!same_color(img.pixel(32, r), kSky), ground) << "row " << r << " horizon " << v.horizon;
+  }
+  EXPECT_TRUE(same_color(img.pixel(32, horizon_row - 1), kSky));
+  EXPECT_TRUE(same_color(img.pixel(32, horizon_row + 1), kGround));
+}
+
+// A wall of height 60 over rows [300, 310) of a flat map; the camera at y = 400 looks north.
+TEST(Wall, CoversThePredictedRows) {
+  auto terrain = wall_terrain(512, 512, 300, 10, 60);
+  Scene scene;
+  scene.sky_flat = kSky;
+  Camera c;
+  c.x = 256;
+  c.y = 400;
+  c.z = 30;
+  c.width = 101;
+  c.height = 300;
+  c.distance = 2000;
+  View v(c);
+  // The exact (bilinear) surface: the wall's top plateau begins at the centre of its last row
+  // (y = 309.5), the ground in front ends at the centre of the first row after it (y = 310.5).
+  const double d_top = 400 - 309.5, d_base = 400 - 310.5;
+  const double top_row = v.row_of(60, c.z, d_top);    // silhouette: camera is below the top
+  const double base_row = v.row_of(0, c.z, d_base);   // where the ground in front meets the ramp
+  RenderOptions with_depth;
+  with_depth.want_depth = true;
+  for (const std::string name : {"fast", "balanced", "high", "reference"}) {
+    Quality q = quality_preset(name);
+    RenderOutput out = render(*terrain, c, scene, q, with_depth);
+    const int col = 50;
+    // Wall rows: depth within the wall's front cell [89.5, 90.5] (nearest sampling: exactly 90),
+    // widened by one depth step of the sweep, whose depths are exact only to a step.
+    const double step = q.reference ? 0.01 : std::max(q.step_min, q.step_growth * 90);
+    int first_wall = -1, last_wall = -1;
+    for (int r = 0; r < c.height; ++r) {
+      float d = out.depth.at(col, r);
+      if (d >= 89.5 - step && d <= 90.5 + step) {
+        if (first_wall < 0) first_wall = r;
+        last_wall = r;
+      }
+    }
+    ASSERT_GE(first_wall, 0) << name;
+    // Nearest sampling puts the face at the cell edge y = 310 (depth 90): a fraction of a row.
+    EXPECT_NEAR(first_wall, top_row, 1.5) << name;
+    EXPECT_NEAR(last_wall + 1, base_row, 1.5) << name;
+    const std::uint8_t* top = out.image.pixel(col, first_wall + 1);
+    EXPECT_TRUE(top[0] > 150 && top[1] < 80) << name << ": the top of the wall is red";
+    // Everything above the wall is sky: nothing lies behind it higher than it.
+    for (int r = 0; r + 1 < first_wall; ++r)
+      ASSERT_TRUE(same_color(out.image.pixel(col, r), kSky, 2)) << name << " row " << r;
+  }
+}

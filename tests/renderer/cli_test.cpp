@@ -1,0 +1,128 @@
+// The `voxel render` / `voxel info` / `voxel bench` commands as a user runs them.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "temp_dir.hpp"
+#include "test_terrain.hpp"
+#include "voxel/png.hpp"
+
+using namespace voxel;
+using namespace voxel::test;
+
+namespace {
+
+struct Run {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+Run run(const std::string& args) {
+  std::string cmd = std::string(VOXEL_BINARY) + " " + args + " 2>&1";
+  Run r{0, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
+  r.status = pclose(p);
+  return r;
+}
+
+// A small generated map pair in the temp dir.
+std::string make_pair(const TempDir& dir) {
+  Image c(64, 64);
+  GreyImage h;
+  h.width = h.height = 64;
+  h.bits = 8;
+  for (int j = 0; j < 64; ++j)
+    for (int i = 0; i < 64; ++i) {
+      h.value.push_back(std::uint16_t((i * j) % 200));
+      std::uint8_t* p = c.pixel(i, j);
+      p[0] = std::uint8_t(i * 4), p[1] = std::uint8_t(j * 4), p[2] = 90;
+    }
+  write_png(dir / "c.png", c);
+  write_png(dir / "h.png", h);
+  return dir / "c.png" + ":" + dir / "h.png";
+}
+
+}  // namespace
+
+TEST(Cli, RenderWritesThePngItWasAskedFor) {
+  TempDir dir;
+  auto map = make_pair(dir);
+  auto r = run("render --map " + map + " --x 10 --y 50 --alt 250 --heading 0 --pitch -10 --fov 90 --width 64 --height 48"
+               " --distance 300 --quality fast --sky 102030 --fog 200 --out " + dir / "o.png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto header = read_png_header(dir / "o.png");
+  EXPECT_EQ(header.width, 64);
+  EXPECT_EQ(header.height, 48);
+  Image img = read_png_rgb(dir / "o.png");
+  EXPECT_EQ(img.at(0, 0), (Rgb{0x10, 0x20, 0x30}));  // flat sky colour at the top
+}
+
+TEST(Cli, BadParametersExitNonZeroNamingTheParameter) {
+  TempDir dir;
+  auto map = make_pair(dir);
+  auto base = "render --map " + map + " --out " + dir / "o.png";
+  struct Case {
+    std::string args, needle;
+  } cases[] = {{" --fov 0", "fov"},          {" --fov nan", "fov"},       {" --pitch 95", "pitch"},
+               {" --width 0", "width"},      {" --height 100000000", "height"}, {" --distance -1", "distance"},
+               {" --x inf", "x"},            {" --quality ultra", "quality"},   {" --sky 12345", "--sky"},
+               {" --fog 0", "fog"}};
+  for (const auto& c : cases) {
+    auto r = run(base + c.args);
+    EXPECT_NE(r.status, 0) << c.args;
+    EXPECT_NE(r.output.find(c.needle), std::string::npos) << c.args << ": " << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "o.png")) << c.args;
+  }
+  auto missing = run("render --map " + dir / "none.png:" + dir / "h.png --out " + dir / "o.png");
+  EXPECT_NE(missing.status, 0);
+  EXPECT_NE(missing.output.find("none.png"), std::string::npos) << missing.output;
+  auto both = run("render --out " + dir / "o.png");
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.output.find("--map"), std::string::npos) << both.output;
+}
+
+TEST(Cli, CameraFileGivesTheCameraAndFlagsOverrideIt) {
+  TempDir dir;
+  auto map = make_pair(dir);
+  std::ofstream(dir / "cam.json") << R"({"x": 10, "y": 50, "alt": 250, "heading": 0, "pitch": -10, "fov": 90,
+                                         "width": 40, "height": 30, "distance": 300})";
+  auto r = run("render --map " + map + " --camera " + dir / "cam.json --width 50 --quality fast --out " + dir / "o.png");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read_png_header(dir / "o.png").width, 50);
+  EXPECT_EQ(read_png_header(dir / "o.png").height, 30);
+  std::ofstream(dir / "bad.json") << R"({"x": "ten"})";
+  r = run("render --map " + map + " --camera " + dir / "bad.json --out " + dir / "o2.png");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("'x'"), std::string::npos) << r.output;
+}
+
+TEST(Cli, BenchPrintsAJsonSummaryOnItsLastLine) {
+  TempDir dir;
+  auto map = make_pair(dir);
+  auto r = run("bench --map " + map + " --x 10 --y 50 --alt 250 --width 64 --height 48 --quality fast --frames 3");
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto last = r.output.substr(r.output.rfind('{'));
+  auto j = nlohmann::json::parse(last);
+  EXPECT_EQ(j["quality"], "fast");
+  EXPECT_EQ(j["frames"], 3);
+  EXPECT_EQ(j["width"], 64);
+  EXPECT_GT(j["ms_median"].get<double>(), 0);
+  EXPECT_LE(j["ms_min"].get<double>(), j["ms_median"].get<double>());
+}
+
+TEST(Cli, InfoDescribesAMapPair) {
+  TempDir dir;
+  auto map = make_pair(dir);
+  auto r = run("info --map " + map + " --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  EXPECT_EQ(j["width"], 64);
+  EXPECT_EQ(j["periodic"], true);
+  EXPECT_NEAR(j["max_m"].get<double>(), 199, 1e-9);
+}
