@@ -84,6 +84,8 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
   }
   const int last = info.levels - 1;
   if (grids_[last].tiles.size() <= 16) pin_all(terrain, last);
+  for (auto& g : grids_)
+    if (g.tiles.size() == 1) g.single = g.tiles[0];
 }
 
 void PinnedView::pin_all(const Terrain& terrain, int k) {

@@ -25,6 +25,7 @@ struct LevelGrid {
   double inv_cell = 1;         // level samples per level-0 cell: 2^-level
   std::vector<const Tile*> tiles;  // tiles_y * tiles_x; null where the view does not reach
   std::int64_t wmask = -1, hmask = -1;  // w - 1 and h - 1 when both are powers of two, else -1
+  const Tile* single = nullptr;          // the level's only tile, when it has one (pinned)
 };
 
 // floor() without a libm call (the hot loop reads a sample per column per depth step).
@@ -62,6 +63,19 @@ class PinnedView {
     int k = int(l);
     return k < int(grids_.size()) ? k : int(grids_.size()) - 1;
   }
+
+  const LevelGrid& grid(int level) const { return grids_[level]; }
+
+  // Sample (i, j) of a level (indices in that level's samples).
+  bool nearest_index(int level, std::int64_t i, std::int64_t j, Sample& out) const {
+    std::uint16_t code;
+    if (!fetch(level, i, j, code, out.color)) return false;
+    out.z = float(z_scale_ * code + z_offset_);
+    return true;
+  }
+  // Bilinear between samples (i, j) .. (i + 1, j + 1) of a level with weights fx, fy in [0, 1).
+  // Outside a non-periodic map the edge samples are repeated; false only where there is no terrain.
+  bool bilinear_index(int level, std::int64_t i, std::int64_t j, float fx, float fy, Sample& out) const;
 
   // Nearest sample at a level-0 point; false where there is no terrain (outside a non-periodic map).
   bool nearest(int level, double x, double y, Sample& out) const {
@@ -102,6 +116,12 @@ class PinnedView {
       }
     } else if (i < 0 || j < 0 || i >= g.w || j >= g.h) {
       return false;
+    }
+    if (g.single) {  // one tile holds the whole level: no tile arithmetic
+      const std::size_t k = std::size_t(j) * g.single->w + std::size_t(i);
+      code = g.single->code[k];
+      color = g.single->color[k];
+      return true;
     }
     int tx, ty, li, lj;
     if (g.tile_shift >= 0) {
@@ -146,24 +166,55 @@ inline bool PinnedView::fetch_clamped(int level, std::int64_t i, std::int64_t j,
   return fetch(level, i, j, code, color);
 }
 
+inline bool PinnedView::bilinear_index(int level, std::int64_t i, std::int64_t j, float ax, float ay,
+                                       Sample& out) const {
+  const LevelGrid& g = grids_[level];
+  std::uint32_t c[4];
+  Rgb k[4];
+  if (!info_->periodic && (i < -1 || j < -1 || i >= g.w || j >= g.h)) return false;
+  if (g.single) {
+    // The whole level in one tile (classic maps, coarse levels): the four corners directly.
+    std::int64_t i0, i1, j0, j1;
+    if (!info_->periodic) {
+      i0 = std::clamp<std::int64_t>(i, 0, g.w - 1), i1 = std::clamp<std::int64_t>(i + 1, 0, g.w - 1);
+      j0 = std::clamp<std::int64_t>(j, 0, g.h - 1), j1 = std::clamp<std::int64_t>(j + 1, 0, g.h - 1);
+    } else if (g.wmask >= 0) {
+      i0 = i & g.wmask, i1 = (i + 1) & g.wmask, j0 = j & g.hmask, j1 = (j + 1) & g.hmask;
+    } else {
+      i0 = ((i % g.w) + g.w) % g.w, i1 = i0 + 1 == g.w ? 0 : i0 + 1;
+      j0 = ((j % g.h) + g.h) % g.h, j1 = j0 + 1 == g.h ? 0 : j0 + 1;
+    }
+    const std::uint16_t* code = g.single->code.data();
+    const Rgb* color = g.single->color.data();
+    const std::size_t r0 = std::size_t(j0) * g.single->w, r1 = std::size_t(j1) * g.single->w;
+    c[0] = code[r0 + i0], c[1] = code[r0 + i1], c[2] = code[r1 + i0], c[3] = code[r1 + i1];
+    k[0] = color[r0 + i0], k[1] = color[r0 + i1], k[2] = color[r1 + i0], k[3] = color[r1 + i1];
+  } else {
+    std::uint16_t v[4];
+    if (!fetch_clamped(level, i, j, v[0], k[0]) || !fetch_clamped(level, i + 1, j, v[1], k[1]) ||
+        !fetch_clamped(level, i, j + 1, v[2], k[2]) || !fetch_clamped(level, i + 1, j + 1, v[3], k[3]))
+      return false;
+    for (int n = 0; n < 4; ++n) c[n] = v[n];
+  }
+  // Integer weights of 1/256 cell; the four sum to 65536, so 16-bit codes stay within 32 bits.
+  const std::uint32_t wx = std::uint32_t(ax * 256.0f), wy = std::uint32_t(ay * 256.0f);
+  const std::uint32_t w00 = (256 - wx) * (256 - wy), w10 = wx * (256 - wy), w01 = (256 - wx) * wy, w11 = wx * wy;
+  const std::uint32_t zsum = w00 * c[0] + w10 * c[1] + w01 * c[2] + w11 * c[3];
+  out.z = float(z_offset_ + z_scale_ * (double(zsum) * (1.0 / 65536.0)));
+  auto mix = [&](std::uint8_t a, std::uint8_t b, std::uint8_t cc, std::uint8_t d) {
+    return std::uint8_t((w00 * a + w10 * b + w01 * cc + w11 * d + 32768) >> 16);
+  };
+  out.color = {mix(k[0].r, k[1].r, k[2].r, k[3].r), mix(k[0].g, k[1].g, k[2].g, k[3].g),
+               mix(k[0].b, k[1].b, k[2].b, k[3].b)};
+  return true;
+}
+
 inline bool PinnedView::bilinear(int level, double x, double y, Sample& out) const {
   if (!info_->periodic && (x < 0 || y < 0 || x >= info_->width || y >= info_->height)) return false;
   const double s = grids_[level].inv_cell;
   const double u = x * s - 0.5, v = y * s - 0.5;
   const std::int64_t i = floor_to_int(u), j = floor_to_int(v);
-  const float ax = float(u - double(i)), ay = float(v - double(j));
-  std::uint16_t c00, c10, c01, c11;
-  Rgb k00, k10, k01, k11;
-  if (!fetch_clamped(level, i, j, c00, k00) || !fetch_clamped(level, i + 1, j, c10, k10) ||
-      !fetch_clamped(level, i, j + 1, c01, k01) || !fetch_clamped(level, i + 1, j + 1, c11, k11))
-    return false;
-  const float w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay), w01 = (1 - ax) * ay, w11 = ax * ay;
-  out.z = float(z_of(0) + z_scale_ * (w00 * c00 + w10 * c10 + w01 * c01 + w11 * c11));
-  auto mix = [&](std::uint8_t a, std::uint8_t b, std::uint8_t c, std::uint8_t d) {
-    return std::uint8_t(w00 * a + w10 * b + w01 * c + w11 * d + 0.5f);
-  };
-  out.color = {mix(k00.r, k10.r, k01.r, k11.r), mix(k00.g, k10.g, k01.g, k11.g), mix(k00.b, k10.b, k01.b, k11.b)};
-  return true;
+  return bilinear_index(level, i, j, float(u - double(i)), float(v - double(j)), out);
 }
 
 }  // namespace voxel

@@ -11,14 +11,16 @@ Quality quality_preset(const std::string& name) {
   if (name == "fast") {  // the classic look: nearest samples, coarse steps, one span per step
     q.sampling = Sampling::nearest;
     q.step_min = 1.0;
-    q.step_growth = 0.012;
+    q.step_growth = 0.015;
     q.lod_bias = 0.0;
+    q.fixed_point = true;
   } else if (name == "balanced") {  // bilinear, finer steps, spans blended between steps
     q.sampling = Sampling::bilinear;
-    q.step_min = 0.5;
-    q.step_growth = 0.006;
+    q.step_min = 1.0;
+    q.step_growth = 0.01;
     q.span_interpolation = true;
     q.lod_bias = -0.5;
+    q.fixed_point = true;
   } else if (name == "high") {  // as balanced, finer still, 2x2 samples per pixel
     q.sampling = Sampling::bilinear;
     q.step_min = 0.25;

@@ -58,6 +58,30 @@ class DirectWriter {
     if (depth_)
       for (int r = r0; r < r1; ++r) depth_->depth[std::size_t(r) * depth_->width + col] = float(d);
   }
+  // Rows [r0, r1) blending from colour a at parameter t0 towards b, t rising by dt a row; depth
+  // likewise from d0 by dd a row. Fixed point 16.16 so that a pixel costs a few additions.
+  void gradient_span(int col, int r0, int r1, Rgb a, Rgb b, double t0, double dt, double d0, double dd) {
+    if (cx_.inv_fog2 != 0 || depth_) {
+      for (int r = r0; r < r1; ++r) {
+        const double t = std::clamp(t0 + (r - r0) * dt, 0.0, 1.0);
+        auto m = [&](std::uint8_t x, std::uint8_t y) { return std::uint8_t(x + (y - x) * t + 0.5); };
+        put(col, r, Rgb{m(a.r, b.r), m(a.g, b.g), m(a.b, b.b)}, d0 + (r - r0) * dd);
+      }
+      return;
+    }
+    auto fixed = [](double v) { return std::int32_t(v * 65536.0); };
+    std::int32_t cr = fixed(a.r + (b.r - a.r) * t0) + 32768, sr = fixed((b.r - a.r) * dt);
+    std::int32_t cg = fixed(a.g + (b.g - a.g) * t0) + 32768, sg = fixed((b.g - a.g) * dt);
+    std::int32_t cb = fixed(a.b + (b.b - a.b) * t0) + 32768, sb = fixed((b.b - a.b) * dt);
+    const std::size_t stride = std::size_t(image_.width) * 3;
+    std::uint8_t* p = image_.pixel(col, r0);
+    auto clamp8 = [](std::int32_t v) { return std::uint8_t(std::clamp(v >> 16, 0, 255)); };
+    for (int r = r0; r < r1; ++r, p += stride, cr += sr, cg += sg, cb += sb) {
+      p[0] = clamp8(cr);
+      p[1] = clamp8(cg);
+      p[2] = clamp8(cb);
+    }
+  }
   void sky(int col, int row) {
     Rgb c = cx_.sky[row];
     std::uint8_t* p = image_.pixel(col, row);
@@ -90,6 +114,13 @@ class SupersampleWriter {
   }
   void span(int col, int r0, int r1, Rgb c, double d) {
     for (int r = r0; r < r1; ++r) put(col, r, c, d);
+  }
+  void gradient_span(int col, int r0, int r1, Rgb a, Rgb b, double t0, double dt, double d0, double dd) {
+    for (int r = r0; r < r1; ++r) {
+      const double t = std::clamp(t0 + (r - r0) * dt, 0.0, 1.0);
+      auto m = [&](std::uint8_t x, std::uint8_t y) { return std::uint8_t(x + (y - x) * t + 0.5); };
+      put(col, r, Rgb{m(a.r, b.r), m(a.g, b.g), m(a.b, b.b)}, d0 + (r - r0) * dd);
+    }
   }
   void sky(int col, int row) {
     Rgb c = cx_.sky[row];

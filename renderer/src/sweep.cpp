@@ -17,12 +17,8 @@ struct PreviousSample {
   bool valid = false;
 };
 
-Rgb lerp(Rgb a, Rgb b, double t) {
-  auto m = [&](std::uint8_t x, std::uint8_t y) { return std::uint8_t(x + (y - x) * t + 0.5); };
-  return {m(a.r, b.r), m(a.g, b.g), m(a.b, b.b)};
-}
 
-template <bool kBilinear, bool kSpanBlend, class Writer>
+template <bool kBilinear, bool kSpanBlend, bool kFixed, class Writer>
 std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
   const PinnedView& terrain = *cx.terrain;
   const Camera& cam = *cx.camera;
@@ -57,16 +53,37 @@ std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
       if (lowest_empty <= highest_reachable_row(d)) break;
     }
     const int level = terrain.level_for_depth(d);
-    // The ground line at depth d: its left end and the step between neighbouring sample columns.
-    const double x0 = cx.cam_x + d * (view.fx + u0 * view.rx), y0 = cx.cam_y + d * (view.fy + u0 * view.ry);
-    const double dx = d * view.rx / F, dy = d * view.ry / F;
+    // The ground line at depth d in this level's samples: its left end and the step between
+    // neighbouring sample columns. Bilinear reads are centred on samples, hence the -0.5.
+    const double scale = terrain.grid(level).inv_cell, shift = kBilinear ? 0.5 : 0.0;
+    const double x0 = (cx.cam_x + d * (view.fx + u0 * view.rx)) * scale - shift;
+    const double y0 = (cx.cam_y + d * (view.fy + u0 * view.ry)) * scale - shift;
+    const double dx = d * view.rx / F * scale, dy = d * view.ry / F * scale;
+    // Fixed point: 32.32 in an int64, stepped by addition (positions stay below 2^31 samples
+    // because the camera is wrapped into the map and distances are limited to 1e7 cells).
+    constexpr double kOne = 4294967296.0;
+    std::int64_t fx = std::int64_t(x0 * kOne), fy = std::int64_t(y0 * kOne);
+    const std::int64_t fdx = std::int64_t(dx * kOne), fdy = std::int64_t(dy * kOne);
     const double inv_d = 1.0 / d;
-    for (int k = 0; k < columns; ++k) {
+    for (int k = 0; k < columns; ++k, fx += fdx, fy += fdy) {
       const int top_empty = ybuf[k];
       if (top_empty == 0) continue;
+      std::int64_t i, j;
+      float ax, ay;
+      if constexpr (kFixed) {
+        i = fx >> 32;
+        j = fy >> 32;
+        ax = float(std::uint32_t(fx)) * float(1.0 / kOne);
+        ay = float(std::uint32_t(fy)) * float(1.0 / kOne);
+      } else {
+        const double px = x0 + k * dx, py = y0 + k * dy;
+        i = floor_to_int(px);
+        j = floor_to_int(py);
+        ax = float(px - double(i));
+        ay = float(py - double(j));
+      }
       Sample s;
-      const double px = x0 + k * dx, py = y0 + k * dy;
-      const bool hit = kBilinear ? terrain.bilinear(level, px, py, s) : terrain.nearest(level, px, py, s);
+      const bool hit = kBilinear ? terrain.bilinear_index(level, i, j, ax, ay, s) : terrain.nearest_index(level, i, j, s);
       if (!hit) {
         if constexpr (kSpanBlend) prev[k].valid = false;
         continue;
@@ -77,16 +94,17 @@ std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
       if (top < top_empty) {
         const int col = s0 + k;
         if constexpr (kSpanBlend) {
+          // Blend along the span between the previous sample (projected at row_prev) and this
+          // one (at row): t = 0 at row_prev, 1 at row, linear in screen rows. Within one depth
+          // step d changes by under 1 %, so screen-linear is within 1 % of the perspective answer.
           const PreviousSample& p = prev[k];
-          for (int r = top; r < top_empty; ++r) {
-            // Where the ray through row r meets the straight segment between the two samples.
-            double t = 1;
-            if (p.valid) {
-              const double slope = (yh - (r + 0.5)) / F;
-              const double den = slope * (d - p.d) - (s.z - p.z);
-              if (den != 0) t = std::clamp(((p.z - zc) - slope * p.d) / den, 0.0, 1.0);
-            }
-            out.put(col, r, lerp(p.color, s.color, t), p.d + (d - p.d) * t);
+          const double row_prev = p.valid ? yh - F * (p.z - zc) / p.d : row;
+          if (p.valid && row_prev - row > 1e-9) {
+            const double dt = -1.0 / (row_prev - row);
+            const double t0 = (row_prev - (top + 0.5)) / (row_prev - row);
+            out.gradient_span(col, top, top_empty, p.color, s.color, t0, dt, p.d + (d - p.d) * t0, (d - p.d) * dt);
+          } else {
+            out.span(col, top, top_empty, s.color, d);
           }
         } else {
           out.span(col, top, top_empty, s.color, d);
@@ -106,8 +124,12 @@ template <class Writer>
 std::uint64_t dispatch(const RenderContext& cx, int s0, int s1, Writer& out) {
   const bool bilinear = cx.quality->sampling == Sampling::bilinear;
   const bool blend = cx.quality->span_interpolation;
-  if (bilinear) return blend ? sweep<true, true>(cx, s0, s1, out) : sweep<true, false>(cx, s0, s1, out);
-  return blend ? sweep<false, true>(cx, s0, s1, out) : sweep<false, false>(cx, s0, s1, out);
+  if (cx.quality->fixed_point) {
+    if (bilinear) return blend ? sweep<true, true, true>(cx, s0, s1, out) : sweep<true, false, true>(cx, s0, s1, out);
+    return blend ? sweep<false, true, true>(cx, s0, s1, out) : sweep<false, false, true>(cx, s0, s1, out);
+  }
+  if (bilinear) return blend ? sweep<true, true, false>(cx, s0, s1, out) : sweep<true, false, false>(cx, s0, s1, out);
+  return blend ? sweep<false, true, false>(cx, s0, s1, out) : sweep<false, false, false>(cx, s0, s1, out);
 }
 
 }  // namespace

@@ -45,7 +45,7 @@ void render_preset(benchmark::State& state, const std::string& quality) {
 
 }  // namespace
 
-#define SIZES Args({640, 480})->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMillisecond)->UseRealTime()
+#define SIZES Args({640, 480})->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()
 BENCHMARK_CAPTURE(render_preset, fast, std::string("fast"))->SIZES;
 BENCHMARK_CAPTURE(render_preset, balanced, std::string("balanced"))->SIZES;
 BENCHMARK_CAPTURE(render_preset, high, std::string("high"))->SIZES;
