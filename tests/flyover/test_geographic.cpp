@@ -158,3 +158,31 @@ TEST_F(Geographic, TheLongyearbyenExamplePlans) {
   EXPECT_GT(plan.frames.size(), 100u);
   for (const auto& f : plan.frames) EXPECT_GE(f.alt_m, f.ground_m + 80 - 1e-6) << f.index;
 }
+
+TEST(DemoSpec, TheRmnpDemoPlansOnTheShippedData) {
+  const std::string dem = std::string(VOXEL_SOURCE_DIR) + "/data/rmnp_dem.tif";
+  const std::string rgb = std::string(VOXEL_SOURCE_DIR) + "/data/rmnp_rgb.tif";
+  if (!std::filesystem::exists(dem)) GTEST_SKIP() << "shipped demo DEM not found: " << dem;
+  flyover_test::ScratchDir dir("rmnp");
+  voxel::IngestOptions o;
+  o.dem = dem;
+  o.imagery = {rgb};
+  o.out = (dir.path / "rmnp").string();
+  voxel::ingest(o);
+  const auto terrain = voxel::open_dataset(o.out, std::make_shared<voxel::TileCache>(std::uint64_t(64) << 20));
+  const auto georef = voxel::GeoRef::from_manifest(voxel::read_manifest(o.out));
+  ASSERT_TRUE(georef.has_value());
+  const std::string path = std::string(VOXEL_SOURCE_DIR) + "/config/flyover/demo_rmnp.json";
+  std::ifstream in(path);
+  const json spec = voxel::parse_flyover_json(std::string(std::istreambuf_iterator<char>(in), {}), path);
+  const auto plan = voxel::plan_flyover(spec, *terrain, &*georef);
+  ASSERT_EQ(plan.frames.size(), 60u);
+  const auto summit = georef->lonlat_to_cells(-105.6151, 40.2549);
+  for (const auto& f : plan.frames) {
+    EXPECT_GE(f.alt_m, f.ground_m + 300 - 1e-6) << f.index;
+    // looking at the summit: it is straight ahead
+    const double dx = summit[0] - f.camera.x, dy = summit[1] - f.camera.y;
+    const double heading = std::fmod(std::atan2(dx, -dy) * 180 / M_PI + 360, 360);
+    EXPECT_NEAR(f.camera.heading_deg, heading, 1e-9) << f.index;
+  }
+}
