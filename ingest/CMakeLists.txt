@@ -6,7 +6,8 @@ add_library(voxel_ingest
   src/ingest.cpp
   src/gdal_util.cpp
   src/dem_reader.cpp
-  src/void_fill.cpp
+  src/work_dem.cpp
+  src/pyramid_writer.cpp
   src/hillshade.cpp
   src/imagery.cpp
   src/colorize.cpp

@@ -51,10 +51,10 @@ int levels_for(int width, int height, int tile_size) {
   return k + 1;
 }
 
-int write_level(DatasetWriter& writer, int level, int tile_size, const Raster<float>& z, const RgbRaster& rgb,
-                const Quantizer& q, double& max_error_m) {
-  const int tx_n = (z.width + tile_size - 1) / tile_size, ty_n = (z.height + tile_size - 1) / tile_size;
-  const int tiles = tx_n * ty_n;
+int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, const Raster<float>& z,
+                   const RgbRaster& rgb, const Quantizer& q, double& max_error_m) {
+  const int tx_n = (z.width + tile_size - 1) / tile_size;
+  const int tiles = tx_n;
   // PNG encoding dominates ingest time, so tiles are cut and written on several threads; each
   // thread writes whole tiles (distinct files), and DatasetWriter::write_tile touches no shared state
   // beyond creating the (same) level folders, which tolerates concurrent creation.
@@ -65,8 +65,8 @@ int write_level(DatasetWriter& writer, int level, int tile_size, const Raster<fl
   auto work = [&] {
     double local_worst = 0;
     for (int t = next++; t < tiles; t = next++) {
-      const int tx = t % tx_n, ty = t / tx_n;
-      const int x0 = tx * tile_size, y0 = ty * tile_size;
+      const int tx = t;
+      const int x0 = tx * tile_size, y0 = 0;  // z and rgb hold exactly this tile row
       const int w = std::min(tile_size, z.width - x0), h = std::min(tile_size, z.height - y0);
       GreyImage heights;
       heights.width = w;

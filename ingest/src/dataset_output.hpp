@@ -9,10 +9,11 @@
 
 namespace voxel::ingest_detail {
 
-// Writes every tile of `level`; returns the number of tiles. max_error_m is raised to the
-// largest |decoded - true| height error seen.
-int write_level(DatasetWriter& writer, int level, int tile_size, const Raster<float>& z, const RgbRaster& rgb,
-                const Quantizer& q, double& max_error_m);
+// Writes the tiles of tile row `ty` of `level`; z and rgb hold exactly that row of tiles (the
+// level's full width, tile_size rows or fewer at the bottom). Returns the number of tiles written;
+// max_error_m is raised to the largest |decoded - true| height error seen.
+int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, const Raster<float>& z,
+                   const RgbRaster& rgb, const Quantizer& q, double& max_error_m);
 
 std::string level0_vrt(const Manifest& m, const Grid& grid, bool color);
 

@@ -1,7 +1,6 @@
 #include "dem_reader.hpp"
 
 #include <cmath>
-#include <limits>
 
 #include <GeographicLib/UTMUPS.hpp>
 #include <gdal_utils.h>
@@ -78,9 +77,10 @@ int utm_epsg_for(double lon, double lat) {
   return (north ? 32600 : 32700) + zone;
 }
 
-Dem read_dem(const IngestOptions& o) {
-  DatasetPtr src = open_raster(o.dem);
-  GDALDatasetH ds = src.get();
+DemSource open_dem(const IngestOptions& o) {
+  DemSource dem;
+  dem.source = open_raster(o.dem);
+  GDALDatasetH ds = dem.source.get();
   const int sw = GDALGetRasterXSize(ds), sh = GDALGetRasterYSize(ds);
   if (sw < 2 || sh < 2)
     throw Error(o.dem, "is " + std::to_string(sw) + " x " + std::to_string(sh) +
@@ -89,9 +89,7 @@ Dem read_dem(const IngestOptions& o) {
   double gt[6];
   const bool has_gt = GDALGetGeoTransform(ds, gt) == CE_None;
   OGRSpatialReferenceH srs = GDALGetSpatialRef(ds);
-  Dem dem;
   dem.georef = nlohmann::json::object();
-  DatasetPtr warped;
 
   if (!srs || !has_gt) {
     if (!o.cell_size)
@@ -131,8 +129,8 @@ Dem read_dem(const IngestOptions& o) {
     if (!target_wkt.empty()) {
       if (o.resolution && !(*o.resolution > 0))
         throw Error("--resolution", std::to_string(*o.resolution) + " must be > 0 metres");
-      warped = warp_to(ds, o.dem, target_wkt, o.resolution);
-      ds = warped.get();
+      dem.warped = warp_to(ds, o.dem, target_wkt, o.resolution);
+      ds = dem.warped.get();
       GDALGetGeoTransform(ds, gt);
       dem.georef = {{"method", "warped"}, {"reason", reason}, {"resampling", "bilinear"},
                     {"source_crs", OSRGetName(srs) ? OSRGetName(srs) : ""},
@@ -157,29 +155,10 @@ Dem read_dem(const IngestOptions& o) {
   dem.grid.height = h;
 
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
-  dem.z = Raster<float>(w, h);
-  Raster<std::uint8_t> mask(w, h);
-  CPLErrorReset();
-  if (GDALRasterIO(band, GF_Read, 0, 0, w, h, dem.z.v.data(), w, h, GDT_Float32, 0, 0) != CE_None ||
-      GDALRasterIO(GDALGetMaskBand(band), GF_Read, 0, 0, w, h, mask.v.data(), w, h, GDT_Byte, 0, 0) != CE_None)
-    throw Error(o.dem, "cannot be read" + last_gdal_error());
-  // The band's own scale/offset (if any) turns stored values into metres.
   int has_scale = 0, has_offset = 0;
-  const double bscale = GDALGetRasterScale(band, &has_scale), boffset = GDALGetRasterOffset(band, &has_offset);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::int64_t voids = 0;
-  for (std::size_t k = 0; k < dem.z.v.size(); ++k) {
-    float& z = dem.z.v[k];
-    if (mask.v[k] == 0 || !std::isfinite(z)) {
-      z = nan;
-      ++voids;
-    } else if (has_scale || has_offset) {
-      z = float(boffset + bscale * z);
-    }
-  }
-  if (voids == std::int64_t(dem.z.v.size()))
-    throw Error(o.dem, "has no valid elevation samples (all nodata or NaN)");
-  dem.voids = voids;
+  dem.band_scale = GDALGetRasterScale(band, &has_scale);
+  dem.band_offset = GDALGetRasterOffset(band, &has_offset);
+  dem.has_scale_offset = (has_scale && dem.band_scale != 1) || (has_offset && dem.band_offset != 0);
   return dem;
 }
 

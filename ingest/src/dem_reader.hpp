@@ -1,13 +1,24 @@
 #pragma once
-// Opens the DEM, decides its ingest grid (kept, or warped to UTM / a target CRS / resolution with
-// GDAL's warper) and reads it into memory with voids as NaN.
+// Opens the DEM and decides its ingest grid: kept, or warped (GDAL's warper, bilinear, as a
+// virtual dataset computed on read) to UTM / a target CRS / a resolution. No pixel is read here.
+#include "gdal_util.hpp"
 #include "grid.hpp"
 #include "voxel/ingest.hpp"
 
 namespace voxel::ingest_detail {
 
+struct DemSource {
+  DatasetPtr source;  // the file (declared first: destroyed after the warped view that reads it)
+  DatasetPtr warped;  // virtual warped dataset over `source`, or null when the grid is kept
+  GDALDatasetH dataset() const { return warped ? warped.get() : source.get(); }
+  Grid grid;
+  nlohmann::json georef;  // how the grid was obtained
+  bool has_scale_offset = false;
+  double band_scale = 1, band_offset = 0;  // the band's own scale/offset to metres
+};
+
 // Throws Error naming the DEM path or the option (--target-crs, --resolution, --cell-size).
-Dem read_dem(const IngestOptions& options);
+DemSource open_dem(const IngestOptions& options);
 
 // EPSG code of the WGS 84 UTM zone (or UPS) of a point, chosen by GeographicLib's
 // UTMUPS::StandardZone (which includes the Norway/Svalbard exceptions). lat in [-90, 90].

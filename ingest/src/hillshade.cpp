@@ -10,21 +10,19 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // The 3 x 3 window around (c, r) in gdaldem's order: 0 1 2 / 3 4 5 / 6 7 8 (row 0 is north).
-void window(const Raster<float>& z, int c, int r, bool periodic, double win[9]) {
+// Outside the raster a periodic axis wraps; a non-periodic one continues the plane through the
+// edge sample and its inner neighbour (v = 2 z_edge - z_inner).
+void window(const Raster<float>& z, int c, int r, bool periodic_x, bool periodic_y, double win[9]) {
   const int w = z.width, h = z.height;
   for (int dr = -1; dr <= 1; ++dr) {
     for (int dc = -1; dc <= 1; ++dc) {
       int cc = c + dc, rr = r + dr;
-      double v;
-      if (periodic) {
-        v = z.at((cc + w) % w, (rr + h) % h);
-      } else {
-        // Outside the grid: continue the plane through the edge sample and its inner neighbour.
-        const int ic = std::clamp(cc, 0, w - 1), ir = std::clamp(rr, 0, h - 1);
-        const int oc = ic + (ic - cc), orr = ir + (ir - rr);  // mirror inward
-        v = z.at(ic, ir);
-        if (cc != ic || rr != ir) v = 2.0 * v - z.at(std::clamp(oc, 0, w - 1), std::clamp(orr, 0, h - 1));
-      }
+      if (periodic_x) cc = (cc + w) % w;
+      if (periodic_y) rr = (rr + h) % h;
+      const int ic = std::clamp(cc, 0, w - 1), ir = std::clamp(rr, 0, h - 1);
+      double v = z.at(ic, ir);
+      if (cc != ic || rr != ir)
+        v = 2.0 * v - z.at(std::clamp(2 * ic - cc, 0, w - 1), std::clamp(2 * ir - rr, 0, h - 1));
       win[(dr + 1) * 3 + (dc + 1)] = v;
     }
   }
@@ -60,7 +58,7 @@ Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const 
   double win[9];
   for (int r = 0; r < z.height; ++r) {
     for (int c = 0; c < z.width; ++c) {
-      window(z, c, r, p.periodic, win);
+      window(z, c, r, p.periodic_x, p.periodic_y, win);
       double x, y;
       gradient(win, grad, inv_ewres, inv_nsres, x, y);
       const double xx_plus_yy = x * x + y * y;
@@ -99,15 +97,16 @@ Raster<std::uint8_t> cast_shadows(const Raster<float>& z, double dx_m, double dy
     // Bilinear between sample centres; cell (i, j) has its centre at (i + 0.5, j + 0.5).
     x -= 0.5;
     y -= 0.5;
-    if (!p.periodic && (x < 0 || y < 0 || x > w - 1 || y > h - 1)) {
+    if ((!p.periodic_x && (x < 0 || x > w - 1)) || (!p.periodic_y && (y < 0 || y > h - 1))) {
       inside = false;
       return 0.0;
     }
     const double fx = std::floor(x), fy = std::floor(y);
     const double tx = x - fx, ty = y - fy;
     auto at = [&](long i, long j) {
-      if (p.periodic) return double(z.at(int(((i % w) + w) % w), int(((j % h) + h) % h)));
-      return double(z.at(int(std::min<long>(i, w - 1)), int(std::min<long>(j, h - 1))));
+      const long ii = p.periodic_x ? ((i % w) + w) % w : std::min<long>(i, w - 1);
+      const long jj = p.periodic_y ? ((j % h) + h) % h : std::min<long>(j, h - 1);
+      return double(z.at(int(ii), int(jj)));
     };
     const long i = long(fx), j = long(fy);
     inside = true;

@@ -15,7 +15,7 @@ namespace voxel::ingest_detail {
 struct ShadeParams {
   HillshadeAlgorithm algorithm = HillshadeAlgorithm::horn;
   double azimuth = 315, altitude = 45, z = 1;
-  bool periodic = false;
+  bool periodic_x = false, periodic_y = false;  // wrap that axis (else: extrapolate / leave the map)
 };
 
 Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const ShadeParams& p);

@@ -51,7 +51,11 @@ void band_io(GDALDatasetH ds, int b, GDALRWFlag flag, std::vector<std::uint8_t>&
 
 }  // namespace
 
-Imagery warp_imagery(const std::vector<std::string>& paths, const Grid& grid) {
+namespace {
+
+// Warps every file onto `grid` (composited, later files on top); with `require_overlap`, a file
+// that covers nothing is an error.
+Imagery warp_onto(const std::vector<std::string>& paths, const Grid& grid, bool require_overlap) {
   if (grid.wkt.empty()) throw Error("--imagery", "needs a georeferenced DEM (the DEM has no CRS)");
   ensure_gdal();
   const int w = grid.width, h = grid.height;
@@ -84,6 +88,7 @@ Imagery warp_imagery(const std::vector<std::string>& paths, const Grid& grid) {
     band_io(probe.get(), 4, GF_Read, a, w, h, path);
     bool any = false;
     for (auto v : a) any = any || v != 0;
+    if (!any && !require_overlap) continue;
     if (!any) throw Error(path, "does not overlap the DEM " + std::string("(no imagery pixel falls on the DEM grid)"));
     // Composite over what earlier files painted ("later files win"), by alpha.
     std::vector<std::uint8_t> band(a.size()), prev(a.size());
@@ -109,6 +114,25 @@ Imagery warp_imagery(const std::vector<std::string>& paths, const Grid& grid) {
           CE_None)
     throw Error("--imagery", "cannot read the warped imagery" + last_gdal_error());
   return out;
+}
+
+}  // namespace
+
+Imagery warp_imagery(const std::vector<std::string>& paths, const Grid& grid, int y0, int y1) {
+  Grid strip = grid;
+  strip.height = y1 - y0;
+  strip.gt[0] = grid.gt[0] + grid.gt[2] * y0;
+  strip.gt[3] = grid.gt[3] + grid.gt[5] * y0;
+  return warp_onto(paths, strip, false);
+}
+
+void check_imagery_overlap(const std::vector<std::string>& paths, const Grid& grid) {
+  const int f = std::max(1, (std::max(grid.width, grid.height) + 511) / 512);
+  Grid coarse = grid;
+  coarse.width = (grid.width + f - 1) / f;
+  coarse.height = (grid.height + f - 1) / f;
+  for (int k : {1, 2, 4, 5}) coarse.gt[k] *= f;
+  for (const auto& p : paths) warp_onto({p}, coarse, true);
 }
 
 }  // namespace voxel::ingest_detail

@@ -15,8 +15,12 @@ struct Imagery {
   Raster<std::uint8_t> alpha;  // 255 fully covered by imagery, 0 not covered
 };
 
-// Throws Error(path, ...) for a file that is not a raster, has no georeferencing, or does not
-// overlap the DEM; Error("--imagery", ...) when the DEM itself has no CRS.
-Imagery warp_imagery(const std::vector<std::string>& paths, const Grid& grid);
+// The imagery on rows [y0, y1) of `grid`. Throws Error(path, ...) for a file that is not a raster
+// or has no georeferencing; Error("--imagery", ...) when the DEM itself has no CRS.
+Imagery warp_imagery(const std::vector<std::string>& paths, const Grid& grid, int y0, int y1);
+
+// Throws Error(path, "does not overlap the DEM") for the first file that covers no sample of a
+// coarse version of `grid` (at most 512 samples on its longer side).
+void check_imagery_overlap(const std::vector<std::string>& paths, const Grid& grid);
 
 }  // namespace voxel::ingest_detail

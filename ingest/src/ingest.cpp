@@ -1,7 +1,19 @@
-// The ingest pipeline: read (and warp) the DEM, fill voids, shade, colour, quantise, cut the
-// pyramid into tiles through the renderer's DatasetWriter (temp folder renamed into place).
+// The ingest pipeline, streamed in strips of one tile row:
+//   1. open the DEM and decide its grid (kept or warped; dem_reader)
+//   2. materialise it once in a work folder inside the dataset's temporary folder, counting and
+//      filling voids on disk (work_dem)
+//   3. periodic: fit the wrap corrections from the edge rows (periodic)
+//   4. a pass over the strips for the height range (quantisation needs it before any tile)
+//   5. a pass over the strips with halo rows: hillshade, shadows, imagery, colour; level-0 tiles
+//      and, through PyramidWriter, every coarser level
+//   6. level0.vrt, manifest, commit (the renderer's DatasetWriter renames into place).
+// Memory is bounded by the strip: (tile + 2 * halo) rows x width x ~20 bytes, halo = 1 row, or
+// with --shadows the rows the sun line can cross (relief * z / (tan(altitude) * cell)), plus the
+// pyramid buffers (~2 tile rows x width x 7 bytes) and GDAL's block cache (capped at 256 MiB).
 #include "voxel/ingest.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -14,11 +26,12 @@
 #include "hillshade.hpp"
 #include "imagery.hpp"
 #include "periodic.hpp"
-#include "pyramid.hpp"
+#include "pyramid_writer.hpp"
 #include "quantize.hpp"
 #include "sha256.hpp"
-#include "void_fill.hpp"
+#include "work_dem.hpp"
 #include "voxel/dataset.hpp"
+#include "gdal_util.hpp"
 #include "voxel/error.hpp"
 
 namespace voxel {
@@ -93,65 +106,156 @@ nlohmann::json IngestResult::summary() const {
 
 IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto report = [&](double f, const char* stage) {
+  auto report = [&](double f, const std::string& stage) {
     if (progress) progress(f, stage);
   };
   validate(o);
   check_target(o);
+  ensure_gdal();
+  if (GDALGetCacheMax64() > (std::int64_t(256) << 20)) GDALSetCacheMax64(std::int64_t(256) << 20);
 
-  report(0.0, "read");
-  Dem dem = read_dem(o);
-  const Grid& grid = dem.grid;
+  report(0.0, "open");
+  const DemSource src = open_dem(o);
+  const Grid& grid = src.grid;
+  const int W = grid.width, H = grid.height, ts = o.tile;
+  const bool periodic = o.periodic;
   Manifest m;
-  m.width = grid.width;
-  m.height = grid.height;
-  m.tile_size = o.tile;
-  m.levels = levels_for(grid.width, grid.height, o.tile);
+  m.width = W;
+  m.height = H;
+  m.tile_size = ts;
+  m.levels = levels_for(W, H, ts);
   m.bits = o.bits;
   m.cell_size_m = grid.cell_m;
-  m.periodic = o.periodic;
+  m.periodic = periodic;
   auto writer = open_writer(o, m);  // before the pixel work: a target that cannot be written fails fast
-  const std::int64_t voids = fill_voids(dem.z);
-  report(0.15, "fill");
 
-  const bool periodic = o.periodic;
-  if (periodic) make_periodic(dem.z, periodic_band(grid.width, grid.height));
+  Base base = Base::tint;
+  if (o.color == ColorMode::shade) base = Base::shade;
+  else if (o.color == ColorMode::imagery || (o.color == ColorMode::automatic && !o.imagery.empty())) base = Base::imagery;
+  if (base == Base::imagery) check_imagery_overlap(o.imagery, grid);
 
-  double min_m = dem.z.v[0], max_m = dem.z.v[0];
-  for (float v : dem.z.v) {
-    min_m = std::min(min_m, double(v));
-    max_m = std::max(max_m, double(v));
+  // 2. The work raster lives inside the temporary dataset folder, so every exit path removes it.
+  const std::string work_dir = writer->temp_dir() + "/.work";
+  std::filesystem::create_directories(work_dir);
+  auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, ts);
+  report(0.1, "fill");
+  work->fill_voids();
+  const std::int64_t voids = work->voids();
+
+  // 3. Periodic corrections: rows are fixed one by one, columns from the fixed edge rows.
+  const int band = periodic_band(W, H);
+  ColumnFix column_fix;
+  auto fix_rows = [&](Raster<float>& r, int first_row) {
+    if (!periodic) return;
+    for (int j = 0; j < r.height; ++j) {
+      fix_line(&r.at(0, j), W, 1, band);
+      column_fix.apply(&r.at(0, j), ((first_row + j) % H + H) % H);
+    }
+  };
+  if (periodic) {
+    Raster<float> top = work->rows(0, 2, false), bottom = work->rows(H - 2, H, false);
+    for (int j = 0; j < 2; ++j) {
+      fix_line(&top.at(0, j), W, 1, band);
+      fix_line(&bottom.at(0, j), W, 1, band);
+    }
+    column_fix = ColumnFix::from_edge_rows(&top.at(0, 0), &top.at(0, 1), &bottom.at(0, 0), &bottom.at(0, 1), W, H, band);
+  }
+
+  // 4. Height range.
+  double min_m = 1e300, max_m = -1e300;
+  for (int y0 = 0; y0 < H; y0 += ts) {
+    Raster<float> r = work->rows(y0, std::min(H, y0 + ts), false);
+    fix_rows(r, y0);
+    for (float v : r.v) {
+      min_m = std::min(min_m, double(v));
+      max_m = std::max(max_m, double(v));
+    }
   }
   const Quantizer q = Quantizer::from_range(o.bits, min_m, max_m);
+  report(0.2, "range");
 
   ShadeParams sp;
   sp.algorithm = o.hillshade;
   sp.azimuth = o.azimuth;
   sp.altitude = o.altitude;
   sp.z = o.z_factor * o.exaggeration;
-  sp.periodic = periodic;
-  Raster<float> shade = hillshade(dem.z, grid.cell_m[0], grid.cell_m[1], sp);
-  report(0.3, "hillshade");
-  Raster<std::uint8_t> shadow;
-  if (o.shadows) shadow = cast_shadows(dem.z, grid.cell_m[0], grid.cell_m[1], sp);
-  report(0.4, "shadows");
-
-  Base base = Base::tint;
-  if (o.color == ColorMode::shade) base = Base::shade;
-  else if (o.color == ColorMode::imagery || (o.color == ColorMode::automatic && !o.imagery.empty())) base = Base::imagery;
-  Imagery imagery;
-  if (base == Base::imagery) {
-    imagery = warp_imagery(o.imagery, grid);
-    if (periodic) make_periodic(imagery.rgb, periodic_band(grid.width, grid.height));
+  sp.periodic_x = periodic;
+  // Rows a strip needs beyond its own: 1 for the 3 x 3 kernel; with shadows, as far as the sun
+  // line can travel before it clears the highest sample.
+  int halo = 1;
+  if (o.shadows) {
+    const double az = o.azimuth * 3.14159265358979323846 / 180;
+    const double step_m = std::hypot(std::sin(az) * grid.cell_m[0], std::cos(az) * grid.cell_m[1]);
+    const double steps = (max_m - min_m) * sp.z / (std::tan(o.altitude * 3.14159265358979323846 / 180) * step_m);
+    halo = 2 + int(std::min(double(H), std::ceil(steps * std::abs(std::cos(az)))));
   }
-  report(0.5, "imagery");
-  RgbRaster color = colorize(dem.z, shade, o.shadows ? &shadow : nullptr, base == Base::imagery ? &imagery : nullptr,
-                             base, min_m, max_m);
-  shade = {};
-  shadow = {};
-  imagery = {};
 
-  // Manifest (DESIGN.md keys; the rest in extra).
+  // Periodic imagery: the same wrap corrections per colour channel.
+  std::array<ColumnFix, 3> image_fix;
+  auto fix_image = [&](Imagery& im, int first_row) {
+    if (!periodic) return;
+    Raster<float> plane(W, im.rgb.height);
+    for (int ch = 0; ch < 3; ++ch) {
+      for (std::size_t k = 0; k < plane.v.size(); ++k) plane.v[k] = im.rgb.rgb[3 * k + ch];
+      for (int j = 0; j < plane.height; ++j) {
+        fix_line(&plane.at(0, j), W, 1, band);
+        image_fix[ch].apply(&plane.at(0, j), first_row + j);
+      }
+      for (std::size_t k = 0; k < plane.v.size(); ++k)
+        im.rgb.rgb[3 * k + ch] = std::uint8_t(std::clamp(std::lround(plane.v[k]), 0L, 255L));
+    }
+  };
+  if (periodic && base == Base::imagery) {
+    Imagery top = warp_imagery(o.imagery, grid, 0, 2), bottom = warp_imagery(o.imagery, grid, H - 2, H);
+    for (int ch = 0; ch < 3; ++ch) {
+      Raster<float> t(W, 2), b(W, 2);
+      for (std::size_t k = 0; k < t.v.size(); ++k) {
+        t.v[k] = top.rgb.rgb[3 * k + ch];
+        b.v[k] = bottom.rgb.rgb[3 * k + ch];
+      }
+      for (int j = 0; j < 2; ++j) {
+        fix_line(&t.at(0, j), W, 1, band);
+        fix_line(&b.at(0, j), W, 1, band);
+      }
+      image_fix[ch] = ColumnFix::from_edge_rows(&t.at(0, 0), &t.at(0, 1), &b.at(0, 0), &b.at(0, 1), W, H, band);
+    }
+  }
+
+  // 5. Strips.
+  PyramidWriter pyramid(*writer, m, q, o.lod_height);
+  for (int y0 = 0; y0 < H; y0 += ts) {
+    const int y1 = std::min(H, y0 + ts);
+    const int ya = periodic ? y0 - halo : std::max(0, y0 - halo);
+    const int yb = periodic ? y1 + halo : std::min(H, y1 + halo);
+    Raster<float> win = work->rows(ya, yb, periodic);
+    fix_rows(win, ya);
+    Raster<float> shade = hillshade(win, grid.cell_m[0], grid.cell_m[1], sp);
+    Raster<std::uint8_t> shadow;
+    if (o.shadows) shadow = cast_shadows(win, grid.cell_m[0], grid.cell_m[1], sp);
+    // The strip's own rows.
+    const int off = y0 - ya, n = y1 - y0;
+    auto inner = [&](auto& r) {
+      std::decay_t<decltype(r)> out(r.width, n);
+      std::copy_n(r.v.begin() + std::ptrdiff_t(std::size_t(off) * r.width), out.v.size(), out.v.begin());
+      return out;
+    };
+    Raster<float> z = inner(win), s = inner(shade);
+    Raster<std::uint8_t> sh;
+    if (o.shadows) sh = inner(shadow);
+    Imagery imagery;
+    if (base == Base::imagery) {
+      imagery = warp_imagery(o.imagery, grid, y0, y1);
+      fix_image(imagery, y0);
+    }
+    RgbRaster color = colorize(z, s, o.shadows ? &sh : nullptr, base == Base::imagery ? &imagery : nullptr, base,
+                               min_m, max_m);
+    pyramid.push_level0(std::move(z), std::move(color));
+    report(0.2 + 0.75 * y1 / H, "tiles");
+  }
+  work.reset();
+  std::filesystem::remove_all(work_dir);
+
+  // 6. Manifest (DESIGN.md keys; the rest in extra), VRTs, commit.
   m.scale = q.scale;
   m.offset = q.offset;
   m.min_m = min_m;
@@ -165,9 +269,9 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
                     {"shadow_factor", 0.5}, {"scale", "gdaldem: 1 + 254 * cos(incidence)"}};
   x["color"] = base == Base::shade ? "shade" : base == Base::imagery ? "imagery x shade / 255" : "hypsometric tint x shade / 255";
   x["vertical_exaggeration"] = o.exaggeration;
-  x["georeferencing"] = dem.georef;
+  x["georeferencing"] = src.georef;
   x["pyramid"] = {{"color", "area mean"}, {"height", o.lod_height == LodHeight::max ? "max" : "mean"}};
-  if (periodic) x["periodic_band"] = periodic_band(grid.width, grid.height);
+  if (periodic) x["periodic_band"] = band;
   nlohmann::json sources = nlohmann::json::array();
   auto add_source = [&](const std::string& path, const char* role) {
     sources.push_back({{"file", std::filesystem::path(path).filename().string()}, {"path", path}, {"role", role},
@@ -179,36 +283,24 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   x["sources"] = sources;
   x["generator"] = std::string("voxel ") + VOXEL_VERSION;
   x["files"] = {{"level0_vrt", "level0.vrt"}, {"level0_color_vrt", "level0_color.vrt"}};
-
-  IngestResult result;
-  double max_err = 0, level0_err = 0;
-  int tiles = 0;
-  Raster<float> z = std::move(dem.z);
-  for (int k = 0; k < m.levels; ++k) {
-    report(0.55 + 0.4 * k / m.levels, ("tiles L" + std::to_string(k)).c_str());
-    tiles += write_level(*writer, k, o.tile, z, color, q, k == 0 ? level0_err : max_err);
-    if (k + 1 < m.levels) {
-      z = downsample(z, o.lod_height);
-      color = downsample(color);
-    }
-  }
+  x["quantisation"] = {{"max_error_m", pyramid.max_error_level0()}, {"bound_m", q.scale / 2}};
   writer->write_file("level0.vrt", level0_vrt(m, grid, false));
   writer->write_file("level0_color.vrt", level0_vrt(m, grid, true));
-  x["quantisation"] = {{"max_error_m", level0_err}, {"bound_m", q.scale / 2}};
   writer->commit(m);
   report(1.0, "done");
 
+  IngestResult result;
   result.out = o.out;
-  result.width = m.width;
-  result.height = m.height;
+  result.width = W;
+  result.height = H;
   result.levels = m.levels;
-  result.tiles = tiles;
+  result.tiles = pyramid.tiles();
   result.scale = q.scale;
   result.offset = q.offset;
   result.min_m = min_m;
   result.max_m = max_m;
   result.voids_filled = voids;
-  result.max_quantisation_error_m = level0_err;
+  result.max_quantisation_error_m = pyramid.max_error_level0();
   result.manifest = m.to_json();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

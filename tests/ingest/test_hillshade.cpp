@@ -150,3 +150,44 @@ TEST_F(Hillshade, StepCastsAShadowAsLongAsItsHeightOverTanAltitude) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace ingest_test;
+
+class Streaming : public Scratch {};
+
+// The pipeline works in strips of one tile row with halo rows; the result must not depend on
+// where the strips are cut: 16-row strips against one 512-row strip, with shadows that cross
+// several strip boundaries (sun in the north over a plateau) and with the periodic wrap.
+TEST_F(Streaming, StripsGiveTheSameDatasetAsOneStrip) {
+  const std::string dem = path("plateau.tif");
+  write_dem(dem, 70, 90, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int i, int j) {
+    return (j < 30 ? 100.0 : 0.0) + 5 * std::sin(i * 0.3) + 3 * std::cos(j * 0.2);
+  });
+  for (bool periodic : {false, true}) {
+    voxel::IngestOptions o;
+    o.dem = dem;
+    o.shadows = true;
+    o.azimuth = 10;
+    o.altitude = 40;
+    o.periodic = periodic;
+    o.tile = 16;
+    o.out = path("small");
+    o.force = true;
+    voxel::ingest(o);
+    o.tile = 512;
+    o.out = path("one");
+    voxel::ingest(o);
+    DatasetReader small(path("small")), one(path("one"));
+    EXPECT_EQ(small.heights0().v, one.heights0().v) << "periodic " << periodic;
+    for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(small.color0(ch).v, one.color0(ch).v) << "periodic " << periodic;
+    if (!periodic) {
+      // The plateau's shadow falls on rows 30.. (crossing the strip boundary at row 32).
+      const auto c = one.color0(0);
+      EXPECT_LT(c.at(35, 34), 0.6 * c.at(35, 60)) << "row 34 should be in shadow";
+    }
+  }
+}
+
+}  // namespace

@@ -1,0 +1,43 @@
+#pragma once
+// Streams rows of level 0 into tiles of every level: each level buffers at most one tile row
+// (plus one odd row awaiting its pair), writes it when complete, and passes its 2 x 2
+// downsampled rows (pyramid.hpp) to the next level. Memory: about 2 * tile_size * width samples
+// over all levels together, whatever the height.
+#include <vector>
+
+#include "grid.hpp"
+#include "quantize.hpp"
+#include "voxel/dataset.hpp"
+#include "voxel/ingest.hpp"
+
+namespace voxel::ingest_detail {
+
+class PyramidWriter {
+ public:
+  PyramidWriter(DatasetWriter& writer, const Manifest& m, const Quantizer& q, LodHeight mode);
+  // Appends the next rows of level 0 (full width, in order from the top).
+  void push_level0(Raster<float> z, RgbRaster rgb);
+  int tiles() const { return tiles_; }
+  double max_error_level0() const { return error0_; }
+
+ private:
+  struct Level {
+    int width = 0, height = 0;
+    int rows_done = 0;             // rows already written as tiles
+    Raster<float> tz;              // rows not yet written as tiles
+    RgbRaster trgb;
+    int rows_downsampled = 0;      // rows already passed down (as pairs)
+    Raster<float> dz;              // rows not yet downsampled
+    RgbRaster drgb;
+  };
+  void push(int k, Raster<float> z, RgbRaster rgb);
+  DatasetWriter& writer_;
+  Manifest m_;
+  Quantizer q_;
+  LodHeight mode_;
+  std::vector<Level> levels_;
+  int tiles_ = 0;
+  double error0_ = 0, error_ = 0;
+};
+
+}  // namespace voxel::ingest_detail
