@@ -1,0 +1,121 @@
+#include "bench_scaling.hpp"
+
+#include "bench_synthetic.hpp"
+#include "voxel/dataset.hpp"
+
+namespace voxel::bench {
+
+namespace {
+
+constexpr std::uint64_t kCacheBudget = std::uint64_t(64) << 20;
+
+// Inside the small map, so both datasets show the same ground: looking north from near the
+// bottom edge, 1000 cells far, 90 degree fov (the frustum stays within x in [24, 2024]).
+Camera work_camera(int w, int h, double distance) {
+  Camera c;
+  c.x = 1024.3;
+  c.y = 2000.6;
+  c.z = 380;
+  c.heading_deg = 0;
+  c.pitch_deg = -12;
+  c.width = w;
+  c.height = h;
+  c.distance = distance;
+  return c;
+}
+
+nlohmann::json timed(const Terrain& t, const Camera& c, const Quality& q) {
+  const Timing tm = time_render(t, c, {}, q, 3);
+  const double columns_steps = double(tm.depth_steps);
+  return {{"width", c.width},
+          {"height", c.height},
+          {"pixels", std::int64_t(c.width) * c.height},
+          {"distance", c.distance},
+          {"ms", tm.median_ms},
+          {"depth_steps", tm.depth_steps},
+          {"ns_per_depth_step", columns_steps > 0 ? tm.median_ms * 1e6 / columns_steps : 0.0},
+          {"ns_per_pixel", tm.median_ms * 1e6 / double(std::int64_t(c.width) * c.height)}};
+}
+
+nlohmann::json dataset_view(const SyntheticInfo& ds, const Camera& camera, const Quality& q, const std::string& what) {
+  const std::uint64_t rss_before = vm_rss_kib();
+  auto cache = std::make_shared<TileCache>(kCacheBudget);
+  auto terrain = open_dataset(ds.dir, cache);
+  RenderOutput first = render(*terrain, camera, {}, q);
+  const std::uint64_t loaded = terrain->tiles_loaded();
+  const Timing tm = time_render(*terrain, camera, {}, q, 3, false);
+  const TileCacheStats st = cache->stats();
+  nlohmann::json j = {{"view", what},
+                      {"dataset", ds.dir},
+                      {"side", ds.side},
+                      {"tiles_in_dataset", ds.tiles},
+                      {"tiles_loaded_first_frame", loaded},
+                      {"tiles_loaded_after_timing", terrain->tiles_loaded()},
+                      {"tiles_pinned", first.stats.tiles_used},
+                      {"cache_bytes", st.bytes},
+                      {"cache_budget", st.budget},
+                      {"cache_entries", st.entries},
+                      {"cache_evictions", st.evictions},
+                      {"rss_before_kib", rss_before},
+                      {"rss_after_kib", vm_rss_kib()},
+                      {"ms_first_frame", first.stats.ms},
+                      {"ms", tm.median_ms},
+                      {"camera", camera_json(camera)}};
+  progress("scaling: " + what + " over " + std::to_string(ds.side) + "^2: " + std::to_string(loaded) + " of " +
+           std::to_string(ds.tiles) + " tiles read, cache " + std::to_string(st.bytes >> 20) + " MiB of " +
+           std::to_string(st.budget >> 20) + " MiB, VmRSS " + std::to_string(vm_rss_kib() / 1024) + " MiB");
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json run_scaling(const Paths& paths) {
+  nlohmann::json out;
+  const fs::path datasets = paths.out / "datasets";
+  fs::create_directories(datasets);
+  progress("scaling: writing (or reusing) the synthetic 2048^2 and 16384^2 datasets");
+  const SyntheticInfo small = make_synthetic_dataset((datasets / "synthetic_2048").string(), 2048);
+  const SyntheticInfo large = make_synthetic_dataset((datasets / "synthetic_16384").string(), 16384);
+  out["datasets"] = nlohmann::json::array();
+  for (const auto* d : {&small, &large})
+    out["datasets"].push_back({{"dir", d->dir}, {"side", d->side}, {"levels", d->levels}, {"tiles", d->tiles},
+                               {"write_seconds", d->seconds}, {"reused", d->reused}});
+
+  const Quality q = quality_preset("balanced");
+  // Same view, small and large dataset: the large one must read only what the view touches.
+  out["dataset_size"] = nlohmann::json::array();
+  out["dataset_size"].push_back(dataset_view(small, work_camera(640, 360, 1000), q, "same view"));
+  out["dataset_size"].push_back(dataset_view(large, work_camera(640, 360, 1000), q, "same view"));
+  // A wide high view over the large map: many tiles over all levels pass through a 64 MiB cache.
+  Camera wide = work_camera(640, 360, 12000);
+  wide.x = 8192;
+  wide.y = 15000;
+  wide.z = 2500;
+  wide.pitch_deg = -20;
+  out["dataset_size"].push_back(dataset_view(large, wide, q, "wide view"));
+
+  // Pixels and distance over the large map, well inside it, so every distance sees ground.
+  auto cache = std::make_shared<TileCache>(std::uint64_t(256) << 20);
+  auto terrain = open_dataset(large.dir, cache);
+  auto inner = [](int w, int h, double d) {
+    Camera c = work_camera(w, h, d);
+    c.x += 7168;
+    c.y += 10000;
+    return c;
+  };
+  out["pixels"] = nlohmann::json::array();
+  for (auto [w, h] : {std::pair{320, 180}, {640, 360}, {960, 540}, {1280, 720}, {1920, 1080}}) {
+    progress("scaling: " + std::to_string(w) + "x" + std::to_string(h));
+    out["pixels"].push_back(timed(*terrain, inner(w, h, 1000), q));
+  }
+  out["distance"] = nlohmann::json::array();
+  for (double d : {125.0, 250.0, 500.0, 1000.0, 2000.0, 4000.0}) {
+    progress("scaling: distance " + std::to_string(int(d)));
+    out["distance"].push_back(timed(*terrain, inner(640, 360, d), q));
+  }
+  out["quality"] = "balanced";
+  out["cache_budget_bytes"] = kCacheBudget;
+  return out;
+}
+
+}  // namespace voxel::bench

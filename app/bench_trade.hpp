@@ -1,0 +1,34 @@
+#pragma once
+// The speed/accuracy trade: each preset and one-knob sweeps around `balanced`, rendered on every
+// scene view, timed, and compared with `reference`.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bench_scenes.hpp"
+
+namespace voxel::bench {
+
+struct Variant {
+  std::string family;  // "preset", or the knob swept: "step_growth", "sampling", ...
+  std::string label;   // "fast", "step_growth=0.004", ...
+  Quality quality;
+};
+
+// fast, balanced, high, then the sweeps (each sweep includes balanced's own value).
+std::vector<Variant> trade_variants();
+
+struct TradeSizes {
+  int error_w = 480, error_h = 270;  // error and the plotted time
+  int large_w = 1280, large_h = 720; // presets are also timed here
+  int reps = 3;                      // timed renders per figure (median)
+};
+
+// results["views"][k] = {id, title, camera, reference{ms}, variants[{family, label, knobs, ms,
+// ms_large, depth_steps, mae, psnr, depth_off_share, pareto}]}, plus a per-preset summary.
+nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes = {});
+
+// Marks "pareto": true on the variants no other variant beats in both ms and mae.
+void mark_pareto(nlohmann::json& variants);
+
+}  // namespace voxel::bench
