@@ -9,7 +9,7 @@
 //   6. level0.vrt, manifest, commit (the renderer's DatasetWriter renames into place).
 // Memory is bounded by the strip: (tile + 2 * halo) rows x width x ~20 bytes, halo = 1 row, or
 // with --shadows the rows the sun line can cross (relief * z / (tan(altitude) * cell)), plus the
-// pyramid buffers (~2 tile rows x width x 7 bytes) and GDAL's block cache (capped at 256 MiB).
+// pyramid buffers (~2 tile rows x width x 7 bytes) and GDAL's block cache (capped at 64 MiB).
 #include "voxel/ingest.hpp"
 
 #include <algorithm>
@@ -112,7 +112,7 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   validate(o);
   check_target(o);
   ensure_gdal();
-  if (GDALGetCacheMax64() > (std::int64_t(256) << 20)) GDALSetCacheMax64(std::int64_t(256) << 20);
+  if (GDALGetCacheMax64() > (std::int64_t(64) << 20)) GDALSetCacheMax64(std::int64_t(64) << 20);
 
   report(0.0, "open");
   const DemSource src = open_dem(o);
