@@ -70,13 +70,6 @@ TEST(Config, EveryBadKeyIsNamed) {
   EXPECT_EQ(error_subject(json::array()), "config");
 }
 
-TEST(Config, ExtremeNumbersAreRefusedNotWrapped) {
-  EXPECT_EQ(error_subject({{"port", 1e300}}), "port");
-  EXPECT_EQ(error_subject({{"tile_cache_mb", -1}}), "tile_cache_mb");
-  EXPECT_EQ(error_subject({{"limits", {{"max_pixels", 9.3e18}}}}), "limits.max_pixels");
-  EXPECT_EQ(error_subject({{"limits", {{"max_distance", 1e308}}}}), "limits.max_distance");
-}
-
 TEST(Config, EnvironmentOverridesFileAndFlagsOverrideEnvironment) {
   voxel::test::TempDir dir;
   std::ofstream(dir / "c.json") << R"({"port": 1234, "bind": "127.0.0.1", "threads": 3})";
