@@ -18,14 +18,15 @@ echo "== ingest"
 "$VOXEL" info "$OUT/datasets/rmnp"
 
 echo "== stills"
-# RMNP: 152 x 187 cells of ~234 m; looking north-west over the Continental Divide.
-"$VOXEL" render --dataset "$OUT/datasets/rmnp" --x 120 --y 180 --alt 4200 --heading 320 --pitch -12 \
-  --fov 75 --width 1280 --height 720 --distance 400 --quality high --out "$OUT/stills/rmnp_high.png"
-"$VOXEL" render --dataset "$OUT/datasets/rmnp" --x 120 --y 180 --alt 4200 --heading 320 --pitch -12 \
-  --fov 75 --width 1280 --height 720 --distance 400 --quality fast --out "$OUT/stills/rmnp_fast.png"
-# Longyearbyen: 1332 x 985 cells of 20 m; over Adventdalen towards the fjord.
-"$VOXEL" render --dataset "$OUT/datasets/longyearbyen" --x 900 --y 900 --alt 900 --heading 300 --pitch -10 \
-  --fov 80 --width 1280 --height 720 --distance 1500 --quality high --out "$OUT/stills/longyearbyen_high.png"
+# RMNP: warped to UTM 13N, 153 x 188 cells of ~234 m; from the south, looking north.
+RMNP_VIEW=(--x 75 --y 200 --alt 5000 --heading 0 --pitch -10 --fov 75 --width 1280 --height 720 --distance 300)
+"$VOXEL" render --dataset "$OUT/datasets/rmnp" "${RMNP_VIEW[@]}" --exaggeration 1.5 --quality high \
+  --out "$OUT/stills/rmnp_high.png"
+"$VOXEL" render --dataset "$OUT/datasets/rmnp" "${RMNP_VIEW[@]}" --exaggeration 1.5 --quality fast \
+  --out "$OUT/stills/rmnp_fast.png"
+# Longyearbyen: 1332 x 985 cells of 20 m; from the south edge, looking north.
+"$VOXEL" render --dataset "$OUT/datasets/longyearbyen" --x 700 --y 1000 --alt 1100 --heading 350 --pitch -12 \
+  --fov 75 --width 1280 --height 720 --distance 1500 --quality high --out "$OUT/stills/longyearbyen_high.png"
 
 echo "== flyover"
 "$VOXEL" flyover config/flyover/demo_rmnp.json --dataset "$OUT/datasets/rmnp" --out "$OUT/flyover"
@@ -35,8 +36,8 @@ PORT=${PORT:-8080}
 "$VOXEL" serve --config config/voxel.json --port "$PORT" --datasets "$OUT/datasets" >"$OUT/server.log" 2>&1 &
 SERVER=$!
 for _ in $(seq 1 50); do curl -fs "http://127.0.0.1:$PORT/readyz" >/dev/null 2>&1 && break; sleep 0.2; done
-curl -fsS -o "$OUT/stills/rmnp_http.png" \
-  "http://127.0.0.1:$PORT/v1/render?dataset=rmnp&x=120&y=180&alt=4200&heading=320&pitch=-12&fov=75&width=960&height=540&distance=400&quality=balanced"
+curl -fsS -o "$OUT/stills/longyearbyen_http.png" \
+  "http://127.0.0.1:$PORT/v1/render?dataset=longyearbyen&x=700&y=1000&alt=1100&heading=350&pitch=-12&fov=75&width=960&height=540&distance=1500&quality=balanced"
 
 echo
 echo "stills:   $OUT/stills/ ($(ls "$OUT/stills" | tr '\n' ' '))"

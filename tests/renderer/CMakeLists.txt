@@ -6,6 +6,7 @@ set(RENDERER_TESTS
   dataset_test.cpp
   quality_test.cpp
   cli_test.cpp
+  golden_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)

@@ -11,7 +11,7 @@
 namespace voxel {
 
 inline constexpr int kMaxPngSide = 1 << 16;
-inline constexpr std::int64_t kMaxPngPixels = std::int64_t(1) << 28;
+inline constexpr std::int64_t kMaxPngPixels = std::int64_t(1) << 26;  // 8192 x 8192
 
 struct PngHeader {
   int width = 0, height = 0, bit_depth = 0, color_type = 0;  // libpng's colour types
