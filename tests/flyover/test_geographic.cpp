@@ -27,18 +27,35 @@ class Geographic : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     if (!std::filesystem::exists(dem_path())) return;
-    scratch_ = new flyover_test::ScratchDir("geo");
-    voxel::IngestOptions o;
-    o.dem = dem_path();
-    o.out = (scratch_->path / "longyearbyen").string();
-    voxel::ingest(o);
-    terrain_ = voxel::open_dataset(o.out, std::make_shared<voxel::TileCache>(std::uint64_t(256) << 20));
-    georef_ = new std::optional<voxel::GeoRef>(voxel::GeoRef::from_manifest(voxel::read_manifest(o.out)));
+    const std::string dir = cached_dataset();
+    terrain_ = voxel::open_dataset(dir, std::make_shared<voxel::TileCache>(std::uint64_t(256) << 20));
+    georef_ = new std::optional<voxel::GeoRef>(voxel::GeoRef::from_manifest(voxel::read_manifest(dir)));
   }
   static void TearDownTestSuite() {
     terrain_.reset();
     delete georef_;
-    delete scratch_;
+  }
+  // ctest runs every test in its own process: the DEM is ingested once per build of the ingest
+  // library (its file time is the key) into the build tree, by whichever process comes first.
+  static std::string cached_dataset() {
+    namespace fs = std::filesystem;
+    const auto stamp = [](const std::string& p) {
+      return std::to_string(fs::last_write_time(p).time_since_epoch().count());
+    };
+    const fs::path target = fs::path(FLYOVER_TEST_CACHE) / ("longyearbyen_" + stamp(FLYOVER_INGEST_LIBRARY) +
+                                                            "_" + stamp(dem_path()));
+    if (fs::exists(target / "manifest.json")) return target.string();
+    fs::create_directories(target.parent_path());
+    const fs::path mine = target.string() + ".part" + std::to_string(::getpid());
+    voxel::IngestOptions o;
+    o.dem = dem_path();
+    o.out = mine.string();
+    o.force = true;
+    voxel::ingest(o);
+    std::error_code ec;
+    fs::rename(mine, target, ec);  // fails when another process won the race: use theirs
+    if (ec) fs::remove_all(mine, ec);
+    return target.string();
   }
   void SetUp() override {
     if (!terrain_) GTEST_SKIP() << "real DEM not found: " << dem_path();
@@ -56,7 +73,6 @@ class Geographic : public ::testing::Test {
                 {{"t", 50}, {"lat", 78.05}, {"lon", 15.70}, {"alt", 1400}, {"heading", 200}, {"pitch", -5}}})}};
   }
 
-  static inline flyover_test::ScratchDir* scratch_ = nullptr;
   static inline std::shared_ptr<voxel::Terrain> terrain_;
   static inline std::optional<voxel::GeoRef>* georef_ = nullptr;
 };
