@@ -12,9 +12,12 @@ std::string& current_route() {
 }
 
 void send_error(httplib::Response& res, int status, const std::string& param, const std::string& message) {
-  std::string retry = res.get_header_value("Retry-After");
-  res.headers.clear();
-  if (!retry.empty()) res.set_header("Retry-After", retry);
+  // Headers of the success path (ETag, Cache-Control, ...) must not describe an error; the
+  // replica name and Retry-After stay.
+  httplib::Headers kept;
+  for (const char* name : {"Retry-After", "X-Voxel-Instance"})
+    if (res.has_header(name)) kept.emplace(name, res.get_header_value(name));
+  res.headers = std::move(kept);
   res.status = status;
   res.set_header("Cache-Control", "no-store");
   res.set_content(error_body(status, param, message).dump() + "\n", "application/json");

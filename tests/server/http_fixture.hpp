@@ -41,6 +41,9 @@ inline void expect_json_error(const httplib::Result& res, int status, const std:
   ASSERT_TRUE(res) << context << ": no response";
   EXPECT_EQ(res->status, status) << context << ": " << res->body;
   EXPECT_EQ(res->get_header_value("Content-Type"), "application/json") << context;
+  EXPECT_EQ(res->get_header_value("Cache-Control"), "no-store") << context;
+  EXPECT_FALSE(res->has_header("ETag")) << context;
+  EXPECT_TRUE(res->has_header("X-Voxel-Instance")) << context;
   auto j = parse_json(res->body);
   ASSERT_TRUE(j.is_object() && j.contains("error")) << context << ": " << res->body;
   EXPECT_EQ(j["error"]["status"], status) << context;
