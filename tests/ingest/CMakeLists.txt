@@ -1,14 +1,20 @@
 # Ingest and georeferencing tests (GDAL builds the small DEMs; real DEMs from VOXEL_SHARED_DATA).
 add_executable(test_ingest
-  test_georef.cpp
   test_hillshade.cpp
   test_dataset.cpp
   test_bad_input.cpp
-  test_geographic.cpp
   test_periodic.cpp
 )
 target_link_libraries(test_ingest PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
 gtest_discover_tests(test_ingest PROPERTIES LABELS "ingest" DISCOVERY_TIMEOUT 60)
+
+# Domain edges: poles, 80N, the antimeridian, the lat/lon limits of GeoRef.
+add_executable(test_ingest_extremes
+  test_georef.cpp
+  test_geographic.cpp
+)
+target_link_libraries(test_ingest_extremes PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
+gtest_discover_tests(test_ingest_extremes PROPERTIES LABELS "ingest;extremes" DISCOVERY_TIMEOUT 60)
 
 # The CLI tests run the real `voxel` executable.
 add_executable(test_ingest_cli test_cli.cpp)

@@ -13,6 +13,16 @@ namespace {
 
 using namespace ingest_test;
 
+// Concatenates by appending (string literal + std::string trips GCC 12's -Wrestrict, PR 105329).
+template <class... Parts>
+std::string cat(const Parts&... parts) {
+  std::string out;
+  (out.append(parts), ...);
+  return out;
+}
+// 'path' quoted for the shell.
+std::string q(const std::string& p) { return cat("'", p, "'"); }
+
 struct CliRun {
   int status = -1;
   std::string out, err;
@@ -22,8 +32,7 @@ class Cli : public Scratch {
  protected:
   CliRun voxel(const std::string& args) {
     CliRun r;
-    const std::string cmd = std::string("'") + VOXEL_BINARY + "' " + args + " > '" + path("stdout") + "' 2> '" +
-                            path("stderr") + "'";
+    const std::string cmd = cat(q(VOXEL_BINARY), " ", args, " > ", q(path("stdout")), " 2> ", q(path("stderr")));
     const int rc = std::system(cmd.c_str());
     r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
     r.out = slurp(path("stdout"));
@@ -44,7 +53,7 @@ class Cli : public Scratch {
 };
 
 TEST_F(Cli, IngestWritesADatasetAndJsonSummary) {
-  auto r = voxel("ingest '" + dem() + "' --out '" + path("ds") + "' --json --bits 8 --tile 32");
+  auto r = voxel(cat("ingest ", q(dem()), " --out ", q(path("ds")), " --json --bits 8 --tile 32"));
   ASSERT_EQ(r.status, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["width"], 64);
@@ -58,10 +67,10 @@ TEST_F(Cli, IngestWritesADatasetAndJsonSummary) {
 TEST_F(Cli, EveryFlagOfTheInterfaceIsAccepted) {
   const std::string img = path("img.tif");
   write_rgb(img, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int i, int j) { return unsigned(i * 4) << 16 | unsigned(j * 5); });
-  auto r = voxel("ingest '" + dem() + "' --imagery '" + img + "' --out '" + path("ds") +
-                 "' --bits 16 --tile 64 --periodic --hillshade zevenbergen-thorne --azimuth 100 --altitude 30"
-                 " --z-factor 2 --color imagery --shadows --exaggeration 1.5 --target-crs EPSG:32633"
-                 " --resolution 20 --force --json");
+  auto r = voxel(cat("ingest ", q(dem()), " --imagery ", q(img), " --out ", q(path("ds")),
+                     " --bits 16 --tile 64 --periodic --hillshade zevenbergen-thorne --azimuth 100 --altitude 30"
+                     " --z-factor 2 --color imagery --shadows --exaggeration 1.5 --target-crs EPSG:32633"
+                     " --resolution 20 --force --json"));
   ASSERT_EQ(r.status, 0) << r.err;
   DatasetReader ds(path("ds"));
   EXPECT_TRUE(ds.m.periodic);
@@ -79,28 +88,28 @@ TEST_F(Cli, BadInputsExitNonZeroNamingTheFileOrOption) {
   write_rgb(path("far.tif"), 8, 8, {900000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int, int) { return 0u; });
   struct Case { std::string args, must_name; };
   const Case cases[] = {
-      {"'" + path("text.tif") + "'", path("text.tif")},
-      {"'" + path("dot.tif") + "'", path("dot.tif")},
-      {"'" + path("void.tif") + "'", path("void.tif")},
-      {"'" + path("plain.tif") + "'", "--cell-size"},
-      {"'" + good + "' --imagery '" + path("far.tif") + "'", path("far.tif")},
-      {"'" + good + "' --altitude 95", "--altitude"},
-      {"'" + good + "' --bits 12", "--bits"},
-      {"'" + good + "' --hillshade phong", "--hillshade"},
-      {"'" + good + "' --target-crs NOT_A_CRS", "--target-crs"},
+      {q(path("text.tif")), path("text.tif")},
+      {q(path("dot.tif")), path("dot.tif")},
+      {q(path("void.tif")), path("void.tif")},
+      {q(path("plain.tif")), "--cell-size"},
+      {cat(q(good), " --imagery ", q(path("far.tif"))), path("far.tif")},
+      {cat(q(good), " --altitude 95"), "--altitude"},
+      {cat(q(good), " --bits 12"), "--bits"},
+      {cat(q(good), " --hillshade phong"), "--hillshade"},
+      {cat(q(good), " --target-crs NOT_A_CRS"), "--target-crs"},
   };
   for (const auto& c : cases) {
-    auto r = voxel("ingest " + c.args + " --out '" + path("ds") + "'");
+    auto r = voxel(cat("ingest ", c.args, " --out ", q(path("ds"))));
     EXPECT_NE(r.status, 0) << c.args;
     EXPECT_NE(r.err.find(c.must_name), std::string::npos) << c.args << "\nstderr: " << r.err;
     EXPECT_FALSE(fs::exists(path("ds"))) << c.args;
   }
   // Existing dataset: refused without --force, replaced with it.
-  ASSERT_EQ(voxel("ingest '" + good + "' --out '" + path("ds") + "'").status, 0);
-  auto again = voxel("ingest '" + good + "' --out '" + path("ds") + "'");
+  ASSERT_EQ(voxel(cat("ingest ", q(good), " --out ", q(path("ds")))).status, 0);
+  auto again = voxel(cat("ingest ", q(good), " --out ", q(path("ds"))));
   EXPECT_NE(again.status, 0);
   EXPECT_NE(again.err.find("--force"), std::string::npos);
-  EXPECT_EQ(voxel("ingest '" + good + "' --out '" + path("ds") + "' --force").status, 0);
+  EXPECT_EQ(voxel(cat("ingest ", q(good), " --out ", q(path("ds")), " --force")).status, 0);
 }
 
 TEST_F(Cli, SigkillMidIngestLeavesNoDatasetAndTheNextRunSucceeds) {
@@ -129,7 +138,7 @@ TEST_F(Cli, SigkillMidIngestLeavesNoDatasetAndTheNextRunSucceeds) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "ingest finished before it could be killed; make the DEM bigger";
   EXPECT_FALSE(fs::exists(out + "/manifest.json"));
   EXPECT_FALSE(fs::exists(out));
-  auto r = voxel("ingest '" + big + "' --out '" + out + "'");
+  auto r = voxel(cat("ingest ", q(big), " --out ", q(out)));
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(out + "/manifest.json"));
 }
