@@ -10,7 +10,7 @@ PACKAGES=(
   libgdal-dev gdal-bin libgeographiclib-dev
   libcpp-httplib-dev libarchive-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  nginx-light wrk chromium unzip curl gnuplot-nox time
+  nginx-light wrk chromium unzip curl gnuplot-nox time jq bc
 )
 
 missing=()
