@@ -14,7 +14,10 @@ add_executable(test_ingest_extremes
   test_geographic.cpp
 )
 target_link_libraries(test_ingest_extremes PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
-gtest_discover_tests(test_ingest_extremes PROPERTIES LABELS "ingest;extremes" DISCOVERY_TIMEOUT 60)
+# gtest_discover_tests flattens a list-valued LABELS property (CMake 3.25), so these tests are
+# added from the sources at configure time and labelled afterwards.
+gtest_add_tests(TARGET test_ingest_extremes TEST_LIST ingest_extremes_tests)
+set_tests_properties(${ingest_extremes_tests} PROPERTIES LABELS "ingest;extremes")
 
 # The CLI tests run the real `voxel` executable.
 add_executable(test_ingest_cli test_cli.cpp)
