@@ -259,3 +259,54 @@ TEST_F(Dataset, ForceReplacesAnExistingDataset) {
 }
 
 }  // namespace
+
+#include <gdal_utils.h>
+
+namespace {
+
+using namespace ingest_test;
+
+class Mosaic : public Scratch {};
+
+TEST_F(Mosaic, VrtMosaicOfTwoTilesIngestsLikeTheWholeDem) {
+  auto height = [](int i, int j) { return 200 + 0.5 * i - 0.25 * j + 10 * std::sin(0.2 * i); };
+  write_dem(path("west.tif"), 50, 40, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", height);
+  write_dem(path("east.tif"), 30, 40, {500500, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+            [&](int i, int j) { return height(i + 50, j); });
+  const char* inputs[] = {nullptr, nullptr};
+  const std::string west = path("west.tif"), east = path("east.tif");
+  inputs[0] = west.c_str();
+  inputs[1] = east.c_str();
+  int usage_error = 0;
+  GDALDatasetH vrt = GDALBuildVRT(path("mosaic.vrt").c_str(), 2, nullptr, inputs, nullptr, &usage_error);
+  ASSERT_NE(vrt, nullptr);
+  GDALClose(vrt);
+  voxel::IngestOptions o;
+  o.dem = path("mosaic.vrt");
+  o.out = path("ds");
+  auto r = voxel::ingest(o);
+  EXPECT_EQ(r.width, 80);
+  EXPECT_EQ(r.voids_filled, 0);
+  DatasetReader ds(o.out);
+  for (int j = 0; j < 40; j += 3)
+    for (int i = 0; i < 80; i += 3) EXPECT_NEAR(ds.metres(0, i, j), height(i, j), ds.m.scale / 2 + 1e-4) << i;
+}
+
+TEST_F(Mosaic, OlindaDemPairsWithImageryInAnEquivalentButDifferentlyWrittenCrs) {
+  // The DEM's CRS is a home-made "UTM Zone 25, Southern Hemisphere" (no EPSG code), the image's
+  // EPSG:31985: the same projection, so the imagery must be placed, not refused.
+  const std::string dem = shared_geotiff("olinda_dem_utm25s.tif"), img = shared_geotiff("olinda_L7_ETMs.tif");
+  SKIP_WITHOUT_SHARED(dem);
+  voxel::IngestOptions o;
+  o.dem = dem;
+  o.imagery = {img};
+  o.out = path("ds");
+  auto r = voxel::ingest(o);
+  EXPECT_EQ(r.width, 111);
+  DatasetReader ds(o.out);
+  EXPECT_EQ(ds.m.extra["georeferencing"]["method"], "kept");
+  EXPECT_EQ(ds.m.extra["color"], "imagery x shade / 255");
+  EXPECT_NEAR(ds.metres(0, 0, 0), read_band(dem).at(0, 0), ds.m.scale / 2 + 1e-4);
+}
+
+}  // namespace
