@@ -15,7 +15,7 @@ void send_error(httplib::Response& res, int status, const std::string& param, co
   // Headers of the success path (ETag, Cache-Control, ...) must not describe an error; the
   // replica name and Retry-After stay.
   httplib::Headers kept;
-  for (const char* name : {"Retry-After", "X-Voxel-Instance"})
+  for (const char* name : {"Retry-After", "X-Voxel-Instance", "Access-Control-Allow-Origin"})
     if (res.has_header(name)) kept.emplace(name, res.get_header_value(name));
   res.headers = std::move(kept);
   res.status = status;

@@ -74,7 +74,11 @@ struct RenderServer::Impl {
     http.set_keep_alive_timeout(c.timeouts.keep_alive_s);
     http.set_keep_alive_max_count(1000);
     http.set_payload_max_length(std::size_t(c.limits.max_body_bytes));
-    http.set_default_headers({{"X-Voxel-Instance", ctx.instance}});
+    // A public read-only API: pages on other origins may fetch views and depth to composite.
+    http.set_default_headers({{"X-Voxel-Instance", ctx.instance},
+                              {"Access-Control-Allow-Origin", "*"},
+                              {"Access-Control-Expose-Headers",
+                               "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Encode-Ms, X-Voxel-Depth-Scale, X-Voxel-Instance"}});
     http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
       request_start() = Clock::now();
       current_route() = "unmatched";

@@ -16,6 +16,8 @@ TEST_F(RenderApi, ReturnsPngOfTheRequestedSizeWithCacheHeaders) {
   EXPECT_EQ(res->get_header_value("Content-Type"), "image/png");
   EXPECT_EQ(res->get_header_value("Cache-Control"), "public, max-age=3600");
   EXPECT_EQ(res->get_header_value("X-Voxel-Instance"), "test");
+  EXPECT_EQ(res->get_header_value("Access-Control-Allow-Origin"), "*");
+  EXPECT_NE(res->get_header_value("Access-Control-Expose-Headers").find("X-Voxel-Camera"), std::string::npos);
   std::string etag = res->get_header_value("ETag");
   EXPECT_EQ(etag.size(), 34u) << etag;
   EXPECT_EQ(etag.front(), '"');
