@@ -44,6 +44,12 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
     if (GDALRasterIO(out, GF_Write, 0, y0, width_, n, z.data(), width_, n, GDT_Float32, 0, 0) != CE_None)
       throw Error(work_dir, "cannot write the work raster (disk full?)" + last_gdal_error());
   }
+  // Blocks may still sit in GDAL's cache: flush now so a full disk is reported here, not lost
+  // in a destructor.
+  CPLErrorReset();
+  GDALFlushCache(ds_.get());
+  if (CPLGetLastErrorType() == CE_Failure)
+    throw Error(work_dir, "cannot write the work raster (disk full?)" + last_gdal_error());
   const std::int64_t total = std::int64_t(width_) * height_;
   if (voids_ == total) throw Error(dem_path, "has no valid elevation samples (all nodata or NaN)");
   valid_mean_ = sum / double(total - voids_);
@@ -61,6 +67,9 @@ void WorkDem::fill_voids() {
                                     const_cast<char**>(options), nullptr, nullptr);
   CPLSetThreadLocalConfigOption("CPL_TMPDIR", nullptr);
   if (err != CE_None) throw Error(dem_path_, "filling voids failed" + last_gdal_error());
+  CPLErrorReset();
+  GDALFlushCache(ds_.get());
+  if (CPLGetLastErrorType() == CE_Failure) throw Error(dir, "cannot write the work raster (disk full?)" + last_gdal_error());
 }
 
 Raster<float> WorkDem::rows(int y0, int y1, bool wrap) const {

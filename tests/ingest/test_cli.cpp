@@ -3,6 +3,7 @@
 #include <csignal>
 #include <fstream>
 #include <sstream>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -141,6 +142,34 @@ TEST_F(Cli, SigkillMidIngestLeavesNoDatasetAndTheNextRunSucceeds) {
   auto r = voxel(cat("ingest ", q(big), " --out ", q(out)));
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(out + "/manifest.json"));
+}
+
+TEST_F(Cli, FullDiskIsAClearErrorAndLeavesNoDataset) {
+  // RLIMIT_FSIZE makes every write past 256 KiB fail with EFBIG, as a full disk would (the
+  // work raster alone is 5 MB), without needing a small file system.
+  const std::string src = shared_geotiff("longyearbyen_DEM_1995.tif");
+  SKIP_WITHOUT_SHARED(src);
+  const std::string out = path("ds"), err = path("stderr");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    rlimit limit{256 * 1024, 256 * 1024};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    if (!freopen(err.c_str(), "w", stderr)) _exit(126);
+    execl(VOXEL_BINARY, VOXEL_BINARY, "ingest", src.c_str(), "--out", out.c_str(), (char*)nullptr);
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string message = slurp(err);
+  EXPECT_NE(message.find("error"), std::string::npos) << message;
+  EXPECT_NE(message.find(path("")), std::string::npos) << "names a path in the target folder: " << message;
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& e : fs::directory_iterator(dir_))  // no temporary folder left either
+    EXPECT_EQ(e.path().filename().string().find("partial"), std::string::npos) << e.path();
 }
 
 }  // namespace
