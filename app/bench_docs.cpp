@@ -148,21 +148,36 @@ void ingest_tables(std::ostringstream& md, const json& in) {
 }
 
 void scaling_tables(std::ostringstream& md, const json& sc) {
-  md << "\n### Cost against work (`" << sc["quality"].get<std::string>() << "`, synthetic 16384^2 dataset)\n\n"
-     << "| image | pixels | distance | ms | depth steps | ns / depth step | ns / pixel |\n|---|---:|---:|---:|---:|---:|---:|\n";
+  md << "\n### Cost against work (`" << sc["quality"].get<std::string>()
+     << "`, synthetic 16384^2 dataset; ms is the minimum of 5 renders, the median beside it)\n\n"
+     << "Work is columns x depth steps (each column of a strip takes every step of its strip). Near "
+        "linear means a near constant ns per column step.\n\n"
+     << "| image | pixels | distance | ms (min) | ms (median) | column steps (M) | ns / column step | ns / pixel |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const char* part : {"pixels", "distance"})
     for (const auto& r : sc[part])
       md << "| " << r["width"] << "x" << r["height"] << " | " << r["pixels"] << " | " << r["distance"] << " | "
-         << fmt(r["ms"], 1) << " | " << r["depth_steps"] << " | " << fmt(r["ns_per_depth_step"], 1) << " | "
-         << fmt(r["ns_per_pixel"], 1) << " |\n";
-  md << "\n### Same view over a small and a large dataset (tile cache budget " << (sc["cache_budget_bytes"].get<std::uint64_t>() >> 20)
-     << " MiB)\n\n| view | dataset | tiles in dataset | tiles read | cache MiB | VmRSS before / after MiB | ms |\n"
-        "|---|---:|---:|---:|---:|---:|---:|\n";
+         << fmt(r["ms"], 1) << " | " << fmt(r["ms_median"], 1) << " | " << fmt(r["column_steps"].get<double>() / 1e6, 2)
+         << " | " << fmt(r["ns_per_column_step"], 2) << " | " << fmt(r["ns_per_pixel"], 1) << " |\n";
+  md << "\n### Same view over a small and a large dataset (tile cache budget "
+     << (sc["cache_budget_bytes"].get<std::uint64_t>() >> 20)
+     << " MiB; a tile is its height and colour PNG, decoded)\n\n"
+        "| view | dataset | tiles in dataset | tiles read | cache MiB | VmRSS before / after MiB | first frame ms | ms |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : sc["dataset_size"])
     md << "| " << r["view"].get<std::string>() << " | " << r["side"] << "^2 | " << r["tiles_in_dataset"] << " | "
        << r["tiles_loaded_after_timing"] << " | " << fmt(r["cache_bytes"].get<double>() / 1048576.0, 1) << " | "
        << r["rss_before_kib"].get<std::uint64_t>() / 1024 << " / " << r["rss_after_kib"].get<std::uint64_t>() / 1024
-       << " | " << fmt(r["ms"], 1) << " |\n";
+       << " | " << fmt(r["ms_first_frame"], 0) << " | " << fmt(r["ms"], 1) << " |\n";
+  if (sc.contains("moving")) {
+    md << "\n### Six wide views marching across the 16384^2 dataset through a 16 MiB cache\n\n"
+          "| view | tiles read (total) | tiles pinned by the view | cache MiB (budget 16) | evictions | VmRSS MiB |\n"
+          "|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& r : sc["moving"])
+      md << "| " << r["view"] << " | " << r["tiles_loaded"] << " | " << r["tiles_pinned"] << " | "
+         << fmt(r["cache_bytes"].get<double>() / 1048576.0, 1) << " | " << r["evictions"] << " | "
+         << r["rss_kib"].get<std::uint64_t>() / 1024 << " |\n";
+  }
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "bench_scaling.hpp"
 
+#include <algorithm>
+
 #include "bench_synthetic.hpp"
 #include "voxel/dataset.hpp"
 
@@ -24,17 +26,28 @@ Camera work_camera(int w, int h, double distance) {
   return c;
 }
 
+// Columns x depth steps: RenderStats.depth_steps sums the steps of each strip of columns; the
+// renderer splits the image into strips of max(8, width / 32) columns (renderer/src/render.cpp),
+// so a strip's steps times its columns is the work. Recomputed here, since stats do not say it.
+double column_steps(const Camera& c, std::uint64_t depth_steps) {
+  const int strip = std::max(8, c.width / 32), strips = (c.width + strip - 1) / strip;
+  return double(depth_steps) / strips * c.width;
+}
+
+// Min and median of 5: on a shared machine the minimum is the least disturbed figure.
 nlohmann::json timed(const Terrain& t, const Camera& c, const Quality& q) {
-  const Timing tm = time_render(t, c, {}, q, 3);
-  const double columns_steps = double(tm.depth_steps);
+  const Timing tm = time_render(t, c, {}, q, 5);
+  const double work = column_steps(c, tm.depth_steps);
   return {{"width", c.width},
           {"height", c.height},
           {"pixels", std::int64_t(c.width) * c.height},
           {"distance", c.distance},
-          {"ms", tm.median_ms},
+          {"ms", tm.min_ms},
+          {"ms_median", tm.median_ms},
           {"depth_steps", tm.depth_steps},
-          {"ns_per_depth_step", columns_steps > 0 ? tm.median_ms * 1e6 / columns_steps : 0.0},
-          {"ns_per_pixel", tm.median_ms * 1e6 / double(std::int64_t(c.width) * c.height)}};
+          {"column_steps", work},
+          {"ns_per_column_step", work > 0 ? tm.min_ms * 1e6 / work : 0.0},
+          {"ns_per_pixel", tm.min_ms * 1e6 / double(std::int64_t(c.width) * c.height)}};
 }
 
 nlohmann::json dataset_view(const SyntheticInfo& ds, const Camera& camera, const Quality& q, const std::string& what) {
@@ -67,6 +80,34 @@ nlohmann::json dataset_view(const SyntheticInfo& ds, const Camera& camera, const
   return j;
 }
 
+// Wide views marching across the large map through a small cache: tiles read grow with the
+// ground covered, the cache's bytes stay within its budget (tiles one render pins may exceed it
+// while that render runs), and resident memory stays flat.
+nlohmann::json moving_views(const SyntheticInfo& ds, const Quality& q) {
+  constexpr std::uint64_t kSmallBudget = std::uint64_t(16) << 20;
+  auto cache = std::make_shared<TileCache>(kSmallBudget);
+  auto terrain = open_dataset(ds.dir, cache);
+  nlohmann::json rows = nlohmann::json::array();
+  for (int k = 0; k < 6; ++k) {
+    Camera c = work_camera(640, 360, 3000);
+    c.x = 2000 + 2400.0 * k;
+    c.y = 14000 - 1500.0 * k;
+    c.z = 800;
+    c.heading_deg = 30;
+    c.pitch_deg = -15;
+    RenderOutput out = render(*terrain, c, {}, q);
+    const TileCacheStats st = cache->stats();
+    rows.push_back({{"view", k},                         {"tiles_loaded", terrain->tiles_loaded()},
+                    {"tiles_pinned", out.stats.tiles_used}, {"cache_bytes", st.bytes},
+                    {"cache_budget", st.budget},          {"evictions", st.evictions},
+                    {"rss_kib", vm_rss_kib()},            {"ms", out.stats.ms}});
+  }
+  progress("scaling: 6 moving views over 16384^2: " + std::to_string(terrain->tiles_loaded()) + " tiles read, cache " +
+           std::to_string(cache->stats().bytes >> 20) + " MiB of 16 MiB, VmRSS " + std::to_string(vm_rss_kib() / 1024) +
+           " MiB");
+  return rows;
+}
+
 }  // namespace
 
 nlohmann::json run_scaling(const Paths& paths) {
@@ -93,6 +134,7 @@ nlohmann::json run_scaling(const Paths& paths) {
   wide.z = 2500;
   wide.pitch_deg = -20;
   out["dataset_size"].push_back(dataset_view(large, wide, q, "wide view"));
+  out["moving"] = moving_views(large, q);
 
   // Pixels and distance over the large map, well inside it, so every distance sees ground.
   auto cache = std::make_shared<TileCache>(std::uint64_t(256) << 20);

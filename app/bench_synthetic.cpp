@@ -10,6 +10,7 @@
 
 #include "voxel/dataset.hpp"
 #include "voxel/error.hpp"
+#include "voxel/png.hpp"
 
 namespace voxel::bench {
 
@@ -74,7 +75,11 @@ void write_tile(DatasetWriter& writer, const TerrainInfo& info, int level, int t
       auto c = color_of(z, sx, sy);
       std::copy(c.begin(), c.end(), colors.pixel(i, j));
     }
-  writer.write_tile(level, tx, ty, heights, colors);
+  // PNG level 1: several times faster to write than DatasetWriter::write_tile's default (level 6)
+  // for about a third more bytes; readers do not care. Same paths, same temporary folder.
+  const PngOptions fast{1, false};
+  write_png(tile_path(writer.temp_dir(), level, tx, ty, false), heights, fast);
+  write_png(tile_path(writer.temp_dir(), level, tx, ty, true), colors, fast);
 }
 
 }  // namespace
@@ -113,15 +118,15 @@ SyntheticInfo make_synthetic_dataset(const std::string& dir, int side) {
   for (int k = 0; k < m.levels; ++k)
     for (int ty = 0; ty < info.tiles_y(k); ++ty)
       for (int tx = 0; tx < info.tiles_x(k); ++tx) jobs.push_back({k, tx, ty});
-  // First tile of each level alone: it creates the level's folders before threads race for them.
-  for (int k = 0; k < m.levels; ++k) write_tile(writer, info, k, 0, 0);
+  for (int k = 0; k < m.levels; ++k)
+    for (const char* kind : {"height", "color"})
+      std::filesystem::create_directories(std::filesystem::path(writer.temp_dir()) / ("L" + std::to_string(k)) / kind);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::string failure;
   auto worker = [&] {
     for (std::size_t n; (n = next++) < jobs.size() && !failed;) {
       const Job& j = jobs[n];
-      if (j.tx == 0 && j.ty == 0) continue;
       try {
         write_tile(writer, info, j.level, j.tx, j.ty);
       } catch (const std::exception& e) {

@@ -32,7 +32,9 @@ Level0 level0(const std::shared_ptr<Terrain>& t) { return {t->info(), t->tile(0,
 // Tolerances: the cliff's two shaded columns are the plane shade of Horn's 3x3 slope (50 m/m)
 // within 1 grey level (rounding to a byte plus float heights); flat ground away from the cliff is
 // round(1 + 254 sin 45) exactly; heights round-trip within half a 16-bit step; the rendered cliff
-// stands where its samples are: depth within [20.5, 23] cells of the camera 22 cells away.
+// stands where its samples are: the bilinear wall rises over x in [31.5, 32.5], 21 to 22 cells from
+// the camera, so `reference` depths are within [20.9, 22.1] and the sweeps' within one 1-cell depth
+// step more either way ([19.9, 23.1]; span blending interpolates depth from the ground before it).
 TEST(ExtremesHillshade, VerticalCliffShadesFiniteAndRendersAsAWall) {
   TempDir dir;
   const int w = 64, h = 32;
@@ -66,8 +68,9 @@ TEST(ExtremesHillshade, VerticalCliffShadesFiniteAndRendersAsAWall) {
     expect_sane_depths(out, c.distance, q);
     for (int row = 0; row < c.height / 2; ++row) {  // every row above the horizon meets the wall
       ASSERT_FALSE(is_sky(out.image, c.width / 2, row)) << q << " row " << row;
-      EXPECT_GE(out.depth.at(c.width / 2, row), 20.5) << q << " row " << row;
-      EXPECT_LE(out.depth.at(c.width / 2, row), 23.0) << q << " row " << row;
+      const double slack = q == "reference" ? 0.1 : 1.1;
+      EXPECT_GE(out.depth.at(c.width / 2, row), 21.0 - slack) << q << " row " << row;
+      EXPECT_LE(out.depth.at(c.width / 2, row), 22.0 + slack) << q << " row " << row;
     }
   }
   EXPECT_LT(seconds_since(t0), 20.0);
@@ -75,8 +78,9 @@ TEST(ExtremesHillshade, VerticalCliffShadesFiniteAndRendersAsAWall) {
 
 // Tolerances: every sample's shade is exactly round(1 + 254 sin 45) = 181 for every algorithm; the
 // manifest's scale and range are finite with min = max = the DEM's height; rendered ground pixels
-// are exactly that grey; the reference's ground depths match the plane's analytic depth
-// z_above / -slope within 1 %.
+// are exactly that grey; the reference's ground depths (one sample per pixel, so the depth is
+// the pixel centre's; with n x n samples a pixel reports its nearest sample) match the plane's
+// analytic depth z_above / -slope within 1 %.
 TEST(ExtremesHillshade, PerfectlyFlatDemIsOneGreyForEveryAlgorithm) {
   TempDir dir;
   const double height = 321.25;
@@ -107,7 +111,9 @@ TEST(ExtremesHillshade, PerfectlyFlatDemIsOneGreyForEveryAlgorithm) {
     c.height = 24;
     c.distance = 30;
     for (const std::string q : {"fast", "reference"}) {
-      RenderOutput img = render(*terrain, c, flat_sky(), quality_preset(q), depth_too());
+      Quality quality = quality_preset(q);
+      quality.supersample = 1;
+      RenderOutput img = render(*terrain, c, flat_sky(), quality, depth_too());
       expect_sane_depths(img, c.distance, q);
       const View v(c);
       for (int row = 0; row < c.height; ++row) {
