@@ -65,7 +65,9 @@ Paths locate(const SuiteOptions& options) {
   return p;
 }
 
-ImageError compare(const RenderOutput& a, const RenderOutput& ref) {
+ImageError compare(const RenderOutput& a, const RenderOutput& ref) { return compare(a, ref, ref); }
+
+ImageError compare(const RenderOutput& a, const RenderOutput& ref, const RenderOutput& depth_ref) {
   if (a.image.width != ref.image.width || a.image.height != ref.image.height)
     throw Error("compare", "images differ in size");
   ImageError e;
@@ -79,10 +81,10 @@ ImageError compare(const RenderOutput& a, const RenderOutput& ref) {
   e.mae = abs_sum / n;
   const double mse = sq_sum / n;
   e.psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
-  if (!a.depth.depth.empty() && a.depth.depth.size() == ref.depth.depth.size()) {
+  if (!a.depth.depth.empty() && a.depth.depth.size() == depth_ref.depth.depth.size()) {
     std::size_t off = 0;
     for (std::size_t i = 0; i < a.depth.depth.size(); ++i) {
-      const float d = a.depth.depth[i], r = ref.depth.depth[i];
+      const float d = a.depth.depth[i], r = depth_ref.depth.depth[i];
       const bool sky_d = std::isinf(d), sky_r = std::isinf(r);
       if (sky_d != sky_r || (!sky_r && std::abs(d - r) > 0.01f * r)) ++off;
     }

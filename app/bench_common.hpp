@@ -33,6 +33,10 @@ struct ImageError {
                                 // depth (sky against ground counts as off; sky against sky not)
 };
 ImageError compare(const RenderOutput& image, const RenderOutput& reference);
+// Colour against `reference`, depth against `depth_reference` (the suite uses the reference
+// quality with one sample per pixel there: exact depth at the pixel centre, since an n x n pixel
+// reports its nearest sample's depth).
+ImageError compare(const RenderOutput& image, const RenderOutput& reference, const RenderOutput& depth_reference);
 
 struct Timing {
   double median_ms = 0, min_ms = 0;  // render wall time (RenderStats.ms), terrain already loaded

@@ -50,7 +50,7 @@ void preset_tables(std::ostringstream& md, const json& trade) {
     if (v["family"] == "preset" || v["family"] == "reference")
       md << "| " << v["label"].get<std::string>() << " | " << knobs_text(v["knobs"]) << " |\n";
   const auto& s = trade["sizes"];
-  md << "\nTime per frame (median of " << trade["reps"] << " renders, render only) at " << s["error"][0] << "x"
+  md << "\nTime per frame (median of " << trade["reps"] << " rounds, each rendering every variant once; render only) at " << s["error"][0] << "x"
      << s["error"][1] << " and " << s["large"][0] << "x" << s["large"][1] << "; error against `reference` at "
      << s["error"][0] << "x" << s["error"][1]
      << ". *Front* says whether the preset is on the Pareto front of every variant measured on that view; "

@@ -216,8 +216,11 @@ const char* alg_name(HillshadeAlgorithm a) {
 
 // gdaldem hillshade of `dem` with the ingest's defaults (azimuth 315, altitude 45, z 1); seconds.
 double gdaldem(const std::string& dem, const std::string& dest, HillshadeAlgorithm a) {
-  std::vector<std::string> args = {"-alg", gdaldem_alg(a), "-az", "315", "-alt", "45", "-z", "1", "-compute_edges"};
-  if (a == HillshadeAlgorithm::multidirectional) args.push_back("-multidirectional");
+  std::vector<std::string> args = {"-alg", gdaldem_alg(a), "-alt", "45", "-z", "1", "-compute_edges"};
+  if (a == HillshadeAlgorithm::multidirectional)
+    args.push_back("-multidirectional");  // gdaldem takes no azimuth with it
+  else
+    args.insert(args.end(), {"-az", "315"});
   std::vector<char*> argv;
   for (auto& s : args) argv.push_back(s.data());
   argv.push_back(nullptr);
@@ -234,11 +237,12 @@ double gdaldem(const std::string& dem, const std::string& dest, HillshadeAlgorit
   return s;
 }
 
-// A smooth Gaussian hill (800 m high, sigma 1200 m) on a 30 m UTM grid, and its exact shade.
-constexpr int kHillSide = 400;
+// A smooth Gaussian hill (800 m high, sigma 400 m: slopes up to 1.2) on a 30 m UTM grid, and its
+// exact shade: the kernels' truncation error shows where curvature is high.
+constexpr int kHillSide = 128;  // 3.8 km: the hill fills the grid
 constexpr double kHillCell = 30, kHillX0 = 500000, kHillY0 = 8700000;
 double hill_z(double e, double n, double* dzde = nullptr, double* dzdn = nullptr) {
-  const double ce = kHillX0 + kHillSide * kHillCell / 2, cn = kHillY0 - kHillSide * kHillCell / 2, s = 1200;
+  const double ce = kHillX0 + kHillSide * kHillCell / 2, cn = kHillY0 - kHillSide * kHillCell / 2, s = 400;
   const double z = 800 * std::exp(-((e - ce) * (e - ce) + (n - cn) * (n - cn)) / (2 * s * s));
   if (dzde) *dzde = -z * (e - ce) / (s * s);
   if (dzdn) *dzdn = -z * (n - cn) / (s * s);

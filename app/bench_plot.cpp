@@ -38,13 +38,13 @@ void write_trade_plot(const nlohmann::json& trade, const fs::path& out) {
   if (n == 0) throw Error("trade.png", "no scene was measured, nothing to plot");
   const int cols = n >= 3 ? 3 : n, rows = (n + cols - 1) / cols;
   gp << "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-     << "  set terminal pngcairo size " << 520 * cols << "," << 420 * rows << " font 'sans,9'\n"
+     << "  set terminal pngcairo size " << 520 * cols << "," << 420 * rows << " font 'sans,9' noenhanced\n"
      << "} else {\n  set terminal png size " << 520 * cols << "," << 420 * rows << "\n}\n"
      << "set output " << quoted((out / "trade.png").string()) << "\n"
      << "set multiplot layout " << rows << "," << cols
      << " title 'voxel bench --suite: time per frame at " << trade["sizes"]["error"][0] << "x"
      << trade["sizes"]["error"][1] << " (log) against mean absolute RGB error to reference'\n"
-     << "set logscale x\nset grid\nset xlabel 'ms per frame (median)'\nset ylabel 'mean abs. error (0..255)'\n"
+     << "set termoption noenhanced\nset logscale x\nset grid\nset xlabel 'ms per frame (median)'\nset ylabel 'mean abs. error (0..255)'\n"
      << "set key top right font ',7'\nset yrange [0:*]\nset offsets 0,0,0.3,0\n";
   for (int k = 0; k < n; ++k) {
     const auto& view = views[k];

@@ -1,5 +1,6 @@
 #include "bench_trade.hpp"
 
+#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -67,13 +68,34 @@ void mark_pareto(nlohmann::json& variants) {
   }
 }
 
+// Times every distinct variant in rounds (each round renders each variant once), so a burst of
+// load from other processes on the shared machine spreads over all variants instead of falling
+// on one; returns the median per variant.
+std::vector<double> round_robin_ms(const SceneView& view, const Camera& cam, const std::vector<const Quality*>& qs,
+                                   int rounds) {
+  std::vector<std::vector<double>> ms(qs.size());
+  for (const Quality* q : qs) render(*view.terrain, cam, view.scene, *q);  // warm-up
+  for (int r = 0; r < rounds; ++r)
+    for (std::size_t k = 0; k < qs.size(); ++k) ms[k].push_back(render(*view.terrain, cam, view.scene, *qs[k]).stats.ms);
+  std::vector<double> median;
+  for (auto& m : ms) {
+    std::sort(m.begin(), m.end());
+    median.push_back(m[m.size() / 2]);
+  }
+  return median;
+}
+
 nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes) {
   const std::vector<Variant> variants = trade_variants();
   nlohmann::json out = {{"sizes", {{"error", {sizes.error_w, sizes.error_h}}, {"large", {sizes.large_w, sizes.large_h}}}},
                         {"reps", sizes.reps},
+                        {"timing", "median over rounds; each round renders every distinct variant once"},
+                        {"depth_reference", "reference with 1 sample per pixel (exact depth at the pixel centre)"},
                         {"views", nlohmann::json::array()}};
   RenderOptions with_depth;
   with_depth.want_depth = true;
+  Quality depth_quality = quality_preset("reference");
+  depth_quality.supersample = 1;
   for (const SceneView& view : views) {
     Camera cam = view.camera;
     cam.width = sizes.error_w;
@@ -83,34 +105,42 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
     cam_large.height = sizes.large_h;
     progress("trade: " + view.title + ": reference");
     const RenderOutput ref = render(*view.terrain, cam, view.scene, quality_preset("reference"), with_depth);
-    std::map<std::string, Measured> done;
+    const RenderOutput ref_depth = render(*view.terrain, cam, view.scene, depth_quality, with_depth);
+    // Distinct knob sets: sweeps share balanced's own value with it.
+    std::map<std::string, std::size_t> index;
+    std::vector<const Quality*> distinct, presets;
+    std::vector<std::size_t> slot(variants.size());
+    for (std::size_t k = 0; k < variants.size(); ++k) {
+      auto [it, fresh] = index.emplace(knob_key(variants[k].quality), distinct.size());
+      if (fresh) distinct.push_back(&variants[k].quality);
+      slot[k] = it->second;
+      if (variants[k].family == "preset") presets.push_back(&variants[k].quality);
+    }
+    std::vector<Measured> m(distinct.size());
+    for (std::size_t k = 0; k < distinct.size(); ++k)
+      m[k].error = compare(render(*view.terrain, cam, view.scene, *distinct[k], with_depth), ref, ref_depth);
+    const std::vector<double> ms = round_robin_ms(view, cam, distinct, sizes.reps);
+    for (std::size_t k = 0; k < distinct.size(); ++k) {
+      m[k].ms = ms[k];
+      m[k].depth_steps = render(*view.terrain, cam, view.scene, *distinct[k]).stats.depth_steps;
+    }
+    const std::vector<double> ms_large = round_robin_ms(view, cam_large, presets, std::max(3, sizes.reps / 2));
     nlohmann::json rows = nlohmann::json::array();
-    for (const Variant& v : variants) {
-      const std::string key = knob_key(v.quality);
-      auto it = done.find(key);
-      if (it == done.end()) {
-        Measured m;
-        const RenderOutput img = render(*view.terrain, cam, view.scene, v.quality, with_depth);
-        m.error = compare(img, ref);
-        const Timing t = time_render(*view.terrain, cam, view.scene, v.quality, sizes.reps, false);
-        m.ms = t.median_ms;
-        m.depth_steps = t.depth_steps;
-        it = done.emplace(key, m).first;
-      }
-      Measured& m = it->second;
-      if (v.family == "preset" && m.ms_large < 0)
-        m.ms_large = time_render(*view.terrain, cam_large, view.scene, v.quality, sizes.reps).median_ms;
-      nlohmann::json row = {{"family", v.family},         {"label", v.label},         {"knobs", quality_json(v.quality)},
-                            {"ms", m.ms},                 {"depth_steps", m.depth_steps}, {"mae", m.error.mae},
-                            {"psnr", m.error.psnr},       {"depth_off_share", m.error.depth_off_share}};
-      if (v.family == "preset") row["ms_large"] = m.ms_large;
+    std::size_t preset_k = 0;
+    for (std::size_t k = 0; k < variants.size(); ++k) {
+      const Variant& v = variants[k];
+      const Measured& mk = m[slot[k]];
+      nlohmann::json row = {{"family", v.family},       {"label", v.label},           {"knobs", quality_json(v.quality)},
+                            {"ms", mk.ms},              {"depth_steps", mk.depth_steps}, {"mae", mk.error.mae},
+                            {"psnr", mk.error.psnr},    {"depth_off_share", mk.error.depth_off_share}};
+      if (v.family == "preset") row["ms_large"] = ms_large[preset_k++];
       rows.push_back(row);
     }
     rows.push_back({{"family", "reference"}, {"label", "reference"}, {"knobs", quality_json(quality_preset("reference"))},
                     {"ms", ref.stats.ms}, {"depth_steps", ref.stats.depth_steps}, {"mae", 0.0}, {"psnr", 99.0},
-                    {"depth_off_share", 0.0}});
+                    {"depth_off_share", compare(ref, ref, ref_depth).depth_off_share}});
     mark_pareto(rows);
-    progress("trade: " + view.title + ": " + std::to_string(done.size()) + " distinct variants measured");
+    progress("trade: " + view.title + ": " + std::to_string(distinct.size()) + " distinct variants measured");
     out["views"].push_back({{"id", view.id},
                             {"title", view.title},
                             {"terrain", view.terrain->info().name},
