@@ -50,7 +50,10 @@ std::string zone_name(int epsg) {
 DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::string& target_wkt,
                    std::optional<double> resolution) {
   std::vector<std::string> args = {"-of", "VRT", "-t_srs", target_wkt, "-r", "bilinear",
-                                   "-ot", "Float32", "-dstnodata", "nan", "-et", "0"};
+                                   "-ot", "Float32", "-dstnodata", "nan", "-et", "0",
+                                   // sample a grid, not only chunk edges, when finding source windows:
+                                   // without it chunks around a pole find no source pixels
+                                   "-wo", "SAMPLE_GRID=YES"};
   if (resolution) {
     const std::string r = std::to_string(*resolution);
     args.insert(args.end(), {"-tr", r, r});

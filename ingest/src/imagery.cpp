@@ -75,7 +75,7 @@ Imagery warp_onto(const std::vector<std::string>& paths, const Grid& grid, bool 
     DatasetPtr probe(GDALCreate(GDALGetDriverByName("MEM"), "", w, h, 4, GDT_Byte, nullptr));
     GDALSetGeoTransform(probe.get(), const_cast<double*>(grid.gt.data()));
     GDALSetProjection(probe.get(), grid.wkt.c_str());
-    std::vector<std::string> args = {"-r", "bilinear", "-dstalpha", "-et", "0"};
+    std::vector<std::string> args = {"-r", "bilinear", "-dstalpha", "-et", "0", "-wo", "SAMPLE_GRID=YES"};
     auto argv = argv_of(args);
     GDALWarpAppOptions* opts = GDALWarpAppOptionsNew(argv.data(), nullptr);
     GDALDatasetH srcs[] = {view.get()};
