@@ -92,6 +92,25 @@ TEST_F(Geographic, DemAcrossTheAntimeridianIsOneCompactGrid) {
   }
 }
 
+TEST_F(Geographic, BeyondEightyFourNorthGoesToPolarStereographicUps) {
+  // GeographicLib's StandardZone gives UPS above 84N: EPSG:32661. Heights linear in latitude.
+  const std::string dem = path("ups.tif");
+  write_dem(dem, 80, 60, {10, 0.05, 0, 86, 0, -0.01}, "EPSG:4326",
+            [](int, int j) { return 100 + 2000 * (86 - (j + 0.5) * 0.01 - 85.4); });
+  voxel::IngestOptions o;
+  o.dem = dem;
+  o.out = path("ds");
+  voxel::ingest(o);
+  DatasetReader ds(o.out);
+  EXPECT_EQ(ds.m.extra["crs"]["epsg"], 32661);
+  auto geo = voxel::GeoRef::from_manifest(ds.m);
+  ASSERT_TRUE(geo.has_value());
+  for (double lat : {85.5, 85.7, 85.9}) {
+    const auto c = geo->lonlat_to_cells(12, lat);
+    EXPECT_NEAR(ds.metres(0, int(c[0]), int(c[1])), 100 + 2000 * (lat - 85.4), 25.0) << lat;  // ~1 cell of slope
+  }
+}
+
 TEST_F(Geographic, RmnpDemDrapedWithItsImageryEqualsGdalwarpTimesShade) {
   const std::string dem = shared_geotiff("rmnp_dem.tif"), img = shared_geotiff("rmnp_rgb.tif");
   SKIP_WITHOUT_SHARED(dem);
