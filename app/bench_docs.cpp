@@ -159,6 +159,11 @@ void scaling_tables(std::ostringstream& md, const json& sc) {
       md << "| " << r["width"] << "x" << r["height"] << " | " << r["pixels"] << " | " << r["distance"] << " | "
          << fmt(r["ms"], 1) << " | " << fmt(r["ms_median"], 1) << " | " << fmt(r["column_steps"].get<double>() / 1e6, 2)
          << " | " << fmt(r["ns_per_column_step"], 2) << " | " << fmt(r["ns_per_pixel"], 1) << " |\n";
+  if (sc.contains("model") && !sc["model"].is_null())
+    md << "\nLeast-squares fit over these rows, ms = c + a x column steps + b x pixels: c = "
+       << fmt(sc["model"]["ms_per_frame"], 2) << " ms per frame, a = " << fmt(sc["model"]["ns_per_column_step"], 1)
+       << " ns per column step, b = " << fmt(sc["model"]["ns_per_pixel"], 1) << " ns per pixel; worst row off the fit by "
+       << fmt(100 * sc["model"]["max_relative_residual"].get<double>(), 0) << " %.\n";
   md << "\n### Same view over a small and a large dataset (tile cache budget "
      << (sc["cache_budget_bytes"].get<std::uint64_t>() >> 20)
      << " MiB; a tile is its height and colour PNG, decoded)\n\n"
@@ -206,11 +211,14 @@ void update_docs(const fs::path& source_root, const fs::path& out, const json& r
   std::stringstream buf;
   buf << in.rdbuf();
   const std::string text = buf.str();
-  const auto b = text.find(kBegin), e = text.find(kEnd);
+  // The markers count only as whole lines, so prose may quote them.
+  const std::string begin_line = std::string("\n").append(kBegin).append("\n");
+  const std::string end_line = std::string("\n").append(kEnd).append("\n");
+  const auto b = text.find(begin_line), e = text.find(end_line);
   if (b == std::string::npos || e == std::string::npos || e < b)
     throw Error(doc.string(), std::string("needs the markers ") + kBegin + " and " + kEnd + " around the generated block");
   const std::string updated =
-      text.substr(0, b + std::string(kBegin).size()) + "\n" + results_markdown(results) + "\n" + text.substr(e);
+      text.substr(0, b + 1 + std::string(kBegin).size()) + "\n" + results_markdown(results) + text.substr(e);
   const fs::path tmp = doc.string() + ".tmp";
   {
     std::ofstream o(tmp);

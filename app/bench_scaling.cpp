@@ -1,6 +1,9 @@
 #include "bench_scaling.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
 
 #include "bench_synthetic.hpp"
 #include "voxel/dataset.hpp"
@@ -108,6 +111,34 @@ nlohmann::json moving_views(const SyntheticInfo& ds, const Quality& q) {
   return rows;
 }
 
+// Least squares ms = c + a * column_steps + b * pixels over every pixels/distance row: a fixed cost
+// per frame (threads, pinning tiles, sky) and the two kinds of work (stepping the ground lines,
+// writing the spans). Solved by Gaussian elimination on the 3 x 3 normal equations.
+nlohmann::json fit_cost_model(const nlohmann::json& out) {
+  double A[3][4] = {};
+  std::vector<std::array<double, 4>> rows;
+  for (const char* part : {"pixels", "distance"})
+    for (const auto& r : out[part]) {
+      const std::array<double, 4> x = {1.0, r["column_steps"].get<double>(), r["pixels"].get<double>(), r["ms"].get<double>()};
+      rows.push_back(x);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j) A[i][j] += x[i] * x[j];
+    }
+  if (rows.size() < 3) return nullptr;
+  for (int k = 0; k < 3; ++k) {
+    if (A[k][k] == 0) return nullptr;
+    for (int i = 0; i < 3; ++i) {
+      if (i == k) continue;
+      const double f = A[i][k] / A[k][k];
+      for (int j = 0; j < 4; ++j) A[i][j] -= f * A[k][j];
+    }
+  }
+  const double c = A[0][3] / A[0][0], a = A[1][3] / A[1][1], b = A[2][3] / A[2][2];
+  double worst = 0;
+  for (const auto& x : rows) worst = std::max(worst, std::abs(c + a * x[1] + b * x[2] - x[3]) / x[3]);
+  return {{"ms_per_frame", c}, {"ns_per_column_step", a * 1e6}, {"ns_per_pixel", b * 1e6}, {"max_relative_residual", worst}};
+}
+
 }  // namespace
 
 nlohmann::json run_scaling(const Paths& paths) {
@@ -155,6 +186,7 @@ nlohmann::json run_scaling(const Paths& paths) {
     progress("scaling: distance " + std::to_string(int(d)));
     out["distance"].push_back(timed(*terrain, inner(640, 360, d), q));
   }
+  out["model"] = fit_cost_model(out);
   out["quality"] = "balanced";
   out["cache_budget_bytes"] = kCacheBudget;
   return out;

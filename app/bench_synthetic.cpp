@@ -120,7 +120,7 @@ SyntheticInfo make_synthetic_dataset(const std::string& dir, int side) {
       for (int tx = 0; tx < info.tiles_x(k); ++tx) jobs.push_back({k, tx, ty});
   for (int k = 0; k < m.levels; ++k)
     for (const char* kind : {"height", "color"})
-      std::filesystem::create_directories(std::filesystem::path(writer.temp_dir()) / ("L" + std::to_string(k)) / kind);
+      std::filesystem::create_directories(std::filesystem::path(writer.temp_dir()) / std::string("L").append(std::to_string(k)) / kind);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::string failure;

@@ -1,0 +1,120 @@
+// The benchmark suite's own machinery (app/bench_*.cpp): the error measures, the Pareto front,
+// the generated docs block and its markers, and the suite's bad-input errors. The figures
+// themselves come from `voxel bench --suite` (docs/accuracy.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "bench_common.hpp"
+#include "bench_docs.hpp"
+#include "bench_suite.hpp"
+#include "bench_trade.hpp"
+#include "temp_dir.hpp"
+#include "voxel/error.hpp"
+
+using namespace voxel;
+using nlohmann::json;
+
+namespace {
+
+RenderOutput solid(int w, int h, std::uint8_t v, float depth) {
+  RenderOutput o;
+  o.image = Image(w, h);
+  std::fill(o.image.rgb.begin(), o.image.rgb.end(), v);
+  o.depth = DepthImage(w, h);
+  std::fill(o.depth.depth.begin(), o.depth.depth.end(), depth);
+  return o;
+}
+
+json row(const std::string& label, double ms, double mae) {
+  return {{"family", "preset"}, {"label", label}, {"ms", ms}, {"mae", mae}};
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST(BenchSuite, ErrorMeasuresOfKnownImages) {
+  RenderOutput ref = solid(4, 2, 100, 10.0f), img = solid(4, 2, 110, 10.05f);
+  bench::ImageError e = bench::compare(img, ref);
+  EXPECT_DOUBLE_EQ(e.mae, 10.0);
+  EXPECT_NEAR(e.psnr, 20 * std::log10(255.0 / 10.0), 1e-9);
+  EXPECT_DOUBLE_EQ(e.depth_off_share, 0.0);  // 0.5 % off: within 1 %
+  img.depth.depth[0] = 10.2f;                // 2 % off
+  img.depth.depth[1] = INFINITY;             // sky where the reference has ground
+  e = bench::compare(img, ref);
+  EXPECT_DOUBLE_EQ(e.depth_off_share, 2.0 / 8.0);
+  EXPECT_DOUBLE_EQ(bench::compare(ref, ref).psnr, 99.0);
+  EXPECT_THROW(bench::compare(solid(2, 2, 0, 1), ref), Error);
+}
+
+TEST(BenchSuite, ParetoFrontKeepsOnlyTheUndominated) {
+  json rows = json::array({row("a", 1, 5), row("b", 2, 3), row("c", 3, 4), row("d", 4, 1), row("e", 2, 3)});
+  bench::mark_pareto(rows);
+  EXPECT_TRUE(rows[0]["pareto"].get<bool>());
+  EXPECT_TRUE(rows[1]["pareto"].get<bool>());   // ties with e: neither dominates the other
+  EXPECT_FALSE(rows[2]["pareto"].get<bool>());  // b is faster and closer
+  EXPECT_TRUE(rows[3]["pareto"].get<bool>());
+  EXPECT_TRUE(rows[4]["pareto"].get<bool>());
+}
+
+TEST(BenchSuite, VariantsCoverEveryKnobAndThePresets) {
+  std::set<std::string> families;
+  for (const auto& v : bench::trade_variants()) families.insert(v.family);
+  for (const char* f : {"preset", "step_growth", "step_min", "sampling", "supersample", "fixed_point", "lod_bias",
+                        "span_interpolation"})
+    EXPECT_TRUE(families.count(f)) << f;
+}
+
+TEST(BenchSuite, DocsBlockIsReplacedBetweenWholeLineMarkersOnly) {
+  test::TempDir root;
+  std::filesystem::create_directories(root.path() / "docs");
+  const std::string doc = root / "docs/accuracy.md";
+  {
+    std::ofstream o(doc);
+    o << "# T\nprose quoting `<!-- bench:begin -->` inline\n<!-- bench:begin -->\nold table\n<!-- bench:end -->\ntail\n";
+  }
+  json results = {{"machine", bench::machine_json()}, {"seconds", 1.5}, {"skipped", json::array({"C1W: absent"})}};
+  bench::update_docs(root.path(), root.path(), results);
+  const std::string text = read(doc);
+  EXPECT_EQ(text.find("old table"), std::string::npos);
+  EXPECT_NE(text.find("prose quoting `<!-- bench:begin -->` inline"), std::string::npos);
+  EXPECT_NE(text.find("skipped: C1W: absent"), std::string::npos);
+  EXPECT_NE(text.find("\ntail\n"), std::string::npos);
+  // Without markers: an error naming the file, and the file untouched.
+  { std::ofstream(doc) << "no markers\n"; }
+  try {
+    bench::update_docs(root.path(), root.path(), results);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), doc);
+  }
+  EXPECT_EQ(read(doc), "no markers\n");
+}
+
+TEST(BenchSuite, BadPartsAndOutFolderAreNamed) {
+  SuiteOptions o;
+  o.parts = "trade,bogus";
+  try {
+    run_bench_suite(o);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), "--parts");
+    EXPECT_NE(std::string(e.what()).find("bogus"), std::string::npos);
+  }
+  o.parts = "scaling";
+  o.out_dir = "/proc/voxel-bench-cannot-be-here";
+  try {
+    run_bench_suite(o);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), "--out");
+  }
+}
