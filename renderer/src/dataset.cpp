@@ -1,5 +1,6 @@
 #include "voxel/dataset.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -244,9 +245,18 @@ DatasetWriter::DatasetWriter(std::string target_dir, Manifest manifest, bool ove
   if (ec) throw Error(target.parent_path().string(), "cannot create the output folder: " + ec.message());
   std::mt19937_64 rng(std::random_device{}() ^ std::uint64_t(::getpid()) ^
                       std::uint64_t(std::chrono::steady_clock::now().time_since_epoch().count()));
-  char suffix[32];
-  std::snprintf(suffix, sizeof suffix, "%08llx", static_cast<unsigned long long>(rng() & 0xffffffffu));
-  temp_dir_ = (target.parent_path() / ("." + target.filename().string() + ".partial-" + suffix)).string();
+  // Partial folders of writers that died (SIGKILL, power loss): their pid no longer runs.
+  const std::string prefix = "." + target.filename().string() + ".partial-";
+  for (const auto& entry : fs::directory_iterator(target.parent_path(), ec)) {
+    const std::string n = entry.path().filename().string();
+    if (n.rfind(prefix, 0) != 0) continue;
+    const long pid = std::strtol(n.c_str() + prefix.size(), nullptr, 10);
+    if (pid > 0 && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), ec);
+  }
+  char suffix[48];
+  std::snprintf(suffix, sizeof suffix, "%ld-%08llx", long(::getpid()),
+                static_cast<unsigned long long>(rng() & 0xffffffffu));
+  temp_dir_ = (target.parent_path() / (prefix + suffix)).string();
   if (!fs::create_directory(temp_dir_, ec) || ec)
     throw Error(target.parent_path().string(), "cannot write here: " + (ec ? ec.message() : std::string("exists")));
 }
@@ -275,8 +285,8 @@ void DatasetWriter::write_tile(int level, int tx, int ty, const GreyImage& heigh
   fs::create_directories(fs::path(hp).parent_path(), ec);
   fs::create_directories(fs::path(cp).parent_path(), ec);
   if (ec) throw Error(temp_dir_, "cannot create tile folders: " + ec.message());
-  write_png(hp, heights);
-  write_png(cp, colors);
+  write_png(hp, heights, png_);
+  write_png(cp, colors, png_);
 }
 
 void DatasetWriter::write_file(const std::string& relative_path, const std::string& content) {

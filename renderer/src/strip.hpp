@@ -61,21 +61,20 @@ class DirectWriter {
   // Rows [r0, r1) blending from colour a at parameter t0 towards b, t rising by dt a row; depth
   // likewise from d0 by dd a row. Fixed point 16.16 so that a pixel costs a few additions.
   void gradient_span(int col, int r0, int r1, Rgb a, Rgb b, double t0, double dt, double d0, double dd) {
-    if (cx_.inv_fog2 != 0 || depth_) {
-      for (int r = r0; r < r1; ++r) {
-        const double t = std::clamp(t0 + (r - r0) * dt, 0.0, 1.0);
-        auto m = [&](std::uint8_t x, std::uint8_t y) { return std::uint8_t(x + (y - x) * t + 0.5); };
-        put(col, r, Rgb{m(a.r, b.r), m(a.g, b.g), m(a.b, b.b)}, d0 + (r - r0) * dd);
-      }
-      return;
-    }
+    // Colours step the same way whether or not depth or fog is wanted, so that asking for depth
+    // never changes the image.
     auto fixed = [](double v) { return std::int32_t(v * 65536.0); };
     std::int32_t cr = fixed(a.r + (b.r - a.r) * t0) + 32768, sr = fixed((b.r - a.r) * dt);
     std::int32_t cg = fixed(a.g + (b.g - a.g) * t0) + 32768, sg = fixed((b.g - a.g) * dt);
     std::int32_t cb = fixed(a.b + (b.b - a.b) * t0) + 32768, sb = fixed((b.b - a.b) * dt);
+    auto clamp8 = [](std::int32_t v) { return std::uint8_t(std::clamp(v >> 16, 0, 255)); };
+    if (cx_.inv_fog2 != 0 || depth_) {
+      for (int r = r0; r < r1; ++r, cr += sr, cg += sg, cb += sb)
+        put(col, r, Rgb{clamp8(cr), clamp8(cg), clamp8(cb)}, d0 + (r - r0) * dd);
+      return;
+    }
     const std::size_t stride = std::size_t(image_.width) * 3;
     std::uint8_t* p = image_.pixel(col, r0);
-    auto clamp8 = [](std::int32_t v) { return std::uint8_t(std::clamp(v >> 16, 0, 255)); };
     for (int r = r0; r < r1; ++r, p += stride, cr += sr, cg += sg, cb += sb) {
       p[0] = clamp8(cr);
       p[1] = clamp8(cg);

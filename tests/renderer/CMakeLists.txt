@@ -17,6 +17,9 @@ foreach(src ${RENDERER_TESTS})
   if(name STREQUAL "extremes_test")
     list(APPEND labels extremes)
   endif()
+  # The list separator must be escaped, or gtest_discover_tests (CMake 3.25) drops all labels
+  # but the first.
+  string(REPLACE ";" "\\;" labels "${labels}")
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endforeach()
 add_dependencies(cli_test voxel)

@@ -215,3 +215,12 @@ TEST(BadInput, SceneValuesAreChecked) {
   s.vertical_exaggeration = NAN;
   EXPECT_NE(error_of([&] { render(*terrain, Camera{}, s, quality_preset("fast")); }).find("exaggeration"), std::string::npos);
 }
+
+TEST(BadInput, PartialFoldersOfDeadWritersAreRemovedByTheNextWriter) {
+  TempDir dir;
+  // A writer killed mid-way leaves ".ds.partial-<pid>-<random>"; pid 2^22 + 12345 is not running.
+  std::filesystem::create_directories(dir / ".ds.partial-4206649-deadbeef/L0");
+  auto ds = write_small_dataset(dir);
+  EXPECT_FALSE(std::filesystem::exists(dir / ".ds.partial-4206649-deadbeef"));
+  EXPECT_TRUE(std::filesystem::exists(ds + "/manifest.json"));
+}

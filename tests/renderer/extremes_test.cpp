@@ -238,3 +238,15 @@ TEST(Extremes, GrazingViewsAndNearZeroDepthsGiveFiniteDepths) {
     ASSERT_TRUE(std::isfinite(out.depth.at(24, 31))) << q;
   }
 }
+
+// Asking for depth must not change a single pixel of the image (the server's format=depth and
+// `voxel render --depth-out` rely on it).
+TEST(Extremes, DepthOutputNeverChangesTheImage) {
+  auto terrain = hills_terrain(256);
+  for (const std::string q : {"fast", "balanced", "high", "reference"}) {
+    Camera c = hills_camera();
+    Image plain = render(*terrain, c, {}, quality_preset(q)).image;
+    Image with = render(*terrain, c, {}, quality_preset(q), with_depth()).image;
+    EXPECT_EQ(plain.rgb, with.rgb) << q;
+  }
+}

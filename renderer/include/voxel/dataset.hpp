@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "voxel/image.hpp"
+#include "voxel/png.hpp"
 #include "voxel/terrain.hpp"
 #include "voxel/tile_cache.hpp"
 
@@ -51,6 +52,9 @@ class DatasetWriter {
   DatasetWriter& operator=(const DatasetWriter&) = delete;
 
   const std::string& temp_dir() const { return temp_dir_; }
+  // Tile PNG encoding; zlib level 1 by default: ~4x faster than 6 for ~14 % larger tiles, and
+  // tiles are decoded once into the cache, so their size matters little.
+  void set_png_options(const PngOptions& options) { png_ = options; }
   // heights: bits as in the manifest; colors: RGB. Both must be the tile's expected size.
   void write_tile(int level, int tx, int ty, const GreyImage& heights, const Image& colors);
   // Writes an extra file (relative path) into the dataset, e.g. "level0.vrt".
@@ -62,6 +66,7 @@ class DatasetWriter {
   std::string target_, temp_dir_;
   Manifest manifest_;
   bool overwrite_, committed_ = false;
+  PngOptions png_{1, false};
 };
 
 }  // namespace voxel
