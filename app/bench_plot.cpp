@@ -45,7 +45,7 @@ void write_trade_plot(const nlohmann::json& trade, const fs::path& out) {
      << " title 'voxel bench --suite: time per frame at " << trade["sizes"]["error"][0] << "x"
      << trade["sizes"]["error"][1] << " (log) against mean absolute RGB error to reference'\n"
      << "set termoption noenhanced\nset logscale x\nset grid\nset xlabel 'ms per frame (median)'\nset ylabel 'mean abs. error (0..255)'\n"
-     << "set key top right font ',7'\nset yrange [0:*]\nset offsets 0,0,0.3,0\n";
+     << "set key top right font ',7'\nset yrange [0:*]\nset offsets graph 0.06, graph 0.06, graph 0.1, 0\n";
   for (int k = 0; k < n; ++k) {
     const auto& view = views[k];
     const std::string id = view["id"];

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <map>
+#include <numeric>
+#include <random>
 #include <sstream>
 
 namespace voxel::bench {
@@ -75,8 +77,14 @@ std::vector<double> round_robin_ms(const SceneView& view, const Camera& cam, con
                                    int rounds) {
   std::vector<std::vector<double>> ms(qs.size());
   for (const Quality* q : qs) render(*view.terrain, cam, view.scene, *q);  // warm-up
-  for (int r = 0; r < rounds; ++r)
-    for (std::size_t k = 0; k < qs.size(); ++k) ms[k].push_back(render(*view.terrain, cam, view.scene, *qs[k]).stats.ms);
+  // Each round in its own (seeded, repeatable) order, so no variant always follows the same one.
+  std::vector<std::size_t> order(qs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937 shuffle_rng(20261213);
+  for (int r = 0; r < rounds; ++r) {
+    std::shuffle(order.begin(), order.end(), shuffle_rng);
+    for (std::size_t k : order) ms[k].push_back(render(*view.terrain, cam, view.scene, *qs[k]).stats.ms);
+  }
   std::vector<double> median;
   for (auto& m : ms) {
     std::sort(m.begin(), m.end());
