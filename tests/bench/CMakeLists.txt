@@ -6,12 +6,6 @@ if(VOXEL_BENCHMARKS)
   target_include_directories(render_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
 endif()
 
-# The cross-component extremes suite (label `extremes`) lives in tests/extremes; tests/CMakeLists.txt
-# does not list that folder yet, so it is added from here (harmless once it does: see its guard).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../extremes/CMakeLists.txt)
-  add_subdirectory(../extremes ${CMAKE_CURRENT_BINARY_DIR}/extremes)
-endif()
-
 # The suite's machinery (app/bench_*.cpp compiled in): error measures, Pareto front, docs block, errors.
 file(GLOB VOXEL_BENCH_SUITE_SOURCES ${VOXEL_SOURCE_DIR}/app/bench_*.cpp)
 add_executable(bench_suite_test bench_suite_test.cpp ${VOXEL_BENCH_SUITE_SOURCES})

@@ -1,7 +1,3 @@
-# Added from tests/bench (and later perhaps from tests/CMakeLists.txt too): define it once.
-if(TARGET cross_extremes_test)
-  return()
-endif()
 # Cross-component numerical extremes (ctest label `extremes`): DEMs made with GDAL, ingested with
 # voxel_ingest, rendered through the dataset. The renderer's own extremes are in tests/renderer.
 add_executable(cross_extremes_test

@@ -81,12 +81,13 @@ TEST(ExtremesGeographic, DemAt89Point9NorthIngestsAndRendersFinite) {
   EXPECT_LT(seconds_since(t0), 30.0);
 }
 
-// DISABLED: fails today. The polar cap 89.8N..90N over every longitude: GDAL's warper (as
-// ingest/src/dem_reader.cpp calls it, without -wo SAMPLE_GRID=YES) finds no source pixels for
-// the destination chunks around the pole, so every sample above about 89.92N is a void, filled
-// with one flat value (617.5 m here). `gdalwarp -wo SAMPLE_GRID=YES` fills the whole cap.
-// Tolerance once fixed: heights between 89.82N and 89.99N within 2 m of 500 + 1000 (lat - 89.8).
-TEST(ExtremesGeographic, DISABLED_PolarCapContainingThePoleKeepsItsHeights) {
+// The polar cap 89.8N..90N over every longitude, heights linear in latitude. Without
+// -wo SAMPLE_GRID=YES GDAL's warper found no source pixels for the chunks around the pole and
+// every sample above about 89.92N became a void filled flat (617.5 m). Tolerance: every checked
+// sample between 89.82N and 89.99N within 2 m of 500 + 1000 (lat - 89.8) (bilinear warping of a
+// field linear in latitude on a 0.005-degree grid, plus half a 16-bit step); renders from above
+// the pole have sane depths.
+TEST(ExtremesGeographic, PolarCapContainingThePoleKeepsItsHeights) {
   TempDir dir;
   write_geotiff(dir / "pole.tif", 360, 40, {-180, 1.0, 0, 90, 0, -0.005}, "EPSG:4326",
                 [](int, int j) { return 500 + 1000 * (90 - (j + 0.5) * 0.005 - 89.8); });
