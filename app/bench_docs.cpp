@@ -149,7 +149,7 @@ void ingest_tables(std::ostringstream& md, const json& in) {
 
 void scaling_tables(std::ostringstream& md, const json& sc) {
   md << "\n### Cost against work (`" << sc["quality"].get<std::string>()
-     << "`, synthetic 16384^2 dataset; ms is the minimum of 5 renders, the median beside it)\n\n"
+     << "`, synthetic 16384^2 dataset; ms is the minimum of 7 renders, the median beside it)\n\n"
      << "Work is columns x depth steps (each column of a strip takes every step of its strip). Near "
         "linear means a near constant ns per column step.\n\n"
      << "| image | pixels | distance | ms (min) | ms (median) | column steps (M) | ns / column step | ns / pixel |\n"
@@ -160,9 +160,8 @@ void scaling_tables(std::ostringstream& md, const json& sc) {
          << fmt(r["ms"], 1) << " | " << fmt(r["ms_median"], 1) << " | " << fmt(r["column_steps"].get<double>() / 1e6, 2)
          << " | " << fmt(r["ns_per_column_step"], 2) << " | " << fmt(r["ns_per_pixel"], 1) << " |\n";
   if (sc.contains("model") && !sc["model"].is_null())
-    md << "\nLeast-squares fit over these rows, ms = c + a x column steps + b x pixels: c = "
-       << fmt(sc["model"]["ms_per_frame"], 2) << " ms per frame, a = " << fmt(sc["model"]["ns_per_column_step"], 1)
-       << " ns per column step, b = " << fmt(sc["model"]["ns_per_pixel"], 1) << " ns per pixel; worst row off the fit by "
+    md << "\nLeast-squares line over these rows, ms = c + a x column steps: c = " << fmt(sc["model"]["ms_per_frame"], 2)
+       << " ms per frame, a = " << fmt(sc["model"]["ns_per_column_step"], 1) << " ns per column step; worst row off the line by "
        << fmt(100 * sc["model"]["max_relative_residual"].get<double>(), 0) << " %.\n";
   md << "\n### Same view over a small and a large dataset (tile cache budget "
      << (sc["cache_budget_bytes"].get<std::uint64_t>() >> 20)

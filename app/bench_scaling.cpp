@@ -37,9 +37,9 @@ double column_steps(const Camera& c, std::uint64_t depth_steps) {
   return double(depth_steps) / strips * c.width;
 }
 
-// Min and median of 5: on a shared machine the minimum is the least disturbed figure.
+// Min and median of 7: on a shared machine the minimum is the least disturbed figure.
 nlohmann::json timed(const Terrain& t, const Camera& c, const Quality& q) {
-  const Timing tm = time_render(t, c, {}, q, 5);
+  const Timing tm = time_render(t, c, {}, q, 7);
   const double work = column_steps(c, tm.depth_steps);
   return {{"width", c.width},
           {"height", c.height},
@@ -111,32 +111,24 @@ nlohmann::json moving_views(const SyntheticInfo& ds, const Quality& q) {
   return rows;
 }
 
-// Least squares ms = c + a * column_steps + b * pixels over every pixels/distance row: a fixed cost
-// per frame (threads, pinning tiles, sky) and the two kinds of work (stepping the ground lines,
-// writing the spans). Solved by Gaussian elimination on the 3 x 3 normal equations.
+// Least squares ms = c + a * column_steps over every pixels/distance row: a fixed cost per frame
+// (threads, pinning tiles) plus a cost per unit of work. The worst row's distance from the line
+// says how near linear the cost is.
 nlohmann::json fit_cost_model(const nlohmann::json& out) {
-  double A[3][4] = {};
-  std::vector<std::array<double, 4>> rows;
+  std::vector<std::array<double, 2>> rows;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (const char* part : {"pixels", "distance"})
     for (const auto& r : out[part]) {
-      const std::array<double, 4> x = {1.0, r["column_steps"].get<double>(), r["pixels"].get<double>(), r["ms"].get<double>()};
-      rows.push_back(x);
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 4; ++j) A[i][j] += x[i] * x[j];
+      const double x = r["column_steps"], y = r["ms"];
+      rows.push_back({x, y});
+      sx += x, sy += y, sxx += x * x, sxy += x * y;
     }
-  if (rows.size() < 3) return nullptr;
-  for (int k = 0; k < 3; ++k) {
-    if (A[k][k] == 0) return nullptr;
-    for (int i = 0; i < 3; ++i) {
-      if (i == k) continue;
-      const double f = A[i][k] / A[k][k];
-      for (int j = 0; j < 4; ++j) A[i][j] -= f * A[k][j];
-    }
-  }
-  const double c = A[0][3] / A[0][0], a = A[1][3] / A[1][1], b = A[2][3] / A[2][2];
+  const double n = double(rows.size()), det = n * sxx - sx * sx;
+  if (rows.size() < 2 || det == 0) return nullptr;
+  const double a = (n * sxy - sx * sy) / det, c = (sy - a * sx) / n;
   double worst = 0;
-  for (const auto& x : rows) worst = std::max(worst, std::abs(c + a * x[1] + b * x[2] - x[3]) / x[3]);
-  return {{"ms_per_frame", c}, {"ns_per_column_step", a * 1e6}, {"ns_per_pixel", b * 1e6}, {"max_relative_residual", worst}};
+  for (auto [x, y] : rows) worst = std::max(worst, std::abs(c + a * x - y) / y);
+  return {{"ms_per_frame", c}, {"ns_per_column_step", a * 1e6}, {"max_relative_residual", worst}};
 }
 
 }  // namespace
