@@ -10,7 +10,6 @@
 
 #include "voxel/dataset.hpp"
 #include "voxel/error.hpp"
-#include "voxel/png.hpp"
 
 namespace voxel::bench {
 
@@ -75,11 +74,7 @@ void write_tile(DatasetWriter& writer, const TerrainInfo& info, int level, int t
       auto c = color_of(z, sx, sy);
       std::copy(c.begin(), c.end(), colors.pixel(i, j));
     }
-  // PNG level 1: several times faster to write than DatasetWriter::write_tile's default (level 6)
-  // for about a third more bytes; readers do not care. Same paths, same temporary folder.
-  const PngOptions fast{1, false};
-  write_png(tile_path(writer.temp_dir(), level, tx, ty, false), heights, fast);
-  write_png(tile_path(writer.temp_dir(), level, tx, ty, true), colors, fast);
+  writer.write_tile(level, tx, ty, heights, colors);  // PNG zlib level 1: DatasetWriter's default
 }
 
 }  // namespace
@@ -118,6 +113,7 @@ SyntheticInfo make_synthetic_dataset(const std::string& dir, int side) {
   for (int k = 0; k < m.levels; ++k)
     for (int ty = 0; ty < info.tiles_y(k); ++ty)
       for (int tx = 0; tx < info.tiles_x(k); ++tx) jobs.push_back({k, tx, ty});
+  // Each level's folders exist before the threads race to create them.
   for (int k = 0; k < m.levels; ++k)
     for (const char* kind : {"height", "color"})
       std::filesystem::create_directories(std::filesystem::path(writer.temp_dir()) / std::string("L").append(std::to_string(k)) / kind);
