@@ -54,5 +54,5 @@ for size in 640x480 1280x720; do
   p50="$(awk '/Latency Distribution/{f=1} f&&/ 50%/{print $2; exit}' "$work/wrk.txt")"
   p99="$(awk '/Latency Distribution/{f=1} f&&/ 99%/{print $2; exit}' "$work/wrk.txt")"
   echo "   latency p50 $p50   p99 $p99"
-  curl -fsS -D - -o /dev/null "$url" | grep -i -E "x-voxel-(render|encode)-ms" | tr -d '\r' | sed 's/^/   one request: /'
+  curl -fsS -D - -o /dev/null "$url" | grep -i -E "^x-voxel-(render|encode)-ms" | tr -d '\r' | sed 's/^/   one request: /'
 done
