@@ -18,8 +18,8 @@ struct SuiteOptions {
   bool run = false;
   std::string out_dir = "out/bench";
   bool update_docs = false;
-  // Not yet reachable from the command line (see add_suite_flags); the environment variables
-  // VOXEL_SHARED_DATA and VOXEL_BENCH_PARTS set them meanwhile.
+  // --data and --parts (add_suite_flags); the environment variables VOXEL_SHARED_DATA and
+  // VOXEL_BENCH_PARTS set them too.
   std::string data_dir;                        // shared data folder; empty: located
   std::string parts = "trade,ingest,scaling";  // comma-separated subset
 };

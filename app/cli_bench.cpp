@@ -20,6 +20,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("--suite", suite->run, "run the fixed speed/accuracy suite (docs/accuracy.md)");
   cmd->add_option("--out", suite->out_dir, "suite: output folder for results.json and trade.png");
   cmd->add_flag("--update-docs", suite->update_docs, "suite: regenerate the table in docs/accuracy.md");
+  add_suite_flags(*cmd, *suite);
   cmd->callback([flags, frames, suite] {
     if (suite->run) {
       run_bench_suite(*suite);

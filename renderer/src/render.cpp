@@ -89,20 +89,25 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   // Strips of output columns, several per core so that uneven strips balance out.
   const int strip = std::max(8, camera.width / 32);
   const int strips = (camera.width + strip - 1) / strip;
-  std::vector<std::uint64_t> steps(strips, 0);
+  std::vector<std::uint64_t> steps(strips, 0), column_steps(strips, 0);
   parallel_for(strips, options.threads, [&](int i) {
     const int c0 = i * strip, c1 = std::min(camera.width, c0 + strip);
     if (n == 1) {
       DirectWriter out(cx, result.image, depth);
       steps[i] = quality.reference ? reference_strip(cx, c0, c1, lipschitz, out) : sweep_strip(cx, c0, c1, out);
+      column_steps[i] = quality.reference ? steps[i] : steps[i] * std::uint64_t(c1 - c0);
     } else {
       SupersampleWriter out(cx, result.image, depth, c0, c1);
       steps[i] = quality.reference ? reference_strip(cx, c0 * n, c1 * n, lipschitz, out)
                                    : sweep_strip(cx, c0 * n, c1 * n, out);
+      column_steps[i] = quality.reference ? steps[i] : steps[i] * std::uint64_t(c1 - c0) * n;
       out.finish();
     }
   });
-  for (auto s : steps) result.stats.depth_steps += s;
+  for (int i = 0; i < strips; ++i) {
+    result.stats.depth_steps += steps[i];
+    result.stats.column_steps += column_steps[i];
+  }
   result.stats.tiles_used = pinned.tiles_pinned();
   result.stats.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

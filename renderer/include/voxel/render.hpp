@@ -22,13 +22,16 @@ struct Scene {
 
 struct RenderStats {
   std::uint64_t tiles_used = 0;      // tiles the view pinned
-  std::uint64_t depth_steps = 0;     // sweep steps summed over columns strips
+  std::uint64_t depth_steps = 0;     // depth steps summed over the column strips (threads' work units)
+  std::uint64_t column_steps = 0;    // samples read: sample columns x depth steps, summed over strips
   double ms = 0;                     // wall time of the render (no loading outside it)
 };
 
 struct RenderOutput {
   Image image;
-  DepthImage depth;  // filled when want_depth
+  // Filled when want_depth. With n x n samples per pixel, a pixel's depth is its nearest sample's
+  // (sky only where every sample is sky); compare depths at one sample per pixel.
+  DepthImage depth;
   RenderStats stats;
 };
 
