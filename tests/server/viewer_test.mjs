@@ -18,7 +18,7 @@ const work = mkdtempSync("/tmp/voxel-viewer-test-");
 mkdirSync(`${work}/datasets`);
 execFileSync(makeDataset, [`${work}/datasets/hills`]);
 
-let server, context;
+let server, context, userDataDir;
 const failures = [];
 const check = (ok, what) => { console.log(`${ok ? "ok  " : "FAIL"} ${what}`); if (!ok) failures.push(what); };
 
@@ -55,7 +55,7 @@ async function settled(page, n) {
 
 try {
   const port = await startServer();
-  const userDataDir = mkdtempSync("/tmp/voxel-chromium-");
+  userDataDir = mkdtempSync("/tmp/voxel-chromium-");
   context = await chromium.launchPersistentContext(userDataDir, {
     executablePath: "/usr/bin/chromium",
     headless: true,
@@ -113,6 +113,7 @@ try {
   if (context) await context.close().catch(() => {});
   if (server) server.kill("SIGTERM");
   rmSync(work, { recursive: true, force: true });
+  if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
   clearTimeout(watchdog);
 }
 console.log(failures.length ? `FAILED: ${failures.length} check(s)` : "PASSED");
