@@ -215,15 +215,14 @@ void PinnedView::build_slope_blocks() {
       const std::int64_t i1 = std::min<std::int64_t>(i0 + g.tile_size, g.w), j1 = std::min<std::int64_t>(j0 + g.tile_size, g.h);
       for (std::int64_t j = j0; j < j1; ++j)
         for (std::int64_t i = i0; i < i1; ++i) {
-          std::uint16_t c, r, b;
+          std::uint16_t c = 0, r = 0, b = 0;
           Rgb unused;
-          fetch_clamped(0, i, j, c, unused);
+          if (!fetch_clamped(0, i, j, c, unused)) continue;
           if (!fetch_clamped(0, i + 1, j, r, unused)) r = c;
           if (!fetch_clamped(0, i, j + 1, b, unused)) b = c;
           const double dx = std::abs(int(r) - int(c)), dy = std::abs(int(b) - int(c));
           float& slot = own[std::size_t(j / B) * blocks_x_ + i / B];
           float v = float(z_scale_ * std::sqrt(dx * dx + dy * dy));
-          // Horizontal and vertical maxima could sit in different cells; summing them is safe.
           slot = std::max(slot, v);
           pinned_max = std::max(pinned_max, v);
         }
