@@ -15,7 +15,9 @@ gtest_discover_tests(test_flyover PROPERTIES LABELS "flyover" DISCOVERY_TIMEOUT 
 # Numeric extremes get their own executable so they carry the "extremes" label too.
 add_executable(test_flyover_extremes test_extremes.cpp)
 target_link_libraries(test_flyover_extremes PRIVATE voxel_flyover voxel_geographiclib GTest::gtest_main voxel_test_support)
-gtest_discover_tests(test_flyover_extremes PROPERTIES LABELS "flyover\\;extremes" DISCOVERY_TIMEOUT 60)
+# gtest_discover_tests (CMake 3.25) loses all but the first of several labels: add from the source.
+gtest_add_tests(TARGET test_flyover_extremes TEST_LIST test_flyover_extremes_tests)
+set_tests_properties(${test_flyover_extremes_tests} PROPERTIES LABELS "flyover;extremes" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # The geographic tests ingest the real DEM once per build of voxel_ingest into this folder.
 target_compile_definitions(test_flyover PRIVATE
   FLYOVER_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/dataset_cache"

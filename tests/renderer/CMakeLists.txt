@@ -13,13 +13,14 @@ foreach(src ${RENDERER_TESTS})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE voxel_renderer voxel_test_support GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
-  set(labels renderer)
   if(name STREQUAL "extremes_test")
-    list(APPEND labels extremes)
+    # gtest_discover_tests (CMake 3.25) flattens a list-valued LABELS property and loses all but
+    # the first label, so the extremes are added from the source and labelled here.
+    gtest_add_tests(TARGET ${name} TEST_LIST extremes_tests)
+    set_tests_properties(${extremes_tests} PROPERTIES LABELS "renderer;extremes"
+                         SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS renderer DISCOVERY_TIMEOUT 60)
   endif()
-  # The list separator must be escaped, or gtest_discover_tests (CMake 3.25) drops all labels
-  # but the first.
-  string(REPLACE ";" "\\;" labels "${labels}")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endforeach()
 add_dependencies(cli_test voxel)

@@ -19,7 +19,9 @@ gtest_discover_tests(test_server PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60
 # Tests probing numeric extremes carry the "extremes" label too.
 add_executable(test_server_extremes test_extremes.cpp)
 target_link_libraries(test_server_extremes PRIVATE voxel_server_test_support GTest::gtest_main)
-gtest_discover_tests(test_server_extremes PROPERTIES LABELS "server\\;extremes" DISCOVERY_TIMEOUT 60)
+# gtest_discover_tests (CMake 3.25) loses all but the first of several labels: add from the source.
+gtest_add_tests(TARGET test_server_extremes TEST_LIST test_server_extremes_tests)
+set_tests_properties(${test_server_extremes_tests} PROPERTIES LABELS "server;extremes" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
 # The browser test: the viewer in Debian's headless Chromium via playwright-core (npm ci on demand).
 add_executable(voxel_test_make_dataset make_dataset_main.cpp)
