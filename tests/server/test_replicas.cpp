@@ -127,7 +127,7 @@ TEST_F(Replicas, RequestsSpreadOverBothReplicas) {
 
 TEST_F(Replicas, KillingOneReplicaLosesNoRequest) {
   constexpr int kClients = 3, kPerClient = 40;
-  std::atomic<int> done{0};
+  std::atomic<int> done{0}, client_retries{0};
   std::vector<std::future<std::vector<int>>> clients;
   for (int k = 0; k < kClients; ++k)
     clients.push_back(std::async(std::launch::async, [&, k] {
@@ -136,6 +136,14 @@ TEST_F(Replicas, KillingOneReplicaLosesNoRequest) {
       std::vector<int> statuses;
       for (int i = 0; i < kPerClient; ++i) {
         auto r = c.Get(render_path(k * 1000 + i).c_str());
+        // nginx retries on B every request A had not started answering. A response A was in the
+        // middle of sending when it died cannot be retried by nginx (its header has gone out):
+        // the client sees a transport error and, the GET being idempotent, asks again. That can
+        // happen at most once per connection, at the moment of the kill.
+        if (!r) {
+          ++client_retries;
+          r = c.Get(render_path(k * 1000 + i).c_str());
+        }
         statuses.push_back(r ? r->status : -1);
         ++done;
       }
@@ -154,6 +162,7 @@ TEST_F(Replicas, KillingOneReplicaLosesNoRequest) {
     }
   EXPECT_EQ(ok, total);
   EXPECT_EQ(total, kClients * kPerClient);
+  EXPECT_LE(client_retries.load(), kClients) << "more cut responses than connections in flight at the kill";
   // The kill happened mid-traffic: A had answered some requests, and nginx had to retry at least
   // one on B (its access log lists both upstreams for a retried request).
   std::ifstream log(dir_ / "access.log");
