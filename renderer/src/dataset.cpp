@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "voxel/error.hpp"
+#include "voxel/hash.hpp"
 #include "voxel/png.hpp"
 
 namespace fs = std::filesystem;
@@ -57,13 +58,6 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-std::string fnv_hex(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 // Levels a map of w x h can have: down to 1 x 1.
 int max_levels(int w, int h) {
@@ -174,7 +168,7 @@ class DatasetTerrain final : public Terrain {
     std::string name = fs::path(dir_).filename().string();
     if (name.empty()) name = fs::path(dir_).parent_path().filename().string();
     info_ = manifest_.info(name);
-    info_.version = fnv_hex(read_text((fs::path(dir_) / "manifest.json").string()));
+    info_.version = hex16(fnv1a(read_text((fs::path(dir_) / "manifest.json").string())));
     if (!cache_) cache_ = std::make_shared<TileCache>();
   }
   const TerrainInfo& info() const override { return info_; }

@@ -82,8 +82,10 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
     }
     if (d0 <= d1) pin_level(terrain, k, d0 * 0.999, d1 * 1.001 + 1, camera, view);
   }
+  // The coarsest level is the sweep's fallback at level boundaries; level-0-only views
+  // (reference, height probes) never read it, so they do not load it.
   const int last = info.levels - 1;
-  if (grids_[last].tiles.size() <= 16) pin_all(terrain, last);
+  if (lod_bias_ >= -1e6 && grids_[last].tiles.size() <= 16) pin_all(terrain, last);
   for (auto& g : grids_)
     if (g.tiles.size() == 1) g.single = g.tiles[0];
 }

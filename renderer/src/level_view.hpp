@@ -77,17 +77,6 @@ class PinnedView {
   // Outside a non-periodic map the edge samples are repeated; false only where there is no terrain.
   bool bilinear_index(int level, std::int64_t i, std::int64_t j, float fx, float fy, Sample& out) const;
 
-  // Nearest sample at a level-0 point; false where there is no terrain (outside a non-periodic map).
-  bool nearest(int level, double x, double y, Sample& out) const {
-    if (!info_->periodic && !(x >= 0 && y >= 0 && x < info_->width && y < info_->height)) return false;
-    const double s = grids_[level].inv_cell;
-    std::uint16_t code;
-    if (!fetch(level, floor_to_int(x * s), floor_to_int(y * s), code, out.color)) return false;
-    out.z = float(z_scale_ * code + z_offset_);
-    return true;
-  }
-  // Bilinear between sample centres at a level-0 point (heights and colours); false outside.
-  bool bilinear(int level, double x, double y, Sample& out) const;
   // Exact surface: bilinear at level 0 in double precision (reference).
   bool exact(double x, double y, double& z, double rgb[3]) const;
   // Lipschitz constant of the bilinear level-0 surface over the pinned tiles, in cells per cell:
@@ -207,14 +196,6 @@ inline bool PinnedView::bilinear_index(int level, std::int64_t i, std::int64_t j
   out.color = {mix(k[0].r, k[1].r, k[2].r, k[3].r), mix(k[0].g, k[1].g, k[2].g, k[3].g),
                mix(k[0].b, k[1].b, k[2].b, k[3].b)};
   return true;
-}
-
-inline bool PinnedView::bilinear(int level, double x, double y, Sample& out) const {
-  if (!info_->periodic && (x < 0 || y < 0 || x >= info_->width || y >= info_->height)) return false;
-  const double s = grids_[level].inv_cell;
-  const double u = x * s - 0.5, v = y * s - 0.5;
-  const std::int64_t i = floor_to_int(u), j = floor_to_int(v);
-  return bilinear_index(level, i, j, float(u - double(i)), float(v - double(j)), out);
 }
 
 }  // namespace voxel

@@ -1,6 +1,6 @@
 #include "pyramid.hpp"
 
-#include <cstdio>
+#include "voxel/hash.hpp"
 
 namespace voxel {
 
@@ -32,18 +32,10 @@ Tile downsample_tile(const Tile& fine) {
 }
 
 std::string content_hash(const Tile& tile) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const void* p, std::size_t n) {
-    auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-  };
-  mix(&tile.w, sizeof tile.w);
-  mix(&tile.h, sizeof tile.h);
-  mix(tile.code.data(), tile.code.size() * sizeof(std::uint16_t));
-  mix(tile.color.data(), tile.color.size() * sizeof(Rgb));
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  std::uint64_t h = fnv1a(&tile.w, sizeof tile.w);
+  h = fnv1a(&tile.h, sizeof tile.h, h);
+  h = fnv1a(tile.code.data(), tile.code.size() * sizeof(std::uint16_t), h);
+  return hex16(fnv1a(tile.color.data(), tile.color.size() * sizeof(Rgb), h));
 }
 
 }  // namespace voxel

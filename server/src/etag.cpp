@@ -4,17 +4,10 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "voxel/hash.hpp"
+
 namespace voxel::server {
 namespace {
-
-std::uint64_t fnv1a(const std::string& s, std::uint64_t basis) {
-  std::uint64_t h = basis;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 std::string trim(const std::string& s) {
   auto b = s.find_first_not_of(" \t");
@@ -30,8 +23,8 @@ std::string strong_etag(const std::string& canonical_request, const std::string&
   std::string all = canonical_request + "\n" + dataset_version + "\n" + settings;
   char buf[40];
   std::snprintf(buf, sizeof buf, "\"%016llx%016llx\"",
-                static_cast<unsigned long long>(fnv1a(all, 0xcbf29ce484222325ULL)),
-                static_cast<unsigned long long>(fnv1a(all, 0x84222325cbf29ce4ULL)));
+                static_cast<unsigned long long>(voxel::fnv1a(all)),
+                static_cast<unsigned long long>(voxel::fnv1a(all, 0x84222325cbf29ce4ULL)));
   return buf;
 }
 
