@@ -72,11 +72,7 @@ PngHeader read_png_header(const std::string& path) {
 }
 
 Image read_png_rgb(const std::string& path) {
-  {
-    File file(path);
-    open_check(path, file);
-  }
-  PngHeader header = read_png_header(path);
+  PngHeader header = read_png_header(path);  // names the file when missing, not a PNG or corrupt
   check_size(path, std::uint32_t(header.width), std::uint32_t(header.height));
   png_image img;
   std::memset(&img, 0, sizeof img);
