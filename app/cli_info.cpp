@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "voxel/dataset.hpp"
-#include "voxel/error.hpp"
-#include "voxel/map_pair.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/render/map_pair.hpp"
 
 namespace voxel {
 

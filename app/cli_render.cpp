@@ -2,8 +2,8 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "voxel/error.hpp"
-#include "voxel/png.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/render/png.hpp"
 
 namespace voxel {
 

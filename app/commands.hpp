@@ -6,16 +6,17 @@
 #include <optional>
 #include <string>
 
-#include "voxel/camera.hpp"
-#include "voxel/quality.hpp"
-#include "voxel/render.hpp"
-#include "voxel/terrain.hpp"
+#include "voxel/render/camera.hpp"
+#include "voxel/render/quality.hpp"
+#include "voxel/render/render.hpp"
+#include "voxel/render/terrain.hpp"
 
 namespace voxel {
 
 void add_render_command(CLI::App& app);
 void add_info_command(CLI::App& app);
-void add_bench_command(CLI::App& app);
+// `voxel bench ARGS`: replaces this process with voxel-bench ARGS; returns only on failure.
+int exec_bench(int argc, char** argv);
 
 // Flags shared by `render` and `bench`. Unset camera values fall back to the camera file, then to
 // defaults (map centre, 50 m above the highest point, heading 0, pitch 0, fov 90, 640x480, 1000).

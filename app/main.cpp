@@ -1,20 +1,22 @@
 // voxel: the one executable users meet. Each subcommand is registered by its component.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <string_view>
 
 #include "commands.hpp"
-#include "voxel/error.hpp"
-#include "voxel/flyover_cli.hpp"
-#include "voxel/ingest_cli.hpp"
-#include "voxel/serve_cli.hpp"
+#include "voxel/core/error.hpp"
+#include "flyover_cli.hpp"
+#include "ingest_cli.hpp"
+#include "serve_cli.hpp"
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::string_view(argv[1]) == "bench") return voxel::exec_bench(argc, argv);
   CLI::App app{"voxel: Voxel Space terrain rendering (render, ingest, serve, flyover, info, bench)"};
   app.set_version_flag("--version", std::string("voxel ") + VOXEL_VERSION);
   app.require_subcommand(1);
   voxel::add_render_command(app);
   voxel::add_info_command(app);
-  voxel::add_bench_command(app);
+  app.add_subcommand("bench", "time renders or run the speed/accuracy suite (runs voxel-bench)")->prefix_command();
   voxel::add_ingest_command(app);
   voxel::add_serve_command(app);
   voxel::add_flyover_command(app);

@@ -11,10 +11,8 @@ add_library(voxel_flyover
   src/contact_sheet.cpp
   src/zip.cpp
   src/run_dir.cpp
-  src/progress.cpp
-  src/cli_flyover.cpp
 )
 target_include_directories(voxel_flyover PUBLIC include PRIVATE src)
 target_link_libraries(voxel_flyover
-  PUBLIC voxel_renderer CLI11::CLI11
+  PUBLIC voxel_renderer
   PRIVATE voxel_ingest voxel_geographiclib LibArchive::LibArchive)

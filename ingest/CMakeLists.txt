@@ -1,7 +1,6 @@
 # GDAL/GeographicLib side: GeoTIFF DEM + imagery -> tiled dataset; georeferencing helpers.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # sha256 of the sources (libssl-dev)
 add_library(voxel_ingest
-  src/cli_ingest.cpp
   src/georef.cpp
   src/ingest.cpp
   src/gdal_util.cpp
@@ -18,5 +17,5 @@ add_library(voxel_ingest
 )
 target_include_directories(voxel_ingest PUBLIC include PRIVATE src)
 target_link_libraries(voxel_ingest
-  PUBLIC voxel_renderer CLI11::CLI11 GDAL::GDAL voxel_geographiclib
+  PUBLIC voxel_renderer GDAL::GDAL voxel_geographiclib
   PRIVATE OpenSSL::Crypto)

@@ -14,5 +14,5 @@ add_library(voxel_renderer
   src/thread_pool.cpp
 )
 target_include_directories(voxel_renderer PUBLIC include PRIVATE src)
-target_link_libraries(voxel_renderer PUBLIC nlohmann_json::nlohmann_json PRIVATE PNG::PNG Threads::Threads)
+target_link_libraries(voxel_renderer PUBLIC voxel_core nlohmann_json::nlohmann_json PRIVATE PNG::PNG Threads::Threads)
 target_compile_definitions(voxel_renderer PUBLIC VOXEL_VERSION="${VOXEL_VERSION_STRING}")

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake pkg-config git ca-certificates
+  build-essential cmake pkg-config git ca-certificates ccache
   libpng-dev zlib1g-dev
   libcli11-dev nlohmann-json3-dev
   libgdal-dev gdal-bin libgeographiclib-dev

@@ -6,7 +6,6 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html VIEWER_HTML)
 configure_file(src/viewer_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cpp @ONLY)
 
 add_library(voxel_server
-  src/cli_serve.cpp
   src/server.cpp
   src/context.cpp
   src/router.cpp
@@ -28,5 +27,5 @@ add_library(voxel_server
 )
 target_include_directories(voxel_server PUBLIC include PRIVATE src)
 target_link_libraries(voxel_server
-  PUBLIC voxel_renderer voxel_config CLI11::CLI11
+  PUBLIC voxel_renderer voxel_config
   PRIVATE voxel_ingest voxel_flyover PkgConfig::HTTPLIB Threads::Threads)

@@ -3,8 +3,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "voxel/config.hpp"
-#include "voxel/error.hpp"
+#include "voxel/config/config.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel {
 namespace {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "voxel/error.hpp"
-#include "voxel/render.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/render/render.hpp"
 
 namespace voxel::flyover {
 

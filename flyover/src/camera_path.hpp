@@ -7,9 +7,9 @@
 
 #include "ground_envelope.hpp"
 #include "spec.hpp"
-#include "voxel/flyover.hpp"
-#include "voxel/flyover_path.hpp"
-#include "voxel/georef.hpp"
+#include "voxel/flyover/flyover.hpp"
+#include "voxel/flyover/flyover_path.hpp"
+#include "voxel/ingest/georef.hpp"
 
 namespace voxel::flyover {
 

@@ -2,8 +2,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "voxel/error.hpp"
-#include "voxel/flyover.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
 
 namespace voxel {
 

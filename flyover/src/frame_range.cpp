@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <string>
 
-#include "voxel/error.hpp"
-#include "voxel/flyover.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
 
 namespace voxel {
 

@@ -1,7 +1,7 @@
 // Rendering one frame of a plan, and frames.json (the record of a run: settings and every frame).
 #include <cmath>
 
-#include "voxel/flyover.hpp"
+#include "voxel/flyover/flyover.hpp"
 
 #ifndef VOXEL_VERSION
 #define VOXEL_VERSION "unknown"

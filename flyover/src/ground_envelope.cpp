@@ -6,7 +6,7 @@
 #include <cmath>
 #include <deque>
 
-#include "voxel/render.hpp"
+#include "voxel/render/render.hpp"
 
 namespace voxel::flyover {
 

@@ -12,7 +12,7 @@
 // The same kernel over the ground itself gives the smoothed ground that agl altitudes are above.
 #include <vector>
 
-#include "voxel/terrain.hpp"
+#include "voxel/render/terrain.hpp"
 
 namespace voxel::flyover {
 

@@ -1,6 +1,6 @@
 #include "hash.hpp"
 
-#include "voxel/hash.hpp"
+#include "voxel/core/hash.hpp"
 
 namespace voxel::flyover {
 

@@ -1,6 +1,6 @@
 // Keyframe interpolation: linear, centripetal Catmull-Rom (retimed by a monotone cubic), monotone
 // scalars, and WGS 84 geodesics. See flyover_path.hpp for the contracts.
-#include "voxel/flyover_path.hpp"
+#include "voxel/flyover/flyover_path.hpp"
 
 #include <algorithm>
 #include <cmath>

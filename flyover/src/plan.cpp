@@ -4,8 +4,8 @@
 #include "camera_path.hpp"
 #include "hash.hpp"
 #include "spec.hpp"
-#include "voxel/error.hpp"
-#include "voxel/flyover.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
 
 #ifndef VOXEL_VERSION
 #define VOXEL_VERSION "unknown"

@@ -11,9 +11,9 @@
 #include <map>
 #include <system_error>
 
-#include "voxel/error.hpp"
-#include "voxel/flyover.hpp"
-#include "voxel/png.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
+#include "voxel/render/png.hpp"
 
 namespace voxel {
 

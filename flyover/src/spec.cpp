@@ -5,7 +5,7 @@
 #include <initializer_list>
 #include <sstream>
 
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel::flyover {
 

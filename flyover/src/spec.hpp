@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "voxel/flyover.hpp"
+#include "voxel/flyover/flyover.hpp"
 
 namespace voxel::flyover {
 

@@ -7,9 +7,9 @@
 
 #include <memory>
 
-#include "voxel/error.hpp"
-#include "voxel/flyover.hpp"
-#include "voxel/png.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
+#include "voxel/render/png.hpp"
 
 namespace voxel {
 

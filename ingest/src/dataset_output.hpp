@@ -5,7 +5,7 @@
 
 #include "grid.hpp"
 #include "quantize.hpp"
-#include "voxel/dataset.hpp"
+#include "voxel/render/dataset.hpp"
 
 namespace voxel::ingest_detail {
 

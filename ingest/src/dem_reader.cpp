@@ -8,7 +8,7 @@
 #include <ogr_spatialref.h>
 
 #include "gdal_util.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel::ingest_detail {
 

@@ -3,7 +3,7 @@
 // virtual dataset computed on read) to UTM / a target CRS / a resolution. No pixel is read here.
 #include "gdal_util.hpp"
 #include "grid.hpp"
-#include "voxel/ingest.hpp"
+#include "voxel/ingest/ingest.hpp"
 
 namespace voxel::ingest_detail {
 

@@ -6,7 +6,7 @@
 #include <cpl_error.h>
 #include <ogr_spatialref.h>
 
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel::ingest_detail {
 

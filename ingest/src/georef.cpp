@@ -9,7 +9,7 @@
 // poles) are projected to cells, and the angle of that cell vector from grid north (-y) is the
 // answer. The finite-difference error is O(step^2) in the central difference: below 1e-7 degree for
 // UTM; tests check it against GeographicLib's TransverseMercator gamma.
-#include "voxel/georef.hpp"
+#include "voxel/ingest/georef.hpp"
 
 #include <cmath>
 #include <mutex>
@@ -19,7 +19,7 @@
 #include <gdal.h>
 #include <ogr_spatialref.h>
 
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel {
 

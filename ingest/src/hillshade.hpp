@@ -8,7 +8,7 @@
 // Heights in metres, cell sizes in metres (> 0, x east, y south), azimuth in degrees clockwise
 // from grid north, altitude in degrees above the horizon, z the vertical factor (> 0).
 #include "grid.hpp"
-#include "voxel/ingest.hpp"
+#include "voxel/ingest/ingest.hpp"
 
 namespace voxel::ingest_detail {
 

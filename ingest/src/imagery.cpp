@@ -3,7 +3,7 @@
 #include <gdal_utils.h>
 
 #include "gdal_util.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel::ingest_detail {
 

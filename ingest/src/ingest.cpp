@@ -10,7 +10,7 @@
 // Memory is bounded by the strip: (tile + 2 * halo) rows x width x ~20 bytes, halo = 1 row, or
 // with --shadows the rows the sun line can cross (relief * z / (tan(altitude) * cell)), plus the
 // pyramid buffers (~2 tile rows x width x 7 bytes) and GDAL's block cache (capped at 64 MiB).
-#include "voxel/ingest.hpp"
+#include "voxel/ingest/ingest.hpp"
 
 #include <algorithm>
 #include <array>
@@ -30,9 +30,9 @@
 #include "quantize.hpp"
 #include "sha256.hpp"
 #include "work_dem.hpp"
-#include "voxel/dataset.hpp"
+#include "voxel/render/dataset.hpp"
 #include "gdal_util.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel {
 

@@ -4,7 +4,7 @@
 // (at odd edges 2 x 1, 1 x 2 or 1 x 1) samples of level k it covers. Heights stay in float metres
 // so each level is quantised once (error <= scale / 2 at every level).
 #include "grid.hpp"
-#include "voxel/ingest.hpp"
+#include "voxel/ingest/ingest.hpp"
 
 namespace voxel::ingest_detail {
 

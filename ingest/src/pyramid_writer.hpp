@@ -7,8 +7,8 @@
 
 #include "grid.hpp"
 #include "quantize.hpp"
-#include "voxel/dataset.hpp"
-#include "voxel/ingest.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/ingest/ingest.hpp"
 
 namespace voxel::ingest_detail {
 

@@ -7,7 +7,7 @@
 
 #include <openssl/evp.h>
 
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel::ingest_detail {
 

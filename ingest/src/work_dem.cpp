@@ -7,7 +7,7 @@
 #include <cpl_conv.h>
 #include <gdal_alg.h>
 
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel::ingest_detail {
 

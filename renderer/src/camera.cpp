@@ -1,10 +1,10 @@
-#include "voxel/camera.hpp"
+#include "voxel/render/camera.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "voxel/error.hpp"
-#include "voxel/image.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/core/image.hpp"
 
 namespace voxel {
 

@@ -1,4 +1,4 @@
-#include "voxel/dataset.hpp"
+#include "voxel/render/dataset.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -13,9 +13,9 @@
 #include <random>
 #include <sstream>
 
-#include "voxel/error.hpp"
-#include "voxel/hash.hpp"
-#include "voxel/png.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/core/hash.hpp"
+#include "voxel/render/png.hpp"
 
 namespace fs = std::filesystem;
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel {
 

@@ -11,9 +11,9 @@
 #include <memory>
 #include <vector>
 
-#include "voxel/camera.hpp"
-#include "voxel/quality.hpp"
-#include "voxel/terrain.hpp"
+#include "voxel/render/camera.hpp"
+#include "voxel/render/quality.hpp"
+#include "voxel/render/terrain.hpp"
 
 namespace voxel {
 

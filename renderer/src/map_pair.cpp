@@ -1,4 +1,4 @@
-#include "voxel/map_pair.hpp"
+#include "voxel/render/map_pair.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "pyramid.hpp"
-#include "voxel/error.hpp"
-#include "voxel/png.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/render/png.hpp"
 
 namespace voxel {
 

@@ -1,6 +1,6 @@
 // PNG I/O over libpng. Reading errors never escape as longjmp: each call owns its setjmp frame and
 // converts libpng's message into a voxel::Error naming the file.
-#include "voxel/png.hpp"
+#include "voxel/render/png.hpp"
 
 #include <png.h>
 
@@ -10,7 +10,7 @@
 #include <fstream>
 #include <memory>
 
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel {
 

@@ -1,6 +1,6 @@
 #include "pyramid.hpp"
 
-#include "voxel/hash.hpp"
+#include "voxel/core/hash.hpp"
 
 namespace voxel {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "voxel/image.hpp"
-#include "voxel/terrain.hpp"
+#include "voxel/core/image.hpp"
+#include "voxel/render/terrain.hpp"
 
 namespace voxel {
 

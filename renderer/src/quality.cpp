@@ -1,6 +1,6 @@
-#include "voxel/quality.hpp"
+#include "voxel/render/quality.hpp"
 
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel {
 

@@ -1,11 +1,11 @@
-#include "voxel/render.hpp"
+#include "voxel/render/render.hpp"
 
 #include <chrono>
 #include <cmath>
 
 #include "strip.hpp"
 #include "thread_pool.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel {
 

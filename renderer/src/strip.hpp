@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "level_view.hpp"
-#include "voxel/image.hpp"
-#include "voxel/render.hpp"
+#include "voxel/core/image.hpp"
+#include "voxel/render/render.hpp"
 
 namespace voxel {
 

@@ -1,4 +1,4 @@
-#include "voxel/tile_cache.hpp"
+#include "voxel/render/tile_cache.hpp"
 
 namespace voxel {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "http_error.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel::server {
 

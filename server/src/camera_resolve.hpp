@@ -4,8 +4,8 @@
 // (grid heading = true heading - gamma), altitudes from metres to cells, agl added to the ground.
 #include "catalog.hpp"
 #include "render_request.hpp"
-#include "voxel/camera.hpp"
-#include "voxel/render.hpp"
+#include "voxel/render/camera.hpp"
+#include "voxel/render/render.hpp"
 
 namespace voxel::server {
 

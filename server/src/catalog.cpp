@@ -5,8 +5,8 @@
 #include <cctype>
 
 #include "http_error.hpp"
-#include "voxel/error.hpp"
-#include "voxel/map_pair.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/render/map_pair.hpp"
 
 namespace voxel::server {
 

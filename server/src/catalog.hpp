@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "voxel/config.hpp"
-#include "voxel/dataset.hpp"
-#include "voxel/georef.hpp"
-#include "voxel/terrain.hpp"
-#include "voxel/tile_cache.hpp"
+#include "voxel/config/config.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/ingest/georef.hpp"
+#include "voxel/render/terrain.hpp"
+#include "voxel/render/tile_cache.hpp"
 
 namespace voxel::server {
 

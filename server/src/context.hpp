@@ -9,9 +9,9 @@
 #include "metrics.hpp"
 #include "render_gate.hpp"
 #include "render_request.hpp"
-#include "voxel/config.hpp"
-#include "voxel/png.hpp"
-#include "voxel/tile_cache.hpp"
+#include "voxel/config/config.hpp"
+#include "voxel/render/png.hpp"
+#include "voxel/render/tile_cache.hpp"
 
 namespace voxel::server {
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 
-#include "voxel/hash.hpp"
+#include "voxel/core/hash.hpp"
 
 namespace voxel::server {
 namespace {

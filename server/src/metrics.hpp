@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "voxel/tile_cache.hpp"
+#include "voxel/render/tile_cache.hpp"
 
 namespace voxel::server {
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "http_error.hpp"
-#include "voxel/quality.hpp"
+#include "voxel/render/quality.hpp"
 
 namespace voxel::server {
 namespace {

@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "voxel/config.hpp"
-#include "voxel/image.hpp"
+#include "voxel/config/config.hpp"
+#include "voxel/core/image.hpp"
 #include "query.hpp"
 
 namespace voxel::server {

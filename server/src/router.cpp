@@ -2,7 +2,7 @@
 #include "router.hpp"
 
 #include "http_error.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel::server {
 

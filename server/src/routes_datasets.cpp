@@ -4,7 +4,7 @@
 
 #include "http_error.hpp"
 #include "router.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel::server {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "http_error.hpp"
 #include "router.hpp"
-#include "voxel/flyover.hpp"
+#include "voxel/flyover/flyover.hpp"
 
 namespace voxel::server {
 namespace {

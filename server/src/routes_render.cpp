@@ -7,8 +7,8 @@
 #include "etag.hpp"
 #include "http_error.hpp"
 #include "router.hpp"
-#include "voxel/png.hpp"
-#include "voxel/render.hpp"
+#include "voxel/render/png.hpp"
+#include "voxel/render/render.hpp"
 
 namespace voxel::server {
 namespace {

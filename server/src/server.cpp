@@ -1,5 +1,5 @@
 // RenderServer: the httplib server, its limits and timeouts, logs and metrics per request.
-#include "voxel/server.hpp"
+#include "voxel/server/server.hpp"
 
 #include <unistd.h>
 
@@ -10,7 +10,7 @@
 #include <ostream>
 
 #include "router.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel {
 

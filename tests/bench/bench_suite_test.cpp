@@ -12,7 +12,7 @@
 #include "bench_suite.hpp"
 #include "bench_trade.hpp"
 #include "temp_dir.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 using namespace voxel;
 using nlohmann::json;

@@ -12,9 +12,9 @@
 #include <string>
 
 #include "temp_dir.hpp"
-#include "voxel/dataset.hpp"
-#include "voxel/ingest.hpp"
-#include "voxel/render.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/ingest/ingest.hpp"
+#include "voxel/render/render.hpp"
 
 namespace voxel::test {
 

@@ -1,7 +1,7 @@
 // Geographic extremes through ingest, georeferencing and render: a DEM cap at 89.9 degrees north
 // (warped to UPS North) and a DEM across the antimeridian (warped to one UTM zone).
 #include "extremes_support.hpp"
-#include "voxel/georef.hpp"
+#include "voxel/ingest/georef.hpp"
 
 using namespace voxel;
 using namespace voxel::test;

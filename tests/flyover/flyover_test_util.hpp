@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "voxel/map_pair.hpp"
-#include "voxel/terrain.hpp"
+#include "voxel/render/map_pair.hpp"
+#include "voxel/render/terrain.hpp"
 
 namespace flyover_test {
 

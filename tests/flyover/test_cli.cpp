@@ -8,8 +8,8 @@
 #include <fstream>
 
 #include "flyover_test_util.hpp"
-#include "voxel/dataset.hpp"
-#include "voxel/png.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/render/png.hpp"
 
 using nlohmann::json;
 namespace fs = std::filesystem;

@@ -8,10 +8,10 @@
 #include <GeographicLib/Geodesic.hpp>
 
 #include "flyover_test_util.hpp"
-#include "voxel/error.hpp"
-#include "voxel/flyover.hpp"
-#include "voxel/flyover_path.hpp"
-#include "voxel/render.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
+#include "voxel/flyover/flyover_path.hpp"
+#include "voxel/render/render.hpp"
 
 using nlohmann::json;
 using voxel::Vec3;

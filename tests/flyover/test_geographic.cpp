@@ -9,13 +9,13 @@
 #include <GeographicLib/Geodesic.hpp>
 
 #include "flyover_test_util.hpp"
-#include "voxel/dataset.hpp"
-#include "voxel/error.hpp"
-#include "voxel/flyover.hpp"
-#include "voxel/flyover_path.hpp"
-#include "voxel/georef.hpp"
-#include "voxel/ingest.hpp"
-#include "voxel/render.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
+#include "voxel/flyover/flyover_path.hpp"
+#include "voxel/ingest/georef.hpp"
+#include "voxel/ingest/ingest.hpp"
+#include "voxel/render/render.hpp"
 
 using nlohmann::json;
 

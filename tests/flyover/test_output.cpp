@@ -8,9 +8,9 @@
 #include <sys/wait.h>
 
 #include "flyover_test_util.hpp"
-#include "voxel/error.hpp"
-#include "voxel/flyover.hpp"
-#include "voxel/png.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
+#include "voxel/render/png.hpp"
 
 using nlohmann::json;
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 
 #include <GeographicLib/Geodesic.hpp>
 
-#include "voxel/flyover_path.hpp"
+#include "voxel/flyover/flyover_path.hpp"
 
 using voxel::Vec3;
 

@@ -6,9 +6,9 @@
 #include <fstream>
 
 #include "flyover_test_util.hpp"
-#include "voxel/error.hpp"
-#include "voxel/flyover.hpp"
-#include "voxel/render.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
+#include "voxel/render/render.hpp"
 
 using nlohmann::json;
 

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "flyover_test_util.hpp"
-#include "voxel/error.hpp"
-#include "voxel/flyover.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
 
 using nlohmann::json;
 

@@ -15,9 +15,9 @@
 #include <gtest/gtest.h>
 #include <ogr_srs_api.h>
 
-#include "voxel/dataset.hpp"
-#include "voxel/ingest.hpp"
-#include "voxel/png.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/ingest/ingest.hpp"
+#include "voxel/render/png.hpp"
 
 namespace ingest_test {
 

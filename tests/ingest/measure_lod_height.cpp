@@ -9,12 +9,12 @@
 #include <filesystem>
 #include <memory>
 
-#include "voxel/camera.hpp"
-#include "voxel/dataset.hpp"
-#include "voxel/ingest.hpp"
-#include "voxel/quality.hpp"
-#include "voxel/render.hpp"
-#include "voxel/tile_cache.hpp"
+#include "voxel/render/camera.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/ingest/ingest.hpp"
+#include "voxel/render/quality.hpp"
+#include "voxel/render/render.hpp"
+#include "voxel/render/tile_cache.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 3) {

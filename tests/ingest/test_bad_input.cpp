@@ -4,7 +4,7 @@
 #include <unistd.h>
 
 #include "ingest_test_support.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace {
 

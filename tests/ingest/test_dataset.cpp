@@ -5,7 +5,7 @@
 #include <random>
 
 #include "ingest_test_support.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 namespace {
 

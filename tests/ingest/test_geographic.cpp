@@ -5,7 +5,7 @@
 #include <GeographicLib/UTMUPS.hpp>
 
 #include "ingest_test_support.hpp"
-#include "voxel/georef.hpp"
+#include "voxel/ingest/georef.hpp"
 
 namespace {
 

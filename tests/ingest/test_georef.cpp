@@ -6,8 +6,8 @@
 #include <GeographicLib/UTMUPS.hpp>
 #include <gtest/gtest.h>
 
-#include "voxel/error.hpp"
-#include "voxel/georef.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/ingest/georef.hpp"
 
 namespace {
 

@@ -5,11 +5,11 @@
 
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
-#include "voxel/dataset.hpp"
-#include "voxel/error.hpp"
-#include "voxel/map_pair.hpp"
-#include "voxel/png.hpp"
-#include "voxel/render.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/render/map_pair.hpp"
+#include "voxel/render/png.hpp"
+#include "voxel/render/render.hpp"
 
 using namespace voxel;
 using namespace voxel::test;

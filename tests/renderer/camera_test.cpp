@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "voxel/camera.hpp"
-#include "voxel/error.hpp"
+#include "voxel/render/camera.hpp"
+#include "voxel/core/error.hpp"
 
 using namespace voxel;
 

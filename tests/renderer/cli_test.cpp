@@ -9,7 +9,7 @@
 
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
-#include "voxel/png.hpp"
+#include "voxel/render/png.hpp"
 
 using namespace voxel;
 using namespace voxel::test;

@@ -5,9 +5,9 @@
 #include "image_metrics.hpp"
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
-#include "voxel/dataset.hpp"
-#include "voxel/png.hpp"
-#include "voxel/render.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/render/png.hpp"
+#include "voxel/render/render.hpp"
 
 using namespace voxel;
 using namespace voxel::test;

@@ -9,8 +9,8 @@
 
 #include "image_metrics.hpp"
 #include "test_terrain.hpp"
-#include "voxel/error.hpp"
-#include "voxel/render.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/render/render.hpp"
 
 using namespace voxel;
 using namespace voxel::test;

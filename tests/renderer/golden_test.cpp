@@ -9,8 +9,8 @@
 
 #include "image_metrics.hpp"
 #include "test_terrain.hpp"
-#include "voxel/png.hpp"
-#include "voxel/render.hpp"
+#include "voxel/render/png.hpp"
+#include "voxel/render/render.hpp"
 
 using namespace voxel;
 using namespace voxel::test;

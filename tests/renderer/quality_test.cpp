@@ -4,7 +4,7 @@
 
 #include "image_metrics.hpp"
 #include "test_terrain.hpp"
-#include "voxel/render.hpp"
+#include "voxel/render/render.hpp"
 
 using namespace voxel;
 using namespace voxel::test;

@@ -29,9 +29,3 @@ target_link_libraries(voxel_test_make_dataset PRIVATE voxel_server_test_support)
 add_test(NAME server.viewer_in_chromium
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
 set_tests_properties(server.viewer_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 120)
-
-# Benchmarks (not ctest tests): PNG encoding settings; bench_server.sh drives wrk.
-if(VOXEL_BENCHMARKS)
-  add_executable(voxel_bench_png bench_png_main.cpp)
-  target_link_libraries(voxel_bench_png PRIVATE voxel_server_test_support)
-endif()

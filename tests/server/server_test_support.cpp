@@ -13,8 +13,8 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "voxel/dataset.hpp"
-#include "voxel/png.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/render/png.hpp"
 
 extern char** environ;
 

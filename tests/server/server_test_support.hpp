@@ -13,9 +13,9 @@
 
 #include <httplib.h>
 
-#include "voxel/config.hpp"
-#include "voxel/image.hpp"
-#include "voxel/server.hpp"
+#include "voxel/config/config.hpp"
+#include "voxel/core/image.hpp"
+#include "voxel/server/server.hpp"
 
 namespace voxel::test {
 

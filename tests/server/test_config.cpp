@@ -4,8 +4,8 @@
 #include <fstream>
 
 #include "server_test_support.hpp"
-#include "voxel/config.hpp"
-#include "voxel/error.hpp"
+#include "voxel/config/config.hpp"
+#include "voxel/core/error.hpp"
 
 using nlohmann::json;
 using voxel::Error;

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "http_fixture.hpp"
-#include "voxel/error.hpp"
+#include "voxel/core/error.hpp"
 
 using voxel::test::expect_json_error;
 

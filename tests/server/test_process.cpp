@@ -7,7 +7,7 @@
 #include <future>
 
 #include "http_fixture.hpp"
-#include "voxel/png.hpp"
+#include "voxel/render/png.hpp"
 
 using voxel::test::ChildProcess;
 using voxel::test::TempDir;

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "voxel/image.hpp"
+#include "voxel/core/image.hpp"
 
 namespace voxel::test {
 

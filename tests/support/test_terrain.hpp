@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "voxel/map_pair.hpp"
+#include "voxel/render/map_pair.hpp"
 
 namespace voxel::test {
 

@@ -1,0 +1,122 @@
+// `voxel flyover PATH.json (--dataset DIR | --map COLOR.png:HEIGHT.png) --out DIR [--frames A-B]`
+// Exit codes: 0 done; 2 bad input (spec, options, terrain), found before any frame renders;
+// 1 a failure while rendering or writing.
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "progress.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
+#include "flyover_cli.hpp"
+#include "voxel/ingest/georef.hpp"
+#include "voxel/render/map_pair.hpp"
+
+namespace voxel {
+
+namespace {
+
+struct FlyoverArgs {
+  std::string spec_path, dataset, map, out, frames;
+  int threads = 0;
+  int cache_mb = 512;
+  int max_frames = FlyoverLimits{}.max_frames;
+};
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path, "cannot be read (no such file, or no permission)");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct OpenedTerrain {
+  std::shared_ptr<Terrain> terrain;
+  std::optional<GeoRef> georef;
+};
+
+OpenedTerrain open_terrain(const FlyoverArgs& a) {
+  OpenedTerrain t;
+  if (!a.dataset.empty()) {
+    t.terrain = open_dataset(a.dataset, std::make_shared<TileCache>(std::uint64_t(a.cache_mb) << 20));
+    t.georef = GeoRef::from_manifest(read_manifest(a.dataset));
+  } else {
+    const auto [color, height] = split_map_argument(a.map);
+    t.terrain = open_map_pair(color, height, [](const std::string& m) { std::cerr << "voxel flyover: " << m << "\n"; });
+  }
+  return t;
+}
+
+int run(const FlyoverArgs& a) {
+  FlyoverPlan plan;
+  OpenedTerrain t;
+  FrameRange range;
+  try {  // everything that can be wrong with the input, before any frame renders
+    const nlohmann::json spec = parse_flyover_json(read_text(a.spec_path), a.spec_path);
+    t = open_terrain(a);
+    FlyoverLimits limits;
+    limits.max_frames = a.max_frames;
+    plan = plan_flyover(spec, *t.terrain, t.georef ? &*t.georef : nullptr, limits);
+    range = a.frames.empty() ? FrameRange{0, int(plan.frames.size()) - 1}
+                             : parse_frame_range(a.frames, int(plan.frames.size()));
+  } catch (const Error& e) {
+    std::cerr << "voxel flyover: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    flyover::ProgressBar bar;
+    int kept = 0;
+    FlyoverRunOptions options;
+    options.out_dir = a.out;
+    options.range = range;
+    options.threads = a.threads;
+    options.on_frame = [&](int done, int total, bool was_kept) {
+      kept += was_kept;
+      bar.update(done, total, kept);
+    };
+    const FlyoverRunResult r = run_flyover_to_dir(plan, *t.terrain, options);
+    bar.finish();
+    const double fps = r.render_ms_total > 0 ? r.rendered / (r.render_ms_total / 1000.0) : 0;
+    std::cout << "frames " << range.first << "-" << range.last << " of " << plan.frames.size() << ": rendered "
+              << r.rendered << ", kept " << r.kept << " (render " << fps << " frames/s, wall " << r.wall_s
+              << " s)\n"
+              << r.frames_json_path << "\n";
+    if (!r.contact_sheet_path.empty()) std::cout << r.contact_sheet_path << "\n";
+    return 0;
+  } catch (const Error& e) {
+    std::cerr << "\nvoxel flyover: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace
+
+void add_flyover_command(CLI::App& app) {
+  auto args = std::make_shared<FlyoverArgs>();
+  auto* cmd = app.add_subcommand("flyover", "render a camera path (JSON spec, docs/flyover.md) as PNG frames");
+  cmd->add_option("spec", args->spec_path, "path spec, JSON")->required();
+  auto* dataset = cmd->add_option("--dataset", args->dataset, "dataset folder (voxel ingest output)");
+  auto* map = cmd->add_option("--map", args->map, "classic map pair COLOR.png:HEIGHT.png");
+  dataset->excludes(map);
+  map->excludes(dataset);
+  cmd->add_option("--out", args->out, "output folder (created; frames already there with equal settings are kept)")
+      ->required();
+  cmd->add_option("--frames", args->frames, "only frames A-B (0-based, inclusive)");
+  cmd->add_option("--threads", args->threads, "render threads per frame (0: every core)")->check(CLI::Range(0, 256));
+  cmd->add_option("--cache-mb", args->cache_mb, "tile cache budget for --dataset, MiB")->check(CLI::Range(16, 1 << 20));
+  cmd->add_option("--max-frames", args->max_frames, "refuse specs with more frames than this")
+      ->check(CLI::Range(1, 10000000));
+  cmd->callback([args] {
+    if (args->dataset.empty() == args->map.empty()) {
+      std::cerr << "voxel flyover: give exactly one of --dataset DIR or --map COLOR.png:HEIGHT.png\n";
+      throw CLI::RuntimeError(2);
+    }
+    const int code = run(*args);
+    if (code != 0) throw CLI::RuntimeError(code);
+  });
+}
+
+}  // namespace voxel

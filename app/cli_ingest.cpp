@@ -1,0 +1,94 @@
+// `voxel ingest DEM [--imagery IMG ...] --out DIR ...`: parses flags into IngestOptions and calls
+// voxel::ingest(). Progress bar on stderr only when stderr is a terminal; --json prints the summary.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <unistd.h>
+
+#include "voxel/core/error.hpp"
+#include "voxel/ingest/ingest.hpp"
+#include "ingest_cli.hpp"
+
+namespace voxel {
+
+namespace {
+
+struct IngestFlags {
+  IngestOptions o;
+  std::string hillshade = "horn", color = "auto", lod = "max";
+  double resolution = 0, cell_size = 0;
+  bool json = false;
+};
+
+void progress_bar(double f, const std::string& stage) {
+  const int width = 30, filled = int(f * width + 0.5);
+  std::fprintf(stderr, "\r[%-*.*s] %3d%% %-12s", width, filled, "##############################", int(f * 100 + 0.5),
+               stage.c_str());
+  if (f >= 1.0) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+void run(IngestFlags& f, const CLI::App& cmd) {
+  IngestOptions o = f.o;
+  if (f.hillshade == "horn") o.hillshade = HillshadeAlgorithm::horn;
+  else if (f.hillshade == "zevenbergen-thorne") o.hillshade = HillshadeAlgorithm::zevenbergen_thorne;
+  else o.hillshade = HillshadeAlgorithm::multidirectional;
+  if (f.color == "imagery") o.color = ColorMode::imagery;
+  else if (f.color == "tint") o.color = ColorMode::tint;
+  else if (f.color == "shade") o.color = ColorMode::shade;
+  else o.color = ColorMode::automatic;
+  o.lod_height = f.lod == "max" ? LodHeight::max : LodHeight::mean;
+  if (cmd.count("--resolution")) o.resolution = f.resolution;
+  if (cmd.count("--cell-size")) o.cell_size = f.cell_size;
+  ProgressFn progress;
+  if (::isatty(STDERR_FILENO) && !f.json) progress = progress_bar;
+  try {
+    IngestResult r = ingest(o, progress);
+    if (f.json) std::cout << r.summary().dump(2) << "\n";
+    else
+      std::cerr << "voxel ingest: wrote " << r.out << " (" << r.width << " x " << r.height << ", " << r.levels
+                << " levels, " << r.tiles << " tiles, " << r.voids_filled << " voids filled) in " << r.seconds << " s\n";
+  } catch (const Error& e) {
+    if (progress) std::fprintf(stderr, "\n");
+    if (f.json) std::cout << nlohmann::json{{"error", e.what()}, {"subject", e.subject()}}.dump() << "\n";
+    std::cerr << "voxel ingest: error: " << e.what() << "\n";
+    std::exit(1);
+  }
+}
+
+}  // namespace
+
+void add_ingest_command(CLI::App& app) {
+  auto flags = std::make_shared<IngestFlags>();
+  auto& o = flags->o;
+  auto* cmd = app.add_subcommand("ingest", "GeoTIFF (any GDAL raster) DEM + imagery -> tiled, hillshaded dataset");
+  cmd->add_option("DEM", o.dem, "DEM raster (GeoTIFF, VRT mosaic, any GDAL raster)")->required();
+  cmd->add_option("--imagery", o.imagery, "imagery raster(s) warped onto the DEM grid (RGB, grey or palette)");
+  cmd->add_option("--out", o.out, "dataset folder to write")->required();
+  cmd->add_option("--bits", o.bits, "height code bits")->check(CLI::IsMember({8, 16}))->capture_default_str();
+  cmd->add_option("--tile", o.tile, "tile side in samples")->check(CLI::Range(16, 4096))->capture_default_str();
+  cmd->add_flag("--periodic", o.periodic, "blend a border band so the map tiles seamlessly");
+  cmd->add_option("--hillshade", flags->hillshade, "shading algorithm")
+      ->check(CLI::IsMember({"horn", "zevenbergen-thorne", "multidirectional"}))
+      ->capture_default_str();
+  cmd->add_option("--azimuth", o.azimuth, "sun azimuth, degrees clockwise from north")->capture_default_str();
+  cmd->add_option("--altitude", o.altitude, "sun altitude, degrees in (0, 90]")->capture_default_str();
+  cmd->add_option("--z-factor", o.z_factor, "vertical factor for shading (as gdaldem -z)")->capture_default_str();
+  cmd->add_option("--color", flags->color, "colour: imagery x shade, tint x shade, or the shade alone (grey)")
+      ->check(CLI::IsMember({"auto", "imagery", "tint", "shade"}))
+      ->capture_default_str();
+  cmd->add_flag("--shadows", o.shadows, "cast shadows (march towards the sun)");
+  cmd->add_option("--exaggeration", o.exaggeration, "vertical exaggeration for shading/shadows (recorded)")
+      ->capture_default_str();
+  cmd->add_option("--target-crs", o.target_crs, "warp the DEM to this projected CRS (e.g. EPSG:32633)");
+  cmd->add_option("--resolution", flags->resolution, "warp the DEM to this cell size in metres");
+  cmd->add_option("--cell-size", flags->cell_size, "cell size in metres for a DEM without georeferencing");
+  cmd->add_option("--lod-height", flags->lod, "pyramid height downsampling")
+      ->check(CLI::IsMember({"mean", "max"}))
+      ->capture_default_str();
+  cmd->add_flag("--force", o.force, "replace an existing dataset");
+  cmd->add_flag("--json", flags->json, "print a JSON summary on stdout");
+  cmd->callback([flags, cmd] { run(*flags, *cmd); });
+}
+
+}  // namespace voxel

@@ -1,0 +1,48 @@
+// voxel_bench_png [COLOR.png HEIGHT.png]: the PNG encoding time of a served frame on its own, for
+// each zlib level and filter choice, to choose config png.zlib_level / png.filter by measurement.
+// Renders one 1280x720 and one 640x480 `fast` frame (a Comanche map pair if given, else the
+// generated test dataset), then encodes each 15 times per setting; prints the median ms and bytes.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "server_test_support.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/render/map_pair.hpp"
+#include "voxel/render/png.hpp"
+#include "voxel/render/render.hpp"
+
+int main(int argc, char** argv) {
+  voxel::test::TempDir dir;
+  std::shared_ptr<voxel::Terrain> terrain;
+  voxel::Camera cam;
+  if (argc == 3) {
+    terrain = voxel::open_map_pair(argv[1], argv[2]);
+    cam.x = 512, cam.y = 800, cam.z = 200, cam.pitch_deg = -10, cam.distance = 1000;
+  } else {
+    voxel::test::write_generated_dataset(dir / "hills");
+    terrain = voxel::open_dataset(dir / "hills", std::make_shared<voxel::TileCache>());
+    cam.x = 150, cam.y = 190, cam.z = 150, cam.pitch_deg = -20, cam.distance = 1000;
+  }
+  std::printf("%-9s %-5s %-9s %10s %10s\n", "size", "zlib", "filter", "median_ms", "bytes");
+  for (auto [w, h] : {std::pair{1280, 720}, std::pair{640, 480}}) {
+    cam.width = w;
+    cam.height = h;
+    auto out = voxel::render(*terrain, cam, voxel::Scene{}, voxel::quality_preset("fast"));
+    for (int level : {0, 1, 2, 3, 6, 9})
+      for (bool none : {true, false}) {
+        std::vector<double> ms;
+        std::size_t bytes = 0;
+        for (int i = 0; i < 15; ++i) {
+          auto t0 = std::chrono::steady_clock::now();
+          auto png = voxel::encode_png(out.image, voxel::PngOptions{level, none});
+          ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+          bytes = png.size();
+        }
+        std::sort(ms.begin(), ms.end());
+        std::printf("%4dx%-4d %-5d %-9s %10.2f %10zu\n", w, h, level, none ? "none" : "adaptive", ms[ms.size() / 2], bytes);
+      }
+  }
+  return 0;
+}

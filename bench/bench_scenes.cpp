@@ -1,0 +1,81 @@
+#include "bench_scenes.hpp"
+
+#include <cmath>
+
+#include "voxel/render/dataset.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/ingest/ingest.hpp"
+#include "voxel/render/map_pair.hpp"
+
+namespace voxel::bench {
+
+namespace {
+
+// A camera `agl_cells` above the exact ground at (x, y), or at absolute altitude when agl is false.
+Camera camera_at(const Terrain& t, double x, double y, double z_cells, bool agl, double heading, double pitch,
+                 double distance) {
+  Camera c;
+  c.x = x;
+  c.y = y;
+  const double ground = terrain_height_cells(t, x, y);
+  c.z = agl ? (std::isfinite(ground) ? ground : 0) + z_cells : z_cells;
+  c.heading_deg = heading;
+  c.pitch_deg = pitch;
+  c.fov_deg = 90;
+  c.distance = distance;
+  return c;
+}
+
+void add_comanche(SceneSet& set, const Paths& paths, const std::string& color, const std::string& height,
+                  double x, double y, double heading) {
+  const fs::path dir = paths.shared_data / "comanche";
+  const std::string name = color.substr(0, color.find('.'));
+  if (!fs::exists(dir / color) || !fs::exists(dir / height)) {
+    set.skipped.push_back(name + ": " + (dir / color).string() + " is absent (set VOXEL_SHARED_DATA)");
+    return;
+  }
+  auto terrain = open_map_pair((dir / color).string(), (dir / height).string());
+  // Low: 30 cells (m) above the ground, looking slightly down; high: 300 cells, looking down 30 deg.
+  set.views.push_back({name + "-low", name + " low", terrain, camera_at(*terrain, x, y, 30, true, heading, -8, 1000), {}});
+  set.views.push_back({name + "-high", name + " high", terrain, camera_at(*terrain, x, y, 300, false, heading, -30, 1000), {}});
+}
+
+}  // namespace
+
+std::vector<SceneView> longyearbyen_views(const std::shared_ptr<Terrain>& terrain) {
+  const TerrainInfo& info = terrain->info();
+  // 20 m cells: low flight 150 m above the valley floor looking up Adventdalen-ward (east-north-east),
+  // high flight at 2500 m looking down over the whole map.
+  const double x = 0.35 * info.width, y = 0.55 * info.height;
+  const double low_agl = metres_to_cells(info, 150), high = metres_to_cells(info, 2500);
+  return {{"longyearbyen-low", "Longyearbyen low", terrain, camera_at(*terrain, x, y, low_agl, true, 60, -4, 800), {}},
+          {"longyearbyen-high", "Longyearbyen high", terrain, camera_at(*terrain, x, y, high, false, 60, -30, 800), {}}};
+}
+
+SceneSet load_scenes(const Paths& paths) {
+  SceneSet set;
+  add_comanche(set, paths, "C1W.png", "D1.png", 512, 800, 0);
+  add_comanche(set, paths, "C7W.png", "D7.png", 300, 300, 135);
+  const fs::path dem = paths.source_root / "data" / "longyearbyen_DEM_1995.tif";
+  if (!fs::exists(dem)) {
+    set.skipped.push_back("Longyearbyen: " + dem.string() + " is absent");
+    return set;
+  }
+  set.longyearbyen_dem = dem.string();
+  set.longyearbyen_dataset = (paths.out / "datasets" / "longyearbyen_16").string();
+  if (!fs::exists(fs::path(set.longyearbyen_dataset) / "manifest.json")) {
+    fs::create_directories(paths.out / "datasets");
+    IngestOptions o;
+    o.dem = set.longyearbyen_dem;
+    o.out = set.longyearbyen_dataset;
+    o.bits = 16;
+    o.force = true;
+    progress("ingesting " + o.dem);
+    ingest(o);
+  }
+  auto terrain = open_dataset(set.longyearbyen_dataset, std::make_shared<TileCache>());
+  for (auto& v : longyearbyen_views(terrain)) set.views.push_back(std::move(v));
+  return set;
+}
+
+}  // namespace voxel::bench

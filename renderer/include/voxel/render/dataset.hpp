@@ -1,0 +1,72 @@
+#pragma once
+// The on-disk dataset of DESIGN.md (contract):
+//   <name>/manifest.json
+//   <name>/L<k>/height/<tx>_<ty>.png   8- or 16-bit grey, tile_size x tile_size (edge tiles smaller)
+//   <name>/L<k>/color/<tx>_<ty>.png    8-bit RGB, shading baked in
+// Reading is lazy: tiles are decoded on first use through a TileCache. Writing goes to a
+// temporary folder beside the target that is renamed into place by commit().
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "voxel/core/image.hpp"
+#include "voxel/render/png.hpp"
+#include "voxel/render/terrain.hpp"
+#include "voxel/render/tile_cache.hpp"
+
+namespace voxel {
+
+struct Manifest {
+  int width = 0, height = 0, tile_size = 256, levels = 1;
+  int bits = 16;
+  double scale = 1, offset = 0, min_m = 0, max_m = 0;
+  std::int64_t voids_filled = 0;
+  std::array<double, 2> cell_size_m{1, 1};
+  bool periodic = false;
+  nlohmann::json extra = nlohmann::json::object();  // every other key (crs, geotransform, ...), kept
+
+  nlohmann::json to_json() const;
+  // Throws Error naming `source` (the manifest path) and the key that is missing or wrong.
+  static Manifest from_json(const nlohmann::json& j, const std::string& source);
+  TerrainInfo info(const std::string& name) const;
+};
+
+Manifest read_manifest(const std::string& dataset_dir);
+std::string tile_path(const std::string& dataset_dir, int level, int tx, int ty, bool color);
+
+// Opens a dataset folder; tiles load lazily through `cache` (shared by every dataset of a process).
+std::shared_ptr<Terrain> open_dataset(const std::string& dataset_dir, std::shared_ptr<TileCache> cache);
+
+// Writes a dataset: construct, write every tile of every level, then commit().
+// Destroying the writer without commit() removes the temporary folder.
+class DatasetWriter {
+ public:
+  // Fails (Error naming `target_dir`) if the target exists and !overwrite, or its parent is not writable.
+  DatasetWriter(std::string target_dir, Manifest manifest, bool overwrite);
+  ~DatasetWriter();
+  DatasetWriter(const DatasetWriter&) = delete;
+  DatasetWriter& operator=(const DatasetWriter&) = delete;
+
+  const std::string& temp_dir() const { return temp_dir_; }
+  // Tile PNG encoding; zlib level 1 by default: ~4x faster than 6 for ~14 % larger tiles, and
+  // tiles are decoded once into the cache, so their size matters little.
+  void set_png_options(const PngOptions& options) { png_ = options; }
+  // heights: bits as in the manifest; colors: RGB. Both must be the tile's expected size.
+  void write_tile(int level, int tx, int ty, const GreyImage& heights, const Image& colors);
+  // Writes an extra file (relative path) into the dataset, e.g. "level0.vrt".
+  void write_file(const std::string& relative_path, const std::string& content);
+  // Writes manifest.json (with `manifest` possibly updated) and renames the folder into place.
+  void commit(const Manifest& final_manifest);
+
+ private:
+  std::string target_, temp_dir_;
+  Manifest manifest_;
+  bool overwrite_, committed_ = false;
+  PngOptions png_{1, false};
+};
+
+}  // namespace voxel

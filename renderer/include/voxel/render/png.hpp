@@ -1,0 +1,40 @@
+#pragma once
+// PNG input and output (libpng). Every reader error names the file and says what is wrong with it
+// (missing, not a PNG, truncated, unsupported layout). Sizes above kMaxPngSide per side or
+// kMaxPngPixels in all are refused before any pixel memory is allocated.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "voxel/core/image.hpp"
+
+namespace voxel {
+
+inline constexpr int kMaxPngSide = 1 << 16;
+inline constexpr std::int64_t kMaxPngPixels = std::int64_t(1) << 26;  // 8192 x 8192
+
+struct PngHeader {
+  int width = 0, height = 0, bit_depth = 0, color_type = 0;  // libpng's colour types
+};
+
+PngHeader read_png_header(const std::string& path);
+
+// Any PNG (palette, grey, grey+alpha, RGB, RGBA, 8 or 16 bit) as 8-bit RGB; alpha is dropped.
+Image read_png_rgb(const std::string& path);
+// A grey PNG (8 or 16 bit) as values with their bit depth. Colour PNGs are refused (file named).
+GreyImage read_png_grey(const std::string& path);
+
+// zlib level 0..9 and libpng filter choice: `fast` picks the settings measured best for serving.
+struct PngOptions {
+  int zlib_level = 6;
+  bool filter_none = false;  // true: PNG_FILTER_NONE (fastest); false: libpng's adaptive filters
+};
+
+std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options = {});
+std::vector<std::uint8_t> encode_png(const GreyImage& image, const PngOptions& options = {});
+
+// Writes to `path` (through a temporary file renamed into place, so readers never see a half file).
+void write_png(const std::string& path, const Image& image, const PngOptions& options = {});
+void write_png(const std::string& path, const GreyImage& image, const PngOptions& options = {});
+
+}  // namespace voxel

@@ -1,0 +1,55 @@
+#pragma once
+// Rendering a view: the Voxel Space sweep (renderer/src/sweep.cpp) for every preset but
+// `reference`, and the exact image of the contract (renderer/src/reference.cpp) for that one.
+#include <cstdint>
+#include <optional>
+
+#include "voxel/render/camera.hpp"
+#include "voxel/core/image.hpp"
+#include "voxel/render/quality.hpp"
+#include "voxel/render/terrain.hpp"
+
+namespace voxel {
+
+// What belongs to the scene rather than to the camera.
+struct Scene {
+  std::optional<Rgb> sky_flat;            // one flat sky colour; unset: the default gradient
+  Rgb sky_horizon{178, 204, 230}, sky_zenith{84, 130, 198};
+  Rgb void_color{0, 0, 0};                // unused: outside a non-periodic map shows sky
+  std::optional<double> fog_distance;     // cells; fog amount = 1 - exp(-(d / fog)^2); unset: none
+  double vertical_exaggeration = 1.0;     // > 0
+};
+
+struct RenderStats {
+  std::uint64_t tiles_used = 0;      // tiles the view pinned
+  std::uint64_t depth_steps = 0;     // depth steps summed over the column strips (threads' work units)
+  std::uint64_t column_steps = 0;    // samples read: sample columns x depth steps, summed over strips
+  double ms = 0;                     // wall time of the render (no loading outside it)
+};
+
+struct RenderOutput {
+  Image image;
+  // Filled when want_depth. With n x n samples per pixel, a pixel's depth is its nearest sample's
+  // (sky only where every sample is sky); compare depths at one sample per pixel.
+  DepthImage depth;
+  RenderStats stats;
+};
+
+struct RenderOptions {
+  bool want_depth = false;
+  int threads = 0;  // 0: every core
+  CameraLimits limits;
+};
+
+// Validates camera and scene (Error naming the field), then renders.
+RenderOutput render(const Terrain& terrain, const Camera& camera, const Scene& scene,
+                    const Quality& quality, const RenderOptions& options = {});
+
+// Height of the exact (bilinear, level 0) surface in cells at a world point, or NaN outside a
+// non-periodic map. Used for agl altitudes and tests.
+double terrain_height_cells(const Terrain& terrain, double x, double y, double exaggeration = 1.0);
+
+// Metres <-> cells on a terrain (contract: z_cells = metres * exaggeration / cell_size_m).
+double metres_to_cells(const TerrainInfo& info, double metres, double exaggeration = 1.0);
+
+}  // namespace voxel
