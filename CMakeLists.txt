@@ -31,6 +31,7 @@ if(VOXEL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -63,3 +64,11 @@ endif()
 if(VOXEL_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# `cmake --install build --prefix P`: bin/voxel (app/), its man page, and beside them the viewer,
+# the default configuration, the flyover examples and the documentation.
+install(FILES server/web/index.html DESTINATION ${CMAKE_INSTALL_DATADIR}/voxel/web)
+install(FILES config/voxel.json DESTINATION ${CMAKE_INSTALL_DATADIR}/voxel/config)
+install(DIRECTORY config/flyover DESTINATION ${CMAKE_INSTALL_DATADIR}/voxel/config)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

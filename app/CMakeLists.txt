@@ -13,6 +13,30 @@ add_executable(voxel
   cli_flyover.cpp
   progress.cpp
   cli_serve.cpp
+  version.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp
 )
 target_link_libraries(voxel PRIVATE voxel_view_flags voxel_renderer voxel_ingest voxel_flyover voxel_server
                       voxel_config voxel_geographiclib CLI11::CLI11 Threads::Threads)
+target_link_libraries(voxel PRIVATE PNG::PNG GDAL::GDAL)
+target_compile_definitions(voxel PRIVATE VOXEL_HTTPLIB_VERSION="${HTTPLIB_VERSION}")
+
+# The git revision for --version, regenerated on every build (rewritten only when it changed).
+add_custom_target(voxel_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp
+  COMMENT "git revision for voxel --version")
+add_dependencies(voxel voxel_git_revision)
+
+# The man page, made from `voxel --help` by help2man (Debian package help2man) when it is there.
+find_program(VOXEL_HELP2MAN help2man)
+if(VOXEL_HELP2MAN)
+  add_custom_command(TARGET voxel POST_BUILD
+    COMMAND ${VOXEL_HELP2MAN} --no-info --no-discard-stderr --name "Voxel Space terrain rendering"
+            --section 1 --output ${CMAKE_CURRENT_BINARY_DIR}/voxel.1 $<TARGET_FILE:voxel>
+    COMMENT "man page voxel.1 (help2man)")
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/voxel.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
+
+install(TARGETS voxel RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

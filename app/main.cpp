@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "commands.hpp"
+#include "version.hpp"
 #include "voxel/core/error.hpp"
 #include "flyover_cli.hpp"
 #include "ingest_cli.hpp"
@@ -12,7 +13,7 @@
 int main(int argc, char** argv) {
   if (argc >= 2 && std::string_view(argv[1]) == "bench") return voxel::exec_bench(argc, argv);
   CLI::App app{"voxel: Voxel Space terrain rendering (render, ingest, serve, flyover, info, bench)"};
-  app.set_version_flag("--version", std::string("voxel ") + VOXEL_VERSION);
+  app.set_version_flag("--version", voxel::version_text());
   app.require_subcommand(1);
   voxel::add_render_command(app);
   voxel::add_info_command(app);

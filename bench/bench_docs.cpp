@@ -26,7 +26,7 @@ std::string fmt(double v, int decimals) {
 std::string pct(double share) { return fmt(100 * share, 1) + " %"; }
 
 std::string knobs_text(const json& k) {
-  if (k["reference"].get<bool>()) return "exact march + bisection, double, " + std::to_string(k["supersample"].get<int>()) + "x" +
+  if (k["reference"].get<bool>()) return "exact march + Illinois false position, double, " + std::to_string(k["supersample"].get<int>()) + "x" +
                                          std::to_string(k["supersample"].get<int>()) + " samples, level 0";
   std::ostringstream s;
   s << k["sampling"].get<std::string>() << ", step " << k["step_min"].get<double>() << " + "

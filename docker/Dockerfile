@@ -8,7 +8,6 @@ RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-ins
       build-essential cmake pkg-config ca-certificates \
       libpng-dev zlib1g-dev libcli11-dev nlohmann-json3-dev \
       libgdal-dev libgeographiclib-dev libcpp-httplib-dev libarchive-dev libssl-dev \
-      libgtest-dev libgmock-dev libbenchmark-dev \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .

@@ -12,7 +12,7 @@ x-voxel: &voxel
   read_only: true
   volumes:
     - ${VOXEL_DATASETS_DIR:-./datasets}:/data/datasets:ro
-  environment:
+  environment: &voxel-env
     VOXEL_DATASETS: /data/datasets
     VOXEL_TILE_CACHE_MB: "512"
     VOXEL_RENDER_THREADS: "0"
@@ -29,17 +29,20 @@ services:
   voxel-1:
     <<: *voxel
     environment:
-      VOXEL_DATASETS: /data/datasets
+      # `<<: *voxel` alone would replace the shared map: merge it, then add this replica's own.
+      <<: *voxel-env
       VOXEL_INSTANCE: voxel-1
   voxel-2:
     <<: *voxel
     environment:
-      VOXEL_DATASETS: /data/datasets
+      # `<<: *voxel` alone would replace the shared map: merge it, then add this replica's own.
+      <<: *voxel-env
       VOXEL_INSTANCE: voxel-2
   voxel-3:
     <<: *voxel
     environment:
-      VOXEL_DATASETS: /data/datasets
+      # `<<: *voxel` alone would replace the shared map: merge it, then add this replica's own.
+      <<: *voxel-env
       VOXEL_INSTANCE: voxel-3
   nginx:
     image: nginx:1.22

@@ -11,6 +11,7 @@ PACKAGES=(
   libcpp-httplib-dev libarchive-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nginx-light wrk chromium unzip curl gnuplot-nox time jq bc
+  help2man python3-yaml
 )
 
 missing=()

@@ -255,7 +255,7 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   work.reset();
   std::filesystem::remove_all(work_dir);
 
-  // 6. Manifest (DESIGN.md keys; the rest in extra), VRTs, commit.
+  // 6. Manifest (docs/design.md keys; the rest in extra), VRTs, commit.
   m.scale = q.scale;
   m.offset = q.offset;
   m.min_m = min_m;

@@ -1,6 +1,6 @@
 // The exact image of the camera contract: for every sample, the smallest depth d in
 // [d_near, d_far] where the bilinear surface reaches the sample's ray, found by a march that
-// cannot step over a crossing and then refined by bisection, all in double precision.
+// cannot step over a crossing and then refined by Illinois false position, all in double precision.
 //
 // Why the march is safe: along column u the ground point moves |f + u r| cells per unit of d and
 // the surface's slope is at most L (PinnedView::lipschitz), so the gap between ray and surface,

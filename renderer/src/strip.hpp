@@ -154,7 +154,7 @@ class SupersampleWriter {
 // The classic front-to-back sweep over sample columns [s0, s1); returns depth steps taken.
 std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, DirectWriter& out);
 std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, SupersampleWriter& out);
-// The exact image (reference): Lipschitz-safe march with bisection, per sample column.
+// The exact image (reference): Lipschitz-safe march with Illinois false position, per sample column.
 std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, SupersampleWriter& out);
 std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, DirectWriter& out);
 

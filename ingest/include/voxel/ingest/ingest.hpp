@@ -1,6 +1,6 @@
 #pragma once
 // `voxel ingest` as a library call: a DEM that GDAL reads (+ optional imagery) becomes a tiled,
-// hillshaded dataset per the dataset contract of DESIGN.md (manifest.json, L<k>/height, L<k>/color).
+// hillshaded dataset per the dataset contract of docs/design.md (manifest.json, L<k>/height, L<k>/color).
 //
 // Conventions: heights in metres (the DEM's vertical unit is taken as metres); angles in degrees;
 // azimuth clockwise from grid north (-y), as gdaldem does; altitude above the horizon in (0, 90].

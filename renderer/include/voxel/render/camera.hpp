@@ -1,5 +1,5 @@
 #pragma once
-// The camera contract of DESIGN.md (see docs/camera.md), as value types.
+// The camera contract of docs/design.md (pictures in docs/camera.md), as value types.
 //
 // World coordinates are map cells of level 0: sample (i, j) covers [i, i+1) x [j, j+1); x grows
 // east (with the column), y grows south (with the row), z grows up, all in cells.

@@ -1,5 +1,5 @@
 #pragma once
-// The on-disk dataset of DESIGN.md (contract):
+// The on-disk dataset of docs/design.md (contract):
 //   <name>/manifest.json
 //   <name>/L<k>/height/<tx>_<ty>.png   8- or 16-bit grey, tile_size x tile_size (edge tiles smaller)
 //   <name>/L<k>/color/<tx>_<ty>.png    8-bit RGB, shading baked in

@@ -10,7 +10,7 @@ enum class Sampling { nearest, bilinear };
 
 struct Quality {
   std::string name = "custom";
-  bool reference = false;     // the exact image: Lipschitz-safe march + bisection, double precision
+  bool reference = false;     // the exact image: Lipschitz-safe march + Illinois false position, double precision
   Sampling sampling = Sampling::nearest;
   double step_min = 1.0;      // depth step near the camera, cells
   double step_growth = 0.02;  // the step grows as max(step_min, step_growth * d)

@@ -15,7 +15,6 @@ namespace voxel {
 struct Scene {
   std::optional<Rgb> sky_flat;            // one flat sky colour; unset: the default gradient
   Rgb sky_horizon{178, 204, 230}, sky_zenith{84, 130, 198};
-  Rgb void_color{0, 0, 0};                // unused: outside a non-periodic map shows sky
   std::optional<double> fog_distance;     // cells; fog amount = 1 - exp(-(d / fog)^2); unset: none
   double vertical_exaggeration = 1.0;     // > 0
 };

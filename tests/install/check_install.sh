@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# `cmake --install BUILD --prefix P` gives a self-contained voxel: the binary, its man page, the
+# viewer, the default config and the docs, and P/bin/voxel ingests the demo DEM and renders the
+# demo's RMNP view (scripts/demo.sh) without the source or build tree.
+# Usage: check_install.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$(realpath "$1") src=$(realpath "$2")
+prefix=$(mktemp -d)
+trap 'rm -rf "$prefix"' EXIT
+cmake --install "$build" --prefix "$prefix" >/dev/null
+fail=0
+for f in bin/voxel share/man/man1/voxel.1 share/voxel/web/index.html share/voxel/config/voxel.json \
+         share/doc/voxel/design.md share/doc/voxel/api.md; do
+  [[ -e "$prefix/$f" ]] || { echo "FAIL: $f not installed"; fail=1; }
+done
+[[ -e "$prefix/bin/voxel-bench" ]] && { echo "FAIL: the benchmark program is installed"; fail=1; }
+if strings "$prefix/bin/voxel" | grep -q -e gnuplot -e 'accuracy.md'; then
+  echo "FAIL: bin/voxel holds benchmark-suite code (gnuplot / docs rewriting)"; fail=1
+fi
+"$prefix/bin/voxel" --version | grep -q '^voxel .* (git ' || { echo "FAIL: --version"; fail=1; }
+cd "$prefix"   # nothing from the checkout but the demo DEM
+"$prefix/bin/voxel" ingest "$src/data/rmnp_dem.tif" --imagery "$src/data/rmnp_rgb.tif" --out "$prefix/rmnp" >/dev/null
+"$prefix/bin/voxel" render --dataset "$prefix/rmnp" --x 75 --y 200 --alt 5000 --heading 0 --pitch -10 --fov 75 \
+  --width 320 --height 180 --distance 300 --exaggeration 1.5 --quality fast --out "$prefix/view.png"
+[[ -s "$prefix/view.png" ]] || { echo "FAIL: no view rendered"; fail=1; }
+((fail == 0)) && echo "install ok: $(ls "$prefix/bin") + man page, viewer, config, docs"
+exit $fail
