@@ -9,6 +9,8 @@ add_library(voxel_renderer
   src/quality.cpp
   src/level_view.cpp
   src/sweep.cpp
+  src/strip.cpp
+  src/texel.cpp
   src/reference.cpp
   src/render.cpp
   src/thread_pool.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <set>
 
@@ -172,6 +173,31 @@ void PinnedView::pin_level(const Terrain& terrain, int k, double d0, double d1, 
     pinned_.push_back(terrain.tile(k, tx, ty));
     slot = pinned_.back().get();
   }
+}
+
+void PinnedView::pin_texels() {
+  if (!packed_.empty()) return;
+  std::vector<std::shared_ptr<const Tile>> pinned = pinned_;
+  for (auto& g : grids_) {
+    g.texel_tiles.assign(g.tiles.size(), nullptr);
+    for (std::size_t k = 0; k < g.tiles.size(); ++k) {
+      if (!g.tiles[k]) continue;
+      auto it = std::find_if(pinned.begin(), pinned.end(), [&](const auto& p) { return p.get() == g.tiles[k]; });
+      packed_.push_back(packed_tile(*it));
+      g.texel_tiles[k] = packed_.back()->texel.data();
+    }
+    if (g.single) {
+      g.texels = g.texel_tiles[0];
+      if (g.wmask >= 0) g.w_shift = std::countr_zero(unsigned(g.w));
+    }
+  }
+}
+
+bool PinnedView::texel_fallback(int level, std::int64_t i, std::int64_t j, Texel& out) const {
+  const int last = int(grids_.size()) - 1;
+  if (level == last) return false;
+  const int shift = last - level;
+  return texel_at(last, i >> shift, j >> shift, out);
 }
 
 bool PinnedView::fetch_fallback(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const {

@@ -13,6 +13,7 @@
 
 #include "voxel/render/camera.hpp"
 #include "voxel/render/quality.hpp"
+#include "texel.hpp"
 #include "voxel/render/terrain.hpp"
 
 namespace voxel {
@@ -26,6 +27,10 @@ struct LevelGrid {
   std::vector<const Tile*> tiles;  // tiles_y * tiles_x; null where the view does not reach
   std::int64_t wmask = -1, hmask = -1;  // w - 1 and h - 1 when both are powers of two, else -1
   const Tile* single = nullptr;          // the level's only tile, when it has one (pinned)
+  // The sweep's packed samples (texel.hpp), after PinnedView::pin_texels().
+  std::vector<const Texel*> texel_tiles;  // per tile like `tiles`; null where not pinned
+  const Texel* texels = nullptr;          // the whole level, when one tile holds it
+  int w_shift = -1;                       // log2(w) when the level is one tile of power-of-two sides
 };
 
 // floor() without a libm call (the hot loop reads a sample per column per depth step).
@@ -60,11 +65,38 @@ class PinnedView {
     if (lod_bias_ < -1e6) return 0;
     double l = std::log2(d * inv_focal_) + lod_bias_;
     if (!(l >= 1)) return 0;
-    int k = int(l);
-    return k < int(grids_.size()) ? k : int(grids_.size()) - 1;
+    if (!(l < double(grids_.size()))) return int(grids_.size()) - 1;  // also +inf: no conversion
+    return int(l);
   }
 
   const LevelGrid& grid(int level) const { return grids_[level]; }
+
+  // Packs the pinned tiles for the sweep (texel.hpp; cached per tile across renders).
+  void pin_texels();
+  // Texel (i, j) of a level, any indices: wrapped on periodic maps, false outside others (the
+  // sweep's path for tiled levels; single-tile levels are read directly from grid().texels).
+  bool texel_at(int level, std::int64_t i, std::int64_t j, Texel& out) const {
+    const LevelGrid& g = grids_[level];
+    if (!wrap_or_reject(g, i, j)) return false;
+    if (g.texels) {
+      out = g.texels[std::size_t(j) * g.w + std::size_t(i)];
+      return true;
+    }
+    auto [tx, ty, li, lj] = split(g, i, j);
+    const Texel* t = g.texel_tiles[std::size_t(ty) * g.tiles_x + tx];
+    if (!t) return texel_fallback(level, i, j, out);
+    out = t[std::size_t(lj) * g.tiles[std::size_t(ty) * g.tiles_x + tx]->w + li];
+    return true;
+  }
+  // As texel_at, with indices outside a non-periodic map clamped to its edge.
+  bool texel_clamped(int level, std::int64_t i, std::int64_t j, Texel& out) const {
+    if (!info_->periodic) {
+      const LevelGrid& g = grids_[level];
+      i = std::clamp<std::int64_t>(i, 0, g.w - 1);
+      j = std::clamp<std::int64_t>(j, 0, g.h - 1);
+    }
+    return texel_at(level, i, j, out);
+  }
 
   // Sample (i, j) of a level (indices in that level's samples).
   bool nearest_index(int level, std::int64_t i, std::int64_t j, Sample& out) const {
@@ -131,6 +163,31 @@ class PinnedView {
     color = t->color[k];
     return true;
   }
+  bool wrap_or_reject(const LevelGrid& g, std::int64_t& i, std::int64_t& j) const {
+    if (info_->periodic) {
+      if (g.wmask >= 0) {
+        i &= g.wmask;
+        j &= g.hmask;
+      } else {
+        i %= g.w;
+        if (i < 0) i += g.w;
+        j %= g.h;
+        if (j < 0) j += g.h;
+      }
+      return true;
+    }
+    return i >= 0 && j >= 0 && i < g.w && j < g.h;
+  }
+  struct TileIndex {
+    int tx, ty, li, lj;
+  };
+  static TileIndex split(const LevelGrid& g, std::int64_t i, std::int64_t j) {
+    if (g.tile_shift >= 0)
+      return {int(i >> g.tile_shift), int(j >> g.tile_shift), int(i & (g.tile_size - 1)), int(j & (g.tile_size - 1))};
+    const int tx = int(i / g.tile_size), ty = int(j / g.tile_size);
+    return {tx, ty, int(i - std::int64_t(tx) * g.tile_size), int(j - std::int64_t(ty) * g.tile_size)};
+  }
+  bool texel_fallback(int level, std::int64_t i, std::int64_t j, Texel& out) const;
   // A sample outside what was pinned for its level (rounding at a level boundary): the coarsest level.
   bool fetch_fallback(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;
   bool fetch_clamped(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;
@@ -140,6 +197,7 @@ class PinnedView {
   const TerrainInfo* info_;
   std::vector<LevelGrid> grids_;
   std::vector<std::shared_ptr<const Tile>> pinned_;
+  std::vector<std::shared_ptr<const PackedTile>> packed_;
   double z_scale_ = 1, z_offset_ = 0, z_max_ = 0, z_min_ = 0;
   double inv_focal_ = 1, lod_bias_ = 0;
   int blocks_x_ = 0, blocks_y_ = 0;

@@ -114,10 +114,7 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
 
 }  // namespace
 
-std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, SupersampleWriter& out) {
-  return march(cx, s0, s1, lipschitz, out);
-}
-std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, DirectWriter& out) {
+std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, StripWriter& out) {
   return march(cx, s0, s1, lipschitz, out);
 }
 

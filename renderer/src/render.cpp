@@ -21,18 +21,19 @@ void validate_scene(const Scene& scene) {
 }
 
 // Sky per sample row: flat, or from the horizon colour up to the zenith colour at 60 degrees.
-std::vector<Rgb> sky_rows(const Scene& scene, const View& view, int rows, int n) {
-  std::vector<Rgb> sky(rows);
+std::vector<Pixel> sky_rows(const Scene& scene, const View& view, int rows, int n) {
+  std::vector<Pixel> sky(rows);
   for (int r = 0; r < rows; ++r) {
     if (scene.sky_flat) {
-      sky[r] = *scene.sky_flat;
+      sky[r] = pack_rgb(*scene.sky_flat);
       continue;
     }
     const double slope = (view.horizon * n - (r + 0.5)) / (view.focal * n);
-    const double t = std::clamp(std::atan(slope) / (kPi / 3), 0.0, 1.0);
+    // NaN (a fov so small that F overflows) reads as the horizon colour.
+    const double t = std::isnan(slope) ? 0.0 : std::clamp(std::atan(slope) / (kPi / 3), 0.0, 1.0);
     auto m = [&](std::uint8_t a, std::uint8_t b) { return std::uint8_t(a + (b - a) * t + 0.5); };
-    sky[r] = {m(scene.sky_horizon.r, scene.sky_zenith.r), m(scene.sky_horizon.g, scene.sky_zenith.g),
-              m(scene.sky_horizon.b, scene.sky_zenith.b)};
+    sky[r] = pack_rgb({m(scene.sky_horizon.r, scene.sky_zenith.r), m(scene.sky_horizon.g, scene.sky_zenith.g),
+                       m(scene.sky_horizon.b, scene.sky_zenith.b)});
   }
   return sky;
 }
@@ -50,6 +51,8 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   if (quality.supersample < 1 || quality.supersample > 8) throw Error("supersample", "must be in [1, 8]");
   if (!quality.reference && !(quality.step_min > 0 || quality.step_growth > 0))
     throw Error("quality", "step_min or step_growth must be > 0");
+  if (!quality.reference && !(quality.step_increment >= 0 && std::isfinite(quality.step_increment)))
+    throw Error("quality", "step_increment must be >= 0");
   const auto start = std::chrono::steady_clock::now();
   const TerrainInfo& info = terrain.info();
 
@@ -86,23 +89,24 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
     lipschitz = pinned.lipschitz();
   }
 
-  // Strips of output columns, several per core so that uneven strips balance out.
-  const int strip = std::max(8, camera.width / 32);
+  if (!quality.reference) {
+    pinned.pin_texels();
+    cx.depths = depth_schedule(quality, pinned, std::min(camera.near, camera.distance), camera.distance);
+  }
+
+  // Strips of output columns: each strip's column-major buffer about 256 KB (L2-resident while it
+  // is swept), and several strips per core so that uneven strips balance out.
+  const int rows = camera.height * n;
+  const int fit = std::max(1, int(65536 / (std::int64_t(rows) * n)));
+  const int strip = std::clamp(std::min(fit, (camera.width + 15) / 16), 4, 256);
   const int strips = (camera.width + strip - 1) / strip;
   std::vector<std::uint64_t> steps(strips, 0), column_steps(strips, 0);
   parallel_for(strips, options.threads, [&](int i) {
     const int c0 = i * strip, c1 = std::min(camera.width, c0 + strip);
-    if (n == 1) {
-      DirectWriter out(cx, result.image, depth);
-      steps[i] = quality.reference ? reference_strip(cx, c0, c1, lipschitz, out) : sweep_strip(cx, c0, c1, out);
-      column_steps[i] = quality.reference ? steps[i] : steps[i] * std::uint64_t(c1 - c0);
-    } else {
-      SupersampleWriter out(cx, result.image, depth, c0, c1);
-      steps[i] = quality.reference ? reference_strip(cx, c0 * n, c1 * n, lipschitz, out)
-                                   : sweep_strip(cx, c0 * n, c1 * n, out);
-      column_steps[i] = quality.reference ? steps[i] : steps[i] * std::uint64_t(c1 - c0) * n;
-      out.finish();
-    }
+    StripWriter out(cx, result.image, depth, c0, c1);
+    steps[i] = quality.reference ? reference_strip(cx, c0 * n, c1 * n, lipschitz, out) : sweep_strip(cx, c0 * n, c1 * n, out);
+    column_steps[i] = quality.reference ? steps[i] : steps[i] * std::uint64_t(c1 - c0) * n;
+    out.finish();
   });
   for (int i = 0; i < strips; ++i) {
     result.stats.depth_steps += steps[i];

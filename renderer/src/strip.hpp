@@ -7,7 +7,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "ground_line.hpp"
 #include "level_view.hpp"
+#include "texel.hpp"
 #include "voxel/core/image.hpp"
 #include "voxel/render/render.hpp"
 
@@ -21,141 +23,97 @@ struct RenderContext {
   const Quality* quality;
   int n = 1;                      // samples per pixel side
   double cam_x = 0, cam_y = 0;    // camera position, wrapped into the map when periodic
-  std::vector<Rgb> sky;           // sky colour per sample row (H * n)
+  std::vector<Pixel> sky;         // sky colour per sample row (H * n)
   Rgb fog_color{};
   double inv_fog2 = 0;            // 1 / fog_distance^2, 0 without fog
+  std::vector<DepthStep> depths;  // the sweep's depth schedule (ground_line.hpp), every strip's
 
-  Rgb fogged(Rgb c, double d) const {
-    if (inv_fog2 == 0) return c;
+  Pixel fogged(Pixel p, double d) const {
+    if (inv_fog2 == 0) return p;
+    const Rgb c = unpack_rgb(p);
     const double a = 1.0 - std::exp(-d * d * inv_fog2);
     auto mix = [&](std::uint8_t x, std::uint8_t y) { return std::uint8_t(x + (y - x) * a + 0.5); };
-    return {mix(c.r, fog_color.r), mix(c.g, fog_color.g), mix(c.b, fog_color.b)};
+    return pack_rgb({mix(c.r, fog_color.r), mix(c.g, fog_color.g), mix(c.b, fog_color.b)});
   }
 };
 
-// One sample per pixel: writes straight into the image (each pixel once).
-class DirectWriter {
+// Where a strip's samples go: a column-major buffer of 32-bit pixels (sample column after
+// sample column, top row first), the order the sweep writes them, so a span is a run of adjacent
+// words instead of one cache line per row; finish() puts the strip into the row-major RGB image
+// once (averaging n x n samples per pixel). The buffer is the thread's own and reused between
+// renders: about 256 KB a strip, so it stays in the core's L2 cache while the strip is swept.
+//
+// Transpose: finish() walks the image row by row and the strip's columns across; a strip is at
+// most a few hundred sample columns, so the cache lines of 16 rows of every column stay in L1
+// between one row and the next and each line is read from L2 once.
+class StripWriter {
  public:
-  DirectWriter(const RenderContext& cx, Image& image, DepthImage* depth) : cx_(cx), image_(image), depth_(depth) {}
-  void put(int col, int row, Rgb c, double d) {
-    c = cx_.fogged(c, d);
-    std::uint8_t* p = image_.pixel(col, row);
-    p[0] = c.r;
-    p[1] = c.g;
-    p[2] = c.b;
-    if (depth_) depth_->depth[std::size_t(row) * depth_->width + col] = float(d);
-  }
-  // Rows [r0, r1) of a column in one colour at one depth: the classic span.
-  void span(int col, int r0, int r1, Rgb c, double d) {
-    c = cx_.fogged(c, d);
-    const std::size_t stride = std::size_t(image_.width) * 3;
-    std::uint8_t* p = image_.pixel(col, r0);
-    for (int r = r0; r < r1; ++r, p += stride) {
-      p[0] = c.r;
-      p[1] = c.g;
-      p[2] = c.b;
-    }
-    if (depth_)
-      for (int r = r0; r < r1; ++r) depth_->depth[std::size_t(r) * depth_->width + col] = float(d);
+  // Output columns [c0, c1); sample columns [c0 n, c1 n) and sample rows [0, H n).
+  StripWriter(const RenderContext& cx, Image& image, DepthImage* depth, int c0, int c1);
+  StripWriter(const StripWriter&) = delete;
+  StripWriter& operator=(const StripWriter&) = delete;
+
+  // Rows [r0, r1) of sample column s in one colour at one depth: the classic span.
+  void span(int s, int r0, int r1, Pixel c, double d) {
+    Pixel* p = column(s);
+    std::fill(p + r0, p + r1, cx_.fogged(c, d));
+    if (depth_) std::fill(depth_column(s) + r0, depth_column(s) + r1, float(d));
   }
   // Rows [r0, r1) blending from colour a at parameter t0 towards b, t rising by dt a row; depth
   // likewise from d0 by dd a row. Fixed point 16.16 so that a pixel costs a few additions.
-  void gradient_span(int col, int r0, int r1, Rgb a, Rgb b, double t0, double dt, double d0, double dd) {
+  void gradient_span(int s, int r0, int r1, Pixel a, Pixel b, double t0, double dt, double d0, double dd) {
     // Colours step the same way whether or not depth or fog is wanted, so that asking for depth
     // never changes the image.
     auto fixed = [](double v) { return std::int32_t(v * 65536.0); };
-    std::int32_t cr = fixed(a.r + (b.r - a.r) * t0) + 32768, sr = fixed((b.r - a.r) * dt);
-    std::int32_t cg = fixed(a.g + (b.g - a.g) * t0) + 32768, sg = fixed((b.g - a.g) * dt);
-    std::int32_t cb = fixed(a.b + (b.b - a.b) * t0) + 32768, sb = fixed((b.b - a.b) * dt);
-    auto clamp8 = [](std::int32_t v) { return std::uint8_t(std::clamp(v >> 16, 0, 255)); };
-    if (cx_.inv_fog2 != 0 || depth_) {
-      for (int r = r0; r < r1; ++r, cr += sr, cg += sg, cb += sb)
-        put(col, r, Rgb{clamp8(cr), clamp8(cg), clamp8(cb)}, d0 + (r - r0) * dd);
-      return;
+    std::int32_t c[3], step[3];
+    for (int ch = 0; ch < 3; ++ch) {
+      const int x = int(a >> (8 * ch) & 255), y = int(b >> (8 * ch) & 255);
+      c[ch] = fixed(x + (y - x) * t0) + 32768;
+      step[ch] = fixed((y - x) * dt);
     }
-    const std::size_t stride = std::size_t(image_.width) * 3;
-    std::uint8_t* p = image_.pixel(col, r0);
-    for (int r = r0; r < r1; ++r, p += stride, cr += sr, cg += sg, cb += sb) {
-      p[0] = clamp8(cr);
-      p[1] = clamp8(cg);
-      p[2] = clamp8(cb);
-    }
-  }
-  void sky(int col, int row) {
-    Rgb c = cx_.sky[row];
-    std::uint8_t* p = image_.pixel(col, row);
-    p[0] = c.r;
-    p[1] = c.g;
-    p[2] = c.b;
-  }
-  void finish() {}
-
- private:
-  const RenderContext& cx_;
-  Image& image_;
-  DepthImage* depth_;
-};
-
-// n x n samples per pixel: sums per pixel of the strip, averaged into the image at the end.
-// Depth is the nearest sample's depth (sky only where every sample is sky).
-class SupersampleWriter {
- public:
-  SupersampleWriter(const RenderContext& cx, Image& image, DepthImage* depth, int c0, int c1)
-      : cx_(cx), image_(image), depth_(depth), c0_(c0), c1_(c1), h_(image.height),
-        sum_(std::size_t(c1 - c0) * h_ * 3, 0), near_(depth ? std::size_t(c1 - c0) * h_ : 0, INFINITY) {}
-  void put(int col, int row, Rgb c, double d) {
-    c = cx_.fogged(c, d);
-    std::size_t k = index(col, row);
-    sum_[3 * k] += c.r;
-    sum_[3 * k + 1] += c.g;
-    sum_[3 * k + 2] += c.b;
-    if (depth_) near_[k] = std::min(near_[k], float(d));
-  }
-  void span(int col, int r0, int r1, Rgb c, double d) {
-    for (int r = r0; r < r1; ++r) put(col, r, c, d);
-  }
-  void gradient_span(int col, int r0, int r1, Rgb a, Rgb b, double t0, double dt, double d0, double dd) {
+    auto clamp8 = [](std::int32_t v) { return Pixel(std::clamp(v >> 16, 0, 255)); };
+    Pixel* p = column(s);
     for (int r = r0; r < r1; ++r) {
-      const double t = std::clamp(t0 + (r - r0) * dt, 0.0, 1.0);
-      auto m = [&](std::uint8_t x, std::uint8_t y) { return std::uint8_t(x + (y - x) * t + 0.5); };
-      put(col, r, Rgb{m(a.r, b.r), m(a.g, b.g), m(a.b, b.b)}, d0 + (r - r0) * dd);
+      p[r] = clamp8(c[0]) | clamp8(c[1]) << 8 | clamp8(c[2]) << 16;
+      for (int ch = 0; ch < 3; ++ch) c[ch] += step[ch];
     }
+    if (cx_.inv_fog2 != 0)
+      for (int r = r0; r < r1; ++r) p[r] = cx_.fogged(p[r], d0 + (r - r0) * dd);
+    if (depth_)
+      for (int r = r0; r < r1; ++r) depth_column(s)[r] = float(d0 + (r - r0) * dd);
   }
-  void sky(int col, int row) {
-    Rgb c = cx_.sky[row];
-    std::size_t k = index(col, row);
-    sum_[3 * k] += c.r;
-    sum_[3 * k + 1] += c.g;
-    sum_[3 * k + 2] += c.b;
+  // One sample (the reference march).
+  void put(int s, int r, Rgb c, double d) {
+    column(s)[r] = cx_.fogged(pack_rgb(c), d);
+    if (depth_) depth_column(s)[r] = float(d);
   }
-  void finish() {
-    const std::uint32_t n2 = std::uint32_t(cx_.n * cx_.n), half = n2 / 2;
-    for (int c = c0_; c < c1_; ++c)
-      for (int r = 0; r < h_; ++r) {
-        std::size_t k = std::size_t(c - c0_) * h_ + r;
-        std::uint8_t* p = image_.pixel(c, r);
-        for (int ch = 0; ch < 3; ++ch) p[ch] = std::uint8_t((sum_[3 * k + ch] + half) / n2);
-        if (depth_) depth_->depth[std::size_t(r) * depth_->width + c] = near_[k];
-      }
+  // Rows [0, r1) of sample column s are sky.
+  void sky_rows(int s, int r1) {
+    std::copy(cx_.sky.begin(), cx_.sky.begin() + r1, column(s));
+    if (depth_) std::fill(depth_column(s), depth_column(s) + r1, INFINITY);
   }
+  void sky(int s, int r) {
+    column(s)[r] = cx_.sky[r];
+    if (depth_) depth_column(s)[r] = INFINITY;
+  }
+  // Into the image (and depth image): each pixel the rounded mean of its n x n samples, its depth
+  // the nearest sample's.
+  void finish();
 
  private:
-  std::size_t index(int sample_col, int sample_row) const {
-    return std::size_t(sample_col / cx_.n - c0_) * h_ + sample_row / cx_.n;
-  }
+  Pixel* column(int s) { return px_ + std::size_t(s - s0_) * rows_; }
+  float* depth_column(int s) { return dp_ + std::size_t(s - s0_) * rows_; }
   const RenderContext& cx_;
   Image& image_;
   DepthImage* depth_;
-  int c0_, c1_, h_;
-  std::vector<std::uint32_t> sum_;
-  std::vector<float> near_;
+  int c0_, c1_, s0_, rows_;
+  Pixel* px_;
+  float* dp_;
 };
 
 // The classic front-to-back sweep over sample columns [s0, s1); returns depth steps taken.
-std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, DirectWriter& out);
-std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, SupersampleWriter& out);
+std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out);
 // The exact image (reference): Lipschitz-safe march with bisection, per sample column.
-std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, SupersampleWriter& out);
-std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, DirectWriter& out);
+std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, StripWriter& out);
 
 }  // namespace voxel

@@ -2,8 +2,20 @@
 // near to far, the ground line across the view, one height and colour read per column, one
 // vertical span drawn from the projected height up to that column's y-buffer, the y-buffer raised.
 // Steps grow with depth and coarser map levels are read further away. See docs/camera.md.
+//
+// Where the speed is (the loop itself is the classic one):
+// - the depth schedule is made once per render (ground_line.hpp), the ground line and the
+//   projection once per depth step, so a column costs a read, a multiply-add and a compare;
+// - a read is one 8-byte texel (colour and height side by side, texel.hpp) through a reader chosen
+//   per depth step for the level's layout (sampler.hpp): a mask on periodic power-of-two maps, a
+//   clamp on other single-tile levels, tile arithmetic only on tiled levels;
+// - spans go down a column-major 32-bit strip buffer (strip.hpp), transposed into the image once;
+// - no per-column branch depends on the preset: sampling, span blending and fixed point are
+//   template parameters.
 #include <cmath>
 
+#include "sampler.hpp"
+#include "voxel/core/error.hpp"
 #include "strip.hpp"
 
 namespace voxel {
@@ -12,111 +24,148 @@ namespace {
 
 // What a column remembers of its previous depth sample, to blend a span between two samples.
 struct PreviousSample {
-  float z = 0, d = 0;
-  Rgb color{};
+  double edge = 0, d = 0;  // projected edge (Projection::edge) and depth
+  Pixel color = 0;
   bool valid = false;
 };
 
+struct Columns {
+  std::vector<int> ybuf;  // rows [0, ybuf[k]) of column k are still empty
+  std::vector<PreviousSample> prev;
+  int open = 0;           // columns not yet full
+};
 
-template <bool kBilinear, bool kSpanBlend, bool kFixed, class Writer>
+// One depth step over columns [k0, k1) of a strip whose first sample column is s0: the classic
+// inner loop. `read(k, texel)` is the sample under column k (false: no terrain there).
+template <bool kBlend, class Reader, class Writer>
+void sweep_line(const Reader& read, const Projection& p, double d, int k0, int k1, int s0, Columns& cols, Writer& out) {
+  for (int k = k0; k < k1; ++k) {
+    const int empty = cols.ybuf[k];
+    if (empty == 0) continue;  // column full
+    Texel t;
+    if (!read(k, t)) {  // read
+      if constexpr (kBlend) cols.prev[k].valid = false;
+      continue;
+    }
+    const double edge = p.edge(t.code);  // project
+    const int top = top_row(edge, empty);
+    if (top < empty) {  // draw the span [top, empty), raise the y-buffer
+      if constexpr (kBlend) {
+        // Blend along the span between the previous sample (at edge_prev) and this one (at edge):
+        // t = 0 at edge_prev, 1 at edge, linear in screen rows. Within one depth step d changes
+        // by under 1 %, so screen-linear is within 1 % of the perspective answer.
+        const PreviousSample& q = cols.prev[k];
+        if (q.valid && q.edge - edge > 1e-9) {
+          const double dt = -1.0 / (q.edge - edge), t0 = (q.edge - top) / (q.edge - edge);
+          out.gradient_span(s0 + k, top, empty, q.color, t.color, t0, dt, q.d + (d - q.d) * t0, (d - q.d) * dt);
+        } else {
+          out.span(s0 + k, top, empty, t.color, d);
+        }
+      } else {
+        out.span(s0 + k, top, empty, t.color, d);
+      }
+      cols.ybuf[k] = top;
+      if (top == 0) --cols.open;
+    }
+    if constexpr (kBlend) cols.prev[k] = {edge, d, t.color, true};
+  }
+}
+
+// Columns [k0, k1) of [0, n) where lo <= x0 + k dx < hi (a margin of rounding aside).
+void clip(double x0, double dx, double lo, double hi, int n, int& k0, int& k1) {
+  auto column = [n](double k) { return !(k > 0) ? 0 : k >= n ? n : int(std::ceil(k)); };
+  if (dx == 0) {
+    if (!(x0 >= lo && x0 < hi)) k1 = k0;
+    return;
+  }
+  double a = (lo - x0) / dx, b = (hi - x0) / dx;
+  if (dx < 0) std::swap(a, b);
+  k0 = std::max(k0, column(a));
+  k1 = std::min(k1, column(b));
+}
+
+// A depth step's reader for the level's layout, then the inner loop.
+template <bool kBilinear, bool kBlend, bool kFixed, class Writer>
+void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const Projection& p, double d, int s0,
+                int columns, Columns& cols, Writer& out) {
+  const PinnedView& terrain = *cx.terrain;
+  const LevelGrid& grid = terrain.grid(level);
+  DoubleLine line{g.x0, g.y0, g.dx, g.dy};
+  const double span_x = std::abs(g.dx) * columns, span_y = std::abs(g.dy) * columns;
+  constexpr double kRange = 1073741824.0;  // 2^30 samples: fixed point and int64 stay in range
+  auto run = [&](auto&& line_for, int k0, int k1) {
+    if constexpr (kFixed) {
+      sweep_line<kBlend>(line_for(FixedLine(line)), p, d, k0, k1, s0, cols, out);
+    } else {
+      sweep_line<kBlend>(line_for(line), p, d, k0, k1, s0, cols, out);
+    }
+  };
+  if (terrain.periodic() && grid.texels && grid.w_shift >= 0 && span_x < kRange && span_y < kRange) {
+    // Start reduced into the map, then moved by whole periods so that the line is >= 0.
+    auto reduce = [](double x0, double dx, double span, double w) {
+      x0 -= w * std::floor(x0 / w);
+      return x0 + w * std::ceil((dx < 0 ? span : 0) / w);
+    };
+    line.x0 = reduce(line.x0, line.dx, span_x, grid.w);
+    line.y0 = reduce(line.y0, line.dy, span_y, grid.h);
+    run([&](auto l) { return WrapReader<kBilinear, decltype(l)>{l, grid.texels, grid.w_shift, grid.wmask, grid.hmask}; },
+        0, columns);
+  } else if (!terrain.periodic() && grid.texels) {
+    int k0 = 0, k1 = columns;
+    const double lo = kBilinear ? -1 : 0;
+    clip(line.x0, line.dx, lo, grid.w, columns, k0, k1);
+    clip(line.y0, line.dy, lo, grid.h, columns, k0, k1);
+    if (k0 >= k1) return;
+    // From the first clipped column, 2 samples to the right and down (ClampReader's offset).
+    line = {line.x0 + k0 * line.dx + 2, line.y0 + k0 * line.dy + 2, line.dx, line.dy};
+    const int shift = k0;
+    auto reader = [&](auto l) {
+      return [r = ClampReader<kBilinear, decltype(l)>{l, grid.texels, grid.w, grid.h}, shift](int k, Texel& t) {
+        return r(k - shift, t);
+      };
+    };
+    run(reader, k0, k1);
+  } else {
+    sweep_line<kBlend>(AnyReader<kBilinear>{line, &terrain, level}, p, d, 0, columns, s0, cols, out);
+  }
+}
+
+template <bool kBilinear, bool kBlend, bool kFixed, class Writer>
 std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
   const PinnedView& terrain = *cx.terrain;
   const Camera& cam = *cx.camera;
   const View& view = *cx.view;
-  const Quality& q = *cx.quality;
   const int n = cx.n;
   const int rows = cam.height * n;
-  const double F = view.focal * n;      // focal length in sample units
-  const double yh = view.horizon * n;   // horizon row in sample rows
-  const double zc = cam.z;
+  const double F = view.focal * n;     // focal length in sample units
+  const double yh = view.horizon * n;  // horizon row in sample rows
   const int columns = s1 - s0;
   // Sample column s looks along f + u r with u = (s + 0.5 - W n / 2) / F.
   const double u0 = (s0 + 0.5 - 0.5 * cam.width * n) / F;
+  const double z0 = terrain.z_of(0), zs = terrain.z_of(1) - z0;
 
-  std::vector<int> ybuf(columns, rows);  // rows [0, ybuf) of the column are still empty
-  std::vector<PreviousSample> prev(kSpanBlend ? columns : 0);
-  int open = columns;
+  Columns cols;
+  cols.ybuf.assign(columns, rows);
+  if (kBlend) cols.prev.resize(columns);
+  cols.open = columns;
   std::uint64_t steps = 0;
 
-  // Rows a terrain no higher than z_max can still reach at depths >= d: none above this row.
-  auto highest_reachable_row = [&](double d) {
-    const double zmax = terrain.z_max();
-    const double row = zmax > zc ? yh - F * (zmax - zc) / d : yh;
-    return int(std::ceil(row - 0.5));
-  };
-
-  const double near = std::min(cam.near, cam.distance), far = cam.distance;
-  for (double d = near; d <= far && open > 0; d += std::max(q.step_min, q.step_growth * d)) {
+  for (const DepthStep& step : cx.depths) {
+    if (cols.open == 0) break;
     ++steps;
+    const double d = step.d;
     if ((steps & 15) == 0) {  // stop when no empty row can be reached any more
-      int lowest_empty = *std::max_element(ybuf.begin(), ybuf.end());
-      if (lowest_empty <= highest_reachable_row(d)) break;
+      const int lowest_empty = *std::max_element(cols.ybuf.begin(), cols.ybuf.end());
+      // Terrain below the camera rises towards the horizon with depth: bound it by the horizon.
+      const Projection highest(yh, F, cam.z, std::max(terrain.z_max(), cam.z), 0, d);
+      if (top_row(highest.a, rows) >= lowest_empty) break;
     }
-    const int level = terrain.level_for_depth(d);
-    // The ground line at depth d in this level's samples: its left end and the step between
-    // neighbouring sample columns. Bilinear reads are centred on samples, hence the -0.5.
-    const double scale = terrain.grid(level).inv_cell, shift = kBilinear ? 0.5 : 0.0;
-    const double x0 = (cx.cam_x + d * (view.fx + u0 * view.rx)) * scale - shift;
-    const double y0 = (cx.cam_y + d * (view.fy + u0 * view.ry)) * scale - shift;
-    const double dx = d * view.rx / F * scale, dy = d * view.ry / F * scale;
-    // Fixed point: 32.32 in an int64, stepped by addition (positions stay below 2^31 samples
-    // because the camera is wrapped into the map and distances are limited to 1e7 cells).
-    constexpr double kOne = 4294967296.0;
-    std::int64_t fx = std::int64_t(x0 * kOne), fy = std::int64_t(y0 * kOne);
-    const std::int64_t fdx = std::int64_t(dx * kOne), fdy = std::int64_t(dy * kOne);
-    const double inv_d = 1.0 / d;
-    for (int k = 0; k < columns; ++k, fx += fdx, fy += fdy) {
-      const int top_empty = ybuf[k];
-      if (top_empty == 0) continue;
-      std::int64_t i, j;
-      float ax, ay;
-      if constexpr (kFixed) {
-        i = fx >> 32;
-        j = fy >> 32;
-        ax = float(std::uint32_t(fx)) * float(1.0 / kOne);
-        ay = float(std::uint32_t(fy)) * float(1.0 / kOne);
-      } else {
-        const double px = x0 + k * dx, py = y0 + k * dy;
-        i = floor_to_int(px);
-        j = floor_to_int(py);
-        ax = float(px - double(i));
-        ay = float(py - double(j));
-      }
-      Sample s;
-      const bool hit = kBilinear ? terrain.bilinear_index(level, i, j, ax, ay, s) : terrain.nearest_index(level, i, j, s);
-      if (!hit) {
-        if constexpr (kSpanBlend) prev[k].valid = false;
-        continue;
-      }
-      const double row = yh - F * (s.z - zc) * inv_d;  // projected height, in sample rows
-      // First row whose centre is on or below the projected height: ceil(row - 0.5), clamped at 0.
-      int top = row <= 0.5 ? 0 : row - 0.5 >= top_empty ? top_empty : int(-floor_to_int(0.5 - row));
-      if (top < top_empty) {
-        const int col = s0 + k;
-        if constexpr (kSpanBlend) {
-          // Blend along the span between the previous sample (projected at row_prev) and this
-          // one (at row): t = 0 at row_prev, 1 at row, linear in screen rows. Within one depth
-          // step d changes by under 1 %, so screen-linear is within 1 % of the perspective answer.
-          const PreviousSample& p = prev[k];
-          const double row_prev = p.valid ? yh - F * (p.z - zc) / p.d : row;
-          if (p.valid && row_prev - row > 1e-9) {
-            const double dt = -1.0 / (row_prev - row);
-            const double t0 = (row_prev - (top + 0.5)) / (row_prev - row);
-            out.gradient_span(col, top, top_empty, p.color, s.color, t0, dt, p.d + (d - p.d) * t0, (d - p.d) * dt);
-          } else {
-            out.span(col, top, top_empty, s.color, d);
-          }
-        } else {
-          out.span(col, top, top_empty, s.color, d);
-        }
-        ybuf[k] = top;
-        if (top == 0) --open;
-      }
-      if constexpr (kSpanBlend) prev[k] = {s.z, float(d), s.color, true};
-    }
+    const GroundLine line = ground_line(view, cx.cam_x, cx.cam_y, d, u0, F, terrain.grid(step.level).inv_cell,
+                                        kBilinear ? 0.5 : 0.0);
+    sweep_step<kBilinear, kBlend, kFixed>(cx, line, step.level, Projection(yh, F, cam.z, z0, zs, d), d, s0, columns,
+                                          cols, out);
   }
-  for (int k = 0; k < columns; ++k)
-    for (int r = 0; r < ybuf[k]; ++r) out.sky(s0 + k, r);
+  for (int k = 0; k < columns; ++k) out.sky_rows(s0 + k, cols.ybuf[k]);
   return steps;
 }
 
@@ -134,9 +183,18 @@ std::uint64_t dispatch(const RenderContext& cx, int s0, int s1, Writer& out) {
 
 }  // namespace
 
-std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, DirectWriter& out) { return dispatch(cx, s0, s1, out); }
-std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, SupersampleWriter& out) {
-  return dispatch(cx, s0, s1, out);
+std::vector<DepthStep> depth_schedule(const Quality& q, const PinnedView& terrain, double near, double far) {
+  std::vector<DepthStep> steps;
+  double increment = q.step_min;
+  for (double d = near; d <= far; d += std::max(increment, q.step_growth * d)) {
+    steps.push_back({d, terrain.level_for_depth(d)});
+    increment += q.step_increment;
+    if (steps.size() > (std::size_t(1) << 24))
+      throw Error("quality", "the depth steps (step_min, step_growth) take more than 2^24 steps to the draw distance");
+  }
+  return steps;
 }
+
+std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out) { return dispatch(cx, s0, s1, out); }
 
 }  // namespace voxel

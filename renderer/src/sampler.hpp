@@ -1,0 +1,127 @@
+#pragma once
+// The sweep's readers: the texel under column k of a ground line (ground_line.hpp), nearest or
+// bilinear, in the cheapest addressing the level allows. A reader is made per depth step and strip
+// and called once per column; sweep.cpp picks one with make_reader().
+//
+// Numbers: positions are level samples in double (x0 + k dx, one rounding per column; no drift
+// over the line), or in 32.32 fixed point stepped by a multiply-add (Quality::fixed_point). Before
+// any conversion to an integer the line is brought into range: on a periodic map its start is
+// reduced into the map and moved so that the whole line is >= 0 (then truncation is floor), on
+// other maps the columns are clipped to those over the map; a line that would still leave
+// +-2^30 samples (a fov near 180 degrees at the draw distance limit) takes the general reader,
+// which clamps before converting. So no conversion overflows for any valid camera.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "ground_line.hpp"
+#include "level_view.hpp"
+#include "texel.hpp"
+
+namespace voxel {
+
+// Bilinear blend of four texels (a b on the upper row, c d below) with weights ax, ay in [0, 1]:
+// height in float (codes < 2^16: error < 1e-2 code), colour in 1/256 steps, two channels a word.
+inline Texel blend4(const Texel& a, const Texel& b, const Texel& c, const Texel& d, float ax, float ay) {
+  const float top = a.code + (b.code - a.code) * ax, bottom = c.code + (d.code - c.code) * ax;
+  const std::uint32_t wx = std::uint32_t(ax * 256.0f), wy = std::uint32_t(ay * 256.0f);
+  auto lerp = [](std::uint32_t p, std::uint32_t q, std::uint32_t w) {  // 0x00BB00RR and 0x0000GG00 lanes
+    const std::uint32_t rb = ((p & 0xFF00FF) * (256 - w) + (q & 0xFF00FF) * w + 0x800080) >> 8 & 0xFF00FF;
+    const std::uint32_t g = ((p & 0x00FF00) * (256 - w) + (q & 0x00FF00) * w + 0x008000) >> 8 & 0x00FF00;
+    return rb | g;
+  };
+  return {lerp(lerp(a.color, b.color, wx), lerp(c.color, d.color, wx), wy), top + (bottom - top) * ay};
+}
+
+// Column positions of a ground line: integer sample index and fraction.
+struct DoubleLine {
+  double x0, y0, dx, dy;
+  void at(int k, std::int64_t& i, std::int64_t& j, float& ax, float& ay) const {
+    const double x = x0 + k * dx, y = y0 + k * dy;  // >= 0 here: truncation is floor
+    i = std::int64_t(x);
+    j = std::int64_t(y);
+    ax = float(x - double(i));
+    ay = float(y - double(j));
+  }
+};
+struct FixedLine {
+  static constexpr double kOne = 4294967296.0;  // 32.32
+  std::int64_t x0, y0, dx, dy;
+  explicit FixedLine(const DoubleLine& l)
+      : x0(std::int64_t(l.x0 * kOne)), y0(std::int64_t(l.y0 * kOne)), dx(std::int64_t(l.dx * kOne)),
+        dy(std::int64_t(l.dy * kOne)) {}
+  void at(int k, std::int64_t& i, std::int64_t& j, float& ax, float& ay) const {
+    const std::int64_t x = x0 + k * dx, y = y0 + k * dy;
+    i = x >> 32;
+    j = y >> 32;
+    ax = float(std::uint32_t(x)) * float(1.0 / kOne);
+    ay = float(std::uint32_t(y)) * float(1.0 / kOne);
+  }
+};
+
+// A periodic level in one tile with power-of-two sides: indices wrap by masking.
+template <bool kBilinear, class Line>
+struct WrapReader {
+  Line line;
+  const Texel* texels;
+  int shift;  // log2(w)
+  std::int64_t wmask, hmask;
+  bool operator()(int k, Texel& out) const {
+    std::int64_t i, j;
+    float ax, ay;
+    line.at(k, i, j, ax, ay);
+    auto at = [&](std::int64_t ii, std::int64_t jj) -> const Texel& { return texels[(jj & hmask) << shift | (ii & wmask)]; };
+    out = kBilinear ? blend4(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), ax, ay) : at(i, j);
+    return true;
+  }
+};
+
+// A non-periodic level in one tile, columns clipped to the map: indices clamped to the edge
+// (bilinear reads repeat the edge samples; the clamp also keeps rounding at the clip in bounds).
+// Positions carry an offset of +2 samples so that truncation is floor down to -2.
+template <bool kBilinear, class Line>
+struct ClampReader {
+  Line line;
+  const Texel* texels;
+  std::int64_t w, h;
+  bool operator()(int k, Texel& out) const {
+    std::int64_t i, j;
+    float ax, ay;
+    line.at(k, i, j, ax, ay);
+    i -= 2;
+    j -= 2;
+    auto at = [&](std::int64_t ii, std::int64_t jj) -> const Texel& {
+      return texels[std::clamp<std::int64_t>(jj, 0, h - 1) * w + std::clamp<std::int64_t>(ii, 0, w - 1)];
+    };
+    out = kBilinear ? blend4(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), ax, ay) : at(i, j);
+    return true;
+  }
+};
+
+// Any level (tiled, any size, periodic or not): through PinnedView::texel_at, in double, clamped
+// to +-2^52 samples before conversion.
+template <bool kBilinear>
+struct AnyReader {
+  DoubleLine line;
+  const PinnedView* terrain;
+  int level;
+  bool operator()(int k, Texel& out) const {
+    constexpr double kMax = 4503599627370496.0;  // 2^52
+    const double x = std::clamp(line.x0 + k * line.dx, -kMax, kMax), y = std::clamp(line.y0 + k * line.dy, -kMax, kMax);
+    const std::int64_t i = floor_to_int(x), j = floor_to_int(y);
+    if constexpr (!kBilinear) {
+      return terrain->texel_at(level, i, j, out);
+    } else {
+      const LevelGrid& g = terrain->grid(level);
+      if (!terrain->periodic() && (i < -1 || j < -1 || i >= g.w || j >= g.h)) return false;
+      Texel t[4];
+      if (!terrain->texel_clamped(level, i, j, t[0]) || !terrain->texel_clamped(level, i + 1, j, t[1]) ||
+          !terrain->texel_clamped(level, i, j + 1, t[2]) || !terrain->texel_clamped(level, i + 1, j + 1, t[3]))
+        return false;
+      out = blend4(t[0], t[1], t[2], t[3], float(x - double(i)), float(y - double(j)));
+      return true;
+    }
+  }
+};
+
+}  // namespace voxel

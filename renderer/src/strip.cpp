@@ -1,0 +1,67 @@
+#include "strip.hpp"
+
+namespace voxel {
+
+namespace {
+
+// The calling thread's strip buffers, grown as needed and reused by every later strip (no
+// allocation or page fault per strip). A strip runs start to end on one thread.
+struct Buffers {
+  std::vector<Pixel> px;
+  std::vector<float> depth;
+};
+thread_local Buffers t_buffers;
+
+}  // namespace
+
+StripWriter::StripWriter(const RenderContext& cx, Image& image, DepthImage* depth, int c0, int c1)
+    : cx_(cx), image_(image), depth_(depth), c0_(c0), c1_(c1), s0_(c0 * cx.n), rows_(image.height * cx.n) {
+  const std::size_t samples = std::size_t(c1 - c0) * cx.n * rows_;
+  if (t_buffers.px.size() < samples) t_buffers.px.resize(samples);
+  if (depth && t_buffers.depth.size() < samples) t_buffers.depth.resize(samples);
+  px_ = t_buffers.px.data();
+  dp_ = depth ? t_buffers.depth.data() : nullptr;
+}
+
+void StripWriter::finish() {
+  const int n = cx_.n, columns = c1_ - c0_, h = image_.height;
+  if (n == 1) {
+    for (int r = 0; r < h; ++r) {
+      std::uint8_t* o = image_.pixel(c0_, r);
+      const Pixel* p = px_ + r;
+      for (int k = 0; k < columns; ++k, o += 3, p += rows_) {
+        const Pixel v = *p;
+        o[0] = std::uint8_t(v);
+        o[1] = std::uint8_t(v >> 8);
+        o[2] = std::uint8_t(v >> 16);
+      }
+      if (depth_) {
+        float* od = depth_->depth.data() + std::size_t(r) * depth_->width + c0_;
+        for (int k = 0; k < columns; ++k) od[k] = dp_[std::size_t(k) * rows_ + r];
+      }
+    }
+    return;
+  }
+  const std::uint32_t n2 = std::uint32_t(n * n), half = n2 / 2;
+  for (int r = 0; r < h; ++r) {
+    std::uint8_t* o = image_.pixel(c0_, r);
+    for (int k = 0; k < columns; ++k, o += 3) {
+      std::uint32_t sum[3] = {0, 0, 0};
+      float nearest = INFINITY;
+      for (int a = 0; a < n; ++a) {
+        const std::size_t base = std::size_t(k * n + a) * rows_ + std::size_t(r) * n;
+        for (int b = 0; b < n; ++b) {
+          const Pixel v = px_[base + b];
+          sum[0] += v & 255;
+          sum[1] += v >> 8 & 255;
+          sum[2] += v >> 16 & 255;
+          if (depth_) nearest = std::min(nearest, dp_[base + b]);
+        }
+      }
+      for (int ch = 0; ch < 3; ++ch) o[ch] = std::uint8_t((sum[ch] + half) / n2);
+      if (depth_) depth_->depth[std::size_t(r) * depth_->width + c0_ + k] = nearest;
+    }
+  }
+}
+
+}  // namespace voxel

@@ -1,0 +1,48 @@
+#pragma once
+// The sweep's sample word: a sample's colour, as the frame stores a pixel, and its height code
+// side by side in 8 bytes, so that a sample is one load from one cache line. Tiles are packed
+// into this form once, the first time a render pins them, and the packed form lives as long as
+// the tile does.
+//
+// The height is stored as a float *code* (not yet in cells) so that the packed form does not
+// depend on the render's vertical exaggeration: the sweep maps it to a screen row with one
+// multiply-add per sample (row = a + b * code). Codes are integers below 2^16, exact in float.
+//
+// Mapping a height per sample (nodata, a water surface) belongs in pack_tile(): e.g. a nodata
+// code stored as kNoTerrainCode projects below every screen row, so such a sample is neither drawn
+// nor occludes, and the sweep's loop pays nothing for it.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "voxel/core/image.hpp"
+#include "voxel/render/terrain.hpp"
+
+namespace voxel {
+
+// A frame pixel and a texel colour: 0x00BBGGRR (R in the lowest byte).
+using Pixel = std::uint32_t;
+inline Pixel pack_rgb(Rgb c) { return Pixel(c.r) | Pixel(c.g) << 8 | Pixel(c.b) << 16; }
+inline Rgb unpack_rgb(Pixel p) { return {std::uint8_t(p), std::uint8_t(p >> 8), std::uint8_t(p >> 16)}; }
+
+struct Texel {
+  Pixel color;
+  float code;  // height code (metres = offset + scale * code)
+};
+static_assert(sizeof(Texel) == 8);
+
+// A code that projects below any screen row for any camera the contract allows (for nodata).
+constexpr float kNoTerrainCode = -1e30f;
+
+struct PackedTile {
+  int w = 0, h = 0;
+  std::vector<Texel> texel;  // row-major, as Tile
+};
+
+PackedTile pack_tile(const Tile& tile);
+
+// The packed form of a tile: made on first use, shared by every render while the tile lives.
+// Thread-safe.
+std::shared_ptr<const PackedTile> packed_tile(const std::shared_ptr<const Tile>& tile);
+
+}  // namespace voxel
