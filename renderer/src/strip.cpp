@@ -1,5 +1,8 @@
 #include "strip.hpp"
 
+#include <bit>
+#include <cstring>
+
 namespace voxel {
 
 namespace {
@@ -15,7 +18,8 @@ thread_local Buffers t_buffers;
 }  // namespace
 
 StripWriter::StripWriter(const RenderContext& cx, Image& image, DepthImage* depth, int c0, int c1)
-    : cx_(cx), image_(image), depth_(depth), c0_(c0), c1_(c1), s0_(c0 * cx.n), rows_(image.height * cx.n) {
+    : cx_(&cx), image_(&image), depth_(depth), c0_(c0), c1_(c1), s0_(c0 * cx.n), rows_(image.height * cx.n),
+      fog_(cx.inv_fog2 != 0) {
   const std::size_t samples = std::size_t(c1 - c0) * cx.n * rows_;
   if (t_buffers.px.size() < samples) t_buffers.px.resize(samples);
   if (depth && t_buffers.depth.size() < samples) t_buffers.depth.resize(samples);
@@ -23,28 +27,43 @@ StripWriter::StripWriter(const RenderContext& cx, Image& image, DepthImage* dept
   dp_ = depth ? t_buffers.depth.data() : nullptr;
 }
 
+// The words are 0x00BBGGRR: in memory R, G, B, then the byte finish() lets the next pixel overwrite.
+static_assert(std::endian::native == std::endian::little);
+
 void StripWriter::finish() {
-  const int n = cx_.n, columns = c1_ - c0_, h = image_.height;
+  const int n = cx_->n, columns = c1_ - c0_, h = image_->height;
   if (n == 1) {
-    for (int r = 0; r < h; ++r) {
-      std::uint8_t* o = image_.pixel(c0_, r);
+    // Four rows at a time: each column gives four adjacent words, each written as 4 bytes at its
+    // pixel (the 4th byte is overwritten by the next pixel's write); a row's last pixel is written
+    // byte by byte, since the byte after it belongs to another strip or lies past the image.
+    const std::size_t stride = std::size_t(image_->width) * 3;
+    int r = 0;
+    for (; r + 4 <= h; r += 4) {
+      std::uint8_t* o = image_->pixel(c0_, r);
       const Pixel* p = px_ + r;
-      for (int k = 0; k < columns; ++k, o += 3, p += rows_) {
-        const Pixel v = *p;
-        o[0] = std::uint8_t(v);
-        o[1] = std::uint8_t(v >> 8);
-        o[2] = std::uint8_t(v >> 16);
+      for (int k = 0; k + 1 < columns; ++k, o += 3, p += rows_) {
+        std::memcpy(o, p, 4);
+        std::memcpy(o + stride, p + 1, 4);
+        std::memcpy(o + 2 * stride, p + 2, 4);
+        std::memcpy(o + 3 * stride, p + 3, 4);
       }
-      if (depth_) {
+      for (int a = 0; a < 4; ++a) std::memcpy(o + a * stride, p + a, 3);
+    }
+    for (; r < h; ++r) {
+      std::uint8_t* o = image_->pixel(c0_, r);
+      const Pixel* p = px_ + r;
+      for (int k = 0; k < columns; ++k, o += 3, p += rows_) std::memcpy(o, p, 3);
+    }
+    if (depth_)
+      for (int r = 0; r < h; ++r) {
         float* od = depth_->depth.data() + std::size_t(r) * depth_->width + c0_;
         for (int k = 0; k < columns; ++k) od[k] = dp_[std::size_t(k) * rows_ + r];
       }
-    }
     return;
   }
   const std::uint32_t n2 = std::uint32_t(n * n), half = n2 / 2;
   for (int r = 0; r < h; ++r) {
-    std::uint8_t* o = image_.pixel(c0_, r);
+    std::uint8_t* o = image_->pixel(c0_, r);
     for (int k = 0; k < columns; ++k, o += 3) {
       std::uint32_t sum[3] = {0, 0, 0};
       float nearest = INFINITY;

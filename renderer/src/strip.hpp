@@ -49,15 +49,16 @@ struct RenderContext {
 class StripWriter {
  public:
   // Output columns [c0, c1); sample columns [c0 n, c1 n) and sample rows [0, H n).
+  // Copyable: a copy writes to the same buffers (the sweep's inner loop takes one by value, so
+  // that the compiler keeps its fields in registers).
   StripWriter(const RenderContext& cx, Image& image, DepthImage* depth, int c0, int c1);
-  StripWriter(const StripWriter&) = delete;
-  StripWriter& operator=(const StripWriter&) = delete;
 
   // Rows [r0, r1) of sample column s in one colour at one depth: the classic span.
   void span(int s, int r0, int r1, Pixel c, double d) {
     Pixel* p = column(s);
-    std::fill(p + r0, p + r1, cx_.fogged(c, d));
-    if (depth_) std::fill(depth_column(s) + r0, depth_column(s) + r1, float(d));
+    if (fog_) c = cx_->fogged(c, d);
+    std::fill(p + r0, p + r1, c);
+    if (dp_) std::fill(depth_column(s) + r0, depth_column(s) + r1, float(d));
   }
   // Rows [r0, r1) blending from colour a at parameter t0 towards b, t rising by dt a row; depth
   // likewise from d0 by dd a row. Fixed point 16.16 so that a pixel costs a few additions.
@@ -77,24 +78,24 @@ class StripWriter {
       p[r] = clamp8(c[0]) | clamp8(c[1]) << 8 | clamp8(c[2]) << 16;
       for (int ch = 0; ch < 3; ++ch) c[ch] += step[ch];
     }
-    if (cx_.inv_fog2 != 0)
-      for (int r = r0; r < r1; ++r) p[r] = cx_.fogged(p[r], d0 + (r - r0) * dd);
-    if (depth_)
+    if (fog_)
+      for (int r = r0; r < r1; ++r) p[r] = cx_->fogged(p[r], d0 + (r - r0) * dd);
+    if (dp_)
       for (int r = r0; r < r1; ++r) depth_column(s)[r] = float(d0 + (r - r0) * dd);
   }
   // One sample (the reference march).
   void put(int s, int r, Rgb c, double d) {
-    column(s)[r] = cx_.fogged(pack_rgb(c), d);
-    if (depth_) depth_column(s)[r] = float(d);
+    column(s)[r] = cx_->fogged(pack_rgb(c), d);
+    if (dp_) depth_column(s)[r] = float(d);
   }
   // Rows [0, r1) of sample column s are sky.
   void sky_rows(int s, int r1) {
-    std::copy(cx_.sky.begin(), cx_.sky.begin() + r1, column(s));
-    if (depth_) std::fill(depth_column(s), depth_column(s) + r1, INFINITY);
+    std::copy(cx_->sky.begin(), cx_->sky.begin() + r1, column(s));
+    if (dp_) std::fill(depth_column(s), depth_column(s) + r1, INFINITY);
   }
   void sky(int s, int r) {
-    column(s)[r] = cx_.sky[r];
-    if (depth_) depth_column(s)[r] = INFINITY;
+    column(s)[r] = cx_->sky[r];
+    if (dp_) depth_column(s)[r] = INFINITY;
   }
   // Into the image (and depth image): each pixel the rounded mean of its n x n samples, its depth
   // the nearest sample's.
@@ -103,12 +104,13 @@ class StripWriter {
  private:
   Pixel* column(int s) { return px_ + std::size_t(s - s0_) * rows_; }
   float* depth_column(int s) { return dp_ + std::size_t(s - s0_) * rows_; }
-  const RenderContext& cx_;
-  Image& image_;
+  const RenderContext* cx_;
+  Image* image_;
   DepthImage* depth_;
   int c0_, c1_, s0_, rows_;
+  bool fog_;
   Pixel* px_;
-  float* dp_;
+  float* dp_;  // null without depth
 };
 
 // The classic front-to-back sweep over sample columns [s0, s1); returns depth steps taken.

@@ -37,14 +37,20 @@ struct Columns {
 
 // One depth step over columns [k0, k1) of a strip whose first sample column is s0: the classic
 // inner loop. `read(k, texel)` is the sample under column k (false: no terrain there).
+// (Reader and Projection by value: copies the compiler keeps in registers, since the span writes
+// cannot alias them.)
 template <bool kBlend, class Reader, class Writer>
-void sweep_line(const Reader& read, const Projection& p, double d, int k0, int k1, int s0, Columns& cols, Writer& out) {
+[[gnu::noinline]] void sweep_line(const Reader read, const Projection p, double d, int k0, int k1, int s0, Columns& cols,
+                                  Writer out) {
+  int* const ybuf = cols.ybuf.data();
+  PreviousSample* const prev = cols.prev.data();
+  int open = cols.open;
   for (int k = k0; k < k1; ++k) {
-    const int empty = cols.ybuf[k];
+    const int empty = ybuf[k];
     if (empty == 0) continue;  // column full
     Texel t;
     if (!read(k, t)) {  // read
-      if constexpr (kBlend) cols.prev[k].valid = false;
+      if constexpr (kBlend) prev[k].valid = false;
       continue;
     }
     const double edge = p.edge(t.code);  // project
@@ -54,7 +60,7 @@ void sweep_line(const Reader& read, const Projection& p, double d, int k0, int k
         // Blend along the span between the previous sample (at edge_prev) and this one (at edge):
         // t = 0 at edge_prev, 1 at edge, linear in screen rows. Within one depth step d changes
         // by under 1 %, so screen-linear is within 1 % of the perspective answer.
-        const PreviousSample& q = cols.prev[k];
+        const PreviousSample& q = prev[k];
         if (q.valid && q.edge - edge > 1e-9) {
           const double dt = -1.0 / (q.edge - edge), t0 = (q.edge - top) / (q.edge - edge);
           out.gradient_span(s0 + k, top, empty, q.color, t.color, t0, dt, q.d + (d - q.d) * t0, (d - q.d) * dt);
@@ -64,11 +70,12 @@ void sweep_line(const Reader& read, const Projection& p, double d, int k0, int k
       } else {
         out.span(s0 + k, top, empty, t.color, d);
       }
-      cols.ybuf[k] = top;
-      if (top == 0) --cols.open;
+      ybuf[k] = top;
+      if (top == 0) --open;
     }
-    if constexpr (kBlend) cols.prev[k] = {edge, d, t.color, true};
+    if constexpr (kBlend) prev[k] = {edge, d, t.color, true};
   }
+  cols.open = open;
 }
 
 // Columns [k0, k1) of [0, n) where lo <= x0 + k dx < hi (a margin of rounding aside).
