@@ -135,6 +135,7 @@ nlohmann::json quality_json(const Quality& q) {
           {"sampling", q.sampling == Sampling::bilinear ? "bilinear" : "nearest"},
           {"step_min", q.step_min},
           {"step_growth", q.step_growth},
+          {"step_increment", q.step_increment},
           {"supersample", q.supersample},
           {"span_interpolation", q.span_interpolation},
           {"lod_bias", q.lod_bias},

@@ -29,10 +29,22 @@ std::string knobs_text(const json& k) {
   if (k["reference"].get<bool>()) return "exact march + bisection, double, " + std::to_string(k["supersample"].get<int>()) + "x" +
                                          std::to_string(k["supersample"].get<int>()) + " samples, level 0";
   std::ostringstream s;
-  s << k["sampling"].get<std::string>() << ", step " << k["step_min"].get<double>() << " + "
-    << k["step_growth"].get<double>() << " d, " << k["supersample"].get<int>() << "x" << k["supersample"].get<int>()
-    << ", spans " << (k["span_interpolation"].get<bool>() ? "blended" : "flat") << ", lod bias "
-    << k["lod_bias"].get<double>() << ", " << (k["fixed_point"].get<bool>() ? "fixed point" : "double");
+  s << k["sampling"].get<std::string>() << ", step ";
+  const double increment = k.value("step_increment", 0.0), growth = k["step_growth"].get<double>();
+  const double step_min = k["step_min"].get<double>();
+  if (increment > 0 && growth > 0)
+    s << "max(" << step_min << " + " << increment << " k, " << growth << " d)";
+  else if (increment > 0)
+    s << step_min << " + " << increment << " k (k: the step's number)";
+  else
+    s << step_min << " + " << growth << " d";
+  s << ", " << k["supersample"].get<int>() << "x" << k["supersample"].get<int>()
+    << ", spans " << (k["span_interpolation"].get<bool>() ? "blended" : "flat") << ", ";
+  if (k["lod_bias"].get<double>() < -1e6)
+    s << "level 0 only";
+  else
+    s << "lod bias " << k["lod_bias"].get<double>();
+  s << ", " << (k["fixed_point"].get<bool>() ? "fixed point" : "double");
   return s.str();
 }
 
@@ -47,7 +59,7 @@ void preset_tables(std::ostringstream& md, const json& trade) {
   if (views.empty()) return;
   md << "### Presets\n\n| preset | knobs |\n|---|---|\n";
   for (const auto& v : views[0]["variants"])
-    if (v["family"] == "preset" || v["family"] == "reference")
+    if (v["family"] == "preset" || v["family"] == "classic" || v["family"] == "reference")
       md << "| " << v["label"].get<std::string>() << " | " << knobs_text(v["knobs"]) << " |\n";
   const auto& s = trade["sizes"];
   md << "\nTime per frame (median of " << trade["reps"] << " rounds, each rendering every variant once; render only) at " << s["error"][0] << "x"
@@ -59,7 +71,7 @@ void preset_tables(std::ostringstream& md, const json& trade) {
      << s["large"][1] << " | MAE (0..255) | PSNR dB | depth off > 1 % | front |\n|---|---|---:|---:|---:|---:|---:|---|\n";
   for (const auto& view : views) {
     for (const auto& v : view["variants"]) {
-      if (v["family"] != "preset" && v["family"] != "reference") continue;
+      if (v["family"] != "preset" && v["family"] != "classic" && v["family"] != "reference") continue;
       std::string front = v["pareto"].get<bool>() ? "on" : "";
       if (!v["pareto"].get<bool>()) {
         const json* best = nullptr;
@@ -85,7 +97,7 @@ void sweep_table(std::ostringstream& md, const json& trade) {
      << "| knob = value | time / balanced | MAE | PSNR dB | depth off > 1 % | on front (views) |\n"
         "|---|---:|---:|---:|---:|---:|\n";
   for (const auto& v0 : views[0]["variants"]) {
-    if (v0["family"] == "preset" || v0["family"] == "reference") continue;
+    if (v0["family"] == "preset" || v0["family"] == "classic" || v0["family"] == "reference") continue;
     const std::string label = v0["label"];
     double log_ratio = 0, mae = 0, psnr = 0, off = 0;
     int front = 0, n = 0;

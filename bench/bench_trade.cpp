@@ -31,9 +31,23 @@ struct Measured {
 
 }  // namespace
 
+Quality classic_sweep() {
+  Quality q;
+  q.name = "classic";
+  q.sampling = Sampling::nearest;
+  q.step_min = 1.0;
+  q.step_growth = 0;
+  q.step_increment = 0.005;
+  q.span_interpolation = false;
+  q.lod_bias = -1e9;  // level 0 only: the classic loop reads one map
+  q.fixed_point = true;
+  return q;
+}
+
 std::vector<Variant> trade_variants() {
   std::vector<Variant> v;
   for (const char* p : {"fast", "balanced", "high"}) v.push_back({"preset", p, quality_preset(p)});
+  v.push_back({"classic", "classic", classic_sweep()});
   const Quality base = quality_preset("balanced");
   auto sweep = [&](const std::string& family, const std::string& value, auto set) {
     Quality q = base;
@@ -122,7 +136,7 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
       auto [it, fresh] = index.emplace(knob_key(variants[k].quality), distinct.size());
       if (fresh) distinct.push_back(&variants[k].quality);
       slot[k] = it->second;
-      if (variants[k].family == "preset") presets.push_back(&variants[k].quality);
+      if (variants[k].family == "preset" || variants[k].family == "classic") presets.push_back(&variants[k].quality);
     }
     std::vector<Measured> m(distinct.size());
     for (std::size_t k = 0; k < distinct.size(); ++k)
@@ -141,7 +155,7 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
       nlohmann::json row = {{"family", v.family},       {"label", v.label},           {"knobs", quality_json(v.quality)},
                             {"ms", mk.ms},              {"depth_steps", mk.depth_steps}, {"mae", mk.error.mae},
                             {"psnr", mk.error.psnr},    {"depth_off_share", mk.error.depth_off_share}};
-      if (v.family == "preset") row["ms_large"] = ms_large[preset_k++];
+      if (v.family == "preset" || v.family == "classic") row["ms_large"] = ms_large[preset_k++];
       rows.push_back(row);
     }
     rows.push_back({{"family", "reference"}, {"label", "reference"}, {"knobs", quality_json(quality_preset("reference"))},

@@ -15,7 +15,11 @@ struct Variant {
   Quality quality;
 };
 
-// fast, balanced, high, then the sweeps (each sweep includes balanced's own value).
+// The classic Voxel Space loop (s-macke/VoxelSpace and its ports) as knobs of this sweep: nearest
+// samples of level 0, flat spans, a step of 1 cell growing by 0.005 cells a step.
+Quality classic_sweep();
+
+// fast, balanced, high, classic, then the sweeps (each sweep includes balanced's own value).
 std::vector<Variant> trade_variants();
 
 struct TradeSizes {
