@@ -34,7 +34,12 @@ void add_info_command(CLI::App& app) {
                 << m.levels << " levels\n"
                 << "  heights     " << m.bits << "-bit, metres = " << m.offset << " + " << m.scale << " * code, "
                 << m.min_m << " .. " << m.max_m << " m, voids filled " << m.voids_filled << "\n"
-                << "  cell size   " << m.cell_size_m[0] << " x " << m.cell_size_m[1] << " m\n"
+                << "  nodata      ";
+      if (m.nodata_code)
+        std::cout << m.nodata_samples << " samples (code " << *m.nodata_code << ", as " << m.nodata_as << ")\n";
+      else
+        std::cout << "none\n";
+      std::cout << "  cell size   " << m.cell_size_m[0] << " x " << m.cell_size_m[1] << " m\n"
                 << "  periodic    " << (m.periodic ? "yes" : "no") << "\n";
       if (m.extra.contains("crs") && m.extra["crs"].contains("epsg"))
         std::cout << "  crs         EPSG:" << m.extra["crs"]["epsg"] << "\n";

@@ -15,7 +15,7 @@ namespace {
 
 struct IngestFlags {
   IngestOptions o;
-  std::string hillshade = "horn", color = "auto", lod = "max";
+  std::string hillshade = "horn", color = "auto", lod = "max", nodata_as = "void", resampling = "bilinear";
   double resolution = 0, cell_size = 0;
   bool json = false;
 };
@@ -32,12 +32,19 @@ void run(IngestFlags& f, const CLI::App& cmd) {
   IngestOptions o = f.o;
   if (f.hillshade == "horn") o.hillshade = HillshadeAlgorithm::horn;
   else if (f.hillshade == "zevenbergen-thorne") o.hillshade = HillshadeAlgorithm::zevenbergen_thorne;
+  else if (f.hillshade == "none") o.hillshade = HillshadeAlgorithm::none;
   else o.hillshade = HillshadeAlgorithm::multidirectional;
   if (f.color == "imagery") o.color = ColorMode::imagery;
   else if (f.color == "tint") o.color = ColorMode::tint;
   else if (f.color == "shade") o.color = ColorMode::shade;
+  else if (f.color == "relief") o.color = ColorMode::relief;
   else o.color = ColorMode::automatic;
   o.lod_height = f.lod == "max" ? LodHeight::max : LodHeight::mean;
+  o.nodata_as = f.nodata_as == "sea" ? NodataAs::sea : NodataAs::void_;
+  o.resampling = f.resampling == "nearest" ? Resampling::nearest
+                 : f.resampling == "cubic" ? Resampling::cubic
+                 : f.resampling == "lanczos" ? Resampling::lanczos
+                                             : Resampling::bilinear;
   if (cmd.count("--resolution")) o.resolution = f.resolution;
   if (cmd.count("--cell-size")) o.cell_size = f.cell_size;
   ProgressFn progress;
@@ -47,7 +54,7 @@ void run(IngestFlags& f, const CLI::App& cmd) {
     if (f.json) std::cout << r.summary().dump(2) << "\n";
     else
       std::cerr << "voxel ingest: wrote " << r.out << " (" << r.width << " x " << r.height << ", " << r.levels
-                << " levels, " << r.tiles << " tiles, " << r.voids_filled << " voids filled) in " << r.seconds << " s\n";
+                << " levels, " << r.tiles << " tiles, " << r.voids_filled << " voids filled, " << r.nodata_samples << " nodata) in " << r.seconds << " s\n";
   } catch (const Error& e) {
     if (progress) std::fprintf(stderr, "\n");
     if (f.json) std::cout << nlohmann::json{{"error", e.what()}, {"subject", e.subject()}}.dump() << "\n";
@@ -69,13 +76,13 @@ void add_ingest_command(CLI::App& app) {
   cmd->add_option("--tile", o.tile, "tile side in samples")->check(CLI::Range(16, 4096))->capture_default_str();
   cmd->add_flag("--periodic", o.periodic, "blend a border band so the map tiles seamlessly");
   cmd->add_option("--hillshade", flags->hillshade, "shading algorithm")
-      ->check(CLI::IsMember({"horn", "zevenbergen-thorne", "multidirectional"}))
+      ->check(CLI::IsMember({"horn", "zevenbergen-thorne", "multidirectional", "none"}))
       ->capture_default_str();
   cmd->add_option("--azimuth", o.azimuth, "sun azimuth, degrees clockwise from north")->capture_default_str();
   cmd->add_option("--altitude", o.altitude, "sun altitude, degrees in (0, 90]")->capture_default_str();
   cmd->add_option("--z-factor", o.z_factor, "vertical factor for shading (as gdaldem -z)")->capture_default_str();
-  cmd->add_option("--color", flags->color, "colour: imagery x shade, tint x shade, or the shade alone (grey)")
-      ->check(CLI::IsMember({"auto", "imagery", "tint", "shade"}))
+  cmd->add_option("--color", flags->color, "colour: imagery x shade, tint x shade, relief ramp x shade, or the shade alone (grey)")
+      ->check(CLI::IsMember({"auto", "imagery", "tint", "shade", "relief"}))
       ->capture_default_str();
   cmd->add_flag("--shadows", o.shadows, "cast shadows (march towards the sun)");
   cmd->add_option("--exaggeration", o.exaggeration, "vertical exaggeration for shading/shadows (recorded)")
@@ -85,6 +92,23 @@ void add_ingest_command(CLI::App& app) {
   cmd->add_option("--cell-size", flags->cell_size, "cell size in metres for a DEM without georeferencing");
   cmd->add_option("--lod-height", flags->lod, "pyramid height downsampling")
       ->check(CLI::IsMember({"mean", "max"}))
+      ->capture_default_str();
+  cmd->add_option("--fill-distance", o.fill_distance,
+                  "fill voids at most N samples from valid data (0: none); the rest stay nodata")
+      ->capture_default_str();
+  cmd->add_option("--nodata-as", flags->nodata_as, "what nodata is: void (no terrain) or sea (water at the sea level)")
+      ->check(CLI::IsMember({"void", "sea"}))
+      ->capture_default_str();
+  cmd->add_option("--relief-colors", o.relief_colors,
+                  "gdaldem color-relief colour file, or a named ramp: hypsometric, grey, bathymetric");
+  cmd->add_flag("--ao", o.ao, "bake ambient occlusion (sky-view factor) into the colour");
+  cmd->add_option("--ao-directions", o.ao_directions, "ambient occlusion: horizon directions")->capture_default_str();
+  cmd->add_option("--ao-radius", o.ao_radius, "ambient occlusion: horizon search radius in samples")->capture_default_str();
+  cmd->add_option("--bands", o.bands, "imagery bands as R,G,B (1-based), e.g. 3,2,1 for Landsat natural colour")
+      ->delimiter(',')
+      ->expected(3);
+  cmd->add_option("--resampling", flags->resampling, "warp resampling of the DEM and the imagery")
+      ->check(CLI::IsMember({"nearest", "bilinear", "cubic", "lanczos"}))
       ->capture_default_str();
   cmd->add_flag("--force", o.force, "replace an existing dataset");
   cmd->add_flag("--json", flags->json, "print a JSON summary on stdout");

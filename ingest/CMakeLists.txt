@@ -6,10 +6,13 @@ add_library(voxel_ingest
   src/gdal_util.cpp
   src/dem_reader.cpp
   src/work_dem.cpp
+  src/void_fill.cpp
   src/pyramid_writer.cpp
   src/hillshade.cpp
   src/imagery.cpp
   src/colorize.cpp
+  src/relief_colors.cpp
+  src/ambient_occlusion.cpp
   src/periodic.cpp
   src/pyramid.cpp
   src/dataset_output.cpp
@@ -19,3 +22,5 @@ target_include_directories(voxel_ingest PUBLIC include PRIVATE src)
 target_link_libraries(voxel_ingest
   PUBLIC voxel_renderer GDAL::GDAL voxel_geographiclib
   PRIVATE OpenSSL::Crypto)
+# Named colour ramps (--relief-colors NAME) are found in the source tree when not installed.
+target_compile_definitions(voxel_ingest PRIVATE VOXEL_RELIEF_SOURCE_DIR="${VOXEL_SOURCE_DIR}/config/relief")

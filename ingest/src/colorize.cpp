@@ -20,19 +20,22 @@ std::array<std::uint8_t, 3> tint(double t) {
 }
 
 RgbRaster colorize(const Raster<float>& z, const Raster<float>& shade, const Raster<std::uint8_t>* shadow,
-                   const Imagery* imagery, Base base, double min_m, double max_m) {
+                   const Imagery* imagery, Base base, double min_m, double max_m, const ReliefRamp* ramp,
+                   const Raster<float>* svf) {
   RgbRaster out(z.width, z.height);
   const double range = max_m > min_m ? max_m - min_m : 1.0;
   for (int r = 0; r < z.height; ++r) {
     for (int c = 0; c < z.width; ++c) {
+      if (std::isnan(z.at(c, r))) continue;  // nodata: black, never shown as terrain
       double s = shade.at(c, r);
       if (shadow && shadow->at(c, r)) s *= 0.5;
+      if (svf) s *= svf->at(c, r);
       std::uint8_t* px = out.px(c, r);
       if (base == Base::shade) {
         px[0] = px[1] = px[2] = std::uint8_t(std::clamp(std::lround(s), 0L, 255L));
         continue;
       }
-      auto col = tint((z.at(c, r) - min_m) / range);
+      auto col = ramp ? ramp->color(z.at(c, r)) : tint((z.at(c, r) - min_m) / range);
       if (base == Base::imagery && imagery) {
         const int a = imagery->alpha.at(c, r);
         const std::uint8_t* im = imagery->rgb.px(c, r);

@@ -79,7 +79,7 @@ int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, cons
           const double m = z.at(x0 + c, y0 + r);
           const std::uint16_t code = q.code(m);
           heights.value[std::size_t(r) * w + c] = code;
-          local_worst = std::max(local_worst, std::abs(q.metres(code) - m));
+          if (!std::isnan(m)) local_worst = std::max(local_worst, std::abs(q.metres(code) - m));
           const std::uint8_t* s = rgb.px(x0 + c, y0 + r);
           std::uint8_t* d = colors.pixel(c, r);
           d[0] = s[0];
@@ -127,6 +127,7 @@ std::string level0_vrt(const Manifest& m, const Grid& grid, bool color) {
       x << "    <Description>elevation code; metres = Offset + Scale * code</Description>\n";
       x << "    <Offset>" << num(m.offset) << "</Offset>\n    <Scale>" << num(m.scale) << "</Scale>\n";
       x << "    <UnitType>m</UnitType>\n";
+      if (m.nodata_code) x << "    <NoDataValue>" << *m.nodata_code << "</NoDataValue>\n";
     }
     for (int ty = 0; ty < ty_n; ++ty) {
       for (int tx = 0; tx < tx_n; ++tx) {

@@ -48,8 +48,8 @@ std::string zone_name(int epsg) {
 
 // Runs GDALWarp into a virtual (VRT) dataset; pixels are computed when read.
 DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::string& target_wkt,
-                   std::optional<double> resolution) {
-  std::vector<std::string> args = {"-of", "VRT", "-t_srs", target_wkt, "-r", "bilinear",
+                   std::optional<double> resolution, const std::string& resampling) {
+  std::vector<std::string> args = {"-of", "VRT", "-t_srs", target_wkt, "-r", resampling,
                                    "-ot", "Float32", "-dstnodata", "nan", "-et", "0",
                                    // sample a grid, not only chunk edges, when finding source windows:
                                    // without it chunks around a pole find no source pixels
@@ -72,6 +72,16 @@ DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::str
 }
 
 }  // namespace
+
+const char* resampling_name(Resampling r) {
+  switch (r) {
+    case Resampling::nearest: return "near";
+    case Resampling::bilinear: return "bilinear";
+    case Resampling::cubic: return "cubic";
+    case Resampling::lanczos: return "lanczos";
+  }
+  return "bilinear";
+}
 
 int utm_epsg_for(double lon, double lat) {
   const int zone = GeographicLib::UTMUPS::StandardZone(lat, lon);
@@ -132,10 +142,10 @@ DemSource open_dem(const IngestOptions& o) {
     if (!target_wkt.empty()) {
       if (o.resolution && !(*o.resolution > 0))
         throw Error("--resolution", std::to_string(*o.resolution) + " must be > 0 metres");
-      dem.warped = warp_to(ds, o.dem, target_wkt, o.resolution);
+      dem.warped = warp_to(ds, o.dem, target_wkt, o.resolution, resampling_name(o.resampling));
       ds = dem.warped.get();
       GDALGetGeoTransform(ds, gt);
-      dem.georef = {{"method", "warped"}, {"reason", reason}, {"resampling", "bilinear"},
+      dem.georef = {{"method", "warped"}, {"reason", reason}, {"resampling", resampling_name(o.resampling)},
                     {"source_crs", OSRGetName(srs) ? OSRGetName(srs) : ""},
                     {"source_epsg", srs_epsg(srs)}};
       srs = GDALGetSpatialRef(ds);

@@ -9,7 +9,7 @@ namespace voxel::ingest_detail {
 
 struct DemSource {
   DatasetPtr source;  // the file (declared first: destroyed after the warped view that reads it)
-  DatasetPtr warped;  // virtual warped dataset over `source`, or null when the grid is kept
+  DatasetPtr warped;  // virtual warped dataset over `source` (--resampling kernel), or null when the grid is kept
   GDALDatasetH dataset() const { return warped ? warped.get() : source.get(); }
   Grid grid;
   nlohmann::json georef;  // how the grid was obtained
@@ -19,6 +19,9 @@ struct DemSource {
 
 // Throws Error naming the DEM path or the option (--target-crs, --resolution, --cell-size).
 DemSource open_dem(const IngestOptions& options);
+
+// gdalwarp's -r name of a resampling kernel ("near", "bilinear", "cubic", "lanczos").
+const char* resampling_name(Resampling r);
 
 // EPSG code of the WGS 84 UTM zone (or UPS) of a point, chosen by GeographicLib's
 // UTMUPS::StandardZone (which includes the Norway/Svalbard exceptions). lat in [-90, 90].

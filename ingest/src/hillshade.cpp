@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace voxel::ingest_detail {
 
@@ -26,6 +27,11 @@ void window(const Raster<float>& z, int c, int r, bool periodic_x, bool periodic
       win[(dr + 1) * 3 + (dc + 1)] = v;
     }
   }
+  // Nodata neighbours are never read as heights: like the raster edge, the plane through the
+  // centre and the opposite neighbour continues (or, with that one missing too, the centre's
+  // height: gdaldem -compute_edges' choice).
+  for (int k = 0; k < 9; ++k)
+    if (std::isnan(win[k])) win[k] = std::isnan(win[8 - k]) ? win[4] : 2.0 * win[4] - win[8 - k];
 }
 
 void gradient(const double* a, HillshadeAlgorithm alg, double inv_ewres, double inv_nsres, double& x,
@@ -43,6 +49,10 @@ void gradient(const double* a, HillshadeAlgorithm alg, double inv_ewres, double 
 
 Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const ShadeParams& p) {
   Raster<float> out(z.width, z.height);
+  if (p.algorithm == HillshadeAlgorithm::none) {  // unshaded: colour x 255 / 255
+    for (std::size_t k = 0; k < z.v.size(); ++k) out.v[k] = std::isnan(z.v[k]) ? z.v[k] : 255.0f;
+    return out;
+  }
   // gdaldem: inv_ewres = 1 / gt[1], inv_nsres = 1 / gt[5] (negative on a north-up grid);
   // z_factor = z / 8 (Horn) or z / 2 (Zevenbergen-Thorne) turns the kernel sums into slopes.
   const double inv_ewres = 1.0 / dx_m, inv_nsres = -1.0 / dy_m;
@@ -58,6 +68,10 @@ Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const 
   double win[9];
   for (int r = 0; r < z.height; ++r) {
     for (int c = 0; c < z.width; ++c) {
+      if (std::isnan(z.at(c, r))) {
+        out.at(c, r) = z.at(c, r);  // nodata has no shade
+        continue;
+      }
       window(z, c, r, p.periodic_x, p.periodic_y, win);
       double x, y;
       gradient(win, grad, inv_ewres, inv_nsres, x, y);
@@ -92,7 +106,9 @@ Raster<std::uint8_t> cast_shadows(const Raster<float>& z, double dx_m, double dy
   const double sx = std::sin(az), sy = -std::cos(az);  // towards the sun, in cells (north is -y)
   const double step_m = std::hypot(sx * dx_m, sy * dy_m);
   const double rise = std::tan(p.altitude * kDeg) * step_m;  // metres the sun line rises per step
-  const float zmax = *std::max_element(z.v.begin(), z.v.end());
+  float zmax = -std::numeric_limits<float>::infinity();
+  for (float v : z.v)
+    if (v > zmax) zmax = v;  // NaN (nodata) never compares greater
   auto sample = [&](double x, double y, bool& inside) {
     // Bilinear between sample centres; cell (i, j) has its centre at (i + 0.5, j + 0.5).
     x -= 0.5;
@@ -115,6 +131,7 @@ Raster<std::uint8_t> cast_shadows(const Raster<float>& z, double dx_m, double dy
   if (!(rise > 0)) return shadow;
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
+      if (std::isnan(z.at(c, r))) continue;
       const double z0 = z.at(c, r) * p.z;
       const int max_steps = int(std::min(1e6, std::ceil((zmax * p.z - z0) / rise)));
       for (int t = 1; t <= max_steps; ++t) {

@@ -17,11 +17,17 @@ std::vector<char*> argv_of(std::vector<std::string>& args) {
 }
 
 // A virtual RGB(A) view of one imagery file, chosen from its bands.
-DatasetPtr rgb_view(GDALDatasetH src, const std::string& path) {
+DatasetPtr rgb_view(GDALDatasetH src, const std::string& path, const std::vector<int>& chosen) {
   const int bands = GDALGetRasterCount(src);
   GDALRasterBandH b1 = GDALGetRasterBand(src, 1);
   std::vector<std::string> args = {"-of", "VRT"};
-  if (GDALGetRasterColorTable(b1) != nullptr) {
+  if (!chosen.empty()) {
+    for (int b : chosen) {
+      if (b > bands)
+        throw Error("--bands", "band " + std::to_string(b) + " asked for, but " + path + " has " + std::to_string(bands));
+      args.insert(args.end(), {"-b", std::to_string(b)});
+    }
+  } else if (GDALGetRasterColorTable(b1) != nullptr) {
     args.insert(args.end(), {"-expand", "rgba"});
   } else if (bands >= 3) {
     args.insert(args.end(), {"-b", "1", "-b", "2", "-b", "3"});
@@ -55,7 +61,8 @@ namespace {
 
 // Warps every file onto `grid` (composited, later files on top); with `require_overlap`, a file
 // that covers nothing is an error.
-Imagery warp_onto(const std::vector<std::string>& paths, const Grid& grid, bool require_overlap) {
+Imagery warp_onto(const std::vector<std::string>& paths, const Grid& grid, bool require_overlap,
+                  const ImageryOptions& options) {
   if (grid.wkt.empty()) throw Error("--imagery", "needs a georeferenced DEM (the DEM has no CRS)");
   ensure_gdal();
   const int w = grid.width, h = grid.height;
@@ -70,12 +77,12 @@ Imagery warp_onto(const std::vector<std::string>& paths, const Grid& grid, bool 
     double gt[6];
     if (GDALGetGeoTransform(src.get(), gt) != CE_None || GDALGetSpatialRef(src.get()) == nullptr)
       throw Error(path, "has no georeferencing (CRS and geotransform), so it cannot be placed on the DEM");
-    DatasetPtr view = rgb_view(src.get(), path);
+    DatasetPtr view = rgb_view(src.get(), path, options.bands);
     // Coverage of this file alone decides "does not overlap": warp into a scratch alpha first.
     DatasetPtr probe(GDALCreate(GDALGetDriverByName("MEM"), "", w, h, 4, GDT_Byte, nullptr));
     GDALSetGeoTransform(probe.get(), const_cast<double*>(grid.gt.data()));
     GDALSetProjection(probe.get(), grid.wkt.c_str());
-    std::vector<std::string> args = {"-r", "bilinear", "-dstalpha", "-et", "0", "-wo", "SAMPLE_GRID=YES"};
+    std::vector<std::string> args = {"-r", options.resampling, "-dstalpha", "-et", "0", "-wo", "SAMPLE_GRID=YES"};
     auto argv = argv_of(args);
     GDALWarpAppOptions* opts = GDALWarpAppOptionsNew(argv.data(), nullptr);
     GDALDatasetH srcs[] = {view.get()};
@@ -118,21 +125,22 @@ Imagery warp_onto(const std::vector<std::string>& paths, const Grid& grid, bool 
 
 }  // namespace
 
-Imagery warp_imagery(const std::vector<std::string>& paths, const Grid& grid, int y0, int y1) {
+Imagery warp_imagery(const std::vector<std::string>& paths, const Grid& grid, int y0, int y1,
+                     const ImageryOptions& options) {
   Grid strip = grid;
   strip.height = y1 - y0;
   strip.gt[0] = grid.gt[0] + grid.gt[2] * y0;
   strip.gt[3] = grid.gt[3] + grid.gt[5] * y0;
-  return warp_onto(paths, strip, false);
+  return warp_onto(paths, strip, false, options);
 }
 
-void check_imagery_overlap(const std::vector<std::string>& paths, const Grid& grid) {
+void check_imagery_overlap(const std::vector<std::string>& paths, const Grid& grid, const ImageryOptions& options) {
   const int f = std::max(1, (std::max(grid.width, grid.height) + 511) / 512);
   Grid coarse = grid;
   coarse.width = (grid.width + f - 1) / f;
   coarse.height = (grid.height + f - 1) / f;
   for (int k : {1, 2, 4, 5}) coarse.gt[k] *= f;
-  for (const auto& p : paths) warp_onto({p}, coarse, true);
+  for (const auto& p : paths) warp_onto({p}, coarse, true, options);
 }
 
 }  // namespace voxel::ingest_detail

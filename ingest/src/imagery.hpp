@@ -1,7 +1,8 @@
 #pragma once
-// Imagery reprojected and resampled (bilinear, GDAL's warper) onto the DEM's ingest grid.
-// RGB(A) rasters use bands 1-3 (and an alpha band when one is marked so); a single grey band is
-// used for R, G and B; palette rasters are expanded to RGBA. Several files: later ones win where
+// Imagery reprojected and resampled (GDAL's warper; bilinear unless --resampling) onto the DEM's
+// ingest grid. With --bands R,G,B those bands (1-based) are the colour; otherwise RGB(A) rasters
+// use bands 1-3 (and an alpha band when one is marked so); a single grey band is used for R, G
+// and B; palette rasters are expanded to RGBA. Several files: later ones win where
 // they cover. Source nodata values are honoured (not painted).
 #include <string>
 #include <vector>
@@ -10,6 +11,11 @@
 
 namespace voxel::ingest_detail {
 
+struct ImageryOptions {
+  std::vector<int> bands;            // empty: automatic (see above)
+  std::string resampling = "bilinear";  // a gdalwarp -r kernel name
+};
+
 struct Imagery {
   RgbRaster rgb;
   Raster<std::uint8_t> alpha;  // 255 fully covered by imagery, 0 not covered
@@ -17,10 +23,12 @@ struct Imagery {
 
 // The imagery on rows [y0, y1) of `grid`. Throws Error(path, ...) for a file that is not a raster
 // or has no georeferencing; Error("--imagery", ...) when the DEM itself has no CRS.
-Imagery warp_imagery(const std::vector<std::string>& paths, const Grid& grid, int y0, int y1);
+// Error("--bands", ...) when a file has fewer bands than asked for.
+Imagery warp_imagery(const std::vector<std::string>& paths, const Grid& grid, int y0, int y1,
+                     const ImageryOptions& options = {});
 
 // Throws Error(path, "does not overlap the DEM") for the first file that covers no sample of a
 // coarse version of `grid` (at most 512 samples on its longer side).
-void check_imagery_overlap(const std::vector<std::string>& paths, const Grid& grid);
+void check_imagery_overlap(const std::vector<std::string>& paths, const Grid& grid, const ImageryOptions& options = {});
 
 }  // namespace voxel::ingest_detail

@@ -20,7 +20,9 @@
 #include <memory>
 #include <unistd.h>
 
+#include "ambient_occlusion.hpp"
 #include "colorize.hpp"
+#include "relief_colors.hpp"
 #include "dataset_output.hpp"
 #include "dem_reader.hpp"
 #include "hillshade.hpp"
@@ -45,6 +47,7 @@ const char* algorithm_name(HillshadeAlgorithm a) {
     case HillshadeAlgorithm::horn: return "horn";
     case HillshadeAlgorithm::zevenbergen_thorne: return "zevenbergen-thorne";
     case HillshadeAlgorithm::multidirectional: return "multidirectional";
+    case HillshadeAlgorithm::none: return "none";
   }
   return "?";
 }
@@ -64,6 +67,19 @@ void validate(const IngestOptions& o) {
     throw Error("--resolution", std::to_string(*o.resolution) + " must be > 0 metres");
   if (o.cell_size && !(*o.cell_size > 0 && std::isfinite(*o.cell_size)))
     throw Error("--cell-size", std::to_string(*o.cell_size) + " must be > 0 metres");
+  if (o.fill_distance < 0)
+    throw Error("--fill-distance", std::to_string(o.fill_distance) + " must be >= 0 samples (0 fills nothing)");
+  if (o.ao && (o.ao_directions < 4 || o.ao_directions > 360))
+    throw Error("--ao-directions", std::to_string(o.ao_directions) + " is outside [4, 360]");
+  if (o.ao && (o.ao_radius < 1 || o.ao_radius > 1024))
+    throw Error("--ao-radius", std::to_string(o.ao_radius) + " is outside [1, 1024] samples");
+  if (!o.bands.empty()) {
+    if (o.bands.size() != 3) throw Error("--bands", "give three bands R,G,B (e.g. 3,2,1), not " + std::to_string(o.bands.size()));
+    for (int b : o.bands)
+      if (b < 1) throw Error("--bands", std::to_string(b) + " is not a band number (1-based)");
+  }
+  if (o.color == ColorMode::relief && o.relief_colors.empty())
+    throw Error("--color", "relief needs --relief-colors FILE or a named ramp (hypsometric, grey, bathymetric)");
   if (o.color == ColorMode::imagery && o.imagery.empty()) throw Error("--color", "imagery needs at least one --imagery file");
 }
 
@@ -100,7 +116,7 @@ std::unique_ptr<DatasetWriter> open_writer(const IngestOptions& o, const Manifes
 nlohmann::json IngestResult::summary() const {
   return {{"dataset", out},       {"width", width},   {"height", height},     {"levels", levels},
           {"tiles", tiles},       {"scale", scale},   {"offset", offset},     {"min_m", min_m},
-          {"max_m", max_m},       {"voids_filled", voids_filled},
+          {"max_m", max_m},       {"voids_filled", voids_filled}, {"nodata_samples", nodata_samples},
           {"max_quantisation_error_m", max_quantisation_error_m}, {"seconds", seconds}};
 }
 
@@ -130,17 +146,27 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   auto writer = open_writer(o, m);  // before the pixel work: a target that cannot be written fails fast
 
   Base base = Base::tint;
+  ReliefRamp ramp;
+  if (!o.relief_colors.empty()) ramp = read_relief_ramp(o.relief_colors);  // before pixel work: a bad file fails fast
   if (o.color == ColorMode::shade) base = Base::shade;
+  else if (o.color == ColorMode::relief || (o.color == ColorMode::automatic && o.imagery.empty() && !o.relief_colors.empty()))
+    base = Base::relief;
   else if (o.color == ColorMode::imagery || (o.color == ColorMode::automatic && !o.imagery.empty())) base = Base::imagery;
-  if (base == Base::imagery) check_imagery_overlap(o.imagery, grid);
+  ImageryOptions imagery_options;
+  imagery_options.bands = o.bands;
+  imagery_options.resampling = resampling_name(o.resampling);
+  if (base == Base::imagery) check_imagery_overlap(o.imagery, grid, imagery_options);
 
   // 2. The work raster lives inside the temporary dataset folder, so every exit path removes it.
   const std::string work_dir = writer->temp_dir() + "/.work";
   std::filesystem::create_directories(work_dir);
-  auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, ts);
-  report(0.1, "fill");
-  work->fill_voids();
-  const std::int64_t voids = work->voids();
+  report(0.05, "read");
+  auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, ts, o.fill_distance);
+  const std::int64_t voids = work->filled(), nodata = work->nodata();
+  if (periodic && nodata > 0)
+    throw Error("--periodic", std::to_string(nodata) + " samples of " + o.dem + " stay nodata with --fill-distance " +
+                                  std::to_string(o.fill_distance) +
+                                  "; a periodic map needs none (raise --fill-distance)");
 
   // 3. Periodic corrections: rows are fixed one by one, columns from the fixed edge rows.
   const int band = periodic_band(W, H);
@@ -161,17 +187,24 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
     column_fix = ColumnFix::from_edge_rows(&top.at(0, 0), &top.at(0, 1), &bottom.at(0, 0), &bottom.at(0, 1), W, H, band);
   }
 
-  // 4. Height range.
-  double min_m = 1e300, max_m = -1e300;
-  for (int y0 = 0; y0 < H; y0 += ts) {
-    Raster<float> r = work->rows(y0, std::min(H, y0 + ts), false);
-    fix_rows(r, y0);
-    for (float v : r.v) {
-      min_m = std::min(min_m, double(v));
-      max_m = std::max(max_m, double(v));
+  // 4. Height range: known from the copy, unless the periodic corrections change it.
+  double min_m = work->min_m(), max_m = work->max_m();
+  if (periodic) {
+    min_m = 1e300;
+    max_m = -1e300;
+    for (int y0 = 0; y0 < H; y0 += ts) {
+      Raster<float> r = work->rows(y0, std::min(H, y0 + ts), false);
+      fix_rows(r, y0);
+      for (float v : r.v) {
+        min_m = std::min(min_m, double(v));
+        max_m = std::max(max_m, double(v));
+      }
     }
   }
-  const Quantizer q = Quantizer::from_range(o.bits, min_m, max_m);
+  const Quantizer q = Quantizer::from_range(o.bits, min_m, max_m, nodata > 0);
+  // Percentages of the ramp are of the valid range; imagery with gaps also falls back to the ramp.
+  const bool use_ramp = !o.relief_colors.empty() && (base == Base::relief || base == Base::imagery);
+  if (use_ramp) ramp = ramp.resolved(min_m, max_m);
   report(0.2, "range");
 
   ShadeParams sp;
@@ -189,6 +222,12 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
     const double steps = (max_m - min_m) * sp.z / (std::tan(o.altitude * 3.14159265358979323846 / 180) * step_m);
     halo = 2 + int(std::min(double(H), std::ceil(steps * std::abs(std::cos(az)))));
   }
+  AoParams ao;
+  ao.directions = o.ao_directions;
+  ao.radius = o.ao_radius;
+  ao.z = sp.z;
+  ao.periodic_x = periodic;
+  if (o.ao) halo = std::max(halo, o.ao_radius);
 
   // Periodic imagery: the same wrap corrections per colour channel.
   std::array<ColumnFix, 3> image_fix;
@@ -206,7 +245,8 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
     }
   };
   if (periodic && base == Base::imagery) {
-    Imagery top = warp_imagery(o.imagery, grid, 0, 2), bottom = warp_imagery(o.imagery, grid, H - 2, H);
+    Imagery top = warp_imagery(o.imagery, grid, 0, 2, imagery_options),
+            bottom = warp_imagery(o.imagery, grid, H - 2, H, imagery_options);
     for (int ch = 0; ch < 3; ++ch) {
       Raster<float> t(W, 2), b(W, 2);
       for (std::size_t k = 0; k < t.v.size(); ++k) {
@@ -244,11 +284,13 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
     if (o.shadows) sh = inner(shadow);
     Imagery imagery;
     if (base == Base::imagery) {
-      imagery = warp_imagery(o.imagery, grid, y0, y1);
+      imagery = warp_imagery(o.imagery, grid, y0, y1, imagery_options);
       fix_image(imagery, y0);
     }
+    Raster<float> svf;
+    if (o.ao) svf = sky_view(win, off, off + n, grid.cell_m[0], grid.cell_m[1], ao);
     RgbRaster color = colorize(z, s, o.shadows ? &sh : nullptr, base == Base::imagery ? &imagery : nullptr, base,
-                               min_m, max_m);
+                               min_m, max_m, use_ramp ? &ramp : nullptr, o.ao ? &svf : nullptr);
     pyramid.push_level0(std::move(z), std::move(color));
     report(0.2 + 0.75 * y1 / H, "tiles");
   }
@@ -261,16 +303,31 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   m.min_m = min_m;
   m.max_m = max_m;
   m.voids_filled = voids;
+  m.nodata_samples = nodata;
+  if (nodata > 0) m.nodata_code = 0;
+  m.nodata_as = o.nodata_as == NodataAs::sea ? "sea" : "void";
   auto& x = m.extra;
   if (!grid.wkt.empty()) x["crs"] = {{"wkt", grid.wkt}, {"epsg", grid.epsg}};
   x["geotransform"] = grid.gt;
   x["hillshade"] = {{"algorithm", algorithm_name(o.hillshade)}, {"azimuth", o.azimuth}, {"altitude", o.altitude},
                     {"z_factor", o.z_factor}, {"exaggeration", o.exaggeration}, {"shadows", o.shadows},
                     {"shadow_factor", 0.5}, {"scale", "gdaldem: 1 + 254 * cos(incidence)"}};
-  x["color"] = base == Base::shade ? "shade" : base == Base::imagery ? "imagery x shade / 255" : "hypsometric tint x shade / 255";
+  x["color"] = base == Base::shade     ? "shade"
+               : base == Base::imagery ? "imagery x shade / 255"
+               : base == Base::relief  ? "relief ramp x shade / 255"
+                                       : "hypsometric tint x shade / 255";
+  if (use_ramp) x["relief_colors"] = {{"source", o.relief_colors}, {"file", ramp.source}, {"sha256", sha256_file(ramp.source)}};
+  if (base == Base::imagery)
+    x["imagery"] = {{"bands", o.bands.empty() ? nlohmann::json("auto") : nlohmann::json(o.bands)},
+                    {"resampling", resampling_name(o.resampling)}};
+  if (o.ao)
+    x["ambient_occlusion"] = {{"method", "sky-view factor 1 - mean sin(horizon angle)"}, {"directions", o.ao_directions},
+                              {"radius_samples", o.ao_radius}, {"applied", "colour x svf"}};
   x["vertical_exaggeration"] = o.exaggeration;
   x["georeferencing"] = src.georef;
-  x["pyramid"] = {{"color", "area mean"}, {"height", o.lod_height == LodHeight::max ? "max" : "mean"}};
+  x["pyramid"] = {{"color", "area mean"}, {"height", o.lod_height == LodHeight::max ? "max" : "mean"},
+                  {"nodata", "only where all 2 x 2 children are; height and colour from the valid children"}};
+  x["fill_distance"] = o.fill_distance;
   if (periodic) x["periodic_band"] = band;
   nlohmann::json sources = nlohmann::json::array();
   auto add_source = [&](const std::string& path, const char* role) {
@@ -300,6 +357,7 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   result.min_m = min_m;
   result.max_m = max_m;
   result.voids_filled = voids;
+  result.nodata_samples = nodata;
   result.max_quantisation_error_m = pyramid.max_error_level0();
   result.manifest = m.to_json();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

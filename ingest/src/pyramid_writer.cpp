@@ -76,7 +76,7 @@ void PyramidWriter::push(int k, Raster<float> z, RgbRaster rgb) {
       Raster<float> bz = take(l.dz, n);
       RgbRaster brgb = take(l.drgb, n);
       l.rows_downsampled += n;
-      push(k + 1, downsample(bz, mode_), downsample(brgb));
+      push(k + 1, downsample(bz, mode_), downsample(brgb, bz));
     }
   }
 }

@@ -1,10 +1,10 @@
 #pragma once
 // The DEM on its ingest grid, materialised once as an uncompressed tiled Float32 GeoTIFF in a
-// work folder (so a warped grid is computed once and later passes read it cheaply), with voids
-// (nodata, NaN, masked) stored as NaN, counted, and filled in place on disk by GDALFillNodata
-// (inverse-distance interpolation from the void's rim, search distance = the whole grid, no
-// smoothing; its working buffers are GeoTIFFs in the work folder too). Read back in windows of
-// rows. Memory: O(width) per call plus what the caller asks for, plus GDAL's block cache.
+// work folder (so a warped grid is computed once and later passes read it cheaply). Voids
+// (nodata, NaN, masked) are counted and, in the same single pass over the source, filled when
+// they lie within --fill-distance samples of valid data (void_fill.hpp); the rest are stored as
+// NaN: nodata, which every later pass keeps. Read back in windows of rows.
+// Memory: (strip + 2 x fill distance) rows x width x ~12 bytes, plus GDAL's block cache.
 #include <cstdint>
 #include <string>
 
@@ -15,24 +15,30 @@ namespace voxel::ingest_detail {
 
 class WorkDem {
  public:
-  // Copies `src` (in strips of `strip_rows`) to `work_dir`/dem.tif. Throws Error(dem_path) when
-  // every sample is void or reading fails.
-  WorkDem(const DemSource& src, const std::string& work_dir, const std::string& dem_path, int strip_rows);
+  // Copies `src` (in strips of `strip_rows`) to `work_dir`/dem.tif, filling voids within
+  // fill_distance samples (>= 0) of valid data. Throws Error(dem_path) when every sample is
+  // void or reading fails, Error(work_dir) when the work raster cannot be written.
+  WorkDem(const DemSource& src, const std::string& work_dir, const std::string& dem_path, int strip_rows,
+          int fill_distance);
   int width() const { return width_; }
   int height() const { return height_; }
-  std::int64_t voids() const { return voids_; }
-  // Fills the voids (no-op without voids).
-  void fill_voids();
-  // Rows [y0, y1) as metres; with wrap, indices outside [0, height) wrap around (periodic maps),
-  // without they must be inside. Any sample still void after filling reads as the valid mean.
+  std::int64_t voids() const { return voids_; }    // void samples on the ingest grid, before filling
+  std::int64_t filled() const { return filled_; }  // of which filled
+  std::int64_t nodata() const { return voids_ - filled_; }  // left as NaN
+  // Range of the valid (original and filled) heights, metres.
+  double min_m() const { return min_; }
+  double max_m() const { return max_; }
+  // Rows [y0, y1) as metres, NaN where nodata; with wrap, indices outside [0, height) wrap
+  // around (periodic maps), without they must be inside.
   Raster<float> rows(int y0, int y1, bool wrap) const;
 
  private:
+  Raster<float> read_source(const DemSource& src, int y0, int y1);
   DatasetPtr ds_;
   std::string path_, dem_path_;
   int width_ = 0, height_ = 0;
-  std::int64_t voids_ = 0;
-  double valid_mean_ = 0;
+  std::int64_t voids_ = 0, filled_ = 0;
+  double min_ = 1e300, max_ = -1e300;
 };
 
 }  // namespace voxel::ingest_detail

@@ -83,6 +83,10 @@ nlohmann::json Manifest::to_json() const {
   e["min_m"] = min_m;
   e["max_m"] = max_m;
   e["voids_filled"] = voids_filled;
+  e["nodata_samples"] = nodata_samples;
+  e["nodata_as"] = nodata_as;
+  if (nodata_code) e["nodata_code"] = *nodata_code;
+  else e.erase("nodata_code");
   j["elevation"] = e;
   j["cell_size_m"] = {cell_size_m[0], cell_size_m[1]};
   j["periodic"] = periodic;
@@ -110,6 +114,15 @@ Manifest Manifest::from_json(const nlohmann::json& j, const std::string& source)
   m.max_m = e.contains("max_m") ? need_number(e, "max_m", "elevation.", source)
                                 : m.offset + m.scale * ((1 << m.bits) - 1);
   if (e.contains("voids_filled") && e["voids_filled"].is_number_integer()) m.voids_filled = e["voids_filled"];
+  if (e.contains("nodata_code"))
+    m.nodata_code = need_int(e, "nodata_code", "elevation.", source, 0, (1 << m.bits) - 1);
+  if (e.contains("nodata_samples") && e["nodata_samples"].is_number_integer()) m.nodata_samples = e["nodata_samples"];
+  if (e.contains("nodata_as")) {
+    const auto& a = e["nodata_as"];
+    if (!a.is_string() || (a != "void" && a != "sea"))
+      throw Error(source, "manifest key 'elevation.nodata_as' must be \"void\" or \"sea\"");
+    m.nodata_as = a.get<std::string>();
+  }
   const auto& cs = need(j, "cell_size_m", "", source);
   if (cs.is_number()) {
     m.cell_size_m = {cs.get<double>(), cs.get<double>()};

@@ -57,6 +57,12 @@ json details(const DatasetEntry& d) {
     j["epsg"] = d.manifest->extra["crs"]["epsg"];
   else
     j["epsg"] = nullptr;
+  // Nodata (issue 10): null when the dataset has none (map pairs, fully filled DEMs).
+  if (d.manifest && d.manifest->nodata_code)
+    j["nodata"] = {{"code", *d.manifest->nodata_code}, {"samples", d.manifest->nodata_samples},
+                   {"as", d.manifest->nodata_as}, {"voids_filled", d.manifest->voids_filled}};
+  else
+    j["nodata"] = nullptr;
   // A camera that sees something: the map centre, a little above the highest point.
   j["suggested_camera"] = {{"x", info.width / 2.0}, {"y", info.height / 2.0},
                            {"alt", info.max_m + 50 * info.cell_size_m}, {"heading", 0}, {"pitch", -10},

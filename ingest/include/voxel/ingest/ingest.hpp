@@ -8,9 +8,12 @@
 // pixel (i, j). A geographic DEM is warped (bilinear) to the UTM/UPS zone of its centre
 // (GeographicLib UTMUPS::StandardZone) unless target_crs is given.
 //
-// Memory: the level-0 grid is held whole (about 16 bytes per sample with imagery, 12 without:
-// float height, float shade, RGB colour, plus imagery RGBA while warping), plus a third more for
-// the pyramid. Inputs above kMaxIngestSamples are refused before any pixel is read.
+// Nodata: voids (the DEM's nodata, NaN, outside a warp's footprint) within fill_distance samples of
+// valid data are filled; the rest stay nodata, stored with elevation.nodata_code and never read
+// as heights (hillshade, shadows, pyramid). docs/ingest.md has the details.
+//
+// Memory is bounded by strips of one tile row (docs/ingest.md, "Streaming and memory"). Inputs
+// above kMaxIngestSamples are refused before any pixel is read.
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -23,9 +26,12 @@ namespace voxel {
 
 inline constexpr std::int64_t kMaxIngestSamples = std::int64_t(1) << 30;  // ~16 GiB of work memory
 
-enum class HillshadeAlgorithm { horn, zevenbergen_thorne, multidirectional };
-enum class ColorMode { automatic, imagery, tint, shade };  // automatic: imagery if given, else tint
+enum class HillshadeAlgorithm { horn, zevenbergen_thorne, multidirectional, none };  // none: shade 255 (unshaded)
+// automatic: imagery if given, else relief if relief_colors is given, else tint
+enum class ColorMode { automatic, imagery, tint, shade, relief };
+enum class Resampling { nearest, bilinear, cubic, lanczos };  // GDAL warper kernels
 enum class LodHeight { mean, max };
+enum class NodataAs { void_, sea };  // what nodata is: nothing (sky shows through) or sea
 
 struct IngestOptions {
   std::string dem;                   // path of the DEM (any raster GDAL opens, e.g. GeoTIFF, VRT)
@@ -46,6 +52,14 @@ struct IngestOptions {
   std::optional<double> cell_size;   // cell size in metres for a DEM with no georeferencing
   LodHeight lod_height = LodHeight::max;  // measured slightly better than mean (docs/ingest.md)
   bool force = false;                // replace an existing dataset at `out`
+  int fill_distance = 16;            // samples, >= 0: voids this close to valid data are filled, the rest stay nodata
+  NodataAs nodata_as = NodataAs::void_;  // recorded as elevation.nodata_as for the renderer
+  std::string relief_colors;         // gdaldem color-relief colour file, or a named ramp (hypsometric, grey, bathymetric)
+  bool ao = false;                   // bake the sky-view factor (ambient occlusion) into the colour
+  int ao_directions = 16;            // horizon directions, [4, 360]
+  int ao_radius = 32;                // horizon search radius in samples, [1, 1024]
+  std::vector<int> bands;            // imagery bands as R,G,B (1-based), e.g. {3, 2, 1}; empty: 1-3 / grey / palette
+  Resampling resampling = Resampling::bilinear;  // for warping the DEM and the imagery
 };
 
 struct IngestResult {
@@ -54,6 +68,7 @@ struct IngestResult {
   double scale = 1, offset = 0, min_m = 0, max_m = 0;
   double max_quantisation_error_m = 0;  // measured over level 0; <= scale / 2
   std::int64_t voids_filled = 0;
+  std::int64_t nodata_samples = 0;  // level-0 samples left nodata (code 0) after filling
   double seconds = 0;
   nlohmann::json manifest;  // the manifest written
   nlohmann::json summary() const;  // what `--json` prints

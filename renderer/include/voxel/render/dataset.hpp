@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,12 @@ struct Manifest {
   int bits = 16;
   double scale = 1, offset = 0, min_m = 0, max_m = 0;
   std::int64_t voids_filled = 0;
+  // Nodata (issue 10): the height code that means "no terrain" (elevation.nodata_code, absent
+  // when the dataset has none), how many level-0 samples carry it, and what they are
+  // (elevation.nodata_as: "void" = nothing there, "sea" = water at the sea level).
+  std::optional<int> nodata_code;
+  std::int64_t nodata_samples = 0;
+  std::string nodata_as = "void";
   std::array<double, 2> cell_size_m{1, 1};
   bool periodic = false;
   nlohmann::json extra = nlohmann::json::object();  // every other key (crs, geotransform, ...), kept
