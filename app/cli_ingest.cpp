@@ -1,6 +1,7 @@
 // `voxel ingest DEM [--imagery IMG ...] --out DIR ...`: parses flags into IngestOptions and calls
 // voxel::ingest(). Progress bar on stderr only when stderr is a terminal; --json prints the summary.
 #include <cstdio>
+#include <malloc.h>
 #include <iostream>
 #include <memory>
 #include <unistd.h>
@@ -47,6 +48,11 @@ void run(IngestFlags& f, const CLI::App& cmd) {
                                              : Resampling::bilinear;
   if (cmd.count("--resolution")) o.resolution = f.resolution;
   if (cmd.count("--cell-size")) o.cell_size = f.cell_size;
+  // The strips allocate and free buffers of a few MiB each; glibc would mmap and unmap every one
+  // (a page fault per 4 KiB on each reuse). Keeping them in the heap saves ~10 % of the CPU time
+  // on wide DEMs (docs/ingest.md) at the cost of a few MiB of peak memory.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
   ProgressFn progress;
   if (::isatty(STDERR_FILENO) && !f.json) progress = progress_bar;
   try {

@@ -1,9 +1,10 @@
 #include "ambient_occlusion.hpp"
 
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
 #include <vector>
 
 namespace voxel::ingest_detail {
@@ -55,13 +56,7 @@ Raster<float> sky_view(const Raster<float>& z, int r0, int r1, double dx_m, doub
         out.at(c, r - r0) = float(1.0 - sum_sin / p.directions);
       }
   };
-  // Rows are independent: split them over the cores.
-  const int n = r1 - r0;
-  const int threads = std::max(1, std::min<int>(int(std::thread::hardware_concurrency()), n / 8));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(rows, r0 + n * t / threads, r0 + n * (t + 1) / threads);
-  rows(r0, r0 + n / threads);
-  for (auto& t : pool) t.join();
+  parallel_rows(r1 - r0, [&](int a, int b) { rows(r0 + a, r0 + b); }, 8);  // rows are independent
   return out;
 }
 

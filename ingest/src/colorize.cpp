@@ -1,5 +1,7 @@
 #include "colorize.hpp"
 
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -24,7 +26,8 @@ RgbRaster colorize(const Raster<float>& z, const Raster<float>& shade, const Ras
                    const Raster<float>* svf) {
   RgbRaster out(z.width, z.height);
   const double range = max_m > min_m ? max_m - min_m : 1.0;
-  for (int r = 0; r < z.height; ++r) {
+  parallel_rows(z.height, [&](int ra, int rb) {
+  for (int r = ra; r < rb; ++r) {
     for (int c = 0; c < z.width; ++c) {
       if (std::isnan(z.at(c, r))) continue;  // nodata: black, never shown as terrain
       double s = shade.at(c, r);
@@ -44,6 +47,7 @@ RgbRaster colorize(const Raster<float>& z, const Raster<float>& shade, const Ras
       for (int i = 0; i < 3; ++i) px[i] = std::uint8_t(std::clamp(std::lround(col[i] * s / 255.0), 0L, 255L));
     }
   }
+  });
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "hillshade.hpp"
 
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -65,8 +67,9 @@ Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const 
   const HillshadeAlgorithm grad = p.algorithm == HillshadeAlgorithm::zevenbergen_thorne
                                       ? HillshadeAlgorithm::zevenbergen_thorne
                                       : HillshadeAlgorithm::horn;
+  parallel_rows(z.height, [&](int ra, int rb) {
   double win[9];
-  for (int r = 0; r < z.height; ++r) {
+  for (int r = ra; r < rb; ++r) {
     for (int c = 0; c < z.width; ++c) {
       if (std::isnan(z.at(c, r))) {
         out.at(c, r) = z.at(c, r);  // nodata has no shade
@@ -96,6 +99,7 @@ Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const 
       out.at(c, r) = float(shade);
     }
   }
+  });
   return out;
 }
 
@@ -129,7 +133,8 @@ Raster<std::uint8_t> cast_shadows(const Raster<float>& z, double dx_m, double dy
     return (at(i, j) * (1 - tx) + at(i + 1, j) * tx) * (1 - ty) + (at(i, j + 1) * (1 - tx) + at(i + 1, j + 1) * tx) * ty;
   };
   if (!(rise > 0)) return shadow;
-  for (int r = 0; r < h; ++r) {
+  parallel_rows(h, [&](int ra, int rb) {
+  for (int r = ra; r < rb; ++r) {
     for (int c = 0; c < w; ++c) {
       if (std::isnan(z.at(c, r))) continue;
       const double z0 = z.at(c, r) * p.z;
@@ -145,6 +150,7 @@ Raster<std::uint8_t> cast_shadows(const Raster<float>& z, double dx_m, double dy
       }
     }
   }
+  });
   return shadow;
 }
 

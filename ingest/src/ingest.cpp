@@ -163,6 +163,11 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   report(0.05, "read");
   auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, ts, o.fill_distance);
   const std::int64_t voids = work->filled(), nodata = work->nodata();
+  // Mostly-nodata tiles are long runs of code 0 that zlib packs well unfiltered, and libpng's
+  // adaptive filter choice was a fifth of the CPU time on the 93 % nodata benchmark DEM
+  // (docs/ingest.md): skip it when most samples are nodata (tiles +7 % there; +33 % on dense DEMs,
+  // which keep the adaptive filters).
+  if (2 * nodata > std::int64_t(W) * H) writer->set_png_options({1, true});
   if (periodic && nodata > 0)
     throw Error("--periodic", std::to_string(nodata) + " samples of " + o.dem + " stay nodata with --fill-distance " +
                                   std::to_string(o.fill_distance) +

@@ -1,12 +1,14 @@
 #pragma once
-// The DEM on its ingest grid, materialised once as an uncompressed tiled Float32 GeoTIFF in a
-// work folder (so a warped grid is computed once and later passes read it cheaply). Voids
+// The DEM on its ingest grid, materialised once as a raw row-major float32 file in a work folder
+// (so a warped grid is computed once and later passes read it cheaply; plain pread/pwrite, no
+// GDAL block cache: the GeoTIFF it replaced cost ~10 % of the CPU time on wide DEMs). Voids
 // (nodata, NaN, masked) are counted and, in the same single pass over the source, filled when
 // they lie within --fill-distance samples of valid data (void_fill.hpp); the rest are stored as
 // NaN: nodata, which every later pass keeps. Read back in windows of rows.
 // Memory: (strip + 2 x fill distance) rows x width x ~12 bytes, plus GDAL's block cache.
 #include <cstdint>
 #include <string>
+#include <sys/types.h>
 
 #include "dem_reader.hpp"
 #include "grid.hpp"
@@ -20,6 +22,9 @@ class WorkDem {
   // void or reading fails, Error(work_dir) when the work raster cannot be written.
   WorkDem(const DemSource& src, const std::string& work_dir, const std::string& dem_path, int strip_rows,
           int fill_distance);
+  ~WorkDem();
+  WorkDem(const WorkDem&) = delete;
+  WorkDem& operator=(const WorkDem&) = delete;
   int width() const { return width_; }
   int height() const { return height_; }
   std::int64_t voids() const { return voids_; }    // void samples on the ingest grid, before filling
@@ -33,9 +38,11 @@ class WorkDem {
   Raster<float> rows(int y0, int y1, bool wrap) const;
 
  private:
-  Raster<float> read_source(const DemSource& src, int y0, int y1);
-  DatasetPtr ds_;
-  std::string path_, dem_path_;
+  // Appends source rows [y0, y1) to `win`, voids as NaN (counted).
+  void read_source(const DemSource& src, int y0, int y1, Raster<float>& win);
+  void write_all(const void* data, std::size_t bytes, off_t at);
+  int fd_ = -1;
+  std::string path_, dir_, dem_path_;
   int width_ = 0, height_ = 0;
   std::int64_t voids_ = 0, filled_ = 0;
   double min_ = 1e300, max_ = -1e300;
