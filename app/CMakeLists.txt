@@ -2,7 +2,7 @@
 # camera_flags is shared with the benchmark suite (bench/), which has the same view flags.
 add_library(voxel_view_flags STATIC camera_flags.cpp)
 target_include_directories(voxel_view_flags PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(voxel_view_flags PUBLIC voxel_renderer CLI11::CLI11)
+target_link_libraries(voxel_view_flags PUBLIC voxel_renderer voxel_ingest CLI11::CLI11)
 
 add_executable(voxel
   main.cpp

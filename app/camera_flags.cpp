@@ -1,4 +1,5 @@
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -8,6 +9,9 @@
 #include "commands.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/look_at.hpp"
+#include "voxel/ingest/georef.hpp"
+#include "voxel/render/render.hpp"
 #include "voxel/render/map_pair.hpp"
 
 namespace voxel {
@@ -30,6 +34,20 @@ void ViewFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--fog", fog, "fog distance in cells (default: no fog)");
   cmd.add_option("--exaggeration", exaggeration, "vertical exaggeration (default 1)");
   cmd.add_option("--threads", threads, "render threads (0: every core)");
+  cmd.add_option("--lat", lat, "camera latitude, WGS 84 degrees (instead of --x/--y; needs a georeferenced dataset)");
+  cmd.add_option("--lon", lon, "camera longitude, WGS 84 degrees");
+  cmd.add_option("--alt-ref,--alt_ref", alt_ref, "msl: --alt above the datum; agl: above the ground under the camera")
+      ->check(CLI::IsMember({"msl", "agl"}));
+  cmd.add_option("--look-at,--look_at", look_at,
+                 "X,Y[,Z]: look at this point (cells; Z metres, default the ground there) instead of --heading/--pitch");
+  cmd.add_option("--look-at-lat,--look_at_lat", look_at_lat, "look at this latitude (degrees)");
+  cmd.add_option("--look-at-lon,--look_at_lon", look_at_lon, "look at this longitude (degrees)");
+  cmd.add_option("--look-at-alt,--look_at_alt", look_at_alt, "altitude of the look-at point, metres (default: the ground there)");
+}
+
+std::optional<GeoRef> ViewFlags::georef() const {
+  if (dataset.empty()) return std::nullopt;
+  return GeoRef::from_manifest(read_manifest(dataset));
 }
 
 std::shared_ptr<Terrain> ViewFlags::open_terrain() const {
@@ -71,18 +89,100 @@ double pick(const std::optional<double>& flag, const nlohmann::json& file, const
   return fallback;
 }
 
+// "X,Y" or "X,Y,Z" -> numbers; throws Error("--look-at").
+std::vector<double> parse_look_at(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream s(text);
+  std::string part;
+  while (std::getline(s, part, ',')) {
+    std::size_t used = 0;
+    double d = 0;
+    try {
+      d = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size() || !std::isfinite(d))
+      throw Error("--look-at", "'" + text + "' is not X,Y or X,Y,Z (numbers: cells, cells, metres)");
+    v.push_back(d);
+  }
+  if (v.size() < 2 || v.size() > 3) throw Error("--look-at", "'" + text + "' is not X,Y or X,Y,Z");
+  return v;
+}
+
+void check_range(double v, double lo, double hi, const std::string& flag) {
+  if (!(v >= lo && v <= hi))
+    throw Error(flag, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "] degrees");
+}
+
 }  // namespace
 
 Camera ViewFlags::camera(const Terrain& terrain) const {
   const TerrainInfo& info = terrain.info();
   nlohmann::json file = camera_file.empty() ? nlohmann::json::object() : read_camera_file(camera_file);
   const double ex = exaggeration.value_or(file.value("exaggeration", 1.0));
+  if (!(ex > 0 && ex <= 1000)) throw Error("--exaggeration", std::to_string(ex) + " is outside (0, 1000]");
+  const bool geographic = lat || lon, look_geo = look_at_lat || look_at_lon;
+  std::optional<GeoRef> geo;
+  if (geographic || look_geo) {
+    if (geographic && (x || y)) throw Error("--lat", "give either --x/--y or --lat/--lon, not both");
+    if (geographic && !(lat && lon)) throw Error(lat ? "--lon" : "--lat", "is missing (give both --lat and --lon)");
+    if (look_geo && !(look_at_lat && look_at_lon))
+      throw Error(look_at_lat ? "--look-at-lon" : "--look-at-lat", "is missing (give both)");
+    geo = georef();
+    if (!geo)
+      throw Error(geographic ? "--lat" : "--look-at-lat",
+                  "needs a dataset with a georeference (manifest crs and geotransform); give cells instead");
+  }
   Camera c;
-  c.x = pick(x, file, "x", info.width / 2.0, camera_file);
-  c.y = pick(y, file, "y", info.height / 2.0, camera_file);
-  c.z = metres_to_cells(info, pick(alt, file, "alt", info.max_m + 50, camera_file), ex);
-  c.heading_deg = pick(heading, file, "heading", 0, camera_file);
+  double convergence = 0;
+  if (geographic) {
+    check_range(*lat, -90, 90, "--lat");
+    check_range(*lon, -180, 180, "--lon");
+    const auto cells = geo->lonlat_to_cells(*lon, *lat);
+    c.x = cells[0];
+    c.y = cells[1];
+    convergence = geo->convergence_deg(*lon, *lat);  // grid heading = true heading - gamma
+  } else {
+    c.x = pick(x, file, "x", info.width / 2.0, camera_file);
+    c.y = pick(y, file, "y", info.height / 2.0, camera_file);
+  }
+  const bool agl = alt_ref == "agl";
+  const double alt_m = pick(alt, file, "alt", agl ? 50 : info.max_m + 50, camera_file);
+  c.z = metres_to_cells(info, alt_m, ex);
+  if (agl) {  // as the server: the ground under the camera plus alt (differences of metres_to_cells)
+    const double ground = terrain_height_cells(terrain, c.x, c.y, ex);
+    if (!std::isfinite(ground)) throw Error("--alt-ref", "the camera is outside the map: no ground for agl");
+    c.z = ground + c.z - metres_to_cells(info, 0, ex);
+  }
+  c.heading_deg = pick(heading, file, "heading", 0, camera_file) - convergence;
   c.pitch_deg = pick(pitch, file, "pitch", 0, camera_file);
+  if (!look_at.empty() || look_geo) {
+    if (!look_at.empty() && look_geo) throw Error("--look-at", "give either --look-at or --look-at-lat/--look-at-lon");
+    if (heading || pitch) throw Error(heading ? "--heading" : "--pitch", "a look-at point computes heading and pitch: give one or the other");
+    double tx = 0, ty = 0;
+    std::optional<double> talt = look_at_alt;
+    if (look_geo) {
+      check_range(*look_at_lat, -90, 90, "--look-at-lat");
+      check_range(*look_at_lon, -180, 180, "--look-at-lon");
+      const auto cells = geo->lonlat_to_cells(*look_at_lon, *look_at_lat);
+      tx = cells[0];
+      ty = cells[1];
+    } else {
+      const auto v = parse_look_at(look_at);
+      tx = v[0];
+      ty = v[1];
+      if (v.size() == 3) {
+        if (look_at_alt) throw Error("--look-at-alt", "given twice (also as Z of --look-at)");
+        talt = v[2];
+      }
+    }
+    const double tz = talt ? metres_to_cells(info, *talt, ex) : terrain_height_cells(terrain, tx, ty, ex);
+    if (!std::isfinite(tz)) throw Error("--look-at", "the point is outside the map: no ground there (give Z)");
+    const LookAngles a = look_at_angles(tx - c.x, ty - c.y, tz - c.z);
+    c.heading_deg = a.heading_deg;
+    c.pitch_deg = a.pitch_deg;
+  }
   c.fov_deg = pick(fov, file, "fov", 90, camera_file);
   c.distance = pick(distance, file, "distance", 1000, camera_file);
   auto size = [&](const std::optional<int>& flag, const char* key, int fallback) {

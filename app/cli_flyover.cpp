@@ -1,8 +1,11 @@
-// `voxel flyover PATH.json (--dataset DIR | --map COLOR.png:HEIGHT.png) --out DIR [--frames A-B]`
+// `voxel flyover PATH.json (--dataset DIR | --map COLOR.png:HEIGHT.png) --out DIR [--frames A-B]
+//  [--video FILE.mp4|.webm|.gif] [--frames-png]`: PNG frames, or a video encoded as frames render
+//  (PNG frames too with --frames-png).
 // Exit codes: 0 done; 2 bad input (spec, options, terrain), found before any frame renders;
 // 1 a failure while rendering or writing.
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -10,6 +13,7 @@
 #include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
+#include "voxel/flyover/video.hpp"
 #include "flyover_cli.hpp"
 #include "voxel/ingest/georef.hpp"
 #include "voxel/render/map_pair.hpp"
@@ -19,7 +23,9 @@ namespace voxel {
 namespace {
 
 struct FlyoverArgs {
-  std::string spec_path, dataset, map, out, frames;
+  std::string spec_path, dataset, map, out, frames, video;
+  bool frames_png = false;
+  std::string progress;
   int threads = 0;
   int cache_mb = 512;
   int max_frames = FlyoverLimits{}.max_frames;
@@ -62,33 +68,53 @@ int run(const FlyoverArgs& a) {
     plan = plan_flyover(spec, *t.terrain, t.georef ? &*t.georef : nullptr, limits);
     range = a.frames.empty() ? FrameRange{0, int(plan.frames.size()) - 1}
                              : parse_frame_range(a.frames, int(plan.frames.size()));
+    if (!a.video.empty()) {
+      const VideoFormat format = video_format_for_path(a.video, "--video");
+      if (!video_format_available(format))
+        throw Error("--video", "this build's FFmpeg cannot encode " + video_format_name(format));
+    }
   } catch (const Error& e) {
     std::cerr << "voxel flyover: " << e.what() << "\n";
     return 2;
   }
   try {
-    flyover::ProgressBar bar;
+    std::unique_ptr<VideoEncoder> video;
+    if (!a.video.empty()) {
+      const Camera& c = plan.frames.front().camera;
+      video = std::make_unique<VideoEncoder>(
+          VideoSettings{video_format_for_path(a.video, "--video"), c.width, c.height, plan.fps, 0}, a.video);
+    }
+    if (cli::verbose())
+      std::cerr << "voxel flyover: " << plan.frames.size() << " frames at " << plan.fps << " fps (" << plan.duration
+                << " s), " << plan.frames.front().camera.width << "x" << plan.frames.front().camera.height << " "
+                << plan.quality.name << "; rendering " << range.first << "-" << range.last << "\n";
+    cli::Progress bar(cli::progress_mode(a.progress));
     int kept = 0;
     FlyoverRunOptions options;
     options.out_dir = a.out;
     options.range = range;
     options.threads = a.threads;
+    options.write_pngs = !video || a.frames_png;
+    if (video) options.on_image = [&](int, const Image& image) { video->add(image); };
     options.on_frame = [&](int done, int total, bool was_kept) {
       kept += was_kept;
       bar.update(done, total, kept);
     };
     const FlyoverRunResult r = run_flyover_to_dir(plan, *t.terrain, options);
+    if (video) video->finish();
     bar.finish();
     const double fps = r.render_ms_total > 0 ? r.rendered / (r.render_ms_total / 1000.0) : 0;
+    if (cli::quiet()) return 0;
     std::cout << "frames " << range.first << "-" << range.last << " of " << plan.frames.size() << ": rendered "
               << r.rendered << ", kept " << r.kept << " (render " << fps << " frames/s, wall " << r.wall_s
               << " s)\n"
               << r.frames_json_path << "\n";
     if (!r.contact_sheet_path.empty()) std::cout << r.contact_sheet_path << "\n";
+    if (video) std::cout << a.video << "  (" << video->frames() << " frames at " << plan.fps << " fps)\n";
     return 0;
   } catch (const Error& e) {
     std::cerr << "\nvoxel flyover: " << e.what() << "\n";
-    return 1;
+    return cli::kExitFailure;
   }
 }
 
@@ -105,6 +131,10 @@ void add_flyover_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "output folder (created; frames already there with equal settings are kept)")
       ->required();
   cmd->add_option("--frames", args->frames, "only frames A-B (0-based, inclusive)");
+  cmd->add_option("--video", args->video, "also encode the frames as FILE.mp4 (H.264), .webm (VP9) or .gif, "
+                                          "streamed as they render (then PNG frames only with --frames-png)");
+  cmd->add_flag("--frames-png", args->frames_png, "with --video: write the PNG frames too (resumable)");
+  cli::add_progress_option(*cmd, args->progress);
   cmd->add_option("--threads", args->threads, "render threads per frame (0: every core)")->check(CLI::Range(0, 256));
   cmd->add_option("--cache-mb", args->cache_mb, "tile cache budget for --dataset, MiB")->check(CLI::Range(16, 1 << 20));
   cmd->add_option("--max-frames", args->max_frames, "refuse specs with more frames than this")

@@ -1,5 +1,5 @@
 // `voxel ingest DEM [--imagery IMG ...] --out DIR ...`: parses flags into IngestOptions and calls
-// voxel::ingest(). Progress bar on stderr only when stderr is a terminal; --json prints the summary.
+// voxel::ingest(). Progress (--progress: a bar on a terminal by default, or JSON lines); --json prints the summary.
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -8,6 +8,7 @@
 #include "voxel/core/error.hpp"
 #include "voxel/ingest/ingest.hpp"
 #include "ingest_cli.hpp"
+#include "progress.hpp"
 
 namespace voxel {
 
@@ -18,15 +19,8 @@ struct IngestFlags {
   std::string hillshade = "horn", color = "auto", lod = "max";
   double resolution = 0, cell_size = 0;
   bool json = false;
+  std::string progress = "auto";
 };
-
-void progress_bar(double f, const std::string& stage) {
-  const int width = 30, filled = int(f * width + 0.5);
-  std::fprintf(stderr, "\r[%-*.*s] %3d%% %-12s", width, filled, "##############################", int(f * 100 + 0.5),
-               stage.c_str());
-  if (f >= 1.0) std::fprintf(stderr, "\n");
-  std::fflush(stderr);
-}
 
 void run(IngestFlags& f, const CLI::App& cmd) {
   IngestOptions o = f.o;
@@ -41,18 +35,24 @@ void run(IngestFlags& f, const CLI::App& cmd) {
   if (cmd.count("--resolution")) o.resolution = f.resolution;
   if (cmd.count("--cell-size")) o.cell_size = f.cell_size;
   ProgressFn progress;
-  if (::isatty(STDERR_FILENO) && !f.json) progress = progress_bar;
+  auto reporter = std::make_shared<cli::Progress>(
+      f.json && f.progress == "auto" ? cli::ProgressMode::none : cli::progress_mode(f.progress));
+  if (reporter->active()) progress = [reporter](double fr, const std::string& stage) { reporter->stage(fr, stage); };
   try {
     IngestResult r = ingest(o, progress);
+    reporter->finish();
     if (f.json) std::cout << r.summary().dump(2) << "\n";
-    else
+    else if (!cli::quiet())
       std::cerr << "voxel ingest: wrote " << r.out << " (" << r.width << " x " << r.height << ", " << r.levels
                 << " levels, " << r.tiles << " tiles, " << r.voids_filled << " voids filled) in " << r.seconds << " s\n";
   } catch (const Error& e) {
-    if (progress) std::fprintf(stderr, "\n");
+    reporter->finish();
     if (f.json) std::cout << nlohmann::json{{"error", e.what()}, {"subject", e.subject()}}.dump() << "\n";
     std::cerr << "voxel ingest: error: " << e.what() << "\n";
-    std::exit(1);
+    // Exit codes (README): an error about an input file or a flag is bad input (2), others 1.
+    bool input = e.subject() == o.dem || e.subject().rfind("--", 0) == 0;
+    for (const auto& i : o.imagery) input = input || e.subject() == i;
+    std::exit(input ? cli::kExitBadInput : cli::kExitFailure);
   }
 }
 
@@ -88,6 +88,7 @@ void add_ingest_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--force", o.force, "replace an existing dataset");
   cmd->add_flag("--json", flags->json, "print a JSON summary on stdout");
+  cli::add_progress_option(*cmd, flags->progress);
   cmd->callback([flags, cmd] { run(*flags, *cmd); });
 }
 

@@ -2,10 +2,39 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/render/png.hpp"
 
 namespace voxel {
+
+namespace {
+
+void render_and_write(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
+                      const ViewFlags& flags, const std::string& out, const std::string& depth_out) {
+    RenderOptions options;
+    options.threads = flags.threads;
+    options.want_depth = !depth_out.empty();
+    RenderOutput result = render(terrain, camera, scene, quality, options);
+    write_png(out, result.image);
+    if (!depth_out.empty()) {
+      GreyImage d;
+      d.width = result.depth.width;
+      d.height = result.depth.height;
+      d.bits = 16;
+      d.value.resize(result.depth.depth.size());
+      for (std::size_t i = 0; i < d.value.size(); ++i) {
+        double v = result.depth.depth[i] / camera.distance;
+        d.value[i] = std::uint16_t(std::isfinite(v) ? std::clamp(v, 0.0, 1.0) * 65534 + 0.5 : 65535);
+      }
+      write_png(depth_out, d);
+    }
+    if (cli::quiet()) return;
+    std::cout << out << "  (" << camera.width << "x" << camera.height << ", " << quality.name << ", "
+              << result.stats.ms << " ms, " << result.stats.tiles_used << " tiles)\n";
+}
+
+}  // namespace
 
 void add_render_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "render a PNG still");
@@ -16,29 +45,21 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--out", *out, "output PNG")->required();
   cmd->add_option("--depth-out", *depth_out, "also write depth as a 16-bit PNG (depth / distance * 65535; sky 65535)");
   cmd->callback([flags, out, depth_out] {
+    // Everything about the input first (a voxel::Error: exit 2 in main), then the work (exit 1).
     Quality quality = quality_preset(flags->quality);
     Scene scene = flags->scene();
     auto terrain = flags->open_terrain();
     Camera camera = flags->camera(*terrain);
-    RenderOptions options;
-    options.threads = flags->threads;
-    options.want_depth = !depth_out->empty();
-    RenderOutput result = render(*terrain, camera, scene, quality, options);
-    write_png(*out, result.image);
-    if (!depth_out->empty()) {
-      GreyImage d;
-      d.width = result.depth.width;
-      d.height = result.depth.height;
-      d.bits = 16;
-      d.value.resize(result.depth.depth.size());
-      for (std::size_t i = 0; i < d.value.size(); ++i) {
-        double v = result.depth.depth[i] / camera.distance;
-        d.value[i] = std::uint16_t(std::isfinite(v) ? std::clamp(v, 0.0, 1.0) * 65534 + 0.5 : 65535);
-      }
-      write_png(*depth_out, d);
+    validate(camera);
+    if (cli::verbose())
+      std::cerr << "voxel render: camera x " << camera.x << " y " << camera.y << " z " << camera.z << " cells, heading "
+                << camera.heading_deg << ", pitch " << camera.pitch_deg << "\n";
+    try {
+      render_and_write(*terrain, camera, scene, quality, *flags, *out, *depth_out);
+    } catch (const Error& e) {
+      std::cerr << "voxel render: error: " << e.what() << "\n";
+      throw CLI::RuntimeError(cli::kExitFailure);
     }
-    std::cout << *out << "  (" << camera.width << "x" << camera.height << ", " << quality.name << ", "
-              << result.stats.ms << " ms, " << result.stats.tiles_used << " tiles)\n";
   });
 }
 

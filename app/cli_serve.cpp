@@ -13,6 +13,7 @@
 
 #include "voxel/config/config.hpp"
 #include "serve_cli.hpp"
+#include "progress.hpp"
 #include "voxel/server/server.hpp"
 
 namespace voxel {
@@ -73,6 +74,8 @@ class SignalWatcher {
 
 void run_serve(const ServeOptions& options) {
   ServerConfig config = load_server_config(options.config, process_environment(), options.flags);
+  if (cli::verbose()) config.log_level = "debug";  // -v: debug logs; -q: warnings and errors only
+  if (cli::quiet() && (config.log_level == "info" || config.log_level == "debug")) config.log_level = "warn";
   // Block the signals before any thread exists: every thread inherits the mask.
   sigset_t set;
   sigemptyset(&set);

@@ -11,6 +11,8 @@
 #include "voxel/render/render.hpp"
 #include "voxel/render/terrain.hpp"
 
+#include "voxel/ingest/georef.hpp"
+
 namespace voxel {
 
 void add_render_command(CLI::App& app);
@@ -23,12 +25,17 @@ int exec_bench(int argc, char** argv);
 struct ViewFlags {
   std::string map, dataset, camera_file;
   std::optional<double> x, y, alt, heading, pitch, fov, distance, fog, exaggeration;
+  // The same camera as GET /v1/render (docs/api.md): lat/lon (datasets with a georeference; heading
+  // then from true north), alt_ref msl|agl, and a look-at point instead of heading and pitch.
+  std::optional<double> lat, lon, look_at_lat, look_at_lon, look_at_alt;
+  std::string alt_ref = "msl", look_at;  // look_at: "X,Y" or "X,Y,Z" (cells, cells, metres)
   std::optional<int> width, height;
   std::string quality = "balanced", sky;
   int threads = 0;
 
   void add_to(CLI::App& cmd);
   std::shared_ptr<Terrain> open_terrain() const;  // notices go to stderr
+  std::optional<GeoRef> georef() const;           // of --dataset, when its manifest has one
   Camera camera(const Terrain& terrain) const;
   Scene scene() const;
 };

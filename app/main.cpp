@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "voxel/core/error.hpp"
 #include "flyover_cli.hpp"
 #include "ingest_cli.hpp"
@@ -20,16 +21,30 @@ int main(int argc, char** argv) {
   voxel::add_ingest_command(app);
   voxel::add_serve_command(app);
   voxel::add_flyover_command(app);
+  for (CLI::App* cmd : app.get_subcommands([](CLI::App* c) { return c->get_name() != "bench"; }))
+    voxel::cli::add_verbosity_flags(*cmd);
+  // Exit codes, the same for every subcommand (README): 0 ok, 1 failure at run time, 2 bad usage
+  // or input. A voxel::Error reaching here was found in the input (the commands map run-time
+  // failures to 1 themselves).
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the usage error
+    return voxel::cli::kExitBadInput;
   } catch (const voxel::Error& e) {
     std::cerr << "voxel: error: " << e.what() << "\n";
-    return 1;
+    return voxel::cli::kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "voxel: error: " << e.what() << "\n";
-    return 1;
+    return voxel::cli::kExitFailure;
   }
-  return 0;
+  return voxel::cli::kExitOk;
 }

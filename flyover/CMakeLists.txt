@@ -1,3 +1,5 @@
+# FFmpeg's libraries encode flyover videos (Debian: libavcodec-dev libavformat-dev libavutil-dev libswscale-dev).
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 # Flyover: camera paths (keyframes, interpolation, clearance) rendered as numbered frames.
 add_library(voxel_flyover
   src/spec.cpp
@@ -11,8 +13,11 @@ add_library(voxel_flyover
   src/contact_sheet.cpp
   src/zip.cpp
   src/run_dir.cpp
+  src/video.cpp
+  src/video_stream.cpp
+  src/gif_palette.cpp
 )
 target_include_directories(voxel_flyover PUBLIC include PRIVATE src)
 target_link_libraries(voxel_flyover
   PUBLIC voxel_renderer
-  PRIVATE voxel_ingest voxel_geographiclib LibArchive::LibArchive)
+  PRIVATE voxel_ingest voxel_geographiclib LibArchive::LibArchive PkgConfig::FFMPEG)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job on the data shipped in data/: builds, ingests the demo DEMs into datasets, renders
-# stills and a short flyover, starts the server and renders a view through it. Prints where
+# stills and a short flyover (PNG frames and an MP4), starts the server and renders a view through it. Prints where
 # everything is. Usage: bash scripts/demo.sh   (PORT=8080 by default)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,7 +29,9 @@ RMNP_VIEW=(--x 75 --y 200 --alt 5000 --heading 0 --pitch -10 --fov 75 --width 12
   --fov 75 --width 1280 --height 720 --distance 1500 --quality high --out "$OUT/stills/longyearbyen_high.png"
 
 echo "== flyover"
-"$VOXEL" flyover config/flyover/demo_rmnp.json --dataset "$OUT/datasets/rmnp" --out "$OUT/flyover"
+# PNG frames (resumable) and an H.264 MP4 of the same frames, encoded as they render.
+"$VOXEL" flyover config/flyover/demo_rmnp.json --dataset "$OUT/datasets/rmnp" --out "$OUT/flyover" \
+  --video "$OUT/flyover.mp4" --frames-png
 
 echo "== server"
 PORT=${PORT:-8080}
@@ -42,5 +44,7 @@ curl -fsS -o "$OUT/stills/longyearbyen_http.png" \
 echo
 echo "stills:   $OUT/stills/ ($(ls "$OUT/stills" | tr '\n' ' '))"
 echo "flyover:  $OUT/flyover/ (frames, frames.json, contact sheet)"
+echo "video:    $OUT/flyover.mp4 (H.264)"
 echo "datasets: $OUT/datasets/"
+echo "API docs: http://127.0.0.1:$PORT/docs"
 echo "server:   http://127.0.0.1:$PORT/  (viewer; pid $SERVER, log $OUT/server.log; stop with: kill $SERVER)"

@@ -11,6 +11,8 @@ PACKAGES=(
   libcpp-httplib-dev libarchive-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nginx-light wrk chromium unzip curl gnuplot-nox time jq bc
+  # FFmpeg's libraries encode flyover videos (mp4/webm/gif); ffmpeg (ffprobe) checks them in tests
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
 )
 
 missing=()

@@ -50,6 +50,7 @@ CameraPath::CameraPath(const Spec& spec, const Terrain& terrain, const GeoRef* g
     case Interpolation::catmull_rom: spline_ = std::make_unique<CatmullRomPath>(times_, cells_); break;
     case Interpolation::geodesic: geodesic_ = std::make_unique<GeodesicPath>(times_, geo_); break;
   }
+  if (spec_.orbit) build_orbit();
   const bool linear_angles = spec_.interpolation == Interpolation::linear;
   std::vector<double> weight, heading, pitch;
   for (const auto& k : keys) {
@@ -132,8 +133,25 @@ void CameraPath::compute_times() {
   }
 }
 
+void CameraPath::build_orbit() {
+  const OrbitSpec& o = *spec_.orbit;
+  const double radius = o.radius_m / info_.cell_size_m;
+  orbit_ = std::make_unique<OrbitPath>(cells_[0], radius, o.start_deg, o.turns, o.duration);
+  if (info_.periodic) return;
+  // On a bounded map the whole circle must be on it (its extreme points in x and y suffice).
+  const double x = cells_[0][0], y = cells_[0][1];
+  if (x - radius < 0 || x + radius >= info_.width || y - radius < 0 || y + radius >= info_.height)
+    throw Error("/path/radius_m", show(o.radius_m) + " m (" + show(radius) + " cells) around cell " + show(x) +
+                                      ", " + show(y) + " leaves the map: cells [0, " + std::to_string(info_.width) +
+                                      ") x [0, " + std::to_string(info_.height) + ") (the map is not periodic)");
+}
+
 CameraPath::Base CameraPath::base_at(double t) const {
   Base b{};
+  if (orbit_) {
+    const Vec3 p = orbit_->at(t);
+    return {p[0], p[1], p[2], std::nullopt, std::nullopt};
+  }
   if (geodesic_) {
     const Vec3 g = geodesic_->at(t);
     const auto c = georef_->lonlat_to_cells(g[1], g[0]);

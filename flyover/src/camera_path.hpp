@@ -34,6 +34,7 @@ class CameraPath {
   void resolve_keyframes();
   void compute_times();
   void build_envelope();
+  void build_orbit();
   double heading_at(double t, const Base& b, const Vec3& p) const;
   double pitch_at(double t, const Vec3& p) const;
 
@@ -48,6 +49,7 @@ class CameraPath {
   std::unique_ptr<LinearPath> linear_;
   std::unique_ptr<CatmullRomPath> spline_;
   std::unique_ptr<GeodesicPath> geodesic_;
+  std::unique_ptr<OrbitPath> orbit_;
   std::unique_ptr<ScalarPath> agl_weight_, heading_, pitch_;
   std::optional<GroundEnvelope> envelope_;
   double clearance_cells_ = 0;

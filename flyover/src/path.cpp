@@ -205,6 +205,19 @@ Vec3 GeodesicPath::at(double t) const {
   return {lat, lon, p_[i][2] + u * (p_[i + 1][2] - p_[i][2])};
 }
 
+OrbitPath::OrbitPath(Vec3 centre, double radius, double start_deg, double turns, double duration)
+    : c_(centre), r_(radius), start_(start_deg), turns_(turns), duration_(duration) {}
+
+double OrbitPath::bearing_deg(double t) const {
+  return start_ + 360.0 * turns_ * clamp01(t / duration_);
+}
+
+Vec3 OrbitPath::at(double t) const {
+  const double b = bearing_deg(t) * (3.14159265358979323846 / 180.0);
+  // Bearing clockwise from north (-y): east (+x) is sin, north is -cos along y.
+  return {c_[0] + r_ * std::sin(b), c_[1] - r_ * std::cos(b), c_[2]};
+}
+
 double geodesic_distance_m(double lat1, double lon1, double lat2, double lon2) {
   double s12 = 0;
   GeographicLib::Geodesic::WGS84().Inverse(lat1, lon1, lat2, lon2, s12);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <future>
 #include <map>
+#include <set>
 #include <system_error>
 
 #include "voxel/core/error.hpp"
@@ -102,6 +103,10 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
   if (!log) throw Error("--out", (dir / kProgressLog).string() + " cannot be written");
 
   FlyoverRunResult result;
+  // The contact sheet's frames are kept in memory as they pass (no PNGs to read back without them).
+  const std::vector<int> shown = contact_sheet_frames(range, plan.contact_sheet.count);
+  const std::set<int> wanted(shown.begin(), shown.end());
+  std::map<int, Image> thumbs;
   const int total = range.last - range.first + 1;
   // A frame's PNG is encoded and written on a second thread while the next frame renders
   // (encoding costs about as much as rendering at 1280x720). Its record is logged once written.
@@ -113,6 +118,7 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
   auto finish_pending = [&] {
     if (!pending.done.valid()) return;
     pending.done.get();  // rethrows a write error
+    if (!options.write_pngs) return;  // no PNG on disk: nothing to record for a resume
     const FlyoverFrame& f = plan.frames[std::size_t(pending.index)];
     records[pending.index] = {f.hash, pending.ms};
     log << json{{"index", pending.index}, {"hash", f.hash}, {"render_ms", pending.ms}}.dump() << '\n' << std::flush;
@@ -122,16 +128,26 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
       const FlyoverFrame& f = plan.frames[std::size_t(k)];
       const fs::path file = dir / flyover_frame_name(k);
       auto rec = records.find(k);
-      const bool keep = rec != records.end() && rec->second.hash == f.hash && frame_on_disk(file, f.camera);
+      const bool keep = options.write_pngs && rec != records.end() && rec->second.hash == f.hash &&
+                        frame_on_disk(file, f.camera);
       if (keep) {
         ++result.kept;
+        finish_pending();  // frames reach on_image in order
+        if (options.on_image || wanted.count(k)) {
+          Image image = read_png_rgb(file.string());
+          if (options.on_image) options.on_image(k, image);
+          if (wanted.count(k)) thumbs[k] = std::move(image);
+        }
       } else {
         RenderOutput out = render_flyover_frame(plan, terrain, k, options.threads);
         finish_pending();
         pending.index = k;
         pending.ms = out.stats.ms;
-        pending.done = std::async(std::launch::async, [image = std::move(out.image), path = file.string(), &plan] {
-          write_png(path, image, plan.png);
+        if (wanted.count(k)) thumbs[k] = out.image;
+        pending.done = std::async(std::launch::async, [image = std::move(out.image), path = file.string(), &plan,
+                                                       &options, k] {
+          if (options.write_pngs) write_png(path, image, plan.png);
+          if (options.on_image) options.on_image(k, image);
         });
         ++result.rendered;
         result.render_ms_total += out.stats.ms;
@@ -162,12 +178,11 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
   log.close();
   fs::remove(dir / kProgressLog, ec);  // its records are in frames.json now
 
-  const std::vector<int> shown = contact_sheet_frames(range, plan.contact_sheet.count);
   if (!shown.empty() && !options.contact_sheet_name.empty()) {
-    std::vector<Image> thumbs;
-    for (int k : shown) thumbs.push_back(read_png_rgb((dir / flyover_frame_name(k)).string()));
+    std::vector<Image> images;
+    for (int k : shown) images.push_back(std::move(thumbs.at(k)));
     result.contact_sheet_path = (dir / options.contact_sheet_name).string();
-    write_png(result.contact_sheet_path, make_contact_sheet(thumbs, plan.contact_sheet), plan.png);
+    write_png(result.contact_sheet_path, make_contact_sheet(images, plan.contact_sheet), plan.png);
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;

@@ -306,21 +306,75 @@ void check_angle_sources(const Spec& s) {
   if (s.pitch.mode == AngleMode::fixed) check_range(s.pitch.value, -90, 90, true, true, "/pitch/deg", "degrees");
 }
 
+// {"type": "orbit", "center": {x, y | lat, lon}, "radius_m", "alt", "alt_ref", "start_deg", "turns",
+//  "duration", "look_at": {"alt", "alt_ref"}}: keyframes and a target made from it (spec.hpp).
+void parse_orbit(const json& j, Spec& s) {
+  const std::string ptr = "/path";
+  require_object(j, ptr);
+  check_keys(j, ptr, {"type", "center", "radius_m", "alt", "alt_ref", "start_deg", "turns", "duration", "look_at"});
+  auto type = opt_string(j, ptr, "type");
+  if (!type) throw Error(pointer(ptr, "type"), "is missing (the only path type is \"orbit\")");
+  if (*type != "orbit") throw Error(pointer(ptr, "type"), "\"" + *type + "\" is not a path type (orbit)");
+  if (!j.contains("center")) throw Error(pointer(ptr, "center"), "is missing ({x, y} or {lat, lon})");
+  const std::string cp = pointer(ptr, "center");
+  require_object(j["center"], cp);
+  check_keys(j["center"], cp, {"x", "y", "lat", "lon"});
+  const Place centre = parse_place(j["center"], cp);
+  OrbitSpec o;
+  o.radius_m = number(j, ptr, "radius_m");
+  check_range(o.radius_m, 0, 1e8, true, false, pointer(ptr, "radius_m"), "metres");
+  o.start_deg = opt_number(j, ptr, "start_deg").value_or(o.start_deg);
+  check_range(o.start_deg, -1e6, 1e6, false, false, pointer(ptr, "start_deg"), "degrees");
+  o.turns = opt_number(j, ptr, "turns").value_or(o.turns);
+  check_range(o.turns, -1000, 1000, false, false, pointer(ptr, "turns"), "turns");
+  if (o.turns == 0) throw Error(pointer(ptr, "turns"), "0 turns is not an orbit");
+  o.duration = number(j, ptr, "duration");
+  check_range(o.duration, 0, 1e6, true, false, pointer(ptr, "duration"), "seconds");
+  KeyframeSpec k;
+  k.place = centre;
+  k.alt_m = number(j, ptr, "alt");
+  check_range(k.alt_m, -1e6, 1e7, false, false, pointer(ptr, "alt"), "metres");
+  k.agl = parse_alt_ref(j, ptr);
+  k.t = 0;
+  s.keyframes.push_back(k);
+  k.t = o.duration;
+  s.keyframes.push_back(k);
+  // The camera looks at the centre: by default the ground there (agl 0).
+  TargetSpec t;
+  t.place = centre;
+  t.alt_m = 0;
+  t.agl = true;
+  if (j.contains("look_at")) {
+    const std::string lp = pointer(ptr, "look_at");
+    require_object(j["look_at"], lp);
+    check_keys(j["look_at"], lp, {"alt", "alt_ref"});
+    t.alt_m = opt_number(j["look_at"], lp, "alt").value_or(0);
+    check_range(*t.alt_m, -1e6, 1e7, false, false, pointer(lp, "alt"), "metres");
+    t.agl = !j["look_at"].contains("alt_ref") || parse_alt_ref(j["look_at"], lp);
+  }
+  s.target = t;
+  s.orbit = o;
+}
+
 }  // namespace
 
 Spec parse_spec(const json& j, const FlyoverLimits& limits) {
   require_object(j, "");
   check_keys(j, "", {"description", "name", "fps", "frame_count", "speed", "interpolation", "heading",
-                     "pitch", "target", "clearance", "render", "contact_sheet", "png_level", "keyframes"});
+                     "pitch", "target", "clearance", "render", "contact_sheet", "png_level", "keyframes", "path"});
   Spec s;
-  if (!j.contains("keyframes")) throw Error("/keyframes", "is missing (an array of at least two keyframes)");
-  const json& keys = j["keyframes"];
+  if (j.contains("path")) {
+    for (const char* k : {"keyframes", "speed", "target", "interpolation"})
+      if (j.contains(k)) throw Error(pointer("", k), "cannot be given with a path (the orbit defines it)");
+    parse_orbit(j["path"], s);
+  } else if (!j.contains("keyframes")) throw Error("/keyframes", "is missing (an array of at least two keyframes)");
+  const json& keys = s.orbit ? json::array({json::object(), json::object()}) : j["keyframes"];
   if (!keys.is_array()) throw Error("/keyframes", "must be an array, not " + type_name(keys));
   if (keys.size() < 2)
     throw Error("/keyframes", "needs at least two keyframes, has " + std::to_string(keys.size()));
   if (keys.size() > 100000) throw Error("/keyframes", "has more than 100000 keyframes");
   for (std::size_t i = 0; i < keys.size(); ++i) {
-    s.keyframes.push_back(parse_keyframe(keys[i], pointer("/keyframes", i)));
+    if (!s.orbit) s.keyframes.push_back(parse_keyframe(keys[i], pointer("/keyframes", i)));
     if (s.keyframes[i].place.geographic != s.keyframes[0].place.geographic)
       throw Error(pointer("/keyframes", i), std::string("is ") +
                                                 (s.keyframes[i].place.geographic ? "geographic" : "in cells") +
@@ -353,7 +407,12 @@ Spec parse_spec(const json& j, const FlyoverLimits& limits) {
       AngleSpec{k0.heading ? AngleMode::keyframes : AngleMode::path, 0});
   s.pitch = parse_angle(j, "pitch").value_or(
       AngleSpec{k0.pitch ? AngleMode::keyframes : AngleMode::fixed, 0});
-  s.target = parse_target(j);
+  if (s.orbit) {  // looks at the centre unless told otherwise
+    s.heading = parse_angle(j, "heading").value_or(AngleSpec{AngleMode::target, 0});
+    s.pitch = parse_angle(j, "pitch").value_or(AngleSpec{AngleMode::target, 0});
+  } else {
+    s.target = parse_target(j);
+  }
   check_angle_sources(s);
 
   bool any_agl = false;

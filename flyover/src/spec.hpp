@@ -53,7 +53,18 @@ struct RenderSpec {
   double vertical_exaggeration = 1;
 };
 
+// "path": {"type": "orbit", ...}: a circle around a centre at constant angular speed. The spec's
+// keyframes are then two made from it (the centre, at t = 0 and t = duration), so times, agl and
+// clearance work as for keyframes; the position comes from the circle.
+struct OrbitSpec {
+  double radius_m = 0;     // horizontal metres (cells x cell_size_m), > 0
+  double start_deg = 180;  // bearing of the camera from the centre at t = 0, clockwise from (grid) north
+  double turns = 1;        // revolutions over the duration; > 0 clockwise seen from above, < 0 anticlockwise
+  double duration = 0;     // seconds, > 0
+};
+
 struct Spec {
+  std::optional<OrbitSpec> orbit;
   std::vector<KeyframeSpec> keyframes;
   bool geographic = false;  // all keyframes geographic (mixing is an error)
   Interpolation interpolation = Interpolation::catmull_rom;

@@ -1,11 +1,12 @@
-// POST /v1/flyover?dataset=NAME[&frames=A-B]: a flyover spec (JSON body, docs/flyover.md) in,
-// a streamed ZIP of PNG frames out. The body is bounded in size and in time; the frame count and
+// POST /v1/flyover?dataset=NAME[&frames=A-B][&format=zip|mp4|webm|gif]: a flyover spec (JSON body, docs/flyover.md) in,
+// a streamed ZIP of PNG frames (or one video) out. The body is bounded in size and in time; the frame count and
 // frame size by the limits; the whole stream holds one render slot.
 #include <chrono>
 
 #include "http_error.hpp"
 #include "router.hpp"
 #include "voxel/flyover/flyover.hpp"
+#include "voxel/flyover/video.hpp"
 
 namespace voxel::server {
 namespace {
@@ -36,7 +37,12 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
   QueryReader query(req.params, req.target);
   std::string name = query.required_text("dataset");
   auto frames_text = query.text("frames");
+  const std::string format_name = query.text("format").value_or("zip");
   query.refuse_unknown();
+  std::optional<VideoFormat> video = video_format_from_name(format_name);
+  if (format_name != "zip" && (!video || !video_format_available(*video)))
+    throw HttpError(400, "format", "'" + format_name + "' is not one of zip, mp4, webm, gif (those this build can encode: " +
+                                       [] { std::string s; for (auto& f : available_video_formats()) s += " " + f; return s; }() + ")");
   auto dataset = ctx.catalog->get(name);
 
   std::string body = read_body(reader, res, ctx.config.limits.max_body_bytes, std::chrono::milliseconds(ctx.config.timeouts.body_ms));
@@ -71,8 +77,24 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
     res.set_header("Retry-After", "1");
     throw HttpError(503, "", "server busy: every render slot is taken; retry after 1 s");
   }
-  res.set_header("Content-Disposition", "attachment; filename=\"flyover.zip\"");
+  res.set_header("Content-Disposition", "attachment; filename=\"flyover." + format_name + "\"");
   res.set_header("X-Voxel-Frames", std::to_string(count));
+  if (video) {
+    res.set_chunked_content_provider(video_mime_type(*video),
+                                     [plan, dataset, range, permit, format = *video](std::size_t, httplib::DataSink& sink) {
+                                       try {
+                                         write_flyover_video(*plan, *dataset->terrain, range, format,
+                                                             [&](const void* data, std::size_t n) {
+                                                               return sink.write(static_cast<const char*>(data), n);
+                                                             });
+                                       } catch (const std::exception&) {
+                                         return false;  // headers are gone: abort the stream
+                                       }
+                                       sink.done();
+                                       return true;
+                                     });
+    return;
+  }
   res.set_chunked_content_provider("application/zip",
                                    [plan, dataset, range, permit](std::size_t, httplib::DataSink& sink) {
                                      try {

@@ -6,6 +6,8 @@ add_executable(test_flyover
   test_output.cpp
   test_geographic.cpp
   test_cli.cpp
+  test_video.cpp
+  test_orbit.cpp
 )
 target_link_libraries(test_flyover PRIVATE voxel_flyover voxel_ingest voxel_geographiclib
   GTest::gtest_main voxel_test_support)

@@ -115,6 +115,11 @@ struct FlyoverRunOptions {
   std::string contact_sheet_name = "contact.png";
   // Called after each frame of the range (rendered or kept): done, total, kept.
   std::function<void(int done, int total, bool kept)> on_frame;
+  // false: no PNG frames (and no resume): each frame only goes to on_image (a video).
+  bool write_pngs = true;
+  // Called with every frame of the range in order (rendered, or read back when kept), on the
+  // writer thread, one at a time: what a video encoder needs. An exception stops the run.
+  std::function<void(int index, const Image& image)> on_image;
 };
 
 struct FlyoverRunResult {

@@ -71,6 +71,20 @@ class GeodesicPath {
   std::vector<Vec3> p_;
 };
 
+// A circle at constant angular speed: the point is at bearing start_deg + 360 * turns * t / duration
+// (clockwise from north, north = -y as in the camera contract) from the centre, `radius` away, at the
+// centre's third coordinate. t is clamped to [0, duration]. Units are the caller's (cells here).
+class OrbitPath {
+ public:
+  OrbitPath(Vec3 centre, double radius, double start_deg, double turns, double duration);
+  Vec3 at(double t) const;
+  double bearing_deg(double t) const;  // of the point from the centre, unwrapped
+
+ private:
+  Vec3 c_;
+  double r_, start_, turns_, duration_;
+};
+
 // Geodesic distance in metres between two (lat, lon) points on WGS 84.
 double geodesic_distance_m(double lat1, double lon1, double lat2, double lon2);
 
