@@ -12,6 +12,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   nginx-light wrk chromium unzip curl gnuplot-nox time jq bc
   help2man python3-yaml
+  # FFmpeg's libraries encode flyover videos (mp4/webm/gif); ffmpeg (ffprobe) checks them in tests
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
 )
 
 missing=()
