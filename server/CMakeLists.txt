@@ -4,6 +4,16 @@
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html VIEWER_HTML)
 configure_file(src/viewer_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cpp @ONLY)
+# GET /docs: its page and the vendored Redoc bundle, compiled in the same way.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/docs.html
+             ${CMAKE_CURRENT_SOURCE_DIR}/web/redoc/redoc.standalone.js)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/web/docs.html DOCS_HTML)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/web/redoc/redoc.standalone.js REDOC_JS)
+# The bundle's one outside resource (a logo in the sidebar) becomes an empty inline SVG: no request
+# leaves the server and the page's Content-Security-Policy holds.
+string(REPLACE "https://cdn.redoc.ly/redoc/logo-mini.svg" "data:image/svg+xml,%3Csvg xmlns=%27http://www.w3.org/2000/svg%27/%3E"
+       REDOC_JS "${REDOC_JS}")
+configure_file(src/docs_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/docs_page.cpp @ONLY)
 
 add_library(voxel_server
   src/server.cpp
@@ -23,7 +33,12 @@ add_library(voxel_server
   src/routes_flyover.cpp
   src/openapi.cpp
   src/viewer.cpp
+  src/cors.cpp
+  src/camera_params.cpp
+  src/routes_dataset_views.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cpp
+  src/docs.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/docs_page.cpp
 )
 target_include_directories(voxel_server PUBLIC include PRIVATE src)
 target_link_libraries(voxel_server

@@ -141,6 +141,24 @@ void read_maps(const json& list, const std::string& source, std::vector<MapPairC
   }
 }
 
+void read_cors(ObjectReader r, CorsConfig& c) {
+  if (const json* list = r.find("allowed_origins")) {
+    const std::string key = r.key_path("allowed_origins");
+    if (!list->is_array()) r.fail(key, "must be an array of origins (\"*\" or \"https://host[:port]\")");
+    c.allowed_origins.clear();
+    for (const auto& o : *list) {
+      if (!o.is_string()) r.fail(key, "must hold strings, got " + o.dump());
+      const std::string s = o.get<std::string>();
+      const auto scheme = s.find("://");
+      const bool origin = scheme != std::string::npos && scheme > 0 && s.size() > scheme + 3 &&
+                          s.find('/', scheme + 3) == std::string::npos;
+      if (s != "*" && !origin) r.fail(key, "\"" + s + "\" is not \"*\" or an origin scheme://host[:port] (no path)");
+      c.allowed_origins.push_back(s);
+    }
+  }
+  r.refuse_unknown();
+}
+
 }  // namespace
 
 ServerConfig config_from_json(const json& j, const std::string& source) {
@@ -160,6 +178,7 @@ ServerConfig config_from_json(const json& j, const std::string& source) {
   if (const json* p = r.find("png")) read_png(ObjectReader(*p, "png", source), c.png);
   if (const json* l = r.find("limits")) read_limits(ObjectReader(*l, "limits", source), c.limits);
   if (const json* t = r.find("timeouts")) read_timeouts(ObjectReader(*t, "timeouts", source), c.timeouts);
+  if (const json* o = r.find("cors")) read_cors(ObjectReader(*o, "cors", source), c.cors);
   r.refuse_unknown();
   if (c.limits.max_pixels < 1) r.fail("limits.max_pixels", "must be >= 1");
   return c;
@@ -184,6 +203,7 @@ json config_to_json(const ServerConfig& c) {
       {"timeouts",
        {{"read_s", t.read_s}, {"write_s", t.write_s}, {"keep_alive_s", t.keep_alive_s},
         {"body_ms", t.body_ms}, {"drain_s", t.drain_s}}},
+      {"cors", {{"allowed_origins", c.cors.allowed_origins}}},
   };
 }
 

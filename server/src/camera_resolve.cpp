@@ -5,6 +5,7 @@
 
 #include "http_error.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/look_at.hpp"
 
 namespace voxel::server {
 
@@ -30,22 +31,47 @@ ResolvedView resolve_view(const RenderRequest& r, const DatasetEntry& dataset) {
     c.x = r.x;
     c.y = r.y;
   }
+  const double ex = r.exaggeration;
   // Differences of metres_to_cells keep this right whatever offset the conversion applies.
-  double alt_cells = metres_to_cells(info, r.alt_m);
+  double alt_cells = metres_to_cells(info, r.alt_m, ex);
   if (r.alt_agl) {
-    v.ground_cells = terrain_height_cells(*dataset.terrain, c.x, c.y);
+    v.ground_cells = terrain_height_cells(*dataset.terrain, c.x, c.y, ex);
     if (!std::isfinite(v.ground_cells))
       throw HttpError(400, r.geographic ? "lat" : "x", "the camera is outside the map: no ground for alt_ref=agl");
-    alt_cells = v.ground_cells + alt_cells - metres_to_cells(info, 0);
+    alt_cells = v.ground_cells + alt_cells - metres_to_cells(info, 0, ex);
   }
   c.z = alt_cells;
   c.pitch_deg = r.pitch;
+  if (r.look_at) {
+    const auto& a = *r.look_at;
+    double tx = a.x, ty = a.y;
+    if (a.geographic) {
+      if (!dataset.georef)
+        throw HttpError(400, "look_at_lat", "dataset \"" + dataset.name + "\" has no georeference; give look_at_x and look_at_y");
+      std::lock_guard lock(dataset.georef_mutex);
+      try {
+        const auto cells = dataset.georef->lonlat_to_cells(a.lon, a.lat);
+        tx = cells[0];
+        ty = cells[1];
+      } catch (const Error& e) {
+        throw HttpError(400, e.subject() == "lon" ? "look_at_lon" : "look_at_lat", e.what());
+      }
+    }
+    const double tz = a.alt_m ? metres_to_cells(info, *a.alt_m, ex) : terrain_height_cells(*dataset.terrain, tx, ty, ex);
+    if (!std::isfinite(tz))
+      throw HttpError(400, a.geographic ? "look_at_lat" : "look_at_x",
+                      "the look-at point is outside the map: no ground there (give look_at_alt)");
+    const LookAngles angles = look_at_angles(tx - c.x, ty - c.y, tz - c.z);
+    c.heading_deg = angles.heading_deg;  // a grid heading: computed in cells
+    c.pitch_deg = angles.pitch_deg;
+  }
   c.fov_deg = r.fov;
   c.width = r.width;
   c.height = r.height;
   c.distance = r.distance;
   if (r.sky) v.scene.sky_flat = *r.sky;
   if (r.fog) v.scene.fog_distance = *r.fog;
+  v.scene.vertical_exaggeration = ex;
   return v;
 }
 

@@ -1,88 +1,103 @@
 // The OpenAPI 3.0 description of the API, served at GET /v1/openapi.json. A test checks that its
-// paths are exactly the registered routes and that each answers on a real server.
+// paths are exactly the registered routes and that each answers on a real server; another runs
+// `redocly lint` (recommended rules) on it; the render parameters come from camera_params.cpp.
+#include "camera_params.hpp"
 #include "router.hpp"
+#include "voxel/config/config.hpp"
 
 namespace voxel::server {
 namespace {
 
 using nlohmann::json;
 
-json param(const std::string& name, const std::string& type, const std::string& description, bool required = false) {
-  return {{"name", name}, {"in", "query"}, {"required", required}, {"description", description},
-          {"schema", {{"type", type}}}};
+json ref(const std::string& schema) { return {{"$ref", "#/components/schemas/" + schema}}; }
+
+json query(const std::string& name, json schema, const std::string& description, bool required = false) {
+  return {{"name", name}, {"in", "query"}, {"required", required}, {"description", description}, {"schema", schema}};
+}
+
+json name_param() {
+  return {{"name", "name"}, {"in", "path"}, {"required", true}, {"description", "Dataset name (1-128 of A-Z a-z 0-9 . _ -)."},
+          {"schema", {{"type", "string"}, {"pattern", "^[A-Za-z0-9_-][A-Za-z0-9._-]{0,127}$"}}}};
 }
 
 json error_response(const std::string& description) {
-  return {{"description", description},
-          {"content", {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Error"}}}}}}}};
+  return {{"description", description}, {"content", {{"application/json", {{"schema", ref("Error")}}}}}};
 }
 
-json json_response(const std::string& description) {
-  return {{"description", description}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}};
+json json_response(const std::string& description, const std::string& schema) {
+  return {{"description", description}, {"content", {{"application/json", {{"schema", ref(schema)}}}}}};
 }
 
-json render_operation() {
-  json params = json::array({
-      param("dataset", "string", "Dataset folder name or configured map pair name.", true),
-      param("x", "number", "Camera x in map cells (east); with y, instead of lat/lon."),
-      param("y", "number", "Camera y in map cells (south)."),
-      param("lat", "number", "Camera latitude, WGS 84 degrees [-90, 90]; with lon, instead of x/y."),
-      param("lon", "number", "Camera longitude, WGS 84 degrees [-180, 180]."),
-      param("alt", "number", "Camera altitude in metres.", true),
-      param("alt_ref", "string", "msl (default): above the vertical datum; agl: above the ground below."),
-      param("heading", "number", "Degrees clockwise from north (grid north for x/y, true north for lat/lon). Default 0."),
-      param("pitch", "number", "Degrees, positive looks up, (-90, 90). Default 0."),
-      param("fov", "number", "Horizontal field of view, degrees (0, 180). Default 90."),
-      param("width", "integer", "Image width in pixels, 1..limits.max_width. Default 640."),
-      param("height", "integer", "Image height in pixels, 1..limits.max_height. Default 480."),
-      param("distance", "number", "Draw distance in cells, (0, limits.max_distance]. Default 1000."),
-      param("quality", "string", "fast, balanced (default), high or reference."),
-      param("sky", "string", "Flat sky colour RRGGBB; default: the sky gradient."),
-      param("fog", "number", "Fog distance in cells (> 0); default: no fog."),
-      param("format", "string", "png (default): the view; depth: 16-bit grey PNG, code = depth / distance * 65534, 65535 = sky."),
-  });
-  return {{"summary", "Render one view as PNG"},
-          {"parameters", params},
-          {"responses",
-           {{"200", {{"description", "The view (or its depth)"}, {"content", {{"image/png", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
-            {"304", {{"description", "Not modified (If-None-Match matched the strong ETag)"}}},
-            {"400", error_response("A parameter is missing, repeated, not a number or out of range")},
-            {"404", error_response("Unknown dataset")},
-            {"413", error_response("Over a server limit (width, height, pixels, distance)")},
-            {"503", error_response("Every render slot is busy; see Retry-After")}}}};
+json binary_response(const std::string& description, const std::vector<std::string>& types) {
+  json content;
+  for (const auto& t : types) content[t] = {{"schema", {{"type", "string"}, {"format", "binary"}}}};
+  return {{"description", description}, {"content", content}};
 }
 
-json simple_get(const std::string& summary, const std::string& content_type) {
-  return {{"summary", summary},
-          {"responses", {{"200", {{"description", summary}, {"content", {{content_type, {{"schema", {{"type", content_type == "application/json" ? "object" : "string"}}}}}}}}}}}};
+json operation(const std::string& id, const std::string& tag, const std::string& summary, json responses) {
+  return {{"operationId", id}, {"tags", {tag}}, {"summary", summary}, {"responses", responses}};
 }
 
-}  // namespace
+json camera_schema(const CameraParam& p) {
+  json s = {{"type", p.type}};
+  if (p.minimum) s["minimum"] = *p.minimum;
+  if (p.maximum) s["maximum"] = *p.maximum;
+  if (p.exclusive_minimum) s["exclusiveMinimum"] = true;
+  if (p.exclusive_maximum) s["exclusiveMaximum"] = true;
+  if (!p.default_value.is_null()) s["default"] = p.default_value;
+  if (!p.values.empty()) s["enum"] = p.values;
+  if (p.name == "sky") s["pattern"] = "^#?[0-9A-Fa-f]{6}$";
+  return s;
+}
 
-json openapi_document() {
-  json paths;
-  paths["/v1/render"]["get"] = render_operation();
-  paths["/v1/datasets"]["get"] = {{"summary", "List datasets"}, {"responses", {{"200", json_response("{\"datasets\": [...]}")}}}};
-  paths["/v1/datasets/{name}"]["get"] = {
-      {"summary", "Describe one dataset: size, levels, lon/lat bounds, height range, periodic"},
-      {"parameters", json::array({{{"name", "name"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}}})},
-      {"responses", {{"200", json_response("The dataset")}, {"400", error_response("Malformed name")}, {"404", error_response("Unknown dataset")}}}};
-  paths["/v1/flyover"]["post"] = {
-      {"summary", "Render a flyover spec (docs/flyover.md) as a streamed ZIP of PNG frames"},
-      {"parameters", json::array({param("dataset", "string", "Dataset name.", true),
-                                  param("frames", "string", "Inclusive 0-based frame range A-B; default all.")})},
-      {"requestBody", {{"required", true}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}}},
-      {"responses", {{"200", {{"description", "ZIP of frame_NNNNN.png and frames.json"}, {"content", {{"application/zip", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
-                     {"400", error_response("Bad spec (param is the JSON pointer)")},
-                     {"408", error_response("Body too slow")},
-                     {"413", error_response("Body, frames or frame size over a limit")},
-                     {"503", error_response("Busy; see Retry-After")}}}};
-  paths["/healthz"]["get"] = simple_get("Liveness", "application/json");
-  paths["/readyz"]["get"] = {{"summary", "Readiness (503 while starting or draining)"},
-                             {"responses", {{"200", json_response("Ready")}, {"503", json_response("Not ready")}}}};
-  paths["/metrics"]["get"] = simple_get("Prometheus metrics (text format 0.0.4)", "text/plain");
-  paths["/v1/openapi.json"]["get"] = simple_get("This document", "application/json");
-  paths["/"]["get"] = simple_get("The web viewer", "text/html");
+json render_operation(const ServerConfig& config) {
+  json params = json::array({query("dataset", {{"type", "string"}}, "Dataset folder name or configured map pair name.", true)});
+  for (const CameraParam& p : camera_params(config.limits.max_width, config.limits.max_height, config.limits.max_distance)) {
+    json q = query(p.name, camera_schema(p), p.description + (p.unit.empty() ? "" : " Unit: " + p.unit + "."), p.required);
+    q["x-voxel-flag"] = p.flag;
+    q["x-voxel-spec"] = p.spec;
+    q["x-voxel-unit"] = p.unit;
+    params.push_back(q);
+  }
+  params.push_back(query("format", {{"type", "string"}, {"enum", {"png", "depth"}}, {"default", "png"}},
+                         "png: the view; depth: 16-bit grey PNG, code = depth / distance * 65534, 65535 = sky."));
+  json op = operation("renderView", "render", "Render one view",
+                      {{"200", binary_response("The view (or its depth)", {"image/png"})},
+                       {"304", {{"description", "Not modified (If-None-Match matched the strong ETag)"}}},
+                       {"400", error_response("A parameter is missing, repeated, not a number or out of range")},
+                       {"404", error_response("Unknown dataset")},
+                       {"413", error_response("Over a server limit (width, height, pixels, distance)")},
+                       {"503", error_response("Every render slot is busy; see Retry-After")}});
+  op["parameters"] = params;
+  op["x-voxel-max-pixels"] = config.limits.max_pixels;  // width * height (the viewer reads it)
+  return op;
+}
+
+json flyover_operation(const ServerConfig& config) {
+  json op = operation(
+      "renderFlyover", "flyover", "Render a flyover spec as a streamed ZIP of PNG frames or one video",
+      {{"200", binary_response("ZIP of frame_NNNNN.png and frames.json, or the video",
+                               {"application/zip", "video/mp4", "video/webm", "image/gif"})},
+       {"400", error_response("Bad spec (param is the JSON pointer of the field) or parameter")},
+       {"404", error_response("Unknown dataset")},
+       {"408", error_response("Body slower than timeouts.body_ms")},
+       {"413", error_response("Body, frames or frame size over a limit")},
+       {"503", error_response("Busy; see Retry-After")}});
+  op["parameters"] = json::array(
+      {query("dataset", {{"type", "string"}}, "Dataset name.", true),
+       query("frames", {{"type", "string"}, {"pattern", "^[0-9]+(-[0-9]+)?$"}},
+             "Inclusive 0-based frame range A-B (or one frame A); default every frame."),
+       query("format", {{"type", "string"}, {"enum", {"zip", "mp4", "webm", "gif"}}, {"default", "zip"}},
+             "zip: PNG frames; mp4: H.264; webm: VP9; gif: a palette per frame.")});
+  op["requestBody"] = {{"required", true},
+                       {"description", "The flyover spec (docs/flyover.md), at most " +
+                                           std::to_string(config.limits.max_body_bytes) + " bytes."},
+                       {"content", {{"application/json", {{"schema", ref("FlyoverSpec")}}}}}};
+  return op;
+}
+
+json schemas() {
   json error_schema = {
       {"type", "object"},
       {"required", {"error"}},
@@ -90,17 +105,151 @@ json openapi_document() {
        {{"error",
          {{"type", "object"},
           {"required", {"status", "param", "message"}},
-          {"properties", {{"status", {{"type", "integer"}}}, {"param", {{"type", "string"}, {"nullable", true}}}, {"message", {{"type", "string"}}}}}}}}}};
-  return {{"openapi", "3.0.3"},
-          {"info", {{"title", "voxel render service"}, {"version", VOXEL_VERSION}}},
-          {"paths", paths},
-          {"components", {{"schemas", {{"Error", error_schema}}}}}};
+          {"properties",
+           {{"status", {{"type", "integer"}, {"minimum", 400}, {"maximum", 599}}},
+            {"param", {{"type", "string"}, {"nullable", true}, {"description", "The parameter, header or JSON pointer at fault"}}},
+            {"message", {{"type", "string"}}}}}}}}}};
+  json summary = {{"type", "object"},
+                  {"required", {"name"}},
+                  {"properties",
+                   {{"name", {{"type", "string"}}},
+                    {"kind", {{"type", "string"}, {"enum", {"dataset", "map_pair"}}}},
+                    {"width", {{"type", "integer"}, {"minimum", 1}}},
+                    {"height", {{"type", "integer"}, {"minimum", 1}}},
+                    {"periodic", {{"type", "boolean"}}},
+                    {"geographic", {{"type", "boolean"}}},
+                    {"error", {{"type", "string"}, {"description", "Set instead of the rest for a dataset that cannot be opened"}}}}}};
+  json dataset = summary;
+  dataset["properties"]["levels"] = {{"type", "integer"}, {"minimum", 1}};
+  dataset["properties"]["tile_size"] = {{"type", "integer"}, {"minimum", 1}};
+  dataset["properties"]["cell_size_m"] = {{"type", "number"}};
+  dataset["properties"]["height_range_m"] = {
+      {"type", "object"}, {"properties", {{"min", {{"type", "number"}}}, {"max", {{"type", "number"}}}}}};
+  dataset["properties"]["version"] = {{"type", "string"}};
+  dataset["properties"]["epsg"] = {{"type", "integer"}, {"nullable", true}};
+  dataset["properties"]["bounds"] = {{"type", "object"},
+                                     {"nullable", true},
+                                     {"properties",
+                                      {{"west", {{"type", "number"}}}, {"south", {{"type", "number"}}},
+                                       {"east", {{"type", "number"}}}, {"north", {{"type", "number"}}}}}};
+  dataset["properties"]["suggested_camera"] = {
+      {"type", "object"},
+      {"properties",
+       {{"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}, {"alt", {{"type", "number"}}},
+        {"heading", {{"type", "number"}}}, {"pitch", {{"type", "number"}}}, {"distance", {{"type", "number"}}}}}};
+  json point = {{"type", "object"},
+                {"required", {"dataset", "x", "y", "height_m", "nodata"}},
+                {"properties",
+                 {{"dataset", {{"type", "string"}}},
+                  {"x", {{"type", "number"}, {"description", "cells"}}},
+                  {"y", {{"type", "number"}, {"description", "cells"}}},
+                  {"lat", {{"type", "number"}, {"description", "degrees; georeferenced datasets only"}}},
+                  {"lon", {{"type", "number"}, {"description", "degrees; georeferenced datasets only"}}},
+                  {"height_m", {{"type", "number"}, {"nullable", true}, {"description", "bilinear ground height, metres; null off the map"}}},
+                  {"convergence_deg", {{"type", "number"}, {"nullable", true}, {"description", "grid convergence: true heading = grid heading + this; georeferenced only"}}},
+                  {"nodata", {{"type", "boolean"}}}}}};
+  json health = {{"type", "object"},
+                 {"required", {"status", "instance"}},
+                 {"properties", {{"status", {{"type", "string"}, {"enum", {"ok", "ready", "not ready"}}}},
+                                 {"instance", {{"type", "string"}}}}}};
+  json spec = {{"type", "object"},
+               {"description", "A flyover spec (docs/flyover.md): keyframes or an orbit path, timing, angles, render settings."},
+               {"properties",
+                {{"keyframes", {{"type", "array"}, {"minItems", 2}, {"items", {{"type", "object"}}}}},
+                 {"path", {{"type", "object"}, {"description", "{\"type\": \"orbit\", \"center\", \"radius_m\", \"alt\", ...}"}}},
+                 {"fps", {{"type", "number"}, {"minimum", 0}, {"exclusiveMinimum", true}}},
+                 {"frame_count", {{"type", "integer"}, {"minimum", 2}}},
+                 {"render", {{"type", "object"}}}}}};
+  return {{"Error", error_schema}, {"DatasetSummary", summary},
+          {"DatasetList", {{"type", "object"}, {"required", {"datasets"}},
+                           {"properties", {{"datasets", {{"type", "array"}, {"items", ref("DatasetSummary")}}}}}}},
+          {"Dataset", dataset}, {"Point", point}, {"Health", health}, {"FlyoverSpec", spec}};
 }
 
+}  // namespace
+
+json openapi_document(const ServerConfig& config) {
+  json paths;
+  paths["/v1/render"]["get"] = render_operation(config);
+  paths["/v1/datasets"]["get"] = operation("listDatasets", "datasets", "List datasets",
+                                           {{"200", json_response("Every dataset and map pair", "DatasetList")},
+                                            {"400", error_response("An unknown parameter")}});
+  json describe = operation("describeDataset", "datasets", "Describe one dataset: size, levels, bounds, height range",
+                            {{"200", json_response("The dataset", "Dataset")},
+                             {"400", error_response("Malformed name")},
+                             {"404", error_response("Unknown dataset")}});
+  describe["parameters"] = json::array({name_param()});
+  paths["/v1/datasets/{name}"]["get"] = describe;
+  json preview = operation("datasetPreview", "datasets", "The map from straight above (shaded colours), for minimaps",
+                           {{"200", binary_response("PNG whose longer side is size pixels; header X-Voxel-Cells-Per-Pixel", {"image/png"})},
+                            {"304", {{"description", "Not modified"}}},
+                            {"400", error_response("Malformed name or size")},
+                            {"404", error_response("Unknown dataset")}});
+  preview["parameters"] = json::array(
+      {name_param(), query("size", {{"type", "integer"}, {"minimum", 16}, {"maximum", 1024}, {"default", 256}},
+                           "Pixels on the longer side.")});
+  paths["/v1/datasets/{name}/preview.png"]["get"] = preview;
+  json point = operation("groundPoint", "datasets", "Ground height at a point (bilinear, metres)",
+                         {{"200", json_response("The height, or null with nodata true off the map", "Point")},
+                          {"400", error_response("Missing or bad x/y or lat/lon")},
+                          {"404", error_response("Unknown dataset")}});
+  point["parameters"] = json::array(
+      {name_param(),
+       query("x", {{"type", "number"}}, "Cells (east); with y, instead of lat/lon."),
+       query("y", {{"type", "number"}}, "Cells (south)."),
+       query("lat", {{"type", "number"}, {"minimum", -90}, {"maximum", 90}}, "WGS 84 degrees; with lon."),
+       query("lon", {{"type", "number"}, {"minimum", -180}, {"maximum", 180}}, "WGS 84 degrees.")});
+  paths["/v1/datasets/{name}/point"]["get"] = point;
+  paths["/v1/flyover"]["post"] = flyover_operation(config);
+  paths["/healthz"]["get"] = operation("healthz", "operations", "Liveness",
+                                       {{"200", json_response("Alive", "Health")}, {"404", error_response("Never: the route exists")}});
+  paths["/readyz"]["get"] = operation("readyz", "operations", "Readiness (503 while starting or draining)",
+                                      {{"200", json_response("Ready", "Health")},
+                                       {"404", error_response("Never: the route exists")},
+                                       {"503", json_response("Not ready", "Health")}});
+  paths["/metrics"]["get"] = operation("metrics", "operations", "Prometheus metrics (text format 0.0.4)",
+                                       {{"200", {{"description", "Metrics"}, {"content", {{"text/plain", {{"schema", {{"type", "string"}}}}}}}}},
+                                        {"404", error_response("Never: the route exists")}});
+  paths["/v1/openapi.json"]["get"] = operation("openapi", "operations", "This document",
+                                               {{"200", {{"description", "OpenAPI 3.0"}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}}},
+                                                {"404", error_response("Never: the route exists")}});
+  paths["/docs"]["get"] = operation("docs", "operations", "This document rendered for people (Redoc, served locally)",
+                                    {{"200", {{"description", "HTML page"}, {"content", {{"text/html", {{"schema", {{"type", "string"}}}}}}}}},
+                                     {"404", error_response("Never: the route exists")}});
+  paths["/docs/redoc.standalone.js"]["get"] = operation(
+      "docsScript", "operations", "The Redoc bundle /docs runs (vendored, MIT)",
+      {{"200", {{"description", "JavaScript"}, {"content", {{"application/javascript", {{"schema", {{"type", "string"}}}}}}}}},
+       {"404", error_response("Never: the route exists")}});
+  paths["/"]["get"] = operation("viewer", "viewer", "The web viewer",
+                                {{"200", {{"description", "HTML page"}, {"content", {{"text/html", {{"schema", {{"type", "string"}}}}}}}}},
+                                 {"404", error_response("Never: the route exists")}});
+  json tags = json::array({
+      {{"name", "render"}, {"description", "Views of a dataset as images"}},
+      {{"name", "datasets"}, {"description", "What can be rendered, previews and ground heights"}},
+      {{"name", "flyover"}, {"description", "Camera paths rendered as frames or videos"}},
+      {{"name", "operations"}, {"description", "Health, readiness, metrics and this document"}},
+      {{"name", "viewer"}, {"description", "The web page"}},
+  });
+  return {{"openapi", "3.0.3"},
+          {"info", {{"title", "voxel render service"},
+                    {"version", VOXEL_VERSION},
+                    {"description", "Voxel Space terrain views over HTTP (docs/api.md). Public and read-only: no authentication."},
+                    {"license", {{"name", "MIT"}, {"url", "https://opensource.org/licenses/MIT"}}}}},
+          // Relative: the server that served this document (any replica, any port).
+          {"servers", json::array({{{"url", "/"}, {"description", "the voxel serve that serves this document"}}})},
+          {"security", json::array()},
+          {"tags", tags},
+          {"paths", paths},
+          {"components", {{"schemas", schemas()}}}};
+}
+
+json openapi_document() { return openapi_document(ServerConfig{}); }
+
 void add_openapi_route(Router& router) {
-  router.get("/v1/openapi.json", "/v1/openapi.json", [](const httplib::Request&, httplib::Response& res) {
+  ServerContext& ctx = router.context();
+  router.get("/v1/openapi.json", "/v1/openapi.json", [&ctx](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "public, max-age=60");
-    res.set_content(openapi_document().dump(2) + "\n", "application/json");
+    res.set_content(openapi_document(ctx.config).dump(2) + "\n", "application/json");
   });
 }
 

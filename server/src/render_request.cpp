@@ -55,6 +55,35 @@ void read_position(QueryReader& q, RenderRequest& r) {
   r.alt_agl = ref == "agl";
 }
 
+// look_at_x/look_at_y or look_at_lat/look_at_lon [+ look_at_alt]: instead of heading and pitch.
+void read_look_at(QueryReader& q, RenderRequest& r) {
+  const bool cells = q.has("look_at_x") || q.has("look_at_y");
+  const bool geo = q.has("look_at_lat") || q.has("look_at_lon");
+  if (!cells && !geo) {
+    if (q.has("look_at_alt")) throw HttpError(400, "look_at_alt", "needs look_at_x and look_at_y (or look_at_lat and look_at_lon)");
+    return;
+  }
+  if (cells && geo) throw HttpError(400, "look_at_lat", "give either look_at_x and look_at_y or look_at_lat and look_at_lon, not both");
+  for (const char* p : {"heading", "pitch"})
+    if (q.has(p)) throw HttpError(400, p, "a look-at point computes heading and pitch: give one or the other");
+  RenderRequest::LookAt a;
+  a.geographic = geo;
+  if (geo) {
+    a.lat = q.required_number("look_at_lat");
+    a.lon = q.required_number("look_at_lon");
+    check_closed_range("look_at_lat", a.lat, -90, 90, "degrees");
+    check_closed_range("look_at_lon", a.lon, -180, 180, "degrees");
+  } else {
+    a.x = q.required_number("look_at_x");
+    a.y = q.required_number("look_at_y");
+    check_closed_range("look_at_x", a.x, -1099511627776.0, 1099511627776.0, "cells");
+    check_closed_range("look_at_y", a.y, -1099511627776.0, 1099511627776.0, "cells");
+  }
+  a.alt_m = q.number("look_at_alt");
+  if (a.alt_m) check_closed_range("look_at_alt", *a.alt_m, -1e6, 1e7, "metres");
+  r.look_at = a;
+}
+
 }  // namespace
 
 Rgb parse_rgb_hex(const std::string& text, const std::string& param) {
@@ -96,6 +125,10 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits, c
     if (!(*fog > 0)) throw HttpError(400, "fog", exact(*fog) + " must be > 0 cells");
     r.fog = *fog;
   }
+  r.exaggeration = q.number("exaggeration").value_or(1.0);
+  if (!(r.exaggeration > 0 && r.exaggeration <= 1000))
+    throw HttpError(400, "exaggeration", exact(r.exaggeration) + " is outside (0, 1000]");
+  read_look_at(q, r);
   auto format = q.text("format").value_or("png");
   if (format != "png" && format != "depth") throw HttpError(400, "format", "\"" + format + "\" is not png or depth");
   r.depth = format == "depth";
@@ -116,6 +149,13 @@ std::string RenderRequest::canonical() const {
   if (sky) s += "|sky=" + std::to_string(sky->r) + "," + std::to_string(sky->g) + "," + std::to_string(sky->b);
   if (fog) s += "|fog=" + exact(*fog);
   s += depth ? "|depth" : "|png";
+  // Appended only when given, so the ETags of requests without them are unchanged.
+  if (exaggeration != 1) s += "|exaggeration=" + exact(exaggeration);
+  if (look_at) {
+    s += look_at->geographic ? "|look_at_lat=" + exact(look_at->lat) + "|look_at_lon=" + exact(look_at->lon)
+                             : "|look_at_x=" + exact(look_at->x) + "|look_at_y=" + exact(look_at->y);
+    if (look_at->alt_m) s += "|look_at_alt=" + exact(*look_at->alt_m);
+  }
   return s;
 }
 

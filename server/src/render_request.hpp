@@ -32,6 +32,16 @@ struct RenderRequest {
   std::optional<Rgb> sky;
   std::optional<double> fog;  // cells
   bool depth = false;         // format=depth
+  double exaggeration = 1;    // vertical exaggeration, (0, 1000]: z = metres * exaggeration / cell_size_m
+
+  // look_at_x/look_at_y (cells) or look_at_lat/look_at_lon (degrees), look_at_alt (metres above
+  // the datum; default: the ground there): heading and pitch are computed to look at that point.
+  struct LookAt {
+    bool geographic = false;
+    double x = 0, y = 0, lat = 0, lon = 0;
+    std::optional<double> alt_m;
+  };
+  std::optional<LookAt> look_at;
 
   // Every effective value in a fixed order with exact number formatting: equal requests (however
   // their query strings were ordered or spelled) give equal strings. The ETag hashes it.

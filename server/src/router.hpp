@@ -48,11 +48,15 @@ void guarded(ServerContext& ctx, httplib::Response& res, const std::function<voi
 
 void add_render_routes(Router& router);
 void add_dataset_routes(Router& router);
+void add_dataset_view_routes(Router& router);  // preview.png and point (before add_dataset_routes)
 void add_ops_routes(Router& router);
 void add_flyover_routes(Router& router);
 void add_viewer_routes(Router& router);
 // GET /v1/openapi.json, built from the registered routes' documentation (openapi.cpp).
 void add_openapi_route(Router& router);
 nlohmann::json openapi_document();
+nlohmann::json openapi_document(const ServerConfig& config);  // limits and port from the config
+// GET /docs: the OpenAPI document rendered by the vendored Redoc bundle (docs_page.cpp).
+void add_docs_routes(Router& router);
 
 }  // namespace voxel::server

@@ -9,6 +9,7 @@
 #include <optional>
 #include <ostream>
 
+#include "cors.hpp"
 #include "router.hpp"
 #include "voxel/core/error.hpp"
 
@@ -57,11 +58,14 @@ struct RenderServer::Impl {
       : ctx(config, default_instance(config), log), router(http, ctx) {
     configure();
     add_render_routes(router);
+    add_dataset_view_routes(router);
     add_dataset_routes(router);
     add_flyover_routes(router);
     add_ops_routes(router);
     add_openapi_route(router);
     add_viewer_routes(router);
+    add_docs_routes(router);
+    add_cors_preflight(router, http);
   }
 
   void configure() {
@@ -105,7 +109,10 @@ struct RenderServer::Impl {
     // Runs for every response just before it is written (after the error handler): counting here
     // rather than in httplib's logger, which runs after the write, means a client that has its
     // answer already sees it in /metrics.
-    http.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) { log_request(req, res); });
+    http.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      apply_cors(ctx.config.cors, req, res);
+      log_request(req, res);
+    });
   }
 
   void log_request(const httplib::Request& req, const httplib::Response& res) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -213,6 +214,22 @@ TEST(VideoCli, AFrameRangeGivesAVideoOfExactlyThoseFramesAndPngsOnlyWhenAsked) {
   ASSERT_EQ(code, 0) << text;
   EXPECT_NE(text.find("kept 8"), std::string::npos) << text;
   EXPECT_EQ(probe(gif.string()).frames, 8);
+  // Scripts: --progress json gives one JSON line per frame; -q prints nothing at all.
+  std::tie(code, text) = sh(base + " --out " + (dir.path / "j").string() + " --frames 0-2 --progress json");
+  ASSERT_EQ(code, 0) << text;
+  int lines = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] == '{') {
+      const json j = json::parse(line);
+      EXPECT_EQ(j["event"], "progress");
+      EXPECT_EQ(j["total"], 3);
+      ++lines;
+    }
+  EXPECT_EQ(lines, 3) << text;
+  std::tie(code, text) = sh(base + " --out " + (dir.path / "q").string() + " --frames 0-2 -q");
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(text, "") << "-q prints nothing";
   // A bad extension is bad input (2), before anything renders.
   std::tie(code, text) = sh(base + " --out " + (dir.path / "bad").string() + " --video x.avi");
   EXPECT_EQ(code, 2) << text;

@@ -11,6 +11,8 @@ add_executable(test_server
   test_geo.cpp
   test_process.cpp
   test_replicas.cpp
+  test_views_cors.cpp
+  test_camera_params.cpp
 )
 target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_geographiclib GTest::gtest_main)
 add_dependencies(test_server voxel)
@@ -29,3 +31,7 @@ target_link_libraries(voxel_test_make_dataset PRIVATE voxel_server_test_support)
 add_test(NAME server.viewer_in_chromium
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
 set_tests_properties(server.viewer_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The API document against Redocly's recommended rules (npm @redocly/cli, installed on demand).
+add_test(NAME server.openapi_redocly_lint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_openapi_lint.sh $<TARGET_FILE:voxel>)
+set_tests_properties(server.openapi_redocly_lint PROPERTIES LABELS "server;openapi" SKIP_RETURN_CODE 77 TIMEOUT 120)

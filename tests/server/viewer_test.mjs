@@ -1,10 +1,13 @@
 // Drives the viewer (GET /) in Debian's headless Chromium through playwright-core:
-// the page loads and shows a picture, a key press changes the picture and the camera in the URL,
-// the URL reproduces the view in a fresh page, and nothing is logged as a console error.
+// the page loads and fills the window, the render size follows the viewport and the device pixel
+// ratio within the server's pixel limit, a key press, a mouse drag and a touch drag change the
+// picture and the camera in the URL, a click on the minimap moves the camera there, the download
+// button saves the view, the URL reproduces the view in a fresh page, and nothing is logged as a
+// console error.
 // usage: node viewer_test.mjs VOXEL_BINARY MAKE_DATASET_BINARY
 import { chromium } from "playwright-core";
 import { spawn, execFileSync } from "node:child_process";
-import { mkdtempSync, rmSync, mkdirSync } from "node:fs";
+import { mkdtempSync, rmSync, mkdirSync, writeFileSync, statSync } from "node:fs";
 import { createHash } from "node:crypto";
 
 const [voxel, makeDataset] = process.argv.slice(2);
@@ -17,14 +20,18 @@ const watchdog = setTimeout(() => { console.error("FAIL: timed out after 90 s");
 const work = mkdtempSync("/tmp/voxel-viewer-test-");
 mkdirSync(`${work}/datasets`);
 execFileSync(makeDataset, [`${work}/datasets/hills`]);
+// A pixel limit below what a 2x screen of 800 x 600 asks for (1600 x 1200), to see it respected.
+const kMaxPixels = 1000000;
+writeFileSync(`${work}/serve.json`, JSON.stringify({ limits: { max_pixels: kMaxPixels } }));
 
-let server, context, userDataDir;
+let server, context, userDataDir, touchDir;
 const failures = [];
 const check = (ok, what) => { console.log(`${ok ? "ok  " : "FAIL"} ${what}`); if (!ok) failures.push(what); };
 
 function startServer() {
   return new Promise((resolve, reject) => {
-    server = spawn(voxel, ["serve", "--bind", "127.0.0.1", "--port", "0", "--datasets", `${work}/datasets`],
+    server = spawn(voxel, ["serve", "--config", `${work}/serve.json`, "--bind", "127.0.0.1", "--port", "0",
+                           "--datasets", `${work}/datasets`],
                    { stdio: ["ignore", "pipe", "ignore"], env: { ...process.env, VOXEL_LOG_LEVEL: "warn" } });
     let out = "";
     server.stdout.on("data", (d) => {
@@ -38,6 +45,8 @@ function startServer() {
 
 const picture = (page) => page.evaluate(() => document.getElementById("view").toDataURL("image/png"))
   .then((url) => createHash("sha256").update(url).digest("hex"));
+const size = (page) => page.evaluate(() => [document.getElementById("view").width, document.getElementById("view").height]);
+const param = (page, k) => Number(new URL(page.url()).searchParams.get(k));
 const frames = (page) => page.evaluate(() => Number(document.getElementById("view").dataset.frames || 0));
 
 // Waits until the page has drawn at least `n` frames and then stayed idle for a moment.
@@ -68,10 +77,23 @@ try {
   };
   const page = await context.newPage();
   watch(page);
+  await page.setViewportSize({ width: 800, height: 600 });
   const base = `http://127.0.0.1:${port}/`;
   await page.goto(`${base}?dataset=hills&x=150&y=190&alt=150&heading=0&pitch=-20&quality=fast`);
   const f0 = await settled(page, 1);
   check(f0 >= 1, "the page loads and draws a first picture");
+  const [w1, h1] = await size(page);
+  check(w1 === 800 && h1 === 600, `the view fills an 800 x 600 window at 1x (${w1} x ${h1})`);
+  const box0 = await page.locator("#view").boundingBox();
+  check(box0.width === 800 && box0.height === 600, "the canvas covers the window");
+
+  // A window resize re-renders at the new size.
+  await page.setViewportSize({ width: 640, height: 400 });
+  await page.waitForFunction(() => document.getElementById("view").width === 640, null, { timeout: 20000 }).catch(() => {});
+  const [w2, h2] = await size(page);
+  check(w2 === 640 && h2 === 400, `a resized window is rendered at its new size (${w2} x ${h2})`);
+  await page.setViewportSize({ width: 800, height: 600 });
+  await settled(page, 1);
   const before = await picture(page);
   const options = await page.$$eval("#dataset option", (os) => os.map((o) => o.value));
   check(options.includes("hills"), "the dataset picker lists the server's datasets");
@@ -97,14 +119,70 @@ try {
   const f2 = await settled(page, f1 + 1);
   check(f2 > f1 && (await picture(page)) !== after, "dragging the mouse changes the view");
 
+  // A touch drag (one finger) looks around as the mouse does.
+  touchDir = mkdtempSync("/tmp/voxel-chromium-touch-");
+  const touchContext = await chromium.launchPersistentContext(touchDir, {
+    executablePath: "/usr/bin/chromium", headless: true, hasTouch: true, isMobile: true,
+    viewport: { width: 800, height: 600 }, deviceScaleFactor: 2,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-background-networking"],
+  });
+  try {
+    const tp = await touchContext.newPage();
+    watch(tp);
+    await tp.goto(`${base}?dataset=hills&x=150&y=190&alt=150&heading=0&pitch=-20&quality=fast`);
+    await settled(tp, 1);
+    const [w3, h3] = await size(tp);
+    const inner = await tp.evaluate(() => [window.innerWidth, window.innerHeight, window.devicePixelRatio]);
+    check(w3 * h3 <= kMaxPixels && w3 > inner[0] && Math.abs(w3 / h3 - inner[0] / inner[1]) < 0.01,
+          `a 2x screen gets more pixels, within the server's limit of ${kMaxPixels} (${w3} x ${h3} for ${inner.join(" x ")})`);
+    const tf = await frames(tp);
+    const cdp = await touchContext.newCDPSession(tp);
+    const point = (x, y) => [{ x, y, id: 1 }];
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchStart", touchPoints: point(300, 300) });
+    for (let i = 1; i <= 6; ++i) await cdp.send("Input.dispatchTouchEvent", { type: "touchMove", touchPoints: point(300 + 15 * i, 300) });
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchEnd", touchPoints: [] });
+    await settled(tp, tf + 1);
+    check(param(tp, "heading") > 5, `a touch drag turns the camera (heading=${param(tp, "heading")})`);
+  } finally {
+    await touchContext.close().catch(() => {});
+  }
+
+  // A click on the minimap moves the camera there: hills is 300 x 200 cells, its minimap 200 px wide.
+  const map = await page.locator("#map").boundingBox();
+  const fm = await frames(page);
+  await page.mouse.click(map.x + map.width * 0.25, map.y + map.height * 0.5);
+  await settled(page, fm + 1);
+  const mx = param(page, "x"), my = param(page, "y");
+  check(Math.abs(mx - 75) < 2 && Math.abs(my - 100) < 2, `a minimap click moves the camera there (x=${mx}, y=${my}; want 75, 100)`);
+
+  // The download button saves the view shown.
+  const [download] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), page.click("#download")]);
+  const saved = await download.path();
+  check(download.suggestedFilename().endsWith(".png") && statSync(saved).size > 1000,
+        `the download button saves the view (${download.suggestedFilename()})`);
+  const formats = await page.$$eval("#format option", (os) => os.map((o) => o.value));
+  check(formats.length >= 1 && !formats.includes("depth"), `the format switch lists the server's image formats (${formats})`);
+
   // The URL is a shareable view: a fresh page with it shows the same picture.
   const shared = page.url();
   const final = await picture(page);
   const second = await context.newPage();
   watch(second);
+  await second.setViewportSize({ width: 800, height: 600 });
   await second.goto(shared);
   await settled(second, 1);
   check((await picture(second)) === final, "the URL reproduces the same view in a fresh page");
+
+  // GET /docs renders the API document with the vendored Redoc (no internet on these machines).
+  const docs = await context.newPage();
+  watch(docs);
+  const external = [];
+  docs.on("request", (r) => { if (!r.url().startsWith(base) && !r.url().startsWith("blob:") && !r.url().startsWith("data:")) external.push(r.url()); });
+  await docs.goto(`${base}docs`);
+  const rendered = await docs.waitForFunction(() => document.body.innerText.includes("Render one view"), null, { timeout: 30000 })
+    .then(() => true, () => false);
+  check(rendered, "GET /docs renders the API document (Redoc)");
+  check(external.length === 0, `GET /docs fetches nothing from outside the server${external.length ? ": " + external.join(" ") : ""}`);
 
   check(errors.length === 0, `no console errors${errors.length ? ": " + errors.join(" | ") : ""}`);
 } catch (e) {
@@ -114,6 +192,7 @@ try {
   if (server) server.kill("SIGTERM");
   rmSync(work, { recursive: true, force: true });
   if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
+  if (touchDir) rmSync(touchDir, { recursive: true, force: true });
   clearTimeout(watchdog);
 }
 console.log(failures.length ? `FAILED: ${failures.length} check(s)` : "PASSED");

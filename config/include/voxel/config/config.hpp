@@ -46,6 +46,12 @@ struct PngServeOptions {
   bool filter_none = true;    // "none" or "adaptive"
 };
 
+// Origins allowed to call the API from a browser page (CORS): "*" for any, or exact origins
+// "scheme://host[:port]". A request from another origin gets no Access-Control-Allow-Origin.
+struct CorsConfig {
+  std::vector<std::string> allowed_origins{"*"};
+};
+
 struct ServerConfig {
   std::string bind = "0.0.0.0";
   int port = 8080;                  // 0..65535 (0: any free port)
@@ -60,6 +66,7 @@ struct ServerConfig {
   PngServeOptions png;
   ServerLimits limits;
   ServerTimeouts timeouts;
+  CorsConfig cors;
 };
 
 // The built-in defaults as JSON (identical to config/voxel.json; a test checks that).

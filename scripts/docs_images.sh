@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Regenerates the pictures of issue 13 in docs/images with the real tools: frame 30 of the orbit
+# example config/flyover/orbit_rmnp.json (voxel flyover) and a screenshot of the viewer (voxel serve
+# + headless Chromium, tests/server/screenshot_viewer.mjs), both on the RMNP dataset of data/.
+# Usage: bash scripts/docs_images.sh [BUILD_DIR]   (after building voxel)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${1:-build}
+VOXEL=$BUILD/app/voxel
+work=$(mktemp -d /tmp/voxel-docs-images-XXXXXX)
+serve_pid=""
+cleanup() { [[ -n "$serve_pid" ]] && kill "$serve_pid" 2>/dev/null; rm -rf "$work"; }
+trap cleanup EXIT
+"$VOXEL" ingest data/rmnp_dem.tif --imagery data/rmnp_rgb.tif --out "$work/datasets/rmnp" -q --progress none
+"$VOXEL" flyover config/flyover/orbit_rmnp.json --dataset "$work/datasets/rmnp" --out "$work/orbit" --frames 30-30 -q
+cp "$work/orbit/frame_00030.png" docs/images/orbit_frame.png
+"$VOXEL" serve --bind 127.0.0.1 --port 0 --datasets "$work/datasets" -q >"$work/serve.out" 2>&1 &
+serve_pid=$!
+for _ in $(seq 100); do grep -q listening "$work/serve.out" && break; sleep 0.1; done
+port=$(grep -o 'listening on http://[^:]*:[0-9]*' "$work/serve.out" | grep -o '[0-9]*$')
+(cd tests/server && { [[ -d node_modules/playwright-core ]] || npm ci --no-audit --no-fund --loglevel=error; } &&
+  node screenshot_viewer.mjs "http://127.0.0.1:$port" "$OLDPWD/docs/images/viewer.png")
+ls -la docs/images/orbit_frame.png docs/images/viewer.png
