@@ -173,27 +173,39 @@ TEST(VideoFormat, OddSizesAndBadNamesAreHandled) {
   EXPECT_EQ(p.frames, 3);
 }
 
-TEST(VideoCli, AFrameRangeGivesAVideoOfExactlyThoseFramesAndPngsOnlyWhenAsked) {
-  if (!have_ffprobe()) GTEST_SKIP();
-  flyover_test::ScratchDir dir("video_cli");
-  const int w = 128;
-  voxel::Image color(w, w);
-  voxel::GreyImage height{w, w, 8, std::vector<std::uint16_t>(std::size_t(w) * w)};
-  for (int j = 0; j < w; ++j)
-    for (int i = 0; i < w; ++i) {
-      const auto v = std::uint8_t(60 + 50 * std::sin(i * 0.1) * std::cos(j * 0.13));
-      height.value[std::size_t(j) * w + i] = v;
-      auto* p = color.pixel(i, j);
-      p[0] = v, p[1] = std::uint8_t(255 - v), p[2] = 90;
-    }
-  voxel::write_png((dir.path / "c.png").string(), color);
-  voxel::write_png((dir.path / "h.png").string(), height);
-  std::ofstream(dir.path / "s.json")
-      << R"({"fps": 10, "render": {"width": 96, "height": 60, "quality": "fast", "distance": 400},
-    "keyframes": [{"t": 0, "x": 100, "y": 100, "alt": 200, "heading": 0, "pitch": 0},
-                  {"t": 2, "x": 100, "y": -100, "alt": 200, "heading": 0, "pitch": 0}]})";
-  const std::string base = std::string(VOXEL_BINARY) + " flyover " + (dir.path / "s.json").string() + " --map " +
-                           (dir.path / "c.png").string() + ":" + (dir.path / "h.png").string();
+namespace {
+
+// A small classic map pair and a 2 s spec at 10 fps (21 frames), and the voxel command line for them.
+class VideoCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!have_ffprobe()) GTEST_SKIP();
+    const int w = 128;
+    voxel::Image color(w, w);
+    voxel::GreyImage height{w, w, 8, std::vector<std::uint16_t>(std::size_t(w) * w)};
+    for (int j = 0; j < w; ++j)
+      for (int i = 0; i < w; ++i) {
+        const auto v = std::uint8_t(60 + 50 * std::sin(i * 0.1) * std::cos(j * 0.13));
+        height.value[std::size_t(j) * w + i] = v;
+        auto* p = color.pixel(i, j);
+        p[0] = v, p[1] = std::uint8_t(255 - v), p[2] = 90;
+      }
+    voxel::write_png((dir.path / "c.png").string(), color);
+    voxel::write_png((dir.path / "h.png").string(), height);
+    std::ofstream(dir.path / "s.json")
+        << R"({"fps": 10, "render": {"width": 96, "height": 60, "quality": "fast", "distance": 400},
+      "keyframes": [{"t": 0, "x": 100, "y": 100, "alt": 200, "heading": 0, "pitch": 0},
+                    {"t": 2, "x": 100, "y": -100, "alt": 200, "heading": 0, "pitch": 0}]})";
+    base = std::string(VOXEL_BINARY) + " flyover " + (dir.path / "s.json").string() + " --map " +
+           (dir.path / "c.png").string() + ":" + (dir.path / "h.png").string();
+  }
+  flyover_test::ScratchDir dir{"video_cli"};
+  std::string base;
+};
+
+}  // namespace
+
+TEST_F(VideoCli, AFrameRangeGivesAVideoOfExactlyThoseFramesAndPngsOnlyWhenAsked) {
   const fs::path out = dir.path / "out", mp4 = dir.path / "range.mp4";
   auto [code, text] = sh(base + " --out " + out.string() + " --frames 4-11 --video " + mp4.string());
   ASSERT_EQ(code, 0) << text;
@@ -214,8 +226,15 @@ TEST(VideoCli, AFrameRangeGivesAVideoOfExactlyThoseFramesAndPngsOnlyWhenAsked) {
   ASSERT_EQ(code, 0) << text;
   EXPECT_NE(text.find("kept 8"), std::string::npos) << text;
   EXPECT_EQ(probe(gif.string()).frames, 8);
-  // Scripts: --progress json gives one JSON line per frame; -q prints nothing at all.
-  std::tie(code, text) = sh(base + " --out " + (dir.path / "j").string() + " --frames 0-2 --progress json");
+  // A bad extension is bad input (2), before anything renders.
+  std::tie(code, text) = sh(base + " --out " + (dir.path / "bad").string() + " --video x.avi");
+  EXPECT_EQ(code, 2) << text;
+  EXPECT_NE(text.find("--video"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(dir.path / "bad"));
+}
+
+TEST_F(VideoCli, ProgressJsonGivesOneLinePerFrameAndQuietPrintsNothing) {
+  auto [code, text] = sh(base + " --out " + (dir.path / "j").string() + " --frames 0-2 --progress json");
   ASSERT_EQ(code, 0) << text;
   int lines = 0;
   std::istringstream in(text);
@@ -230,9 +249,4 @@ TEST(VideoCli, AFrameRangeGivesAVideoOfExactlyThoseFramesAndPngsOnlyWhenAsked) {
   std::tie(code, text) = sh(base + " --out " + (dir.path / "q").string() + " --frames 0-2 -q");
   EXPECT_EQ(code, 0);
   EXPECT_EQ(text, "") << "-q prints nothing";
-  // A bad extension is bad input (2), before anything renders.
-  std::tie(code, text) = sh(base + " --out " + (dir.path / "bad").string() + " --video x.avi");
-  EXPECT_EQ(code, 2) << text;
-  EXPECT_NE(text.find("--video"), std::string::npos) << text;
-  EXPECT_FALSE(fs::exists(dir.path / "bad"));
 }
