@@ -3,6 +3,9 @@
 #include <GeographicLib/TransverseMercator.hpp>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include "http_fixture.hpp"
 
 using nlohmann::json;
@@ -123,4 +126,37 @@ TEST_F(Geo, DatasetBoundsAreInLonLat) {
   EXPECT_GT(d["bounds"]["north"].get<double>(), kLat);
   // 300 cells of 30 m at 60 N span about 9 km / (111.4 km * cos 60) = 0.16 degrees of longitude.
   EXPECT_NEAR(d["bounds"]["east"].get<double>() - d["bounds"]["west"].get<double>(), 0.163, 0.01);
+}
+
+// GET /point and a look-at point by lat/lon go through the same CRS conversion as the camera.
+TEST_F(Geo, PointAndLookAtTakeLatLonThroughTheCrs) {
+  auto c = server_->client();
+  auto res = c.Get(("/v1/datasets/utm/point?lat=" + std::to_string(kLat) + "&lon=" + std::to_string(kLon)).c_str());
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  json p = voxel::test::parse_json(res->body);
+  const Utm u = utm33(kLat, kLon);
+  EXPECT_NEAR(p["x"].get<double>(), (u.easting - origin_x_) / kCell, 1e-4);
+  EXPECT_NEAR(p["y"].get<double>(), (origin_y_ - u.northing) / kCell, 1e-4);
+  EXPECT_NEAR(p["convergence_deg"].get<double>(), u.gamma, 1e-5);
+  EXPECT_NEAR(p["lat"].get<double>(), kLat, 1e-9);
+  char q[200];
+  std::snprintf(q, sizeof q, "/v1/datasets/utm/point?x=%.17g&y=%.17g", p["x"].get<double>(), p["y"].get<double>());
+  json by_cells = voxel::test::parse_json(c.Get(q)->body);
+  EXPECT_NEAR(by_cells["height_m"].get<double>(), p["height_m"].get<double>(), 1e-9);
+  EXPECT_NEAR(by_cells["lon"].get<double>(), kLon, 1e-7);
+  // Camera 0.01 degrees south of the point, looking at it: heading is the grid bearing of the point.
+  auto view = c.Get(("/v1/render?dataset=utm&lat=" + std::to_string(kLat - 0.01) + "&lon=" + std::to_string(kLon) +
+                     "&alt=800&look_at_lat=" + std::to_string(kLat) + "&look_at_lon=" + std::to_string(kLon) +
+                     "&width=32&height=24&quality=fast")
+                        .c_str());
+  ASSERT_TRUE(view);
+  ASSERT_EQ(view->status, 200) << view->body;
+  json cam = voxel::test::parse_json(view->get_header_value("X-Voxel-Camera"));
+  const double dx = p["x"].get<double>() - cam["x"].get<double>(), dy = p["y"].get<double>() - cam["y"].get<double>();
+  double bearing = std::atan2(dx, -dy) * 180 / 3.14159265358979323846;
+  if (bearing < 0) bearing += 360;
+  EXPECT_NEAR(cam["heading"].get<double>(), bearing, 1e-6);
+  // Due true north is grid heading -gamma here (about -2.9 degrees): the look-at is in the grid.
+  EXPECT_NEAR(std::fmod(bearing + u.gamma + 540.0, 360.0) - 180.0, 0.0, 0.05) << "gamma " << u.gamma;
 }
