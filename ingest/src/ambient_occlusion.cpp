@@ -13,6 +13,7 @@ namespace {
 
 struct Offset {
   int dx, dy;
+  double fx, fy;    // the ray's exact point (the first t of this sample), for the edge test
   double inv_dist;  // 1 / distance in metres
 };
 
@@ -29,7 +30,7 @@ Raster<float> sky_view(const Raster<float>& z, int r0, int r1, double dx_m, doub
     for (int t = 1; t <= p.radius; ++t) {
       const int ox = int(std::lround(t * ux)), oy = int(std::lround(t * uy));
       if (!rays[k].empty() && rays[k].back().dx == ox && rays[k].back().dy == oy) continue;
-      rays[k].push_back({ox, oy, 1.0 / std::hypot(ox * dx_m, oy * dy_m)});
+      rays[k].push_back({ox, oy, t * ux, t * uy, 1.0 / std::hypot(ox * dx_m, oy * dy_m)});
     }
   }
   auto rows = [&](int ra, int rb) {
@@ -42,11 +43,12 @@ Raster<float> sky_view(const Raster<float>& z, int r0, int r1, double dx_m, doub
         for (const auto& ray : rays) {
           double best = 0;  // tan of the horizon angle, clamped at the horizontal
           for (const Offset& o : ray) {
+            // The ray ends where its exact point leaves the outermost sample centres.
+            if (r + o.fy < 0 || r + o.fy > h - 1) break;
+            if (!p.periodic_x && (c + o.fx < 0 || c + o.fx > w - 1)) break;
             int cc = c + o.dx;
             const int rr = r + o.dy;
-            if (rr < 0 || rr >= h) break;
             if (p.periodic_x) cc = ((cc % w) + w) % w;
-            else if (cc < 0 || cc >= w) break;
             const float zt = z.at(cc, rr);
             if (std::isnan(zt)) continue;
             best = std::max(best, (zt * p.z - z0) * o.inv_dist);

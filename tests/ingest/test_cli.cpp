@@ -80,6 +80,33 @@ TEST_F(Cli, EveryFlagOfTheInterfaceIsAccepted) {
   EXPECT_EQ(ds.m.extra["vertical_exaggeration"], 1.5);
 }
 
+TEST_F(Cli, TheFlagsOfIssue10AreAcceptedAndRecorded) {
+  const std::string img = path("img.tif");
+  write_rgb(img, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int i, int j) { return unsigned(i * 4) << 16 | unsigned(j * 5); });
+  const std::string holes = path("holes.tif");
+  write_dem(holes, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+            [](int i, int j) { return i > 40 ? -9999.0 : 3.0 * i - j; }, -9999.0);
+  auto r = voxel(cat("ingest ", q(holes), " --out ", q(path("ds")),
+                     " --fill-distance 4 --nodata-as sea --color relief --relief-colors bathymetric"
+                     " --hillshade none --ao --ao-directions 8 --ao-radius 10 --resampling cubic --json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["nodata_samples"].get<int>(), 0);
+  DatasetReader ds(path("ds"));
+  EXPECT_EQ(ds.m.nodata_as, "sea");
+  EXPECT_EQ(ds.m.extra["hillshade"]["algorithm"], "none");
+  EXPECT_EQ(ds.m.extra["ambient_occlusion"]["directions"], 8);
+  EXPECT_EQ(ds.m.extra["fill_distance"], 4);
+  auto info = voxel(cat("info ", q(path("ds"))));
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_NE(info.out.find("nodata      " + std::to_string(ds.m.nodata_samples) + " samples (code 0, as sea)"),
+            std::string::npos)
+      << info.out;
+  auto bands = voxel(cat("ingest ", q(dem()), " --imagery ", q(img), " --bands 3,2,1 --out ", q(path("ds2"))));
+  ASSERT_EQ(bands.status, 0) << bands.err;
+  EXPECT_EQ(DatasetReader(path("ds2")).m.extra["imagery"]["bands"], nlohmann::json({3, 2, 1}));
+}
+
 TEST_F(Cli, BadInputsExitNonZeroNamingTheFileOrOption) {
   const std::string good = dem();
   std::ofstream(path("text.tif")) << "hello";
@@ -98,6 +125,13 @@ TEST_F(Cli, BadInputsExitNonZeroNamingTheFileOrOption) {
       {cat(q(good), " --bits 12"), "--bits"},
       {cat(q(good), " --hillshade phong"), "--hillshade"},
       {cat(q(good), " --target-crs NOT_A_CRS"), "--target-crs"},
+      {cat(q(good), " --fill-distance -1"), "--fill-distance"},
+      {cat(q(good), " --nodata-as lake"), "--nodata-as"},
+      {cat(q(good), " --color relief --relief-colors rainbow"), "--relief-colors"},
+      {cat(q(good), " --color relief"), "--color"},
+      {cat(q(good), " --ao --ao-radius 0"), "--ao-radius"},
+      {cat(q(good), " --bands 3,2"), "--bands"},
+      {cat(q(good), " --resampling sinc"), "--resampling"},
   };
   for (const auto& c : cases) {
     auto r = voxel(cat("ingest ", c.args, " --out ", q(path("ds"))));
