@@ -38,12 +38,4 @@ struct RgbRaster {
   const std::uint8_t* px(int c, int r) const { return rgb.data() + (std::size_t(r) * width + c) * 3; }
 };
 
-// The DEM on its ingest grid, voids marked (valid == 0) until filled.
-struct Dem {
-  Grid grid;
-  Raster<float> z;             // metres; NaN where void before filling
-  std::int64_t voids = 0;      // samples with no data on the ingest grid
-  nlohmann::json georef;       // how the grid was obtained (kept / warped, from which CRS)
-};
-
 }  // namespace voxel::ingest_detail

@@ -4,6 +4,9 @@
 // Output values are gdaldem's scale: 1 + 254 * cos(incidence) in [1, 255] (1 where the sun is
 // behind the slope). Border samples use the neighbours extrapolated linearly (a plane continues),
 // or wrapped ones for a periodic map; gdaldem leaves borders as nodata unless -compute_edges.
+// Nodata (NaN) is never read as a height: a NaN centre gives NaN; a NaN neighbour is replaced by
+// the plane through the centre and the opposite neighbour (or the centre's height). Cast shadows
+// ignore nodata (it never occludes).
 //
 // Heights in metres, cell sizes in metres (> 0, x east, y south), azimuth in degrees clockwise
 // from grid north, altitude in degrees above the horizon, z the vertical factor (> 0).

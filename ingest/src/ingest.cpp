@@ -1,10 +1,12 @@
 // The ingest pipeline, streamed in strips of one tile row:
 //   1. open the DEM and decide its grid (kept or warped; dem_reader)
-//   2. materialise it once in a work folder inside the dataset's temporary folder, counting and
-//      filling voids on disk (work_dem)
+//   2. materialise it once in a work folder inside the dataset's temporary folder, counting the
+//      voids and filling those within --fill-distance in the same pass (work_dem, void_fill); the
+//      rest stay nodata (NaN here, code 0 in the tiles)
 //   3. periodic: fit the wrap corrections from the edge rows (periodic)
-//   4. a pass over the strips for the height range (quantisation needs it before any tile)
-//   5. a pass over the strips with halo rows: hillshade, shadows, imagery, colour; level-0 tiles
+//   4. the height range (quantisation needs it before any tile): from the copy, or a pass over
+//      the corrected strips for a periodic map
+//   5. a pass over the strips with halo rows: hillshade, shadows, AO, imagery, colour; level-0 tiles
 //      and, through PyramidWriter, every coarser level
 //   6. level0.vrt, manifest, commit (the renderer's DatasetWriter renames into place).
 // Memory is bounded by the strip: (tile + 2 * halo) rows x width x ~20 bytes, halo = 1 row, or
