@@ -1,5 +1,6 @@
 #pragma once
-// One pyramid step: level k+1 has ceil(w / 2) x ceil(h / 2) samples, each from the 2 x 2 (at odd
+// One pyramid step, by the renderer's rule (voxel/render/pyramid_rule.hpp, shared with the
+// map-pair pyramid): level k+1 has ceil(w / 2) x ceil(h / 2) samples, each from the 2 x 2 (at odd
 // edges 2 x 1, 1 x 2 or 1 x 1) samples of level k it covers. Nodata (NaN heights) is kept: a
 // coarse sample is nodata only when all its children are; otherwise its height is the mean or,
 // with LodHeight::max, the maximum of the valid children, and its colour the area mean (per

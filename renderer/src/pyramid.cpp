@@ -1,6 +1,7 @@
 #include "pyramid.hpp"
 
 #include "voxel/core/hash.hpp"
+#include "voxel/render/pyramid_rule.hpp"
 
 namespace voxel {
 
@@ -10,24 +11,21 @@ Tile downsample_tile(const Tile& fine) {
   c.h = (fine.h + 1) / 2;
   c.code.resize(std::size_t(c.w) * c.h);
   c.color.resize(std::size_t(c.w) * c.h);
-  for (int j = 0; j < c.h; ++j)
-    for (int i = 0; i < c.w; ++i) {
-      std::uint32_t hs = 0, r = 0, g = 0, b = 0, n = 0;
-      for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di) {
-          int fi = 2 * i + di, fj = 2 * j + dj;
-          if (fi >= fine.w || fj >= fine.h) continue;
-          std::size_t k = std::size_t(fj) * fine.w + fi;
-          hs += fine.code[k];
-          r += fine.color[k].r;
-          g += fine.color[k].g;
-          b += fine.color[k].b;
-          ++n;
+  // Map pairs have no nodata: every child counts; codes and colours are rounded means.
+  downsample_2x2(
+      fine.w, fine.h, [](std::size_t) { return true; },
+      [&](std::size_t k, const std::size_t* child, int n) {
+        std::uint32_t hs = 0, r = 0, g = 0, b = 0;
+        for (int m = 0; m < n; ++m) {
+          hs += fine.code[child[m]];
+          r += fine.color[child[m]].r;
+          g += fine.color[child[m]].g;
+          b += fine.color[child[m]].b;
         }
-      std::size_t k = std::size_t(j) * c.w + i;
-      c.code[k] = std::uint16_t((hs + n / 2) / n);
-      c.color[k] = {std::uint8_t((r + n / 2) / n), std::uint8_t((g + n / 2) / n), std::uint8_t((b + n / 2) / n)};
-    }
+        const std::uint32_t u = std::uint32_t(n);
+        c.code[k] = std::uint16_t((hs + u / 2) / u);
+        c.color[k] = {std::uint8_t((r + u / 2) / u), std::uint8_t((g + u / 2) / u), std::uint8_t((b + u / 2) / u)};
+      });
   return c;
 }
 

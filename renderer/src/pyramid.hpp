@@ -1,6 +1,7 @@
 #pragma once
 // Building coarser levels in memory: each level halves both sides (rounding up); a sample of level
-// k+1 is the mean of the (up to) 2x2 samples of level k that it covers.
+// k+1 is the mean of the (up to) 2x2 samples of level k that it covers (voxel/render/pyramid_rule.hpp,
+// the rule ingest's pyramid shares).
 #include <cstdint>
 #include <string>
 #include <vector>
