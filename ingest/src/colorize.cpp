@@ -27,26 +27,26 @@ RgbRaster colorize(const Raster<float>& z, const Raster<float>& shade, const Ras
   RgbRaster out(z.width, z.height);
   const double range = max_m > min_m ? max_m - min_m : 1.0;
   parallel_rows(z.height, [&](int ra, int rb) {
-  for (int r = ra; r < rb; ++r) {
-    for (int c = 0; c < z.width; ++c) {
-      if (std::isnan(z.at(c, r))) continue;  // nodata: black, never shown as terrain
-      double s = shade.at(c, r);
-      if (shadow && shadow->at(c, r)) s *= 0.5;
-      if (svf) s *= svf->at(c, r);
-      std::uint8_t* px = out.px(c, r);
-      if (base == Base::shade) {
-        px[0] = px[1] = px[2] = std::uint8_t(std::clamp(std::lround(s), 0L, 255L));
-        continue;
+    for (int r = ra; r < rb; ++r) {
+      for (int c = 0; c < z.width; ++c) {
+        if (std::isnan(z.at(c, r))) continue;  // nodata: black, never shown as terrain
+        double s = shade.at(c, r);
+        if (shadow && shadow->at(c, r)) s *= 0.5;
+        if (svf) s *= svf->at(c, r);
+        std::uint8_t* px = out.px(c, r);
+        if (base == Base::shade) {
+          px[0] = px[1] = px[2] = std::uint8_t(std::clamp(std::lround(s), 0L, 255L));
+          continue;
+        }
+        auto col = ramp ? ramp->color(z.at(c, r)) : tint((z.at(c, r) - min_m) / range);
+        if (base == Base::imagery && imagery) {
+          const int a = imagery->alpha.at(c, r);
+          const std::uint8_t* im = imagery->rgb.px(c, r);
+          for (int i = 0; i < 3; ++i) col[i] = std::uint8_t((im[i] * a + col[i] * (255 - a) + 127) / 255);
+        }
+        for (int i = 0; i < 3; ++i) px[i] = std::uint8_t(std::clamp(std::lround(col[i] * s / 255.0), 0L, 255L));
       }
-      auto col = ramp ? ramp->color(z.at(c, r)) : tint((z.at(c, r) - min_m) / range);
-      if (base == Base::imagery && imagery) {
-        const int a = imagery->alpha.at(c, r);
-        const std::uint8_t* im = imagery->rgb.px(c, r);
-        for (int i = 0; i < 3; ++i) col[i] = std::uint8_t((im[i] * a + col[i] * (255 - a) + 127) / 255);
-      }
-      for (int i = 0; i < 3; ++i) px[i] = std::uint8_t(std::clamp(std::lround(col[i] * s / 255.0), 0L, 255L));
     }
-  }
   });
   return out;
 }

@@ -68,37 +68,37 @@ Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const 
                                       ? HillshadeAlgorithm::zevenbergen_thorne
                                       : HillshadeAlgorithm::horn;
   parallel_rows(z.height, [&](int ra, int rb) {
-  double win[9];
-  for (int r = ra; r < rb; ++r) {
-    for (int c = 0; c < z.width; ++c) {
-      if (std::isnan(z.at(c, r))) {
-        out.at(c, r) = z.at(c, r);  // nodata has no shade
-        continue;
+    double win[9];
+    for (int r = ra; r < rb; ++r) {
+      for (int c = 0; c < z.width; ++c) {
+        if (std::isnan(z.at(c, r))) {
+          out.at(c, r) = z.at(c, r);  // nodata has no shade
+          continue;
+        }
+        window(z, c, r, p.periodic_x, p.periodic_y, win);
+        double x, y;
+        gradient(win, grad, inv_ewres, inv_nsres, x, y);
+        const double xx_plus_yy = x * x + y * y;
+        double shade;
+        if (p.algorithm != HillshadeAlgorithm::multidirectional) {
+          const double cang = (sin_alt - (y * cos_az - x * sin_az)) / std::sqrt(1 + square_z * xx_plus_yy);
+          shade = cang <= 0 ? 1.0 : 1.0 + 254.0 * cang;
+        } else if (xx_plus_yy == 0.0) {
+          shade = 1.0 + 254.0 * sin_alt;
+        } else {
+          // USGS multidirectional oblique weighting (Mark 1992), as gdaldem -multidirectional.
+          const double v225 = std::max(0.0, sin_alt + (x - y) * c225);
+          const double v270 = std::max(0.0, sin_alt - x * cos_alt_z);
+          const double v315 = std::max(0.0, sin_alt + (x + y) * c225);
+          const double v360 = std::max(0.0, sin_alt - y * cos_alt_z);
+          const double w225 = 0.5 * xx_plus_yy - x * y, w270 = x * x, w315 = xx_plus_yy - w225, w360 = y * y;
+          const double cang = (w225 * v225 + w270 * v270 + w315 * v315 + w360 * v360) / xx_plus_yy /
+                              std::sqrt(1 + square_z * xx_plus_yy);
+          shade = 1.0 + 127.0 * cang;
+        }
+        out.at(c, r) = float(shade);
       }
-      window(z, c, r, p.periodic_x, p.periodic_y, win);
-      double x, y;
-      gradient(win, grad, inv_ewres, inv_nsres, x, y);
-      const double xx_plus_yy = x * x + y * y;
-      double shade;
-      if (p.algorithm != HillshadeAlgorithm::multidirectional) {
-        const double cang = (sin_alt - (y * cos_az - x * sin_az)) / std::sqrt(1 + square_z * xx_plus_yy);
-        shade = cang <= 0 ? 1.0 : 1.0 + 254.0 * cang;
-      } else if (xx_plus_yy == 0.0) {
-        shade = 1.0 + 254.0 * sin_alt;
-      } else {
-        // USGS multidirectional oblique weighting (Mark 1992), as gdaldem -multidirectional.
-        const double v225 = std::max(0.0, sin_alt + (x - y) * c225);
-        const double v270 = std::max(0.0, sin_alt - x * cos_alt_z);
-        const double v315 = std::max(0.0, sin_alt + (x + y) * c225);
-        const double v360 = std::max(0.0, sin_alt - y * cos_alt_z);
-        const double w225 = 0.5 * xx_plus_yy - x * y, w270 = x * x, w315 = xx_plus_yy - w225, w360 = y * y;
-        const double cang = (w225 * v225 + w270 * v270 + w315 * v315 + w360 * v360) / xx_plus_yy /
-                            std::sqrt(1 + square_z * xx_plus_yy);
-        shade = 1.0 + 127.0 * cang;
-      }
-      out.at(c, r) = float(shade);
     }
-  }
   });
   return out;
 }
@@ -134,22 +134,22 @@ Raster<std::uint8_t> cast_shadows(const Raster<float>& z, double dx_m, double dy
   };
   if (!(rise > 0)) return shadow;
   parallel_rows(h, [&](int ra, int rb) {
-  for (int r = ra; r < rb; ++r) {
-    for (int c = 0; c < w; ++c) {
-      if (std::isnan(z.at(c, r))) continue;
-      const double z0 = z.at(c, r) * p.z;
-      const int max_steps = int(std::min(1e6, std::ceil((zmax * p.z - z0) / rise)));
-      for (int t = 1; t <= max_steps; ++t) {
-        bool inside = true;
-        const double zt = sample(c + 0.5 + t * sx, r + 0.5 + t * sy, inside) * p.z;
-        if (!inside) break;
-        if (zt > z0 + t * rise) {
-          shadow.at(c, r) = 1;
-          break;
+    for (int r = ra; r < rb; ++r) {
+      for (int c = 0; c < w; ++c) {
+        if (std::isnan(z.at(c, r))) continue;
+        const double z0 = z.at(c, r) * p.z;
+        const int max_steps = int(std::min(1e6, std::ceil((zmax * p.z - z0) / rise)));
+        for (int t = 1; t <= max_steps; ++t) {
+          bool inside = true;
+          const double zt = sample(c + 0.5 + t * sx, r + 0.5 + t * sy, inside) * p.z;
+          if (!inside) break;
+          if (zt > z0 + t * rise) {
+            shadow.at(c, r) = 1;
+            break;
+          }
         }
       }
     }
-  }
   });
   return shadow;
 }

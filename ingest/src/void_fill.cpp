@@ -98,47 +98,47 @@ Raster<float> fill_rows(const Raster<float>& win, int wa, int y0, int y1, int ma
   static const int dirs[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
   std::atomic<std::int64_t> total{0};
   parallel_rows(n, [&](int ja, int jb) {
-  std::vector<double> f(w), d(w), z(w + 1);
-  std::vector<int> arg(w), v(w);
-  std::int64_t count = 0;
-  for (int j = ja; j < jb; ++j) {
-    const int r = off + j;
-    bool any_void = false;
-    for (int c = 0; c < w && !any_void; ++c) any_void = std::isnan(win.at(c, r));
-    if (!any_void) continue;
-    for (int c = 0; c < w; ++c) {
-      const int nr = near[std::size_t(j) * w + c];
-      f[c] = nr < 0 ? kInf : double(nr - r) * (nr - r);
-    }
-    envelope(f, d, arg, v, z);
-    for (int c = 0; c < w; ++c) {
-      if (!std::isnan(win.at(c, r)) || !(d[c] <= n2)) continue;
-      double sum = 0, weight = 0;
-      const float* here = &win.at(c, r);
-      for (const auto& dir : dirs) {
-        const bool diagonal = dir[0] && dir[1];
-        // Steps t with t x (1 or sqrt 2) <= N, inside the window.
-        int tmax = diagonal ? diagonal_steps : N;
-        if (dir[0] > 0) tmax = std::min(tmax, w - 1 - c);
-        if (dir[0] < 0) tmax = std::min(tmax, c);
-        if (dir[1] > 0) tmax = std::min(tmax, win.height - 1 - r);
-        if (dir[1] < 0) tmax = std::min(tmax, r);
-        const std::ptrdiff_t stride = dir[0] + std::ptrdiff_t(dir[1]) * w;
-        for (int t = 1; t <= tmax; ++t) {
-          const float zv = here[t * stride];
-          if (std::isnan(zv)) continue;
-          const double inv = 1.0 / (double(t) * t * (diagonal ? 2 : 1));
-          sum += zv * inv;
-          weight += inv;
-          break;
-        }
+    std::vector<double> f(w), d(w), z(w + 1);
+    std::vector<int> arg(w), v(w);
+    std::int64_t count = 0;
+    for (int j = ja; j < jb; ++j) {
+      const int r = off + j;
+      bool any_void = false;
+      for (int c = 0; c < w && !any_void; ++c) any_void = std::isnan(win.at(c, r));
+      if (!any_void) continue;
+      for (int c = 0; c < w; ++c) {
+        const int nr = near[std::size_t(j) * w + c];
+        f[c] = nr < 0 ? kInf : double(nr - r) * (nr - r);
       }
-      const int cn = arg[c];
-      out.at(c, j) = weight > 0 ? float(sum / weight) : win.at(cn, near[std::size_t(j) * w + cn]);
-      ++count;
+      envelope(f, d, arg, v, z);
+      for (int c = 0; c < w; ++c) {
+        if (!std::isnan(win.at(c, r)) || !(d[c] <= n2)) continue;
+        double sum = 0, weight = 0;
+        const float* here = &win.at(c, r);
+        for (const auto& dir : dirs) {
+          const bool diagonal = dir[0] && dir[1];
+          // Steps t with t x (1 or sqrt 2) <= N, inside the window.
+          int tmax = diagonal ? diagonal_steps : N;
+          if (dir[0] > 0) tmax = std::min(tmax, w - 1 - c);
+          if (dir[0] < 0) tmax = std::min(tmax, c);
+          if (dir[1] > 0) tmax = std::min(tmax, win.height - 1 - r);
+          if (dir[1] < 0) tmax = std::min(tmax, r);
+          const std::ptrdiff_t stride = dir[0] + std::ptrdiff_t(dir[1]) * w;
+          for (int t = 1; t <= tmax; ++t) {
+            const float zv = here[t * stride];
+            if (std::isnan(zv)) continue;
+            const double inv = 1.0 / (double(t) * t * (diagonal ? 2 : 1));
+            sum += zv * inv;
+            weight += inv;
+            break;
+          }
+        }
+        const int cn = arg[c];
+        out.at(c, j) = weight > 0 ? float(sum / weight) : win.at(cn, near[std::size_t(j) * w + cn]);
+        ++count;
+      }
     }
-  }
-  total += count;
+    total += count;
   });
   filled += total;
   return out;
