@@ -70,5 +70,7 @@ endif()
 install(FILES server/web/index.html DESTINATION ${CMAKE_INSTALL_DATADIR}/voxel/web)
 install(FILES config/voxel.json DESTINATION ${CMAKE_INSTALL_DATADIR}/voxel/config)
 install(DIRECTORY config/flyover DESTINATION ${CMAKE_INSTALL_DATADIR}/voxel/config)
+# Named colour ramps: voxel ingest --relief-colors NAME looks in <bin>/../share/voxel/relief.
+install(DIRECTORY config/relief DESTINATION ${CMAKE_INSTALL_DATADIR}/voxel)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -10,7 +10,7 @@ trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
 fail=0
 for f in bin/voxel share/man/man1/voxel.1 share/voxel/web/index.html share/voxel/config/voxel.json \
-         share/doc/voxel/design.md share/doc/voxel/api.md; do
+         share/doc/voxel/design.md share/doc/voxel/api.md share/voxel/relief/hypsometric.txt; do
   [[ -e "$prefix/$f" ]] || { echo "FAIL: $f not installed"; fail=1; }
 done
 [[ -e "$prefix/bin/voxel-bench" ]] && { echo "FAIL: the benchmark program is installed"; fail=1; }
@@ -23,5 +23,8 @@ cd "$prefix"   # nothing from the checkout but the demo DEM
 "$prefix/bin/voxel" render --dataset "$prefix/rmnp" --x 75 --y 200 --alt 5000 --heading 0 --pitch -10 --fov 75 \
   --width 320 --height 180 --distance 300 --exaggeration 1.5 --quality fast --out "$prefix/view.png"
 [[ -s "$prefix/view.png" ]] || { echo "FAIL: no view rendered"; fail=1; }
+# A named colour ramp is found beside the installed program, not in the source tree.
+VOXEL_RELIEF_DIR= "$prefix/bin/voxel" ingest "$src/data/rmnp_dem.tif" --color relief --relief-colors grey \
+  --out "$prefix/rmnp_grey" >/dev/null || { echo "FAIL: named ramp not found from the install"; fail=1; }
 ((fail == 0)) && echo "install ok: $(ls "$prefix/bin") + man page, viewer, config, docs"
 exit $fail
