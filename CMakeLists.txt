@@ -50,6 +50,7 @@ set(VOXEL_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(core)
 add_subdirectory(renderer)
+add_subdirectory(codec)
 add_subdirectory(config)
 add_subdirectory(ingest)
 add_subdirectory(flyover)

@@ -15,4 +15,4 @@ add_executable(voxel
   cli_serve.cpp
 )
 target_link_libraries(voxel PRIVATE voxel_view_flags voxel_renderer voxel_ingest voxel_flyover voxel_server
-                      voxel_config voxel_geographiclib CLI11::CLI11 Threads::Threads)
+                      voxel_config voxel_codec voxel_geographiclib CLI11::CLI11 Threads::Threads)

@@ -1,8 +1,10 @@
-// voxel render: one PNG still from a camera given by flags or a JSON camera file.
+// voxel render: one still (PNG, JPEG or WebP by the --out extension) from a camera given by flags
+// or a JSON camera file.
 #include <iostream>
 
 #include "commands.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/codec/codec.hpp"
 #include "voxel/render/png.hpp"
 
 namespace voxel {
@@ -12,10 +14,16 @@ void add_render_command(CLI::App& app) {
   auto flags = std::make_shared<ViewFlags>();
   auto out = std::make_shared<std::string>();
   auto depth_out = std::make_shared<std::string>();
+  auto jpeg_quality = std::make_shared<int>(85);
   flags->add_to(*cmd);
-  cmd->add_option("--out", *out, "output PNG")->required();
+  cmd->add_option("--out", *out, "output image: FILE.png, FILE.jpg (or .jpeg) or FILE.webp")->required();
+  cmd->add_option("--jpeg-quality", *jpeg_quality, "JPEG/WebP quality 1..100 (default 85)");
   cmd->add_option("--depth-out", *depth_out, "also write depth as a 16-bit PNG (depth / distance * 65535; sky 65535)");
-  cmd->callback([flags, out, depth_out] {
+  cmd->callback([flags, out, depth_out, jpeg_quality] {
+    auto format = codec::format_from_path(*out);
+    if (!format) throw Error("--out", "\"" + *out + "\" must end in .png, .jpg, .jpeg or .webp");
+    if (*jpeg_quality < 1 || *jpeg_quality > 100)
+      throw Error("--jpeg-quality", std::to_string(*jpeg_quality) + " is outside [1, 100]");
     Quality quality = quality_preset(flags->quality);
     Scene scene = flags->scene();
     auto terrain = flags->open_terrain();
@@ -24,7 +32,13 @@ void add_render_command(CLI::App& app) {
     options.threads = flags->threads;
     options.want_depth = !depth_out->empty();
     RenderOutput result = render(*terrain, camera, scene, quality, options);
-    write_png(*out, result.image);
+    if (*format == codec::ImageFormat::png) {
+      write_png(*out, result.image);
+    } else {
+      codec::EncodeOptions eo;
+      eo.quality = *jpeg_quality;
+      write_file_atomically(*out, codec::encode(result.image, *format, eo));
+    }
     if (!depth_out->empty()) {
       GreyImage d;
       d.width = result.depth.width;

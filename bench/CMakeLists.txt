@@ -27,3 +27,6 @@ endif()
 if(TARGET cli_test)
   add_dependencies(cli_test voxel-bench)
 endif()
+# voxel_bench_dataset: the synthetic datasets and their tile stores for bench/scripts/bench_server.sh.
+add_executable(voxel_bench_dataset synthetic_dataset_main.cpp)
+target_link_libraries(voxel_bench_dataset PRIVATE voxel_bench)

@@ -3,6 +3,7 @@ add_library(voxel_renderer
   src/camera.cpp
   src/png.cpp
   src/tile_cache.cpp
+  src/tile_store.cpp
   src/map_pair.cpp
   src/pyramid.cpp
   src/dataset.cpp
@@ -12,6 +13,7 @@ add_library(voxel_renderer
   src/reference.cpp
   src/render.cpp
   src/thread_pool.cpp
+  src/cancel.cpp
 )
 target_include_directories(voxel_renderer PUBLIC include PRIVATE src)
 target_link_libraries(voxel_renderer PUBLIC voxel_core nlohmann_json::nlohmann_json PRIVATE PNG::PNG Threads::Threads)

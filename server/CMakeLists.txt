@@ -15,6 +15,7 @@ add_library(voxel_server
   src/catalog.cpp
   src/etag.cpp
   src/render_gate.cpp
+  src/client_watch.cpp
   src/metrics.cpp
   src/access_log.cpp
   src/routes_render.cpp
@@ -27,5 +28,5 @@ add_library(voxel_server
 )
 target_include_directories(voxel_server PUBLIC include PRIVATE src)
 target_link_libraries(voxel_server
-  PUBLIC voxel_renderer voxel_config
+  PUBLIC voxel_renderer voxel_config voxel_codec
   PRIVATE voxel_ingest voxel_flyover PkgConfig::HTTPLIB Threads::Threads)

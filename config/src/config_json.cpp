@@ -113,6 +113,33 @@ void read_png(ObjectReader r, PngServeOptions& p) {
   r.refuse_unknown();
 }
 
+void read_lane(ObjectReader r, LaneConfig& l) {
+  r.number("max_cost", l.max_cost, 0, 1e9);
+  r.integer("max_queued", l.max_queued, 0, 65536);
+  r.integer("queue_wait_ms", l.queue_wait_ms, 0, 600000);
+  r.integer("deadline_ms", l.deadline_ms, 1, 3600000);
+  r.integer("render_threads", l.render_threads, 0, 256);
+  r.refuse_unknown();
+}
+
+void read_lanes(ObjectReader r, LanesConfig& l, const std::string& source) {
+  if (const json* v = r.find("interactive")) read_lane(ObjectReader(*v, "lanes.interactive", source), l.interactive);
+  if (const json* v = r.find("heavy")) read_lane(ObjectReader(*v, "lanes.heavy", source), l.heavy);
+  r.refuse_unknown();
+}
+
+void read_output(ObjectReader r, OutputConfig& o) {
+  r.choice("default_format", o.default_format, {"png", "jpeg", "webp"});
+  r.integer("jpeg_quality", o.jpeg_quality, 1, 100);
+  r.integer("webp_quality", o.webp_quality, 1, 100);
+  r.refuse_unknown();
+}
+
+json lane_json(const LaneConfig& l) {
+  return {{"max_cost", l.max_cost}, {"max_queued", l.max_queued}, {"queue_wait_ms", l.queue_wait_ms},
+          {"deadline_ms", l.deadline_ms}, {"render_threads", l.render_threads}};
+}
+
 // Names become URL path segments and must not reach outside the datasets folder.
 bool valid_map_name(const std::string& name) {
   if (name.empty() || name.size() > 128 || name == "." || name == "..") return false;
@@ -158,6 +185,8 @@ ServerConfig config_from_json(const json& j, const std::string& source) {
   r.choice("log_level", c.log_level, {"debug", "info", "warn", "error", "off"});
   r.string("instance", c.instance);
   if (const json* p = r.find("png")) read_png(ObjectReader(*p, "png", source), c.png);
+  if (const json* o = r.find("output")) read_output(ObjectReader(*o, "output", source), c.output);
+  if (const json* l = r.find("lanes")) read_lanes(ObjectReader(*l, "lanes", source), c.lanes, source);
   if (const json* l = r.find("limits")) read_limits(ObjectReader(*l, "limits", source), c.limits);
   if (const json* t = r.find("timeouts")) read_timeouts(ObjectReader(*t, "timeouts", source), c.timeouts);
   r.refuse_unknown();
@@ -175,6 +204,9 @@ json config_to_json(const ServerConfig& c) {
       {"threads", c.threads}, {"render_threads", c.render_threads}, {"tile_cache_mb", c.tile_cache_mb},
       {"cache_max_age_s", c.cache_max_age_s}, {"log_level", c.log_level}, {"instance", c.instance},
       {"png", {{"zlib_level", c.png.zlib_level}, {"filter", c.png.filter_none ? "none" : "adaptive"}}},
+      {"output", {{"default_format", c.output.default_format}, {"jpeg_quality", c.output.jpeg_quality},
+                  {"webp_quality", c.output.webp_quality}}},
+      {"lanes", {{"interactive", lane_json(c.lanes.interactive)}, {"heavy", lane_json(c.lanes.heavy)}}},
       {"limits",
        {{"max_width", l.max_width}, {"max_height", l.max_height}, {"max_pixels", l.max_pixels},
         {"max_distance", l.max_distance}, {"max_concurrent_renders", l.max_concurrent_renders},

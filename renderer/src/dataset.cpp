@@ -1,6 +1,7 @@
 #include "voxel/render/dataset.hpp"
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -10,12 +11,15 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <random>
 #include <sstream>
 
 #include "voxel/core/error.hpp"
 #include "voxel/core/hash.hpp"
+#include "thread_pool.hpp"
 #include "voxel/render/png.hpp"
+#include "voxel/render/tile_store.hpp"
 
 namespace fs = std::filesystem;
 
@@ -170,9 +174,35 @@ class DatasetTerrain final : public Terrain {
     info_ = manifest_.info(name);
     info_.version = hex16(fnv1a(read_text((fs::path(dir_) / "manifest.json").string())));
     if (!cache_) cache_ = std::make_shared<TileCache>();
+    // The fast store is made from exactly this manifest file: a re-ingested dataset (a new
+    // manifest inode or mtime) never reads an old store.
+    struct stat st{};
+    std::string manifest_id = "0";
+    if (::stat((fs::path(dir_) / "manifest.json").c_str(), &st) == 0)
+      manifest_id = std::to_string(st.st_ino) + "." + std::to_string(st.st_mtim.tv_sec) + "." +
+                    std::to_string(st.st_mtim.tv_nsec);
+    store_key_ = info_.version + "|" + manifest_id;
+    store_dir_ = TileStore::folder_for(dir_);
+    stores_ = std::vector<LevelStore>(std::size_t(info_.levels));
   }
   const TerrainInfo& info() const override { return info_; }
   std::uint64_t tiles_loaded() const override { return loaded_.load(); }
+  TileStoreStats store_stats() const {
+    TileStoreStats all;
+    for (const auto& s : stores_)
+      if (s.store) {
+        auto st = s.store->stats();
+        all.hits += st.hits, all.fills += st.fills, all.repairs += st.repairs, all.rebuilds += st.rebuilds;
+      }
+    return all;
+  }
+  // Every tile of every level through the store (decoding those not stored yet), tiles not cached.
+  void fill_store(int threads) const {
+    for (int k = 0; k < info_.levels; ++k) {
+      const int tx = info_.tiles_x(k), n = tx * info_.tiles_y(k);
+      parallel_for(n, threads, [&](int i) { load(k, i % tx, i / tx); });
+    }
+  }
 
   std::shared_ptr<const Tile> tile(int level, int tx, int ty) const override {
     if (level < 0 || level >= info_.levels || tx < 0 || ty < 0 || tx >= info_.tiles_x(level) ||
@@ -185,10 +215,32 @@ class DatasetTerrain final : public Terrain {
   }
 
  private:
+  TileStore* store(int level) const {
+    if (store_dir_.empty()) return nullptr;
+    LevelStore& s = stores_[std::size_t(level)];
+    std::call_once(s.once, [&] { s.store = std::make_unique<TileStore>(store_dir_, level, info_, store_key_); });
+    return s.store->usable() ? s.store.get() : nullptr;
+  }
+
   std::shared_ptr<const Tile> load(int level, int tx, int ty) const {
     const int ts = info_.tile_size;
     const int w = std::min(ts, info_.level_width(level) - tx * ts);
     const int h = std::min(ts, info_.level_height(level) - ty * ts);
+    TileStore* fast = store(level);
+    if (fast) {
+      auto t = std::make_shared<Tile>();
+      if (fast->read(tx, ty, *t) && t->w == w && t->h == h) {
+        ++loaded_;
+        return t;
+      }
+    }
+    auto t = decode(level, tx, ty, w, h);
+    if (fast) fast->write(tx, ty, *t);
+    return t;
+  }
+
+  // The tile from its PNGs (the interchange format), checked against the manifest.
+  std::shared_ptr<Tile> decode(int level, int tx, int ty, int w, int h) const {
     std::string hp = tile_path(dir_, level, tx, ty, false), cp = tile_path(dir_, level, tx, ty, true);
     GreyImage heights = read_png_grey(hp);
     auto expect = std::to_string(w) + "x" + std::to_string(h);
@@ -212,14 +264,32 @@ class DatasetTerrain final : public Terrain {
     return t;
   }
 
+  struct LevelStore {
+    std::once_flag once;
+    std::unique_ptr<TileStore> store;
+  };
+
   std::string dir_;
   std::shared_ptr<TileCache> cache_;
   Manifest manifest_;
   TerrainInfo info_;
+  std::string store_key_, store_dir_;
+  mutable std::vector<LevelStore> stores_;
   mutable std::atomic<std::uint64_t> loaded_{0};
 };
 
 }  // namespace
+
+TileStoreStats tile_store_stats(const Terrain& terrain) {
+  auto* d = dynamic_cast<const DatasetTerrain*>(&terrain);
+  return d ? d->store_stats() : TileStoreStats{};
+}
+
+TileStoreStats fill_tile_store(const std::string& dataset_dir, int threads) {
+  DatasetTerrain terrain(dataset_dir, std::make_shared<TileCache>(1));
+  terrain.fill_store(threads);
+  return terrain.store_stats();
+}
 
 std::shared_ptr<Terrain> open_dataset(const std::string& dataset_dir, std::shared_ptr<TileCache> cache) {
   return std::make_shared<DatasetTerrain>(dataset_dir, std::move(cache));

@@ -174,7 +174,9 @@ std::vector<std::uint8_t> encode(int w, int h, int type, int depth, const std::u
   return out;
 }
 
-void write_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
@@ -195,8 +197,6 @@ void write_atomically(const std::string& path, const std::vector<std::uint8_t>& 
   }
 }
 
-}  // namespace
-
 std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options) {
   return encode(image.width, image.height, PNG_COLOR_TYPE_RGB, 8, image.rgb.data(),
                 std::size_t(image.width) * 3, options, false);
@@ -214,10 +214,10 @@ std::vector<std::uint8_t> encode_png(const GreyImage& image, const PngOptions& o
 }
 
 void write_png(const std::string& path, const Image& image, const PngOptions& options) {
-  write_atomically(path, encode_png(image, options));
+  write_file_atomically(path, encode_png(image, options));
 }
 void write_png(const std::string& path, const GreyImage& image, const PngOptions& options) {
-  write_atomically(path, encode_png(image, options));
+  write_file_atomically(path, encode_png(image, options));
 }
 
 }  // namespace voxel

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cancel.hpp"
 #include "strip.hpp"
 
 namespace voxel {
@@ -31,6 +32,7 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
   std::uint64_t steps = 0;
 
   for (int s = s0; s < s1; ++s) {
+    throw_if_cancelled();  // a sample column costs ~1 ms here: stop within one when asked
     const double u = (s + 0.5 - 0.5 * cam.width * n) / F;
     const double vx = view.fx + u * view.rx, vy = view.fy + u * view.ry;
     const double speed = std::hypot(vx, vy);

@@ -1,8 +1,10 @@
 #include "voxel/render/render.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
+#include "cancel.hpp"
 #include "strip.hpp"
 #include "thread_pool.hpp"
 #include "voxel/core/error.hpp"
@@ -90,7 +92,17 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   const int strip = std::max(8, camera.width / 32);
   const int strips = (camera.width + strip - 1) / strip;
   std::vector<std::uint64_t> steps(strips, 0), column_steps(strips, 0);
+  const bool cancellable = options.cancelled || options.deadline;
+  std::atomic<int> stopped{0};  // 0: running, 1: cancelled, 2: deadline
   parallel_for(strips, options.threads, [&](int i) {
+    if (cancellable) {  // checked at every strip boundary; a stopped render skips what is left
+      bool by_deadline = false;
+      if (stopped.load() || stop_requested(options, by_deadline)) {
+        if (!stopped.load()) stopped.store(by_deadline ? 2 : 1);
+        return;
+      }
+    }
+    CancelScope scope(cancellable ? &options : nullptr);
     const int c0 = i * strip, c1 = std::min(camera.width, c0 + strip);
     if (n == 1) {
       DirectWriter out(cx, result.image, depth);
@@ -104,6 +116,7 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
       out.finish();
     }
   });
+  if (stopped.load()) throw RenderCancelled(stopped.load() == 2);
   for (int i = 0; i < strips; ++i) {
     result.stats.depth_steps += steps[i];
     result.stats.column_steps += column_steps[i];

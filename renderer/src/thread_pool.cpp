@@ -1,10 +1,16 @@
 #include "thread_pool.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <exception>
+#include <fstream>
+#include <list>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -12,12 +18,52 @@ namespace voxel {
 
 namespace {
 
-// Workers sleep on a condition variable; a job is a shared counter of task indices.
+// cgroup v2 cpu.max ("quota period" or "max period") or v1 cfs files; 0 when unlimited/unknown.
+int cgroup_cpu_limit() {
+  std::ifstream v2("/sys/fs/cgroup/cpu.max");
+  std::string quota;
+  double period = 0;
+  if (v2 >> quota >> period) {
+    if (quota == "max" || period <= 0) return 0;
+    return std::max(1, int(std::ceil(std::stod(quota) / period)));
+  }
+  std::ifstream q1("/sys/fs/cgroup/cpu/cpu.cfs_quota_us"), p1("/sys/fs/cgroup/cpu/cpu.cfs_period_us");
+  double q = 0, p = 0;
+  if (q1 >> q && p1 >> p && q > 0 && p > 0) return std::max(1, int(std::ceil(q / p)));
+  return 0;
+}
+
+// A job is a shared counter of task indices; the caller and up to `helpers` workers drain it.
+struct Job {
+  const std::function<void(int)>* task = nullptr;
+  int n = 0;
+  std::atomic<int> next{0};
+  int helpers = 0;  // workers still wanted, guarded by the pool mutex
+  int active = 0;   // workers inside drain(), guarded by the pool mutex
+  std::exception_ptr error;
+  std::mutex error_mutex;
+
+  void drain() {
+    for (int i; (i = next.fetch_add(1)) < n;) {
+      try {
+        (*task)(i);
+      } catch (...) {
+        std::lock_guard lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  }
+  bool wants_help() const { return helpers > 0 && next.load() < n; }
+};
+
+// One set of workers shared by every concurrent caller: jobs wait in a list (oldest first) and an
+// idle worker joins the oldest job that still wants help. The caller always works on its own job,
+// so a job never waits for another one to finish (no process-wide "one job at a time").
 class Pool {
  public:
   Pool() {
-    unsigned n = std::max(1u, std::thread::hardware_concurrency());
-    for (unsigned i = 1; i < n; ++i) workers_.emplace_back([this] { work(); });
+    const int n = usable_cpus();
+    for (int i = 1; i < n; ++i) workers_.emplace_back([this] { work(); });
   }
   ~Pool() {
     {
@@ -30,68 +76,49 @@ class Pool {
   int size() const { return int(workers_.size()) + 1; }
 
   void run(int n, int helpers, const std::function<void(int)>& task) {
-    std::unique_lock run_lock(run_mutex_);  // one job at a time; concurrent callers wait their turn
     Job job;
     job.task = &task;
     job.n = n;
+    job.helpers = helpers;
+    std::list<Job*>::iterator it;
     {
       std::lock_guard lock(mutex_);
-      job_ = &job;
-      helpers_wanted_ = helpers;
-      ++generation_;
+      it = jobs_.insert(jobs_.end(), &job);
     }
-    wake_.notify_all();
-    drain(job);
+    if (helpers == 1) wake_.notify_one(); else wake_.notify_all();
+    job.drain();
     std::unique_lock lock(mutex_);
-    job_ = nullptr;
+    jobs_.erase(it);
     done_.wait(lock, [&] { return job.active == 0; });
     if (job.error) std::rethrow_exception(job.error);
   }
 
  private:
-  struct Job {
-    const std::function<void(int)>* task = nullptr;
-    int n = 0;
-    std::atomic<int> next{0};
-    int active = 0;  // helpers inside drain(), guarded by mutex_
-    std::exception_ptr error;
-    std::mutex error_mutex;
-  };
-
-  static void drain(Job& job) {
-    for (int i; (i = job.next.fetch_add(1)) < job.n;) {
-      try {
-        (*job.task)(i);
-      } catch (...) {
-        std::lock_guard lock(job.error_mutex);
-        if (!job.error) job.error = std::current_exception();
-      }
-    }
+  Job* pick() {
+    for (Job* j : jobs_)
+      if (j->wants_help()) return j;
+    return nullptr;
   }
 
   void work() {
-    unsigned long seen = 0;
     std::unique_lock lock(mutex_);
     for (;;) {
-      wake_.wait(lock, [&] { return stop_ || (generation_ != seen && job_ && helpers_wanted_ > 0); });
+      Job* job = nullptr;
+      wake_.wait(lock, [&] { return stop_ || (job = pick()) != nullptr; });
       if (stop_) return;
-      seen = generation_;
-      --helpers_wanted_;
-      Job* job = job_;
+      --job->helpers;
       ++job->active;
       lock.unlock();
-      drain(*job);
+      job->drain();
       lock.lock();
       if (--job->active == 0) done_.notify_all();
     }
   }
 
   std::vector<std::thread> workers_;
-  std::mutex mutex_, run_mutex_;
+  std::mutex mutex_;
   std::condition_variable wake_, done_;
-  Job* job_ = nullptr;
-  int helpers_wanted_ = 0;
-  unsigned long generation_ = 0;
+  std::list<Job*> jobs_;
   bool stop_ = false;
 };
 
@@ -102,15 +129,27 @@ Pool& pool() {
 
 }  // namespace
 
+int usable_cpus() {
+  int n = 0;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) n = CPU_COUNT(&set);
+  if (n <= 0) n = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int quota = cgroup_cpu_limit();
+  if (quota > 0) n = std::min(n, quota);
+  return std::max(1, n);
+}
+
+int pool_threads() { return pool().size(); }
+
 void parallel_for(int n, int threads, const std::function<void(int)>& task) {
   if (n <= 0) return;
-  Pool& p = pool();
-  int want = threads <= 0 ? p.size() : std::min(threads, p.size());
+  int want = threads <= 0 ? pool_threads() : std::min(threads, pool_threads());
   if (want <= 1 || n == 1) {
     for (int i = 0; i < n; ++i) task(i);
     return;
   }
-  p.run(n, want - 1, task);
+  pool().run(n, std::min(want, n) - 1, task);
 }
 
 }  // namespace voxel

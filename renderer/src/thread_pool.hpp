@@ -1,12 +1,19 @@
 #pragma once
-// A small fixed pool that runs `task(i)` for i in [0, n) on every core; the calling thread works
-// too. One pool per process, created on first use.
+// One worker pool per process, created on first use and shared by every concurrent render: each
+// `parallel_for` is a job that the calling thread works on itself while idle workers join it, so
+// two renders at once run side by side instead of one after the other.
 #include <functional>
 
 namespace voxel {
 
-// Runs task(0..n-1) on up to `threads` threads (0: every core). Exceptions from tasks are
-// rethrown (the first one) after all tasks finished.
+// Runs task(0..n-1) on up to `threads` threads (0: every usable CPU), the caller among them.
+// Exceptions from tasks are rethrown (the first one) after all tasks finished.
 void parallel_for(int n, int threads, const std::function<void(int)>& task);
+
+// CPUs this process may use: sched_getaffinity's count, capped by a cgroup CPU quota (ceil of
+// quota / period) when there is one. Never hardware_concurrency alone (containers see the host).
+int usable_cpus();
+// Threads of the shared pool (workers + the caller): usable_cpus() when the pool was created.
+int pool_threads();
 
 }  // namespace voxel

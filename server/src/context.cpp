@@ -9,6 +9,10 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
       cache(std::make_shared<TileCache>(std::uint64_t(config.tile_cache_mb) << 20)),
       gate(config.limits.max_concurrent_renders, config.limits.max_queued_renders,
            std::chrono::milliseconds(config.limits.queue_wait_ms)),
+      interactive(config.lanes.interactive.max_cost, config.lanes.interactive.max_queued,
+                  std::chrono::milliseconds(config.lanes.interactive.queue_wait_ms)),
+      heavy(config.lanes.heavy.max_cost, config.lanes.heavy.max_queued,
+            std::chrono::milliseconds(config.lanes.heavy.queue_wait_ms)),
       logger(log, parse_log_level(config.log_level), instance) {
   png.zlib_level = config.png.zlib_level;
   png.filter_none = config.png.filter_none;
@@ -16,8 +20,29 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
 }
 
 std::string ServerContext::render_settings() const {
-  return std::string("voxel ") + VOXEL_VERSION + "|png z" + std::to_string(png.zlib_level) +
-         (png.filter_none ? " none" : " adaptive");
+  return std::string("voxel ") + VOXEL_VERSION + "|png " + (png.filter_none ? "libdeflate" : "libpng adaptive") +
+         " z" + std::to_string(png.zlib_level) + "|jpeg turbo 420 fastdct|webp m0";
+}
+
+namespace {
+bool heavy_quality(const std::string& quality) { return quality == "high" || quality == "reference"; }
+}  // namespace
+
+RenderGate& ServerContext::lane_gate(const std::string& quality) { return heavy_quality(quality) ? heavy : interactive; }
+
+const LaneConfig& ServerContext::lane_config(const std::string& quality) const {
+  return heavy_quality(quality) ? config.lanes.heavy : config.lanes.interactive;
+}
+
+// Weights: the presets' time per pixel relative to `fast` (docs/accuracy.md: 1280x720 fast ~3 ms,
+// balanced ~9 ms, high ~35 ms; reference ~1 s at 480x270, about 1000x fast).
+double ServerContext::render_cost(const std::string& quality, int width, int height) {
+  const double mpix = double(width) * height / 1e6;
+  double weight = 1;
+  if (quality == "balanced") weight = 3;
+  else if (quality == "high") weight = 12;
+  else if (quality == "reference") weight = 1000;
+  return mpix * weight;
 }
 
 }  // namespace voxel::server

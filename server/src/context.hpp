@@ -21,15 +21,21 @@ struct ServerContext {
   std::shared_ptr<TileCache> cache;
   std::unique_ptr<Catalog> catalog;
   Metrics metrics;
-  RenderGate gate;
+  RenderGate gate;         // renders (and flyovers) running at once: limits.max_concurrent_renders
+  RenderGate interactive;  // lanes by cost (config.lanes): fast and balanced
+  RenderGate heavy;        // high and reference
   Logger logger;
   RenderDefaults defaults;
   PngOptions png;
   std::atomic<bool> ready{false};  // false while starting and while draining (readyz answers 503)
 
   ServerContext(ServerConfig c, std::string instance_name, std::ostream* log);
-  // Identifies everything besides the request and the dataset that changes the bytes of a PNG.
+  // Identifies everything besides the request and the dataset that changes the bytes of an image.
   std::string render_settings() const;
+  // The lane of a quality preset and the cost of a render in it (megapixels x the preset's weight).
+  RenderGate& lane_gate(const std::string& quality);
+  const LaneConfig& lane_config(const std::string& quality) const;
+  static double render_cost(const std::string& quality, int width, int height);
 };
 
 }  // namespace voxel::server

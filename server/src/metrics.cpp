@@ -57,7 +57,7 @@ void Histogram::write(std::string& out, const std::string& name, const std::stri
   sample(out, name + "_count", labels, double(count_));
 }
 
-Metrics::Metrics() : render_(kLatencyBounds), encode_(kLatencyBounds) {}
+Metrics::Metrics() : render_(kLatencyBounds), encode_(kLatencyBounds), queue_(kLatencyBounds) {}
 
 void Metrics::observe_request(const std::string& route, int status, double seconds) {
   std::lock_guard lock(mutex_);
@@ -73,6 +73,16 @@ void Metrics::observe_render(double seconds) {
 void Metrics::observe_encode(double seconds) {
   std::lock_guard lock(mutex_);
   encode_.observe(seconds);
+}
+
+void Metrics::observe_queue(double seconds) {
+  std::lock_guard lock(mutex_);
+  queue_.observe(seconds);
+}
+
+void Metrics::count_cancelled(bool by_deadline) {
+  std::lock_guard lock(mutex_);
+  ++(by_deadline ? cancelled_deadline_ : cancelled_client_);
 }
 
 void Metrics::count_rejected() {
@@ -91,8 +101,15 @@ std::string Metrics::prometheus_text(const GaugeValues& g) const {
   for (auto& [route, h] : latency_) h.write(out, "voxel_http_request_duration_seconds", label("route", route));
   header(out, "voxel_render_duration_seconds", "histogram", "Time spent in the renderer per image.");
   render_.write(out, "voxel_render_duration_seconds", "");
-  header(out, "voxel_png_encode_duration_seconds", "histogram", "Time spent encoding PNG per image.");
+  header(out, "voxel_png_encode_duration_seconds", "histogram", "Time spent encoding per image (any format).");
   encode_.write(out, "voxel_png_encode_duration_seconds", "");
+  header(out, "voxel_encode_duration_seconds", "histogram", "Time spent encoding per image (PNG, JPEG, WebP).");
+  encode_.write(out, "voxel_encode_duration_seconds", "");
+  header(out, "voxel_render_queue_seconds", "histogram", "Wait for the render lane and slot per image.");
+  queue_.write(out, "voxel_render_queue_seconds", "");
+  header(out, "voxel_renders_cancelled_total", "counter", "Renders stopped: deadline passed (504) or client gone.");
+  sample(out, "voxel_renders_cancelled_total", label("reason", "deadline"), double(cancelled_deadline_));
+  sample(out, "voxel_renders_cancelled_total", label("reason", "client_gone"), double(cancelled_client_));
   header(out, "voxel_renders_rejected_total", "counter", "Renders refused with 503 past the concurrency limit.");
   sample(out, "voxel_renders_rejected_total", "", double(rejected_));
   header(out, "voxel_renders_in_flight", "gauge", "Renders running now.");

@@ -41,15 +41,17 @@ class Metrics {
   void observe_request(const std::string& route, int status, double seconds);
   void observe_render(double seconds);
   void observe_encode(double seconds);
+  void observe_queue(double seconds);      // wait for the lane and the render slot
   void count_rejected();  // 503 past the concurrency limit
+  void count_cancelled(bool by_deadline);  // renders stopped: deadline (504) or client gone
   std::string prometheus_text(const GaugeValues& gauges) const;
 
  private:
   mutable std::mutex mutex_;
   std::map<std::pair<std::string, int>, std::uint64_t> requests_;
   std::map<std::string, Histogram> latency_;  // by route
-  Histogram render_, encode_;
-  std::uint64_t rejected_ = 0;
+  Histogram render_, encode_, queue_;
+  std::uint64_t rejected_ = 0, cancelled_deadline_ = 0, cancelled_client_ = 0;
 };
 
 }  // namespace voxel::server

@@ -66,6 +66,17 @@ std::optional<std::string> QueryReader::text(const std::string& name) {
   return params_.find(name)->second;
 }
 
+std::vector<std::string> QueryReader::texts(const std::string& name, std::size_t max_count) {
+  asked_.insert(name);
+  std::size_t n = params_.count(name);
+  if (auto it = raw_counts_.find(name); it != raw_counts_.end()) n = std::max(n, std::size_t(it->second));
+  if (n > max_count)
+    throw HttpError(400, name, "given " + std::to_string(n) + " times; give it at most " + std::to_string(max_count));
+  std::vector<std::string> out;
+  for (auto [it, end] = params_.equal_range(name); it != end; ++it) out.push_back(it->second);
+  return out;
+}
+
 std::string QueryReader::required_text(const std::string& name) {
   auto v = text(name);
   if (!v) throw HttpError(400, name, "missing required parameter");

@@ -6,6 +6,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace voxel::server {
 
@@ -19,6 +20,8 @@ class QueryReader {
   // The value, or nullopt when absent; repeated parameters are refused.
   std::optional<std::string> text(const std::string& name);
   std::string required_text(const std::string& name);
+  // Every value of a parameter that may be given up to `max_count` times (more is refused).
+  std::vector<std::string> texts(const std::string& name, std::size_t max_count);
   // A finite decimal number (no NaN, no infinity, no trailing text).
   std::optional<double> number(const std::string& name);
   double required_number(const std::string& name);

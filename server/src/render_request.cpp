@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 
 #include "http_error.hpp"
 #include "voxel/render/quality.hpp"
@@ -83,22 +84,40 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits, c
   r.distance = q.number("distance").value_or(d.distance);
   if (!(r.distance > 0)) throw HttpError(400, "distance", exact(r.distance) + " must be > 0 cells");
   check_limit("distance", r.distance, limits.max_distance, "max_distance");
-  r.quality = q.text("quality").value_or(d.quality);
+  // `quality` is the preset (fast, ...) and, given a second time as a number, the JPEG/WebP quality:
+  // quality=fast&quality=85; a number alone keeps the default preset.
+  r.quality = d.quality;
+  bool preset_given = false;
+  for (const std::string& v : q.texts("quality", 2)) {
+    char* end = nullptr;
+    long n = !v.empty() && std::isdigit(static_cast<unsigned char>(v[0])) ? std::strtol(v.c_str(), &end, 10) : -1;
+    if (end && *end == 0) {
+      if (r.image_quality) throw HttpError(400, "quality", "two image qualities given; give one number 1..100");
+      if (n < 1 || n > 100) throw HttpError(400, "quality", v + " is outside the image quality range 1..100");
+      r.image_quality = int(n);
+      continue;
+    }
+    if (preset_given) throw HttpError(400, "quality", "two presets given; give one");
+    preset_given = true;
+    r.quality = v;
+  }
   try {
     quality_preset(r.quality);
   } catch (const std::exception&) {
     std::string names;
     for (auto& n : quality_names()) names += (names.empty() ? "" : ", ") + n;
-    throw HttpError(400, "quality", "\"" + r.quality + "\" is not one of " + names);
+    throw HttpError(400, "quality", "\"" + r.quality + "\" is not one of " + names + " (or an image quality 1..100)");
   }
   if (auto sky = q.text("sky")) r.sky = parse_rgb_hex(*sky, "sky");
   if (auto fog = q.number("fog")) {
     if (!(*fog > 0)) throw HttpError(400, "fog", exact(*fog) + " must be > 0 cells");
     r.fog = *fog;
   }
-  auto format = q.text("format").value_or("png");
-  if (format != "png" && format != "depth") throw HttpError(400, "format", "\"" + format + "\" is not png or depth");
-  r.depth = format == "depth";
+  r.format = q.text("format").value_or("");
+  if (r.format == "jpg") r.format = "jpeg";
+  if (!r.format.empty() && r.format != "png" && r.format != "jpeg" && r.format != "webp" && r.format != "depth")
+    throw HttpError(400, "format", "\"" + r.format + "\" is not png, jpeg, webp or depth");
+  r.depth = r.format == "depth";
   q.refuse_unknown();
   return r;
 }
@@ -115,7 +134,8 @@ std::string RenderRequest::canonical() const {
   s += "|distance=" + exact(distance) + "|quality=" + quality;
   if (sky) s += "|sky=" + std::to_string(sky->r) + "," + std::to_string(sky->g) + "," + std::to_string(sky->b);
   if (fog) s += "|fog=" + exact(*fog);
-  s += depth ? "|depth" : "|png";
+  s += "|" + (depth ? std::string("depth") : format);
+  if (image_quality && (format == "jpeg" || format == "webp")) s += "|q=" + std::to_string(*image_quality);
   return s;
 }
 

@@ -32,8 +32,10 @@ struct RenderRequest {
   std::optional<Rgb> sky;
   std::optional<double> fog;  // cells
   bool depth = false;         // format=depth
+  std::string format;         // "png", "jpeg", "webp", "depth"; "" when not given (Accept decides)
+  std::optional<int> image_quality;  // JPEG/WebP quality 1..100 (a numeric `quality`)
 
-  // Every effective value in a fixed order with exact number formatting: equal requests (however
+  // Every effective value (`format` as negotiated: set it before calling) in a fixed order with exact number formatting: equal requests (however
   // their query strings were ordered or spelled) give equal strings. The ETag hashes it.
   std::string canonical() const;
 };

@@ -21,7 +21,7 @@ void add_ops_routes(Router& router) {
   router.get("/metrics", "/metrics", [&ctx](const httplib::Request&, httplib::Response& res) {
     GaugeValues g;
     g.renders_running = ctx.gate.running();
-    g.renders_waiting = ctx.gate.waiting();
+    g.renders_waiting = ctx.gate.waiting() + ctx.interactive.waiting() + ctx.heavy.waiting();
     g.ready = ctx.ready.load();
     g.cache = ctx.cache->stats();
     res.set_header("Cache-Control", "no-store");

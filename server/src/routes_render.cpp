@@ -1,12 +1,15 @@
-// GET /v1/render: parse, look up, ETag / 304, admission, render, encode.
+// GET /v1/render: parse, negotiate the format, look up, ETag / 304, admission by lane, render
+// (cancelled when the client goes away or the lane deadline passes), encode.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "camera_resolve.hpp"
+#include "client_watch.hpp"
 #include "etag.hpp"
 #include "http_error.hpp"
 #include "router.hpp"
+#include "voxel/codec/codec.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"
 
@@ -14,8 +17,6 @@ namespace voxel::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::string number(double v, const char* format = "%.17g") {
   char buf[40];
@@ -44,9 +45,31 @@ std::string camera_header(const ResolvedView& v) {
                         {"convergence", v.convergence_deg}}.dump();
 }
 
+double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+// The image format: format= when given, else the first of png/jpeg/webp the Accept header admits,
+// else the configured default.
+void negotiate_format(ServerContext& ctx, const httplib::Request& req, httplib::Response& res, RenderRequest& r) {
+  if (r.format.empty()) {
+    res.set_header("Vary", "Accept");
+    auto f = req.has_header("Accept") ? codec::format_from_accept(req.get_header_value("Accept")) : std::nullopt;
+    r.format = f ? codec::format_name(*f) : ctx.config.output.default_format;
+  }
+  if (r.format == "jpeg" && !r.image_quality) r.image_quality = ctx.config.output.jpeg_quality;
+  if (r.format == "webp" && !r.image_quality) r.image_quality = ctx.config.output.webp_quality;
+}
+
+[[noreturn]] void refuse_busy(ServerContext& ctx, httplib::Response& res, const std::string& what) {
+  ctx.metrics.count_rejected();
+  res.set_header("Retry-After", "1");
+  throw HttpError(503, "", "server busy: " + what + "; retry after 1 s");
+}
+
 void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+  const auto t_arrival = Clock::now();
   QueryReader query(req.params, req.target);
   RenderRequest request = parse_render_request(query, ctx.config.limits, ctx.defaults);
+  negotiate_format(ctx, req, res, request);
   auto dataset = ctx.catalog->get(request.dataset);
 
   std::string etag = strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings());
@@ -58,36 +81,71 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   }
 
   ResolvedView view = resolve_view(request, *dataset);
+  const LaneConfig& lane = ctx.lane_config(request.quality);
+  const auto deadline = t_arrival + std::chrono::milliseconds(lane.deadline_ms);
   RenderOptions options;
   options.want_depth = request.depth;
-  options.threads = ctx.config.render_threads;
+  options.threads = lane.render_threads > 0 ? lane.render_threads : ctx.config.render_threads;
   options.limits.max_pixels = ctx.config.limits.max_pixels;
   options.limits.max_side = std::max(ctx.config.limits.max_width, ctx.config.limits.max_height);
   options.limits.max_distance = ctx.config.limits.max_distance;
+  options.deadline = deadline;
+  auto watch = std::make_shared<ClientWatch>(req.local_addr, req.local_port, req.remote_addr, req.remote_port);
+  options.cancelled = [watch] { return watch->gone(); };
 
-  auto permit = ctx.gate.try_enter();
-  if (!permit) {
-    ctx.metrics.count_rejected();
+  // The lane (by cost) first, then the server-wide count; queue time is both waits.
+  const double cost = ServerContext::render_cost(request.quality, view.camera.width, view.camera.height);
+  auto lane_permit = ctx.lane_gate(request.quality).try_enter(cost, deadline);
+  if (!lane_permit)
+    refuse_busy(ctx, res, std::string(&lane == &ctx.config.lanes.heavy ? "the heavy" : "the interactive") +
+                              " lane (" + request.quality + ") is full and its wait queue too");
+  auto permit = ctx.gate.try_enter(1, deadline);
+  if (!permit)
+    refuse_busy(ctx, res, std::to_string(ctx.config.limits.max_concurrent_renders) +
+                              " renders running and the wait queue is full");
+  const auto t_render = Clock::now();
+  const double queue_ms = ms_between(t_arrival, t_render);
+  ctx.metrics.observe_queue(queue_ms / 1000);
+  RenderOutput out;
+  try {
+    out = render(*dataset->terrain, view.camera, view.scene, quality_preset(request.quality), options);
+  } catch (const RenderCancelled& e) {
+    ctx.metrics.count_cancelled(e.deadline_passed);
     res.set_header("Retry-After", "1");
-    throw HttpError(503, "", "server busy: " + std::to_string(ctx.config.limits.max_concurrent_renders) +
-                                 " renders running and the wait queue is full; retry after 1 s");
+    if (e.deadline_passed)
+      throw HttpError(504, "", "render deadline of " + std::to_string(lane.deadline_ms) +
+                                   " ms passed (lanes deadline_ms); the render was stopped");
+    throw HttpError(503, "", "the client went away; the render was stopped");
   }
-  auto t_render = Clock::now();
-  RenderOutput out = render(*dataset->terrain, view.camera, view.scene, quality_preset(request.quality), options);
-  ctx.metrics.observe_render(seconds_since(t_render));
+  ctx.metrics.observe_render(out.stats.ms / 1000);
   permit.reset();  // encoding overlaps the next render
+  lane_permit.reset();
 
-  auto t_encode = Clock::now();
-  std::vector<std::uint8_t> png = request.depth ? encode_png(depth_codes(out.depth, view.camera.distance), ctx.png)
-                                                : encode_png(out.image, ctx.png);
-  double encode_s = seconds_since(t_encode);
-  ctx.metrics.observe_encode(encode_s);
+  const auto t_encode = Clock::now();
+  std::vector<std::uint8_t> bytes;
+  const char* mime = "image/png";
+  if (request.depth) {
+    GreyImage codes = depth_codes(out.depth, view.camera.distance);
+    bytes = ctx.png.filter_none ? codec::encode_png(codes, ctx.png.zlib_level) : encode_png(codes, ctx.png);
+  } else if (request.format == "png" && !ctx.png.filter_none) {
+    bytes = encode_png(out.image, ctx.png);  // libpng's adaptive filters, when configured
+  } else {
+    auto format = *codec::format_from_name(request.format);
+    codec::EncodeOptions eo;
+    eo.png_level = ctx.png.zlib_level;
+    eo.quality = request.image_quality.value_or(85);
+    bytes = codec::encode(out.image, format, eo);
+    mime = codec::mime_type(format);
+  }
+  const double encode_ms = ms_between(t_encode, Clock::now());
+  ctx.metrics.observe_encode(encode_ms / 1000);
 
   res.set_header("X-Voxel-Camera", camera_header(view));
   res.set_header("X-Voxel-Render-Ms", number(out.stats.ms, "%.3f"));
-  res.set_header("X-Voxel-Encode-Ms", number(encode_s * 1000, "%.3f"));
+  res.set_header("X-Voxel-Queue-Ms", number(queue_ms, "%.3f"));
+  res.set_header("X-Voxel-Encode-Ms", number(encode_ms, "%.3f"));
   if (request.depth) res.set_header("X-Voxel-Depth-Scale", number(view.camera.distance / 65534.0));
-  res.set_content(reinterpret_cast<const char*>(png.data()), png.size(), "image/png");
+  res.set_content(reinterpret_cast<const char*>(bytes.data()), bytes.size(), mime);
 }
 
 }  // namespace

@@ -78,7 +78,7 @@ struct RenderServer::Impl {
     http.set_default_headers({{"X-Voxel-Instance", ctx.instance},
                               {"Access-Control-Allow-Origin", "*"},
                               {"Access-Control-Expose-Headers",
-                               "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Encode-Ms, X-Voxel-Depth-Scale, X-Voxel-Instance"}});
+                               "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Queue-Ms, X-Voxel-Encode-Ms, X-Voxel-Depth-Scale, X-Voxel-Instance"}});
     http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
       request_start() = Clock::now();
       current_route() = "unmatched";

@@ -7,6 +7,7 @@ set(RENDERER_TESTS
   quality_test.cpp
   cli_test.cpp
   golden_test.cpp
+  tile_store_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)

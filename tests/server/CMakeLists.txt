@@ -11,8 +11,9 @@ add_executable(test_server
   test_geo.cpp
   test_process.cpp
   test_replicas.cpp
+  test_formats_lanes.cpp
 )
-target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_geographiclib GTest::gtest_main)
+target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_codec voxel_geographiclib GTest::gtest_main)
 add_dependencies(test_server voxel)
 gtest_discover_tests(test_server PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
 

@@ -46,6 +46,30 @@ struct PngServeOptions {
   bool filter_none = true;    // "none" or "adaptive"
 };
 
+// A render lane: renders of its qualities are admitted by cost (RenderGate), cost = megapixels x
+// the quality's weight (fast 1, balanced 3, high 12, reference 1000: their measured time ratios).
+struct LaneConfig {
+  double max_cost = 8;       // cost running at once, > 0 (a costlier render runs alone)
+  int max_queued = 16;       // requests waiting for room, >= 0
+  int queue_wait_ms = 200;   // longest wait before 503, >= 0
+  int deadline_ms = 2000;    // from arrival: a render still running then is cancelled (504), >= 1
+  int render_threads = 0;    // threads per render in this lane, 0 = the server's render_threads
+};
+
+// `fast` and `balanced` go to the interactive lane, `high` and `reference` to the heavy one, so a
+// slow render never holds a slot an interactive view needs.
+struct LanesConfig {
+  LaneConfig interactive{8, 16, 200, 2000, 0};
+  LaneConfig heavy{300, 2, 2000, 10000, 1};
+};
+
+// Image formats of GET /v1/render (format=, Accept) and their default qualities.
+struct OutputConfig {
+  std::string default_format = "png";  // when neither format= nor Accept picks one: png, jpeg, webp
+  int jpeg_quality = 85;               // 1..100
+  int webp_quality = 85;               // 1..100
+};
+
 struct ServerConfig {
   std::string bind = "0.0.0.0";
   int port = 8080;                  // 0..65535 (0: any free port)
@@ -58,6 +82,8 @@ struct ServerConfig {
   std::string log_level = "info";   // "debug", "info", "warn", "error", "off"
   std::string instance;             // replica name in logs and X-Voxel-Instance; "" = host:port
   PngServeOptions png;
+  OutputConfig output;
+  LanesConfig lanes;
   ServerLimits limits;
   ServerTimeouts timeouts;
 };

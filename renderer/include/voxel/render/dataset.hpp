@@ -17,6 +17,7 @@
 #include "voxel/render/png.hpp"
 #include "voxel/render/terrain.hpp"
 #include "voxel/render/tile_cache.hpp"
+#include "voxel/render/tile_store.hpp"
 
 namespace voxel {
 
@@ -40,6 +41,13 @@ std::string tile_path(const std::string& dataset_dir, int level, int tx, int ty,
 
 // Opens a dataset folder; tiles load lazily through `cache` (shared by every dataset of a process).
 std::shared_ptr<Terrain> open_dataset(const std::string& dataset_dir, std::shared_ptr<TileCache> cache);
+
+// The fast tile store beneath a dataset (voxel/render/tile_store.hpp): its counters for an opened
+// dataset terrain (zeros for any other terrain), and filling it for every tile of every level
+// (what a server does in the background at start, so that a later cold process reads every view
+// from the store). Returns the store's counters after the fill.
+TileStoreStats tile_store_stats(const Terrain& terrain);
+TileStoreStats fill_tile_store(const std::string& dataset_dir, int threads = 0);
 
 // Writes a dataset: construct, write every tile of every level, then commit().
 // Destroying the writer without commit() removes the temporary folder.

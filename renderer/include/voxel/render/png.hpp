@@ -33,6 +33,9 @@ struct PngOptions {
 std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options = {});
 std::vector<std::uint8_t> encode_png(const GreyImage& image, const PngOptions& options = {});
 
+// Writes bytes to `path` through a temporary file renamed into place (Error naming the path).
+void write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes);
+
 // Writes to `path` (through a temporary file renamed into place, so readers never see a half file).
 void write_png(const std::string& path, const Image& image, const PngOptions& options = {});
 void write_png(const std::string& path, const GreyImage& image, const PngOptions& options = {});

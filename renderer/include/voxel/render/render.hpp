@@ -1,8 +1,11 @@
 #pragma once
 // Rendering a view: the Voxel Space sweep (renderer/src/sweep.cpp) for every preset but
 // `reference`, and the exact image of the contract (renderer/src/reference.cpp) for that one.
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <stdexcept>
 
 #include "voxel/render/camera.hpp"
 #include "voxel/core/image.hpp"
@@ -39,6 +42,19 @@ struct RenderOptions {
   bool want_depth = false;
   int threads = 0;  // 0: every core
   CameraLimits limits;
+  // Cancellation, checked before each strip of columns (and before each sample column of
+  // `reference`): when `cancelled` returns true or `deadline` has passed, render() stops and throws
+  // RenderCancelled. `cancelled` is called from the render's threads at once, so it must be
+  // thread-safe and cheap (a few microseconds).
+  std::function<bool()> cancelled;
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+};
+
+// Thrown by render() when RenderOptions::cancelled or deadline stopped it; no image is produced.
+struct RenderCancelled : std::runtime_error {
+  bool deadline_passed;  // true: the deadline; false: the cancelled() callback
+  explicit RenderCancelled(bool by_deadline)
+      : std::runtime_error(by_deadline ? "render deadline passed" : "render cancelled"), deadline_passed(by_deadline) {}
 };
 
 // Validates camera and scene (Error naming the field), then renders.

@@ -1,0 +1,13 @@
+# Image encoders for serving and writing views: PNG (libdeflate), JPEG (TurboJPEG), WebP (libwebp),
+# and their decoders for the tests. The renderer keeps libpng for reading tiles and maps.
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+pkg_check_modules(LIBWEBP REQUIRED IMPORTED_TARGET libwebp)
+add_library(voxel_codec
+  src/format.cpp
+  src/png_fast.cpp
+  src/jpeg.cpp
+  src/webp.cpp
+)
+target_include_directories(voxel_codec PUBLIC include PRIVATE src)
+target_link_libraries(voxel_codec PUBLIC voxel_core PRIVATE PkgConfig::LIBDEFLATE PkgConfig::TURBOJPEG PkgConfig::LIBWEBP)

@@ -1,0 +1,54 @@
+#pragma once
+// Encoding rendered views for the wire and for files: PNG (lossless, libdeflate), JPEG (TurboJPEG)
+// and WebP (lossy, libwebp), chosen by name (`format=`), by file extension or by an Accept header.
+// Decoders are here for the tests that check each format against the rendered pixels.
+//
+// Numerical contract: PNG is exact (decodes to the same bytes). JPEG and WebP are lossy: at the
+// default quality 85, 31-32 dB PSNR on a view whose colours change every sample (the worst case,
+// tests/codec/codec_test.cpp), about 35 dB on the generated hills over HTTP (tests/server).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "voxel/core/image.hpp"
+
+namespace voxel::codec {
+
+enum class ImageFormat { png, jpeg, webp };
+
+// "png", "jpeg" (or "jpg"), "webp"; nullopt otherwise.
+std::optional<ImageFormat> format_from_name(std::string_view name);
+// By the file's extension (.png, .jpg/.jpeg, .webp; any case); nullopt for anything else.
+std::optional<ImageFormat> format_from_path(const std::string& path);
+// The first of png/jpeg/webp an Accept header value admits, in the header's q order (ties: the
+// order listed); nullopt when it names none of them (including "*/*" alone: the caller's default).
+std::optional<ImageFormat> format_from_accept(std::string_view accept);
+const char* format_name(ImageFormat f);  // "png", "jpeg", "webp"
+const char* mime_type(ImageFormat f);    // "image/png", ...
+
+struct EncodeOptions {
+  int quality = 85;    // JPEG and WebP, 1..100
+  int png_level = 1;   // libdeflate level for PNG, 0..12 (1: fastest that still compresses)
+};
+
+// Throws voxel::Error("format"/"quality", ...) on a bad option; never returns an empty buffer.
+std::vector<std::uint8_t> encode(const Image& image, ImageFormat format, const EncodeOptions& options = {});
+
+// A standard PNG (8-bit RGB or 16-bit grey, no interlace, filter type 0 "none" on every row) as one
+// zlib stream compressed by libdeflate: what libpng, browsers and pngcheck read.
+std::vector<std::uint8_t> encode_png(const Image& image, int level = 1);
+std::vector<std::uint8_t> encode_png(const GreyImage& image, int level = 1);  // bits 8 or 16
+// 4:2:0 chroma, TurboJPEG's fast DCT.
+std::vector<std::uint8_t> encode_jpeg(const Image& image, int quality = 85);
+// libwebp lossy, method 0 (its fastest).
+std::vector<std::uint8_t> encode_webp(const Image& image, int quality = 85);
+
+Image decode_jpeg(const std::uint8_t* data, std::size_t size);
+Image decode_webp(const std::uint8_t* data, std::size_t size);
+
+// Peak signal-to-noise ratio of b against a in dB over the 8-bit channels (99 when identical).
+double psnr(const Image& a, const Image& b);
+
+}  // namespace voxel::codec

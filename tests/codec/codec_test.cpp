@@ -1,0 +1,123 @@
+// Each format decodes back to the rendered pixels: PNG exactly (libpng reads it, pngcheck accepts
+// it), JPEG and WebP within a PSNR bound. The test view's colours vary every sample (a worst case
+// for 4:2:0 chroma): measured at quality 85 JPEG 31.0 dB, WebP 32.0 dB (q30 27.8 / 28.6, q100
+// 33.3 / 33.1); the tests ask 29 dB at 85 and that quality orders the error.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+#include "temp_dir.hpp"
+#include "test_terrain.hpp"
+#include "voxel/codec/codec.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/render/png.hpp"
+#include "voxel/render/render.hpp"
+
+namespace voxel {
+namespace {
+
+Image rendered_view(int w = 320, int h = 180) {
+  auto terrain = test::hills_terrain(256);
+  Camera c;
+  c.x = 100;
+  c.y = 40;
+  c.z = 90;
+  c.heading_deg = 30;
+  c.pitch_deg = -15;
+  c.width = w;
+  c.height = h;
+  c.distance = 400;
+  return render(*terrain, c, Scene{}, quality_preset("balanced")).image;
+}
+
+void write_bytes(const std::string& path, const std::vector<std::uint8_t>& b) {
+  std::ofstream f(path, std::ios::binary);
+  f.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+}
+
+TEST(Png, DecodesToTheExactPixelsWithLibpngAndPassesPngcheck) {
+  test::TempDir dir;
+  Image view = rendered_view();
+  for (int level : {0, 1, 6, 12}) {
+    std::string path = dir / ("view" + std::to_string(level) + ".png");
+    write_bytes(path, codec::encode_png(view, level));
+    Image back = read_png_rgb(path);
+    ASSERT_EQ(back.width, view.width);
+    ASSERT_EQ(back.height, view.height);
+    EXPECT_EQ(back.rgb, view.rgb) << "level " << level;
+    if (std::system("command -v pngcheck >/dev/null 2>&1") != 0) GTEST_SKIP() << "pngcheck not installed";
+    EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
+  }
+}
+
+TEST(Png, SixteenBitGreyRoundTripsExactly) {
+  test::TempDir dir;
+  GreyImage g;
+  g.width = 37;
+  g.height = 11;
+  g.bits = 16;
+  for (int i = 0; i < g.width * g.height; ++i) g.value.push_back(std::uint16_t(i * 977 % 65536));
+  write_bytes(dir / "g.png", codec::encode_png(g));
+  GreyImage back = read_png_grey(dir / "g.png");
+  EXPECT_EQ(back.bits, 16);
+  EXPECT_EQ(back.value, g.value);
+  if (std::system("command -v pngcheck >/dev/null 2>&1") == 0) {
+    EXPECT_EQ(std::system(("pngcheck -q " + (dir / "g.png") + " >/dev/null").c_str()), 0);
+  }
+}
+
+TEST(Png, CorruptingOneByteIsCaughtByTheCrc) {
+  test::TempDir dir;
+  auto bytes = codec::encode_png(rendered_view(64, 32));
+  bytes[bytes.size() / 2] ^= 0x55;  // inside IDAT
+  write_bytes(dir / "bad.png", bytes);
+  EXPECT_THROW(read_png_rgb(dir / "bad.png"), Error);
+}
+
+TEST(Jpeg, DecodesWithinThePsnrBoundAndQualityOrdersIt) {
+  Image view = rendered_view();
+  auto at = [&](int q) {
+    auto bytes = codec::encode_jpeg(view, q);
+    EXPECT_EQ(bytes[0], 0xFF);
+    EXPECT_EQ(bytes[1], 0xD8);
+    return codec::psnr(view, codec::decode_jpeg(bytes.data(), bytes.size()));
+  };
+  double p85 = at(85), p30 = at(30), p100 = at(100);
+  std::printf("JPEG PSNR q30 %.1f q85 %.1f q100 %.1f dB\n", p30, p85, p100);
+  EXPECT_GE(p85, 29.0);
+  EXPECT_GT(p100, p85);
+  EXPECT_GT(p85, p30);
+}
+
+TEST(Webp, DecodesWithinThePsnrBoundAndQualityOrdersIt) {
+  Image view = rendered_view();
+  auto at = [&](int q) {
+    auto bytes = codec::encode_webp(view, q);
+    EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 4), "RIFF");
+    return codec::psnr(view, codec::decode_webp(bytes.data(), bytes.size()));
+  };
+  double p85 = at(85), p30 = at(30), p100 = at(100);
+  std::printf("WebP PSNR q30 %.1f q85 %.1f q100 %.1f dB\n", p30, p85, p100);
+  EXPECT_GE(p85, 29.0);
+  EXPECT_GT(p100, p85);
+  EXPECT_GT(p85, p30);
+}
+
+TEST(Formats, NamesExtensionsAndAcceptNegotiation) {
+  using codec::ImageFormat;
+  EXPECT_EQ(codec::format_from_path("a/b/View.JPG"), ImageFormat::jpeg);
+  EXPECT_EQ(codec::format_from_path("x.webp"), ImageFormat::webp);
+  EXPECT_EQ(codec::format_from_path("x.png"), ImageFormat::png);
+  EXPECT_FALSE(codec::format_from_path("x.tif"));
+  EXPECT_FALSE(codec::format_from_path("noext"));
+  EXPECT_EQ(codec::format_from_accept("image/webp,image/apng,*/*;q=0.8"), ImageFormat::webp);
+  EXPECT_EQ(codec::format_from_accept("image/png;q=0.5, image/jpeg"), ImageFormat::jpeg);
+  EXPECT_FALSE(codec::format_from_accept("*/*"));
+  EXPECT_FALSE(codec::format_from_accept("text/html"));
+  EXPECT_THROW(codec::encode(rendered_view(8, 8), ImageFormat::jpeg, {0, 1}), Error);
+}
+
+}  // namespace
+}  // namespace voxel

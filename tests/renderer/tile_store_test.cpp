@@ -1,0 +1,157 @@
+// The fast tile store beneath a dataset: tiles read from it equal the PNG tiles; a corrupt tile
+// (bytes failing their checksum) is decoded again and rewritten; a stale store (the dataset's
+// manifest changed) or a corrupt header is rebuilt.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "temp_dir.hpp"
+#include "voxel/render/dataset.hpp"
+#include "voxel/render/png.hpp"
+
+using namespace voxel;
+
+namespace {
+
+// 200 x 150 samples, tile 64, 2 levels: 12 + 4 tiles with varied heights and colours.
+std::string write_small_dataset(const test::TempDir& dir) {
+  Manifest m;
+  m.width = 200;
+  m.height = 150;
+  m.tile_size = 64;
+  m.levels = 2;
+  m.scale = 0.1;
+  m.max_m = 6553.5;
+  DatasetWriter writer(dir / "ds", m, false);
+  const TerrainInfo info = m.info("ds");
+  for (int k = 0; k < m.levels; ++k)
+    for (int ty = 0; ty < info.tiles_y(k); ++ty)
+      for (int tx = 0; tx < info.tiles_x(k); ++tx) {
+        const int w = std::min(64, info.level_width(k) - tx * 64), h = std::min(64, info.level_height(k) - ty * 64);
+        GreyImage g;
+        g.width = w;
+        g.height = h;
+        g.bits = 16;
+        Image c(w, h);
+        for (int j = 0; j < h; ++j)
+          for (int i = 0; i < w; ++i) {
+            g.value.push_back(std::uint16_t((i * 131 + j * 71 + k * 7 + tx * 13 + ty * 17) % 65536));
+            std::uint8_t* p = c.pixel(i, j);
+            p[0] = std::uint8_t(i * 3 + tx), p[1] = std::uint8_t(j * 5 + ty), p[2] = std::uint8_t(k * 40 + i + j);
+          }
+        writer.write_tile(k, tx, ty, g, c);
+      }
+  writer.commit(m);
+  return dir / "ds";
+}
+
+// Every tile of a freshly opened dataset (its own cache, so nothing is shared between opens).
+std::vector<std::shared_ptr<const Tile>> all_tiles(const std::shared_ptr<Terrain>& t) {
+  std::vector<std::shared_ptr<const Tile>> out;
+  for (int k = 0; k < t->info().levels; ++k)
+    for (int ty = 0; ty < t->info().tiles_y(k); ++ty)
+      for (int tx = 0; tx < t->info().tiles_x(k); ++tx) out.push_back(t->tile(k, tx, ty));
+  return out;
+}
+
+void expect_same_tiles(const std::vector<std::shared_ptr<const Tile>>& a, const std::vector<std::shared_ptr<const Tile>>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i]->w, b[i]->w) << i;
+    EXPECT_EQ(a[i]->code, b[i]->code) << "tile " << i;
+    EXPECT_TRUE(a[i]->color == b[i]->color) << "tile " << i;
+  }
+}
+
+std::shared_ptr<Terrain> open(const std::string& dir) { return open_dataset(dir, std::make_shared<TileCache>()); }
+
+// Overwrites `n` bytes at `offset` of a file with 0xA5.
+void scribble(const std::string& path, std::uint64_t offset, int n) {
+  int fd = ::open(path.c_str(), O_RDWR);
+  ASSERT_GE(fd, 0) << path;
+  std::vector<char> junk(std::size_t(n), char(0xA5));
+  ASSERT_EQ(::pwrite(fd, junk.data(), junk.size(), off_t(offset)), n);
+  ::close(fd);
+}
+
+}  // namespace
+
+TEST(TileStore, ASecondOpenReadsTheStoreAndGetsThePngTiles) {
+  test::TempDir dir;
+  const std::string ds = write_small_dataset(dir);
+  auto first = open(ds);
+  auto decoded = all_tiles(first);
+  TileStoreStats s1 = tile_store_stats(*first);
+  EXPECT_EQ(s1.fills, decoded.size());
+  EXPECT_EQ(s1.hits, 0u);
+  EXPECT_EQ(s1.rebuilds, 2u);  // one file per level, created
+  EXPECT_TRUE(std::filesystem::exists(ds + "/.tilestore/L0.tiles"));
+  auto second = open(ds);
+  auto stored = all_tiles(second);
+  TileStoreStats s2 = tile_store_stats(*second);
+  EXPECT_EQ(s2.hits, stored.size());
+  EXPECT_EQ(s2.fills + s2.repairs + s2.rebuilds, 0u);
+  expect_same_tiles(decoded, stored);
+}
+
+TEST(TileStore, ACorruptTileIsDecodedAgainAndRewritten) {
+  test::TempDir dir;
+  const std::string ds = write_small_dataset(dir);
+  auto truth = all_tiles(open(ds));
+  // Tile (0, 0) of level 0 starts at the first slot, after the 4 KiB header and 4 KiB of records.
+  scribble(ds + "/.tilestore/L0.tiles", 4096 + 4096 + 1000, 64);
+  auto repaired = open(ds);
+  expect_same_tiles(truth, all_tiles(repaired));
+  TileStoreStats s = tile_store_stats(*repaired);
+  EXPECT_EQ(s.repairs, 1u);
+  EXPECT_EQ(s.fills, 1u);
+  EXPECT_EQ(s.hits, truth.size() - 1);
+  auto again = open(ds);
+  all_tiles(again);
+  EXPECT_EQ(tile_store_stats(*again).repairs, 0u);
+  EXPECT_EQ(tile_store_stats(*again).hits, truth.size());
+}
+
+TEST(TileStore, AStaleStoreIsRebuiltWhenTheManifestChanges) {
+  test::TempDir dir;
+  const std::string ds = write_small_dataset(dir);
+  auto truth = all_tiles(open(ds));
+  // The same dataset re-described (a new manifest: new content hash, inode and mtime).
+  std::string text;
+  {
+    std::ifstream f(ds + "/manifest.json");
+    text.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  std::filesystem::remove(ds + "/manifest.json");
+  std::ofstream(ds + "/manifest.json") << text.substr(0, text.rfind('}')) << ", \"note\": \"re-described\"}\n";
+  auto reopened = open(ds);
+  expect_same_tiles(truth, all_tiles(reopened));
+  TileStoreStats s = tile_store_stats(*reopened);
+  EXPECT_EQ(s.rebuilds, 2u);
+  EXPECT_EQ(s.hits, 0u);
+  EXPECT_EQ(s.fills, truth.size());
+}
+
+TEST(TileStore, ACorruptHeaderRebuildsTheLevelFile) {
+  test::TempDir dir;
+  const std::string ds = write_small_dataset(dir);
+  auto truth = all_tiles(open(ds));
+  scribble(ds + "/.tilestore/L1.tiles", 0, 8);  // the magic
+  auto reopened = open(ds);
+  expect_same_tiles(truth, all_tiles(reopened));
+  TileStoreStats s = tile_store_stats(*reopened);
+  EXPECT_EQ(s.rebuilds, 1u);
+  EXPECT_EQ(s.fills, 4u);  // level 1's tiles, decoded again
+}
+
+TEST(TileStore, FillingItReadsEveryTileOnce) {
+  test::TempDir dir;
+  const std::string ds = write_small_dataset(dir);
+  TileStoreStats s = fill_tile_store(ds, 2);
+  EXPECT_EQ(s.fills, 16u);
+  EXPECT_EQ(fill_tile_store(ds, 2).hits, 16u);
+}
