@@ -11,6 +11,9 @@ PACKAGES=(
   libcpp-httplib-dev libarchive-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nginx-light wrk chromium unzip curl gnuplot-nox time jq bc
+  # issue 9: the encoders (libdeflate PNG, TurboJPEG, WebP), pngcheck for the PNG test, python3
+  # for bench/scripts/mixed_load.py
+  libdeflate-dev libturbojpeg0-dev libwebp-dev pngcheck python3
 )
 
 missing=()

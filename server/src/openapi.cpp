@@ -36,10 +36,10 @@ json render_operation() {
       param("width", "integer", "Image width in pixels, 1..limits.max_width. Default 640."),
       param("height", "integer", "Image height in pixels, 1..limits.max_height. Default 480."),
       param("distance", "number", "Draw distance in cells, (0, limits.max_distance]. Default 1000."),
-      param("quality", "string", "fast, balanced (default), high or reference."),
+      param("quality", "string", "fast, balanced (default), high or reference; given a second time as a number 1..100, the JPEG/WebP quality (quality=fast&quality=85)."),
       param("sky", "string", "Flat sky colour RRGGBB; default: the sky gradient."),
       param("fog", "number", "Fog distance in cells (> 0); default: no fog."),
-      param("format", "string", "png (default): the view; depth: 16-bit grey PNG, code = depth / distance * 65534, 65535 = sky."),
+      param("format", "string", "png, jpeg or webp: the view (absent: the Accept header, else output.default_format); depth: 16-bit grey PNG, code = depth / distance * 65534, 65535 = sky."),
   });
   return {{"summary", "Render one view as PNG"},
           {"parameters", params},

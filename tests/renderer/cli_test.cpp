@@ -9,6 +9,7 @@
 
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
+#include "voxel/codec/codec.hpp"
 #include "voxel/render/png.hpp"
 
 using namespace voxel;
@@ -61,6 +62,37 @@ TEST(Cli, RenderWritesThePngItWasAskedFor) {
   EXPECT_EQ(header.height, 48);
   Image img = read_png_rgb(dir / "o.png");
   EXPECT_EQ(img.at(0, 0), (Rgb{0x10, 0x20, 0x30}));  // flat sky colour at the top
+}
+
+TEST(Cli, RenderWritesJpegAndWebpByTheExtension) {
+  TempDir dir;
+  auto map = make_pair(dir);
+  const std::string view = "render --map " + map + " --x 10 --y 50 --alt 250 --pitch -10 --width 64 --height 48"
+                           " --distance 300 --quality fast --out ";
+  ASSERT_EQ(run(view + dir / "o.png").status, 0);
+  Image png = read_png_rgb(dir / "o.png");
+  auto bytes = [](const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(f), {});
+  };
+  for (std::string name : {"o.jpg", "o.JPEG", "o.webp"}) {
+    auto r = run(view + dir / name + " --jpeg-quality 95");
+    ASSERT_EQ(r.status, 0) << r.output;
+    auto b = bytes(dir / name);
+    Image img = name.find("webp") != std::string::npos ? codec::decode_webp(b.data(), b.size())
+                                                       : codec::decode_jpeg(b.data(), b.size());
+    // A 64x48 view of a map whose heights jump every cell (edges everywhere): measured 23.2 dB.
+    EXPECT_GE(codec::psnr(png, img), 21.0) << name;
+  }
+  auto low = run(view + dir / "q.jpg --jpeg-quality 10");
+  ASSERT_EQ(low.status, 0) << low.output;
+  EXPECT_LT(bytes(dir / "q.jpg").size(), bytes(dir / "o.jpg").size());
+  auto bad = run(view + dir / "o.tif");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("--out"), std::string::npos) << bad.output;
+  auto badq = run(view + dir / "o.jpg --jpeg-quality 0");
+  EXPECT_NE(badq.status, 0);
+  EXPECT_NE(badq.output.find("--jpeg-quality"), std::string::npos) << badq.output;
 }
 
 TEST(Cli, BadParametersExitNonZeroNamingTheParameter) {

@@ -112,7 +112,7 @@ TEST_F(RenderApi, EveryBadParameterIsNamed) {
       {base + pos + "&sky=GGGGGG", 400, "sky"},
       {base + pos + "&sky=12345", 400, "sky"},
       {base + pos + "&fog=0", 400, "fog"},
-      {base + pos + "&format=jpeg", 400, "format"},
+      {base + pos + "&format=gif", 400, "format"},
       {base + pos + "&alt_ref=sea", 400, "alt_ref"},
       {base + pos + "&zoom=2", 400, "zoom"},
       {base + pos + "&lat=10&lon=10", 400, "lat"},

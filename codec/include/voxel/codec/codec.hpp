@@ -5,7 +5,7 @@
 //
 // Numerical contract: PNG is exact (decodes to the same bytes). JPEG and WebP are lossy: at the
 // default quality 85, 31-32 dB PSNR on a view whose colours change every sample (the worst case,
-// tests/codec/codec_test.cpp), about 35 dB on the generated hills over HTTP (tests/server).
+// tests/codec/codec_test.cpp), 30-31 dB on a small 96x64 view over HTTP (tests/server).
 #include <cstdint>
 #include <optional>
 #include <string>
