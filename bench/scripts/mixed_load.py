@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Mixed load for bench_server.sh: CONNECTIONS keep-alive clients, each request `reference` 640x360
-with probability SHARE, else `fast` 1280x720, a random camera each; prints latency percentiles per
+"""Mixed load for bench_server.sh: CONNECTIONS keep-alive clients; of each client's requests a share
+SHARE (every round(1 / SHARE)-th, staggered between clients) is `reference` 640x360, the others
+`fast` 1280x720, a random camera each; prints latency percentiles per
 kind and the status counts. usage: mixed_load.py PORT DATASET SIDE SECONDS CONNECTIONS SHARE"""
 import http.client, random, sys, threading, time
 
@@ -14,8 +15,10 @@ def client(seed):
     rnd = random.Random(seed)
     conn = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
     end = time.monotonic() + seconds
+    every, count = max(1, round(1 / share)) if share > 0 else 0, seed
     while time.monotonic() < end:
-        slow = rnd.random() < share
+        count += 1
+        slow = every > 0 and count % every == 0
         kind = "reference" if slow else "fast"
         w, h = (640, 360) if slow else (1280, 720)
         path = (f"/v1/render?dataset={name}&x={rnd.randint(200, side - 200)}&y={rnd.randint(200, side - 200)}"
