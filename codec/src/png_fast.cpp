@@ -50,7 +50,10 @@ std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, 
                                    int level) {
   if (level < 0 || level > 12) throw Error("png_level", std::to_string(level) + " is outside [0, 12]");
   libdeflate_compressor* c = compressor(level);
-  std::vector<std::uint8_t> z(libdeflate_zlib_compress_bound(c, rows.size()));
+  // Reused per thread: a fresh 3 MB buffer per image costs more in page faults than the deflate
+  // itself on a loaded VM (glibc hands large blocks back to the OS and faults them in again).
+  thread_local std::vector<std::uint8_t> z;
+  z.resize(libdeflate_zlib_compress_bound(c, rows.size()));
   std::size_t zn = libdeflate_zlib_compress(c, rows.data(), rows.size(), z.data(), z.size());
   if (zn == 0) throw Error("png", "libdeflate could not compress the image");
   std::vector<std::uint8_t> out;
@@ -72,7 +75,8 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level) {
   const std::size_t stride = std::size_t(image.width) * 3;
   if (image.width < 1 || image.height < 1 || image.rgb.size() != stride * image.height)
     throw Error("png", "image has no pixels or a wrong buffer size");
-  std::vector<std::uint8_t> rows((stride + 1) * image.height);
+  thread_local std::vector<std::uint8_t> rows;  // reused: see assemble()
+  rows.resize((stride + 1) * image.height);
   for (int r = 0; r < image.height; ++r) {
     rows[r * (stride + 1)] = 0;
     std::memcpy(&rows[r * (stride + 1) + 1], image.rgb.data() + r * stride, stride);
@@ -86,7 +90,8 @@ std::vector<std::uint8_t> encode_png(const GreyImage& image, int level) {
     throw Error("png", "image has no pixels or a wrong buffer size");
   const int bytes = image.bits / 8;
   const std::size_t stride = std::size_t(image.width) * bytes;
-  std::vector<std::uint8_t> rows((stride + 1) * image.height);
+  thread_local std::vector<std::uint8_t> rows;  // reused: see assemble()
+  rows.resize((stride + 1) * image.height);
   for (int r = 0; r < image.height; ++r) {
     std::uint8_t* p = &rows[r * (stride + 1)];
     *p++ = 0;

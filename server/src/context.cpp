@@ -1,6 +1,8 @@
 // ServerContext construction (see context.hpp).
 #include "context.hpp"
 
+#include <malloc.h>
+
 namespace voxel::server {
 
 ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ostream* log)
@@ -14,6 +16,11 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
       heavy(config.lanes.heavy.max_cost, config.lanes.heavy.max_queued,
             std::chrono::milliseconds(config.lanes.heavy.queue_wait_ms)),
       logger(log, parse_log_level(config.log_level), instance) {
+  // Every request allocates and frees a few MB (the image, encoder buffers). glibc's defaults map
+  // such blocks fresh and trim freed memory back to the OS, so each request paid ~2000 page faults:
+  // measured 85 ms instead of 20 ms for a 1280x720 PNG on the loaded 2-core VM. Keep them instead.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   png.zlib_level = config.png.zlib_level;
   png.filter_none = config.png.filter_none;
   catalog = std::make_unique<Catalog>(config, cache);
