@@ -11,6 +11,7 @@
 # With BASE_BUILD_DIR (another checkout's build, e.g. the previous commit) every part runs for
 # both builds interleaved (new, base, new, base), each on its own freshly started server; formats
 # a build does not know (the base has no JPEG) print "n/a".
+# VOXEL_BENCH_PARTS=AB (any of A B C D) runs some parts only.
 # Datasets: synthetic sine hills (voxel_bench_dataset) under $VOXEL_BENCH_DATA (default
 # /tmp/voxel-bench-data), written once and reused; the 16384^2 one takes a few minutes the first time.
 set -euo pipefail
@@ -84,10 +85,12 @@ one_view_headers() {
     | grep -i -E "^x-voxel-(render|queue|encode)-ms" | tr -d '\r' | tr '\n' ' ' || true
 }
 
+parts="${VOXEL_BENCH_PARTS:-ABCD}"  # e.g. VOXEL_BENCH_PARTS=D runs part D only
 builds=("$build")
 [[ -n "$base" ]] && builds+=("$base")
 name_of() { [[ "$1" == "$build" ]] && echo "new " || echo "base"; }
 
+if [[ "$parts" == *A* ]]; then
 echo "== A. 1280x720 fast, random camera per request, 4096^2 dataset, ${duration}s each"
 for round in 1 2; do
   for b in "${builds[@]}"; do
@@ -100,6 +103,8 @@ for round in 1 2; do
   done
 done
 
+fi
+if [[ "$parts" == *B* ]]; then
 echo "== B. mixed: 10 % reference 640x360 among fast 1280x720, 4 connections, ${duration}s"
 for round in 1 2; do
   for b in "${builds[@]}"; do
@@ -110,6 +115,8 @@ for round in 1 2; do
   done
 done
 
+fi
+if [[ "$parts" == *C* ]]; then
 echo "== C. cold views, freshly started server, 16384^2 dataset (tile store filled beforehand)"
 cold_url() {
   echo "http://127.0.0.1:$port/v1/render?dataset=syn16384&x=$1&y=$2&alt=120&alt_ref=agl&heading=$3&pitch=-8&width=1280&height=720&distance=1500&quality=fast&format=png"
@@ -127,6 +134,8 @@ for round in 1 2 3; do
   done
 done
 
+fi
+if [[ "$parts" == *D* ]]; then
 echo "== D. 1280x720 balanced, render_threads 1: one request, then two at once (median of 5)"
 for b in "${builds[@]}"; do
   start_server "$b" "$data/d4096" ', "render_threads": 1'
@@ -135,11 +144,12 @@ for b in "${builds[@]}"; do
   ones=(); twos=()
   for i in 1 2 3 4 5; do
     ones+=("$(curl -fsS -o /dev/null -w '%{time_total}' "$url&fov=$((70 + i))")")
-    t0=$(date +%s.%N)
-    curl -fsS -o /dev/null "$url&fov=$((80 + i))" & c1=$!
-    curl -fsS -o /dev/null "$url&fov=$((90 + i))" & c2=$!
+    # Each curl times its own request (time_total: process start-up excluded); the pair took the
+    # longer of the two, since both were sent at once.
+    curl -fsS -o /dev/null -w '%{time_total}' "$url&fov=$((80 + i))" > "$work/t1" & c1=$!
+    curl -fsS -o /dev/null -w '%{time_total}' "$url&fov=$((90 + i))" > "$work/t2" & c2=$!
     wait $c1 $c2
-    twos+=("$(echo "$(date +%s.%N) - $t0" | bc -l)")
+    twos+=("$(printf '%s\n%s\n' "$(cat "$work/t1")" "$(cat "$work/t2")" | sort -g | tail -1)")
   done
   one=$(printf '%s\n' "${ones[@]}" | sort -g | sed -n 3p)
   two=$(printf '%s\n' "${twos[@]}" | sort -g | sed -n 3p)
@@ -147,3 +157,4 @@ for b in "${builds[@]}"; do
     "$(echo "$two*1000" | bc -l)" "$(echo "$two / $one" | bc -l)"
   stop_server
 done
+fi
