@@ -17,7 +17,7 @@ add_executable(voxel
   ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp
 )
 target_link_libraries(voxel PRIVATE voxel_view_flags voxel_renderer voxel_ingest voxel_flyover voxel_server
-                      voxel_config voxel_geographiclib CLI11::CLI11 Threads::Threads)
+                      voxel_config voxel_codec voxel_geographiclib CLI11::CLI11 Threads::Threads)
 target_link_libraries(voxel PRIVATE PNG::PNG GDAL::GDAL)
 target_compile_definitions(voxel PRIVATE VOXEL_HTTPLIB_VERSION="${HTTPLIB_VERSION}")
 

@@ -1,9 +1,11 @@
-// voxel render: one PNG still from a camera given by flags or a JSON camera file.
+// voxel render: one still (PNG, JPEG or WebP by the --out extension) from a camera given by flags
+// or a JSON camera file.
 #include <iostream>
 
 #include "commands.hpp"
 #include "progress.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/codec/codec.hpp"
 #include "voxel/render/png.hpp"
 
 namespace voxel {
@@ -11,12 +13,19 @@ namespace voxel {
 namespace {
 
 void render_and_write(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
-                      const ViewFlags& flags, const std::string& out, const std::string& depth_out) {
+                      const ViewFlags& flags, const std::string& out, codec::ImageFormat format, int image_quality,
+                      const std::string& depth_out) {
     RenderOptions options;
     options.threads = flags.threads;
     options.want_depth = !depth_out.empty();
     RenderOutput result = render(terrain, camera, scene, quality, options);
-    write_png(out, result.image);
+    if (format == codec::ImageFormat::png) {
+      write_png(out, result.image);
+    } else {
+      codec::EncodeOptions eo;
+      eo.quality = image_quality;
+      write_file_atomically(out, codec::encode(result.image, format, eo));
+    }
     if (!depth_out.empty()) {
       GreyImage d;
       d.width = result.depth.width;
@@ -37,15 +46,21 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
 }  // namespace
 
 void add_render_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("render", "render a PNG still");
+  auto* cmd = app.add_subcommand("render", "render a still (PNG, JPEG or WebP)");
   auto flags = std::make_shared<ViewFlags>();
   auto out = std::make_shared<std::string>();
   auto depth_out = std::make_shared<std::string>();
+  auto jpeg_quality = std::make_shared<int>(85);
   flags->add_to(*cmd);
-  cmd->add_option("--out", *out, "output PNG")->required();
+  cmd->add_option("--out", *out, "output image: FILE.png, FILE.jpg (or .jpeg) or FILE.webp")->required();
+  cmd->add_option("--jpeg-quality", *jpeg_quality, "JPEG/WebP quality 1..100 (default 85)");
   cmd->add_option("--depth-out", *depth_out, "also write depth as a 16-bit PNG (depth / distance * 65535; sky 65535)");
-  cmd->callback([flags, out, depth_out] {
+  cmd->callback([flags, out, depth_out, jpeg_quality] {
     // Everything about the input first (a voxel::Error: exit 2 in main), then the work (exit 1).
+    auto format = codec::format_from_path(*out);
+    if (!format) throw Error("--out", "\"" + *out + "\" must end in .png, .jpg, .jpeg or .webp");
+    if (*jpeg_quality < 1 || *jpeg_quality > 100)
+      throw Error("--jpeg-quality", std::to_string(*jpeg_quality) + " is outside [1, 100]");
     Quality quality = quality_preset(flags->quality);
     Scene scene = flags->scene();
     auto terrain = flags->open_terrain();
@@ -55,7 +70,7 @@ void add_render_command(CLI::App& app) {
       std::cerr << "voxel render: camera x " << camera.x << " y " << camera.y << " z " << camera.z << " cells, heading "
                 << camera.heading_deg << ", pitch " << camera.pitch_deg << "\n";
     try {
-      render_and_write(*terrain, camera, scene, quality, *flags, *out, *depth_out);
+      render_and_write(*terrain, camera, scene, quality, *flags, *out, *format, *jpeg_quality, *depth_out);
     } catch (const Error& e) {
       std::cerr << "voxel render: error: " << e.what() << "\n";
       throw CLI::RuntimeError(cli::kExitFailure);

@@ -14,6 +14,9 @@ PACKAGES=(
   help2man python3-yaml
   # FFmpeg's libraries encode flyover videos (mp4/webm/gif); ffmpeg (ffprobe) checks them in tests
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
+  # issue 9: the encoders (libdeflate PNG, TurboJPEG, WebP), pngcheck for the PNG test, python3
+  # for bench/scripts/mixed_load.py
+  libdeflate-dev libturbojpeg0-dev libwebp-dev pngcheck python3
 )
 
 missing=()

@@ -60,15 +60,21 @@ json render_operation(const ServerConfig& config) {
     q["x-voxel-unit"] = p.unit;
     params.push_back(q);
   }
-  params.push_back(query("format", {{"type", "string"}, {"enum", {"png", "depth"}}, {"default", "png"}},
-                         "png: the view; depth: 16-bit grey PNG, code = depth / distance * 65534, 65535 = sky."));
+  params.push_back(query("format",
+                         {{"type", "string"},
+                          {"enum", {"png", "jpeg", "webp", "depth"}},
+                          {"default", config.output.default_format}},
+                         "png, jpeg or webp: the view (absent: the Accept header decides, else the default); depth: "
+                         "16-bit grey PNG, code = depth / distance * 65534, 65535 = sky. The JPEG/WebP quality 1..100 "
+                         "is `quality` given a second time as a number (quality=fast&quality=85)."));
   json op = operation("renderView", "render", "Render one view",
-                      {{"200", binary_response("The view (or its depth)", {"image/png"})},
+                      {{"200", binary_response("The view (or its depth)", {"image/png", "image/jpeg", "image/webp"})},
                        {"304", {{"description", "Not modified (If-None-Match matched the strong ETag)"}}},
                        {"400", error_response("A parameter is missing, repeated, not a number or out of range")},
                        {"404", error_response("Unknown dataset")},
                        {"413", error_response("Over a server limit (width, height, pixels, distance)")},
-                       {"503", error_response("Every render slot is busy; see Retry-After")}});
+                       {"503", error_response("Every render slot is busy, or the client went away; see Retry-After")},
+                       {"504", error_response("The render passed its lane's deadline; see Retry-After")}});
   op["parameters"] = params;
   op["x-voxel-max-pixels"] = config.limits.max_pixels;  // width * height (the viewer reads it)
   return op;

@@ -8,6 +8,7 @@ set(RENDERER_TESTS
   cli_test.cpp
   golden_test.cpp
   sweep_range_test.cpp
+  tile_store_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -25,3 +26,4 @@ foreach(src ${RENDERER_TESTS})
   endif()
 endforeach()
 add_dependencies(cli_test voxel)
+target_link_libraries(cli_test PRIVATE voxel_codec)
