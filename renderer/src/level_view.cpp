@@ -193,11 +193,11 @@ void PinnedView::pin_texels() {
   }
 }
 
-bool PinnedView::texel_fallback(int level, std::int64_t i, std::int64_t j, Texel& out) const {
+const Texel* PinnedView::texel_fallback(int level, std::int64_t i, std::int64_t j) const {
   const int last = int(grids_.size()) - 1;
-  if (level == last) return false;
+  if (level == last) return nullptr;
   const int shift = last - level;
-  return texel_at(last, i >> shift, j >> shift, out);
+  return texel_at(last, i >> shift, j >> shift);
 }
 
 bool PinnedView::fetch_fallback(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const {

@@ -75,27 +75,24 @@ class PinnedView {
   void pin_texels();
   // Texel (i, j) of a level, any indices: wrapped on periodic maps, false outside others (the
   // sweep's path for tiled levels; single-tile levels are read directly from grid().texels).
-  bool texel_at(int level, std::int64_t i, std::int64_t j, Texel& out) const {
+  // Null where there is no terrain; else a pointer into the pinned tile, valid for the render.
+  const Texel* texel_at(int level, std::int64_t i, std::int64_t j) const {
     const LevelGrid& g = grids_[level];
-    if (!wrap_or_reject(g, i, j)) return false;
-    if (g.texels) {
-      out = g.texels[std::size_t(j) * g.w + std::size_t(i)];
-      return true;
-    }
+    if (!wrap_or_reject(g, i, j)) return nullptr;
+    if (g.texels) return g.texels + (std::size_t(j) * g.w + std::size_t(i));
     auto [tx, ty, li, lj] = split(g, i, j);
     const Texel* t = g.texel_tiles[std::size_t(ty) * g.tiles_x + tx];
-    if (!t) return texel_fallback(level, i, j, out);
-    out = t[std::size_t(lj) * g.tiles[std::size_t(ty) * g.tiles_x + tx]->w + li];
-    return true;
+    if (!t) return texel_fallback(level, i, j);
+    return t + (std::size_t(lj) * g.tiles[std::size_t(ty) * g.tiles_x + tx]->w + li);
   }
   // As texel_at, with indices outside a non-periodic map clamped to its edge.
-  bool texel_clamped(int level, std::int64_t i, std::int64_t j, Texel& out) const {
+  const Texel* texel_clamped(int level, std::int64_t i, std::int64_t j) const {
     if (!info_->periodic) {
       const LevelGrid& g = grids_[level];
       i = std::clamp<std::int64_t>(i, 0, g.w - 1);
       j = std::clamp<std::int64_t>(j, 0, g.h - 1);
     }
-    return texel_at(level, i, j, out);
+    return texel_at(level, i, j);
   }
 
   // Sample (i, j) of a level (indices in that level's samples).
@@ -187,7 +184,7 @@ class PinnedView {
     const int tx = int(i / g.tile_size), ty = int(j / g.tile_size);
     return {tx, ty, int(i - std::int64_t(tx) * g.tile_size), int(j - std::int64_t(ty) * g.tile_size)};
   }
-  bool texel_fallback(int level, std::int64_t i, std::int64_t j, Texel& out) const;
+  const Texel* texel_fallback(int level, std::int64_t i, std::int64_t j) const;
   // A sample outside what was pinned for its level (rounding at a level boundary): the coarsest level.
   bool fetch_fallback(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;
   bool fetch_clamped(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;

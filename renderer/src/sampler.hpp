@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "ground_line.hpp"
 #include "level_view.hpp"
@@ -20,17 +21,31 @@
 
 namespace voxel {
 
-// Bilinear blend of four texels (a b on the upper row, c d below) with weights ax, ay in [0, 1]:
-// height in float (codes < 2^16: error < 1e-2 code), colour in 1/256 steps, two channels a word.
-inline Texel blend4(const Texel& a, const Texel& b, const Texel& c, const Texel& d, float ax, float ay) {
-  const float top = a.code + (b.code - a.code) * ax, bottom = c.code + (d.code - c.code) * ax;
-  const std::uint32_t wx = std::uint32_t(ax * 256.0f), wy = std::uint32_t(ay * 256.0f);
+// A sample as the sweep sees it: a height code now, a colour only when a span is drawn (a column
+// draws on a minority of its depth steps, and a bilinear colour is most of a bilinear read).
+inline Pixel color_of(const Texel& t) { return t.color; }
+
+// A bilinear read: the four texels (a b on the upper row, c d below; pointers into pinned tiles,
+// valid for the render) and the weights ax, ay in [0, 1]. The height is blended in float (codes
+// < 2^16: error < 1e-2 code), the colour on demand in 1/256 steps, two channels a word.
+struct Bilerp {
+  const Texel *a, *b, *c, *d;
+  float ax, ay, code;
+  Bilerp() = default;
+  Bilerp(const Texel* a_, const Texel* b_, const Texel* c_, const Texel* d_, float ax_, float ay_)
+      : a(a_), b(b_), c(c_), d(d_), ax(ax_), ay(ay_) {
+    const float top = a->code + (b->code - a->code) * ax, bottom = c->code + (d->code - c->code) * ax;
+    code = top + (bottom - top) * ay;
+  }
+};
+inline Pixel color_of(const Bilerp& s) {
+  const std::uint32_t wx = std::uint32_t(s.ax * 256.0f), wy = std::uint32_t(s.ay * 256.0f);
   auto lerp = [](std::uint32_t p, std::uint32_t q, std::uint32_t w) {  // 0x00BB00RR and 0x0000GG00 lanes
     const std::uint32_t rb = ((p & 0xFF00FF) * (256 - w) + (q & 0xFF00FF) * w + 0x800080) >> 8 & 0xFF00FF;
     const std::uint32_t g = ((p & 0x00FF00) * (256 - w) + (q & 0x00FF00) * w + 0x008000) >> 8 & 0x00FF00;
     return rb | g;
   };
-  return {lerp(lerp(a.color, b.color, wx), lerp(c.color, d.color, wx), wy), top + (bottom - top) * ay};
+  return lerp(lerp(s.a->color, s.b->color, wx), lerp(s.c->color, s.d->color, wx), wy);
 }
 
 // Column positions of a ground line: integer sample index and fraction.
@@ -62,16 +77,20 @@ struct FixedLine {
 // A periodic level in one tile with power-of-two sides: indices wrap by masking.
 template <bool kBilinear, class Line>
 struct WrapReader {
+  using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
   Line line;
   const Texel* texels;
   int shift;  // log2(w)
   std::int64_t wmask, hmask;
-  bool operator()(int k, Texel& out) const {
+  bool operator()(int k, Sample& out) const {
     std::int64_t i, j;
     float ax, ay;
     line.at(k, i, j, ax, ay);
-    auto at = [&](std::int64_t ii, std::int64_t jj) -> const Texel& { return texels[(jj & hmask) << shift | (ii & wmask)]; };
-    out = kBilinear ? blend4(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), ax, ay) : at(i, j);
+    auto at = [&](std::int64_t ii, std::int64_t jj) { return texels + ((jj & hmask) << shift | (ii & wmask)); };
+    if constexpr (kBilinear)
+      out = Bilerp(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), ax, ay);
+    else
+      out = *at(i, j);
     return true;
   }
 };
@@ -81,19 +100,23 @@ struct WrapReader {
 // Positions carry an offset of +2 samples so that truncation is floor down to -2.
 template <bool kBilinear, class Line>
 struct ClampReader {
+  using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
   Line line;
   const Texel* texels;
   std::int64_t w, h;
-  bool operator()(int k, Texel& out) const {
+  bool operator()(int k, Sample& out) const {
     std::int64_t i, j;
     float ax, ay;
     line.at(k, i, j, ax, ay);
     i -= 2;
     j -= 2;
-    auto at = [&](std::int64_t ii, std::int64_t jj) -> const Texel& {
-      return texels[std::clamp<std::int64_t>(jj, 0, h - 1) * w + std::clamp<std::int64_t>(ii, 0, w - 1)];
+    auto at = [&](std::int64_t ii, std::int64_t jj) {
+      return texels + (std::clamp<std::int64_t>(jj, 0, h - 1) * w + std::clamp<std::int64_t>(ii, 0, w - 1));
     };
-    out = kBilinear ? blend4(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), ax, ay) : at(i, j);
+    if constexpr (kBilinear)
+      out = Bilerp(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), ax, ay);
+    else
+      out = *at(i, j);
     return true;
   }
 };
@@ -102,23 +125,25 @@ struct ClampReader {
 // to +-2^52 samples before conversion.
 template <bool kBilinear>
 struct AnyReader {
+  using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
   DoubleLine line;
   const PinnedView* terrain;
   int level;
-  bool operator()(int k, Texel& out) const {
+  bool operator()(int k, Sample& out) const {
     constexpr double kMax = 4503599627370496.0;  // 2^52
     const double x = std::clamp(line.x0 + k * line.dx, -kMax, kMax), y = std::clamp(line.y0 + k * line.dy, -kMax, kMax);
     const std::int64_t i = floor_to_int(x), j = floor_to_int(y);
     if constexpr (!kBilinear) {
-      return terrain->texel_at(level, i, j, out);
+      const Texel* t = terrain->texel_at(level, i, j);
+      if (t) out = *t;
+      return t;
     } else {
       const LevelGrid& g = terrain->grid(level);
       if (!terrain->periodic() && (i < -1 || j < -1 || i >= g.w || j >= g.h)) return false;
-      Texel t[4];
-      if (!terrain->texel_clamped(level, i, j, t[0]) || !terrain->texel_clamped(level, i + 1, j, t[1]) ||
-          !terrain->texel_clamped(level, i, j + 1, t[2]) || !terrain->texel_clamped(level, i + 1, j + 1, t[3]))
-        return false;
-      out = blend4(t[0], t[1], t[2], t[3], float(x - double(i)), float(y - double(j)));
+      const Texel *a = terrain->texel_clamped(level, i, j), *b = terrain->texel_clamped(level, i + 1, j);
+      const Texel *c = terrain->texel_clamped(level, i, j + 1), *d = terrain->texel_clamped(level, i + 1, j + 1);
+      if (!a || !b || !c || !d) return false;
+      out = Bilerp(a, b, c, d, float(x - double(i)), float(y - double(j)));
       return true;
     }
   }

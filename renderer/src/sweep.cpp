@@ -23,15 +23,17 @@ namespace voxel {
 namespace {
 
 // What a column remembers of its previous depth sample, to blend a span between two samples.
+template <class Sample>
 struct PreviousSample {
   double edge = 0, d = 0;  // projected edge (Projection::edge) and depth
-  Pixel color = 0;
+  Sample sample{};
   bool valid = false;
 };
 
+template <class Sample>
 struct Columns {
   std::vector<int> ybuf;  // rows [0, ybuf[k]) of column k are still empty
-  std::vector<PreviousSample> prev;
+  std::vector<PreviousSample<Sample>> prev;
   int open = 0;           // columns not yet full
 };
 
@@ -39,16 +41,16 @@ struct Columns {
 // inner loop. `read(k, texel)` is the sample under column k (false: no terrain there).
 // (Reader and Projection by value: copies the compiler keeps in registers, since the span writes
 // cannot alias them.)
-template <bool kBlend, class Reader, class Writer>
-[[gnu::noinline]] void sweep_line(const Reader read, const Projection p, double d, int k0, int k1, int s0, Columns& cols,
-                                  Writer out) {
+template <bool kBlend, class Reader, class Writer, class Sample>
+[[gnu::noinline]] void sweep_line(const Reader read, const Projection p, double d, int k0, int k1, int s0,
+                                  Columns<Sample>& cols, Writer out) {
   int* const ybuf = cols.ybuf.data();
-  PreviousSample* const prev = cols.prev.data();
+  PreviousSample<Sample>* const prev = cols.prev.data();
   int open = cols.open;
   for (int k = k0; k < k1; ++k) {
     const int empty = ybuf[k];
     if (empty == 0) continue;  // column full
-    Texel t;
+    Sample t;
     if (!read(k, t)) {  // read
       if constexpr (kBlend) prev[k].valid = false;
       continue;
@@ -60,20 +62,21 @@ template <bool kBlend, class Reader, class Writer>
         // Blend along the span between the previous sample (at edge_prev) and this one (at edge):
         // t = 0 at edge_prev, 1 at edge, linear in screen rows. Within one depth step d changes
         // by under 1 %, so screen-linear is within 1 % of the perspective answer.
-        const PreviousSample& q = prev[k];
+        const PreviousSample<Sample>& q = prev[k];
         if (q.valid && q.edge - edge > 1e-9) {
           const double dt = -1.0 / (q.edge - edge), t0 = (q.edge - top) / (q.edge - edge);
-          out.gradient_span(s0 + k, top, empty, q.color, t.color, t0, dt, q.d + (d - q.d) * t0, (d - q.d) * dt);
+          out.gradient_span(s0 + k, top, empty, color_of(q.sample), color_of(t), t0, dt, q.d + (d - q.d) * t0,
+                            (d - q.d) * dt);
         } else {
-          out.span(s0 + k, top, empty, t.color, d);
+          out.span(s0 + k, top, empty, color_of(t), d);
         }
       } else {
-        out.span(s0 + k, top, empty, t.color, d);
+        out.span(s0 + k, top, empty, color_of(t), d);
       }
       ybuf[k] = top;
       if (top == 0) --open;
     }
-    if constexpr (kBlend) prev[k] = {edge, d, t.color, true};
+    if constexpr (kBlend) prev[k] = {edge, d, t, true};
   }
   cols.open = open;
 }
@@ -92,9 +95,9 @@ void clip(double x0, double dx, double lo, double hi, int n, int& k0, int& k1) {
 }
 
 // A depth step's reader for the level's layout, then the inner loop.
-template <bool kBilinear, bool kBlend, bool kFixed, class Writer>
+template <bool kBilinear, bool kBlend, bool kFixed, class Writer, class Sample>
 void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const Projection& p, double d, int s0,
-                int columns, Columns& cols, Writer& out) {
+                int columns, Columns<Sample>& cols, Writer& out) {
   const PinnedView& terrain = *cx.terrain;
   const LevelGrid& grid = terrain.grid(level);
   DoubleLine line{g.x0, g.y0, g.dx, g.dy};
@@ -127,7 +130,7 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
     line = {line.x0 + k0 * line.dx + 2, line.y0 + k0 * line.dy + 2, line.dx, line.dy};
     const int shift = k0;
     auto reader = [&](auto l) {
-      return [r = ClampReader<kBilinear, decltype(l)>{l, grid.texels, grid.w, grid.h}, shift](int k, Texel& t) {
+      return [r = ClampReader<kBilinear, decltype(l)>{l, grid.texels, grid.w, grid.h}, shift](int k, Sample& t) {
         return r(k - shift, t);
       };
     };
@@ -151,7 +154,7 @@ std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
   const double u0 = (s0 + 0.5 - 0.5 * cam.width * n) / F;
   const double z0 = terrain.z_of(0), zs = terrain.z_of(1) - z0;
 
-  Columns cols;
+  Columns<std::conditional_t<kBilinear, Bilerp, Texel>> cols;
   cols.ybuf.assign(columns, rows);
   if (kBlend) cols.prev.resize(columns);
   cols.open = columns;
