@@ -180,11 +180,13 @@ void PinnedView::pin_texels() {
   std::vector<std::shared_ptr<const Tile>> pinned = pinned_;
   for (auto& g : grids_) {
     g.texel_tiles.assign(g.tiles.size(), nullptr);
+    g.texel_stride.assign(g.tiles.size(), 0);
     for (std::size_t k = 0; k < g.tiles.size(); ++k) {
       if (!g.tiles[k]) continue;
       auto it = std::find_if(pinned.begin(), pinned.end(), [&](const auto& p) { return p.get() == g.tiles[k]; });
       packed_.push_back(packed_tile(*it));
       g.texel_tiles[k] = packed_.back()->texel.data();
+      g.texel_stride[k] = packed_.back()->w;
     }
     if (g.single) {
       g.texels = g.texel_tiles[0];

@@ -29,6 +29,7 @@ struct LevelGrid {
   const Tile* single = nullptr;          // the level's only tile, when it has one (pinned)
   // The sweep's packed samples (texel.hpp), after PinnedView::pin_texels().
   std::vector<const Texel*> texel_tiles;  // per tile like `tiles`; null where not pinned
+  std::vector<int> texel_stride;          // per tile: its width (edge tiles may be narrower)
   const Texel* texels = nullptr;          // the whole level, when one tile holds it
   int w_shift = -1;                       // log2(w) when the level is one tile of power-of-two sides
 };

@@ -121,6 +121,53 @@ struct ClampReader {
   }
 };
 
+// A level in tiles whose side is a power of two: a table lookup per sample. Periodic levels with
+// power-of-two sides wrap by masking (the line reduced as for WrapReader); others are clipped and
+// clamped as for ClampReader (offset +2). A tile the view did not pin (rounding at a level's
+// depth boundary) is read through PinnedView::texel_at, which falls back to the coarsest level.
+template <bool kBilinear, class Line, bool kPeriodic>
+struct TileReader {
+  using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
+  Line line;
+  const PinnedView* terrain;
+  int level;
+  const Texel* const* tiles;  // LevelGrid::texel_tiles
+  const int* stride;          // LevelGrid::texel_stride
+  int tiles_x, shift;         // log2(tile size)
+  std::int64_t w, h;          // level size (masks w - 1, h - 1 when periodic)
+  const Texel* at(std::int64_t i, std::int64_t j) const {
+    if constexpr (kPeriodic) {
+      i &= w - 1;
+      j &= h - 1;
+    } else {
+      i = std::clamp<std::int64_t>(i, 0, w - 1);
+      j = std::clamp<std::int64_t>(j, 0, h - 1);
+    }
+    const std::size_t t = std::size_t(j >> shift) * tiles_x + std::size_t(i >> shift);
+    const std::int64_t mask = (std::int64_t(1) << shift) - 1;
+    return tiles[t] ? tiles[t] + ((j & mask) * stride[t] + (i & mask)) : terrain->texel_at(level, i, j);
+  }
+  bool operator()(int k, Sample& out) const {
+    std::int64_t i, j;
+    float ax, ay;
+    line.at(k, i, j, ax, ay);
+    if constexpr (!kPeriodic) {
+      i -= 2;
+      j -= 2;
+    }
+    if constexpr (kBilinear) {
+      const Texel *a = at(i, j), *b = at(i + 1, j), *c = at(i, j + 1), *d = at(i + 1, j + 1);
+      if (!a || !b || !c || !d) return false;
+      out = Bilerp(a, b, c, d, ax, ay);
+    } else {
+      const Texel* t = at(i, j);
+      if (!t) return false;
+      out = *t;
+    }
+    return true;
+  }
+};
+
 // Any level (tiled, any size, periodic or not): through PinnedView::texel_at, in double, clamped
 // to +-2^52 samples before conversion.
 template <bool kBilinear>

@@ -110,7 +110,8 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
       sweep_line<kBlend>(line_for(line), p, d, k0, k1, s0, cols, out);
     }
   };
-  if (terrain.periodic() && grid.texels && grid.w_shift >= 0 && span_x < kRange && span_y < kRange) {
+  const bool tiled = !grid.texels && grid.tile_shift >= 0;
+  if (terrain.periodic() && grid.wmask >= 0 && (grid.texels || tiled) && span_x < kRange && span_y < kRange) {
     // Start reduced into the map, then moved by whole periods so that the line is >= 0.
     auto reduce = [](double x0, double dx, double span, double w) {
       x0 -= w * std::floor(x0 / w);
@@ -118,23 +119,36 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
     };
     line.x0 = reduce(line.x0, line.dx, span_x, grid.w);
     line.y0 = reduce(line.y0, line.dy, span_y, grid.h);
-    run([&](auto l) { return WrapReader<kBilinear, decltype(l)>{l, grid.texels, grid.w_shift, grid.wmask, grid.hmask}; },
-        0, columns);
-  } else if (!terrain.periodic() && grid.texels) {
+    if (grid.texels)
+      run([&](auto l) { return WrapReader<kBilinear, decltype(l)>{l, grid.texels, grid.w_shift, grid.wmask, grid.hmask}; },
+          0, columns);
+    else
+      run([&](auto l) {
+            return TileReader<kBilinear, decltype(l), true>{l, &terrain, level, grid.texel_tiles.data(), grid.texel_stride.data(),
+                                                            grid.tiles_x, grid.tile_shift, grid.w, grid.h};
+          },
+          0, columns);
+  } else if (!terrain.periodic() && (grid.texels || tiled)) {
     int k0 = 0, k1 = columns;
     const double lo = kBilinear ? -1 : 0;
     clip(line.x0, line.dx, lo, grid.w, columns, k0, k1);
     clip(line.y0, line.dy, lo, grid.h, columns, k0, k1);
     if (k0 >= k1) return;
-    // From the first clipped column, 2 samples to the right and down (ClampReader's offset).
+    // From the first clipped column, 2 samples to the right and down (the readers' offset).
     line = {line.x0 + k0 * line.dx + 2, line.y0 + k0 * line.dy + 2, line.dx, line.dy};
     const int shift = k0;
-    auto reader = [&](auto l) {
-      return [r = ClampReader<kBilinear, decltype(l)>{l, grid.texels, grid.w, grid.h}, shift](int k, Sample& t) {
-        return r(k - shift, t);
-      };
+    auto from_k0 = [shift](auto reader) {
+      return [reader, shift](int k, Sample& t) { return reader(k - shift, t); };
     };
-    run(reader, k0, k1);
+    if (grid.texels)
+      run([&](auto l) { return from_k0(ClampReader<kBilinear, decltype(l)>{l, grid.texels, grid.w, grid.h}); }, k0, k1);
+    else
+      run([&](auto l) {
+            return from_k0(TileReader<kBilinear, decltype(l), false>{l, &terrain, level, grid.texel_tiles.data(),
+                                                                     grid.texel_stride.data(), grid.tiles_x,
+                                                                     grid.tile_shift, grid.w, grid.h});
+          },
+          k0, k1);
   } else {
     sweep_line<kBlend>(AnyReader<kBilinear>{line, &terrain, level}, p, d, 0, columns, s0, cols, out);
   }
