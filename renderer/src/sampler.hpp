@@ -27,7 +27,7 @@ inline Pixel color_of(const Texel& t) { return t.color; }
 
 // A bilinear read: the four texels (a b on the upper row, c d below; pointers into pinned tiles,
 // valid for the render) and the weights ax, ay in [0, 1]. The height is blended in float (codes
-// < 2^16: error < 1e-2 code), the colour on demand in 1/256 steps, two channels a word.
+// < 2^16: error < 1e-2 code), the colour on demand with weights in 1/256 steps.
 struct Bilerp {
   const Texel *a, *b, *c, *d;
   float ax, ay, code;
@@ -39,13 +39,15 @@ struct Bilerp {
   }
 };
 inline Pixel color_of(const Bilerp& s) {
+  // Weights of 1/256 cell whose four products sum to 65536: one rounding per channel.
   const std::uint32_t wx = std::uint32_t(s.ax * 256.0f), wy = std::uint32_t(s.ay * 256.0f);
-  auto lerp = [](std::uint32_t p, std::uint32_t q, std::uint32_t w) {  // 0x00BB00RR and 0x0000GG00 lanes
-    const std::uint32_t rb = ((p & 0xFF00FF) * (256 - w) + (q & 0xFF00FF) * w + 0x800080) >> 8 & 0xFF00FF;
-    const std::uint32_t g = ((p & 0x00FF00) * (256 - w) + (q & 0x00FF00) * w + 0x008000) >> 8 & 0x00FF00;
-    return rb | g;
-  };
-  return lerp(lerp(s.a->color, s.b->color, wx), lerp(s.c->color, s.d->color, wx), wy);
+  const std::uint32_t w00 = (256 - wx) * (256 - wy), w10 = wx * (256 - wy), w01 = (256 - wx) * wy, w11 = wx * wy;
+  Pixel out = 0;
+  for (int shift = 0; shift < 24; shift += 8) {
+    auto ch = [shift](const Texel* t) { return t->color >> shift & 255; };
+    out |= ((w00 * ch(s.a) + w10 * ch(s.b) + w01 * ch(s.c) + w11 * ch(s.d) + 32768) >> 16) << shift;
+  }
+  return out;
 }
 
 // Column positions of a ground line: integer sample index and fraction.
