@@ -8,12 +8,11 @@ namespace voxel {
 namespace {
 
 // The calling thread's strip buffers, grown as needed and reused by every later strip (no
-// allocation or page fault per strip). A strip runs start to end on one thread.
-struct Buffers {
-  std::vector<Pixel> px;
-  std::vector<float> depth;
-};
-thread_local Buffers t_buffers;
+// allocation or page fault per strip). A strip runs start to end on one thread. Strips larger
+// than kKeep (huge images with many samples per pixel) use a second pair that finish() frees, so
+// a thread does not hold on to them.
+constexpr std::size_t kKeep = std::size_t(1) << 20;  // samples (4 MB of pixels)
+thread_local StripBuffers t_buffers, t_large;
 
 }  // namespace
 
@@ -21,16 +20,22 @@ StripWriter::StripWriter(const RenderContext& cx, Image& image, DepthImage* dept
     : cx_(&cx), image_(&image), depth_(depth), c0_(c0), c1_(c1), s0_(c0 * cx.n), rows_(image.height * cx.n),
       fog_(cx.inv_fog2 != 0) {
   const std::size_t samples = std::size_t(c1 - c0) * cx.n * rows_;
-  if (t_buffers.px.size() < samples) t_buffers.px.resize(samples);
-  if (depth && t_buffers.depth.size() < samples) t_buffers.depth.resize(samples);
-  px_ = t_buffers.px.data();
-  dp_ = depth ? t_buffers.depth.data() : nullptr;
+  StripBuffers* b = samples > kKeep ? &t_large : &t_buffers;
+  if (b->px.size() < samples) b->px.resize(samples);
+  if (depth && b->depth.size() < samples) b->depth.resize(samples);
+  px_ = b->px.data();
+  dp_ = depth ? b->depth.data() : nullptr;
 }
 
 // The words are 0x00BBGGRR: in memory R, G, B, then the byte finish() lets the next pixel overwrite.
 static_assert(std::endian::native == std::endian::little);
 
 void StripWriter::finish() {
+  transpose();
+  if (px_ == t_large.px.data()) t_large = StripBuffers{};
+}
+
+void StripWriter::transpose() {
   const int n = cx_->n, columns = c1_ - c0_, h = image_->height;
   if (n == 1) {
     // Four rows at a time: each column gives four adjacent words, each written as 4 bytes at its

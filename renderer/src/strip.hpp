@@ -46,6 +46,11 @@ struct RenderContext {
 // Transpose: finish() walks the image row by row and the strip's columns across; a strip is at
 // most a few hundred sample columns, so the cache lines of 16 rows of every column stay in L1
 // between one row and the next and each line is read from L2 once.
+struct StripBuffers {
+  std::vector<Pixel> px;
+  std::vector<float> depth;
+};
+
 class StripWriter {
  public:
   // Output columns [c0, c1); sample columns [c0 n, c1 n) and sample rows [0, H n).
@@ -102,6 +107,7 @@ class StripWriter {
   void finish();
 
  private:
+  void transpose();
   Pixel* column(int s) { return px_ + std::size_t(s - s0_) * rows_; }
   float* depth_column(int s) { return dp_ + std::size_t(s - s0_) * rows_; }
   const RenderContext* cx_;
