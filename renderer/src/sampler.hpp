@@ -38,7 +38,7 @@ struct Bilerp {
     code = top + (bottom - top) * ay;
   }
 };
-inline Pixel color_of(const Bilerp& s) {
+[[gnu::always_inline]] inline Pixel color_of(const Bilerp& s) {
   // Weights of 1/256 cell whose four products sum to 65536: one rounding per channel.
   const std::uint32_t wx = std::uint32_t(s.ax * 256.0f), wy = std::uint32_t(s.ay * 256.0f);
   const std::uint32_t w00 = (256 - wx) * (256 - wy), w10 = wx * (256 - wy), w01 = (256 - wx) * wy, w11 = wx * wy;

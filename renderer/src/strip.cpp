@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cstring>
+#include <type_traits>
 
 namespace voxel {
 
@@ -66,26 +67,44 @@ void StripWriter::transpose() {
       }
     return;
   }
+  // n x n samples per pixel: channel sums two lanes a word (R and B in 16-bit lanes of one word, G
+  // alone), at most 64 x 255 < 2^16 per lane; the rounded mean (sum + n^2 / 2) / n^2 by a
+  // multiply-shift that is exact for sums below 2^16.
   const std::uint32_t n2 = std::uint32_t(n * n), half = n2 / 2;
-  for (int r = 0; r < h; ++r) {
-    std::uint8_t* o = image_->pixel(c0_, r);
-    for (int k = 0; k < columns; ++k, o += 3) {
-      std::uint32_t sum[3] = {0, 0, 0};
-      float nearest = INFINITY;
-      for (int a = 0; a < n; ++a) {
-        const std::size_t base = std::size_t(k * n + a) * rows_ + std::size_t(r) * n;
-        for (int b = 0; b < n; ++b) {
-          const Pixel v = px_[base + b];
-          sum[0] += v & 255;
-          sum[1] += v >> 8 & 255;
-          sum[2] += v >> 16 & 255;
-          if (depth_) nearest = std::min(nearest, dp_[base + b]);
-        }
+  const std::uint64_t inverse = (std::uint64_t(1) << 32) / n2 + 1;
+  auto mean = [&](std::uint32_t sum) { return std::uint32_t(((sum + half) * inverse) >> 32); };
+  const std::size_t stride = std::size_t(image_->width) * 3;
+  auto average = [&](auto side) {  // side: n, a compile-time constant for the common n = 2
+    for (int k = 0; k < columns; ++k) {
+      const Pixel* column0 = px_ + std::size_t(k) * side * rows_;
+      std::uint8_t* o = image_->pixel(c0_ + k, 0);
+      for (int r = 0; r < h; ++r, o += stride) {
+        std::uint32_t rb = 0, g = 0;
+        const Pixel* p = column0 + std::size_t(r) * side;
+        for (int a = 0; a < int(side); ++a, p += rows_)
+          for (int b = 0; b < int(side); ++b) {
+            rb += p[b] & 0xFF00FF;
+            g += p[b] & 0xFF00;
+          }
+        o[0] = std::uint8_t(mean(rb & 0xFFFF));
+        o[1] = std::uint8_t(mean(g >> 8));
+        o[2] = std::uint8_t(mean(rb >> 16));
       }
-      for (int ch = 0; ch < 3; ++ch) o[ch] = std::uint8_t((sum[ch] + half) / n2);
-      if (depth_) depth_->depth[std::size_t(r) * depth_->width + c0_ + k] = nearest;
     }
-  }
+  };
+  if (n == 2)
+    average(std::integral_constant<int, 2>{});
+  else
+    average(n);
+  if (depth_)
+    for (int k = 0; k < columns; ++k)
+      for (int r = 0; r < h; ++r) {
+        float nearest = INFINITY;
+        for (int a = 0; a < n; ++a)
+          for (int b = 0; b < n; ++b)
+            nearest = std::min(nearest, dp_[std::size_t(k * n + a) * rows_ + std::size_t(r) * n + b]);
+        depth_->depth[std::size_t(r) * depth_->width + c0_ + k] = nearest;
+      }
 }
 
 }  // namespace voxel
