@@ -34,17 +34,11 @@ struct LevelGrid {
   int w_shift = -1;                       // log2(w) when the level is one tile of power-of-two sides
 };
 
-// floor() without a libm call (the hot loop reads a sample per column per depth step).
+// floor() without a libm call (the sweep's general reader converts a position per column).
 inline std::int64_t floor_to_int(double v) {
   std::int64_t t = std::int64_t(v);
   return t - (v < double(t));
 }
-
-// A sample read: height in cells and colour.
-struct Sample {
-  float z;
-  Rgb color;
-};
 
 class PinnedView {
  public:
@@ -96,16 +90,6 @@ class PinnedView {
     return texel_at(level, i, j);
   }
 
-  // Sample (i, j) of a level (indices in that level's samples).
-  bool nearest_index(int level, std::int64_t i, std::int64_t j, Sample& out) const {
-    std::uint16_t code;
-    if (!fetch(level, i, j, code, out.color)) return false;
-    out.z = float(z_scale_ * code + z_offset_);
-    return true;
-  }
-  // Bilinear between samples (i, j) .. (i + 1, j + 1) of a level with weights fx, fy in [0, 1).
-  // Outside a non-periodic map the edge samples are repeated; false only where there is no terrain.
-  bool bilinear_index(int level, std::int64_t i, std::int64_t j, float fx, float fy, Sample& out) const;
 
   // Exact surface: bilinear at level 0 in double precision (reference).
   bool exact(double x, double y, double& z, double rgb[3]) const;
@@ -209,49 +193,6 @@ inline bool PinnedView::fetch_clamped(int level, std::int64_t i, std::int64_t j,
     j = std::clamp<std::int64_t>(j, 0, g.h - 1);
   }
   return fetch(level, i, j, code, color);
-}
-
-inline bool PinnedView::bilinear_index(int level, std::int64_t i, std::int64_t j, float ax, float ay,
-                                       Sample& out) const {
-  const LevelGrid& g = grids_[level];
-  std::uint32_t c[4];
-  Rgb k[4];
-  if (!info_->periodic && (i < -1 || j < -1 || i >= g.w || j >= g.h)) return false;
-  if (g.single) {
-    // The whole level in one tile (classic maps, coarse levels): the four corners directly.
-    std::int64_t i0, i1, j0, j1;
-    if (!info_->periodic) {
-      i0 = std::clamp<std::int64_t>(i, 0, g.w - 1), i1 = std::clamp<std::int64_t>(i + 1, 0, g.w - 1);
-      j0 = std::clamp<std::int64_t>(j, 0, g.h - 1), j1 = std::clamp<std::int64_t>(j + 1, 0, g.h - 1);
-    } else if (g.wmask >= 0) {
-      i0 = i & g.wmask, i1 = (i + 1) & g.wmask, j0 = j & g.hmask, j1 = (j + 1) & g.hmask;
-    } else {
-      i0 = ((i % g.w) + g.w) % g.w, i1 = i0 + 1 == g.w ? 0 : i0 + 1;
-      j0 = ((j % g.h) + g.h) % g.h, j1 = j0 + 1 == g.h ? 0 : j0 + 1;
-    }
-    const std::uint16_t* code = g.single->code.data();
-    const Rgb* color = g.single->color.data();
-    const std::size_t r0 = std::size_t(j0) * g.single->w, r1 = std::size_t(j1) * g.single->w;
-    c[0] = code[r0 + i0], c[1] = code[r0 + i1], c[2] = code[r1 + i0], c[3] = code[r1 + i1];
-    k[0] = color[r0 + i0], k[1] = color[r0 + i1], k[2] = color[r1 + i0], k[3] = color[r1 + i1];
-  } else {
-    std::uint16_t v[4];
-    if (!fetch_clamped(level, i, j, v[0], k[0]) || !fetch_clamped(level, i + 1, j, v[1], k[1]) ||
-        !fetch_clamped(level, i, j + 1, v[2], k[2]) || !fetch_clamped(level, i + 1, j + 1, v[3], k[3]))
-      return false;
-    for (int n = 0; n < 4; ++n) c[n] = v[n];
-  }
-  // Integer weights of 1/256 cell; the four sum to 65536, so 16-bit codes stay within 32 bits.
-  const std::uint32_t wx = std::uint32_t(ax * 256.0f), wy = std::uint32_t(ay * 256.0f);
-  const std::uint32_t w00 = (256 - wx) * (256 - wy), w10 = wx * (256 - wy), w01 = (256 - wx) * wy, w11 = wx * wy;
-  const std::uint32_t zsum = w00 * c[0] + w10 * c[1] + w01 * c[2] + w11 * c[3];
-  out.z = float(z_offset_ + z_scale_ * (double(zsum) * (1.0 / 65536.0)));
-  auto mix = [&](std::uint8_t a, std::uint8_t b, std::uint8_t cc, std::uint8_t d) {
-    return std::uint8_t((w00 * a + w10 * b + w01 * cc + w11 * d + 32768) >> 16);
-  };
-  out.color = {mix(k[0].r, k[1].r, k[2].r, k[3].r), mix(k[0].g, k[1].g, k[2].g, k[3].g),
-               mix(k[0].b, k[1].b, k[2].b, k[3].b)};
-  return true;
 }
 
 }  // namespace voxel
