@@ -180,11 +180,13 @@ void PinnedView::pin_texels() {
   std::vector<std::shared_ptr<const Tile>> pinned = pinned_;
   for (auto& g : grids_) {
     g.texel_tiles.assign(g.tiles.size(), nullptr);
+    g.texel_stride.assign(g.tiles.size(), 0);
     for (std::size_t k = 0; k < g.tiles.size(); ++k) {
       if (!g.tiles[k]) continue;
       auto it = std::find_if(pinned.begin(), pinned.end(), [&](const auto& p) { return p.get() == g.tiles[k]; });
       packed_.push_back(packed_tile(*it));
       g.texel_tiles[k] = packed_.back()->texel.data();
+      g.texel_stride[k] = packed_.back()->w;
     }
     if (g.single) {
       g.texels = g.texel_tiles[0];
@@ -193,11 +195,11 @@ void PinnedView::pin_texels() {
   }
 }
 
-bool PinnedView::texel_fallback(int level, std::int64_t i, std::int64_t j, Texel& out) const {
+const Texel* PinnedView::texel_fallback(int level, std::int64_t i, std::int64_t j) const {
   const int last = int(grids_.size()) - 1;
-  if (level == last) return false;
+  if (level == last) return nullptr;
   const int shift = last - level;
-  return texel_at(last, i >> shift, j >> shift, out);
+  return texel_at(last, i >> shift, j >> shift);
 }
 
 bool PinnedView::fetch_fallback(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const {
