@@ -27,7 +27,17 @@ if(VOXEL_NATIVE)
   add_compile_options(-march=native)
 endif()
 if(VOXEL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # Every UB report is fatal (no recovery), float -> int overflow included; -O1 keeps the
+  # sanitizer build and its test run within CI's time (scripts/test.sh runs it).
+  set(VOXEL_SANITIZERS -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all)
+  add_compile_options(${VOXEL_SANITIZERS} -fno-omit-frame-pointer -O1)
+  add_link_options(${VOXEL_SANITIZERS})
+endif()
+option(VOXEL_FUZZ "Build the libFuzzer targets (needs clang: CC=clang CXX=clang++)" OFF)
+if(VOXEL_FUZZ)
+  # Coverage for libFuzzer and the sanitizers over every library the targets link.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -62,4 +72,7 @@ if(VOXEL_TESTS)
 endif()
 if(VOXEL_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(VOXEL_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -11,6 +11,8 @@ PACKAGES=(
   libcpp-httplib-dev libarchive-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nginx-light wrk chromium unzip curl gnuplot-nox time jq bc
+  # clang with libFuzzer (libclang-rt): the fuzz targets (scripts/fuzz.sh, issue 11)
+  clang
 )
 
 missing=()

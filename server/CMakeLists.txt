@@ -7,6 +7,7 @@ configure_file(src/viewer_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cp
 
 add_library(voxel_server
   src/server.cpp
+  src/http_front.cpp
   src/context.cpp
   src/router.cpp
   src/query.cpp

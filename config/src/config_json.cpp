@@ -93,6 +93,9 @@ void read_limits(ObjectReader r, ServerLimits& l) {
   r.integer("max_flyover_frames", l.max_flyover_frames, 1, 100000);
   r.integer("max_flyover_pixels", l.max_flyover_pixels, 1, std::int64_t(1) << 28);
   r.integer("max_body_bytes", l.max_body_bytes, 1, std::int64_t(1) << 30);
+  r.integer("max_header_bytes", l.max_header_bytes, 1024, 1 << 24);
+  r.integer("max_connections", l.max_connections, 1, 900);  // select() in httplib: fds < 1024
+  r.integer("max_connections_per_client", l.max_connections_per_client, 1, 900);
   r.refuse_unknown();
 }
 
@@ -180,7 +183,10 @@ json config_to_json(const ServerConfig& c) {
         {"max_distance", l.max_distance}, {"max_concurrent_renders", l.max_concurrent_renders},
         {"max_queued_renders", l.max_queued_renders}, {"queue_wait_ms", l.queue_wait_ms},
         {"max_flyover_frames", l.max_flyover_frames}, {"max_flyover_pixels", l.max_flyover_pixels},
-        {"max_body_bytes", l.max_body_bytes}}},
+        {"max_body_bytes", l.max_body_bytes},
+        {"max_header_bytes", l.max_header_bytes},
+        {"max_connections", l.max_connections},
+        {"max_connections_per_client", l.max_connections_per_client}}},
       {"timeouts",
        {{"read_s", t.read_s}, {"write_s", t.write_s}, {"keep_alive_s", t.keep_alive_s},
         {"body_ms", t.body_ms}, {"drain_s", t.drain_s}}},

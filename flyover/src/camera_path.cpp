@@ -149,7 +149,9 @@ CameraPath::Base CameraPath::base_at(double t) const {
 void CameraPath::build_envelope() {
   const double T = duration();
   // Sample spacing of about half a cell keeps the bound tight; the count is capped for very long
-  // paths (the bound stays safe, only more conservative).
+  // paths (the bound stays safe, only more conservative). Cost: at most kMaxEnvelopeSamples
+  // samples, each a bilinear height and a box of at most GroundBound::kMaxBoxSamples reads, so
+  // planning is bounded whatever the path's length (a path 1e8 cells long costs what 131 072 do).
   double length = 0;
   const std::size_t probe = std::clamp<std::size_t>(64 * spec_.keyframes.size(), 256, 1 << 16);
   Base prev = base_at(0);
@@ -158,7 +160,9 @@ void CameraPath::build_envelope() {
     length += std::hypot(b.x - prev.x, b.y - prev.y);
     prev = b;
   }
-  const std::size_t n = std::clamp<std::size_t>(std::size_t(std::ceil(length / 0.5)) + 1, 257, 1 << 20);
+  constexpr double kMaxEnvelopeSamples = 1 << 18;
+  const double wanted = std::isfinite(length) ? std::ceil(length / 0.5) + 1 : kMaxEnvelopeSamples;
+  const std::size_t n = std::size_t(std::clamp(wanted, 257.0, kMaxEnvelopeSamples));
   std::vector<std::array<double, 2>> xy(n);
   for (std::size_t j = 0; j < n; ++j) {
     const Base b = base_at(T * double(j) / double(n - 1));

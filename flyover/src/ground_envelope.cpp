@@ -43,13 +43,24 @@ int GroundBound::sample_code(long long i, long long j) {
   return tile->code[std::size_t(j - ty * ts) * tile->w + std::size_t(i - tx * ts)];
 }
 
+double GroundBound::map_max() const {
+  // The manifest's height range when it is one; else every code the samples can hold.
+  if (std::isfinite(info_.max_m) && std::isfinite(info_.min_m) && info_.max_m >= info_.min_m)
+    return metres_to_cells(info_, info_.max_m, exaggeration_);
+  return std::max(code_to_cells(0), code_to_cells(double((1 << info_.bits) - 1)));
+}
+
 double GroundBound::max_over_box(double x0, double y0, double x1, double y1) {
+  // A box of more than kMaxBoxSamples samples (a long path sampled sparsely) is bounded by the
+  // whole map's maximum instead: safe, more conservative, and the cost of a box stays bounded.
+  const double lo_x = std::min(x0, x1), hi_x = std::max(x0, x1), lo_y = std::min(y0, y1), hi_y = std::max(y0, y1);
+  if (!((hi_x - lo_x + 2) * (hi_y - lo_y + 2) <= double(kMaxBoxSamples))) return map_max();
   // Bilinear patch (i, j) spans sample centres i + 0.5 .. i + 1.5; a point x lies in patch
   // floor(x - 0.5), whose corner samples are that index and the next.
-  const long long i0 = (long long)std::floor(std::min(x0, x1) - 0.5);
-  const long long i1 = (long long)std::floor(std::max(x0, x1) - 0.5) + 1;
-  const long long j0 = (long long)std::floor(std::min(y0, y1) - 0.5);
-  const long long j1 = (long long)std::floor(std::max(y0, y1) - 0.5) + 1;
+  const long long i0 = (long long)std::floor(lo_x - 0.5);
+  const long long i1 = (long long)std::floor(hi_x - 0.5) + 1;
+  const long long j0 = (long long)std::floor(lo_y - 0.5);
+  const long long j1 = (long long)std::floor(hi_y - 0.5) + 1;
   int lo = 1 << 30, hi = -1;
   for (long long j = j0; j <= j1; ++j)
     for (long long i = i0; i <= i1; ++i) {

@@ -73,6 +73,13 @@ void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRan
   std::vector<int> indices;
   std::vector<double> ms;
   for (int k = range.first; k <= range.last; ++k) {
+    // A zero-length write before each frame lets the sink stop the work (client gone) before a
+    // frame is rendered rather than at the next 64 KiB block, which may be frames away.
+    static const char kNone = 0;
+    if (!sink(&kNone, 0)) {
+      archive_write_fail(a.get());  // so that freeing the writer does not flush into the sink
+      throw Error("zip", "aborted by the sink (client gone) before frame " + std::to_string(k));
+    }
     RenderOutput out = render_flyover_frame(plan, terrain, k);
     const std::vector<std::uint8_t> png = encode_png(out.image, plan.png);
     add_entry(a.get(), flyover_frame_name(k), png.data(), png.size(), state);

@@ -1,5 +1,6 @@
 #include "voxel/render/camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -37,8 +38,9 @@ void validate(const Camera& c, const CameraLimits& limits) {
   require_finite(c.near, "near");
   if (!(c.pitch_deg > -90 && c.pitch_deg < 90))
     throw Error("pitch", str(c.pitch_deg) + " is outside (-90, 90) degrees");
-  if (!(c.fov_deg > 0 && c.fov_deg < 180))
-    throw Error("fov", str(c.fov_deg) + " is outside (0, 180) degrees");
+  if (!(c.fov_deg >= kMinFovDeg && c.fov_deg <= kMaxFovDeg))
+    throw Error("fov", str(c.fov_deg) + " is outside [" + str(kMinFovDeg) + ", " + str(kMaxFovDeg) +
+                           "] degrees (the field of view the renderer resolves)");
   if (!(c.distance > 0)) throw Error("distance", str(c.distance) + " must be > 0 cells");
   if (c.distance > limits.max_distance)
     throw Error("distance", str(c.distance) + " is over the limit of " + str(limits.max_distance) + " cells");
@@ -50,6 +52,20 @@ void validate(const Camera& c, const CameraLimits& limits) {
   if (std::int64_t(c.width) * c.height > limits.max_pixels)
     throw Error("width", std::to_string(c.width) + "x" + std::to_string(c.height) + " is over the limit of " +
                              std::to_string(limits.max_pixels) + " pixels");
+}
+
+Camera reduce_position(Camera c, int map_width, int map_height, bool periodic) {
+  if (periodic) {
+    c.x = wrap_coordinate(c.x, map_width);
+    c.y = wrap_coordinate(c.y, map_height);
+    return c;
+  }
+  // Every visible sample lies within distance / cos(fov / 2) of the camera (depth <= distance,
+  // lateral offset <= depth * tan(fov / 2)).
+  const double reach = c.distance / std::cos(c.fov_deg * kDeg / 2) + 2;
+  c.x = std::clamp(c.x, -reach, map_width + reach);
+  c.y = std::clamp(c.y, -reach, map_height + reach);
+  return c;
 }
 
 View::View(const Camera& c) {

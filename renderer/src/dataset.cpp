@@ -123,6 +123,10 @@ Manifest Manifest::from_json(const nlohmann::json& j, const std::string& source)
   const auto& p = need(j, "periodic", "", source);
   if (!p.is_boolean()) throw Error(source, "manifest key 'periodic' must be true or false");
   m.periodic = p.get<bool>();
+  // Optional keys other code reads as a given type: a wrong type is named here, not met later
+  // as a bare "[json.exception.type_error.302] type must be string".
+  if (j.contains("generator") && !j["generator"].is_string())
+    throw Error(source, std::string("manifest key 'generator' must be a string, got ") + j["generator"].type_name());
   m.extra = j;
   return m;
 }

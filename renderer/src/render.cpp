@@ -54,11 +54,8 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   const TerrainInfo& info = terrain.info();
 
   Camera camera = camera_in;
-  // Periodic maps: reduce the position into the map first (exact), so x = 1e12 renders as x mod W.
-  if (info.periodic) {
-    camera.x = wrap_coordinate(camera.x, info.width);
-    camera.y = wrap_coordinate(camera.y, info.height);
-  }
+  // Periodic maps: x = 1e12 renders as x mod W; far off a bounded map: as the nearest all-sky spot.
+  camera = reduce_position(camera, info.width, info.height, info.periodic);
   const View view(camera);
   const int n = quality.supersample;
   PinnedView pinned(terrain, camera, view, quality, scene.vertical_exaggeration, n);

@@ -38,7 +38,65 @@ Catalog::Catalog(const ServerConfig& config, std::shared_ptr<TileCache> cache)
   }
 }
 
+namespace {
+// Without a trailing separator, so that element-wise prefix tests work.
+fs::path no_trailing(fs::path p) {
+  if (p.has_filename() || !p.has_parent_path() || p == p.root_path()) return p;
+  return p.parent_path();
+}
+}  // namespace
+
+bool Catalog::is_data_file(const std::string& subject) const {
+  if (datasets_dir_.empty() || subject.find('/') == std::string::npos) return false;
+  if (subject[0] != '/') return true;  // relative path (JSON pointers, the other '/' subjects, start with '/')
+  std::error_code ec;
+  const fs::path root = no_trailing(fs::absolute(datasets_dir_, ec).lexically_normal());
+  const fs::path abs = fs::path(subject).lexically_normal();
+  auto [r, q] = std::mismatch(root.begin(), root.end(), abs.begin(), abs.end());
+  return r == root.end();
+}
+
+bool Catalog::inside_folder(const fs::path& p) const {
+  std::error_code ec;
+  const fs::path root = no_trailing(fs::weakly_canonical(datasets_dir_, ec));
+  if (ec) return false;
+  const fs::path real = fs::weakly_canonical(p, ec);
+  if (ec) return false;
+  auto [r, q] = std::mismatch(root.begin(), root.end(), real.begin(), real.end());
+  return r == root.end();
+}
+
+std::string Catalog::folder_problem() const {
+  if (datasets_dir_.empty()) return "";
+  std::error_code ec;
+  if (!fs::is_directory(datasets_dir_, ec)) return "the datasets folder is gone or not a folder";
+  fs::directory_iterator it(datasets_dir_, ec);
+  if (ec) return "the datasets folder cannot be read: " + ec.message();
+  return "";
+}
+
+std::string Catalog::shown_path(const std::string& path) const {
+  if (path.empty() || path.find('/') == std::string::npos) return "";
+  std::error_code ec;
+  const fs::path p(path);
+  if (!datasets_dir_.empty()) {
+    const fs::path root = no_trailing(fs::absolute(datasets_dir_, ec).lexically_normal());
+    const fs::path abs = fs::absolute(p, ec).lexically_normal();
+    auto [r, q] = std::mismatch(root.begin(), root.end(), abs.begin(), abs.end());
+    if (r == root.end()) return abs.lexically_relative(root).string();
+  }
+  return p.filename().string();
+}
+
 std::shared_ptr<const DatasetEntry> Catalog::open_folder(const std::string& name, const fs::path& dir) {
+  // A symlink inside the dataset (a tile, a level folder) must not lead outside the datasets
+  // folder: the server would read and serve any file the process can.
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec))
+    if (it->is_symlink(ec) && !inside_folder(it->path()))
+      throw Error(shown_path(it->path().string()), "is a symlink to outside the datasets folder");
+  if (ec) throw Error(name, "cannot be listed: " + ec.message());
   auto entry = std::make_shared<DatasetEntry>();
   entry->name = name;
   entry->kind = "dataset";
@@ -57,7 +115,9 @@ std::shared_ptr<const DatasetEntry> Catalog::get(const std::string& name, const 
   fs::path dir = datasets_dir_ / name;
   std::error_code ec;
   auto mtime = fs::last_write_time(dir / "manifest.json", ec);
-  if (ec) throw HttpError(404, param, "no dataset \"" + name + "\"");
+  if (ec && !folder_problem().empty())
+    throw HttpError(503, "", folder_problem());
+  if (ec || !inside_folder(dir)) throw HttpError(404, param, "no dataset \"" + name + "\"");
   {
     std::lock_guard lock(mutex_);
     if (auto it = opened_.find(name); it != opened_.end() && it->second->manifest_time == mtime) return it->second;
@@ -65,6 +125,12 @@ std::shared_ptr<const DatasetEntry> Catalog::get(const std::string& name, const 
   std::shared_ptr<const DatasetEntry> entry;
   try {
     entry = open_folder(name, dir);  // outside the lock: reading a manifest can take a while
+  } catch (const Error& e) {
+    // The message names the file relative to the datasets folder, never the server's path.
+    const std::string what = e.what();
+    const std::string file = shown_path(e.subject());
+    const std::string detail = file.empty() ? what : file + what.substr(std::min(what.size(), e.subject().size()));
+    throw HttpError(500, param, "dataset \"" + name + "\" cannot be opened: " + detail);
   } catch (const std::exception& e) {
     throw HttpError(500, param, "dataset \"" + name + "\" cannot be opened: " + e.what());
   }
@@ -80,7 +146,8 @@ std::vector<std::string> Catalog::names() const {
   if (!datasets_dir_.empty())
     for (auto& d : fs::directory_iterator(datasets_dir_, ec)) {
       std::string name = d.path().filename().string();
-      if (valid_dataset_name(name) && !maps_.count(name) && fs::exists(d.path() / "manifest.json"))
+      if (valid_dataset_name(name) && !maps_.count(name) && fs::exists(d.path() / "manifest.json", ec) &&
+          inside_folder(d.path()))
         out.push_back(name);
     }
   std::sort(out.begin(), out.end());

@@ -39,12 +39,22 @@ class Catalog {
 
   // Throws HttpError 400 for a malformed name, 404 for an unknown one, 500 for a broken dataset.
   std::shared_ptr<const DatasetEntry> get(const std::string& name, const std::string& param = "dataset");
-  // Every dataset folder (with a manifest.json) and map pair, sorted by name.
+  // Every dataset folder (with a manifest.json) and map pair, sorted by name. Folders that are
+  // (or hold) symlinks leading outside the datasets folder are not datasets.
   std::vector<std::string> names() const;
+  // Why the datasets folder cannot be listed (vanished, unreadable), or "" when it can.
+  std::string folder_problem() const;
+  // A file the catalog reads, as the client may see it: relative to the datasets folder
+  // ("hills/0/1_2.png"), or its file name when outside. Empty when `path` is not a file path.
+  std::string shown_path(const std::string& path) const;
+  // Whether an Error's subject is a file of the datasets folder (a tile, a manifest).
+  bool is_data_file(const std::string& subject) const;
   const TileCache& cache() const { return *cache_; }
 
  private:
   std::shared_ptr<const DatasetEntry> open_folder(const std::string& name, const std::filesystem::path& dir);
+  // Whether `p` (after following every symlink) lies inside the datasets folder.
+  bool inside_folder(const std::filesystem::path& p) const;
 
   std::filesystem::path datasets_dir_;
   std::shared_ptr<TileCache> cache_;

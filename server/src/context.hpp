@@ -26,6 +26,7 @@ struct ServerContext {
   RenderDefaults defaults;
   PngOptions png;
   std::atomic<bool> ready{false};  // false while starting and while draining (readyz answers 503)
+  std::atomic<bool> cut_streams{false};  // draining and drain_s nearly over: streams end now
 
   ServerContext(ServerConfig c, std::string instance_name, std::ostream* log);
   // Identifies everything besides the request and the dataset that changes the bytes of a PNG.

@@ -1,6 +1,8 @@
 // The route wrapper: route labels, JSON errors (see router.hpp).
 #include "router.hpp"
 
+#include <algorithm>
+
 #include "http_error.hpp"
 #include "voxel/core/error.hpp"
 
@@ -20,7 +22,7 @@ void send_error(httplib::Response& res, int status, const std::string& param, co
   res.headers = std::move(kept);
   res.status = status;
   res.set_header("Cache-Control", "no-store");
-  res.set_content(error_body(status, param, message).dump() + "\n", "application/json");
+  res.set_content(error_body(status, printable(param), printable(message)).dump() + "\n", "application/json");
 }
 
 void guarded(ServerContext& ctx, httplib::Response& res, const std::function<void()>& body) {
@@ -29,6 +31,15 @@ void guarded(ServerContext& ctx, httplib::Response& res, const std::function<voi
   } catch (const HttpError& e) {
     send_error(res, e.status, e.param, e.what());
   } catch (const Error& e) {
+    // A dataset file that cannot be read (a damaged tile, mode 000, a vanished folder) is the
+    // server's fault: 500, the path shown relative to the datasets folder, the full one logged.
+    if (ctx.catalog && ctx.catalog->is_data_file(e.subject())) {
+      const std::string what = e.what();
+      ctx.logger.log(LogLevel::error, {{"msg", "dataset file cannot be read"}, {"what", what}});
+      send_error(res, 500, "", "dataset file " + ctx.catalog->shown_path(e.subject()) + " cannot be read: " +
+                                   what.substr(std::min(what.size(), e.subject().size() + 2)));
+      return;
+    }
     // The renderer names fields "camera.fov", "scene.fog_distance": give the query parameter.
     std::string param = e.subject();
     if (param.rfind("camera.", 0) == 0) param = param.substr(7);

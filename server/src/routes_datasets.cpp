@@ -70,6 +70,8 @@ void add_dataset_routes(Router& router) {
   ServerContext& ctx = router.context();
   router.get("/v1/datasets", "/v1/datasets", [&ctx](const httplib::Request& req, httplib::Response& res) {
     QueryReader(req.params, req.target).refuse_unknown();
+    // An empty list would say "no datasets here"; the truth is "cannot tell".
+    if (auto problem = ctx.catalog->folder_problem(); !problem.empty()) throw HttpError(503, "", problem);
     json list = json::array();
     for (const auto& name : ctx.catalog->names()) {
       try {

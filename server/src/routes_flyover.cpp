@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "http_error.hpp"
+#include "http_front.hpp"
 #include "router.hpp"
 #include "voxel/flyover/flyover.hpp"
 
@@ -27,6 +28,8 @@ std::string read_body(const httplib::ContentReader& reader, const httplib::Respo
   // httplib itself refuses a body longer than the payload limit (it sets 413 and stops reading).
   if (too_large || res.status == 413) throw HttpError(413, "body", "request body exceeds the server limit max_body_bytes = " + std::to_string(max_bytes));
   if (too_slow) throw HttpError(408, "body", "request body did not arrive within " + std::to_string(timeout.count()) + " ms");
+  // The front fails reads past its own body deadline (a little after this one).
+  if (!ok && Clock::now() > deadline) throw HttpError(408, "body", "request body did not arrive within " + std::to_string(timeout.count()) + " ms");
   if (!ok) throw HttpError(400, "body", "request body could not be read");
   return body;
 }
@@ -64,6 +67,7 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
       throw HttpError(413, "/render/distance", "exceeds the server limit max_distance = " +
                                                    std::to_string(ctx.config.limits.max_distance) + " cells");
   FrameRange range = frames_text ? parse_frame_range(*frames_text, count) : FrameRange{0, count - 1};
+  if (current_client_gone()) throw HttpError(499, "", "client closed the connection while the flyover was planned");
 
   std::shared_ptr<RenderGate::Permit> permit = ctx.gate.try_enter();
   if (!permit) {
@@ -74,11 +78,14 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
   res.set_header("Content-Disposition", "attachment; filename=\"flyover.zip\"");
   res.set_header("X-Voxel-Frames", std::to_string(count));
   res.set_chunked_content_provider("application/zip",
-                                   [plan, dataset, range, permit](std::size_t, httplib::DataSink& sink) {
+                                   [plan, dataset, range, permit, &ctx](std::size_t, httplib::DataSink& sink) {
                                      try {
+                                       // Before each frame and each 64 KiB block: is the client
+                                       // still there, is a drain ending? Work stops within a frame.
                                        write_flyover_zip(*plan, *dataset->terrain, range,
                                                          [&](const void* data, std::size_t n) {
-                                                           return sink.write(static_cast<const char*>(data), n);
+                                                           if (ctx.cut_streams || current_client_gone()) return false;
+                                                           return n == 0 || sink.write(static_cast<const char*>(data), n);
                                                          });
                                      } catch (const std::exception&) {
                                        return false;  // headers are gone: abort the stream

@@ -12,11 +12,15 @@ void add_ops_routes(Router& router) {
   });
   // Ready while accepting traffic; 503 while starting or draining, so balancers stop sending.
   router.get("/readyz", "/readyz", [&ctx](const httplib::Request&, httplib::Response& res) {
-    bool ready = ctx.ready.load();
+    // Not ready either when the datasets folder has vanished or cannot be read: this replica
+    // would answer 404 for every dataset.
+    const std::string problem = ctx.ready.load() ? ctx.catalog->folder_problem() : "draining or starting";
+    const bool ready = problem.empty();
     res.status = ready ? 200 : 503;
     res.set_header("Cache-Control", "no-store");
-    res.set_content(nlohmann::json{{"status", ready ? "ready" : "not ready"}, {"instance", ctx.instance}}.dump() + "\n",
-                    "application/json");
+    nlohmann::json body = {{"status", ready ? "ready" : "not ready"}, {"instance", ctx.instance}};
+    if (!ready) body["reason"] = problem;
+    res.set_content(body.dump() + "\n", "application/json");
   });
   router.get("/metrics", "/metrics", [&ctx](const httplib::Request&, httplib::Response& res) {
     GaugeValues g;

@@ -4,11 +4,15 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 #include <ostream>
 
+#include "http_front.hpp"
 #include "router.hpp"
 #include "voxel/core/error.hpp"
 
@@ -45,16 +49,37 @@ std::string default_error_message(const httplib::Request& req, int status) {
   }
 }
 
+FrontLimits front_limits(const ServerConfig& c) {
+  FrontLimits f;
+  f.workers = c.threads;
+  f.max_head_bytes = std::size_t(c.limits.max_header_bytes);
+  f.head_ms = c.timeouts.read_s * 1000;
+  f.read_ms = c.timeouts.read_s * 1000;
+  f.write_ms = c.timeouts.write_s * 1000;
+  f.keep_alive_ms = c.timeouts.keep_alive_s * 1000;
+  f.body_ms = c.timeouts.body_ms;
+  f.max_body_bytes = c.limits.max_body_bytes;
+  f.max_connections = c.limits.max_connections;
+  f.max_connections_per_client = c.limits.max_connections_per_client;
+  return f;
+}
+
 }  // namespace
 
 struct RenderServer::Impl {
   ServerContext ctx;
-  httplib::Server http;
+  FrontServer http;
   Router router;
   int port = -1;
+  // After stop(): streams (flyover ZIPs) are cut when 80% of drain_s has passed, so that the
+  // drain ends within drain_s and the process exits 0.
+  std::mutex drain_mutex;
+  std::condition_variable drain_cv;
+  bool served = false;
+  std::thread drain_timer;
 
   Impl(ServerConfig config, std::ostream* log)
-      : ctx(config, default_instance(config), log), router(http, ctx) {
+      : ctx(config, default_instance(config), log), http(front_limits(ctx.config)), router(http, ctx) {
     configure();
     add_render_routes(router);
     add_dataset_routes(router);
@@ -65,20 +90,20 @@ struct RenderServer::Impl {
   }
 
   void configure() {
-    const auto& c = ctx.config;
-    const int threads = c.threads;
-    http.new_task_queue = [threads] { return new httplib::ThreadPool(std::size_t(threads)); };
-    http.set_tcp_nodelay(true);
-    http.set_read_timeout(c.timeouts.read_s);
-    http.set_write_timeout(c.timeouts.write_s);
-    http.set_keep_alive_timeout(c.timeouts.keep_alive_s);
-    http.set_keep_alive_max_count(1000);
-    http.set_payload_max_length(std::size_t(c.limits.max_body_bytes));
+    // Timeouts, keep-alive, body and header limits are the front's (http_front.hpp).
     // A public read-only API: pages on other origins may fetch views and depth to composite.
-    http.set_default_headers({{"X-Voxel-Instance", ctx.instance},
-                              {"Access-Control-Allow-Origin", "*"},
-                              {"Access-Control-Expose-Headers",
-                               "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Encode-Ms, X-Voxel-Depth-Scale, X-Voxel-Instance"}});
+    httplib::Headers defaults = {{"X-Voxel-Instance", ctx.instance},
+                                 {"Access-Control-Allow-Origin", "*"},
+                                 {"Access-Control-Expose-Headers",
+                                  "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Encode-Ms, X-Voxel-Depth-Scale, X-Voxel-Instance"}};
+    http.set_default_headers(defaults);
+    http.early_reply_headers = defaults;
+    // Replies the front gives before any route (431, 413, 408, 503 over the connection caps).
+    http.on_early_reply = [this](const EarlyReply& r) {
+      ctx.metrics.observe_request("unmatched", r.status, 0);
+      ctx.logger.log(LogLevel::warn, {{"msg", "request refused by the front"}, {"status", r.status},
+                                      {"remote", r.remote}, {"error", r.message}});
+    };
     http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
       request_start() = Clock::now();
       current_route() = "unmatched";
@@ -105,7 +130,7 @@ struct RenderServer::Impl {
     // Runs for every response just before it is written (after the error handler): counting here
     // rather than in httplib's logger, which runs after the write, means a client that has its
     // answer already sees it in /metrics.
-    http.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) { log_request(req, res); });
+    http.set_response_hook([this](const httplib::Request& req, httplib::Response& res) { log_request(req, res); });
   }
 
   void log_request(const httplib::Request& req, const httplib::Response& res) {
@@ -130,16 +155,19 @@ struct RenderServer::Impl {
 RenderServer::RenderServer(ServerConfig config, std::ostream* log)
     : impl_(std::make_unique<Impl>(std::move(config), log)) {}
 
-RenderServer::~RenderServer() = default;
+RenderServer::~RenderServer() {
+  {
+    std::lock_guard lock(impl_->drain_mutex);
+    impl_->served = true;
+  }
+  impl_->drain_cv.notify_all();
+  if (impl_->drain_timer.joinable()) impl_->drain_timer.join();
+}
 
 int RenderServer::bind() {
   const auto& c = impl_->ctx.config;
   int port = c.port;
-  if (port == 0) {
-    port = impl_->http.bind_to_any_port(c.bind);
-  } else if (!impl_->http.bind_to_port(c.bind, port)) {
-    port = -1;
-  }
+  port = impl_->http.bind_front(c.bind, port);
   if (port <= 0) throw Error("port", "cannot listen on " + c.bind + ":" + std::to_string(c.port) + " (in use, or a bad address)");
   impl_->port = port;
   return port;
@@ -150,17 +178,33 @@ void RenderServer::run() {
   ctx.ready = true;
   ctx.logger.log(LogLevel::info, {{"msg", "listening"}, {"bind", ctx.config.bind}, {"port", impl_->port},
                                   {"datasets", ctx.catalog->names()}});
-  impl_->http.listen_after_bind();  // returns after stop(), once the worker threads have finished
+  impl_->http.run_front();  // returns after stop(), once the worker threads have finished
   ctx.ready = false;
+  {
+    std::lock_guard lock(impl_->drain_mutex);
+    impl_->served = true;
+  }
+  impl_->drain_cv.notify_all();
+  if (impl_->drain_timer.joinable()) impl_->drain_timer.join();
   ctx.logger.event(LogLevel::info, "stopped: every in-flight request answered");
 }
 
 void RenderServer::stop() {
   impl_->ctx.ready = false;
-  impl_->http.stop();
+  {
+    std::lock_guard lock(impl_->drain_mutex);
+    if (!impl_->drain_timer.joinable() && !impl_->served) {
+      auto cut_after = std::chrono::milliseconds(impl_->ctx.config.timeouts.drain_s * 800);
+      impl_->drain_timer = std::thread([impl = impl_.get(), cut_after] {
+        std::unique_lock lock(impl->drain_mutex);
+        if (!impl->drain_cv.wait_for(lock, cut_after, [impl] { return impl->served; })) impl->ctx.cut_streams = true;
+      });
+    }
+  }
+  impl_->http.stop_front();
 }
 
-bool RenderServer::running() const { return impl_->http.is_running(); }
+bool RenderServer::running() const { return impl_->http.front_running(); }
 int RenderServer::port() const { return impl_->port; }
 
 std::vector<ServedRoute> RenderServer::routes() const {

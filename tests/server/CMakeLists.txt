@@ -29,3 +29,9 @@ target_link_libraries(voxel_test_make_dataset PRIVATE voxel_server_test_support)
 add_test(NAME server.viewer_in_chromium
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
 set_tests_properties(server.viewer_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# Hardening (issue 11): attacks against a real server, each bounded to a few seconds.
+add_executable(test_server_hardening test_hardening.cpp)
+target_link_libraries(test_server_hardening PRIVATE voxel_server_test_support GTest::gtest_main)
+add_dependencies(test_server_hardening voxel)
+gtest_discover_tests(test_server_hardening PROPERTIES LABELS "server;hardening" DISCOVERY_TIMEOUT 60)

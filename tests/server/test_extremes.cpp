@@ -54,8 +54,11 @@ TEST_F(RenderExtremes, EdgesOfEachDomain) {
       {"&x=150&y=100&alt=100&heading=-1000000.5", 400, "heading"},
       {"&x=150&y=100&alt=100&pitch=89.999999", 200, ""},
       {"&x=150&y=100&alt=100&pitch=-89.999999", 200, ""},
-      {"&x=150&y=100&alt=100&fov=1e-9", 200, ""},
-      {"&x=150&y=100&alt=100&fov=179.999999", 200, ""},
+      {"&x=150&y=100&alt=100&fov=1e-9", 400, "fov"},  // below the stated minimum 0.1
+      {"&x=150&y=100&alt=100&fov=1e-320", 400, "fov"},
+      {"&x=150&y=100&alt=100&fov=0.1", 200, ""},
+      {"&x=150&y=100&alt=100&fov=179", 200, ""},
+      {"&x=150&y=100&alt=100&fov=179.999999", 400, "fov"},  // above the stated maximum 179
       {"&x=150&y=100&alt=100&distance=1e-300", 200, ""},
       {"&x=150&y=100&alt=100&distance=5000", 200, ""},
       {"&x=150&y=100&alt=100&fog=1e-300", 200, ""},

@@ -31,10 +31,13 @@ struct ServerLimits {
   int max_flyover_frames = 600;                   // frames per POST /v1/flyover, >= 1
   std::int64_t max_flyover_pixels = 1920 * 1080;  // pixels per flyover frame, >= 1
   std::int64_t max_body_bytes = 1 << 20;          // request body, >= 1 (413 above)
+  int max_header_bytes = 65536;                   // request line + headers, >= 1024 (431 above)
+  int max_connections = 512;                      // open connections in all, 1..900
+  int max_connections_per_client = 128;           // open connections per client address, >= 1
 };
 
 struct ServerTimeouts {
-  int read_s = 5;         // socket read timeout (each read of headers or body), >= 1
+  int read_s = 5;         // whole request head (line + headers) and each body read, >= 1
   int write_s = 10;       // socket write timeout, >= 1
   int keep_alive_s = 5;   // idle keep-alive connection, >= 1
   int body_ms = 10000;    // whole request body must arrive within this, >= 1

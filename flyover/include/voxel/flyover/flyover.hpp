@@ -104,6 +104,7 @@ std::vector<int> contact_sheet_frames(FrameRange range, int count);
 
 // Streams a ZIP (frame_00000.png ..., frames.json) of the frames in `range` to `sink`;
 // sink returns false to abort (client gone): then it throws Error("zip", "aborted by the sink").
+// Before each frame is rendered the sink is called with size 0 (a probe: nothing to write).
 void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRange range,
                        const std::function<bool(const void* data, std::size_t size)>& sink);
 

@@ -14,11 +14,18 @@ struct Camera {
   double z = 0;              // altitude in cells (callers convert from metres); any finite value
   double heading_deg = 0;    // clockwise from north (north is -y); any finite value
   double pitch_deg = 0;      // positive looks up; (-90, 90)
-  double fov_deg = 90;       // horizontal field of view; (0, 180)
+  double fov_deg = 90;       // horizontal field of view; [kMinFovDeg, kMaxFovDeg]
   int width = 640, height = 480;  // output pixels; >= 1 each, width * height <= limits.max_pixels
   double distance = 1000;    // draw distance d_far in cells (depth along f); > 0
   double near = 0.05;        // d_near in cells; (0, distance]; clamped to distance when larger
 };
+
+// The field of view the contract renders: below 0.1 degrees the focal length (W/2)/tan(fov/2)
+// reaches ~1e7 pixels and the horizon row of a steep pitch leaves the int range; above 179
+// degrees the edge columns' ray slopes (tan(fov/2) > 115) put samples beyond the fixed-point
+// range. Outside [kMinFovDeg, kMaxFovDeg] validate() refuses the camera (Error "fov").
+inline constexpr double kMinFovDeg = 0.1;
+inline constexpr double kMaxFovDeg = 179.0;
 
 struct CameraLimits {
   std::int64_t max_pixels = std::int64_t(8192) * 8192;
@@ -28,6 +35,13 @@ struct CameraLimits {
 
 // Throws voxel::Error naming the first bad field ("camera.fov", "camera.width", ...).
 void validate(const Camera& camera, const CameraLimits& limits = {});
+
+// The same image from a position near the map: periodic maps wrap x, y into [0, W) x [0, H)
+// (exact); on a non-periodic map a camera farther off the map along x or y than every sample it
+// can see (distance / cos(fov / 2) + 2 cells) sees only sky, so that coordinate is clamped to
+// that reach (it still sees only sky). Keeps every position the renderer handles within
+// +-(map side + 1.2e9) cells, inside the fixed-point range. `camera` must have passed validate().
+Camera reduce_position(Camera camera, int map_width, int map_height, bool periodic);
 
 // Quantities derived from a camera, exactly as the contract writes them.
 struct View {

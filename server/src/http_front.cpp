@@ -1,0 +1,591 @@
+// The connection front (see http_front.hpp): one poll() thread for connections waiting for a
+// request head, a fixed pool of workers for whole heads, httplib's process_request for the rest.
+#include "http_front.hpp"
+
+#include <fcntl.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <optional>
+#include <string_view>
+
+#include "http_error.hpp"
+
+namespace voxel::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+constexpr std::size_t kRecvChunk = 16384;
+constexpr milliseconds kLinger{1000};          // drain time of a connection answered early
+constexpr std::size_t kLingerBytes = 1 << 20;  // at most this much is drained before closing
+constexpr std::size_t kChunkFraming = 65536;   // allowance for chunk-size lines in a body
+
+int ms_until(Clock::time_point t) {
+  auto d = std::chrono::duration_cast<milliseconds>(t - Clock::now()).count();
+  return int(std::clamp<long long>(d, 0, 1 << 30));
+}
+
+// Waits for `events` on fd for at most timeout_ms; true when ready.
+bool wait_fd(int fd, short events, int timeout_ms) {
+  pollfd p{fd, events, 0};
+  int r;
+  do r = ::poll(&p, 1, timeout_ms);
+  while (r < 0 && errno == EINTR);
+  return r > 0 && (p.revents & (events | POLLHUP | POLLERR));
+}
+
+std::string numeric_host(const sockaddr_storage& a, socklen_t len, int& port) {
+  char host[NI_MAXHOST] = {0}, serv[NI_MAXSERV] = {0};
+  if (getnameinfo(reinterpret_cast<const sockaddr*>(&a), len, host, sizeof host, serv, sizeof serv,
+                  NI_NUMERICHOST | NI_NUMERICSERV) != 0)
+    return "?";
+  port = std::atoi(serv);
+  return host;
+}
+
+const char* reason(int status) {
+  switch (status) {
+    case 400: return "Bad Request";
+    case 408: return "Request Timeout";
+    case 413: return "Payload Too Large";
+    case 431: return "Request Header Fields Too Large";
+    case 501: return "Not Implemented";
+    case 503: return "Service Unavailable";
+    default: return "Error";
+  }
+}
+
+std::string lower(std::string s) {
+  for (char& ch : s) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  return s;
+}
+
+std::string trim(const std::string& s) {
+  auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+}  // namespace
+
+struct FrontServer::Conn {
+  int fd = -1;
+  std::string ip, local_ip;
+  int port = 0, local_port = 0;
+  std::string in;           // bytes received and not yet consumed start at `pos`
+  std::size_t pos = 0;
+  std::size_t head_len = 0;  // of the whole head at `pos` (when ready)
+  std::uint64_t content_length = 0;
+  bool has_body = false;
+  Clock::time_point deadline;
+  bool head_started = false;  // a byte of the next head has arrived
+  bool lingering = false;
+  std::size_t drained = 0;  // bytes dropped while lingering
+  int requests = 0;
+
+  std::size_t unread() const { return in.size() - pos; }
+  void compact() {
+    if (pos == 0) return;
+    in.erase(0, pos);
+    pos = 0;
+  }
+};
+
+// What the response hook and current_client_gone() need of the stream on this thread.
+class FrontStreamHandle {
+ public:
+  virtual ~FrontStreamHandle() = default;
+  virtual bool client_gone() const = 0;
+  bool close_after = false;
+};
+
+namespace {
+thread_local FrontStreamHandle* current_stream = nullptr;
+}
+
+// httplib's view of one request on a connection: buffered bytes first, then the socket, every
+// read bounded by read_ms and by the body deadline, at most `budget` bytes in all.
+class FrontServer::ConnStream : public httplib::Stream, public FrontStreamHandle {
+ public:
+  ConnStream(Conn& c, const FrontLimits& l, std::size_t budget, Clock::time_point body_deadline)
+      : c_(c), limits_(l), budget_(budget), deadline_(body_deadline) {}
+
+  bool is_readable() const override { return c_.unread() > 0 || wait_fd(c_.fd, POLLIN, limits_.read_ms); }
+  bool is_writable() const override { return !client_gone() && wait_fd(c_.fd, POLLOUT, limits_.write_ms); }
+
+  ssize_t read(char* ptr, size_t size) override {
+    if (budget_ == 0) return -1;
+    if (c_.unread() == 0 && !fill()) return -1;
+    std::size_t n = std::min({size, c_.unread(), budget_});
+    std::memcpy(ptr, c_.in.data() + c_.pos, n);
+    c_.pos += n;
+    budget_ -= n;
+    return ssize_t(n);
+  }
+
+  ssize_t write(const char* ptr, size_t size) override {
+    std::size_t sent = 0;
+    while (sent < size) {
+      ssize_t n = ::send(c_.fd, ptr + sent, size - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n > 0) {
+        sent += std::size_t(n);
+      } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+        if (!wait_fd(c_.fd, POLLOUT, limits_.write_ms)) return -1;
+      } else if (n < 0 && errno == EINTR) {
+        continue;
+      } else {
+        peer_gone = true;
+        return -1;
+      }
+    }
+    return ssize_t(size);
+  }
+
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    ip = c_.ip;
+    port = c_.port;
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    ip = c_.local_ip;
+    port = c_.local_port;
+  }
+  socket_t socket() const override { return c_.fd; }
+
+  // Closed or reset by the peer (a half-close counts: HTTP clients do not half-close while
+  // waiting for a response).
+  bool client_gone() const override {
+    if (peer_gone) return true;
+    pollfd p{c_.fd, POLLIN, 0};
+    if (::poll(&p, 1, 0) <= 0) return false;
+    if (p.revents & (POLLHUP | POLLERR)) return true;
+    char b;
+    return ::recv(c_.fd, &b, 1, MSG_PEEK | MSG_DONTWAIT) == 0;
+  }
+
+  bool peer_gone = false, timed_out = false;
+
+ private:
+  bool fill() {
+    const auto now = Clock::now();
+    if (now >= deadline_) return !(timed_out = true);
+    int wait_ms = std::min(limits_.read_ms, ms_until(deadline_));
+    if (!wait_fd(c_.fd, POLLIN, std::max(wait_ms, 1))) {
+      if (Clock::now() >= deadline_) timed_out = true;
+      return false;
+    }
+    c_.compact();
+    std::size_t old = c_.in.size();
+    c_.in.resize(old + kRecvChunk);
+    ssize_t n;
+    do n = ::recv(c_.fd, c_.in.data() + old, kRecvChunk, MSG_DONTWAIT);
+    while (n < 0 && errno == EINTR);
+    c_.in.resize(old + std::size_t(std::max<ssize_t>(n, 0)));
+    if (n <= 0) {
+      if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK)) peer_gone = true;
+      return false;
+    }
+    return true;
+  }
+
+  Conn& c_;
+  const FrontLimits& limits_;
+  std::size_t budget_;
+  Clock::time_point deadline_;
+};
+
+bool current_client_gone() { return current_stream && current_stream->client_gone(); }
+
+FrontServer::FrontServer(FrontLimits limits) : limits_(limits) {
+  if (::pipe2(wake_fds_, O_NONBLOCK | O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+  set_keep_alive_timeout(std::max(1, limits_.keep_alive_ms / 1000));
+  set_keep_alive_max_count(std::size_t(limits_.max_requests_per_connection));
+  set_payload_max_length(std::size_t(limits_.max_body_bytes));
+  Server::set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    // The stream is in an unknown state after a malformed request or an error before the body
+    // was read: the connection ends with this response.
+    const int s = res.status;
+    const bool body = req.has_header("Content-Length") ? req.get_header_value("Content-Length") != "0"
+                                                        : req.has_header("Transfer-Encoding");
+    const bool close = req.method.empty() || s == 408 || s == 413 || s == 414 || s == 431 ||
+                       (s >= 400 && body) || stopping_;
+    if (close) {
+      res.headers.erase("Keep-Alive");
+      res.headers.erase("Connection");
+      res.set_header("Connection", "close");
+      if (current_stream) current_stream->close_after = true;
+    }
+    if (hook_) hook_(req, res);
+  });
+}
+
+FrontServer::~FrontServer() {
+  stop_front();
+  if (listen_fd_ >= 0) ::close(listen_fd_);
+  ::close(wake_fds_[0]);
+  ::close(wake_fds_[1]);
+}
+
+void FrontServer::set_response_hook(std::function<void(const httplib::Request&, httplib::Response&)> hook) {
+  hook_ = std::move(hook);
+}
+
+int FrontServer::open_connections() const {
+  std::lock_guard lock(mutex_);
+  return open_;
+}
+
+int FrontServer::bind_front(const std::string& host, int port) {
+  addrinfo hints{}, *res = nullptr;
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+  if (getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &res) != 0) return -1;
+  int fd = -1;
+  for (addrinfo* ai = res; ai && fd < 0; ai = ai->ai_next) {
+    fd = ::socket(ai->ai_family, ai->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, ai->ai_protocol);
+    if (fd < 0) continue;
+    int yes = 1;
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    if (::bind(fd, ai->ai_addr, ai->ai_addrlen) != 0 || ::listen(fd, 511) != 0) {
+      ::close(fd);
+      fd = -1;
+    }
+  }
+  freeaddrinfo(res);
+  if (fd < 0) return -1;
+  sockaddr_storage a{};
+  socklen_t len = sizeof a;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  int bound = 0;
+  numeric_host(a, len, bound);
+  listen_fd_ = fd;
+  svr_sock_ = fd;  // httplib's streaming writers stop when this is INVALID_SOCKET
+  return bound;
+}
+
+void FrontServer::wake() {
+  char b = 1;
+  [[maybe_unused]] auto n = ::write(wake_fds_[1], &b, 1);
+}
+
+void FrontServer::stop_front() {
+  stopping_ = true;
+  wake();
+}
+
+void FrontServer::run_front() {
+  running_ = true;
+  for (int i = 0; i < limits_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
+  poll_loop();
+  {
+    std::lock_guard lock(mutex_);
+    workers_exit_ = true;
+  }
+  ready_cv_.notify_all();
+  for (auto& t : workers_) t.join();
+  workers_.clear();
+  svr_sock_ = INVALID_SOCKET;
+  running_ = false;
+}
+
+void FrontServer::close_conn(std::unique_ptr<Conn> c) {
+  ::close(c->fd);
+  std::lock_guard lock(mutex_);
+  --open_;
+  if (--per_client_[c->ip] <= 0) per_client_.erase(c->ip);
+}
+
+void FrontServer::answer_early(Conn& c, EarlyReply reply) {
+  reply.remote = c.ip;
+  std::string body = error_body(reply.status, reply.param, reply.message).dump() + "\n";
+  std::string text = "HTTP/1.1 " + std::to_string(reply.status) + " " + reason(reply.status) + "\r\n";
+  for (auto& [k, v] : early_reply_headers) text += k + ": " + v + "\r\n";
+  if (reply.status == 503) text += "Retry-After: 1\r\n";
+  text += "Cache-Control: no-store\r\nContent-Type: application/json\r\nContent-Length: " +
+          std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n" + body;
+  // Small enough for the socket buffer; a client that does not read loses it.
+  [[maybe_unused]] auto n = ::send(c.fd, text.data(), text.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+  ::shutdown(c.fd, SHUT_WR);
+  c.lingering = true;
+  c.deadline = Clock::now() + kLinger;
+  c.in.clear();
+  c.pos = 0;
+  if (on_early_reply) on_early_reply(reply);
+}
+
+FrontServer::HeadState FrontServer::check_head(Conn& c) {
+  // Empty lines before a request line are ignored (RFC 9112 2.2).
+  while (c.unread() > 0 && (c.in[c.pos] == '\r' || c.in[c.pos] == '\n')) ++c.pos;
+  const std::string_view u(c.in.data() + c.pos, c.unread());
+  std::size_t end = std::string_view::npos, term = 0;
+  for (std::size_t i = u.find('\n'); i != std::string_view::npos; i = u.find('\n', i + 1)) {
+    if (i + 1 < u.size() && u[i + 1] == '\n') { end = i; term = 2; break; }
+    if (i + 2 < u.size() && u[i + 1] == '\r' && u[i + 2] == '\n') { end = i; term = 3; break; }
+  }
+  if (end == std::string_view::npos) {
+    if (u.size() <= limits_.max_head_bytes) return HeadState::Partial;
+    end = u.size();
+  }
+  if (end + term > limits_.max_head_bytes) {
+    answer_early(c, {431, "", "request headers over the server limit max_header_bytes = " +
+                                  std::to_string(limits_.max_head_bytes) + " bytes", ""});
+    return HeadState::Answered;
+  }
+  c.head_len = end + term;
+  // The request line: httplib answers a malformed one with 400 but would keep the connection
+  // (it never reads its Connection header); answered here, the connection ends.
+  {
+    const std::string_view line = u.substr(0, std::min(u.find('\n'), end));
+    const auto sp1 = line.find(' '), sp2 = line.rfind(' ');
+    static const std::string_view methods[] = {"GET", "HEAD", "POST", "PUT", "DELETE", "OPTIONS", "PATCH"};
+    const std::string_view method = line.substr(0, std::min(sp1, line.size()));
+    std::string_view version = sp2 == std::string_view::npos ? "" : line.substr(sp2 + 1);
+    if (!version.empty() && version.back() == '\r') version.remove_suffix(1);
+    const bool known = std::find(std::begin(methods), std::end(methods), method) != std::end(methods);
+    if (sp1 == std::string_view::npos || sp1 == sp2 || !known || (version != "HTTP/1.1" && version != "HTTP/1.0")) {
+      answer_early(c, {400, "", "malformed request line (METHOD TARGET HTTP/1.1 expected, methods GET HEAD POST "
+                                "PUT DELETE OPTIONS PATCH)", ""});
+      return HeadState::Answered;
+    }
+  }
+  // The framing of the body: what the front must know to answer 413 without reading it.
+  std::string_view head = u.substr(0, end);
+  std::optional<std::uint64_t> length;
+  bool chunked = false, bad_length = false;
+  std::size_t line_start = head.find('\n');
+  while (line_start != std::string_view::npos && line_start < head.size()) {
+    std::size_t next = head.find('\n', line_start + 1);
+    std::string line(head.substr(line_start + 1, (next == std::string_view::npos ? head.size() : next) - line_start - 1));
+    line_start = next;
+    auto colon = line.find(':');
+    if (colon == std::string::npos) continue;  // httplib answers 400
+    std::string name = lower(trim(line.substr(0, colon))), value = trim(line.substr(colon + 1));
+    if (name == "content-length") {
+      std::uint64_t v = 0;
+      bool digits = !value.empty() && value.size() <= 19 &&
+                    std::all_of(value.begin(), value.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+      if (digits) v = std::stoull(value);
+      if (!digits || (length && *length != v)) bad_length = true;
+      length = v;
+    } else if (name == "transfer-encoding") {
+      chunked = true;
+    }
+  }
+  if (bad_length || (length && chunked)) {
+    answer_early(c, {400, "Content-Length", "Content-Length must be one decimal number, without Transfer-Encoding", ""});
+    return HeadState::Answered;
+  }
+  if (length && *length > std::uint64_t(limits_.max_body_bytes)) {
+    answer_early(c, {413, "body", "request body of " + std::to_string(*length) +
+                                      " bytes exceeds the server limit max_body_bytes = " +
+                                      std::to_string(limits_.max_body_bytes), ""});
+    return HeadState::Answered;
+  }
+  c.content_length = length.value_or(0);
+  c.has_body = chunked || c.content_length > 0;
+  return HeadState::Ready;
+}
+
+void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
+  while (true) {
+    sockaddr_storage a{};
+    socklen_t len = sizeof a;
+    int fd = ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    if (fd < 0) return;  // EAGAIN, or out of descriptors: the backlog waits
+    auto c = std::make_unique<Conn>();
+    c->fd = fd;
+    c->ip = numeric_host(a, len, c->port);
+    sockaddr_storage l{};
+    socklen_t llen = sizeof l;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&l), &llen);
+    c->local_ip = numeric_host(l, llen, c->local_port);
+    int yes = 1;
+    setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
+    c->deadline = Clock::now() + milliseconds(limits_.head_ms);
+    bool over_client = false, over_total = false;
+    {
+      std::lock_guard lock(mutex_);
+      over_total = open_ >= limits_.max_connections;
+      over_client = per_client_[c->ip] >= limits_.max_connections_per_client;
+      if (!over_total) {
+        ++open_;
+        ++per_client_[c->ip];
+      } else if (per_client_[c->ip] == 0) {
+        per_client_.erase(c->ip);
+      }
+    }
+    if (over_total) {  // no room even to linger
+      ::close(fd);
+      if (on_early_reply) on_early_reply({503, "", "connection limit max_connections reached", c->ip});
+      continue;
+    }
+    if (over_client)
+      answer_early(*c, {503, "", "too many connections from " + c->ip + " (limit max_connections_per_client = " +
+                                     std::to_string(limits_.max_connections_per_client) + ")", ""});
+    conns.push_back(std::move(c));
+  }
+}
+
+void FrontServer::poll_loop() {
+  std::vector<std::unique_ptr<Conn>> conns;
+  std::vector<pollfd> fds;
+  bool listening = true;
+  while (true) {
+    std::vector<std::unique_ptr<Conn>> back;
+    {
+      std::lock_guard lock(mutex_);
+      back.swap(returned_);
+    }
+    const auto now = Clock::now();
+    for (auto& c : back) {
+      if (c->lingering) {
+        c->deadline = now + kLinger;
+      } else {
+        c->head_started = c->unread() > 0;
+        c->deadline = now + milliseconds(c->head_started ? limits_.head_ms : limits_.keep_alive_ms);
+      }
+      conns.push_back(std::move(c));
+    }
+    if (stopping_) {
+      if (listening) ::close(listen_fd_), listen_fd_ = -1, listening = false;
+      for (auto& c : conns) close_conn(std::move(c));
+      conns.clear();
+      std::lock_guard lock(mutex_);
+      if (returned_.empty()) {
+        poller_exited_ = true;
+        return;
+      }
+      continue;
+    }
+
+    fds.clear();
+    fds.push_back({wake_fds_[0], POLLIN, 0});
+    bool accepting = listening && open_connections() < limits_.max_connections;
+    fds.push_back({accepting ? listen_fd_ : -1, POLLIN, 0});
+    int timeout = 1000;
+    for (auto& c : conns) {
+      fds.push_back({c->fd, POLLIN, 0});
+      timeout = std::min(timeout, ms_until(c->deadline));
+    }
+    int r = ::poll(fds.data(), fds.size(), timeout);
+    if (r < 0 && errno != EINTR) continue;
+    if (fds[0].revents & POLLIN) {
+      char buf[64];
+      while (::read(wake_fds_[0], buf, sizeof buf) > 0) {
+      }
+    }
+    const std::size_t polled = conns.size();
+    for (std::size_t i = 0; i < polled; ++i) {
+      Conn& c = *conns[i];
+      const short ev = fds[i + 2].revents;
+      if (ev == 0) continue;
+      char sink[kRecvChunk];
+      if (c.lingering) {  // drain and drop until the peer closes or the time is up
+        ssize_t n = ::recv(c.fd, sink, sizeof sink, MSG_DONTWAIT);
+        c.drained += std::size_t(std::max<ssize_t>(n, 0));
+        if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR) || c.drained >= kLingerBytes)
+          close_conn(std::move(conns[i]));
+        continue;
+      }
+      std::size_t room = limits_.max_head_bytes + 1 - std::min(limits_.max_head_bytes, c.unread());
+      ssize_t n = ::recv(c.fd, sink, std::min(sizeof sink, room + 4), MSG_DONTWAIT);
+      if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
+        close_conn(std::move(conns[i]));
+        continue;
+      }
+      if (n < 0) continue;
+      c.in.append(sink, std::size_t(n));
+      if (!c.head_started) {
+        c.head_started = true;
+        c.deadline = Clock::now() + milliseconds(limits_.head_ms);
+      }
+      HeadState s = check_head(c);
+      if (s == HeadState::Ready) {
+        {
+          std::lock_guard lock(mutex_);
+          ready_.push_back(std::move(conns[i]));
+        }
+        ready_cv_.notify_one();
+      }
+    }
+    if (fds[1].revents & POLLIN) accept_ready(conns);
+    const auto after = Clock::now();
+    for (auto& c : conns) {
+      if (!c || after < c->deadline) continue;
+      if (c->lingering || !c->head_started) {
+        close_conn(std::move(c));  // done lingering, or idle: nothing to answer
+      } else {
+        answer_early(*c, {408, "", "request headers did not arrive within read_s = " +
+                                       std::to_string(limits_.head_ms / 1000) + " s", ""});
+      }
+    }
+    conns.erase(std::remove(conns.begin(), conns.end(), nullptr), conns.end());
+  }
+}
+
+void FrontServer::give_back(std::unique_ptr<Conn> c) {
+  {
+    std::lock_guard lock(mutex_);
+    if (!poller_exited_) {
+      returned_.push_back(std::move(c));
+    }
+  }
+  if (c) {
+    close_conn(std::move(c));
+    return;
+  }
+  wake();
+}
+
+void FrontServer::worker_loop() {
+  while (true) {
+    std::unique_ptr<Conn> c;
+    {
+      std::unique_lock lock(mutex_);
+      ready_cv_.wait(lock, [this] { return !ready_.empty() || workers_exit_; });
+      if (ready_.empty()) return;
+      c = std::move(ready_.front());
+      ready_.pop_front();
+    }
+    serve(std::move(c));
+  }
+}
+
+void FrontServer::serve(std::unique_ptr<Conn> c) {
+  while (true) {
+    // The whole body must arrive within body_ms; the grace second lets a route's own body
+    // deadline (which starts a little later) be the one that answers 408.
+    auto deadline = Clock::now() + milliseconds(limits_.body_ms) + milliseconds(1000);
+    std::size_t budget = c->head_len + std::size_t(limits_.max_body_bytes) + kChunkFraming;
+    ConnStream stream(*c, limits_, budget, deadline);
+    current_stream = &stream;
+    ++c->requests;
+    bool close_connection = stopping_ || c->requests >= limits_.max_requests_per_connection;
+    bool connection_closed = false;
+    bool ok = process_request(stream, close_connection, connection_closed, nullptr);
+    current_stream = nullptr;
+    if (!ok || stream.peer_gone) return close_conn(std::move(c));
+    if (connection_closed || close_connection || stream.close_after || stream.timed_out || stopping_) {
+      ::shutdown(c->fd, SHUT_WR);
+      c->lingering = true;
+      c->in.clear();
+      c->pos = 0;
+      return give_back(std::move(c));
+    }
+    c->compact();
+    HeadState s = check_head(*c);
+    if (s == HeadState::Ready) continue;  // pipelined: the next head is here already
+    return give_back(std::move(c));
+  }
+}
+
+}  // namespace voxel::server

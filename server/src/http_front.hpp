@@ -1,0 +1,115 @@
+#pragma once
+// The connection front of the server: httplib parses, routes and writes, but its own accept loop
+// gives each connection a worker thread for its whole life, so slow or idle clients (slowloris,
+// idle keep-alive, byte-a-time headers) hold every worker. Here one poll() thread owns every
+// connection that is waiting for a request head; a worker only gets a connection whose whole head
+// has arrived, and gives it back after the response. What the front enforces (docs/api.md,
+// "Hardening"):
+//   - a whole-head deadline (head_ms from the first byte or from accept; 408 when it passes with
+//     a partial head, silent close when nothing arrived) and a head size cap (431);
+//   - a cap on open connections in all and per client address (503 and close);
+//   - Content-Length over the body limit answered 413 at once, the body never read; a body that
+//     does not arrive within body_ms fails its reads (the route answers 408);
+//   - idle keep-alive connections wait in the poll set (no worker) for at most keep_alive_ms;
+//   - pipelined requests: bytes after a request stay buffered and are served in order;
+//   - an error reply that leaves the stream in an unknown state closes the connection.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <httplib.h>
+
+namespace voxel::server {
+
+struct FrontLimits {
+  int workers = 16;                       // threads running requests
+  std::size_t max_head_bytes = 65536;     // request line + headers
+  int head_ms = 5000;                     // whole head deadline
+  int read_ms = 5000;                     // each body read
+  int write_ms = 10000;                   // each write
+  int keep_alive_ms = 5000;               // idle time between requests
+  int body_ms = 10000;                    // whole body deadline (from the end of the head)
+  std::int64_t max_body_bytes = 1 << 20;  // Content-Length above: 413 without reading
+  int max_connections = 512;              // open connections, in all (fds stay < FD_SETSIZE)
+  int max_connections_per_client = 128;   // open connections from one client address
+  int max_requests_per_connection = 1000;
+};
+
+// An answer the front gives itself (no route ran): status, header or parameter, message.
+struct EarlyReply {
+  int status;
+  std::string param, message, remote;
+};
+
+class FrontServer : public httplib::Server {
+ public:
+  explicit FrontServer(FrontLimits limits);
+  ~FrontServer() override;
+
+  // Listens on host:port (0: any free port); returns the port or -1.
+  int bind_front(const std::string& host, int port);
+  // Serves until stop_front(); returns after every worker has finished its connection.
+  void run_front();
+  // Stops accepting, closes idle connections, lets in-flight requests finish. Any thread.
+  void stop_front();
+  bool front_running() const { return running_; }
+
+  // Called for each response the routes or httplib produced, before it is written (in place of
+  // httplib's post-routing handler, which the front uses itself).
+  void set_response_hook(std::function<void(const httplib::Request&, httplib::Response&)> hook);
+  // Observes each early reply (metrics, log); set before bind_front. Runs on the poll thread.
+  std::function<void(const EarlyReply&)> on_early_reply;
+  // Headers every early reply carries besides Content-Type, Content-Length, Connection.
+  httplib::Headers early_reply_headers;
+
+  // Open connections (for tests and /metrics).
+  int open_connections() const;
+
+ private:
+  struct Conn;
+  class ConnStream;
+  enum class HeadState { Partial, Ready, Answered };
+  void poll_loop();
+  void worker_loop();
+  void accept_ready(std::vector<std::unique_ptr<Conn>>& conns);
+  // Whether c's buffer holds a whole request head; answers 400/413/431 itself (Answered: the
+  // connection is lingering then).
+  HeadState check_head(Conn& c);
+  void serve(std::unique_ptr<Conn> c);
+  // Sends the reply, half-closes and marks the connection lingering (its unread input is
+  // drained for a moment so that closing does not reset the reply away).
+  void answer_early(Conn& c, EarlyReply reply);
+  void give_back(std::unique_ptr<Conn> c);  // worker -> poller (keep-alive or lingering)
+  void close_conn(std::unique_ptr<Conn> c);
+  void wake();
+
+  FrontLimits limits_;
+  std::function<void(const httplib::Request&, httplib::Response&)> hook_;
+  int listen_fd_ = -1;
+  int wake_fds_[2] = {-1, -1};
+  std::atomic<bool> stopping_{false}, running_{false};
+
+  mutable std::mutex mutex_;
+  std::condition_variable ready_cv_;
+  std::deque<std::unique_ptr<Conn>> ready_;     // whole head buffered: for a worker
+  std::vector<std::unique_ptr<Conn>> returned_;  // keep-alive, back from a worker: for the poller
+  std::map<std::string, int> per_client_;
+  int open_ = 0;
+  bool workers_exit_ = false, poller_exited_ = false;
+  std::vector<std::thread> workers_;
+};
+
+// Whether the client of the request running on this thread has gone (closed or reset its
+// connection). Long work (flyover planning and frames) polls it to stop early. False when the
+// thread is not serving a request.
+bool current_client_gone();
+
+}  // namespace voxel::server

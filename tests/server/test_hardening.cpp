@@ -1,0 +1,487 @@
+// Attacks against a real server on 127.0.0.1 (issue 11): slow and idle clients, header floods,
+// pipelining, bodies too large or too slow, connection caps. Each is bounded to a few seconds and
+// fails on a server whose workers can be held by a connection that has not sent a whole head.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <fstream>
+#include <future>
+
+#include "http_fixture.hpp"
+#include "voxel/render/dataset.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+// A raw loopback connection, optionally from another loopback source address (127.0.0.2 ...).
+class Raw {
+ public:
+  explicit Raw(int port, const char* source = nullptr) {
+    fd_ = socket(AF_INET, SOCK_STREAM, 0);
+    if (source) {
+      sockaddr_in s{};
+      s.sin_family = AF_INET;
+      inet_pton(AF_INET, source, &s.sin_addr);
+      bind(fd_, reinterpret_cast<sockaddr*>(&s), sizeof s);
+    }
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(std::uint16_t(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  }
+  ~Raw() { close(fd_); }
+  Raw(const Raw&) = delete;
+  bool connected() const { return connected_; }
+  bool send_text(const std::string& s) {
+    return ::send(fd_, s.data(), s.size(), MSG_NOSIGNAL) == ssize_t(s.size());
+  }
+  // What arrives until the server closes, `count` responses have arrived, or the timeout passes.
+  std::string read_until(std::chrono::milliseconds timeout, int responses = 1 << 30) {
+    std::string out;
+    auto end = Clock::now() + timeout;
+    while (Clock::now() < end) {
+      pollfd p{fd_, POLLIN, 0};
+      int ms = int(std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now()).count());
+      if (poll(&p, 1, std::max(ms, 1)) <= 0) break;
+      char buf[8192];
+      ssize_t n = recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) {
+        closed_ = true;
+        break;
+      }
+      out.append(buf, std::size_t(n));
+      if (count(out, "HTTP/1.1 ") >= responses && out.rfind("}\n") == out.size() - 2) break;
+    }
+    return out;
+  }
+  // Reads until a whole response head has arrived (for streamed responses).
+  std::string read_head(std::chrono::milliseconds timeout) {
+    std::string out;
+    auto end = Clock::now() + timeout;
+    while (Clock::now() < end && out.find("\r\n\r\n") == std::string::npos) {
+      pollfd p{fd_, POLLIN, 0};
+      if (poll(&p, 1, 50) <= 0) continue;
+      char buf[4096];
+      ssize_t n = recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) break;
+      out.append(buf, std::size_t(n));
+    }
+    return out;
+  }
+  bool closed_by_server() const { return closed_; }
+  static int count(const std::string& s, const std::string& what) {
+    int n = 0;
+    for (auto p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+    return n;
+  }
+
+ private:
+  int fd_ = -1;
+  bool connected_ = false, closed_ = false;
+};
+
+long rss_kib() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+// GET /healthz on a fresh connection: the time it took, or nullopt when it failed.
+std::optional<double> probe_ms(int port, std::chrono::seconds timeout = 2s) {
+  httplib::Client c("127.0.0.1", port);
+  c.set_connection_timeout(timeout);
+  c.set_read_timeout(timeout);
+  auto t0 = Clock::now();
+  auto r = c.Get("/healthz");
+  if (!r || r->status != 200) return std::nullopt;
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+struct Server {
+  voxel::test::TempDir dir;
+  std::unique_ptr<voxel::test::LiveServer> live;
+  explicit Server(const std::function<void(voxel::ServerConfig&)>& tune = {}) {
+    std::filesystem::create_directories(dir / "datasets");
+    voxel::test::write_generated_dataset(dir / "datasets/hills");
+    auto config = voxel::test::test_config(dir / "datasets");
+    config.threads = 4;
+    if (tune) tune(config);
+    live = std::make_unique<voxel::test::LiveServer>(config);
+  }
+  int port() const { return live->port(); }
+};
+
+}  // namespace
+
+TEST(Hardening, SlowlorisConnectionsDoNotStopHealthProbes) {
+  Server s;
+  // 50 connections sending their head a byte every 100 ms: 4 workers on a server that gives a
+  // worker to each connection would all be taken.
+  std::vector<std::unique_ptr<Raw>> slow;
+  for (int i = 0; i < 50; ++i) slow.push_back(std::make_unique<Raw>(s.port()));
+  std::atomic<bool> stop{false};
+  std::thread trickle([&] {
+    const std::string head = "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Slow: aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa\r\n";
+    for (std::size_t k = 0; !stop && k < head.size(); ++k) {
+      for (auto& r : slow) r->send_text(head.substr(k, 1));
+      std::this_thread::sleep_for(100ms);
+    }
+  });
+  std::this_thread::sleep_for(300ms);
+  for (int i = 0; i < 5; ++i) {
+    auto ms = probe_ms(s.port(), 1s);
+    ASSERT_TRUE(ms) << "health probe " << i << " failed during the slowloris attack";
+    EXPECT_LT(*ms, 500) << "probe " << i;
+    std::this_thread::sleep_for(200ms);
+  }
+  stop = true;
+  trickle.join();
+  // test_config read_s = 2: the attack's heads never completed, so they were answered 408 and closed.
+  std::string reply = slow[0]->read_until(3s);
+  EXPECT_NE(reply.find("HTTP/1.1 408"), std::string::npos) << reply;
+}
+
+TEST(Hardening, HeaderFloodIsRefusedWith431AndMemoryStaysBounded) {
+  Server s;
+  const long before = rss_kib();
+  std::string line = "X-Flood: " + std::string(1000, 'a') + "\r\n";
+  std::string chunk;
+  for (int i = 0; i < 1000; ++i) chunk += line;  // ~1 MB
+  std::vector<std::future<std::string>> floods;
+  for (int k = 0; k < 8; ++k)
+    floods.push_back(std::async(std::launch::async, [&] {
+      Raw r(s.port());
+      r.send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n");
+      for (int i = 0; i < 13 && r.send_text(chunk); ++i) {
+      }  // ~13 MB of headers, until the server closes
+      return r.read_until(3s);
+    }));
+  for (auto& f : floods) {
+    std::string reply = f.get();
+    EXPECT_NE(reply.find("HTTP/1.1 431"), std::string::npos) << reply.substr(0, 200);
+  }
+  const long grown_mib = (rss_kib() - before) / 1024;
+  EXPECT_LT(grown_mib, 64) << "8 x 13 MB of headers grew the process by " << grown_mib << " MiB";
+  EXPECT_TRUE(probe_ms(s.port()));
+}
+
+TEST(Hardening, PipelinedRequestsAreAllAnsweredInOrder) {
+  Server s;
+  Raw r(s.port());
+  ASSERT_TRUE(r.send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"
+                          "GET /v1/nope HTTP/1.1\r\nHost: x\r\n\r\n"
+                          "GET /readyz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
+  auto t0 = Clock::now();
+  std::string reply = r.read_until(3s, 3);
+  EXPECT_LT(Clock::now() - t0, 1s);
+  ASSERT_EQ(Raw::count(reply, "HTTP/1.1 "), 3) << reply;
+  auto first = reply.find("HTTP/1.1 200"), second = reply.find("HTTP/1.1 404"), third = reply.rfind("HTTP/1.1 200");
+  EXPECT_TRUE(first < second && second < third) << reply;
+  EXPECT_NE(reply.find("\"status\":\"ready\""), std::string::npos) << reply;
+}
+
+TEST(Hardening, HugeContentLengthIs413AtOnceWithoutReadingTheBody) {
+  Server s;
+  for (const char* length : {"1000000000", "1000000000000"}) {
+    Raw r(s.port());
+    ASSERT_TRUE(r.send_text(std::string("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\n"
+                                        "Content-Type: application/json\r\nContent-Length: ") + length + "\r\n\r\n{"));
+    auto t0 = Clock::now();
+    std::string reply = r.read_until(3s);
+    EXPECT_LT(Clock::now() - t0, 500ms) << length;
+    EXPECT_NE(reply.find("HTTP/1.1 413"), std::string::npos) << reply;
+    EXPECT_NE(reply.find("max_body_bytes"), std::string::npos) << reply;
+    EXPECT_NE(reply.find("Connection: close"), std::string::npos) << reply;
+  }
+}
+
+TEST(Hardening, StalledBodyIs408AfterTheBodyDeadline) {
+  Server s;  // test_config: body_ms = 1000, read_s = 2
+  Raw r(s.port());
+  ASSERT_TRUE(r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                          "Content-Length: 400\r\n\r\n{"));
+  auto t0 = Clock::now();
+  std::string reply = r.read_until(5s);
+  EXPECT_LT(Clock::now() - t0, 3500ms);
+  EXPECT_NE(reply.find("HTTP/1.1 408"), std::string::npos) << reply;
+  EXPECT_NE(reply.find("\"param\":\"body\""), std::string::npos) << reply;
+}
+
+TEST(Hardening, IdleKeepAliveConnectionsDoNotStarveOthers) {
+  Server s([](voxel::ServerConfig& c) { c.timeouts.keep_alive_s = 10; });
+  std::vector<std::unique_ptr<Raw>> idle;
+  for (int i = 0; i < 20; ++i) {
+    idle.push_back(std::make_unique<Raw>(s.port()));
+    idle.back()->send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
+  }
+  for (auto& r : idle) ASSERT_NE(r->read_until(2s, 1).find("HTTP/1.1 200"), std::string::npos);
+  for (int i = 0; i < 5; ++i) {
+    auto ms = probe_ms(s.port(), 2s);
+    ASSERT_TRUE(ms) << "request " << i << " failed with 20 idle keep-alive connections open";
+    EXPECT_LT(*ms, 500) << "request " << i;
+  }
+  // The idle ones still work.
+  idle[0]->send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
+  EXPECT_NE(idle[0]->read_until(2s, 1).find("HTTP/1.1 200"), std::string::npos);
+}
+
+TEST(Hardening, MalformedRequestWithConnectionCloseIsClosedAtOnce) {
+  Server s([](voxel::ServerConfig& c) {
+    c.timeouts.keep_alive_s = 10;
+    c.threads = 1;
+  });
+  for (int i = 0; i < 3; ++i) {
+    Raw r(s.port());
+    ASSERT_TRUE(r.send_text("BREW /pot HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
+    auto t0 = Clock::now();
+    std::string reply = r.read_until(5s);
+    EXPECT_TRUE(r.closed_by_server());
+    EXPECT_LT(Clock::now() - t0, 1s) << "the only worker was held after an error reply";
+    EXPECT_NE(reply.find("HTTP/1.1 400"), std::string::npos) << reply;
+  }
+  EXPECT_TRUE(probe_ms(s.port(), 1s));
+}
+
+TEST(Hardening, ConnectionsPerClientAddressAreCapped) {
+  Server s([](voxel::ServerConfig& c) { c.limits.max_connections_per_client = 4; });
+  std::vector<std::unique_ptr<Raw>> held;
+  for (int i = 0; i < 4; ++i) held.push_back(std::make_unique<Raw>(s.port(), "127.0.0.2"));
+  std::this_thread::sleep_for(100ms);  // accepted
+  Raw extra(s.port(), "127.0.0.2");
+  std::string reply = extra.read_until(2s);
+  EXPECT_NE(reply.find("HTTP/1.1 503"), std::string::npos) << reply;
+  EXPECT_NE(reply.find("max_connections_per_client"), std::string::npos) << reply;
+  // Another address is not affected.
+  EXPECT_TRUE(probe_ms(s.port(), 1s));
+}
+
+TEST(Hardening, ErrorMessagesKeepNulAndInvalidUtf8Visible) {
+  Server s;
+  httplib::Client c("127.0.0.1", s.port());
+  auto r = c.Get("/v1/render?dataset=%c0%ae&x=1&y=1&alt=1");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400) << r->body;
+  auto j = voxel::test::parse_json(r->body);
+  EXPECT_EQ(j["error"]["param"], "dataset") << r->body;
+  EXPECT_NE(r->body.find("\\\\xC0\\\\xAE"), std::string::npos) << r->body;
+  r = c.Get("/v1/render?dataset=hills&x=1&y=1&alt=1&quality=fa%00st");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400) << r->body;
+  EXPECT_NE(r->body.find("fa\\\\x00st"), std::string::npos) << r->body;
+}
+
+namespace {
+
+// The generated hills, made periodic (a flyover may then fly any distance).
+void make_periodic(const std::string& dataset_dir) {
+  auto path = dataset_dir + "/manifest.json";
+  auto j = voxel::test::parse_json([&] {
+    std::ifstream f(path);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  }());
+  j["periodic"] = true;
+  std::ofstream(path) << j.dump(1);
+}
+
+std::string long_path_spec(int frames, const std::string& quality, int width, int height) {
+  return R"({"frame_count": )" + std::to_string(frames) + R"(, "render": {"width": )" + std::to_string(width) +
+         R"(, "height": )" + std::to_string(height) + R"(, "quality": ")" + quality + R"(", "distance": 300},
+    "keyframes": [{"t": 0, "x": 10, "y": 10, "alt": 300, "pitch": -10}, {"t": 1, "x": 1e8, "y": 7e7, "alt": 300, "pitch": -10}]})";
+}
+
+}  // namespace
+
+TEST(Hardening, FlyoverPlanningCostDoesNotGrowWithPathLength) {
+  Server s([](voxel::ServerConfig& c) { make_periodic(c.datasets + "/hills"); });
+  httplib::Client c("127.0.0.1", s.port());
+  c.set_read_timeout(20s);
+  auto t0 = Clock::now();
+  // Before the bound: 222 s of CPU for a path 1e8 cells long (clearance sampling ~ length^2).
+  auto r = c.Post("/v1/flyover?dataset=hills", long_path_spec(2, "fast", 32, 24), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body;
+  EXPECT_LT(Clock::now() - t0, 3s);
+}
+
+TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
+  Server s([](voxel::ServerConfig& c) {
+    make_periodic(c.datasets + "/hills");
+    c.limits.max_concurrent_renders = 1;
+    c.limits.max_queued_renders = 0;
+  });
+  // Frames slow to render but small as PNGs (many per 64 KiB block): only a check before each
+  // frame stops the work soon after the client goes.
+  const std::string spec = long_path_spec(600, "reference", 96, 64);
+  {
+    Raw r(s.port());
+    ASSERT_TRUE(r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                            "Content-Length: " + std::to_string(spec.size()) + "\r\n\r\n" + spec));
+    std::string first = r.read_head(5s);  // the stream has started: the slot is taken
+    ASSERT_NE(first.find("HTTP/1.1 200"), std::string::npos) << first.substr(0, 300);
+  }  // disconnect mid-stream
+  httplib::Client c("127.0.0.1", s.port());
+  const std::string view = "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=64&height=48&quality=fast";
+  auto t0 = Clock::now();
+  int status = 0;
+  while (Clock::now() - t0 < 3s) {
+    auto res = c.Get(view.c_str());
+    status = res ? res->status : -1;
+    if (status == 200) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_EQ(status, 200) << "the flyover of a gone client still holds the only render slot";
+  EXPECT_LT(Clock::now() - t0, 1500ms);
+}
+
+TEST(Hardening, SigtermDuringALongFlyoverDrainsWithinDrainSAndExits0) {
+  voxel::test::TempDir dir;
+  std::filesystem::create_directories(dir / "datasets");
+  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  make_periodic(dir / "datasets/hills");
+  nlohmann::json config = {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"log_level", "off"},
+                           {"render_threads", 1}, {"timeouts", {{"drain_s", 2}}}};
+  std::ofstream(dir / "serve.json") << config.dump();
+  voxel::test::ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json"}, {}, dir / "serve.err");
+  int port = voxel::test::start_voxel_serve(serve);
+  const std::string spec = long_path_spec(600, "balanced", 640, 480);
+  Raw r(port);
+  ASSERT_TRUE(r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                          "Content-Length: " + std::to_string(spec.size()) + "\r\n\r\n" + spec));
+  std::string first = r.read_head(5s);
+  ASSERT_NE(first.find("HTTP/1.1 200"), std::string::npos) << first.substr(0, 300);
+  std::atomic<bool> reading{true};
+  std::thread reader([&] {  // a client that keeps reading, so only the drain can end the stream
+    while (reading && !r.closed_by_server()) r.read_until(200ms);
+  });
+  auto t0 = Clock::now();
+  serve.signal(SIGTERM);
+  auto status = serve.wait(4s);
+  reading = false;
+  reader.join();
+  ASSERT_TRUE(status.has_value()) << "voxel serve did not exit within drain_s + 2 s";
+  EXPECT_EQ(*status, 0);
+  EXPECT_LT(Clock::now() - t0, 2500ms);
+}
+
+namespace {
+
+// A render of the hills (it reads level-0 and level-1 tiles).
+const char* kWideView = "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=64&height=48&quality=fast";
+
+}  // namespace
+
+TEST(Hardening, UnreadableTilesAre500WithoutServerPaths) {
+  struct Case {
+    std::string name;
+    std::function<void(const std::string& tile)> damage;
+  };
+  const std::vector<Case> cases = {
+      {"truncated", [](const std::string& t) { std::filesystem::resize_file(t, 40); }},
+      {"random bytes", [](const std::string& t) { std::ofstream(t, std::ios::binary) << std::string(500, '\x5a'); }},
+      {"a folder", [](const std::string& t) {
+         std::filesystem::remove(t);
+         std::filesystem::create_directory(t);
+       }},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    Server s;
+    for (int level : {0, 1})  // every height tile: whatever the render reads fails
+      for (auto& f : std::filesystem::directory_iterator(s.dir / ("datasets/hills/L" + std::to_string(level) + "/height")))
+        c.damage(f.path().string());
+    httplib::Client client("127.0.0.1", s.port());
+    auto r = client.Get(kWideView);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 500) << r->body;
+    auto j = voxel::test::parse_json(r->body);
+    EXPECT_TRUE(j["error"]["param"].is_null()) << r->body;
+    EXPECT_EQ(r->body.find(s.dir.path()), std::string::npos) << "the server's path leaked: " << r->body;
+    EXPECT_NE(r->body.find("file hills/L"), std::string::npos) << r->body;  // relative to the datasets folder
+  }
+}
+
+TEST(Hardening, UnreadableOrVanishedDatasetsFolderMakesReadyz503) {
+  if (geteuid() == 0) GTEST_SKIP() << "root reads a mode-000 folder";
+  Server s;
+  httplib::Client c("127.0.0.1", s.port());
+  ASSERT_EQ(c.Get("/readyz")->status, 200);
+  std::filesystem::permissions(s.dir / "datasets", std::filesystem::perms::none);
+  auto r = c.Get("/readyz");
+  std::filesystem::permissions(s.dir / "datasets", std::filesystem::perms::owner_all);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 503) << r->body;
+  EXPECT_NE(r->body.find("cannot be read"), std::string::npos) << r->body;
+  std::filesystem::rename(s.dir / "datasets", s.dir / "moved");
+  r = c.Get("/readyz");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 503) << r->body;
+  r = c.Get("/v1/datasets");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 503) << r->body;
+  std::filesystem::rename(s.dir / "moved", s.dir / "datasets");
+  EXPECT_EQ(c.Get("/readyz")->status, 200);
+}
+
+TEST(Hardening, UnreadableFolderIsReadyz503EvenAsRoot) {
+  // Vanishing needs no permissions: the check holds for root too.
+  Server s;
+  httplib::Client c("127.0.0.1", s.port());
+  std::filesystem::rename(s.dir / "datasets", s.dir / "gone");
+  auto r = c.Get("/readyz");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 503) << r->body;
+  EXPECT_EQ(c.Get(kWideView)->status, 503);
+}
+
+TEST(Hardening, SymlinksOutOfTheDatasetsFolderAreRefused) {
+  voxel::test::TempDir outside;
+  voxel::test::write_generated_dataset(outside / "elsewhere");
+  Server s;
+  namespace fs = std::filesystem;
+  fs::create_directory_symlink(outside / "elsewhere", s.dir / "datasets/linked");
+  fs::create_directory_symlink(s.dir / "datasets/hills", s.dir / "datasets/alias");  // inside: fine
+  httplib::Client c("127.0.0.1", s.port());
+  auto list = c.Get("/v1/datasets");
+  ASSERT_TRUE(list);
+  EXPECT_EQ(list->body.find("linked"), std::string::npos) << list->body;
+  EXPECT_NE(list->body.find("alias"), std::string::npos) << list->body;
+  EXPECT_EQ(c.Get("/v1/datasets/linked")->status, 404);
+  // A tile that is a symlink to a file outside (here /etc/passwd) makes the dataset unusable.
+  const std::string tile = voxel::tile_path(s.dir / "datasets/hills", 0, 0, 0, true);
+  fs::remove(tile);
+  fs::create_symlink("/etc/passwd", tile);
+  std::ofstream(s.dir / "datasets/hills/manifest.json", std::ios::app) << " ";  // reopened on change
+  auto r = c.Get("/v1/datasets/hills");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 500) << r->body;
+  EXPECT_NE(r->body.find("symlink to outside"), std::string::npos) << r->body;
+  EXPECT_EQ(r->body.find(s.dir.path()), std::string::npos) << r->body;
+}
+
+TEST(Hardening, ManifestKeyOfTheWrongTypeIsNamedWithItsFile) {
+  Server s;
+  auto path = s.dir / "datasets/hills/manifest.json";
+  auto j = voxel::test::parse_json([&] {
+    std::ifstream f(path);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  }());
+  j["generator"] = 42;
+  std::ofstream(path) << j.dump(1);
+  httplib::Client c("127.0.0.1", s.port());
+  auto r = c.Get("/v1/datasets/hills");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 500) << r->body;
+  EXPECT_NE(r->body.find("hills/manifest.json"), std::string::npos) << r->body;
+  EXPECT_NE(r->body.find("'generator' must be a string"), std::string::npos) << r->body;
+  EXPECT_EQ(r->body.find("json.exception"), std::string::npos) << r->body;
+}
