@@ -87,19 +87,22 @@ client health '200' --max-time 5 "$URL/healthz" & PIDS+=($!)
     sleep 2
   done ) & PIDS+=($!)
 
-stats() {  # $1 window start, $2 window end
-  awk -v a="$1" -v b="$2" '$1 >= a && $1 < b { n[$2]++; s[$2" "$3]++; t[$2] = t[$2] " " $4 }
-    END {
-      for (c in n) {
-        m = split(substr(t[c], 2), v, " "); asort(v)
-        codes = ""; for (k in s) { split(k, kk, " "); if (kk[1] == c) codes = codes kk[2] ":" s[k] " " }
-        printf "  %-9s n=%-5d p50=%.3f p95=%.3f p99=%.3f max=%.3f  %s\n", c, n[c], v[int(m * 0.5) + 1],
-               v[int(m * 0.95) + 1 > m ? m : int(m * 0.95) + 1], v[int(m * 0.99) + 1 > m ? m : int(m * 0.99) + 1], v[m], codes
-      }
-    }' "$LOG" | sort
+stats() {  # $1 window start, $2 window end: per class, count, statuses and latency percentiles
+  local c
+  for c in fast balanced reference flyover bad hangup health; do
+    awk -v a="$1" -v b="$2" -v c="$c" '$1 >= a && $1 < b && $2 == c { print $4 }' "$LOG" | sort -n >"$WORK/times"
+    local n
+    n=$(wc -l <"$WORK/times")
+    [ "$n" -gt 0 ] || continue
+    pick() { sed -n "$(( ($1 * n + 99) / 100 > 0 ? ($1 * n + 99) / 100 : 1 ))p" "$WORK/times"; }
+    codes=$(awk -v a="$1" -v b="$2" -v c="$c" '$1 >= a && $1 < b && $2 == c { print $3 }' "$LOG" | sort | uniq -c |
+            awk '{ printf "%s:%s ", $2, $1 }')
+    printf "  %-9s n=%-5d p50=%.3f p95=%.3f p99=%.3f max=%.3f s  %s\n" "$c" "$n" "$(pick 50)" "$(pick 95)" "$(pick 99)" \
+      "$(tail -1 "$WORK/times")" "$codes"
+  done
 }
 
-touch "$LOG"
+touch "$LOG" "$WORK/unexpected.log"
 t0=$(date +%s)
 for minute in $(seq "$MINUTES"); do
   start=$(date +%s)
