@@ -106,7 +106,8 @@ touch "$LOG" "$WORK/unexpected.log"
 t0=$(date +%s)
 for minute in $(seq "$MINUTES"); do
   start=$(date +%s)
-  sleep $((t0 + minute * 60 - start))
+  wait_s=$((t0 + minute * 60 - start))
+  [ "$wait_s" -le 0 ] || sleep "$wait_s"
   end=$(date +%s)
   kill -0 "$SERVER" 2>/dev/null || { echo "soak: the server died"; tail -20 "$WORK/serve.err"; exit 1; }
   rss=$(awk '/VmRSS/ {print $2}' /proc/$SERVER/status)
