@@ -17,6 +17,8 @@ PACKAGES=(
   # issue 9: the encoders (libdeflate PNG, TurboJPEG, WebP), pngcheck for the PNG test, python3
   # for bench/scripts/mixed_load.py
   libdeflate-dev libturbojpeg0-dev libwebp-dev pngcheck python3
+  # clang with libFuzzer (libclang-rt): the fuzz targets (scripts/fuzz.sh, issue 11)
+  clang
 )
 
 missing=()

@@ -36,3 +36,9 @@ set_tests_properties(server.viewer_in_chromium PROPERTIES LABELS "server;browser
 # The API document against Redocly's recommended rules (npm @redocly/cli, installed on demand).
 add_test(NAME server.openapi_redocly_lint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_openapi_lint.sh $<TARGET_FILE:voxel>)
 set_tests_properties(server.openapi_redocly_lint PROPERTIES LABELS "server;openapi" SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# Hardening (issue 11): attacks against a real server, each bounded to a few seconds.
+add_executable(test_server_hardening test_hardening.cpp)
+target_link_libraries(test_server_hardening PRIVATE voxel_server_test_support GTest::gtest_main)
+add_dependencies(test_server_hardening voxel)
+gtest_discover_tests(test_server_hardening PROPERTIES LABELS "server;hardening" DISCOVERY_TIMEOUT 60)
