@@ -18,7 +18,7 @@ PACKAGES=(
   # for bench/scripts/mixed_load.py
   libdeflate-dev libturbojpeg0-dev libwebp-dev pngcheck python3
   # clang with libFuzzer (libclang-rt): the fuzz targets (scripts/fuzz.sh, issue 11)
-  clang
+  clang libclang-rt-14-dev
 )
 
 missing=()
