@@ -154,6 +154,8 @@ TerrainInfo Manifest::info(const std::string& name) const {
   t.cell_size_m = cell_size_m[0];
   t.min_m = min_m;
   t.max_m = max_m;
+  t.nodata_code = nodata_code ? *nodata_code : -1;
+  t.nodata_is_sea = nodata_code && nodata_as == "sea";
   return t;
 }
 

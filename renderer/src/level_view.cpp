@@ -7,6 +7,7 @@
 #include <set>
 
 #include "voxel/core/error.hpp"
+#include "water.hpp"
 
 namespace voxel {
 
@@ -49,6 +50,8 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
   z_offset_ = info.offset * exaggeration / info.cell_size_m;
   z_max_ = info.max_m * exaggeration / info.cell_size_m;
   z_min_ = info.min_m * exaggeration / info.cell_size_m;
+  map_.nodata = info.nodata_code;
+  set_water(std::nullopt, {});
   const double focal = view.focal * samples_per_side;
   inv_focal_ = 1.0 / focal;
   lod_bias_ = quality.lod_bias;
@@ -175,6 +178,17 @@ void PinnedView::pin_level(const Terrain& terrain, int k, double d0, double d1, 
   }
 }
 
+void PinnedView::set_water(std::optional<double> sea_level_m, Rgb water) {
+  const TerrainInfo& info = *info_;
+  map_.nodata_sea = info.nodata_is_sea && info.nodata_code >= 0;
+  map_.has_sea = bool(sea_level_m);
+  const double sea_m = sea_level_m ? *sea_level_m : info.min_m;
+  map_.sea_code = float((sea_m - info.offset) / info.scale);
+  map_.metres_per_code = info.scale;
+  map_.water = water;
+  if (map_.has_sea || map_.nodata_sea) z_max_ = std::max(z_max_, z_offset_ + z_scale_ * map_.sea_code);
+}
+
 void PinnedView::pin_texels() {
   if (!packed_.empty()) return;
   std::vector<std::shared_ptr<const Tile>> pinned = pinned_;
@@ -183,7 +197,7 @@ void PinnedView::pin_texels() {
     for (std::size_t k = 0; k < g.tiles.size(); ++k) {
       if (!g.tiles[k]) continue;
       auto it = std::find_if(pinned.begin(), pinned.end(), [&](const auto& p) { return p.get() == g.tiles[k]; });
-      packed_.push_back(packed_tile(*it));
+      packed_.push_back(packed_tile(*it, map_));
       g.texel_tiles[k] = packed_.back()->texel.data();
     }
     if (g.single) {
@@ -207,7 +221,8 @@ bool PinnedView::fetch_fallback(int level, std::int64_t i, std::int64_t j, std::
   return fetch(last, i >> shift, j >> shift, code, color);
 }
 
-bool PinnedView::exact(double x, double y, double& z, double rgb[3]) const {
+bool PinnedView::exact(double x, double y, double& z, double rgb[3], bool* in_nodata) const {
+  if (in_nodata) *in_nodata = false;
   if (!info_->periodic && (x < 0 || y < 0 || x >= info_->width || y >= info_->height)) return false;
   const double u = x - 0.5, v = y - 0.5;
   const double fu = std::floor(u), fv = std::floor(v);
@@ -218,8 +233,20 @@ bool PinnedView::exact(double x, double y, double& z, double rgb[3]) const {
   if (!fetch_clamped(0, i, j, c[0], k[0]) || !fetch_clamped(0, i + 1, j, c[1], k[1]) ||
       !fetch_clamped(0, i, j + 1, c[2], k[2]) || !fetch_clamped(0, i + 1, j + 1, c[3], k[3]))
     return false;
+  auto water = [&](double depth_codes, bool known) {
+    z = z_offset_ + z_scale_ * map_.sea_code;
+    const double f = known ? water_shade(depth_codes * map_.metres_per_code) : 1.0;
+    rgb[0] = map_.water.r * f, rgb[1] = map_.water.g * f, rgb[2] = map_.water.b * f;
+    return true;
+  };
+  if (map_.nodata >= 0 && (c[0] == map_.nodata || c[1] == map_.nodata || c[2] == map_.nodata || c[3] == map_.nodata)) {
+    if (in_nodata) *in_nodata = true;
+    return map_.nodata_sea && water(0, false);
+  }
   const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-  z = z_offset_ + z_scale_ * (w[0] * c[0] + w[1] * c[1] + w[2] * c[2] + w[3] * c[3]);
+  const double code = w[0] * c[0] + w[1] * c[1] + w[2] * c[2] + w[3] * c[3];
+  if (map_.has_sea && code < map_.sea_code) return water(map_.sea_code - code, true);
+  z = z_offset_ + z_scale_ * code;
   rgb[0] = w[0] * k[0].r + w[1] * k[1].r + w[2] * k[2].r + w[3] * k[3].r;
   rgb[1] = w[0] * k[0].g + w[1] * k[1].g + w[2] * k[2].g + w[3] * k[3].g;
   rgb[2] = w[0] * k[0].b + w[1] * k[1].b + w[2] * k[2].b + w[3] * k[3].b;
@@ -235,6 +262,19 @@ void PinnedView::build_slope_blocks() {
   blocks_x_ = (g.w + B - 1) / B;
   blocks_y_ = (g.h + B - 1) / B;
   std::vector<float> own(std::size_t(blocks_x_) * blocks_y_, -1.0f);
+  // A sample's code as the surface has it: raised to the sea, nodata at the sea or absent (void).
+  auto surface_code = [&](std::int64_t i, std::int64_t j, double& out) {
+    std::uint16_t code;
+    Rgb unused;
+    if (!fetch_clamped(0, i, j, code, unused)) return false;
+    if (map_.nodata >= 0 && code == map_.nodata) {
+      if (!map_.nodata_sea) return false;
+      out = map_.sea_code;
+      return true;
+    }
+    out = map_.has_sea ? std::max<double>(code, map_.sea_code) : double(code);
+    return true;
+  };
   float pinned_max = 0;
   for (int ty = 0; ty < g.tiles_y; ++ty)
     for (int tx = 0; tx < g.tiles_x; ++tx) {
@@ -243,12 +283,11 @@ void PinnedView::build_slope_blocks() {
       const std::int64_t i1 = std::min<std::int64_t>(i0 + g.tile_size, g.w), j1 = std::min<std::int64_t>(j0 + g.tile_size, g.h);
       for (std::int64_t j = j0; j < j1; ++j)
         for (std::int64_t i = i0; i < i1; ++i) {
-          std::uint16_t c = 0, r = 0, b = 0;
-          Rgb unused;
-          if (!fetch_clamped(0, i, j, c, unused)) continue;
-          if (!fetch_clamped(0, i + 1, j, r, unused)) r = c;
-          if (!fetch_clamped(0, i, j + 1, b, unused)) b = c;
-          const double dx = std::abs(int(r) - int(c)), dy = std::abs(int(b) - int(c));
+          double c = 0, r = 0, b = 0;
+          if (!surface_code(i, j, c)) continue;
+          if (!surface_code(i + 1, j, r)) r = c;
+          if (!surface_code(i, j + 1, b)) b = c;
+          const double dx = std::abs(r - c), dy = std::abs(b - c);
           float& slot = own[std::size_t(j / B) * blocks_x_ + i / B];
           float v = float(z_scale_ * std::sqrt(dx * dx + dy * dy));
           slot = std::max(slot, v);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "voxel/render/camera.hpp"
@@ -71,7 +72,12 @@ class PinnedView {
 
   const LevelGrid& grid(int level) const { return grids_[level]; }
 
-  // Packs the pinned tiles for the sweep (texel.hpp; cached per tile across renders).
+  // Water (issue 10): the sea level in metres (unset: none) and the water colour; sets the code
+  // mapping of the packed texels and of exact(). Nodata marked as sea lies at the sea level, or
+  // at the dataset's lowest height (min_m) without one. Call before pin_texels().
+  void set_water(std::optional<double> sea_level_m, Rgb water);
+  const TexelMap& texel_map() const { return map_; }
+  // Packs the pinned tiles for the sweep (texel.hpp; cached per tile and map across renders).
   void pin_texels();
   // Texel (i, j) of a level, any indices: wrapped on periodic maps, false outside others (the
   // sweep's path for tiled levels; single-tile levels are read directly from grid().texels).
@@ -109,8 +115,11 @@ class PinnedView {
   // Outside a non-periodic map the edge samples are repeated; false only where there is no terrain.
   bool bilinear_index(int level, std::int64_t i, std::int64_t j, float fx, float fy, Sample& out) const;
 
-  // Exact surface: bilinear at level 0 in double precision (reference).
-  bool exact(double x, double y, double& z, double rgb[3]) const;
+  // Exact surface: bilinear at level 0 in double precision (reference); max(terrain, sea) in the
+  // water colour where the sea is above. A cell with a nodata corner is no surface (false), or
+  // flat water when nodata is sea; `in_nodata` (if given) tells such cells, where the surface is
+  // discontinuous at the cell's edge and the march must take short steps.
+  bool exact(double x, double y, double& z, double rgb[3], bool* in_nodata = nullptr) const;
   // Lipschitz constant of the bilinear level-0 surface over the pinned tiles, in cells per cell:
   // an upper bound of |grad z| that lets the reference march step without missing a crossing.
   // Valid after build_slope_blocks().
@@ -195,6 +204,7 @@ class PinnedView {
   void pin_all(const Terrain& terrain, int k);
 
   const TerrainInfo* info_;
+  TexelMap map_;
   std::vector<LevelGrid> grids_;
   std::vector<std::shared_ptr<const Tile>> pinned_;
   std::vector<std::shared_ptr<const PackedTile>> packed_;

@@ -9,6 +9,9 @@
 // (a crossing shorter than that can be missed: the only approximation, far below a pixel).
 // L is taken locally where possible (per 8 x 8 block, valid for a step that stays within one block
 // of here) and globally otherwise, so flat valleys are crossed in long steps.
+// Nodata (issue 10): a cell with a nodata corner is no surface (or flat sea), and the surface jumps
+// at its edge, which no slope bound covers; there the march steps at most half a cell, so it can
+// miss only a corner of a valid cell shorter than that along the ray (far below a pixel).
 #include <cmath>
 #include <limits>
 
@@ -50,9 +53,10 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
     }
     int r = rows - 1;  // the lowest empty row: the next to be hit
     double z = 0, rgb[3];
+    bool in_nodata = false;  // the last surface() was in a cell with a nodata corner
     auto surface = [&](double d) {
       ++steps;
-      return terrain.exact(cx.cam_x + d * vx, cx.cam_y + d * vy, z, rgb);
+      return terrain.exact(cx.cam_x + d * vx, cx.cam_y + d * vy, z, rgb, &in_nodata);
     };
     auto gap = [&](double d, double slope) {
       return surface(d) ? zc + slope * d - z : std::numeric_limits<double>::infinity();
@@ -102,6 +106,7 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
       double step = rate > 0 ? g / rate : std::numeric_limits<double>::infinity();
       double step_local = rate_local > 0 ? g / rate_local : std::numeric_limits<double>::infinity();
       step = std::max(step, std::min(step_local, reach));
+      if (in_nodata) step = std::min(step, 0.5 / speed);
       if (slope < 0 && ray > zmax) step = std::max(step, (zmax - ray) / slope);  // fly down to z_max
       step = std::max(step, 1e-3 + 1e-9 * d);
       bracket = d;

@@ -16,6 +16,8 @@ constexpr double kPi = 3.14159265358979323846;
 void validate_scene(const Scene& scene) {
   if (scene.fog_distance && !(std::isfinite(*scene.fog_distance) && *scene.fog_distance > 0))
     throw Error("fog", "must be a distance > 0 cells");
+  if (scene.sea_level && !std::isfinite(*scene.sea_level))
+    throw Error("sea_level", "must be a finite height in metres");
   if (!(std::isfinite(scene.vertical_exaggeration) && scene.vertical_exaggeration > 0))
     throw Error("exaggeration", "must be > 0");
 }
@@ -65,6 +67,7 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   const View view(camera);
   const int n = quality.supersample;
   PinnedView pinned(terrain, camera, view, quality, scene.vertical_exaggeration, n);
+  pinned.set_water(scene.sea_level, scene.water);
 
   RenderContext cx;
   cx.terrain = &pinned;

@@ -3,14 +3,28 @@
 #include <mutex>
 #include <unordered_map>
 
+#include "water.hpp"
+
 namespace voxel {
 
-PackedTile pack_tile(const Tile& tile) {
+PackedTile pack_tile(const Tile& tile, const TexelMap& map) {
   PackedTile p;
   p.w = tile.w;
   p.h = tile.h;
   p.texel.resize(tile.code.size());
-  for (std::size_t k = 0; k < p.texel.size(); ++k) p.texel[k] = {pack_rgb(tile.color[k]), float(tile.code[k])};
+  const bool plain = map.nodata < 0 && !map.has_sea;
+  for (std::size_t k = 0; k < p.texel.size(); ++k) {
+    const int code = tile.code[k];
+    if (plain) {
+      p.texel[k] = {pack_rgb(tile.color[k]), float(code)};
+    } else if (code == map.nodata) {
+      p.texel[k] = map.nodata_sea ? Texel{pack_rgb(map.water), map.sea_code} : Texel{0, kNoTerrainCode};
+    } else if (map.has_sea && float(code) < map.sea_code) {
+      p.texel[k] = {pack_rgb(water_color(map.water, (map.sea_code - code) * map.metres_per_code)), map.sea_code};
+    } else {
+      p.texel[k] = {pack_rgb(tile.color[k]), float(code)};
+    }
+  }
   return p;
 }
 
@@ -21,25 +35,38 @@ namespace {
 // follow the tile cache (they take 8 bytes a sample beside the tile's 5).
 struct Entry {
   std::weak_ptr<const Tile> tile;
+  TexelMap map;
   std::shared_ptr<const PackedTile> packed;
 };
 std::mutex g_mutex;
-std::unordered_map<const Tile*, Entry> g_packed;
+std::unordered_multimap<const Tile*, Entry> g_packed;  // one entry per map in use
 std::size_t g_inserts = 0;
 
 }  // namespace
 
-std::shared_ptr<const PackedTile> packed_tile(const std::shared_ptr<const Tile>& tile) {
+std::shared_ptr<const PackedTile> packed_tile(const std::shared_ptr<const Tile>& tile, const TexelMap& map) {
+  // The live entry for this tile and map; expired ones at the address are dropped.
+  auto find = [&]() -> Entry* {
+    auto [a, b] = g_packed.equal_range(tile.get());
+    for (auto it = a; it != b;) {
+      if (it->second.tile.expired()) {
+        it = g_packed.erase(it);
+      } else if (it->second.map == map) {
+        return &it->second;
+      } else {
+        ++it;
+      }
+    }
+    return nullptr;
+  };
   {
     std::lock_guard lock(g_mutex);
-    auto it = g_packed.find(tile.get());
-    if (it != g_packed.end() && !it->second.tile.expired()) return it->second.packed;
+    if (Entry* e = find()) return e->packed;
   }
-  auto packed = std::make_shared<const PackedTile>(pack_tile(*tile));  // outside the lock: ~1 ms a megasample
+  auto packed = std::make_shared<const PackedTile>(pack_tile(*tile, map));  // outside the lock: ~1 ms a megasample
   std::lock_guard lock(g_mutex);
-  Entry& e = g_packed[tile.get()];
-  if (!e.tile.expired()) return e.packed;  // another render packed it meanwhile
-  e = {tile, packed};
+  if (Entry* e = find()) return e->packed;  // another render packed it meanwhile
+  g_packed.emplace(tile.get(), Entry{tile, map, packed});
   if (++g_inserts % 64 == 0)
     std::erase_if(g_packed, [](const auto& kv) { return kv.second.tile.expired(); });
   return packed;

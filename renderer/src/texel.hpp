@@ -39,10 +39,23 @@ struct PackedTile {
   std::vector<Texel> texel;  // row-major, as Tile
 };
 
-PackedTile pack_tile(const Tile& tile);
+// How codes map to packed texels (issue 10): nodata to kNoTerrainCode (void) or to the water
+// surface (sea); with a sea level, every code below it to the sea code in the water colour,
+// darker with depth (water.hpp). The default maps nothing.
+struct TexelMap {
+  int nodata = -1;          // the nodata code, -1: none
+  bool nodata_sea = false;  // nodata is water at sea_code (else void)
+  bool has_sea = false;     // codes below sea_code are water
+  float sea_code = 0;       // the water surface as a (fractional) code
+  double metres_per_code = 1;  // for the depth below the surface
+  Rgb water{0, 0, 0};
+  bool operator==(const TexelMap&) const = default;
+};
 
-// The packed form of a tile: made on first use, shared by every render while the tile lives.
-// Thread-safe.
-std::shared_ptr<const PackedTile> packed_tile(const std::shared_ptr<const Tile>& tile);
+PackedTile pack_tile(const Tile& tile, const TexelMap& map = {});
+
+// The packed form of a tile under a map: made on first use, shared by every render while the
+// tile lives (one packed form per map in use). Thread-safe.
+std::shared_ptr<const PackedTile> packed_tile(const std::shared_ptr<const Tile>& tile, const TexelMap& map = {});
 
 }  // namespace voxel

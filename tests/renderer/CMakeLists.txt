@@ -8,6 +8,7 @@ set(RENDERER_TESTS
   cli_test.cpp
   golden_test.cpp
   sweep_range_test.cpp
+  water_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)

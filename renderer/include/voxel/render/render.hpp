@@ -17,6 +17,10 @@ struct Scene {
   Rgb sky_horizon{178, 204, 230}, sky_zenith{84, 130, 198};
   std::optional<double> fog_distance;     // cells; fog amount = 1 - exp(-(d / fog)^2); unset: none
   double vertical_exaggeration = 1.0;     // > 0
+  // Water (issue 10): terrain below the sea level (metres, finite) is a flat water surface at it
+  // in `water`, darker with depth; unset: no sea (nodata marked as sea then lies at min_m).
+  std::optional<double> sea_level;
+  Rgb water{30, 80, 130};
 };
 
 struct RenderStats {

@@ -21,6 +21,10 @@ struct TerrainInfo {
   double cell_size_m = 1;      // horizontal size of a level-0 cell in metres (x spacing)
   double min_m = 0, max_m = 0; // height range in metres
   std::string version;         // changes whenever the content changes (used in ETags)
+  // Nodata (issue 10): the code that means "no terrain" (-1: none) and whether it is sea (water at
+  // the scene's sea level, or at min_m without one) rather than void (neither drawn nor occluding).
+  int nodata_code = -1;
+  bool nodata_is_sea = false;
 
   int level_width(int k) const { return int((std::int64_t(width) + (std::int64_t(1) << k) - 1) >> k); }
   int level_height(int k) const { return int((std::int64_t(height) + (std::int64_t(1) << k) - 1) >> k); }
