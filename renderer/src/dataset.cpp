@@ -156,6 +156,8 @@ TerrainInfo Manifest::info(const std::string& name) const {
   t.max_m = max_m;
   t.nodata_code = nodata_code ? *nodata_code : -1;
   t.nodata_is_sea = nodata_code && nodata_as == "sea";
+  t.georeferenced = extra.contains("crs") && extra["crs"].is_object() && extra["crs"].contains("wkt") &&
+                    extra.contains("geotransform");
   return t;
 }
 

@@ -58,8 +58,11 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
       ++steps;
       return terrain.exact(cx.cam_x + d * vx, cx.cam_y + d * vy, z, rgb, &in_nodata);
     };
+    // Curvature exactly: the ground at horizontal distance s = d speed drops by kappa s^2, which
+    // only raises the gap with d, so the march's rate bound below still holds.
+    const double drop = cx.curvature * speed * speed;
     auto gap = [&](double d, double slope) {
-      return surface(d) ? zc + slope * d - z : std::numeric_limits<double>::infinity();
+      return surface(d) ? zc + slope * d + drop * d * d - z : std::numeric_limits<double>::infinity();
     };
     double d = lo, bracket = lo;  // no row below r crosses before `bracket`
     bool first = true;
@@ -97,7 +100,7 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
       }
       first = false;
       if (d >= hi) break;
-      const double ray = zc + slope * d;
+      const double ray = zc + slope * d + drop * d * d;  // relative to the dropped ground
       if (slope >= 0 && ray > zmax) break;  // this ray and every higher one climb away from the terrain
       // Within one slope block of here the local bound holds; further, only the global one.
       const double local = terrain.local_lipschitz(cx.cam_x + d * vx, cx.cam_y + d * vy);

@@ -18,6 +18,9 @@ void validate_scene(const Scene& scene) {
     throw Error("fog", "must be a distance > 0 cells");
   if (scene.sea_level && !std::isfinite(*scene.sea_level))
     throw Error("sea_level", "must be a finite height in metres");
+  if (!(scene.refraction >= -1 && scene.refraction < 1)) throw Error("refraction", "must be in [-1, 1)");
+  if (!(std::isfinite(scene.earth_radius_m) && scene.earth_radius_m > 0))
+    throw Error("scene.earth_radius_m", "must be a radius > 0 metres");
   if (!(std::isfinite(scene.vertical_exaggeration) && scene.vertical_exaggeration > 0))
     throw Error("exaggeration", "must be > 0");
 }
@@ -81,6 +84,7 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   cx.sky = sky_rows(scene, view, camera.height * n, n);
   cx.fog_color = scene.sky_flat ? *scene.sky_flat : scene.sky_horizon;
   if (scene.fog_distance) cx.inv_fog2 = 1.0 / (*scene.fog_distance * *scene.fog_distance);
+  cx.curvature = curvature_per_cell2(scene, terrain.info());
 
   RenderOutput result;
   result.image = Image(camera.width, camera.height);
@@ -118,6 +122,11 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   result.stats.tiles_used = pinned.tiles_pinned();
   result.stats.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+double curvature_per_cell2(const Scene& scene, const TerrainInfo& info) {
+  if (!scene.curvature.value_or(info.georeferenced)) return 0;
+  return info.cell_size_m * scene.vertical_exaggeration * (1 - scene.refraction) / (2 * scene.earth_radius_m);
 }
 
 double terrain_height_cells(const Terrain& terrain, double x, double y, double exaggeration) {

@@ -26,6 +26,7 @@ struct RenderContext {
   std::vector<Pixel> sky;         // sky colour per sample row (H * n)
   Rgb fog_color{};
   double inv_fog2 = 0;            // 1 / fog_distance^2, 0 without fog
+  double curvature = 0;           // kappa: ground at horizontal distance s cells drops kappa s^2 cells (z)
   std::vector<DepthStep> depths;  // the sweep's depth schedule (ground_line.hpp), every strip's
 
   Pixel fogged(Pixel p, double d) const {

@@ -169,8 +169,10 @@ std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
     }
     const GroundLine line = ground_line(view, cx.cam_x, cx.cam_y, d, u0, F, terrain.grid(step.level).inv_cell,
                                         kBilinear ? 0.5 : 0.0);
-    sweep_step<kBilinear, kBlend, kFixed>(cx, line, step.level, Projection(yh, F, cam.z, z0, zs, d), d, s0, columns,
-                                          cols, out);
+    // Curvature: the ground drops by kappa s^2 at horizontal distance s; here s = d (the centre
+    // column's), i.e. the camera rises by kappa d^2 (docs/camera.md states the error off-centre).
+    sweep_step<kBilinear, kBlend, kFixed>(cx, line, step.level, Projection(yh, F, cam.z + cx.curvature * d * d, z0, zs, d),
+                                          d, s0, columns, cols, out);
   }
   for (int k = 0; k < columns; ++k) out.sky_rows(s0 + k, cols.ybuf[k]);
   return steps;

@@ -9,6 +9,7 @@ set(RENDERER_TESTS
   golden_test.cpp
   sweep_range_test.cpp
   water_test.cpp
+  curvature_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)

@@ -21,6 +21,13 @@ struct Scene {
   // in `water`, darker with depth; unset: no sea (nodata marked as sea then lies at min_m).
   std::optional<double> sea_level;
   Rgb water{30, 80, 130};
+  // Earth curvature and refraction (issue 10): ground at horizontal distance s (metres) drops by
+  // s^2 (1 - K) / (2 R). Unset: on for georeferenced datasets (TerrainInfo::georeferenced), off
+  // for others. R is the Earth's radius of curvature at the dataset's centre, in metres, given by
+  // whoever opens the dataset (GeoRef::earth_radius_m); default the mean Earth radius.
+  std::optional<bool> curvature;
+  double refraction = 0.13;           // K, the refraction coefficient, [-1, 1)
+  double earth_radius_m = 6371008.8;  // R, > 0
 };
 
 struct RenderStats {
@@ -50,6 +57,10 @@ RenderOutput render(const Terrain& terrain, const Camera& camera, const Scene& s
 
 // Height of the exact (bilinear, level 0) surface in cells at a world point, or NaN outside a
 // non-periodic map. Used for agl altitudes and tests.
+// kappa of Scene's curvature in cells: ground at horizontal distance s cells drops kappa s^2 cells of
+// z, kappa = cell_size_m * exaggeration * (1 - K) / (2 R); 0 when curvature is off.
+double curvature_per_cell2(const Scene& scene, const TerrainInfo& info);
+
 double terrain_height_cells(const Terrain& terrain, double x, double y, double exaggeration = 1.0);
 
 // Metres <-> cells on a terrain (contract: z_cells = metres * exaggeration / cell_size_m).

@@ -25,6 +25,8 @@ struct TerrainInfo {
   // the scene's sea level, or at min_m without one) rather than void (neither drawn nor occluding).
   int nodata_code = -1;
   bool nodata_is_sea = false;
+  // Whether the dataset has a CRS (manifest crs.wkt and geotransform): Earth curvature defaults on.
+  bool georeferenced = false;
 
   int level_width(int k) const { return int((std::int64_t(width) + (std::int64_t(1) << k) - 1) >> k); }
   int level_height(int k) const { return int((std::int64_t(height) + (std::int64_t(1) << k) - 1) >> k); }
