@@ -33,6 +33,11 @@ void ViewFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--sky", sky, "flat sky colour RRGGBB (default: a gradient)");
   cmd.add_option("--fog", fog, "fog distance in cells (default: no fog)");
   cmd.add_option("--exaggeration", exaggeration, "vertical exaggeration (default 1)");
+  cmd.add_option("--sea-level,--sea_level", sea_level, "water surface in metres: terrain below it renders as water");
+  cmd.add_option("--water", water, "water colour RRGGBB (default 1E5082)");
+  cmd.add_option("--curvature", curvature, "Earth curvature on|off (default on for georeferenced datasets)")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd.add_option("--refraction", refraction, "refraction coefficient K in [-1, 1) (default 0.13)");
   cmd.add_option("--threads", threads, "render threads (0: every core)");
   cmd.add_option("--lat", lat, "camera latitude, WGS 84 degrees (instead of --x/--y; needs a georeferenced dataset)");
   cmd.add_option("--lon", lon, "camera longitude, WGS 84 degrees");
@@ -200,6 +205,18 @@ Scene ViewFlags::scene() const {
   if (!sky.empty()) s.sky_flat = parse_hex_color(sky, "--sky");
   if (fog) s.fog_distance = *fog;
   if (exaggeration) s.vertical_exaggeration = *exaggeration;
+  if (sea_level) {
+    if (!std::isfinite(*sea_level)) throw Error("--sea-level", "must be a finite height in metres");
+    s.sea_level = *sea_level;
+  }
+  if (!water.empty()) s.water = parse_hex_color(water, "--water");
+  if (!curvature.empty()) s.curvature = curvature == "on";
+  if (refraction) {
+    if (!(*refraction >= -1 && *refraction < 1)) throw Error("--refraction", std::to_string(*refraction) + " is outside [-1, 1)");
+    s.refraction = *refraction;
+  }
+  // The Earth's radius at the dataset's centre, from its CRS's ellipsoid (map pairs: the mean).
+  if (auto geo = georef()) s.earth_radius_m = geo->earth_radius_m();
   return s;
 }
 

@@ -32,6 +32,10 @@ struct ViewFlags {
   std::optional<int> width, height;
   std::string quality = "balanced", sky;
   int threads = 0;
+  // Water and Earth curvature (issue 10): --sea-level METRES --water RRGGBB --curvature on|off
+  // (default on for georeferenced datasets) --refraction K (default 0.13).
+  std::optional<double> sea_level, refraction;
+  std::string water, curvature;
 
   void add_to(CLI::App& cmd);
   std::shared_ptr<Terrain> open_terrain() const;  // notices go to stderr

@@ -125,6 +125,19 @@ GeoRef GeoRef::make(const std::string& wkt, const std::array<double, 6>& gt, int
   return GeoRef(std::move(impl));
 }
 
+double GeoRef::earth_radius_m() const {
+  const auto lonlat = cells_to_lonlat(impl_->width / 2.0, impl_->height / 2.0);
+  double a, inv_f;
+  {
+    std::lock_guard lock(impl_->mutex);
+    a = impl_->crs.GetSemiMajor(nullptr);
+    inv_f = impl_->crs.GetInvFlattening(nullptr);
+  }
+  const double f = inv_f > 0 ? 1 / inv_f : 0, e2 = f * (2 - f);
+  const double s = std::sin(lonlat[1] * kPi / 180), w = 1 - e2 * s * s;
+  return a * std::sqrt(1 - e2) / w;  // sqrt(M N), M = a (1 - e2) / w^1.5, N = a / w^0.5
+}
+
 std::array<double, 2> GeoRef::lonlat_to_cells(double lon, double lat) const {
   if (!std::isfinite(lat) || lat < -90 || lat > 90)
     throw Error("lat", std::to_string(lat) + " is outside [-90, 90] degrees");

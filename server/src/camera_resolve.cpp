@@ -72,6 +72,14 @@ ResolvedView resolve_view(const RenderRequest& r, const DatasetEntry& dataset) {
   if (r.sky) v.scene.sky_flat = *r.sky;
   if (r.fog) v.scene.fog_distance = *r.fog;
   v.scene.vertical_exaggeration = ex;
+  v.scene.sea_level = r.sea_level;
+  v.scene.water = r.water;
+  v.scene.curvature = r.curvature;
+  v.scene.refraction = r.refraction;
+  if (dataset.georef) {
+    std::lock_guard lock(dataset.georef_mutex);
+    v.scene.earth_radius_m = dataset.georef->earth_radius_m();
+  }
   return v;
 }
 

@@ -47,7 +47,7 @@ json camera_schema(const CameraParam& p) {
   if (p.exclusive_maximum) s["exclusiveMaximum"] = true;
   if (!p.default_value.is_null()) s["default"] = p.default_value;
   if (!p.values.empty()) s["enum"] = p.values;
-  if (p.name == "sky") s["pattern"] = "^#?[0-9A-Fa-f]{6}$";
+  if (p.name == "sky" || p.name == "water") s["pattern"] = "^#?[0-9A-Fa-f]{6}$";
   return s;
 }
 

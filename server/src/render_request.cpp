@@ -128,6 +128,19 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits, c
   r.exaggeration = q.number("exaggeration").value_or(1.0);
   if (!(r.exaggeration > 0 && r.exaggeration <= 1000))
     throw HttpError(400, "exaggeration", exact(r.exaggeration) + " is outside (0, 1000]");
+  if (auto sea = q.number("sea_level")) {
+    check_closed_range("sea_level", *sea, -1e6, 1e7, "metres");
+    r.sea_level = *sea;
+  }
+  if (auto water = q.text("water")) r.water = parse_rgb_hex(*water, "water");
+  if (auto curvature = q.text("curvature")) {
+    if (*curvature != "on" && *curvature != "off")
+      throw HttpError(400, "curvature", "\"" + *curvature + "\" is not on or off");
+    r.curvature = *curvature == "on";
+  }
+  r.refraction = q.number("refraction").value_or(0.13);
+  if (!(r.refraction >= -1 && r.refraction < 1))
+    throw HttpError(400, "refraction", exact(r.refraction) + " is outside [-1, 1)");
   read_look_at(q, r);
   auto format = q.text("format").value_or("png");
   if (format != "png" && format != "depth") throw HttpError(400, "format", "\"" + format + "\" is not png or depth");
@@ -156,6 +169,11 @@ std::string RenderRequest::canonical() const {
                              : "|look_at_x=" + exact(look_at->x) + "|look_at_y=" + exact(look_at->y);
     if (look_at->alt_m) s += "|look_at_alt=" + exact(*look_at->alt_m);
   }
+  if (sea_level) s += "|sea_level=" + exact(*sea_level);
+  if (water != Rgb{0x1E, 0x50, 0x82})
+    s += "|water=" + std::to_string(water.r) + "," + std::to_string(water.g) + "," + std::to_string(water.b);
+  if (curvature) s += *curvature ? "|curvature=on" : "|curvature=off";
+  if (refraction != 0.13) s += "|refraction=" + exact(refraction);
   return s;
 }
 

@@ -33,6 +33,11 @@ struct RenderRequest {
   std::optional<double> fog;  // cells
   bool depth = false;         // format=depth
   double exaggeration = 1;    // vertical exaggeration, (0, 1000]: z = metres * exaggeration / cell_size_m
+  // Issue 10: sea level (metres), water colour, curvature (unset: the dataset's default), K.
+  std::optional<double> sea_level;
+  Rgb water{0x1E, 0x50, 0x82};
+  std::optional<bool> curvature;
+  double refraction = 0.13;
 
   // look_at_x/look_at_y (cells) or look_at_lat/look_at_lon (degrees), look_at_alt (metres above
   // the datum; default: the ground there): heading and pitch are computed to look at that point.

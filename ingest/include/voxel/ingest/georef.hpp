@@ -38,6 +38,10 @@ class GeoRef {
   // gamma to < 1e-6 degree (tested). Thread-safe (all members are).
   double convergence_deg(double lon, double lat) const;
   bool geographic() const;
+  // The Earth's radius of curvature for the render's curvature (issue 10), metres: the Gaussian
+  // mean radius sqrt(M N) of the CRS's ellipsoid (OGR semi-major axis and flattening) at the
+  // dataset's centre latitude. WGS 84: 6335439 m at the equator to 6399594 m at the poles.
+  double earth_radius_m() const;
   int epsg() const;  // 0 when unknown
 
  private:
