@@ -158,10 +158,14 @@ try {
   // The download button saves the view shown.
   const [download] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), page.click("#download")]);
   const saved = await download.path();
-  check(download.suggestedFilename().endsWith(".png") && statSync(saved).size > 1000,
+  // JPEG is the default (the fastest to encode and fetch); the switch offers PNG for exact pixels.
+  const chosen = await page.$eval("#format", (s) => s.value);
+  check(chosen === "jpeg", `the viewer fetches JPEG by default (${chosen})`);
+  check(download.suggestedFilename().endsWith(".jpg") && statSync(saved).size > 1000,
         `the download button saves the view (${download.suggestedFilename()})`);
   const formats = await page.$$eval("#format option", (os) => os.map((o) => o.value));
-  check(formats.length >= 1 && !formats.includes("depth"), `the format switch lists the server's image formats (${formats})`);
+  check(formats.includes("png") && formats.includes("jpeg") && !formats.includes("depth"),
+        `the format switch lists the server's image formats, PNG among them (${formats})`);
 
   // The URL is a shareable view: a fresh page with it shows the same picture.
   const shared = page.url();
