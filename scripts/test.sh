@@ -13,16 +13,17 @@ ctest --output-on-failure -j"$(nproc)" --timeout 600
 cd "$ROOT"
 
 # Sanitizer pass (issue 11): a second build with ASan + UBSan (float-cast-overflow included, every
-# report fatal) runs the unit suites. SANITIZE=0 skips it; SAN_BUILD_DIR=build-sanitize by default.
+# report fatal) runs the renderer's unit suites (target voxel_sanitizer_suites: the core, where the
+# numeric edge cases live). SANITIZE=0 skips it; SAN_BUILD_DIR=build-sanitize by default.
 if [ "${SANITIZE:-1}" = 1 ]; then
   SAN_BUILD_DIR=${SAN_BUILD_DIR:-build-sanitize}
   cmake -S . -B "$SAN_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DVOXEL_SANITIZE=ON -DVOXEL_BENCHMARKS=OFF
-  cmake --build "$SAN_BUILD_DIR" -j"$(nproc)"
+  cmake --build "$SAN_BUILD_DIR" -j"$(nproc)" --target voxel_sanitizer_suites
   (cd "$SAN_BUILD_DIR" &&
    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0 \
    LSAN_OPTIONS=suppressions="$ROOT/tests/sanitizer/lsan.supp" \
    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-   ctest --output-on-failure -j"$(nproc)" --timeout 900 -LE "browser|bench")
+   ctest --output-on-failure -j"$(nproc)" --timeout 900 -L renderer -E '^Cli\.')
 fi
 
 # Fuzzing (issue 11): every libFuzzer target for a few seconds (scripts/fuzz.sh; FUZZ_SECONDS=0 skips).

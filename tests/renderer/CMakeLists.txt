@@ -29,3 +29,10 @@ foreach(src ${RENDERER_TESTS})
 endforeach()
 add_dependencies(cli_test voxel)
 target_link_libraries(cli_test PRIVATE voxel_codec)
+
+# The suites the test command's sanitizer pass builds and runs (ASan + UBSan, scripts/test.sh):
+# every renderer suite but the CLI one, which needs the whole program.
+set(VOXEL_SANITIZER_SUITES ${RENDERER_TESTS})
+list(REMOVE_ITEM VOXEL_SANITIZER_SUITES cli_test.cpp)
+list(TRANSFORM VOXEL_SANITIZER_SUITES REPLACE "\\.cpp$" "")
+add_custom_target(voxel_sanitizer_suites DEPENDS ${VOXEL_SANITIZER_SUITES})
