@@ -24,6 +24,9 @@ RMNP_VIEW=(--x 75 --y 200 --alt 5000 --heading 0 --pitch -10 --fov 75 --width 12
   --out "$OUT/stills/rmnp_high.png"
 "$VOXEL" render --dataset "$OUT/datasets/rmnp" "${RMNP_VIEW[@]}" --exaggeration 1.5 --quality fast \
   --out "$OUT/stills/rmnp_fast.png"
+# The same valleys flooded to a lake at 2900 m (water at a render-time sea level, docs/camera.md).
+"$VOXEL" render --dataset "$OUT/datasets/rmnp" "${RMNP_VIEW[@]}" --exaggeration 1.5 --quality balanced \
+  --sea-level 2900 --out "$OUT/stills/rmnp_lake.png"
 # Longyearbyen: 1332 x 985 cells of 20 m; from the south edge, looking north.
 "$VOXEL" render --dataset "$OUT/datasets/longyearbyen" --x 700 --y 1000 --alt 1100 --heading 350 --pitch -12 \
   --fov 75 --width 1280 --height 720 --distance 1500 --quality high --out "$OUT/stills/longyearbyen_high.png"
