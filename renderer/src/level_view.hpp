@@ -116,19 +116,7 @@ class PinnedView {
   // Reads sample (i, j) of a level: wrapped on periodic maps, false outside others.
   bool fetch(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const {
     const LevelGrid& g = grids_[level];
-    if (info_->periodic) {
-      if (g.wmask >= 0) {
-        i &= g.wmask;
-        j &= g.hmask;
-      } else {
-        i %= g.w;
-        if (i < 0) i += g.w;
-        j %= g.h;
-        if (j < 0) j += g.h;
-      }
-    } else if (i < 0 || j < 0 || i >= g.w || j >= g.h) {
-      return false;
-    }
+    if (!wrap_or_reject(g, i, j)) return false;
     if (g.single) {  // one tile holds the whole level: no tile arithmetic
       const std::size_t k = std::size_t(j) * g.single->w + std::size_t(i);
       code = g.single->code[k];

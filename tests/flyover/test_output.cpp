@@ -7,6 +7,7 @@
 #include <set>
 #include <sys/wait.h>
 
+#include "support/run_command.hpp"
 #include "flyover_test_util.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
@@ -27,17 +28,7 @@ json spec_of(int frames_per_second) {
                                      {{"t", 2}, {"x", 40}, {"y", 120}, {"alt", 520}, {"pitch", -5}}})}};
 }
 
-// Runs a shell command, returns its exit status and its output (stdout and stderr).
-std::pair<int, std::string> run(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return {-1, ""};
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+std::pair<int, std::string> run(const std::string& cmd) { return voxel::test::run_command(cmd); }
 
 
 class Output : public ::testing::Test {

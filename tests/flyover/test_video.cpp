@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/run_command.hpp"
 #include "flyover_test_util.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/video.hpp"
@@ -22,16 +23,7 @@ using nlohmann::json;
 
 namespace {
 
-std::pair<int, std::string> sh(const std::string& command) {
-  std::string out;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (!p) return {-1, ""};
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+std::pair<int, std::string> sh(const std::string& command) { return voxel::test::run_command(command); }
 
 bool have_ffprobe() { return sh("ffprobe -version").first == 0 && sh("ffmpeg -version").first == 0; }
 

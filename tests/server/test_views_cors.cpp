@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "support/run_command.hpp"
 #include "http_fixture.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/look_at.hpp"
@@ -23,16 +24,7 @@ namespace {
 
 class Views : public voxel::test::HttpSuite {};
 
-std::pair<int, std::string> sh(const std::string& command) {
-  std::string out;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (!p) return {-1, ""};
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+std::pair<int, std::string> sh(const std::string& command) { return voxel::test::run_command(command); }
 
 }  // namespace
 
