@@ -158,7 +158,10 @@ TEST(Lanes, AFastViewIsNotQueuedBehindAReferenceOne) {
   EXPECT_LT(std::stod(fast->get_header_value("X-Voxel-Queue-Ms")), 50.0);
   EXPECT_TRUE(in_flight()) << "the reference render should still be running";
   EXPECT_LT(ms, 1000.0);
-  EXPECT_EQ(slow.get(), -1);  // its client gave up
+  // The reference render either finished or its client gave up at 1.5 s, depending on the
+  // machine's speed: this test is about the lanes (cancellation has its own test below).
+  const int slow_status = slow.get();
+  EXPECT_TRUE(slow_status == -1 || slow_status == 200) << slow_status;
 }
 
 TEST(Cancellation, APassedDeadlineStopsTheRenderWith504AndRetryAfter) {
