@@ -1,4 +1,6 @@
 // voxel-bench (also `voxel bench`): N timed renders of one view after a warm-up; the last line is a JSON summary.
+#include <time.h>
+
 #include <algorithm>
 #include <iostream>
 
@@ -10,6 +12,23 @@
 #include "voxel/core/error.hpp"
 
 namespace voxel {
+
+namespace {
+
+// CPU time of the whole process (every render thread), ms: on a shared machine it leaves out the
+// time other processes held the cores, which the wall time (RenderStats.ms) includes.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
 
 void add_bench_options(CLI::App* cmd) {
   auto flags = std::make_shared<ViewFlags>();
@@ -34,17 +53,31 @@ void add_bench_options(CLI::App* cmd) {
     RenderOptions options;
     options.threads = flags->threads;
     render(*terrain, camera, scene, quality, options);  // warm-up: tiles loaded, pool started
-    std::vector<double> ms;
-    std::uint64_t steps = 0;
+    std::vector<double> ms, cpu_ms;
+    RenderStats stats;
     for (int i = 0; i < *frames; ++i) {
+      const double cpu0 = process_cpu_ms();
       auto r = render(*terrain, camera, scene, quality, options);
+      cpu_ms.push_back(process_cpu_ms() - cpu0);
       ms.push_back(r.stats.ms);
-      steps = r.stats.depth_steps;
+      stats = r.stats;
     }
-    std::sort(ms.begin(), ms.end());
-    nlohmann::json j = {{"quality", quality.name},  {"width", camera.width},  {"height", camera.height},
-                        {"frames", *frames},        {"ms_median", ms[ms.size() / 2]}, {"ms_min", ms.front()},
-                        {"ms_max", ms.back()},      {"depth_steps", steps},   {"terrain", terrain->info().name}};
+    const double cpu_median = median(cpu_ms);
+    // A column step: one column at one depth (read, project, maybe a span), every thread's summed.
+    const double ns_per_column_step = stats.column_steps ? cpu_median * 1e6 / double(stats.column_steps) : 0;
+    nlohmann::json j = {{"quality", quality.name},
+                        {"width", camera.width},
+                        {"height", camera.height},
+                        {"frames", *frames},
+                        {"threads", options.threads},
+                        {"ms_median", median(ms)},
+                        {"ms_min", *std::min_element(ms.begin(), ms.end())},
+                        {"ms_max", *std::max_element(ms.begin(), ms.end())},
+                        {"cpu_ms_median", cpu_median},
+                        {"depth_steps", stats.depth_steps},
+                        {"column_steps", stats.column_steps},
+                        {"ns_per_column_step", ns_per_column_step},
+                        {"terrain", terrain->info().name}};
     std::cout << j.dump() << "\n";
   });
 }

@@ -11,6 +11,7 @@ add_library(voxel_renderer
   src/level_view.cpp
   src/sweep.cpp
   src/strip.cpp
+  src/transpose.cpp
   src/texel.cpp
   src/reference.cpp
   src/render.cpp

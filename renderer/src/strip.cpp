@@ -1,6 +1,7 @@
 #include "strip.hpp"
 
-#include <bit>
+#include "transpose.hpp"
+
 #include <cstring>
 #include <type_traits>
 
@@ -28,9 +29,6 @@ StripWriter::StripWriter(const RenderContext& cx, Image& image, DepthImage* dept
   dp_ = depth ? b->depth.data() : nullptr;
 }
 
-// The words are 0x00BBGGRR: in memory R, G, B, then the byte finish() lets the next pixel overwrite.
-static_assert(std::endian::native == std::endian::little);
-
 void StripWriter::finish() {
   transpose();
   if (px_ == t_large.px.data()) t_large = StripBuffers{};
@@ -39,27 +37,7 @@ void StripWriter::finish() {
 void StripWriter::transpose() {
   const int n = cx_->n, columns = c1_ - c0_, h = image_->height;
   if (n == 1) {
-    // Four rows at a time: each column gives four adjacent words, each written as 4 bytes at its
-    // pixel (the 4th byte is overwritten by the next pixel's write); a row's last pixel is written
-    // byte by byte, since the byte after it belongs to another strip or lies past the image.
-    const std::size_t stride = std::size_t(image_->width) * 3;
-    int r = 0;
-    for (; r + 4 <= h; r += 4) {
-      std::uint8_t* o = image_->pixel(c0_, r);
-      const Pixel* p = px_ + r;
-      for (int k = 0; k + 1 < columns; ++k, o += 3, p += rows_) {
-        std::memcpy(o, p, 4);
-        std::memcpy(o + stride, p + 1, 4);
-        std::memcpy(o + 2 * stride, p + 2, 4);
-        std::memcpy(o + 3 * stride, p + 3, 4);
-      }
-      for (int a = 0; a < 4; ++a) std::memcpy(o + a * stride, p + a, 3);
-    }
-    for (; r < h; ++r) {
-      std::uint8_t* o = image_->pixel(c0_, r);
-      const Pixel* p = px_ + r;
-      for (int k = 0; k < columns; ++k, o += 3, p += rows_) std::memcpy(o, p, 3);
-    }
+    transpose_to_rgb(px_, std::size_t(rows_), columns, h, image_->pixel(c0_, 0), std::size_t(image_->width) * 3);
     if (depth_)
       for (int r = 0; r < h; ++r) {
         float* od = depth_->depth.data() + std::size_t(r) * depth_->width + c0_;

@@ -11,6 +11,7 @@ set(RENDERER_TESTS
   tile_store_test.cpp
   water_test.cpp
   curvature_test.cpp
+  transpose_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -27,6 +28,8 @@ foreach(src ${RENDERER_TESTS})
     gtest_discover_tests(${name} PROPERTIES LABELS renderer DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+# transpose_test checks an internal piece of the renderer (renderer/src/transpose.hpp).
+target_include_directories(transpose_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 add_dependencies(cli_test voxel)
 target_link_libraries(cli_test PRIVATE voxel_codec)
 
