@@ -100,10 +100,10 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
     cx.depths = depth_schedule(quality, pinned, std::min(camera.near, camera.distance), camera.distance);
   }
 
-  // Strips of output columns: each strip's column-major buffer about 256 KB (L2-resident while it
+  // Strips of output columns: each strip's column-major buffer about 512 KB (L2-resident while it
   // is swept), and several strips per core so that uneven strips balance out.
   const int rows = camera.height * n;
-  const int fit = std::max(1, int(65536 / (std::int64_t(rows) * n)));
+  const int fit = std::max(1, int(131072 / (std::int64_t(rows) * n)));
   const int strip = std::clamp(std::min(fit, (camera.width + 15) / 16), 4, 256);
   const int strips = (camera.width + strip - 1) / strip;
   std::vector<std::uint64_t> steps(strips, 0), column_steps(strips, 0);

@@ -42,7 +42,8 @@ struct RenderContext {
 // sample column, top row first), the order the sweep writes them, so a span is a run of adjacent
 // words instead of one cache line per row; finish() puts the strip into the row-major RGB image
 // once (averaging n x n samples per pixel). The buffer is the thread's own and reused between
-// renders: about 256 KB a strip, so it stays in the core's L2 cache while the strip is swept.
+// renders: about 512 KB a strip, so it stays in the core's L2 cache (1 MB on this machine's Zen cores;
+// half the width measured 6-12 % slower in fast: twice the per-step set-up) while it is swept.
 //
 // Transpose: finish() walks the image row by row and the strip's columns across; a strip is at
 // most a few hundred sample columns, so the cache lines of 16 rows of every column stay in L1
