@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "voxel/core/angles.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/render/render.hpp"
 
@@ -12,7 +13,6 @@ namespace voxel::flyover {
 
 namespace {
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 std::string show(double v) {
   std::ostringstream s;
@@ -234,12 +234,12 @@ double CameraPath::heading_at(double t, const Base& b, const Vec3& p) const {
     case AngleMode::path: {
       const Vec3 d = direction_of_travel(t);
       if (d[0] == 0 && d[1] == 0) return wrap360(spec_.heading.value);
-      return wrap360(std::atan2(d[0], -d[1]) * kDeg + spec_.heading.value);
+      return wrap360(degrees(std::atan2(d[0], -d[1])) + spec_.heading.value);
     }
     case AngleMode::target: {
       const double dx = (*target_)[0] - p[0], dy = (*target_)[1] - p[1];
       if (dx == 0 && dy == 0) return wrap360(spec_.heading.value);
-      return wrap360(std::atan2(dx, -dy) * kDeg + spec_.heading.value);
+      return wrap360(degrees(std::atan2(dx, -dy)) + spec_.heading.value);
     }
   }
   return 0;
@@ -252,12 +252,12 @@ double CameraPath::pitch_at(double t, const Vec3& p) const {
     case AngleMode::fixed: pitch = spec_.pitch.value; break;
     case AngleMode::path: {
       const Vec3 d = direction_of_travel(t);
-      pitch = std::atan2(d[2], std::hypot(d[0], d[1])) * kDeg + spec_.pitch.value;
+      pitch = degrees(std::atan2(d[2], std::hypot(d[0], d[1]))) + spec_.pitch.value;
       break;
     }
     case AngleMode::target: {
       const double dist = std::hypot((*target_)[0] - p[0], (*target_)[1] - p[1]);
-      pitch = std::atan2((*target_)[2] - p[2], dist) * kDeg + spec_.pitch.value;
+      pitch = degrees(std::atan2((*target_)[2] - p[2], dist)) + spec_.pitch.value;
       break;
     }
   }

@@ -8,6 +8,8 @@
 #include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/GeodesicLine.hpp>
 
+#include "voxel/core/angles.hpp"
+
 namespace voxel {
 
 namespace {
@@ -213,7 +215,7 @@ double OrbitPath::bearing_deg(double t) const {
 }
 
 Vec3 OrbitPath::at(double t) const {
-  const double b = bearing_deg(t) * (3.14159265358979323846 / 180.0);
+  const double b = radians(bearing_deg(t));
   // Bearing clockwise from north (-y): east (+x) is sin, north is -cos along y.
   return {c_[0] + r_ * std::sin(b), c_[1] - r_ * std::cos(b), c_[2]};
 }

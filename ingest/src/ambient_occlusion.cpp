@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <limits>
 #include <vector>
 
@@ -25,7 +26,7 @@ Raster<float> sky_view(const Raster<float>& z, int r0, int r1, double dx_m, doub
   // Per direction the distinct sample offsets along the ray, nearest first.
   std::vector<std::vector<Offset>> rays(p.directions);
   for (int k = 0; k < p.directions; ++k) {
-    const double a = 2 * 3.14159265358979323846 * k / p.directions;
+    const double a = 2 * std::numbers::pi * k / p.directions;
     const double ux = std::sin(a), uy = -std::cos(a);  // azimuth clockwise from north (-y)
     for (int t = 1; t <= p.radius; ++t) {
       const int ox = int(std::lround(t * ux)), oy = int(std::lround(t * uy));

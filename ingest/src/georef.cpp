@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <mutex>
+#include <numbers>
 #include <string>
 
 #include <cpl_error.h>
@@ -25,7 +26,6 @@ namespace voxel {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::array<double, 6> invert_geotransform(const std::array<double, 6>& gt) {
   std::array<double, 6> inv{};
@@ -134,7 +134,7 @@ double GeoRef::earth_radius_m() const {
     inv_f = impl_->crs.GetInvFlattening(nullptr);
   }
   const double f = inv_f > 0 ? 1 / inv_f : 0, e2 = f * (2 - f);
-  const double s = std::sin(lonlat[1] * kPi / 180), w = 1 - e2 * s * s;
+  const double s = std::sin(lonlat[1] * std::numbers::pi / 180), w = 1 - e2 * s * s;
   return a * std::sqrt(1 - e2) / w;  // sqrt(M N), M = a (1 - e2) / w^1.5, N = a / w^0.5
 }
 
@@ -171,7 +171,7 @@ double GeoRef::convergence_deg(double lon, double lat) const {
   const auto b = impl_->to_cells_locked(wl, lat_hi);
   const double dc = b[0] - a[0], dr = b[1] - a[1];
   // True north's grid heading (clockwise from -y) is atan2(dc, -dr); gamma is its negative.
-  return -std::atan2(dc, -dr) * 180.0 / kPi;
+  return -std::atan2(dc, -dr) * 180.0 / std::numbers::pi;
 }
 
 bool GeoRef::geographic() const { return impl_->geographic; }

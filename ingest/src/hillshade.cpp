@@ -1,6 +1,7 @@
 #include "hillshade.hpp"
 
 #include "parallel.hpp"
+#include "voxel/core/angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +10,6 @@
 namespace voxel::ingest_detail {
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // The 3 x 3 window around (c, r) in gdaldem's order: 0 1 2 / 3 4 5 / 6 7 8 (row 0 is north).
 // Outside the raster a periodic axis wraps; a non-periodic one continues the plane through the
@@ -59,11 +58,11 @@ Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const 
   // z_factor = z / 8 (Horn) or z / 2 (Zevenbergen-Thorne) turns the kernel sums into slopes.
   const double inv_ewres = 1.0 / dx_m, inv_nsres = -1.0 / dy_m;
   const double zf = p.z / (p.algorithm == HillshadeAlgorithm::zevenbergen_thorne ? 2.0 : 8.0);
-  const double sin_alt = std::sin(p.altitude * kDeg), cos_alt_z = std::cos(p.altitude * kDeg) * zf;
-  const double az = p.azimuth * kDeg;
+  const double sin_alt = std::sin(radians(p.altitude)), cos_alt_z = std::cos(radians(p.altitude)) * zf;
+  const double az = radians(p.azimuth);
   const double cos_az = std::cos(az) * cos_alt_z, sin_az = std::sin(az) * cos_alt_z;
   const double square_z = zf * zf;
-  const double c225 = std::cos(225 * kDeg) * cos_alt_z;
+  const double c225 = std::cos(radians(225)) * cos_alt_z;
   const HillshadeAlgorithm grad = p.algorithm == HillshadeAlgorithm::zevenbergen_thorne
                                       ? HillshadeAlgorithm::zevenbergen_thorne
                                       : HillshadeAlgorithm::horn;
@@ -106,10 +105,10 @@ Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const 
 Raster<std::uint8_t> cast_shadows(const Raster<float>& z, double dx_m, double dy_m, const ShadeParams& p) {
   Raster<std::uint8_t> shadow(z.width, z.height, 0);
   const int w = z.width, h = z.height;
-  const double az = p.azimuth * kDeg;
+  const double az = radians(p.azimuth);
   const double sx = std::sin(az), sy = -std::cos(az);  // towards the sun, in cells (north is -y)
   const double step_m = std::hypot(sx * dx_m, sy * dy_m);
-  const double rise = std::tan(p.altitude * kDeg) * step_m;  // metres the sun line rises per step
+  const double rise = std::tan(radians(p.altitude)) * step_m;  // metres the sun line rises per step
   float zmax = -std::numeric_limits<float>::infinity();
   for (float v : z.v)
     if (v > zmax) zmax = v;  // NaN (nodata) never compares greater

@@ -18,6 +18,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <memory>
 #include <unistd.h>
@@ -224,9 +225,9 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   // line can travel before it clears the highest sample.
   int halo = 1;
   if (o.shadows) {
-    const double az = o.azimuth * 3.14159265358979323846 / 180;
+    const double az = o.azimuth * std::numbers::pi / 180;
     const double step_m = std::hypot(std::sin(az) * grid.cell_m[0], std::cos(az) * grid.cell_m[1]);
-    const double steps = (max_m - min_m) * sp.z / (std::tan(o.altitude * 3.14159265358979323846 / 180) * step_m);
+    const double steps = (max_m - min_m) * sp.z / (std::tan(o.altitude * std::numbers::pi / 180) * step_m);
     halo = 2 + int(std::min(double(H), std::ceil(steps * std::abs(std::cos(az)))));
   }
   AoParams ao;

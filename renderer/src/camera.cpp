@@ -4,14 +4,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "voxel/core/angles.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/image.hpp"
 
 namespace voxel {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 std::string str(double v) {
   std::ostringstream s;
   s.precision(17);
@@ -62,7 +61,7 @@ Camera reduce_position(Camera c, int map_width, int map_height, bool periodic) {
   }
   // Every visible sample lies within distance / cos(fov / 2) of the camera (depth <= distance,
   // lateral offset <= depth * tan(fov / 2)).
-  const double reach = c.distance / std::cos(c.fov_deg * kDeg / 2) + 2;
+  const double reach = c.distance / std::cos(radians(c.fov_deg) / 2) + 2;
   c.x = std::clamp(c.x, -reach, map_width + reach);
   c.y = std::clamp(c.y, -reach, map_height + reach);
   return c;
@@ -70,13 +69,13 @@ Camera reduce_position(Camera c, int map_width, int map_height, bool periodic) {
 
 View::View(const Camera& c) {
   // Reduced into [0, 360) first (exactly), so that 0, 360 and -720 give bit-identical images.
-  const double psi = wrap_coordinate(c.heading_deg, 360.0) * kDeg;
+  const double psi = radians(wrap_coordinate(c.heading_deg, 360.0));
   fx = std::sin(psi);
   fy = -std::cos(psi);
   rx = std::cos(psi);
   ry = std::sin(psi);
-  focal = (c.width / 2.0) / std::tan(c.fov_deg * kDeg / 2.0);
-  horizon = c.height / 2.0 + focal * std::tan(c.pitch_deg * kDeg);
+  focal = (c.width / 2.0) / std::tan(radians(c.fov_deg) / 2.0);
+  horizon = c.height / 2.0 + focal * std::tan(radians(c.pitch_deg));
 }
 
 }  // namespace voxel

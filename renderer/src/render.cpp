@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 
 #include "cancel.hpp"
 #include "strip.hpp"
@@ -12,8 +13,6 @@
 namespace voxel {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 void validate_scene(const Scene& scene) {
   if (scene.fog_distance && !(std::isfinite(*scene.fog_distance) && *scene.fog_distance > 0))
@@ -37,7 +36,7 @@ std::vector<Pixel> sky_rows(const Scene& scene, const View& view, int rows, int 
     }
     const double slope = (view.horizon * n - (r + 0.5)) / (view.focal * n);
     // NaN (a fov so small that F overflows) reads as the horizon colour.
-    const double t = std::isnan(slope) ? 0.0 : std::clamp(std::atan(slope) / (kPi / 3), 0.0, 1.0);
+    const double t = std::isnan(slope) ? 0.0 : std::clamp(std::atan(slope) / (std::numbers::pi / 3), 0.0, 1.0);
     auto m = [&](std::uint8_t a, std::uint8_t b) { return std::uint8_t(a + (b - a) * t + 0.5); };
     sky[r] = pack_rgb({m(scene.sky_horizon.r, scene.sky_zenith.r), m(scene.sky_horizon.g, scene.sky_zenith.g),
                        m(scene.sky_horizon.b, scene.sky_zenith.b)});

@@ -1,6 +1,7 @@
 // Numeric extremes through an on-disk dataset (PNG tiles, manifest, tile cache) rather than a
 // terrain in memory: a 16-bit height of 65535 seen from altitude 0, and camera positions of 1e15
 // cells on a periodic multi-tile dataset.
+#include <numbers>
 #include "extremes_support.hpp"
 
 using namespace voxel;
@@ -52,7 +53,7 @@ TEST(ExtremesDataset, Height65535AtAltitudeZeroThroughAnIngestedDataset) {
 TEST(ExtremesDataset, FloatPrecisionAt1e15CellsOnAPeriodicTiledDataset) {
   TempDir dir;
   write_geotiff(dir / "hills.tif", 512, 384, {500000, 10, 0, 8600000, 0, -10}, "EPSG:32633", [](int i, int j) {
-    return 300 + 120 * std::sin(2 * M_PI * i / 512.0 * 3) * std::cos(2 * M_PI * j / 384.0 * 2) + 0.37 * ((i * 7 + j * 13) % 11);
+    return 300 + 120 * std::sin(2 * std::numbers::pi * i / 512.0 * 3) * std::cos(2 * std::numbers::pi * j / 384.0 * 2) + 0.37 * ((i * 7 + j * 13) % 11);
   });
   IngestOptions o;
   o.dem = dir / "hills.tif";

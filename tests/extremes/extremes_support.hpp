@@ -8,6 +8,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <functional>
 #include <string>
 
@@ -58,7 +59,7 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 // The gdaldem-scale shade (1 + 254 cos of the angle to the sun) of a plane with gradient
 // dz/dx east and dz/dy north (m/m), sun at azimuth/altitude degrees.
 inline double plane_shade(double dzdx_east, double dzdy_north, double azimuth, double altitude) {
-  const double d = M_PI / 180;
+  const double d = std::numbers::pi / 180;
   const double nx = -dzdx_east, ny = -dzdy_north, n = std::sqrt(nx * nx + ny * ny + 1);
   const double c = (nx * std::sin(azimuth * d) * std::cos(altitude * d) + ny * std::cos(azimuth * d) * std::cos(altitude * d) +
                     std::sin(altitude * d)) / n;

@@ -1,5 +1,6 @@
 // Hillshade at its extremes, through ingest and render: a vertical cliff (a 1000 m step between
 // two neighbouring 10 m samples) and a perfectly flat DEM (min = max), for every algorithm.
+#include <numbers>
 #include "extremes_support.hpp"
 
 using namespace voxel;
@@ -46,7 +47,7 @@ TEST(ExtremesHillshade, VerticalCliffShadesFiniteAndRendersAsAWall) {
   auto terrain = open_dataset(dir / "cliff", std::make_shared<TileCache>());
   Level0 l0 = level0(terrain);
   // Horn's window straddling the step: ((0 + 0 + 0 + 0) - 4 * 1000) / (8 * 10) = 50 m/m rising east.
-  const double cliff = plane_shade(50, 0, 315, 45), flat = std::round(1 + 254 * std::sin(M_PI / 4));
+  const double cliff = plane_shade(50, 0, 315, 45), flat = std::round(1 + 254 * std::sin(std::numbers::pi / 4));
   for (int j = 1; j < h - 1; ++j) {
     EXPECT_NEAR(l0.grey(31, j), cliff, 1.0) << j;
     EXPECT_NEAR(l0.grey(32, j), cliff, 1.0) << j;
@@ -86,7 +87,7 @@ TEST(ExtremesHillshade, PerfectlyFlatDemIsOneGreyForEveryAlgorithm) {
   const double height = 321.25;
   write_geotiff(dir / "flat.tif", 48, 48, {500000, 10, 0, 8600000, 0, -10}, "EPSG:32633",
                 [height](int, int) { return height; });
-  const double grey = std::round(1 + 254 * std::sin(M_PI / 4));
+  const double grey = std::round(1 + 254 * std::sin(std::numbers::pi / 4));
   for (HillshadeAlgorithm a : {HillshadeAlgorithm::horn, HillshadeAlgorithm::zevenbergen_thorne,
                                HillshadeAlgorithm::multidirectional}) {
     const std::string out = dir / ("flat_" + std::to_string(int(a)));

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <fstream>
 
 #include <GeographicLib/Geodesic.hpp>
@@ -198,7 +199,7 @@ TEST(DemoSpec, TheRmnpDemoPlansOnTheShippedData) {
     EXPECT_GE(f.alt_m, f.ground_m + 300 - 1e-6) << f.index;
     // looking at the summit: it is straight ahead
     const double dx = summit[0] - f.camera.x, dy = summit[1] - f.camera.y;
-    const double heading = std::fmod(std::atan2(dx, -dy) * 180 / M_PI + 360, 360);
+    const double heading = std::fmod(std::atan2(dx, -dy) * 180 / std::numbers::pi + 360, 360);
     EXPECT_NEAR(f.camera.heading_deg, heading, 1e-9) << f.index;
   }
 }

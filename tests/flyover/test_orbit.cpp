@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "flyover_test_util.hpp"
 #include "voxel/core/error.hpp"
@@ -14,7 +15,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 json orbit_spec(json path) {
   return {{"fps", 12},
@@ -46,7 +46,7 @@ TEST(Orbit, CameraRunsTheCircleAtConstantAngularSpeedLookingAtTheCentre) {
     const double dx = f.camera.x - 256, dy = f.camera.y - 256;
     EXPECT_NEAR(std::hypot(dx, dy), 100, 1e-9) << f.index;  // cell_size_m 1: 100 m is 100 cells
     // Bearing from the centre: start 90 (east) + 1.5 turns * 360 * t / 6, clockwise from north (-y).
-    const double bearing = std::atan2(dx, -dy) * 180 / kPi;
+    const double bearing = std::atan2(dx, -dy) * 180 / std::numbers::pi;
     EXPECT_NEAR(angle_diff(bearing, 90 + 540 * f.t / 6), 0, 1e-9) << f.index;
     const auto look = voxel::look_at_angles(256 - f.camera.x, 256 - f.camera.y, zc - f.camera.z);
     EXPECT_NEAR(angle_diff(f.camera.heading_deg, look.heading_deg), 0, 1e-6) << f.index;
@@ -77,7 +77,7 @@ TEST(Orbit, AnAglOrbitStaysAboveTheGroundWithClearance) {
   // Anticlockwise: the bearing decreases.
   const double b0 = std::atan2(samples[0].camera.x - 256, -(samples[0].camera.y - 256));
   const double b1 = std::atan2(samples[10].camera.x - 256, -(samples[10].camera.y - 256));
-  EXPECT_LT(angle_diff(b1 * 180 / kPi, b0 * 180 / kPi), 0);
+  EXPECT_LT(angle_diff(b1 * 180 / std::numbers::pi, b0 * 180 / std::numbers::pi), 0);
 }
 
 TEST(Orbit, BadOrbitsNameTheirField) {

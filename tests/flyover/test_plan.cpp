@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <fstream>
 
 #include "flyover_test_util.hpp"
@@ -118,7 +119,7 @@ TEST_F(Plan, HeadingAlongThePathAndAtATarget) {
   EXPECT_NEAR(plan.frames[0].camera.heading_deg, 90, 1e-9);
   EXPECT_NEAR(plan.frames[0].camera.pitch_deg, -45, 1e-9);
   const auto& last = plan.frames.back().camera;  // at (100, -100): target is south-east
-  EXPECT_NEAR(last.heading_deg, 180 - std::atan2(100, 200) * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(last.heading_deg, 180 - std::atan2(100, 200) * 180 / std::numbers::pi, 1e-9);
 }
 
 TEST_F(Plan, KeyframeHeadingsTurnTheShortWay) {

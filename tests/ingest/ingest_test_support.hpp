@@ -2,6 +2,7 @@
 // Helpers for the ingest tests: small GeoTIFFs built with GDAL, a scratch folder per test, and
 // reading back what a dataset stores.
 #include <cmath>
+#include <numbers>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -165,7 +166,7 @@ struct DatasetReader {
 
 // Analytic gdaldem-scale shade of a plane with gradient (dz/dx east, dz/dy north) in m/m.
 inline double plane_shade(double dzdx_east, double dzdy_north, double azimuth, double altitude, double z = 1) {
-  const double d = 3.14159265358979323846 / 180;
+  const double d = std::numbers::pi / 180;
   const double nx = -dzdx_east * z, ny = -dzdy_north * z, nz = 1;
   const double n = std::sqrt(nx * nx + ny * ny + nz * nz);
   const double sx = std::sin(azimuth * d) * std::cos(altitude * d), sy = std::cos(azimuth * d) * std::cos(altitude * d),

@@ -2,6 +2,7 @@
 // scan of the DEM's bilinear surface (rays marched in steps of 1/10 sample) on a synthetic crater and a
 // V valley; 1 on flat ground; nodata never occludes.
 #include <cmath>
+#include <numbers>
 #include <functional>
 
 #include "ingest_test_support.hpp"
@@ -12,7 +13,6 @@ using namespace ingest_test;
 
 class Ao : public Scratch {};
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kCell = 10;  // metres
 constexpr int kDirections = 16, kRadius = 24;
 
@@ -28,7 +28,7 @@ double brute_svf(const std::vector<double>& grid, int i, int j, int w, int h) {
   };
   double sum = 0;
   for (int k = 0; k < kDirections; ++k) {
-    const double a = 2 * kPi * k / kDirections, ux = std::sin(a), uy = -std::cos(a);
+    const double a = 2 * std::numbers::pi * k / kDirections, ux = std::sin(a), uy = -std::cos(a);
     double best = 0;
     for (double t = 0.1; t <= kRadius; t += 0.1) {
       const double x = i + t * ux, y = j + t * uy;

@@ -1,6 +1,7 @@
 // Baked hillshade: exact on planes, equal to `gdaldem hillshade` (run here) on a real DEM, and
 // cast shadows behind a step.
 #include <cmath>
+#include <numbers>
 
 #include "ingest_test_support.hpp"
 
@@ -138,10 +139,10 @@ TEST_F(Hillshade, StepCastsAShadowAsLongAsItsHeightOverTanAltitude) {
   o.shadows = true;
   voxel::ingest(o);
   auto grey = DatasetReader(o.out).color0();
-  const double flat = std::round(1 + 254 * std::sin(45 * 3.14159265358979 / 180));
+  const double flat = std::round(1 + 254 * std::sin(45 * std::numbers::pi / 180));
   EXPECT_EQ(grey.at(20, 10), flat);                          // far from the wall: lit
   EXPECT_EQ(grey.at(70, 10), flat);                          // on top: lit
-  EXPECT_EQ(grey.at(44, 10), std::round(0.5 * (1 + 254 * std::sin(45 * 3.14159265358979 / 180))));  // shadowed
+  EXPECT_EQ(grey.at(44, 10), std::round(0.5 * (1 + 254 * std::sin(45 * std::numbers::pi / 180))));  // shadowed
   EXPECT_EQ(grey.at(38, 10), flat);  // 120 m from the top of the step: the sun line clears it
   o.shadows = false;
   o.force = true;

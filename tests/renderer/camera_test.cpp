@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "voxel/render/camera.hpp"
 #include "voxel/core/error.hpp"
@@ -16,14 +17,14 @@ TEST(Camera, ViewFollowsTheContractFormulas) {
   c.width = 800;
   c.height = 600;
   View v(c);
-  const double psi = 30 * M_PI / 180;
+  const double psi = 30 * std::numbers::pi / 180;
   EXPECT_NEAR(v.fx, std::sin(psi), 1e-15);
   EXPECT_NEAR(v.fy, -std::cos(psi), 1e-15);
   EXPECT_NEAR(v.rx, std::cos(psi), 1e-15);
   EXPECT_NEAR(v.ry, std::sin(psi), 1e-15);
-  const double F = 400 / std::tan(30 * M_PI / 180);
+  const double F = 400 / std::tan(30 * std::numbers::pi / 180);
   EXPECT_NEAR(v.focal, F, 1e-9);
-  EXPECT_NEAR(v.horizon, 300 + F * std::tan(10 * M_PI / 180), 1e-9);
+  EXPECT_NEAR(v.horizon, 300 + F * std::tan(10 * std::numbers::pi / 180), 1e-9);
   EXPECT_NEAR(v.row_of(100, 50, 200), v.horizon - F * 50 / 200, 1e-9);
 }
 

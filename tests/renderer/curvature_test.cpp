@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "image_metrics.hpp"
 #include "nodata_terrain.hpp"
@@ -34,7 +35,7 @@ Camera sea_camera() {
   c.heading_deg = 0;  // north, along the map's long side
   c.width = 32;
   c.height = 1080;
-  c.fov_deg = 2 * std::atan(16.0 / 960.0) * 180 / 3.14159265358979323846;  // F = 960 as at 1920 wide
+  c.fov_deg = 2 * std::atan(16.0 / 960.0) * 180 / std::numbers::pi;  // F = 960 as at 1920 wide
   c.distance = kH - 10;  // 139 km, beyond the 38 km horizon
   return c;
 }

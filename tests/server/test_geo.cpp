@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 
 #include "http_fixture.hpp"
@@ -154,7 +155,7 @@ TEST_F(Geo, PointAndLookAtTakeLatLonThroughTheCrs) {
   ASSERT_EQ(view->status, 200) << view->body;
   json cam = voxel::test::parse_json(view->get_header_value("X-Voxel-Camera"));
   const double dx = p["x"].get<double>() - cam["x"].get<double>(), dy = p["y"].get<double>() - cam["y"].get<double>();
-  double bearing = std::atan2(dx, -dy) * 180 / 3.14159265358979323846;
+  double bearing = std::atan2(dx, -dy) * 180 / std::numbers::pi;
   if (bearing < 0) bearing += 360;
   EXPECT_NEAR(cam["heading"].get<double>(), bearing, 1e-6);
   // Due true north is grid heading -gamma here (about -2.9 degrees): the look-at is in the grid.

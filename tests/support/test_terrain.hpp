@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -35,7 +36,7 @@ inline std::shared_ptr<Terrain> wall_terrain(int w, int h, int row0, int thickne
 inline std::shared_ptr<Terrain> hills_terrain(int n = 256) {
   std::vector<std::uint16_t> codes(std::size_t(n) * n);
   std::vector<Rgb> colors(codes.size());
-  const double k = 2 * 3.14159265358979 / n;
+  const double k = 2 * std::numbers::pi / n;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       double z = 40 + 25 * std::sin(3 * k * i) * std::cos(2 * k * j) + 10 * std::sin(7 * k * (i + j));

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "voxel/core/angles.hpp"
+
 namespace voxel {
 
 struct LookAngles {
@@ -15,14 +17,13 @@ struct LookAngles {
 
 // dx, dy, dz: target minus camera, cells. A target at the camera itself gives heading 0, pitch 0.
 inline LookAngles look_at_angles(double dx, double dy, double dz) {
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
   LookAngles a;
   const double horizontal = std::hypot(dx, dy);
   if (horizontal > 0) {
-    a.heading_deg = std::atan2(dx, -dy) * kDeg;
+    a.heading_deg = degrees(std::atan2(dx, -dy));
     if (a.heading_deg < 0) a.heading_deg += 360;
   }
-  if (horizontal > 0 || dz != 0) a.pitch_deg = std::clamp(std::atan2(dz, horizontal) * kDeg, -89.0, 89.0);
+  if (horizontal > 0 || dz != 0) a.pitch_deg = std::clamp(degrees(std::atan2(dz, horizontal)), -89.0, 89.0);
   return a;
 }
 
