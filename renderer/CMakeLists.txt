@@ -14,6 +14,7 @@ add_library(voxel_renderer
   src/texel.cpp
   src/reference.cpp
   src/render.cpp
+  src/error_fields.cpp
   src/thread_pool.cpp
   src/cancel.cpp
 )

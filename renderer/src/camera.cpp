@@ -27,29 +27,30 @@ DepthImage::DepthImage(int w, int h)
     : width(w), height(h), depth(std::size_t(w) * std::size_t(h), INFINITY) {}
 
 void validate(const Camera& c, const CameraLimits& limits) {
-  require_finite(c.x, "x");
-  require_finite(c.y, "y");
-  require_finite(c.z, "alt");
-  require_finite(c.heading_deg, "heading");
-  require_finite(c.pitch_deg, "pitch");
-  require_finite(c.fov_deg, "fov");
-  require_finite(c.distance, "distance");
-  require_finite(c.near, "near");
-  if (!(c.pitch_deg > -90 && c.pitch_deg < 90))
-    throw Error("pitch", str(c.pitch_deg) + " is outside (-90, 90) degrees");
+  require_finite(c.x, "camera.x");
+  require_finite(c.y, "camera.y");
+  require_finite(c.z, "camera.z");
+  require_finite(c.heading_deg, "camera.heading_deg");
+  require_finite(c.pitch_deg, "camera.pitch_deg");
+  require_finite(c.fov_deg, "camera.fov_deg");
+  require_finite(c.distance, "camera.distance");
+  require_finite(c.near, "camera.near");
+  if (!(c.pitch_deg > -kMaxPitchDeg && c.pitch_deg < kMaxPitchDeg))
+    throw Error("camera.pitch_deg", str(c.pitch_deg) + " is outside (" + str(-kMaxPitchDeg) + ", " + str(kMaxPitchDeg) +
+                                        ") degrees");
   if (!(c.fov_deg >= kMinFovDeg && c.fov_deg <= kMaxFovDeg))
-    throw Error("fov", str(c.fov_deg) + " is outside [" + str(kMinFovDeg) + ", " + str(kMaxFovDeg) +
+    throw Error("camera.fov_deg", str(c.fov_deg) + " is outside [" + str(kMinFovDeg) + ", " + str(kMaxFovDeg) +
                            "] degrees (the field of view the renderer resolves)");
-  if (!(c.distance > 0)) throw Error("distance", str(c.distance) + " must be > 0 cells");
+  if (!(c.distance > 0)) throw Error("camera.distance", str(c.distance) + " must be > 0 cells");
   if (c.distance > limits.max_distance)
-    throw Error("distance", str(c.distance) + " is over the limit of " + str(limits.max_distance) + " cells");
-  if (!(c.near > 0)) throw Error("near", str(c.near) + " must be > 0 cells");
+    throw Error("camera.distance", str(c.distance) + " is over the limit of " + str(limits.max_distance) + " cells");
+  if (!(c.near > 0)) throw Error("camera.near", str(c.near) + " must be > 0 cells");
   if (c.width < 1 || c.width > limits.max_side)
-    throw Error("width", std::to_string(c.width) + " is outside [1, " + std::to_string(limits.max_side) + "]");
+    throw Error("camera.width", std::to_string(c.width) + " is outside [1, " + std::to_string(limits.max_side) + "]");
   if (c.height < 1 || c.height > limits.max_side)
-    throw Error("height", std::to_string(c.height) + " is outside [1, " + std::to_string(limits.max_side) + "]");
+    throw Error("camera.height", std::to_string(c.height) + " is outside [1, " + std::to_string(limits.max_side) + "]");
   if (std::int64_t(c.width) * c.height > limits.max_pixels)
-    throw Error("width", std::to_string(c.width) + "x" + std::to_string(c.height) + " is over the limit of " +
+    throw Error("camera.width", std::to_string(c.width) + "x" + std::to_string(c.height) + " is over the limit of " +
                              std::to_string(limits.max_pixels) + " pixels");
 }
 

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "cancel.hpp"
@@ -12,19 +13,25 @@
 
 namespace voxel {
 
-namespace {
-
 void validate_scene(const Scene& scene) {
+  auto num = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return std::string(text);
+  };
   if (scene.fog_distance && !(std::isfinite(*scene.fog_distance) && *scene.fog_distance > 0))
-    throw Error("fog", "must be a distance > 0 cells");
+    throw Error("scene.fog_distance", num(*scene.fog_distance) + " must be a distance > 0 cells");
   if (scene.sea_level && !std::isfinite(*scene.sea_level))
-    throw Error("sea_level", "must be a finite height in metres");
-  if (!(scene.refraction >= -1 && scene.refraction < 1)) throw Error("refraction", "must be in [-1, 1)");
+    throw Error("scene.sea_level", "must be a finite height in metres");
+  if (!(scene.refraction >= -1 && scene.refraction < 1))
+    throw Error("scene.refraction", num(scene.refraction) + " is outside [-1, 1)");
   if (!(std::isfinite(scene.earth_radius_m) && scene.earth_radius_m > 0))
     throw Error("scene.earth_radius_m", "must be a radius > 0 metres");
   if (!(std::isfinite(scene.vertical_exaggeration) && scene.vertical_exaggeration > 0))
-    throw Error("exaggeration", "must be > 0");
+    throw Error("scene.vertical_exaggeration", num(scene.vertical_exaggeration) + " must be > 0");
 }
+
+namespace {
 
 // Sky per sample row: flat, or from the horizon colour up to the zenith colour at 60 degrees.
 std::vector<Pixel> sky_rows(const Scene& scene, const View& view, int rows, int n) {

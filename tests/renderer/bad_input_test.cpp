@@ -1,6 +1,8 @@
 // Bad inputs to the renderer library: each is a voxel::Error naming the file or parameter.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "temp_dir.hpp"
@@ -214,6 +216,72 @@ TEST(BadInput, SceneValuesAreChecked) {
   s.fog_distance.reset();
   s.vertical_exaggeration = NAN;
   EXPECT_NE(error_of([&] { render(*terrain, Camera{}, s, quality_preset("fast")); }).find("exaggeration"), std::string::npos);
+}
+
+// The renderer names its own fields, and lists every name it can throw: the server and the CLI
+// map each to a parameter (tests/server/test_field_names.cpp checks their table against the list).
+TEST(BadInput, ErrorsNameTheRenderersFieldsAndEveryNameIsListed) {
+  auto terrain = flat_terrain(16, 16, 0, true);
+  const auto& listed = render_error_fields();
+  auto subject_of = [&](const Camera& c, const Scene& s, const Quality& q) {
+    try {
+      render(*terrain, c, s, q);
+    } catch (const Error& e) {
+      return e.subject();
+    }
+    return std::string("(no error)");
+  };
+  const Quality fast = quality_preset("fast");
+  struct CameraCase {
+    void (*bad)(Camera&);
+    const char* field;
+  } camera_cases[] = {
+      {[](Camera& c) { c.x = NAN; }, "camera.x"},
+      {[](Camera& c) { c.y = INFINITY; }, "camera.y"},
+      {[](Camera& c) { c.z = NAN; }, "camera.z"},
+      {[](Camera& c) { c.heading_deg = NAN; }, "camera.heading_deg"},
+      {[](Camera& c) { c.pitch_deg = 90; }, "camera.pitch_deg"},
+      {[](Camera& c) { c.fov_deg = 0.05; }, "camera.fov_deg"},
+      {[](Camera& c) { c.distance = -1; }, "camera.distance"},
+      {[](Camera& c) { c.near = 0; }, "camera.near"},
+      {[](Camera& c) { c.width = 0; }, "camera.width"},
+      {[](Camera& c) { c.height = 0; }, "camera.height"},
+  };
+  for (const auto& k : camera_cases) {
+    Camera c;
+    k.bad(c);
+    EXPECT_EQ(subject_of(c, Scene{}, fast), k.field);
+    EXPECT_NE(std::find(listed.begin(), listed.end(), k.field), listed.end()) << k.field;
+  }
+  struct SceneCase {
+    void (*bad)(Scene&);
+    const char* field;
+  } scene_cases[] = {
+      {[](Scene& s) { s.fog_distance = 0; }, "scene.fog_distance"},
+      {[](Scene& s) { s.sea_level = NAN; }, "scene.sea_level"},
+      {[](Scene& s) { s.refraction = 1; }, "scene.refraction"},
+      {[](Scene& s) { s.earth_radius_m = 0; }, "scene.earth_radius_m"},
+      {[](Scene& s) { s.vertical_exaggeration = 0; }, "scene.vertical_exaggeration"},
+  };
+  for (const auto& k : scene_cases) {
+    Scene s;
+    k.bad(s);
+    EXPECT_EQ(subject_of(Camera{}, s, fast), k.field);
+    EXPECT_NE(std::find(listed.begin(), listed.end(), k.field), listed.end()) << k.field;
+  }
+  Quality q = fast;
+  q.supersample = 0;
+  EXPECT_EQ(subject_of(Camera{}, Scene{}, q), "supersample");
+  q = fast;
+  q.step_min = q.step_growth = 0;
+  EXPECT_EQ(subject_of(Camera{}, Scene{}, q), "quality");
+  try {
+    quality_preset("ultra");
+    ADD_FAILURE() << "ultra is no preset";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), "quality");
+  }
+  for (const char* f : {"supersample", "quality"}) EXPECT_NE(std::find(listed.begin(), listed.end(), f), listed.end()) << f;
 }
 
 TEST(BadInput, PartialFoldersOfDeadWritersAreRemovedByTheNextWriter) {

@@ -148,7 +148,7 @@ TEST(SweepRange, ExtremeFieldsOfViewStayInRange) {
           try {
             expect_clean(render_with_depth(*t, c, q), what);
           } catch (const Error& e) {
-            EXPECT_EQ(e.subject(), "fov") << what << ": " << e.what();
+            EXPECT_EQ(e.subject(), "camera.fov_deg") << what << ": " << e.what();
           }
         }
 }

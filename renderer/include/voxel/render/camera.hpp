@@ -9,21 +9,26 @@
 
 namespace voxel {
 
+// Its defaults are the defaults of every front end (voxel render, GET /v1/render and its OpenAPI
+// document, flyover specs): they read Camera{} rather than repeat the numbers.
 struct Camera {
   double x = 0, y = 0;       // position in cells; any finite value (periodic maps wrap it)
   double z = 0;              // altitude in cells (callers convert from metres); any finite value
   double heading_deg = 0;    // clockwise from north (north is -y); any finite value
-  double pitch_deg = 0;      // positive looks up; (-90, 90)
+  double pitch_deg = 0;      // positive looks up; (-kMaxPitchDeg, kMaxPitchDeg)
   double fov_deg = 90;       // horizontal field of view; [kMinFovDeg, kMaxFovDeg]
   int width = 640, height = 480;  // output pixels; >= 1 each, width * height <= limits.max_pixels
   double distance = 1000;    // draw distance d_far in cells (depth along f); > 0
   double near = 0.05;        // d_near in cells; (0, distance]; clamped to distance when larger
 };
 
+// |pitch| < 90 degrees: at 90 the horizon row tan(pitch) is infinite.
+inline constexpr double kMaxPitchDeg = 90.0;
+
 // The field of view the contract renders: below 0.1 degrees the focal length (W/2)/tan(fov/2)
 // reaches ~1e7 pixels and the horizon row of a steep pitch leaves the int range; above 179
 // degrees the edge columns' ray slopes (tan(fov/2) > 115) put samples beyond the fixed-point
-// range. Outside [kMinFovDeg, kMaxFovDeg] validate() refuses the camera (Error "fov").
+// range. Outside [kMinFovDeg, kMaxFovDeg] validate() refuses the camera (Error "camera.fov_deg").
 inline constexpr double kMinFovDeg = 0.1;
 inline constexpr double kMaxFovDeg = 179.0;
 
@@ -33,7 +38,9 @@ struct CameraLimits {
   double max_distance = 1e7;  // cells
 };
 
-// Throws voxel::Error naming the first bad field ("camera.fov", "camera.width", ...).
+// The one check of a camera: throws voxel::Error naming the first bad field by its name here,
+// prefixed "camera." ("camera.fov_deg", "camera.z", "camera.width", ...); front ends map the name
+// to their own parameter (render_error_fields() in render.hpp lists every name).
 void validate(const Camera& camera, const CameraLimits& limits = {});
 
 // The same image from a position near the map: periodic maps wrap x, y into [0, W) x [0, H)

@@ -6,6 +6,8 @@
 #include <functional>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "voxel/render/camera.hpp"
 #include "voxel/core/image.hpp"
@@ -66,6 +68,16 @@ struct RenderCancelled : std::runtime_error {
   explicit RenderCancelled(bool by_deadline)
       : std::runtime_error(by_deadline ? "render deadline passed" : "render cancelled"), deadline_passed(by_deadline) {}
 };
+
+// The one check of a scene: throws voxel::Error naming the first bad field, "scene.<field>"
+// ("scene.fog_distance", "scene.sea_level", ...). render() calls it; front ends call it to refuse
+// bad input before any work, and map the field to their parameter name.
+void validate_scene(const Scene& scene);
+
+// Every subject validate(), validate_scene() and render() can name in an Error ("camera.fov_deg",
+// "scene.fog_distance", "quality", ...): the server and the CLI keep a parameter for each
+// (server/src/camera_params.cpp; tests check that none is missing).
+const std::vector<std::string>& render_error_fields();
 
 // Validates camera and scene (Error naming the field), then renders.
 RenderOutput render(const Terrain& terrain, const Camera& camera, const Scene& scene,
