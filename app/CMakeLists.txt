@@ -12,6 +12,7 @@ add_executable(voxel
   cli_ingest.cpp
   cli_flyover.cpp
   progress.cpp
+  error_names.cpp
   cli_serve.cpp
   version.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp

@@ -10,6 +10,7 @@
 #include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/look_at.hpp"
+#include "voxel/core/rgb_hex.hpp"
 #include "voxel/ingest/georef.hpp"
 #include "voxel/render/render.hpp"
 #include "voxel/render/map_pair.hpp"
@@ -24,11 +25,20 @@ void ViewFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--y", y, "camera y in cells");
   cmd.add_option("--alt", alt, "camera altitude in metres (map pairs: cells)");
   cmd.add_option("--heading", heading, "degrees clockwise from north (-y)");
-  cmd.add_option("--pitch", pitch, "degrees, positive looks up, in (-90, 90)");
-  cmd.add_option("--fov", fov, "horizontal field of view in degrees, in (0, 180)");
-  cmd.add_option("--width", width, "output width in pixels");
-  cmd.add_option("--height", height, "output height in pixels");
-  cmd.add_option("--distance", distance, "draw distance in cells");
+  // Domains and defaults are the renderer's (Camera{}, validate()'s limits).
+  const Camera d;
+  auto num = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  cmd.add_option("--pitch", pitch, "degrees, positive looks up, in (-" + num(kMaxPitchDeg) + ", " + num(kMaxPitchDeg) +
+                                       ") (default " + num(d.pitch_deg) + ")");
+  cmd.add_option("--fov", fov, "horizontal field of view in degrees, in [" + num(kMinFovDeg) + ", " + num(kMaxFovDeg) +
+                                   "] (default " + num(d.fov_deg) + ")");
+  cmd.add_option("--width", width, "output width in pixels (default " + num(d.width) + ")");
+  cmd.add_option("--height", height, "output height in pixels (default " + num(d.height) + ")");
+  cmd.add_option("--distance", distance, "draw distance in cells (default " + num(d.distance) + ")");
   cmd.add_option("--quality", quality, "fast|balanced|high|reference");
   cmd.add_option("--sky", sky, "flat sky colour RRGGBB (default: a gradient)");
   cmd.add_option("--fog", fog, "fog distance in cells (default: no fog)");
@@ -64,15 +74,13 @@ std::shared_ptr<Terrain> ViewFlags::open_terrain() const {
   return open_dataset(dataset, std::make_shared<TileCache>(std::uint64_t(1) << 30));
 }
 
-Rgb parse_hex_color(const std::string& text, const std::string& param) {
-  std::string s = !text.empty() && text[0] == '#' ? text.substr(1) : text;
-  if (s.size() != 6 || !std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isxdigit(c); }))
-    throw Error(param, "'" + text + "' is not a colour RRGGBB (six hex digits)");
-  unsigned v = std::stoul(s, nullptr, 16);
-  return {std::uint8_t(v >> 16), std::uint8_t(v >> 8), std::uint8_t(v)};
-}
-
 namespace {
+
+// "RRGGBB" or "#RRGGBB" -> colour; throws Error(flag).
+Rgb hex_colour(const std::string& text, const std::string& flag) {
+  if (auto c = parse_rgb_hex(text)) return *c;
+  throw Error(flag, "'" + text + "' is not a colour RRGGBB (six hex digits)");
+}
 
 nlohmann::json read_camera_file(const std::string& path) {
   std::ifstream f(path);
@@ -160,8 +168,8 @@ Camera ViewFlags::camera(const Terrain& terrain) const {
     if (!std::isfinite(ground)) throw Error("--alt-ref", "the camera is outside the map: no ground for agl");
     c.z = ground + c.z - metres_to_cells(info, 0, ex);
   }
-  c.heading_deg = pick(heading, file, "heading", 0, camera_file) - convergence;
-  c.pitch_deg = pick(pitch, file, "pitch", 0, camera_file);
+  c.heading_deg = pick(heading, file, "heading", c.heading_deg, camera_file) - convergence;
+  c.pitch_deg = pick(pitch, file, "pitch", c.pitch_deg, camera_file);
   if (!look_at.empty() || look_geo) {
     if (!look_at.empty() && look_geo) throw Error("--look-at", "give either --look-at or --look-at-lat/--look-at-lon");
     if (heading || pitch) throw Error(heading ? "--heading" : "--pitch", "a look-at point computes heading and pitch: give one or the other");
@@ -188,33 +196,29 @@ Camera ViewFlags::camera(const Terrain& terrain) const {
     c.heading_deg = a.heading_deg;
     c.pitch_deg = a.pitch_deg;
   }
-  c.fov_deg = pick(fov, file, "fov", 90, camera_file);
-  c.distance = pick(distance, file, "distance", 1000, camera_file);
+  c.fov_deg = pick(fov, file, "fov", c.fov_deg, camera_file);  // unset: the renderer's defaults (Camera{})
+  c.distance = pick(distance, file, "distance", c.distance, camera_file);
+  // Whole and within int before the conversion; validate() checks the domain.
   auto size = [&](const std::optional<int>& flag, const char* key, int fallback) {
     double v = flag ? *flag : pick(std::nullopt, file, key, fallback, camera_file);
-    if (!(v >= 1 && v <= 1e6) || v != std::floor(v)) throw Error(key, "must be a whole number of pixels >= 1");
+    if (!(std::abs(v) <= 1e9) || v != std::floor(v))
+      throw Error(flag ? std::string("--") + key : camera_file, std::string(key) + " must be a whole number of pixels");
     return int(v);
   };
-  c.width = size(width, "width", 640);
-  c.height = size(height, "height", 480);
+  c.width = size(width, "width", c.width);
+  c.height = size(height, "height", c.height);
   return c;
 }
 
 Scene ViewFlags::scene() const {
   Scene s;
-  if (!sky.empty()) s.sky_flat = parse_hex_color(sky, "--sky");
+  if (!sky.empty()) s.sky_flat = hex_colour(sky, "--sky");
   if (fog) s.fog_distance = *fog;
   if (exaggeration) s.vertical_exaggeration = *exaggeration;
-  if (sea_level) {
-    if (!std::isfinite(*sea_level)) throw Error("--sea-level", "must be a finite height in metres");
-    s.sea_level = *sea_level;
-  }
-  if (!water.empty()) s.water = parse_hex_color(water, "--water");
+  s.sea_level = sea_level;  // checked by validate_scene() (cli_render.cpp), as every scene value
+  if (!water.empty()) s.water = hex_colour(water, "--water");
   if (!curvature.empty()) s.curvature = curvature == "on";
-  if (refraction) {
-    if (!(*refraction >= -1 && *refraction < 1)) throw Error("--refraction", std::to_string(*refraction) + " is outside [-1, 1)");
-    s.refraction = *refraction;
-  }
+  if (refraction) s.refraction = *refraction;
   // The Earth's radius at the dataset's centre, from its CRS's ellipsoid (map pairs: the mean).
   if (auto geo = georef()) s.earth_radius_m = geo->earth_radius_m();
   return s;

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "error_names.hpp"
 #include "progress.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/codec/codec.hpp"
@@ -65,14 +66,15 @@ void add_render_command(CLI::App& app) {
     Scene scene = flags->scene();
     auto terrain = flags->open_terrain();
     Camera camera = flags->camera(*terrain);
-    validate(camera);
+    validate(camera);  // the renderer's own checks, before any work (errors name the flag: main.cpp)
+    validate_scene(scene);
     if (cli::verbose())
       std::cerr << "voxel render: camera x " << camera.x << " y " << camera.y << " z " << camera.z << " cells, heading "
                 << camera.heading_deg << ", pitch " << camera.pitch_deg << "\n";
     try {
       render_and_write(*terrain, camera, scene, quality, *flags, *out, *format, *jpeg_quality, *depth_out);
     } catch (const Error& e) {
-      std::cerr << "voxel render: error: " << e.what() << "\n";
+      std::cerr << "voxel render: error: " << cli::error_text(e) << "\n";
       throw CLI::RuntimeError(cli::kExitFailure);
     }
   });

@@ -21,7 +21,7 @@ void add_info_command(CLI::App& app);
 int exec_bench(int argc, char** argv);
 
 // Flags shared by `render` and `bench`. Unset camera values fall back to the camera file, then to
-// defaults (map centre, 50 m above the highest point, heading 0, pitch 0, fov 90, 640x480, 1000).
+// the map centre, 50 m above the highest point, and the renderer's defaults (Camera{}).
 struct ViewFlags {
   std::string map, dataset, camera_file;
   std::optional<double> x, y, alt, heading, pitch, fov, distance, fog, exaggeration;
@@ -43,8 +43,5 @@ struct ViewFlags {
   Camera camera(const Terrain& terrain) const;
   Scene scene() const;
 };
-
-// "RRGGBB" or "#RRGGBB" -> colour; throws Error(param).
-Rgb parse_hex_color(const std::string& text, const std::string& param);
 
 }  // namespace voxel

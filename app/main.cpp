@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "commands.hpp"
+#include "error_names.hpp"
 #include "version.hpp"
 #include "progress.hpp"
 #include "voxel/core/error.hpp"
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
     app.exit(e);  // prints the usage error
     return voxel::cli::kExitBadInput;
   } catch (const voxel::Error& e) {
-    std::cerr << "voxel: error: " << e.what() << "\n";
+    std::cerr << "voxel: error: " << voxel::cli::error_text(e) << "\n";
     return voxel::cli::kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "voxel: error: " << e.what() << "\n";

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "voxel/core/error.hpp"
+#include "voxel/render/camera.hpp"
 
 namespace voxel::flyover {
 
@@ -134,7 +135,7 @@ KeyframeSpec parse_keyframe(const json& k, const std::string& ptr) {
   f.heading = opt_number(k, ptr, "heading");
   f.pitch = opt_number(k, ptr, "pitch");
   if (f.heading) check_range(*f.heading, -1e6, 1e6, false, false, pointer(ptr, "heading"), "degrees");
-  if (f.pitch) check_range(*f.pitch, -90, 90, true, true, pointer(ptr, "pitch"), "degrees");
+  if (f.pitch) check_range(*f.pitch, -kMaxPitchDeg, kMaxPitchDeg, true, true, pointer(ptr, "pitch"), "degrees");
   return f;
 }
 
@@ -188,9 +189,11 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   const json& j = spec["render"];
   require_object(j, ptr);
   check_keys(j, ptr, {"width", "height", "quality", "fov", "distance", "fog", "sky", "vertical_exaggeration"});
+  // The renderer's domains (validate(): kMinFovDeg, CameraLimits, ...), named by spec pointers.
+  const CameraLimits camera_limits;
   auto w = opt_integer(j, ptr, "width"), h = opt_integer(j, ptr, "height");
-  if (w) check_range(double(*w), 1, 16384, false, false, pointer(ptr, "width"), "pixels");
-  if (h) check_range(double(*h), 1, 16384, false, false, pointer(ptr, "height"), "pixels");
+  if (w) check_range(double(*w), 1, camera_limits.max_side, false, false, pointer(ptr, "width"), "pixels");
+  if (h) check_range(double(*h), 1, camera_limits.max_side, false, false, pointer(ptr, "height"), "pixels");
   r.width = int(w.value_or(r.width));
   r.height = int(h.value_or(r.height));
   if (std::int64_t(r.width) * r.height > limits.max_pixels_per_frame)
@@ -199,9 +202,9 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
                                            std::to_string(limits.max_pixels_per_frame) + " per frame");
   r.quality = opt_string(j, ptr, "quality").value_or(r.quality);
   r.fov = opt_number(j, ptr, "fov").value_or(r.fov);
-  check_range(r.fov, 0, 180, true, true, pointer(ptr, "fov"), "degrees");
+  check_range(r.fov, kMinFovDeg, kMaxFovDeg, false, false, pointer(ptr, "fov"), "degrees");
   r.distance = opt_number(j, ptr, "distance").value_or(r.distance);
-  check_range(r.distance, 0, 1e7, true, false, pointer(ptr, "distance"), "cells");
+  check_range(r.distance, 0, camera_limits.max_distance, true, false, pointer(ptr, "distance"), "cells");
   r.fog = opt_number(j, ptr, "fog");
   if (r.fog) check_range(*r.fog, 0, 1e9, true, false, pointer(ptr, "fog"), "cells");
   if (j.contains("sky") && !j["sky"].is_null()) {
@@ -303,7 +306,7 @@ void check_angle_sources(const Spec& s) {
     throw Error("/target", "is missing (heading or pitch mode target needs a target point)");
   if (s.pitch.mode == AngleMode::target && !s.target->alt_m)
     throw Error("/target/alt", "is missing (pitch mode target needs the target's altitude)");
-  if (s.pitch.mode == AngleMode::fixed) check_range(s.pitch.value, -90, 90, true, true, "/pitch/deg", "degrees");
+  if (s.pitch.mode == AngleMode::fixed) check_range(s.pitch.value, -kMaxPitchDeg, kMaxPitchDeg, true, true, "/pitch/deg", "degrees");
 }
 
 // {"type": "orbit", "center": {x, y | lat, lon}, "radius_m", "alt", "alt_ref", "start_deg", "turns",

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "voxel/flyover/flyover.hpp"
+#include "voxel/render/camera.hpp"
 
 namespace voxel::flyover {
 
@@ -45,9 +46,9 @@ struct ClearanceSpec {
 };
 
 struct RenderSpec {
-  int width = 640, height = 480;
+  int width = Camera{}.width, height = Camera{}.height;  // unset: the renderer's defaults
   std::string quality = "balanced";
-  double fov = 90, distance = 1000;  // degrees, cells
+  double fov = Camera{}.fov_deg, distance = Camera{}.distance;  // degrees, cells
   std::optional<double> fog;         // cells
   std::optional<Rgb> sky;
   double vertical_exaggeration = 1;

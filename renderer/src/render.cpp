@@ -3,32 +3,27 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
 #include "cancel.hpp"
 #include "strip.hpp"
 #include "thread_pool.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 
 namespace voxel {
 
 void validate_scene(const Scene& scene) {
-  auto num = [](double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.17g", v);
-    return std::string(text);
-  };
   if (scene.fog_distance && !(std::isfinite(*scene.fog_distance) && *scene.fog_distance > 0))
-    throw Error("scene.fog_distance", num(*scene.fog_distance) + " must be a distance > 0 cells");
+    throw Error("scene.fog_distance", number_text(*scene.fog_distance) + " must be a distance > 0 cells");
   if (scene.sea_level && !std::isfinite(*scene.sea_level))
     throw Error("scene.sea_level", "must be a finite height in metres");
   if (!(scene.refraction >= -1 && scene.refraction < 1))
-    throw Error("scene.refraction", num(scene.refraction) + " is outside [-1, 1)");
+    throw Error("scene.refraction", number_text(scene.refraction) + " is outside [-1, 1)");
   if (!(std::isfinite(scene.earth_radius_m) && scene.earth_radius_m > 0))
     throw Error("scene.earth_radius_m", "must be a radius > 0 metres");
   if (!(std::isfinite(scene.vertical_exaggeration) && scene.vertical_exaggeration > 0))
-    throw Error("scene.vertical_exaggeration", num(scene.vertical_exaggeration) + " must be > 0");
+    throw Error("scene.vertical_exaggeration", number_text(scene.vertical_exaggeration) + " must be > 0");
 }
 
 namespace {

@@ -25,7 +25,6 @@ struct ServerContext {
   RenderGate interactive;  // lanes by cost (config.lanes): fast and balanced
   RenderGate heavy;        // high and reference
   Logger logger;
-  RenderDefaults defaults;
   PngOptions png;
   std::atomic<bool> ready{false};  // false while starting and while draining (readyz answers 503)
   std::atomic<bool> cut_streams{false};  // draining and drain_s nearly over: streams end now

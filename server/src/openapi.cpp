@@ -1,7 +1,7 @@
 // The OpenAPI 3.0 description of the API, served at GET /v1/openapi.json. A test checks that its
 // paths are exactly the registered routes and that each answers on a real server; another runs
 // `redocly lint` (recommended rules) on it; the render parameters come from camera_params.cpp.
-#include "camera_params.hpp"
+#include "voxel/server/camera_params.hpp"
 #include "router.hpp"
 #include "voxel/config/config.hpp"
 
@@ -58,6 +58,7 @@ json render_operation(const ServerConfig& config) {
     q["x-voxel-flag"] = p.flag;
     q["x-voxel-spec"] = p.spec;
     q["x-voxel-unit"] = p.unit;
+    if (!p.field.empty()) q["x-voxel-field"] = p.field;  // the renderer's name in its errors
     params.push_back(q);
   }
   params.push_back(query("format",

@@ -7,7 +7,10 @@
 #include <cstdlib>
 
 #include "http_error.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/core/rgb_hex.hpp"
 #include "voxel/render/quality.hpp"
+#include "voxel/server/camera_params.hpp"
 
 namespace voxel::server {
 namespace {
@@ -32,25 +35,49 @@ int read_side(QueryReader& q, const std::string& name, int fallback, int limit, 
   return int(*v);
 }
 
-void read_position(QueryReader& q, RenderRequest& r) {
-  bool cells = q.has("x") || q.has("y");
-  bool geo = q.has("lat") || q.has("lon");
-  if (cells && geo) throw HttpError(400, q.has("lat") ? "lat" : "lon", "give either x and y or lat and lon, not both");
-  r.geographic = geo;
+// A point: <prefix>x/<prefix>y (cells) or <prefix>lat/<prefix>lon (degrees), and <prefix>alt
+// (metres); the camera (prefix "") and the look-at point (prefix "look_at_") alike.
+struct Point {
+  bool given = false, geographic = false;
+  double x = 0, y = 0, lat = 0, lon = 0;
+  std::optional<double> alt_m;
+};
+
+Point read_point(QueryReader& q, const std::string& prefix) {
+  const std::string x = prefix + "x", y = prefix + "y", lat = prefix + "lat", lon = prefix + "lon";
+  const bool cells = q.has(x) || q.has(y), geo = q.has(lat) || q.has(lon);
+  if (cells && geo)
+    throw HttpError(400, q.has(lat) ? lat : lon,
+                    "give either " + x + " and " + y + " or " + lat + " and " + lon + ", not both");
+  Point p;
+  p.given = cells || geo;
+  p.geographic = geo;
   if (geo) {
-    r.lat = q.required_number("lat");
-    r.lon = q.required_number("lon");
-    check_closed_range("lat", r.lat, -90, 90, "degrees");
-    check_closed_range("lon", r.lon, -180, 180, "degrees");
-  } else {
-    r.x = q.required_number("x");
-    r.y = q.required_number("y");
+    p.lat = q.required_number(lat);
+    p.lon = q.required_number(lon);
+    check_closed_range(lat, p.lat, -90, 90, "degrees");
+    check_closed_range(lon, p.lon, -180, 180, "degrees");
+  } else if (cells || prefix.empty()) {  // the camera needs a position; the look-at point is optional
+    p.x = q.required_number(x);
+    p.y = q.required_number(y);
     // Beyond 2^40 cells a double no longer resolves a sub-cell step.
-    check_closed_range("x", r.x, -1099511627776.0, 1099511627776.0, "cells");
-    check_closed_range("y", r.y, -1099511627776.0, 1099511627776.0, "cells");
+    check_closed_range(x, p.x, -1099511627776.0, 1099511627776.0, "cells");
+    check_closed_range(y, p.y, -1099511627776.0, 1099511627776.0, "cells");
   }
-  r.alt_m = q.required_number("alt");
-  check_closed_range("alt", r.alt_m, -1e6, 1e7, "metres");
+  const std::string alt = prefix + "alt";
+  p.alt_m = prefix.empty() ? q.required_number(alt) : q.number(alt);
+  if (p.alt_m) check_closed_range(alt, *p.alt_m, -1e6, 1e7, "metres");
+  return p;
+}
+
+void read_position(QueryReader& q, RenderRequest& r) {
+  const Point p = read_point(q, "");
+  r.geographic = p.geographic;
+  r.x = p.x;
+  r.y = p.y;
+  r.lat = p.lat;
+  r.lon = p.lon;
+  r.alt_m = *p.alt_m;
   auto ref = q.text("alt_ref").value_or("msl");
   if (ref != "msl" && ref != "agl") throw HttpError(400, "alt_ref", "\"" + ref + "\" is not msl or agl");
   r.alt_agl = ref == "agl";
@@ -58,64 +85,72 @@ void read_position(QueryReader& q, RenderRequest& r) {
 
 // look_at_x/look_at_y or look_at_lat/look_at_lon [+ look_at_alt]: instead of heading and pitch.
 void read_look_at(QueryReader& q, RenderRequest& r) {
-  const bool cells = q.has("look_at_x") || q.has("look_at_y");
-  const bool geo = q.has("look_at_lat") || q.has("look_at_lon");
-  if (!cells && !geo) {
-    if (q.has("look_at_alt")) throw HttpError(400, "look_at_alt", "needs look_at_x and look_at_y (or look_at_lat and look_at_lon)");
+  const Point p = read_point(q, "look_at_");
+  if (!p.given) {
+    if (p.alt_m) throw HttpError(400, "look_at_alt", "needs look_at_x and look_at_y (or look_at_lat and look_at_lon)");
     return;
   }
-  if (cells && geo) throw HttpError(400, "look_at_lat", "give either look_at_x and look_at_y or look_at_lat and look_at_lon, not both");
-  for (const char* p : {"heading", "pitch"})
-    if (q.has(p)) throw HttpError(400, p, "a look-at point computes heading and pitch: give one or the other");
-  RenderRequest::LookAt a;
-  a.geographic = geo;
-  if (geo) {
-    a.lat = q.required_number("look_at_lat");
-    a.lon = q.required_number("look_at_lon");
-    check_closed_range("look_at_lat", a.lat, -90, 90, "degrees");
-    check_closed_range("look_at_lon", a.lon, -180, 180, "degrees");
-  } else {
-    a.x = q.required_number("look_at_x");
-    a.y = q.required_number("look_at_y");
-    check_closed_range("look_at_x", a.x, -1099511627776.0, 1099511627776.0, "cells");
-    check_closed_range("look_at_y", a.y, -1099511627776.0, 1099511627776.0, "cells");
+  for (const char* name : {"heading", "pitch"})
+    if (q.has(name)) throw HttpError(400, name, "a look-at point computes heading and pitch: give one or the other");
+  r.look_at = RenderRequest::LookAt{p.geographic, p.x, p.y, p.lat, p.lon, p.alt_m};
+}
+
+Rgb colour(const std::string& text, const std::string& param) {
+  if (auto c = parse_rgb_hex(text)) return *c;
+  throw HttpError(400, param, "\"" + text + "\" is not a colour RRGGBB (six hex digits)");
+}
+
+// The renderer's own checks (validate, validate_scene: the one domain of pitch, fov, distance,
+// fog, refraction, ...) on every value known before a dataset is opened; the error names the
+// query parameter (camera_params.cpp maps the renderer's field).
+void check_with_renderer(const RenderRequest& r, const ServerLimits& limits) {
+  Camera c;  // position and altitude need the dataset: they keep valid placeholders here
+  c.heading_deg = r.heading;
+  c.pitch_deg = r.pitch;
+  c.fov_deg = r.fov;
+  c.width = r.width;
+  c.height = r.height;
+  c.distance = r.distance;
+  Scene s;
+  s.fog_distance = r.fog;
+  s.vertical_exaggeration = r.exaggeration;
+  s.sea_level = r.sea_level;
+  s.refraction = r.refraction;
+  try {
+    validate(c, camera_limits(limits));
+    validate_scene(s);
+  } catch (const Error& e) {
+    const auto names = names_of_field(e.subject());
+    throw HttpError(400, names ? names->param : e.subject(), e.message());
   }
-  a.alt_m = q.number("look_at_alt");
-  if (a.alt_m) check_closed_range("look_at_alt", *a.alt_m, -1e6, 1e7, "metres");
-  r.look_at = a;
 }
 
 }  // namespace
 
-Rgb parse_rgb_hex(const std::string& text, const std::string& param) {
-  std::string hex = !text.empty() && text[0] == '#' ? text.substr(1) : text;
-  auto digit = [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; };
-  if (hex.size() != 6 || !std::all_of(hex.begin(), hex.end(), digit))
-    throw HttpError(400, param, "\"" + text + "\" is not a colour RRGGBB (six hex digits)");
-  auto byte = [&](int i) { return std::uint8_t(std::stoi(hex.substr(i, 2), nullptr, 16)); };
-  return Rgb{byte(0), byte(2), byte(4)};
+CameraLimits camera_limits(const ServerLimits& limits) {
+  CameraLimits c;
+  c.max_pixels = limits.max_pixels;
+  c.max_side = std::max(limits.max_width, limits.max_height);
+  c.max_distance = limits.max_distance;
+  return c;
 }
 
-RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits, const RenderDefaults& d) {
-  RenderRequest r;
+RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
+  RenderRequest r;  // what is not given keeps the renderer's defaults (Camera{}, Scene{})
   r.dataset = q.required_text("dataset");
   read_position(q, r);
-  r.heading = q.number("heading").value_or(d.heading);
+  r.heading = q.number("heading").value_or(r.heading);
   check_closed_range("heading", r.heading, -1e6, 1e6, "degrees");
-  r.pitch = q.number("pitch").value_or(d.pitch);
-  check_open_range("pitch", r.pitch, -90, 90, "degrees");
-  r.fov = q.number("fov").value_or(d.fov);
-  check_open_range("fov", r.fov, 0, 180, "degrees");
-  r.width = read_side(q, "width", d.width, limits.max_width, "max_width");
-  r.height = read_side(q, "height", d.height, limits.max_height, "max_height");
+  r.pitch = q.number("pitch").value_or(r.pitch);
+  r.fov = q.number("fov").value_or(r.fov);
+  r.width = read_side(q, "width", r.width, limits.max_width, "max_width");
+  r.height = read_side(q, "height", r.height, limits.max_height, "max_height");
   check_limit(q.has("width") ? "width" : "height", double(r.width) * r.height, double(limits.max_pixels),
               "max_pixels (width * height)");
-  r.distance = q.number("distance").value_or(d.distance);
-  if (!(r.distance > 0)) throw HttpError(400, "distance", exact(r.distance) + " must be > 0 cells");
+  r.distance = q.number("distance").value_or(r.distance);
   check_limit("distance", r.distance, limits.max_distance, "max_distance");
   // `quality` is the preset (fast, ...) and, given a second time as a number, the JPEG/WebP quality:
   // quality=fast&quality=85; a number alone keeps the default preset.
-  r.quality = d.quality;
   bool preset_given = false;
   for (const std::string& v : q.texts("quality", 2)) {
     char* end = nullptr;
@@ -137,33 +172,29 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits, c
     for (auto& n : quality_names()) names += (names.empty() ? "" : ", ") + n;
     throw HttpError(400, "quality", "\"" + r.quality + "\" is not one of " + names + " (or an image quality 1..100)");
   }
-  if (auto sky = q.text("sky")) r.sky = parse_rgb_hex(*sky, "sky");
-  if (auto fog = q.number("fog")) {
-    if (!(*fog > 0)) throw HttpError(400, "fog", exact(*fog) + " must be > 0 cells");
-    r.fog = *fog;
-  }
-  r.exaggeration = q.number("exaggeration").value_or(1.0);
+  if (auto sky = q.text("sky")) r.sky = colour(*sky, "sky");
+  r.fog = q.number("fog");
+  r.exaggeration = q.number("exaggeration").value_or(r.exaggeration);
   if (!(r.exaggeration > 0 && r.exaggeration <= 1000))
     throw HttpError(400, "exaggeration", exact(r.exaggeration) + " is outside (0, 1000]");
   if (auto sea = q.number("sea_level")) {
     check_closed_range("sea_level", *sea, -1e6, 1e7, "metres");
     r.sea_level = *sea;
   }
-  if (auto water = q.text("water")) r.water = parse_rgb_hex(*water, "water");
+  if (auto water = q.text("water")) r.water = colour(*water, "water");
   if (auto curvature = q.text("curvature")) {
     if (*curvature != "on" && *curvature != "off")
       throw HttpError(400, "curvature", "\"" + *curvature + "\" is not on or off");
     r.curvature = *curvature == "on";
   }
-  r.refraction = q.number("refraction").value_or(0.13);
-  if (!(r.refraction >= -1 && r.refraction < 1))
-    throw HttpError(400, "refraction", exact(r.refraction) + " is outside [-1, 1)");
+  r.refraction = q.number("refraction").value_or(r.refraction);
   read_look_at(q, r);
   r.format = q.text("format").value_or("");
   if (r.format == "jpg") r.format = "jpeg";
   if (!r.format.empty() && r.format != "png" && r.format != "jpeg" && r.format != "webp" && r.format != "depth")
     throw HttpError(400, "format", "\"" + r.format + "\" is not png, jpeg, webp or depth");
   r.depth = r.format == "depth";
+  check_with_renderer(r, limits);
   q.refuse_unknown();
   return r;
 }
@@ -190,10 +221,10 @@ std::string RenderRequest::canonical() const {
     if (look_at->alt_m) s += "|look_at_alt=" + exact(*look_at->alt_m);
   }
   if (sea_level) s += "|sea_level=" + exact(*sea_level);
-  if (water != Rgb{0x1E, 0x50, 0x82})
+  if (water != Scene{}.water)
     s += "|water=" + std::to_string(water.r) + "," + std::to_string(water.g) + "," + std::to_string(water.b);
   if (curvature) s += *curvature ? "|curvature=on" : "|curvature=off";
-  if (refraction != 0.13) s += "|refraction=" + exact(refraction);
+  if (refraction != Scene{}.refraction) s += "|refraction=" + exact(refraction);
   return s;
 }
 

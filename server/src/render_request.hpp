@@ -8,16 +8,11 @@
 
 #include "voxel/config/config.hpp"
 #include "voxel/core/image.hpp"
+#include "voxel/render/camera.hpp"
+#include "voxel/render/render.hpp"
 #include "query.hpp"
 
 namespace voxel::server {
-
-// The defaults of the optional camera parameters; the same as `voxel render`'s flags.
-struct RenderDefaults {
-  double heading = 0, pitch = 0, fov = 90, distance = 1000;
-  int width = 640, height = 480;
-  std::string quality = "balanced";
-};
 
 struct RenderRequest {
   std::string dataset;
@@ -26,18 +21,20 @@ struct RenderRequest {
   double lat = 0, lon = 0;    // degrees (geographic mode)
   double alt_m = 0;
   bool alt_agl = false;
-  double heading = 0, pitch = 0, fov = 90, distance = 1000;  // degrees, degrees, degrees, cells
-  int width = 640, height = 480;
+  // Unset parameters keep the renderer's defaults (Camera{}, Scene{}), as `voxel render` does.
+  double heading = Camera{}.heading_deg, pitch = Camera{}.pitch_deg;  // degrees
+  double fov = Camera{}.fov_deg, distance = Camera{}.distance;        // degrees, cells
+  int width = Camera{}.width, height = Camera{}.height;
   std::string quality = "balanced";
   std::optional<Rgb> sky;
   std::optional<double> fog;  // cells
   bool depth = false;         // format=depth
-  double exaggeration = 1;    // vertical exaggeration, (0, 1000]: z = metres * exaggeration / cell_size_m
+  double exaggeration = Scene{}.vertical_exaggeration;  // (0, 1000]: z = metres * exaggeration / cell_size_m
   // Issue 10: sea level (metres), water colour, curvature (unset: the dataset's default), K.
   std::optional<double> sea_level;
-  Rgb water{0x1E, 0x50, 0x82};
+  Rgb water = Scene{}.water;
   std::optional<bool> curvature;
-  double refraction = 0.13;
+  double refraction = Scene{}.refraction;
 
   // look_at_x/look_at_y (cells) or look_at_lat/look_at_lon (degrees), look_at_alt (metres above
   // the datum; default: the ground there): heading and pitch are computed to look at that point.
@@ -56,10 +53,10 @@ struct RenderRequest {
 };
 
 // Throws HttpError: 400 naming the parameter for bad values, 413 for a request over a limit.
-RenderRequest parse_render_request(QueryReader& query, const ServerLimits& limits,
-                                   const RenderDefaults& defaults = {});
+// Camera and scene values are checked by the renderer's own validate()/validate_scene().
+RenderRequest parse_render_request(QueryReader& query, const ServerLimits& limits);
 
-// "RRGGBB" (six hex digits, an optional leading '#') or throws HttpError(400, param).
-Rgb parse_rgb_hex(const std::string& text, const std::string& param);
+// The renderer's camera limits under the server's config (limits.max_pixels, ...).
+CameraLimits camera_limits(const ServerLimits& limits);
 
 }  // namespace voxel::server

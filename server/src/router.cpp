@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "http_error.hpp"
+#include "voxel/server/camera_params.hpp"
 #include "voxel/core/error.hpp"
 
 namespace voxel::server {
@@ -40,11 +41,18 @@ void guarded(ServerContext& ctx, httplib::Response& res, const std::function<voi
                                    what.substr(std::min(what.size(), e.subject().size() + 2)));
       return;
     }
-    // The renderer names fields "camera.fov", "scene.fog_distance": give the query parameter.
-    std::string param = e.subject();
-    if (param.rfind("camera.", 0) == 0) param = param.substr(7);
-    if (param == "scene.fog_distance") param = "fog";
-    send_error(res, 400, param, e.what());
+    // The renderer names its own fields ("camera.fov_deg"): the parameter table gives the query
+    // parameter ("fov"). A field no parameter sets is the server's fault.
+    if (auto names = names_of_field(e.subject())) {
+      send_error(res, 400, names->param, e.message());
+      return;
+    }
+    if (internal_field(e.subject())) {
+      ctx.logger.log(LogLevel::error, {{"msg", "renderer refused a field the server sets"}, {"what", e.what()}});
+      send_error(res, 500, "", std::string("internal error: ") + e.what());
+      return;
+    }
+    send_error(res, 400, e.subject(), e.what());
   } catch (const std::exception& e) {
     ctx.logger.log(LogLevel::error, {{"msg", "unexpected exception"}, {"what", e.what()}});
     send_error(res, 500, "", std::string("internal error: ") + e.what());

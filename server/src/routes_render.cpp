@@ -68,7 +68,7 @@ void negotiate_format(ServerContext& ctx, const httplib::Request& req, httplib::
 void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
   const auto t_arrival = Clock::now();
   QueryReader query(req.params, req.target);
-  RenderRequest request = parse_render_request(query, ctx.config.limits, ctx.defaults);
+  RenderRequest request = parse_render_request(query, ctx.config.limits);
   negotiate_format(ctx, req, res, request);
   auto dataset = ctx.catalog->get(request.dataset);
 
@@ -86,9 +86,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   RenderOptions options;
   options.want_depth = request.depth;
   options.threads = lane.render_threads > 0 ? lane.render_threads : ctx.config.render_threads;
-  options.limits.max_pixels = ctx.config.limits.max_pixels;
-  options.limits.max_side = std::max(ctx.config.limits.max_width, ctx.config.limits.max_height);
-  options.limits.max_distance = ctx.config.limits.max_distance;
+  options.limits = camera_limits(ctx.config.limits);
   options.deadline = deadline;
   auto watch = std::make_shared<ClientWatch>(req.local_addr, req.local_port, req.remote_addr, req.remote_port);
   options.cancelled = [watch] { return watch->gone(); };

@@ -1,6 +1,8 @@
 // The `voxel render` / `voxel info` / `voxel bench` commands as a user runs them.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -101,10 +103,10 @@ TEST(Cli, BadParametersExitNonZeroNamingTheParameter) {
   auto base = "render --map " + map + " --out " + dir / "o.png";
   struct Case {
     std::string args, needle;
-  } cases[] = {{" --fov 0", "fov"},          {" --fov nan", "fov"},       {" --pitch 95", "pitch"},
-               {" --width 0", "width"},      {" --height 100000000", "height"}, {" --distance -1", "distance"},
-               {" --x inf", "x"},            {" --quality ultra", "quality"},   {" --sky 12345", "--sky"},
-               {" --fog 0", "fog"}};
+  } cases[] = {{" --fov 0", "--fov"},        {" --fov nan", "--fov"},     {" --pitch 95", "--pitch"},
+               {" --width 0", "--width"},    {" --height 100000000", "--height"}, {" --distance -1", "--distance"},
+               {" --x inf", "--x"},          {" --quality ultra", "quality"},   {" --sky 12345", "--sky"},
+               {" --fog 0", "--fog"},        {" --refraction 1", "--refraction"}};
   for (const auto& c : cases) {
     auto r = run(base + c.args);
     EXPECT_NE(r.status, 0) << c.args;
@@ -117,6 +119,29 @@ TEST(Cli, BadParametersExitNonZeroNamingTheParameter) {
   auto both = run("render --out " + dir / "o.png");
   EXPECT_NE(both.status, 0);
   EXPECT_NE(both.output.find("--map"), std::string::npos) << both.output;
+}
+
+// The renderer names its own fields (camera.fov_deg); voxel render names the flag the user gave,
+// through the server's parameter table (one vocabulary, issue 12).
+TEST(Cli, RendererErrorsNameTheFlag) {
+  TempDir dir;
+  auto map = make_pair(dir);
+  auto base = "render --map " + map + " --out " + dir / "o.png";
+  struct Case {
+    std::string args, flag, message;
+  } cases[] = {{" --fov 0.05", "--fov: ", "0.05 is outside [0.1, 179] degrees"},
+               {" --fov 179.5", "--fov: ", "179.5 is outside [0.1, 179] degrees"},
+               {" --pitch -90", "--pitch: ", "-90 is outside (-90, 90) degrees"},
+               {" --fog -2", "--fog: ", "-2 must be a distance > 0 cells"},
+               {" --sea-level nan", "--sea-level: ", "must be a finite height in metres"},
+               {" --alt inf", "--alt: ", "inf is not a finite number"}};
+  for (const auto& c : cases) {
+    auto r = run(base + c.args);
+    EXPECT_EQ(WEXITSTATUS(r.status), 2) << c.args << ": " << r.output;  // bad input
+    EXPECT_NE(r.output.find(c.flag + c.message), std::string::npos) << c.args << ": " << r.output;
+    EXPECT_EQ(r.output.find("camera."), std::string::npos) << c.args << ": " << r.output;
+    EXPECT_EQ(r.output.find("scene."), std::string::npos) << c.args << ": " << r.output;
+  }
 }
 
 TEST(Cli, CameraFileGivesTheCameraAndFlagsOverrideIt) {

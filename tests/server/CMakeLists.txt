@@ -13,6 +13,7 @@ add_executable(test_server
   test_replicas.cpp
   test_views_cors.cpp
   test_camera_params.cpp
+  test_field_names.cpp
   test_formats_lanes.cpp
 )
 target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_codec voxel_geographiclib GTest::gtest_main)

@@ -60,13 +60,15 @@ std::string default_of(const nlohmann::json& p) {
 // The rows docs/api.md must hold between its camera-params markers.
 std::string expected_table(const nlohmann::json& doc) {
   std::ostringstream t;
-  t << "| parameter (HTTP, viewer URL) | `voxel render` | flyover spec | unit | range | default |\n";
-  t << "|---|---|---|---|---|---|\n";
+  t << "| parameter (HTTP, viewer URL) | `voxel render` | flyover spec | renderer field | unit | range | default |\n";
+  t << "|---|---|---|---|---|---|---|\n";
   for (const auto& p : doc["paths"]["/v1/render"]["get"]["parameters"]) {
     if (!p.contains("x-voxel-flag")) continue;
     const std::string unit = p["x-voxel-unit"];
+    const std::string field = p.value("x-voxel-field", "");
     t << "| `" << p["name"].get<std::string>() << "` | `" << p["x-voxel-flag"].get<std::string>() << "` | `"
-      << p["x-voxel-spec"].get<std::string>() << "` | " << (unit.empty() ? "" : unit) << " | " << range_of(p["schema"])
+      << p["x-voxel-spec"].get<std::string>() << "` | " << (field.empty() ? "" : "`" + field + "`") << " | "
+      << (unit.empty() ? "" : unit) << " | " << range_of(p["schema"])
       << " | " << default_of(p) << " |\n";
   }
   return t.str();

@@ -1,0 +1,12 @@
+#include "error_names.hpp"
+
+#include "voxel/server/camera_params.hpp"
+
+namespace voxel::cli {
+
+std::string error_text(const Error& e) {
+  if (auto names = server::names_of_field(e.subject())) return names->flag + ": " + e.message();
+  return e.what();
+}
+
+}  // namespace voxel::cli
