@@ -6,16 +6,10 @@
 #      SIZE x SIZE*985/1332 samples; SIZE=4096 by default, e.g. SIZE=16384 for 16384 x 12114).
 # Usage: bench/scripts/bench_ingest.sh [VOXEL_BINARY] [SCRATCH_DIR]
 set -euo pipefail
-here="$(cd "$(dirname "$0")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
-voxel="${1:-$root/build/app/voxel}"
-scratch="${2:-$(mktemp -d /tmp/voxel_bench_ingest.XXXXXX)}"
+bench=bench_ingest
+# shellcheck source=ingest_bench_setup.sh
+source "$(dirname "$0")/ingest_bench_setup.sh" "$@"
 size="${SIZE:-4096}"
-src="$root/../shared/data/geotiff/longyearbyen_DEM_1995.tif"
-[[ -f "$src" ]] || src="$root/data/longyearbyen_DEM_1995.tif"
-[[ -x "$voxel" ]] || { echo "bench_ingest: no voxel binary at $voxel" >&2; exit 2; }
-command -v gdaldem >/dev/null || { echo "bench_ingest: gdaldem (gdal-bin) is missing" >&2; exit 2; }
-mkdir -p "$scratch"
 
 height=$(( size * 985 / 1332 ))
 synthetic="$scratch/synthetic_${size}.tif"
@@ -24,16 +18,6 @@ if [[ ! -f "$synthetic" ]]; then
   gdal_translate -q -r cubic -outsize "$size" "$height" -ot Float32 \
     -co TILED=YES -co COMPRESS=DEFLATE -co PREDICTOR=3 -co BIGTIFF=IF_SAFER "$src" "$synthetic"
 fi
-
-# Runs a command under /usr/bin/time -v; prints "seconds peak_rss_mib".
-measure() {
-  local log="$scratch/time.log"
-  /usr/bin/time -v "$@" > /dev/null 2> "$log" || { cat "$log" >&2; return 1; }
-  local wall rss
-  wall=$(awk -F': ' '/Elapsed \(wall clock\)/ {print $2}' "$log" | awk -F: '{ if (NF==3) print $1*3600+$2*60+$3; else print $1*60+$2 }')
-  rss=$(awk -F': ' '/Maximum resident set size/ {printf "%.0f", $2/1024}' "$log")
-  echo "$wall $rss"
-}
 
 printf '%-34s %12s %10s | %12s %10s | %s\n' "input" "ingest s" "RSS MiB" "gdaldem s" "RSS MiB" "time ratio"
 for dem in "$src" "$synthetic"; do

@@ -5,24 +5,13 @@
 # time and peak RSS (/usr/bin/time -v) and the ratio of the medians.
 # Usage: bench/scripts/bench_sparse_ingest.sh [VOXEL_BINARY] [SCRATCH_DIR]   (RUNS=5 by default)
 set -euo pipefail
-here="$(cd "$(dirname "$0")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
-voxel="${1:-$root/build/app/voxel}"
-scratch="${2:-$(mktemp -d /tmp/voxel_bench_sparse.XXXXXX)}"
+bench=bench_sparse_ingest
+# shellcheck source=ingest_bench_setup.sh
+source "$(dirname "$0")/ingest_bench_setup.sh" "$@"
 runs="${RUNS:-5}"
-src="$root/../shared/data/geotiff/longyearbyen_DEM_1995.tif"
-[[ -f "$src" ]] || src="$root/data/longyearbyen_DEM_1995.tif"
-[[ -x "$voxel" ]] || { echo "bench_sparse_ingest: no voxel binary at $voxel" >&2; exit 2; }
-mkdir -p "$scratch"
 dem="$scratch/sparse_2581x1998.tif"
 [[ -f "$dem" ]] || "$here/make_sparse_dem.py" "$src" "$dem" >&2
 
-measure() {  # prints "seconds peak_rss_mib"
-  local log="$scratch/time.log"
-  /usr/bin/time -v "$@" > /dev/null 2> "$log" || { cat "$log" >&2; return 1; }
-  awk -F': ' '/Elapsed \(wall clock\)/ {n = split($2, t, ":"); s = (n == 3) ? t[1]*3600 + t[2]*60 + t[3] : t[1]*60 + t[2]}
-              /Maximum resident set size/ {r = $2 / 1024} END {printf "%.2f %.0f\n", s, r}' "$log"
-}
 median() { sort -n | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 
 : > "$scratch/v.txt"; : > "$scratch/g.txt"
