@@ -306,7 +306,8 @@ void check_angle_sources(const Spec& s) {
     throw Error("/target", "is missing (heading or pitch mode target needs a target point)");
   if (s.pitch.mode == AngleMode::target && !s.target->alt_m)
     throw Error("/target/alt", "is missing (pitch mode target needs the target's altitude)");
-  if (s.pitch.mode == AngleMode::fixed) check_range(s.pitch.value, -kMaxPitchDeg, kMaxPitchDeg, true, true, "/pitch/deg", "degrees");
+  if (s.pitch.mode == AngleMode::fixed)
+    check_range(s.pitch.value, -kMaxPitchDeg, kMaxPitchDeg, true, true, "/pitch/deg", "degrees");
 }
 
 // {"type": "orbit", "center": {x, y | lat, lon}, "radius_m", "alt", "alt_ref", "start_deg", "turns",

@@ -30,14 +30,15 @@ void validate(const Camera& c, const CameraLimits& limits) {
   require_finite(c.distance, "camera.distance");
   require_finite(c.near, "camera.near");
   if (!(c.pitch_deg > -kMaxPitchDeg && c.pitch_deg < kMaxPitchDeg))
-    throw Error("camera.pitch_deg", number_text(c.pitch_deg) + " is outside (" + number_text(-kMaxPitchDeg) + ", " + number_text(kMaxPitchDeg) +
-                                        ") degrees");
+    throw Error("camera.pitch_deg", number_text(c.pitch_deg) + " is outside (" + number_text(-kMaxPitchDeg) + ", " +
+                                        number_text(kMaxPitchDeg) + ") degrees");
   if (!(c.fov_deg >= kMinFovDeg && c.fov_deg <= kMaxFovDeg))
-    throw Error("camera.fov_deg", number_text(c.fov_deg) + " is outside [" + number_text(kMinFovDeg) + ", " + number_text(kMaxFovDeg) +
-                           "] degrees (the field of view the renderer resolves)");
+    throw Error("camera.fov_deg", number_text(c.fov_deg) + " is outside [" + number_text(kMinFovDeg) + ", " +
+                                      number_text(kMaxFovDeg) + "] degrees (the field of view the renderer resolves)");
   if (!(c.distance > 0)) throw Error("camera.distance", number_text(c.distance) + " must be > 0 cells");
   if (c.distance > limits.max_distance)
-    throw Error("camera.distance", number_text(c.distance) + " is over the limit of " + number_text(limits.max_distance) + " cells");
+    throw Error("camera.distance",
+                number_text(c.distance) + " is over the limit of " + number_text(limits.max_distance) + " cells");
   if (!(c.near > 0)) throw Error("camera.near", number_text(c.near) + " must be > 0 cells");
   if (c.width < 1 || c.width > limits.max_side)
     throw Error("camera.width", std::to_string(c.width) + " is outside [1, " + std::to_string(limits.max_side) + "]");
