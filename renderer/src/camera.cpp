@@ -2,25 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
+#include "voxel/core/angles.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/image.hpp"
+#include "voxel/core/number_text.hpp"
 
 namespace voxel {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-std::string str(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 void require_finite(double v, const char* name) {
-  if (!std::isfinite(v)) throw Error(name, str(v) + " is not a finite number");
+  if (!std::isfinite(v)) throw Error(name, number_text(v) + " is not a finite number");
 }
 }  // namespace
 
@@ -28,29 +21,31 @@ DepthImage::DepthImage(int w, int h)
     : width(w), height(h), depth(std::size_t(w) * std::size_t(h), INFINITY) {}
 
 void validate(const Camera& c, const CameraLimits& limits) {
-  require_finite(c.x, "x");
-  require_finite(c.y, "y");
-  require_finite(c.z, "alt");
-  require_finite(c.heading_deg, "heading");
-  require_finite(c.pitch_deg, "pitch");
-  require_finite(c.fov_deg, "fov");
-  require_finite(c.distance, "distance");
-  require_finite(c.near, "near");
-  if (!(c.pitch_deg > -90 && c.pitch_deg < 90))
-    throw Error("pitch", str(c.pitch_deg) + " is outside (-90, 90) degrees");
+  require_finite(c.x, "camera.x");
+  require_finite(c.y, "camera.y");
+  require_finite(c.z, "camera.z");
+  require_finite(c.heading_deg, "camera.heading_deg");
+  require_finite(c.pitch_deg, "camera.pitch_deg");
+  require_finite(c.fov_deg, "camera.fov_deg");
+  require_finite(c.distance, "camera.distance");
+  require_finite(c.near, "camera.near");
+  if (!(c.pitch_deg > -kMaxPitchDeg && c.pitch_deg < kMaxPitchDeg))
+    throw Error("camera.pitch_deg", number_text(c.pitch_deg) + " is outside (" + number_text(-kMaxPitchDeg) + ", " +
+                                        number_text(kMaxPitchDeg) + ") degrees");
   if (!(c.fov_deg >= kMinFovDeg && c.fov_deg <= kMaxFovDeg))
-    throw Error("fov", str(c.fov_deg) + " is outside [" + str(kMinFovDeg) + ", " + str(kMaxFovDeg) +
-                           "] degrees (the field of view the renderer resolves)");
-  if (!(c.distance > 0)) throw Error("distance", str(c.distance) + " must be > 0 cells");
+    throw Error("camera.fov_deg", number_text(c.fov_deg) + " is outside [" + number_text(kMinFovDeg) + ", " +
+                                      number_text(kMaxFovDeg) + "] degrees (the field of view the renderer resolves)");
+  if (!(c.distance > 0)) throw Error("camera.distance", number_text(c.distance) + " must be > 0 cells");
   if (c.distance > limits.max_distance)
-    throw Error("distance", str(c.distance) + " is over the limit of " + str(limits.max_distance) + " cells");
-  if (!(c.near > 0)) throw Error("near", str(c.near) + " must be > 0 cells");
+    throw Error("camera.distance",
+                number_text(c.distance) + " is over the limit of " + number_text(limits.max_distance) + " cells");
+  if (!(c.near > 0)) throw Error("camera.near", number_text(c.near) + " must be > 0 cells");
   if (c.width < 1 || c.width > limits.max_side)
-    throw Error("width", std::to_string(c.width) + " is outside [1, " + std::to_string(limits.max_side) + "]");
+    throw Error("camera.width", std::to_string(c.width) + " is outside [1, " + std::to_string(limits.max_side) + "]");
   if (c.height < 1 || c.height > limits.max_side)
-    throw Error("height", std::to_string(c.height) + " is outside [1, " + std::to_string(limits.max_side) + "]");
+    throw Error("camera.height", std::to_string(c.height) + " is outside [1, " + std::to_string(limits.max_side) + "]");
   if (std::int64_t(c.width) * c.height > limits.max_pixels)
-    throw Error("width", std::to_string(c.width) + "x" + std::to_string(c.height) + " is over the limit of " +
+    throw Error("camera.width", std::to_string(c.width) + "x" + std::to_string(c.height) + " is over the limit of " +
                              std::to_string(limits.max_pixels) + " pixels");
 }
 
@@ -62,7 +57,7 @@ Camera reduce_position(Camera c, int map_width, int map_height, bool periodic) {
   }
   // Every visible sample lies within distance / cos(fov / 2) of the camera (depth <= distance,
   // lateral offset <= depth * tan(fov / 2)).
-  const double reach = c.distance / std::cos(c.fov_deg * kDeg / 2) + 2;
+  const double reach = c.distance / std::cos(radians(c.fov_deg) / 2) + 2;
   c.x = std::clamp(c.x, -reach, map_width + reach);
   c.y = std::clamp(c.y, -reach, map_height + reach);
   return c;
@@ -70,13 +65,13 @@ Camera reduce_position(Camera c, int map_width, int map_height, bool periodic) {
 
 View::View(const Camera& c) {
   // Reduced into [0, 360) first (exactly), so that 0, 360 and -720 give bit-identical images.
-  const double psi = wrap_coordinate(c.heading_deg, 360.0) * kDeg;
+  const double psi = radians(wrap_coordinate(c.heading_deg, 360.0));
   fx = std::sin(psi);
   fy = -std::cos(psi);
   rx = std::cos(psi);
   ry = std::sin(psi);
-  focal = (c.width / 2.0) / std::tan(c.fov_deg * kDeg / 2.0);
-  horizon = c.height / 2.0 + focal * std::tan(c.pitch_deg * kDeg);
+  focal = (c.width / 2.0) / std::tan(radians(c.fov_deg) / 2.0);
+  horizon = c.height / 2.0 + focal * std::tan(radians(c.pitch_deg));
 }
 
 }  // namespace voxel

@@ -3,29 +3,30 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 
 #include "cancel.hpp"
 #include "strip.hpp"
 #include "thread_pool.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 
 namespace voxel {
 
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
 void validate_scene(const Scene& scene) {
   if (scene.fog_distance && !(std::isfinite(*scene.fog_distance) && *scene.fog_distance > 0))
-    throw Error("fog", "must be a distance > 0 cells");
+    throw Error("scene.fog_distance", number_text(*scene.fog_distance) + " must be a distance > 0 cells");
   if (scene.sea_level && !std::isfinite(*scene.sea_level))
-    throw Error("sea_level", "must be a finite height in metres");
-  if (!(scene.refraction >= -1 && scene.refraction < 1)) throw Error("refraction", "must be in [-1, 1)");
+    throw Error("scene.sea_level", "must be a finite height in metres");
+  if (!(scene.refraction >= -1 && scene.refraction < 1))
+    throw Error("scene.refraction", number_text(scene.refraction) + " is outside [-1, 1)");
   if (!(std::isfinite(scene.earth_radius_m) && scene.earth_radius_m > 0))
     throw Error("scene.earth_radius_m", "must be a radius > 0 metres");
   if (!(std::isfinite(scene.vertical_exaggeration) && scene.vertical_exaggeration > 0))
-    throw Error("exaggeration", "must be > 0");
+    throw Error("scene.vertical_exaggeration", number_text(scene.vertical_exaggeration) + " must be > 0");
 }
+
+namespace {
 
 // Sky per sample row: flat, or from the horizon colour up to the zenith colour at 60 degrees.
 std::vector<Pixel> sky_rows(const Scene& scene, const View& view, int rows, int n) {
@@ -37,7 +38,7 @@ std::vector<Pixel> sky_rows(const Scene& scene, const View& view, int rows, int 
     }
     const double slope = (view.horizon * n - (r + 0.5)) / (view.focal * n);
     // NaN (a fov so small that F overflows) reads as the horizon colour.
-    const double t = std::isnan(slope) ? 0.0 : std::clamp(std::atan(slope) / (kPi / 3), 0.0, 1.0);
+    const double t = std::isnan(slope) ? 0.0 : std::clamp(std::atan(slope) / (std::numbers::pi / 3), 0.0, 1.0);
     auto m = [&](std::uint8_t a, std::uint8_t b) { return std::uint8_t(a + (b - a) * t + 0.5); };
     sky[r] = pack_rgb({m(scene.sky_horizon.r, scene.sky_zenith.r), m(scene.sky_horizon.g, scene.sky_zenith.g),
                        m(scene.sky_horizon.b, scene.sky_zenith.b)});

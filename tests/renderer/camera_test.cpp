@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "voxel/render/camera.hpp"
 #include "voxel/core/error.hpp"
@@ -16,14 +17,14 @@ TEST(Camera, ViewFollowsTheContractFormulas) {
   c.width = 800;
   c.height = 600;
   View v(c);
-  const double psi = 30 * M_PI / 180;
+  const double psi = 30 * std::numbers::pi / 180;
   EXPECT_NEAR(v.fx, std::sin(psi), 1e-15);
   EXPECT_NEAR(v.fy, -std::cos(psi), 1e-15);
   EXPECT_NEAR(v.rx, std::cos(psi), 1e-15);
   EXPECT_NEAR(v.ry, std::sin(psi), 1e-15);
-  const double F = 400 / std::tan(30 * M_PI / 180);
+  const double F = 400 / std::tan(30 * std::numbers::pi / 180);
   EXPECT_NEAR(v.focal, F, 1e-9);
-  EXPECT_NEAR(v.horizon, 300 + F * std::tan(10 * M_PI / 180), 1e-9);
+  EXPECT_NEAR(v.horizon, 300 + F * std::tan(10 * std::numbers::pi / 180), 1e-9);
   EXPECT_NEAR(v.row_of(100, 50, 200), v.horizon - F * 50 / 200, 1e-9);
 }
 
@@ -74,25 +75,25 @@ TEST(Camera, ValidationNamesTheBadField) {
     mutate(c);
     return error_subject(c);
   };
-  EXPECT_EQ(with([](Camera& c) { c.x = NAN; }), "x");
-  EXPECT_EQ(with([](Camera& c) { c.y = INFINITY; }), "y");
-  EXPECT_EQ(with([](Camera& c) { c.z = -INFINITY; }), "alt");
-  EXPECT_EQ(with([](Camera& c) { c.heading_deg = NAN; }), "heading");
-  EXPECT_EQ(with([](Camera& c) { c.pitch_deg = 90; }), "pitch");
-  EXPECT_EQ(with([](Camera& c) { c.pitch_deg = -90; }), "pitch");
-  EXPECT_EQ(with([](Camera& c) { c.fov_deg = 0; }), "fov");
-  EXPECT_EQ(with([](Camera& c) { c.fov_deg = 180; }), "fov");
-  EXPECT_EQ(with([](Camera& c) { c.distance = 0; }), "distance");
-  EXPECT_EQ(with([](Camera& c) { c.distance = 1e300; }), "distance");
-  EXPECT_EQ(with([](Camera& c) { c.width = 0; }), "width");
-  EXPECT_EQ(with([](Camera& c) { c.height = -5; }), "height");
-  EXPECT_EQ(with([](Camera& c) { c.width = 1 << 20; }), "width");
+  EXPECT_EQ(with([](Camera& c) { c.x = NAN; }), "camera.x");
+  EXPECT_EQ(with([](Camera& c) { c.y = INFINITY; }), "camera.y");
+  EXPECT_EQ(with([](Camera& c) { c.z = -INFINITY; }), "camera.z");
+  EXPECT_EQ(with([](Camera& c) { c.heading_deg = NAN; }), "camera.heading_deg");
+  EXPECT_EQ(with([](Camera& c) { c.pitch_deg = 90; }), "camera.pitch_deg");
+  EXPECT_EQ(with([](Camera& c) { c.pitch_deg = -90; }), "camera.pitch_deg");
+  EXPECT_EQ(with([](Camera& c) { c.fov_deg = 0; }), "camera.fov_deg");
+  EXPECT_EQ(with([](Camera& c) { c.fov_deg = 180; }), "camera.fov_deg");
+  EXPECT_EQ(with([](Camera& c) { c.distance = 0; }), "camera.distance");
+  EXPECT_EQ(with([](Camera& c) { c.distance = 1e300; }), "camera.distance");
+  EXPECT_EQ(with([](Camera& c) { c.width = 0; }), "camera.width");
+  EXPECT_EQ(with([](Camera& c) { c.height = -5; }), "camera.height");
+  EXPECT_EQ(with([](Camera& c) { c.width = 1 << 20; }), "camera.width");
   CameraLimits small;
   small.max_pixels = 100;
   Camera big = ok;
   big.width = 11;
   big.height = 10;
-  EXPECT_EQ(error_subject(big, small), "width");
+  EXPECT_EQ(error_subject(big, small), "camera.width");
   big.width = 10;
   EXPECT_EQ(error_subject(big, small), "");
 }
