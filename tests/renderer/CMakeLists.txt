@@ -6,6 +6,7 @@ set(RENDERER_TESTS
   dataset_test.cpp
   quality_test.cpp
   cli_test.cpp
+  cli_scene_test.cpp
   golden_test.cpp
   sweep_range_test.cpp
   tile_store_test.cpp
@@ -28,11 +29,12 @@ foreach(src ${RENDERER_TESTS})
   endif()
 endforeach()
 add_dependencies(cli_test voxel)
+add_dependencies(cli_scene_test voxel)
 target_link_libraries(cli_test PRIVATE voxel_codec)
 
 # The suites the test command's sanitizer pass builds and runs (ASan + UBSan, scripts/test.sh):
-# every renderer suite but the CLI one, which needs the whole program.
+# every renderer suite but the CLI ones, which need the whole program.
 set(VOXEL_SANITIZER_SUITES ${RENDERER_TESTS})
-list(REMOVE_ITEM VOXEL_SANITIZER_SUITES cli_test.cpp)
+list(REMOVE_ITEM VOXEL_SANITIZER_SUITES cli_test.cpp cli_scene_test.cpp)
 list(TRANSFORM VOXEL_SANITIZER_SUITES REPLACE "\\.cpp$" "")
 add_custom_target(voxel_sanitizer_suites DEPENDS ${VOXEL_SANITIZER_SUITES})

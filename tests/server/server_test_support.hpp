@@ -13,6 +13,7 @@
 
 #include <httplib.h>
 
+#include "support/generated_dataset.hpp"
 #include "voxel/config/config.hpp"
 #include "voxel/core/image.hpp"
 #include "voxel/server/server.hpp"
@@ -30,15 +31,6 @@ class TempDir {
  private:
   std::string path_;
 };
-
-struct GeneratedDataset {
-  int width = 300, height = 200, tile_size = 128, levels = 2;
-  double cell_size_m = 1;
-  nlohmann::json extra = nlohmann::json::object();  // crs, geotransform for a georeferenced one
-};
-
-// Writes a dataset of smooth generated hills (heights 0..~120 m) with DatasetWriter.
-void write_generated_dataset(const std::string& dir, const GeneratedDataset& spec = {});
 
 // A server on 127.0.0.1 with an OS-chosen port, running on its own thread.
 class LiveServer {

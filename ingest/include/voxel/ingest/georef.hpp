@@ -40,7 +40,8 @@ class GeoRef {
   bool geographic() const;
   // The Earth's radius of curvature for the render's curvature (issue 10), metres: the Gaussian
   // mean radius sqrt(M N) of the CRS's ellipsoid (OGR semi-major axis and flattening) at the
-  // dataset's centre latitude. WGS 84: 6335439 m at the equator to 6399594 m at the poles.
+  // dataset's centre latitude. WGS 84: b = 6356752 m at the equator to a^2 / b = 6399594 m at the
+  // poles (tests/ingest/test_earth_radius.cpp holds it to GeographicLib's radii of curvature).
   double earth_radius_m() const;
   int epsg() const;  // 0 when unknown
 

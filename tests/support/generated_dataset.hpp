@@ -1,0 +1,71 @@
+#pragma once
+// The generated "hills" dataset of the server and CLI tests: smooth hills of 0..~120 m whose colour
+// encodes the height (red = 40 + metres, green = 90 + metres), written with DatasetWriter.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "voxel/core/image.hpp"
+#include "voxel/render/dataset.hpp"
+
+namespace voxel::test {
+
+inline double hill_height_m(double x, double y) {
+  return 60 + 35 * std::sin(x * 0.05) * std::cos(y * 0.07) + 25 * std::sin((x + 2 * y) * 0.013);
+}
+
+struct GeneratedDataset {
+  int width = 300, height = 200, tile_size = 128, levels = 2;
+  double cell_size_m = 1;
+  nlohmann::json extra = nlohmann::json::object();  // crs, geotransform for a georeferenced one
+};
+
+// Writes the dataset (level-0 cell (x, y) at hill_height_m of its centre) to `dir`.
+inline void write_generated_dataset(const std::string& dir, const GeneratedDataset& spec = {}) {
+  Manifest m;
+  m.width = spec.width;
+  m.height = spec.height;
+  m.tile_size = spec.tile_size;
+  m.levels = spec.levels;
+  m.bits = 16;
+  m.scale = 0.01;
+  m.offset = 0;
+  m.min_m = 0;
+  m.max_m = 120;
+  m.cell_size_m = {spec.cell_size_m, spec.cell_size_m};
+  m.periodic = false;
+  m.extra = spec.extra;
+  DatasetWriter writer(dir, m, true);
+  TerrainInfo info = m.info("generated");
+  for (int k = 0; k < m.levels; ++k) {
+    const int lw = info.level_width(k), lh = info.level_height(k);
+    for (int ty = 0; ty < info.tiles_y(k); ++ty)
+      for (int tx = 0; tx < info.tiles_x(k); ++tx) {
+        const int w = std::min(m.tile_size, lw - tx * m.tile_size), h = std::min(m.tile_size, lh - ty * m.tile_size);
+        GreyImage heights;
+        heights.width = w;
+        heights.height = h;
+        heights.bits = 16;
+        heights.value.resize(std::size_t(w) * h);
+        Image colors(w, h);
+        for (int j = 0; j < h; ++j)
+          for (int i = 0; i < w; ++i) {
+            // Sample centre of level k in level-0 cells.
+            double x = (tx * m.tile_size + i + 0.5) * (1 << k), y = (ty * m.tile_size + j + 0.5) * (1 << k);
+            double metres = hill_height_m(x, y);
+            heights.value[std::size_t(j) * w + i] = std::uint16_t(std::lround(metres / m.scale));
+            auto* p = colors.pixel(i, j);
+            p[0] = std::uint8_t(40 + metres);
+            p[1] = std::uint8_t(90 + metres);
+            p[2] = std::uint8_t(int(x + y) % 64 + 20);
+          }
+        writer.write_tile(k, tx, ty, heights, colors);
+      }
+  }
+  writer.commit(m);
+}
+
+}  // namespace voxel::test
