@@ -6,6 +6,7 @@
 #include "spec.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
+#include "voxel/ingest/georef.hpp"
 
 #ifndef VOXEL_VERSION
 #define VOXEL_VERSION "unknown"
@@ -26,10 +27,18 @@ json quality_json(const Quality& q) {
 
 json scene_json(const Scene& s) {
   auto rgb = [](const Rgb& c) { return json::array({c.r, c.g, c.b}); };
-  return {{"sky_flat", s.sky_flat ? rgb(*s.sky_flat) : json()},
-          {"sky_horizon", rgb(s.sky_horizon)}, {"sky_zenith", rgb(s.sky_zenith)},
-          {"fog", s.fog_distance ? json(*s.fog_distance) : json()},
-          {"vertical_exaggeration", s.vertical_exaggeration}};
+  json j = {{"sky_flat", s.sky_flat ? rgb(*s.sky_flat) : json()},
+            {"sky_horizon", rgb(s.sky_horizon)}, {"sky_zenith", rgb(s.sky_zenith)},
+            {"fog", s.fog_distance ? json(*s.fog_distance) : json()},
+            {"vertical_exaggeration", s.vertical_exaggeration}};
+  // Issue 10's settings only when not the defaults, so frames of older plans keep their hashes.
+  const Scene d;
+  if (s.sea_level) j["sea_level"] = *s.sea_level;
+  if (s.water != d.water) j["water"] = rgb(s.water);
+  if (s.curvature) j["curvature"] = *s.curvature;
+  if (s.refraction != d.refraction) j["refraction"] = s.refraction;
+  if (s.earth_radius_m != d.earth_radius_m) j["earth_radius_m"] = s.earth_radius_m;
+  return j;
 }
 
 json camera_json(const Camera& c) {
@@ -72,6 +81,10 @@ Prepared prepare(const json& j, const FlyoverLimits& limits) {
   p.scene.sky_flat = p.spec.render.sky;
   p.scene.fog_distance = p.spec.render.fog;
   p.scene.vertical_exaggeration = p.spec.render.vertical_exaggeration;
+  p.scene.sea_level = p.spec.render.sea_level;
+  if (p.spec.render.water) p.scene.water = *p.spec.render.water;
+  p.scene.curvature = p.spec.render.curvature;
+  p.scene.refraction = p.spec.render.refraction;
   return p;
 }
 
@@ -88,6 +101,9 @@ json parse_flyover_json(const std::string& text, const std::string& subject) {
 FlyoverPlan plan_flyover(const json& spec, const Terrain& terrain, const GeoRef* georef,
                          const FlyoverLimits& limits) {
   Prepared p = prepare(spec, limits);
+  // The Earth's radius at the dataset's centre, from its CRS's ellipsoid, as voxel render and the
+  // server take it (map pairs: the mean radius).
+  if (georef) p.scene.earth_radius_m = georef->earth_radius_m();
   flyover::CameraPath path(p.spec, terrain, georef);
   const Timing timing = frame_timing(p.spec, path.duration(), limits);
 

@@ -84,6 +84,21 @@ std::optional<std::string> opt_string(const json& obj, const std::string& ptr, c
   return obj[key].get<std::string>();
 }
 
+// [r, g, b], each a whole number in [0, 255] (the spec's colours: render.sky, render.water).
+std::optional<Rgb> opt_rgb(const json& obj, const std::string& ptr, const char* key) {
+  if (!obj.contains(key) || obj[key].is_null()) return std::nullopt;
+  const json& s = obj[key];
+  const std::string sp = pointer(ptr, key);
+  if (!s.is_array() || s.size() != 3) throw Error(sp, "must be [r, g, b] with each in [0, 255]");
+  int c[3];
+  for (int i = 0; i < 3; ++i) {
+    if (!s[i].is_number_integer() || s[i].get<int>() < 0 || s[i].get<int>() > 255)
+      throw Error(pointer(sp, std::size_t(i)), "must be a whole number in [0, 255]");
+    c[i] = s[i].get<int>();
+  }
+  return Rgb{std::uint8_t(c[0]), std::uint8_t(c[1]), std::uint8_t(c[2])};
+}
+
 void check_range(double v, double lo, double hi, bool lo_open, bool hi_open, const std::string& ptr,
                  const std::string& unit) {
   const bool below = lo_open ? v <= lo : v < lo;
@@ -187,7 +202,8 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   const std::string ptr = "/render";
   const json& j = spec["render"];
   require_object(j, ptr);
-  check_keys(j, ptr, {"width", "height", "quality", "fov", "distance", "fog", "sky", "vertical_exaggeration"});
+  check_keys(j, ptr, {"width", "height", "quality", "fov", "distance", "fog", "sky", "vertical_exaggeration",
+                      "sea_level", "water", "curvature", "refraction"});
   auto w = opt_integer(j, ptr, "width"), h = opt_integer(j, ptr, "height");
   if (w) check_range(double(*w), 1, 16384, false, false, pointer(ptr, "width"), "pixels");
   if (h) check_range(double(*h), 1, 16384, false, false, pointer(ptr, "height"), "pixels");
@@ -204,20 +220,22 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   check_range(r.distance, 0, 1e7, true, false, pointer(ptr, "distance"), "cells");
   r.fog = opt_number(j, ptr, "fog");
   if (r.fog) check_range(*r.fog, 0, 1e9, true, false, pointer(ptr, "fog"), "cells");
-  if (j.contains("sky") && !j["sky"].is_null()) {
-    const json& s = j["sky"];
-    const std::string sp = pointer(ptr, "sky");
-    if (!s.is_array() || s.size() != 3) throw Error(sp, "must be [r, g, b] with each in [0, 255]");
-    int c[3];
-    for (int i = 0; i < 3; ++i) {
-      if (!s[i].is_number_integer() || s[i].get<int>() < 0 || s[i].get<int>() > 255)
-        throw Error(pointer(sp, std::size_t(i)), "must be a whole number in [0, 255]");
-      c[i] = s[i].get<int>();
-    }
-    r.sky = Rgb{std::uint8_t(c[0]), std::uint8_t(c[1]), std::uint8_t(c[2])};
-  }
+  r.sky = opt_rgb(j, ptr, "sky");
   r.vertical_exaggeration = opt_number(j, ptr, "vertical_exaggeration").value_or(1.0);
   check_range(r.vertical_exaggeration, 0, 1000, true, false, pointer(ptr, "vertical_exaggeration"), "");
+  // The domains of HTTP sea_level, water, curvature and refraction (server/src/render_request.cpp).
+  r.sea_level = opt_number(j, ptr, "sea_level");
+  if (r.sea_level) check_range(*r.sea_level, -1e6, 1e7, false, false, pointer(ptr, "sea_level"), "metres");
+  r.water = opt_rgb(j, ptr, "water");
+  if (j.contains("curvature") && !j["curvature"].is_null()) {
+    const json& c = j["curvature"];
+    const std::string cp = pointer(ptr, "curvature");
+    if (c.is_boolean()) r.curvature = c.get<bool>();
+    else if (c.is_string() && (c == "on" || c == "off")) r.curvature = c == "on";
+    else throw Error(cp, c.dump() + " is not \"on\", \"off\", true or false");
+  }
+  r.refraction = opt_number(j, ptr, "refraction").value_or(r.refraction);
+  check_range(r.refraction, -1, 1, false, true, pointer(ptr, "refraction"), "");
   return r;
 }
 

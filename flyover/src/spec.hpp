@@ -51,6 +51,11 @@ struct RenderSpec {
   std::optional<double> fog;         // cells
   std::optional<Rgb> sky;
   double vertical_exaggeration = 1;
+  // Water and Earth curvature (issue 10), as HTTP sea_level, water, curvature, refraction.
+  std::optional<double> sea_level;  // metres
+  std::optional<Rgb> water;         // default Scene's
+  std::optional<bool> curvature;    // unset: on for georeferenced datasets
+  double refraction = 0.13;         // K, [-1, 1)
 };
 
 // "path": {"type": "orbit", ...}: a circle around a centre at constant angular speed. The spec's

@@ -52,15 +52,16 @@ std::vector<CameraParam> camera_params(int max_width, int max_height, double max
        "Fog distance; default no fog.", false});
   add({"exaggeration", "number", "", 0, 1000, true, false, 1, {}, "--exaggeration", "render.vertical_exaggeration",
        "Vertical exaggeration: z = metres * exaggeration / cell_size_m.", false});
-  // Water and Earth curvature (issue 10); not (yet) in flyover specs.
-  add({"sea_level", "number", "metres", -1e6, 1e7, false, false, nullptr, {}, "--sea-level", "-",
+  // Water and Earth curvature (issue 10).
+  add({"sea_level", "number", "metres", -1e6, 1e7, false, false, nullptr, {}, "--sea-level", "render.sea_level",
        "Water surface: terrain below it (and nodata marked as sea) renders as flat water; default none.", false});
-  add({"water", "string", "", std::nullopt, std::nullopt, false, false, "1E5082", {}, "--water", "-",
-       "Water colour RRGGBB, darker with depth.", false});
-  add({"curvature", "string", "", std::nullopt, std::nullopt, false, false, nullptr, {"on", "off"}, "--curvature", "-",
+  add({"water", "string", "", std::nullopt, std::nullopt, false, false, "1E5082", {}, "--water", "render.water",
+       "Water colour RRGGBB (the spec: [r, g, b]), darker with depth.", false});
+  add({"curvature", "string", "", std::nullopt, std::nullopt, false, false, nullptr, {"on", "off"}, "--curvature",
+       "render.curvature",
        "Earth curvature: ground at distance s drops s^2 (1 - K) / (2 R); default on for georeferenced datasets.",
        false});
-  add({"refraction", "number", "", -1, 1, false, true, 0.13, {}, "--refraction", "-",
+  add({"refraction", "number", "", -1, 1, false, true, 0.13, {}, "--refraction", "render.refraction",
        "Refraction coefficient K of the curvature.", false});
   return p;
 }

@@ -8,6 +8,7 @@ add_executable(test_flyover
   test_cli.cpp
   test_video.cpp
   test_orbit.cpp
+  test_scene.cpp
 )
 target_link_libraries(test_flyover PRIVATE voxel_flyover voxel_ingest voxel_geographiclib
   GTest::gtest_main voxel_test_support)

@@ -151,3 +151,48 @@ TEST_F(SceneParams, CurvatureIsOffByDefaultForADatasetWithoutACrs) {
   ASSERT_TRUE(on);
   EXPECT_EQ(on->status, 200) << on->body;
 }
+
+namespace {
+
+// The first PNG in a body (a flyover ZIP stores its frames uncompressed): signature to IEND + CRC.
+voxel::Image first_png_in(const std::string& body) {
+  const auto begin = body.find("\x89PNG");
+  const auto iend = body.find("IEND", begin == std::string::npos ? 0 : begin);
+  EXPECT_NE(begin, std::string::npos);
+  EXPECT_NE(iend, std::string::npos);
+  if (begin == std::string::npos || iend == std::string::npos) return {};
+  return voxel::test::decode_png_rgb(body.substr(begin, iend + 8 - begin));
+}
+
+std::string flyover_spec(const std::string& render_extra) {
+  return R"({"frame_count": 2, "render": {"width": 48, "height": 32, "quality": "fast", "distance": 300)" +
+         render_extra + R"(}, "keyframes": [{"t": 0, "x": 150, "y": 190, "alt": 150, "heading": 0, "pitch": -20},
+         {"t": 1, "x": 150, "y": 150, "alt": 150, "heading": 0, "pitch": -20}]})";
+}
+
+}  // namespace
+
+TEST_F(SceneParams, FlyoverSpecsTakeTheSceneParameters) {
+  auto c = client();
+  auto dry = c.Post("/v1/flyover?dataset=hills", flyover_spec(""), "application/json");
+  auto wet = c.Post("/v1/flyover?dataset=hills",
+                    flyover_spec(R"(, "sea_level": 121, "water": [255, 0, 255], "curvature": "off", "refraction": 0.2)"),
+                    "application/json");
+  ASSERT_TRUE(dry && wet);
+  ASSERT_EQ(dry->status, 200) << dry->body;
+  ASSERT_EQ(wet->status, 200) << wet->body;
+  const voxel::Image a = first_png_in(dry->body), b = first_png_in(wet->body);
+  ASSERT_EQ(a.width, 48);
+  ASSERT_EQ(b.width, 48);
+  // A sea above the highest hill: the ground below the camera is water, which it was not.
+  EXPECT_TRUE(hills_terrain(a.pixel(24, 31)));
+  EXPECT_TRUE(water_hued(b.pixel(24, 31)));
+  // Bad values are 400s naming the field's JSON pointer.
+  for (const auto& [extra, pointer] : std::vector<std::pair<std::string, std::string>>{
+           {R"(, "sea_level": 1e8)", "/render/sea_level"},
+           {R"(, "water": "FF00FF")", "/render/water"},
+           {R"(, "curvature": "maybe")", "/render/curvature"},
+           {R"(, "refraction": 1)", "/render/refraction"}})
+    expect_json_error(c.Post("/v1/flyover?dataset=hills", flyover_spec(extra), "application/json"), 400, pointer,
+                      extra);
+}
