@@ -7,6 +7,7 @@ add_library(voxel_renderer
   src/map_pair.cpp
   src/pyramid.cpp
   src/dataset.cpp
+  src/dataset_file.cpp
   src/quality.cpp
   src/level_view.cpp
   src/sweep.cpp

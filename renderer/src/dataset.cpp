@@ -13,10 +13,10 @@
 #include <fstream>
 #include <mutex>
 #include <random>
-#include <sstream>
 
 #include "voxel/core/error.hpp"
 #include "voxel/core/hash.hpp"
+#include "dataset_file.hpp"
 #include "thread_pool.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/tile_store.hpp"
@@ -54,13 +54,6 @@ int need_int(const nlohmann::json& j, const char* key, const std::string& where,
   return int(n);
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(path, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 
 // Levels a map of w x h can have: down to 1 x 1.
@@ -172,7 +165,7 @@ TerrainInfo Manifest::info(const std::string& name) const {
 Manifest read_manifest(const std::string& dataset_dir) {
   std::string path = (fs::path(dataset_dir) / "manifest.json").string();
   if (!fs::is_directory(dataset_dir)) throw Error(dataset_dir, "not a dataset folder (no such directory)");
-  std::string text = read_text(path);
+  std::string text = read_dataset_text(dataset_dir, "manifest.json");
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) throw Error(path, "manifest is not valid JSON");
   return Manifest::from_json(j, path);
@@ -193,7 +186,7 @@ class DatasetTerrain final : public Terrain {
     std::string name = fs::path(dir_).filename().string();
     if (name.empty()) name = fs::path(dir_).parent_path().filename().string();
     info_ = manifest_.info(name);
-    info_.version = hex16(fnv1a(read_text((fs::path(dir_) / "manifest.json").string())));
+    info_.version = hex16(fnv1a(read_dataset_text(dir_, "manifest.json")));
     if (!cache_) cache_ = std::make_shared<TileCache>();
     // The fast store is made from exactly this manifest file: a re-ingested dataset (a new
     // manifest inode or mtime) never reads an old store.
@@ -263,7 +256,10 @@ class DatasetTerrain final : public Terrain {
   // The tile from its PNGs (the interchange format), checked against the manifest.
   std::shared_ptr<Tile> decode(int level, int tx, int ty, int w, int h) const {
     std::string hp = tile_path(dir_, level, tx, ty, false), cp = tile_path(dir_, level, tx, ty, true);
-    GreyImage heights = read_png_grey(hp);
+    // Opened without following links (dataset_file.hpp): a tile linked to /etc/passwd is an error.
+    const std::string level_dir = "L" + std::to_string(level);
+    const std::string file = std::to_string(tx) + "_" + std::to_string(ty) + ".png";
+    GreyImage heights = read_png_grey(open_dataset_file(dir_, {level_dir, "height", file}).get(), hp);
     auto expect = std::to_string(w) + "x" + std::to_string(h);
     if (heights.width != w || heights.height != h)
       throw Error(hp, "tile is " + std::to_string(heights.width) + "x" + std::to_string(heights.height) +
@@ -271,7 +267,7 @@ class DatasetTerrain final : public Terrain {
     if (heights.bits != info_.bits)
       throw Error(hp, "tile is " + std::to_string(heights.bits) + "-bit but the manifest says " +
                           std::to_string(info_.bits));
-    Image colors = read_png_rgb(cp);
+    Image colors = read_png_rgb(open_dataset_file(dir_, {level_dir, "color", file}).get(), cp);
     if (colors.width != w || colors.height != h)
       throw Error(cp, "tile is " + std::to_string(colors.width) + "x" + std::to_string(colors.height) +
                           " but the manifest implies " + expect);

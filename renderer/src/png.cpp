@@ -2,7 +2,9 @@
 // converts libpng's message into a voxel::Error naming the file.
 #include "voxel/render/png.hpp"
 
+#include <fcntl.h>
 #include <png.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -19,6 +21,16 @@ namespace {
 struct File {
   std::FILE* f = nullptr;
   explicit File(const std::string& path) : f(std::fopen(path.c_str(), "rb")) {}
+  // A stream of its own on a descriptor the caller keeps (a duplicate, read from the start).
+  explicit File(int fd) {
+    const int own = ::fcntl(fd, F_DUPFD_CLOEXEC, 0);
+    if (own < 0) return;
+    f = ::fdopen(own, "rb");
+    if (!f) ::close(own);
+    else std::rewind(f);
+  }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
   ~File() { if (f) std::fclose(f); }
 };
 
@@ -49,8 +61,9 @@ void on_png_warning(png_structp, png_const_charp) {}
 
 }  // namespace
 
-PngHeader read_png_header(const std::string& path) {
-  File file(path);
+namespace {
+
+PngHeader header_of(const std::string& path, const File& file) {
   open_check(path, file);
   std::string message;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, on_png_error, on_png_warning);
@@ -68,16 +81,17 @@ PngHeader read_png_header(const std::string& path) {
   header.bit_depth = png_get_bit_depth(png, info);
   header.color_type = png_get_color_type(png, info);
   png_destroy_read_struct(&png, &info, nullptr);
+  std::rewind(file.f);
   return header;
 }
 
-Image read_png_rgb(const std::string& path) {
-  PngHeader header = read_png_header(path);  // names the file when missing, not a PNG or corrupt
+Image rgb_of(const std::string& path, const File& file) {
+  PngHeader header = header_of(path, file);  // names the file when missing, not a PNG or corrupt
   check_size(path, std::uint32_t(header.width), std::uint32_t(header.height));
   png_image img;
   std::memset(&img, 0, sizeof img);
   img.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&img, path.c_str()))
+  if (!png_image_begin_read_from_stdio(&img, file.f))
     throw Error(path, std::string("corrupt PNG: ") + img.message);
   img.format = PNG_FORMAT_RGB;
   Image out(int(img.width), int(img.height));
@@ -89,8 +103,7 @@ Image read_png_rgb(const std::string& path) {
   return out;
 }
 
-GreyImage read_png_grey(const std::string& path) {
-  File file(path);
+GreyImage grey_of(const std::string& path, const File& file) {
   open_check(path, file);
   std::string message;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, on_png_error, on_png_warning);
@@ -138,6 +151,14 @@ GreyImage read_png_grey(const std::string& path) {
     for (std::size_t i = 0; i < out.value.size(); ++i) out.value[i] = raw[i];
   return out;
 }
+
+}  // namespace
+
+PngHeader read_png_header(const std::string& path) { return header_of(path, File(path)); }
+Image read_png_rgb(const std::string& path) { return rgb_of(path, File(path)); }
+GreyImage read_png_grey(const std::string& path) { return grey_of(path, File(path)); }
+Image read_png_rgb(int fd, const std::string& name) { return rgb_of(name, File(fd)); }
+GreyImage read_png_grey(int fd, const std::string& name) { return grey_of(name, File(fd)); }
 
 namespace {
 

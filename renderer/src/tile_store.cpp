@@ -132,7 +132,9 @@ bool TileStore::open_or_rebuild() {
   want.check = header_check(want);
   const std::uint64_t size = slot_offset(std::uint64_t(tiles_x_) * tiles_y_);
 
-  int fd = ::open(path_.c_str(), O_RDWR | O_CLOEXEC);
+  // O_NOFOLLOW: a store file that is a link (to a crafted store, to a file to overwrite) is never
+  // read or written through; it is replaced by a fresh file below.
+  int fd = ::open(path_.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW);
   if (fd >= 0) {
     Header have{};
     struct stat st{};
@@ -145,7 +147,8 @@ bool TileStore::open_or_rebuild() {
   }
   // A new file renamed into place: readers of the old one (other processes) keep their inode.
   std::string tmp = path_ + ".tmp-" + std::to_string(::getpid());
-  fd = ::open(tmp.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  ::unlink(tmp.c_str());  // a leftover (or a planted link) of the same name: O_EXCL then makes our own
+  fd = ::open(tmp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) return false;
   if (::ftruncate(fd, off_t(size)) != 0 || !pwrite_all(fd, &want, sizeof want, 0) ||
       ::rename(tmp.c_str(), path_.c_str()) != 0) {

@@ -10,6 +10,7 @@ set(RENDERER_TESTS
   golden_test.cpp
   sweep_range_test.cpp
   tile_store_test.cpp
+  dataset_links_test.cpp
   water_test.cpp
   curvature_test.cpp
 )

@@ -468,6 +468,28 @@ TEST(Hardening, SymlinksOutOfTheDatasetsFolderAreRefused) {
   EXPECT_EQ(r->body.find(s.dir.path()), std::string::npos) << r->body;
 }
 
+TEST(Hardening, ATileLinkedAwayAfterTheDatasetWasOpenedIsNotFollowed) {
+  // The catalog's scan has passed; then every colour tile becomes a link to a valid PNG outside.
+  voxel::test::TempDir outside;
+  voxel::test::write_generated_dataset(outside / "elsewhere");
+  Server s;
+  namespace fs = std::filesystem;
+  httplib::Client c("127.0.0.1", s.port());
+  ASSERT_EQ(c.Get("/v1/datasets/hills")->status, 200);
+  for (int level : {0, 1})
+    for (auto& f : fs::directory_iterator(s.dir / ("datasets/hills/L" + std::to_string(level) + "/color"))) {
+      const fs::path target = fs::path(outside / "elsewhere") / ("L" + std::to_string(level)) / "color" / f.path().filename();
+      fs::remove(f.path());
+      fs::create_symlink(target, f.path());
+    }
+  auto r = c.Get(kWideView);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 500) << r->body;
+  EXPECT_NE(r->body.find("file hills/L"), std::string::npos) << r->body;
+  EXPECT_NE(r->body.find("symbolic link"), std::string::npos) << r->body;
+  EXPECT_EQ(r->body.find(s.dir.path()), std::string::npos) << r->body;
+}
+
 TEST(Hardening, ManifestKeyOfTheWrongTypeIsNamedWithItsFile) {
   Server s;
   auto path = s.dir / "datasets/hills/manifest.json";

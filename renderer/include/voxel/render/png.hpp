@@ -23,6 +23,10 @@ PngHeader read_png_header(const std::string& path);
 Image read_png_rgb(const std::string& path);
 // A grey PNG (8 or 16 bit) as values with their bit depth. Colour PNGs are refused (file named).
 GreyImage read_png_grey(const std::string& path);
+// The same on a file the caller opened (a dataset's tile, opened without following links:
+// dataset_file.hpp), read from its start; `name` names it in errors. The descriptor stays open.
+Image read_png_rgb(int fd, const std::string& name);
+GreyImage read_png_grey(int fd, const std::string& name);
 
 // zlib level 0..9 and libpng filter choice: `fast` picks the settings measured best for serving.
 struct PngOptions {
