@@ -17,17 +17,18 @@ namespace {
 
 constexpr std::time_t kEntryTime = 1577836800;  // 2020-01-01T00:00:00Z
 
+// Once the sink has given up (`gone`), the callback swallows what libarchive still writes instead
+// of failing: a writer that failed (archive_write_fail, which the old code called here) is freed by
+// libarchive 3.6 without closing, and that leaks its 64 KiB block buffer (libarchive #1568, fixed
+// upstream by PR #2729). Freed normally, the writer closes, flushes into the void and frees it all.
 struct SinkState {
   const std::function<bool(const void*, std::size_t)>* sink;
-  bool aborted = false;
+  bool gone = false;
 };
 
 la_ssize_t write_callback(struct archive*, void* client, const void* buffer, size_t length) {
   auto* state = static_cast<SinkState*>(client);
-  if (!(*state->sink)(buffer, length)) {
-    state->aborted = true;
-    return -1;
-  }
+  if (!state->gone && !(*state->sink)(buffer, length)) state->gone = true;
   return la_ssize_t(length);
 }
 
@@ -36,8 +37,8 @@ struct ArchiveDeleter {
 };
 
 void check(struct archive* a, int status, const SinkState& state, const std::string& what) {
+  if (state.gone) throw Error("zip", "aborted by the sink (client gone) while writing " + what);
   if (status >= ARCHIVE_WARN) return;
-  if (state.aborted) throw Error("zip", "aborted by the sink (client gone) while writing " + what);
   const char* msg = archive_error_string(a);
   throw Error("zip", "libarchive failed writing " + what + ": " + (msg ? msg : "unknown error"));
 }
@@ -77,7 +78,7 @@ void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRan
     // frame is rendered rather than at the next 64 KiB block, which may be frames away.
     static const char kNone = 0;
     if (!sink(&kNone, 0)) {
-      archive_write_fail(a.get());  // so that freeing the writer does not flush into the sink
+      state.gone = true;  // freeing the writer then flushes nothing into the sink
       throw Error("zip", "aborted by the sink (client gone) before frame " + std::to_string(k));
     }
     RenderOutput out = render_flyover_frame(plan, terrain, k);

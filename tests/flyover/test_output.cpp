@@ -86,6 +86,33 @@ TEST_F(Output, ZipStopsWhenTheSinkGivesUp) {
                voxel::Error);
 }
 
+TEST_F(Output, ASinkThatGivesUpMidStreamIsNeverCalledAgain) {
+  // Big frames (several 64 KiB blocks each): the sink refuses the first block of data. Freeing the
+  // writer then closes it (its buffers freed: no failed writer, see zip.cpp) without a byte more.
+  json spec = spec_of(3);
+  spec["render"]["width"] = 320;
+  spec["render"]["height"] = 240;
+  spec["png_level"] = 0;
+  const auto plan = voxel::plan_flyover(spec, *terrain, nullptr);
+  int data_calls = 0, calls_after_refusal = 0;
+  bool refused = false;
+  try {
+    voxel::write_flyover_zip(plan, *terrain, {}, [&](const void*, std::size_t size) {
+      if (refused) ++calls_after_refusal;
+      if (size == 0) return true;  // the probes before each frame
+      ++data_calls;
+      refused = true;
+      return false;
+    });
+    FAIL() << "no error";
+  } catch (const voxel::Error& e) {
+    EXPECT_EQ(e.subject(), "zip");
+    EXPECT_NE(std::string(e.what()).find("aborted by the sink"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(data_calls, 1);
+  EXPECT_EQ(calls_after_refusal, 0);
+}
+
 TEST_F(Output, FrameKIsTheSameAloneOrInTheWholeRun) {
   const auto plan = voxel::plan_flyover(spec_of(4), *terrain, nullptr);
   flyover_test::ScratchDir whole("whole"), alone("alone");
