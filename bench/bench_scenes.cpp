@@ -74,7 +74,15 @@ SceneSet load_scenes(const Paths& paths) {
     ingest(o);
   }
   auto terrain = open_dataset(set.longyearbyen_dataset, std::make_shared<TileCache>());
-  for (auto& v : longyearbyen_views(terrain)) set.views.push_back(std::move(v));
+  const std::vector<SceneView> views = longyearbyen_views(terrain);
+  set.views.insert(set.views.end(), views.begin(), views.end());
+  // Water (issue 10): the low flight over a sea raised to 40 m, flooding the floor of Adventdalen
+  // and the shore, so that the water surface and its shoreline are measured like terrain.
+  SceneView water = views.front();
+  water.id = "longyearbyen-water";
+  water.title = "Longyearbyen water";
+  water.scene.sea_level = 40.0;
+  set.views.push_back(std::move(water));
   return set;
 }
 

@@ -124,7 +124,7 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
     steps[i] = quality.reference ? reference_strip(cx, c0 * n, c1 * n, lipschitz, out) : sweep_strip(cx, c0 * n, c1 * n, out);
     column_steps[i] = quality.reference ? steps[i] : steps[i] * std::uint64_t(c1 - c0) * n;
     out.finish();
-  });
+  }, options.background ? JobPriority::background : JobPriority::interactive);
   if (stopped.load()) throw RenderCancelled(stopped.load() == 2);
   for (int i = 0; i < strips; ++i) {
     result.stats.depth_steps += steps[i];

@@ -1,6 +1,8 @@
 #include "thread_pool.hpp"
 
 #include <sched.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -61,9 +63,13 @@ struct Job {
 // so a job never waits for another one to finish (no process-wide "one job at a time").
 class Pool {
  public:
-  Pool() {
-    const int n = usable_cpus();
-    for (int i = 1; i < n; ++i) workers_.emplace_back([this] { work(); });
+  // `workers` threads; at nice `nice` when > 0 (raising one's own nice needs no privilege).
+  Pool(int workers, int nice) {
+    for (int i = 0; i < workers; ++i)
+      workers_.emplace_back([this, nice] {
+        if (nice > 0) setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), nice);
+        work();
+      });
   }
   ~Pool() {
     {
@@ -75,7 +81,8 @@ class Pool {
   }
   int size() const { return int(workers_.size()) + 1; }
 
-  void run(int n, int helpers, const std::function<void(int)>& task) {
+  // The caller drains the job with the workers (caller_works) or only waits for them.
+  void run(int n, int helpers, const std::function<void(int)>& task, bool caller_works = true) {
     Job job;
     job.task = &task;
     job.n = n;
@@ -86,10 +93,11 @@ class Pool {
       it = jobs_.insert(jobs_.end(), &job);
     }
     if (helpers == 1) wake_.notify_one(); else wake_.notify_all();
-    job.drain();
+    if (caller_works) job.drain();
     std::unique_lock lock(mutex_);
+    // Every index taken (next >= n) and no worker still inside: every task has run.
+    done_.wait(lock, [&] { return job.next.load() >= job.n && job.active == 0; });
     jobs_.erase(it);
-    done_.wait(lock, [&] { return job.active == 0; });
     if (job.error) std::rethrow_exception(job.error);
   }
 
@@ -123,7 +131,12 @@ class Pool {
 };
 
 Pool& pool() {
-  static Pool p;
+  static Pool p(usable_cpus() - 1, 0);
+  return p;
+}
+
+Pool& background_pool() {
+  static Pool p(usable_cpus(), 19);
   return p;
 }
 
@@ -142,8 +155,14 @@ int usable_cpus() {
 
 int pool_threads() { return pool().size(); }
 
-void parallel_for(int n, int threads, const std::function<void(int)>& task) {
+void parallel_for(int n, int threads, const std::function<void(int)>& task, JobPriority priority) {
   if (n <= 0) return;
+  if (priority == JobPriority::background) {
+    Pool& p = background_pool();
+    const int want = threads <= 0 ? p.size() - 1 : std::min(threads, p.size() - 1);
+    p.run(n, std::max(1, std::min(want, n)), task, false);
+    return;
+  }
   int want = threads <= 0 ? pool_threads() : std::min(threads, pool_threads());
   if (want <= 1 || n == 1) {
     for (int i = 0; i < n; ++i) task(i);

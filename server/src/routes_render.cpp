@@ -88,6 +88,8 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   options.threads = lane.render_threads > 0 ? lane.render_threads : ctx.config.render_threads;
   options.limits = camera_limits(ctx.config.limits);
   options.deadline = deadline;
+  // The heavy lane's renders yield the cores to interactive ones (low-priority workers).
+  options.background = &lane == &ctx.config.lanes.heavy;
   auto watch = std::make_shared<ClientWatch>(req.local_addr, req.local_port, req.remote_addr, req.remote_port);
   options.cancelled = [watch] { return watch->gone(); };
 

@@ -14,6 +14,7 @@ set(RENDERER_TESTS
   water_test.cpp
   curvature_test.cpp
   transpose_test.cpp
+  thread_pool_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -32,6 +33,7 @@ foreach(src ${RENDERER_TESTS})
 endforeach()
 # transpose_test checks an internal piece of the renderer (renderer/src/transpose.hpp).
 target_include_directories(transpose_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
+target_include_directories(thread_pool_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 add_dependencies(cli_test voxel)
 add_dependencies(cli_scene_test voxel)
 target_link_libraries(cli_test PRIVATE voxel_codec)

@@ -1,0 +1,87 @@
+// The render worker pools (renderer/src/thread_pool.cpp): an interactive job runs every task, the
+// caller among the threads; a background job runs every task on the low-priority workers only
+// (nice 19, never the caller), rethrows a task's exception, and runs while an interactive job does.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <atomic>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "thread_pool.hpp"
+
+using namespace voxel;
+
+namespace {
+
+int nice_of_this_thread() {
+  errno = 0;
+  return getpriority(PRIO_PROCESS, static_cast<id_t>(gettid()));
+}
+
+TEST(ThreadPool, InteractiveJobRunsEveryTaskOnce) {
+  std::vector<std::atomic<int>> runs(1000);
+  parallel_for(int(runs.size()), 0, [&](int i) { ++runs[i]; });
+  for (const auto& r : runs) ASSERT_EQ(r.load(), 1);
+}
+
+TEST(ThreadPool, BackgroundJobRunsOnNice19WorkersOnly) {
+  const pid_t caller = gettid();
+  const int caller_nice = nice_of_this_thread();
+  std::vector<std::atomic<int>> runs(500);
+  std::mutex m;
+  std::set<int> nices;
+  std::atomic<int> on_caller{0};
+  parallel_for(
+      int(runs.size()), 0,
+      [&](int i) {
+        ++runs[i];
+        if (gettid() == caller) ++on_caller;
+        std::lock_guard lock(m);
+        nices.insert(nice_of_this_thread());
+      },
+      JobPriority::background);
+  for (const auto& r : runs) ASSERT_EQ(r.load(), 1);
+  EXPECT_EQ(on_caller.load(), 0);
+  EXPECT_EQ(nices, std::set<int>{19});
+  EXPECT_EQ(nice_of_this_thread(), caller_nice);  // the caller's priority is untouched
+}
+
+TEST(ThreadPool, BackgroundJobRethrowsTheFirstError) {
+  std::atomic<int> ran{0};
+  EXPECT_THROW(parallel_for(
+                   64, 0,
+                   [&](int i) {
+                     ++ran;
+                     if (i == 7) throw std::runtime_error("task 7");
+                   },
+                   JobPriority::background),
+               std::runtime_error);
+  EXPECT_EQ(ran.load(), 64);  // the others still ran: the job finishes before the rethrow
+}
+
+TEST(ThreadPool, BackgroundAndInteractiveJobsRunAtOnce) {
+  // A background job that waits for an interactive one to have run: with one shared pool (or the
+  // caller blocked behind the background job) this would never finish.
+  std::atomic<bool> interactive_done{false};
+  std::thread slow([&] {
+    parallel_for(
+        2, 1,
+        [&](int) {
+          while (!interactive_done.load()) std::this_thread::yield();
+        },
+        JobPriority::background);
+  });
+  std::atomic<int> n{0};
+  parallel_for(100, 0, [&](int) { ++n; });
+  interactive_done = true;
+  slow.join();
+  EXPECT_EQ(n.load(), 100);
+}
+
+}  // namespace
