@@ -76,11 +76,13 @@ SceneSet load_scenes(const Paths& paths) {
   auto terrain = open_dataset(set.longyearbyen_dataset, std::make_shared<TileCache>());
   const std::vector<SceneView> views = longyearbyen_views(terrain);
   set.views.insert(set.views.end(), views.begin(), views.end());
-  // Water (issue 10): the low flight over a sea raised to 40 m, flooding the floor of Adventdalen
-  // and the shore, so that the water surface and its shoreline are measured like terrain.
+  // Water (issue 10): the low flight turned west-north-west, to Adventfjorden and its shore, with
+  // the sea raised to 40 m, so that the water surface and its shoreline are measured like terrain.
+  const TerrainInfo& info = terrain->info();
   SceneView water = views.front();
   water.id = "longyearbyen-water";
   water.title = "Longyearbyen water";
+  water.camera = camera_at(*terrain, 0.35 * info.width, 0.55 * info.height, metres_to_cells(info, 150), true, 300, -4, 800);
   water.scene.sea_level = 40.0;
   set.views.push_back(std::move(water));
   return set;
