@@ -7,13 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/look_at.hpp"
 #include "voxel/core/rgb_hex.hpp"
 #include "voxel/ingest/georef.hpp"
-#include "voxel/render/render.hpp"
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
+#include "voxel/render/render.hpp"
 
 namespace voxel {
 
@@ -32,10 +32,12 @@ void ViewFlags::add_to(CLI::App& cmd) {
     s << v;
     return s.str();
   };
-  cmd.add_option("--pitch", pitch, "degrees, positive looks up, in (-" + num(kMaxPitchDeg) + ", " + num(kMaxPitchDeg) +
-                                       ") (default " + num(d.pitch_deg) + ")");
-  cmd.add_option("--fov", fov, "horizontal field of view in degrees, in [" + num(kMinFovDeg) + ", " + num(kMaxFovDeg) +
-                                   "] (default " + num(d.fov_deg) + ")");
+  cmd.add_option("--pitch", pitch,
+                 "degrees, positive looks up, in (-" + num(kMaxPitchDeg) + ", " + num(kMaxPitchDeg) + ") (default " +
+                     num(d.pitch_deg) + ")");
+  cmd.add_option("--fov", fov,
+                 "horizontal field of view in degrees, in [" + num(kMinFovDeg) + ", " + num(kMaxFovDeg) +
+                     "] (default " + num(d.fov_deg) + ")");
   cmd.add_option("--width", width, "output width in pixels (default " + num(d.width) + ")");
   cmd.add_option("--height", height, "output height in pixels (default " + num(d.height) + ")");
   cmd.add_option("--distance", distance, "draw distance in cells (default " + num(d.distance) + ")");
@@ -53,11 +55,13 @@ void ViewFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--lon", lon, "camera longitude, WGS 84 degrees");
   cmd.add_option("--alt-ref,--alt_ref", alt_ref, "msl: --alt above the datum; agl: above the ground under the camera")
       ->check(CLI::IsMember({"msl", "agl"}));
-  cmd.add_option("--look-at,--look_at", look_at,
-                 "X,Y[,Z]: look at this point (cells; Z metres, default the ground there) instead of --heading/--pitch");
+  cmd.add_option(
+      "--look-at,--look_at", look_at,
+      "X,Y[,Z]: look at this point (cells; Z metres, default the ground there) instead of --heading/--pitch");
   cmd.add_option("--look-at-lat,--look_at_lat", look_at_lat, "look at this latitude (degrees)");
   cmd.add_option("--look-at-lon,--look_at_lon", look_at_lon, "look at this longitude (degrees)");
-  cmd.add_option("--look-at-alt,--look_at_alt", look_at_alt, "altitude of the look-at point, metres (default: the ground there)");
+  cmd.add_option("--look-at-alt,--look_at_alt", look_at_alt,
+                 "altitude of the look-at point, metres (default: the ground there)");
 }
 
 std::optional<GeoRef> ViewFlags::georef() const {
@@ -66,7 +70,8 @@ std::optional<GeoRef> ViewFlags::georef() const {
 }
 
 std::shared_ptr<Terrain> ViewFlags::open_terrain() const {
-  if (map.empty() == dataset.empty()) throw Error("--map", "give exactly one of --map COLOR.png:HEIGHT.png or --dataset DIR");
+  if (map.empty() == dataset.empty())
+    throw Error("--map", "give exactly one of --map COLOR.png:HEIGHT.png or --dataset DIR");
   if (!map.empty()) {
     auto [color, height] = split_map_argument(map);
     return open_map_pair(color, height, [](const std::string& m) { std::cerr << "voxel: notice: " << m << "\n"; });
@@ -125,7 +130,8 @@ std::vector<double> parse_look_at(const std::string& text) {
 
 void check_range(double v, double lo, double hi, const std::string& flag) {
   if (!(v >= lo && v <= hi))
-    throw Error(flag, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "] degrees");
+    throw Error(flag,
+                std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "] degrees");
 }
 
 }  // namespace
@@ -172,7 +178,9 @@ Camera ViewFlags::camera(const Terrain& terrain) const {
   c.pitch_deg = pick(pitch, file, "pitch", c.pitch_deg, camera_file);
   if (!look_at.empty() || look_geo) {
     if (!look_at.empty() && look_geo) throw Error("--look-at", "give either --look-at or --look-at-lat/--look-at-lon");
-    if (heading || pitch) throw Error(heading ? "--heading" : "--pitch", "a look-at point computes heading and pitch: give one or the other");
+    if (heading || pitch)
+      throw Error(heading ? "--heading" : "--pitch",
+                  "a look-at point computes heading and pitch: give one or the other");
     double tx = 0, ty = 0;
     std::optional<double> talt = look_at_alt;
     if (look_geo) {

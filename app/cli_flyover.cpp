@@ -9,13 +9,13 @@
 #include <optional>
 #include <sstream>
 
+#include "flyover_cli.hpp"
 #include "progress.hpp"
-#include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
 #include "voxel/flyover/video.hpp"
-#include "flyover_cli.hpp"
 #include "voxel/ingest/georef.hpp"
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
 
 namespace voxel {
@@ -106,8 +106,7 @@ int run(const FlyoverArgs& a) {
     const double fps = r.render_ms_total > 0 ? r.rendered / (r.render_ms_total / 1000.0) : 0;
     if (cli::quiet()) return 0;
     std::cout << "frames " << range.first << "-" << range.last << " of " << plan.frames.size() << ": rendered "
-              << r.rendered << ", kept " << r.kept << " (render " << fps << " frames/s, wall " << r.wall_s
-              << " s)\n"
+              << r.rendered << ", kept " << r.kept << " (render " << fps << " frames/s, wall " << r.wall_s << " s)\n"
               << r.frames_json_path << "\n";
     if (!r.contact_sheet_path.empty()) std::cout << r.contact_sheet_path << "\n";
     if (video) std::cout << a.video << "  (" << video->frames() << " frames at " << plan.fps << " fps)\n";
@@ -131,8 +130,9 @@ void add_flyover_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "output folder (created; frames already there with equal settings are kept)")
       ->required();
   cmd->add_option("--frames", args->frames, "only frames A-B (0-based, inclusive)");
-  cmd->add_option("--video", args->video, "also encode the frames as FILE.mp4 (H.264), .webm (VP9) or .gif, "
-                                          "streamed as they render (then PNG frames only with --frames-png)");
+  cmd->add_option("--video", args->video,
+                  "also encode the frames as FILE.mp4 (H.264), .webm (VP9) or .gif, "
+                  "streamed as they render (then PNG frames only with --frames-png)");
   cmd->add_flag("--frames-png", args->frames_png, "with --video: write the PNG frames too (resumable)");
   cli::add_progress_option(*cmd, args->progress);
   cmd->add_option("--threads", args->threads, "render threads per frame (0: every core)")->check(CLI::Range(0, 256));

@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
 
 namespace voxel {
@@ -43,20 +43,23 @@ void add_info_command(CLI::App& app) {
                 << "  periodic    " << (m.periodic ? "yes" : "no") << "\n";
       if (m.extra.contains("crs") && m.extra["crs"].contains("epsg"))
         std::cout << "  crs         EPSG:" << m.extra["crs"]["epsg"] << "\n";
-      if (m.extra.contains("generator")) std::cout << "  generator   " << m.extra["generator"].get<std::string>() << "\n";
+      if (m.extra.contains("generator"))
+        std::cout << "  generator   " << m.extra["generator"].get<std::string>() << "\n";
       return;
     }
     auto [color, height] = split_map_argument(*map);
-    auto terrain = open_map_pair(color, height, [](const std::string& s) { std::cerr << "voxel: notice: " << s << "\n"; });
+    auto terrain =
+        open_map_pair(color, height, [](const std::string& s) { std::cerr << "voxel: notice: " << s << "\n"; });
     const TerrainInfo& i = terrain->info();
-    j = {{"name", i.name}, {"width", i.width}, {"height", i.height}, {"levels", i.levels}, {"periodic", i.periodic},
-         {"min_m", i.min_m}, {"max_m", i.max_m}, {"version", i.version}};
+    j = {{"name", i.name},         {"width", i.width}, {"height", i.height}, {"levels", i.levels},
+         {"periodic", i.periodic}, {"min_m", i.min_m}, {"max_m", i.max_m},   {"version", i.version}};
     if (*as_json) {
       std::cout << j.dump(2) << "\n";
       return;
     }
     std::cout << "map pair " << *map << "\n"
-              << "  size        " << i.width << " x " << i.height << " cells (1 m), " << i.levels << " levels in memory\n"
+              << "  size        " << i.width << " x " << i.height << " cells (1 m), " << i.levels
+              << " levels in memory\n"
               << "  heights     " << i.min_m << " .. " << i.max_m << " m\n"
               << "  periodic    yes\n";
   });

@@ -1,15 +1,15 @@
 // `voxel ingest DEM [--imagery IMG ...] --out DIR ...`: parses flags into IngestOptions and calls
 // voxel::ingest(). Progress (--progress: a bar on a terminal by default, or JSON lines); --json prints the summary.
-#include <cstdio>
 #include <malloc.h>
+#include <unistd.h>
+#include <cstdio>
 #include <iostream>
 #include <memory>
-#include <unistd.h>
 
-#include "voxel/core/error.hpp"
-#include "voxel/ingest/ingest.hpp"
 #include "ingest_cli.hpp"
 #include "progress.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/ingest/ingest.hpp"
 
 namespace voxel {
 
@@ -25,19 +25,28 @@ struct IngestFlags {
 
 void run(IngestFlags& f, const CLI::App& cmd) {
   IngestOptions o = f.o;
-  if (f.hillshade == "horn") o.hillshade = HillshadeAlgorithm::horn;
-  else if (f.hillshade == "zevenbergen-thorne") o.hillshade = HillshadeAlgorithm::zevenbergen_thorne;
-  else if (f.hillshade == "none") o.hillshade = HillshadeAlgorithm::none;
-  else o.hillshade = HillshadeAlgorithm::multidirectional;
-  if (f.color == "imagery") o.color = ColorMode::imagery;
-  else if (f.color == "tint") o.color = ColorMode::tint;
-  else if (f.color == "shade") o.color = ColorMode::shade;
-  else if (f.color == "relief") o.color = ColorMode::relief;
-  else o.color = ColorMode::automatic;
+  if (f.hillshade == "horn")
+    o.hillshade = HillshadeAlgorithm::horn;
+  else if (f.hillshade == "zevenbergen-thorne")
+    o.hillshade = HillshadeAlgorithm::zevenbergen_thorne;
+  else if (f.hillshade == "none")
+    o.hillshade = HillshadeAlgorithm::none;
+  else
+    o.hillshade = HillshadeAlgorithm::multidirectional;
+  if (f.color == "imagery")
+    o.color = ColorMode::imagery;
+  else if (f.color == "tint")
+    o.color = ColorMode::tint;
+  else if (f.color == "shade")
+    o.color = ColorMode::shade;
+  else if (f.color == "relief")
+    o.color = ColorMode::relief;
+  else
+    o.color = ColorMode::automatic;
   o.lod_height = f.lod == "max" ? LodHeight::max : LodHeight::mean;
   o.nodata_as = f.nodata_as == "sea" ? NodataAs::sea : NodataAs::void_;
-  o.resampling = f.resampling == "nearest" ? Resampling::nearest
-                 : f.resampling == "cubic" ? Resampling::cubic
+  o.resampling = f.resampling == "nearest"   ? Resampling::nearest
+                 : f.resampling == "cubic"   ? Resampling::cubic
                  : f.resampling == "lanczos" ? Resampling::lanczos
                                              : Resampling::bilinear;
   if (cmd.count("--resolution")) o.resolution = f.resolution;
@@ -48,16 +57,18 @@ void run(IngestFlags& f, const CLI::App& cmd) {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
   ProgressFn progress;
-  auto reporter = std::make_shared<cli::Progress>(
-      f.json && f.progress == "auto" ? cli::ProgressMode::none : cli::progress_mode(f.progress));
+  auto reporter = std::make_shared<cli::Progress>(f.json && f.progress == "auto" ? cli::ProgressMode::none
+                                                                                 : cli::progress_mode(f.progress));
   if (reporter->active()) progress = [reporter](double fr, const std::string& stage) { reporter->stage(fr, stage); };
   try {
     IngestResult r = ingest(o, progress);
     reporter->finish();
-    if (f.json) std::cout << r.summary().dump(2) << "\n";
+    if (f.json)
+      std::cout << r.summary().dump(2) << "\n";
     else if (!cli::quiet())
       std::cerr << "voxel ingest: wrote " << r.out << " (" << r.width << " x " << r.height << ", " << r.levels
-                << " levels, " << r.tiles << " tiles, " << r.voids_filled << " voids filled, " << r.nodata_samples << " nodata) in " << r.seconds << " s\n";
+                << " levels, " << r.tiles << " tiles, " << r.voids_filled << " voids filled, " << r.nodata_samples
+                << " nodata) in " << r.seconds << " s\n";
   } catch (const Error& e) {
     reporter->finish();
     if (f.json) std::cout << nlohmann::json{{"error", e.what()}, {"subject", e.subject()}}.dump() << "\n";
@@ -87,7 +98,8 @@ void add_ingest_command(CLI::App& app) {
   cmd->add_option("--azimuth", o.azimuth, "sun azimuth, degrees clockwise from north")->capture_default_str();
   cmd->add_option("--altitude", o.altitude, "sun altitude, degrees in (0, 90]")->capture_default_str();
   cmd->add_option("--z-factor", o.z_factor, "vertical factor for shading (as gdaldem -z)")->capture_default_str();
-  cmd->add_option("--color", flags->color, "colour: imagery x shade, tint x shade, relief ramp x shade, or the shade alone (grey)")
+  cmd->add_option("--color", flags->color,
+                  "colour: imagery x shade, tint x shade, relief ramp x shade, or the shade alone (grey)")
       ->check(CLI::IsMember({"auto", "imagery", "tint", "shade", "relief"}))
       ->capture_default_str();
   cmd->add_flag("--shadows", o.shadows, "cast shadows (march towards the sun)");
@@ -109,7 +121,8 @@ void add_ingest_command(CLI::App& app) {
                   "gdaldem color-relief colour file, or a named ramp: hypsometric, grey, bathymetric");
   cmd->add_flag("--ao", o.ao, "bake ambient occlusion (sky-view factor) into the colour");
   cmd->add_option("--ao-directions", o.ao_directions, "ambient occlusion: horizon directions")->capture_default_str();
-  cmd->add_option("--ao-radius", o.ao_radius, "ambient occlusion: horizon search radius in samples")->capture_default_str();
+  cmd->add_option("--ao-radius", o.ao_radius, "ambient occlusion: horizon search radius in samples")
+      ->capture_default_str();
   cmd->add_option("--bands", o.bands, "imagery bands as R,G,B (1-based), e.g. 3,2,1 for Landsat natural colour")
       ->delimiter(',')
       ->expected(3);

@@ -5,8 +5,8 @@
 #include "commands.hpp"
 #include "error_names.hpp"
 #include "progress.hpp"
-#include "voxel/core/error.hpp"
 #include "voxel/codec/codec.hpp"
+#include "voxel/core/error.hpp"
 #include "voxel/render/png.hpp"
 
 namespace voxel {
@@ -16,32 +16,32 @@ namespace {
 void render_and_write(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
                       const ViewFlags& flags, const std::string& out, codec::ImageFormat format, int image_quality,
                       const std::string& depth_out) {
-    RenderOptions options;
-    options.threads = flags.threads;
-    options.want_depth = !depth_out.empty();
-    RenderOutput result = render(terrain, camera, scene, quality, options);
-    if (format == codec::ImageFormat::png) {
-      write_png(out, result.image);
-    } else {
-      codec::EncodeOptions eo;
-      eo.quality = image_quality;
-      write_file_atomically(out, codec::encode(result.image, format, eo));
+  RenderOptions options;
+  options.threads = flags.threads;
+  options.want_depth = !depth_out.empty();
+  RenderOutput result = render(terrain, camera, scene, quality, options);
+  if (format == codec::ImageFormat::png) {
+    write_png(out, result.image);
+  } else {
+    codec::EncodeOptions eo;
+    eo.quality = image_quality;
+    write_file_atomically(out, codec::encode(result.image, format, eo));
+  }
+  if (!depth_out.empty()) {
+    GreyImage d;
+    d.width = result.depth.width;
+    d.height = result.depth.height;
+    d.bits = 16;
+    d.value.resize(result.depth.depth.size());
+    for (std::size_t i = 0; i < d.value.size(); ++i) {
+      double v = result.depth.depth[i] / camera.distance;
+      d.value[i] = std::uint16_t(std::isfinite(v) ? std::clamp(v, 0.0, 1.0) * 65534 + 0.5 : 65535);
     }
-    if (!depth_out.empty()) {
-      GreyImage d;
-      d.width = result.depth.width;
-      d.height = result.depth.height;
-      d.bits = 16;
-      d.value.resize(result.depth.depth.size());
-      for (std::size_t i = 0; i < d.value.size(); ++i) {
-        double v = result.depth.depth[i] / camera.distance;
-        d.value[i] = std::uint16_t(std::isfinite(v) ? std::clamp(v, 0.0, 1.0) * 65534 + 0.5 : 65535);
-      }
-      write_png(depth_out, d);
-    }
-    if (cli::quiet()) return;
-    std::cout << out << "  (" << camera.width << "x" << camera.height << ", " << quality.name << ", "
-              << result.stats.ms << " ms, " << result.stats.tiles_used << " tiles)\n";
+    write_png(depth_out, d);
+  }
+  if (cli::quiet()) return;
+  std::cout << out << "  (" << camera.width << "x" << camera.height << ", " << quality.name << ", " << result.stats.ms
+            << " ms, " << result.stats.tiles_used << " tiles)\n";
 }
 
 }  // namespace

@@ -11,9 +11,9 @@
 #include <mutex>
 #include <thread>
 
-#include "voxel/config/config.hpp"
-#include "serve_cli.hpp"
 #include "progress.hpp"
+#include "serve_cli.hpp"
+#include "voxel/config/config.hpp"
 #include "voxel/server/server.hpp"
 
 namespace voxel {

@@ -5,12 +5,12 @@
 
 #include "commands.hpp"
 #include "error_names.hpp"
-#include "version.hpp"
-#include "progress.hpp"
-#include "voxel/core/error.hpp"
 #include "flyover_cli.hpp"
 #include "ingest_cli.hpp"
+#include "progress.hpp"
 #include "serve_cli.hpp"
+#include "version.hpp"
+#include "voxel/core/error.hpp"
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::string_view(argv[1]) == "bench") return voxel::exec_bench(argc, argv);

@@ -19,8 +19,10 @@ bool quiet() { return g_verbosity < 0; }
 bool verbose() { return g_verbosity > 0; }
 
 void add_verbosity_flags(CLI::App& cmd) {
-  cmd.add_flag_callback("-q,--quiet", [] { g_verbosity = -1; }, "print nothing but errors");
-  cmd.add_flag_callback("-v,--verbose", [] { g_verbosity = 1; }, "print more about what is done");
+  cmd.add_flag_callback(
+      "-q,--quiet", [] { g_verbosity = -1; }, "print nothing but errors");
+  cmd.add_flag_callback(
+      "-v,--verbose", [] { g_verbosity = 1; }, "print more about what is done");
 }
 
 void add_progress_option(CLI::App& cmd, std::string& mode) {
@@ -50,8 +52,12 @@ void Progress::update(int done, int total, int kept) {
   const double eta = rate > 0 ? (total - done) / rate : 0;
   if (mode_ == ProgressMode::json) {
     std::fprintf(stderr, "%s\n",
-                 nlohmann::json{{"event", "progress"}, {"done", done}, {"total", total}, {"kept", kept},
-                                {"fps", std::round(rate * 100) / 100}, {"eta_s", std::round(eta * 10) / 10}}
+                 nlohmann::json{{"event", "progress"},
+                                {"done", done},
+                                {"total", total},
+                                {"kept", kept},
+                                {"fps", std::round(rate * 100) / 100},
+                                {"eta_s", std::round(eta * 10) / 10}}
                      .dump()
                      .c_str());
   } else {
@@ -68,10 +74,11 @@ void Progress::update(int done, int total, int kept) {
 void Progress::stage(double fraction, const std::string& stage) {
   if (mode_ == ProgressMode::none) return;
   if (mode_ == ProgressMode::json) {
-    std::fprintf(stderr, "%s\n",
-                 nlohmann::json{{"event", "progress"}, {"stage", stage}, {"fraction", std::round(fraction * 1000) / 1000}}
-                     .dump()
-                     .c_str());
+    std::fprintf(
+        stderr, "%s\n",
+        nlohmann::json{{"event", "progress"}, {"stage", stage}, {"fraction", std::round(fraction * 1000) / 1000}}
+            .dump()
+            .c_str());
   } else {
     const int width = 30, filled = int(fraction * width + 0.5);
     std::fprintf(stderr, "\r[%-*.*s] %3d%% %-12s", width, filled, "##############################",

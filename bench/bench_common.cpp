@@ -50,8 +50,9 @@ Paths locate(const SuiteOptions& options) {
     p.source_root = find_upwards(fs::read_symlink("/proc/self/exe", ec).parent_path());
   }
   if (p.source_root.empty())
-    throw Error("--suite", "cannot find the source tree (a folder with renderer/include/voxel/render/render.hpp) above " +
-                               fs::current_path().string() + " or the executable; run from the checkout");
+    throw Error("--suite",
+                "cannot find the source tree (a folder with renderer/include/voxel/render/render.hpp) above " +
+                    fs::current_path().string() + " or the executable; run from the checkout");
   if (!options.data_dir.empty())
     p.shared_data = options.data_dir;
   else if (const char* env = std::getenv("VOXEL_SHARED_DATA"); env && *env)
@@ -61,7 +62,8 @@ Paths locate(const SuiteOptions& options) {
   p.out = options.out_dir;
   std::error_code ec;
   fs::create_directories(p.out, ec);
-  if (ec || !fs::is_directory(p.out)) throw Error("--out", "cannot create folder '" + options.out_dir + "': " + ec.message());
+  if (ec || !fs::is_directory(p.out))
+    throw Error("--out", "cannot create folder '" + options.out_dir + "': " + ec.message());
   return p;
 }
 
@@ -93,8 +95,8 @@ ImageError compare(const RenderOutput& a, const RenderOutput& ref, const RenderO
   return e;
 }
 
-Timing time_render(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
-                   int reps, bool warm_up) {
+Timing time_render(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality, int reps,
+                   bool warm_up) {
   if (warm_up) render(terrain, camera, scene, quality);
   std::vector<double> ms;
   Timing t;
@@ -143,8 +145,13 @@ nlohmann::json quality_json(const Quality& q) {
 }
 
 nlohmann::json camera_json(const Camera& c) {
-  return {{"x", c.x},           {"y", c.y},         {"z_cells", c.z},       {"heading", c.heading_deg},
-          {"pitch", c.pitch_deg}, {"fov", c.fov_deg}, {"distance", c.distance}};
+  return {{"x", c.x},
+          {"y", c.y},
+          {"z_cells", c.z},
+          {"heading", c.heading_deg},
+          {"pitch", c.pitch_deg},
+          {"fov", c.fov_deg},
+          {"distance", c.distance}};
 }
 
 void progress(const std::string& line) {

@@ -27,10 +27,10 @@ Paths locate(const SuiteOptions& options);
 
 // Errors of an image against the reference image of the same camera.
 struct ImageError {
-  double mae = 0;               // mean absolute error over every channel of every pixel, 0..255
-  double psnr = 0;              // dB, peak 255; 99 for identical images
-  double depth_off_share = 0;   // share of pixels whose depth differs by > 1 % of the reference
-                                // depth (sky against ground counts as off; sky against sky not)
+  double mae = 0;              // mean absolute error over every channel of every pixel, 0..255
+  double psnr = 0;             // dB, peak 255; 99 for identical images
+  double depth_off_share = 0;  // share of pixels whose depth differs by > 1 % of the reference
+                               // depth (sky against ground counts as off; sky against sky not)
 };
 ImageError compare(const RenderOutput& image, const RenderOutput& reference);
 // Colour against `reference`, depth against `depth_reference` (the suite uses the reference
@@ -43,11 +43,11 @@ struct Timing {
   std::uint64_t depth_steps = 0;
 };
 // An optional warm-up render (tiles loaded, pool started), then `reps` timed renders.
-Timing time_render(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
-                   int reps, bool warm_up = true);
+Timing time_render(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality, int reps,
+                   bool warm_up = true);
 
-std::uint64_t vm_rss_kib();        // resident set size of this process (/proc/self/status VmRSS)
-nlohmann::json machine_json();     // CPU model, cores, memory, compiler, date
+std::uint64_t vm_rss_kib();     // resident set size of this process (/proc/self/status VmRSS)
+nlohmann::json machine_json();  // CPU model, cores, memory, compiler, date
 nlohmann::json quality_json(const Quality& q);
 nlohmann::json camera_json(const Camera& c);
 void progress(const std::string& line);  // to stderr, so stdout stays clean

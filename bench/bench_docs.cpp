@@ -26,8 +26,9 @@ std::string fmt(double v, int decimals) {
 std::string pct(double share) { return fmt(100 * share, 1) + " %"; }
 
 std::string knobs_text(const json& k) {
-  if (k["reference"].get<bool>()) return "exact march + Illinois false position, double, " + std::to_string(k["supersample"].get<int>()) + "x" +
-                                         std::to_string(k["supersample"].get<int>()) + " samples, level 0";
+  if (k["reference"].get<bool>())
+    return "exact march + Illinois false position, double, " + std::to_string(k["supersample"].get<int>()) + "x" +
+           std::to_string(k["supersample"].get<int>()) + " samples, level 0";
   std::ostringstream s;
   s << k["sampling"].get<std::string>() << ", step ";
   const double increment = k.value("step_increment", 0.0), growth = k["step_growth"].get<double>();
@@ -38,8 +39,8 @@ std::string knobs_text(const json& k) {
     s << step_min << " + " << increment << " k (k: the step's number)";
   else
     s << step_min << " + " << growth << " d";
-  s << ", " << k["supersample"].get<int>() << "x" << k["supersample"].get<int>()
-    << ", spans " << (k["span_interpolation"].get<bool>() ? "blended" : "flat") << ", ";
+  s << ", " << k["supersample"].get<int>() << "x" << k["supersample"].get<int>() << ", spans "
+    << (k["span_interpolation"].get<bool>() ? "blended" : "flat") << ", ";
   if (k["lod_bias"].get<double>() < -1e6)
     s << "level 0 only";
   else
@@ -62,13 +63,15 @@ void preset_tables(std::ostringstream& md, const json& trade) {
     if (v["family"] == "preset" || v["family"] == "classic" || v["family"] == "reference")
       md << "| " << v["label"].get<std::string>() << " | " << knobs_text(v["knobs"]) << " |\n";
   const auto& s = trade["sizes"];
-  md << "\nTime per frame (median of " << trade["reps"] << " rounds, each rendering every variant once; render only) at " << s["error"][0] << "x"
-     << s["error"][1] << " and " << s["large"][0] << "x" << s["large"][1] << "; error against `reference` at "
-     << s["error"][0] << "x" << s["error"][1]
+  md << "\nTime per frame (median of " << trade["reps"]
+     << " rounds, each rendering every variant once; render only) at " << s["error"][0] << "x" << s["error"][1]
+     << " and " << s["large"][0] << "x" << s["large"][1] << "; error against `reference` at " << s["error"][0] << "x"
+     << s["error"][1]
      << ". *Front* says whether the preset is on the Pareto front of every variant measured on that view; "
         "otherwise the fastest variant at least as accurate is named.\n\n"
      << "| scene | preset | ms " << s["error"][0] << "x" << s["error"][1] << " | ms " << s["large"][0] << "x"
-     << s["large"][1] << " | MAE (0..255) | PSNR dB | depth off > 1 % | front |\n|---|---|---:|---:|---:|---:|---:|---|\n";
+     << s["large"][1]
+     << " | MAE (0..255) | PSNR dB | depth off > 1 % | front |\n|---|---|---:|---:|---:|---:|---:|---|\n";
   for (const auto& view : views) {
     for (const auto& v : view["variants"]) {
       if (v["family"] != "preset" && v["family"] != "classic" && v["family"] != "reference") continue;
@@ -125,7 +128,8 @@ void ingest_tables(std::ostringstream& md, const json& in) {
   }
   md << "\n### Ingest: 8 against 16-bit heights (Longyearbyen, " << in["image_size"][0] << "x" << in["image_size"][1]
      << " images rendered with `high`)\n\n"
-     << "| bits | scale m/code | height error mean / max m | ingest s | view | MAE vs 16-bit reference | MAE vs 16-bit high | depth off vs 16-bit high |\n"
+     << "| bits | scale m/code | height error mean / max m | ingest s | view | MAE vs 16-bit reference | MAE vs 16-bit "
+        "high | depth off vs 16-bit high |\n"
         "|---:|---:|---:|---:|---|---:|---:|---:|\n";
   for (const auto& r : in["bits"])
     for (const auto& im : r["image"])
@@ -134,7 +138,8 @@ void ingest_tables(std::ostringstream& md, const json& in) {
          << im["view"].get<std::string>() << " | " << fmt(im["high_vs_reference16"]["mae"], 2) << " | "
          << fmt(im["high_vs_high16"]["mae"], 2) << " | " << pct(im["high_vs_high16"]["depth_off_share"]) << " |\n";
   md << "\n### Ingest: warp resampling (round trip UTM 33N -> WGS 84 -> UTM 33N with gdalwarp's engine)\n\n"
-     << "| resampling | warp s (both ways) | height error mean / RMS / max m | view | MAE vs 16-bit high | depth off |\n"
+     << "| resampling | warp s (both ways) | height error mean / RMS / max m | view | MAE vs 16-bit high | depth off "
+        "|\n"
         "|---|---:|---:|---|---:|---:|\n";
   for (const auto& r : in["warp"])
     for (const auto& im : r["image"]) {
@@ -145,14 +150,17 @@ void ingest_tables(std::ostringstream& md, const json& in) {
          << pct(im["high_vs_high16"]["depth_off_share"]) << " |\n";
     }
   md << "\n### Ingest: hillshade algorithm (grey levels 1..255; azimuth 315, altitude 45)\n\n"
-     << "| algorithm | ingest s (Longyearbyen) | gdaldem s | vs gdaldem mean / max | vs exact shade of a Gaussian hill mean / max |\n"
+     << "| algorithm | ingest s (Longyearbyen) | gdaldem s | vs gdaldem mean / max | vs exact shade of a Gaussian hill "
+        "mean / max |\n"
         "|---|---:|---:|---:|---:|\n";
   for (const auto& r : in["hillshade"]) {
     const auto& g = r["vs_gdaldem_longyearbyen"];
     const auto& x = r["vs_exact_gaussian_hill"];
     md << "| " << r["algorithm"].get<std::string>() << " | " << fmt(r["ingest_seconds"], 2) << " | "
        << fmt(r["gdaldem_seconds"], 3) << " | " << fmt(g["mean_abs_grey"], 3) << " / " << fmt(g["max_abs_grey"], 1)
-       << " | " << (x.is_null() ? std::string("n/a (no single sun)") : fmt(x["mean_abs_grey"], 3) + " / " + fmt(x["max_abs_grey"], 1))
+       << " | "
+       << (x.is_null() ? std::string("n/a (no single sun)")
+                       : fmt(x["mean_abs_grey"], 3) + " / " + fmt(x["max_abs_grey"], 1))
        << " |\n";
   }
   for (const auto& n : in["notes"]) md << "\n- " << n.get<std::string>();
@@ -173,12 +181,14 @@ void scaling_tables(std::ostringstream& md, const json& sc) {
          << " | " << fmt(r["ns_per_column_step"], 2) << " | " << fmt(r["ns_per_pixel"], 1) << " |\n";
   if (sc.contains("model") && !sc["model"].is_null())
     md << "\nLeast-squares line over these rows, ms = c + a x column steps: c = " << fmt(sc["model"]["ms_per_frame"], 2)
-       << " ms per frame, a = " << fmt(sc["model"]["ns_per_column_step"], 1) << " ns per column step; worst row off the line by "
+       << " ms per frame, a = " << fmt(sc["model"]["ns_per_column_step"], 1)
+       << " ns per column step; worst row off the line by "
        << fmt(100 * sc["model"]["max_relative_residual"].get<double>(), 0) << " %.\n";
   md << "\n### Same view over a small and a large dataset (tile cache budget "
      << (sc["cache_budget_bytes"].get<std::uint64_t>() >> 20)
      << " MiB; a tile is its height and colour PNG, decoded)\n\n"
-        "| view | dataset | tiles in dataset | tiles read | cache MiB | VmRSS before / after MiB | first frame ms | ms |\n"
+        "| view | dataset | tiles in dataset | tiles read | cache MiB | VmRSS before / after MiB | first frame ms | ms "
+        "|\n"
         "|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : sc["dataset_size"])
     md << "| " << r["view"].get<std::string>() << " | " << r["side"] << "^2 | " << r["tiles_in_dataset"] << " | "
@@ -202,9 +212,9 @@ std::string results_markdown(const json& results) {
   std::ostringstream md;
   const auto& m = results["machine"];
   md << "Generated by `voxel bench --suite --update-docs` on " << m["date"].get<std::string>() << ": "
-     << m["cpu"].get<std::string>() << ", " << m["cores"] << " cores, " << (m["mem_total_kib"].get<std::uint64_t>() >> 20)
-     << " GiB, " << m["compiler"].get<std::string>() << ". " << m["note"].get<std::string>() << ". Suite run time "
-     << fmt(results["seconds"], 0) << " s.\n\n";
+     << m["cpu"].get<std::string>() << ", " << m["cores"] << " cores, "
+     << (m["mem_total_kib"].get<std::uint64_t>() >> 20) << " GiB, " << m["compiler"].get<std::string>() << ". "
+     << m["note"].get<std::string>() << ". Suite run time " << fmt(results["seconds"], 0) << " s.\n\n";
   for (const auto& s : results["skipped"]) md << "- skipped: " << s.get<std::string>() << "\n";
   if (results.contains("trade")) {
     preset_tables(md, results["trade"]);
@@ -227,7 +237,8 @@ void update_docs(const fs::path& source_root, const fs::path& out, const json& r
   const std::string end_line = std::string("\n").append(kEnd).append("\n");
   const auto b = text.find(begin_line), e = text.find(end_line);
   if (b == std::string::npos || e == std::string::npos || e < b)
-    throw Error(doc.string(), std::string("needs the markers ") + kBegin + " and " + kEnd + " around the generated block");
+    throw Error(doc.string(),
+                std::string("needs the markers ") + kBegin + " and " + kEnd + " around the generated block");
   const std::string updated =
       text.substr(0, b + 1 + std::string(kBegin).size()) + "\n" + results_markdown(results) + text.substr(e);
   const fs::path tmp = doc.string() + ".tmp";
@@ -237,7 +248,8 @@ void update_docs(const fs::path& source_root, const fs::path& out, const json& r
     if (!o) throw Error(tmp.string(), "write failed");
   }
   fs::rename(tmp, doc);
-  if (fs::exists(out / "trade.png")) fs::copy_file(out / "trade.png", source_root / "docs" / "trade.png", fs::copy_options::overwrite_existing);
+  if (fs::exists(out / "trade.png"))
+    fs::copy_file(out / "trade.png", source_root / "docs" / "trade.png", fs::copy_options::overwrite_existing);
 }
 
 }  // namespace voxel::bench

@@ -9,9 +9,9 @@
 #include <memory>
 #include <vector>
 
-#include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/ingest/ingest.hpp"
+#include "voxel/render/dataset.hpp"
 
 namespace voxel::bench {
 
@@ -121,8 +121,10 @@ nlohmann::json image_effect(const std::shared_ptr<Terrain>& terrain, const Basel
     RenderOutput img = render(*terrain, cam, {}, quality_preset("high"), depth_options());
     const ImageError vs_ref = compare(img, base.reference[k]), vs_high = compare(img, base.high[k]);
     out.push_back({{"view", base.views[k].id},
-                   {"high_vs_reference16", {{"mae", vs_ref.mae}, {"psnr", vs_ref.psnr}, {"depth_off_share", vs_ref.depth_off_share}}},
-                   {"high_vs_high16", {{"mae", vs_high.mae}, {"psnr", vs_high.psnr}, {"depth_off_share", vs_high.depth_off_share}}},
+                   {"high_vs_reference16",
+                    {{"mae", vs_ref.mae}, {"psnr", vs_ref.psnr}, {"depth_off_share", vs_ref.depth_off_share}}},
+                   {"high_vs_high16",
+                    {{"mae", vs_high.mae}, {"psnr", vs_high.psnr}, {"depth_off_share", vs_high.depth_off_share}}},
                    {"ms", img.stats.ms}});
   }
   return out;
@@ -175,8 +177,8 @@ nlohmann::json warp_trade(const Paths& paths, const SceneSet& scenes, const Grid
   double gt[6];
   GDALGetGeoTransform(src, gt);
   const int w = GDALGetRasterXSize(src), h = GDALGetRasterYSize(src);
-  const std::string te[4] = {std::to_string(gt[0]), std::to_string(gt[3] + h * gt[5]), std::to_string(gt[0] + w * gt[1]),
-                             std::to_string(gt[3])};
+  const std::string te[4] = {std::to_string(gt[0]), std::to_string(gt[3] + h * gt[5]),
+                             std::to_string(gt[0] + w * gt[1]), std::to_string(gt[3])};
   nlohmann::json rows = nlohmann::json::array();
   for (const std::string method : {"near", "bilinear", "cubic"}) {
     const std::string geo = "/vsimem/voxel_bench_geo_" + method + ".tif";
@@ -185,8 +187,8 @@ nlohmann::json warp_trade(const Paths& paths, const SceneSet& scenes, const Grid
     double s = gdal_warp(src, geo, {"-t_srs", "EPSG:4326", "-r", method, "-dstnodata", "-9999", "-of", "GTiff"});
     GDALDatasetH g = GDALOpen(geo.c_str(), GA_ReadOnly);
     s += gdal_warp(g, back,
-                   {"-t_srs", "EPSG:25833", "-te", te[0], te[1], te[2], te[3], "-ts", std::to_string(w), std::to_string(h),
-                    "-r", method, "-dstnodata", "-9999", "-of", "GTiff", "-overwrite"});
+                   {"-t_srs", "EPSG:25833", "-te", te[0], te[1], te[2], te[3], "-ts", std::to_string(w),
+                    std::to_string(h), "-r", method, "-dstnodata", "-9999", "-of", "GTiff", "-overwrite"});
     GDALClose(g);
     VSIUnlink(geo.c_str());
     const Grid round_trip = read_gdal(back);
@@ -210,8 +212,9 @@ const char* gdaldem_alg(HillshadeAlgorithm a) {
   return a == HillshadeAlgorithm::zevenbergen_thorne ? "ZevenbergenThorne" : "Horn";
 }
 const char* alg_name(HillshadeAlgorithm a) {
-  return a == HillshadeAlgorithm::horn ? "horn" : a == HillshadeAlgorithm::zevenbergen_thorne ? "zevenbergen_thorne"
-                                                                                               : "multidirectional";
+  return a == HillshadeAlgorithm::horn                 ? "horn"
+         : a == HillshadeAlgorithm::zevenbergen_thorne ? "zevenbergen_thorne"
+                                                       : "multidirectional";
 }
 
 // gdaldem hillshade of `dem` with the ingest's defaults (azimuth 315, altitude 45, z 1); seconds.
@@ -257,7 +260,8 @@ double exact_shade(double dzde, double dzdn) {  // gdaldem's scale: 1 + 254 cos(
 
 std::string write_hill(const Paths& paths) {
   const std::string path = (paths.out / "datasets" / "gaussian_hill.tif").string();
-  GDALDatasetH ds = GDALCreate(GDALGetDriverByName("GTiff"), path.c_str(), kHillSide, kHillSide, 1, GDT_Float32, nullptr);
+  GDALDatasetH ds =
+      GDALCreate(GDALGetDriverByName("GTiff"), path.c_str(), kHillSide, kHillSide, 1, GDT_Float32, nullptr);
   if (!ds) throw Error(path, "GDAL cannot create it");
   double gt[6] = {kHillX0, kHillCell, 0, kHillY0, 0, -kHillCell};
   GDALSetGeoTransform(ds, gt);
@@ -267,8 +271,10 @@ std::string write_hill(const Paths& paths) {
   OSRDestroySpatialReference(srs);
   std::vector<float> row(kHillSide);
   for (int j = 0; j < kHillSide; ++j) {
-    for (int i = 0; i < kHillSide; ++i) row[i] = float(hill_z(kHillX0 + (i + 0.5) * kHillCell, kHillY0 - (j + 0.5) * kHillCell));
-    if (GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, j, kHillSide, 1, row.data(), kHillSide, 1, GDT_Float32, 0, 0) != CE_None)
+    for (int i = 0; i < kHillSide; ++i)
+      row[i] = float(hill_z(kHillX0 + (i + 0.5) * kHillCell, kHillY0 - (j + 0.5) * kHillCell));
+    if (GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, j, kHillSide, 1, row.data(), kHillSide, 1, GDT_Float32, 0,
+                     0) != CE_None)
       throw Error(path, "GDAL write failed");
   }
   GDALClose(ds);
@@ -286,8 +292,8 @@ nlohmann::json hillshade_trade(const Paths& paths, const SceneSet& scenes) {
       exact.v.push_back(exact_shade(de, dn));
     }
   nlohmann::json rows = nlohmann::json::array();
-  for (HillshadeAlgorithm a : {HillshadeAlgorithm::horn, HillshadeAlgorithm::zevenbergen_thorne,
-                               HillshadeAlgorithm::multidirectional}) {
+  for (HillshadeAlgorithm a :
+       {HillshadeAlgorithm::horn, HillshadeAlgorithm::zevenbergen_thorne, HillshadeAlgorithm::multidirectional}) {
     nlohmann::json row = {{"algorithm", alg_name(a)}};
     // Real DEM: the ingest's shade against gdaldem's (same algorithm), interior samples.
     IngestOptions o;
@@ -328,7 +334,8 @@ nlohmann::json run_ingest_trade(const Paths& paths, const SceneSet& scenes) {
   Baseline base;
   base.views = longyearbyen_views(open_dataset(scenes.longyearbyen_dataset, std::make_shared<TileCache>()));
   for (const auto& v : base.views) {
-    progress("ingest trade: reference of " + v.title + " at " + std::to_string(kRenderW) + "x" + std::to_string(kRenderH));
+    progress("ingest trade: reference of " + v.title + " at " + std::to_string(kRenderW) + "x" +
+             std::to_string(kRenderH));
     base.reference.push_back(render(*v.terrain, sized(v.camera), {}, quality_preset("reference"), depth_options()));
     base.high.push_back(render(*v.terrain, sized(v.camera), {}, quality_preset("high"), depth_options()));
   }
@@ -339,10 +346,11 @@ nlohmann::json run_ingest_trade(const Paths& paths, const SceneSet& scenes) {
   out["bits"] = bits_trade(paths, scenes, source, base);
   out["warp"] = warp_trade(paths, scenes, source, base);
   out["hillshade"] = hillshade_trade(paths, scenes);
-  out["notes"] = {"voxel ingest warps only with bilinear resampling (no option): the resampling rows use gdalwarp's "
-                  "engine for a round trip UTM 33N -> WGS 84 -> the original grid, then ingest the result unwarped",
-                  "hillshade time is the whole ingest's time (the shade is one pass of it); gdaldem's time is the "
-                  "shade alone"};
+  out["notes"] = {
+      "voxel ingest warps only with bilinear resampling (no option): the resampling rows use gdalwarp's "
+      "engine for a round trip UTM 33N -> WGS 84 -> the original grid, then ingest the result unwarped",
+      "hillshade time is the whole ingest's time (the shade is one pass of it); gdaldem's time is the "
+      "shade alone"};
   return out;
 }
 

@@ -41,10 +41,11 @@ void write_trade_plot(const nlohmann::json& trade, const fs::path& out) {
      << "  set terminal pngcairo size " << 520 * cols << "," << 420 * rows << " font 'sans,9' noenhanced\n"
      << "} else {\n  set terminal png size " << 520 * cols << "," << 420 * rows << "\n}\n"
      << "set output " << quoted((out / "trade.png").string()) << "\n"
-     << "set multiplot layout " << rows << "," << cols
-     << " title 'voxel bench --suite: time per frame at " << trade["sizes"]["error"][0] << "x"
-     << trade["sizes"]["error"][1] << " (log) against mean absolute RGB error to reference'\n"
-     << "set termoption noenhanced\nset logscale x\nset grid\nset xlabel 'ms per frame (median)'\nset ylabel 'mean abs. error (0..255)'\n"
+     << "set multiplot layout " << rows << "," << cols << " title 'voxel bench --suite: time per frame at "
+     << trade["sizes"]["error"][0] << "x" << trade["sizes"]["error"][1]
+     << " (log) against mean absolute RGB error to reference'\n"
+     << "set termoption noenhanced\nset logscale x\nset grid\nset xlabel 'ms per frame (median)'\nset ylabel 'mean "
+        "abs. error (0..255)'\n"
      << "set key top right font ',7'\nset yrange [0:*]\nset offsets graph 0.06, graph 0.06, graph 0.1, 0\n";
   for (int k = 0; k < n; ++k) {
     const auto& view = views[k];
@@ -81,7 +82,8 @@ void write_trade_plot(const nlohmann::json& trade, const fs::path& out) {
   }
   gp << "unset multiplot\n";
   gp.close();
-  const std::string cmd = "gnuplot " + quoted((dir / "trade.gp").string()) + " 2> " + quoted((dir / "gnuplot.log").string());
+  const std::string cmd =
+      "gnuplot " + quoted((dir / "trade.gp").string()) + " 2> " + quoted((dir / "gnuplot.log").string());
   const int rc = std::system(cmd.c_str());
   if (rc != 0 || !fs::exists(out / "trade.png"))
     throw Error("gnuplot", "could not draw " + (out / "trade.png").string() + " (is gnuplot-nox installed? see " +

@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
           bytes = png.size();
         }
         std::sort(ms.begin(), ms.end());
-        std::printf("%4dx%-4d %-5d %-9s %10.2f %10zu\n", w, h, level, none ? "none" : "adaptive", ms[ms.size() / 2], bytes);
+        std::printf("%4dx%-4d %-5d %-9s %10.2f %10zu\n", w, h, level, none ? "none" : "adaptive", ms[ms.size() / 2],
+                    bytes);
       }
   }
   return 0;

@@ -100,10 +100,14 @@ nlohmann::json moving_views(const SyntheticInfo& ds, const Quality& q) {
     c.pitch_deg = -15;
     RenderOutput out = render(*terrain, c, {}, q);
     const TileCacheStats st = cache->stats();
-    rows.push_back({{"view", k},                         {"tiles_loaded", terrain->tiles_loaded()},
-                    {"tiles_pinned", out.stats.tiles_used}, {"cache_bytes", st.bytes},
-                    {"cache_budget", st.budget},          {"evictions", st.evictions},
-                    {"rss_kib", vm_rss_kib()},            {"ms", out.stats.ms}});
+    rows.push_back({{"view", k},
+                    {"tiles_loaded", terrain->tiles_loaded()},
+                    {"tiles_pinned", out.stats.tiles_used},
+                    {"cache_bytes", st.bytes},
+                    {"cache_budget", st.budget},
+                    {"evictions", st.evictions},
+                    {"rss_kib", vm_rss_kib()},
+                    {"ms", out.stats.ms}});
   }
   progress("scaling: 6 moving views over 16384^2: " + std::to_string(terrain->tiles_loaded()) + " tiles read, cache " +
            std::to_string(cache->stats().bytes >> 20) + " MiB of 16 MiB, VmRSS " + std::to_string(vm_rss_kib() / 1024) +
@@ -142,8 +146,12 @@ nlohmann::json run_scaling(const Paths& paths) {
   const SyntheticInfo large = make_synthetic_dataset((datasets / "synthetic_16384").string(), 16384);
   out["datasets"] = nlohmann::json::array();
   for (const auto* d : {&small, &large})
-    out["datasets"].push_back({{"dir", d->dir}, {"side", d->side}, {"levels", d->levels}, {"tiles", d->tiles},
-                               {"write_seconds", d->seconds}, {"reused", d->reused}});
+    out["datasets"].push_back({{"dir", d->dir},
+                               {"side", d->side},
+                               {"levels", d->levels},
+                               {"tiles", d->tiles},
+                               {"write_seconds", d->seconds},
+                               {"reused", d->reused}});
 
   const Quality q = quality_preset("balanced");
   // Same view, small and large dataset: the large one must read only what the view touches.

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/ingest/ingest.hpp"
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
 
 namespace voxel::bench {
@@ -26,8 +26,8 @@ Camera camera_at(const Terrain& t, double x, double y, double z_cells, bool agl,
   return c;
 }
 
-void add_comanche(SceneSet& set, const Paths& paths, const std::string& color, const std::string& height,
-                  double x, double y, double heading) {
+void add_comanche(SceneSet& set, const Paths& paths, const std::string& color, const std::string& height, double x,
+                  double y, double heading) {
   const fs::path dir = paths.shared_data / "comanche";
   const std::string name = color.substr(0, color.find('.'));
   if (!fs::exists(dir / color) || !fs::exists(dir / height)) {
@@ -36,8 +36,10 @@ void add_comanche(SceneSet& set, const Paths& paths, const std::string& color, c
   }
   auto terrain = open_map_pair((dir / color).string(), (dir / height).string());
   // Low: 30 cells (m) above the ground, looking slightly down; high: 300 cells, looking down 30 deg.
-  set.views.push_back({name + "-low", name + " low", terrain, camera_at(*terrain, x, y, 30, true, heading, -8, 1000), {}});
-  set.views.push_back({name + "-high", name + " high", terrain, camera_at(*terrain, x, y, 300, false, heading, -30, 1000), {}});
+  set.views.push_back(
+      {name + "-low", name + " low", terrain, camera_at(*terrain, x, y, 30, true, heading, -8, 1000), {}});
+  set.views.push_back(
+      {name + "-high", name + " high", terrain, camera_at(*terrain, x, y, 300, false, heading, -30, 1000), {}});
 }
 
 }  // namespace
@@ -48,8 +50,9 @@ std::vector<SceneView> longyearbyen_views(const std::shared_ptr<Terrain>& terrai
   // high flight at 2500 m looking down over the whole map.
   const double x = 0.35 * info.width, y = 0.55 * info.height;
   const double low_agl = metres_to_cells(info, 150), high = metres_to_cells(info, 2500);
-  return {{"longyearbyen-low", "Longyearbyen low", terrain, camera_at(*terrain, x, y, low_agl, true, 60, -4, 800), {}},
-          {"longyearbyen-high", "Longyearbyen high", terrain, camera_at(*terrain, x, y, high, false, 60, -30, 800), {}}};
+  return {
+      {"longyearbyen-low", "Longyearbyen low", terrain, camera_at(*terrain, x, y, low_agl, true, 60, -4, 800), {}},
+      {"longyearbyen-high", "Longyearbyen high", terrain, camera_at(*terrain, x, y, high, false, 60, -30, 800), {}}};
 }
 
 SceneSet load_scenes(const Paths& paths) {
@@ -82,7 +85,8 @@ SceneSet load_scenes(const Paths& paths) {
   SceneView water = views.front();
   water.id = "longyearbyen-water";
   water.title = "Longyearbyen water";
-  water.camera = camera_at(*terrain, 0.35 * info.width, 0.55 * info.height, metres_to_cells(info, 150), true, 300, -4, 800);
+  water.camera =
+      camera_at(*terrain, 0.35 * info.width, 0.55 * info.height, metres_to_cells(info, 150), true, 300, -4, 800);
   water.scene.sea_level = 40.0;
   set.views.push_back(std::move(water));
   return set;

@@ -10,10 +10,10 @@
 namespace voxel::bench {
 
 struct SceneView {
-  std::string id;      // "C1W-low", used in file names
-  std::string title;   // "C1W/D1, low flight"
+  std::string id;     // "C1W-low", used in file names
+  std::string title;  // "C1W/D1, low flight"
   std::shared_ptr<Terrain> terrain;
-  Camera camera;       // width/height set by the caller
+  Camera camera;  // width/height set by the caller
   Scene scene;
 };
 

@@ -55,8 +55,11 @@ void run_bench_suite(const SuiteOptions& options_in) {
   const bench::Paths paths = bench::locate(options);
   bench::progress("suite: source " + paths.source_root.string() + ", shared data " + paths.shared_data.string() +
                   ", out " + paths.out.string());
-  nlohmann::json results = {{"format", "voxel-bench-suite"}, {"version", 1}, {"machine", bench::machine_json()},
-                            {"parts", options.parts},         {"skipped", nlohmann::json::array()}};
+  nlohmann::json results = {{"format", "voxel-bench-suite"},
+                            {"version", 1},
+                            {"machine", bench::machine_json()},
+                            {"parts", options.parts},
+                            {"skipped", nlohmann::json::array()}};
   // Scaling first: its resident-memory figures are cleanest before the other parts load maps.
   if (parts.count("scaling")) results["scaling"] = bench::run_scaling(paths);
   bench::SceneSet scenes;

@@ -8,8 +8,8 @@
 #include <thread>
 #include <vector>
 
-#include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/dataset.hpp"
 
 namespace voxel::bench {
 
@@ -108,7 +108,9 @@ SyntheticInfo make_synthetic_dataset(const std::string& dir, int side) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   DatasetWriter writer(dir, m, true);
-  struct Job { int level, tx, ty; };
+  struct Job {
+    int level, tx, ty;
+  };
   std::vector<Job> jobs;
   for (int k = 0; k < m.levels; ++k)
     for (int ty = 0; ty < info.tiles_y(k); ++ty)
@@ -116,7 +118,8 @@ SyntheticInfo make_synthetic_dataset(const std::string& dir, int side) {
   // Each level's folders exist before the threads race to create them.
   for (int k = 0; k < m.levels; ++k)
     for (const char* kind : {"height", "color"})
-      std::filesystem::create_directories(std::filesystem::path(writer.temp_dir()) / std::string("L").append(std::to_string(k)) / kind);
+      std::filesystem::create_directories(std::filesystem::path(writer.temp_dir()) /
+                                          std::string("L").append(std::to_string(k)) / kind);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::string failure;

@@ -109,11 +109,12 @@ std::vector<double> round_robin_ms(const SceneView& view, const Camera& cam, con
 
 nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes) {
   const std::vector<Variant> variants = trade_variants();
-  nlohmann::json out = {{"sizes", {{"error", {sizes.error_w, sizes.error_h}}, {"large", {sizes.large_w, sizes.large_h}}}},
-                        {"reps", sizes.reps},
-                        {"timing", "median over rounds; each round renders every distinct variant once"},
-                        {"depth_reference", "reference with 1 sample per pixel (exact depth at the pixel centre)"},
-                        {"views", nlohmann::json::array()}};
+  nlohmann::json out = {
+      {"sizes", {{"error", {sizes.error_w, sizes.error_h}}, {"large", {sizes.large_w, sizes.large_h}}}},
+      {"reps", sizes.reps},
+      {"timing", "median over rounds; each round renders every distinct variant once"},
+      {"depth_reference", "reference with 1 sample per pixel (exact depth at the pixel centre)"},
+      {"views", nlohmann::json::array()}};
   RenderOptions with_depth;
   with_depth.want_depth = true;
   Quality depth_quality = quality_preset("reference");
@@ -152,14 +153,24 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
     for (std::size_t k = 0; k < variants.size(); ++k) {
       const Variant& v = variants[k];
       const Measured& mk = m[slot[k]];
-      nlohmann::json row = {{"family", v.family},       {"label", v.label},           {"knobs", quality_json(v.quality)},
-                            {"ms", mk.ms},              {"depth_steps", mk.depth_steps}, {"mae", mk.error.mae},
-                            {"psnr", mk.error.psnr},    {"depth_off_share", mk.error.depth_off_share}};
+      nlohmann::json row = {{"family", v.family},
+                            {"label", v.label},
+                            {"knobs", quality_json(v.quality)},
+                            {"ms", mk.ms},
+                            {"depth_steps", mk.depth_steps},
+                            {"mae", mk.error.mae},
+                            {"psnr", mk.error.psnr},
+                            {"depth_off_share", mk.error.depth_off_share}};
       if (v.family == "preset" || v.family == "classic") row["ms_large"] = ms_large[preset_k++];
       rows.push_back(row);
     }
-    rows.push_back({{"family", "reference"}, {"label", "reference"}, {"knobs", quality_json(quality_preset("reference"))},
-                    {"ms", ref.stats.ms}, {"depth_steps", ref.stats.depth_steps}, {"mae", 0.0}, {"psnr", 99.0},
+    rows.push_back({{"family", "reference"},
+                    {"label", "reference"},
+                    {"knobs", quality_json(quality_preset("reference"))},
+                    {"ms", ref.stats.ms},
+                    {"depth_steps", ref.stats.depth_steps},
+                    {"mae", 0.0},
+                    {"psnr", 99.0},
                     {"depth_off_share", compare(ref, ref, ref_depth).depth_off_share}});
     mark_pareto(rows);
     progress("trade: " + view.title + ": " + std::to_string(distinct.size()) + " distinct variants measured");

@@ -23,9 +23,9 @@ Quality classic_sweep();
 std::vector<Variant> trade_variants();
 
 struct TradeSizes {
-  int error_w = 480, error_h = 270;  // error and the plotted time
-  int large_w = 1280, large_h = 720; // presets are also timed here
-  int reps = 9;                      // timing rounds at the error size (median); half at the large size
+  int error_w = 480, error_h = 270;   // error and the plotted time
+  int large_w = 1280, large_h = 720;  // presets are also timed here
+  int reps = 9;                       // timing rounds at the error size (median); half at the large size
 };
 
 // results["views"][k] = {id, title, camera, reference{ms}, variants[{family, label, knobs, ms,

@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench_suite.hpp"
 #include "bench_cli.hpp"
+#include "bench_suite.hpp"
 #include "commands.hpp"
 #include "voxel/core/error.hpp"
 

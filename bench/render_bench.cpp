@@ -45,10 +45,20 @@ void render_preset(benchmark::State& state, const std::string& quality) {
 
 }  // namespace
 
-#define SIZES Args({640, 480})->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()
+#define SIZES                         \
+  Args({640, 480})                    \
+      ->Args({1280, 720})             \
+      ->Args({1920, 1080})            \
+      ->Unit(benchmark::kMillisecond) \
+      ->UseRealTime()                 \
+      ->MeasureProcessCPUTime()
 BENCHMARK_CAPTURE(render_preset, fast, std::string("fast"))->SIZES;
 BENCHMARK_CAPTURE(render_preset, balanced, std::string("balanced"))->SIZES;
 BENCHMARK_CAPTURE(render_preset, high, std::string("high"))->SIZES;
-BENCHMARK_CAPTURE(render_preset, reference, std::string("reference"))->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK_CAPTURE(render_preset, reference, std::string("reference"))
+    ->Args({640, 480})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 BENCHMARK_MAIN();

@@ -19,6 +19,8 @@ PACKAGES=(
   libdeflate-dev libturbojpeg0-dev libwebp-dev pngcheck python3
   # clang with libFuzzer (libclang-rt): the fuzz targets (scripts/fuzz.sh, issue 11)
   clang libclang-rt-14-dev
+  # the format check of the test command (scripts/check_format.sh, .clang-format)
+  clang-format
 )
 
 missing=()

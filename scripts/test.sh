@@ -5,6 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 bash scripts/deps.sh
+# Sources as clang-format makes them (.clang-format); a few seconds, before the long build.
+bash scripts/check_format.sh
 BUILD_DIR=${BUILD_DIR:-build}
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DVOXEL_SANITIZE="${VOXEL_SANITIZE:-OFF}"
 cmake --build "$BUILD_DIR" -j"$(nproc)"

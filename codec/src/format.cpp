@@ -52,9 +52,12 @@ std::optional<ImageFormat> format_from_accept(std::string_view accept) {
       if (qpos != std::string::npos) q = std::strtod(params.c_str() + qpos + 2, nullptr);
     }
     std::optional<ImageFormat> f;
-    if (type == "image/png") f = ImageFormat::png;
-    else if (type == "image/jpeg") f = ImageFormat::jpeg;
-    else if (type == "image/webp") f = ImageFormat::webp;
+    if (type == "image/png")
+      f = ImageFormat::png;
+    else if (type == "image/jpeg")
+      f = ImageFormat::jpeg;
+    else if (type == "image/webp")
+      f = ImageFormat::webp;
     if (f && q > best_q) best = f, best_q = q;
   }
   return best;
@@ -62,18 +65,24 @@ std::optional<ImageFormat> format_from_accept(std::string_view accept) {
 
 const char* format_name(ImageFormat f) {
   switch (f) {
-    case ImageFormat::png: return "png";
-    case ImageFormat::jpeg: return "jpeg";
-    case ImageFormat::webp: return "webp";
+    case ImageFormat::png:
+      return "png";
+    case ImageFormat::jpeg:
+      return "jpeg";
+    case ImageFormat::webp:
+      return "webp";
   }
   return "?";
 }
 
 const char* mime_type(ImageFormat f) {
   switch (f) {
-    case ImageFormat::png: return "image/png";
-    case ImageFormat::jpeg: return "image/jpeg";
-    case ImageFormat::webp: return "image/webp";
+    case ImageFormat::png:
+      return "image/png";
+    case ImageFormat::jpeg:
+      return "image/jpeg";
+    case ImageFormat::webp:
+      return "image/webp";
   }
   return "application/octet-stream";
 }
@@ -83,9 +92,12 @@ std::vector<std::uint8_t> encode(const Image& image, ImageFormat format, const E
     throw Error("quality", std::to_string(options.quality) + " is outside [1, 100]");
   if (image.width < 1 || image.height < 1) throw Error("image", "has no pixels");
   switch (format) {
-    case ImageFormat::png: return encode_png(image, options.png_level);
-    case ImageFormat::jpeg: return encode_jpeg(image, options.quality);
-    case ImageFormat::webp: return encode_webp(image, options.quality);
+    case ImageFormat::png:
+      return encode_png(image, options.png_level);
+    case ImageFormat::jpeg:
+      return encode_jpeg(image, options.quality);
+    case ImageFormat::webp:
+      return encode_webp(image, options.quality);
   }
   throw Error("format", "unknown image format");
 }

@@ -60,9 +60,19 @@ std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, 
   out.reserve(zn + 64);
   static const std::uint8_t sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
   out.insert(out.end(), sig, sig + 8);
-  std::uint8_t ihdr[13] = {std::uint8_t(w >> 24), std::uint8_t(w >> 16), std::uint8_t(w >> 8), std::uint8_t(w),
-                           std::uint8_t(h >> 24), std::uint8_t(h >> 16), std::uint8_t(h >> 8), std::uint8_t(h),
-                           std::uint8_t(bit_depth), std::uint8_t(color_type), 0, 0, 0};
+  std::uint8_t ihdr[13] = {std::uint8_t(w >> 24),
+                           std::uint8_t(w >> 16),
+                           std::uint8_t(w >> 8),
+                           std::uint8_t(w),
+                           std::uint8_t(h >> 24),
+                           std::uint8_t(h >> 16),
+                           std::uint8_t(h >> 8),
+                           std::uint8_t(h),
+                           std::uint8_t(bit_depth),
+                           std::uint8_t(color_type),
+                           0,
+                           0,
+                           0};
   chunk(out, "IHDR", ihdr, sizeof ihdr);
   chunk(out, "IDAT", z.data(), zn);
   chunk(out, "IEND", nullptr, 0);

@@ -139,8 +139,11 @@ void read_output(ObjectReader r, OutputConfig& o) {
 }
 
 json lane_json(const LaneConfig& l) {
-  return {{"max_cost", l.max_cost}, {"max_queued", l.max_queued}, {"queue_wait_ms", l.queue_wait_ms},
-          {"deadline_ms", l.deadline_ms}, {"render_threads", l.render_threads}};
+  return {{"max_cost", l.max_cost},
+          {"max_queued", l.max_queued},
+          {"queue_wait_ms", l.queue_wait_ms},
+          {"deadline_ms", l.deadline_ms},
+          {"render_threads", l.render_threads}};
 }
 
 // Names become URL path segments and must not reach outside the datasets folder.
@@ -222,25 +225,42 @@ json config_to_json(const ServerConfig& c) {
   const auto& l = c.limits;
   const auto& t = c.timeouts;
   return {
-      {"bind", c.bind}, {"port", c.port}, {"datasets", c.datasets}, {"maps", maps},
-      {"threads", c.threads}, {"render_threads", c.render_threads}, {"tile_cache_mb", c.tile_cache_mb},
-      {"cache_max_age_s", c.cache_max_age_s}, {"log_level", c.log_level}, {"instance", c.instance},
+      {"bind", c.bind},
+      {"port", c.port},
+      {"datasets", c.datasets},
+      {"maps", maps},
+      {"threads", c.threads},
+      {"render_threads", c.render_threads},
+      {"tile_cache_mb", c.tile_cache_mb},
+      {"cache_max_age_s", c.cache_max_age_s},
+      {"log_level", c.log_level},
+      {"instance", c.instance},
       {"png", {{"zlib_level", c.png.zlib_level}, {"filter", c.png.filter_none ? "none" : "adaptive"}}},
-      {"output", {{"default_format", c.output.default_format}, {"jpeg_quality", c.output.jpeg_quality},
-                  {"webp_quality", c.output.webp_quality}}},
+      {"output",
+       {{"default_format", c.output.default_format},
+        {"jpeg_quality", c.output.jpeg_quality},
+        {"webp_quality", c.output.webp_quality}}},
       {"lanes", {{"interactive", lane_json(c.lanes.interactive)}, {"heavy", lane_json(c.lanes.heavy)}}},
       {"limits",
-       {{"max_width", l.max_width}, {"max_height", l.max_height}, {"max_pixels", l.max_pixels},
-        {"max_distance", l.max_distance}, {"max_concurrent_renders", l.max_concurrent_renders},
-        {"max_queued_renders", l.max_queued_renders}, {"queue_wait_ms", l.queue_wait_ms},
-        {"max_flyover_frames", l.max_flyover_frames}, {"max_flyover_pixels", l.max_flyover_pixels},
+       {{"max_width", l.max_width},
+        {"max_height", l.max_height},
+        {"max_pixels", l.max_pixels},
+        {"max_distance", l.max_distance},
+        {"max_concurrent_renders", l.max_concurrent_renders},
+        {"max_queued_renders", l.max_queued_renders},
+        {"queue_wait_ms", l.queue_wait_ms},
+        {"max_flyover_frames", l.max_flyover_frames},
+        {"max_flyover_pixels", l.max_flyover_pixels},
         {"max_body_bytes", l.max_body_bytes},
         {"max_header_bytes", l.max_header_bytes},
         {"max_connections", l.max_connections},
         {"max_connections_per_client", l.max_connections_per_client}}},
       {"timeouts",
-       {{"read_s", t.read_s}, {"write_s", t.write_s}, {"keep_alive_s", t.keep_alive_s},
-        {"body_ms", t.body_ms}, {"drain_s", t.drain_s}}},
+       {{"read_s", t.read_s},
+        {"write_s", t.write_s},
+        {"keep_alive_s", t.keep_alive_s},
+        {"body_ms", t.body_ms},
+        {"drain_s", t.drain_s}}},
       {"cors", {{"allowed_origins", c.cors.allowed_origins}}},
   };
 }

@@ -82,8 +82,7 @@ void apply_environment(json& j, const EnvLookup& getenv) {
   }
 }
 
-ServerConfig load_server_config(const std::string& config_path, const EnvLookup& getenv,
-                                const ConfigFlags& flags) {
+ServerConfig load_server_config(const std::string& config_path, const EnvLookup& getenv, const ConfigFlags& flags) {
   json j = config_path.empty() ? default_config_json() : read_config_file(config_path);
   const std::string source = config_path.empty() ? "built-in defaults" : config_path;
   config_from_json(j, source);  // the file's own errors name the file and key

@@ -13,7 +13,6 @@ namespace voxel::flyover {
 
 namespace {
 
-
 std::string show(double v) {
   std::ostringstream s;
   s << v;
@@ -40,15 +39,24 @@ std::vector<double> unwrap_degrees(std::vector<double> v) {
 }  // namespace
 
 CameraPath::CameraPath(const Spec& spec, const Terrain& terrain, const GeoRef* georef)
-    : spec_(spec), terrain_(terrain), georef_(georef), info_(terrain.info()),
+    : spec_(spec),
+      terrain_(terrain),
+      georef_(georef),
+      info_(terrain.info()),
       exaggeration_(spec.render.vertical_exaggeration) {
   resolve_keyframes();
   compute_times();
   const auto& keys = spec_.keyframes;
   switch (spec_.interpolation) {
-    case Interpolation::linear: linear_ = std::make_unique<LinearPath>(times_, cells_); break;
-    case Interpolation::catmull_rom: spline_ = std::make_unique<CatmullRomPath>(times_, cells_); break;
-    case Interpolation::geodesic: geodesic_ = std::make_unique<GeodesicPath>(times_, geo_); break;
+    case Interpolation::linear:
+      linear_ = std::make_unique<LinearPath>(times_, cells_);
+      break;
+    case Interpolation::catmull_rom:
+      spline_ = std::make_unique<CatmullRomPath>(times_, cells_);
+      break;
+    case Interpolation::geodesic:
+      geodesic_ = std::make_unique<GeodesicPath>(times_, geo_);
+      break;
   }
   if (spec_.orbit) build_orbit();
   const bool linear_angles = spec_.interpolation == Interpolation::linear;
@@ -82,8 +90,8 @@ void CameraPath::resolve_keyframes() {
     if (on_map && !info_.periodic) {
       const char* kx = p.geographic ? "lon" : "x";
       const char* ky = p.geographic ? "lat" : "y";
-      const std::string where = p.geographic ? " (lat " + show(p.lat) + ", lon " + show(p.lon) +
-                                                   " is cell " + show(c[0]) + ", " + show(c[1]) + ")"
+      const std::string where = p.geographic ? " (lat " + show(p.lat) + ", lon " + show(p.lon) + " is cell " +
+                                                   show(c[0]) + ", " + show(c[1]) + ")"
                                              : "";
       if (!(c[0] >= 0 && c[0] < info_.width))
         throw Error(pointer(base, kx), "x = " + show(c[0]) + " is off the map: cells [0, " +
@@ -141,8 +149,8 @@ void CameraPath::build_orbit() {
   // On a bounded map the whole circle must be on it (its extreme points in x and y suffice).
   const double x = cells_[0][0], y = cells_[0][1];
   if (x - radius < 0 || x + radius >= info_.width || y - radius < 0 || y + radius >= info_.height)
-    throw Error("/path/radius_m", show(o.radius_m) + " m (" + show(radius) + " cells) around cell " + show(x) +
-                                      ", " + show(y) + " leaves the map: cells [0, " + std::to_string(info_.width) +
+    throw Error("/path/radius_m", show(o.radius_m) + " m (" + show(radius) + " cells) around cell " + show(x) + ", " +
+                                      show(y) + " leaves the map: cells [0, " + std::to_string(info_.width) +
                                       ") x [0, " + std::to_string(info_.height) + ") (the map is not periodic)");
 }
 
@@ -229,8 +237,10 @@ double CameraPath::heading_at(double t, const Base& b, const Vec3& p) const {
     return true_heading - georef_->convergence_deg(lon, lat);
   };
   switch (spec_.heading.mode) {
-    case AngleMode::keyframes: return wrap360(to_grid(heading_->at(t)));
-    case AngleMode::fixed: return wrap360(to_grid(spec_.heading.value));
+    case AngleMode::keyframes:
+      return wrap360(to_grid(heading_->at(t)));
+    case AngleMode::fixed:
+      return wrap360(to_grid(spec_.heading.value));
     case AngleMode::path: {
       const Vec3 d = direction_of_travel(t);
       if (d[0] == 0 && d[1] == 0) return wrap360(spec_.heading.value);
@@ -248,8 +258,12 @@ double CameraPath::heading_at(double t, const Base& b, const Vec3& p) const {
 double CameraPath::pitch_at(double t, const Vec3& p) const {
   double pitch = 0;
   switch (spec_.pitch.mode) {
-    case AngleMode::keyframes: pitch = pitch_->at(t); break;
-    case AngleMode::fixed: pitch = spec_.pitch.value; break;
+    case AngleMode::keyframes:
+      pitch = pitch_->at(t);
+      break;
+    case AngleMode::fixed:
+      pitch = spec_.pitch.value;
+      break;
     case AngleMode::path: {
       const Vec3 d = direction_of_travel(t);
       pitch = degrees(std::atan2(d[2], std::hypot(d[0], d[1]))) + spec_.pitch.value;

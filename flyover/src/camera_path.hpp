@@ -43,8 +43,8 @@ class CameraPath {
   const GeoRef* georef_;
   TerrainInfo info_;
   double exaggeration_;
-  std::vector<Vec3> cells_;     // keyframes: x, y, h (cells)
-  std::vector<Vec3> geo_;       // keyframes: lat, lon, h (cells) for geodesic
+  std::vector<Vec3> cells_;  // keyframes: x, y, h (cells)
+  std::vector<Vec3> geo_;    // keyframes: lat, lon, h (cells) for geodesic
   std::vector<double> times_;
   std::unique_ptr<LinearPath> linear_;
   std::unique_ptr<CatmullRomPath> spline_;

@@ -45,8 +45,7 @@ std::vector<int> contact_sheet_frames(FrameRange range, int count) {
     return out;
   }
   for (int i = 0; i < count; ++i) {
-    const int k = count == 1 ? range.first
-                             : range.first + int(std::llround(double(i) * (n - 1) / double(count - 1)));
+    const int k = count == 1 ? range.first : range.first + int(std::llround(double(i) * (n - 1) / double(count - 1)));
     if (out.empty() || out.back() != k) out.push_back(k);
   }
   return out;

@@ -43,8 +43,7 @@ FrameRange parse_frame_range(const std::string& text, int frame_count) {
   if (last >= frame_count)
     throw Error("frames", "\"" + text + "\": the flyover has " + std::to_string(frame_count) + " frames (0-" +
                               std::to_string(frame_count - 1) + ")");
-  if (first > last)
-    throw Error("frames", "\"" + text + "\": the first frame is after the last");
+  if (first > last) throw Error("frames", "\"" + text + "\": the first frame is after the last");
   return {int(first), int(last)};
 }
 

@@ -23,10 +23,20 @@ json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(); }
 
 json frame_json(const FlyoverFrame& f, double ms) {
   const Camera& c = f.camera;
-  json j = {{"index", f.index}, {"file", flyover_frame_name(f.index)}, {"t", f.t},
-            {"camera", {{"x", c.x}, {"y", c.y}, {"z_cells", c.z}, {"alt_m", f.alt_m},
-                        {"heading", c.heading_deg}, {"pitch", c.pitch_deg}, {"fov", c.fov_deg},
-                        {"width", c.width}, {"height", c.height}, {"distance", c.distance}}},
+  json j = {{"index", f.index},
+            {"file", flyover_frame_name(f.index)},
+            {"t", f.t},
+            {"camera",
+             {{"x", c.x},
+              {"y", c.y},
+              {"z_cells", c.z},
+              {"alt_m", f.alt_m},
+              {"heading", c.heading_deg},
+              {"pitch", c.pitch_deg},
+              {"fov", c.fov_deg},
+              {"width", c.width},
+              {"height", c.height},
+              {"distance", c.distance}}},
             {"ground_m", number_or_null(f.ground_m)},
             {"render_ms", ms >= 0 ? json(ms) : json()},
             {"hash", f.hash}};
@@ -43,14 +53,21 @@ json flyover_frames_json(const FlyoverPlan& plan, const std::vector<int>& frames
   for (std::size_t i = 0; i < frames.size(); ++i)
     list.push_back(frame_json(plan.frames.at(std::size_t(frames[i])), i < render_ms.size() ? render_ms[i] : -1));
   const auto& first = plan.frames.front().camera;
-  return {{"format", "voxel-flyover-frames"}, {"version", 1},
+  return {{"format", "voxel-flyover-frames"},
+          {"version", 1},
           {"settings_hash", plan.settings_hash},
-          {"dataset", plan.dataset_name}, {"dataset_version", plan.dataset_version},
-          {"renderer", VOXEL_VERSION}, {"quality", plan.quality.name},
-          {"width", first.width}, {"height", first.height},
-          {"fps", plan.fps}, {"duration_s", plan.duration},
-          {"frame_count", plan.frames.size()}, {"keyframe_times", plan.keyframe_times},
-          {"spec", plan.spec}, {"frames", list}};
+          {"dataset", plan.dataset_name},
+          {"dataset_version", plan.dataset_version},
+          {"renderer", VOXEL_VERSION},
+          {"quality", plan.quality.name},
+          {"width", first.width},
+          {"height", first.height},
+          {"fps", plan.fps},
+          {"duration_s", plan.duration},
+          {"frame_count", plan.frames.size()},
+          {"keyframe_times", plan.keyframe_times},
+          {"spec", plan.spec},
+          {"frames", list}};
 }
 
 }  // namespace voxel

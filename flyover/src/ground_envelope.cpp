@@ -100,8 +100,8 @@ std::vector<double> box_mean(const std::vector<double>& v, const std::vector<dou
 
 }  // namespace
 
-GroundEnvelope ground_envelope(const std::vector<std::array<double, 2>>& xy, double t0, double t1,
-                               double window_cells, GroundBound& bound) {
+GroundEnvelope ground_envelope(const std::vector<std::array<double, 2>>& xy, double t0, double t1, double window_cells,
+                               GroundBound& bound) {
   const std::size_t n = xy.size();
   // Per piece j (between samples j and j+1): the bound over its bounding box, padded for the curve's
   // bulge off the chord (tiny at the sample spacing used) and a little rounding.

@@ -40,17 +40,17 @@ class GroundBound {
 };
 
 struct GroundEnvelope {
-  double t0 = 0, t1 = 0;       // seconds; samples are uniform in time over [t0, t1]
-  std::vector<double> value;   // cells, at each sample: the upper envelope (never below the ground)
-  std::vector<double> mean;    // cells: the ground smoothed by the same kernel (what agl is above)
-  double at(double t) const { return interpolate(value, t); }       // linear between samples
+  double t0 = 0, t1 = 0;      // seconds; samples are uniform in time over [t0, t1]
+  std::vector<double> value;  // cells, at each sample: the upper envelope (never below the ground)
+  std::vector<double> mean;   // cells: the ground smoothed by the same kernel (what agl is above)
+  double at(double t) const { return interpolate(value, t); }  // linear between samples
   double mean_at(double t) const { return interpolate(mean, t); }
   double interpolate(const std::vector<double>& v, double t) const;  // clamped outside [t0, t1]
 };
 
 // xy: the path's horizontal position (cells) at n >= 2 times uniform over [t0, t1].
 // window_cells: half-width W of the smoothing window in horizontal cells along the path (0: none).
-GroundEnvelope ground_envelope(const std::vector<std::array<double, 2>>& xy, double t0, double t1,
-                               double window_cells, GroundBound& bound);
+GroundEnvelope ground_envelope(const std::vector<std::array<double, 2>>& xy, double t0, double t1, double window_cells,
+                               GroundBound& bound);
 
 }  // namespace voxel::flyover

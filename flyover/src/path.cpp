@@ -37,8 +37,7 @@ Hermite basis_derivative(double s) {
 }
 
 double distance(const Vec3& a, const Vec3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                   (a[2] - b[2]) * (a[2] - b[2]));
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
 
 }  // namespace
@@ -120,8 +119,8 @@ CatmullRomPath::CatmullRomPath(std::vector<double> times, std::vector<Vec3> poin
         m_[i][c] = (p_[i][c] - p_[i - 1][c]) / d[i - 1];
       } else {
         const double d0 = d[i - 1], d1 = d[i];
-        m_[i][c] = (p_[i][c] - p_[i - 1][c]) / d0 - (p_[i + 1][c] - p_[i - 1][c]) / (d0 + d1) +
-                   (p_[i + 1][c] - p_[i][c]) / d1;
+        m_[i][c] =
+            (p_[i][c] - p_[i - 1][c]) / d0 - (p_[i + 1][c] - p_[i - 1][c]) / (d0 + d1) + (p_[i + 1][c] - p_[i][c]) / d1;
       }
     }
   }
@@ -135,8 +134,8 @@ Vec3 CatmullRomPath::at(double t) const {
   const double h = t_[i + 1] - t_[i];
   const double u = clamp01((t - t_[i]) / h);
   const Hermite bt = basis(u);
-  const double tau = bt.h00 * tau_[i] + bt.h10 * h * tau_slope_[i] + bt.h01 * tau_[i + 1] +
-                     bt.h11 * h * tau_slope_[i + 1];
+  const double tau =
+      bt.h00 * tau_[i] + bt.h10 * h * tau_slope_[i] + bt.h01 * tau_[i + 1] + bt.h11 * h * tau_slope_[i + 1];
   const double dt = tau_[i + 1] - tau_[i];
   const double s = clamp01((tau - tau_[i]) / dt);
   const Hermite b = basis(s);
@@ -151,17 +150,17 @@ Vec3 CatmullRomPath::velocity(double t) const {
   const double h = t_[i + 1] - t_[i];
   const double u = clamp01((t - t_[i]) / h);
   const Hermite bt = basis(u), btd = basis_derivative(u);
-  const double tau = bt.h00 * tau_[i] + bt.h10 * h * tau_slope_[i] + bt.h01 * tau_[i + 1] +
-                     bt.h11 * h * tau_slope_[i + 1];
-  const double dtau_dt = (btd.h00 * tau_[i] + btd.h10 * h * tau_slope_[i] + btd.h01 * tau_[i + 1] +
-                          btd.h11 * h * tau_slope_[i + 1]) / h;
+  const double tau =
+      bt.h00 * tau_[i] + bt.h10 * h * tau_slope_[i] + bt.h01 * tau_[i + 1] + bt.h11 * h * tau_slope_[i + 1];
+  const double dtau_dt =
+      (btd.h00 * tau_[i] + btd.h10 * h * tau_slope_[i] + btd.h01 * tau_[i + 1] + btd.h11 * h * tau_slope_[i + 1]) / h;
   const double dt = tau_[i + 1] - tau_[i];
   const double s = clamp01((tau - tau_[i]) / dt);
   const Hermite bd = basis_derivative(s);
   Vec3 v;
   for (int c = 0; c < 3; ++c) {
-    const double dp_dtau = (bd.h00 * p_[i][c] + bd.h10 * dt * m_[i][c] + bd.h01 * p_[i + 1][c] +
-                            bd.h11 * dt * m_[i + 1][c]) / dt;
+    const double dp_dtau =
+        (bd.h00 * p_[i][c] + bd.h10 * dt * m_[i][c] + bd.h01 * p_[i + 1][c] + bd.h11 * dt * m_[i + 1][c]) / dt;
     v[c] = dp_dtau * dtau_dt;
   }
   return v;
@@ -200,8 +199,7 @@ Vec3 GeodesicPath::at(double t) const {
   const std::size_t i = find_segment(t_, t);
   const double u = clamp01((t - t_[i]) / (t_[i + 1] - t_[i]));
   // One GeodesicLine per evaluation from the segment's start and azimuth: Position(u * s12).
-  const GeographicLib::GeodesicLine line(GeographicLib::Geodesic::WGS84(), p_[i][0], p_[i][1],
-                                         azi1_[i]);
+  const GeographicLib::GeodesicLine line(GeographicLib::Geodesic::WGS84(), p_[i][0], p_[i][1], azi1_[i]);
   double lat = 0, lon = 0;
   line.Position(u * s12_[i], lat, lon);
   return {lat, lon, p_[i][2] + u * (p_[i + 1][2] - p_[i][2])};
@@ -210,9 +208,7 @@ Vec3 GeodesicPath::at(double t) const {
 OrbitPath::OrbitPath(Vec3 centre, double radius, double start_deg, double turns, double duration)
     : c_(centre), r_(radius), start_(start_deg), turns_(turns), duration_(duration) {}
 
-double OrbitPath::bearing_deg(double t) const {
-  return start_ + 360.0 * turns_ * clamp01(t / duration_);
-}
+double OrbitPath::bearing_deg(double t) const { return start_ + 360.0 * turns_ * clamp01(t / duration_); }
 
 Vec3 OrbitPath::at(double t) const {
   const double b = radians(bearing_deg(t));

@@ -19,16 +19,22 @@ using nlohmann::json;
 namespace {
 
 json quality_json(const Quality& q) {
-  return {{"name", q.name}, {"reference", q.reference}, {"bilinear", q.sampling == Sampling::bilinear},
-          {"step_min", q.step_min}, {"step_growth", q.step_growth}, {"supersample", q.supersample},
-          {"span_interpolation", q.span_interpolation}, {"lod_bias", q.lod_bias},
+  return {{"name", q.name},
+          {"reference", q.reference},
+          {"bilinear", q.sampling == Sampling::bilinear},
+          {"step_min", q.step_min},
+          {"step_growth", q.step_growth},
+          {"supersample", q.supersample},
+          {"span_interpolation", q.span_interpolation},
+          {"lod_bias", q.lod_bias},
           {"fixed_point", q.fixed_point}};
 }
 
 json scene_json(const Scene& s) {
   auto rgb = [](const Rgb& c) { return json::array({c.r, c.g, c.b}); };
   json j = {{"sky_flat", s.sky_flat ? rgb(*s.sky_flat) : json()},
-            {"sky_horizon", rgb(s.sky_horizon)}, {"sky_zenith", rgb(s.sky_zenith)},
+            {"sky_horizon", rgb(s.sky_horizon)},
+            {"sky_zenith", rgb(s.sky_zenith)},
             {"fog", s.fog_distance ? json(*s.fog_distance) : json()},
             {"vertical_exaggeration", s.vertical_exaggeration}};
   // Issue 10's settings only when not the defaults, so frames of older plans keep their hashes.
@@ -42,9 +48,9 @@ json scene_json(const Scene& s) {
 }
 
 json camera_json(const Camera& c) {
-  return {{"x", c.x}, {"y", c.y}, {"z", c.z}, {"heading", c.heading_deg}, {"pitch", c.pitch_deg},
-          {"fov", c.fov_deg}, {"width", c.width}, {"height", c.height}, {"distance", c.distance},
-          {"near", c.near}};
+  return {
+      {"x", c.x},         {"y", c.y},         {"z", c.z},           {"heading", c.heading_deg}, {"pitch", c.pitch_deg},
+      {"fov", c.fov_deg}, {"width", c.width}, {"height", c.height}, {"distance", c.distance},   {"near", c.near}};
 }
 
 struct Timing {
@@ -56,9 +62,8 @@ Timing frame_timing(const flyover::Spec& spec, double duration, const FlyoverLim
   if (spec.frame_count) return {double(*spec.frame_count - 1) / duration, *spec.frame_count};
   const double frames = std::floor(duration * *spec.fps + 1e-9) + 1;
   if (frames > limits.max_frames) {
-    std::string why = std::to_string((long long)frames) + " frames (" + std::to_string(duration) +
-                      " s at " + std::to_string(*spec.fps) + " fps) is over the limit of " +
-                      std::to_string(limits.max_frames);
+    std::string why = std::to_string((long long)frames) + " frames (" + std::to_string(duration) + " s at " +
+                      std::to_string(*spec.fps) + " fps) is over the limit of " + std::to_string(limits.max_frames);
     throw Error("/fps", why);
   }
   return {*spec.fps, int(frames)};
@@ -98,8 +103,7 @@ json parse_flyover_json(const std::string& text, const std::string& subject) {
   }
 }
 
-FlyoverPlan plan_flyover(const json& spec, const Terrain& terrain, const GeoRef* georef,
-                         const FlyoverLimits& limits) {
+FlyoverPlan plan_flyover(const json& spec, const Terrain& terrain, const GeoRef* georef, const FlyoverLimits& limits) {
   Prepared p = prepare(spec, limits);
   // The Earth's radius at the dataset's centre, from its CRS's ellipsoid, as voxel render and the
   // server take it (map pairs: the mean radius).
@@ -120,8 +124,10 @@ FlyoverPlan plan_flyover(const json& spec, const Terrain& terrain, const GeoRef*
   plan.dataset_name = info.name;
   plan.dataset_version = info.version;
 
-  const json common = {{"scene", scene_json(plan.scene)}, {"quality", quality_json(plan.quality)},
-                       {"dataset", info.name}, {"dataset_version", info.version},
+  const json common = {{"scene", scene_json(plan.scene)},
+                       {"quality", quality_json(plan.quality)},
+                       {"dataset", info.name},
+                       {"dataset_version", info.version},
                        {"renderer", VOXEL_VERSION}};
   plan.frames.reserve(timing.count);
   for (int k = 0; k < timing.count; ++k) {

@@ -87,8 +87,7 @@ void write_text_atomically(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
-FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terrain,
-                                    const FlyoverRunOptions& options) {
+FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terrain, const FlyoverRunOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   const FrameRange range = resolve_frame_range(options.range, int(plan.frames.size()));
   const fs::path dir(options.out_dir);
@@ -117,7 +116,7 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
   } pending;
   auto finish_pending = [&] {
     if (!pending.done.valid()) return;
-    pending.done.get();  // rethrows a write error
+    pending.done.get();               // rethrows a write error
     if (!options.write_pngs) return;  // no PNG on disk: nothing to record for a resume
     const FlyoverFrame& f = plan.frames[std::size_t(pending.index)];
     records[pending.index] = {f.hash, pending.ms};
@@ -128,8 +127,8 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
       const FlyoverFrame& f = plan.frames[std::size_t(k)];
       const fs::path file = dir / flyover_frame_name(k);
       auto rec = records.find(k);
-      const bool keep = options.write_pngs && rec != records.end() && rec->second.hash == f.hash &&
-                        frame_on_disk(file, f.camera);
+      const bool keep =
+          options.write_pngs && rec != records.end() && rec->second.hash == f.hash && frame_on_disk(file, f.camera);
       if (keep) {
         ++result.kept;
         finish_pending();  // frames reach on_image in order
@@ -144,11 +143,11 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
         pending.index = k;
         pending.ms = out.stats.ms;
         if (wanted.count(k)) thumbs[k] = out.image;
-        pending.done = std::async(std::launch::async, [image = std::move(out.image), path = file.string(), &plan,
-                                                       &options, k] {
-          if (options.write_pngs) write_png(path, image, plan.png);
-          if (options.on_image) options.on_image(k, image);
-        });
+        pending.done =
+            std::async(std::launch::async, [image = std::move(out.image), path = file.string(), &plan, &options, k] {
+              if (options.write_pngs) write_png(path, image, plan.png);
+              if (options.on_image) options.on_image(k, image);
+            });
         ++result.rendered;
         result.render_ms_total += out.stats.ms;
       }

@@ -15,16 +15,17 @@ using nlohmann::json;
 std::string pointer(const std::string& base, const std::string& key) {
   std::string escaped;  // RFC 6901: '~' -> "~0", '/' -> "~1"
   for (char c : key) {
-    if (c == '~') escaped += "~0";
-    else if (c == '/') escaped += "~1";
-    else escaped += c;
+    if (c == '~')
+      escaped += "~0";
+    else if (c == '/')
+      escaped += "~1";
+    else
+      escaped += c;
   }
   return base + "/" + escaped;
 }
 
-std::string pointer(const std::string& base, std::size_t index) {
-  return base + "/" + std::to_string(index);
-}
+std::string pointer(const std::string& base, std::size_t index) { return base + "/" + std::to_string(index); }
 
 namespace {
 
@@ -40,8 +41,7 @@ std::string type_name(const json& j) { return j.type_name(); }
 std::string subject_of(const std::string& ptr) { return ptr.empty() ? "/" : ptr; }
 
 void require_object(const json& j, const std::string& ptr) {
-  if (!j.is_object())
-    throw Error(subject_of(ptr), "must be a JSON object, not " + type_name(j));
+  if (!j.is_object()) throw Error(subject_of(ptr), "must be a JSON object, not " + type_name(j));
 }
 
 void check_keys(const json& j, const std::string& ptr, std::initializer_list<const char*> known) {
@@ -73,15 +73,13 @@ double number(const json& obj, const std::string& ptr, const char* key) {
 std::optional<std::int64_t> opt_integer(const json& obj, const std::string& ptr, const char* key) {
   auto v = opt_number(obj, ptr, key);
   if (!v) return std::nullopt;
-  if (*v != std::floor(*v) || std::abs(*v) > 9e15)
-    throw Error(pointer(ptr, key), show(*v) + " must be a whole number");
+  if (*v != std::floor(*v) || std::abs(*v) > 9e15) throw Error(pointer(ptr, key), show(*v) + " must be a whole number");
   return std::int64_t(*v);
 }
 
 std::optional<std::string> opt_string(const json& obj, const std::string& ptr, const char* key) {
   if (!obj.contains(key) || obj[key].is_null()) return std::nullopt;
-  if (!obj[key].is_string())
-    throw Error(pointer(ptr, key), "must be a string, not " + type_name(obj[key]));
+  if (!obj[key].is_string()) throw Error(pointer(ptr, key), "must be a string, not " + type_name(obj[key]));
   return obj[key].get<std::string>();
 }
 
@@ -203,8 +201,9 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   const std::string ptr = "/render";
   const json& j = spec["render"];
   require_object(j, ptr);
-  check_keys(j, ptr, {"width", "height", "quality", "fov", "distance", "fog", "sky", "vertical_exaggeration",
-                      "sea_level", "water", "curvature", "refraction"});
+  check_keys(j, ptr,
+             {"width", "height", "quality", "fov", "distance", "fog", "sky", "vertical_exaggeration", "sea_level",
+              "water", "curvature", "refraction"});
   // The renderer's domains (validate(): kMinFovDeg, CameraLimits, ...), named by spec pointers.
   const CameraLimits camera_limits;
   auto w = opt_integer(j, ptr, "width"), h = opt_integer(j, ptr, "height");
@@ -233,9 +232,12 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   if (j.contains("curvature") && !j["curvature"].is_null()) {
     const json& c = j["curvature"];
     const std::string cp = pointer(ptr, "curvature");
-    if (c.is_boolean()) r.curvature = c.get<bool>();
-    else if (c.is_string() && (c == "on" || c == "off")) r.curvature = c == "on";
-    else throw Error(cp, c.dump() + " is not \"on\", \"off\", true or false");
+    if (c.is_boolean())
+      r.curvature = c.get<bool>();
+    else if (c.is_string() && (c == "on" || c == "off"))
+      r.curvature = c == "on";
+    else
+      throw Error(cp, c.dump() + " is not \"on\", \"off\", true or false");
   }
   r.refraction = opt_number(j, ptr, "refraction").value_or(r.refraction);
   check_range(r.refraction, -1, 1, false, true, pointer(ptr, "refraction"), "");
@@ -307,8 +309,8 @@ void parse_times(Spec& s) {
     if (!t) throw Error(ptr, "is missing (every keyframe needs t in seconds, or give a top-level speed)");
     if (i == 0 && *t != 0) throw Error(ptr, show(*t) + " must be 0: frame k is at time k / fps");
     if (i > 0 && !(*t > *s.keyframes[i - 1].t))
-      throw Error(ptr, show(*t) + " is not after the previous keyframe's t = " +
-                           show(*s.keyframes[i - 1].t) + " (times must increase)");
+      throw Error(ptr, show(*t) + " is not after the previous keyframe's t = " + show(*s.keyframes[i - 1].t) +
+                           " (times must increase)");
   }
 }
 
@@ -382,18 +384,19 @@ void parse_orbit(const json& j, Spec& s) {
 
 Spec parse_spec(const json& j, const FlyoverLimits& limits) {
   require_object(j, "");
-  check_keys(j, "", {"description", "name", "fps", "frame_count", "speed", "interpolation", "heading",
-                     "pitch", "target", "clearance", "render", "contact_sheet", "png_level", "keyframes", "path"});
+  check_keys(j, "",
+             {"description", "name", "fps", "frame_count", "speed", "interpolation", "heading", "pitch", "target",
+              "clearance", "render", "contact_sheet", "png_level", "keyframes", "path"});
   Spec s;
   if (j.contains("path")) {
     for (const char* k : {"keyframes", "speed", "target", "interpolation"})
       if (j.contains(k)) throw Error(pointer("", k), "cannot be given with a path (the orbit defines it)");
     parse_orbit(j["path"], s);
-  } else if (!j.contains("keyframes")) throw Error("/keyframes", "is missing (an array of at least two keyframes)");
+  } else if (!j.contains("keyframes"))
+    throw Error("/keyframes", "is missing (an array of at least two keyframes)");
   const json& keys = s.orbit ? json::array({json::object(), json::object()}) : j["keyframes"];
   if (!keys.is_array()) throw Error("/keyframes", "must be an array, not " + type_name(keys));
-  if (keys.size() < 2)
-    throw Error("/keyframes", "needs at least two keyframes, has " + std::to_string(keys.size()));
+  if (keys.size() < 2) throw Error("/keyframes", "needs at least two keyframes, has " + std::to_string(keys.size()));
   if (keys.size() > 100000) throw Error("/keyframes", "has more than 100000 keyframes");
   for (std::size_t i = 0; i < keys.size(); ++i) {
     if (!s.orbit) s.keyframes.push_back(parse_keyframe(keys[i], pointer("/keyframes", i)));
@@ -412,8 +415,8 @@ Spec parse_spec(const json& j, const FlyoverLimits& limits) {
   if (count) {
     if (*count < 2) throw Error("/frame_count", std::to_string(*count) + " must be at least 2");
     if (*count > limits.max_frames)
-      throw Error("/frame_count", std::to_string(*count) + " frames is over the limit of " +
-                                      std::to_string(limits.max_frames));
+      throw Error("/frame_count",
+                  std::to_string(*count) + " frames is over the limit of " + std::to_string(limits.max_frames));
     s.frame_count = int(*count);
   }
   s.speed_mps = opt_number(j, "", "speed");
@@ -425,10 +428,8 @@ Spec parse_spec(const json& j, const FlyoverLimits& limits) {
     throw Error("/interpolation", "geodesic needs geographic keyframes (lat, lon)");
 
   const auto& k0 = s.keyframes[0];
-  s.heading = parse_angle(j, "heading").value_or(
-      AngleSpec{k0.heading ? AngleMode::keyframes : AngleMode::path, 0});
-  s.pitch = parse_angle(j, "pitch").value_or(
-      AngleSpec{k0.pitch ? AngleMode::keyframes : AngleMode::fixed, 0});
+  s.heading = parse_angle(j, "heading").value_or(AngleSpec{k0.heading ? AngleMode::keyframes : AngleMode::path, 0});
+  s.pitch = parse_angle(j, "pitch").value_or(AngleSpec{k0.pitch ? AngleMode::keyframes : AngleMode::fixed, 0});
   if (s.orbit) {  // looks at the centre unless told otherwise
     s.heading = parse_angle(j, "heading").value_or(AngleSpec{AngleMode::target, 0});
     s.pitch = parse_angle(j, "pitch").value_or(AngleSpec{AngleMode::target, 0});

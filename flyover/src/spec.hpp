@@ -49,7 +49,7 @@ struct RenderSpec {
   int width = Camera{}.width, height = Camera{}.height;  // unset: the renderer's defaults
   std::string quality = "balanced";
   double fov = Camera{}.fov_deg, distance = Camera{}.distance;  // degrees, cells
-  std::optional<double> fog;         // cells
+  std::optional<double> fog;                                    // cells
   std::optional<Rgb> sky;
   double vertical_exaggeration = 1;
   // Water and Earth curvature (issue 10), as HTTP sea_level, water, curvature, refraction.

@@ -121,8 +121,7 @@ struct VideoEncoder::Impl {
     if (!(settings.fps > 0) || !std::isfinite(settings.fps))
       throw Error(subject, "frame rate " + std::to_string(settings.fps) + " must be > 0");
     const AVCodec* enc = avcodec_find_encoder_by_name(fi.encoder);
-    if (!enc)
-      throw Error(subject, std::string("this build's FFmpeg has no ") + fi.encoder + " encoder for " + fi.name);
+    if (!enc) throw Error(subject, std::string("this build's FFmpeg has no ") + fi.encoder + " encoder for " + fi.name);
     check(avformat_alloc_output_context2(&fmt, nullptr, fi.muxer, path ? path->c_str() : nullptr), "the muxer");
     codec = avcodec_alloc_context3(enc);
     if (!codec) throw Error(subject, "cannot allocate the encoder");
@@ -210,8 +209,8 @@ struct VideoEncoder::Impl {
     if (finished) throw Error(subject, "a frame added after finish()");
     if (image.width != settings.width || image.height != settings.height)
       throw Error(subject, "frame " + std::to_string(count) + " is " + std::to_string(image.width) + "x" +
-                               std::to_string(image.height) + ", the video " + std::to_string(settings.width) +
-                               "x" + std::to_string(settings.height));
+                               std::to_string(image.height) + ", the video " + std::to_string(settings.width) + "x" +
+                               std::to_string(settings.height));
     check(av_frame_make_writable(frame), "a writable frame");
     if (settings.format == VideoFormat::gif) {
       const flyover::PalettedImage p = flyover::quantize_median_cut(image);

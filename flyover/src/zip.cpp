@@ -43,8 +43,7 @@ void check(struct archive* a, int status, const SinkState& state, const std::str
   throw Error("zip", "libarchive failed writing " + what + ": " + (msg ? msg : "unknown error"));
 }
 
-void add_entry(struct archive* a, const std::string& name, const void* data, std::size_t size,
-               const SinkState& state) {
+void add_entry(struct archive* a, const std::string& name, const void* data, std::size_t size, const SinkState& state) {
   std::unique_ptr<archive_entry, decltype(&archive_entry_free)> entry(archive_entry_new(), archive_entry_free);
   archive_entry_set_pathname(entry.get(), name.c_str());
   archive_entry_set_size(entry.get(), la_int64_t(size));

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 namespace voxel::ingest_detail {
@@ -59,7 +59,8 @@ Raster<float> sky_view(const Raster<float>& z, int r0, int r1, double dx_m, doub
         out.at(c, r - r0) = float(1.0 - sum_sin / p.directions);
       }
   };
-  parallel_rows(r1 - r0, [&](int a, int b) { rows(r0 + a, r0 + b); }, 8);  // rows are independent
+  parallel_rows(
+      r1 - r0, [&](int a, int b) { rows(r0 + a, r0 + b); }, 8);  // rows are independent
   return out;
 }
 

@@ -8,9 +8,9 @@
 // The ray of direction k visits the samples nearest to t (cos a, sin a), t = 1..radius (each once),
 // with their true distance in metres (x east: dx_m, y south: dy_m), heights times z. Nodata
 // samples neither occlude nor get a value (NaN); the ray stops where its exact point t (cos a,
-// sin a) leaves the outermost sample centres (wraps in x for a periodic map). Nearest samples instead of an exact line integral: against a brute-force
-// bilinear horizon scan the SVF differs by at most the tolerance measured in tests/ingest
-// (test_ao.cpp). Cost: N x radius lookups per sample (docs/ingest.md has the timing).
+// sin a) leaves the outermost sample centres (wraps in x for a periodic map). Nearest samples instead of an exact line
+// integral: against a brute-force bilinear horizon scan the SVF differs by at most the tolerance measured in
+// tests/ingest (test_ao.cpp). Cost: N x radius lookups per sample (docs/ingest.md has the timing).
 #include "grid.hpp"
 
 namespace voxel::ingest_detail {

@@ -8,9 +8,15 @@
 namespace voxel::ingest_detail {
 
 std::array<std::uint8_t, 3> tint(double t) {
-  struct Stop { double t; double c[3]; };
-  static constexpr Stop stops[] = {{0.00, {70, 120, 60}},  {0.30, {150, 170, 90}}, {0.60, {170, 140, 90}},
-                                   {0.85, {150, 130, 120}}, {1.00, {245, 245, 245}}};
+  struct Stop {
+    double t;
+    double c[3];
+  };
+  static constexpr Stop stops[] = {{0.00, {70, 120, 60}},
+                                   {0.30, {150, 170, 90}},
+                                   {0.60, {170, 140, 90}},
+                                   {0.85, {150, 130, 120}},
+                                   {1.00, {245, 245, 245}}};
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
   int k = 0;
   while (k < 3 && t > stops[k + 1].t) ++k;

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
-#include <mutex>
-#include <thread>
-#include <vector>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <mutex>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 namespace voxel::ingest_detail {
 
@@ -18,11 +18,20 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char ch : s) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -111,8 +120,7 @@ int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, cons
 std::string level0_vrt(const Manifest& m, const Grid& grid, bool color) {
   std::ostringstream x;
   x << "<VRTDataset rasterXSize=\"" << m.width << "\" rasterYSize=\"" << m.height << "\">\n";
-  if (!grid.wkt.empty())
-    x << "  <SRS dataAxisToSRSAxisMapping=\"1,2\">" << xml_escape(grid.wkt) << "</SRS>\n";
+  if (!grid.wkt.empty()) x << "  <SRS dataAxisToSRSAxisMapping=\"1,2\">" << xml_escape(grid.wkt) << "</SRS>\n";
   x << "  <GeoTransform>";
   for (int k = 0; k < 6; ++k) x << (k ? ", " : "") << num(grid.gt[k]);
   x << "</GeoTransform>\n";

@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include <GeographicLib/UTMUPS.hpp>
 #include <gdal_utils.h>
 #include <gdalwarper.h>
 #include <ogr_spatialref.h>
+#include <GeographicLib/UTMUPS.hpp>
 
 #include "gdal_util.hpp"
 #include "voxel/core/error.hpp"
@@ -49,8 +49,8 @@ std::string zone_name(int epsg) {
 // Runs GDALWarp into a virtual (VRT) dataset; pixels are computed when read.
 DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::string& target_wkt,
                    std::optional<double> resolution, const std::string& resampling) {
-  std::vector<std::string> args = {"-of", "VRT", "-t_srs", target_wkt, "-r", resampling,
-                                   "-ot", "Float32", "-dstnodata", "nan", "-et", "0",
+  std::vector<std::string> args = {"-of", "VRT", "-t_srs", target_wkt, "-r", resampling, "-ot", "Float32", "-dstnodata",
+                                   "nan", "-et", "0",
                                    // sample a grid, not only chunk edges, when finding source windows:
                                    // without it chunks around a pole find no source pixels
                                    "-wo", "SAMPLE_GRID=YES"};
@@ -75,10 +75,14 @@ DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::str
 
 const char* resampling_name(Resampling r) {
   switch (r) {
-    case Resampling::nearest: return "near";
-    case Resampling::bilinear: return "bilinear";
-    case Resampling::cubic: return "cubic";
-    case Resampling::lanczos: return "lanczos";
+    case Resampling::nearest:
+      return "near";
+    case Resampling::bilinear:
+      return "bilinear";
+    case Resampling::cubic:
+      return "cubic";
+    case Resampling::lanczos:
+      return "lanczos";
   }
   return "bilinear";
 }
@@ -96,8 +100,8 @@ DemSource open_dem(const IngestOptions& o) {
   GDALDatasetH ds = dem.source.get();
   const int sw = GDALGetRasterXSize(ds), sh = GDALGetRasterYSize(ds);
   if (sw < 2 || sh < 2)
-    throw Error(o.dem, "is " + std::to_string(sw) + " x " + std::to_string(sh) +
-                           " samples; a DEM needs at least 2 x 2");
+    throw Error(o.dem,
+                "is " + std::to_string(sw) + " x " + std::to_string(sh) + " samples; a DEM needs at least 2 x 2");
 
   double gt[6];
   const bool has_gt = GDALGetGeoTransform(ds, gt) == CE_None;
@@ -106,15 +110,17 @@ DemSource open_dem(const IngestOptions& o) {
 
   if (!srs || !has_gt) {
     if (!o.cell_size)
-      throw Error(o.dem, "has no georeferencing (no CRS or geotransform); pass --cell-size METRES "
-                         "to ingest it as a local grid");
+      throw Error(o.dem,
+                  "has no georeferencing (no CRS or geotransform); pass --cell-size METRES "
+                  "to ingest it as a local grid");
     if (!o.target_crs.empty() || o.resolution)
       throw Error("--target-crs", "cannot warp a DEM that has no georeferencing");
     dem.grid.gt = {0, *o.cell_size, 0, 0, 0, -*o.cell_size};
     dem.grid.cell_m = {*o.cell_size, *o.cell_size};
     dem.georef = {{"method", "local"}, {"cell_size_m", *o.cell_size}};
   } else {
-    if (o.cell_size) throw Error("--cell-size", "only applies to a DEM without georeferencing; " + o.dem + " has a CRS");
+    if (o.cell_size)
+      throw Error("--cell-size", "only applies to a DEM without georeferencing; " + o.dem + " has a CRS");
     const bool geographic = OSRIsGeographic(srs);
     const bool north_up = gt[2] == 0 && gt[4] == 0 && gt[1] > 0 && gt[5] < 0;
     std::string target_wkt;
@@ -123,8 +129,7 @@ DemSource open_dem(const IngestOptions& o) {
       SrsPtr t;
       if (OSRSetFromUserInput(t.h, o.target_crs.c_str()) != OGRERR_NONE)
         throw Error("--target-crs", "'" + o.target_crs + "' is not a CRS GDAL knows" + last_gdal_error());
-      if (!OSRIsProjected(t.h))
-        throw Error("--target-crs", "'" + o.target_crs + "' must be a projected CRS (metres)");
+      if (!OSRIsProjected(t.h)) throw Error("--target-crs", "'" + o.target_crs + "' must be a projected CRS (metres)");
       target_wkt = srs_wkt(t.h);
       reason = "warped to --target-crs";
     } else if (geographic) {
@@ -145,12 +150,15 @@ DemSource open_dem(const IngestOptions& o) {
       dem.warped = warp_to(ds, o.dem, target_wkt, o.resolution, resampling_name(o.resampling));
       ds = dem.warped.get();
       GDALGetGeoTransform(ds, gt);
-      dem.georef = {{"method", "warped"}, {"reason", reason}, {"resampling", resampling_name(o.resampling)},
+      dem.georef = {{"method", "warped"},
+                    {"reason", reason},
+                    {"resampling", resampling_name(o.resampling)},
                     {"source_crs", OSRGetName(srs) ? OSRGetName(srs) : ""},
                     {"source_epsg", srs_epsg(srs)}};
       srs = GDALGetSpatialRef(ds);
     } else {
-      dem.georef = {{"method", "kept"}, {"reason", "projected north-up DEM: level-0 sample (i, j) is source pixel (i, j)"}};
+      dem.georef = {{"method", "kept"},
+                    {"reason", "projected north-up DEM: level-0 sample (i, j) is source pixel (i, j)"}};
     }
     const double unit = OSRGetLinearUnits(srs, nullptr);
     std::copy(gt, gt + 6, dem.grid.gt.begin());

@@ -29,8 +29,8 @@ DatasetPtr open_raster(const std::string& path) {
   if (!std::filesystem::exists(path, ec)) throw Error(path, "does not exist");
   if (std::filesystem::is_directory(path, ec)) throw Error(path, "is a folder, not a raster file");
   CPLErrorReset();
-  DatasetPtr ds(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR,
-                           nullptr, nullptr, nullptr));
+  DatasetPtr ds(
+      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, nullptr, nullptr, nullptr));
   if (!ds) throw Error(path, "is not a raster GDAL can read" + last_gdal_error());
   if (GDALGetRasterCount(ds.get()) < 1) throw Error(path, "has no raster band");
   return ds;

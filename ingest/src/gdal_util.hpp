@@ -14,7 +14,9 @@ void ensure_gdal();
 std::string last_gdal_error();
 
 struct DatasetCloser {
-  void operator()(GDALDatasetH ds) const { if (ds) GDALClose(ds); }
+  void operator()(GDALDatasetH ds) const {
+    if (ds) GDALClose(ds);
+  }
 };
 using DatasetPtr = std::unique_ptr<std::remove_pointer_t<GDALDatasetH>, DatasetCloser>;
 

@@ -26,7 +26,6 @@ namespace voxel {
 
 namespace {
 
-
 std::array<double, 6> invert_geotransform(const std::array<double, 6>& gt) {
   std::array<double, 6> inv{};
   if (!GDALInvGeoTransform(const_cast<double*>(gt.data()), inv.data()))
@@ -77,8 +76,7 @@ std::optional<GeoRef> GeoRef::from_manifest(const Manifest& manifest) {
   const auto& extra = manifest.extra;
   if (!extra.contains("crs") || !extra.contains("geotransform")) return std::nullopt;
   const auto& crs = extra["crs"];
-  if (!crs.is_object() || !crs.contains("wkt") || !crs["wkt"].is_string() ||
-      crs["wkt"].get<std::string>().empty())
+  if (!crs.is_object() || !crs.contains("wkt") || !crs["wkt"].is_string() || crs["wkt"].get<std::string>().empty())
     return std::nullopt;
   const auto& gtj = extra["geotransform"];
   if (!gtj.is_array() || gtj.size() != 6)
@@ -97,11 +95,9 @@ GeoRef GeoRef::make(const std::string& wkt, const std::array<double, 6>& gt, int
   auto impl = std::make_unique<Impl>();
   // WKT, PROJJSON or "EPSG:n"; the limitations forbid reading files or the network.
   CPLPushErrorHandler(CPLQuietErrorHandler);
-  const OGRErr parsed =
-      impl->crs.SetFromUserInput(wkt.c_str(), OGRSpatialReference::SET_FROM_USER_INPUT_LIMITATIONS);
+  const OGRErr parsed = impl->crs.SetFromUserInput(wkt.c_str(), OGRSpatialReference::SET_FROM_USER_INPUT_LIMITATIONS);
   CPLPopErrorHandler();
-  if (parsed != OGRERR_NONE)
-    throw Error("manifest.crs", "WKT cannot be parsed by GDAL/OGR: " + wkt.substr(0, 80));
+  if (parsed != OGRERR_NONE) throw Error("manifest.crs", "WKT cannot be parsed by GDAL/OGR: " + wkt.substr(0, 80));
   impl->crs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   impl->wgs84.SetWellKnownGeogCS("WGS84");
   impl->wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
@@ -153,8 +149,7 @@ std::array<double, 2> GeoRef::cells_to_lonlat(double x, double y) const {
   double n = gt[3] + gt[4] * x + gt[5] * y;
   std::lock_guard lock(impl_->mutex);
   if (!impl_->to_wgs84->Transform(1, &e, &n))
-    throw Error("cells", "cell (" + std::to_string(x) + ", " + std::to_string(y) +
-                             ") cannot be transformed to WGS 84");
+    throw Error("cells", "cell (" + std::to_string(x) + ", " + std::to_string(y) + ") cannot be transformed to WGS 84");
   return {wrap_lon(e), n};
 }
 

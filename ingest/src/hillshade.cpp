@@ -35,8 +35,7 @@ void window(const Raster<float>& z, int c, int r, bool periodic_x, bool periodic
     if (std::isnan(win[k])) win[k] = std::isnan(win[8 - k]) ? win[4] : 2.0 * win[4] - win[8 - k];
 }
 
-void gradient(const double* a, HillshadeAlgorithm alg, double inv_ewres, double inv_nsres, double& x,
-              double& y) {
+void gradient(const double* a, HillshadeAlgorithm alg, double inv_ewres, double inv_nsres, double& x, double& y) {
   if (alg == HillshadeAlgorithm::zevenbergen_thorne) {
     x = (a[3] - a[5]) * inv_ewres;
     y = (a[7] - a[1]) * inv_nsres;
@@ -129,7 +128,8 @@ Raster<std::uint8_t> cast_shadows(const Raster<float>& z, double dx_m, double dy
     };
     const long i = long(fx), j = long(fy);
     inside = true;
-    return (at(i, j) * (1 - tx) + at(i + 1, j) * tx) * (1 - ty) + (at(i, j + 1) * (1 - tx) + at(i + 1, j + 1) * tx) * ty;
+    return (at(i, j) * (1 - tx) + at(i + 1, j) * tx) * (1 - ty) +
+           (at(i, j + 1) * (1 - tx) + at(i + 1, j + 1) * tx) * ty;
   };
   if (!(rise > 0)) return shadow;
   parallel_rows(h, [&](int ra, int rb) {

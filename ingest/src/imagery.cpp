@@ -24,7 +24,8 @@ DatasetPtr rgb_view(GDALDatasetH src, const std::string& path, const std::vector
   if (!chosen.empty()) {
     for (int b : chosen) {
       if (b > bands)
-        throw Error("--bands", "band " + std::to_string(b) + " asked for, but " + path + " has " + std::to_string(bands));
+        throw Error("--bands",
+                    "band " + std::to_string(b) + " asked for, but " + path + " has " + std::to_string(bands));
       args.insert(args.end(), {"-b", std::to_string(b)});
     }
   } else if (GDALGetRasterColorTable(b1) != nullptr) {

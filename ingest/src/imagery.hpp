@@ -12,7 +12,7 @@
 namespace voxel::ingest_detail {
 
 struct ImageryOptions {
-  std::vector<int> bands;            // empty: automatic (see above)
+  std::vector<int> bands;               // empty: automatic (see above)
   std::string resampling = "bilinear";  // a gdalwarp -r kernel name
 };
 

@@ -14,30 +14,30 @@
 // pyramid buffers (~2 tile rows x width x 7 bytes) and GDAL's block cache (capped at 64 MiB).
 #include "voxel/ingest/ingest.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <filesystem>
 #include <memory>
-#include <unistd.h>
+#include <numbers>
 
 #include "ambient_occlusion.hpp"
 #include "colorize.hpp"
-#include "relief_colors.hpp"
 #include "dataset_output.hpp"
 #include "dem_reader.hpp"
+#include "gdal_util.hpp"
 #include "hillshade.hpp"
 #include "imagery.hpp"
 #include "periodic.hpp"
 #include "pyramid_writer.hpp"
 #include "quantize.hpp"
+#include "relief_colors.hpp"
 #include "sha256.hpp"
-#include "work_dem.hpp"
-#include "voxel/render/dataset.hpp"
-#include "gdal_util.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/dataset.hpp"
+#include "work_dem.hpp"
 
 namespace voxel {
 
@@ -47,10 +47,14 @@ namespace {
 
 const char* algorithm_name(HillshadeAlgorithm a) {
   switch (a) {
-    case HillshadeAlgorithm::horn: return "horn";
-    case HillshadeAlgorithm::zevenbergen_thorne: return "zevenbergen-thorne";
-    case HillshadeAlgorithm::multidirectional: return "multidirectional";
-    case HillshadeAlgorithm::none: return "none";
+    case HillshadeAlgorithm::horn:
+      return "horn";
+    case HillshadeAlgorithm::zevenbergen_thorne:
+      return "zevenbergen-thorne";
+    case HillshadeAlgorithm::multidirectional:
+      return "multidirectional";
+    case HillshadeAlgorithm::none:
+      return "none";
   }
   return "?";
 }
@@ -63,7 +67,8 @@ void validate(const IngestOptions& o) {
   if (!std::isfinite(o.azimuth)) throw Error("--azimuth", "must be a finite number of degrees");
   if (!(o.altitude > 0 && o.altitude <= 90))
     throw Error("--altitude", std::to_string(o.altitude) + " is outside (0, 90] degrees");
-  if (!(o.z_factor > 0 && std::isfinite(o.z_factor))) throw Error("--z-factor", std::to_string(o.z_factor) + " must be > 0");
+  if (!(o.z_factor > 0 && std::isfinite(o.z_factor)))
+    throw Error("--z-factor", std::to_string(o.z_factor) + " must be > 0");
   if (!(o.exaggeration > 0 && std::isfinite(o.exaggeration)))
     throw Error("--exaggeration", std::to_string(o.exaggeration) + " must be > 0");
   if (o.resolution && !(*o.resolution > 0 && std::isfinite(*o.resolution)))
@@ -77,13 +82,15 @@ void validate(const IngestOptions& o) {
   if (o.ao && (o.ao_radius < 1 || o.ao_radius > 1024))
     throw Error("--ao-radius", std::to_string(o.ao_radius) + " is outside [1, 1024] samples");
   if (!o.bands.empty()) {
-    if (o.bands.size() != 3) throw Error("--bands", "give three bands R,G,B (e.g. 3,2,1), not " + std::to_string(o.bands.size()));
+    if (o.bands.size() != 3)
+      throw Error("--bands", "give three bands R,G,B (e.g. 3,2,1), not " + std::to_string(o.bands.size()));
     for (int b : o.bands)
       if (b < 1) throw Error("--bands", std::to_string(b) + " is not a band number (1-based)");
   }
   if (o.color == ColorMode::relief && o.relief_colors.empty())
     throw Error("--color", "relief needs --relief-colors FILE or a named ramp (hypsometric, grey, bathymetric)");
-  if (o.color == ColorMode::imagery && o.imagery.empty()) throw Error("--color", "imagery needs at least one --imagery file");
+  if (o.color == ColorMode::imagery && o.imagery.empty())
+    throw Error("--color", "imagery needs at least one --imagery file");
 }
 
 // Fails early (before any pixel work) on an existing target without --force or an unwritable parent.
@@ -91,13 +98,13 @@ void check_target(const IngestOptions& o) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path target = fs::absolute(fs::path(o.out), ec);
-  if (fs::exists(target, ec) && !o.force)
-    throw Error(o.out, "already exists; pass --force to replace it");
+  if (fs::exists(target, ec) && !o.force) throw Error(o.out, "already exists; pass --force to replace it");
   const fs::path parent = target.parent_path();
   // Like DatasetWriter, create missing parents (`--out out/datasets/x` on a fresh checkout).
   fs::create_directories(parent, ec);
   if (!fs::is_directory(parent))
-    throw Error(o.out, "parent folder " + parent.string() + " cannot be created" + (ec ? " (" + ec.message() + ")" : ""));
+    throw Error(o.out,
+                "parent folder " + parent.string() + " cannot be created" + (ec ? " (" + ec.message() + ")" : ""));
   // A real probe rather than access(2): root passes access() on folders it still cannot write.
   const fs::path probe = parent / (".voxel-ingest-probe-" + std::to_string(::getpid()));
   if (!fs::create_directory(probe, ec) || ec)
@@ -117,10 +124,19 @@ std::unique_ptr<DatasetWriter> open_writer(const IngestOptions& o, const Manifes
 }  // namespace
 
 nlohmann::json IngestResult::summary() const {
-  return {{"dataset", out},       {"width", width},   {"height", height},     {"levels", levels},
-          {"tiles", tiles},       {"scale", scale},   {"offset", offset},     {"min_m", min_m},
-          {"max_m", max_m},       {"voids_filled", voids_filled}, {"nodata_samples", nodata_samples},
-          {"max_quantisation_error_m", max_quantisation_error_m}, {"seconds", seconds}};
+  return {{"dataset", out},
+          {"width", width},
+          {"height", height},
+          {"levels", levels},
+          {"tiles", tiles},
+          {"scale", scale},
+          {"offset", offset},
+          {"min_m", min_m},
+          {"max_m", max_m},
+          {"voids_filled", voids_filled},
+          {"nodata_samples", nodata_samples},
+          {"max_quantisation_error_m", max_quantisation_error_m},
+          {"seconds", seconds}};
 }
 
 IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
@@ -151,10 +167,13 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   Base base = Base::tint;
   ReliefRamp ramp;
   if (!o.relief_colors.empty()) ramp = read_relief_ramp(o.relief_colors);  // before pixel work: a bad file fails fast
-  if (o.color == ColorMode::shade) base = Base::shade;
-  else if (o.color == ColorMode::relief || (o.color == ColorMode::automatic && o.imagery.empty() && !o.relief_colors.empty()))
+  if (o.color == ColorMode::shade)
+    base = Base::shade;
+  else if (o.color == ColorMode::relief ||
+           (o.color == ColorMode::automatic && o.imagery.empty() && !o.relief_colors.empty()))
     base = Base::relief;
-  else if (o.color == ColorMode::imagery || (o.color == ColorMode::automatic && !o.imagery.empty())) base = Base::imagery;
+  else if (o.color == ColorMode::imagery || (o.color == ColorMode::automatic && !o.imagery.empty()))
+    base = Base::imagery;
   ImageryOptions imagery_options;
   imagery_options.bands = o.bands;
   imagery_options.resampling = resampling_name(o.resampling);
@@ -192,7 +211,8 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
       fix_line(&top.at(0, j), W, 1, band);
       fix_line(&bottom.at(0, j), W, 1, band);
     }
-    column_fix = ColumnFix::from_edge_rows(&top.at(0, 0), &top.at(0, 1), &bottom.at(0, 0), &bottom.at(0, 1), W, H, band);
+    column_fix =
+        ColumnFix::from_edge_rows(&top.at(0, 0), &top.at(0, 1), &bottom.at(0, 0), &bottom.at(0, 1), W, H, band);
   }
 
   // 4. Height range: known from the copy, unless the periodic corrections change it.
@@ -297,8 +317,8 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
     }
     Raster<float> svf;
     if (o.ao) svf = sky_view(win, off, off + n, grid.cell_m[0], grid.cell_m[1], ao);
-    RgbRaster color = colorize(z, s, o.shadows ? &sh : nullptr, base == Base::imagery ? &imagery : nullptr, base,
-                               min_m, max_m, use_ramp ? &ramp : nullptr, o.ao ? &svf : nullptr);
+    RgbRaster color = colorize(z, s, o.shadows ? &sh : nullptr, base == Base::imagery ? &imagery : nullptr, base, min_m,
+                               max_m, use_ramp ? &ramp : nullptr, o.ao ? &svf : nullptr);
     pyramid.push_level0(std::move(z), std::move(color));
     report(0.2 + 0.75 * y1 / H, "tiles");
   }
@@ -317,29 +337,40 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   auto& x = m.extra;
   if (!grid.wkt.empty()) x["crs"] = {{"wkt", grid.wkt}, {"epsg", grid.epsg}};
   x["geotransform"] = grid.gt;
-  x["hillshade"] = {{"algorithm", algorithm_name(o.hillshade)}, {"azimuth", o.azimuth}, {"altitude", o.altitude},
-                    {"z_factor", o.z_factor}, {"exaggeration", o.exaggeration}, {"shadows", o.shadows},
-                    {"shadow_factor", 0.5}, {"scale", "gdaldem: 1 + 254 * cos(incidence)"}};
+  x["hillshade"] = {{"algorithm", algorithm_name(o.hillshade)},
+                    {"azimuth", o.azimuth},
+                    {"altitude", o.altitude},
+                    {"z_factor", o.z_factor},
+                    {"exaggeration", o.exaggeration},
+                    {"shadows", o.shadows},
+                    {"shadow_factor", 0.5},
+                    {"scale", "gdaldem: 1 + 254 * cos(incidence)"}};
   x["color"] = base == Base::shade     ? "shade"
                : base == Base::imagery ? "imagery x shade / 255"
                : base == Base::relief  ? "relief ramp x shade / 255"
                                        : "hypsometric tint x shade / 255";
-  if (use_ramp) x["relief_colors"] = {{"source", o.relief_colors}, {"file", ramp.source}, {"sha256", sha256_file(ramp.source)}};
+  if (use_ramp)
+    x["relief_colors"] = {{"source", o.relief_colors}, {"file", ramp.source}, {"sha256", sha256_file(ramp.source)}};
   if (base == Base::imagery)
     x["imagery"] = {{"bands", o.bands.empty() ? nlohmann::json("auto") : nlohmann::json(o.bands)},
                     {"resampling", resampling_name(o.resampling)}};
   if (o.ao)
-    x["ambient_occlusion"] = {{"method", "sky-view factor 1 - mean sin(horizon angle)"}, {"directions", o.ao_directions},
-                              {"radius_samples", o.ao_radius}, {"applied", "colour x svf"}};
+    x["ambient_occlusion"] = {{"method", "sky-view factor 1 - mean sin(horizon angle)"},
+                              {"directions", o.ao_directions},
+                              {"radius_samples", o.ao_radius},
+                              {"applied", "colour x svf"}};
   x["vertical_exaggeration"] = o.exaggeration;
   x["georeferencing"] = src.georef;
-  x["pyramid"] = {{"color", "area mean"}, {"height", o.lod_height == LodHeight::max ? "max" : "mean"},
+  x["pyramid"] = {{"color", "area mean"},
+                  {"height", o.lod_height == LodHeight::max ? "max" : "mean"},
                   {"nodata", "only where all 2 x 2 children are; height and colour from the valid children"}};
   x["fill_distance"] = o.fill_distance;
   if (periodic) x["periodic_band"] = band;
   nlohmann::json sources = nlohmann::json::array();
   auto add_source = [&](const std::string& path, const char* role) {
-    sources.push_back({{"file", std::filesystem::path(path).filename().string()}, {"path", path}, {"role", role},
+    sources.push_back({{"file", std::filesystem::path(path).filename().string()},
+                       {"path", path},
+                       {"role", role},
                        {"sha256", sha256_file(path)}});
   };
   add_source(o.dem, "dem");

@@ -17,7 +17,8 @@ void parallel_rows(int n, Fn&& fn, int min_rows = 16) {
     return;
   }
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back([&fn, n, t, threads] { fn(n * t / threads, n * (t + 1) / threads); });
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back([&fn, n, t, threads] { fn(n * t / threads, n * (t + 1) / threads); });
   fn(0, n / threads);
   for (auto& th : pool) th.join();
 }

@@ -9,7 +9,9 @@ namespace {
 double phi(double t) { return 1.0 - t * t * t * (t * (t * 6 - 15) + 10); }
 double psi(double t) { return t * (1 - t) * (1 - t) * (1 - t); }
 
-struct EdgeFit { double e, a; };
+struct EdgeFit {
+  double e, a;
+};
 
 EdgeFit fit(double v0, double v1, double vm2, double vm1) {
   const double s_left = v1 - v0, s_right = vm1 - vm2;

@@ -7,8 +7,8 @@
 
 #include "grid.hpp"
 #include "quantize.hpp"
-#include "voxel/render/dataset.hpp"
 #include "voxel/ingest/ingest.hpp"
+#include "voxel/render/dataset.hpp"
 
 namespace voxel::ingest_detail {
 
@@ -23,11 +23,11 @@ class PyramidWriter {
  private:
   struct Level {
     int width = 0, height = 0;
-    int rows_done = 0;             // rows already written as tiles
-    Raster<float> tz;              // rows not yet written as tiles
+    int rows_done = 0;  // rows already written as tiles
+    Raster<float> tz;   // rows not yet written as tiles
     RgbRaster trgb;
-    int rows_downsampled = 0;      // rows already passed down (as pairs)
-    Raster<float> dz;              // rows not yet downsampled
+    int rows_downsampled = 0;  // rows already passed down (as pairs)
+    Raster<float> dz;          // rows not yet downsampled
     RgbRaster drgb;
   };
   void push(int k, Raster<float> z, RgbRaster rgb);

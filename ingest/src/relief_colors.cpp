@@ -1,5 +1,7 @@
 #include "relief_colors.hpp"
 
+#include <strings.h>
+#include <unistd.h>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -7,8 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <strings.h>
-#include <unistd.h>
 
 #include "voxel/core/error.hpp"
 
@@ -25,11 +25,21 @@ struct Named {
   float r, g, b;
 };
 // gdaldem's table (from GRASS), channel = int(255 x fraction).
-constexpr Named kNamed[] = {{"white", 1, 1, 1},        {"black", 0, 0, 0},       {"red", 1, 0, 0},
-                            {"green", 0, 1, 0},        {"blue", 0, 0, 1},        {"yellow", 1, 1, 0},
-                            {"magenta", 1, 0, 1},      {"cyan", 0, 1, 1},        {"aqua", 0, 0.75f, 0.75f},
-                            {"grey", 0.75f, 0.75f, 0.75f}, {"gray", 0.75f, 0.75f, 0.75f}, {"orange", 1, 0.5f, 0},
-                            {"brown", 0.75f, 0.5f, 0.25f}, {"purple", 0.5f, 0, 1}, {"violet", 0.5f, 0, 1},
+constexpr Named kNamed[] = {{"white", 1, 1, 1},
+                            {"black", 0, 0, 0},
+                            {"red", 1, 0, 0},
+                            {"green", 0, 1, 0},
+                            {"blue", 0, 0, 1},
+                            {"yellow", 1, 1, 0},
+                            {"magenta", 1, 0, 1},
+                            {"cyan", 0, 1, 1},
+                            {"aqua", 0, 0.75f, 0.75f},
+                            {"grey", 0.75f, 0.75f, 0.75f},
+                            {"gray", 0.75f, 0.75f, 0.75f},
+                            {"orange", 1, 0.5f, 0},
+                            {"brown", 0.75f, 0.5f, 0.25f},
+                            {"purple", 0.5f, 0, 1},
+                            {"violet", 0.5f, 0, 1},
                             {"indigo", 0, 0.5f, 1}};
 
 std::vector<std::string> fields(const std::string& line) {
@@ -61,7 +71,7 @@ ReliefRamp parse_relief_ramp(const std::string& text, const std::string& source)
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
-  for (; std::getline(in, line); ) {
+  for (; std::getline(in, line);) {
     ++line_no;
     const auto f = fields(line);
     if (f.size() < 2 || f[0][0] == '#' || f[0][0] == '/') continue;
@@ -82,7 +92,10 @@ ReliefRamp parse_relief_ramp(const std::string& text, const std::string& source)
       const Named* n = nullptr;
       for (const auto& c : kNamed)
         if (strcasecmp(c.name, f[1].c_str()) == 0) n = &c;
-      if (!n) fail("unknown colour '" + f[1] + "' (names: white black red green blue yellow magenta cyan aqua grey gray orange brown purple violet indigo)");
+      if (!n)
+        fail("unknown colour '" + f[1] +
+             "' (names: white black red green blue yellow magenta cyan aqua grey gray orange brown purple violet "
+             "indigo)");
       rgb = {int(255.0 * n->r), int(255.0 * n->g), int(255.0 * n->b)};
     }
     if (strcasecmp(f[0].c_str(), "nv") == 0) {
@@ -150,7 +163,8 @@ ReliefRamp read_relief_ramp(const std::string& file_or_name) {
     if (const char* env = std::getenv("VOXEL_RELIEF_DIR")) dirs.emplace_back(env);
     char exe[4096];
     const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n > 0) dirs.push_back(fs::path(std::string(exe, std::size_t(n))).parent_path() / ".." / "share" / "voxel" / "relief");
+    if (n > 0)
+      dirs.push_back(fs::path(std::string(exe, std::size_t(n))).parent_path() / ".." / "share" / "voxel" / "relief");
     if (*VOXEL_RELIEF_SOURCE_DIR) dirs.emplace_back(VOXEL_RELIEF_SOURCE_DIR);
     path.clear();
     for (const auto& d : dirs)
@@ -161,7 +175,8 @@ ReliefRamp read_relief_ramp(const std::string& file_or_name) {
     if (path.empty()) {
       std::string names;
       for (const auto& s : named_relief_ramps()) names += (names.empty() ? "" : ", ") + s;
-      throw Error("--relief-colors", "'" + file_or_name + "' is neither a colour file nor a named ramp (" + names + ")");
+      throw Error("--relief-colors",
+                  "'" + file_or_name + "' is neither a colour file nor a named ramp (" + names + ")");
     }
   }
   std::ifstream in(path);

@@ -24,7 +24,7 @@
 namespace voxel::ingest_detail {
 
 struct ReliefEntry {
-  double value = 0;      // metres, or a fraction in [0, 1] when percent
+  double value = 0;  // metres, or a fraction in [0, 1] when percent
   bool percent = false;
   std::array<int, 3> rgb{0, 0, 0};
 };

@@ -5,10 +5,10 @@
 #include <limits>
 #include <vector>
 
-#include <cerrno>
-#include <cstring>
 #include <fcntl.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstring>
 
 #include <cpl_conv.h>
 
@@ -44,7 +44,10 @@ void WorkDem::read_source(const DemSource& src, int y0, int y1, Raster<float>& w
 
 WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::string& dem_path, int strip_rows,
                  int fill_distance)
-    : path_(work_dir + "/dem.f32"), dir_(work_dir), dem_path_(dem_path), width_(src.grid.width),
+    : path_(work_dir + "/dem.f32"),
+      dir_(work_dir),
+      dem_path_(dem_path),
+      width_(src.grid.width),
       height_(src.grid.height) {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
   if (fd_ < 0) throw Error(work_dir, "cannot create the work raster (" + std::string(std::strerror(errno)) + ")");
@@ -113,7 +116,9 @@ Raster<float> WorkDem::rows(int y0, int y1, bool wrap) const {
     while (bytes > 0) {
       const ssize_t got = ::pread(fd_, p, bytes, at);
       if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) throw Error(dir_, "cannot read the work raster (" + std::string(got < 0 ? std::strerror(errno) : "short read") + ")");
+      if (got <= 0)
+        throw Error(dir_,
+                    "cannot read the work raster (" + std::string(got < 0 ? std::strerror(errno) : "short read") + ")");
       p += got;
       bytes -= std::size_t(got);
       at += got;

@@ -6,9 +6,9 @@
 // they lie within --fill-distance samples of valid data (void_fill.hpp); the rest are stored as
 // NaN: nodata, which every later pass keeps. Read back in windows of rows.
 // Memory: (strip + 2 x fill distance) rows x width x ~12 bytes, plus GDAL's block cache.
+#include <sys/types.h>
 #include <cstdint>
 #include <string>
-#include <sys/types.h>
 
 #include "dem_reader.hpp"
 #include "grid.hpp"
@@ -27,8 +27,8 @@ class WorkDem {
   WorkDem& operator=(const WorkDem&) = delete;
   int width() const { return width_; }
   int height() const { return height_; }
-  std::int64_t voids() const { return voids_; }    // void samples on the ingest grid, before filling
-  std::int64_t filled() const { return filled_; }  // of which filled
+  std::int64_t voids() const { return voids_; }             // void samples on the ingest grid, before filling
+  std::int64_t filled() const { return filled_; }           // of which filled
   std::int64_t nodata() const { return voids_ - filled_; }  // left as NaN
   // Range of the valid (original and filled) heights, metres.
   double min_m() const { return min_; }

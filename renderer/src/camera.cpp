@@ -17,8 +17,7 @@ void require_finite(double v, const char* name) {
 }
 }  // namespace
 
-DepthImage::DepthImage(int w, int h)
-    : width(w), height(h), depth(std::size_t(w) * std::size_t(h), INFINITY) {}
+DepthImage::DepthImage(int w, int h) : width(w), height(h), depth(std::size_t(w) * std::size_t(h), INFINITY) {}
 
 void validate(const Camera& c, const CameraLimits& limits) {
   require_finite(c.x, "camera.x");
@@ -46,7 +45,7 @@ void validate(const Camera& c, const CameraLimits& limits) {
     throw Error("camera.height", std::to_string(c.height) + " is outside [1, " + std::to_string(limits.max_side) + "]");
   if (std::int64_t(c.width) * c.height > limits.max_pixels)
     throw Error("camera.width", std::to_string(c.width) + "x" + std::to_string(c.height) + " is over the limit of " +
-                             std::to_string(limits.max_pixels) + " pixels");
+                                    std::to_string(limits.max_pixels) + " pixels");
 }
 
 Camera reduce_position(Camera c, int map_width, int map_height, bool periodic) {

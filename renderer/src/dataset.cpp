@@ -14,10 +14,10 @@
 #include <mutex>
 #include <random>
 
-#include "voxel/core/error.hpp"
-#include "voxel/core/hash.hpp"
 #include "dataset_file.hpp"
 #include "thread_pool.hpp"
+#include "voxel/core/error.hpp"
+#include "voxel/core/hash.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/tile_store.hpp"
 
@@ -54,8 +54,6 @@ int need_int(const nlohmann::json& j, const char* key, const std::string& where,
   return int(n);
 }
 
-
-
 // Levels a map of w x h can have: down to 1 x 1.
 int max_levels(int w, int h) {
   int n = 1;
@@ -82,8 +80,10 @@ nlohmann::json Manifest::to_json() const {
   e["voids_filled"] = voids_filled;
   e["nodata_samples"] = nodata_samples;
   e["nodata_as"] = nodata_as;
-  if (nodata_code) e["nodata_code"] = *nodata_code;
-  else e.erase("nodata_code");
+  if (nodata_code)
+    e["nodata_code"] = *nodata_code;
+  else
+    e.erase("nodata_code");
   j["elevation"] = e;
   j["cell_size_m"] = {cell_size_m[0], cell_size_m[1]};
   j["periodic"] = periodic;
@@ -108,11 +108,10 @@ Manifest Manifest::from_json(const nlohmann::json& j, const std::string& source)
   if (!(m.scale > 0)) throw Error(source, "manifest key 'elevation.scale' must be > 0");
   m.offset = need_number(e, "offset", "elevation.", source);
   m.min_m = e.contains("min_m") ? need_number(e, "min_m", "elevation.", source) : m.offset;
-  m.max_m = e.contains("max_m") ? need_number(e, "max_m", "elevation.", source)
-                                : m.offset + m.scale * ((1 << m.bits) - 1);
+  m.max_m =
+      e.contains("max_m") ? need_number(e, "max_m", "elevation.", source) : m.offset + m.scale * ((1 << m.bits) - 1);
   if (e.contains("voids_filled") && e["voids_filled"].is_number_integer()) m.voids_filled = e["voids_filled"];
-  if (e.contains("nodata_code"))
-    m.nodata_code = need_int(e, "nodata_code", "elevation.", source, 0, (1 << m.bits) - 1);
+  if (e.contains("nodata_code")) m.nodata_code = need_int(e, "nodata_code", "elevation.", source, 0, (1 << m.bits) - 1);
   if (e.contains("nodata_samples") && e["nodata_samples"].is_number_integer()) m.nodata_samples = e["nodata_samples"];
   if (e.contains("nodata_as")) {
     const auto& a = e["nodata_as"];
@@ -190,7 +189,7 @@ class DatasetTerrain final : public Terrain {
     if (!cache_) cache_ = std::make_shared<TileCache>();
     // The fast store is made from exactly this manifest file: a re-ingested dataset (a new
     // manifest inode or mtime) never reads an old store.
-    struct stat st{};
+    struct stat st {};
     std::string manifest_id = "0";
     if (::stat((fs::path(dir_) / "manifest.json").c_str(), &st) == 0)
       manifest_id = std::to_string(st.st_ino) + "." + std::to_string(st.st_mtim.tv_sec) + "." +
@@ -223,8 +222,8 @@ class DatasetTerrain final : public Terrain {
         ty >= info_.tiles_y(level))
       throw Error(dir_, "no tile L" + std::to_string(level) + " " + std::to_string(tx) + "_" + std::to_string(ty) +
                             " in this dataset");
-    std::string key = dir_ + "|" + info_.version + "|" + std::to_string(level) + "/" + std::to_string(tx) + "/" +
-                      std::to_string(ty);
+    std::string key =
+        dir_ + "|" + info_.version + "|" + std::to_string(level) + "/" + std::to_string(tx) + "/" + std::to_string(ty);
     return cache_->get(key, [&] { return load(level, tx, ty); });
   }
 
@@ -265,8 +264,8 @@ class DatasetTerrain final : public Terrain {
       throw Error(hp, "tile is " + std::to_string(heights.width) + "x" + std::to_string(heights.height) +
                           " but the manifest implies " + expect);
     if (heights.bits != info_.bits)
-      throw Error(hp, "tile is " + std::to_string(heights.bits) + "-bit but the manifest says " +
-                          std::to_string(info_.bits));
+      throw Error(
+          hp, "tile is " + std::to_string(heights.bits) + "-bit but the manifest says " + std::to_string(info_.bits));
     Image colors = read_png_rgb(open_dataset_file(dir_, {level_dir, "color", file}).get(), cp);
     if (colors.width != w || colors.height != h)
       throw Error(cp, "tile is " + std::to_string(colors.width) + "x" + std::to_string(colors.height) +
@@ -319,8 +318,7 @@ DatasetWriter::DatasetWriter(std::string target_dir, Manifest manifest, bool ove
   fs::path target = fs::absolute(target_);
   if (target.filename().empty()) target = target.parent_path();
   target_ = target.string();
-  if (fs::exists(target) && !overwrite_)
-    throw Error(target_, "already exists (use --force to replace it)");
+  if (fs::exists(target) && !overwrite_) throw Error(target_, "already exists (use --force to replace it)");
   std::error_code ec;
   fs::create_directories(target.parent_path(), ec);
   if (ec) throw Error(target.parent_path().string(), "cannot create the output folder: " + ec.message());

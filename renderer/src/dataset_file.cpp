@@ -42,7 +42,7 @@ UniqueFd open_dataset_file(const std::string& dataset_dir, const std::vector<std
     UniqueFd next(::openat(dir.get(), parts[i].c_str(), flags));
     if (next.get() < 0) {
       const int err = errno;
-      struct stat st{};
+      struct stat st {};
       if (::fstatat(dir.get(), parts[i].c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(st.st_mode))
         throw Error(path, (last ? std::string("is") : shown + " is") +
                               " a symbolic link: dataset files are opened without following links");
@@ -50,7 +50,7 @@ UniqueFd open_dataset_file(const std::string& dataset_dir, const std::vector<std
     }
     dir = std::move(next);
   }
-  struct stat st{};
+  struct stat st {};
   if (::fstat(dir.get(), &st) != 0 || !S_ISREG(st.st_mode)) throw Error(path, "is not a regular file");
   ::fcntl(dir.get(), F_SETFL, ::fcntl(dir.get(), F_GETFL) & ~O_NONBLOCK);
   return dir;
@@ -65,7 +65,8 @@ std::string read_dataset_text(const std::string& dataset_dir, const std::string&
     if (n == 0) return text;
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw Error((std::filesystem::path(dataset_dir) / name).string(), std::string("cannot read: ") + std::strerror(errno));
+      throw Error((std::filesystem::path(dataset_dir) / name).string(),
+                  std::string("cannot read: ") + std::strerror(errno));
     }
     text.append(buf, std::size_t(n));
   }

@@ -110,7 +110,8 @@ void PinnedView::pin_level(const Terrain& terrain, int k, double d0, double d1, 
   LevelGrid& g = grids_[k];
   const double u0 = view.u_at(0, camera.width), u1 = view.u_at(camera.width, camera.width);
   auto at = [&](double d, double u) -> Point {
-    return {(camera.x + d * (view.fx + u * view.rx)) * g.inv_cell, (camera.y + d * (view.fy + u * view.ry)) * g.inv_cell};
+    return {(camera.x + d * (view.fx + u * view.rx)) * g.inv_cell,
+            (camera.y + d * (view.fy + u * view.ry)) * g.inv_cell};
   };
   std::vector<Point> poly = {at(d0, u0), at(d0, u1), at(d1, u1), at(d1, u0)};
   // The camera's own cell too (near rows look straight down).
@@ -282,7 +283,8 @@ void PinnedView::build_slope_blocks() {
     for (int tx = 0; tx < g.tiles_x; ++tx) {
       if (!g.tiles[std::size_t(ty) * g.tiles_x + tx]) continue;
       const std::int64_t i0 = std::int64_t(tx) * g.tile_size, j0 = std::int64_t(ty) * g.tile_size;
-      const std::int64_t i1 = std::min<std::int64_t>(i0 + g.tile_size, g.w), j1 = std::min<std::int64_t>(j0 + g.tile_size, g.h);
+      const std::int64_t i1 = std::min<std::int64_t>(i0 + g.tile_size, g.w),
+                         j1 = std::min<std::int64_t>(j0 + g.tile_size, g.h);
       for (std::int64_t j = j0; j < j1; ++j)
         for (std::int64_t i = i0; i < i1; ++i) {
           double c = 0, r = 0, b = 0;

@@ -12,22 +12,22 @@
 #include <optional>
 #include <vector>
 
+#include "texel.hpp"
 #include "voxel/render/camera.hpp"
 #include "voxel/render/quality.hpp"
-#include "texel.hpp"
 #include "voxel/render/terrain.hpp"
 
 namespace voxel {
 
 struct LevelGrid {
   int level = 0;
-  int w = 0, h = 0;            // samples in this level
+  int w = 0, h = 0;  // samples in this level
   int tile_size = 1, tiles_x = 0, tiles_y = 0;
-  int tile_shift = -1;         // log2(tile_size) when a power of two, else -1
-  double inv_cell = 1;         // level samples per level-0 cell: 2^-level
-  std::vector<const Tile*> tiles;  // tiles_y * tiles_x; null where the view does not reach
+  int tile_shift = -1;                  // log2(tile_size) when a power of two, else -1
+  double inv_cell = 1;                  // level samples per level-0 cell: 2^-level
+  std::vector<const Tile*> tiles;       // tiles_y * tiles_x; null where the view does not reach
   std::int64_t wmask = -1, hmask = -1;  // w - 1 and h - 1 when both are powers of two, else -1
-  const Tile* single = nullptr;          // the level's only tile, when it has one (pinned)
+  const Tile* single = nullptr;         // the level's only tile, when it has one (pinned)
   // The sweep's packed samples (texel.hpp), after PinnedView::pin_texels().
   std::vector<const Texel*> texel_tiles;  // per tile like `tiles`; null where not pinned
   std::vector<int> texel_stride;          // per tile: its width (edge tiles may be narrower)
@@ -95,7 +95,6 @@ class PinnedView {
     }
     return texel_at(level, i, j);
   }
-
 
   // Exact surface: bilinear at level 0 in double precision (reference); max(terrain, sea) in the
   // water colour where the sea is above. A cell with a nodata corner is no surface (false), or
@@ -184,7 +183,8 @@ class PinnedView {
   std::vector<float> block_slope_;  // per block: the 3 x 3 neighbourhood's slope bound
 };
 
-inline bool PinnedView::fetch_clamped(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const {
+inline bool PinnedView::fetch_clamped(int level, std::int64_t i, std::int64_t j, std::uint16_t& code,
+                                      Rgb& color) const {
   if (!info_->periodic) {
     const LevelGrid& g = grids_[level];
     i = std::clamp<std::int64_t>(i, 0, g.w - 1);

@@ -31,7 +31,8 @@ class MemoryTerrain final : public Terrain {
   const TerrainInfo& info() const override { return info_; }
   std::shared_ptr<const Tile> tile(int level, int tx, int ty) const override {
     if (level < 0 || level >= int(levels_.size()) || tx != 0 || ty != 0)
-      throw Error(info_.name, "no tile L" + std::to_string(level) + " " + std::to_string(tx) + "_" + std::to_string(ty));
+      throw Error(info_.name,
+                  "no tile L" + std::to_string(level) + " " + std::to_string(tx) + "_" + std::to_string(ty));
     return levels_[level];
   }
 
@@ -102,31 +103,34 @@ std::shared_ptr<Terrain> open_map_pair(const std::string& color_png, const std::
   if (height.width != color.width || height.height != color.height) {
     bool height_small = height.width <= color.width && height.height <= color.height;
     bool color_small = color.width <= height.width && color.height <= height.height;
-    int n = height_small ? integer_factor(height.width, height.height, color.width, color.height)
+    int n = height_small  ? integer_factor(height.width, height.height, color.width, color.height)
             : color_small ? integer_factor(color.width, color.height, height.width, height.height)
                           : 0;
     auto size = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
     if (n == 0)
-      throw Error(height_png, "height map is " + size(height.width, height.height) + " but colour map " +
-                                  color_png + " is " + size(color.width, color.height) +
+      throw Error(height_png, "height map is " + size(height.width, height.height) + " but colour map " + color_png +
+                                  " is " + size(color.width, color.height) +
                                   ": sizes must be equal or differ by one integer factor on both axes");
     if (height_small) {
       codes = upscale_codes(codes, height.width, height.height, n);
-      if (notice) notice("height map " + height_png + " is " + size(height.width, height.height) +
-                         ": scaled up x" + std::to_string(n) + " (bilinear) to the colour map's " + size(W, H));
+      if (notice)
+        notice("height map " + height_png + " is " + size(height.width, height.height) + ": scaled up x" +
+               std::to_string(n) + " (bilinear) to the colour map's " + size(W, H));
     } else {
       colors = upscale_colors(colors, color.width, color.height, n);
-      if (notice) notice("colour map " + color_png + " is " + size(color.width, color.height) +
-                         ": scaled up x" + std::to_string(n) + " (nearest) to the height map's " + size(W, H));
+      if (notice)
+        notice("colour map " + color_png + " is " + size(color.width, color.height) + ": scaled up x" +
+               std::to_string(n) + " (nearest) to the height map's " + size(W, H));
     }
   }
-  auto name = std::filesystem::path(color_png).stem().string() + "+" + std::filesystem::path(height_png).stem().string();
+  auto name =
+      std::filesystem::path(color_png).stem().string() + "+" + std::filesystem::path(height_png).stem().string();
   return make_memory_terrain(W, H, std::move(codes), std::move(colors), 1.0 / 256, 0, true, name);
 }
 
 std::shared_ptr<Terrain> make_memory_terrain(int width, int height, std::vector<std::uint16_t> codes,
-                                             std::vector<Rgb> colors, double scale, double offset,
-                                             bool periodic, const std::string& name) {
+                                             std::vector<Rgb> colors, double scale, double offset, bool periodic,
+                                             const std::string& name) {
   if (width < 1 || height < 1) throw Error(name, "terrain must be at least 1x1");
   if (codes.size() != std::size_t(width) * height || colors.size() != codes.size())
     throw Error(name, "terrain arrays do not match " + std::to_string(width) + "x" + std::to_string(height));

@@ -26,21 +26,23 @@ struct File {
     const int own = ::fcntl(fd, F_DUPFD_CLOEXEC, 0);
     if (own < 0) return;
     f = ::fdopen(own, "rb");
-    if (!f) ::close(own);
-    else std::rewind(f);
+    if (!f)
+      ::close(own);
+    else
+      std::rewind(f);
   }
   File(const File&) = delete;
   File& operator=(const File&) = delete;
-  ~File() { if (f) std::fclose(f); }
+  ~File() {
+    if (f) std::fclose(f);
+  }
 };
 
 void check_size(const std::string& path, std::uint32_t w, std::uint32_t h) {
   if (w == 0 || h == 0) throw Error(path, "PNG has zero width or height");
-  if (w > std::uint32_t(kMaxPngSide) || h > std::uint32_t(kMaxPngSide) ||
-      std::int64_t(w) * h > kMaxPngPixels)
-    throw Error(path, "PNG is " + std::to_string(w) + "x" + std::to_string(h) +
-                          ", over the limit of " + std::to_string(kMaxPngSide) + " per side / " +
-                          std::to_string(kMaxPngPixels) + " pixels");
+  if (w > std::uint32_t(kMaxPngSide) || h > std::uint32_t(kMaxPngSide) || std::int64_t(w) * h > kMaxPngPixels)
+    throw Error(path, "PNG is " + std::to_string(w) + "x" + std::to_string(h) + ", over the limit of " +
+                          std::to_string(kMaxPngSide) + " per side / " + std::to_string(kMaxPngPixels) + " pixels");
 }
 
 void open_check(const std::string& path, const File& file) {
@@ -91,8 +93,7 @@ Image rgb_of(const std::string& path, const File& file) {
   png_image img;
   std::memset(&img, 0, sizeof img);
   img.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_stdio(&img, file.f))
-    throw Error(path, std::string("corrupt PNG: ") + img.message);
+  if (!png_image_begin_read_from_stdio(&img, file.f)) throw Error(path, std::string("corrupt PNG: ") + img.message);
   img.format = PNG_FORMAT_RGB;
   Image out(int(img.width), int(img.height));
   if (!png_image_finish_read(&img, nullptr, out.rgb.data(), 0, nullptr)) {
@@ -169,8 +170,8 @@ void append_bytes(png_structp png, png_bytep data, png_size_t n) {
 void no_flush(png_structp) {}
 
 // Encodes rows of `bytes_per_row` bytes; type/depth are libpng's.
-std::vector<std::uint8_t> encode(int w, int h, int type, int depth, const std::uint8_t* data,
-                                 std::size_t bytes_per_row, const PngOptions& options, bool swap16) {
+std::vector<std::uint8_t> encode(int w, int h, int type, int depth, const std::uint8_t* data, std::size_t bytes_per_row,
+                                 const PngOptions& options, bool swap16) {
   std::vector<std::uint8_t> out;
   std::string message;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &message, on_png_error, on_png_warning);
@@ -182,8 +183,7 @@ std::vector<std::uint8_t> encode(int w, int h, int type, int depth, const std::u
     throw Error("png", "encoding failed: " + message);
   }
   png_set_write_fn(png, &out, append_bytes, no_flush);
-  png_set_IHDR(png, info, w, h, depth, type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, w, h, depth, type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_compression_level(png, options.zlib_level);
   if (options.filter_none) png_set_filter(png, 0, PNG_FILTER_NONE);
   png_write_info(png, info);
@@ -219,19 +219,19 @@ void write_file_atomically(const std::string& path, const std::vector<std::uint8
 }
 
 std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options) {
-  return encode(image.width, image.height, PNG_COLOR_TYPE_RGB, 8, image.rgb.data(),
-                std::size_t(image.width) * 3, options, false);
+  return encode(image.width, image.height, PNG_COLOR_TYPE_RGB, 8, image.rgb.data(), std::size_t(image.width) * 3,
+                options, false);
 }
 
 std::vector<std::uint8_t> encode_png(const GreyImage& image, const PngOptions& options) {
   if (image.bits == 16)
     return encode(image.width, image.height, PNG_COLOR_TYPE_GRAY, 16,
-                  reinterpret_cast<const std::uint8_t*>(image.value.data()), std::size_t(image.width) * 2,
-                  options, true);
+                  reinterpret_cast<const std::uint8_t*>(image.value.data()), std::size_t(image.width) * 2, options,
+                  true);
   std::vector<std::uint8_t> bytes(image.value.size());
   for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = std::uint8_t(std::min<std::uint16_t>(image.value[i], 255));
-  return encode(image.width, image.height, PNG_COLOR_TYPE_GRAY, 8, bytes.data(), std::size_t(image.width),
-                options, false);
+  return encode(image.width, image.height, PNG_COLOR_TYPE_GRAY, 8, bytes.data(), std::size_t(image.width), options,
+                false);
 }
 
 void write_png(const std::string& path, const Image& image, const PngOptions& options) {

@@ -103,7 +103,7 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
       first = false;
       if (d >= hi) break;
       const double ray = zc + slope * d + drop * d * d;  // relative to the dropped ground
-      if (slope >= 0 && ray > zmax) break;  // this ray and every higher one climb away from the terrain
+      if (slope >= 0 && ray > zmax) break;               // this ray and every higher one climb away from the terrain
       // Within one slope block of here the local bound holds; further, only the global one.
       const double local = terrain.local_lipschitz(cx.cam_x + d * vx, cx.cam_y + d * vy);
       const double reach = PinnedView::kSlopeBlock / speed;

@@ -110,21 +110,25 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   std::vector<std::uint64_t> steps(strips, 0), column_steps(strips, 0);
   const bool cancellable = options.cancelled || options.deadline;
   std::atomic<int> stopped{0};  // 0: running, 1: cancelled, 2: deadline
-  parallel_for(strips, options.threads, [&](int i) {
-    if (cancellable) {  // checked at every strip boundary; a stopped render skips what is left
-      bool by_deadline = false;
-      if (stopped.load() || stop_requested(options, by_deadline)) {
-        if (!stopped.load()) stopped.store(by_deadline ? 2 : 1);
-        return;
-      }
-    }
-    CancelScope scope(cancellable ? &options : nullptr);
-    const int c0 = i * strip, c1 = std::min(camera.width, c0 + strip);
-    StripWriter out(cx, result.image, depth, c0, c1);
-    steps[i] = quality.reference ? reference_strip(cx, c0 * n, c1 * n, lipschitz, out) : sweep_strip(cx, c0 * n, c1 * n, out);
-    column_steps[i] = quality.reference ? steps[i] : steps[i] * std::uint64_t(c1 - c0) * n;
-    out.finish();
-  }, options.background ? JobPriority::background : JobPriority::interactive);
+  parallel_for(
+      strips, options.threads,
+      [&](int i) {
+        if (cancellable) {  // checked at every strip boundary; a stopped render skips what is left
+          bool by_deadline = false;
+          if (stopped.load() || stop_requested(options, by_deadline)) {
+            if (!stopped.load()) stopped.store(by_deadline ? 2 : 1);
+            return;
+          }
+        }
+        CancelScope scope(cancellable ? &options : nullptr);
+        const int c0 = i * strip, c1 = std::min(camera.width, c0 + strip);
+        StripWriter out(cx, result.image, depth, c0, c1);
+        steps[i] = quality.reference ? reference_strip(cx, c0 * n, c1 * n, lipschitz, out)
+                                     : sweep_strip(cx, c0 * n, c1 * n, out);
+        column_steps[i] = quality.reference ? steps[i] : steps[i] * std::uint64_t(c1 - c0) * n;
+        out.finish();
+      },
+      options.background ? JobPriority::background : JobPriority::interactive);
   if (stopped.load()) throw RenderCancelled(stopped.load() == 2);
   for (int i = 0; i < strips; ++i) {
     result.stats.depth_steps += steps[i];

@@ -65,7 +65,9 @@ struct FixedLine {
   static constexpr double kOne = 4294967296.0;  // 32.32
   std::int64_t x0, y0, dx, dy;
   explicit FixedLine(const DoubleLine& l)
-      : x0(std::int64_t(l.x0 * kOne)), y0(std::int64_t(l.y0 * kOne)), dx(std::int64_t(l.dx * kOne)),
+      : x0(std::int64_t(l.x0 * kOne)),
+        y0(std::int64_t(l.y0 * kOne)),
+        dx(std::int64_t(l.dx * kOne)),
         dy(std::int64_t(l.dy * kOne)) {}
   void at(int k, std::int64_t& i, std::int64_t& j, float& ax, float& ay) const {
     const std::int64_t x = x0 + k * dx, y = y0 + k * dy;

@@ -19,7 +19,13 @@ thread_local StripBuffers t_buffers, t_large;
 }  // namespace
 
 StripWriter::StripWriter(const RenderContext& cx, Image& image, DepthImage* depth, int c0, int c1)
-    : cx_(&cx), image_(&image), depth_(depth), c0_(c0), c1_(c1), s0_(c0 * cx.n), rows_(image.height * cx.n),
+    : cx_(&cx),
+      image_(&image),
+      depth_(depth),
+      c0_(c0),
+      c1_(c1),
+      s0_(c0 * cx.n),
+      rows_(image.height * cx.n),
       fog_(cx.inv_fog2 != 0) {
   const std::size_t samples = std::size_t(c1 - c0) * cx.n * rows_;
   StripBuffers* b = samples > kKeep ? &t_large : &t_buffers;

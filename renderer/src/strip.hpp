@@ -21,9 +21,9 @@ struct RenderContext {
   const View* view;
   const Scene* scene;
   const Quality* quality;
-  int n = 1;                      // samples per pixel side
-  double cam_x = 0, cam_y = 0;    // camera position, wrapped into the map when periodic
-  std::vector<Pixel> sky;         // sky colour per sample row (H * n)
+  int n = 1;                    // samples per pixel side
+  double cam_x = 0, cam_y = 0;  // camera position, wrapped into the map when periodic
+  std::vector<Pixel> sky;       // sky colour per sample row (H * n)
   Rgb fog_color{};
   double inv_fog2 = 0;            // 1 / fog_distance^2, 0 without fog
   double curvature = 0;           // kappa: ground at horizontal distance s cells drops kappa s^2 cells (z)

@@ -15,8 +15,8 @@
 #include <cmath>
 
 #include "sampler.hpp"
-#include "voxel/core/error.hpp"
 #include "strip.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel {
 
@@ -34,7 +34,7 @@ template <class Sample>
 struct Columns {
   std::vector<int> ybuf;  // rows [0, ybuf[k]) of column k are still empty
   std::vector<PreviousSample<Sample>> prev;
-  int open = 0;           // columns not yet full
+  int open = 0;  // columns not yet full
 };
 
 // One depth step over columns [k0, k1) of a strip whose first sample column is s0: the classic
@@ -120,12 +120,23 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
     line.x0 = reduce(line.x0, line.dx, span_x, grid.w);
     line.y0 = reduce(line.y0, line.dy, span_y, grid.h);
     if (grid.texels)
-      run([&](auto l) { return WrapReader<kBilinear, decltype(l)>{l, grid.texels, grid.w_shift, grid.wmask, grid.hmask}; },
+      run(
+          [&](auto l) {
+            return WrapReader<kBilinear, decltype(l)>{l, grid.texels, grid.w_shift, grid.wmask, grid.hmask};
+          },
           0, columns);
     else
-      run([&](auto l) {
-            return TileReader<kBilinear, decltype(l), true>{l, &terrain, level, grid.texel_tiles.data(), grid.texel_stride.data(),
-                                                            grid.tiles_x, grid.tile_shift, grid.w, grid.h};
+      run(
+          [&](auto l) {
+            return TileReader<kBilinear, decltype(l), true>{l,
+                                                            &terrain,
+                                                            level,
+                                                            grid.texel_tiles.data(),
+                                                            grid.texel_stride.data(),
+                                                            grid.tiles_x,
+                                                            grid.tile_shift,
+                                                            grid.w,
+                                                            grid.h};
           },
           0, columns);
   } else if (!terrain.periodic() && (grid.texels || tiled)) {
@@ -137,13 +148,12 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
     // From the first clipped column, 2 samples to the right and down (the readers' offset).
     line = {line.x0 + k0 * line.dx + 2, line.y0 + k0 * line.dy + 2, line.dx, line.dy};
     const int shift = k0;
-    auto from_k0 = [shift](auto reader) {
-      return [reader, shift](int k, Sample& t) { return reader(k - shift, t); };
-    };
+    auto from_k0 = [shift](auto reader) { return [reader, shift](int k, Sample& t) { return reader(k - shift, t); }; };
     if (grid.texels)
       run([&](auto l) { return from_k0(ClampReader<kBilinear, decltype(l)>{l, grid.texels, grid.w, grid.h}); }, k0, k1);
     else
-      run([&](auto l) {
+      run(
+          [&](auto l) {
             return from_k0(TileReader<kBilinear, decltype(l), false>{l, &terrain, level, grid.texel_tiles.data(),
                                                                      grid.texel_stride.data(), grid.tiles_x,
                                                                      grid.tile_shift, grid.w, grid.h});
@@ -184,12 +194,12 @@ std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
       const Projection highest(yh, F, cam.z, std::max(terrain.z_max(), cam.z), 0, d);
       if (top_row(highest.a, rows) >= lowest_empty) break;
     }
-    const GroundLine line = ground_line(view, cx.cam_x, cx.cam_y, d, u0, F, terrain.grid(step.level).inv_cell,
-                                        kBilinear ? 0.5 : 0.0);
+    const GroundLine line =
+        ground_line(view, cx.cam_x, cx.cam_y, d, u0, F, terrain.grid(step.level).inv_cell, kBilinear ? 0.5 : 0.0);
     // Curvature: the ground drops by kappa s^2 at horizontal distance s; here s = d (the centre
     // column's), i.e. the camera rises by kappa d^2 (docs/camera.md states the error off-centre).
-    sweep_step<kBilinear, kBlend, kFixed>(cx, line, step.level, Projection(yh, F, cam.z + cx.curvature * d * d, z0, zs, d),
-                                          d, s0, columns, cols, out);
+    sweep_step<kBilinear, kBlend, kFixed>(
+        cx, line, step.level, Projection(yh, F, cam.z + cx.curvature * d * d, z0, zs, d), d, s0, columns, cols, out);
   }
   for (int k = 0; k < columns; ++k) out.sky_rows(s0 + k, cols.ybuf[k]);
   return steps;
@@ -221,6 +231,8 @@ std::vector<DepthStep> depth_schedule(const Quality& q, const PinnedView& terrai
   return steps;
 }
 
-std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out) { return dispatch(cx, s0, s1, out); }
+std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out) {
+  return dispatch(cx, s0, s1, out);
+}
 
 }  // namespace voxel

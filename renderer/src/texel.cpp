@@ -67,8 +67,7 @@ std::shared_ptr<const PackedTile> packed_tile(const std::shared_ptr<const Tile>&
   std::lock_guard lock(g_mutex);
   if (Entry* e = find()) return e->packed;  // another render packed it meanwhile
   g_packed.emplace(tile.get(), Entry{tile, map, packed});
-  if (++g_inserts % 64 == 0)
-    std::erase_if(g_packed, [](const auto& kv) { return kv.second.tile.expired(); });
+  if (++g_inserts % 64 == 0) std::erase_if(g_packed, [](const auto& kv) { return kv.second.tile.expired(); });
   return packed;
 }
 

@@ -43,10 +43,10 @@ struct PackedTile {
 // surface (sea); with a sea level, every code below it to the sea code in the water colour,
 // darker with depth (water.hpp). The default maps nothing.
 struct TexelMap {
-  int nodata = -1;          // the nodata code, -1: none
-  bool nodata_sea = false;  // nodata is water at sea_code (else void)
-  bool has_sea = false;     // codes below sea_code are water
-  float sea_code = 0;       // the water surface as a (fractional) code
+  int nodata = -1;             // the nodata code, -1: none
+  bool nodata_sea = false;     // nodata is water at sea_code (else void)
+  bool has_sea = false;        // codes below sea_code are water
+  float sea_code = 0;          // the water surface as a (fractional) code
   double metres_per_code = 1;  // for the depth below the surface
   Rgb water{0, 0, 0};
   bool operator==(const TexelMap&) const = default;

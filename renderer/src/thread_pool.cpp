@@ -92,7 +92,10 @@ class Pool {
       std::lock_guard lock(mutex_);
       it = jobs_.insert(jobs_.end(), &job);
     }
-    if (helpers == 1) wake_.notify_one(); else wake_.notify_all();
+    if (helpers == 1)
+      wake_.notify_one();
+    else
+      wake_.notify_all();
     if (caller_works) job.drain();
     std::unique_lock lock(mutex_);
     // Every index taken (next >= n) and no worker still inside: every task has run.

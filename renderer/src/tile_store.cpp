@@ -137,7 +137,7 @@ bool TileStore::open_or_rebuild() {
   int fd = ::open(path_.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW);
   if (fd >= 0) {
     Header have{};
-    struct stat st{};
+    struct stat st {};
     if (pread_all(fd, &have, sizeof have, 0) && std::memcmp(&have, &want, sizeof have) == 0 && ::fstat(fd, &st) == 0 &&
         std::uint64_t(st.st_size) == size) {
       fd_ = fd;

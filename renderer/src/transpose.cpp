@@ -42,8 +42,8 @@ namespace {
 // row one shuffle dropping each word's 4th byte and one 16-byte store (12 bytes of the block, 4
 // that the next block overwrites). Blocks stop where that store would reach past the strip's own
 // last pixel; the rest goes the portable way.
-[[gnu::target("ssse3")]] void transpose_ssse3(const Pixel* px, std::size_t rows, int columns, int h,
-                                               std::uint8_t* out, std::size_t stride) {
+[[gnu::target("ssse3")]] void transpose_ssse3(const Pixel* px, std::size_t rows, int columns, int h, std::uint8_t* out,
+                                              std::size_t stride) {
   const __m128i pack = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
   // A block at column k stores bytes [3k, 3k + 16): inside the strip while 3k + 16 <= 3 columns.
   const int blocks = columns >= 6 ? (3 * columns - 16) / 12 + 1 : 0;
@@ -70,8 +70,8 @@ namespace {
   }
   // The columns right of the blocks (all rows), then the rows below them (h not a multiple of 4).
   if (simd_columns < columns)
-    transpose_to_rgb_portable(px + simd_columns * rows, rows, columns - simd_columns, simd_rows,
-                              out + 3 * simd_columns, stride);
+    transpose_to_rgb_portable(px + simd_columns * rows, rows, columns - simd_columns, simd_rows, out + 3 * simd_columns,
+                              stride);
   if (simd_rows < h)
     transpose_to_rgb_portable(px + simd_rows, rows, columns, h - simd_rows, out + simd_rows * stride, stride);
 }

@@ -27,6 +27,8 @@ std::vector<CameraParam> camera_params(int max_width, int max_height, double max
   const Scene scene;
   std::vector<CameraParam> p;
   auto add = [&](CameraParam c) { p.push_back(std::move(c)); };
+  // One row per parameter, as the table in docs/api.md reads: kept by hand, not by clang-format.
+  // clang-format off
   add({"x", "camera.x", "number", "cells", -kCells, kCells, false, false, nullptr, {}, "--x", "keyframes[].x",
        "Camera x, east; with y instead of lat/lon.", false});
   add({"y", "camera.y", "number", "cells", -kCells, kCells, false, false, nullptr, {}, "--y", "keyframes[].y",
@@ -83,6 +85,7 @@ std::vector<CameraParam> camera_params(int max_width, int max_height, double max
   add({"refraction", "scene.refraction", "number", "", -1, 1, false, true, scene.refraction, {}, "--refraction",
        "render.refraction",
        "Refraction coefficient K of the curvature.", false});
+  // clang-format on
   return p;
 }
 

@@ -47,7 +47,8 @@ ResolvedView resolve_view(const RenderRequest& r, const DatasetEntry& dataset) {
     double tx = a.x, ty = a.y;
     if (a.geographic) {
       if (!dataset.georef)
-        throw HttpError(400, "look_at_lat", "dataset \"" + dataset.name + "\" has no georeference; give look_at_x and look_at_y");
+        throw HttpError(400, "look_at_lat",
+                        "dataset \"" + dataset.name + "\" has no georeference; give look_at_x and look_at_y");
       std::lock_guard lock(dataset.georef_mutex);
       try {
         const auto cells = dataset.georef->lonlat_to_cells(a.lon, a.lat);
@@ -57,7 +58,8 @@ ResolvedView resolve_view(const RenderRequest& r, const DatasetEntry& dataset) {
         throw HttpError(400, e.subject() == "lon" ? "look_at_lon" : "look_at_lat", e.what());
       }
     }
-    const double tz = a.alt_m ? metres_to_cells(info, *a.alt_m, ex) : terrain_height_cells(*dataset.terrain, tx, ty, ex);
+    const double tz =
+        a.alt_m ? metres_to_cells(info, *a.alt_m, ex) : terrain_height_cells(*dataset.terrain, tx, ty, ex);
     if (!std::isfinite(tz))
       throw HttpError(400, a.geographic ? "look_at_lat" : "look_at_x",
                       "the look-at point is outside the map: no ground there (give look_at_alt)");

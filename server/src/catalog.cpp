@@ -115,8 +115,7 @@ std::shared_ptr<const DatasetEntry> Catalog::get(const std::string& name, const 
   fs::path dir = datasets_dir_ / name;
   std::error_code ec;
   auto mtime = fs::last_write_time(dir / "manifest.json", ec);
-  if (ec && !folder_problem().empty())
-    throw HttpError(503, "", folder_problem());
+  if (ec && !folder_problem().empty()) throw HttpError(503, "", folder_problem());
   if (ec || !inside_folder(dir)) throw HttpError(404, param, "no dataset \"" + name + "\"");
   {
     std::lock_guard lock(mutex_);

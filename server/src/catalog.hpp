@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "voxel/config/config.hpp"
-#include "voxel/render/dataset.hpp"
 #include "voxel/ingest/georef.hpp"
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/terrain.hpp"
 #include "voxel/render/tile_cache.hpp"
 

@@ -27,15 +27,17 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
 }
 
 std::string ServerContext::render_settings() const {
-  return std::string("voxel ") + VOXEL_VERSION + "|png " + (png.filter_none ? "libdeflate" : "libpng adaptive") +
-         " z" + std::to_string(png.zlib_level) + "|jpeg turbo 420 fastdct|webp m0";
+  return std::string("voxel ") + VOXEL_VERSION + "|png " + (png.filter_none ? "libdeflate" : "libpng adaptive") + " z" +
+         std::to_string(png.zlib_level) + "|jpeg turbo 420 fastdct|webp m0";
 }
 
 namespace {
 bool heavy_quality(const std::string& quality) { return quality == "high" || quality == "reference"; }
 }  // namespace
 
-RenderGate& ServerContext::lane_gate(const std::string& quality) { return heavy_quality(quality) ? heavy : interactive; }
+RenderGate& ServerContext::lane_gate(const std::string& quality) {
+  return heavy_quality(quality) ? heavy : interactive;
+}
 
 const LaneConfig& ServerContext::lane_config(const std::string& quality) const {
   return heavy_quality(quality) ? config.lanes.heavy : config.lanes.interactive;
@@ -46,9 +48,12 @@ const LaneConfig& ServerContext::lane_config(const std::string& quality) const {
 double ServerContext::render_cost(const std::string& quality, int width, int height) {
   const double mpix = double(width) * height / 1e6;
   double weight = 1;
-  if (quality == "balanced") weight = 3;
-  else if (quality == "high") weight = 12;
-  else if (quality == "reference") weight = 1000;
+  if (quality == "balanced")
+    weight = 3;
+  else if (quality == "high")
+    weight = 12;
+  else if (quality == "reference")
+    weight = 1000;
   return mpix * weight;
 }
 

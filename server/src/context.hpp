@@ -26,7 +26,7 @@ struct ServerContext {
   RenderGate heavy;        // high and reference
   Logger logger;
   PngOptions png;
-  std::atomic<bool> ready{false};  // false while starting and while draining (readyz answers 503)
+  std::atomic<bool> ready{false};        // false while starting and while draining (readyz answers 503)
   std::atomic<bool> cut_streams{false};  // draining and drain_s nearly over: streams end now
 
   ServerContext(ServerConfig c, std::string instance_name, std::ostream* log);

@@ -39,7 +39,8 @@ bool origin_allowed(const CorsConfig& cors, const std::string& origin) {
 
 void apply_cors(const CorsConfig& cors, const httplib::Request& req, httplib::Response& res) {
   res.headers.erase("Access-Control-Allow-Origin");
-  const bool any = std::find(cors.allowed_origins.begin(), cors.allowed_origins.end(), "*") != cors.allowed_origins.end();
+  const bool any =
+      std::find(cors.allowed_origins.begin(), cors.allowed_origins.end(), "*") != cors.allowed_origins.end();
   if (any) {
     res.set_header("Access-Control-Allow-Origin", "*");
     return;

@@ -16,10 +16,11 @@ void add_docs_routes(Router& router) {
                    "worker-src 'self' blob:; font-src 'self' data:");
     res.set_content(docs_page(), "text/html; charset=utf-8");
   });
-  router.get("/docs/redoc.standalone.js", "/docs/redoc\\.standalone\\.js", [](const httplib::Request&, httplib::Response& res) {
-    res.set_header("Cache-Control", "public, max-age=86400");
-    res.set_content(redoc_script(), "application/javascript; charset=utf-8");
-  });
+  router.get("/docs/redoc.standalone.js", "/docs/redoc\\.standalone\\.js",
+             [](const httplib::Request&, httplib::Response& res) {
+               res.set_header("Cache-Control", "public, max-age=86400");
+               res.set_content(redoc_script(), "application/javascript; charset=utf-8");
+             });
 }
 
 }  // namespace voxel::server

@@ -22,8 +22,7 @@ std::string strong_etag(const std::string& canonical_request, const std::string&
                         const std::string& settings) {
   std::string all = canonical_request + "\n" + dataset_version + "\n" + settings;
   char buf[40];
-  std::snprintf(buf, sizeof buf, "\"%016llx%016llx\"",
-                static_cast<unsigned long long>(voxel::fnv1a(all)),
+  std::snprintf(buf, sizeof buf, "\"%016llx%016llx\"", static_cast<unsigned long long>(voxel::fnv1a(all)),
                 static_cast<unsigned long long>(voxel::fnv1a(all, 0x84222325cbf29ce4ULL)));
   return buf;
 }

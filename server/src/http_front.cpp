@@ -54,13 +54,20 @@ std::string numeric_host(const sockaddr_storage& a, socklen_t len, int& port) {
 
 const char* reason(int status) {
   switch (status) {
-    case 400: return "Bad Request";
-    case 408: return "Request Timeout";
-    case 413: return "Payload Too Large";
-    case 431: return "Request Header Fields Too Large";
-    case 501: return "Not Implemented";
-    case 503: return "Service Unavailable";
-    default: return "Error";
+    case 400:
+      return "Bad Request";
+    case 408:
+      return "Request Timeout";
+    case 413:
+      return "Payload Too Large";
+    case 431:
+      return "Request Header Fields Too Large";
+    case 501:
+      return "Not Implemented";
+    case 503:
+      return "Service Unavailable";
+    default:
+      return "Error";
   }
 }
 
@@ -81,7 +88,7 @@ struct FrontServer::Conn {
   int fd = -1;
   std::string ip, local_ip;
   int port = 0, local_port = 0;
-  std::string in;           // bytes received and not yet consumed start at `pos`
+  std::string in;  // bytes received and not yet consumed start at `pos`
   std::size_t pos = 0;
   std::size_t head_len = 0;  // of the whole head at `pos` (when ready)
   std::uint64_t content_length = 0;
@@ -214,9 +221,9 @@ FrontServer::FrontServer(FrontLimits limits) : limits_(limits) {
     // was read: the connection ends with this response.
     const int s = res.status;
     const bool body = req.has_header("Content-Length") ? req.get_header_value("Content-Length") != "0"
-                                                        : req.has_header("Transfer-Encoding");
-    const bool close = req.method.empty() || s == 408 || s == 413 || s == 414 || s == 431 ||
-                       (s >= 400 && body) || stopping_;
+                                                       : req.has_header("Transfer-Encoding");
+    const bool close =
+        req.method.empty() || s == 408 || s == 413 || s == 414 || s == 431 || (s >= 400 && body) || stopping_;
     if (close) {
       res.headers.erase("Keep-Alive");
       res.headers.erase("Connection");
@@ -310,8 +317,9 @@ void FrontServer::answer_early(Conn& c, EarlyReply reply) {
   std::string text = "HTTP/1.1 " + std::to_string(reply.status) + " " + reason(reply.status) + "\r\n";
   for (auto& [k, v] : early_reply_headers) text += k + ": " + v + "\r\n";
   if (reply.status == 503) text += "Retry-After: 1\r\n";
-  text += "Cache-Control: no-store\r\nContent-Type: application/json\r\nContent-Length: " +
-          std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n" + body;
+  text +=
+      "Cache-Control: no-store\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+      "\r\nConnection: close\r\n\r\n" + body;
   // Small enough for the socket buffer; a client that does not read loses it.
   [[maybe_unused]] auto n = ::send(c.fd, text.data(), text.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
   ::shutdown(c.fd, SHUT_WR);
@@ -328,16 +336,26 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   const std::string_view u(c.in.data() + c.pos, c.unread());
   std::size_t end = std::string_view::npos, term = 0;
   for (std::size_t i = u.find('\n'); i != std::string_view::npos; i = u.find('\n', i + 1)) {
-    if (i + 1 < u.size() && u[i + 1] == '\n') { end = i; term = 2; break; }
-    if (i + 2 < u.size() && u[i + 1] == '\r' && u[i + 2] == '\n') { end = i; term = 3; break; }
+    if (i + 1 < u.size() && u[i + 1] == '\n') {
+      end = i;
+      term = 2;
+      break;
+    }
+    if (i + 2 < u.size() && u[i + 1] == '\r' && u[i + 2] == '\n') {
+      end = i;
+      term = 3;
+      break;
+    }
   }
   if (end == std::string_view::npos) {
     if (u.size() <= limits_.max_head_bytes) return HeadState::Partial;
     end = u.size();
   }
   if (end + term > limits_.max_head_bytes) {
-    answer_early(c, {431, "", "request headers over the server limit max_header_bytes = " +
-                                  std::to_string(limits_.max_head_bytes) + " bytes", ""});
+    answer_early(c, {431, "",
+                     "request headers over the server limit max_header_bytes = " +
+                         std::to_string(limits_.max_head_bytes) + " bytes",
+                     ""});
     return HeadState::Answered;
   }
   c.head_len = end + term;
@@ -352,8 +370,10 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
     if (!version.empty() && version.back() == '\r') version.remove_suffix(1);
     const bool known = std::find(std::begin(methods), std::end(methods), method) != std::end(methods);
     if (sp1 == std::string_view::npos || sp1 == sp2 || !known || (version != "HTTP/1.1" && version != "HTTP/1.0")) {
-      answer_early(c, {400, "", "malformed request line (METHOD TARGET HTTP/1.1 expected, methods GET HEAD POST "
-                                "PUT DELETE OPTIONS PATCH)", ""});
+      answer_early(c, {400, "",
+                       "malformed request line (METHOD TARGET HTTP/1.1 expected, methods GET HEAD POST "
+                       "PUT DELETE OPTIONS PATCH)",
+                       ""});
       return HeadState::Answered;
     }
   }
@@ -364,7 +384,8 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   std::size_t line_start = head.find('\n');
   while (line_start != std::string_view::npos && line_start < head.size()) {
     std::size_t next = head.find('\n', line_start + 1);
-    std::string line(head.substr(line_start + 1, (next == std::string_view::npos ? head.size() : next) - line_start - 1));
+    std::string line(
+        head.substr(line_start + 1, (next == std::string_view::npos ? head.size() : next) - line_start - 1));
     line_start = next;
     auto colon = line.find(':');
     if (colon == std::string::npos) continue;  // httplib answers 400
@@ -381,13 +402,15 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
     }
   }
   if (bad_length || (length && chunked)) {
-    answer_early(c, {400, "Content-Length", "Content-Length must be one decimal number, without Transfer-Encoding", ""});
+    answer_early(c,
+                 {400, "Content-Length", "Content-Length must be one decimal number, without Transfer-Encoding", ""});
     return HeadState::Answered;
   }
   if (length && *length > std::uint64_t(limits_.max_body_bytes)) {
-    answer_early(c, {413, "body", "request body of " + std::to_string(*length) +
-                                      " bytes exceeds the server limit max_body_bytes = " +
-                                      std::to_string(limits_.max_body_bytes), ""});
+    answer_early(c, {413, "body",
+                     "request body of " + std::to_string(*length) +
+                         " bytes exceeds the server limit max_body_bytes = " + std::to_string(limits_.max_body_bytes),
+                     ""});
     return HeadState::Answered;
   }
   c.content_length = length.value_or(0);
@@ -429,8 +452,10 @@ void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
       continue;
     }
     if (over_client)
-      answer_early(*c, {503, "", "too many connections from " + c->ip + " (limit max_connections_per_client = " +
-                                     std::to_string(limits_.max_connections_per_client) + ")", ""});
+      answer_early(*c, {503, "",
+                        "too many connections from " + c->ip + " (limit max_connections_per_client = " +
+                            std::to_string(limits_.max_connections_per_client) + ")",
+                        ""});
     conns.push_back(std::move(c));
   }
 }
@@ -524,8 +549,10 @@ void FrontServer::poll_loop() {
       if (c->lingering || !c->head_started) {
         close_conn(std::move(c));  // done lingering, or idle: nothing to answer
       } else {
-        answer_early(*c, {408, "", "request headers did not arrive within read_s = " +
-                                       std::to_string(limits_.head_ms / 1000) + " s", ""});
+        answer_early(
+            *c,
+            {408, "", "request headers did not arrive within read_s = " + std::to_string(limits_.head_ms / 1000) + " s",
+             ""});
       }
     }
     conns.erase(std::remove(conns.begin(), conns.end(), nullptr), conns.end());

@@ -99,7 +99,7 @@ class FrontServer : public httplib::Server {
 
   mutable std::mutex mutex_;
   std::condition_variable ready_cv_;
-  std::deque<std::unique_ptr<Conn>> ready_;     // whole head buffered: for a worker
+  std::deque<std::unique_ptr<Conn>> ready_;      // whole head buffered: for a worker
   std::vector<std::unique_ptr<Conn>> returned_;  // keep-alive, back from a worker: for the poller
   std::map<std::string, int> per_client_;
   int open_ = 0;

@@ -19,7 +19,10 @@ std::string label(const std::string& key, const std::string& value) {
   std::string escaped;
   for (char c : value) {
     if (c == '\\' || c == '"') escaped += '\\';
-    if (c == '\n') { escaped += "\\n"; continue; }
+    if (c == '\n') {
+      escaped += "\\n";
+      continue;
+    }
     escaped += c;
   }
   return key + "=\"" + escaped + "\"";
@@ -95,8 +98,8 @@ std::string Metrics::prometheus_text(const GaugeValues& g) const {
   std::string out;
   header(out, "voxel_http_requests_total", "counter", "HTTP requests answered, by route pattern and status.");
   for (auto& [key, n] : requests_)
-    sample(out, "voxel_http_requests_total", label("route", key.first) + "," + label("status", std::to_string(key.second)),
-           double(n));
+    sample(out, "voxel_http_requests_total",
+           label("route", key.first) + "," + label("status", std::to_string(key.second)), double(n));
   header(out, "voxel_http_request_duration_seconds", "histogram", "Time from request headers to response, by route.");
   for (auto& [route, h] : latency_) h.write(out, "voxel_http_request_duration_seconds", label("route", route));
   header(out, "voxel_render_duration_seconds", "histogram", "Time spent in the renderer per image.");

@@ -42,7 +42,7 @@ class Metrics {
   void observe_render(double seconds);
   void observe_encode(double seconds);
   void observe_queue(double seconds);      // wait for the lane and the render slot
-  void count_rejected();  // 503 past the concurrency limit
+  void count_rejected();                   // 503 past the concurrency limit
   void count_cancelled(bool by_deadline);  // renders stopped: deadline (504) or client gone
   std::string prometheus_text(const GaugeValues& gauges) const;
 

@@ -1,9 +1,9 @@
 // The OpenAPI 3.0 description of the API, served at GET /v1/openapi.json. A test checks that its
 // paths are exactly the registered routes and that each answers on a real server; another runs
 // `redocly lint` (recommended rules) on it; the render parameters come from camera_params.cpp.
-#include "voxel/server/camera_params.hpp"
 #include "router.hpp"
 #include "voxel/config/config.hpp"
+#include "voxel/server/camera_params.hpp"
 
 namespace voxel::server {
 namespace {
@@ -17,7 +17,10 @@ json query(const std::string& name, json schema, const std::string& description,
 }
 
 json name_param() {
-  return {{"name", "name"}, {"in", "path"}, {"required", true}, {"description", "Dataset name (1-128 of A-Z a-z 0-9 . _ -)."},
+  return {{"name", "name"},
+          {"in", "path"},
+          {"required", true},
+          {"description", "Dataset name (1-128 of A-Z a-z 0-9 . _ -)."},
           {"schema", {{"type", "string"}, {"pattern", "^[A-Za-z0-9_-][A-Za-z0-9._-]{0,127}$"}}}};
 }
 
@@ -52,22 +55,24 @@ json camera_schema(const CameraParam& p) {
 }
 
 json render_operation(const ServerConfig& config) {
-  json params = json::array({query("dataset", {{"type", "string"}}, "Dataset folder name or configured map pair name.", true)});
-  for (const CameraParam& p : camera_params(config.limits.max_width, config.limits.max_height, config.limits.max_distance)) {
-    json q = query(p.name, camera_schema(p), p.description + (p.unit.empty() ? "" : " Unit: " + p.unit + "."), p.required);
+  json params =
+      json::array({query("dataset", {{"type", "string"}}, "Dataset folder name or configured map pair name.", true)});
+  for (const CameraParam& p :
+       camera_params(config.limits.max_width, config.limits.max_height, config.limits.max_distance)) {
+    json q =
+        query(p.name, camera_schema(p), p.description + (p.unit.empty() ? "" : " Unit: " + p.unit + "."), p.required);
     q["x-voxel-flag"] = p.flag;
     q["x-voxel-spec"] = p.spec;
     q["x-voxel-unit"] = p.unit;
     if (!p.field.empty()) q["x-voxel-field"] = p.field;  // the renderer's name in its errors
     params.push_back(q);
   }
-  params.push_back(query("format",
-                         {{"type", "string"},
-                          {"enum", {"png", "jpeg", "webp", "depth"}},
-                          {"default", config.output.default_format}},
-                         "png, jpeg or webp: the view (absent: the Accept header decides, else the default); depth: "
-                         "16-bit grey PNG, code = depth / distance * 65534, 65535 = sky. The JPEG/WebP quality 1..100 "
-                         "is `quality` given a second time as a number (quality=fast&quality=85)."));
+  params.push_back(
+      query("format",
+            {{"type", "string"}, {"enum", {"png", "jpeg", "webp", "depth"}}, {"default", config.output.default_format}},
+            "png, jpeg or webp: the view (absent: the Accept header decides, else the default); depth: "
+            "16-bit grey PNG, code = depth / distance * 65534, 65535 = sky. The JPEG/WebP quality 1..100 "
+            "is `quality` given a second time as a number (quality=fast&quality=85)."));
   json op = operation("renderView", "render", "Render one view",
                       {{"200", binary_response("The view (or its depth)", {"image/png", "image/jpeg", "image/webp"})},
                        {"304", {{"description", "Not modified (If-None-Match matched the strong ETag)"}}},
@@ -82,21 +87,20 @@ json render_operation(const ServerConfig& config) {
 }
 
 json flyover_operation(const ServerConfig& config) {
-  json op = operation(
-      "renderFlyover", "flyover", "Render a flyover spec as a streamed ZIP of PNG frames or one video",
-      {{"200", binary_response("ZIP of frame_NNNNN.png and frames.json, or the video",
-                               {"application/zip", "video/mp4", "video/webm", "image/gif"})},
-       {"400", error_response("Bad spec (param is the JSON pointer of the field) or parameter")},
-       {"404", error_response("Unknown dataset")},
-       {"408", error_response("Body slower than timeouts.body_ms")},
-       {"413", error_response("Body, frames or frame size over a limit")},
-       {"503", error_response("Busy; see Retry-After")}});
-  op["parameters"] = json::array(
-      {query("dataset", {{"type", "string"}}, "Dataset name.", true),
-       query("frames", {{"type", "string"}, {"pattern", "^[0-9]+(-[0-9]+)?$"}},
-             "Inclusive 0-based frame range A-B (or one frame A); default every frame."),
-       query("format", {{"type", "string"}, {"enum", {"zip", "mp4", "webm", "gif"}}, {"default", "zip"}},
-             "zip: PNG frames; mp4: H.264; webm: VP9; gif: a palette per frame.")});
+  json op = operation("renderFlyover", "flyover", "Render a flyover spec as a streamed ZIP of PNG frames or one video",
+                      {{"200", binary_response("ZIP of frame_NNNNN.png and frames.json, or the video",
+                                               {"application/zip", "video/mp4", "video/webm", "image/gif"})},
+                       {"400", error_response("Bad spec (param is the JSON pointer of the field) or parameter")},
+                       {"404", error_response("Unknown dataset")},
+                       {"408", error_response("Body slower than timeouts.body_ms")},
+                       {"413", error_response("Body, frames or frame size over a limit")},
+                       {"503", error_response("Busy; see Retry-After")}});
+  op["parameters"] =
+      json::array({query("dataset", {{"type", "string"}}, "Dataset name.", true),
+                   query("frames", {{"type", "string"}, {"pattern", "^[0-9]+(-[0-9]+)?$"}},
+                         "Inclusive 0-based frame range A-B (or one frame A); default every frame."),
+                   query("format", {{"type", "string"}, {"enum", {"zip", "mp4", "webm", "gif"}}, {"default", "zip"}},
+                         "zip: PNG frames; mp4: H.264; webm: VP9; gif: a palette per frame.")});
   op["requestBody"] = {{"required", true},
                        {"description", "The flyover spec (docs/flyover.md), at most " +
                                            std::to_string(config.limits.max_body_bytes) + " bytes."},
@@ -105,27 +109,31 @@ json flyover_operation(const ServerConfig& config) {
 }
 
 json schemas() {
-  json error_schema = {
+  json error_schema = {{"type", "object"},
+                       {"required", {"error"}},
+                       {"properties",
+                        {{"error",
+                          {{"type", "object"},
+                           {"required", {"status", "param", "message"}},
+                           {"properties",
+                            {{"status", {{"type", "integer"}, {"minimum", 400}, {"maximum", 599}}},
+                             {"param",
+                              {{"type", "string"},
+                               {"nullable", true},
+                               {"description", "The parameter, header or JSON pointer at fault"}}},
+                             {"message", {{"type", "string"}}}}}}}}}};
+  json summary = {
       {"type", "object"},
-      {"required", {"error"}},
+      {"required", {"name"}},
       {"properties",
-       {{"error",
-         {{"type", "object"},
-          {"required", {"status", "param", "message"}},
-          {"properties",
-           {{"status", {{"type", "integer"}, {"minimum", 400}, {"maximum", 599}}},
-            {"param", {{"type", "string"}, {"nullable", true}, {"description", "The parameter, header or JSON pointer at fault"}}},
-            {"message", {{"type", "string"}}}}}}}}}};
-  json summary = {{"type", "object"},
-                  {"required", {"name"}},
-                  {"properties",
-                   {{"name", {{"type", "string"}}},
-                    {"kind", {{"type", "string"}, {"enum", {"dataset", "map_pair"}}}},
-                    {"width", {{"type", "integer"}, {"minimum", 1}}},
-                    {"height", {{"type", "integer"}, {"minimum", 1}}},
-                    {"periodic", {{"type", "boolean"}}},
-                    {"geographic", {{"type", "boolean"}}},
-                    {"error", {{"type", "string"}, {"description", "Set instead of the rest for a dataset that cannot be opened"}}}}}};
+       {{"name", {{"type", "string"}}},
+        {"kind", {{"type", "string"}, {"enum", {"dataset", "map_pair"}}}},
+        {"width", {{"type", "integer"}, {"minimum", 1}}},
+        {"height", {{"type", "integer"}, {"minimum", 1}}},
+        {"periodic", {{"type", "boolean"}}},
+        {"geographic", {{"type", "boolean"}}},
+        {"error",
+         {{"type", "string"}, {"description", "Set instead of the rest for a dataset that cannot be opened"}}}}}};
   json dataset = summary;
   dataset["properties"]["levels"] = {{"type", "integer"}, {"minimum", 1}};
   dataset["properties"]["tile_size"] = {{"type", "integer"}, {"minimum", 1}};
@@ -137,40 +145,59 @@ json schemas() {
   dataset["properties"]["bounds"] = {{"type", "object"},
                                      {"nullable", true},
                                      {"properties",
-                                      {{"west", {{"type", "number"}}}, {"south", {{"type", "number"}}},
-                                       {"east", {{"type", "number"}}}, {"north", {{"type", "number"}}}}}};
-  dataset["properties"]["suggested_camera"] = {
+                                      {{"west", {{"type", "number"}}},
+                                       {"south", {{"type", "number"}}},
+                                       {"east", {{"type", "number"}}},
+                                       {"north", {{"type", "number"}}}}}};
+  dataset["properties"]["suggested_camera"] = {{"type", "object"},
+                                               {"properties",
+                                                {{"x", {{"type", "number"}}},
+                                                 {"y", {{"type", "number"}}},
+                                                 {"alt", {{"type", "number"}}},
+                                                 {"heading", {{"type", "number"}}},
+                                                 {"pitch", {{"type", "number"}}},
+                                                 {"distance", {{"type", "number"}}}}}};
+  json point = {
       {"type", "object"},
+      {"required", {"dataset", "x", "y", "height_m", "nodata"}},
       {"properties",
-       {{"x", {{"type", "number"}}}, {"y", {{"type", "number"}}}, {"alt", {{"type", "number"}}},
-        {"heading", {{"type", "number"}}}, {"pitch", {{"type", "number"}}}, {"distance", {{"type", "number"}}}}}};
-  json point = {{"type", "object"},
-                {"required", {"dataset", "x", "y", "height_m", "nodata"}},
-                {"properties",
-                 {{"dataset", {{"type", "string"}}},
-                  {"x", {{"type", "number"}, {"description", "cells"}}},
-                  {"y", {{"type", "number"}, {"description", "cells"}}},
-                  {"lat", {{"type", "number"}, {"description", "degrees; georeferenced datasets only"}}},
-                  {"lon", {{"type", "number"}, {"description", "degrees; georeferenced datasets only"}}},
-                  {"height_m", {{"type", "number"}, {"nullable", true}, {"description", "bilinear ground height, metres; null off the map"}}},
-                  {"convergence_deg", {{"type", "number"}, {"nullable", true}, {"description", "grid convergence: true heading = grid heading + this; georeferenced only"}}},
-                  {"nodata", {{"type", "boolean"}}}}}};
-  json health = {{"type", "object"},
-                 {"required", {"status", "instance"}},
-                 {"properties", {{"status", {{"type", "string"}, {"enum", {"ok", "ready", "not ready"}}}},
-                                 {"instance", {{"type", "string"}}}}}};
-  json spec = {{"type", "object"},
-               {"description", "A flyover spec (docs/flyover.md): keyframes or an orbit path, timing, angles, render settings."},
-               {"properties",
-                {{"keyframes", {{"type", "array"}, {"minItems", 2}, {"items", {{"type", "object"}}}}},
-                 {"path", {{"type", "object"}, {"description", "{\"type\": \"orbit\", \"center\", \"radius_m\", \"alt\", ...}"}}},
-                 {"fps", {{"type", "number"}, {"minimum", 0}, {"exclusiveMinimum", true}}},
-                 {"frame_count", {{"type", "integer"}, {"minimum", 2}}},
-                 {"render", {{"type", "object"}}}}}};
-  return {{"Error", error_schema}, {"DatasetSummary", summary},
-          {"DatasetList", {{"type", "object"}, {"required", {"datasets"}},
-                           {"properties", {{"datasets", {{"type", "array"}, {"items", ref("DatasetSummary")}}}}}}},
-          {"Dataset", dataset}, {"Point", point}, {"Health", health}, {"FlyoverSpec", spec}};
+       {{"dataset", {{"type", "string"}}},
+        {"x", {{"type", "number"}, {"description", "cells"}}},
+        {"y", {{"type", "number"}, {"description", "cells"}}},
+        {"lat", {{"type", "number"}, {"description", "degrees; georeferenced datasets only"}}},
+        {"lon", {{"type", "number"}, {"description", "degrees; georeferenced datasets only"}}},
+        {"height_m",
+         {{"type", "number"}, {"nullable", true}, {"description", "bilinear ground height, metres; null off the map"}}},
+        {"convergence_deg",
+         {{"type", "number"},
+          {"nullable", true},
+          {"description", "grid convergence: true heading = grid heading + this; georeferenced only"}}},
+        {"nodata", {{"type", "boolean"}}}}}};
+  json health = {
+      {"type", "object"},
+      {"required", {"status", "instance"}},
+      {"properties",
+       {{"status", {{"type", "string"}, {"enum", {"ok", "ready", "not ready"}}}}, {"instance", {{"type", "string"}}}}}};
+  json spec = {
+      {"type", "object"},
+      {"description", "A flyover spec (docs/flyover.md): keyframes or an orbit path, timing, angles, render settings."},
+      {"properties",
+       {{"keyframes", {{"type", "array"}, {"minItems", 2}, {"items", {{"type", "object"}}}}},
+        {"path",
+         {{"type", "object"}, {"description", "{\"type\": \"orbit\", \"center\", \"radius_m\", \"alt\", ...}"}}},
+        {"fps", {{"type", "number"}, {"minimum", 0}, {"exclusiveMinimum", true}}},
+        {"frame_count", {{"type", "integer"}, {"minimum", 2}}},
+        {"render", {{"type", "object"}}}}}};
+  return {{"Error", error_schema},
+          {"DatasetSummary", summary},
+          {"DatasetList",
+           {{"type", "object"},
+            {"required", {"datasets"}},
+            {"properties", {{"datasets", {{"type", "array"}, {"items", ref("DatasetSummary")}}}}}}},
+          {"Dataset", dataset},
+          {"Point", point},
+          {"Health", health},
+          {"FlyoverSpec", spec}};
 }
 
 }  // namespace
@@ -187,11 +214,12 @@ json openapi_document(const ServerConfig& config) {
                              {"404", error_response("Unknown dataset")}});
   describe["parameters"] = json::array({name_param()});
   paths["/v1/datasets/{name}"]["get"] = describe;
-  json preview = operation("datasetPreview", "datasets", "The map from straight above (shaded colours), for minimaps",
-                           {{"200", binary_response("PNG whose longer side is size pixels; header X-Voxel-Cells-Per-Pixel", {"image/png"})},
-                            {"304", {{"description", "Not modified"}}},
-                            {"400", error_response("Malformed name or size")},
-                            {"404", error_response("Unknown dataset")}});
+  json preview = operation(
+      "datasetPreview", "datasets", "The map from straight above (shaded colours), for minimaps",
+      {{"200", binary_response("PNG whose longer side is size pixels; header X-Voxel-Cells-Per-Pixel", {"image/png"})},
+       {"304", {{"description", "Not modified"}}},
+       {"400", error_response("Malformed name or size")},
+       {"404", error_response("Unknown dataset")}});
   preview["parameters"] = json::array(
       {name_param(), query("size", {{"type", "integer"}, {"minimum", 16}, {"maximum", 1024}, {"default", 256}},
                            "Pixels on the longer side.")});
@@ -200,36 +228,42 @@ json openapi_document(const ServerConfig& config) {
                          {{"200", json_response("The height, or null with nodata true off the map", "Point")},
                           {"400", error_response("Missing or bad x/y or lat/lon")},
                           {"404", error_response("Unknown dataset")}});
-  point["parameters"] = json::array(
-      {name_param(),
-       query("x", {{"type", "number"}}, "Cells (east); with y, instead of lat/lon."),
-       query("y", {{"type", "number"}}, "Cells (south)."),
-       query("lat", {{"type", "number"}, {"minimum", -90}, {"maximum", 90}}, "WGS 84 degrees; with lon."),
-       query("lon", {{"type", "number"}, {"minimum", -180}, {"maximum", 180}}, "WGS 84 degrees.")});
+  point["parameters"] =
+      json::array({name_param(), query("x", {{"type", "number"}}, "Cells (east); with y, instead of lat/lon."),
+                   query("y", {{"type", "number"}}, "Cells (south)."),
+                   query("lat", {{"type", "number"}, {"minimum", -90}, {"maximum", 90}}, "WGS 84 degrees; with lon."),
+                   query("lon", {{"type", "number"}, {"minimum", -180}, {"maximum", 180}}, "WGS 84 degrees.")});
   paths["/v1/datasets/{name}/point"]["get"] = point;
   paths["/v1/flyover"]["post"] = flyover_operation(config);
-  paths["/healthz"]["get"] = operation("healthz", "operations", "Liveness",
-                                       {{"200", json_response("Alive", "Health")}, {"404", error_response("Never: the route exists")}});
+  paths["/healthz"]["get"] =
+      operation("healthz", "operations", "Liveness",
+                {{"200", json_response("Alive", "Health")}, {"404", error_response("Never: the route exists")}});
   paths["/readyz"]["get"] = operation("readyz", "operations", "Readiness (503 while starting or draining)",
                                       {{"200", json_response("Ready", "Health")},
                                        {"404", error_response("Never: the route exists")},
                                        {"503", json_response("Not ready", "Health")}});
-  paths["/metrics"]["get"] = operation("metrics", "operations", "Prometheus metrics (text format 0.0.4)",
-                                       {{"200", {{"description", "Metrics"}, {"content", {{"text/plain", {{"schema", {{"type", "string"}}}}}}}}},
-                                        {"404", error_response("Never: the route exists")}});
-  paths["/v1/openapi.json"]["get"] = operation("openapi", "operations", "This document",
-                                               {{"200", {{"description", "OpenAPI 3.0"}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}}},
-                                                {"404", error_response("Never: the route exists")}});
-  paths["/docs"]["get"] = operation("docs", "operations", "This document rendered for people (Redoc, served locally)",
-                                    {{"200", {{"description", "HTML page"}, {"content", {{"text/html", {{"schema", {{"type", "string"}}}}}}}}},
-                                     {"404", error_response("Never: the route exists")}});
+  paths["/metrics"]["get"] = operation(
+      "metrics", "operations", "Prometheus metrics (text format 0.0.4)",
+      {{"200", {{"description", "Metrics"}, {"content", {{"text/plain", {{"schema", {{"type", "string"}}}}}}}}},
+       {"404", error_response("Never: the route exists")}});
+  paths["/v1/openapi.json"]["get"] = operation(
+      "openapi", "operations", "This document",
+      {{"200",
+        {{"description", "OpenAPI 3.0"}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}}},
+       {"404", error_response("Never: the route exists")}});
+  paths["/docs"]["get"] = operation(
+      "docs", "operations", "This document rendered for people (Redoc, served locally)",
+      {{"200", {{"description", "HTML page"}, {"content", {{"text/html", {{"schema", {{"type", "string"}}}}}}}}},
+       {"404", error_response("Never: the route exists")}});
   paths["/docs/redoc.standalone.js"]["get"] = operation(
       "docsScript", "operations", "The Redoc bundle /docs runs (vendored, MIT)",
-      {{"200", {{"description", "JavaScript"}, {"content", {{"application/javascript", {{"schema", {{"type", "string"}}}}}}}}},
+      {{"200",
+        {{"description", "JavaScript"}, {"content", {{"application/javascript", {{"schema", {{"type", "string"}}}}}}}}},
        {"404", error_response("Never: the route exists")}});
-  paths["/"]["get"] = operation("viewer", "viewer", "The web viewer",
-                                {{"200", {{"description", "HTML page"}, {"content", {{"text/html", {{"schema", {{"type", "string"}}}}}}}}},
-                                 {"404", error_response("Never: the route exists")}});
+  paths["/"]["get"] = operation(
+      "viewer", "viewer", "The web viewer",
+      {{"200", {{"description", "HTML page"}, {"content", {{"text/html", {{"schema", {{"type", "string"}}}}}}}}},
+       {"404", error_response("Never: the route exists")}});
   json tags = json::array({
       {{"name", "render"}, {"description", "Views of a dataset as images"}},
       {{"name", "datasets"}, {"description", "What can be rendered, previews and ground heights"}},
@@ -237,17 +271,19 @@ json openapi_document(const ServerConfig& config) {
       {{"name", "operations"}, {"description", "Health, readiness, metrics and this document"}},
       {{"name", "viewer"}, {"description", "The web page"}},
   });
-  return {{"openapi", "3.0.3"},
-          {"info", {{"title", "voxel render service"},
-                    {"version", VOXEL_VERSION},
-                    {"description", "Voxel Space terrain views over HTTP (docs/api.md). Public and read-only: no authentication."},
-                    {"license", {{"name", "MIT"}, {"url", "https://opensource.org/licenses/MIT"}}}}},
-          // Relative: the server that served this document (any replica, any port).
-          {"servers", json::array({{{"url", "/"}, {"description", "the voxel serve that serves this document"}}})},
-          {"security", json::array()},
-          {"tags", tags},
-          {"paths", paths},
-          {"components", {{"schemas", schemas()}}}};
+  return {
+      {"openapi", "3.0.3"},
+      {"info",
+       {{"title", "voxel render service"},
+        {"version", VOXEL_VERSION},
+        {"description", "Voxel Space terrain views over HTTP (docs/api.md). Public and read-only: no authentication."},
+        {"license", {{"name", "MIT"}, {"url", "https://opensource.org/licenses/MIT"}}}}},
+      // Relative: the server that served this document (any replica, any port).
+      {"servers", json::array({{{"url", "/"}, {"description", "the voxel serve that serves this document"}}})},
+      {"security", json::array()},
+      {"tags", tags},
+      {"paths", paths},
+      {"components", {{"schemas", schemas()}}}};
 }
 
 json openapi_document() { return openapi_document(ServerConfig{}); }

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 
 #include "http_error.hpp"
 
@@ -125,14 +125,16 @@ void QueryReader::refuse_unknown() const {
 
 void check_open_range(const std::string& name, double v, double lo, double hi, const std::string& unit) {
   if (!(v > lo && v < hi))
-    throw HttpError(400, name, format_number(v) + " is outside (" + format_number(lo) + ", " +
-                                   format_number(hi) + ")" + (unit.empty() ? "" : " " + unit));
+    throw HttpError(400, name,
+                    format_number(v) + " is outside (" + format_number(lo) + ", " + format_number(hi) + ")" +
+                        (unit.empty() ? "" : " " + unit));
 }
 
 void check_closed_range(const std::string& name, double v, double lo, double hi, const std::string& unit) {
   if (!(v >= lo && v <= hi))
-    throw HttpError(400, name, format_number(v) + " is outside [" + format_number(lo) + ", " +
-                                   format_number(hi) + "]" + (unit.empty() ? "" : " " + unit));
+    throw HttpError(400, name,
+                    format_number(v) + " is outside [" + format_number(lo) + ", " + format_number(hi) + "]" +
+                        (unit.empty() ? "" : " " + unit));
 }
 
 }  // namespace voxel::server

@@ -24,6 +24,7 @@ class RenderGate {
     ~Permit();
     Permit(const Permit&) = delete;
     Permit& operator=(const Permit&) = delete;
+
    private:
     RenderGate* gate_;
     double cost_;

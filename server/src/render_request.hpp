@@ -6,19 +6,19 @@
 #include <optional>
 #include <string>
 
+#include "query.hpp"
 #include "voxel/config/config.hpp"
 #include "voxel/core/image.hpp"
 #include "voxel/render/camera.hpp"
 #include "voxel/render/render.hpp"
-#include "query.hpp"
 
 namespace voxel::server {
 
 struct RenderRequest {
   std::string dataset;
   bool geographic = false;
-  double x = 0, y = 0;        // cells (cell mode)
-  double lat = 0, lon = 0;    // degrees (geographic mode)
+  double x = 0, y = 0;      // cells (cell mode)
+  double lat = 0, lon = 0;  // degrees (geographic mode)
   double alt_m = 0;
   bool alt_agl = false;
   // Unset parameters keep the renderer's defaults (Camera{}, Scene{}), as `voxel render` does.
@@ -27,8 +27,8 @@ struct RenderRequest {
   int width = Camera{}.width, height = Camera{}.height;
   std::string quality = "balanced";
   std::optional<Rgb> sky;
-  std::optional<double> fog;  // cells
-  bool depth = false;         // format=depth
+  std::optional<double> fog;                            // cells
+  bool depth = false;                                   // format=depth
   double exaggeration = Scene{}.vertical_exaggeration;  // (0, 1000]: z = metres * exaggeration / cell_size_m
   // Issue 10: sea level (metres), water colour, curvature (unset: the dataset's default), K.
   std::optional<double> sea_level;
@@ -44,11 +44,12 @@ struct RenderRequest {
     std::optional<double> alt_m;
   };
   std::optional<LookAt> look_at;
-  std::string format;         // "png", "jpeg", "webp", "depth"; "" when not given (Accept decides)
+  std::string format;                // "png", "jpeg", "webp", "depth"; "" when not given (Accept decides)
   std::optional<int> image_quality;  // JPEG/WebP quality 1..100 (a numeric `quality`)
 
-  // Every effective value (`format` as negotiated: set it before calling) in a fixed order with exact number formatting: equal requests (however
-  // their query strings were ordered or spelled) give equal strings. The ETag hashes it.
+  // Every effective value (`format` as negotiated: set it before calling) in a fixed order with exact number
+  // formatting: equal requests (however their query strings were ordered or spelled) give equal strings. The ETag
+  // hashes it.
   std::string canonical() const;
 };
 

@@ -4,8 +4,8 @@
 #include <algorithm>
 
 #include "http_error.hpp"
-#include "voxel/server/camera_params.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/server/camera_params.hpp"
 
 namespace voxel::server {
 
@@ -37,8 +37,9 @@ void guarded(ServerContext& ctx, httplib::Response& res, const std::function<voi
     if (ctx.catalog && ctx.catalog->is_data_file(e.subject())) {
       const std::string what = e.what();
       ctx.logger.log(LogLevel::error, {{"msg", "dataset file cannot be read"}, {"what", what}});
-      send_error(res, 500, "", "dataset file " + ctx.catalog->shown_path(e.subject()) + " cannot be read: " +
-                                   what.substr(std::min(what.size(), e.subject().size() + 2)));
+      send_error(res, 500, "",
+                 "dataset file " + ctx.catalog->shown_path(e.subject()) +
+                     " cannot be read: " + what.substr(std::min(what.size(), e.subject().size() + 2)));
       return;
     }
     // The renderer names its own fields ("camera.fov_deg"): the parameter table gives the query
@@ -75,9 +76,9 @@ void Router::post(const std::string& path, const std::string& regex, Handler han
   });
 }
 
-void Router::post_streaming(const std::string& path, const std::string& regex,
-                            std::function<void(const httplib::Request&, httplib::Response&,
-                                               const httplib::ContentReader&)> handler) {
+void Router::post_streaming(
+    const std::string& path, const std::string& regex,
+    std::function<void(const httplib::Request&, httplib::Response&, const httplib::ContentReader&)> handler) {
   routes_.push_back({"POST", path});
   http_.Post(regex, [this, path, handler](const httplib::Request& req, httplib::Response& res,
                                           const httplib::ContentReader& reader) {

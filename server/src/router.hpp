@@ -29,9 +29,9 @@ class Router {
   void get(const std::string& path, const std::string& regex, Handler handler);
   void post(const std::string& path, const std::string& regex, Handler handler);
   // POST whose body the handler reads itself (size and time limits while reading).
-  void post_streaming(const std::string& path, const std::string& regex,
-                      std::function<void(const httplib::Request&, httplib::Response&,
-                                         const httplib::ContentReader&)> handler);
+  void post_streaming(
+      const std::string& path, const std::string& regex,
+      std::function<void(const httplib::Request&, httplib::Response&, const httplib::ContentReader&)> handler);
   const std::vector<RouteInfo>& routes() const { return routes_; }
   ServerContext& context() { return ctx_; }
 

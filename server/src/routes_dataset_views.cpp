@@ -48,7 +48,8 @@ Image top_down(const Terrain& terrain, int size) {
       for (int tx = 0; tx < info.tiles_x(k); ++tx) {
         const auto tile = terrain.tile(k, tx, ty);
         const std::size_t offset = std::size_t(y - ty * info.tile_size) * std::size_t(tile->w);
-        std::copy_n(tile->color.begin() + std::ptrdiff_t(offset), tile->w, row.begin() + std::ptrdiff_t(tx) * info.tile_size);
+        std::copy_n(tile->color.begin() + std::ptrdiff_t(offset), tile->w,
+                    row.begin() + std::ptrdiff_t(tx) * info.tile_size);
       }
       for (int c = 0; c < w; ++c) {
         const auto [x0, x1] = span(c, w, lw);
@@ -62,7 +63,8 @@ Image top_down(const Terrain& terrain, int size) {
     for (int c = 0; c < w; ++c) {
       const auto [x0, x1] = span(c, w, lw);
       const std::uint64_t n = std::uint64_t(x1 - x0) * std::uint64_t(y1 - y0);
-      for (int ch = 0; ch < 3; ++ch) out.pixel(c, r)[ch] = std::uint8_t((sum[std::size_t(c) * 3 + std::size_t(ch)] + n / 2) / n);
+      for (int ch = 0; ch < 3; ++ch)
+        out.pixel(c, r)[ch] = std::uint8_t((sum[std::size_t(c) * 3 + std::size_t(ch)] + n / 2) / n);
     }
   }
   return out;
@@ -73,8 +75,9 @@ void preview(ServerContext& ctx, const httplib::Request& req, httplib::Response&
   const auto size = q.integer("size").value_or(kDefaultPreview);
   q.refuse_unknown();
   if (size < kMinPreview || size > kMaxPreview)
-    throw HttpError(400, "size", std::to_string(size) + " is outside [" + std::to_string(kMinPreview) + ", " +
-                                     std::to_string(kMaxPreview) + "] pixels");
+    throw HttpError(400, "size",
+                    std::to_string(size) + " is outside [" + std::to_string(kMinPreview) + ", " +
+                        std::to_string(kMaxPreview) + "] pixels");
   auto d = ctx.catalog->get(req.matches[1].str(), "name");
   const TerrainInfo& info = d->terrain->info();
   const std::string etag = strong_etag("preview/1|size=" + std::to_string(size), info.version, ctx.render_settings());
@@ -86,8 +89,8 @@ void preview(ServerContext& ctx, const httplib::Request& req, httplib::Response&
   }
   const Image image = top_down(*d->terrain, int(size));
   // The image covers the whole map: cells per pixel, for clients that place a camera on it.
-  res.set_header("X-Voxel-Cells-Per-Pixel", std::to_string(double(std::max(info.width, info.height)) /
-                                                           std::max(image.width, image.height)));
+  res.set_header("X-Voxel-Cells-Per-Pixel",
+                 std::to_string(double(std::max(info.width, info.height)) / std::max(image.width, image.height)));
   const auto png = encode_png(image, ctx.png);
   res.set_content(std::string(png.begin(), png.end()), "image/png");
 }
@@ -114,7 +117,8 @@ void point(ServerContext& ctx, const httplib::Request& req, httplib::Response& r
   q.refuse_unknown();
   auto d = ctx.catalog->get(req.matches[1].str(), "name");
   if (geo) {
-    if (!d->georef) throw HttpError(400, "lat", "dataset \"" + d->name + "\" has no georeference; give x and y in cells");
+    if (!d->georef)
+      throw HttpError(400, "lat", "dataset \"" + d->name + "\" has no georeference; give x and y in cells");
     std::lock_guard lock(d->georef_mutex);
     try {
       const auto c = d->georef->lonlat_to_cells(lon, lat);
@@ -146,7 +150,10 @@ void point(ServerContext& ctx, const httplib::Request& req, httplib::Response& r
   // Metres from cells by differences of metres_to_cells (whatever offset the conversion has).
   const double zero = metres_to_cells(info, 0), per_metre = metres_to_cells(info, 1) - zero;
   const double height_m = (terrain_height_cells(*d->terrain, x, y) - zero) / per_metre;
-  json j = {{"dataset", d->name}, {"x", x}, {"y", y}, {"height_m", number_or_null(height_m)},
+  json j = {{"dataset", d->name},
+            {"x", x},
+            {"y", y},
+            {"height_m", number_or_null(height_m)},
             {"nodata", !std::isfinite(height_m)}};
   if (d->georef) {
     j["lat"] = lat;

@@ -22,8 +22,10 @@ json lonlat_bounds(const DatasetEntry& d) {
   try {
     for (int i = 0; i <= kSteps; ++i) {
       double t = double(i) / kSteps;
-      const double points[4][2] = {{t * info.width, 0}, {t * info.width, double(info.height)},
-                                   {0, t * info.height}, {double(info.width), t * info.height}};
+      const double points[4][2] = {{t * info.width, 0},
+                                   {t * info.width, double(info.height)},
+                                   {0, t * info.height},
+                                   {double(info.width), t * info.height}};
       for (auto& p : points) {
         auto ll = d.georef->cells_to_lonlat(p[0], p[1]);
         west = std::min(west, ll[0]);
@@ -40,8 +42,12 @@ json lonlat_bounds(const DatasetEntry& d) {
 
 json summary(const DatasetEntry& d) {
   const TerrainInfo& info = d.terrain->info();
-  return {{"name", d.name}, {"kind", d.kind}, {"width", info.width}, {"height", info.height},
-          {"periodic", info.periodic}, {"geographic", d.georef.has_value()}};
+  return {{"name", d.name},
+          {"kind", d.kind},
+          {"width", info.width},
+          {"height", info.height},
+          {"periodic", info.periodic},
+          {"geographic", d.georef.has_value()}};
 }
 
 json details(const DatasetEntry& d) {
@@ -59,13 +65,18 @@ json details(const DatasetEntry& d) {
     j["epsg"] = nullptr;
   // Nodata (issue 10): null when the dataset has none (map pairs, fully filled DEMs).
   if (d.manifest && d.manifest->nodata_code)
-    j["nodata"] = {{"code", *d.manifest->nodata_code}, {"samples", d.manifest->nodata_samples},
-                   {"as", d.manifest->nodata_as}, {"voids_filled", d.manifest->voids_filled}};
+    j["nodata"] = {{"code", *d.manifest->nodata_code},
+                   {"samples", d.manifest->nodata_samples},
+                   {"as", d.manifest->nodata_as},
+                   {"voids_filled", d.manifest->voids_filled}};
   else
     j["nodata"] = nullptr;
   // A camera that sees something: the map centre, a little above the highest point.
-  j["suggested_camera"] = {{"x", info.width / 2.0}, {"y", info.height / 2.0},
-                           {"alt", info.max_m + 50 * info.cell_size_m}, {"heading", 0}, {"pitch", -10},
+  j["suggested_camera"] = {{"x", info.width / 2.0},
+                           {"y", info.height / 2.0},
+                           {"alt", info.max_m + 50 * info.cell_size_m},
+                           {"heading", 0},
+                           {"pitch", -10},
                            {"distance", std::min(2000.0, std::max(100.0, double(std::max(info.width, info.height))))}};
   return j;
 }

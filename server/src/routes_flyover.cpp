@@ -27,10 +27,13 @@ std::string read_body(const httplib::ContentReader& reader, const httplib::Respo
     return true;
   });
   // httplib itself refuses a body longer than the payload limit (it sets 413 and stops reading).
-  if (too_large || res.status == 413) throw HttpError(413, "body", "request body exceeds the server limit max_body_bytes = " + std::to_string(max_bytes));
-  if (too_slow) throw HttpError(408, "body", "request body did not arrive within " + std::to_string(timeout.count()) + " ms");
+  if (too_large || res.status == 413)
+    throw HttpError(413, "body", "request body exceeds the server limit max_body_bytes = " + std::to_string(max_bytes));
+  if (too_slow)
+    throw HttpError(408, "body", "request body did not arrive within " + std::to_string(timeout.count()) + " ms");
   // The front fails reads past its own body deadline (a little after this one).
-  if (!ok && Clock::now() > deadline) throw HttpError(408, "body", "request body did not arrive within " + std::to_string(timeout.count()) + " ms");
+  if (!ok && Clock::now() > deadline)
+    throw HttpError(408, "body", "request body did not arrive within " + std::to_string(timeout.count()) + " ms");
   if (!ok) throw HttpError(400, "body", "request body could not be read");
   return body;
 }
@@ -44,11 +47,16 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
   query.refuse_unknown();
   std::optional<VideoFormat> video = video_format_from_name(format_name);
   if (format_name != "zip" && (!video || !video_format_available(*video)))
-    throw HttpError(400, "format", "'" + format_name + "' is not one of zip, mp4, webm, gif (those this build can encode: " +
-                                       [] { std::string s; for (auto& f : available_video_formats()) s += " " + f; return s; }() + ")");
+    throw HttpError(
+        400, "format", "'" + format_name + "' is not one of zip, mp4, webm, gif (those this build can encode: " + [] {
+          std::string s;
+          for (auto& f : available_video_formats()) s += " " + f;
+          return s;
+        }() + ")");
   auto dataset = ctx.catalog->get(name);
 
-  std::string body = read_body(reader, res, ctx.config.limits.max_body_bytes, std::chrono::milliseconds(ctx.config.timeouts.body_ms));
+  std::string body =
+      read_body(reader, res, ctx.config.limits.max_body_bytes, std::chrono::milliseconds(ctx.config.timeouts.body_ms));
   nlohmann::json spec;
   try {
     spec = nlohmann::json::parse(body);
@@ -66,12 +74,14 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
   }());
   int count = int(plan->frames.size());
   if (count > limits.max_frames)  // plan_flyover enforces it too; the server limit must hold regardless
-    throw HttpError(413, "body", std::to_string(count) + " frames exceed the server limit max_flyover_frames = " +
-                                     std::to_string(limits.max_frames));
+    throw HttpError(413, "body",
+                    std::to_string(count) +
+                        " frames exceed the server limit max_flyover_frames = " + std::to_string(limits.max_frames));
   for (const auto& f : plan->frames)
     if (f.camera.distance > ctx.config.limits.max_distance)
-      throw HttpError(413, "/render/distance", "exceeds the server limit max_distance = " +
-                                                   std::to_string(ctx.config.limits.max_distance) + " cells");
+      throw HttpError(
+          413, "/render/distance",
+          "exceeds the server limit max_distance = " + std::to_string(ctx.config.limits.max_distance) + " cells");
   FrameRange range = frames_text ? parse_frame_range(*frames_text, count) : FrameRange{0, count - 1};
   if (current_client_gone()) throw HttpError(499, "", "client closed the connection while the flyover was planned");
 
@@ -84,37 +94,35 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
   res.set_header("Content-Disposition", "attachment; filename=\"flyover." + format_name + "\"");
   res.set_header("X-Voxel-Frames", std::to_string(count));
   if (video) {
-    res.set_chunked_content_provider(video_mime_type(*video),
-                                     [plan, dataset, range, permit, format = *video](std::size_t, httplib::DataSink& sink) {
-                                       try {
-                                         write_flyover_video(*plan, *dataset->terrain, range, format,
-                                                             [&](const void* data, std::size_t n) {
-                                                               return sink.write(static_cast<const char*>(data), n);
-                                                             });
-                                       } catch (const std::exception&) {
-                                         return false;  // headers are gone: abort the stream
-                                       }
-                                       sink.done();
-                                       return true;
-                                     });
+    res.set_chunked_content_provider(
+        video_mime_type(*video), [plan, dataset, range, permit, format = *video](std::size_t, httplib::DataSink& sink) {
+          try {
+            write_flyover_video(*plan, *dataset->terrain, range, format, [&](const void* data, std::size_t n) {
+              return sink.write(static_cast<const char*>(data), n);
+            });
+          } catch (const std::exception&) {
+            return false;  // headers are gone: abort the stream
+          }
+          sink.done();
+          return true;
+        });
     return;
   }
-  res.set_chunked_content_provider("application/zip",
-                                   [plan, dataset, range, permit, &ctx](std::size_t, httplib::DataSink& sink) {
-                                     try {
-                                       // Before each frame and each 64 KiB block: is the client
-                                       // still there, is a drain ending? Work stops within a frame.
-                                       write_flyover_zip(*plan, *dataset->terrain, range,
-                                                         [&](const void* data, std::size_t n) {
-                                                           if (ctx.cut_streams || current_client_gone()) return false;
-                                                           return n == 0 || sink.write(static_cast<const char*>(data), n);
-                                                         });
-                                     } catch (const std::exception&) {
-                                       return false;  // headers are gone: abort the stream
-                                     }
-                                     sink.done();
-                                     return true;
-                                   });
+  res.set_chunked_content_provider(
+      "application/zip", [plan, dataset, range, permit, &ctx](std::size_t, httplib::DataSink& sink) {
+        try {
+          // Before each frame and each 64 KiB block: is the client
+          // still there, is a drain ending? Work stops within a frame.
+          write_flyover_zip(*plan, *dataset->terrain, range, [&](const void* data, std::size_t n) {
+            if (ctx.cut_streams || current_client_gone()) return false;
+            return n == 0 || sink.write(static_cast<const char*>(data), n);
+          });
+        } catch (const std::exception&) {
+          return false;  // headers are gone: abort the stream
+        }
+        sink.done();
+        return true;
+      });
 }
 
 }  // namespace

@@ -41,11 +41,14 @@ GreyImage depth_codes(const DepthImage& depth, double distance) {
 
 std::string camera_header(const ResolvedView& v) {
   const Camera& c = v.camera;
-  return nlohmann::json{{"x", c.x}, {"y", c.y}, {"z", c.z}, {"heading", c.heading_deg},
-                        {"convergence", v.convergence_deg}}.dump();
+  return nlohmann::json{
+      {"x", c.x}, {"y", c.y}, {"z", c.z}, {"heading", c.heading_deg}, {"convergence", v.convergence_deg}}
+      .dump();
 }
 
-double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+double ms_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
 
 // The image format: format= when given, else the first of png/jpeg/webp the Accept header admits,
 // else the configured default.
@@ -97,12 +100,14 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   const double cost = ServerContext::render_cost(request.quality, view.camera.width, view.camera.height);
   auto lane_permit = ctx.lane_gate(request.quality).try_enter(cost, deadline);
   if (!lane_permit)
-    refuse_busy(ctx, res, std::string(&lane == &ctx.config.lanes.heavy ? "the heavy" : "the interactive") +
-                              " lane (" + request.quality + ") is full and its wait queue too");
+    refuse_busy(ctx, res,
+                std::string(&lane == &ctx.config.lanes.heavy ? "the heavy" : "the interactive") + " lane (" +
+                    request.quality + ") is full and its wait queue too");
   auto permit = ctx.gate.try_enter(1, deadline);
   if (!permit)
-    refuse_busy(ctx, res, std::to_string(ctx.config.limits.max_concurrent_renders) +
-                              " renders running and the wait queue is full");
+    refuse_busy(
+        ctx, res,
+        std::to_string(ctx.config.limits.max_concurrent_renders) + " renders running and the wait queue is full");
   const auto t_render = Clock::now();
   const double queue_ms = ms_between(t_arrival, t_render);
   ctx.metrics.observe_queue(queue_ms / 1000);
@@ -113,8 +118,9 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     ctx.metrics.count_cancelled(e.deadline_passed);
     res.set_header("Retry-After", "1");
     if (e.deadline_passed)
-      throw HttpError(504, "", "render deadline of " + std::to_string(lane.deadline_ms) +
-                                   " ms passed (lanes deadline_ms); the render was stopped");
+      throw HttpError(504, "",
+                      "render deadline of " + std::to_string(lane.deadline_ms) +
+                          " ms passed (lanes deadline_ms); the render was stopped");
     throw HttpError(503, "", "the client went away; the render was stopped");
   }
   ctx.metrics.observe_render(out.stats.ms / 1000);
@@ -152,9 +158,8 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
 
 void add_render_routes(Router& router) {
   ServerContext& ctx = router.context();
-  router.get("/v1/render", "/v1/render", [&ctx](const httplib::Request& req, httplib::Response& res) {
-    handle_render(ctx, req, res);
-  });
+  router.get("/v1/render", "/v1/render",
+             [&ctx](const httplib::Request& req, httplib::Response& res) { handle_render(ctx, req, res); });
 }
 
 }  // namespace voxel::server

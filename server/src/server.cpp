@@ -4,13 +4,13 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <condition_variable>
-#include <mutex>
-#include <thread>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <mutex>
 #include <optional>
 #include <ostream>
+#include <thread>
 
 #include "cors.hpp"
 #include "http_front.hpp"
@@ -41,12 +41,18 @@ std::string default_instance(const ServerConfig& c) {
 
 std::string default_error_message(const httplib::Request& req, int status) {
   switch (status) {
-    case 404: return "no route " + req.method + " " + req.path;
-    case 413: return "request body over the server limit max_body_bytes";
-    case 414: return "request URI too long";
-    case 408: return "request timed out";
-    case 400: return "malformed request";
-    default: return "HTTP status " + std::to_string(status);
+    case 404:
+      return "no route " + req.method + " " + req.path;
+    case 413:
+      return "request body over the server limit max_body_bytes";
+    case 414:
+      return "request URI too long";
+    case 408:
+      return "request timed out";
+    case 400:
+      return "malformed request";
+    default:
+      return "HTTP status " + std::to_string(status);
   }
 }
 
@@ -99,14 +105,16 @@ struct RenderServer::Impl {
     httplib::Headers defaults = {{"X-Voxel-Instance", ctx.instance},
                                  {"Access-Control-Allow-Origin", "*"},
                                  {"Access-Control-Expose-Headers",
-                                  "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Queue-Ms, X-Voxel-Encode-Ms, X-Voxel-Depth-Scale, X-Voxel-Instance"}};
+                                  "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Queue-Ms, X-Voxel-Encode-Ms, "
+                                  "X-Voxel-Depth-Scale, X-Voxel-Instance"}};
     http.set_default_headers(defaults);
     http.early_reply_headers = defaults;
     // Replies the front gives before any route (431, 413, 408, 503 over the connection caps).
     http.on_early_reply = [this](const EarlyReply& r) {
       ctx.metrics.observe_request("unmatched", r.status, 0);
-      ctx.logger.log(LogLevel::warn, {{"msg", "request refused by the front"}, {"status", r.status},
-                                      {"remote", r.remote}, {"error", r.message}});
+      ctx.logger.log(
+          LogLevel::warn,
+          {{"msg", "request refused by the front"}, {"status", r.status}, {"remote", r.remote}, {"error", r.message}});
     };
     http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
       request_start() = Clock::now();
@@ -114,8 +122,8 @@ struct RenderServer::Impl {
       return httplib::Server::HandlerResponse::Unhandled;
     });
     // Every error without a body (unknown route, body too large, ...) becomes the JSON error.
-    http.set_error_handler(httplib::Server::HandlerWithResponse(
-        [](const httplib::Request& req, httplib::Response& res) {
+    http.set_error_handler(
+        httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
           if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
           send_error(res, res.status, "", default_error_message(req, res.status));
           return httplib::Server::HandlerResponse::Handled;
@@ -141,14 +149,15 @@ struct RenderServer::Impl {
   }
 
   void log_request(const httplib::Request& req, const httplib::Response& res) {
-    double ms = request_start() ? std::chrono::duration<double, std::milli>(Clock::now() - *request_start()).count() : 0.0;
+    double ms =
+        request_start() ? std::chrono::duration<double, std::milli>(Clock::now() - *request_start()).count() : 0.0;
     std::string route = request_start() ? current_route() : "unmatched";
     request_start().reset();
     ctx.metrics.observe_request(route, res.status, ms / 1000);
     LogLevel level = res.status >= 500 ? LogLevel::error : res.status >= 400 ? LogLevel::warn : LogLevel::info;
     if (!ctx.logger.enabled(level)) return;
-    nlohmann::json line = {{"msg", "request"}, {"method", req.method}, {"path", req.path},
-                           {"route", route}, {"status", res.status}, {"ms", std::round(ms * 1000) / 1000},
+    nlohmann::json line = {{"msg", "request"},         {"method", req.method},     {"path", req.path},
+                           {"route", route},           {"status", res.status},     {"ms", std::round(ms * 1000) / 1000},
                            {"bytes", res.body.size()}, {"remote", req.remote_addr}};
     if (!req.params.empty()) line["query"] = req.target.substr(req.target.find('?') + 1);
     if (res.status >= 400 && res.body.size() < 2048) {
@@ -175,7 +184,8 @@ int RenderServer::bind() {
   const auto& c = impl_->ctx.config;
   int port = c.port;
   port = impl_->http.bind_front(c.bind, port);
-  if (port <= 0) throw Error("port", "cannot listen on " + c.bind + ":" + std::to_string(c.port) + " (in use, or a bad address)");
+  if (port <= 0)
+    throw Error("port", "cannot listen on " + c.bind + ":" + std::to_string(c.port) + " (in use, or a bad address)");
   impl_->port = port;
   return port;
 }
@@ -183,8 +193,9 @@ int RenderServer::bind() {
 void RenderServer::run() {
   auto& ctx = impl_->ctx;
   ctx.ready = true;
-  ctx.logger.log(LogLevel::info, {{"msg", "listening"}, {"bind", ctx.config.bind}, {"port", impl_->port},
-                                  {"datasets", ctx.catalog->names()}});
+  ctx.logger.log(
+      LogLevel::info,
+      {{"msg", "listening"}, {"bind", ctx.config.bind}, {"port", impl_->port}, {"datasets", ctx.catalog->names()}});
   impl_->http.run_front();  // returns after stop(), once the worker threads have finished
   ctx.ready = false;
   {

@@ -10,7 +10,9 @@ void add_viewer_routes(Router& router) {
   router.get("/", "/", [](const httplib::Request& req, httplib::Response& res) {
     (void)req;  // the page reads its own query string (the camera); the server ignores it
     res.set_header("Cache-Control", "no-cache");
-    res.set_header("Content-Security-Policy", "default-src 'self'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src 'self' data: blob:");
+    res.set_header(
+        "Content-Security-Policy",
+        "default-src 'self'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src 'self' data: blob:");
     res.set_content(viewer_page(), "text/html; charset=utf-8");
   });
 }

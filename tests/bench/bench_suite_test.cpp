@@ -79,7 +79,8 @@ TEST(BenchSuite, DocsBlockIsReplacedBetweenWholeLineMarkersOnly) {
   const std::string doc = root / "docs/accuracy.md";
   {
     std::ofstream o(doc);
-    o << "# T\nprose quoting `<!-- bench:begin -->` inline\n<!-- bench:begin -->\nold table\n<!-- bench:end -->\ntail\n";
+    o << "# T\nprose quoting `<!-- bench:begin -->` inline\n<!-- bench:begin -->\nold table\n<!-- bench:end "
+         "-->\ntail\n";
   }
   json results = {{"machine", bench::machine_json()}, {"seconds", 1.5}, {"skipped", json::array({"C1W: absent"})}};
   bench::update_docs(root.path(), root.path(), results);

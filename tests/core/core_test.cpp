@@ -20,10 +20,13 @@ TEST(RgbHex, ReadsSixHexDigitsWithAnOptionalHash) {
 }
 
 TEST(RgbHex, RefusesAnythingElse) {
-  for (const char* bad : {"", "#", "12345", "1234567", "GGGGGG", "12 456", "#12345", "##123456", "0x1234",
-                          "+12345", "-12345", "12345\xff"})
+  for (const char* bad : {"", "#", "12345", "1234567", "GGGGGG", "12 456", "#12345", "##123456", "0x1234", "+12345",
+                          "-12345", "12345\xff"})
     EXPECT_FALSE(parse_rgb_hex(bad)) << bad;
-  EXPECT_FALSE(parse_rgb_hex(std::string_view("12\0" "456", 6)));  // a NUL is no digit
+  EXPECT_FALSE(
+      parse_rgb_hex(std::string_view("12\0"
+                                     "456",
+                                     6)));  // a NUL is no digit
 }
 
 TEST(NumberText, IsTheShortestTextThatReadsBack) {

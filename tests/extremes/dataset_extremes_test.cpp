@@ -53,7 +53,8 @@ TEST(ExtremesDataset, Height65535AtAltitudeZeroThroughAnIngestedDataset) {
 TEST(ExtremesDataset, FloatPrecisionAt1e15CellsOnAPeriodicTiledDataset) {
   TempDir dir;
   write_geotiff(dir / "hills.tif", 512, 384, {500000, 10, 0, 8600000, 0, -10}, "EPSG:32633", [](int i, int j) {
-    return 300 + 120 * std::sin(2 * std::numbers::pi * i / 512.0 * 3) * std::cos(2 * std::numbers::pi * j / 384.0 * 2) + 0.37 * ((i * 7 + j * 13) % 11);
+    return 300 + 120 * std::sin(2 * std::numbers::pi * i / 512.0 * 3) * std::cos(2 * std::numbers::pi * j / 384.0 * 2) +
+           0.37 * ((i * 7 + j * 13) % 11);
   });
   IngestOptions o;
   o.dem = dir / "hills.tif";
@@ -83,7 +84,8 @@ TEST(ExtremesDataset, FloatPrecisionAt1e15CellsOnAPeriodicTiledDataset) {
     for (const std::string q : {"fast", "balanced", "reference"}) {
       Quality quality = quality_preset(q);
       if (quality.reference) quality.supersample = 1;  // keeps the test fast; the march is the same
-      RenderOutput a = render(*terrain, near, {}, quality, depth_too()), b = render(*terrain, far, {}, quality, depth_too());
+      RenderOutput a = render(*terrain, near, {}, quality, depth_too()),
+                   b = render(*terrain, far, {}, quality, depth_too());
       expect_sane_depths(b, far.distance, q);
       EXPECT_EQ(a.image.rgb, b.image.rgb) << q << " at " << big;
       EXPECT_EQ(a.depth.depth, b.depth.depth) << q << " at " << big;

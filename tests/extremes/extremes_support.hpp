@@ -8,13 +8,13 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <functional>
+#include <numbers>
 #include <string>
 
 #include "temp_dir.hpp"
-#include "voxel/render/dataset.hpp"
 #include "voxel/ingest/ingest.hpp"
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/render.hpp"
 
 namespace voxel::test {
@@ -34,7 +34,8 @@ inline void write_geotiff(const std::string& path, int w, int h, const std::arra
   std::vector<double> row(w);
   for (int j = 0; j < h; ++j) {
     for (int i = 0; i < w; ++i) row[i] = f(i, j);
-    ASSERT_EQ(GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, j, w, 1, row.data(), w, 1, GDT_Float64, 0, 0), CE_None);
+    ASSERT_EQ(GDALRasterIO(GDALGetRasterBand(ds, 1), GF_Write, 0, j, w, 1, row.data(), w, 1, GDT_Float64, 0, 0),
+              CE_None);
   }
   GDALClose(ds);
 }
@@ -49,7 +50,8 @@ inline RenderOptions depth_too() {
 inline void expect_sane_depths(const RenderOutput& out, double distance, const std::string& what) {
   ASSERT_EQ(out.depth.depth.size(), std::size_t(out.image.width) * out.image.height) << what;
   for (float d : out.depth.depth)
-    ASSERT_TRUE((std::isinf(d) && d > 0) || (std::isfinite(d) && d >= 0 && d <= distance * 1.0001)) << what << ": " << d;
+    ASSERT_TRUE((std::isinf(d) && d > 0) || (std::isfinite(d) && d >= 0 && d <= distance * 1.0001))
+        << what << ": " << d;
 }
 
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -61,8 +63,9 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 inline double plane_shade(double dzdx_east, double dzdy_north, double azimuth, double altitude) {
   const double d = std::numbers::pi / 180;
   const double nx = -dzdx_east, ny = -dzdy_north, n = std::sqrt(nx * nx + ny * ny + 1);
-  const double c = (nx * std::sin(azimuth * d) * std::cos(altitude * d) + ny * std::cos(azimuth * d) * std::cos(altitude * d) +
-                    std::sin(altitude * d)) / n;
+  const double c = (nx * std::sin(azimuth * d) * std::cos(altitude * d) +
+                    ny * std::cos(azimuth * d) * std::cos(altitude * d) + std::sin(altitude * d)) /
+                   n;
   return c <= 0 ? 1.0 : 1.0 + 254.0 * c;
 }
 

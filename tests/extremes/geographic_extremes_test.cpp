@@ -153,7 +153,8 @@ TEST(ExtremesGeographic, AntimeridianIsSeamlessInTheRenderedDataset) {
     for (int row = 0; row < c.height; ++row) {
       const double s = view.slope_at(row + 0.5);
       if (s >= 0 || 3 / -s > 0.8 * c.distance) continue;
-      for (int col = 0; col < c.width; ++col) ASSERT_FALSE(is_sky(out.image, col, row)) << q << " " << col << "," << row;
+      for (int col = 0; col < c.width; ++col)
+        ASSERT_FALSE(is_sky(out.image, col, row)) << q << " " << col << "," << row;
     }
   }
 }

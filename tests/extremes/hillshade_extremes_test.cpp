@@ -88,8 +88,8 @@ TEST(ExtremesHillshade, PerfectlyFlatDemIsOneGreyForEveryAlgorithm) {
   write_geotiff(dir / "flat.tif", 48, 48, {500000, 10, 0, 8600000, 0, -10}, "EPSG:32633",
                 [height](int, int) { return height; });
   const double grey = std::round(1 + 254 * std::sin(std::numbers::pi / 4));
-  for (HillshadeAlgorithm a : {HillshadeAlgorithm::horn, HillshadeAlgorithm::zevenbergen_thorne,
-                               HillshadeAlgorithm::multidirectional}) {
+  for (HillshadeAlgorithm a :
+       {HillshadeAlgorithm::horn, HillshadeAlgorithm::zevenbergen_thorne, HillshadeAlgorithm::multidirectional}) {
     const std::string out = dir / ("flat_" + std::to_string(int(a)));
     IngestResult r = ingest(shade_ingest(dir / "flat.tif", out, a));
     EXPECT_TRUE(std::isfinite(r.scale) && r.scale >= 0) << r.scale;

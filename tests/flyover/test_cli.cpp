@@ -36,8 +36,7 @@ std::string smallest_spec() {
 int count_frames(const fs::path& dir) {
   int n = 0;
   if (!fs::exists(dir)) return 0;
-  for (const auto& e : fs::directory_iterator(dir))
-    n += e.path().filename().string().rfind("frame_", 0) == 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().rfind("frame_", 0) == 0;
   return n;
 }
 
@@ -170,10 +169,11 @@ TEST_F(Cli, OptionsAreChecked) {
   EXPECT_NE(code, 0) << text;  // both
   std::tie(code, text) = run("flyover " + spec + " " + map);
   EXPECT_NE(code, 0) << text;  // no --out
-  std::tie(code, text) = run("flyover " + (dir.path / "missing.json").string() + " " + map + " --out " +
-                             (dir.path / "x").string());
+  std::tie(code, text) =
+      run("flyover " + (dir.path / "missing.json").string() + " " + map + " --out " + (dir.path / "x").string());
   EXPECT_EQ(code, 2) << text;
   EXPECT_NE(text.find("missing.json"), std::string::npos) << text;
-  std::tie(code, text) = run("flyover " + spec + " " + map + " --out " + (dir.path / "x").string() + " --max-frames 20");
+  std::tie(code, text) =
+      run("flyover " + spec + " " + map + " --out " + (dir.path / "x").string() + " --max-frames 20");
   EXPECT_EQ(code, 2) << text;  // 21 frames
 }

@@ -19,10 +19,11 @@ using voxel::Vec3;
 namespace {
 
 json spec_between(double x0, double y0, double x1, double y1, double t1) {
-  return {{"fps", 10},
-          {"render", {{"width", 48}, {"height", 32}, {"quality", "fast"}, {"distance", 200}}},
-          {"keyframes", json::array({{{"t", 0}, {"x", x0}, {"y", y0}, {"alt", 700}, {"heading", 0}, {"pitch", -20}},
-                                     {{"t", t1}, {"x", x1}, {"y", y1}, {"alt", 700}, {"heading", 90}, {"pitch", -20}}})}};
+  return {
+      {"fps", 10},
+      {"render", {{"width", 48}, {"height", 32}, {"quality", "fast"}, {"distance", 200}}},
+      {"keyframes", json::array({{{"t", 0}, {"x", x0}, {"y", y0}, {"alt", 700}, {"heading", 0}, {"pitch", -20}},
+                                 {{"t", t1}, {"x", x1}, {"y", y1}, {"alt", 700}, {"heading", 90}, {"pitch", -20}}})}};
 }
 
 std::string subject_of(const json& spec, const voxel::Terrain& terrain) {

@@ -4,18 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 
 #include <GeographicLib/Geodesic.hpp>
 
 #include "flyover_test_util.hpp"
-#include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
 #include "voxel/flyover/flyover_path.hpp"
 #include "voxel/ingest/georef.hpp"
 #include "voxel/ingest/ingest.hpp"
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/render.hpp"
 
 using nlohmann::json;
@@ -43,8 +43,8 @@ class Geographic : public ::testing::Test {
     const auto stamp = [](const std::string& p) {
       return std::to_string(fs::last_write_time(p).time_since_epoch().count());
     };
-    const fs::path target = fs::path(FLYOVER_TEST_CACHE) / ("longyearbyen_" + stamp(FLYOVER_INGEST_LIBRARY) +
-                                                            "_" + stamp(dem_path()));
+    const fs::path target =
+        fs::path(FLYOVER_TEST_CACHE) / ("longyearbyen_" + stamp(FLYOVER_INGEST_LIBRARY) + "_" + stamp(dem_path()));
     if (fs::exists(target / "manifest.json")) return target.string();
     fs::create_directories(target.parent_path());
     const fs::path mine = target.string() + ".part" + std::to_string(::getpid());
@@ -65,13 +65,14 @@ class Geographic : public ::testing::Test {
   const voxel::GeoRef* georef() const { return &**georef_; }
 
   static json spec() {
-    return {{"fps", 2},
-            {"interpolation", "geodesic"},
-            {"render", {{"width", 80}, {"height", 50}, {"quality", "fast"}, {"distance", 600}}},
-            {"keyframes", json::array({
-                {{"t", 0}, {"lat", 78.00}, {"lon", 15.25}, {"alt", 1500}, {"heading", 0}, {"pitch", -10}},
-                {{"t", 30}, {"lat", 78.12}, {"lon", 16.10}, {"alt", 1200}, {"heading", 45}, {"pitch", -10}},
-                {{"t", 50}, {"lat", 78.05}, {"lon", 15.70}, {"alt", 1400}, {"heading", 200}, {"pitch", -5}}})}};
+    return {
+        {"fps", 2},
+        {"interpolation", "geodesic"},
+        {"render", {{"width", 80}, {"height", 50}, {"quality", "fast"}, {"distance", 600}}},
+        {"keyframes",
+         json::array({{{"t", 0}, {"lat", 78.00}, {"lon", 15.25}, {"alt", 1500}, {"heading", 0}, {"pitch", -10}},
+                      {{"t", 30}, {"lat", 78.12}, {"lon", 16.10}, {"alt", 1200}, {"heading", 45}, {"pitch", -10}},
+                      {{"t", 50}, {"lat", 78.05}, {"lon", 15.70}, {"alt", 1400}, {"heading", 200}, {"pitch", -5}}})}};
   }
 
   static inline std::shared_ptr<voxel::Terrain> terrain_;

@@ -15,16 +15,16 @@ using nlohmann::json;
 
 namespace {
 
-
 json orbit_spec(json path) {
-  return {{"fps", 12},
-          {"render", {{"width", 64}, {"height", 40}, {"quality", "fast"}, {"distance", 300}}},
-          {"path", path}};
+  return {
+      {"fps", 12}, {"render", {{"width", 64}, {"height", 40}, {"quality", "fast"}, {"distance", 300}}}, {"path", path}};
 }
 
 json msl_orbit() {
-  return {{"type", "orbit"}, {"center", {{"x", 256}, {"y", 256}}}, {"radius_m", 100}, {"alt", 900},
-          {"start_deg", 90}, {"turns", 1.5}, {"duration", 6}};
+  return {{"type", "orbit"}, {"center", {{"x", 256}, {"y", 256}}},
+          {"radius_m", 100}, {"alt", 900},
+          {"start_deg", 90}, {"turns", 1.5},
+          {"duration", 6}};
 }
 
 double angle_diff(double a, double b) {

@@ -2,13 +2,13 @@
 // valid for `unzip -t` and holds the expected names, reruns render only what is missing.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cstdio>
 #include <fstream>
 #include <set>
-#include <sys/wait.h>
 
-#include "support/run_command.hpp"
 #include "flyover_test_util.hpp"
+#include "support/run_command.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
 #include "voxel/render/png.hpp"
@@ -29,7 +29,6 @@ json spec_of(int frames_per_second) {
 }
 
 std::pair<int, std::string> run(const std::string& cmd) { return voxel::test::run_command(cmd); }
-
 
 class Output : public ::testing::Test {
  protected:
@@ -133,8 +132,7 @@ TEST_F(Output, FrameKIsTheSameAloneOrInTheWholeRun) {
   EXPECT_EQ(a.rgb, b.rgb);
   // and a frame is not just sky: the camera looks down on the terrain
   std::set<std::uint32_t> colours;
-  for (std::size_t i = 0; i < a.rgb.size(); i += 3)
-    colours.insert(a.rgb[i] << 16 | a.rgb[i + 1] << 8 | a.rgb[i + 2]);
+  for (std::size_t i = 0; i < a.rgb.size(); i += 3) colours.insert(a.rgb[i] << 16 | a.rgb[i + 1] << 8 | a.rgb[i + 2]);
   EXPECT_GT(colours.size(), 20u);
 }
 

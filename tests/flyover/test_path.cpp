@@ -16,7 +16,8 @@ namespace {
 // Irregular keyframes: uneven times, sharp turns, a climb, one near-duplicate pair.
 struct Keys {
   std::vector<double> t{0, 0.7, 2.9, 3.0, 6.5, 7.0, 11.2};
-  std::vector<Vec3> p{{0, 0, 100}, {40, -5, 120}, {45, 80, 300}, {46, 81, 301}, {-60, 30, 150}, {-65, 20, 140}, {200, 200, 90}};
+  std::vector<Vec3> p{{0, 0, 100},    {40, -5, 120},  {45, 80, 300}, {46, 81, 301},
+                      {-60, 30, 150}, {-65, 20, 140}, {200, 200, 90}};
 };
 
 double norm(const Vec3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
@@ -39,8 +40,7 @@ TEST(CatmullRom, VelocityIsContinuousAtKeyframes) {
     const double eps = 1e-7;
     const Vec3 left = path.velocity(k.t[i] - eps), right = path.velocity(k.t[i] + eps);
     const double scale = 1 + norm(left);
-    for (int c = 0; c < 3; ++c)
-      EXPECT_NEAR(left[c], right[c], 1e-4 * scale) << "keyframe " << i << " axis " << c;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(left[c], right[c], 1e-4 * scale) << "keyframe " << i << " axis " << c;
   }
 }
 

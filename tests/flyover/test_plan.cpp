@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 
 #include "flyover_test_util.hpp"
 #include "voxel/core/error.hpp"
@@ -151,8 +151,13 @@ TEST_F(Plan, AglPathNeverBelowGroundPlusClearanceOverRoughTerrain) {
   s["keyframes"] = json::array();
   const double pts[][2] = {{10, 10}, {240, 30}, {200, 250}, {30, 200}, {128, 128}, {500, -300}};
   for (int i = 0; i < 6; ++i)
-    s["keyframes"].push_back({{"t", 4.0 * i}, {"x", pts[i][0]}, {"y", pts[i][1]}, {"alt", 2}, {"alt_ref", "agl"},
-                              {"heading", 0}, {"pitch", 0}});
+    s["keyframes"].push_back({{"t", 4.0 * i},
+                              {"x", pts[i][0]},
+                              {"y", pts[i][1]},
+                              {"alt", 2},
+                              {"alt_ref", "agl"},
+                              {"heading", 0},
+                              {"pitch", 0}});
   s["clearance"] = {{"min_m", 15}, {"smoothing_m", 40}};
   // dense: 40000 samples over 20 s, about 0.05 cells apart; the rule must hold between frames too
   EXPECT_GE(worst_margin(s, *terrain, 15, 40000, 20), -1e-9);
@@ -164,7 +169,7 @@ TEST_F(Plan, AglPathNeverBelowGroundPlusClearanceOverRoughTerrain) {
 
 TEST_F(Plan, MslPathWithClearanceIsLiftedOverTheGroundOnly) {
   json s = base_spec();
-  s["keyframes"][0]["alt"] = 0;  // at sea level: under the ground everywhere
+  s["keyframes"][0]["alt"] = 0;     // at sea level: under the ground everywhere
   s["keyframes"][1]["alt"] = 2000;  // far above everything at the end
   s["clearance"] = {{"min_m", 5}};
   EXPECT_GE(worst_margin(s, *terrain, 5, 20000, 2), -1e-9);
@@ -203,8 +208,13 @@ TEST_F(Plan, AglPathOverTheRealComancheMap) {
   // a loop that leaves the map's first period (the map is periodic)
   const double pts[][2] = {{512, 512}, {900, 600}, {1300, 1100}, {700, 1400}, {300, 900}, {512, 512}};
   for (int i = 0; i < 6; ++i)
-    s["keyframes"].push_back({{"t", 5.0 * i}, {"x", pts[i][0]}, {"y", pts[i][1]}, {"alt", 10}, {"alt_ref", "agl"},
-                              {"heading", 0}, {"pitch", 0}});
+    s["keyframes"].push_back({{"t", 5.0 * i},
+                              {"x", pts[i][0]},
+                              {"y", pts[i][1]},
+                              {"alt", 10},
+                              {"alt_ref", "agl"},
+                              {"heading", 0},
+                              {"pitch", 0}});
   s["clearance"] = {{"min_m", 12}, {"smoothing_m", 60}};
   s["heading"] = "path";
   EXPECT_GE(worst_margin(s, *c1w, 12, 50000, 25), -1e-9);
@@ -266,9 +276,9 @@ TEST(ExampleSpecs, CellExamplesPlanOnAPeriodicMap) {
 
 TEST(AglAltitude, IsAboveTheGroundOnFlatTerrain) {
   // 50 m everywhere: agl 100 is 150 m; the clearance of 10 m does not lift it.
-  const auto flat = voxel::make_memory_terrain(64, 64, std::vector<std::uint16_t>(64 * 64, 5000),
-                                               std::vector<voxel::Rgb>(64 * 64, voxel::Rgb{90, 120, 60}), 0.01, 0,
-                                               true, "flat");
+  const auto flat =
+      voxel::make_memory_terrain(64, 64, std::vector<std::uint16_t>(64 * 64, 5000),
+                                 std::vector<voxel::Rgb>(64 * 64, voxel::Rgb{90, 120, 60}), 0.01, 0, true, "flat");
   json s = base_spec();
   for (auto& k : s["keyframes"]) {
     k["alt"] = 100;

@@ -14,10 +14,11 @@ namespace {
 
 // Looking down over the rough terrain (0..650 m) from 1000 m.
 json spec_with(const json& render_extra) {
-  json s = {{"frame_count", 2},
-            {"render", {{"width", 64}, {"height", 40}, {"quality", "fast"}, {"distance", 400}}},
-            {"keyframes", json::array({{{"t", 0}, {"x", 100}, {"y", 100}, {"alt", 1000}, {"heading", 0}, {"pitch", -30}},
-                                       {{"t", 1}, {"x", 100}, {"y", 60}, {"alt", 1000}, {"heading", 0}, {"pitch", -30}}})}};
+  json s = {
+      {"frame_count", 2},
+      {"render", {{"width", 64}, {"height", 40}, {"quality", "fast"}, {"distance", 400}}},
+      {"keyframes", json::array({{{"t", 0}, {"x", 100}, {"y", 100}, {"alt", 1000}, {"heading", 0}, {"pitch", -30}},
+                                 {{"t", 1}, {"x", 100}, {"y", 60}, {"alt", 1000}, {"heading", 0}, {"pitch", -30}}})}};
   s["render"].update(render_extra);
   return s;
 }
@@ -40,12 +41,12 @@ class FlyoverScene : public ::testing::Test {
 
 TEST_F(FlyoverScene, BadValuesAreNamedByPointerWithTheHttpDomains) {
   const std::vector<std::pair<json, std::string>> cases = {
-      {{{"sea_level", 1e8}}, "/render/sea_level"},       {{{"sea_level", -2e6}}, "/render/sea_level"},
-      {{{"sea_level", "high"}}, "/render/sea_level"},     {{{"water", "1E5082"}}, "/render/water"},
-      {{{"water", {1, 2}}}, "/render/water"},             {{{"water", {0, 0, 256}}}, "/render/water/2"},
-      {{{"water", {0, 0.5, 0}}}, "/render/water/1"},      {{{"curvature", "yes"}}, "/render/curvature"},
-      {{{"curvature", 1}}, "/render/curvature"},          {{{"refraction", 1}}, "/render/refraction"},
-      {{{"refraction", -1.5}}, "/render/refraction"},     {{{"refraction", "0.13"}}, "/render/refraction"},
+      {{{"sea_level", 1e8}}, "/render/sea_level"},    {{{"sea_level", -2e6}}, "/render/sea_level"},
+      {{{"sea_level", "high"}}, "/render/sea_level"}, {{{"water", "1E5082"}}, "/render/water"},
+      {{{"water", {1, 2}}}, "/render/water"},         {{{"water", {0, 0, 256}}}, "/render/water/2"},
+      {{{"water", {0, 0.5, 0}}}, "/render/water/1"},  {{{"curvature", "yes"}}, "/render/curvature"},
+      {{{"curvature", 1}}, "/render/curvature"},      {{{"refraction", 1}}, "/render/refraction"},
+      {{{"refraction", -1.5}}, "/render/refraction"}, {{{"refraction", "0.13"}}, "/render/refraction"},
       {{{"sea_levle", 10}}, "/render/sea_levle"},  // a typo is not ignored
   };
   for (const auto& [extra, pointer] : cases) {
@@ -66,10 +67,12 @@ TEST_F(FlyoverScene, ThePlanCarriesTheSceneAndTheDatasetsEarthRadius) {
   EXPECT_EQ(plain.scene.refraction, defaults.refraction);
   EXPECT_EQ(plain.scene.earth_radius_m, defaults.earth_radius_m);  // no CRS: the mean radius
 
-  const auto plan = voxel::plan_flyover(
-      spec_with({{"sea_level", 300}, {"water", {255, 0, 255}}, {"curvature", "on"}, {"refraction", 0.25},
-                 {"vertical_exaggeration", 2}}),
-      *terrain, nullptr);
+  const auto plan = voxel::plan_flyover(spec_with({{"sea_level", 300},
+                                                   {"water", {255, 0, 255}},
+                                                   {"curvature", "on"},
+                                                   {"refraction", 0.25},
+                                                   {"vertical_exaggeration", 2}}),
+                                        *terrain, nullptr);
   ASSERT_TRUE(plan.scene.sea_level);
   EXPECT_EQ(*plan.scene.sea_level, 300);
   EXPECT_EQ(plan.scene.water, (voxel::Rgb{255, 0, 255}));
@@ -103,6 +106,7 @@ TEST_F(FlyoverScene, FramesShowTheWaterAndTheirHashesChangeWithTheScene) {
                             json{{"curvature", "on"}}, json{{"curvature", "off"}}, json{{"refraction", 0.5}}})
     EXPECT_NE(voxel::plan_flyover(spec_with(extra), *terrain, nullptr).frames[0].hash, h0) << extra.dump();
   EXPECT_EQ(voxel::plan_flyover(spec_with({{"refraction", 0.13}, {"water", {30, 80, 130}}}), *terrain, nullptr)
-                .frames[0].hash,
+                .frames[0]
+                .hash,
             h0);
 }

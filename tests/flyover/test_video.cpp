@@ -12,8 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "support/run_command.hpp"
 #include "flyover_test_util.hpp"
+#include "support/run_command.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/video.hpp"
 #include "voxel/render/png.hpp"
@@ -34,9 +34,10 @@ struct Probe {
 };
 
 Probe probe(const std::string& file) {
-  auto [code, text] = sh("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                         "stream=codec_name,width,height,r_frame_rate,avg_frame_rate,nb_read_frames -of json '" +
-                         file + "'");
+  auto [code, text] =
+      sh("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+         "stream=codec_name,width,height,r_frame_rate,avg_frame_rate,nb_read_frames -of json '" +
+         file + "'");
   Probe p;
   if (code != 0) return p;
   const json j = json::parse(text.substr(text.find('{')));
@@ -46,7 +47,7 @@ Probe probe(const std::string& file) {
   p.height = s["height"].get<int>();
   p.codec = s["codec_name"].get<std::string>();
   const std::string r = s["avg_frame_rate"].get<std::string>() != "0/0" ? s["avg_frame_rate"].get<std::string>()
-                                                                         : s["r_frame_rate"].get<std::string>();
+                                                                        : s["r_frame_rate"].get<std::string>();
   p.rate = std::stod(r.substr(0, r.find('/'))) / std::stod(r.substr(r.find('/') + 1));
   return p;
 }

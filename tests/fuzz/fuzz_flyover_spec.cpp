@@ -14,8 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const int n = 64;
     std::vector<std::uint16_t> codes(n * n);
     for (int i = 0; i < n * n; ++i) codes[std::size_t(i)] = std::uint16_t((i * 37) % 200);
-    return voxel::make_memory_terrain(n, n, std::move(codes), std::vector<voxel::Rgb>(n * n, {90, 120, 60}), 1.0,
-                                      0.0, true, "fuzz");
+    return voxel::make_memory_terrain(n, n, std::move(codes), std::vector<voxel::Rgb>(n * n, {90, 120, 60}), 1.0, 0.0,
+                                      true, "fuzz");
   }();
   auto j = nlohmann::json::parse(data, data + size, nullptr, false);
   if (j.is_discarded()) return 0;

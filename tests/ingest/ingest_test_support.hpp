@@ -2,22 +2,22 @@
 // Helpers for the ingest tests: small GeoTIFFs built with GDAL, a scratch folder per test, and
 // reading back what a dataset stores.
 #include <cmath>
-#include <numbers>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <map>
-#include <tuple>
+#include <numbers>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gdal.h>
 #include <gtest/gtest.h>
 #include <ogr_srs_api.h>
 
-#include "voxel/render/dataset.hpp"
 #include "voxel/ingest/ingest.hpp"
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/png.hpp"
 
 namespace ingest_test {
@@ -28,9 +28,9 @@ inline std::string shared_geotiff(const std::string& name) {
   return std::string(VOXEL_SHARED_DATA) + "/geotiff/" + name;
 }
 
-#define SKIP_WITHOUT_SHARED(path)                                                                  \
-  do {                                                                                              \
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared test data absent: " << (path);     \
+#define SKIP_WITHOUT_SHARED(path)                                                              \
+  do {                                                                                         \
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared test data absent: " << (path); \
   } while (0)
 
 // A fresh folder under the system temp dir, removed at the end of the test.
@@ -127,8 +127,10 @@ struct DatasetReader {
     const auto key = std::make_tuple(level, i / m.tile_size, j / m.tile_size);
     auto it = tiles_.find(key);
     if (it == tiles_.end())
-      it = tiles_.emplace(key, voxel::read_png_grey(voxel::tile_path(dir, level, i / m.tile_size, j / m.tile_size, false)))
-               .first;
+      it =
+          tiles_
+              .emplace(key, voxel::read_png_grey(voxel::tile_path(dir, level, i / m.tile_size, j / m.tile_size, false)))
+              .first;
     return it->second.at(i % m.tile_size, j % m.tile_size);
   }
   mutable std::map<std::tuple<int, int, int>, voxel::GreyImage> tiles_;  // decoded height tiles

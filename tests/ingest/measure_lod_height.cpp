@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <memory>
 
+#include "voxel/ingest/ingest.hpp"
 #include "voxel/render/camera.hpp"
 #include "voxel/render/dataset.hpp"
-#include "voxel/ingest/ingest.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/render/render.hpp"
 #include "voxel/render/tile_cache.hpp"
@@ -38,9 +38,11 @@ int main(int argc, char** argv) {
   const auto& info = terrains[0]->info();
   voxel::Scene scene;
   scene.sky_flat = voxel::Rgb{0, 0, 255};
-  struct View { double x, y, z_agl_m, heading, pitch; };
-  const View views[] = {{0.5, 0.5, 150, 135, -5}, {0.2, 0.8, 300, 60, -10}, {0.9, 0.5, 80, 270, 0},
-                        {0.5, 0.95, 200, 0, -3}};
+  struct View {
+    double x, y, z_agl_m, heading, pitch;
+  };
+  const View views[] = {
+      {0.5, 0.5, 150, 135, -5}, {0.2, 0.8, 300, 60, -10}, {0.9, 0.5, 80, 270, 0}, {0.5, 0.95, 200, 0, -3}};
   for (const char* preset : {"fast", "balanced", "high"}) {
     double err[2] = {0, 0}, sil[2] = {0, 0};
     for (const auto& v : views) {

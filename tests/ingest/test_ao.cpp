@@ -2,8 +2,8 @@
 // scan of the DEM's bilinear surface (rays marched in steps of 1/10 sample) on a synthetic crater and a
 // V valley; 1 on flat ground; nodata never occludes.
 #include <cmath>
-#include <numbers>
 #include <functional>
+#include <numbers>
 
 #include "ingest_test_support.hpp"
 
@@ -24,7 +24,8 @@ double brute_svf(const std::vector<double>& grid, int i, int j, int w, int h) {
   auto f = [&](double x, double y) {
     const int x0 = std::min(int(x), w - 2), y0 = std::min(int(y), h - 2);
     const double tx = x - x0, ty = y - y0;
-    return (g(x0, y0) * (1 - tx) + g(x0 + 1, y0) * tx) * (1 - ty) + (g(x0, y0 + 1) * (1 - tx) + g(x0 + 1, y0 + 1) * tx) * ty;
+    return (g(x0, y0) * (1 - tx) + g(x0 + 1, y0) * tx) * (1 - ty) +
+           (g(x0, y0 + 1) * (1 - tx) + g(x0 + 1, y0 + 1) * tx) * ty;
   };
   double sum = 0;
   for (int k = 0; k < kDirections; ++k) {
@@ -81,7 +82,8 @@ TEST_F(Ao, CraterMatchesABruteForceHorizonScan) {
   // A bowl 300 m deep and 30 samples in radius with a rim, on a plain.
   auto crater = [](double x, double y) {
     const double r = std::hypot(x - 40, y - 40);
-    return r < 30 ? 100 + 300 * (r / 30) * (r / 30) : 400 * std::exp(-(r - 30) / 8) + 100 * (1 - std::exp(-(r - 30) / 8));
+    return r < 30 ? 100 + 300 * (r / 30) * (r / 30)
+                  : 400 * std::exp(-(r - 30) / 8) + 100 * (1 - std::exp(-(r - 30) / 8));
   };
   const Result r = run(*this, "crater", 81, 81, crater, dir_.string());
   std::printf("crater: worst %.4f mean %.4f\n", r.worst, r.mean);
@@ -104,8 +106,9 @@ TEST_F(Ao, VValleyMatchesABruteForceHorizonScan) {
 
 TEST_F(Ao, FlatGroundIsUnoccludedAndNodataNeverOccludes) {
   const std::string dem = path("flat.tif");
-  write_dem(dem, 60, 60, {500000, kCell, 0, 7000000, 0, -kCell}, "EPSG:32633",
-            [](int i, int j) { return (i >= 20 && i < 40 && j >= 20 && j < 40) ? -9999.0 : 50.0; }, -9999.0);
+  write_dem(
+      dem, 60, 60, {500000, kCell, 0, 7000000, 0, -kCell}, "EPSG:32633",
+      [](int i, int j) { return (i >= 20 && i < 40 && j >= 20 && j < 40) ? -9999.0 : 50.0; }, -9999.0);
   voxel::IngestOptions o;
   o.dem = dem;
   o.out = path("ds");

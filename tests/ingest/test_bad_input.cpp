@@ -1,7 +1,7 @@
 // Bad input: each is a voxel::Error whose subject names the file or option, and nothing is left
 // at (or beside) the target folder.
-#include <fstream>
 #include <unistd.h>
+#include <fstream>
 
 #include "ingest_test_support.hpp"
 #include "voxel/core/error.hpp"
@@ -70,7 +70,8 @@ TEST_F(BadInput, CellSizeOnAGeoreferencedDem) {
 TEST_F(BadInput, ImageryThatDoesNotOverlapTheDem) {
   auto o = options(good_dem());
   // Same CRS, 100 km east of the DEM.
-  write_rgb(path("far.tif"), 20, 20, {600000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int, int) { return 0x804020u; });
+  write_rgb(path("far.tif"), 20, 20, {600000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+            [](int, int) { return 0x804020u; });
   o.imagery = {path("far.tif")};
   auto msg = expect_error(o, path("far.tif"));
   EXPECT_NE(msg.find("does not overlap"), std::string::npos);
@@ -79,13 +80,15 @@ TEST_F(BadInput, ImageryThatDoesNotOverlapTheDem) {
 
 TEST_F(BadInput, ImageryWithoutGeoreferencing) {
   auto o = options(good_dem());
-  write_dem(path("img.tif"), 10, 10, {}, "", [](int, int) { return 7; }, std::nullopt, GDT_Byte);
+  write_dem(
+      path("img.tif"), 10, 10, {}, "", [](int, int) { return 7; }, std::nullopt, GDT_Byte);
   o.imagery = {path("img.tif")};
   expect_error(o, path("img.tif"));
 }
 
 TEST_F(BadInput, AllNodataDem) {
-  write_dem(path("void.tif"), 20, 20, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int, int) { return -9999; }, -9999.0);
+  write_dem(
+      path("void.tif"), 20, 20, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int, int) { return -9999; }, -9999.0);
   auto msg = expect_error(options(path("void.tif")), path("void.tif"));
   EXPECT_NE(msg.find("no valid elevation"), std::string::npos);
   expect_no_dataset("ds");

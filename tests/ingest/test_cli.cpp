@@ -1,12 +1,12 @@
 // `voxel ingest` as users run it: exit status, messages naming the file or option, --json,
 // no progress bar when stderr is not a terminal, and a SIGKILL mid-ingest leaving no dataset.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <csignal>
 #include <fstream>
 #include <sstream>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
 #include "ingest_test_support.hpp"
 
@@ -67,7 +67,8 @@ TEST_F(Cli, IngestWritesADatasetAndJsonSummary) {
 
 TEST_F(Cli, EveryFlagOfTheInterfaceIsAccepted) {
   const std::string img = path("img.tif");
-  write_rgb(img, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int i, int j) { return unsigned(i * 4) << 16 | unsigned(j * 5); });
+  write_rgb(img, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+            [](int i, int j) { return unsigned(i * 4) << 16 | unsigned(j * 5); });
   auto r = voxel(cat("ingest ", q(dem()), " --imagery ", q(img), " --out ", q(path("ds")),
                      " --bits 16 --tile 64 --periodic --hillshade zevenbergen-thorne --azimuth 100 --altitude 30"
                      " --z-factor 2 --color imagery --shadows --exaggeration 1.5 --target-crs EPSG:32633"
@@ -82,10 +83,12 @@ TEST_F(Cli, EveryFlagOfTheInterfaceIsAccepted) {
 
 TEST_F(Cli, TheFlagsOfIssue10AreAcceptedAndRecorded) {
   const std::string img = path("img.tif");
-  write_rgb(img, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int i, int j) { return unsigned(i * 4) << 16 | unsigned(j * 5); });
+  write_rgb(img, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+            [](int i, int j) { return unsigned(i * 4) << 16 | unsigned(j * 5); });
   const std::string holes = path("holes.tif");
-  write_dem(holes, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
-            [](int i, int j) { return i > 40 ? -9999.0 : 3.0 * i - j; }, -9999.0);
+  write_dem(
+      holes, 64, 48, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+      [](int i, int j) { return i > 40 ? -9999.0 : 3.0 * i - j; }, -9999.0);
   auto r = voxel(cat("ingest ", q(holes), " --out ", q(path("ds")),
                      " --fill-distance 4 --nodata-as sea --color relief --relief-colors bathymetric"
                      " --hillshade none --ao --ao-directions 8 --ao-radius 10 --resampling cubic --json"));
@@ -111,10 +114,13 @@ TEST_F(Cli, BadInputsExitNonZeroNamingTheFileOrOption) {
   const std::string good = dem();
   std::ofstream(path("text.tif")) << "hello";
   write_dem(path("dot.tif"), 1, 1, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int, int) { return 1; });
-  write_dem(path("void.tif"), 8, 8, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int, int) { return -1; }, -1.0);
+  write_dem(
+      path("void.tif"), 8, 8, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int, int) { return -1; }, -1.0);
   write_dem(path("plain.tif"), 8, 8, {}, "", [](int, int) { return 1; });
   write_rgb(path("far.tif"), 8, 8, {900000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int, int) { return 0u; });
-  struct Case { std::string args, must_name; };
+  struct Case {
+    std::string args, must_name;
+  };
   const Case cases[] = {
       {q(path("text.tif")), path("text.tif")},
       {q(path("dot.tif")), path("dot.tif")},

@@ -204,8 +204,9 @@ TEST_F(Dataset, NodataAndNanVoidsAreFilledAndCounted) {
 
 TEST_F(Dataset, NegativeElevationsAndIntegerDems) {
   const std::string dem = path("below_sea.tif");
-  write_dem(dem, 50, 50, {0, 10, 0, 0, 0, -10}, "EPSG:32636", [](int i, int j) { return -430 + 3 * i + 2 * j; },
-            std::nullopt, GDT_Int16);
+  write_dem(
+      dem, 50, 50, {0, 10, 0, 0, 0, -10}, "EPSG:32636", [](int i, int j) { return -430 + 3 * i + 2 * j; }, std::nullopt,
+      GDT_Int16);
   voxel::IngestOptions o;
   o.dem = dem;
   o.out = path("ds");

@@ -4,8 +4,8 @@
 // of it.
 #include <cmath>
 
-#include <GeographicLib/Ellipsoid.hpp>
 #include <gtest/gtest.h>
+#include <GeographicLib/Ellipsoid.hpp>
 
 #include "voxel/ingest/georef.hpp"
 #include "voxel/render/render.hpp"

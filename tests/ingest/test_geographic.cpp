@@ -131,8 +131,9 @@ TEST_F(Geographic, RmnpDemDrapedWithItsImageryEqualsGdalwarpTimesShade) {
   const auto& gt = color.m.extra["geotransform"];
   const double x0 = gt[0], dx = gt[1], y0 = gt[3], dy = gt[5];
   char cmd[1024];
-  std::snprintf(cmd, sizeof cmd, "gdalwarp -q -t_srs EPSG:32613 -r bilinear -et 0 -te %.10f %.10f %.10f %.10f -ts %d %d '%s' '%s'",
-                x0, y0 + dy * color.m.height, x0 + dx * color.m.width, y0, color.m.width, color.m.height, img.c_str(),
+  std::snprintf(cmd, sizeof cmd,
+                "gdalwarp -q -t_srs EPSG:32613 -r bilinear -et 0 -te %.10f %.10f %.10f %.10f -ts %d %d '%s' '%s'", x0,
+                y0 + dy * color.m.height, x0 + dx * color.m.width, y0, color.m.width, color.m.height, img.c_str(),
                 path("warped.tif").c_str());
   ASSERT_EQ(run_command(cmd), 0) << cmd;
   const auto grey = shade.color0();
@@ -162,7 +163,7 @@ TEST_F(Geographic, LuxembourgNodataMaskIsFilledAndCountedWithALargeFillDistance)
   auto r = voxel::ingest(o);
   EXPECT_GE(r.voids_filled, 3000);  // 46 % of the source grid is outside the border
   EXPECT_EQ(r.nodata_samples, 0);
-  EXPECT_GE(r.min_m, 141 - 1e-3);   // fills interpolate between valid heights
+  EXPECT_GE(r.min_m, 141 - 1e-3);  // fills interpolate between valid heights
   EXPECT_LE(r.max_m, 547 + 1e-3);
   EXPECT_EQ(DatasetReader(o.out).m.voids_filled, r.voids_filled);
 }

@@ -2,9 +2,9 @@
 // domain: poles, the antimeridian, flipped grids, bad input.
 #include <cmath>
 
+#include <gtest/gtest.h>
 #include <GeographicLib/TransverseMercator.hpp>
 #include <GeographicLib/UTMUPS.hpp>
-#include <gtest/gtest.h>
 
 #include "voxel/core/error.hpp"
 #include "voxel/ingest/georef.hpp"

@@ -24,7 +24,10 @@ TEST_F(Hillshade, PlaneOfKnownSlopeGivesTheExactShadeEverywhere) {
   const std::string dem = path("plane.tif");
   write_dem(dem, 40, 30, {500000, 10, 0, 8000000, 0, -10}, "EPSG:32633",
             [](int i, int j) { return 100 + 0.3 * (10 * i) + 0.2 * (-10 * j); });
-  struct Case { voxel::HillshadeAlgorithm alg; double az, alt, z; };
+  struct Case {
+    voxel::HillshadeAlgorithm alg;
+    double az, alt, z;
+  };
   for (Case c : {Case{voxel::HillshadeAlgorithm::horn, 315, 45, 1}, Case{voxel::HillshadeAlgorithm::horn, 120, 30, 2},
                  Case{voxel::HillshadeAlgorithm::zevenbergen_thorne, 200, 60, 1},
                  Case{voxel::HillshadeAlgorithm::horn, 250, 10, 1}}) {
@@ -67,7 +70,8 @@ TEST_P(HillshadeVsGdaldem, LongyearbyenInteriorWithinOneGreyLevel) {
   SKIP_WITHOUT_SHARED(src);
   const auto c = GetParam();
   char cmd[512], az[32] = "";
-  if (c.alg != voxel::HillshadeAlgorithm::multidirectional) std::snprintf(az, sizeof az, "-az %g", c.az);  // gdaldem refuses both
+  if (c.alg != voxel::HillshadeAlgorithm::multidirectional)
+    std::snprintf(az, sizeof az, "-az %g", c.az);  // gdaldem refuses both
   std::snprintf(cmd, sizeof cmd, "gdaldem hillshade -q %s %s -alt %g -z %g '%s' '%s'", c.gdaldem_flags, az, c.alt, c.z,
                 src.c_str(), path("gdaldem.tif").c_str());
   ASSERT_EQ(run_command(cmd), 0) << cmd;
@@ -108,9 +112,8 @@ TEST_F(Hillshade, ConeIsLitOnTheSunSideAndMatchesItsPlaneShade) {
   // Cone of slope 0.5 around the centre of a 10 m grid; sun from the north-west.
   const int n = 101;
   const std::string dem = path("cone.tif");
-  write_dem(dem, n, n, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [&](int i, int j) {
-    return 1000 - 0.5 * 10 * std::hypot(i - 50.0, j - 50.0);
-  });
+  write_dem(dem, n, n, {0, 10, 0, 0, 0, -10}, "EPSG:32633",
+            [&](int i, int j) { return 1000 - 0.5 * 10 * std::hypot(i - 50.0, j - 50.0); });
   auto o = shade_options(dem, path("cone_ds"));
   voxel::ingest(o);
   auto grey = DatasetReader(o.out).color0();
@@ -140,8 +143,8 @@ TEST_F(Hillshade, StepCastsAShadowAsLongAsItsHeightOverTanAltitude) {
   voxel::ingest(o);
   auto grey = DatasetReader(o.out).color0();
   const double flat = std::round(1 + 254 * std::sin(45 * std::numbers::pi / 180));
-  EXPECT_EQ(grey.at(20, 10), flat);                          // far from the wall: lit
-  EXPECT_EQ(grey.at(70, 10), flat);                          // on top: lit
+  EXPECT_EQ(grey.at(20, 10), flat);  // far from the wall: lit
+  EXPECT_EQ(grey.at(70, 10), flat);  // on top: lit
   EXPECT_EQ(grey.at(44, 10), std::round(0.5 * (1 + 254 * std::sin(45 * std::numbers::pi / 180))));  // shadowed
   EXPECT_EQ(grey.at(38, 10), flat);  // 120 m from the top of the step: the sun line clears it
   o.shadows = false;
@@ -163,9 +166,8 @@ class Streaming : public Scratch {};
 // several strip boundaries (sun in the north over a plateau) and with the periodic wrap.
 TEST_F(Streaming, StripsGiveTheSameDatasetAsOneStrip) {
   const std::string dem = path("plateau.tif");
-  write_dem(dem, 70, 90, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int i, int j) {
-    return (j < 30 ? 100.0 : 0.0) + 5 * std::sin(i * 0.3) + 3 * std::cos(j * 0.2);
-  });
+  write_dem(dem, 70, 90, {0, 10, 0, 0, 0, -10}, "EPSG:32633",
+            [](int i, int j) { return (j < 30 ? 100.0 : 0.0) + 5 * std::sin(i * 0.3) + 3 * std::cos(j * 0.2); });
   for (bool periodic : {false, true}) {
     voxel::IngestOptions o;
     o.dem = dem;

@@ -15,14 +15,13 @@ class Nodata : public Scratch {};
 constexpr double kNoData = -9999;
 
 // Plane 100 + i + 0.5 j with a 60 x 40 void block and a 4 x 4 hole.
-bool void_at(int i, int j) {
-  return (i >= 30 && i < 90 && j >= 20 && j < 60) || (i >= 8 && i < 12 && j >= 5 && j < 9);
-}
+bool void_at(int i, int j) { return (i >= 30 && i < 90 && j >= 20 && j < 60) || (i >= 8 && i < 12 && j >= 5 && j < 9); }
 double plane(int i, int j) { return 100.0 + i + 0.5 * j; }
 
 std::string holes_dem(const std::string& path) {
-  write_dem(path, 120, 80, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
-            [](int i, int j) { return void_at(i, j) ? kNoData : plane(i, j); }, kNoData);
+  write_dem(
+      path, 120, 80, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+      [](int i, int j) { return void_at(i, j) ? kNoData : plane(i, j); }, kNoData);
   return path;
 }
 
@@ -112,8 +111,9 @@ TEST_F(Nodata, HillshadeBesideNodataIsTheExactPlaneShade) {
   // A plane with nodata everywhere right of column 30, no filling: the samples beside the
   // nodata would shade wrongly if nodata were read as any height.
   const std::string dem = path("half.tif");
-  write_dem(dem, 60, 40, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
-            [](int i, int j) { return i >= 30 ? kNoData : 200.0 + 2.0 * i + 3.0 * j; }, kNoData);
+  write_dem(
+      dem, 60, 40, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+      [](int i, int j) { return i >= 30 ? kNoData : 200.0 + 2.0 * i + 3.0 * j; }, kNoData);
   voxel::IngestOptions o;
   o.dem = dem;
   o.out = path("ds");
@@ -134,8 +134,9 @@ TEST_F(Nodata, ShadowsAreNotCastByNodata) {
   // mean, or the code-0 floor) nothing would change; if it were read as the maximum it would
   // shadow. Here the valid ground is a flat 100 m and nodata must not occlude anything.
   const std::string dem = path("band.tif");
-  write_dem(dem, 60, 60, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
-            [](int i, int j) { return (i < 20 && j < 20) ? kNoData : (i > 50 ? 400.0 : 100.0); }, kNoData);
+  write_dem(
+      dem, 60, 60, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+      [](int i, int j) { return (i < 20 && j < 20) ? kNoData : (i > 50 ? 400.0 : 100.0); }, kNoData);
   voxel::IngestOptions o;
   o.dem = dem;
   o.out = path("ds");
@@ -158,8 +159,9 @@ TEST_F(Nodata, CoarseSampleIsNodataOnlyWhenAllChildrenAre) {
     const int child = (i % 2) + 2 * (j % 2);
     return child < block;
   };
-  write_dem(dem, 40, 40, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
-            [&](int i, int j) { return valid(i, j) ? 100.0 + 7 * i + 3 * j : kNoData; }, kNoData);
+  write_dem(
+      dem, 40, 40, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
+      [&](int i, int j) { return valid(i, j) ? 100.0 + 7 * i + 3 * j : kNoData; }, kNoData);
   voxel::IngestOptions o;
   o.dem = dem;
   o.out = path("ds");

@@ -8,7 +8,9 @@ using namespace ingest_test;
 class Periodic : public Scratch {};
 
 // Mean |second difference| along x at the two wrap columns and over the interior columns.
-struct Roughness { double seam = 0, interior = 0, seam_step = 0, max_interior_step = 0; };
+struct Roughness {
+  double seam = 0, interior = 0, seam_step = 0, max_interior_step = 0;
+};
 
 Roughness roughness_x(const GdalGrid& g) {
   Roughness r;
@@ -17,7 +19,8 @@ Roughness roughness_x(const GdalGrid& g) {
   for (int j = 0; j < g.h; ++j) {
     for (int i = 0; i < g.w; ++i) {
       const double d2 = std::abs(at(i - 1, j) - 2 * at(i, j) + at(i + 1, j));
-      if (i == 0 || i == g.w - 1) r.seam += d2;
+      if (i == 0 || i == g.w - 1)
+        r.seam += d2;
       else if (i > 1 && i < g.w - 2) {
         r.interior += d2;
         ++n_int;
@@ -65,9 +68,11 @@ TEST_F(Periodic, SeamIsNoRougherThanTheInterior) {
       h0 = transpose(h0);
     }
     const Roughness before = roughness_x(h0), after = roughness_x(hp);
-    std::printf("[ periodic %s ] seam roughness %.2f -> %.2f m (interior %.2f m), seam step %.1f -> %.1f m (interior max %.1f m)\n",
-                along_y ? "y" : "x", before.seam, after.seam, after.interior, before.seam_step, after.seam_step,
-                after.max_interior_step);
+    std::printf(
+        "[ periodic %s ] seam roughness %.2f -> %.2f m (interior %.2f m), seam step %.1f -> %.1f m (interior max %.1f "
+        "m)\n",
+        along_y ? "y" : "x", before.seam, after.seam, after.interior, before.seam_step, after.seam_step,
+        after.max_interior_step);
     EXPECT_GT(before.seam, 5 * before.interior);  // without --periodic the wrap is a cliff
     EXPECT_LE(after.seam, 1.5 * after.interior);
     EXPECT_LE(after.seam_step, after.max_interior_step);

@@ -122,8 +122,8 @@ TEST(Wall, CoversThePredictedRows) {
   // The exact (bilinear) surface: the wall's top plateau begins at the centre of its last row
   // (y = 309.5), the ground in front ends at the centre of the first row after it (y = 310.5).
   const double d_top = 400 - 309.5, d_base = 400 - 310.5;
-  const double top_row = v.row_of(60, c.z, d_top);    // silhouette: camera is below the top
-  const double base_row = v.row_of(0, c.z, d_base);   // where the ground in front meets the ramp
+  const double top_row = v.row_of(60, c.z, d_top);   // silhouette: camera is below the top
+  const double base_row = v.row_of(0, c.z, d_base);  // where the ground in front meets the ramp
   RenderOptions with_depth;
   with_depth.want_depth = true;
   for (const std::string name : {"fast", "balanced", "high", "reference"}) {

@@ -7,8 +7,8 @@
 
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
-#include "voxel/render/dataset.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"
@@ -29,9 +29,7 @@ std::string error_of(F&& f) {
   return "";
 }
 
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-}
+void write_bytes(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
 
 GreyImage grey(int w, int h, int bits = 8) {
   GreyImage g;
@@ -156,9 +154,15 @@ TEST(BadInput, ManifestErrorsNameTheManifestAndKey) {
   auto msg = error_of([&] { open_dataset(ds, nullptr); });
   EXPECT_NE(msg.find("manifest.json"), std::string::npos) << msg;
   EXPECT_NE(msg.find("tile_size"), std::string::npos) << msg;
-  edit_manifest(ds, [](nlohmann::json& j) { j["tile_size"] = 4; j["levels"] = 99; });
+  edit_manifest(ds, [](nlohmann::json& j) {
+    j["tile_size"] = 4;
+    j["levels"] = 99;
+  });
   EXPECT_NE(error_of([&] { open_dataset(ds, nullptr); }).find("levels"), std::string::npos);
-  edit_manifest(ds, [](nlohmann::json& j) { j["levels"] = 2; j["width"] = -3; });
+  edit_manifest(ds, [](nlohmann::json& j) {
+    j["levels"] = 2;
+    j["width"] = -3;
+  });
   EXPECT_NE(error_of([&] { open_dataset(ds, nullptr); }).find("width"), std::string::npos);
   std::ofstream(ds + "/manifest.json") << "{ not json";
   EXPECT_NE(error_of([&] { open_dataset(ds, nullptr); }).find("not valid JSON"), std::string::npos);
@@ -215,7 +219,8 @@ TEST(BadInput, SceneValuesAreChecked) {
   EXPECT_NE(msg.find("fog"), std::string::npos) << msg;
   s.fog_distance.reset();
   s.vertical_exaggeration = NAN;
-  EXPECT_NE(error_of([&] { render(*terrain, Camera{}, s, quality_preset("fast")); }).find("exaggeration"), std::string::npos);
+  EXPECT_NE(error_of([&] { render(*terrain, Camera{}, s, quality_preset("fast")); }).find("exaggeration"),
+            std::string::npos);
 }
 
 // The renderer names its own fields, and lists every name it can throw: the server and the CLI
@@ -281,7 +286,8 @@ TEST(BadInput, ErrorsNameTheRenderersFieldsAndEveryNameIsListed) {
   } catch (const Error& e) {
     EXPECT_EQ(e.subject(), "quality");
   }
-  for (const char* f : {"supersample", "quality"}) EXPECT_NE(std::find(listed.begin(), listed.end(), f), listed.end()) << f;
+  for (const char* f : {"supersample", "quality"})
+    EXPECT_NE(std::find(listed.begin(), listed.end(), f), listed.end()) << f;
 }
 
 TEST(BadInput, PartialFoldersOfDeadWritersAreRemovedByTheNextWriter) {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "voxel/render/camera.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/camera.hpp"
 
 using namespace voxel;
 

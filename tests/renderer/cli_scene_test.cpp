@@ -65,8 +65,9 @@ TEST_F(Cli, SeaLevelFloodsExactlyTheTerrainBelowIt) {
 
 TEST_F(Cli, CurvatureIsOnByDefaultForAGeoreferencedDataset) {
   // A 2 degree fov (F = 4583 pixels): the sea horizon's dip from 130 m, 0.37 degree, is ~ 30 rows.
-  const std::string view = "--x 150 --y 198 --alt 130 --heading 0 --pitch 0 --fov 2 --width 160 --height 120 --distance 195"
-                           " --quality fast --sky 0000FF";
+  const std::string view =
+      "--x 150 --y 198 --alt 130 --heading 0 --pitch 0 --fov 2 --width 160 --height 120 --distance 195"
+      " --quality fast --sky 0000FF";
   const Image by_default = render("wide", view), on = render("wide", view + " --curvature on"),
               off = render("wide", view + " --curvature off");
   EXPECT_EQ(by_default.rgb, on.rgb);
@@ -88,8 +89,8 @@ TEST_F(Cli, CurvatureIsOnByDefaultForAGeoreferencedDataset) {
 
 TEST_F(Cli, BadValuesExitNonZeroNamingTheFlag) {
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--sea-level abc", "--sea-level"}, {"--sea-level nan", "--sea-level"}, {"--sea-level inf", "--sea-level"},
-      {"--water 12345", "--water"},       {"--water GG0000", "--water"},      {"--curvature yes", "--curvature"},
+      {"--sea-level abc", "--sea-level"}, {"--sea-level nan", "--sea-level"},    {"--sea-level inf", "--sea-level"},
+      {"--water 12345", "--water"},       {"--water GG0000", "--water"},         {"--curvature yes", "--curvature"},
       {"--refraction 1", "--refraction"}, {"--refraction -1.5", "--refraction"}, {"--refraction x", "--refraction"},
   };
   for (const auto& [args, flag] : cases) {

@@ -56,8 +56,10 @@ std::string make_pair(const TempDir& dir) {
 TEST(Cli, RenderWritesThePngItWasAskedFor) {
   TempDir dir;
   auto map = make_pair(dir);
-  auto r = run("render --map " + map + " --x 10 --y 50 --alt 250 --heading 0 --pitch -10 --fov 90 --width 64 --height 48"
-               " --distance 300 --quality fast --sky 102030 --fog 200 --out " + dir / "o.png");
+  auto r = run("render --map " + map +
+               " --x 10 --y 50 --alt 250 --heading 0 --pitch -10 --fov 90 --width 64 --height 48"
+               " --distance 300 --quality fast --sky 102030 --fog 200 --out " +
+               dir / "o.png");
   ASSERT_EQ(r.status, 0) << r.output;
   auto header = read_png_header(dir / "o.png");
   EXPECT_EQ(header.width, 64);
@@ -69,7 +71,8 @@ TEST(Cli, RenderWritesThePngItWasAskedFor) {
 TEST(Cli, RenderWritesJpegAndWebpByTheExtension) {
   TempDir dir;
   auto map = make_pair(dir);
-  const std::string view = "render --map " + map + " --x 10 --y 50 --alt 250 --pitch -10 --width 64 --height 48"
+  const std::string view = "render --map " + map +
+                           " --x 10 --y 50 --alt 250 --pitch -10 --width 64 --height 48"
                            " --distance 300 --quality fast --out ";
   ASSERT_EQ(run(view + dir / "o.png").status, 0);
   Image png = read_png_rgb(dir / "o.png");
@@ -103,10 +106,17 @@ TEST(Cli, BadParametersExitNonZeroNamingTheParameter) {
   auto base = "render --map " + map + " --out " + dir / "o.png";
   struct Case {
     std::string args, needle;
-  } cases[] = {{" --fov 0", "--fov"},        {" --fov nan", "--fov"},     {" --pitch 95", "--pitch"},
-               {" --width 0", "--width"},    {" --height 100000000", "--height"}, {" --distance -1", "--distance"},
-               {" --x inf", "--x"},          {" --quality ultra", "quality"},   {" --sky 12345", "--sky"},
-               {" --fog 0", "--fog"},        {" --refraction 1", "--refraction"}};
+  } cases[] = {{" --fov 0", "--fov"},
+               {" --fov nan", "--fov"},
+               {" --pitch 95", "--pitch"},
+               {" --width 0", "--width"},
+               {" --height 100000000", "--height"},
+               {" --distance -1", "--distance"},
+               {" --x inf", "--x"},
+               {" --quality ultra", "quality"},
+               {" --sky 12345", "--sky"},
+               {" --fog 0", "--fog"},
+               {" --refraction 1", "--refraction"}};
   for (const auto& c : cases) {
     auto r = run(base + c.args);
     EXPECT_NE(r.status, 0) << c.args;
@@ -149,7 +159,8 @@ TEST(Cli, CameraFileGivesTheCameraAndFlagsOverrideIt) {
   auto map = make_pair(dir);
   std::ofstream(dir / "cam.json") << R"({"x": 10, "y": 50, "alt": 250, "heading": 0, "pitch": -10, "fov": 90,
                                          "width": 40, "height": 30, "distance": 300})";
-  auto r = run("render --map " + map + " --camera " + dir / "cam.json --width 50 --quality fast --out " + dir / "o.png");
+  auto r =
+      run("render --map " + map + " --camera " + dir / "cam.json --width 50 --quality fast --out " + dir / "o.png");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(read_png_header(dir / "o.png").width, 50);
   EXPECT_EQ(read_png_header(dir / "o.png").height, 30);

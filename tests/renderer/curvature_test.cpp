@@ -36,7 +36,7 @@ Camera sea_camera() {
   c.width = 32;
   c.height = 1080;
   c.fov_deg = 2 * std::atan(16.0 / 960.0) * 180 / std::numbers::pi;  // F = 960 as at 1920 wide
-  c.distance = kH - 10;  // 139 km, beyond the 38 km horizon
+  c.distance = kH - 10;                                              // 139 km, beyond the 38 km horizon
   return c;
 }
 

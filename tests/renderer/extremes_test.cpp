@@ -50,8 +50,8 @@ TEST(Extremes, HugePositionsOnAPeriodicMapRenderTheWrappedView) {
     if (quality.reference) quality.supersample = 1;
     for (double big : {1e6, 1e9, 1e12, 1e15}) {
       Camera near = hills_camera(), far = hills_camera();
-      far.x = big;       // multiples of 256 plus the same fraction are not representable at 1e15,
-      far.y = big + 0.5; // so compare with the exactly wrapped value instead
+      far.x = big;        // multiples of 256 plus the same fraction are not representable at 1e15,
+      far.y = big + 0.5;  // so compare with the exactly wrapped value instead
       near.x = std::fmod(big, 256.0);
       near.y = std::fmod(big + 0.5, 256.0);
       Image a = render(*terrain, near, {}, quality).image, b = render(*terrain, far, {}, quality).image;
@@ -170,7 +170,8 @@ TEST(Extremes, OnePixelAndTheLargestAllowedImage) {
   Camera c = hills_camera();
   c.width = 1;
   c.height = 1;
-  for (const std::string q : {"fast", "reference"}) EXPECT_EQ(render(*terrain, c, {}, quality_preset(q)).image.rgb.size(), 3u);
+  for (const std::string q : {"fast", "reference"})
+    EXPECT_EQ(render(*terrain, c, {}, quality_preset(q)).image.rgb.size(), 3u);
   RenderOptions options;
   options.limits.max_pixels = 2048 * 2048;
   c.width = 2048;

@@ -62,8 +62,8 @@ std::vector<Quality> every_sweep_quality() {
 void expect_clean(const RenderOutput& out, const std::string& what) {
   for (std::size_t i = 0; i < out.image.rgb.size(); i += 3) {
     const Rgb c{out.image.rgb[i], out.image.rgb[i + 1], out.image.rgb[i + 2]};
-    ASSERT_TRUE(c == kSky || c == kGround) << what << " pixel " << i / 3 << " is " << int(c.r) << "," << int(c.g) << ","
-                                           << int(c.b);
+    ASSERT_TRUE(c == kSky || c == kGround)
+        << what << " pixel " << i / 3 << " is " << int(c.r) << "," << int(c.g) << "," << int(c.b);
   }
   for (float d : out.depth.depth) ASSERT_TRUE(std::isinf(d) || (d > 0 && std::isfinite(d))) << what;
 }

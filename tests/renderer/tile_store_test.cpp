@@ -58,7 +58,8 @@ std::vector<std::shared_ptr<const Tile>> all_tiles(const std::shared_ptr<Terrain
   return out;
 }
 
-void expect_same_tiles(const std::vector<std::shared_ptr<const Tile>>& a, const std::vector<std::shared_ptr<const Tile>>& b) {
+void expect_same_tiles(const std::vector<std::shared_ptr<const Tile>>& a,
+                       const std::vector<std::shared_ptr<const Tile>>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i]->w, b[i]->w) << i;

@@ -68,7 +68,7 @@ TEST(Nodata, ShowsTheSkyThroughAHoleInEveryPreset) {
     for (int r = 0; r < c.height; ++r) {
       const double s = v.slope_at(r + 0.5);
       if (s >= 0) continue;
-      const double d = (10 - c.z) / s;  // where the ray meets the ground's height
+      const double d = (10 - c.z) / s;      // where the ray meets the ground's height
       if (!(d > 160 && d < 390)) continue;  // over the hole, a few cells from its edges
       ++checked;
       EXPECT_TRUE(same_color(b.pixel(50, r), kSky, 2)) << name << " row " << r;

@@ -68,8 +68,7 @@ std::string expected_table(const nlohmann::json& doc) {
     const std::string field = p.value("x-voxel-field", "");
     t << "| `" << p["name"].get<std::string>() << "` | `" << p["x-voxel-flag"].get<std::string>() << "` | `"
       << p["x-voxel-spec"].get<std::string>() << "` | " << (field.empty() ? "" : "`" + field + "`") << " | "
-      << (unit.empty() ? "" : unit) << " | " << range_of(p["schema"])
-      << " | " << default_of(p) << " |\n";
+      << (unit.empty() ? "" : unit) << " | " << range_of(p["schema"]) << " | " << default_of(p) << " |\n";
   }
   return t.str();
 }

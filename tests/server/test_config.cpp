@@ -64,8 +64,9 @@ TEST(Config, EveryBadKeyIsNamed) {
   EXPECT_EQ(error_subject({{"timeouts", 5}}), "timeouts");
   EXPECT_EQ(error_subject({{"maps", {{{"name", "../up"}, {"color", "c.png"}, {"height", "h.png"}}}}}), "maps[0].name");
   EXPECT_EQ(error_subject({{"maps", {{{"name", "a"}, {"color", "c.png"}}}}}), "maps[0].height");
-  EXPECT_EQ(error_subject({{"maps", {{{"name", "a"}, {"color", "c"}, {"height", "h"}},
-                                     {{"name", "a"}, {"color", "c"}, {"height", "h"}}}}}),
+  EXPECT_EQ(error_subject({{"maps",
+                            {{{"name", "a"}, {"color", "c"}, {"height", "h"}},
+                             {{"name", "a"}, {"color", "c"}, {"height", "h"}}}}}),
             "maps[1].name");
   EXPECT_EQ(error_subject(json::array()), "config");
 }

@@ -32,12 +32,17 @@ TEST(FieldNamesTable, EveryFieldTheRendererNamesHasARowOrIsTheServersOwn) {
 TEST(FieldNamesTable, RendererFieldsMapToTheirParameterAndFlag) {
   struct Case {
     const char *field, *param, *flag;
-  } cases[] = {{"camera.fov_deg", "fov", "--fov"},         {"camera.z", "alt", "--alt"},
-               {"camera.pitch_deg", "pitch", "--pitch"},   {"camera.heading_deg", "heading", "--heading"},
-               {"camera.distance", "distance", "--distance"}, {"camera.width", "width", "--width"},
-               {"scene.fog_distance", "fog", "--fog"},     {"scene.sea_level", "sea_level", "--sea-level"},
+  } cases[] = {{"camera.fov_deg", "fov", "--fov"},
+               {"camera.z", "alt", "--alt"},
+               {"camera.pitch_deg", "pitch", "--pitch"},
+               {"camera.heading_deg", "heading", "--heading"},
+               {"camera.distance", "distance", "--distance"},
+               {"camera.width", "width", "--width"},
+               {"scene.fog_distance", "fog", "--fog"},
+               {"scene.sea_level", "sea_level", "--sea-level"},
                {"scene.vertical_exaggeration", "exaggeration", "--exaggeration"},
-               {"scene.refraction", "refraction", "--refraction"}, {"quality", "quality", "--quality"}};
+               {"scene.refraction", "refraction", "--refraction"},
+               {"quality", "quality", "--quality"}};
   for (const auto& c : cases) {
     const auto names = voxel::server::names_of_field(c.field);
     ASSERT_TRUE(names) << c.field;

@@ -202,7 +202,8 @@ TEST(Cancellation, AClientThatGoesAwayStopsItsRender) {
   double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(ms, 500.0) << "the render must stop within a few sample columns of the client leaving";
   // The heavy lane is free again.
-  auto again = server.client().Get("/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=32&height=24&quality=reference");
+  auto again = server.client().Get(
+      "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=32&height=24&quality=reference");
   ASSERT_TRUE(again);
   EXPECT_EQ(again->status, 200);
 }

@@ -1,11 +1,11 @@
 // Geographic requests: lat/lon through the dataset's CRS, the heading turned by the grid
 // convergence, checked against GeographicLib's TransverseMercator near the east edge of UTM zone 33.
-#include <GeographicLib/TransverseMercator.hpp>
 #include <gtest/gtest.h>
+#include <GeographicLib/TransverseMercator.hpp>
 
 #include <cmath>
-#include <numbers>
 #include <cstdio>
+#include <numbers>
 
 #include "http_fixture.hpp"
 
@@ -13,7 +13,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kCell = 30;            // metres
+constexpr double kCell = 30;                // metres
 constexpr double kLat = 60.0, kLon = 17.9;  // zone 33 spans 12..18 E: 2.9 degrees east of its meridian
 constexpr double kCentralMeridian = 15;
 
@@ -89,7 +89,8 @@ TEST_F(Geo, GeographicRequestRendersTheSamePixelsAsItsCellCamera) {
   ASSERT_EQ(geo->status, 200) << geo->body;
   json cam = voxel::test::parse_json(geo->get_header_value("X-Voxel-Camera"));
   char q[512];
-  std::snprintf(q, sizeof q, "/v1/render?dataset=utm&x=%.17g&y=%.17g&alt=2000&heading=%.17g&pitch=-20&width=80&height=60",
+  std::snprintf(q, sizeof q,
+                "/v1/render?dataset=utm&x=%.17g&y=%.17g&alt=2000&heading=%.17g&pitch=-20&width=80&height=60",
                 cam["x"].get<double>(), cam["y"].get<double>(), cam["heading"].get<double>());
   auto cells = c.Get(q);
   ASSERT_TRUE(cells);
@@ -108,7 +109,7 @@ TEST_F(Geo, AglAddsTheGroundAndOutsideTheMapIsAnError) {
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200) << res->body;
   double z = voxel::test::parse_json(res->get_header_value("X-Voxel-Camera"))["z"];
-  EXPECT_GT(z, 100 / kCell);                // above the 0..120 m hills ...
+  EXPECT_GT(z, 100 / kCell);                 // above the 0..120 m hills ...
   EXPECT_LT(z, (100 + 120) / kCell + 1e-9);  // ... by 100 m
   voxel::test::expect_json_error(c.Get("/v1/render?dataset=utm&lat=10&lon=17.9&alt=100&alt_ref=agl"), 400, "lat",
                                  "far outside the map");

@@ -40,9 +40,7 @@ class Raw {
   ~Raw() { close(fd_); }
   Raw(const Raw&) = delete;
   bool connected() const { return connected_; }
-  bool send_text(const std::string& s) {
-    return ::send(fd_, s.data(), s.size(), MSG_NOSIGNAL) == ssize_t(s.size());
-  }
+  bool send_text(const std::string& s) { return ::send(fd_, s.data(), s.size(), MSG_NOSIGNAL) == ssize_t(s.size()); }
   // What arrives until the server closes, `count` responses have arrived, or the timeout passes.
   std::string read_until(std::chrono::milliseconds timeout, int responses = 1 << 30) {
     std::string out;
@@ -178,9 +176,10 @@ TEST(Hardening, HeaderFloodIsRefusedWith431AndMemoryStaysBounded) {
 TEST(Hardening, PipelinedRequestsAreAllAnsweredInOrder) {
   Server s;
   Raw r(s.port());
-  ASSERT_TRUE(r.send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"
-                          "GET /v1/nope HTTP/1.1\r\nHost: x\r\n\r\n"
-                          "GET /readyz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
+  ASSERT_TRUE(
+      r.send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"
+                  "GET /v1/nope HTTP/1.1\r\nHost: x\r\n\r\n"
+                  "GET /readyz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
   auto t0 = Clock::now();
   std::string reply = r.read_until(3s, 3);
   EXPECT_LT(Clock::now() - t0, 1s);
@@ -195,7 +194,8 @@ TEST(Hardening, HugeContentLengthIs413AtOnceWithoutReadingTheBody) {
   for (const char* length : {"1000000000", "1000000000000"}) {
     Raw r(s.port());
     ASSERT_TRUE(r.send_text(std::string("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\n"
-                                        "Content-Type: application/json\r\nContent-Length: ") + length + "\r\n\r\n{"));
+                                        "Content-Type: application/json\r\nContent-Length: ") +
+                            length + "\r\n\r\n{"));
     auto t0 = Clock::now();
     std::string reply = r.read_until(3s);
     EXPECT_LT(Clock::now() - t0, 500ms) << length;
@@ -208,8 +208,9 @@ TEST(Hardening, HugeContentLengthIs413AtOnceWithoutReadingTheBody) {
 TEST(Hardening, StalledBodyIs408AfterTheBodyDeadline) {
   Server s;  // test_config: body_ms = 1000, read_s = 2
   Raw r(s.port());
-  ASSERT_TRUE(r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                          "Content-Length: 400\r\n\r\n{"));
+  ASSERT_TRUE(
+      r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                  "Content-Length: 400\r\n\r\n{"));
   auto t0 = Clock::now();
   std::string reply = r.read_until(5s);
   EXPECT_LT(Clock::now() - t0, 3500ms);
@@ -324,8 +325,10 @@ TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
   const std::string spec = long_path_spec(600, "reference", 96, 64);
   {
     Raw r(s.port());
-    ASSERT_TRUE(r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                            "Content-Length: " + std::to_string(spec.size()) + "\r\n\r\n" + spec));
+    ASSERT_TRUE(
+        r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                    "Content-Length: " +
+                    std::to_string(spec.size()) + "\r\n\r\n" + spec));
     std::string first = r.read_head(5s);  // the stream has started: the slot is taken
     ASSERT_NE(first.find("HTTP/1.1 200"), std::string::npos) << first.substr(0, 300);
   }  // disconnect mid-stream
@@ -348,15 +351,17 @@ TEST(Hardening, SigtermDuringALongFlyoverDrainsWithinDrainSAndExits0) {
   std::filesystem::create_directories(dir / "datasets");
   voxel::test::write_generated_dataset(dir / "datasets/hills");
   make_periodic(dir / "datasets/hills");
-  nlohmann::json config = {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"log_level", "off"},
-                           {"render_threads", 1}, {"timeouts", {{"drain_s", 2}}}};
+  nlohmann::json config = {{"bind", "127.0.0.1"}, {"port", 0},           {"datasets", dir / "datasets"},
+                           {"log_level", "off"},  {"render_threads", 1}, {"timeouts", {{"drain_s", 2}}}};
   std::ofstream(dir / "serve.json") << config.dump();
   voxel::test::ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json"}, {}, dir / "serve.err");
   int port = voxel::test::start_voxel_serve(serve);
   const std::string spec = long_path_spec(600, "balanced", 640, 480);
   Raw r(port);
-  ASSERT_TRUE(r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                          "Content-Length: " + std::to_string(spec.size()) + "\r\n\r\n" + spec));
+  ASSERT_TRUE(
+      r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                  "Content-Length: " +
+                  std::to_string(spec.size()) + "\r\n\r\n" + spec));
   std::string first = r.read_head(5s);
   ASSERT_NE(first.find("HTTP/1.1 200"), std::string::npos) << first.substr(0, 300);
   std::atomic<bool> reading{true};
@@ -388,7 +393,8 @@ TEST(Hardening, UnreadableTilesAre500WithoutServerPaths) {
   const std::vector<Case> cases = {
       {"truncated", [](const std::string& t) { std::filesystem::resize_file(t, 40); }},
       {"random bytes", [](const std::string& t) { std::ofstream(t, std::ios::binary) << std::string(500, '\x5a'); }},
-      {"a folder", [](const std::string& t) {
+      {"a folder",
+       [](const std::string& t) {
          std::filesystem::remove(t);
          std::filesystem::create_directory(t);
        }},
@@ -397,7 +403,8 @@ TEST(Hardening, UnreadableTilesAre500WithoutServerPaths) {
     SCOPED_TRACE(c.name);
     Server s;
     for (int level : {0, 1})  // every height tile: whatever the render reads fails
-      for (auto& f : std::filesystem::directory_iterator(s.dir / ("datasets/hills/L" + std::to_string(level) + "/height")))
+      for (auto& f :
+           std::filesystem::directory_iterator(s.dir / ("datasets/hills/L" + std::to_string(level) + "/height")))
         c.damage(f.path().string());
     httplib::Client client("127.0.0.1", s.port());
     auto r = client.Get(kWideView);
@@ -478,7 +485,8 @@ TEST(Hardening, ATileLinkedAwayAfterTheDatasetWasOpenedIsNotFollowed) {
   ASSERT_EQ(c.Get("/v1/datasets/hills")->status, 200);
   for (int level : {0, 1})
     for (auto& f : fs::directory_iterator(s.dir / ("datasets/hills/L" + std::to_string(level) + "/color"))) {
-      const fs::path target = fs::path(outside / "elsewhere") / ("L" + std::to_string(level)) / "color" / f.path().filename();
+      const fs::path target =
+          fs::path(outside / "elsewhere") / ("L" + std::to_string(level)) / "color" / f.path().filename();
       fs::remove(f.path());
       fs::create_symlink(target, f.path());
     }

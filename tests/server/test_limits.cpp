@@ -46,7 +46,8 @@ class RawSocket {
   bool connected_ = false;
 };
 
-const char* kFlyoverSpec = R"({"frame_count": 3, "render": {"width": 48, "height": 32, "quality": "fast", "distance": 300},
+const char* kFlyoverSpec =
+    R"({"frame_count": 3, "render": {"width": 48, "height": 32, "quality": "fast", "distance": 300},
   "keyframes": [{"t": 0, "x": 150, "y": 190, "alt": 150, "pitch": -10}, {"t": 1, "x": 150, "y": 120, "alt": 160, "pitch": -10}]})";
 
 }  // namespace
@@ -66,8 +67,9 @@ TEST_F(Limits, BodyOverTheLimitIs413Json) {
 TEST_F(Limits, SlowBodyIsCutOffWith408) {
   RawSocket s(port());
   ASSERT_TRUE(s.connected());
-  ASSERT_TRUE(s.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                          "Content-Length: 400\r\n\r\n{"));
+  ASSERT_TRUE(
+      s.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                  "Content-Length: 400\r\n\r\n{"));
   // test_config: body_ms = 1000, read_s = 2: each piece arrives within the read timeout, but
   // the whole body does not arrive within body_ms.
   auto start = std::chrono::steady_clock::now();
@@ -123,8 +125,8 @@ TEST_F(Limits, FlyoverErrorsAreJson) {
   expect_json_error(c.Post("/v1/flyover", kFlyoverSpec, "application/json"), 400, "dataset", "no dataset");
   expect_json_error(c.Post("/v1/flyover?dataset=nope", kFlyoverSpec, "application/json"), 404, "dataset", "unknown");
   expect_json_error(c.Post("/v1/flyover?dataset=hills", "{not json", "application/json"), 400, "body", "bad json");
-  expect_json_error(c.Post("/v1/flyover?dataset=hills", R"({"frame_count": 3})", "application/json"), 400,
-                    "/keyframes", "no keyframes");
+  expect_json_error(c.Post("/v1/flyover?dataset=hills", R"({"frame_count": 3})", "application/json"), 400, "/keyframes",
+                    "no keyframes");
   expect_json_error(c.Post("/v1/flyover?dataset=hills&frames=2-9", kFlyoverSpec, "application/json"), 400, "frames",
                     "range");
   std::string many = std::string(kFlyoverSpec).replace(std::string(kFlyoverSpec).find("3"), 1, "100000");
@@ -144,7 +146,8 @@ TEST(Concurrency, PastTheLimitAnswers503WithRetryAfter) {
   config.limits.max_queued_renders = 0;
   voxel::test::LiveServer server(config);
   // A slow render (reference quality) holds the only slot while the others arrive.
-  const std::string slow = "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=320&height=240&quality=reference";
+  const std::string slow =
+      "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=320&height=240&quality=reference";
   constexpr int kRequests = 6;
   std::vector<std::future<std::pair<int, std::string>>> replies;
   for (int i = 0; i < kRequests; ++i)

@@ -48,12 +48,38 @@ std::string query_of(const std::string& dataset, const View& view) {
 
 const std::vector<View> kViews = {
     {"plain", {{"x", "150"}, {"y", "190"}, {"alt", "150"}}},
-    {"turned", {{"x", "40.25"}, {"y", "60.5"}, {"alt", "130"}, {"heading", "123.4"}, {"pitch", "-25"}, {"fov", "70"},
-                {"width", "200"}, {"height", "120"}, {"distance", "400"}, {"quality", "fast"}}},
-    {"effects", {{"x", "290"}, {"y", "10"}, {"alt", "200"}, {"heading", "225"}, {"pitch", "5"}, {"quality", "high"},
-                 {"sky", "336699"}, {"fog", "150"}, {"width", "160"}, {"height", "100"}}},
-    {"reference", {{"x", "150"}, {"y", "100"}, {"alt", "140"}, {"heading", "90"}, {"pitch", "-30"}, {"quality", "reference"},
-                   {"width", "64"}, {"height", "48"}, {"distance", "300"}}},
+    {"turned",
+     {{"x", "40.25"},
+      {"y", "60.5"},
+      {"alt", "130"},
+      {"heading", "123.4"},
+      {"pitch", "-25"},
+      {"fov", "70"},
+      {"width", "200"},
+      {"height", "120"},
+      {"distance", "400"},
+      {"quality", "fast"}}},
+    {"effects",
+     {{"x", "290"},
+      {"y", "10"},
+      {"alt", "200"},
+      {"heading", "225"},
+      {"pitch", "5"},
+      {"quality", "high"},
+      {"sky", "336699"},
+      {"fog", "150"},
+      {"width", "160"},
+      {"height", "100"}}},
+    {"reference",
+     {{"x", "150"},
+      {"y", "100"},
+      {"alt", "140"},
+      {"heading", "90"},
+      {"pitch", "-30"},
+      {"quality", "reference"},
+      {"width", "64"},
+      {"height", "48"},
+      {"distance", "300"}}},
 };
 
 void write_config(const std::string& path, const nlohmann::json& j) { std::ofstream(path) << j.dump(2); }
@@ -64,7 +90,8 @@ TEST(ServeProcess, RendersTheSamePixelsAsVoxelRender) {
   TempDir dir;
   std::filesystem::create_directories(dir / "datasets");
   voxel::test::write_generated_dataset(dir / "datasets/hills");
-  write_config(dir / "serve.json", {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"log_level", "off"}});
+  write_config(dir / "serve.json",
+               {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"log_level", "off"}});
   ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json"}, {}, dir / "serve.err");
   int port = voxel::test::start_voxel_serve(serve);
   httplib::Client c("127.0.0.1", port);
@@ -93,15 +120,26 @@ TEST(ServeProcess, MapPairFromTheConfigRendersAsVoxelRenderMap) {
   if (!std::filesystem::exists(color) || !std::filesystem::exists(height))
     GTEST_SKIP() << "needs the Comanche maps in " << VOXEL_SHARED_DATA << "/comanche (not shipped with the project)";
   TempDir dir;
-  write_config(dir / "serve.json", {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", ""}, {"log_level", "off"},
+  write_config(dir / "serve.json", {{"bind", "127.0.0.1"},
+                                    {"port", 0},
+                                    {"datasets", ""},
+                                    {"log_level", "off"},
                                     {"maps", {{{"name", "comanche1"}, {"color", color}, {"height", height}}}}});
   ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json"}, {}, dir / "serve.err");
   int port = voxel::test::start_voxel_serve(serve);
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(60);
   // Past the map edge on purpose: the pair is periodic.
-  View view{"comanche", {{"x", "1500"}, {"y", "-300"}, {"alt", "180"}, {"heading", "45"}, {"pitch", "-15"},
-                         {"quality", "balanced"}, {"width", "320"}, {"height", "200"}, {"distance", "800"}}};
+  View view{"comanche",
+            {{"x", "1500"},
+             {"y", "-300"},
+             {"alt", "180"},
+             {"heading", "45"},
+             {"pitch", "-15"},
+             {"quality", "balanced"},
+             {"width", "320"},
+             {"height", "200"},
+             {"distance", "800"}}};
   auto res = c.Get(query_of("comanche1", view).c_str());
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200) << res->body;
@@ -113,7 +151,8 @@ TEST(ServeProcess, SigtermDrainsInFlightRequestsAndExitsZero) {
   TempDir dir;
   std::filesystem::create_directories(dir / "datasets");
   voxel::test::write_generated_dataset(dir / "datasets/hills");
-  write_config(dir / "serve.json", {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"render_threads", 1}});
+  write_config(dir / "serve.json",
+               {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"render_threads", 1}});
   ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json"}, {}, dir / "serve.err");
   int port = voxel::test::start_voxel_serve(serve);
   // A slow render: reference quality, single-threaded.
@@ -176,10 +215,12 @@ TEST(ServeProcess, ConfigErrorsNameTheKeyAndExitNonZero) {
 TEST(ServeProcess, EnvironmentAndFlagsOverrideTheFile) {
   TempDir dir;
   std::filesystem::create_directories(dir / "datasets");
-  write_config(dir / "serve.json", {{"bind", "127.0.0.1"}, {"port", 1}, {"datasets", "/nonexistent"}, {"instance", "file"}});
+  write_config(dir / "serve.json",
+               {{"bind", "127.0.0.1"}, {"port", 1}, {"datasets", "/nonexistent"}, {"instance", "file"}});
   // --port and --datasets beat the file; VOXEL_INSTANCE beats the file's instance.
-  ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json", "--port", "0", "--datasets", dir / "datasets"},
-                     {{"VOXEL_INSTANCE", "from-env"}}, dir / "serve.err");
+  ChildProcess serve(
+      {VOXEL_BINARY, "serve", "--config", dir / "serve.json", "--port", "0", "--datasets", dir / "datasets"},
+      {{"VOXEL_INSTANCE", "from-env"}}, dir / "serve.err");
   int port = voxel::test::start_voxel_serve(serve);
   httplib::Client c("127.0.0.1", port);
   auto res = c.Get("/healthz");

@@ -32,7 +32,8 @@ TEST_F(RenderApi, EtagIsStrongStableAndNamesTheRequest) {
   auto c = client();
   auto a = c.Get(hills_query().c_str());
   // Same request, parameters reordered and numbers spelled differently: same tag.
-  auto b = c.Get("/v1/render?quality=fast&height=64&width=96&pitch=-20.0&heading=0&alt=1.5e2&y=190&x=150.000&dataset=hills");
+  auto b =
+      c.Get("/v1/render?quality=fast&height=64&width=96&pitch=-20.0&heading=0&alt=1.5e2&y=190&x=150.000&dataset=hills");
   auto other = c.Get(hills_query("&fov=60").c_str());
   ASSERT_TRUE(a && b && other);
   ASSERT_EQ(b->status, 200) << b->body;
@@ -55,7 +56,8 @@ TEST_F(RenderApi, EtagIsStrongStableAndNamesTheRequest) {
 TEST_F(RenderApi, DepthIsSixteenBitWithSkyAt65535) {
   auto c = client();
   // Pitched up at the horizon: the top rows are sky, the bottom rows are terrain.
-  auto res = c.Get("/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=10&width=64&height=48&format=depth&distance=400");
+  auto res =
+      c.Get("/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=10&width=64&height=48&format=depth&distance=400");
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200) << res->body;
   auto depth = voxel::test::decode_png_grey(res->body);
@@ -142,10 +144,10 @@ TEST_F(RenderApi, RequestsOverALimitSayWhichLimit) {
     std::string extra, param, limit;
   };
   // test_config: max_width = max_height = 2000, max_pixels = 1e6, max_distance = 5000.
-  for (const Case& k : {Case{"&width=2001", "width", "max_width"}, Case{"&height=100000", "height", "max_height"},
-                        Case{"&width=1500&height=1000", "width", "max_pixels"},
-                        Case{"&distance=5000.5", "distance", "max_distance"},
-                        Case{"&distance=1e308", "distance", "max_distance"}}) {
+  for (const Case& k :
+       {Case{"&width=2001", "width", "max_width"}, Case{"&height=100000", "height", "max_height"},
+        Case{"&width=1500&height=1000", "width", "max_pixels"}, Case{"&distance=5000.5", "distance", "max_distance"},
+        Case{"&distance=1e308", "distance", "max_distance"}}) {
     auto res = c.Get((pos + k.extra).c_str());
     expect_json_error(res, 413, k.param, k.extra);
     ASSERT_TRUE(res);

@@ -49,7 +49,8 @@ std::string test_nginx_conf(const std::string& prefix, int listen_port, const st
   conf = std::regex_replace(conf, upstream_line, "", std::regex_constants::format_first_only);
   conf = std::regex_replace(conf, upstream_line, "");
   conf = std::regex_replace(conf, std::regex(R"((upstream voxel \{\n))"), "$1" + servers);
-  conf = std::regex_replace(conf, std::regex(R"(listen 8080;)"), "listen 127.0.0.1:" + std::to_string(listen_port) + ";");
+  conf =
+      std::regex_replace(conf, std::regex(R"(listen 8080;)"), "listen 127.0.0.1:" + std::to_string(listen_port) + ";");
   conf = std::regex_replace(conf, std::regex(R"(access_log /dev/stdout)"), "access_log " + prefix + "/access.log");
   conf = std::regex_replace(conf, std::regex(R"(error_log /dev/stderr)"), "error_log " + prefix + "/error.log");
   conf = std::regex_replace(conf, std::regex(R"(worker_processes auto;)"),
@@ -150,7 +151,8 @@ TEST_F(Replicas, KillingOneReplicaLosesNoRequest) {
       return statuses;
     }));
   // Kill replica A hard (no drain) once traffic is flowing.
-  for (int i = 0; i < 500 && done < kClients * kPerClient / 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 500 && done < kClients * kPerClient / 4; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   replicas_[0]->signal(SIGKILL);
   ASSERT_TRUE(replicas_[0]->wait(std::chrono::seconds(5)).has_value());
   int ok = 0, total = 0;

@@ -129,7 +129,8 @@ TEST_F(Routes, OpenApiDescribesExactlyTheRealRoutes) {
     path = std::regex_replace(path, std::regex(R"(\{name\})"), "hills");
     if (path == "/v1/render") path = hills_query();
     if (path.size() > 6 && path.substr(path.size() - 6) == "/point") path += "?x=10&y=10";
-    auto r = method == "GET" ? c.Get(path.c_str()) : c.Post((path + "?dataset=hills").c_str(), "{}", "application/json");
+    auto r =
+        method == "GET" ? c.Get(path.c_str()) : c.Post((path + "?dataset=hills").c_str(), "{}", "application/json");
     ASSERT_TRUE(r) << route;
     EXPECT_EQ(r->body.find("no route"), std::string::npos) << route << ": " << r->body;
     if (method == "GET") {

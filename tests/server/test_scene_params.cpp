@@ -88,8 +88,8 @@ TEST_F(SceneParams, EtagChangesWithSeaLevelAndWater) {
   EXPECT_NE(plain, sea);
   EXPECT_NE(sea, sea2);
   EXPECT_NE(sea, magenta);
-  EXPECT_EQ(sea, tag("&sea_level=6e1"));                 // the same number spelled otherwise
-  EXPECT_EQ(sea, tag("&sea_level=60&water=1E5082"));     // the default colour given
+  EXPECT_EQ(sea, tag("&sea_level=6e1"));                  // the same number spelled otherwise
+  EXPECT_EQ(sea, tag("&sea_level=60&water=1E5082"));      // the default colour given
   EXPECT_EQ(magenta, tag("&water=ff00ff&sea_level=60"));  // case and order do not matter
   EXPECT_NE(plain, tag("&curvature=off"));
   EXPECT_NE(plain, tag("&refraction=0.2"));
@@ -99,10 +99,10 @@ TEST_F(SceneParams, EtagChangesWithSeaLevelAndWater) {
 TEST_F(SceneParams, BadValuesAre400NamingTheParameter) {
   auto c = client();
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"&sea_level=abc", "sea_level"},   {"&sea_level=1e8", "sea_level"},  {"&sea_level=-2e6", "sea_level"},
-      {"&sea_level=nan", "sea_level"},   {"&sea_level=inf", "sea_level"},  {"&sea_level=", "sea_level"},
-      {"&water=12345", "water"},         {"&water=GG0000", "water"},       {"&water=%23FF00FF00", "water"},
-      {"&curvature=yes", "curvature"},   {"&curvature=ON", "curvature"},   {"&curvature=", "curvature"},
+      {"&sea_level=abc", "sea_level"},   {"&sea_level=1e8", "sea_level"},    {"&sea_level=-2e6", "sea_level"},
+      {"&sea_level=nan", "sea_level"},   {"&sea_level=inf", "sea_level"},    {"&sea_level=", "sea_level"},
+      {"&water=12345", "water"},         {"&water=GG0000", "water"},         {"&water=%23FF00FF00", "water"},
+      {"&curvature=yes", "curvature"},   {"&curvature=ON", "curvature"},     {"&curvature=", "curvature"},
       {"&refraction=1", "refraction"},   {"&refraction=-1.5", "refraction"}, {"&refraction=x", "refraction"},
       {"&refraction=nan", "refraction"},
   };
@@ -119,8 +119,9 @@ TEST_F(SceneParams, CurvatureIsOnByDefaultForAGeoreferencedDatasetAndShowsAtLong
   auto c = client();
   // From 130 m over the 120 m hills, looking north along 190 km of terrain through a 2 degree
   // fov (F = 4583 pixels): the sea horizon's dip from 130 m, 0.37 degree, is ~ 30 rows.
-  const std::string q = "/v1/render?dataset=wide&x=150&y=198&alt=130&heading=0&pitch=0&fov=2&width=160&height=120"
-                        "&distance=195&quality=fast&sky=0000FF";
+  const std::string q =
+      "/v1/render?dataset=wide&x=150&y=198&alt=130&heading=0&pitch=0&fov=2&width=160&height=120"
+      "&distance=195&quality=fast&sky=0000FF";
   const voxel::Image on_default = get_png(c, q), on = get_png(c, q + "&curvature=on"),
                      off = get_png(c, q + "&curvature=off");
   EXPECT_EQ(on_default.rgb, on.rgb);
@@ -175,9 +176,10 @@ std::string flyover_spec(const std::string& render_extra) {
 TEST_F(SceneParams, FlyoverSpecsTakeTheSceneParameters) {
   auto c = client();
   auto dry = c.Post("/v1/flyover?dataset=hills", flyover_spec(""), "application/json");
-  auto wet = c.Post("/v1/flyover?dataset=hills",
-                    flyover_spec(R"(, "sea_level": 121, "water": [255, 0, 255], "curvature": "off", "refraction": 0.2)"),
-                    "application/json");
+  auto wet =
+      c.Post("/v1/flyover?dataset=hills",
+             flyover_spec(R"(, "sea_level": 121, "water": [255, 0, 255], "curvature": "off", "refraction": 0.2)"),
+             "application/json");
   ASSERT_TRUE(dry && wet);
   ASSERT_EQ(dry->status, 200) << dry->body;
   ASSERT_EQ(wet->status, 200) << wet->body;
@@ -188,11 +190,11 @@ TEST_F(SceneParams, FlyoverSpecsTakeTheSceneParameters) {
   EXPECT_TRUE(hills_terrain(a.pixel(24, 31)));
   EXPECT_TRUE(water_hued(b.pixel(24, 31)));
   // Bad values are 400s naming the field's JSON pointer.
-  for (const auto& [extra, pointer] : std::vector<std::pair<std::string, std::string>>{
-           {R"(, "sea_level": 1e8)", "/render/sea_level"},
-           {R"(, "water": "FF00FF")", "/render/water"},
-           {R"(, "curvature": "maybe")", "/render/curvature"},
-           {R"(, "refraction": 1)", "/render/refraction"}})
+  for (const auto& [extra, pointer] :
+       std::vector<std::pair<std::string, std::string>>{{R"(, "sea_level": 1e8)", "/render/sea_level"},
+                                                        {R"(, "water": "FF00FF")", "/render/water"},
+                                                        {R"(, "curvature": "maybe")", "/render/curvature"},
+                                                        {R"(, "refraction": 1)", "/render/refraction"}})
     expect_json_error(c.Post("/v1/flyover?dataset=hills", flyover_spec(extra), "application/json"), 400, pointer,
                       extra);
 }

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "support/run_command.hpp"
 #include "http_fixture.hpp"
+#include "support/run_command.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/look_at.hpp"
 #include "voxel/render/dataset.hpp"
@@ -126,7 +126,8 @@ TEST_F(Views, PreviewIsATopDownMapOfTheRequestedSize) {
   for (auto [pc, pr] : {std::pair{3, 4}, {40, 50}, {60, 10}}) {
     int sum = 0;
     for (int dy = 0; dy < 2; ++dy)
-      for (int dx = 0; dx < 2; ++dx) sum += tile->color[std::size_t(2 * pr + dy) * std::size_t(tile->w) + std::size_t(2 * pc + dx)].g;
+      for (int dx = 0; dx < 2; ++dx)
+        sum += tile->color[std::size_t(2 * pr + dy) * std::size_t(tile->w) + std::size_t(2 * pc + dx)].g;
     EXPECT_NEAR(img.at(pc, pr).g, sum / 4.0, 0.51) << pc << "," << pr;
   }
   // Larger than the map: each cell covers 2 x 2 pixels (no pixel without a sample).
@@ -136,7 +137,8 @@ TEST_F(Views, PreviewIsATopDownMapOfTheRequestedSize) {
   ASSERT_EQ(up.width, 600);
   for (auto [cx, cy] : {std::pair{0, 0}, {77, 31}, {127, 127}})
     for (int d = 0; d < 4; ++d)
-      EXPECT_EQ(up.at(2 * cx + d % 2, 2 * cy + d / 2).g, tile->color[std::size_t(cy) * std::size_t(tile->w) + std::size_t(cx)].g)
+      EXPECT_EQ(up.at(2 * cx + d % 2, 2 * cy + d / 2).g,
+                tile->color[std::size_t(cy) * std::size_t(tile->w) + std::size_t(cx)].g)
           << cx << "," << cy;
   auto again = c.Get("/v1/datasets/hills/preview.png?size=150", {{"If-None-Match", res->get_header_value("ETag")}});
   ASSERT_TRUE(again);
@@ -148,8 +150,9 @@ TEST_F(Views, PreviewIsATopDownMapOfTheRequestedSize) {
 TEST_F(Views, LookAtComputesHeadingAndPitchLikeTheFormula) {
   auto c = client();
   // Looking from (150, 190) at (200, 140) with an explicit target altitude: heading 45 degrees.
-  const std::string q = "/v1/render?dataset=hills&x=150&y=190&alt=150&width=64&height=48&quality=fast"
-                        "&look_at_x=200&look_at_y=140&look_at_alt=50";
+  const std::string q =
+      "/v1/render?dataset=hills&x=150&y=190&alt=150&width=64&height=48&quality=fast"
+      "&look_at_x=200&look_at_y=140&look_at_alt=50";
   auto res = c.Get(q.c_str());
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200) << res->body;
@@ -159,9 +162,10 @@ TEST_F(Views, LookAtComputesHeadingAndPitchLikeTheFormula) {
   const double dz = 50 - 150;  // metres = cells on hills (cell_size_m 1)
   const auto angles = voxel::look_at_angles(50, -50, dz);
   char manual[400];
-  std::snprintf(manual, sizeof manual,
-                "/v1/render?dataset=hills&x=150&y=190&alt=150&width=64&height=48&quality=fast&heading=%.17g&pitch=%.17g",
-                angles.heading_deg, angles.pitch_deg);
+  std::snprintf(
+      manual, sizeof manual,
+      "/v1/render?dataset=hills&x=150&y=190&alt=150&width=64&height=48&quality=fast&heading=%.17g&pitch=%.17g",
+      angles.heading_deg, angles.pitch_deg);
   auto by_hand = c.Get(manual);
   ASSERT_TRUE(by_hand);
   EXPECT_EQ(voxel::test::decode_png_rgb(by_hand->body).rgb, voxel::test::decode_png_rgb(res->body).rgb);
@@ -197,12 +201,15 @@ TEST_F(Views, FlyoverVideosHaveExactlyTheFramesAsked) {
     ASSERT_EQ(res->status, 200) << res->body;
     const std::string file = *dir_ / (std::string("http.") + format);
     std::ofstream(file, std::ios::binary) << res->body;
-    auto [code, text] = sh("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                           "stream=width,height,nb_read_frames -of csv=p=0 '" + file + "'");
+    auto [code, text] =
+        sh("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+           "stream=width,height,nb_read_frames -of csv=p=0 '" +
+           file + "'");
     ASSERT_EQ(code, 0) << text;
     EXPECT_EQ(text.substr(0, text.find_first_of("\r\n")), "64,48,10") << text;
   }
-  expect_json_error(c.Post("/v1/flyover?dataset=hills&format=avi", spec, "application/json"), 400, "format", "bad format");
+  expect_json_error(c.Post("/v1/flyover?dataset=hills&format=avi", spec, "application/json"), 400, "format",
+                    "bad format");
 }
 
 TEST_F(Views, DocsPageRendersTheDocumentWithTheVendoredBundle) {
@@ -240,7 +247,8 @@ TEST_F(Views, VoxelRenderWithLookAtAglAndExaggerationMatchesTheServer) {
     auto [code, text] = sh(std::string(VOXEL_BINARY) + " render --dataset " + (*dir_ / "datasets/hills") +
                            " --width 96 --height 64 --quality fast " + k.flags + " --out " + out);
     ASSERT_EQ(code, 0) << text;
-    EXPECT_TRUE(voxel::test::decode_png_rgb(res->body).rgb == voxel::read_png_rgb(out).rgb) << "server and voxel render differ";
+    EXPECT_TRUE(voxel::test::decode_png_rgb(res->body).rgb == voxel::read_png_rgb(out).rgb)
+        << "server and voxel render differ";
   }
   // Bad input is exit 2 and names the flag.
   auto [code, text] = sh(std::string(VOXEL_BINARY) + " render --dataset " + (*dir_ / "datasets/hills") +

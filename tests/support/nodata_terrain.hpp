@@ -50,7 +50,8 @@ class NodataTerrain : public Terrain {
               r += f.color[child[m]].r, g += f.color[child[m]].g, b += f.color[child[m]].b;
             }
             c->code[k] = std::uint16_t(std::lround(z / n));
-            c->color[k] = {std::uint8_t(std::lround(r / n)), std::uint8_t(std::lround(g / n)), std::uint8_t(std::lround(b / n))};
+            c->color[k] = {std::uint8_t(std::lround(r / n)), std::uint8_t(std::lround(g / n)),
+                           std::uint8_t(std::lround(b / n))};
           });
       levels_.push_back(c);
     }

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -50,10 +50,10 @@ inline std::shared_ptr<Terrain> hills_terrain(int n = 256) {
 inline std::string shared_data(const std::string& relative) { return std::string(VOXEL_SHARED_DATA) + "/" + relative; }
 
 // The Comanche pair C<color>/D<height> from ../shared/data/comanche, or a skip.
-#define VOXEL_REQUIRE_COMANCHE(color, height)                                                           \
-  do {                                                                                                  \
-    if (!std::filesystem::exists(::voxel::test::shared_data("comanche/" color)) ||                      \
-        !std::filesystem::exists(::voxel::test::shared_data("comanche/" height)))                       \
+#define VOXEL_REQUIRE_COMANCHE(color, height)                                                            \
+  do {                                                                                                   \
+    if (!std::filesystem::exists(::voxel::test::shared_data("comanche/" color)) ||                       \
+        !std::filesystem::exists(::voxel::test::shared_data("comanche/" height)))                        \
       GTEST_SKIP() << "shared data " << ::voxel::test::shared_data("comanche") << " is absent: skipped"; \
   } while (0)
 

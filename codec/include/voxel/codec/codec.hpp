@@ -29,8 +29,8 @@ const char* format_name(ImageFormat f);  // "png", "jpeg", "webp"
 const char* mime_type(ImageFormat f);    // "image/png", ...
 
 struct EncodeOptions {
-  int quality = 85;    // JPEG and WebP, 1..100
-  int png_level = 1;   // libdeflate level for PNG, 0..12 (1: fastest that still compresses)
+  int quality = 85;   // JPEG and WebP, 1..100
+  int png_level = 1;  // libdeflate level for PNG, 0..12 (1: fastest that still compresses)
 };
 
 // Throws voxel::Error("format"/"quality", ...) on a bad option; never returns an empty buffer.

@@ -37,16 +37,16 @@ struct ServerLimits {
 };
 
 struct ServerTimeouts {
-  int read_s = 5;         // whole request head (line + headers) and each body read, >= 1
-  int write_s = 10;       // socket write timeout, >= 1
-  int keep_alive_s = 5;   // idle keep-alive connection, >= 1
-  int body_ms = 10000;    // whole request body must arrive within this, >= 1
-  int drain_s = 10;       // on SIGTERM: longest wait for in-flight requests, >= 0
+  int read_s = 5;        // whole request head (line + headers) and each body read, >= 1
+  int write_s = 10;      // socket write timeout, >= 1
+  int keep_alive_s = 5;  // idle keep-alive connection, >= 1
+  int body_ms = 10000;   // whole request body must arrive within this, >= 1
+  int drain_s = 10;      // on SIGTERM: longest wait for in-flight requests, >= 0
 };
 
 struct PngServeOptions {
-  int zlib_level = 1;         // 0..9
-  bool filter_none = true;    // "none" or "adaptive"
+  int zlib_level = 1;       // 0..9
+  bool filter_none = true;  // "none" or "adaptive"
 };
 
 // Origins allowed to call the API from a browser page (CORS): "*" for any, or exact origins
@@ -58,11 +58,11 @@ struct CorsConfig {
 // A render lane: renders of its qualities are admitted by cost (RenderGate), cost = megapixels x
 // the quality's weight (fast 1, balanced 3, high 12, reference 1000: their measured time ratios).
 struct LaneConfig {
-  double max_cost = 8;       // cost running at once, > 0 (a costlier render runs alone)
-  int max_queued = 16;       // requests waiting for room, >= 0
-  int queue_wait_ms = 200;   // longest wait before 503, >= 0
-  int deadline_ms = 2000;    // from arrival: a render still running then is cancelled (504), >= 1
-  int render_threads = 0;    // threads per render in this lane, 0 = the server's render_threads
+  double max_cost = 8;      // cost running at once, > 0 (a costlier render runs alone)
+  int max_queued = 16;      // requests waiting for room, >= 0
+  int queue_wait_ms = 200;  // longest wait before 503, >= 0
+  int deadline_ms = 2000;   // from arrival: a render still running then is cancelled (504), >= 1
+  int render_threads = 0;   // threads per render in this lane, 0 = the server's render_threads
 };
 
 // `fast` and `balanced` go to the interactive lane, `high` and `reference` to the heavy one, so a
@@ -81,15 +81,15 @@ struct OutputConfig {
 
 struct ServerConfig {
   std::string bind = "0.0.0.0";
-  int port = 8080;                  // 0..65535 (0: any free port)
+  int port = 8080;                    // 0..65535 (0: any free port)
   std::string datasets = "datasets";  // folder whose sub-folders are datasets; "" for none
   std::vector<MapPairConfig> maps;
-  int threads = 16;                 // HTTP worker threads, 1..1024
-  int render_threads = 0;           // threads per render, 0 = every core, 0..256
-  std::int64_t tile_cache_mb = 512; // shared tile cache budget, 1..1048576 MiB
-  int cache_max_age_s = 3600;       // Cache-Control max-age of renders, >= 0
-  std::string log_level = "info";   // "debug", "info", "warn", "error", "off"
-  std::string instance;             // replica name in logs and X-Voxel-Instance; "" = host:port
+  int threads = 16;                  // HTTP worker threads, 1..1024
+  int render_threads = 0;            // threads per render, 0 = every core, 0..256
+  std::int64_t tile_cache_mb = 512;  // shared tile cache budget, 1..1048576 MiB
+  int cache_max_age_s = 3600;        // Cache-Control max-age of renders, >= 0
+  std::string log_level = "info";    // "debug", "info", "warn", "error", "off"
+  std::string instance;              // replica name in logs and X-Voxel-Instance; "" = host:port
   PngServeOptions png;
   OutputConfig output;
   LanesConfig lanes;
@@ -123,7 +123,6 @@ struct ConfigFlags {
 };
 
 // File (or the defaults when `config_path` is empty), then environment, then flags.
-ServerConfig load_server_config(const std::string& config_path, const EnvLookup& getenv,
-                                const ConfigFlags& flags);
+ServerConfig load_server_config(const std::string& config_path, const EnvLookup& getenv, const ConfigFlags& flags);
 
 }  // namespace voxel

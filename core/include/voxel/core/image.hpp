@@ -18,7 +18,10 @@ struct Image {
   Image(int w, int h) : width(w), height(h), rgb(std::size_t(w) * std::size_t(h) * 3, 0) {}
   std::uint8_t* pixel(int c, int r) { return rgb.data() + (std::size_t(r) * width + c) * 3; }
   const std::uint8_t* pixel(int c, int r) const { return rgb.data() + (std::size_t(r) * width + c) * 3; }
-  Rgb at(int c, int r) const { auto p = pixel(c, r); return {p[0], p[1], p[2]}; }
+  Rgb at(int c, int r) const {
+    auto p = pixel(c, r);
+    return {p[0], p[1], p[2]};
+  }
 };
 
 // Depth along the camera's forward axis f, in cells, per pixel; +infinity where the pixel shows sky.

@@ -14,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "voxel/render/camera.hpp"
 #include "voxel/core/image.hpp"
+#include "voxel/render/camera.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/render/render.hpp"
@@ -36,31 +36,31 @@ struct FrameRange {
 
 struct FlyoverFrame {
   int index = 0;
-  double t = 0;               // seconds: index / fps
-  Camera camera;              // z in cells (with the scene's vertical exaggeration)
-  double alt_m = 0;           // camera altitude above the height datum, metres
-  double ground_m = 0;        // bilinear ground height under the camera, metres (NaN off the map)
+  double t = 0;                    // seconds: index / fps
+  Camera camera;                   // z in cells (with the scene's vertical exaggeration)
+  double alt_m = 0;                // camera altitude above the height datum, metres
+  double ground_m = 0;             // bilinear ground height under the camera, metres (NaN off the map)
   std::optional<double> lat, lon;  // set for geographic paths
-  std::string hash;           // identifies this frame's image: camera + scene + quality + dataset
+  std::string hash;                // identifies this frame's image: camera + scene + quality + dataset
 };
 
 struct ContactSheetSettings {
-  int count = 12;        // frames shown (evenly spaced over the rendered range); 0: no sheet
+  int count = 12;  // frames shown (evenly spaced over the rendered range); 0: no sheet
   int columns = 4;
-  int thumb_width = 320; // pixels per thumbnail (height follows the frame's aspect)
+  int thumb_width = 320;  // pixels per thumbnail (height follows the frame's aspect)
 };
 
 struct FlyoverPlan {
-  nlohmann::json spec;          // the spec as given (normalised)
+  nlohmann::json spec;  // the spec as given (normalised)
   Quality quality;
   Scene scene;
   std::vector<FlyoverFrame> frames;
-  std::string settings_hash;    // identifies spec + dataset version: frames on disk are reused only if equal
-  double fps = 0;               // frames per second (derived when the spec gives a frame count)
-  double duration = 0;          // seconds from the first to the last keyframe
+  std::string settings_hash;           // identifies spec + dataset version: frames on disk are reused only if equal
+  double fps = 0;                      // frames per second (derived when the spec gives a frame count)
+  double duration = 0;                 // seconds from the first to the last keyframe
   std::vector<double> keyframe_times;  // seconds (given, or derived from speed)
   ContactSheetSettings contact_sheet;
-  PngOptions png;               // frame encoding (spec "png_level", default 1: encoding dominates otherwise)
+  PngOptions png;  // frame encoding (spec "png_level", default 1: encoding dominates otherwise)
   std::string dataset_name, dataset_version;
 };
 
@@ -75,9 +75,8 @@ FlyoverPlan plan_flyover(const nlohmann::json& spec, const Terrain& terrain, con
 
 // The camera of the same path at arbitrary times (seconds, clamped to [0, duration]); frames of
 // plan_flyover are this at t = k / fps. For tests and previews.
-std::vector<FlyoverFrame> sample_flyover_path(const nlohmann::json& spec, const Terrain& terrain,
-                                              const GeoRef* georef, const std::vector<double>& times,
-                                              const FlyoverLimits& limits = {});
+std::vector<FlyoverFrame> sample_flyover_path(const nlohmann::json& spec, const Terrain& terrain, const GeoRef* georef,
+                                              const std::vector<double>& times, const FlyoverLimits& limits = {});
 
 // "A-B" (inclusive, 0-based) or "A" checked against the frame count; throws Error("frames").
 FrameRange parse_frame_range(const std::string& text, int frame_count);
@@ -88,8 +87,7 @@ FrameRange resolve_frame_range(FrameRange range, int frame_count);
 std::string flyover_frame_name(int index);
 
 // Renders frame `index` of the plan (deterministic: the same image alone or within a run).
-RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrain, int index,
-                                  int threads = 0);
+RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrain, int index, int threads = 0);
 
 // frames.json for the given frames: settings, then per frame its camera, render time and hash.
 // render_ms[i] belongs to frames[i]; a negative value is written as null (unknown).
@@ -125,15 +123,14 @@ struct FlyoverRunOptions {
 
 struct FlyoverRunResult {
   int rendered = 0, kept = 0;
-  double render_ms_total = 0;  // sum of the rendered frames' render times
-  double wall_s = 0;           // whole run, including PNG encoding and writing
+  double render_ms_total = 0;                        // sum of the rendered frames' render times
+  double wall_s = 0;                                 // whole run, including PNG encoding and writing
   std::string frames_json_path, contact_sheet_path;  // contact path empty when no sheet
 };
 
 // Writes frame_NNNNN.png for the range into out_dir (created if missing), keeping frames already
 // there whose hash (in frames.json or the progress log .flyover-progress.jsonl) equals the plan's;
 // then frames.json (every frame of this plan present in the folder) and the contact sheet.
-FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terrain,
-                                    const FlyoverRunOptions& options);
+FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terrain, const FlyoverRunOptions& options);
 
 }  // namespace voxel

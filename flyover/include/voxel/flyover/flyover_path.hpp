@@ -38,7 +38,7 @@ class CatmullRomPath {
  private:
   std::size_t segment(double t) const;
   std::vector<double> t_, tau_, tau_slope_;  // time knots, curve knots, dtau/dt at the knots
-  std::vector<Vec3> p_, m_;                   // points, tangents dP/dtau
+  std::vector<Vec3> p_, m_;                  // points, tangents dP/dtau
 };
 
 // Monotone cubic (Fritsch-Carlson / PCHIP) in time for scalars such as heading and pitch:

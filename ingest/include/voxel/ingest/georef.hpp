@@ -20,8 +20,8 @@ class GeoRef {
   // From a CRS (WKT or anything OGRSpatialReference::SetFromUserInput takes, e.g. "EPSG:25833"),
   // a GDAL geotransform and the level-0 size in cells. epsg 0: identified from the CRS if possible.
   // Throws Error("manifest.crs" / "manifest.geotransform") when unusable.
-  static GeoRef make(const std::string& wkt, const std::array<double, 6>& geotransform, int width,
-                     int height, int epsg = 0);
+  static GeoRef make(const std::string& wkt, const std::array<double, 6>& geotransform, int width, int height,
+                     int epsg = 0);
   ~GeoRef();
   GeoRef(GeoRef&&) noexcept;
   GeoRef& operator=(GeoRef&&) noexcept;

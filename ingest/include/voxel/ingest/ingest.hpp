@@ -41,24 +41,24 @@ struct IngestOptions {
   int tile = 256;                    // tile side in samples, [16, 4096]
   bool periodic = false;             // blend a border band so the map tiles seamlessly
   HillshadeAlgorithm hillshade = HillshadeAlgorithm::horn;
-  double azimuth = 315;              // degrees clockwise from north, any value (wrapped)
-  double altitude = 45;              // degrees, (0, 90]
-  double z_factor = 1;               // > 0, multiplies heights for shading only (as gdaldem -z)
+  double azimuth = 315;  // degrees clockwise from north, any value (wrapped)
+  double altitude = 45;  // degrees, (0, 90]
+  double z_factor = 1;   // > 0, multiplies heights for shading only (as gdaldem -z)
   ColorMode color = ColorMode::automatic;
-  bool shadows = false;              // cast shadows: march from each sample towards the sun
-  double exaggeration = 1;           // > 0, vertical exaggeration for shading/shadows; recorded
-  std::string target_crs;            // anything OGR's SetFromUserInput takes ("EPSG:32633", WKT)
-  std::optional<double> resolution;  // target cell size in metres (> 0); warps the DEM
-  std::optional<double> cell_size;   // cell size in metres for a DEM with no georeferencing
+  bool shadows = false;                   // cast shadows: march from each sample towards the sun
+  double exaggeration = 1;                // > 0, vertical exaggeration for shading/shadows; recorded
+  std::string target_crs;                 // anything OGR's SetFromUserInput takes ("EPSG:32633", WKT)
+  std::optional<double> resolution;       // target cell size in metres (> 0); warps the DEM
+  std::optional<double> cell_size;        // cell size in metres for a DEM with no georeferencing
   LodHeight lod_height = LodHeight::max;  // measured slightly better than mean (docs/ingest.md)
-  bool force = false;                // replace an existing dataset at `out`
-  int fill_distance = 16;            // samples, >= 0: voids this close to valid data are filled, the rest stay nodata
+  bool force = false;                     // replace an existing dataset at `out`
+  int fill_distance = 16;  // samples, >= 0: voids this close to valid data are filled, the rest stay nodata
   NodataAs nodata_as = NodataAs::void_;  // recorded as elevation.nodata_as for the renderer
-  std::string relief_colors;         // gdaldem color-relief colour file, or a named ramp (hypsometric, grey, bathymetric)
-  bool ao = false;                   // bake the sky-view factor (ambient occlusion) into the colour
-  int ao_directions = 16;            // horizon directions, [4, 360]
-  int ao_radius = 32;                // horizon search radius in samples, [1, 1024]
-  std::vector<int> bands;            // imagery bands as R,G,B (1-based), e.g. {3, 2, 1}; empty: 1-3 / grey / palette
+  std::string relief_colors;  // gdaldem color-relief colour file, or a named ramp (hypsometric, grey, bathymetric)
+  bool ao = false;            // bake the sky-view factor (ambient occlusion) into the colour
+  int ao_directions = 16;     // horizon directions, [4, 360]
+  int ao_radius = 32;         // horizon search radius in samples, [1, 1024]
+  std::vector<int> bands;     // imagery bands as R,G,B (1-based), e.g. {3, 2, 1}; empty: 1-3 / grey / palette
   Resampling resampling = Resampling::bilinear;  // for warping the DEM and the imagery
 };
 
@@ -70,7 +70,7 @@ struct IngestResult {
   std::int64_t voids_filled = 0;
   std::int64_t nodata_samples = 0;  // level-0 samples left nodata (code 0) after filling
   double seconds = 0;
-  nlohmann::json manifest;  // the manifest written
+  nlohmann::json manifest;         // the manifest written
   nlohmann::json summary() const;  // what `--json` prints
 };
 

@@ -12,14 +12,14 @@ namespace voxel {
 // Its defaults are the defaults of every front end (voxel render, GET /v1/render and its OpenAPI
 // document, flyover specs): they read Camera{} rather than repeat the numbers.
 struct Camera {
-  double x = 0, y = 0;       // position in cells; any finite value (periodic maps wrap it)
-  double z = 0;              // altitude in cells (callers convert from metres); any finite value
-  double heading_deg = 0;    // clockwise from north (north is -y); any finite value
-  double pitch_deg = 0;      // positive looks up; (-kMaxPitchDeg, kMaxPitchDeg)
-  double fov_deg = 90;       // horizontal field of view; [kMinFovDeg, kMaxFovDeg]
+  double x = 0, y = 0;            // position in cells; any finite value (periodic maps wrap it)
+  double z = 0;                   // altitude in cells (callers convert from metres); any finite value
+  double heading_deg = 0;         // clockwise from north (north is -y); any finite value
+  double pitch_deg = 0;           // positive looks up; (-kMaxPitchDeg, kMaxPitchDeg)
+  double fov_deg = 90;            // horizontal field of view; [kMinFovDeg, kMaxFovDeg]
   int width = 640, height = 480;  // output pixels; >= 1 each, width * height <= limits.max_pixels
-  double distance = 1000;    // draw distance d_far in cells (depth along f); > 0
-  double near = 0.05;        // d_near in cells; (0, distance]; clamped to distance when larger
+  double distance = 1000;         // draw distance d_far in cells (depth along f); > 0
+  double near = 0.05;             // d_near in cells; (0, distance]; clamped to distance when larger
 };
 
 // |pitch| < 90 degrees: at 90 the horizon row tan(pitch) is infinite.
@@ -52,10 +52,10 @@ Camera reduce_position(Camera camera, int map_width, int map_height, bool period
 
 // Quantities derived from a camera, exactly as the contract writes them.
 struct View {
-  double fx, fy;    // forward f = (sin psi, -cos psi)
-  double rx, ry;    // right   r = (cos psi,  sin psi)
-  double focal;     // F = (Wi / 2) / tan(phi / 2), pixels
-  double horizon;   // y_h = Hi / 2 + F * tan(theta), rows from the top
+  double fx, fy;   // forward f = (sin psi, -cos psi)
+  double rx, ry;   // right   r = (cos psi,  sin psi)
+  double focal;    // F = (Wi / 2) / tan(phi / 2), pixels
+  double horizon;  // y_h = Hi / 2 + F * tan(theta), rows from the top
 
   explicit View(const Camera& c);
   // u for a column position given in pixels from the left edge (column c's centre is c + 0.5).

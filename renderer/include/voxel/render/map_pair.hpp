@@ -26,7 +26,7 @@ std::shared_ptr<Terrain> open_map_pair(const std::string& color_png, const std::
 // A terrain built from arrays in memory (tests, generated demo maps). `heights` are codes with the
 // given scale/offset; colours row-major. Periodic or not as asked.
 std::shared_ptr<Terrain> make_memory_terrain(int width, int height, std::vector<std::uint16_t> codes,
-                                             std::vector<Rgb> colors, double scale, double offset,
-                                             bool periodic, const std::string& name = "memory");
+                                             std::vector<Rgb> colors, double scale, double offset, bool periodic,
+                                             const std::string& name = "memory");
 
 }  // namespace voxel

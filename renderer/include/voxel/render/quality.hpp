@@ -10,15 +10,15 @@ enum class Sampling { nearest, bilinear };
 
 struct Quality {
   std::string name = "custom";
-  bool reference = false;     // the exact image: Lipschitz-safe march + Illinois false position, double precision
+  bool reference = false;  // the exact image: Lipschitz-safe march + Illinois false position, double precision
   Sampling sampling = Sampling::nearest;
-  double step_min = 1.0;      // depth step near the camera, cells
-  double step_growth = 0.02;  // step k is max(step_min + k * step_increment, step_growth * d), cells
-  double step_increment = 0;  // the classic loop's growth: +0.005 cells a step (s-macke/VoxelSpace)
-  int supersample = 1;        // n: n x n samples per pixel
+  double step_min = 1.0;            // depth step near the camera, cells
+  double step_growth = 0.02;        // step k is max(step_min + k * step_increment, step_growth * d), cells
+  double step_increment = 0;        // the classic loop's growth: +0.005 cells a step (s-macke/VoxelSpace)
+  int supersample = 1;              // n: n x n samples per pixel
   bool span_interpolation = false;  // blend colour/depth along a span between two depth samples
-  double lod_bias = 0.0;      // level = floor(log2(d / F * 2^bias)); large negative = always level 0
-  bool fixed_point = false;   // 32.32 fixed point ground-line positions instead of double
+  double lod_bias = 0.0;            // level = floor(log2(d / F * 2^bias)); large negative = always level 0
+  bool fixed_point = false;         // 32.32 fixed point ground-line positions instead of double
 };
 
 // "fast", "balanced", "high", "reference"; throws Error naming `quality` otherwise.

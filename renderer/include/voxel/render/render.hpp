@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "voxel/render/camera.hpp"
 #include "voxel/core/image.hpp"
+#include "voxel/render/camera.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/render/terrain.hpp"
 
@@ -18,10 +18,10 @@ namespace voxel {
 
 // What belongs to the scene rather than to the camera.
 struct Scene {
-  std::optional<Rgb> sky_flat;            // one flat sky colour; unset: the default gradient
+  std::optional<Rgb> sky_flat;  // one flat sky colour; unset: the default gradient
   Rgb sky_horizon{178, 204, 230}, sky_zenith{84, 130, 198};
-  std::optional<double> fog_distance;     // cells; fog amount = 1 - exp(-(d / fog)^2); unset: none
-  double vertical_exaggeration = 1.0;     // > 0
+  std::optional<double> fog_distance;  // cells; fog amount = 1 - exp(-(d / fog)^2); unset: none
+  double vertical_exaggeration = 1.0;  // > 0
   // Water (issue 10): terrain below the sea level (metres, finite) is a flat water surface at it
   // in `water`, darker with depth; unset: no sea (nodata marked as sea then lies at min_m).
   std::optional<double> sea_level;
@@ -36,10 +36,10 @@ struct Scene {
 };
 
 struct RenderStats {
-  std::uint64_t tiles_used = 0;      // tiles the view pinned
-  std::uint64_t depth_steps = 0;     // depth steps summed over the column strips (threads' work units)
-  std::uint64_t column_steps = 0;    // samples read: sample columns x depth steps, summed over strips
-  double ms = 0;                     // wall time of the render (no loading outside it)
+  std::uint64_t tiles_used = 0;    // tiles the view pinned
+  std::uint64_t depth_steps = 0;   // depth steps summed over the column strips (threads' work units)
+  std::uint64_t column_steps = 0;  // samples read: sample columns x depth steps, summed over strips
+  double ms = 0;                   // wall time of the render (no loading outside it)
 };
 
 struct RenderOutput {
@@ -83,8 +83,8 @@ void validate_scene(const Scene& scene);
 const std::vector<std::string>& render_error_fields();
 
 // Validates camera and scene (Error naming the field), then renders.
-RenderOutput render(const Terrain& terrain, const Camera& camera, const Scene& scene,
-                    const Quality& quality, const RenderOptions& options = {});
+RenderOutput render(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
+                    const RenderOptions& options = {});
 
 // Height of the exact (bilinear, level 0) surface in cells at a world point, or NaN outside a
 // non-periodic map. Used for agl altitudes and tests.

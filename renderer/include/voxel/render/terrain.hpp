@@ -12,15 +12,15 @@ namespace voxel {
 
 struct TerrainInfo {
   std::string name;
-  int width = 0, height = 0;   // level-0 samples
-  int tile_size = 256;         // samples per tile side (every level)
-  int levels = 1;              // level k has ceil(width / 2^k) x ceil(height / 2^k) samples
+  int width = 0, height = 0;  // level-0 samples
+  int tile_size = 256;        // samples per tile side (every level)
+  int levels = 1;             // level k has ceil(width / 2^k) x ceil(height / 2^k) samples
   bool periodic = false;
-  int bits = 16;               // height code bits as stored (8 or 16)
+  int bits = 16;                 // height code bits as stored (8 or 16)
   double scale = 1, offset = 0;  // metres = offset + scale * code
-  double cell_size_m = 1;      // horizontal size of a level-0 cell in metres (x spacing)
-  double min_m = 0, max_m = 0; // height range in metres
-  std::string version;         // changes whenever the content changes (used in ETags)
+  double cell_size_m = 1;        // horizontal size of a level-0 cell in metres (x spacing)
+  double min_m = 0, max_m = 0;   // height range in metres
+  std::string version;           // changes whenever the content changes (used in ETags)
   // Nodata (issue 10): the code that means "no terrain" (-1: none) and whether it is sea (water at
   // the scene's sea level, or at min_m without one) rather than void (neither drawn nor occluding).
   int nodata_code = -1;

@@ -22,8 +22,7 @@ class TileCache {
  public:
   explicit TileCache(std::uint64_t budget_bytes = std::uint64_t(512) << 20);
   // Returns the cached tile for `key` or calls `load` (outside the lock) and caches its result.
-  std::shared_ptr<const Tile> get(const std::string& key,
-                                  const std::function<std::shared_ptr<const Tile>()>& load);
+  std::shared_ptr<const Tile> get(const std::string& key, const std::function<std::shared_ptr<const Tile>()>& load);
   TileCacheStats stats() const;
   void clear();
 

@@ -14,16 +14,16 @@
 namespace voxel::server {
 
 struct CameraParam {
-  std::string name;        // query parameter (and viewer URL key)
-  std::string field;       // the renderer's field it sets ("camera.fov_deg", "scene.fog_distance"), or ""
-  std::string type;        // OpenAPI type: number, integer, string
-  std::string unit;        // "cells", "metres", "degrees", "pixels", "" (none)
+  std::string name;   // query parameter (and viewer URL key)
+  std::string field;  // the renderer's field it sets ("camera.fov_deg", "scene.fog_distance"), or ""
+  std::string type;   // OpenAPI type: number, integer, string
+  std::string unit;   // "cells", "metres", "degrees", "pixels", "" (none)
   std::optional<double> minimum, maximum;
   bool exclusive_minimum = false, exclusive_maximum = false;
   nlohmann::json default_value;     // null: no default (required, or absent means "none")
   std::vector<std::string> values;  // enum, when a choice
-  std::string flag;        // voxel render
-  std::string spec;        // flyover spec field
+  std::string flag;                 // voxel render
+  std::string spec;                 // flyover spec field
   std::string description;
   bool required = false;
 };
