@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "http_fixture.hpp"
+#include "voxel/render/camera.hpp"
 
 using voxel::test::expect_json_error;
 using voxel::test::hills_query;
@@ -153,6 +154,20 @@ TEST_F(Routes, ViewerPageIsServed) {
   EXPECT_EQ(res->get_header_value("Content-Type"), "text/html; charset=utf-8");
   EXPECT_NE(res->body.find("<canvas id=\"view\""), std::string::npos);
   EXPECT_NE(res->body.find("/v1/render?"), std::string::npos);
+  // The viewer starts at the server's camera defaults, written in from the parameter table.
+  const std::string begin = "/*camera-defaults*/";
+  const std::size_t a = res->body.find(begin), b = res->body.find("/*end*/", a);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  const std::string text = res->body.substr(a + begin.size(), b - a - begin.size());
+  // The server's JSON has no spaces; the page's fallback for file:// does: so this was written in.
+  EXPECT_EQ(text.find(' '), std::string::npos) << text;
+  const auto defaults = nlohmann::json::parse(text);
+  const voxel::Camera cam;
+  EXPECT_EQ(defaults.at("fov").get<double>(), cam.fov_deg);
+  EXPECT_EQ(defaults.at("distance").get<double>(), cam.distance);
+  EXPECT_EQ(defaults.at("heading").get<double>(), cam.heading_deg);
+  EXPECT_EQ(defaults.at("pitch").get<double>(), cam.pitch_deg);
 }
 
 TEST(Logs, OneJsonLinePerRequestWithStatusAndTime) {
