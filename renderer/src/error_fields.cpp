@@ -10,7 +10,7 @@ const std::vector<std::string>& render_error_fields() {
       "camera.near", "camera.width", "camera.height", "scene.fog_distance", "scene.sea_level", "scene.refraction",
       "scene.earth_radius_m", "scene.vertical_exaggeration",
       // The preset name (quality_preset) and a custom Quality's knobs (render()).
-      "quality", "supersample"};
+      "quality", "quality.supersample", "quality.step_min", "quality.step_increment", "quality.step_growth"};
   return fields;
 }
 

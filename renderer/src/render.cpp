@@ -56,11 +56,11 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
                     const RenderOptions& options) {
   validate(camera_in, options.limits);
   validate_scene(scene);
-  if (quality.supersample < 1 || quality.supersample > 8) throw Error("supersample", "must be in [1, 8]");
+  if (quality.supersample < 1 || quality.supersample > 8) throw Error("quality.supersample", "must be in [1, 8]");
   if (!quality.reference && !(quality.step_min > 0 || quality.step_growth > 0))
-    throw Error("quality", "step_min or step_growth must be > 0");
+    throw Error("quality.step_min", "step_min or step_growth must be > 0");
   if (!quality.reference && !(quality.step_increment >= 0 && std::isfinite(quality.step_increment)))
-    throw Error("quality", "step_increment must be >= 0");
+    throw Error("quality.step_increment", "must be >= 0");
   const auto start = std::chrono::steady_clock::now();
   const TerrainInfo& info = terrain.info();
 

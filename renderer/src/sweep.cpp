@@ -226,7 +226,8 @@ std::vector<DepthStep> depth_schedule(const Quality& q, const PinnedView& terrai
     steps.push_back({d, terrain.level_for_depth(d)});
     increment += q.step_increment;
     if (steps.size() > (std::size_t(1) << 24))
-      throw Error("quality", "the depth steps (step_min, step_growth) take more than 2^24 steps to the draw distance");
+      throw Error("quality.step_growth",
+                  "the depth steps (step_min, step_growth) take more than 2^24 steps to the draw distance");
   }
   return steps;
 }

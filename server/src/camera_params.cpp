@@ -97,7 +97,8 @@ std::optional<FieldNames> names_of_field(const std::string& field) {
 }
 
 bool internal_field(const std::string& field) {
-  static const char* const fields[] = {"camera.near", "scene.earth_radius_m", "supersample"};
+  static const char* const fields[] = {"camera.near",      "scene.earth_radius_m",   "quality.supersample",
+                                       "quality.step_min", "quality.step_increment", "quality.step_growth"};
   return std::find(std::begin(fields), std::end(fields), field) != std::end(fields);
 }
 

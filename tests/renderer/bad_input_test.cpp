@@ -276,17 +276,20 @@ TEST(BadInput, ErrorsNameTheRenderersFieldsAndEveryNameIsListed) {
   }
   Quality q = fast;
   q.supersample = 0;
-  EXPECT_EQ(subject_of(Camera{}, Scene{}, q), "supersample");
+  EXPECT_EQ(subject_of(Camera{}, Scene{}, q), "quality.supersample");
   q = fast;
   q.step_min = q.step_growth = 0;
-  EXPECT_EQ(subject_of(Camera{}, Scene{}, q), "quality");
+  EXPECT_EQ(subject_of(Camera{}, Scene{}, q), "quality.step_min");
+  q = fast;
+  q.step_increment = -1;
+  EXPECT_EQ(subject_of(Camera{}, Scene{}, q), "quality.step_increment");
   try {
     quality_preset("ultra");
     ADD_FAILURE() << "ultra is no preset";
   } catch (const Error& e) {
     EXPECT_EQ(e.subject(), "quality");
   }
-  for (const char* f : {"supersample", "quality"})
+  for (const char* f : {"quality.supersample", "quality.step_min", "quality.step_increment", "quality"})
     EXPECT_NE(std::find(listed.begin(), listed.end(), f), listed.end()) << f;
 }
 
