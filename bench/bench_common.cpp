@@ -95,6 +95,11 @@ ImageError compare(const RenderOutput& a, const RenderOutput& ref, const RenderO
   return e;
 }
 
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
 Timing time_render(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality, int reps,
                    bool warm_up) {
   if (warm_up) render(terrain, camera, scene, quality);
@@ -105,9 +110,8 @@ Timing time_render(const Terrain& terrain, const Camera& camera, const Scene& sc
     ms.push_back(out.stats.ms);
     t.depth_steps = out.stats.depth_steps;
   }
-  std::sort(ms.begin(), ms.end());
-  t.median_ms = ms[ms.size() / 2];
-  t.min_ms = ms.front();
+  t.median_ms = median(ms);
+  t.min_ms = *std::min_element(ms.begin(), ms.end());
   return t;
 }
 

@@ -42,6 +42,9 @@ struct Timing {
   double median_ms = 0, min_ms = 0;  // render wall time (RenderStats.ms), terrain already loaded
   std::uint64_t depth_steps = 0;
 };
+// The middle element (the upper one of an even count) of a non-empty sample.
+double median(std::vector<double> values);
+
 // An optional warm-up render (tiles loaded, pool started), then `reps` timed renders.
 Timing time_render(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality, int reps,
                    bool warm_up = true);

@@ -42,17 +42,20 @@ void add_comanche(SceneSet& set, const Paths& paths, const std::string& color, c
       {name + "-high", name + " high", terrain, camera_at(*terrain, x, y, 300, false, heading, -30, 1000), {}});
 }
 
+// 20 m cells; the suite's Longyearbyen cameras stand 35 % / 55 % across the map.
+Camera longyearbyen_camera(const Terrain& terrain, double metres, bool agl, double heading, double pitch) {
+  const TerrainInfo& info = terrain.info();
+  return camera_at(terrain, 0.35 * info.width, 0.55 * info.height, metres_to_cells(info, metres), agl, heading, pitch,
+                   800);
+}
+
 }  // namespace
 
 std::vector<SceneView> longyearbyen_views(const std::shared_ptr<Terrain>& terrain) {
-  const TerrainInfo& info = terrain->info();
-  // 20 m cells: low flight 150 m above the valley floor looking up Adventdalen-ward (east-north-east),
-  // high flight at 2500 m looking down over the whole map.
-  const double x = 0.35 * info.width, y = 0.55 * info.height;
-  const double low_agl = metres_to_cells(info, 150), high = metres_to_cells(info, 2500);
-  return {
-      {"longyearbyen-low", "Longyearbyen low", terrain, camera_at(*terrain, x, y, low_agl, true, 60, -4, 800), {}},
-      {"longyearbyen-high", "Longyearbyen high", terrain, camera_at(*terrain, x, y, high, false, 60, -30, 800), {}}};
+  // Low flight 150 m above the valley floor looking up Adventdalen-ward (east-north-east), high
+  // flight at 2500 m looking down over the whole map.
+  return {{"longyearbyen-low", "Longyearbyen low", terrain, longyearbyen_camera(*terrain, 150, true, 60, -4), {}},
+          {"longyearbyen-high", "Longyearbyen high", terrain, longyearbyen_camera(*terrain, 2500, false, 60, -30), {}}};
 }
 
 SceneSet load_scenes(const Paths& paths) {
@@ -77,16 +80,11 @@ SceneSet load_scenes(const Paths& paths) {
     ingest(o);
   }
   auto terrain = open_dataset(set.longyearbyen_dataset, std::make_shared<TileCache>());
-  const std::vector<SceneView> views = longyearbyen_views(terrain);
-  set.views.insert(set.views.end(), views.begin(), views.end());
+  for (auto& v : longyearbyen_views(terrain)) set.views.push_back(std::move(v));
   // Water (issue 10): the low flight turned west-north-west, to Adventfjorden and its shore, with
   // the sea raised to 40 m, so that the water surface and its shoreline are measured like terrain.
-  const TerrainInfo& info = terrain->info();
-  SceneView water = views.front();
-  water.id = "longyearbyen-water";
-  water.title = "Longyearbyen water";
-  water.camera =
-      camera_at(*terrain, 0.35 * info.width, 0.55 * info.height, metres_to_cells(info, 150), true, 300, -4, 800);
+  SceneView water{
+      "longyearbyen-water", "Longyearbyen water", terrain, longyearbyen_camera(*terrain, 150, true, 300, -4), {}};
   water.scene.sea_level = 40.0;
   set.views.push_back(std::move(water));
   return set;

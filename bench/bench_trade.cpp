@@ -99,12 +99,9 @@ std::vector<double> round_robin_ms(const SceneView& view, const Camera& cam, con
     std::shuffle(order.begin(), order.end(), shuffle_rng);
     for (std::size_t k : order) ms[k].push_back(render(*view.terrain, cam, view.scene, *qs[k]).stats.ms);
   }
-  std::vector<double> median;
-  for (auto& m : ms) {
-    std::sort(m.begin(), m.end());
-    median.push_back(m[m.size() / 2]);
-  }
-  return median;
+  std::vector<double> medians;
+  for (const auto& m : ms) medians.push_back(median(m));
+  return medians;
 }
 
 nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes) {

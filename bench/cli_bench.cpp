@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_cli.hpp"
+#include "bench_common.hpp"
 #include "bench_suite.hpp"
 #include "commands.hpp"
 #include "voxel/core/error.hpp"
@@ -21,11 +22,6 @@ double process_cpu_ms() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace
@@ -62,7 +58,7 @@ void add_bench_options(CLI::App* cmd) {
       ms.push_back(r.stats.ms);
       stats = r.stats;
     }
-    const double cpu_median = median(cpu_ms);
+    const double cpu_median = bench::median(cpu_ms);
     // A column step: one column at one depth (read, project, maybe a span), every thread's summed.
     const double ns_per_column_step = stats.column_steps ? cpu_median * 1e6 / double(stats.column_steps) : 0;
     nlohmann::json j = {{"quality", quality.name},
@@ -70,7 +66,7 @@ void add_bench_options(CLI::App* cmd) {
                         {"height", camera.height},
                         {"frames", *frames},
                         {"threads", options.threads},
-                        {"ms_median", median(ms)},
+                        {"ms_median", bench::median(ms)},
                         {"ms_min", *std::min_element(ms.begin(), ms.end())},
                         {"ms_max", *std::max_element(ms.begin(), ms.end())},
                         {"cpu_ms_median", cpu_median},

@@ -79,7 +79,8 @@ class Pool {
     wake_.notify_all();
     for (auto& w : workers_) w.join();
   }
-  int size() const { return int(workers_.size()) + 1; }
+  int workers() const { return int(workers_.size()); }
+  int size() const { return workers() + 1; }  // with a caller that works
 
   // The caller drains the job with the workers (caller_works) or only waits for them.
   void run(int n, int helpers, const std::function<void(int)>& task, bool caller_works = true) {
@@ -162,7 +163,7 @@ void parallel_for(int n, int threads, const std::function<void(int)>& task, JobP
   if (n <= 0) return;
   if (priority == JobPriority::background) {
     Pool& p = background_pool();
-    const int want = threads <= 0 ? p.size() - 1 : std::min(threads, p.size() - 1);
+    const int want = threads <= 0 ? p.workers() : std::min(threads, p.workers());
     p.run(n, std::max(1, std::min(want, n)), task, false);
     return;
   }

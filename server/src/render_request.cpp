@@ -8,6 +8,7 @@
 
 #include "http_error.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 #include "voxel/core/rgb_hex.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/server/camera_params.hpp"
@@ -15,16 +16,10 @@
 namespace voxel::server {
 namespace {
 
-// Exact, locale-free: 17 significant digits round-trip every double.
-std::string exact(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 void check_limit(const std::string& param, double value, double limit, const std::string& limit_name) {
   if (value > limit)
-    throw HttpError(413, param, exact(value) + " exceeds the server limit " + limit_name + " = " + exact(limit));
+    throw HttpError(413, param,
+                    number_text(value) + " exceeds the server limit " + limit_name + " = " + number_text(limit));
 }
 
 int read_side(QueryReader& q, const std::string& name, int fallback, int limit, const std::string& limit_name) {
@@ -176,7 +171,7 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
   r.fog = q.number("fog");
   r.exaggeration = q.number("exaggeration").value_or(r.exaggeration);
   if (!(r.exaggeration > 0 && r.exaggeration <= 1000))
-    throw HttpError(400, "exaggeration", exact(r.exaggeration) + " is outside (0, 1000]");
+    throw HttpError(400, "exaggeration", number_text(r.exaggeration) + " is outside (0, 1000]");
   if (auto sea = q.number("sea_level")) {
     check_closed_range("sea_level", *sea, -1e6, 1e7, "metres");
     r.sea_level = *sea;
@@ -202,29 +197,29 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
 std::string RenderRequest::canonical() const {
   std::string s = "render/1|dataset=" + dataset;
   if (geographic)
-    s += "|lat=" + exact(lat) + "|lon=" + exact(lon);
+    s += "|lat=" + number_text(lat) + "|lon=" + number_text(lon);
   else
-    s += "|x=" + exact(x) + "|y=" + exact(y);
-  s += "|alt=" + exact(alt_m) + (alt_agl ? "|agl" : "|msl");
-  s += "|heading=" + exact(heading) + "|pitch=" + exact(pitch) + "|fov=" + exact(fov);
+    s += "|x=" + number_text(x) + "|y=" + number_text(y);
+  s += "|alt=" + number_text(alt_m) + (alt_agl ? "|agl" : "|msl");
+  s += "|heading=" + number_text(heading) + "|pitch=" + number_text(pitch) + "|fov=" + number_text(fov);
   s += "|size=" + std::to_string(width) + "x" + std::to_string(height);
-  s += "|distance=" + exact(distance) + "|quality=" + quality;
+  s += "|distance=" + number_text(distance) + "|quality=" + quality;
   if (sky) s += "|sky=" + std::to_string(sky->r) + "," + std::to_string(sky->g) + "," + std::to_string(sky->b);
-  if (fog) s += "|fog=" + exact(*fog);
+  if (fog) s += "|fog=" + number_text(*fog);
   s += "|" + (depth ? std::string("depth") : format);
   if (image_quality && (format == "jpeg" || format == "webp")) s += "|q=" + std::to_string(*image_quality);
   // Appended only when given, so the ETags of requests without them are unchanged.
-  if (exaggeration != 1) s += "|exaggeration=" + exact(exaggeration);
+  if (exaggeration != 1) s += "|exaggeration=" + number_text(exaggeration);
   if (look_at) {
-    s += look_at->geographic ? "|look_at_lat=" + exact(look_at->lat) + "|look_at_lon=" + exact(look_at->lon)
-                             : "|look_at_x=" + exact(look_at->x) + "|look_at_y=" + exact(look_at->y);
-    if (look_at->alt_m) s += "|look_at_alt=" + exact(*look_at->alt_m);
+    s += look_at->geographic ? "|look_at_lat=" + number_text(look_at->lat) + "|look_at_lon=" + number_text(look_at->lon)
+                             : "|look_at_x=" + number_text(look_at->x) + "|look_at_y=" + number_text(look_at->y);
+    if (look_at->alt_m) s += "|look_at_alt=" + number_text(*look_at->alt_m);
   }
-  if (sea_level) s += "|sea_level=" + exact(*sea_level);
+  if (sea_level) s += "|sea_level=" + number_text(*sea_level);
   if (water != Scene{}.water)
     s += "|water=" + std::to_string(water.r) + "," + std::to_string(water.g) + "," + std::to_string(water.b);
   if (curvature) s += *curvature ? "|curvature=on" : "|curvature=off";
-  if (refraction != Scene{}.refraction) s += "|refraction=" + exact(refraction);
+  if (refraction != Scene{}.refraction) s += "|refraction=" + number_text(refraction);
   return s;
 }
 

@@ -66,8 +66,9 @@ TEST(ThreadPool, BackgroundJobRethrowsTheFirstError) {
 }
 
 TEST(ThreadPool, BackgroundAndInteractiveJobsRunAtOnce) {
-  // A background job that waits for an interactive one to have run: with one shared pool (or the
-  // caller blocked behind the background job) this would never finish.
+  // A background job that waits for an interactive one to have run: if jobs ran one at a time (a
+  // process-wide lock, as before issue 9) the interactive job would wait for the background one,
+  // which waits for it, and this would never finish.
   std::atomic<bool> interactive_done{false};
   std::thread slow([&] {
     parallel_for(
