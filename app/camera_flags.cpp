@@ -50,7 +50,7 @@ void ViewFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--curvature", curvature, "Earth curvature on|off (default on for georeferenced datasets)")
       ->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("--refraction", refraction, "refraction coefficient K in [-1, 1) (default 0.13)");
-  cmd.add_option("--threads", threads, "render threads (0: every core)");
+  cmd.add_option("--threads", threads, "threads for the render and the JPEG encoding (0: every core)");
   cmd.add_option("--lat", lat, "camera latitude, WGS 84 degrees (instead of --x/--y; needs a georeferenced dataset)");
   cmd.add_option("--lon", lon, "camera longitude, WGS 84 degrees");
   cmd.add_option("--alt-ref,--alt_ref", alt_ref, "msl: --alt above the datum; agl: above the ground under the camera")

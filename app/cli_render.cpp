@@ -25,6 +25,7 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
   } else {
     codec::EncodeOptions eo;
     eo.quality = image_quality;
+    eo.threads = flags.threads;
     write_file_atomically(out, codec::encode(result.image, format, eo));
   }
   if (!depth_out.empty()) {

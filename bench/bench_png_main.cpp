@@ -1,5 +1,6 @@
-// voxel_bench_png [COLOR.png HEIGHT.png]: the PNG encoding time of a served frame on its own, for
-// each zlib level and filter choice, to choose config png.zlib_level / png.filter by measurement.
+// voxel_bench_png [COLOR.png HEIGHT.png]: the encoding time of a served frame on its own: libpng for
+// each zlib level and filter choice (to choose config png.zlib_level / png.filter by measurement),
+// then every codec the server uses (libdeflate PNG, TurboJPEG in 1 and 2 strips, WebP).
 // Renders one 1280x720 and one 640x480 `fast` frame (a Comanche map pair if given, else the
 // generated test dataset), then encodes each 15 times per setting; prints the median ms and bytes.
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <memory>
 
 #include "server_test_support.hpp"
+#include "voxel/codec/codec.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
 #include "voxel/render/png.hpp"
@@ -25,25 +27,43 @@ int main(int argc, char** argv) {
     terrain = voxel::open_dataset(dir / "hills", std::make_shared<voxel::TileCache>());
     cam.x = 150, cam.y = 190, cam.z = 150, cam.pitch_deg = -20, cam.distance = 1000;
   }
-  std::printf("%-9s %-5s %-9s %10s %10s\n", "size", "zlib", "filter", "median_ms", "bytes");
+  auto median_ms = [](auto&& encode, std::size_t& bytes) {
+    std::vector<double> ms;
+    for (int i = 0; i < 15; ++i) {
+      auto t0 = std::chrono::steady_clock::now();
+      bytes = encode().size();
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(ms.begin(), ms.end());
+    return ms[ms.size() / 2];
+  };
+  std::vector<voxel::Image> frames;
   for (auto [w, h] : {std::pair{1280, 720}, std::pair{640, 480}}) {
     cam.width = w;
     cam.height = h;
-    auto out = voxel::render(*terrain, cam, voxel::Scene{}, voxel::quality_preset("fast"));
+    frames.push_back(voxel::render(*terrain, cam, voxel::Scene{}, voxel::quality_preset("fast")).image);
+  }
+  std::printf("%-9s %-5s %-9s %10s %10s\n", "size", "zlib", "filter", "median_ms", "bytes");
+  for (const voxel::Image& image : frames)
     for (int level : {0, 1, 2, 3, 6, 9})
       for (bool none : {true, false}) {
-        std::vector<double> ms;
         std::size_t bytes = 0;
-        for (int i = 0; i < 15; ++i) {
-          auto t0 = std::chrono::steady_clock::now();
-          auto png = voxel::encode_png(out.image, voxel::PngOptions{level, none});
-          ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-          bytes = png.size();
-        }
-        std::sort(ms.begin(), ms.end());
-        std::printf("%4dx%-4d %-5d %-9s %10.2f %10zu\n", w, h, level, none ? "none" : "adaptive", ms[ms.size() / 2],
-                    bytes);
+        double ms = median_ms([&] { return voxel::encode_png(image, voxel::PngOptions{level, none}); }, bytes);
+        std::printf("%4dx%-4d %-5d %-9s %10.2f %10zu\n", image.width, image.height, level, none ? "none" : "adaptive",
+                    ms, bytes);
       }
-  }
+  std::printf("\n%-9s %-16s %7s %10s %10s\n", "size", "codec", "threads", "median_ms", "bytes");
+  namespace codec = voxel::codec;
+  for (const voxel::Image& image : frames)
+    for (auto [format, threads] : {std::pair{codec::ImageFormat::png, 1}, std::pair{codec::ImageFormat::jpeg, 1},
+                                   std::pair{codec::ImageFormat::jpeg, 2}, std::pair{codec::ImageFormat::webp, 1}}) {
+      codec::EncodeOptions eo;
+      eo.threads = threads;
+      std::size_t bytes = 0;
+      double ms = median_ms([&] { return codec::encode(image, format, eo); }, bytes);
+      std::printf("%4dx%-4d %-16s %7d %10.2f %10zu\n", image.width, image.height,
+                  format == codec::ImageFormat::png ? "png (libdeflate)" : codec::format_name(format), threads, ms,
+                  bytes);
+    }
   return 0;
 }

@@ -17,7 +17,6 @@ add_library(voxel_renderer
   src/reference.cpp
   src/render.cpp
   src/error_fields.cpp
-  src/thread_pool.cpp
   src/cancel.cpp
 )
 target_include_directories(voxel_renderer PUBLIC include PRIVATE src)

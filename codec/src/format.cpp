@@ -95,7 +95,7 @@ std::vector<std::uint8_t> encode(const Image& image, ImageFormat format, const E
     case ImageFormat::png:
       return encode_png(image, options.png_level);
     case ImageFormat::jpeg:
-      return encode_jpeg(image, options.quality);
+      return encode_jpeg(image, options.quality, options.threads);
     case ImageFormat::webp:
       return encode_webp(image, options.quality);
   }

@@ -84,6 +84,7 @@ struct VideoEncoder::Impl {
   std::string subject;
   Sink sink;
   bool aborted = false, finished = false;
+  bool header_written = false, trailer_written = false;
   AVFormatContext* fmt = nullptr;
   AVCodecContext* codec = nullptr;
   AVStream* stream = nullptr;
@@ -179,6 +180,7 @@ struct VideoEncoder::Impl {
     const int header = avformat_write_header(fmt, &options);
     av_dict_free(&options);
     check(header, "writing the header");
+    header_written = true;
 
     frame = av_frame_alloc();
     packet = av_packet_alloc();
@@ -233,12 +235,20 @@ struct VideoEncoder::Impl {
     finished = true;
     check(avcodec_send_frame(codec, nullptr), "flushing the encoder");
     drain();
+    trailer_written = true;
     check(av_write_trailer(fmt), "writing the trailer");
     if (custom_io) avio_flush(fmt->pb);
     if (aborted) throw Error("video", "aborted by the sink (client gone) while writing the trailer");
   }
 
   ~Impl() {
+    // A video given up half way (a failed frame, a sink that stopped) still gets its trailer call:
+    // that is where a muxer frees what it holds (the GIF muxer keeps the previous frame's packet).
+    // The sink is not called again.
+    if (header_written && !trailer_written) {
+      aborted = true;
+      av_write_trailer(fmt);
+    }
     sws_freeContext(sws);
     av_packet_free(&packet);
     av_frame_free(&frame);

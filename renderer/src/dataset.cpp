@@ -15,9 +15,9 @@
 #include <random>
 
 #include "dataset_file.hpp"
-#include "thread_pool.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/hash.hpp"
+#include "voxel/core/thread_pool.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/tile_store.hpp"
 

@@ -7,9 +7,9 @@
 
 #include "cancel.hpp"
 #include "strip.hpp"
-#include "thread_pool.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/number_text.hpp"
+#include "voxel/core/thread_pool.hpp"
 
 namespace voxel {
 

@@ -140,6 +140,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     codec::EncodeOptions eo;
     eo.png_level = ctx.png.zlib_level;
     eo.quality = request.image_quality.value_or(85);
+    eo.threads = options.threads;  // as many strips at once as the render had threads
     bytes = codec::encode(out.image, format, eo);
     mime = codec::mime_type(format);
   }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <tuple>
 
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
@@ -89,6 +90,59 @@ TEST(Jpeg, DecodesWithinThePsnrBoundAndQualityOrdersIt) {
   EXPECT_GE(p85, 29.0);
   EXPECT_GT(p100, p85);
   EXPECT_GT(p85, p30);
+}
+
+// Counts JPEG markers FF xx in the entropy-coded data too (stuffed FF 00 bytes are not markers).
+int count_markers(const std::vector<std::uint8_t>& j, int lo, int hi) {
+  int n = 0;
+  for (std::size_t i = 0; i + 1 < j.size(); ++i)
+    if (j[i] == 0xFF && j[i + 1] >= lo && j[i + 1] <= hi) ++n;
+  return n;
+}
+
+TEST(Jpeg, StripsEncodedAtOnceDecodeToExactlyTheOneStripPixels) {
+  // Heights that are and are not whole MCU rows, widths that are and are not whole MCUs, and more
+  // strips than eight (the restart markers RST0..RST7 cycle).
+  for (auto [w, h, threads] : {std::tuple{1280, 720, 2}, std::tuple{1000, 333, 3}, std::tuple{720, 1283, 11}}) {
+    Image view = rendered_view(w, h);
+    auto one = codec::encode_jpeg(view, 85, 1);
+    auto strips = codec::encode_jpeg(view, 85, threads);
+    Image a = codec::decode_jpeg(one.data(), one.size()), b = codec::decode_jpeg(strips.data(), strips.size());
+    ASSERT_EQ(b.width, w);
+    ASSERT_EQ(b.height, h);
+    EXPECT_EQ(a.rgb, b.rgb) << w << "x" << h << " in " << threads << " strips";
+    EXPECT_EQ(count_markers(one, 0xDD, 0xDD), 0);     // no restart interval in one strip
+    EXPECT_EQ(count_markers(strips, 0xDD, 0xDD), 1);  // DRI
+    const int mcu_rows = (h + 15) / 16, rows = (mcu_rows + threads - 1) / threads;
+    EXPECT_EQ(count_markers(strips, 0xD0, 0xD7), (mcu_rows + rows - 1) / rows - 1) << w << "x" << h;
+    EXPECT_NEAR(double(strips.size()), double(one.size()), 0.01 * double(one.size()));
+  }
+}
+
+TEST(Jpeg, StripsDecodeWithFfmpegsOwnDecoderToo) {
+  // Another decoder than libjpeg-turbo's: FFmpeg's MJPEG decoder must follow the restart markers
+  // through every strip (a wrong join decodes to noise from the first restart on).
+  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  test::TempDir dir;
+  Image view = rendered_view(1280, 720);
+  write_bytes(dir / "strips.jpg", codec::encode_jpeg(view, 85, 4));
+  const std::string raw = dir / "strips.rgb";
+  ASSERT_EQ(std::system(("ffmpeg -v error -i " + (dir / "strips.jpg") + " -f rawvideo -pix_fmt rgb24 " + raw).c_str()),
+            0);
+  std::ifstream f(raw, std::ios::binary);
+  Image back(view.width, view.height);
+  f.read(reinterpret_cast<char*>(back.rgb.data()), std::streamsize(back.rgb.size()));
+  ASSERT_EQ(f.gcount(), std::streamsize(back.rgb.size()));
+  EXPECT_EQ(f.peek(), EOF);  // one frame of exactly this size
+  const double db = codec::psnr(view, back);
+  std::printf("JPEG in 4 strips, decoded by FFmpeg: %.1f dB\n", db);
+  EXPECT_GE(db, 29.0);
+}
+
+TEST(Jpeg, SmallImagesAreOneStripWhateverTheThreads) {
+  Image view = rendered_view(200, 100);  // 20 K pixels: a thread would cost more than it saves
+  EXPECT_EQ(codec::encode_jpeg(view, 85, 8), codec::encode_jpeg(view, 85, 1));
+  EXPECT_THROW(codec::encode_jpeg(view, 0, 2), Error);
 }
 
 TEST(Webp, DecodesWithinThePsnrBoundAndQualityOrdersIt) {

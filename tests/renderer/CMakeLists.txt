@@ -14,7 +14,6 @@ set(RENDERER_TESTS
   water_test.cpp
   curvature_test.cpp
   transpose_test.cpp
-  thread_pool_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -33,14 +32,10 @@ foreach(src ${RENDERER_TESTS})
 endforeach()
 # transpose_test checks an internal piece of the renderer (renderer/src/transpose.hpp).
 target_include_directories(transpose_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
-target_include_directories(thread_pool_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 add_dependencies(cli_test voxel)
 add_dependencies(cli_scene_test voxel)
 target_link_libraries(cli_test PRIVATE voxel_codec)
-
-# The suites the test command's sanitizer pass builds and runs (ASan + UBSan, scripts/test.sh):
-# every renderer suite but the CLI ones, which need the whole program.
-set(VOXEL_SANITIZER_SUITES ${RENDERER_TESTS})
-list(REMOVE_ITEM VOXEL_SANITIZER_SUITES cli_test.cpp cli_scene_test.cpp)
-list(TRANSFORM VOXEL_SANITIZER_SUITES REPLACE "\\.cpp$" "")
-add_custom_target(voxel_sanitizer_suites DEPENDS ${VOXEL_SANITIZER_SUITES})
+# `voxel bench` execs voxel-bench, built only with VOXEL_BENCHMARKS (the sanitizer build has none).
+if(VOXEL_BENCHMARKS)
+  target_compile_definitions(cli_test PRIVATE VOXEL_HAVE_BENCH=1)
+endif()

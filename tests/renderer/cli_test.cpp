@@ -171,6 +171,9 @@ TEST(Cli, CameraFileGivesTheCameraAndFlagsOverrideIt) {
 }
 
 TEST(Cli, BenchPrintsAJsonSummaryOnItsLastLine) {
+#ifndef VOXEL_HAVE_BENCH
+  GTEST_SKIP() << "voxel-bench is not built here (VOXEL_BENCHMARKS=OFF)";
+#endif
   TempDir dir;
   auto map = make_pair(dir);
   auto r = run("bench --map " + map + " --x 10 --y 50 --alt 250 --width 64 --height 48 --quality fast --frames 3");

@@ -31,6 +31,7 @@ const char* mime_type(ImageFormat f);    // "image/png", ...
 struct EncodeOptions {
   int quality = 85;   // JPEG and WebP, 1..100
   int png_level = 1;  // libdeflate level for PNG, 0..12 (1: fastest that still compresses)
+  int threads = 1;    // JPEG strips encoded at once on the shared pool (0: every usable CPU)
 };
 
 // Throws voxel::Error("format"/"quality", ...) on a bad option; never returns an empty buffer.
@@ -40,8 +41,10 @@ std::vector<std::uint8_t> encode(const Image& image, ImageFormat format, const E
 // zlib stream compressed by libdeflate: what libpng, browsers and pngcheck read.
 std::vector<std::uint8_t> encode_png(const Image& image, int level = 1);
 std::vector<std::uint8_t> encode_png(const GreyImage& image, int level = 1);  // bits 8 or 16
-// 4:2:0 chroma, TurboJPEG's fast DCT.
-std::vector<std::uint8_t> encode_jpeg(const Image& image, int quality = 85);
+// 4:2:0 chroma, TurboJPEG's fast DCT. With threads > 1 and an image of 128 K pixels or more, strips
+// of whole MCU rows are encoded at once and joined with restart markers (a standard baseline JPEG
+// that decodes to exactly the pixels of the one-strip encoding).
+std::vector<std::uint8_t> encode_jpeg(const Image& image, int quality = 85, int threads = 1);
 // libwebp lossy, method 0 (its fastest).
 std::vector<std::uint8_t> encode_webp(const Image& image, int quality = 85);
 

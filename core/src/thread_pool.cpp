@@ -1,4 +1,4 @@
-#include "thread_pool.hpp"
+#include "voxel/core/thread_pool.hpp"
 
 #include <sched.h>
 #include <sys/resource.h>

@@ -1,4 +1,4 @@
-// The render worker pools (renderer/src/thread_pool.cpp): an interactive job runs every task, the
+// The worker pools (core/src/thread_pool.cpp): an interactive job runs every task, the
 // caller among the threads; a background job runs every task on the low-priority workers only
 // (nice 19, never the caller), rethrows a task's exception, and runs while an interactive job does.
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "thread_pool.hpp"
+#include "voxel/core/thread_pool.hpp"
 
 using namespace voxel;
 

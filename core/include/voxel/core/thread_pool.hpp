@@ -1,7 +1,7 @@
 #pragma once
-// One worker pool per process, created on first use and shared by every concurrent render: each
-// `parallel_for` is a job that the calling thread works on itself while idle workers join it, so
-// two renders at once run side by side instead of one after the other.
+// One worker pool per process, created on first use and shared by every concurrent render and
+// image encoder: each `parallel_for` is a job that the calling thread works on itself while idle
+// workers join it, so two renders at once run side by side instead of one after the other.
 #include <functional>
 
 namespace voxel {
