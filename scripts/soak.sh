@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Soak (issue 11): `voxel serve` under mixed traffic for MINUTES (default 10): fast, balanced and
 # reference renders, flyover ZIPs, bad requests (4xx), clients that hang up mid-response, slow
-# header senders. Every minute it prints the server's RSS, open descriptors and threads, and per
-# class the request count, statuses and latency percentiles (curl's time_total).
+# header senders. Every minute it prints the server's RSS (and the tile cache's share of it), open
+# descriptors and threads, and per class the request count, statuses and latency percentiles
+# (curl's time_total).
 # Usage: bash scripts/soak.sh [MINUTES]      BUILD_DIR=build (needs voxel, voxel_test_make_dataset)
 # Exit status 1 when a request got a status outside its class's expected ones, or the server died.
 set -euo pipefail
@@ -113,7 +114,8 @@ for minute in $(seq "$MINUTES"); do
   rss=$(awk '/VmRSS/ {print $2}' /proc/$SERVER/status)
   threads=$(awk '/Threads/ {print $2}' /proc/$SERVER/status)
   fds=$(ls /proc/$SERVER/fd | wc -l)
-  echo "minute $minute: rss=$((rss / 1024)) MiB fds=$fds threads=$threads"
+  cache=$(curl -s --max-time 5 "$URL/metrics" | awk '$1 == "voxel_tile_cache_bytes" { printf "%d", $2 / 1048576 }')
+  echo "minute $minute: rss=$((rss / 1024)) MiB (tile cache ${cache:-?} MiB) fds=$fds threads=$threads"
   stats $((end - 60)) "$end"
 done
 unexpected=$(wc -l <"$WORK/unexpected.log" 2>/dev/null || echo 0)

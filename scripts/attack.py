@@ -1,0 +1,329 @@
+#!/usr/bin/env python3
+"""The attacks of issue 11, black-box, against any build of `voxel serve` (not a ctest test: the
+regression tests are tests/server/test_hardening.cpp; this script shows what an old build did).
+
+usage: scripts/attack.py VOXEL_BINARY [SHARED_DATA_DIR]
+
+Starts VOXEL_BINARY serve on 127.0.0.1 (a port of its choosing) with a config of keys every build
+knows, on data/rmnp_dem.tif ingested by that same binary and, when the shared data folder has them,
+the Comanche map pair C1W/D1 (periodic, for the flyover attacks). Runs each attack for a few seconds
+and prints `held` or `BROKE` with what was measured; exits 1 when any broke. Every connection goes to
+127.0.0.1 only, every attack is bounded in time, and the server is killed at the end.
+"""
+import json, os, shutil, signal, socket, subprocess, sys, tempfile, threading, time, urllib.request
+
+binary = os.path.abspath(sys.argv[1])
+shared = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), "../../shared/data")
+root = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+work = tempfile.mkdtemp(prefix="voxel_attack.")
+datasets = os.path.join(work, "datasets")
+os.makedirs(datasets)
+results = []
+
+
+def report(name, held, what):
+    results.append(held)
+    print(f"  {'held ' if held else 'BROKE'}  {name}: {what}", flush=True)
+
+
+def ingest(name, dem, *extra):
+    subprocess.run([binary, "ingest", dem, *extra, "--out", os.path.join(datasets, name)], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+ingest("rmnp", os.path.join(root, "data/rmnp_dem.tif"), "--imagery", os.path.join(root, "data/rmnp_rgb.tif"))
+shutil.copytree(os.path.join(datasets, "rmnp"), os.path.join(datasets, "broken"))
+color, height = os.path.join(shared, "comanche/C1W.png"), os.path.join(shared, "comanche/D1.png")
+maps = [{"name": "c1w", "color": color, "height": height}] if os.path.exists(color) else []
+config = {"bind": "127.0.0.1", "port": 0, "datasets": datasets, "log_level": "error", "maps": maps}
+with open(os.path.join(work, "serve.json"), "w") as f:
+    json.dump(config, f)
+serve_out = open(os.path.join(work, "serve.out"), "w+")
+server = subprocess.Popen([binary, "serve", "--config", os.path.join(work, "serve.json")], stdout=serve_out,
+                          stderr=subprocess.STDOUT)
+port = None
+for _ in range(200):
+    serve_out.seek(0)
+    text = serve_out.read()
+    if "http://127.0.0.1:" in text:
+        port = int(text.split("http://127.0.0.1:")[1].split("/")[0].split()[0])
+        break
+    time.sleep(0.05)
+if not port:
+    print("the server did not start:", text)
+    sys.exit(2)
+print(f"== {binary}: serving on 127.0.0.1:{port}")
+
+
+def get(path, timeout=5.0, headers=None):
+    """(status, body, seconds); status None when no answer came within the timeout."""
+    req = urllib.request.Request(f"http://127.0.0.1:{port}{path}", headers=headers or {})
+    t0 = time.monotonic()
+    try:
+        with urllib.request.urlopen(req, timeout=timeout) as r:
+            return r.status, r.read(), time.monotonic() - t0
+    except urllib.error.HTTPError as e:
+        return e.code, e.read(), time.monotonic() - t0
+    except Exception:
+        return None, b"", time.monotonic() - t0
+
+
+def rss_mib():
+    with open(f"/proc/{server.pid}/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+    return 0
+
+
+def cpu_s():
+    with open(f"/proc/{server.pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def connect():
+    s = socket.create_connection(("127.0.0.1", port), timeout=5)
+    s.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+    return s
+
+
+def read_until_closed_or(s, seconds, want=None):
+    """Bytes read until the peer closes, `want` appears, or `seconds` pass."""
+    s.settimeout(0.2)
+    data, end = b"", time.monotonic() + seconds
+    while time.monotonic() < end:
+        try:
+            chunk = s.recv(65536)
+        except socket.timeout:
+            continue
+        except OSError:
+            break
+        if not chunk:
+            break
+        data += chunk
+        if want and data.count(want[0]) >= want[1]:
+            break
+    return data
+
+
+VIEW = "/v1/render?dataset=rmnp&x=400&y=400&alt=600&pitch=-20&width=160&height=90&quality=fast"
+FLYOVER = ('{"fps": 10, "duration_s": 60, "width": 96, "height": 64, "quality": "%s", '
+           '"keyframes": [{"t": 0, "x": 10, "y": 10, "alt": 300, "pitch": -10}, '
+           '{"t": 60, "x": 1e8, "y": 7e7, "alt": 300, "pitch": -10}]}')
+
+
+def health_worst(seconds):
+    worst, end = 0.0, time.monotonic() + seconds
+    while time.monotonic() < end:
+        status, _, t = get("/healthz", timeout=2)
+        worst = max(worst, t if status == 200 else 99)
+        time.sleep(0.1)
+    return worst
+
+
+def slowloris():
+    stop = threading.Event()
+
+    def drip():
+        try:
+            s = connect()
+            for ch in "GET /healthz HTTP/1.1\r\nHost: x\r\nX-A: " + "a" * 400:
+                if stop.is_set():
+                    break
+                s.send(ch.encode())
+                time.sleep(0.05)
+            s.close()
+        except OSError:
+            pass
+
+    threads = [threading.Thread(target=drip) for _ in range(50)]
+    for t in threads:
+        t.start()
+    time.sleep(1)
+    worst = health_worst(4)
+    stop.set()
+    for t in threads:
+        t.join()
+    report("slowloris (50 connections, a header byte each 50 ms)", worst < 1, f"worst /healthz {worst:.2f} s")
+
+
+def header_flood():
+    before = rss_mib()
+    codes = []
+
+    def flood():
+        try:
+            s = connect()
+            s.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\n")
+            line = b"X-Flood: " + b"a" * 8000 + b"\r\n"
+            for _ in range(1600):  # ~13 MB of headers
+                s.sendall(line)
+            s.sendall(b"\r\n")
+            codes.append(read_until_closed_or(s, 3)[:12])
+            s.close()
+        except OSError:
+            codes.append(b"reset")
+
+    threads = [threading.Thread(target=flood) for _ in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=30)
+    grown = rss_mib() - before
+    report("header flood (8 requests of ~13 MB of headers)", grown < 100, f"RSS grew {grown:.0f} MiB")
+
+
+def one_lock():
+    if not maps:
+        return report("fast view during a reference render", False, "skipped: no Comanche map pair")
+    slow = threading.Thread(target=get, args=(
+        "/v1/render?dataset=c1w&x=512&y=800&alt=150&width=1280&height=720&quality=reference", 30))
+    slow.start()
+    time.sleep(1)
+    status, _, t = get(VIEW, timeout=10)
+    slow.join()
+    report("fast view 1 s into a reference render", status == 200 and t < 0.5, f"status {status} in {t:.2f} s")
+
+
+def pipelining():
+    s = connect()
+    s.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n" * 3)
+    data = read_until_closed_or(s, 3, (b"HTTP/1.1 ", 3))
+    s.close()
+    n = data.count(b"HTTP/1.1 ")
+    report("three pipelined requests in one write", n == 3, f"{n} responses")
+
+
+def huge_length(length, label):
+    s = connect()
+    t0 = time.monotonic()
+    s.sendall(f"POST /v1/flyover?dataset=rmnp HTTP/1.1\r\nHost: x\r\nContent-Length: {length}\r\n\r\n".encode())
+    data = b""
+    for _ in range(20):  # trickle a byte every 100 ms for at most 2 s
+        try:
+            s.send(b"{")
+        except OSError:
+            break
+        data += read_until_closed_or(s, 0.1)
+        if data:
+            break
+    t = time.monotonic() - t0
+    s.close()
+    code = data[9:12].decode(errors="replace") if data else "none"
+    report(f"Content-Length {label}, body trickled", code == "413" and t < 1.5, f"status {code} after {t:.2f} s")
+
+
+def bad_utf8_name():
+    status, body, _ = get("/v1/render?dataset=%c0%ae&x=1&y=1&alt=100")
+    report("non-UTF-8 dataset name", status == 400, f"status {status}")
+
+
+def tiny_fov():
+    status, body, _ = get(VIEW + "&fov=1e-320")
+    report("fov=1e-320", status == 400, f"status {status}")
+
+
+def idle_keepalive():
+    idle = []
+    for _ in range(20):
+        s = connect()
+        s.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")
+        read_until_closed_or(s, 0.5, (b"HTTP/1.1 ", 1))
+        idle.append(s)
+    status, _, t = get(VIEW, timeout=10)
+    for s in idle:
+        s.close()
+    report("a request behind 20 idle keep-alive connections", status == 200 and t < 1, f"{status} in {t:.2f} s")
+
+
+def close_after_error():
+    s = connect()
+    t0 = time.monotonic()
+    s.sendall(b"GET /v1/render?dataset=rmnp&x=zz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    data = read_until_closed_or(s, 6)
+    t = time.monotonic() - t0
+    s.close()
+    report("an error reply with Connection: close", t < 1, f"connection closed after {t:.2f} s ({data[9:12]})")
+
+
+def nul_in_value():
+    status, body, _ = get("/v1/render?dataset=rmnp%00secret&x=1&y=1&alt=100")
+    text = body.decode(errors="replace")
+    report("%00 in a value", "secret" in text, f"status {status}, message {'keeps' if 'secret' in text else 'cuts'} "
+           "what follows the NUL")
+
+
+def flyover_outlives_client():
+    if not maps:
+        return report("flyover work after its client left", False, "skipped: no Comanche map pair")
+    body = (FLYOVER % "fast").encode()
+    s = connect()
+    s.sendall(b"POST /v1/flyover?dataset=c1w HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+              b"Content-Length: " + str(len(body)).encode() + b"\r\n\r\n" + body)
+    time.sleep(1.5)
+    s.close()
+    time.sleep(1)
+    c0 = cpu_s()
+    time.sleep(2)
+    used = cpu_s() - c0
+    report("flyover (path 1e8 cells) after its client left", used < 0.5, f"{used:.2f} s CPU in the 2 s after")
+
+
+def broken_tiles():
+    level0 = os.path.join(datasets, "broken/L0/height")
+    for name in os.listdir(level0):
+        with open(os.path.join(level0, name), "wb") as f:
+            f.write(b"\x5a" * 500)
+    status, body, _ = get(VIEW.replace("rmnp", "broken"))
+    text = body.decode(errors="replace")
+    leaked = work in text
+    report("a tile of random bytes", status == 500 and not leaked, f"status {status}, "
+           f"{'server path in the reply' if leaked else 'no server path'}")
+
+
+def symlinked_dataset():
+    outside = os.path.join(work, "outside")
+    shutil.copytree(os.path.join(datasets, "rmnp"), outside)
+    os.symlink(outside, os.path.join(datasets, "linked"))
+    status, _, _ = get(VIEW.replace("rmnp", "linked"))
+    report("a dataset folder linked to outside the datasets folder", status == 404, f"status {status}")
+
+
+def manifest_wrong_type():
+    bad = os.path.join(datasets, "typed")
+    shutil.copytree(os.path.join(datasets, "rmnp"), bad)
+    path = os.path.join(bad, "manifest.json")
+    with open(path) as f:
+        m = json.load(f)
+    m["generator"] = 7
+    with open(path, "w") as f:
+        json.dump(m, f)
+    status, body, _ = get(VIEW.replace("rmnp", "typed"))
+    text = body.decode(errors="replace")
+    named = "generator" in text and "manifest.json" in text
+    report("manifest 'generator' a number", named, f"status {status}: {text[:140]}")
+
+
+def vanished_folder():
+    os.rename(datasets, datasets + ".gone")
+    status, _, _ = get("/readyz")
+    os.rename(datasets + ".gone", datasets)
+    report("datasets folder gone", status == 503, f"/readyz {status}")
+
+
+try:
+    for attack in (slowloris, header_flood, one_lock, pipelining, lambda: huge_length(10**12, "1e12"),
+                   lambda: huge_length(10**9, "1e9"), bad_utf8_name, tiny_fov, idle_keepalive, close_after_error,
+                   nul_in_value, broken_tiles, symlinked_dataset, manifest_wrong_type, vanished_folder,
+                   flyover_outlives_client):
+        if server.poll() is not None:
+            report("server alive", False, f"exited with {server.returncode}")
+            break
+        attack()
+finally:
+    server.send_signal(signal.SIGKILL)
+    server.wait()
+    shutil.rmtree(work, ignore_errors=True)
+print(f"== {sum(results)} of {len(results)} held")
+sys.exit(0 if all(results) else 1)
