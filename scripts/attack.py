@@ -33,6 +33,12 @@ def ingest(name, dem, *extra):
 
 ingest("rmnp", os.path.join(root, "data/rmnp_dem.tif"), "--imagery", os.path.join(root, "data/rmnp_rgb.tif"))
 shutil.copytree(os.path.join(datasets, "rmnp"), os.path.join(datasets, "broken"))
+shutil.copytree(os.path.join(datasets, "rmnp"), os.path.join(datasets, "periodic"))  # wraps around: paths unbounded
+with open(os.path.join(datasets, "periodic/manifest.json")) as f:
+    manifest = json.load(f)
+manifest["periodic"] = True
+with open(os.path.join(datasets, "periodic/manifest.json"), "w") as f:
+    json.dump(manifest, f)
 color, height = os.path.join(shared, "comanche/C1W.png"), os.path.join(shared, "comanche/D1.png")
 maps = [{"name": "c1w", "color": color, "height": height}] if os.path.exists(color) else []
 config = {"bind": "127.0.0.1", "port": 0, "datasets": datasets, "log_level": "error", "maps": maps}
@@ -108,9 +114,10 @@ def read_until_closed_or(s, seconds, want=None):
 
 
 VIEW = "/v1/render?dataset=rmnp&x=400&y=400&alt=600&pitch=-20&width=160&height=90&quality=fast"
-FLYOVER = ('{"fps": 10, "duration_s": 60, "width": 96, "height": 64, "quality": "%s", '
+FLYOVER = ('{"frame_count": 2, "clearance": true, '
+           '"render": {"width": 32, "height": 24, "quality": "fast", "distance": 300}, '
            '"keyframes": [{"t": 0, "x": 10, "y": 10, "alt": 300, "pitch": -10}, '
-           '{"t": 60, "x": 1e8, "y": 7e7, "alt": 300, "pitch": -10}]}')
+           '{"t": 1, "x": 1e8, "y": 7e7, "alt": 300, "pitch": -10}]}')
 
 
 def health_worst(seconds):
@@ -238,13 +245,17 @@ def idle_keepalive():
 
 
 def close_after_error():
-    s = connect()
-    t0 = time.monotonic()
-    s.sendall(b"GET /v1/render?dataset=rmnp&x=zz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
-    data = read_until_closed_or(s, 6)
-    t = time.monotonic() - t0
-    s.close()
-    report("an error reply with Connection: close", t < 1, f"connection closed after {t:.2f} s ({data[9:12]})")
+    # A malformed request (an unknown method) with Connection: close, on each of the server's
+    # workers at once: a worker held after the error reply keeps the next request waiting.
+    socks = [connect() for _ in range(20)]
+    for s in socks:
+        s.sendall(b"BREW /pot HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    time.sleep(0.2)
+    status, _, t = get("/healthz", timeout=10)
+    for s in socks:
+        s.close()
+    report("20 malformed requests with Connection: close, then /healthz", status == 200 and t < 1,
+           f"/healthz {status} after {t:.2f} s")
 
 
 def nul_in_value():
@@ -255,11 +266,9 @@ def nul_in_value():
 
 
 def flyover_outlives_client():
-    if not maps:
-        return report("flyover work after its client left", False, "skipped: no Comanche map pair")
-    body = (FLYOVER % "fast").encode()
+    body = FLYOVER.encode()
     s = connect()
-    s.sendall(b"POST /v1/flyover?dataset=c1w HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+    s.sendall(b"POST /v1/flyover?dataset=periodic HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
               b"Content-Length: " + str(len(body)).encode() + b"\r\n\r\n" + body)
     time.sleep(1.5)
     s.close()
@@ -299,10 +308,17 @@ def manifest_wrong_type():
     m["generator"] = 7
     with open(path, "w") as f:
         json.dump(m, f)
-    status, body, _ = get(VIEW.replace("rmnp", "typed"))
-    text = body.decode(errors="replace")
-    named = "generator" in text and "manifest.json" in text
-    report("manifest 'generator' a number", named, f"status {status}: {text[:140]}")
+    # Either route may read the key; an error must name the file and the key, never be a raw
+    # json.exception text.
+    held, seen = True, []
+    for path in ("/v1/datasets", "/v1/datasets/typed"):
+        status, body, _ = get(path)
+        text = body.decode(errors="replace")
+        named = "generator" in text and "manifest.json" in text
+        if "json.exception" in text or (status != 200 and not named):
+            held = False
+        seen.append(f"{path} {status}" + ("" if status == 200 else f" ({text[:120]})"))
+    report("manifest 'generator' a number", held, "; ".join(seen))
 
 
 def vanished_folder():

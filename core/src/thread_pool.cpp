@@ -140,7 +140,7 @@ Pool& pool() {
 }
 
 Pool& background_pool() {
-  static Pool p(usable_cpus(), 19);
+  static Pool p(usable_cpus(), kBackgroundNice);
   return p;
 }
 

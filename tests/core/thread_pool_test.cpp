@@ -1,6 +1,6 @@
 // The worker pools (core/src/thread_pool.cpp): an interactive job runs every task, the
 // caller among the threads; a background job runs every task on the low-priority workers only
-// (nice 19, never the caller), rethrows a task's exception, and runs while an interactive job does.
+// (kBackgroundNice, never the caller), rethrows a task's exception, and runs while an interactive job does.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -48,7 +48,7 @@ TEST(ThreadPool, BackgroundJobRunsOnNice19WorkersOnly) {
       JobPriority::background);
   for (const auto& r : runs) ASSERT_EQ(r.load(), 1);
   EXPECT_EQ(on_caller.load(), 0);
-  EXPECT_EQ(nices, std::set<int>{19});
+  EXPECT_EQ(nices, std::set<int>{kBackgroundNice});
   EXPECT_EQ(nice_of_this_thread(), caller_nice);  // the caller's priority is untouched
 }
 

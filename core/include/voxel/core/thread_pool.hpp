@@ -7,10 +7,16 @@
 namespace voxel {
 
 // How a job shares the CPUs with others: `interactive` jobs run on the shared pool with the caller
-// working too; `background` jobs run only on a second set of workers at the lowest CPU priority
-// (nice 19) while the caller waits, so that a slow render (`reference`, `high`) takes what the
-// interactive ones leave instead of half of every core.
+// working too; `background` jobs run only on a second set of workers at a low CPU priority
+// (kBackgroundNice) while the caller waits, so that a slow render (`reference`, `high`) takes
+// little more than what the interactive ones leave instead of half of every core.
 enum class JobPriority { interactive, background };
+
+// The background workers' nice value. Linux gives a nice-10 thread weight 110 against 1024 at nice
+// 0: about a tenth of a core that interactive work keeps busy, so a background job still finishes
+// under sustained interactive load. At nice 19 (weight 15, 1.5 %) a 160x90 `reference` render took
+// over 10 s in scripts/soak.sh and ran into its lane's deadline.
+constexpr int kBackgroundNice = 10;
 
 // Runs task(0..n-1) on up to `threads` threads (0: every usable CPU), the caller among them for
 // interactive jobs. Exceptions from tasks are rethrown (the first one) after all tasks finished.

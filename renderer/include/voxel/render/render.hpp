@@ -60,7 +60,7 @@ struct RenderOptions {
   // thread-safe and cheap (a few microseconds).
   std::function<bool()> cancelled;
   std::optional<std::chrono::steady_clock::time_point> deadline;
-  // Render on the low-priority workers (nice 19; the calling thread waits): for slow renders that
+  // Render on the low-priority workers (kBackgroundNice; the calling thread waits): for slow renders that
   // must not take the CPUs from interactive ones (the server's heavy lane).
   bool background = false;
 };
