@@ -3,7 +3,8 @@
 #   A. 1280x720 `fast`, a new random camera per request over a 4096^2 dataset: PNG and JPEG p50
 #      with 1 connection, JPEG requests/s with 4 connections (wrk, tiles warm in memory);
 #   B. mixed load: 10 % `reference` 640x360 among `fast` 1280x720, 4 connections: fast p50/p99
-#      and what happened to the reference ones (bench/scripts/mixed_load.py);
+#      and what happened to the reference ones after 2 s of the same mix uncounted (a fresh
+#      server's first 0.5 s decode tiles: 160-350 ms renders; bench/scripts/mixed_load.py);
 #   C. cold views on a freshly started server over a 16384^2 dataset: the first 1280x720 `fast`
 #      view, then a view moved to a part not seen yet (curl time_total);
 #   D. two concurrent 1280x720 `balanced` requests with render_threads 1 against one alone.
@@ -105,12 +106,12 @@ done
 
 fi
 if [[ "$parts" == *B* ]]; then
-echo "== B. mixed: 10 % reference 640x360 among fast 1280x720, 4 connections, ${duration}s"
+echo "== B. mixed: 10 % reference 640x360 among fast 1280x720, 4 connections, ${duration}s after a 2 s warm-up"
 for round in 1 2; do
   for b in "${builds[@]}"; do
     start_server "$b" "$data/d4096"
     printf "  [%s round %d] " "$(name_of "$b")" "$round"
-    python3 "$here/mixed_load.py" "$port" syn4096 4096 "$duration" 4 0.10
+    python3 "$here/mixed_load.py" "$port" syn4096 4096 "$duration" 4 0.10 2  # 2 s warm-up, as in A
     stop_server
   done
 done

@@ -2,19 +2,27 @@
 """Mixed load for bench_server.sh: CONNECTIONS keep-alive clients; of each client's requests a share
 SHARE (every round(1 / SHARE)-th, staggered between clients) is `reference` 640x360, the others
 `fast` 1280x720, a random camera each; prints latency percentiles per
-kind and the status counts. usage: mixed_load.py PORT DATASET SIDE SECONDS CONNECTIONS SHARE"""
+kind, the status counts, and the five slowest `fast` requests with when they were sent and the
+server's own split of their time (X-Voxel-Queue-Ms, -Render-Ms, -Encode-Ms), so that a p99 can
+be told apart into waiting, rendering (cold tiles) and encoding. The first WARM seconds (default
+0) run the same mix uncounted: a freshly started server decodes its tiles then (the issue's p99 is
+about fast requests waiting behind slow ones, which a cold start would hide).
+usage: mixed_load.py PORT DATASET SIDE SECONDS CONNECTIONS SHARE [WARM]"""
 import http.client, random, sys, threading, time
 
 port, name, side, seconds, conns, share = (int(sys.argv[1]), sys.argv[2], int(sys.argv[3]),
                                            float(sys.argv[4]), int(sys.argv[5]), float(sys.argv[6]))
+warm = float(sys.argv[7]) if len(sys.argv) > 7 else 0.0
 results = {"fast": [], "reference": []}
+slowest = []  # (ms, seconds since start, queue, render, encode) of fast requests
+start = time.monotonic()
 status = {}
 lock = threading.Lock()
 
 def client(seed):
     rnd = random.Random(seed)
     conn = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
-    end = time.monotonic() + seconds
+    end = start + warm + seconds
     every, count = max(1, round(1 / share)) if share > 0 else 0, seed
     while time.monotonic() < end:
         count += 1
@@ -30,15 +38,20 @@ def client(seed):
             r = conn.getresponse()
             r.read()
             code = r.status
+            split = tuple(r.getheader(f"X-Voxel-{h}-Ms", "?") for h in ("Queue", "Render", "Encode"))
         except Exception:
             code = "error"
             conn.close()
             conn = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
         ms = (time.monotonic() - t0) * 1000
+        if t0 - start < warm:
+            continue  # warm-up: not counted
         with lock:
             status[(kind, code)] = status.get((kind, code), 0) + 1
             if code == 200:
                 results[kind].append(ms)
+                if kind == "fast":
+                    slowest.append((ms, t0 - start - warm) + split)
 
 threads = [threading.Thread(target=client, args=(i,)) for i in range(conns)]
 for t in threads: t.start()
@@ -52,3 +65,5 @@ f = results["fast"]
 counts = ", ".join(f"{k} {c}: {n}" for (k, c), n in sorted(status.items(), key=str))
 print(f"fast p50 {pct(f, 50):.1f} ms p99 {pct(f, 99):.1f} ms ({len(f)} ok); reference p50 "
       f"{pct(results['reference'], 50):.0f} ms; statuses {counts}")
+print("  slowest fast: " + "; ".join(f"{ms:.0f} ms at {t:.1f} s (queue {q}, render {r}, encode {e})"
+                                     for ms, t, q, r, e in sorted(slowest, reverse=True)[:5]))

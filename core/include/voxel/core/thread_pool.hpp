@@ -15,7 +15,8 @@ enum class JobPriority { interactive, background };
 // The background workers' nice value. Linux gives a nice-10 thread weight 110 against 1024 at nice
 // 0: about a tenth of a core that interactive work keeps busy, so a background job still finishes
 // under sustained interactive load. At nice 19 (weight 15, 1.5 %) a 160x90 `reference` render took
-// over 10 s in scripts/soak.sh and ran into its lane's deadline.
+// 10-11 s in scripts/soak.sh (beside a nice-19 compile) and most met the lane's deadline; at 10,
+// 2.6 s.
 constexpr int kBackgroundNice = 10;
 
 // Runs task(0..n-1) on up to `threads` threads (0: every usable CPU), the caller among them for
