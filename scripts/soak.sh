@@ -114,7 +114,7 @@ for minute in $(seq "$MINUTES"); do
   rss=$(awk '/VmRSS/ {print $2}' /proc/$SERVER/status)
   threads=$(awk '/Threads/ {print $2}' /proc/$SERVER/status)
   fds=$(ls /proc/$SERVER/fd | wc -l)
-  cache=$(curl -s --max-time 5 "$URL/metrics" | awk '$1 == "voxel_tile_cache_bytes" { printf "%d", $2 / 1048576 }')
+  cache=$(curl -s --max-time 5 "$URL/metrics" | awk '$1 == "voxel_tile_cache_bytes" { printf "%.1f", $2 / 1048576 }')
   echo "minute $minute: rss=$((rss / 1024)) MiB (tile cache ${cache:-?} MiB) fds=$fds threads=$threads"
   stats $((end - 60)) "$end"
 done
