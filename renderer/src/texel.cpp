@@ -3,6 +3,7 @@
 #include <mutex>
 #include <unordered_map>
 
+#include "prefault.hpp"
 #include "water.hpp"
 
 namespace voxel {
@@ -11,18 +12,19 @@ PackedTile pack_tile(const Tile& tile, const TexelMap& map) {
   PackedTile p;
   p.w = tile.w;
   p.h = tile.h;
-  p.texel.resize(tile.code.size());
+  // Faulted in at once and written once (push_back: resize() would zero every texel first).
+  reserve_prefaulted(p.texel, tile.code.size());
   const bool plain = map.nodata < 0 && !map.has_sea;
-  for (std::size_t k = 0; k < p.texel.size(); ++k) {
+  for (std::size_t k = 0; k < tile.code.size(); ++k) {
     const int code = tile.code[k];
     if (plain) {
-      p.texel[k] = {pack_rgb(tile.color[k]), float(code)};
+      p.texel.push_back({pack_rgb(tile.color[k]), float(code)});
     } else if (code == map.nodata) {
-      p.texel[k] = map.nodata_sea ? Texel{pack_rgb(map.water), map.sea_code} : Texel{0, kNoTerrainCode};
+      p.texel.push_back(map.nodata_sea ? Texel{pack_rgb(map.water), map.sea_code} : Texel{0, kNoTerrainCode});
     } else if (map.has_sea && float(code) < map.sea_code) {
-      p.texel[k] = {pack_rgb(water_color(map.water, (map.sea_code - code) * map.metres_per_code)), map.sea_code};
+      p.texel.push_back({pack_rgb(water_color(map.water, (map.sea_code - code) * map.metres_per_code)), map.sea_code});
     } else {
-      p.texel[k] = {pack_rgb(tile.color[k]), float(code)};
+      p.texel.push_back({pack_rgb(tile.color[k]), float(code)});
     }
   }
   return p;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "prefault.hpp"
 #include "voxel/core/hash.hpp"
 
 namespace fs = std::filesystem;
@@ -41,18 +42,44 @@ std::uint64_t header_check(const Header& h) {
 }
 
 // Cheap, word-wise: ~10 GB/s, so verifying a 320 KB tile costs ~30 us (FNV-1a would cost ~300).
-std::uint64_t checksum(const std::uint8_t* p, std::size_t n) {
-  std::uint64_t a = 0x9E3779B97F4A7C15ULL, b = n;
-  std::size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, p + i, 8);
-    a = (a ^ w) * 0x100000001B3ULL;
-    b += w;
+// Over the concatenation of the parts add() is given, exactly as over one buffer holding them (a
+// tile is read straight into its two arrays, without a buffer of its own).
+class Checksum {
+ public:
+  explicit Checksum(std::uint64_t total_bytes) : b_(total_bytes) {}
+  void add(const std::uint8_t* p, std::size_t n) {
+    while (fill_ > 0 && n > 0) {  // complete a word begun by the previous part
+      tail_[fill_++] = *p++;
+      --n;
+      if (fill_ == 8) {
+        mix(load(tail_));
+        fill_ = 0;
+      }
+    }
+    for (; n >= 8; p += 8, n -= 8) mix(load(p));
+    while (n > 0) tail_[fill_++] = *p++, --n;
   }
-  for (; i < n; ++i) a = (a ^ p[i]) * 0x100000001B3ULL;
-  return a ^ (b * 0xC2B2AE3D27D4EB4FULL);
-}
+  std::uint64_t value() const {
+    std::uint64_t a = a_;
+    for (int i = 0; i < fill_; ++i) a = (a ^ tail_[i]) * kPrime;
+    return a ^ (b_ * 0xC2B2AE3D27D4EB4FULL);
+  }
+
+ private:
+  static constexpr std::uint64_t kPrime = 0x100000001B3ULL;
+  static std::uint64_t load(const std::uint8_t* p) {
+    std::uint64_t w;
+    std::memcpy(&w, p, 8);
+    return w;
+  }
+  void mix(std::uint64_t w) {
+    a_ = (a_ ^ w) * kPrime;
+    b_ += w;
+  }
+  std::uint64_t a_ = 0x9E3779B97F4A7C15ULL, b_;
+  std::uint8_t tail_[8] = {};
+  int fill_ = 0;
+};
 
 bool pread_all(int fd, void* buf, std::size_t n, std::uint64_t off) {
   auto* p = static_cast<char*>(buf);
@@ -168,18 +195,23 @@ bool TileStore::read(int tx, int ty, Tile& tile) {
   if (!pread_all(fd_, &rec, sizeof rec, kHeaderBytes + index * kRecordBytes) || rec.state != kFilled) return false;
   if (rec.w == 0 || rec.h == 0 || rec.w > tile_size_ || rec.h > tile_size_) return false;
   const std::size_t n = std::size_t(rec.w) * rec.h;
-  std::vector<std::uint8_t> buf(n * 5);
-  if (!pread_all(fd_, buf.data(), buf.size(), slot_offset(index))) return false;
-  if (checksum(buf.data(), buf.size()) != rec.checksum) {
+  // Straight into the tile's arrays (codes, then colours, as stored): no buffer of 5 bytes a
+  // sample to fault in, fill and copy out of on a cold start.
+  resize_prefaulted(tile.code, n);
+  resize_prefaulted(tile.color, n);
+  auto* code = reinterpret_cast<std::uint8_t*>(tile.code.data());
+  auto* color = reinterpret_cast<std::uint8_t*>(tile.color.data());
+  const std::uint64_t at = slot_offset(index);
+  if (!pread_all(fd_, code, n * 2, at) || !pread_all(fd_, color, n * 3, at + n * 2)) return false;
+  Checksum sum(n * 5);
+  sum.add(code, n * 2);
+  sum.add(color, n * 3);
+  if (sum.value() != rec.checksum) {
     ++repairs_;  // the caller decodes the PNGs and write() replaces the bad bytes
     return false;
   }
   tile.w = rec.w;
   tile.h = rec.h;
-  tile.code.resize(n);
-  tile.color.resize(n);
-  std::memcpy(tile.code.data(), buf.data(), n * 2);
-  std::memcpy(tile.color.data(), buf.data() + n * 2, n * 3);
   ++hits_;
   return true;
 }
@@ -191,7 +223,9 @@ void TileStore::write(int tx, int ty, const Tile& tile) {
   std::vector<std::uint8_t> buf(n * 5);
   std::memcpy(buf.data(), tile.code.data(), n * 2);
   std::memcpy(buf.data() + n * 2, tile.color.data(), n * 3);
-  Record rec{kFilled, std::uint16_t(tile.w), std::uint16_t(tile.h), checksum(buf.data(), buf.size())};
+  Checksum sum(buf.size());
+  sum.add(buf.data(), buf.size());
+  Record rec{kFilled, std::uint16_t(tile.w), std::uint16_t(tile.h), sum.value()};
   // Data first, then the record: a crash in between leaves a record that fails its checksum.
   if (pwrite_all(fd_, buf.data(), buf.size(), slot_offset(index)) &&
       pwrite_all(fd_, &rec, sizeof rec, kHeaderBytes + index * kRecordBytes))

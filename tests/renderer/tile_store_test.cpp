@@ -17,11 +17,13 @@ using namespace voxel;
 
 namespace {
 
-// 200 x 150 samples, tile 64, 2 levels: 12 + 4 tiles with varied heights and colours.
+// 201 x 151 samples, tile 64, 2 levels: 12 + 4 tiles with varied heights and colours; the corner
+// tile of level 0 is 9 x 23 samples, an odd count, so that a tile's codes (2 bytes a sample) end
+// inside a checksum word and the colours read after them complete it (tile_store.cpp).
 std::string write_small_dataset(const test::TempDir& dir) {
   Manifest m;
-  m.width = 200;
-  m.height = 150;
+  m.width = 201;
+  m.height = 151;
   m.tile_size = 64;
   m.levels = 2;
   m.scale = 0.1;
