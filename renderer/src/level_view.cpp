@@ -200,7 +200,7 @@ void PinnedView::pin_texels() {
       if (!g.tiles[k]) continue;
       auto it = std::find_if(pinned.begin(), pinned.end(), [&](const auto& p) { return p.get() == g.tiles[k]; });
       packed_.push_back(packed_tile(*it, map_));
-      g.texel_tiles[k] = packed_.back()->texel.data();
+      g.texel_tiles[k] = packed_.back()->texel.get();
       g.texel_stride[k] = packed_.back()->w;
     }
     if (g.single) {

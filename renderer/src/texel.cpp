@@ -12,19 +12,22 @@ PackedTile pack_tile(const Tile& tile, const TexelMap& map) {
   PackedTile p;
   p.w = tile.w;
   p.h = tile.h;
-  // Faulted in at once and written once (push_back: resize() would zero every texel first).
-  reserve_prefaulted(p.texel, tile.code.size());
-  const bool plain = map.nodata < 0 && !map.has_sea;
-  for (std::size_t k = 0; k < tile.code.size(); ++k) {
+  const std::size_t n = tile.code.size();
+  p.texel.reset(new Texel[n]);
+  prefault(p.texel.get(), n * sizeof(Texel));  // one system call, not a page fault per page
+  Texel* out = p.texel.get();
+  if (map.nodata < 0 && !map.has_sea) {  // the common case, in a loop of its own
+    for (std::size_t k = 0; k < n; ++k) out[k] = {pack_rgb(tile.color[k]), float(tile.code[k])};
+    return p;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
     const int code = tile.code[k];
-    if (plain) {
-      p.texel.push_back({pack_rgb(tile.color[k]), float(code)});
-    } else if (code == map.nodata) {
-      p.texel.push_back(map.nodata_sea ? Texel{pack_rgb(map.water), map.sea_code} : Texel{0, kNoTerrainCode});
+    if (code == map.nodata) {
+      out[k] = map.nodata_sea ? Texel{pack_rgb(map.water), map.sea_code} : Texel{0, kNoTerrainCode};
     } else if (map.has_sea && float(code) < map.sea_code) {
-      p.texel.push_back({pack_rgb(water_color(map.water, (map.sea_code - code) * map.metres_per_code)), map.sea_code});
+      out[k] = {pack_rgb(water_color(map.water, (map.sea_code - code) * map.metres_per_code)), map.sea_code};
     } else {
-      p.texel.push_back({pack_rgb(tile.color[k]), float(code)});
+      out[k] = {pack_rgb(tile.color[k]), float(code)};
     }
   }
   return p;

@@ -36,7 +36,9 @@ constexpr float kNoTerrainCode = -1e30f;
 
 struct PackedTile {
   int w = 0, h = 0;
-  std::vector<Texel> texel;  // row-major, as Tile
+  // w * h, row-major as Tile. An array, not a vector: new Texel[] leaves the storage as it comes
+  // (a vector would zero it), and pack_tile writes each texel once.
+  std::unique_ptr<Texel[]> texel;
 };
 
 // How codes map to packed texels (issue 10): nodata to kNoTerrainCode (void) or to the water
