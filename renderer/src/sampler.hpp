@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 
 #include "ground_line.hpp"
 #include "level_view.hpp"
@@ -132,6 +133,7 @@ struct ClampReader {
 template <bool kBilinear, class Line, bool kPeriodic>
 struct TileReader {
   using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
+  static constexpr bool kWraps = kPeriodic;
   Line line;
   const PinnedView* terrain;
   int level;
@@ -168,6 +170,70 @@ struct TileReader {
       if (!t) return false;
       out = *t;
     }
+    return true;
+  }
+};
+
+// The tile under a TileReader's sample k, as a tile cell not yet reduced by the period (so that
+// it changes monotonically along the line), and that cell's index in the level's tile table.
+template <class Reader>
+std::pair<std::int64_t, std::int64_t> tile_cell(const Reader& r, int k) {
+  std::int64_t i, j;
+  float ax, ay;
+  r.line.at(k, i, j, ax, ay);
+  if constexpr (!Reader::kWraps) {
+    i = std::clamp<std::int64_t>(i - 2, 0, r.w - 1);
+    j = std::clamp<std::int64_t>(j - 2, 0, r.h - 1);
+  }
+  return {i >> r.shift, j >> r.shift};
+}
+template <class Reader>
+std::size_t tile_index(const Reader& r, std::pair<std::int64_t, std::int64_t> cell) {
+  if constexpr (Reader::kWraps)
+    return std::size_t(cell.second & ((r.h >> r.shift) - 1)) * r.tiles_x + std::size_t(cell.first & (r.tiles_x - 1));
+  return std::size_t(cell.second) * r.tiles_x + std::size_t(cell.first);
+}
+
+// Samples [k0, k1) of a TileReader's line in runs that stay in one tile: each(a, b, tile index).
+// A run's end is found by bisection (the cell is monotone along the line), so a line crossing a
+// few tiles costs a few dozen cell computations, not one per column.
+template <class Reader, class Each>
+void tile_runs(const Reader& r, int k0, int k1, Each&& each) {
+  for (int a = k0; a < k1;) {
+    const auto cell = tile_cell(r, a);
+    int lo = a + 1, hi = k1;  // the first sample in another tile, or k1
+    while (lo < hi) {
+      const int mid = lo + (hi - lo) / 2;
+      if (tile_cell(r, mid) == cell)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    each(a, lo, tile_index(r, cell));
+    a = lo;
+  }
+}
+
+// Nearest reads of a run of samples that all lie in one tile of a tiled level (tile_runs): the
+// TileReader's indices, clamping and wrap, read from that tile alone: one load a sample, where the
+// TileReader loads the tile table's pointer and stride first.
+template <class Line, bool kPeriodic>
+struct OneTileReader {
+  using Sample = Texel;
+  Line line;
+  const Texel* texels;  // the tile's packed texels
+  std::int64_t stride;  // the tile's width
+  std::int64_t mask;    // tile size - 1
+  std::int64_t w, h;    // level size
+  bool operator()(int k, Texel& out) const {
+    std::int64_t i, j;
+    float ax, ay;
+    line.at(k, i, j, ax, ay);
+    if constexpr (!kPeriodic) {  // (periodic: the period is a multiple of the tile, so the mask alone wraps)
+      i = std::clamp<std::int64_t>(i - 2, 0, w - 1);
+      j = std::clamp<std::int64_t>(j - 2, 0, h - 1);
+    }
+    out = texels[(j & mask) * stride + (i & mask)];
     return true;
   }
 };

@@ -8,7 +8,8 @@
 //   projection once per depth step, so a column costs a read, a multiply-add and a compare;
 // - a read is one 8-byte texel (colour and height side by side, texel.hpp) through a reader chosen
 //   per depth step for the level's layout (sampler.hpp): a mask on periodic power-of-two maps, a
-//   clamp on other single-tile levels, tile arithmetic only on tiled levels;
+//   clamp on other single-tile levels; on tiled levels the columns go in runs that stay in one
+//   tile, each read from its tile alone (nearest; bilinear reads use the tile table per sample);
 // - spans go down a column-major 32-bit strip buffer (strip.hpp), transposed into the image once;
 // - no per-column branch depends on the preset: sampling, span blending and fixed point are
 //   template parameters.
@@ -110,6 +111,29 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
       sweep_line<kBlend>(line_for(line), p, d, k0, k1, s0, cols, out);
     }
   };
+  // A tiled level read nearest: the columns in runs that stay in one tile, each run read from its
+  // tile alone (OneTileReader); a tile the view did not pin goes through the TileReader. `wrap`
+  // maps a reader of samples to one of columns (from_k0 below), `shift` the columns' offset.
+  auto tile_by_tile = [&](auto&& tile_reader_for, auto&& wrap, int shift, int k0, int k1) {
+    auto go = [&](auto l) {
+      const auto tiles = tile_reader_for(l);
+      using Tiles = decltype(tiles);
+      tile_runs(tiles, k0 - shift, k1 - shift, [&](int a, int b, std::size_t t) {
+        if (const Texel* texels = grid.texel_tiles[t])
+          sweep_line<kBlend>(
+              wrap(OneTileReader<decltype(l), Tiles::kWraps>{l, texels, grid.texel_stride[t],
+                                                             (std::int64_t(1) << grid.tile_shift) - 1, grid.w, grid.h}),
+              p, d, a + shift, b + shift, s0, cols, out);
+        else
+          sweep_line<kBlend>(wrap(tiles), p, d, a + shift, b + shift, s0, cols, out);
+      });
+    };
+    if constexpr (kFixed)
+      go(FixedLine(line));
+    else
+      go(line);
+  };
+  auto as_is = [](auto reader) { return reader; };
   const bool tiled = !grid.texels && grid.tile_shift >= 0;
   if (terrain.periodic() && grid.wmask >= 0 && (grid.texels || tiled) && span_x < kRange && span_y < kRange) {
     // Start reduced into the map, then moved by whole periods so that the line is >= 0.
@@ -125,20 +149,17 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
             return WrapReader<kBilinear, decltype(l)>{l, grid.texels, grid.w_shift, grid.wmask, grid.hmask};
           },
           0, columns);
-    else
-      run(
-          [&](auto l) {
-            return TileReader<kBilinear, decltype(l), true>{l,
-                                                            &terrain,
-                                                            level,
-                                                            grid.texel_tiles.data(),
-                                                            grid.texel_stride.data(),
-                                                            grid.tiles_x,
-                                                            grid.tile_shift,
-                                                            grid.w,
-                                                            grid.h};
-          },
-          0, columns);
+    else {
+      auto tiles = [&](auto l) {
+        return TileReader<kBilinear, decltype(l), true>{
+            l,      &terrain, level, grid.texel_tiles.data(), grid.texel_stride.data(), grid.tiles_x, grid.tile_shift,
+            grid.w, grid.h};
+      };
+      if constexpr (kBilinear)
+        run(tiles, 0, columns);
+      else
+        tile_by_tile(tiles, as_is, 0, 0, columns);
+    }
   } else if (!terrain.periodic() && (grid.texels || tiled)) {
     int k0 = 0, k1 = columns;
     const double lo = kBilinear ? -1 : 0;
@@ -151,14 +172,17 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
     auto from_k0 = [shift](auto reader) { return [reader, shift](int k, Sample& t) { return reader(k - shift, t); }; };
     if (grid.texels)
       run([&](auto l) { return from_k0(ClampReader<kBilinear, decltype(l)>{l, grid.texels, grid.w, grid.h}); }, k0, k1);
-    else
-      run(
-          [&](auto l) {
-            return from_k0(TileReader<kBilinear, decltype(l), false>{l, &terrain, level, grid.texel_tiles.data(),
-                                                                     grid.texel_stride.data(), grid.tiles_x,
-                                                                     grid.tile_shift, grid.w, grid.h});
-          },
-          k0, k1);
+    else {
+      auto tiles = [&](auto l) {
+        return TileReader<kBilinear, decltype(l), false>{
+            l,      &terrain, level, grid.texel_tiles.data(), grid.texel_stride.data(), grid.tiles_x, grid.tile_shift,
+            grid.w, grid.h};
+      };
+      if constexpr (kBilinear)
+        run([&](auto l) { return from_k0(tiles(l)); }, k0, k1);
+      else
+        tile_by_tile(tiles, from_k0, shift, k0, k1);
+    }
   } else {
     sweep_line<kBlend>(AnyReader<kBilinear>{line, &terrain, level}, p, d, 0, columns, s0, cols, out);
   }
