@@ -133,7 +133,7 @@ struct ClampReader {
 template <bool kBilinear, class Line, bool kPeriodic>
 struct TileReader {
   using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
-  static constexpr bool kWraps = kPeriodic;
+  static constexpr bool kWraps = kPeriodic, kBilinearReads = kBilinear;
   Line line;
   const PinnedView* terrain;
   int level;
@@ -174,66 +174,86 @@ struct TileReader {
   }
 };
 
-// The tile under a TileReader's sample k, as a tile cell not yet reduced by the period (so that
-// it changes monotonically along the line), and that cell's index in the level's tile table.
+// The tiles under a TileReader's sample k: the cells (tile column, tile row) of its first and of
+// its last texel ((i, j) and, read bilinear, (i + 1, j + 1)), not yet reduced by the period, so
+// that both change monotonically along the line; and a cell's index in the level's tile table.
+struct TileCells {
+  std::int64_t x0, y0, x1, y1;
+  bool operator==(const TileCells&) const = default;
+  bool one_tile() const { return x0 == x1 && y0 == y1; }
+};
 template <class Reader>
-std::pair<std::int64_t, std::int64_t> tile_cell(const Reader& r, int k) {
+TileCells tile_cells(const Reader& r, int k) {
   std::int64_t i, j;
   float ax, ay;
   r.line.at(k, i, j, ax, ay);
+  const std::int64_t last = Reader::kBilinearReads ? 1 : 0;
+  std::int64_t i1 = i + last, j1 = j + last;
   if constexpr (!Reader::kWraps) {
     i = std::clamp<std::int64_t>(i - 2, 0, r.w - 1);
     j = std::clamp<std::int64_t>(j - 2, 0, r.h - 1);
+    i1 = std::clamp<std::int64_t>(i1 - 2, 0, r.w - 1);
+    j1 = std::clamp<std::int64_t>(j1 - 2, 0, r.h - 1);
   }
-  return {i >> r.shift, j >> r.shift};
+  return {i >> r.shift, j >> r.shift, i1 >> r.shift, j1 >> r.shift};
 }
 template <class Reader>
-std::size_t tile_index(const Reader& r, std::pair<std::int64_t, std::int64_t> cell) {
+std::size_t tile_index(const Reader& r, const TileCells& c) {
   if constexpr (Reader::kWraps)
-    return std::size_t(cell.second & ((r.h >> r.shift) - 1)) * r.tiles_x + std::size_t(cell.first & (r.tiles_x - 1));
-  return std::size_t(cell.second) * r.tiles_x + std::size_t(cell.first);
+    return std::size_t(c.y0 & ((r.h >> r.shift) - 1)) * r.tiles_x + std::size_t(c.x0 & (r.tiles_x - 1));
+  return std::size_t(c.y0) * r.tiles_x + std::size_t(c.x0);
 }
 
-// Samples [k0, k1) of a TileReader's line in runs that stay in one tile: each(a, b, tile index).
-// A run's end is found by bisection (the cell is monotone along the line), so a line crossing a
-// few tiles costs a few dozen cell computations, not one per column.
+// Samples [k0, k1) of a TileReader's line in runs under the same tiles: each(a, b, cells). A run's
+// end is found by bisection (the cells are monotone along the line), so a line crossing a few
+// tiles costs a few dozen cell computations, not one per column.
 template <class Reader, class Each>
 void tile_runs(const Reader& r, int k0, int k1, Each&& each) {
   for (int a = k0; a < k1;) {
-    const auto cell = tile_cell(r, a);
-    int lo = a + 1, hi = k1;  // the first sample in another tile, or k1
+    const TileCells cells = tile_cells(r, a);
+    int lo = a + 1, hi = k1;  // the first sample under other tiles, or k1
     while (lo < hi) {
       const int mid = lo + (hi - lo) / 2;
-      if (tile_cell(r, mid) == cell)
+      if (tile_cells(r, mid) == cells)
         lo = mid + 1;
       else
         hi = mid;
     }
-    each(a, lo, tile_index(r, cell));
+    each(a, lo, cells);
     a = lo;
   }
 }
 
-// Nearest reads of a run of samples that all lie in one tile of a tiled level (tile_runs): the
-// TileReader's indices, clamping and wrap, read from that tile alone: one load a sample, where the
-// TileReader loads the tile table's pointer and stride first.
-template <class Line, bool kPeriodic>
+// Reads of a run of samples whose texels all lie in one tile of a tiled level (tile_runs): the
+// TileReader's indices, clamping and wrap, read from that tile alone, where the TileReader loads
+// the tile table's pointer and stride for every texel first.
+template <bool kBilinear, class Line, bool kPeriodic>
 struct OneTileReader {
-  using Sample = Texel;
+  using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
   Line line;
   const Texel* texels;  // the tile's packed texels
   std::int64_t stride;  // the tile's width
   std::int64_t mask;    // tile size - 1
   std::int64_t w, h;    // level size
-  bool operator()(int k, Texel& out) const {
+  const Texel* at(std::int64_t i, std::int64_t j) const {
+    if constexpr (!kPeriodic) {  // (periodic: the period is a multiple of the tile: the mask wraps)
+      i = std::clamp<std::int64_t>(i, 0, w - 1);
+      j = std::clamp<std::int64_t>(j, 0, h - 1);
+    }
+    return texels + ((j & mask) * stride + (i & mask));
+  }
+  bool operator()(int k, Sample& out) const {
     std::int64_t i, j;
     float ax, ay;
     line.at(k, i, j, ax, ay);
-    if constexpr (!kPeriodic) {  // (periodic: the period is a multiple of the tile, so the mask alone wraps)
-      i = std::clamp<std::int64_t>(i - 2, 0, w - 1);
-      j = std::clamp<std::int64_t>(j - 2, 0, h - 1);
+    if constexpr (!kPeriodic) {
+      i -= 2;
+      j -= 2;
     }
-    out = texels[(j & mask) * stride + (i & mask)];
+    if constexpr (kBilinear)
+      out = Bilerp(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), ax, ay);
+    else
+      out = *at(i, j);
     return true;
   }
 };

@@ -9,7 +9,7 @@
 // - a read is one 8-byte texel (colour and height side by side, texel.hpp) through a reader chosen
 //   per depth step for the level's layout (sampler.hpp): a mask on periodic power-of-two maps, a
 //   clamp on other single-tile levels; on tiled levels the columns go in runs that stay in one
-//   tile, each read from its tile alone (nearest; bilinear reads use the tile table per sample);
+//   tile, each read from its tile alone (the tile table only where a read straddles two tiles);
 // - spans go down a column-major 32-bit strip buffer (strip.hpp), transposed into the image once;
 // - no per-column branch depends on the preset: sampling, span blending and fixed point are
 //   template parameters.
@@ -111,18 +111,20 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
       sweep_line<kBlend>(line_for(line), p, d, k0, k1, s0, cols, out);
     }
   };
-  // A tiled level read nearest: the columns in runs that stay in one tile, each run read from its
-  // tile alone (OneTileReader); a tile the view did not pin goes through the TileReader. `wrap`
-  // maps a reader of samples to one of columns (from_k0 below), `shift` the columns' offset.
+  // A tiled level: the columns in runs under the same tiles (tile_runs), a run whose texels all
+  // lie in one tile read from that tile alone (OneTileReader), others (a bilinear read across a
+  // tile edge, a tile the view did not pin) through the TileReader. `wrap` maps a reader of
+  // samples to one of columns (from_k0 below), `shift` the columns' offset.
   auto tile_by_tile = [&](auto&& tile_reader_for, auto&& wrap, int shift, int k0, int k1) {
     auto go = [&](auto l) {
       const auto tiles = tile_reader_for(l);
       using Tiles = decltype(tiles);
-      tile_runs(tiles, k0 - shift, k1 - shift, [&](int a, int b, std::size_t t) {
-        if (const Texel* texels = grid.texel_tiles[t])
+      tile_runs(tiles, k0 - shift, k1 - shift, [&](int a, int b, const TileCells& cells) {
+        const std::size_t t = tile_index(tiles, cells);
+        if (const Texel* texels = cells.one_tile() ? grid.texel_tiles[t] : nullptr)
           sweep_line<kBlend>(
-              wrap(OneTileReader<decltype(l), Tiles::kWraps>{l, texels, grid.texel_stride[t],
-                                                             (std::int64_t(1) << grid.tile_shift) - 1, grid.w, grid.h}),
+              wrap(OneTileReader<kBilinear, decltype(l), Tiles::kWraps>{
+                  l, texels, grid.texel_stride[t], (std::int64_t(1) << grid.tile_shift) - 1, grid.w, grid.h}),
               p, d, a + shift, b + shift, s0, cols, out);
         else
           sweep_line<kBlend>(wrap(tiles), p, d, a + shift, b + shift, s0, cols, out);
@@ -155,10 +157,7 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
             l,      &terrain, level, grid.texel_tiles.data(), grid.texel_stride.data(), grid.tiles_x, grid.tile_shift,
             grid.w, grid.h};
       };
-      if constexpr (kBilinear)
-        run(tiles, 0, columns);
-      else
-        tile_by_tile(tiles, as_is, 0, 0, columns);
+      tile_by_tile(tiles, as_is, 0, 0, columns);
     }
   } else if (!terrain.periodic() && (grid.texels || tiled)) {
     int k0 = 0, k1 = columns;
@@ -178,10 +177,7 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
             l,      &terrain, level, grid.texel_tiles.data(), grid.texel_stride.data(), grid.tiles_x, grid.tile_shift,
             grid.w, grid.h};
       };
-      if constexpr (kBilinear)
-        run([&](auto l) { return from_k0(tiles(l)); }, k0, k1);
-      else
-        tile_by_tile(tiles, from_k0, shift, k0, k1);
+      tile_by_tile(tiles, from_k0, shift, k0, k1);
     }
   } else {
     sweep_line<kBlend>(AnyReader<kBilinear>{line, &terrain, level}, p, d, 0, columns, s0, cols, out);

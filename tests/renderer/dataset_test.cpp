@@ -114,11 +114,19 @@ TEST(Dataset, RendersExactlyAsTheSameTerrainInMemory) {
   Raster r = make_raster(300, 300);
   auto ds = open_dataset(write_dataset(dir, r, 3), std::make_shared<TileCache>());
   auto mem = make_memory_terrain(r.w, r.h, r.code, r.color, 0.1, 0, false, "memory");
-  Quality level0 = quality_preset("balanced");
-  level0.lod_bias = -1e9;  // level 0 only: the two pyramids differ by construction
-  for (Quality q : {level0, quality_preset("reference")}) {
+  // Level 0 only (the two pyramids differ by construction), read nearest and bilinear: the sweep
+  // reads a tiled level in runs of one tile (sampler.hpp), which must give the single map's pixels.
+  Quality level0 = quality_preset("balanced"), nearest0 = quality_preset("fast");
+  level0.lod_bias = nearest0.lod_bias = -1e9;
+  // From above the hills (the corner camera is inside one: every column fills at the first step),
+  // so that the ground lines cross many tile edges.
+  Camera above = corner_camera();
+  above.z = 700;
+  above.pitch_deg = -35;
+  above.distance = 400;
+  for (Quality q : {level0, nearest0, quality_preset("reference")}) {
     q.supersample = 1;
-    Image a = render(*ds, corner_camera(), {}, q).image, b = render(*mem, corner_camera(), {}, q).image;
+    Image a = render(*ds, above, {}, q).image, b = render(*mem, above, {}, q).image;
     EXPECT_EQ(a.rgb, b.rgb) << q.name;
   }
 }
