@@ -144,6 +144,9 @@ TEST(Concurrency, PastTheLimitAnswers503WithRetryAfter) {
   auto config = voxel::test::test_config(dir / "datasets");
   config.limits.max_concurrent_renders = 1;
   config.limits.max_queued_renders = 0;
+  // Not a test of the heavy lane's deadline (10 s): under the sanitizers on a busy 2-core machine
+  // a reference render here took longer and answered 504.
+  config.lanes.heavy.deadline_ms = 120000;
   voxel::test::LiveServer server(config);
   // A slow render (reference quality) holds the only slot while the others arrive.
   const std::string slow =

@@ -151,8 +151,14 @@ TEST(ServeProcess, SigtermDrainsInFlightRequestsAndExitsZero) {
   TempDir dir;
   std::filesystem::create_directories(dir / "datasets");
   voxel::test::write_generated_dataset(dir / "datasets/hills");
-  write_config(dir / "serve.json",
-               {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"render_threads", 1}});
+  // Neither the heavy lane's deadline nor the drain's limit (10 s each) is what this tests: under
+  // the sanitizers on a busy 2-core machine the reference render below took longer (504).
+  write_config(dir / "serve.json", {{"bind", "127.0.0.1"},
+                                    {"port", 0},
+                                    {"datasets", dir / "datasets"},
+                                    {"render_threads", 1},
+                                    {"lanes", {{"heavy", {{"deadline_ms", 120000}}}}},
+                                    {"timeouts", {{"drain_s", 60}}}});
   ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json"}, {}, dir / "serve.err");
   int port = voxel::test::start_voxel_serve(serve);
   // A slow render: reference quality, single-threaded.
