@@ -5,7 +5,8 @@ SHARE (every round(1 / SHARE)-th, staggered between clients) is `reference` 640x
 kind, the status counts, and the five slowest `fast` requests with when they were sent and the
 server's own split of their time (X-Voxel-Queue-Ms, -Render-Ms, -Encode-Ms), so that a p99 can
 be told apart into waiting, rendering (cold tiles) and encoding. The first WARM seconds (default
-0) run the same mix uncounted: a freshly started server decodes its tiles then (the issue's p99 is
+0) run the same mix with their latencies uncounted (any failure among them is still listed, as
+`warm-up`): a freshly started server decodes its tiles then (the issue's p99 is
 about fast requests waiting behind slow ones, which a cold start would hide).
 usage: mixed_load.py PORT DATASET SIDE SECONDS CONNECTIONS SHARE [WARM]"""
 import http.client, random, sys, threading, time
@@ -44,8 +45,11 @@ def client(seed):
             conn.close()
             conn = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
         ms = (time.monotonic() - t0) * 1000
-        if t0 - start < warm:
-            continue  # warm-up: not counted
+        if t0 - start < warm:  # warm-up: latencies not counted, failures still shown
+            if code != 200:
+                with lock:
+                    status[("warm-up " + kind, code)] = status.get(("warm-up " + kind, code), 0) + 1
+            continue
         with lock:
             status[(kind, code)] = status.get((kind, code), 0) + 1
             if code == 200:

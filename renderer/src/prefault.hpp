@@ -24,19 +24,13 @@ inline void prefault(void* p, std::size_t bytes) {
 #endif
 }
 
-// v.reserve(n) with the new storage faulted in (when it is a fresh allocation).
+// v.resize(n), new storage faulted in first (when it is a fresh allocation).
 template <class Vector>
-void reserve_prefaulted(Vector& v, std::size_t n) {
+void resize_prefaulted(Vector& v, std::size_t n) {
   if (n > v.capacity()) {
     v.reserve(n);
     prefault(v.data(), n * sizeof(*v.data()));
   }
-}
-
-// v.resize(n), the new storage faulted in first.
-template <class Vector>
-void resize_prefaulted(Vector& v, std::size_t n) {
-  reserve_prefaulted(v, n);
   v.resize(n);
 }
 
