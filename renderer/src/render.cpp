@@ -87,7 +87,7 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   cx.curvature = curvature_per_cell2(scene, terrain.info());
 
   RenderOutput result;
-  result.image = Image(camera.width, camera.height);
+  result.image = Image(camera.width, camera.height, Image::Uninitialized{});  // every pixel written by a strip
   if (options.want_depth) result.depth = DepthImage(camera.width, camera.height);
   DepthImage* depth = options.want_depth ? &result.depth : nullptr;
   double lipschitz = 0;

@@ -26,8 +26,9 @@ StripWriter::StripWriter(const RenderContext& cx, Image& image, DepthImage* dept
       c1_(c1),
       s0_(c0 * cx.n),
       rows_(image.height * cx.n),
+      stride_(std::size_t(rows_) + kBlock),
       fog_(cx.inv_fog2 != 0) {
-  const std::size_t samples = std::size_t(c1 - c0) * cx.n * rows_;
+  const std::size_t samples = std::size_t(c1 - c0) * cx.n * stride_;
   StripBuffers* b = samples > kKeep ? &t_large : &t_buffers;
   if (b->px.size() < samples) b->px.resize(samples);
   if (depth && b->depth.size() < samples) b->depth.resize(samples);
@@ -43,11 +44,11 @@ void StripWriter::finish() {
 void StripWriter::transpose() {
   const int n = cx_->n, columns = c1_ - c0_, h = image_->height;
   if (n == 1) {
-    transpose_to_rgb(px_, std::size_t(rows_), columns, h, image_->pixel(c0_, 0), std::size_t(image_->width) * 3);
+    transpose_to_rgb(column(s0_), stride_, columns, h, image_->pixel(c0_, 0), std::size_t(image_->width) * 3);
     if (depth_)
       for (int r = 0; r < h; ++r) {
         float* od = depth_->depth.data() + std::size_t(r) * depth_->width + c0_;
-        for (int k = 0; k < columns; ++k) od[k] = dp_[std::size_t(k) * rows_ + r];
+        for (int k = 0; k < columns; ++k) od[k] = depth_column(s0_ + k)[r];
       }
     return;
   }
@@ -60,12 +61,12 @@ void StripWriter::transpose() {
   const std::size_t stride = std::size_t(image_->width) * 3;
   auto average = [&](auto side) {  // side: n, a compile-time constant for the common n = 2
     for (int k = 0; k < columns; ++k) {
-      const Pixel* column0 = px_ + std::size_t(k) * side * rows_;
+      const Pixel* column0 = column(s0_ + k * side);
       std::uint8_t* o = image_->pixel(c0_ + k, 0);
       for (int r = 0; r < h; ++r, o += stride) {
         std::uint32_t rb = 0, g = 0;
         const Pixel* p = column0 + std::size_t(r) * side;
-        for (int a = 0; a < int(side); ++a, p += rows_)
+        for (int a = 0; a < int(side); ++a, p += stride_)
           for (int b = 0; b < int(side); ++b) {
             rb += p[b] & 0xFF00FF;
             g += p[b] & 0xFF00;
@@ -86,7 +87,7 @@ void StripWriter::transpose() {
         float nearest = INFINITY;
         for (int a = 0; a < n; ++a)
           for (int b = 0; b < n; ++b)
-            nearest = std::min(nearest, dp_[std::size_t(k * n + a) * rows_ + std::size_t(r) * n + b]);
+            nearest = std::min(nearest, depth_column(s0_ + k * n + a)[std::size_t(r) * n + b]);
         depth_->depth[std::size_t(r) * depth_->width + c0_ + k] = nearest;
       }
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "ground_line.hpp"
@@ -39,7 +40,7 @@ struct RenderContext {
 };
 
 // Where a strip's samples go: a column-major buffer of 32-bit pixels (sample column after
-// sample column, top row first), the order the sweep writes them, so a span is a run of adjacent
+// sample column, top row first, each after a few pad rows), the order the sweep writes them, so a span is a run of adjacent
 // words instead of one cache line per row; finish() puts the strip into the row-major RGB image
 // once (averaging n x n samples per pixel). The buffer is the thread's own and reused between
 // renders: about 512 KB a strip, so it stays in the core's L2 cache (1 MB on this machine's Zen cores;
@@ -60,12 +61,16 @@ class StripWriter {
   // that the compiler keeps its fields in registers).
   StripWriter(const RenderContext& cx, Image& image, DepthImage* depth, int c0, int c1);
 
-  // Rows [r0, r1) of sample column s in one colour at one depth: the classic span.
+  // Rows [r0, r1) of sample column s in one colour at one depth: the classic span, r0 < r1.
+  // Written in whole blocks of kBlock rows from r1 up, so the last block may also cover up to
+  // kBlock - 1 rows above r0: the sweep's spans go up a column from its y-buffer, and every row
+  // above a span is written later (by a further span or the sky), so those rows may hold anything
+  // until then; above row 0 they land in the column's kBlock pad rows. One or two block stores a
+  // span instead of a loop whose length (8 rows on average in `fast`) the branch predictor misses.
   void span(int s, int r0, int r1, Pixel c, double d) {
-    Pixel* p = column(s);
     if (fog_) c = cx_->fogged(c, d);
-    std::fill(p + r0, p + r1, c);
-    if (dp_) std::fill(depth_column(s) + r0, depth_column(s) + r1, float(d));
+    fill_up(column(s), r0, r1, c);
+    if (dp_) fill_up(depth_column(s), r0, r1, float(d));
   }
   // Rows [r0, r1) blending from colour a at parameter t0 towards b, t rising by dt a row; depth
   // likewise from d0 by dd a row. Fixed point 16.16 so that a pixel costs a few additions.
@@ -109,13 +114,22 @@ class StripWriter {
   void finish();
 
  private:
+  static constexpr int kBlock = 16;  // rows a span's block store covers
+  template <class T>
+  static void fill_up(T* column, int r0, int r1, T v) {
+    T block[kBlock];
+    std::fill(block, block + kBlock, v);
+    for (int r = r1; r > r0; r -= kBlock) std::memcpy(column + r - kBlock, block, sizeof block);
+  }
   void transpose();
-  Pixel* column(int s) { return px_ + std::size_t(s - s0_) * rows_; }
-  float* depth_column(int s) { return dp_ + std::size_t(s - s0_) * rows_; }
+  // Column k of the buffers: kBlock pad rows, then the sample rows.
+  Pixel* column(int s) { return px_ + kBlock + std::size_t(s - s0_) * stride_; }
+  float* depth_column(int s) { return dp_ + kBlock + std::size_t(s - s0_) * stride_; }
   const RenderContext* cx_;
   Image* image_;
   DepthImage* depth_;
   int c0_, c1_, s0_, rows_;
+  std::size_t stride_;  // rows_ + kBlock
   bool fog_;
   Pixel* px_;
   float* dp_;  // null without depth

@@ -1,9 +1,33 @@
 #pragma once
 // Images in memory: 8-bit RGB colour (row-major, row 0 at the top) and a float depth buffer.
 #include <cstdint>
+#include <memory>
+#include <new>
+#include <utility>
 #include <vector>
 
 namespace voxel {
+
+// An allocator that leaves elements made without a value as they come (no zeroing): for buffers
+// written whole before they are read, such as a render's frame (zeroing 6 MB for a 1920x1080
+// frame cost 7 % of a `fast` render). Elements given a value get it as usual.
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <class U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    if constexpr (sizeof...(Args) == 0)
+      ::new (static_cast<void*>(p)) U;
+    else
+      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
 
 struct Rgb {
   std::uint8_t r = 0, g = 0, b = 0;
@@ -12,10 +36,13 @@ struct Rgb {
 
 struct Image {
   int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;  // width * height * 3 bytes
+  std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>> rgb;  // width * height * 3 bytes
 
   Image() = default;
-  Image(int w, int h) : width(w), height(h), rgb(std::size_t(w) * std::size_t(h) * 3, 0) {}
+  Image(int w, int h) : width(w), height(h), rgb(std::size_t(w) * std::size_t(h) * 3, 0) {}  // black
+  // Storage left as it comes, for a caller that writes every pixel.
+  struct Uninitialized {};
+  Image(int w, int h, Uninitialized) : width(w), height(h), rgb(std::size_t(w) * std::size_t(h) * 3) {}
   std::uint8_t* pixel(int c, int r) { return rgb.data() + (std::size_t(r) * width + c) * 3; }
   const std::uint8_t* pixel(int c, int r) const { return rgb.data() + (std::size_t(r) * width + c) * 3; }
   Rgb at(int c, int r) const {
