@@ -101,11 +101,13 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
     cx.depths = depth_schedule(quality, pinned, std::min(camera.near, camera.distance), camera.distance);
   }
 
-  // Strips of output columns: each strip's column-major buffer about 512 KB (L2-resident while it
-  // is swept), and several strips per core so that uneven strips balance out.
+  // Strips of output columns: each strip's column-major buffer up to about 1 MB (the core's L2),
+  // and at least eight strips so that uneven ones balance out over the cores. Wide strips pay: a
+  // depth step's set-up is per strip, and a longer run of columns is a longer stream of reads
+  // (1920x1080 `fast` on 2 threads: 240 columns 1.05 ms, 120 1.26 ms, 60 1.7 ms, 30 2.8 ms).
   const int rows = camera.height * n;
-  const int fit = std::max(1, int(131072 / (std::int64_t(rows) * n)));
-  const int strip = std::clamp(std::min(fit, (camera.width + 15) / 16), 4, 256);
+  const int fit = std::max(1, int(262144 / (std::int64_t(rows) * n)));
+  const int strip = std::clamp(std::min(fit, (camera.width + 7) / 8), 4, 256);
   const int strips = (camera.width + strip - 1) / strip;
   std::vector<std::uint64_t> steps(strips, 0), column_steps(strips, 0);
   const bool cancellable = options.cancelled || options.deadline;

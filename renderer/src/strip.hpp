@@ -40,11 +40,11 @@ struct RenderContext {
 };
 
 // Where a strip's samples go: a column-major buffer of 32-bit pixels (sample column after
-// sample column, top row first, each after a few pad rows), the order the sweep writes them, so a span is a run of adjacent
-// words instead of one cache line per row; finish() puts the strip into the row-major RGB image
-// once (averaging n x n samples per pixel). The buffer is the thread's own and reused between
-// renders: about 512 KB a strip, so it stays in the core's L2 cache (1 MB on this machine's Zen cores;
-// half the width measured 6-12 % slower in fast: twice the per-step set-up) while it is swept.
+// sample column, top row first, each after a few pad rows), the order the sweep writes them, so
+// a span is a run of adjacent words instead of one cache line per row; finish() puts the strip
+// into the row-major RGB image once (averaging n x n samples per pixel). The buffer is the
+// thread's own and reused between renders: up to about 1 MB a strip (render.cpp), the size of
+// the core's L2 cache on this machine's Zen cores.
 //
 // Transpose: finish() walks the image row by row and the strip's columns across; a strip is at
 // most a few hundred sample columns, so the cache lines of 16 rows of every column stay in L1
