@@ -13,10 +13,12 @@
 // - spans go down a column-major 32-bit strip buffer (strip.hpp), transposed into the image once;
 // - no per-column branch depends on the preset: sampling, span blending and fixed point are
 //   template parameters.
+#include <atomic>
 #include <cmath>
 
 #include "sampler.hpp"
 #include "strip.hpp"
+#include "sweep_avx2.hpp"
 #include "voxel/core/error.hpp"
 
 namespace voxel {
@@ -48,6 +50,10 @@ template <bool kBlend, class Reader, class Writer, class Sample>
   int* const ybuf = cols.ybuf.data();
   PreviousSample<Sample>* const prev = cols.prev.data();
   int open = cols.open;
+#if VOXEL_SWEEP_AVX2
+  if constexpr (!kBlend && Wide<Reader>::value)  // eight columns at a time where the CPU can
+    if (use_avx2() && wide_ok(base_reader(read))) k0 = sweep_line_avx2(read, p, d, k0, k1, s0, ybuf, open, out);
+#endif
   for (int k = k0; k < k1; ++k) {
     const int empty = ybuf[k];
     if (empty == 0) continue;  // column full
@@ -168,7 +174,7 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
     // From the first clipped column, 2 samples to the right and down (the readers' offset).
     line = {line.x0 + k0 * line.dx + 2, line.y0 + k0 * line.dy + 2, line.dx, line.dy};
     const int shift = k0;
-    auto from_k0 = [shift](auto reader) { return [reader, shift](int k, Sample& t) { return reader(k - shift, t); }; };
+    auto from_k0 = [shift](auto reader) { return Shifted<decltype(reader)>{reader, shift}; };
     if (grid.texels)
       run([&](auto l) { return from_k0(ClampReader<kBilinear, decltype(l)>{l, grid.texels, grid.w, grid.h}); }, k0, k1);
     else {
@@ -237,7 +243,12 @@ std::uint64_t dispatch(const RenderContext& cx, int s0, int s1, Writer& out) {
   return blend ? sweep<false, true, false>(cx, s0, s1, out) : sweep<false, false, false>(cx, s0, s1, out);
 }
 
+std::atomic<bool> g_sweep_simd{true};
+
 }  // namespace
+
+void set_sweep_simd(bool allowed) { g_sweep_simd.store(allowed); }
+bool sweep_simd() { return g_sweep_simd.load(std::memory_order_relaxed); }
 
 std::vector<DepthStep> depth_schedule(const Quality& q, const PinnedView& terrain, double near, double far) {
   std::vector<DepthStep> steps;

@@ -14,6 +14,7 @@ set(RENDERER_TESTS
   water_test.cpp
   curvature_test.cpp
   transpose_test.cpp
+  sweep_simd_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -30,8 +31,9 @@ foreach(src ${RENDERER_TESTS})
     gtest_discover_tests(${name} PROPERTIES LABELS renderer DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
-# transpose_test checks an internal piece of the renderer (renderer/src/transpose.hpp).
+# transpose_test and sweep_simd_test check internal pieces of the renderer (renderer/src).
 target_include_directories(transpose_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
+target_include_directories(sweep_simd_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 add_dependencies(cli_test voxel)
 add_dependencies(cli_scene_test voxel)
 target_link_libraries(cli_test PRIVATE voxel_codec)
