@@ -8,6 +8,7 @@
 
 #include "voxel/codec/codec.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/prefault.hpp"
 
 namespace voxel::codec {
 
@@ -53,7 +54,7 @@ std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, 
   // Reused per thread: a fresh 3 MB buffer per image costs more in page faults than the deflate
   // itself on a loaded VM (glibc hands large blocks back to the OS and faults them in again).
   thread_local std::vector<std::uint8_t> z;
-  z.resize(libdeflate_zlib_compress_bound(c, rows.size()));
+  resize_prefaulted(z, libdeflate_zlib_compress_bound(c, rows.size()));
   std::size_t zn = libdeflate_zlib_compress(c, rows.data(), rows.size(), z.data(), z.size());
   if (zn == 0) throw Error("png", "libdeflate could not compress the image");
   std::vector<std::uint8_t> out;
@@ -86,7 +87,7 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level) {
   if (image.width < 1 || image.height < 1 || image.rgb.size() != stride * image.height)
     throw Error("png", "image has no pixels or a wrong buffer size");
   thread_local std::vector<std::uint8_t> rows;  // reused: see assemble()
-  rows.resize((stride + 1) * image.height);
+  resize_prefaulted(rows, (stride + 1) * image.height);
   for (int r = 0; r < image.height; ++r) {
     rows[r * (stride + 1)] = 0;
     std::memcpy(&rows[r * (stride + 1) + 1], image.rgb.data() + r * stride, stride);
@@ -101,7 +102,7 @@ std::vector<std::uint8_t> encode_png(const GreyImage& image, int level) {
   const int bytes = image.bits / 8;
   const std::size_t stride = std::size_t(image.width) * bytes;
   thread_local std::vector<std::uint8_t> rows;  // reused: see assemble()
-  rows.resize((stride + 1) * image.height);
+  resize_prefaulted(rows, (stride + 1) * image.height);
   for (int r = 0; r < image.height; ++r) {
     std::uint8_t* p = &rows[r * (stride + 1)];
     *p++ = 0;

@@ -5,6 +5,8 @@
 #include <bit>
 #include <cmath>
 #include <set>
+#include <tuple>
+#include <unordered_map>
 
 #include "voxel/core/error.hpp"
 #include "water.hpp"
@@ -43,8 +45,8 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b :
 }  // namespace
 
 PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View& view, const Quality& quality,
-                       double exaggeration, int samples_per_side)
-    : info_(&terrain.info()) {
+                       double exaggeration, int samples_per_side, TileLoading loading)
+    : info_(&terrain.info()), loading_(loading) {
   const TerrainInfo& info = *info_;
   z_scale_ = info.scale * exaggeration / info.cell_size_m;
   z_offset_ = info.offset * exaggeration / info.cell_size_m;
@@ -84,29 +86,47 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
     } else if (k > 0) {
       continue;
     }
-    if (d0 <= d1) pin_level(terrain, k, d0 * 0.999, d1 * 1.001 + 1, camera, view);
+    if (d0 <= d1) pin_level(k, d0 * 0.999, d1 * 1.001 + 1, camera, view);
   }
   // The coarsest level is the sweep's fallback at level boundaries; level-0-only views
   // (reference, height probes) never read it, so they do not load it.
   const int last = info.levels - 1;
-  if (lod_bias_ >= -1e6 && grids_[last].tiles.size() <= 16) pin_all(terrain, last);
+  if (lod_bias_ >= -1e6 && grids_[last].tiles.size() <= 16) pin_all(last);
+  load_wanted(terrain);
   for (auto& g : grids_)
     if (g.tiles.size() == 1) g.single = g.tiles[0];
 }
 
-void PinnedView::pin_all(const Terrain& terrain, int k) {
-  LevelGrid& g = grids_[k];
+void PinnedView::pin_all(int k) {
+  const LevelGrid& g = grids_[k];
   for (int ty = 0; ty < g.tiles_y; ++ty)
-    for (int tx = 0; tx < g.tiles_x; ++tx) {
-      auto& slot = g.tiles[std::size_t(ty) * g.tiles_x + tx];
-      if (slot) continue;
-      pinned_.push_back(terrain.tile(k, tx, ty));
-      slot = pinned_.back().get();
-    }
+    for (int tx = 0; tx < g.tiles_x; ++tx) want(k, tx, ty);
 }
 
-void PinnedView::pin_level(const Terrain& terrain, int k, double d0, double d1, const Camera& camera,
-                           const View& view) {
+void PinnedView::want(int k, int tx, int ty) { wanted_.push_back({k, tx, ty}); }
+
+// Each wanted tile once, loaded on the view's threads (terrain.tile() is thread-safe and decodes
+// outside its cache's lock); the first error is rethrown after all loads finished.
+void PinnedView::load_wanted(const Terrain& terrain) {
+  auto key = [](const Wanted& w) { return std::tuple(w.level, w.ty, w.tx); };
+  std::sort(wanted_.begin(), wanted_.end(), [&](const Wanted& a, const Wanted& b) { return key(a) < key(b); });
+  wanted_.erase(
+      std::unique(wanted_.begin(), wanted_.end(), [&](const Wanted& a, const Wanted& b) { return key(a) == key(b); }),
+      wanted_.end());
+  std::vector<std::shared_ptr<const Tile>> tiles(wanted_.size());
+  const int n = int(wanted_.size());
+  parallel_for(
+      n, n > 1 ? loading_.threads : 1,
+      [&](int i) { tiles[i] = terrain.tile(wanted_[i].level, wanted_[i].tx, wanted_[i].ty); }, loading_.priority);
+  for (int i = 0; i < n; ++i) {
+    LevelGrid& g = grids_[wanted_[i].level];
+    g.tiles[std::size_t(wanted_[i].ty) * g.tiles_x + wanted_[i].tx] = tiles[i].get();
+    pinned_.push_back(std::move(tiles[i]));
+  }
+  wanted_.clear();
+}
+
+void PinnedView::pin_level(int k, double d0, double d1, const Camera& camera, const View& view) {
   LevelGrid& g = grids_[k];
   const double u0 = view.u_at(0, camera.width), u1 = view.u_at(camera.width, camera.width);
   auto at = [&](double d, double u) -> Point {
@@ -122,24 +142,24 @@ void PinnedView::pin_level(const Terrain& terrain, int k, double d0, double d1, 
   ymin -= margin;
   ymax += margin;
   const std::int64_t ts = g.tile_size;
-  std::set<std::pair<int, int>> want;  // (tx, ty)
+  std::set<std::pair<int, int>> wanted;  // (tx, ty)
 
   auto mark_columns = [&](int ty, double xlo, double xhi) {
     if (!info_->periodic) {
       std::int64_t a = std::max<std::int64_t>(0, std::int64_t(std::floor(xlo)));
       std::int64_t b = std::min<std::int64_t>(g.w - 1, std::int64_t(std::floor(xhi)));
-      for (std::int64_t tx = a / ts; a <= b && tx <= b / ts; ++tx) want.insert({int(tx), ty});
+      for (std::int64_t tx = a / ts; a <= b && tx <= b / ts; ++tx) wanted.insert({int(tx), ty});
       return;
     }
     if (xhi - xlo >= g.w) {
-      for (int tx = 0; tx < g.tiles_x; ++tx) want.insert({tx, ty});
+      for (int tx = 0; tx < g.tiles_x; ++tx) wanted.insert({tx, ty});
       return;
     }
     // Unwrapped sample range -> wrapped tiles, period by period.
     std::int64_t a = std::int64_t(std::floor(xlo)), b = std::int64_t(std::floor(xhi));
     for (std::int64_t q = floor_div(a, g.w); q <= floor_div(b, g.w); ++q) {
       std::int64_t lo = std::max(a - q * g.w, std::int64_t(0)), hi = std::min(b - q * g.w, std::int64_t(g.w - 1));
-      for (std::int64_t tx = lo / ts; lo <= hi && tx <= hi / ts; ++tx) want.insert({int(tx), ty});
+      for (std::int64_t tx = lo / ts; lo <= hi && tx <= hi / ts; ++tx) wanted.insert({int(tx), ty});
     }
   };
 
@@ -171,12 +191,7 @@ void PinnedView::pin_level(const Terrain& terrain, int k, double d0, double d1, 
         band(ty, lo, hi);
       }
   }
-  for (auto [tx, ty] : want) {
-    auto& slot = g.tiles[std::size_t(ty) * g.tiles_x + tx];
-    if (slot) continue;
-    pinned_.push_back(terrain.tile(k, tx, ty));
-    slot = pinned_.back().get();
-  }
+  for (auto [tx, ty] : wanted) want(k, tx, ty);
 }
 
 void PinnedView::set_water(std::optional<double> sea_level_m, Rgb water) {
@@ -192,16 +207,21 @@ void PinnedView::set_water(std::optional<double> sea_level_m, Rgb water) {
 
 void PinnedView::pin_texels() {
   if (!packed_.empty()) return;
-  std::vector<std::shared_ptr<const Tile>> pinned = pinned_;
+  // Packed on the view's threads like the loads (packed_tile() is thread-safe), then put in place.
+  const int n = int(pinned_.size());
+  packed_.resize(pinned_.size());
+  parallel_for(
+      n, n > 1 ? loading_.threads : 1, [&](int i) { packed_[i] = packed_tile(pinned_[i], map_); }, loading_.priority);
+  std::unordered_map<const Tile*, const PackedTile*> packed_of;
+  for (int i = 0; i < n; ++i) packed_of[pinned_[i].get()] = packed_[i].get();
   for (auto& g : grids_) {
     g.texel_tiles.assign(g.tiles.size(), nullptr);
     g.texel_stride.assign(g.tiles.size(), 0);
     for (std::size_t k = 0; k < g.tiles.size(); ++k) {
       if (!g.tiles[k]) continue;
-      auto it = std::find_if(pinned.begin(), pinned.end(), [&](const auto& p) { return p.get() == g.tiles[k]; });
-      packed_.push_back(packed_tile(*it, map_));
-      g.texel_tiles[k] = packed_.back()->texel.get();
-      g.texel_stride[k] = packed_.back()->w;
+      const PackedTile* p = packed_of.at(g.tiles[k]);
+      g.texel_tiles[k] = p->texel.get();
+      g.texel_stride[k] = p->w;
     }
     if (g.single) {
       g.texels = g.texel_tiles[0];

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "texel.hpp"
+#include "voxel/core/thread_pool.hpp"
 #include "voxel/render/camera.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/render/terrain.hpp"
@@ -41,12 +42,20 @@ inline std::int64_t floor_to_int(double v) {
   return t - (v < double(t));
 }
 
+// How a view loads and packs its tiles: on up to `threads` threads of the shared pool (0: every
+// usable CPU) at the render's priority. A view over tiles not yet in memory spends most of its
+// time there (a store read or a PNG decode, then the packing), tile by tile independent work.
+struct TileLoading {
+  int threads = 1;
+  JobPriority priority = JobPriority::interactive;
+};
+
 class PinnedView {
  public:
   // `level_for_depth` must be what the sweep will use. Loads tiles through terrain.tile().
   // `samples_per_side` is the supersampling n: the sweep's focal length is n * F.
   PinnedView(const Terrain& terrain, const Camera& camera, const View& view, const Quality& quality,
-             double exaggeration, int samples_per_side);
+             double exaggeration, int samples_per_side, TileLoading loading = {});
 
   const TerrainInfo& info() const { return *info_; }
   bool periodic() const { return info_->periodic; }
@@ -169,14 +178,22 @@ class PinnedView {
   // A sample outside what was pinned for its level (rounding at a level boundary): the coarsest level.
   bool fetch_fallback(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;
   bool fetch_clamped(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;
-  void pin_level(const Terrain& terrain, int k, double d0, double d1, const Camera& camera, const View& view);
-  void pin_all(const Terrain& terrain, int k);
+  // pin_level() and pin_all() list the tiles a view wants; load_wanted() loads them all at once.
+  void pin_level(int k, double d0, double d1, const Camera& camera, const View& view);
+  void pin_all(int k);
+  void want(int k, int tx, int ty);
+  void load_wanted(const Terrain& terrain);
 
   const TerrainInfo* info_;
   TexelMap map_;
   std::vector<LevelGrid> grids_;
   std::vector<std::shared_ptr<const Tile>> pinned_;
   std::vector<std::shared_ptr<const PackedTile>> packed_;
+  struct Wanted {
+    int level, tx, ty;
+  };
+  std::vector<Wanted> wanted_;  // tiles to load (construction only)
+  TileLoading loading_;
   double z_scale_ = 1, z_offset_ = 0, z_max_ = 0, z_min_ = 0;
   double inv_focal_ = 1, lod_bias_ = 0;
   int blocks_x_ = 0, blocks_y_ = 0;

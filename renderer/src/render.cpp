@@ -69,7 +69,8 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   camera = reduce_position(camera, info.width, info.height, info.periodic);
   const View view(camera);
   const int n = quality.supersample;
-  PinnedView pinned(terrain, camera, view, quality, scene.vertical_exaggeration, n);
+  const JobPriority priority = options.background ? JobPriority::background : JobPriority::interactive;
+  PinnedView pinned(terrain, camera, view, quality, scene.vertical_exaggeration, n, {options.threads, priority});
   pinned.set_water(scene.sea_level, scene.water);
 
   RenderContext cx;
@@ -130,7 +131,7 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
         column_steps[i] = quality.reference ? steps[i] : steps[i] * std::uint64_t(c1 - c0) * n;
         out.finish();
       },
-      options.background ? JobPriority::background : JobPriority::interactive);
+      priority);
   if (stopped.load()) throw RenderCancelled(stopped.load() == 2);
   for (int i = 0; i < strips; ++i) {
     result.stats.depth_steps += steps[i];

@@ -3,7 +3,7 @@
 #include <mutex>
 #include <unordered_map>
 
-#include "prefault.hpp"
+#include "voxel/core/prefault.hpp"
 #include "water.hpp"
 
 namespace voxel {

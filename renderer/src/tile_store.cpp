@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "prefault.hpp"
 #include "voxel/core/hash.hpp"
+#include "voxel/core/prefault.hpp"
 
 namespace fs = std::filesystem;
 
