@@ -28,6 +28,7 @@ Quality quality_preset(const std::string& name) {
     q.span_interpolation = true;
     q.supersample = 2;
     q.lod_bias = -1.0;
+    q.fixed_point = true;
   } else if (name == "reference") {  // the contract's exact image
     q.reference = true;
     q.sampling = Sampling::bilinear;
