@@ -1,6 +1,7 @@
 // voxel_bench_png [COLOR.png HEIGHT.png]: the encoding time of a served frame on its own: libpng for
 // each zlib level and filter choice (to choose config png.zlib_level / png.filter by measurement),
-// then every codec the server uses (libdeflate PNG, TurboJPEG in 1 and 2 strips, WebP).
+// then every codec the server uses (PNG in one libdeflate stream and in 2 parts, TurboJPEG in 1 and
+// 2 strips, WebP).
 // Renders one 1280x720 and one 640x480 `fast` frame (a Comanche map pair if given, else the
 // generated test dataset), then encodes each 15 times per setting; prints the median ms and bytes.
 #include <algorithm>
@@ -55,15 +56,17 @@ int main(int argc, char** argv) {
   std::printf("\n%-9s %-16s %7s %10s %10s\n", "size", "codec", "threads", "median_ms", "bytes");
   namespace codec = voxel::codec;
   for (const voxel::Image& image : frames)
-    for (auto [format, threads] : {std::pair{codec::ImageFormat::png, 1}, std::pair{codec::ImageFormat::jpeg, 1},
-                                   std::pair{codec::ImageFormat::jpeg, 2}, std::pair{codec::ImageFormat::webp, 1}}) {
+    for (auto [format, threads] : {std::pair{codec::ImageFormat::png, 1}, std::pair{codec::ImageFormat::png, 2},
+                                   std::pair{codec::ImageFormat::jpeg, 1}, std::pair{codec::ImageFormat::jpeg, 2},
+                                   std::pair{codec::ImageFormat::webp, 1}}) {
       codec::EncodeOptions eo;
       eo.threads = threads;
       std::size_t bytes = 0;
       double ms = median_ms([&] { return codec::encode(image, format, eo); }, bytes);
       std::printf("%4dx%-4d %-16s %7d %10.2f %10zu\n", image.width, image.height,
-                  format == codec::ImageFormat::png ? "png (libdeflate)" : codec::format_name(format), threads, ms,
-                  bytes);
+                  format == codec::ImageFormat::png ? (threads > 1 ? "png (parts)" : "png (libdeflate)")
+                                                    : codec::format_name(format),
+                  threads, ms, bytes);
     }
   return 0;
 }

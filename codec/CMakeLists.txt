@@ -1,8 +1,9 @@
-# Image encoders for serving and writing views: PNG (libdeflate), JPEG (TurboJPEG), WebP (libwebp),
+# Image encoders for serving and writing views: PNG (libdeflate, and zlib for parallel parts), JPEG (TurboJPEG), WebP (libwebp),
 # and their decoders for the tests. The renderer keeps libpng for reading tiles and maps.
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 pkg_check_modules(LIBWEBP REQUIRED IMPORTED_TARGET libwebp)
+pkg_check_modules(ZLIB_PC REQUIRED IMPORTED_TARGET zlib)
 add_library(voxel_codec
   src/format.cpp
   src/png_fast.cpp
@@ -10,4 +11,4 @@ add_library(voxel_codec
   src/webp.cpp
 )
 target_include_directories(voxel_codec PUBLIC include PRIVATE src)
-target_link_libraries(voxel_codec PUBLIC voxel_core PRIVATE PkgConfig::LIBDEFLATE PkgConfig::TURBOJPEG PkgConfig::LIBWEBP)
+target_link_libraries(voxel_codec PUBLIC voxel_core PRIVATE PkgConfig::LIBDEFLATE PkgConfig::TURBOJPEG PkgConfig::LIBWEBP PkgConfig::ZLIB_PC)

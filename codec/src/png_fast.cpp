@@ -1,7 +1,14 @@
-// PNG writing without libpng: signature, IHDR, one IDAT holding a zlib stream made by libdeflate in
-// one call (2-4x faster than zlib level 1 on rendered views), IEND; CRCs by libdeflate_crc32.
-// Every row uses filter 0 (none): on these views the other filters cost more time than they save.
+// PNG writing without libpng: signature, IHDR, one IDAT holding a zlib stream, IEND; CRCs by
+// libdeflate_crc32. Every row uses filter 0 (none): on these views the other filters cost more
+// time than they save.
+//
+// The zlib stream: one libdeflate call (2-4x faster than zlib level 1 on rendered views), or, with
+// threads, independent deflate streams of whole rows made at once and joined (as parallel
+// encoders such as pigz do): every part but the last by zlib ending in a sync flush (byte-aligned,
+// not final), the last by libdeflate (which always ends its stream with a final block, so it can
+// only come last); back-references never cross a part, the Adler-32 covers all the rows.
 #include <libdeflate.h>
+#include <zlib.h>
 
 #include <cstring>
 #include <memory>
@@ -9,6 +16,7 @@
 #include "voxel/codec/codec.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/prefault.hpp"
+#include "voxel/core/thread_pool.hpp"
 
 namespace voxel::codec {
 
@@ -46,17 +54,98 @@ libdeflate_compressor* compressor(int level) {
   return c.get();
 }
 
-// `rows` holds the filtered scanlines (filter byte + row bytes).
-std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, const std::vector<std::uint8_t>& rows,
-                                   int level) {
-  if (level < 0 || level > 12) throw Error("png_level", std::to_string(level) + " is outside [0, 12]");
+struct ZStream {
+  z_stream z{};
+  int level = -1;
+  ~ZStream() {
+    if (level >= 0) deflateEnd(&z);
+  }
+};
+
+// Rows [begin, end) of the scanlines as raw deflate blocks ending in a sync flush (not final).
+void deflate_part_zlib(const std::uint8_t* begin, std::size_t n, int level, std::vector<std::uint8_t>& out) {
+  thread_local ZStream s;  // one per thread: initialising one costs its 256 KB of tables
+  if (s.level != level) {
+    if (s.level >= 0) deflateEnd(&s.z);
+    s.z = z_stream{};
+    s.level = -1;
+    if (deflateInit2(&s.z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+      throw Error("png", "cannot initialise zlib at level " + std::to_string(level));
+    s.level = level;
+  } else {
+    deflateReset(&s.z);
+  }
+  resize_prefaulted(out, deflateBound(&s.z, n) + 16);  // + the sync flush's empty stored block
+  s.z.next_in = const_cast<Bytef*>(begin);
+  s.z.avail_in = uInt(n);
+  s.z.next_out = out.data();
+  s.z.avail_out = uInt(out.size());
+  if (deflate(&s.z, Z_SYNC_FLUSH) != Z_OK || s.z.avail_in != 0) throw Error("png", "zlib could not compress a part");
+  out.resize(out.size() - s.z.avail_out);
+}
+
+// The last part: raw deflate ending in a final block.
+void deflate_part_last(const std::uint8_t* begin, std::size_t n, int level, std::vector<std::uint8_t>& out) {
   libdeflate_compressor* c = compressor(level);
+  resize_prefaulted(out, libdeflate_deflate_compress_bound(c, n));
+  const std::size_t zn = libdeflate_deflate_compress(c, begin, n, out.data(), out.size());
+  if (zn == 0) throw Error("png", "libdeflate could not compress the image");
+  out.resize(zn);
+}
+
+// Below this many bytes of scanlines one stream on one core is as fast.
+constexpr std::size_t kParallelBytes = std::size_t(1) << 20;
+
+// The zlib stream of `rows` (filtered scanlines of `row_bytes` each) in parts on `parts` threads.
+void zlib_stream_in_parts(const std::vector<std::uint8_t>& rows, std::size_t row_bytes, int level, int parts,
+                          std::vector<std::uint8_t>& z) {
+  const std::size_t h = rows.size() / row_bytes;
+  // Equal parts of whole rows. zlib is slower than libdeflate on the same bytes, but a view's top
+  // rows (sky) compress fastest: on a rendered 1280x720 view equal parts finished together best
+  // (2.7 ms against 3.9 for one stream; giving the last part 1.7x the rows, 3.1 ms).
+  std::vector<std::size_t> first_row(parts + 1, h);
+  for (int p = 0; p < parts; ++p) first_row[p] = h * std::size_t(p) / std::size_t(parts);
+  thread_local std::vector<std::vector<std::uint8_t>> reused;   // the caller's: see assemble()
+  std::vector<std::vector<std::uint8_t>>& part_bytes = reused;  // (a worker names its own)
+  part_bytes.resize(parts);
+  parallel_for(parts, parts, [&](int p) {
+    const std::uint8_t* begin = rows.data() + first_row[p] * row_bytes;
+    const std::size_t n = (first_row[p + 1] - first_row[p]) * row_bytes;
+    if (p + 1 < parts)
+      deflate_part_zlib(begin, n, level, part_bytes[p]);
+    else
+      deflate_part_last(begin, n, level, part_bytes[p]);
+  });
+  std::size_t size = 2 + 4;
+  for (const auto& b : part_bytes) size += b.size();
+  z.clear();
+  z.reserve(size);
+  z.push_back(0x78);  // CMF: deflate, 32 KB window
+  z.push_back(0x01);  // FLG: fastest, no dictionary ((0x78 << 8 | 0x01) % 31 == 0)
+  for (const auto& b : part_bytes) z.insert(z.end(), b.begin(), b.end());
+  const std::uint32_t adler = libdeflate_adler32(1, rows.data(), rows.size());
+  for (int shift = 24; shift >= 0; shift -= 8) z.push_back(std::uint8_t(adler >> shift));
+}
+
+// `rows` holds the filtered scanlines (filter byte + row bytes, `row_bytes` in all).
+std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, const std::vector<std::uint8_t>& rows,
+                                   std::size_t row_bytes, int level, int threads) {
+  if (level < 0 || level > 12) throw Error("png_level", std::to_string(level) + " is outside [0, 12]");
+  if (threads <= 0) threads = usable_cpus();
+  const int parts = rows.size() >= kParallelBytes && level >= 1 && level <= 9 ? std::min(threads, h) : 1;
   // Reused per thread: a fresh 3 MB buffer per image costs more in page faults than the deflate
   // itself on a loaded VM (glibc hands large blocks back to the OS and faults them in again).
   thread_local std::vector<std::uint8_t> z;
-  resize_prefaulted(z, libdeflate_zlib_compress_bound(c, rows.size()));
-  std::size_t zn = libdeflate_zlib_compress(c, rows.data(), rows.size(), z.data(), z.size());
-  if (zn == 0) throw Error("png", "libdeflate could not compress the image");
+  std::size_t zn = 0;
+  if (parts > 1) {
+    zlib_stream_in_parts(rows, row_bytes, level, parts, z);
+    zn = z.size();
+  } else {
+    libdeflate_compressor* c = compressor(level);
+    resize_prefaulted(z, libdeflate_zlib_compress_bound(c, rows.size()));
+    zn = libdeflate_zlib_compress(c, rows.data(), rows.size(), z.data(), z.size());
+    if (zn == 0) throw Error("png", "libdeflate could not compress the image");
+  }
   std::vector<std::uint8_t> out;
   out.reserve(zn + 64);
   static const std::uint8_t sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
@@ -82,7 +171,7 @@ std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, 
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_png(const Image& image, int level) {
+std::vector<std::uint8_t> encode_png(const Image& image, int level, int threads) {
   const std::size_t stride = std::size_t(image.width) * 3;
   if (image.width < 1 || image.height < 1 || image.rgb.size() != stride * image.height)
     throw Error("png", "image has no pixels or a wrong buffer size");
@@ -92,10 +181,10 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level) {
     rows[r * (stride + 1)] = 0;
     std::memcpy(&rows[r * (stride + 1) + 1], image.rgb.data() + r * stride, stride);
   }
-  return assemble(image.width, image.height, 8, 2, rows, level);
+  return assemble(image.width, image.height, 8, 2, rows, stride + 1, level, threads);
 }
 
-std::vector<std::uint8_t> encode_png(const GreyImage& image, int level) {
+std::vector<std::uint8_t> encode_png(const GreyImage& image, int level, int threads) {
   if (image.bits != 8 && image.bits != 16) throw Error("png", "grey image bits must be 8 or 16");
   if (image.width < 1 || image.height < 1 || image.value.size() != std::size_t(image.width) * image.height)
     throw Error("png", "image has no pixels or a wrong buffer size");
@@ -112,7 +201,7 @@ std::vector<std::uint8_t> encode_png(const GreyImage& image, int level) {
       *p++ = std::uint8_t(bytes == 2 ? v[c] : std::min<std::uint16_t>(v[c], 255));
     }
   }
-  return assemble(image.width, image.height, image.bits, 0, rows, level);
+  return assemble(image.width, image.height, image.bits, 0, rows, stride + 1, level, threads);
 }
 
 }  // namespace voxel::codec

@@ -69,6 +69,34 @@ TEST(Png, SixteenBitGreyRoundTripsExactly) {
   }
 }
 
+// Deflate parts made at once and joined into the one zlib stream (zlib parts, the last by
+// libdeflate): libpng reads the exact pixels, pngcheck accepts it, at every thread count and at
+// the zlib levels; the size stays within a few percent of one stream's.
+TEST(Png, PartsDeflatedAtOnceDecodeToTheExactPixels) {
+  test::TempDir dir;
+  const Image view = rendered_view(1280, 720);  // 2.7 MB of scanlines: above the 1 MB threshold
+  const std::size_t one_stream = codec::encode_png(view, 1, 1).size();
+  const bool have_pngcheck = std::system("command -v pngcheck >/dev/null 2>&1") == 0;
+  for (int level : {1, 6, 9})
+    for (int threads : {2, 3, 5}) {
+      const std::string path = dir / ("parts" + std::to_string(level) + "_" + std::to_string(threads) + ".png");
+      const auto bytes = codec::encode_png(view, level, threads);
+      write_bytes(path, bytes);
+      const Image back = read_png_rgb(path);
+      EXPECT_EQ(back.rgb, view.rgb) << "level " << level << ", " << threads << " threads";
+      if (level == 1) EXPECT_LT(bytes.size(), one_stream * 1.15) << threads << " threads";
+      if (have_pngcheck) EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
+    }
+  // 16-bit grey (depth images) in parts too.
+  GreyImage g;
+  g.width = 1024;
+  g.height = 700;
+  g.bits = 16;
+  for (int i = 0; i < g.width * g.height; ++i) g.value.push_back(std::uint16_t(i * 977 % 65536));
+  write_bytes(dir / "g.png", codec::encode_png(g, 1, 2));
+  EXPECT_EQ(read_png_grey(dir / "g.png").value, g.value);
+}
+
 TEST(Png, CorruptingOneByteIsCaughtByTheCrc) {
   test::TempDir dir;
   auto bytes = codec::encode_png(rendered_view(64, 32));

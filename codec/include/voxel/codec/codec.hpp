@@ -31,16 +31,18 @@ const char* mime_type(ImageFormat f);    // "image/png", ...
 struct EncodeOptions {
   int quality = 85;   // JPEG and WebP, 1..100
   int png_level = 1;  // libdeflate level for PNG, 0..12 (1: fastest that still compresses)
-  int threads = 1;    // JPEG strips encoded at once on the shared pool (0: every usable CPU)
+  int threads = 1;    // JPEG strips, PNG deflate parts made at once on the shared pool (0: every usable CPU)
 };
 
 // Throws voxel::Error("format"/"quality", ...) on a bad option; never returns an empty buffer.
 std::vector<std::uint8_t> encode(const Image& image, ImageFormat format, const EncodeOptions& options = {});
 
 // A standard PNG (8-bit RGB or 16-bit grey, no interlace, filter type 0 "none" on every row) as one
-// zlib stream compressed by libdeflate: what libpng, browsers and pngcheck read.
-std::vector<std::uint8_t> encode_png(const Image& image, int level = 1);
-std::vector<std::uint8_t> encode_png(const GreyImage& image, int level = 1);  // bits 8 or 16
+// zlib stream: what libpng, browsers and pngcheck read. One libdeflate stream, or with threads > 1,
+// levels 1-9 and 1 MB of rows or more, parts of whole rows deflated at once (zlib, the last by
+// libdeflate) and joined into the one stream; the same pixels either way.
+std::vector<std::uint8_t> encode_png(const Image& image, int level = 1, int threads = 1);
+std::vector<std::uint8_t> encode_png(const GreyImage& image, int level = 1, int threads = 1);  // bits 8 or 16
 // 4:2:0 chroma, TurboJPEG's fast DCT. With threads > 1 and an image of 128 K pixels or more, strips
 // of whole MCU rows are encoded at once and joined with restart markers (a standard baseline JPEG
 // that decodes to exactly the pixels of the one-strip encoding).
