@@ -167,6 +167,19 @@ try {
   check(formats.includes("png") && formats.includes("jpeg") && !formats.includes("depth"),
         `the format switch lists the server's image formats, PNG among them (${formats})`);
 
+  // The switch to PNG: a view of this size is deflated in parts joined into one stream (on a
+  // machine with two CPUs or more), which Chromium must draw like any PNG.
+  const pngs = [];
+  page.on("response", (r) => {  // (PNG is the API's default: the viewer's URL names no format then)
+    if (r.url().includes("/v1/render") && r.status() === 200 && r.headers()["content-type"] === "image/png") pngs.push(r.url());
+  });
+  const drawn = await frames(page);
+  await page.selectOption("#format", "png");
+  await settled(page, drawn + 1);
+  const [pw, ph] = await size(page);
+  check(pngs.length > 0 && pw * ph * 3 >= 1 << 20,
+        `the PNG switch fetches and draws PNG views (${pngs.length}) of ${pw}x${ph}, 1 MB of rows or more`);
+
   // The URL is a shareable view: a fresh page with it shows the same picture.
   const shared = page.url();
   const final = await picture(page);
