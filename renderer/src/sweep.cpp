@@ -10,7 +10,12 @@
 //   per depth step for the level's layout (sampler.hpp): a mask on periodic power-of-two maps, a
 //   clamp on other single-tile levels; on tiled levels the columns go in runs that stay in one
 //   tile, each read from its tile alone (the tile table only where a read straddles two tiles);
-// - spans go down a column-major 32-bit strip buffer (strip.hpp), transposed into the image once;
+// - spans go down a column-major 32-bit strip buffer (strip.hpp) in whole 16-row blocks, and the
+//   strip is transposed into the image once; strips are as wide as the core's L2 allows (a depth
+//   step's set-up is per strip);
+// - nearest reads in fixed point take the same loop eight columns at a time where the CPU has
+//   AVX2 (sweep_avx2.hpp): a gather keeps eight reads in flight where a large dataset misses the
+//   caches, and the same bytes come out;
 // - no per-column branch depends on the preset: sampling, span blending and fixed point are
 //   template parameters.
 #include <atomic>
