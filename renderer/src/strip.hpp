@@ -76,13 +76,16 @@ class StripWriter {
   // likewise from d0 by dd a row. Fixed point 16.16 so that a pixel costs a few additions.
   void gradient_span(int s, int r0, int r1, Pixel a, Pixel b, double t0, double dt, double d0, double dd) {
     // Colours step the same way whether or not depth or fog is wanted, so that asking for depth
-    // never changes the image.
+    // never changes the image. A step is at most 256 colour units a row: two samples that project
+    // almost to the same row give a dt of up to 1e9 (sweep.cpp's 1e-9 bound), whose step would
+    // overflow 32 bits; with t0 in [0, 1] (the sweep's spans) a steeper step saturates the same
+    // rows to 0 or 255, so the pixels are the same, and a span's sums stay below 2^31.
     auto fixed = [](double v) { return std::int32_t(v * 65536.0); };
     std::int32_t c[3], step[3];
     for (int ch = 0; ch < 3; ++ch) {
       const int x = int(a >> (8 * ch) & 255), y = int(b >> (8 * ch) & 255);
       c[ch] = fixed(x + (y - x) * t0) + 32768;
-      step[ch] = fixed((y - x) * dt);
+      step[ch] = fixed(std::clamp((y - x) * dt, -256.0, 256.0));
     }
     auto clamp8 = [](std::int32_t v) { return Pixel(std::clamp(v >> 16, 0, 255)); };
     Pixel* p = column(s);

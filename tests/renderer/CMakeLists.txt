@@ -15,6 +15,7 @@ set(RENDERER_TESTS
   curvature_test.cpp
   transpose_test.cpp
   sweep_simd_test.cpp
+  strip_writer_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -31,9 +32,10 @@ foreach(src ${RENDERER_TESTS})
     gtest_discover_tests(${name} PROPERTIES LABELS renderer DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
-# transpose_test and sweep_simd_test check internal pieces of the renderer (renderer/src).
+# transpose_test, sweep_simd_test and strip_writer_test check internal pieces of the renderer (renderer/src).
 target_include_directories(transpose_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 target_include_directories(sweep_simd_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
+target_include_directories(strip_writer_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 add_dependencies(cli_test voxel)
 add_dependencies(cli_scene_test voxel)
 target_link_libraries(cli_test PRIVATE voxel_codec)
