@@ -5,7 +5,6 @@
 #include <bit>
 #include <cmath>
 #include <set>
-#include <tuple>
 #include <unordered_map>
 
 #include "voxel/core/error.hpp"
@@ -78,6 +77,7 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
   // Each level over the depths that read it; the coarsest is also the fallback, so pin it whole
   // when small.
   const double near = std::min(camera.near, camera.distance), far = camera.distance;
+  std::vector<Wanted> wanted;  // the tiles this view reads, loaded at once below
   for (int k = 0; k < info.levels; ++k) {
     double d0 = near, d1 = far;
     if (lod_bias_ >= -1e6) {
@@ -86,47 +86,42 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
     } else if (k > 0) {
       continue;
     }
-    if (d0 <= d1) pin_level(k, d0 * 0.999, d1 * 1.001 + 1, camera, view);
+    if (d0 <= d1) pin_level(k, d0 * 0.999, d1 * 1.001 + 1, camera, view, wanted);
   }
   // The coarsest level is the sweep's fallback at level boundaries; level-0-only views
   // (reference, height probes) never read it, so they do not load it.
   const int last = info.levels - 1;
-  if (lod_bias_ >= -1e6 && grids_[last].tiles.size() <= 16) pin_all(last);
-  load_wanted(terrain);
+  if (lod_bias_ >= -1e6 && grids_[last].tiles.size() <= 16) pin_all(last, wanted);
+  load_wanted(terrain, wanted);
   for (auto& g : grids_)
     if (g.tiles.size() == 1) g.single = g.tiles[0];
 }
 
-void PinnedView::pin_all(int k) {
+void PinnedView::pin_all(int k, std::vector<Wanted>& wanted) {
   const LevelGrid& g = grids_[k];
   for (int ty = 0; ty < g.tiles_y; ++ty)
-    for (int tx = 0; tx < g.tiles_x; ++tx) want(k, tx, ty);
+    for (int tx = 0; tx < g.tiles_x; ++tx) wanted.push_back({k, ty, tx});
 }
-
-void PinnedView::want(int k, int tx, int ty) { wanted_.push_back({k, tx, ty}); }
 
 // Each wanted tile once, loaded on the view's threads (terrain.tile() is thread-safe and decodes
 // outside its cache's lock); the first error is rethrown after all loads finished.
-void PinnedView::load_wanted(const Terrain& terrain) {
-  auto key = [](const Wanted& w) { return std::tuple(w.level, w.ty, w.tx); };
-  std::sort(wanted_.begin(), wanted_.end(), [&](const Wanted& a, const Wanted& b) { return key(a) < key(b); });
-  wanted_.erase(
-      std::unique(wanted_.begin(), wanted_.end(), [&](const Wanted& a, const Wanted& b) { return key(a) == key(b); }),
-      wanted_.end());
-  std::vector<std::shared_ptr<const Tile>> tiles(wanted_.size());
-  const int n = int(wanted_.size());
+void PinnedView::load_wanted(const Terrain& terrain, std::vector<Wanted>& wanted) {
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  std::vector<std::shared_ptr<const Tile>> tiles(wanted.size());
+  const int n = int(wanted.size());
   parallel_for(
       n, n > 1 ? loading_.threads : 1,
-      [&](int i) { tiles[i] = terrain.tile(wanted_[i].level, wanted_[i].tx, wanted_[i].ty); }, loading_.priority);
+      [&](int i) { tiles[i] = terrain.tile(wanted[i].level, wanted[i].tx, wanted[i].ty); }, loading_.priority);
   for (int i = 0; i < n; ++i) {
-    LevelGrid& g = grids_[wanted_[i].level];
-    g.tiles[std::size_t(wanted_[i].ty) * g.tiles_x + wanted_[i].tx] = tiles[i].get();
+    LevelGrid& g = grids_[wanted[i].level];
+    g.tiles[std::size_t(wanted[i].ty) * g.tiles_x + wanted[i].tx] = tiles[i].get();
     pinned_.push_back(std::move(tiles[i]));
   }
-  wanted_.clear();
 }
 
-void PinnedView::pin_level(int k, double d0, double d1, const Camera& camera, const View& view) {
+void PinnedView::pin_level(int k, double d0, double d1, const Camera& camera, const View& view,
+                           std::vector<Wanted>& wanted) {
   LevelGrid& g = grids_[k];
   const double u0 = view.u_at(0, camera.width), u1 = view.u_at(camera.width, camera.width);
   auto at = [&](double d, double u) -> Point {
@@ -142,24 +137,24 @@ void PinnedView::pin_level(int k, double d0, double d1, const Camera& camera, co
   ymin -= margin;
   ymax += margin;
   const std::int64_t ts = g.tile_size;
-  std::set<std::pair<int, int>> wanted;  // (tx, ty)
+  std::set<std::pair<int, int>> tiles;  // (tx, ty)
 
   auto mark_columns = [&](int ty, double xlo, double xhi) {
     if (!info_->periodic) {
       std::int64_t a = std::max<std::int64_t>(0, std::int64_t(std::floor(xlo)));
       std::int64_t b = std::min<std::int64_t>(g.w - 1, std::int64_t(std::floor(xhi)));
-      for (std::int64_t tx = a / ts; a <= b && tx <= b / ts; ++tx) wanted.insert({int(tx), ty});
+      for (std::int64_t tx = a / ts; a <= b && tx <= b / ts; ++tx) tiles.insert({int(tx), ty});
       return;
     }
     if (xhi - xlo >= g.w) {
-      for (int tx = 0; tx < g.tiles_x; ++tx) wanted.insert({tx, ty});
+      for (int tx = 0; tx < g.tiles_x; ++tx) tiles.insert({tx, ty});
       return;
     }
     // Unwrapped sample range -> wrapped tiles, period by period.
     std::int64_t a = std::int64_t(std::floor(xlo)), b = std::int64_t(std::floor(xhi));
     for (std::int64_t q = floor_div(a, g.w); q <= floor_div(b, g.w); ++q) {
       std::int64_t lo = std::max(a - q * g.w, std::int64_t(0)), hi = std::min(b - q * g.w, std::int64_t(g.w - 1));
-      for (std::int64_t tx = lo / ts; lo <= hi && tx <= hi / ts; ++tx) wanted.insert({int(tx), ty});
+      for (std::int64_t tx = lo / ts; lo <= hi && tx <= hi / ts; ++tx) tiles.insert({int(tx), ty});
     }
   };
 
@@ -191,7 +186,7 @@ void PinnedView::pin_level(int k, double d0, double d1, const Camera& camera, co
         band(ty, lo, hi);
       }
   }
-  for (auto [tx, ty] : wanted) want(k, tx, ty);
+  for (auto [tx, ty] : tiles) wanted.push_back({k, ty, tx});
 }
 
 void PinnedView::set_water(std::optional<double> sea_level_m, Rgb water) {

@@ -179,20 +179,19 @@ class PinnedView {
   bool fetch_fallback(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;
   bool fetch_clamped(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;
   // pin_level() and pin_all() list the tiles a view wants; load_wanted() loads them all at once.
-  void pin_level(int k, double d0, double d1, const Camera& camera, const View& view);
-  void pin_all(int k);
-  void want(int k, int tx, int ty);
-  void load_wanted(const Terrain& terrain);
+  struct Wanted {
+    int level, ty, tx;
+    auto operator<=>(const Wanted&) const = default;
+  };
+  void pin_level(int k, double d0, double d1, const Camera& camera, const View& view, std::vector<Wanted>& wanted);
+  void pin_all(int k, std::vector<Wanted>& wanted);
+  void load_wanted(const Terrain& terrain, std::vector<Wanted>& wanted);
 
   const TerrainInfo* info_;
   TexelMap map_;
   std::vector<LevelGrid> grids_;
   std::vector<std::shared_ptr<const Tile>> pinned_;
   std::vector<std::shared_ptr<const PackedTile>> packed_;
-  struct Wanted {
-    int level, tx, ty;
-  };
-  std::vector<Wanted> wanted_;  // tiles to load (construction only)
   TileLoading loading_;
   double z_scale_ = 1, z_offset_ = 0, z_max_ = 0, z_min_ = 0;
   double inv_focal_ = 1, lod_bias_ = 0;

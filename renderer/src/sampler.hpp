@@ -258,6 +258,16 @@ struct OneTileReader {
   }
 };
 
+// A reader of samples shifted by `shift` columns (the non-periodic readers start at the first
+// clipped column).
+template <class Reader>
+struct Shifted {
+  using Sample = typename Reader::Sample;
+  Reader reader;
+  int shift;
+  bool operator()(int k, Sample& t) const { return reader(k - shift, t); }
+};
+
 // Any level (tiled, any size, periodic or not): through PinnedView::texel_at, in double, clamped
 // to +-2^52 samples before conversion.
 template <bool kBilinear>

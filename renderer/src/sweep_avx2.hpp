@@ -25,16 +25,6 @@
 
 namespace voxel {
 
-// A reader of samples shifted by `shift` columns (the non-periodic readers start at the first
-// clipped column).
-template <class Reader>
-struct Shifted {
-  using Sample = typename Reader::Sample;
-  Reader reader;
-  int shift;
-  bool operator()(int k, Sample& t) const { return reader(k - shift, t); }
-};
-
 #if VOXEL_SWEEP_AVX2
 
 // The CPU has AVX2 and the loop is allowed (sweep_simd.hpp).
