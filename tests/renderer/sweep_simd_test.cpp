@@ -5,6 +5,7 @@
 // depth and fog. Skipped on a CPU without AVX2 (only the scalar loop runs there).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -109,9 +110,9 @@ TEST_F(SweepSimd, DrawsTheScalarLoopsBytesOnEveryLayout) {
       Camera cam;
       cam.x = info.width * unit(rng);
       cam.y = info.height * unit(rng);
-      cam.z = 60 + 200 * unit(rng);
+      cam.z = 80 + 120 * unit(rng);
       cam.heading_deg = 360 * unit(rng);
-      cam.pitch_deg = -40 + 45 * unit(rng);
+      cam.pitch_deg = -45 + 40 * unit(rng);  // looking down: terrain in every frame
       cam.fov_deg = 40 + 100 * unit(rng);
       cam.width = 157 + 40 * view;  // columns not a multiple of 8: the scalar loop takes a tail
       cam.height = 97;
@@ -123,8 +124,9 @@ TEST_F(SweepSimd, DrawsTheScalarLoopsBytesOnEveryLayout) {
       ASSERT_EQ(f.simd.image.rgb.size(), f.scalar.image.rgb.size());
       EXPECT_TRUE(f.simd.image.rgb == f.scalar.image.rgb);
       EXPECT_TRUE(f.simd.depth.depth == f.scalar.depth.depth);
-      // Terrain in the frame: a view of sky alone would compare nothing.
-      EXPECT_GT(f.simd.stats.column_steps, 0u);
+      // Terrain in the frame (a finite depth): a view of sky alone would compare nothing.
+      EXPECT_TRUE(
+          std::any_of(f.simd.depth.depth.begin(), f.simd.depth.depth.end(), [](float d) { return std::isfinite(d); }));
       ++compared;
     }
   }
