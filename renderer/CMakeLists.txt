@@ -3,7 +3,9 @@ add_library(voxel_renderer
   src/camera.cpp
   src/png.cpp
   src/tile_cache.cpp
+  src/slot_file.cpp
   src/tile_store.cpp
+  src/texel_store.cpp
   src/map_pair.cpp
   src/pyramid.cpp
   src/dataset.cpp

@@ -15,12 +15,17 @@
 
 #include "voxel/codec/codec.hpp"
 #include "voxel/core/error.hpp"
-#include "voxel/core/prefault.hpp"
+#include "voxel/core/image.hpp"
 #include "voxel/core/thread_pool.hpp"
 
 namespace voxel::codec {
 
 namespace {
+
+// The encoder's working buffers: left unzeroed (each is written before it is read) and, when large,
+// in huge pages (voxel/core/prefault.hpp), so that a fresh process's first encode does not pay a
+// page fault per 4 KiB of them.
+using Buffer = std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>>;
 
 void put32(std::vector<std::uint8_t>& out, std::uint32_t v) {
   out.push_back(std::uint8_t(v >> 24));
@@ -63,7 +68,7 @@ struct ZStream {
 };
 
 // Rows [begin, end) of the scanlines as raw deflate blocks ending in a sync flush (not final).
-void deflate_part_zlib(const std::uint8_t* begin, std::size_t n, int level, std::vector<std::uint8_t>& out) {
+void deflate_part_zlib(const std::uint8_t* begin, std::size_t n, int level, Buffer& out) {
   thread_local ZStream s;  // one per thread: initialising one costs its 256 KB of tables
   if (s.level != level) {
     if (s.level >= 0) deflateEnd(&s.z);
@@ -75,7 +80,7 @@ void deflate_part_zlib(const std::uint8_t* begin, std::size_t n, int level, std:
   } else {
     deflateReset(&s.z);
   }
-  resize_prefaulted(out, deflateBound(&s.z, n) + 16);  // + the sync flush's empty stored block
+  out.resize(deflateBound(&s.z, n) + 16);  // + the sync flush's empty stored block
   s.z.next_in = const_cast<Bytef*>(begin);
   s.z.avail_in = uInt(n);
   s.z.next_out = out.data();
@@ -85,9 +90,9 @@ void deflate_part_zlib(const std::uint8_t* begin, std::size_t n, int level, std:
 }
 
 // The last part: raw deflate ending in a final block.
-void deflate_part_last(const std::uint8_t* begin, std::size_t n, int level, std::vector<std::uint8_t>& out) {
+void deflate_part_last(const std::uint8_t* begin, std::size_t n, int level, Buffer& out) {
   libdeflate_compressor* c = compressor(level);
-  resize_prefaulted(out, libdeflate_deflate_compress_bound(c, n));
+  out.resize(libdeflate_deflate_compress_bound(c, n));
   const std::size_t zn = libdeflate_deflate_compress(c, begin, n, out.data(), out.size());
   if (zn == 0) throw Error("png", "libdeflate could not compress the image");
   out.resize(zn);
@@ -97,16 +102,15 @@ void deflate_part_last(const std::uint8_t* begin, std::size_t n, int level, std:
 constexpr std::size_t kParallelBytes = std::size_t(1) << 20;
 
 // The zlib stream of `rows` (filtered scanlines of `row_bytes` each) in parts on `parts` threads.
-void zlib_stream_in_parts(const std::vector<std::uint8_t>& rows, std::size_t row_bytes, int level, int parts,
-                          std::vector<std::uint8_t>& z) {
+void zlib_stream_in_parts(const Buffer& rows, std::size_t row_bytes, int level, int parts, Buffer& z) {
   const std::size_t h = rows.size() / row_bytes;
   // Equal parts of whole rows. zlib is slower than libdeflate on the same bytes, but a view's top
   // rows (sky) compress fastest: on a rendered 1280x720 view equal parts finished together best
   // (2.7 ms against 3.9 for one stream; giving the last part 1.7x the rows, 3.1 ms).
   std::vector<std::size_t> first_row(parts + 1, h);
   for (int p = 0; p < parts; ++p) first_row[p] = h * std::size_t(p) / std::size_t(parts);
-  thread_local std::vector<std::vector<std::uint8_t>> reused;   // the caller's: see assemble()
-  std::vector<std::vector<std::uint8_t>>& part_bytes = reused;  // (a worker names its own)
+  thread_local std::vector<Buffer> reused;   // the caller's: see assemble()
+  std::vector<Buffer>& part_bytes = reused;  // (a worker names its own)
   part_bytes.resize(parts);
   parallel_for(parts, parts, [&](int p) {
     const std::uint8_t* begin = rows.data() + first_row[p] * row_bytes;
@@ -128,21 +132,21 @@ void zlib_stream_in_parts(const std::vector<std::uint8_t>& rows, std::size_t row
 }
 
 // `rows` holds the filtered scanlines (filter byte + row bytes, `row_bytes` in all).
-std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, const std::vector<std::uint8_t>& rows,
+std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, const Buffer& rows,
                                    std::size_t row_bytes, int level, int threads) {
   if (level < 0 || level > 12) throw Error("png_level", std::to_string(level) + " is outside [0, 12]");
   if (threads <= 0) threads = usable_cpus();
   const int parts = rows.size() >= kParallelBytes && level >= 1 && level <= 9 ? std::min(threads, h) : 1;
   // Reused per thread: a fresh 3 MB buffer per image costs more in page faults than the deflate
   // itself on a loaded VM (glibc hands large blocks back to the OS and faults them in again).
-  thread_local std::vector<std::uint8_t> z;
+  thread_local Buffer z;
   std::size_t zn = 0;
   if (parts > 1) {
     zlib_stream_in_parts(rows, row_bytes, level, parts, z);
     zn = z.size();
   } else {
     libdeflate_compressor* c = compressor(level);
-    resize_prefaulted(z, libdeflate_zlib_compress_bound(c, rows.size()));
+    z.resize(libdeflate_zlib_compress_bound(c, rows.size()));
     zn = libdeflate_zlib_compress(c, rows.data(), rows.size(), z.data(), z.size());
     if (zn == 0) throw Error("png", "libdeflate could not compress the image");
   }
@@ -175,8 +179,8 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level, int threads)
   const std::size_t stride = std::size_t(image.width) * 3;
   if (image.width < 1 || image.height < 1 || image.rgb.size() != stride * image.height)
     throw Error("png", "image has no pixels or a wrong buffer size");
-  thread_local std::vector<std::uint8_t> rows;  // reused: see assemble()
-  resize_prefaulted(rows, (stride + 1) * image.height);
+  thread_local Buffer rows;  // reused: see assemble()
+  rows.resize((stride + 1) * image.height);
   for (int r = 0; r < image.height; ++r) {
     rows[r * (stride + 1)] = 0;
     std::memcpy(&rows[r * (stride + 1) + 1], image.rgb.data() + r * stride, stride);
@@ -190,8 +194,8 @@ std::vector<std::uint8_t> encode_png(const GreyImage& image, int level, int thre
     throw Error("png", "image has no pixels or a wrong buffer size");
   const int bytes = image.bits / 8;
   const std::size_t stride = std::size_t(image.width) * bytes;
-  thread_local std::vector<std::uint8_t> rows;  // reused: see assemble()
-  resize_prefaulted(rows, (stride + 1) * image.height);
+  thread_local Buffer rows;  // reused: see assemble()
+  rows.resize((stride + 1) * image.height);
   for (int r = 0; r < image.height; ++r) {
     std::uint8_t* p = &rows[r * (stride + 1)];
     *p++ = 0;

@@ -15,10 +15,12 @@
 #include <random>
 
 #include "dataset_file.hpp"
+#include "texel_store.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/hash.hpp"
 #include "voxel/core/thread_pool.hpp"
 #include "voxel/render/png.hpp"
+#include "voxel/render/render.hpp"
 #include "voxel/render/tile_store.hpp"
 
 namespace fs = std::filesystem;
@@ -197,6 +199,8 @@ class DatasetTerrain final : public Terrain {
     store_key_ = info_.version + "|" + manifest_id;
     store_dir_ = TileStore::folder_for(dir_);
     stores_ = std::vector<LevelStore>(std::size_t(info_.levels));
+    texel_stores_ = std::vector<LevelTexels>(std::size_t(info_.levels));
+    store_map_ = texel_map(info_, std::nullopt, Scene{}.water);
   }
   const TerrainInfo& info() const override { return info_; }
   std::uint64_t tiles_loaded() const override { return loaded_.load(); }
@@ -209,25 +213,72 @@ class DatasetTerrain final : public Terrain {
       }
     return all;
   }
-  // Every tile of every level through the store (decoding those not stored yet), tiles not cached.
+  TileStoreStats texel_store_stats() const {
+    TileStoreStats all;
+    for (const auto& s : texel_stores_)
+      if (s.store) {
+        auto st = s.store->stats();
+        all.hits += st.hits, all.fills += st.fills, all.repairs += st.repairs, all.rebuilds += st.rebuilds;
+      }
+    return all;
+  }
+  // Every tile of every level through both stores (decoding those not stored yet), tiles not cached.
   void fill_store(int threads) const {
     for (int k = 0; k < info_.levels; ++k) {
       const int tx = info_.tiles_x(k), n = tx * info_.tiles_y(k);
-      parallel_for(n, threads, [&](int i) { load(k, i % tx, i / tx); });
+      TexelStore* texels = texel_store(k);
+      parallel_for(n, threads, [&](int i) {
+        auto t = load(k, i % tx, i / tx);
+        if (texels && !texels->read(i % tx, i / tx)) texels->write(i % tx, i / tx, pack_tile(*t, store_map_));
+      });
     }
   }
 
   std::shared_ptr<const Tile> tile(int level, int tx, int ty) const override {
-    if (level < 0 || level >= info_.levels || tx < 0 || ty < 0 || tx >= info_.tiles_x(level) ||
-        ty >= info_.tiles_y(level))
-      throw Error(dir_, "no tile L" + std::to_string(level) + " " + std::to_string(tx) + "_" + std::to_string(ty) +
-                            " in this dataset");
+    check_index(level, tx, ty);
     std::string key =
         dir_ + "|" + info_.version + "|" + std::to_string(level) + "/" + std::to_string(tx) + "/" + std::to_string(ty);
     return cache_->get(key, [&] { return load(level, tx, ty); });
   }
 
+  // Under the store's map, from the texel store through the cache (packed and written there on a
+  // miss); under any other map, packed from the decoded tile.
+  std::shared_ptr<const PackedTile> texels(int level, int tx, int ty, const TexelMap& map) const override {
+    check_index(level, tx, ty);
+    TexelStore* store = map == store_map_ ? texel_store(level) : nullptr;
+    if (!store) return packed_tile(tile(level, tx, ty), map);
+    std::string key = dir_ + "|" + info_.version + "|texels|" + std::to_string(level) + "/" + std::to_string(tx) + "/" +
+                      std::to_string(ty);
+    return cache_->get_texels(key, [&]() -> std::shared_ptr<const PackedTile> {
+      const int ts = info_.tile_size;
+      auto p = store->read(tx, ty);
+      if (p && p->w == std::min(ts, info_.level_width(level) - tx * ts) &&
+          p->h == std::min(ts, info_.level_height(level) - ty * ts)) {
+        ++loaded_;
+        return p;
+      }
+      auto packed = std::make_shared<const PackedTile>(pack_tile(*tile(level, tx, ty), map));
+      store->write(tx, ty, *packed);
+      return packed;
+    });
+  }
+
  private:
+  void check_index(int level, int tx, int ty) const {
+    if (level < 0 || level >= info_.levels || tx < 0 || ty < 0 || tx >= info_.tiles_x(level) ||
+        ty >= info_.tiles_y(level))
+      throw Error(dir_, "no tile L" + std::to_string(level) + " " + std::to_string(tx) + "_" + std::to_string(ty) +
+                            " in this dataset");
+  }
+
+  TexelStore* texel_store(int level) const {
+    if (store_dir_.empty()) return nullptr;
+    LevelTexels& s = texel_stores_[std::size_t(level)];
+    std::call_once(s.once,
+                   [&] { s.store = std::make_unique<TexelStore>(store_dir_, level, info_, store_map_, store_key_); });
+    return s.store->usable() ? s.store.get() : nullptr;
+  }
+
   TileStore* store(int level) const {
     if (store_dir_.empty()) return nullptr;
     LevelStore& s = stores_[std::size_t(level)];
@@ -284,6 +335,10 @@ class DatasetTerrain final : public Terrain {
     std::once_flag once;
     std::unique_ptr<TileStore> store;
   };
+  struct LevelTexels {
+    std::once_flag once;
+    std::unique_ptr<TexelStore> store;
+  };
 
   std::string dir_;
   std::shared_ptr<TileCache> cache_;
@@ -291,6 +346,8 @@ class DatasetTerrain final : public Terrain {
   TerrainInfo info_;
   std::string store_key_, store_dir_;
   mutable std::vector<LevelStore> stores_;
+  mutable std::vector<LevelTexels> texel_stores_;
+  TexelMap store_map_;
   mutable std::atomic<std::uint64_t> loaded_{0};
 };
 
@@ -299,6 +356,11 @@ class DatasetTerrain final : public Terrain {
 TileStoreStats tile_store_stats(const Terrain& terrain) {
   auto* d = dynamic_cast<const DatasetTerrain*>(&terrain);
   return d ? d->store_stats() : TileStoreStats{};
+}
+
+TileStoreStats texel_store_stats(const Terrain& terrain) {
+  auto* d = dynamic_cast<const DatasetTerrain*>(&terrain);
+  return d ? d->texel_store_stats() : TileStoreStats{};
 }
 
 TileStoreStats fill_tile_store(const std::string& dataset_dir, int threads) {

@@ -5,7 +5,6 @@
 #include <bit>
 #include <cmath>
 #include <set>
-#include <unordered_map>
 
 #include "voxel/core/error.hpp"
 #include "water.hpp"
@@ -45,13 +44,12 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b :
 
 PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View& view, const Quality& quality,
                        double exaggeration, int samples_per_side, TileLoading loading)
-    : info_(&terrain.info()), loading_(loading) {
+    : terrain_(&terrain), info_(&terrain.info()), loading_(loading) {
   const TerrainInfo& info = *info_;
   z_scale_ = info.scale * exaggeration / info.cell_size_m;
   z_offset_ = info.offset * exaggeration / info.cell_size_m;
   z_max_ = info.max_m * exaggeration / info.cell_size_m;
   z_min_ = info.min_m * exaggeration / info.cell_size_m;
-  map_.nodata = info.nodata_code;
   set_water(std::nullopt, {});
   const double focal = view.focal * samples_per_side;
   inv_focal_ = 1.0 / focal;
@@ -77,7 +75,6 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
   // Each level over the depths that read it; the coarsest is also the fallback, so pin it whole
   // when small.
   const double near = std::min(camera.near, camera.distance), far = camera.distance;
-  std::vector<Wanted> wanted;  // the tiles this view reads, loaded at once below
   for (int k = 0; k < info.levels; ++k) {
     double d0 = near, d1 = far;
     if (lod_bias_ >= -1e6) {
@@ -86,42 +83,42 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
     } else if (k > 0) {
       continue;
     }
-    if (d0 <= d1) pin_level(k, d0 * 0.999, d1 * 1.001 + 1, camera, view, wanted);
+    if (d0 <= d1) want_level(k, d0 * 0.999, d1 * 1.001 + 1, camera, view);
   }
   // The coarsest level is the sweep's fallback at level boundaries; level-0-only views
   // (reference, height probes) never read it, so they do not load it.
   const int last = info.levels - 1;
-  if (lod_bias_ >= -1e6 && grids_[last].tiles.size() <= 16) pin_all(last, wanted);
-  load_wanted(terrain, wanted);
+  if (lod_bias_ >= -1e6 && grids_[last].tiles.size() <= 16) want_all(last);
+  std::sort(wanted_.begin(), wanted_.end());
+  wanted_.erase(std::unique(wanted_.begin(), wanted_.end()), wanted_.end());
+}
+
+void PinnedView::want_all(int k) {
+  const LevelGrid& g = grids_[k];
+  for (int ty = 0; ty < g.tiles_y; ++ty)
+    for (int tx = 0; tx < g.tiles_x; ++tx) wanted_.push_back({k, ty, tx});
+}
+
+// Tile by tile independent work (a store read or mapping, a PNG decode, a packing; the terrain's
+// calls are thread-safe and load outside their caches' locks).
+void PinnedView::load_wanted(const std::function<void(int)>& load) const {
+  const int n = int(wanted_.size());
+  parallel_for(n, n > 1 ? loading_.threads : 1, load, loading_.priority);
+}
+
+void PinnedView::pin_tiles() {
+  if (!pinned_.empty() || wanted_.empty()) return;
+  pinned_.resize(wanted_.size());
+  load_wanted([&](int i) { pinned_[i] = terrain_->tile(wanted_[i].level, wanted_[i].tx, wanted_[i].ty); });
+  for (std::size_t i = 0; i < wanted_.size(); ++i) {
+    LevelGrid& g = grids_[wanted_[i].level];
+    g.tiles[std::size_t(wanted_[i].ty) * g.tiles_x + wanted_[i].tx] = pinned_[i].get();
+  }
   for (auto& g : grids_)
     if (g.tiles.size() == 1) g.single = g.tiles[0];
 }
 
-void PinnedView::pin_all(int k, std::vector<Wanted>& wanted) {
-  const LevelGrid& g = grids_[k];
-  for (int ty = 0; ty < g.tiles_y; ++ty)
-    for (int tx = 0; tx < g.tiles_x; ++tx) wanted.push_back({k, ty, tx});
-}
-
-// Each wanted tile once, loaded on the view's threads (terrain.tile() is thread-safe and decodes
-// outside its cache's lock); the first error is rethrown after all loads finished.
-void PinnedView::load_wanted(const Terrain& terrain, std::vector<Wanted>& wanted) {
-  std::sort(wanted.begin(), wanted.end());
-  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
-  std::vector<std::shared_ptr<const Tile>> tiles(wanted.size());
-  const int n = int(wanted.size());
-  parallel_for(
-      n, n > 1 ? loading_.threads : 1,
-      [&](int i) { tiles[i] = terrain.tile(wanted[i].level, wanted[i].tx, wanted[i].ty); }, loading_.priority);
-  for (int i = 0; i < n; ++i) {
-    LevelGrid& g = grids_[wanted[i].level];
-    g.tiles[std::size_t(wanted[i].ty) * g.tiles_x + wanted[i].tx] = tiles[i].get();
-    pinned_.push_back(std::move(tiles[i]));
-  }
-}
-
-void PinnedView::pin_level(int k, double d0, double d1, const Camera& camera, const View& view,
-                           std::vector<Wanted>& wanted) {
+void PinnedView::want_level(int k, double d0, double d1, const Camera& camera, const View& view) {
   LevelGrid& g = grids_[k];
   const double u0 = view.u_at(0, camera.width), u1 = view.u_at(camera.width, camera.width);
   auto at = [&](double d, double u) -> Point {
@@ -186,43 +183,33 @@ void PinnedView::pin_level(int k, double d0, double d1, const Camera& camera, co
         band(ty, lo, hi);
       }
   }
-  for (auto [tx, ty] : tiles) wanted.push_back({k, ty, tx});
+  for (auto [tx, ty] : tiles) wanted_.push_back({k, ty, tx});
 }
 
 void PinnedView::set_water(std::optional<double> sea_level_m, Rgb water) {
-  const TerrainInfo& info = *info_;
-  map_.nodata_sea = info.nodata_is_sea && info.nodata_code >= 0;
-  map_.has_sea = bool(sea_level_m);
-  const double sea_m = sea_level_m ? *sea_level_m : info.min_m;
-  map_.sea_code = float((sea_m - info.offset) / info.scale);
-  map_.metres_per_code = info.scale;
-  map_.water = water;
+  map_ = voxel::texel_map(*info_, sea_level_m, water);
   if (map_.has_sea || map_.nodata_sea) z_max_ = std::max(z_max_, z_offset_ + z_scale_ * map_.sea_code);
 }
 
 void PinnedView::pin_texels() {
-  if (!packed_.empty()) return;
-  // Packed on the view's threads like the loads (packed_tile() is thread-safe), then put in place.
-  const int n = int(pinned_.size());
-  packed_.resize(pinned_.size());
-  parallel_for(
-      n, n > 1 ? loading_.threads : 1, [&](int i) { packed_[i] = packed_tile(pinned_[i], map_); }, loading_.priority);
-  std::unordered_map<const Tile*, const PackedTile*> packed_of;
-  for (int i = 0; i < n; ++i) packed_of[pinned_[i].get()] = packed_[i].get();
+  if (!packed_.empty() || wanted_.empty()) return;
+  packed_.resize(wanted_.size());
+  load_wanted([&](int i) { packed_[i] = terrain_->texels(wanted_[i].level, wanted_[i].tx, wanted_[i].ty, map_); });
   for (auto& g : grids_) {
     g.texel_tiles.assign(g.tiles.size(), nullptr);
     g.texel_stride.assign(g.tiles.size(), 0);
-    for (std::size_t k = 0; k < g.tiles.size(); ++k) {
-      if (!g.tiles[k]) continue;
-      const PackedTile* p = packed_of.at(g.tiles[k]);
-      g.texel_tiles[k] = p->texel.get();
-      g.texel_stride[k] = p->w;
-    }
-    if (g.single) {
+  }
+  for (std::size_t i = 0; i < wanted_.size(); ++i) {
+    LevelGrid& g = grids_[wanted_[i].level];
+    const std::size_t k = std::size_t(wanted_[i].ty) * g.tiles_x + wanted_[i].tx;
+    g.texel_tiles[k] = packed_[i]->texel.get();
+    g.texel_stride[k] = packed_[i]->w;
+  }
+  for (auto& g : grids_)
+    if (g.texel_tiles.size() == 1 && g.texel_tiles[0]) {
       g.texels = g.texel_tiles[0];
       if (g.wmask >= 0) g.w_shift = std::countr_zero(unsigned(g.w));
     }
-  }
 }
 
 const Texel* PinnedView::texel_fallback(int level, std::int64_t i, std::int64_t j) const {

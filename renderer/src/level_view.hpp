@@ -1,22 +1,25 @@
 #pragma once
 // The tiles one view needs, pinned for the length of a render, and lock-free sampling over them.
 //
-// Before a render, pin_view() works out, for each map level, the depth range in which the sweep
-// reads that level and the ground polygon the view covers in that range (the frustum between two
-// depths), and loads only the tiles that polygon touches (plus a margin of two samples for
-// bilinear neighbours). Sampling then is index arithmetic and a pointer per tile: no locks.
+// Before a render, the constructor works out, for each map level, the depth range in which the
+// sweep reads that level and the ground polygon the view covers in that range (the frustum between
+// two depths), and lists only the tiles that polygon touches (plus a margin of two samples for
+// bilinear neighbours). The render then pins them in the form it reads: decoded tiles for the exact
+// surface (pin_tiles), packed texels for the sweep (pin_texels). Sampling then is index arithmetic
+// and a pointer per tile: no locks.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
 
-#include "texel.hpp"
 #include "voxel/core/thread_pool.hpp"
 #include "voxel/render/camera.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/render/terrain.hpp"
+#include "voxel/render/texel.hpp"
 
 namespace voxel {
 
@@ -26,7 +29,7 @@ struct LevelGrid {
   int tile_size = 1, tiles_x = 0, tiles_y = 0;
   int tile_shift = -1;                  // log2(tile_size) when a power of two, else -1
   double inv_cell = 1;                  // level samples per level-0 cell: 2^-level
-  std::vector<const Tile*> tiles;       // tiles_y * tiles_x; null where the view does not reach
+  std::vector<const Tile*> tiles;       // tiles_y * tiles_x, after pin_tiles(); null where not pinned
   std::int64_t wmask = -1, hmask = -1;  // w - 1 and h - 1 when both are powers of two, else -1
   const Tile* single = nullptr;         // the level's only tile, when it has one (pinned)
   // The sweep's packed samples (texel.hpp), after PinnedView::pin_texels().
@@ -52,15 +55,15 @@ struct TileLoading {
 
 class PinnedView {
  public:
-  // `level_for_depth` must be what the sweep will use. Loads tiles through terrain.tile().
-  // `samples_per_side` is the supersampling n: the sweep's focal length is n * F.
+  // `level_for_depth` must be what the sweep will use. Lists the tiles the view reads; `terrain`
+  // must outlive the view. `samples_per_side` is the supersampling n: the sweep's focal length is n * F.
   PinnedView(const Terrain& terrain, const Camera& camera, const View& view, const Quality& quality,
              double exaggeration, int samples_per_side, TileLoading loading = {});
 
   const TerrainInfo& info() const { return *info_; }
   bool periodic() const { return info_->periodic; }
   int levels() const { return int(grids_.size()); }
-  std::size_t tiles_pinned() const { return pinned_.size(); }
+  std::size_t tiles_pinned() const { return wanted_.size(); }
   double z_of(std::uint16_t code) const { return z_scale_ * code + z_offset_; }
   double z_max() const { return z_max_; }
   double z_min() const { return z_min_; }
@@ -81,7 +84,10 @@ class PinnedView {
   // at the dataset's lowest height (min_m) without one. Call before pin_texels().
   void set_water(std::optional<double> sea_level_m, Rgb water);
   const TexelMap& texel_map() const { return map_; }
-  // Packs the pinned tiles for the sweep (texel.hpp; cached per tile and map across renders).
+  // Loads the listed tiles for exact(), the slope bounds and fetches (the reference's surface).
+  void pin_tiles();
+  // Loads the listed tiles' packed texels for the sweep (Terrain::texels: a dataset maps them from
+  // its texel store; other terrains pack them once per tile and map).
   void pin_texels();
   // Texel (i, j) of a level, any indices: wrapped on periodic maps, false outside others (the
   // sweep's path for tiled levels; single-tile levels are read directly from grid().texels).
@@ -91,9 +97,10 @@ class PinnedView {
     if (!wrap_or_reject(g, i, j)) return nullptr;
     if (g.texels) return g.texels + (std::size_t(j) * g.w + std::size_t(i));
     auto [tx, ty, li, lj] = split(g, i, j);
-    const Texel* t = g.texel_tiles[std::size_t(ty) * g.tiles_x + tx];
+    const std::size_t k = std::size_t(ty) * g.tiles_x + tx;
+    const Texel* t = g.texel_tiles[k];
     if (!t) return texel_fallback(level, i, j);
-    return t + (std::size_t(lj) * g.tiles[std::size_t(ty) * g.tiles_x + tx]->w + li);
+    return t + (std::size_t(lj) * g.texel_stride[k] + li);
   }
   // As texel_at, with indices outside a non-periodic map clamped to its edge.
   const Texel* texel_clamped(int level, std::int64_t i, std::int64_t j) const {
@@ -178,18 +185,22 @@ class PinnedView {
   // A sample outside what was pinned for its level (rounding at a level boundary): the coarsest level.
   bool fetch_fallback(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;
   bool fetch_clamped(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;
-  // pin_level() and pin_all() list the tiles a view wants; load_wanted() loads them all at once.
+  // want_level() and want_all() list the tiles a view reads, in wanted_ (sorted, each once).
   struct Wanted {
     int level, ty, tx;
     auto operator<=>(const Wanted&) const = default;
   };
-  void pin_level(int k, double d0, double d1, const Camera& camera, const View& view, std::vector<Wanted>& wanted);
-  void pin_all(int k, std::vector<Wanted>& wanted);
-  void load_wanted(const Terrain& terrain, std::vector<Wanted>& wanted);
+  void want_level(int k, double d0, double d1, const Camera& camera, const View& view);
+  void want_all(int k);
+  // Runs load(i) for every wanted tile on the view's threads; the first error is rethrown after
+  // all finished.
+  void load_wanted(const std::function<void(int)>& load) const;
 
+  const Terrain* terrain_;
   const TerrainInfo* info_;
   TexelMap map_;
   std::vector<LevelGrid> grids_;
+  std::vector<Wanted> wanted_;
   std::vector<std::shared_ptr<const Tile>> pinned_;
   std::vector<std::shared_ptr<const PackedTile>> packed_;
   TileLoading loading_;

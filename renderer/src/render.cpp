@@ -93,6 +93,7 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   DepthImage* depth = options.want_depth ? &result.depth : nullptr;
   double lipschitz = 0;
   if (quality.reference) {
+    pinned.pin_tiles();
     pinned.build_slope_blocks();
     lipschitz = pinned.lipschitz();
   }
@@ -165,6 +166,7 @@ double terrain_height_cells(const Terrain& terrain, double x, double y, double e
   q.lod_bias = -1e9;
   View view(c);
   PinnedView pinned(terrain, c, view, q, exaggeration, 1);
+  pinned.pin_tiles();
   double z, rgb[3];
   return pinned.exact(x, y, z, rgb) ? z : NAN;
 }

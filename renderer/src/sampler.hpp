@@ -18,7 +18,7 @@
 
 #include "ground_line.hpp"
 #include "level_view.hpp"
-#include "texel.hpp"
+#include "voxel/render/texel.hpp"
 
 namespace voxel {
 

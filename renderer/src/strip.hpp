@@ -10,9 +10,9 @@
 
 #include "ground_line.hpp"
 #include "level_view.hpp"
-#include "texel.hpp"
 #include "voxel/core/image.hpp"
 #include "voxel/render/render.hpp"
+#include "voxel/render/texel.hpp"
 
 namespace voxel {
 
@@ -49,9 +49,11 @@ struct RenderContext {
 // Transpose: finish() walks the image row by row and the strip's columns across; a strip is at
 // most a few hundred sample columns, so the cache lines of 16 rows of every column stay in L1
 // between one row and the next and each line is read from L2 once.
+// Unzeroed (every sample a strip shows is written first) and in huge pages when large, so that a
+// fresh thread's first strip does not fault 4 KiB at a time (voxel/core/image.hpp).
 struct StripBuffers {
-  std::vector<Pixel> px;
-  std::vector<float> depth;
+  std::vector<Pixel, UninitializedAllocator<Pixel>> px;
+  std::vector<float, UninitializedAllocator<float>> depth;
 };
 
 class StripWriter {

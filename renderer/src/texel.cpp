@@ -1,21 +1,34 @@
-#include "texel.hpp"
+#include "voxel/render/texel.hpp"
 
 #include <mutex>
 #include <unordered_map>
 
-#include "voxel/core/prefault.hpp"
+#include "voxel/core/block_pool.hpp"
 #include "water.hpp"
 
 namespace voxel {
+
+TexelMap texel_map(const TerrainInfo& info, std::optional<double> sea_level_m, Rgb water) {
+  TexelMap m;
+  m.nodata = info.nodata_code;
+  m.nodata_sea = info.nodata_is_sea && info.nodata_code >= 0;
+  m.has_sea = bool(sea_level_m);
+  if (!m.has_sea && !m.nodata_sea) return m;  // sea code, depth scale and colour unused
+  const double sea_m = sea_level_m ? *sea_level_m : info.min_m;
+  m.sea_code = float((sea_m - info.offset) / info.scale);
+  if (m.has_sea) m.metres_per_code = info.scale;  // for the depth below the surface
+  m.water = water;
+  return m;
+}
 
 PackedTile pack_tile(const Tile& tile, const TexelMap& map) {
   PackedTile p;
   p.w = tile.w;
   p.h = tile.h;
   const std::size_t n = tile.code.size();
-  p.texel.reset(new Texel[n]);
-  prefault(p.texel.get(), n * sizeof(Texel));  // one system call, not a page fault per page
-  Texel* out = p.texel.get();
+  std::shared_ptr<Texel[]> storage = make_block_array<Texel>(n);  // huge pages, reused blocks
+  p.texel = storage;
+  Texel* out = storage.get();
   if (map.nodata < 0 && !map.has_sea) {  // the common case, in a loop of its own
     for (std::size_t k = 0; k < n; ++k) out[k] = {pack_rgb(tile.color[k]), float(tile.code[k])};
     return p;
@@ -74,6 +87,10 @@ std::shared_ptr<const PackedTile> packed_tile(const std::shared_ptr<const Tile>&
   g_packed.emplace(tile.get(), Entry{tile, map, packed});
   if (++g_inserts % 64 == 0) std::erase_if(g_packed, [](const auto& kv) { return kv.second.tile.expired(); });
   return packed;
+}
+
+std::shared_ptr<const PackedTile> Terrain::texels(int level, int tx, int ty, const TexelMap& map) const {
+  return packed_tile(tile(level, tx, ty), map);
 }
 
 }  // namespace voxel

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "texel.hpp"
+#include "voxel/render/texel.hpp"
 
 namespace voxel {
 

@@ -1,6 +1,7 @@
 // The fast tile store beneath a dataset: tiles read from it equal the PNG tiles; a corrupt tile
 // (bytes failing their checksum) is decoded again and rewritten; a stale store (the dataset's
-// manifest changed) or a corrupt header is rebuilt.
+// manifest changed) or a corrupt header is rebuilt. The same for the texel store beside it (the
+// sweep's packed tiles), and a render from it equals one from decoded tiles.
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -12,6 +13,8 @@
 #include "temp_dir.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/png.hpp"
+#include "voxel/render/render.hpp"
+#include "voxel/render/texel.hpp"
 
 using namespace voxel;
 
@@ -157,4 +160,134 @@ TEST(TileStore, FillingItReadsEveryTileOnce) {
   TileStoreStats s = fill_tile_store(ds, 2);
   EXPECT_EQ(s.fills, 16u);
   EXPECT_EQ(fill_tile_store(ds, 2).hits, 16u);
+}
+
+namespace {
+
+// What a view without a sea level packs under, and what the texel store holds.
+TexelMap default_map(const Terrain& t) { return texel_map(t.info(), std::nullopt, Scene{}.water); }
+
+// Every tile's texels from `t` under `map`.
+std::vector<std::shared_ptr<const PackedTile>> all_texels(const std::shared_ptr<Terrain>& t, const TexelMap& map) {
+  std::vector<std::shared_ptr<const PackedTile>> out;
+  for (int k = 0; k < t->info().levels; ++k)
+    for (int ty = 0; ty < t->info().tiles_y(k); ++ty)
+      for (int tx = 0; tx < t->info().tiles_x(k); ++tx) out.push_back(t->texels(k, tx, ty, map));
+  return out;
+}
+
+// The texels match the decoded tiles packed under the map, texel for texel.
+void expect_packed(const std::vector<std::shared_ptr<const Tile>>& tiles,
+                   const std::vector<std::shared_ptr<const PackedTile>>& texels, const TexelMap& map) {
+  ASSERT_EQ(tiles.size(), texels.size());
+  for (std::size_t i = 0; i < tiles.size(); ++i) {
+    PackedTile want = pack_tile(*tiles[i], map);
+    ASSERT_EQ(texels[i]->w, want.w) << i;
+    ASSERT_EQ(texels[i]->h, want.h) << i;
+    const std::size_t n = std::size_t(want.w) * want.h;
+    EXPECT_EQ(std::memcmp(texels[i]->texel.get(), want.texel.get(), n * sizeof(Texel)), 0) << "tile " << i;
+  }
+}
+
+}  // namespace
+
+TEST(TexelStore, ASecondOpenReadsTheTexelsItPackedAndTheyEqualThePngTiles) {
+  test::TempDir dir;
+  const std::string ds = write_small_dataset(dir);
+  auto first = open(ds);
+  const TexelMap map = default_map(*first);
+  auto packed = all_texels(first, map);
+  EXPECT_EQ(texel_store_stats(*first).fills, packed.size());
+  EXPECT_EQ(texel_store_stats(*first).hits, 0u);
+  EXPECT_TRUE(std::filesystem::exists(ds + "/.tilestore/L0.texels"));
+  auto second = open(ds);
+  auto stored = all_texels(second, map);
+  TileStoreStats s = texel_store_stats(*second);
+  EXPECT_EQ(s.hits, stored.size());
+  EXPECT_EQ(s.fills + s.repairs + s.rebuilds, 0u);
+  EXPECT_EQ(tile_store_stats(*second).hits + tile_store_stats(*second).fills, 0u);  // no tile decoded or read
+  expect_packed(all_tiles(open(ds)), stored, map);
+}
+
+TEST(TexelStore, ACorruptSlotIsPackedAgainAndRewritten) {
+  test::TempDir dir;
+  const std::string ds = write_small_dataset(dir);
+  auto truth = all_tiles(open(ds));
+  all_texels(open(ds), default_map(*open(ds)));  // fills the texel store
+  // Tile (0, 0) of level 0: the first slot, after the 4 KiB header and 4 KiB of records.
+  scribble(ds + "/.tilestore/L0.texels", 4096 + 4096 + 1000, 64);
+  auto repaired = open(ds);
+  const TexelMap map = default_map(*repaired);
+  expect_packed(truth, all_texels(repaired, map), map);
+  TileStoreStats s = texel_store_stats(*repaired);
+  EXPECT_EQ(s.repairs, 1u);
+  EXPECT_EQ(s.fills, 1u);
+  EXPECT_EQ(s.hits, truth.size() - 1);
+  auto again = open(ds);
+  all_texels(again, map);
+  EXPECT_EQ(texel_store_stats(*again).repairs, 0u);
+  EXPECT_EQ(texel_store_stats(*again).hits, truth.size());
+}
+
+TEST(TexelStore, AStaleOrCorruptLevelFileIsRebuilt) {
+  test::TempDir dir;
+  const std::string ds = write_small_dataset(dir);
+  auto truth = all_tiles(open(ds));
+  all_texels(open(ds), default_map(*open(ds)));
+  scribble(ds + "/.tilestore/L1.texels", 0, 8);  // the magic
+  auto reopened = open(ds);
+  const TexelMap map = default_map(*reopened);
+  expect_packed(truth, all_texels(reopened, map), map);
+  EXPECT_EQ(texel_store_stats(*reopened).rebuilds, 1u);
+  EXPECT_EQ(texel_store_stats(*reopened).fills, 4u);  // level 1's tiles, packed again
+  // The dataset re-described: every level file is stale.
+  std::string text;
+  {
+    std::ifstream f(ds + "/manifest.json");
+    text.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  std::filesystem::remove(ds + "/manifest.json");
+  std::ofstream(ds + "/manifest.json") << text.substr(0, text.rfind('}')) << ", \"note\": \"re-described\"}\n";
+  auto restated = open(ds);
+  expect_packed(truth, all_texels(restated, map), map);
+  EXPECT_EQ(texel_store_stats(*restated).rebuilds, 2u);
+  EXPECT_EQ(texel_store_stats(*restated).hits, 0u);
+}
+
+TEST(TexelStore, AnotherMapIsPackedFromTheTilesNotTheStore) {
+  test::TempDir dir;
+  const std::string ds = write_small_dataset(dir);
+  auto first = open(ds);
+  all_texels(first, default_map(*first));
+  auto second = open(ds);
+  const TexelMap sea = texel_map(second->info(), 3000.0, Rgb{10, 20, 30});
+  ASSERT_FALSE(sea == default_map(*second));
+  expect_packed(all_tiles(open(ds)), all_texels(second, sea), sea);
+  EXPECT_EQ(texel_store_stats(*second).hits + texel_store_stats(*second).fills, 0u);
+}
+
+TEST(TexelStore, AViewFromTheStoreIsTheViewFromDecodedTiles) {
+  test::TempDir dir;
+  const std::string ds = write_small_dataset(dir);
+  Camera c;
+  c.x = 100;
+  c.y = 140;
+  c.z = 200;
+  c.heading_deg = 5;
+  c.pitch_deg = -30;
+  c.width = 160;
+  c.height = 120;
+  c.distance = 300;
+  Scene scene;
+  scene.vertical_exaggeration = 0.02;
+  for (const char* preset : {"fast", "balanced"}) {
+    Quality q = quality_preset(preset);
+    auto decoded = open(ds);  // fills the stores as it goes
+    RenderOutput a = render(*decoded, c, scene, q);
+    auto stored = open(ds);
+    RenderOutput b = render(*stored, c, scene, q);
+    EXPECT_GT(texel_store_stats(*stored).hits, 0u) << preset;
+    EXPECT_EQ(tile_store_stats(*stored).hits + tile_store_stats(*stored).fills, 0u) << preset;
+    EXPECT_TRUE(a.image.rgb == b.image.rgb) << preset;
+  }
 }

@@ -6,13 +6,17 @@
 #include <utility>
 #include <vector>
 
+#include "voxel/core/prefault.hpp"
+
 namespace voxel {
 
 // An allocator that leaves elements made without a value as they come (no zeroing): for buffers
 // written whole before they are read, such as a render's frame (zeroing 6 MB for a 1920x1080
-// frame cost 7 % of a `fast` render). Elements given a value get it as usual.
+// frame cost 7 % of a `fast` render). Elements given a value get it as usual. Large buffers go
+// in huge pages (prefault.hpp: allocate_buffer), so that a fresh one is cheap to fault in.
 template <class T>
 struct UninitializedAllocator : std::allocator<T> {
+  using value_type = T;
   template <class U>
   struct rebind {
     using other = UninitializedAllocator<U>;
@@ -20,6 +24,15 @@ struct UninitializedAllocator : std::allocator<T> {
   UninitializedAllocator() = default;
   template <class U>
   UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    if (n > std::size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
+    return static_cast<T*>(allocate_buffer(n * sizeof(T)));
+  }
+  void deallocate(T* p, std::size_t n) noexcept { free_buffer(p, n * sizeof(T)); }
+  template <class U>
+  bool operator==(const UninitializedAllocator<U>&) const noexcept {
+    return true;
+  }
   template <class U, class... Args>
   void construct(U* p, Args&&... args) {
     if constexpr (sizeof...(Args) == 0)

@@ -54,6 +54,8 @@ std::shared_ptr<Terrain> open_dataset(const std::string& dataset_dir, std::share
 // (what a server does in the background at start, so that a later cold process reads every view
 // from the store). Returns the store's counters after the fill.
 TileStoreStats tile_store_stats(const Terrain& terrain);
+// The same for its texel store (the sweep's packed tiles, beside the tile store).
+TileStoreStats texel_store_stats(const Terrain& terrain);
 TileStoreStats fill_tile_store(const std::string& dataset_dir, int threads = 0);
 
 // Writes a dataset: construct, write every tile of every level, then commit().

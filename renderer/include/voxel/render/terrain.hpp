@@ -42,6 +42,9 @@ struct Tile {
   std::size_t bytes() const { return code.size() * sizeof(std::uint16_t) + color.size() * sizeof(Rgb); }
 };
 
+struct PackedTile;
+struct TexelMap;
+
 class Terrain {
  public:
   virtual ~Terrain() = default;
@@ -49,6 +52,9 @@ class Terrain {
   // Tile (tx, ty) of level k; throws voxel::Error naming the file when it cannot be read or is not
   // what the manifest says. Thread-safe.
   virtual std::shared_ptr<const Tile> tile(int level, int tx, int ty) const = 0;
+  // The sweep's packed form of that tile under `map` (voxel/render/texel.hpp); by default packed
+  // from tile() and kept while the tile lives. Datasets map it from their texel store. Thread-safe.
+  virtual std::shared_ptr<const PackedTile> texels(int level, int tx, int ty, const TexelMap& map) const;
   // How many tile reads (from disk or generation) this terrain has done; for tests and metrics.
   virtual std::uint64_t tiles_loaded() const { return 0; }
 };

@@ -13,6 +13,7 @@
 // nor occludes, and the sweep's loop pays nothing for it.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "voxel/core/image.hpp"
@@ -36,9 +37,9 @@ constexpr float kNoTerrainCode = -1e30f;
 
 struct PackedTile {
   int w = 0, h = 0;
-  // w * h, row-major as Tile. An array, not a vector: new Texel[] leaves the storage as it comes
-  // (a vector would zero it), and pack_tile writes each texel once.
-  std::unique_ptr<Texel[]> texel;
+  // w * h, row-major as Tile: a pooled block (voxel/core/block_pool.hpp), left as it comes (a
+  // vector would zero it; pack_tile and the texel store write each texel once).
+  std::shared_ptr<const Texel[]> texel;
 };
 
 // How codes map to packed texels (issue 10): nodata to kNoTerrainCode (void) or to the water
@@ -53,6 +54,11 @@ struct TexelMap {
   Rgb water{0, 0, 0};
   bool operator==(const TexelMap&) const = default;
 };
+
+// The map a view packs under: nodata as the dataset says, and with a sea level (metres; unset:
+// none, nodata marked as sea then lies at min_m) the water below it in `water`. Fields that do not
+// change the packing are left at their defaults, so that maps packing alike compare equal.
+TexelMap texel_map(const TerrainInfo& info, std::optional<double> sea_level_m, Rgb water);
 
 PackedTile pack_tile(const Tile& tile, const TexelMap& map = {});
 

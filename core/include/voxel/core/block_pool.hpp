@@ -1,0 +1,24 @@
+#pragma once
+// Tile-sized buffers (a packed tile is 512 KiB) from a process-wide pool: blocks of a power-of-two
+// size carved from 2 MiB huge pages (prefault.hpp: allocate_buffer) and kept on a free list when
+// released, never handed back to the OS. A fresh process fills a huge page with four packed tiles
+// for one fault and one clear, instead of 128 page faults a tile (~10 us each on the development
+// VM); a long-running one reuses blocks whose pages are already mapped. The pool holds at most
+// the peak of what was in use at once (which the tile cache's budget bounds).
+#include <cstddef>
+#include <memory>
+
+namespace voxel {
+
+// A block of at least `bytes`; release with free_block(p, bytes). Thread-safe.
+void* allocate_block(std::size_t bytes);
+void free_block(void* p, std::size_t bytes) noexcept;
+
+// A block holding n T, uninitialised (T trivially constructible), released when the last owner goes.
+template <class T>
+std::shared_ptr<T[]> make_block_array(std::size_t n) {
+  const std::size_t bytes = n * sizeof(T);
+  return std::shared_ptr<T[]>(static_cast<T*>(allocate_block(bytes)), [bytes](T* p) { free_block(p, bytes); });
+}
+
+}  // namespace voxel

@@ -1,0 +1,50 @@
+// The pool of tile-sized blocks: blocks of a size are distinct, writable throughout and reused
+// once freed; blocks of a huge page or more are buffers of their own; the allocator of the
+// unzeroed vectors hands out and takes back large buffers.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <set>
+#include <vector>
+
+#include "voxel/core/block_pool.hpp"
+#include "voxel/core/image.hpp"
+
+using namespace voxel;
+
+TEST(BlockPool, BlocksAreDistinctWritableAndReusedOnceFreed) {
+  const std::size_t bytes = 512 * 1024 - 24;  // not a power of two: rounds up to 512 KiB
+  std::vector<void*> blocks;
+  for (int i = 0; i < 9; ++i) {  // more than one huge page's worth (four)
+    void* p = allocate_block(bytes);
+    std::memset(p, i, bytes);
+    blocks.push_back(p);
+  }
+  EXPECT_EQ(std::set<void*>(blocks.begin(), blocks.end()).size(), blocks.size());
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(static_cast<unsigned char*>(blocks[i])[bytes - 1], i);
+  free_block(blocks[3], bytes);
+  EXPECT_EQ(allocate_block(bytes), blocks[3]);  // the free list gives the block back
+  for (void* p : blocks) free_block(p, bytes);
+}
+
+TEST(BlockPool, LargeAndSmallBlocks) {
+  for (std::size_t bytes : {std::size_t(1), std::size_t(4096), std::size_t(3) << 20}) {
+    const std::size_t n = bytes / 8 + 1;
+    auto a = make_block_array<std::uint64_t>(n);
+    for (std::size_t i = 0; i < n; ++i) a[i] = i;
+    std::uint64_t sum = 0;
+    for (std::size_t i = 0; i < n; ++i) sum += a[i];
+    EXPECT_EQ(sum, n * (n - 1) / 2) << bytes;
+  }
+  free_block(nullptr, 100);  // no-op
+}
+
+TEST(BlockPool, UnzeroedVectorsOfHugePageBuffers) {
+  std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>> v;
+  v.resize(std::size_t(3) << 20);  // a large buffer: two huge pages
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % kHugePageBytes, 0u);
+  std::memset(v.data(), 7, v.size());
+  v.resize(100);
+  v.shrink_to_fit();  // back to an ordinary allocation
+  EXPECT_EQ(v[99], 7);
+}
