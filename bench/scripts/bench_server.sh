@@ -28,6 +28,20 @@ trap '[[ -n "$server_pid" ]] && kill "$server_pid" 2>/dev/null; rm -rf "$work"' 
 mkdir -p "$data/d4096" "$data/d16384"
 "$build/bench/voxel_bench_dataset" "$data/d4096/syn4096" 4096 --fill-store
 "$build/bench/voxel_bench_dataset" "$data/d16384/syn16384" 16384 --fill-store
+# The base build reads its own copy (tiles hard-linked, its own tile store filled by its own tool):
+# builds whose store formats differ would otherwise rebuild each other's store files every round.
+if [[ -n "$base" ]]; then
+  for d in d4096/syn4096 d16384/syn16384; do
+    copy="$data/base-${d%%/*}/${d#*/}"
+    if [[ ! -f "$copy/manifest.json" ]]; then
+      mkdir -p "$copy"
+      for level in "$data/$d"/L*; do cp -al "$level" "$copy/"; done
+      cp "$data/$d/manifest.json" "$copy/"
+    fi
+    "$base/bench/voxel_bench_dataset" "$copy" "${d##*syn}" --fill-store
+  done
+fi
+data_of() { [[ "$1" == "$build" ]] && echo "$data/$2" || echo "$data/base-$2"; }
 
 echo "== machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1-3 /proc/loadavg)"
 
@@ -95,7 +109,7 @@ if [[ "$parts" == *A* ]]; then
 echo "== A. 1280x720 fast, random camera per request, 4096^2 dataset, ${duration}s each"
 for round in 1 2; do
   for b in "${builds[@]}"; do
-    start_server "$b" "$data/d4096"
+    start_server "$b" "$(data_of "$b" d4096)"
     echo "  [$(name_of "$b") round $round]  one view: png: $(one_view_headers png)"
     run_wrk "$(name_of "$b") PNG  1 connection" 1 png
     run_wrk "$(name_of "$b") JPEG 1 connection" 1 jpeg
@@ -109,7 +123,7 @@ if [[ "$parts" == *B* ]]; then
 echo "== B. mixed: 10 % reference 640x360 among fast 1280x720, 4 connections, ${duration}s after a 2 s warm-up"
 for round in 1 2; do
   for b in "${builds[@]}"; do
-    start_server "$b" "$data/d4096"
+    start_server "$b" "$(data_of "$b" d4096)"
     printf "  [%s round %d] " "$(name_of "$b")" "$round"
     python3 "$here/mixed_load.py" "$port" syn4096 4096 "$duration" 4 0.10 2  # 2 s warm-up, as in A
     stop_server
@@ -124,7 +138,7 @@ cold_url() {
 }
 for round in 1 2 3; do
   for b in "${builds[@]}"; do
-    start_server "$b" "$data/d16384"
+    start_server "$b" "$(data_of "$b" d16384)"
     # Different parts each round so that no view repeats one the OS cache saw as decoded pixels.
     off=$(( round * 3000 ))
     first=$(curl -fsS -o /dev/null -w '%{time_total}' "$(cold_url $((1000 + off)) 2000 30)")
@@ -139,7 +153,7 @@ fi
 if [[ "$parts" == *D* ]]; then
 echo "== D. 1280x720 balanced, render_threads 1: one request, then two at once (median of 5)"
 for b in "${builds[@]}"; do
-  start_server "$b" "$data/d4096" ', "render_threads": 1'
+  start_server "$b" "$(data_of "$b" d4096)" ', "render_threads": 1'
   url="http://127.0.0.1:$port/v1/render?dataset=syn4096&x=2000&y=2000&alt=100&alt_ref=agl&heading=10&pitch=-8&width=1280&height=720&distance=1500&quality=balanced&format=png"
   curl -fsS -o /dev/null "$url&fov=60"; curl -fsS -o /dev/null "$url&fov=61"  # warm tiles
   ones=(); twos=()

@@ -107,7 +107,8 @@ void PinnedView::load_wanted(const std::function<void(int)>& load) const {
 }
 
 void PinnedView::pin_tiles() {
-  if (!pinned_.empty() || wanted_.empty()) return;
+  if (tiles_pinned_) return;
+  tiles_pinned_ = true;
   pinned_.resize(wanted_.size());
   load_wanted([&](int i) { pinned_[i] = terrain_->tile(wanted_[i].level, wanted_[i].tx, wanted_[i].ty); });
   for (std::size_t i = 0; i < wanted_.size(); ++i) {
@@ -192,7 +193,8 @@ void PinnedView::set_water(std::optional<double> sea_level_m, Rgb water) {
 }
 
 void PinnedView::pin_texels() {
-  if (!packed_.empty() || wanted_.empty()) return;
+  if (texels_pinned_) return;
+  texels_pinned_ = true;
   packed_.resize(wanted_.size());
   load_wanted([&](int i) { packed_[i] = terrain_->texels(wanted_[i].level, wanted_[i].tx, wanted_[i].ty, map_); });
   for (auto& g : grids_) {

@@ -203,6 +203,7 @@ class PinnedView {
   std::vector<Wanted> wanted_;
   std::vector<std::shared_ptr<const Tile>> pinned_;
   std::vector<std::shared_ptr<const PackedTile>> packed_;
+  bool tiles_pinned_ = false, texels_pinned_ = false;
   TileLoading loading_;
   double z_scale_ = 1, z_offset_ = 0, z_max_ = 0, z_min_ = 0;
   double inv_focal_ = 1, lod_bias_ = 0;

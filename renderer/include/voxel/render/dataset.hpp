@@ -52,7 +52,7 @@ std::shared_ptr<Terrain> open_dataset(const std::string& dataset_dir, std::share
 // The fast tile store beneath a dataset (voxel/render/tile_store.hpp): its counters for an opened
 // dataset terrain (zeros for any other terrain), and filling it for every tile of every level
 // (what a server does in the background at start, so that a later cold process reads every view
-// from the store). Returns the store's counters after the fill.
+// from the store; both files, tiles and texels). Returns the tile store's counters after the fill.
 TileStoreStats tile_store_stats(const Terrain& terrain);
 // The same for its texel store (the sweep's packed tiles, beside the tile store).
 TileStoreStats texel_store_stats(const Terrain& terrain);
