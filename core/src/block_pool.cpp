@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <map>
 #include <mutex>
 #include <vector>
 
@@ -14,9 +15,16 @@ namespace {
 
 constexpr std::size_t kMinBlock = 4096;
 
-// One free list per power-of-two size below a huge page; larger blocks are buffers of their own.
+// Freed large blocks kept for reuse, at most this many bytes in all: a render's frame is a new
+// buffer per request, and a fresh one (even in huge pages) costs a page clear per 2 MiB.
+constexpr std::size_t kKeepLargeBytes = std::size_t(128) << 20;
+
+// One free list per power-of-two size below a huge page; larger blocks (whole huge pages) kept by
+// size up to kKeepLargeBytes.
 struct Pool {
   std::mutex mutex;
+  std::multimap<std::size_t, void*> large;
+  std::size_t large_kept = 0;
   std::vector<void*> free[std::bit_width(kHugePageBytes)];
   std::size_t carved[std::bit_width(kHugePageBytes)] = {};  // blocks made per size
 };
@@ -32,8 +40,20 @@ std::size_t block_size(std::size_t bytes) { return std::bit_ceil(std::max(bytes,
 
 void* allocate_block(std::size_t bytes) {
   const std::size_t size = block_size(bytes);
-  if (size >= kHugePageBytes) return allocate_buffer(bytes);
   Pool& p = pool();
+  if (size >= kHugePageBytes) {
+    const std::size_t whole = large_buffer_size(bytes);
+    {
+      std::lock_guard lock(p.mutex);
+      if (auto it = p.large.find(whole); it != p.large.end()) {
+        void* block = it->second;
+        p.large.erase(it);
+        p.large_kept -= whole;
+        return block;
+      }
+    }
+    return allocate_buffer(whole);
+  }
   const int k = std::bit_width(size) - 1;
   std::vector<void*>& list = p.free[k];
   std::lock_guard lock(p.mutex);
@@ -51,9 +71,20 @@ void* allocate_block(std::size_t bytes) {
 void free_block(void* block, std::size_t bytes) noexcept {
   if (!block) return;
   const std::size_t size = block_size(bytes);
-  if (size >= kHugePageBytes) return free_buffer(block, bytes);
   Pool& p = pool();
   std::lock_guard lock(p.mutex);
+  if (size >= kHugePageBytes) {
+    const std::size_t whole = large_buffer_size(bytes);
+    if (p.large_kept + whole <= kKeepLargeBytes) {
+      try {
+        p.large.emplace(whole, block);
+        p.large_kept += whole;
+        return;
+      } catch (const std::bad_alloc&) {  // no room for the list's node: free it instead
+      }
+    }
+    return free_buffer(block, whole);
+  }
   p.free[std::bit_width(size) - 1].push_back(block);  // within the capacity reserved when carved
 }
 

@@ -39,6 +39,20 @@ TEST(BlockPool, LargeAndSmallBlocks) {
   free_block(nullptr, 100);  // no-op
 }
 
+TEST(BlockPool, LargeBlocksAreReusedOnceFreed) {
+  const std::size_t bytes = (std::size_t(5) << 20) + 123;  // three huge pages
+  void* a = allocate_block(bytes);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(a) % kHugePageBytes, 0u);
+  std::memset(a, 1, bytes);
+  free_block(a, bytes);
+  void* b = allocate_block(bytes - 1000);  // the same whole huge pages
+  EXPECT_EQ(a, b);
+  void* c = allocate_block(bytes);  // none free of that size now: a new one
+  EXPECT_NE(c, b);
+  free_block(b, bytes - 1000);
+  free_block(c, bytes);
+}
+
 TEST(BlockPool, UnzeroedVectorsOfHugePageBuffers) {
   std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>> v;
   v.resize(std::size_t(3) << 20);  // a large buffer: two huge pages

@@ -4,7 +4,9 @@
 // released, never handed back to the OS. A fresh process fills a huge page with four packed tiles
 // for one fault and one clear, instead of 128 page faults a tile (~10 us each on the development
 // VM); a long-running one reuses blocks whose pages are already mapped. The pool holds at most
-// the peak of what was in use at once (which the tile cache's budget bounds).
+// the peak of what was in use at once (which the tile cache's budget bounds). Blocks of a huge page
+// or more are whole huge pages, and up to 128 MiB of freed ones are kept for reuse (a frame is a
+// new buffer per request: fresh, it costs a clear per 2 MiB; reused, nothing).
 #include <cstddef>
 #include <memory>
 

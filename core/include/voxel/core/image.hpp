@@ -6,14 +6,15 @@
 #include <utility>
 #include <vector>
 
+#include "voxel/core/block_pool.hpp"
 #include "voxel/core/prefault.hpp"
 
 namespace voxel {
 
 // An allocator that leaves elements made without a value as they come (no zeroing): for buffers
 // written whole before they are read, such as a render's frame (zeroing 6 MB for a 1920x1080
-// frame cost 7 % of a `fast` render). Elements given a value get it as usual. Large buffers go
-// in huge pages (prefault.hpp: allocate_buffer), so that a fresh one is cheap to fault in.
+// frame cost 7 % of a `fast` render). Elements given a value get it as usual. Buffers of 1 MiB and
+// more come from the block pool (block_pool.hpp): huge pages, reused when freed.
 template <class T>
 struct UninitializedAllocator : std::allocator<T> {
   using value_type = T;
@@ -26,9 +27,16 @@ struct UninitializedAllocator : std::allocator<T> {
   UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
   T* allocate(std::size_t n) {
     if (n > std::size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
-    return static_cast<T*>(allocate_buffer(n * sizeof(T)));
+    const std::size_t bytes = n * sizeof(T);
+    return static_cast<T*>(bytes < kLargeBufferBytes ? ::operator new(bytes) : allocate_block(bytes));
   }
-  void deallocate(T* p, std::size_t n) noexcept { free_buffer(p, n * sizeof(T)); }
+  void deallocate(T* p, std::size_t n) noexcept {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kLargeBufferBytes)
+      ::operator delete(p);
+    else
+      free_block(p, bytes);
+  }
   template <class U>
   bool operator==(const UninitializedAllocator<U>&) const noexcept {
     return true;
