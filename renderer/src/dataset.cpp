@@ -181,6 +181,23 @@ std::string tile_path(const std::string& dataset_dir, int level, int tx, int ty,
 namespace {
 
 class DatasetTerrain final : public Terrain {
+  // The fast stores' level files, each opened on first use.
+  template <class Store>
+  struct PerLevel {
+    std::once_flag once;
+    std::unique_ptr<Store> store;
+  };
+  template <class Store>
+  static TileStoreStats summed(const std::vector<PerLevel<Store>>& stores) {
+    TileStoreStats all;
+    for (const auto& s : stores)
+      if (s.store) {
+        auto st = s.store->stats();
+        all.hits += st.hits, all.fills += st.fills, all.repairs += st.repairs, all.rebuilds += st.rebuilds;
+      }
+    return all;
+  }
+
  public:
   DatasetTerrain(std::string dir, std::shared_ptr<TileCache> cache) : dir_(std::move(dir)), cache_(std::move(cache)) {
     manifest_ = read_manifest(dir_);
@@ -198,30 +215,14 @@ class DatasetTerrain final : public Terrain {
                     std::to_string(st.st_mtim.tv_nsec);
     store_key_ = info_.version + "|" + manifest_id;
     store_dir_ = TileStore::folder_for(dir_);
-    stores_ = std::vector<LevelStore>(std::size_t(info_.levels));
-    texel_stores_ = std::vector<LevelTexels>(std::size_t(info_.levels));
+    stores_ = std::vector<PerLevel<TileStore>>(std::size_t(info_.levels));
+    texel_stores_ = std::vector<PerLevel<TexelStore>>(std::size_t(info_.levels));
     store_map_ = texel_map(info_, std::nullopt, Scene{}.water);
   }
   const TerrainInfo& info() const override { return info_; }
   std::uint64_t tiles_loaded() const override { return loaded_.load(); }
-  TileStoreStats store_stats() const {
-    TileStoreStats all;
-    for (const auto& s : stores_)
-      if (s.store) {
-        auto st = s.store->stats();
-        all.hits += st.hits, all.fills += st.fills, all.repairs += st.repairs, all.rebuilds += st.rebuilds;
-      }
-    return all;
-  }
-  TileStoreStats texel_store_stats() const {
-    TileStoreStats all;
-    for (const auto& s : texel_stores_)
-      if (s.store) {
-        auto st = s.store->stats();
-        all.hits += st.hits, all.fills += st.fills, all.repairs += st.repairs, all.rebuilds += st.rebuilds;
-      }
-    return all;
-  }
+  TileStoreStats store_stats() const { return summed(stores_); }
+  TileStoreStats texel_store_stats() const { return summed(texel_stores_); }
   // Every tile of every level through both stores (decoding those not stored yet), tiles not cached.
   void fill_store(int threads) const {
     for (int k = 0; k < info_.levels; ++k) {
@@ -271,20 +272,16 @@ class DatasetTerrain final : public Terrain {
                             " in this dataset");
   }
 
-  TexelStore* texel_store(int level) const {
+  // A level's store file, opened on first use; null when the store is off or unusable.
+  template <class Store, class... Args>
+  Store* opened(std::vector<PerLevel<Store>>& stores, int level, const Args&... args) const {
     if (store_dir_.empty()) return nullptr;
-    LevelTexels& s = texel_stores_[std::size_t(level)];
-    std::call_once(s.once,
-                   [&] { s.store = std::make_unique<TexelStore>(store_dir_, level, info_, store_map_, store_key_); });
+    PerLevel<Store>& s = stores[std::size_t(level)];
+    std::call_once(s.once, [&] { s.store = std::make_unique<Store>(store_dir_, level, info_, args..., store_key_); });
     return s.store->usable() ? s.store.get() : nullptr;
   }
-
-  TileStore* store(int level) const {
-    if (store_dir_.empty()) return nullptr;
-    LevelStore& s = stores_[std::size_t(level)];
-    std::call_once(s.once, [&] { s.store = std::make_unique<TileStore>(store_dir_, level, info_, store_key_); });
-    return s.store->usable() ? s.store.get() : nullptr;
-  }
+  TileStore* store(int level) const { return opened(stores_, level); }
+  TexelStore* texel_store(int level) const { return opened(texel_stores_, level, store_map_); }
 
   std::shared_ptr<const Tile> load(int level, int tx, int ty) const {
     const int ts = info_.tile_size;
@@ -331,22 +328,13 @@ class DatasetTerrain final : public Terrain {
     return t;
   }
 
-  struct LevelStore {
-    std::once_flag once;
-    std::unique_ptr<TileStore> store;
-  };
-  struct LevelTexels {
-    std::once_flag once;
-    std::unique_ptr<TexelStore> store;
-  };
-
   std::string dir_;
   std::shared_ptr<TileCache> cache_;
   Manifest manifest_;
   TerrainInfo info_;
   std::string store_key_, store_dir_;
-  mutable std::vector<LevelStore> stores_;
-  mutable std::vector<LevelTexels> texel_stores_;
+  mutable std::vector<PerLevel<TileStore>> stores_;
+  mutable std::vector<PerLevel<TexelStore>> texel_stores_;
   TexelMap store_map_;
   mutable std::atomic<std::uint64_t> loaded_{0};
 };

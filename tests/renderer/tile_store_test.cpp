@@ -84,6 +84,17 @@ void scribble(const std::string& path, std::uint64_t offset, int n) {
   ::close(fd);
 }
 
+// The same dataset re-described: a new manifest (new content hash, inode and mtime), the same tiles.
+void redescribe(const std::string& ds) {
+  std::string text;
+  {
+    std::ifstream f(ds + "/manifest.json");
+    text.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  std::filesystem::remove(ds + "/manifest.json");
+  std::ofstream(ds + "/manifest.json") << text.substr(0, text.rfind('}')) << ", \"note\": \"re-described\"}\n";
+}
+
 }  // namespace
 
 TEST(TileStore, ASecondOpenReadsTheStoreAndGetsThePngTiles) {
@@ -126,14 +137,7 @@ TEST(TileStore, AStaleStoreIsRebuiltWhenTheManifestChanges) {
   test::TempDir dir;
   const std::string ds = write_small_dataset(dir);
   auto truth = all_tiles(open(ds));
-  // The same dataset re-described (a new manifest: new content hash, inode and mtime).
-  std::string text;
-  {
-    std::ifstream f(ds + "/manifest.json");
-    text.assign(std::istreambuf_iterator<char>(f), {});
-  }
-  std::filesystem::remove(ds + "/manifest.json");
-  std::ofstream(ds + "/manifest.json") << text.substr(0, text.rfind('}')) << ", \"note\": \"re-described\"}\n";
+  redescribe(ds);
   auto reopened = open(ds);
   expect_same_tiles(truth, all_tiles(reopened));
   TileStoreStats s = tile_store_stats(*reopened);
@@ -240,14 +244,7 @@ TEST(TexelStore, AStaleOrCorruptLevelFileIsRebuilt) {
   expect_packed(truth, all_texels(reopened, map), map);
   EXPECT_EQ(texel_store_stats(*reopened).rebuilds, 1u);
   EXPECT_EQ(texel_store_stats(*reopened).fills, 4u);  // level 1's tiles, packed again
-  // The dataset re-described: every level file is stale.
-  std::string text;
-  {
-    std::ifstream f(ds + "/manifest.json");
-    text.assign(std::istreambuf_iterator<char>(f), {});
-  }
-  std::filesystem::remove(ds + "/manifest.json");
-  std::ofstream(ds + "/manifest.json") << text.substr(0, text.rfind('}')) << ", \"note\": \"re-described\"}\n";
+  redescribe(ds);                                     // every level file is stale
   auto restated = open(ds);
   expect_packed(truth, all_texels(restated, map), map);
   EXPECT_EQ(texel_store_stats(*restated).rebuilds, 2u);
