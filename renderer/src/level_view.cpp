@@ -99,7 +99,7 @@ void PinnedView::want_all(int k) {
     for (int tx = 0; tx < g.tiles_x; ++tx) wanted_.push_back({k, ty, tx});
 }
 
-// Tile by tile independent work (a store read or mapping, a PNG decode, a packing; the terrain's
+// Tile by tile independent work (a store read, a PNG decode, a packing; the terrain's
 // calls are thread-safe and load outside their caches' locks).
 void PinnedView::load_wanted(const std::function<void(int)>& load) const {
   const int n = int(wanted_.size());
