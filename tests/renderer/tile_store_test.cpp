@@ -264,8 +264,6 @@ TEST(TexelStore, AnotherMapIsPackedFromTheTilesNotTheStore) {
 }
 
 TEST(TexelStore, AViewFromTheStoreIsTheViewFromDecodedTiles) {
-  test::TempDir dir;
-  const std::string ds = write_small_dataset(dir);
   Camera c;
   c.x = 100;
   c.y = 140;
@@ -278,9 +276,13 @@ TEST(TexelStore, AViewFromTheStoreIsTheViewFromDecodedTiles) {
   Scene scene;
   scene.vertical_exaggeration = 0.02;
   for (const char* preset : {"fast", "balanced"}) {
+    test::TempDir dir;  // a dataset of its own per preset: the first view packs from decoded tiles
+    const std::string ds = write_small_dataset(dir);
     Quality q = quality_preset(preset);
     auto decoded = open(ds);  // fills the stores as it goes
     RenderOutput a = render(*decoded, c, scene, q);
+    EXPECT_EQ(texel_store_stats(*decoded).hits, 0u) << preset;
+    EXPECT_GT(texel_store_stats(*decoded).fills, 0u) << preset;
     auto stored = open(ds);
     RenderOutput b = render(*stored, c, scene, q);
     EXPECT_GT(texel_store_stats(*stored).hits, 0u) << preset;
