@@ -1,19 +1,37 @@
 // The pool of tile-sized blocks (see block_pool.hpp).
 #include "voxel/core/block_pool.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <bit>
 #include <map>
 #include <mutex>
+#include <new>
 #include <vector>
-
-#include "voxel/core/prefault.hpp"
 
 namespace voxel {
 
 namespace {
 
 constexpr std::size_t kMinBlock = 4096;
+
+// Whole 2 MiB transparent huge pages where the kernel allows it (THP in "madvise" mode, Debian's
+// default): a huge page costs one fault and one 2 MiB clear, 4 KiB pages one fault each (~10 us on
+// the development VM: a fresh 30 MB buffer took 110 ms in 4 KiB pages, 3-11 ms in huge pages).
+std::size_t whole_huge_pages(std::size_t bytes) {
+  return (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+}
+
+void* fresh_huge_pages(std::size_t whole) {
+  void* p = ::operator new(whole, std::align_val_t(kHugePageBytes));
+#ifdef MADV_HUGEPAGE
+  madvise(p, whole, MADV_HUGEPAGE);  // a hint: without THP the buffer is ordinary pages
+#endif
+  return p;
+}
+
+void free_huge_pages(void* p) { ::operator delete(p, std::align_val_t(kHugePageBytes)); }
 
 // Freed large blocks kept for reuse, at most this many bytes in all: a render's frame is a new
 // buffer per request, and a fresh one (even in huge pages) costs a page clear per 2 MiB.
@@ -42,7 +60,7 @@ void* allocate_block(std::size_t bytes) {
   const std::size_t size = block_size(bytes);
   Pool& p = pool();
   if (size >= kHugePageBytes) {
-    const std::size_t whole = large_buffer_size(bytes);
+    const std::size_t whole = whole_huge_pages(bytes);
     {
       std::lock_guard lock(p.mutex);
       if (auto it = p.large.find(whole); it != p.large.end()) {
@@ -52,13 +70,13 @@ void* allocate_block(std::size_t bytes) {
         return block;
       }
     }
-    return allocate_buffer(whole);
+    return fresh_huge_pages(whole);
   }
   const int k = std::bit_width(size) - 1;
   std::vector<void*>& list = p.free[k];
   std::lock_guard lock(p.mutex);
   if (list.empty()) {  // a fresh huge page cut into blocks of this size
-    auto* page = static_cast<std::byte*>(allocate_buffer(kHugePageBytes));
+    auto* page = static_cast<std::byte*>(fresh_huge_pages(kHugePageBytes));
     p.carved[k] += kHugePageBytes / size;
     list.reserve(p.carved[k]);  // so that free_block's push_back never allocates
     for (std::size_t off = kHugePageBytes; off > 0; off -= size) list.push_back(page + off - size);
@@ -74,7 +92,7 @@ void free_block(void* block, std::size_t bytes) noexcept {
   Pool& p = pool();
   std::lock_guard lock(p.mutex);
   if (size >= kHugePageBytes) {
-    const std::size_t whole = large_buffer_size(bytes);
+    const std::size_t whole = whole_huge_pages(bytes);
     if (p.large_kept + whole <= kKeepLargeBytes) {
       try {
         p.large.emplace(whole, block);
@@ -83,7 +101,8 @@ void free_block(void* block, std::size_t bytes) noexcept {
       } catch (const std::bad_alloc&) {  // no room for the list's node: free it instead
       }
     }
-    return free_buffer(block, whole);
+    free_huge_pages(block);
+    return;
   }
   p.free[std::bit_width(size) - 1].push_back(block);  // within the capacity reserved when carved
 }

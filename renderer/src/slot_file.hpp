@@ -20,7 +20,8 @@
 namespace voxel {
 
 // Cheap: four independent multiply chains over 8-byte words (one chain is bound by its
-// multiply's latency, ~6 GB/s; four run at ~20 GB/s), so verifying a 512 KB slot costs ~25 us.
+// multiply's latency); measured with the same loop, 29 MB already in memory in 3.4-4.1 ms
+// (~8 GB/s), so verifying a 512 KB slot costs ~65 us beside its read.
 // Over the concatenation of the parts add() is given, exactly as over one buffer holding them.
 class SlotChecksum {
  public:

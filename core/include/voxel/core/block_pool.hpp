@@ -1,6 +1,6 @@
 #pragma once
 // Tile-sized buffers (a packed tile is 512 KiB) from a process-wide pool: blocks of a power-of-two
-// size carved from 2 MiB huge pages (prefault.hpp: allocate_buffer) and kept on a free list when
+// size carved from 2 MiB transparent huge pages and kept on a free list when
 // released, never handed back to the OS. A fresh process fills a huge page with four packed tiles
 // for one fault and one clear, instead of 128 page faults a tile (~10 us each on the development
 // VM); a long-running one reuses blocks whose pages are already mapped. The pool holds at most
@@ -11,6 +11,10 @@
 #include <memory>
 
 namespace voxel {
+
+constexpr std::size_t kHugePageBytes = std::size_t(2) << 20;
+// Buffers from this size up are worth a pool block (image.hpp's UninitializedAllocator).
+constexpr std::size_t kLargeBufferBytes = std::size_t(1) << 20;
 
 // A block of at least `bytes`; release with free_block(p, bytes). Thread-safe.
 void* allocate_block(std::size_t bytes);

@@ -9,7 +9,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <new>
 
 namespace voxel {
 
@@ -23,36 +22,6 @@ inline void prefault(void* p, std::size_t bytes) {
   (void)p;
   (void)bytes;
 #endif
-}
-
-// Fresh large buffers (1 MiB and up) in 2 MiB transparent huge pages where the kernel allows it
-// (THP in "madvise" mode, Debian's default): a huge page costs one fault and one 2 MiB clear, 4 KiB
-// pages one fault each (~10 us on the development VM: a fresh 30 MB buffer took 110 ms in 4 KiB
-// pages, 3-11 ms in huge pages). Sizes round up to whole huge pages, so that the kernel can use
-// them throughout; at most 2x for a 1 MiB buffer, which is why smaller ones are left alone.
-constexpr std::size_t kHugePageBytes = std::size_t(2) << 20;
-constexpr std::size_t kLargeBufferBytes = std::size_t(1) << 20;
-
-inline std::size_t large_buffer_size(std::size_t bytes) {
-  return (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
-}
-
-// Storage for `bytes`; release with free_buffer(p, bytes).
-inline void* allocate_buffer(std::size_t bytes) {
-  if (bytes < kLargeBufferBytes) return ::operator new(bytes);
-  const std::size_t size = large_buffer_size(bytes);
-  void* p = ::operator new(size, std::align_val_t(kHugePageBytes));
-#ifdef MADV_HUGEPAGE
-  madvise(p, size, MADV_HUGEPAGE);  // a hint: without THP the buffer is ordinary pages
-#endif
-  return p;
-}
-
-inline void free_buffer(void* p, std::size_t bytes) {
-  if (bytes < kLargeBufferBytes)
-    ::operator delete(p);
-  else
-    ::operator delete(p, std::align_val_t(kHugePageBytes));
 }
 
 // v.resize(n), new storage faulted in first (when it is a fresh allocation).
