@@ -11,6 +11,7 @@
 #include "bench_suite.hpp"
 #include "commands.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/sweep_simd.hpp"
 
 namespace voxel {
 
@@ -30,13 +31,15 @@ void add_bench_options(CLI::App* cmd) {
   auto flags = std::make_shared<ViewFlags>();
   auto frames = std::make_shared<int>(20);
   auto suite = std::make_shared<SuiteOptions>();
+  auto scalar = std::make_shared<bool>(false);
   flags->add_to(*cmd);
+  cmd->add_flag("--scalar", *scalar, "the sweep's portable loop only, without its AVX2 loop (what that loop buys)");
   cmd->add_option("--frames", *frames, "timed frames (after one warm-up)");
   cmd->add_flag("--suite", suite->run, "run the fixed speed/accuracy suite (docs/accuracy.md)");
   cmd->add_option("--out", suite->out_dir, "suite: output folder for results.json and trade.png");
   cmd->add_flag("--update-docs", suite->update_docs, "suite: regenerate the table in docs/accuracy.md");
   add_suite_flags(*cmd, *suite);
-  cmd->callback([flags, frames, suite] {
+  cmd->callback([flags, frames, suite, scalar] {
     if (suite->run) {
       run_bench_suite(*suite);
       return;
@@ -48,6 +51,7 @@ void add_bench_options(CLI::App* cmd) {
     Scene scene = flags->scene();
     RenderOptions options;
     options.threads = flags->threads;
+    set_sweep_simd(!*scalar);
     render(*terrain, camera, scene, quality, options);  // warm-up: tiles loaded, pool started
     std::vector<double> ms, cpu_ms;
     RenderStats stats;
@@ -66,6 +70,7 @@ void add_bench_options(CLI::App* cmd) {
                         {"height", camera.height},
                         {"frames", *frames},
                         {"threads", options.threads},
+                        {"scalar", *scalar},
                         {"ms_median", bench::median(ms)},
                         {"ms_min", *std::min_element(ms.begin(), ms.end())},
                         {"ms_max", *std::max_element(ms.begin(), ms.end())},

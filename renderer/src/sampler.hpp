@@ -22,8 +22,9 @@
 
 namespace voxel {
 
-// A sample as the sweep sees it: a height code now, a colour only when a span is drawn (a column
-// draws on a minority of its depth steps, and a bilinear colour is most of a bilinear read).
+// A sample as the sweep sees it: a height code now, a colour only when it is wanted (without
+// blending, when a span is drawn: a column draws on a minority of its depth steps, and a bilinear
+// colour is most of a bilinear read; blending, at every step: columns.hpp).
 inline Pixel color_of(const Texel& t) { return t.color; }
 
 // A bilinear read: the four texels (a b on the upper row, c d below; pointers into pinned tiles,

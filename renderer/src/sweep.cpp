@@ -13,14 +13,18 @@
 // - spans go down a column-major 32-bit strip buffer (strip.hpp) in whole 16-row blocks, and the
 //   strip is transposed into the image once; strips are as wide as the core's L2 allows (a depth
 //   step's set-up is per strip);
-// - nearest reads in fixed point take the same loop eight columns at a time where the CPU has
-//   AVX2 (sweep_avx2.hpp): a gather keeps eight reads in flight where a large dataset misses the
-//   caches, and the same bytes come out;
+// - reads in fixed point take the same loop eight columns at a time where the CPU has AVX2
+//   (sweep_avx2.hpp): gathers keep eight reads in flight where a large dataset misses the caches,
+//   a bilinear read and its colour blend are eight lanes' arithmetic, and the same bytes come out;
+// - a blended span needs the column's previous sample: each column keeps its edge, depth and
+//   colour (columns.hpp), the colour made at the step that reads it (the wide loop makes eight at
+//   once; made only on drawing, it would need the sample's four texels kept instead);
 // - no per-column branch depends on the preset: sampling, span blending and fixed point are
 //   template parameters.
 #include <atomic>
 #include <cmath>
 
+#include "columns.hpp"
 #include "sampler.hpp"
 #include "strip.hpp"
 #include "sweep_avx2.hpp"
@@ -30,65 +34,44 @@ namespace voxel {
 
 namespace {
 
-// What a column remembers of its previous depth sample, to blend a span between two samples.
-template <class Sample>
-struct PreviousSample {
-  double edge = 0, d = 0;  // projected edge (Projection::edge) and depth
-  Sample sample{};
-  bool valid = false;
-};
-
-template <class Sample>
-struct Columns {
-  std::vector<int> ybuf;  // rows [0, ybuf[k]) of column k are still empty
-  std::vector<PreviousSample<Sample>> prev;
-  int open = 0;  // columns not yet full
-};
-
 // One depth step over columns [k0, k1) of a strip whose first sample column is s0: the classic
 // inner loop. `read(k, texel)` is the sample under column k (false: no terrain there).
 // (Reader and Projection by value: copies the compiler keeps in registers, since the span writes
 // cannot alias them.)
-template <bool kBlend, class Reader, class Writer, class Sample>
+template <bool kBlend, class Reader, class Writer>
 [[gnu::noinline]] void sweep_line(const Reader read, const Projection p, double d, int k0, int k1, int s0,
-                                  Columns<Sample>& cols, Writer out) {
+                                  Columns& cols, Writer out) {
   int* const ybuf = cols.ybuf.data();
-  PreviousSample<Sample>* const prev = cols.prev.data();
+  double *const prev_edge = cols.prev_edge.data(), *const prev_d = cols.prev_d.data();
+  Pixel* const prev_color = cols.prev_color.data();
   int open = cols.open;
 #if VOXEL_SWEEP_AVX2
-  if constexpr (!kBlend && Wide<Reader>::value)  // eight columns at a time where the CPU can
-    if (use_avx2() && wide_ok(base_reader(read))) k0 = sweep_line_avx2(read, p, d, k0, k1, s0, ybuf, open, out);
+  if constexpr (Wide<Reader>::value)  // eight columns at a time where the CPU can
+    if (use_avx2() && wide_ok(base_reader(read))) k0 = sweep_line_avx2<kBlend>(read, p, d, k0, k1, s0, cols, open, out);
 #endif
   for (int k = k0; k < k1; ++k) {
     const int empty = ybuf[k];
     if (empty == 0) continue;  // column full
-    Sample t;
+    typename Reader::Sample t;
     if (!read(k, t)) {  // read
-      if constexpr (kBlend) prev[k].valid = false;
+      if constexpr (kBlend) prev_edge[k] = NAN;
       continue;
     }
     const double edge = p.edge(t.code);  // project
     const int top = top_row(edge, empty);
-    if (top < empty) {  // draw the span [top, empty), raise the y-buffer
-      if constexpr (kBlend) {
-        // Blend along the span between the previous sample (at edge_prev) and this one (at edge):
-        // t = 0 at edge_prev, 1 at edge, linear in screen rows. Within one depth step d changes
-        // by under 1 %, so screen-linear is within 1 % of the perspective answer.
-        const PreviousSample<Sample>& q = prev[k];
-        if (q.valid && q.edge - edge > 1e-9) {
-          const double dt = -1.0 / (q.edge - edge), t0 = (q.edge - top) / (q.edge - edge);
-          out.gradient_span(s0 + k, top, empty, color_of(q.sample), color_of(t), t0, dt, q.d + (d - q.d) * t0,
-                            (d - q.d) * dt);
-        } else {
-          out.span(s0 + k, top, empty, color_of(t), d);
-        }
-      } else {
-        out.span(s0 + k, top, empty, color_of(t), d);
-      }
+    if constexpr (kBlend) {
+      const Pixel c = color_of(t);  // (every step: the next step may blend towards it)
+      if (top < empty) blended_span(out, s0 + k, top, empty, prev_edge[k], prev_d[k], prev_color[k], edge, d, c);
+      prev_edge[k] = edge;
+      prev_d[k] = d;
+      prev_color[k] = c;
+    } else if (top < empty) {
+      out.span(s0 + k, top, empty, color_of(t), d);  // draw the span [top, empty)
+    }
+    if (top < empty) {  // raise the y-buffer
       ybuf[k] = top;
       if (top == 0) --open;
     }
-    if constexpr (kBlend) prev[k] = {edge, d, t, true};
   }
   cols.open = open;
 }
@@ -107,9 +90,9 @@ void clip(double x0, double dx, double lo, double hi, int n, int& k0, int& k1) {
 }
 
 // A depth step's reader for the level's layout, then the inner loop.
-template <bool kBilinear, bool kBlend, bool kFixed, class Writer, class Sample>
+template <bool kBilinear, bool kBlend, bool kFixed, class Writer>
 void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const Projection& p, double d, int s0,
-                int columns, Columns<Sample>& cols, Writer& out) {
+                int columns, Columns& cols, Writer& out) {
   const PinnedView& terrain = *cx.terrain;
   const LevelGrid& grid = terrain.grid(level);
   DoubleLine line{g.x0, g.y0, g.dx, g.dy};
@@ -209,10 +192,7 @@ std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
   const double u0 = (s0 + 0.5 - 0.5 * cam.width * n) / F;
   const double z0 = terrain.z_of(0), zs = terrain.z_of(1) - z0;
 
-  Columns<std::conditional_t<kBilinear, Bilerp, Texel>> cols;
-  cols.ybuf.assign(columns, rows);
-  if (kBlend) cols.prev.resize(columns);
-  cols.open = columns;
+  Columns cols(columns, rows, kBlend);
   std::uint64_t steps = 0;
 
   for (const DepthStep& step : cx.depths) {

@@ -1,22 +1,26 @@
 #pragma once
-// The sweep's inner loop eight columns at a time (AVX2), for nearest reads in fixed point on a
-// level in one array or a run in one tile. Per group of eight neighbouring columns: read their
-// height codes (one gather), project them (in double, as the scalar loop does), compare with
-// their y-buffer entries, draw the spans of those that draw one by one, raise the y-buffer. Same
-// pixels as the scalar loop: each lane does the scalar loop's operations in the same order (no
-// FMA: the functions are compiled for "avx2" without "fma", so a multiply and an add stay two
-// roundings).
+// The sweep's inner loop eight columns at a time (AVX2), for reads in fixed point on a level in
+// one array or a run in one tile, nearest or bilinear. Per group of eight neighbouring columns:
+// read their samples (gathers: the height codes, and the colours where the span needs them before
+// it is drawn, i.e. bilinear or blended), project them (in double, as the scalar loop does),
+// compare with their y-buffer entries, draw the spans of those that draw one by one, raise the
+// y-buffer; blending, keep every column's sample as its previous one (columns.hpp). Same pixels
+// as the scalar loop: each lane does the scalar loop's operations in the same order (no FMA: the
+// functions are compiled for "avx2" without "fma", so a multiply and an add stay two roundings).
 //
 // Why it pays: on a large dataset most reads miss the caches, and the scalar loop, whose every
 // drawing column (one in five) is a branch the predictor misses, keeps few of them in flight; a
 // gather keeps eight. 1280x720 `fast` over the 4096^2 synthetic dataset: 0.55-0.78x CPU; on a
-// 1024^2 map that stays in the L3 cache, the same as the scalar loop (within 4 %).
+// 1024^2 map that stays in the L3 cache, the same as the scalar loop (within 4 %). Bilinear and
+// blended (`balanced`, `high`, C1W/D1 1920x1080, one thread): 0.62-0.64x of the scalar loop
+// (`voxel bench --scalar`), where the four reads and the colour blend are most of a step.
 #include <cstdint>
 #include <type_traits>
 
+#include "columns.hpp"
 #include "sampler.hpp"
 #include "strip.hpp"
-#include "sweep_simd.hpp"
+#include "voxel/render/sweep_simd.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -38,19 +42,21 @@ inline bool use_avx2() {
 }
 // Texel indices of eight columns from their sample indices (i, j) (int32 lanes), as the reader's
 // at() computes them. Only for levels and tiles of fewer than 2^31 texels (wide_ok()).
-[[gnu::target("avx2")]] inline __m256i wide_index(const WrapReader<false, FixedLine>& r, __m256i i, __m256i j) {
+template <bool kBilinear>
+[[gnu::target("avx2")]] inline __m256i wide_index(const WrapReader<kBilinear, FixedLine>& r, __m256i i, __m256i j) {
   const __m256i wi = _mm256_and_si256(i, _mm256_set1_epi32(int(r.wmask)));
   const __m256i hj = _mm256_and_si256(j, _mm256_set1_epi32(int(r.hmask)));
   return _mm256_or_si256(_mm256_sll_epi32(hj, _mm_cvtsi32_si128(r.shift)), wi);
 }
-[[gnu::target("avx2")]] inline __m256i wide_index(const ClampReader<false, FixedLine>& r, __m256i i, __m256i j) {
+template <bool kBilinear>
+[[gnu::target("avx2")]] inline __m256i wide_index(const ClampReader<kBilinear, FixedLine>& r, __m256i i, __m256i j) {
   const __m256i two = _mm256_set1_epi32(2);
   i = wide_clamp(_mm256_sub_epi32(i, two), r.w);
   j = wide_clamp(_mm256_sub_epi32(j, two), r.h);
   return _mm256_add_epi32(_mm256_mullo_epi32(j, _mm256_set1_epi32(int(r.w))), i);
 }
-template <bool kPeriodic>
-[[gnu::target("avx2")]] inline __m256i wide_index(const OneTileReader<false, FixedLine, kPeriodic>& r, __m256i i,
+template <bool kBilinear, bool kPeriodic>
+[[gnu::target("avx2")]] inline __m256i wide_index(const OneTileReader<kBilinear, FixedLine, kPeriodic>& r, __m256i i,
                                                   __m256i j) {
   if constexpr (!kPeriodic) {
     const __m256i two = _mm256_set1_epi32(2);
@@ -65,12 +71,12 @@ template <bool kPeriodic>
 // The readers wide_index() knows, also inside a Shifted.
 template <class Reader>
 struct Wide : std::false_type {};
-template <>
-struct Wide<WrapReader<false, FixedLine>> : std::true_type {};
-template <>
-struct Wide<ClampReader<false, FixedLine>> : std::true_type {};
-template <bool kPeriodic>
-struct Wide<OneTileReader<false, FixedLine, kPeriodic>> : std::true_type {};
+template <bool kBilinear>
+struct Wide<WrapReader<kBilinear, FixedLine>> : std::true_type {};
+template <bool kBilinear>
+struct Wide<ClampReader<kBilinear, FixedLine>> : std::true_type {};
+template <bool kBilinear, bool kPeriodic>
+struct Wide<OneTileReader<kBilinear, FixedLine, kPeriodic>> : std::true_type {};
 template <class Reader>
 struct Wide<Shifted<Reader>> : Wide<Reader> {};
 
@@ -123,44 +129,149 @@ struct WidePositions {
   }
 };
 
-// top_row() of four lanes: ceil(max(min(edge, empty), 0)) (min returns empty for a NaN edge).
-[[gnu::target("avx2")]] inline __m128i wide_top_row(__m256d a, __m256d b, __m128 code, __m128i empty) {
-  const __m256d edge = _mm256_add_pd(a, _mm256_mul_pd(b, _mm256_cvtps_pd(code)));
+// The fractions of eight columns' positions (the low halves, x - floor(x)) in float, rounded as
+// FixedLine::at() rounds them: hi 2^16 + lo is exact, so the one rounding of the sum is float()'s.
+[[gnu::target("avx2")]] inline __m256 wide_fractions(const WidePositions& x) {
+  const __m256i low = _mm256_blend_epi32(x.even, _mm256_slli_epi64(x.odd, 32), 0xAA);
+  const __m256 hi = _mm256_cvtepi32_ps(_mm256_srli_epi32(low, 16));
+  const __m256 lo = _mm256_cvtepi32_ps(_mm256_and_si256(low, _mm256_set1_epi32(0xFFFF)));
+  return _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(hi, _mm256_set1_ps(65536.0f)), lo),
+                       _mm256_set1_ps(float(1.0 / FixedLine::kOne)));
+}
+
+// Eight columns' samples: their height codes and, where wanted, their colours, as the scalar
+// readers make them (Bilerp in sampler.hpp: the same operations in the same order).
+struct WideSample {
+  __m256 code;
+  __m256i color;
+};
+[[gnu::target("avx2")]] inline __m256i wide_channel(__m256i color, int shift) {
+  return _mm256_and_si256(_mm256_srli_epi32(color, shift), _mm256_set1_epi32(255));
+}
+// 64-bit lanes 0 2 1 3.
+[[gnu::target("avx2")]] inline __m256d wide_in_order(__m256 v) {
+  return _mm256_permute4x64_pd(_mm256_castps_pd(v), _MM_SHUFFLE(3, 1, 2, 0));
+}
+
+// Eight texels' codes and colours: two gathers of four whole texels (on this machine a gather
+// costs about its count of elements: half those of a code and a colour gather each).
+[[gnu::target("avx2")]] inline void wide_texels(const Texel* texels, __m256i index, __m256& code, __m256i& color) {
+  const auto* words = reinterpret_cast<const long long*>(texels);
+  const __m256 lo = _mm256_castsi256_ps(_mm256_i32gather_epi64(words, _mm256_castsi256_si128(index), 8));
+  const __m256 hi = _mm256_castsi256_ps(_mm256_i32gather_epi64(words, _mm256_extracti128_si256(index, 1), 8));
+  // (colour, code) pairs of columns 0-3 and 4-7, split into columns 0 1 4 5 | 2 3 6 7, reordered.
+  color = _mm256_castpd_si256(wide_in_order(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0))));
+  code = _mm256_castpd_ps(wide_in_order(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1))));
+}
+
+template <bool kBilinear, bool kColor, class Reader>
+[[gnu::target("avx2")]] inline WideSample wide_sample(const Reader& r, const WidePositions& x, const WidePositions& y,
+                                                      __m256i& index) {
+  const __m256i i = x.integer_parts(), j = y.integer_parts();
+  index = wide_index(r, i, j);
+  WideSample out{};
+  if constexpr (!kBilinear) {
+    if constexpr (kColor)
+      wide_texels(r.texels, index, out.code, out.color);
+    else
+      out.code = _mm256_i32gather_ps(&r.texels[0].code, index, 8);  // a texel's code, 8 bytes apart
+  } else {
+    const __m256i one = _mm256_set1_epi32(1);
+    const __m256i ib = wide_index(r, _mm256_add_epi32(i, one), j), ic = wide_index(r, i, _mm256_add_epi32(j, one));
+    const __m256i id = wide_index(r, _mm256_add_epi32(i, one), _mm256_add_epi32(j, one));
+    const __m256 ax = wide_fractions(x), ay = wide_fractions(y);
+    __m256 a, b, c, d;
+    __m256i ca, cb, cc, cd;
+    wide_texels(r.texels, index, a, ca);
+    wide_texels(r.texels, ib, b, cb);
+    wide_texels(r.texels, ic, c, cc);
+    wide_texels(r.texels, id, d, cd);
+    const __m256 top = _mm256_add_ps(a, _mm256_mul_ps(_mm256_sub_ps(b, a), ax));
+    const __m256 bottom = _mm256_add_ps(c, _mm256_mul_ps(_mm256_sub_ps(d, c), ax));
+    out.code = _mm256_add_ps(top, _mm256_mul_ps(_mm256_sub_ps(bottom, top), ay));
+    if constexpr (kColor) {  // color_of(Bilerp): weights of 1/256 cell, one rounding per channel
+      const __m256i n = _mm256_set1_epi32(256);
+      const __m256i wx = _mm256_cvttps_epi32(_mm256_mul_ps(ax, _mm256_set1_ps(256.0f)));
+      const __m256i wy = _mm256_cvttps_epi32(_mm256_mul_ps(ay, _mm256_set1_ps(256.0f)));
+      const __m256i vx = _mm256_sub_epi32(n, wx), vy = _mm256_sub_epi32(n, wy);
+      const __m256i w00 = _mm256_mullo_epi32(vx, vy), w10 = _mm256_mullo_epi32(wx, vy);
+      const __m256i w01 = _mm256_mullo_epi32(vx, wy), w11 = _mm256_mullo_epi32(wx, wy);
+      for (int shift = 0; shift < 24; shift += 8) {
+        __m256i sum = _mm256_add_epi32(_mm256_mullo_epi32(w00, wide_channel(ca, shift)),
+                                       _mm256_mullo_epi32(w10, wide_channel(cb, shift)));
+        sum = _mm256_add_epi32(sum, _mm256_mullo_epi32(w01, wide_channel(cc, shift)));
+        sum = _mm256_add_epi32(sum, _mm256_mullo_epi32(w11, wide_channel(cd, shift)));
+        sum = _mm256_srli_epi32(_mm256_add_epi32(sum, _mm256_set1_epi32(32768)), 16);
+        out.color = _mm256_or_si256(out.color, _mm256_slli_epi32(sum, shift));
+      }
+    }
+  }
+  return out;
+}
+
+// Projection::edge() of four lanes, and top_row() of them: ceil(max(min(edge, empty), 0)) (min
+// returns empty for a NaN edge).
+[[gnu::target("avx2")]] inline __m256d wide_edge(const Projection& p, __m128 code) {
+  return _mm256_add_pd(_mm256_set1_pd(p.a), _mm256_mul_pd(_mm256_set1_pd(p.b), _mm256_cvtps_pd(code)));
+}
+[[gnu::target("avx2")]] inline __m128i wide_top_row(__m256d edge, __m128i empty) {
   const __m256d below = _mm256_max_pd(_mm256_min_pd(edge, _mm256_cvtepi32_pd(empty)), _mm256_setzero_pd());
   return _mm256_cvttpd_epi32(_mm256_ceil_pd(below));
 }
 
 // Columns [k0, k1) in groups of eight; returns the first column not done (the scalar loop takes
-// the rest). `open` counts the columns not yet full.
-template <class Reader>
+// the rest). `open` counts the columns not yet full. Blending, every column's sample is kept as
+// its previous one (Columns) and the drawing columns' spans are blended one by one as the scalar
+// loop blends them.
+template <bool kBlend, class Reader>
 [[gnu::target("avx2")]] int sweep_line_avx2(const Reader& shifted, const Projection p, double d, int k0, int k1, int s0,
-                                            int* ybuf, int& open, StripWriter out) {
+                                            Columns& cols, int& open, StripWriter out) {
   const auto& r = base_reader(shifted);
+  constexpr bool kBilinear = std::is_same_v<typename Reader::Sample, Bilerp>;
+  int* const ybuf = cols.ybuf.data();
   const int first = k0 - reader_shift(shifted);  // the reader's sample of column k0
   WidePositions x(r.line.x0, r.line.dx, first), y(r.line.y0, r.line.dy, first);
-  const float* codes = &r.texels[0].code;  // a texel's code, 8 bytes apart
-  const __m256d a = _mm256_set1_pd(p.a), b = _mm256_set1_pd(p.b);
   int k = k0;
   for (; k + 8 <= k1; k += 8, x.next(), y.next()) {
-    const __m256i index = wide_index(r, x.integer_parts(), y.integer_parts());  // read
-    const __m256 code = _mm256_i32gather_ps(codes, index, 8);
+    __m256i index;
+    const WideSample t = wide_sample < kBilinear, kBlend || kBilinear > (r, x, y, index);  // read
     const __m256i empty = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ybuf + k));
-    const __m256i top =  // project
-        _mm256_setr_m128i(wide_top_row(a, b, _mm256_castps256_ps128(code), _mm256_castsi256_si128(empty)),
-                          wide_top_row(a, b, _mm256_extractf128_ps(code, 1), _mm256_extracti128_si256(empty, 1)));
+    const __m256d edge_lo = wide_edge(p, _mm256_castps256_ps128(t.code));  // project
+    const __m256d edge_hi = wide_edge(p, _mm256_extractf128_ps(t.code, 1));
+    const __m256i top = _mm256_setr_m128i(wide_top_row(edge_lo, _mm256_castsi256_si128(empty)),
+                                          wide_top_row(edge_hi, _mm256_extracti128_si256(empty, 1)));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(ybuf + k), top);  // raise the y-buffer
     const __m256i draws = _mm256_cmpgt_epi32(empty, top);
     const __m256i fills = _mm256_and_si256(draws, _mm256_cmpeq_epi32(top, _mm256_setzero_si256()));
     open -= __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(fills))));
-    if (unsigned draw = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(draws)))) {  // draw the spans
+    unsigned draw = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(draws)));
+    if (draw) {  // draw the spans
       alignas(32) int tv[8], ev[8], iv[8];
+      alignas(32) Pixel cv[8];
+      alignas(32) double edge[8];
       _mm256_store_si256(reinterpret_cast<__m256i*>(tv), top);
       _mm256_store_si256(reinterpret_cast<__m256i*>(ev), empty);
       _mm256_store_si256(reinterpret_cast<__m256i*>(iv), index);
-      for (; draw; draw &= draw - 1) {
-        const int c = __builtin_ctz(draw);
-        out.span(s0 + k + c, tv[c], ev[c], r.texels[iv[c]].color, d);
+      if constexpr (kBlend || kBilinear) _mm256_store_si256(reinterpret_cast<__m256i*>(cv), t.color);
+      if constexpr (kBlend) {
+        _mm256_store_pd(edge, edge_lo);
+        _mm256_store_pd(edge + 4, edge_hi);
       }
+      for (; draw; draw &= draw - 1) {
+        const int c = __builtin_ctz(draw), kc = k + c;
+        if constexpr (kBlend)
+          blended_span(out, s0 + kc, tv[c], ev[c], cols.prev_edge[kc], cols.prev_d[kc], cols.prev_color[kc], edge[c], d,
+                       cv[c]);
+        else
+          out.span(s0 + kc, tv[c], ev[c], kBilinear ? cv[c] : r.texels[iv[c]].color, d);
+      }
+    }
+    if constexpr (kBlend) {  // every column's sample is its next step's previous one
+      _mm256_storeu_pd(cols.prev_edge.data() + k, edge_lo);
+      _mm256_storeu_pd(cols.prev_edge.data() + k + 4, edge_hi);
+      _mm256_storeu_pd(cols.prev_d.data() + k, _mm256_set1_pd(d));
+      _mm256_storeu_pd(cols.prev_d.data() + k + 4, _mm256_set1_pd(d));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(cols.prev_color.data() + k), t.color);
     }
   }
   return k;

@@ -1,5 +1,6 @@
 // The sweep's eight-column AVX2 loop (renderer/src/sweep_avx2.hpp) draws the same bytes as the
-// scalar loop: `fast` views (nearest reads in fixed point, flat spans) with and without it, on
+// scalar loop: views of every sweep preset (`fast`: nearest reads, flat spans; `balanced` and
+// `high`: bilinear reads, blended spans; all in fixed point) with and without it, on
 // every layout it reads (a periodic map in one array, a bounded one, periodic and bounded terrains
 // in tiles over several levels), widths that leave a tail of columns for the scalar loop, with
 // depth and fog. Skipped on a CPU without AVX2 (only the scalar loop runs there).
@@ -9,10 +10,11 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 
-#include "sweep_simd.hpp"
 #include "test_terrain.hpp"
 #include "voxel/render/render.hpp"
+#include "voxel/render/sweep_simd.hpp"
 
 using namespace voxel;
 using namespace voxel::test;
@@ -76,14 +78,14 @@ struct Frames {
   RenderOutput simd, scalar;
 };
 
-Frames both_loops(const Terrain& terrain, const Camera& cam, const Scene& scene) {
+Frames both_loops(const Terrain& terrain, const Camera& cam, const Scene& scene, const std::string& preset) {
   RenderOptions options;
   options.want_depth = true;
-  const Quality fast = quality_preset("fast");
+  const Quality quality = quality_preset(preset);
   Frames f;
-  f.simd = render(terrain, cam, scene, fast, options);
+  f.simd = render(terrain, cam, scene, quality, options);
   set_sweep_simd(false);
-  f.scalar = render(terrain, cam, scene, fast, options);
+  f.scalar = render(terrain, cam, scene, quality, options);
   set_sweep_simd(true);
   return f;
 }
@@ -119,18 +121,21 @@ TEST_F(SweepSimd, DrawsTheScalarLoopsBytesOnEveryLayout) {
       cam.distance = 300 + 900 * unit(rng);
       Scene scene;
       if (view % 3 == 2) scene.fog_distance = 400;
-      const Frames f = both_loops(*terrain, cam, scene);
-      SCOPED_TRACE(testing::Message() << info.name << (info.periodic ? " periodic" : " bounded") << " view " << view);
-      ASSERT_EQ(f.simd.image.rgb.size(), f.scalar.image.rgb.size());
-      EXPECT_TRUE(f.simd.image.rgb == f.scalar.image.rgb);
-      EXPECT_TRUE(f.simd.depth.depth == f.scalar.depth.depth);
-      // Terrain in the frame (a finite depth): a view of sky alone would compare nothing.
-      EXPECT_TRUE(
-          std::any_of(f.simd.depth.depth.begin(), f.simd.depth.depth.end(), [](float d) { return std::isfinite(d); }));
-      ++compared;
+      for (const char* preset : {"fast", "balanced", "high"}) {
+        const Frames f = both_loops(*terrain, cam, scene, preset);
+        SCOPED_TRACE(testing::Message() << info.name << (info.periodic ? " periodic" : " bounded") << " view " << view
+                                        << " " << preset);
+        ASSERT_EQ(f.simd.image.rgb.size(), f.scalar.image.rgb.size());
+        EXPECT_TRUE(f.simd.image.rgb == f.scalar.image.rgb);
+        EXPECT_TRUE(f.simd.depth.depth == f.scalar.depth.depth);
+        // Terrain in the frame (a finite depth): a view of sky alone would compare nothing.
+        EXPECT_TRUE(std::any_of(f.simd.depth.depth.begin(), f.simd.depth.depth.end(),
+                                [](float d) { return std::isfinite(d); }));
+        ++compared;
+      }
     }
   }
-  EXPECT_EQ(compared, 24);
+  EXPECT_EQ(compared, 72);
 }
 
 TEST_F(SweepSimd, TheSwitchChangesOnlyTheLoopNotThePixels) {
@@ -145,9 +150,11 @@ TEST_F(SweepSimd, TheSwitchChangesOnlyTheLoopNotThePixels) {
   cam.width = 203;
   cam.height = 151;
   cam.distance = 600;
-  const Frames f = both_loops(tiles, cam, Scene{});
-  EXPECT_TRUE(f.simd.image.rgb == f.scalar.image.rgb);
-  EXPECT_TRUE(f.simd.depth.depth == f.scalar.depth.depth);
+  for (const char* preset : {"fast", "balanced", "high"}) {
+    const Frames f = both_loops(tiles, cam, Scene{}, preset);
+    EXPECT_TRUE(f.simd.image.rgb == f.scalar.image.rgb) << preset;
+    EXPECT_TRUE(f.simd.depth.depth == f.scalar.depth.depth) << preset;
+  }
   EXPECT_TRUE(sweep_simd());  // both_loops() turned it back on
 }
 

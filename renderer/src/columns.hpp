@@ -1,0 +1,43 @@
+#pragma once
+// What the sweep's columns remember from one depth step to the next (sweep.cpp, and its
+// eight-column loop in sweep_avx2.hpp, which share it): the y-buffer and, for spans blended
+// between two samples, each column's previous sample: its projected edge, depth and colour.
+#include <cmath>
+#include <vector>
+
+#include "strip.hpp"
+#include "voxel/render/texel.hpp"
+
+namespace voxel {
+
+struct Columns {
+  std::vector<int> ybuf;  // rows [0, ybuf[k]) of column k are still empty
+  // Blending only: column k's previous sample (Projection::edge, depth, colour); edge NaN: none.
+  std::vector<double> prev_edge, prev_d;
+  std::vector<Pixel> prev_color;
+  int open = 0;  // columns not yet full
+
+  Columns(int columns, int rows, bool blend) : ybuf(columns, rows), open(columns) {
+    if (!blend) return;
+    prev_edge.assign(columns, NAN);
+    prev_d.assign(columns, 0);
+    prev_color.assign(columns, 0);
+  }
+};
+
+// The span [top, empty) of sample column s for a sample at `edge` (depth d, colour c) when the
+// column's previous sample was at q_edge (q_d, q_color): blended between the two, t = 0 at
+// q_edge, 1 at edge, linear in screen rows (within one depth step d changes by under 1 %, so
+// screen-linear is within 1 % of the perspective answer); flat in c without a previous sample
+// above this one.
+inline void blended_span(StripWriter& out, int s, int top, int empty, double q_edge, double q_d, Pixel q_color,
+                         double edge, double d, Pixel c) {
+  if (q_edge - edge > 1e-9) {  // (false for a NaN q_edge)
+    const double dt = -1.0 / (q_edge - edge), t0 = (q_edge - top) / (q_edge - edge);
+    out.gradient_span(s, top, empty, q_color, c, t0, dt, q_d + (d - q_d) * t0, (d - q_d) * dt);
+  } else {
+    out.span(s, top, empty, c, d);
+  }
+}
+
+}  // namespace voxel
