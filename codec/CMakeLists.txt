@@ -1,6 +1,7 @@
-# Image encoders for serving and writing views: PNG (libdeflate, and zlib for parallel parts), JPEG (TurboJPEG), WebP (libwebp),
+# Image encoders for serving and writing views: PNG (ISA-L at level 1, else libdeflate and zlib), JPEG (TurboJPEG), WebP (libwebp),
 # and their decoders for the tests. The renderer keeps libpng for reading tiles and maps.
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+pkg_check_modules(LIBISAL REQUIRED IMPORTED_TARGET libisal)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 pkg_check_modules(LIBWEBP REQUIRED IMPORTED_TARGET libwebp)
 pkg_check_modules(ZLIB_PC REQUIRED IMPORTED_TARGET zlib)
@@ -11,4 +12,4 @@ add_library(voxel_codec
   src/webp.cpp
 )
 target_include_directories(voxel_codec PUBLIC include PRIVATE src)
-target_link_libraries(voxel_codec PUBLIC voxel_core PRIVATE PkgConfig::LIBDEFLATE PkgConfig::TURBOJPEG PkgConfig::LIBWEBP PkgConfig::ZLIB_PC)
+target_link_libraries(voxel_codec PUBLIC voxel_core PRIVATE PkgConfig::LIBDEFLATE PkgConfig::LIBISAL PkgConfig::TURBOJPEG PkgConfig::LIBWEBP PkgConfig::ZLIB_PC)

@@ -8,7 +8,7 @@ RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-ins
       build-essential cmake pkg-config ca-certificates \
       libpng-dev zlib1g-dev libcli11-dev nlohmann-json3-dev \
       libgdal-dev libgeographiclib-dev libcpp-httplib-dev libarchive-dev libssl-dev \
-      libdeflate-dev libturbojpeg0-dev libwebp-dev \
+      libisal-dev libdeflate-dev libturbojpeg0-dev libwebp-dev \
       libavcodec-dev libavformat-dev libavutil-dev libswscale-dev \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
@@ -21,7 +21,7 @@ FROM debian:12-slim AS runtime
 # Runtime libraries only (the -dev packages' shared objects).
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libpng16-16 zlib1g libgdal32 libgeographiclib23 libcpp-httplib0.11 libarchive13 ca-certificates curl \
-      libdeflate0 libturbojpeg0 libwebp7 libavcodec59 libavformat59 libavutil57 libswscale6 \
+      libisal2 libdeflate0 libturbojpeg0 libwebp7 libavcodec59 libavformat59 libavutil57 libswscale6 \
     && rm -rf /var/lib/apt/lists/* \
     && useradd --system --uid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin voxel \
     && mkdir -p /data/datasets /etc/voxel

@@ -14,9 +14,9 @@ PACKAGES=(
   help2man python3-yaml
   # FFmpeg's libraries encode flyover videos (mp4/webm/gif); ffmpeg (ffprobe) checks them in tests
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
-  # issue 9: the encoders (libdeflate PNG, TurboJPEG, WebP), pngcheck for the PNG test, python3
-  # for bench/scripts/mixed_load.py
-  libdeflate-dev libturbojpeg0-dev libwebp-dev pngcheck python3
+  # issue 9: the encoders (ISA-L and libdeflate PNG, TurboJPEG, WebP), pngcheck for the PNG test,
+  # python3 for bench/scripts/mixed_load.py
+  libisal-dev libdeflate-dev libturbojpeg0-dev libwebp-dev pngcheck python3
   # clang with libFuzzer (libclang-rt): the fuzz targets (scripts/fuzz.sh, issue 11)
   clang libclang-rt-14-dev
   # the format check of the test command (scripts/check_format.sh, .clang-format)

@@ -2,11 +2,14 @@
 // libdeflate_crc32. Every row uses filter 0 (none): on these views the other filters cost more
 // time than they save.
 //
-// The zlib stream: one libdeflate call (2-4x faster than zlib level 1 on rendered views), or, with
-// threads, independent deflate streams of whole rows made at once and joined (as parallel
-// encoders such as pigz do): every part but the last by zlib ending in a sync flush (byte-aligned,
-// not final), the last by libdeflate (which always ends its stream with a final block, so it can
-// only come last); back-references never cross a part, the Adler-32 covers all the rows.
+// The zlib stream: at level 1 (the server's default), ISA-L's igzip (isal_deflate_stateless) in
+// parts of whole rows made at once and joined (as parallel encoders such as pigz do): every part
+// but the last ends in a full flush (byte-aligned, not final), back-references never cross a part,
+// the Adler-32 covers all the rows. On a rendered 1280x720 view's 2.8 MB of rows, one stream: ISA-L
+// level 1 1.6 ms and 192 KB, zlib level 1 7.4 ms and 203 KB, libdeflate level 1 9.1 ms and 171 KB.
+// Other levels: one libdeflate call, or with threads, the parts by zlib ending in a sync flush and
+// the last by libdeflate (which always ends its stream with a final block, so it can only come last).
+#include <isa-l/igzip_lib.h>
 #include <libdeflate.h>
 #include <zlib.h>
 
@@ -98,6 +101,30 @@ void deflate_part_last(const std::uint8_t* begin, std::size_t n, int level, Buff
   out.resize(zn);
 }
 
+// Level 1: rows [begin, begin + n) as raw deflate by ISA-L, ending in a final block when `last`,
+// else in a full flush (byte-aligned, not final).
+void deflate_part_isal(const std::uint8_t* begin, std::size_t n, bool last, Buffer& out) {
+  thread_local std::vector<std::uint8_t> level_buf(ISAL_DEF_LVL1_DEFAULT);  // ISA-L's working tables
+  isal_zstream s;
+  isal_deflate_stateless_init(&s);
+  s.level = 1;
+  s.level_buf = level_buf.data();
+  s.level_buf_size = std::uint32_t(level_buf.size());
+  s.gzip_flag = IGZIP_DEFLATE;
+  s.end_of_stream = last ? 1 : 0;
+  s.flush = last ? NO_FLUSH : FULL_FLUSH;
+  // Room for stored blocks (5 bytes each 65535), which ISA-L writes where the rows do not compress.
+  out.resize(n + n / 1024 + 64);
+  s.next_in = const_cast<std::uint8_t*>(begin);
+  s.avail_in = std::uint32_t(n);
+  s.next_out = out.data();
+  s.avail_out = std::uint32_t(out.size());
+  const int rc = isal_deflate_stateless(&s);
+  if (rc != COMP_OK || s.avail_in != 0)
+    throw Error("png", "ISA-L could not compress a part (" + std::to_string(rc) + ")");
+  out.resize(s.total_out);
+}
+
 // Below this many bytes of scanlines one stream on one core is as fast.
 constexpr std::size_t kParallelBytes = std::size_t(1) << 20;
 
@@ -115,7 +142,10 @@ void zlib_stream_in_parts(const Buffer& rows, std::size_t row_bytes, int level, 
   parallel_for(parts, parts, [&](int p) {
     const std::uint8_t* begin = rows.data() + first_row[p] * row_bytes;
     const std::size_t n = (first_row[p + 1] - first_row[p]) * row_bytes;
-    if (p + 1 < parts)
+    const bool last = p + 1 == parts;
+    if (level == 1)
+      deflate_part_isal(begin, n, last, part_bytes[p]);
+    else if (!last)
       deflate_part_zlib(begin, n, level, part_bytes[p]);
     else
       deflate_part_last(begin, n, level, part_bytes[p]);
@@ -137,11 +167,13 @@ std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, 
   if (level < 0 || level > 12) throw Error("png_level", std::to_string(level) + " is outside [0, 12]");
   if (threads <= 0) threads = usable_cpus();
   const int parts = rows.size() >= kParallelBytes && level >= 1 && level <= 9 ? std::min(threads, h) : 1;
+  // (Level 1 always in parts, one part with one thread: ISA-L writes raw deflate, the zlib header
+  // and Adler-32 are the parts' join.)
   // Reused per thread: a fresh 3 MB buffer per image costs more in page faults than the deflate
   // itself on a loaded VM (glibc hands large blocks back to the OS and faults them in again).
   thread_local Buffer z;
   std::size_t zn = 0;
-  if (parts > 1) {
+  if (parts > 1 || level == 1) {
     zlib_stream_in_parts(rows, row_bytes, level, parts, z);
     zn = z.size();
   } else {
@@ -150,10 +182,9 @@ std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, 
     zn = libdeflate_zlib_compress(c, rows.data(), rows.size(), z.data(), z.size());
     if (zn == 0) throw Error("png", "libdeflate could not compress the image");
   }
-  std::vector<std::uint8_t> out;
-  out.reserve(zn + 64);
   static const std::uint8_t sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
-  out.insert(out.end(), sig, sig + 8);
+  std::vector<std::uint8_t> out(sig, sig + 8);
+  out.reserve(zn + 64);
   std::uint8_t ihdr[13] = {std::uint8_t(w >> 24),
                            std::uint8_t(w >> 16),
                            std::uint8_t(w >> 8),

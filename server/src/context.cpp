@@ -27,8 +27,9 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
 }
 
 std::string ServerContext::render_settings() const {
-  return std::string("voxel ") + VOXEL_VERSION + "|png " + (png.filter_none ? "libdeflate" : "libpng adaptive") + " z" +
-         std::to_string(png.zlib_level) + "|jpeg turbo 420 fastdct|webp m0";
+  const char* png_encoder = !png.filter_none ? "libpng adaptive" : png.zlib_level == 1 ? "isa-l" : "libdeflate";
+  return std::string("voxel ") + VOXEL_VERSION + "|png " + png_encoder + " z" + std::to_string(png.zlib_level) +
+         "|jpeg turbo 420 fastdct|webp m0";
 }
 
 namespace {

@@ -69,8 +69,8 @@ TEST(Png, SixteenBitGreyRoundTripsExactly) {
   }
 }
 
-// Deflate parts made at once and joined into the one zlib stream (zlib parts, the last by
-// libdeflate): libpng reads the exact pixels, pngcheck accepts it, at every thread count and at
+// Deflate parts made at once and joined into the one zlib stream (level 1: ISA-L parts; others:
+// zlib parts, the last by libdeflate): libpng reads the exact pixels, pngcheck accepts it, at every thread count and at
 // the zlib levels; the size stays within a few percent of one stream's.
 TEST(Png, PartsDeflatedAtOnceDecodeToTheExactPixels) {
   test::TempDir dir;
@@ -84,8 +84,12 @@ TEST(Png, PartsDeflatedAtOnceDecodeToTheExactPixels) {
       write_bytes(path, bytes);
       const Image back = read_png_rgb(path);
       EXPECT_EQ(back.rgb, view.rgb) << "level " << level << ", " << threads << " threads";
-      if (level == 1) EXPECT_LT(bytes.size(), one_stream * 1.15) << threads << " threads";
-      if (have_pngcheck) EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
+      if (level == 1) {
+        EXPECT_LT(bytes.size(), one_stream * 1.15) << threads << " threads";
+      }
+      if (have_pngcheck) {
+        EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
+      }
     }
   // 16-bit grey (depth images) in parts too.
   GreyImage g;
@@ -95,6 +99,37 @@ TEST(Png, PartsDeflatedAtOnceDecodeToTheExactPixels) {
   for (int i = 0; i < g.width * g.height; ++i) g.value.push_back(std::uint16_t(i * 977 % 65536));
   write_bytes(dir / "g.png", codec::encode_png(g, 1, 2));
   EXPECT_EQ(read_png_grey(dir / "g.png").value, g.value);
+}
+
+// Level 1 is ISA-L's, whose parts but the last end in a full flush; rows that do not compress
+// (noise) it writes as stored blocks, final only in the last part. Both decode to the exact
+// pixels, in one part and in several.
+TEST(Png, LevelOneDecodesExactlyAlsoWhereRowsDoNotCompress) {
+  test::TempDir dir;
+  const Image view = rendered_view(1280, 720);
+  Image noise = view;
+  std::uint32_t x = 20261217;
+  for (std::uint8_t& v : noise.rgb) {
+    x = x * 1664525u + 1013904223u;
+    v = std::uint8_t(x >> 24);
+  }
+  const bool have_pngcheck = std::system("command -v pngcheck >/dev/null 2>&1") == 0;
+  for (const Image* image : {&view, static_cast<const Image*>(&noise)})
+    for (int threads : {1, 2, 3}) {
+      const bool is_view = image == &view;
+      const std::string path = dir / ("l1_" + std::to_string(is_view) + "_" + std::to_string(threads) + ".png");
+      const auto bytes = codec::encode_png(*image, 1, threads);
+      write_bytes(path, bytes);
+      EXPECT_EQ(read_png_rgb(path).rgb, image->rgb) << threads << " threads";
+      if (have_pngcheck) {
+        EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
+      }
+      if (is_view) {
+        EXPECT_LT(bytes.size(), image->rgb.size() * 2 / 3) << "a rendered view compresses";  // (measured 0.47)
+      } else {
+        EXPECT_GT(bytes.size(), image->rgb.size()) << "noise is stored";
+      }
+    }
 }
 
 TEST(Png, CorruptingOneByteIsCaughtByTheCrc) {

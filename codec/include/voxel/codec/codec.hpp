@@ -30,7 +30,7 @@ const char* mime_type(ImageFormat f);    // "image/png", ...
 
 struct EncodeOptions {
   int quality = 85;   // JPEG and WebP, 1..100
-  int png_level = 1;  // libdeflate level for PNG, 0..12 (1: fastest that still compresses)
+  int png_level = 1;  // PNG deflate level, 0..12 (1: fastest that still compresses: ISA-L; others libdeflate's)
   int threads = 1;    // JPEG strips, PNG deflate parts made at once on the shared pool (0: every usable CPU)
 };
 
@@ -38,9 +38,10 @@ struct EncodeOptions {
 std::vector<std::uint8_t> encode(const Image& image, ImageFormat format, const EncodeOptions& options = {});
 
 // A standard PNG (8-bit RGB or 16-bit grey, no interlace, filter type 0 "none" on every row) as one
-// zlib stream: what libpng, browsers and pngcheck read. One libdeflate stream, or with threads > 1,
-// levels 1-9 and 1 MB of rows or more, parts of whole rows deflated at once (zlib, the last by
-// libdeflate) and joined into the one stream; the same pixels either way.
+// zlib stream: what libpng, browsers and pngcheck read. Level 1: ISA-L (igzip), with threads > 1
+// and 1 MB of rows or more in parts of whole rows deflated at once and joined into the one stream.
+// Other levels: one libdeflate stream, or with threads > 1, levels 2-9 and 1 MB of rows or more,
+// parts by zlib, the last by libdeflate. The same pixels every way.
 std::vector<std::uint8_t> encode_png(const Image& image, int level = 1, int threads = 1);
 std::vector<std::uint8_t> encode_png(const GreyImage& image, int level = 1, int threads = 1);  // bits 8 or 16
 // 4:2:0 chroma, TurboJPEG's fast DCT. With threads > 1 and an image of 128 K pixels or more, strips
