@@ -205,6 +205,7 @@ ServerConfig config_from_json(const json& j, const std::string& source) {
   r.integer("threads", c.threads, 1, 1024);
   r.integer("render_threads", c.render_threads, 0, 256);
   r.integer("tile_cache_mb", c.tile_cache_mb, 1, 1048576);
+  r.integer("memory_reserve_mb", c.memory_reserve_mb, 0, 65536);
   r.integer("cache_max_age_s", c.cache_max_age_s, 0, kIntMax);
   r.choice("log_level", c.log_level, {"debug", "info", "warn", "error", "off"});
   r.string("instance", c.instance);
@@ -232,6 +233,7 @@ json config_to_json(const ServerConfig& c) {
       {"threads", c.threads},
       {"render_threads", c.render_threads},
       {"tile_cache_mb", c.tile_cache_mb},
+      {"memory_reserve_mb", c.memory_reserve_mb},
       {"cache_max_age_s", c.cache_max_age_s},
       {"log_level", c.log_level},
       {"instance", c.instance},

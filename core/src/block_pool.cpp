@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <new>
@@ -38,13 +39,30 @@ void free_huge_pages(void* p) { ::operator delete(p, std::align_val_t(kHugePageB
 constexpr std::size_t kKeepLargeBytes = std::size_t(128) << 20;
 
 // One free list per power-of-two size below a huge page; larger blocks (whole huge pages) kept by
-// size up to kKeepLargeBytes.
+// size up to kKeepLargeBytes (those cut from the reserve always: they cannot be freed alone).
 struct Pool {
   std::mutex mutex;
   std::multimap<std::size_t, void*> large;
   std::size_t large_kept = 0;
   std::vector<void*> free[std::bit_width(kHugePageBytes)];
   std::size_t carved[std::bit_width(kHugePageBytes)] = {};  // blocks made per size
+  std::byte *reserve_begin = nullptr, *reserve_next = nullptr, *reserve_end = nullptr;
+
+  // `whole` bytes of faulted-in huge pages from the reserve, or null when it has not that many.
+  void* from_reserve(std::size_t whole) {
+    if (std::size_t(reserve_end - reserve_next) < whole) return nullptr;
+    void* block = reserve_next;
+    reserve_next += whole;
+    return block;
+  }
+  bool in_reserve(const void* block) const {
+    const std::less<const void*> before;  // (a total order also for pointers outside the reserve)
+    return !before(block, reserve_begin) && before(block, reserve_end);
+  }
+  void* fresh(std::size_t whole) {
+    if (void* block = from_reserve(whole)) return block;
+    return fresh_huge_pages(whole);
+  }
 };
 
 Pool& pool() {
@@ -66,9 +84,10 @@ void* allocate_block(std::size_t bytes) {
       if (auto it = p.large.find(whole); it != p.large.end()) {
         void* block = it->second;
         p.large.erase(it);
-        p.large_kept -= whole;
+        if (!p.in_reserve(block)) p.large_kept -= whole;
         return block;
       }
+      if (void* block = p.from_reserve(whole)) return block;
     }
     return fresh_huge_pages(whole);
   }
@@ -76,7 +95,7 @@ void* allocate_block(std::size_t bytes) {
   std::vector<void*>& list = p.free[k];
   std::lock_guard lock(p.mutex);
   if (list.empty()) {  // a fresh huge page cut into blocks of this size
-    auto* page = static_cast<std::byte*>(fresh_huge_pages(kHugePageBytes));
+    auto* page = static_cast<std::byte*>(p.fresh(kHugePageBytes));
     p.carved[k] += kHugePageBytes / size;
     list.reserve(p.carved[k]);  // so that free_block's push_back never allocates
     for (std::size_t off = kHugePageBytes; off > 0; off -= size) list.push_back(page + off - size);
@@ -93,18 +112,45 @@ void free_block(void* block, std::size_t bytes) noexcept {
   std::lock_guard lock(p.mutex);
   if (size >= kHugePageBytes) {
     const std::size_t whole = whole_huge_pages(bytes);
-    if (p.large_kept + whole <= kKeepLargeBytes) {
+    const bool reserved = p.in_reserve(block);
+    if (reserved || p.large_kept + whole <= kKeepLargeBytes) {
       try {
         p.large.emplace(whole, block);
-        p.large_kept += whole;
+        if (!reserved) p.large_kept += whole;
         return;
       } catch (const std::bad_alloc&) {  // no room for the list's node: free it instead
       }
     }
-    free_huge_pages(block);
+    if (!reserved) free_huge_pages(block);  // (a reserve block without a node is lost, not freed)
     return;
   }
   p.free[std::bit_width(size) - 1].push_back(block);  // within the capacity reserved when carved
+}
+
+std::size_t reserve_blocks(std::size_t bytes) {
+  const std::size_t whole = whole_huge_pages(bytes);
+  Pool& p = pool();
+  {
+    std::lock_guard lock(p.mutex);
+    if (p.reserve_begin || whole == 0) return 0;
+  }
+  auto* region = static_cast<std::byte*>(fresh_huge_pages(whole));
+  // One write a 4 KiB page faults it in (the whole huge page where the kernel gives one).
+  for (std::size_t off = 0; off < whole; off += 4096) static_cast<volatile std::byte*>(region)[off] = std::byte{0};
+  std::lock_guard lock(p.mutex);
+  if (p.reserve_begin) {  // another thread reserved first
+    free_huge_pages(region);
+    return 0;
+  }
+  p.reserve_begin = p.reserve_next = region;
+  p.reserve_end = region + whole;
+  return whole;
+}
+
+std::size_t reserve_left() {
+  Pool& p = pool();
+  std::lock_guard lock(p.mutex);
+  return std::size_t(p.reserve_end - p.reserve_next);
 }
 
 }  // namespace voxel

@@ -3,6 +3,10 @@
 
 #include <malloc.h>
 
+#include <chrono>
+
+#include "voxel/core/block_pool.hpp"
+
 namespace voxel::server {
 
 ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ostream* log)
@@ -24,6 +28,16 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
   png.zlib_level = config.png.zlib_level;
   png.filter_none = config.png.filter_none;
   catalog = std::make_unique<Catalog>(config, cache);
+  // The first requests' buffers in memory faulted in now, before the server listens: a fresh
+  // server's first 1280x720 view of a 16384^2 dataset fills ~40 MB (its tiles' texels, the frame,
+  // the encoder's rows), which fresh cost 0.4-1.5 ms a 2 MiB page here (0.75-0.8x the first and a
+  // moved view's time with the reserve).
+  const auto t0 = std::chrono::steady_clock::now();
+  if (const std::size_t reserved = reserve_blocks(std::size_t(config.memory_reserve_mb) << 20))
+    logger.log(LogLevel::info,
+               {{"msg", "memory reserved"},
+                {"mb", reserved >> 20},
+                {"ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()}});
 }
 
 std::string ServerContext::render_settings() const {

@@ -53,6 +53,32 @@ TEST(BlockPool, LargeBlocksAreReusedOnceFreed) {
   free_block(c, bytes);
 }
 
+// The reserve: whole huge pages, once per process; blocks of a huge page or more and fresh pages
+// for small blocks are cut from it first, and reserve blocks freed are kept, never unmapped.
+TEST(BlockPool, BlocksAreCutFromTheReserveFirst) {
+  const std::size_t mib = std::size_t(1) << 20;
+  ASSERT_EQ(reserve_left(), 0u);                // (no other test here reserves)
+  EXPECT_EQ(reserve_blocks(5 * mib), 6 * mib);  // rounded up to whole huge pages
+  EXPECT_EQ(reserve_blocks(8 * mib), 0u);       // only the first call reserves
+  EXPECT_EQ(reserve_left(), 6 * mib);
+  void* large = allocate_block(3 * mib);  // two huge pages
+  EXPECT_EQ(reserve_left(), 2 * mib);
+  std::memset(large, 3, 3 * mib);
+  free_block(large, 3 * mib);
+  EXPECT_EQ(allocate_block(3 * mib), large);  // kept, and given back before the rest of the reserve
+  EXPECT_EQ(reserve_left(), 2 * mib);
+  void* small = allocate_block(96 * 1024);  // a size no other test uses: a new page cut into 128 KiB blocks
+  EXPECT_EQ(reserve_left(), 0u);
+  std::memset(small, 4, 96 * 1024);
+  void* beyond = allocate_block(3 * mib);  // the reserve is spent: fresh huge pages
+  EXPECT_NE(beyond, large);
+  std::memset(beyond, 5, 3 * mib);
+  EXPECT_EQ(static_cast<unsigned char*>(large)[3 * mib - 1], 3);
+  free_block(beyond, 3 * mib);
+  free_block(small, 96 * 1024);
+  free_block(large, 3 * mib);
+}
+
 TEST(BlockPool, UnzeroedVectorsOfHugePageBuffers) {
   std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>> v;
   v.resize(std::size_t(3) << 20);  // a large buffer: two huge pages

@@ -54,6 +54,8 @@ TEST(Config, EveryBadKeyIsNamed) {
   EXPECT_EQ(error_subject({{"port", 70000}}), "port");
   EXPECT_EQ(error_subject({{"port", 80.5}}), "port");
   EXPECT_EQ(error_subject({{"threads", 0}}), "threads");
+  EXPECT_EQ(error_subject({{"memory_reserve_mb", -1}}), "memory_reserve_mb");
+  EXPECT_EQ(error_subject({{"memory_reserve_mb", 65537}}), "memory_reserve_mb");
   EXPECT_EQ(error_subject({{"bind", ""}}), "bind");
   EXPECT_EQ(error_subject({{"log_level", "loud"}}), "log_level");
   EXPECT_EQ(error_subject({{"png", {{"filter", "paeth"}}}}), "png.filter");

@@ -87,9 +87,12 @@ struct ServerConfig {
   int threads = 16;                  // HTTP worker threads, 1..1024
   int render_threads = 0;            // threads per render, 0 = every core, 0..256
   std::int64_t tile_cache_mb = 512;  // shared tile cache budget, 1..1048576 MiB
-  int cache_max_age_s = 3600;        // Cache-Control max-age of renders, >= 0
-  std::string log_level = "info";    // "debug", "info", "warn", "error", "off"
-  std::string instance;              // replica name in logs and X-Voxel-Instance; "" = host:port
+  // Memory faulted in at start for the first requests' large buffers (packed tiles, frames,
+  // encoders), 0..65536 MiB; 0: none (voxel/core/block_pool.hpp, reserve_blocks).
+  std::int64_t memory_reserve_mb = 64;
+  int cache_max_age_s = 3600;      // Cache-Control max-age of renders, >= 0
+  std::string log_level = "info";  // "debug", "info", "warn", "error", "off"
+  std::string instance;            // replica name in logs and X-Voxel-Instance; "" = host:port
   PngServeOptions png;
   OutputConfig output;
   LanesConfig lanes;

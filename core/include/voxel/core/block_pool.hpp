@@ -20,6 +20,15 @@ constexpr std::size_t kLargeBufferBytes = std::size_t(1) << 20;
 void* allocate_block(std::size_t bytes);
 void free_block(void* p, std::size_t bytes) noexcept;
 
+// Maps and faults in `bytes` (rounded up to whole huge pages) from which later blocks are cut
+// before any fresh memory is mapped: a server calls it once at start, so that its first requests
+// do not pay the first touch of their memory (on the development VM 0.4-1.5 ms per fresh 2 MiB
+// page, a quarter of a cold view's render). The reserve is never handed back. Only the first call
+// reserves; it returns the bytes reserved (0 on later calls).
+std::size_t reserve_blocks(std::size_t bytes);
+// What is left of the reserve.
+std::size_t reserve_left();
+
 // A block holding n T, uninitialised (T trivially constructible), released when the last owner goes.
 template <class T>
 std::shared_ptr<T[]> make_block_array(std::size_t n) {
