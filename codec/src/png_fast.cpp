@@ -17,6 +17,7 @@
 #include <memory>
 
 #include "voxel/codec/codec.hpp"
+#include "voxel/core/block_pool.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/image.hpp"
 #include "voxel/core/thread_pool.hpp"
@@ -26,8 +27,9 @@ namespace voxel::codec {
 namespace {
 
 // The encoder's working buffers: left unzeroed (each is written before it is read) and, when large,
-// in huge pages (voxel/core/prefault.hpp), so that a fresh process's first encode does not pay a
-// page fault per 4 KiB of them.
+// blocks of the process's pool (voxel/core/block_pool.hpp), huge pages kept when freed: made per
+// image, they are the blocks the previous image freed, whichever thread encodes, so that neither a
+// fresh process nor a request on a thread that has not encoded yet pays a page fault per 4 KiB.
 using Buffer = std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>>;
 
 void put32(std::vector<std::uint8_t>& out, std::uint32_t v) {
@@ -104,12 +106,13 @@ void deflate_part_last(const std::uint8_t* begin, std::size_t n, int level, Buff
 // Level 1: rows [begin, begin + n) as raw deflate by ISA-L, ending in a final block when `last`,
 // else in a full flush (byte-aligned, not final).
 void deflate_part_isal(const std::uint8_t* begin, std::size_t n, bool last, Buffer& out) {
-  thread_local std::vector<std::uint8_t> level_buf(ISAL_DEF_LVL1_DEFAULT);  // ISA-L's working tables
+  // ISA-L's working tables (it initialises them each call): an unzeroed pool block (see Buffer).
+  const std::shared_ptr<std::uint8_t[]> level_buf = make_block_array<std::uint8_t>(ISAL_DEF_LVL1_DEFAULT);
   isal_zstream s;
   isal_deflate_stateless_init(&s);
   s.level = 1;
-  s.level_buf = level_buf.data();
-  s.level_buf_size = std::uint32_t(level_buf.size());
+  s.level_buf = level_buf.get();
+  s.level_buf_size = ISAL_DEF_LVL1_DEFAULT;
   s.gzip_flag = IGZIP_DEFLATE;
   s.end_of_stream = last ? 1 : 0;
   s.flush = last ? NO_FLUSH : FULL_FLUSH;
@@ -136,9 +139,7 @@ void zlib_stream_in_parts(const Buffer& rows, std::size_t row_bytes, int level, 
   // (2.7 ms against 3.9 for one stream; giving the last part 1.7x the rows, 3.1 ms).
   std::vector<std::size_t> first_row(parts + 1, h);
   for (int p = 0; p < parts; ++p) first_row[p] = h * std::size_t(p) / std::size_t(parts);
-  thread_local std::vector<Buffer> reused;   // the caller's: see assemble()
-  std::vector<Buffer>& part_bytes = reused;  // (a worker names its own)
-  part_bytes.resize(parts);
+  std::vector<Buffer> part_bytes(parts);
   parallel_for(parts, parts, [&](int p) {
     const std::uint8_t* begin = rows.data() + first_row[p] * row_bytes;
     const std::size_t n = (first_row[p + 1] - first_row[p]) * row_bytes;
@@ -169,9 +170,7 @@ std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, 
   const int parts = rows.size() >= kParallelBytes && level >= 1 && level <= 9 ? std::min(threads, h) : 1;
   // (Level 1 always in parts, one part with one thread: ISA-L writes raw deflate, the zlib header
   // and Adler-32 are the parts' join.)
-  // Reused per thread: a fresh 3 MB buffer per image costs more in page faults than the deflate
-  // itself on a loaded VM (glibc hands large blocks back to the OS and faults them in again).
-  thread_local Buffer z;
+  Buffer z;
   std::size_t zn = 0;
   if (parts > 1 || level == 1) {
     zlib_stream_in_parts(rows, row_bytes, level, parts, z);
@@ -210,7 +209,7 @@ std::vector<std::uint8_t> encode_png(const Image& image, int level, int threads)
   const std::size_t stride = std::size_t(image.width) * 3;
   if (image.width < 1 || image.height < 1 || image.rgb.size() != stride * image.height)
     throw Error("png", "image has no pixels or a wrong buffer size");
-  thread_local Buffer rows;  // reused: see assemble()
+  Buffer rows;
   rows.resize((stride + 1) * image.height);
   for (int r = 0; r < image.height; ++r) {
     rows[r * (stride + 1)] = 0;
@@ -225,7 +224,7 @@ std::vector<std::uint8_t> encode_png(const GreyImage& image, int level, int thre
     throw Error("png", "image has no pixels or a wrong buffer size");
   const int bytes = image.bits / 8;
   const std::size_t stride = std::size_t(image.width) * bytes;
-  thread_local Buffer rows;  // reused: see assemble()
+  Buffer rows;
   rows.resize((stride + 1) * image.height);
   for (int r = 0; r < image.height; ++r) {
     std::uint8_t* p = &rows[r * (stride + 1)];
