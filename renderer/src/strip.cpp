@@ -52,22 +52,38 @@ void StripWriter::transpose() {
       }
     return;
   }
-  // n x n samples per pixel: channel sums two lanes a word (R and B in 16-bit lanes of one word, G
-  // alone), at most 64 x 255 < 2^16 per lane; the rounded mean (sum + n^2 / 2) / n^2 by a
-  // multiply-shift that is exact for sums below 2^16.
-  const std::uint32_t n2 = std::uint32_t(n * n), half = n2 / 2;
-  const std::uint64_t inverse = (std::uint64_t(1) << 32) / n2 + 1;
-  auto mean = [&](std::uint32_t sum) { return std::uint32_t(((sum + half) * inverse) >> 32); };
-  const std::size_t stride = std::size_t(image_->width) * 3;
-  auto average = [&](auto side) {  // side: n, a compile-time constant for the common n = 2
+  if (n == 2) {
+    // 2 x 2 samples per pixel (`high`): the rounded mean of four, (sum + 2) >> 2 per channel, in
+    // place down the first of each pair of sample columns (row r is written after rows 2r and
+    // 2r + 1 are read, and rows below r were read before), then the n = 1 transpose over those.
     for (int k = 0; k < columns; ++k) {
-      const Pixel* column0 = column(s0_ + k * side);
+      Pixel* a = column(s0_ + 2 * k);
+      const Pixel* b = a + stride_;
+      for (int r = 0; r < h; ++r) {
+        const Pixel p0 = a[2 * r], p1 = a[2 * r + 1], p2 = b[2 * r], p3 = b[2 * r + 1];
+        // R and B in 16-bit lanes, G alone: each sum at most 4 x 255 + 2 < 2^10.
+        const std::uint32_t rb = (p0 & 0xFF00FF) + (p1 & 0xFF00FF) + (p2 & 0xFF00FF) + (p3 & 0xFF00FF) + 0x20002;
+        const std::uint32_t g = (p0 & 0xFF00) + (p1 & 0xFF00) + (p2 & 0xFF00) + (p3 & 0xFF00) + 0x200;
+        a[r] = (rb >> 2 & 0xFF00FF) | (g >> 2 & 0xFF00);
+      }
+    }
+    transpose_to_rgb(column(s0_), 2 * stride_, columns, h, image_->pixel(c0_, 0), std::size_t(image_->width) * 3);
+  } else {
+    // n x n samples per pixel: channel sums two lanes a word (R and B in 16-bit lanes of one word, G
+    // alone), at most 64 x 255 < 2^16 per lane; the rounded mean (sum + n^2 / 2) / n^2 by a
+    // multiply-shift that is exact for sums below 2^16.
+    const std::uint32_t n2 = std::uint32_t(n * n), half = n2 / 2;
+    const std::uint64_t inverse = (std::uint64_t(1) << 32) / n2 + 1;
+    auto mean = [&](std::uint32_t sum) { return std::uint32_t(((sum + half) * inverse) >> 32); };
+    const std::size_t stride = std::size_t(image_->width) * 3;
+    for (int k = 0; k < columns; ++k) {
+      const Pixel* column0 = column(s0_ + k * n);
       std::uint8_t* o = image_->pixel(c0_ + k, 0);
       for (int r = 0; r < h; ++r, o += stride) {
         std::uint32_t rb = 0, g = 0;
-        const Pixel* p = column0 + std::size_t(r) * side;
-        for (int a = 0; a < int(side); ++a, p += stride_)
-          for (int b = 0; b < int(side); ++b) {
+        const Pixel* p = column0 + std::size_t(r) * n;
+        for (int a = 0; a < n; ++a, p += stride_)
+          for (int b = 0; b < n; ++b) {
             rb += p[b] & 0xFF00FF;
             g += p[b] & 0xFF00;
           }
@@ -76,11 +92,7 @@ void StripWriter::transpose() {
         o[2] = std::uint8_t(mean(rb >> 16));
       }
     }
-  };
-  if (n == 2)
-    average(std::integral_constant<int, 2>{});
-  else
-    average(n);
+  }
   if (depth_)
     for (int k = 0; k < columns; ++k)
       for (int r = 0; r < h; ++r) {

@@ -164,6 +164,30 @@ struct WideSample {
   code = _mm256_castpd_ps(wide_in_order(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1))));
 }
 
+// (colour, code) pairs of columns 0 2 1 3 and 4 6 5 7 (64-bit lanes) split into codes and colours
+// in column order.
+[[gnu::target("avx2")]] inline void wide_split(__m256i lo, __m256i hi, __m256& code, __m256i& color) {
+  const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+  const __m256 l = _mm256_castsi256_ps(lo), h = _mm256_castsi256_ps(hi);
+  color = _mm256_permutevar8x32_epi32(_mm256_castps_si256(_mm256_shuffle_ps(l, h, _MM_SHUFFLE(2, 0, 2, 0))), order);
+  code = _mm256_permutevar8x32_ps(_mm256_shuffle_ps(l, h, _MM_SHUFFLE(3, 1, 3, 1)), order);
+}
+
+// Eight columns' texels at `index` and the texels after them in memory (a bilinear read's right
+// neighbours away from an edge), one 16-byte load a column: cheaper than two gathers.
+[[gnu::target("avx2")]] inline void wide_texel_pairs(const Texel* texels, __m256i index, __m256& code0, __m256i& color0,
+                                                     __m256& code1, __m256i& color1) {
+  alignas(32) int at[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(at), index);
+  __m256i p[4];  // columns 2k and 2k + 1: 64-bit lanes t t' | u u'
+  for (int k = 0; k < 4; ++k)
+    p[k] = _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(texels + at[2 * k + 1]),
+                               reinterpret_cast<const __m128i*>(texels + at[2 * k]));
+  const __m256i p01 = p[0], p23 = p[1], p45 = p[2], p67 = p[3];
+  wide_split(_mm256_unpacklo_epi64(p01, p23), _mm256_unpacklo_epi64(p45, p67), code0, color0);
+  wide_split(_mm256_unpackhi_epi64(p01, p23), _mm256_unpackhi_epi64(p45, p67), code1, color1);
+}
+
 template <bool kBilinear, bool kColor, class Reader>
 [[gnu::target("avx2")]] inline WideSample wide_sample(const Reader& r, const WidePositions& x, const WidePositions& y,
                                                       __m256i& index) {
@@ -182,10 +206,17 @@ template <bool kBilinear, bool kColor, class Reader>
     const __m256 ax = wide_fractions(x), ay = wide_fractions(y);
     __m256 a, b, c, d;
     __m256i ca, cb, cc, cd;
-    wide_texels(r.texels, index, a, ca);
-    wide_texels(r.texels, ib, b, cb);
-    wide_texels(r.texels, ic, c, cc);
-    wide_texels(r.texels, id, d, cd);
+    const __m256i next = _mm256_and_si256(_mm256_cmpeq_epi32(ib, _mm256_add_epi32(index, one)),
+                                          _mm256_cmpeq_epi32(id, _mm256_add_epi32(ic, one)));
+    if (_mm256_movemask_ps(_mm256_castsi256_ps(next)) == 0xFF) {  // b and d follow a and c in memory
+      wide_texel_pairs(r.texels, index, a, ca, b, cb);
+      wide_texel_pairs(r.texels, ic, c, cc, d, cd);
+    } else {  // a column at an edge (wrap, clamp)
+      wide_texels(r.texels, index, a, ca);
+      wide_texels(r.texels, ib, b, cb);
+      wide_texels(r.texels, ic, c, cc);
+      wide_texels(r.texels, id, d, cd);
+    }
     const __m256 top = _mm256_add_ps(a, _mm256_mul_ps(_mm256_sub_ps(b, a), ax));
     const __m256 bottom = _mm256_add_ps(c, _mm256_mul_ps(_mm256_sub_ps(d, c), ax));
     out.code = _mm256_add_ps(top, _mm256_mul_ps(_mm256_sub_ps(bottom, top), ay));
@@ -228,13 +259,14 @@ template <bool kBlend, class Reader>
                                             Columns& cols, int& open, StripWriter out) {
   const auto& r = base_reader(shifted);
   constexpr bool kBilinear = std::is_same_v<typename Reader::Sample, Bilerp>;
+  constexpr bool kColor = kBlend || kBilinear;  // colours read with the codes (else at drawing)
   int* const ybuf = cols.ybuf.data();
   const int first = k0 - reader_shift(shifted);  // the reader's sample of column k0
   WidePositions x(r.line.x0, r.line.dx, first), y(r.line.y0, r.line.dy, first);
-  int k = k0;
+  int k = k0, filled = 0;  // columns filled here (a local, kept in a register)
   for (; k + 8 <= k1; k += 8, x.next(), y.next()) {
     __m256i index;
-    const WideSample t = wide_sample < kBilinear, kBlend || kBilinear > (r, x, y, index);  // read
+    const WideSample t = wide_sample<kBilinear, kColor>(r, x, y, index);  // read
     const __m256i empty = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ybuf + k));
     const __m256d edge_lo = wide_edge(p, _mm256_castps256_ps128(t.code));  // project
     const __m256d edge_hi = wide_edge(p, _mm256_extractf128_ps(t.code, 1));
@@ -243,7 +275,7 @@ template <bool kBlend, class Reader>
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(ybuf + k), top);  // raise the y-buffer
     const __m256i draws = _mm256_cmpgt_epi32(empty, top);
     const __m256i fills = _mm256_and_si256(draws, _mm256_cmpeq_epi32(top, _mm256_setzero_si256()));
-    open -= __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(fills))));
+    filled += __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(fills))));
     unsigned draw = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(draws)));
     if (draw) {  // draw the spans
       alignas(32) int tv[8], ev[8], iv[8];
@@ -252,7 +284,7 @@ template <bool kBlend, class Reader>
       _mm256_store_si256(reinterpret_cast<__m256i*>(tv), top);
       _mm256_store_si256(reinterpret_cast<__m256i*>(ev), empty);
       _mm256_store_si256(reinterpret_cast<__m256i*>(iv), index);
-      if constexpr (kBlend || kBilinear) _mm256_store_si256(reinterpret_cast<__m256i*>(cv), t.color);
+      if constexpr (kColor) _mm256_store_si256(reinterpret_cast<__m256i*>(cv), t.color);
       if constexpr (kBlend) {
         _mm256_store_pd(edge, edge_lo);
         _mm256_store_pd(edge + 4, edge_hi);
@@ -274,6 +306,7 @@ template <bool kBlend, class Reader>
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(cols.prev_color.data() + k), t.color);
     }
   }
+  open -= filled;
   return k;
 }
 

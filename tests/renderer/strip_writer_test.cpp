@@ -2,7 +2,8 @@
 // between two samples that project almost to the same row (dt up to 1e9 rows, as sweep.cpp's
 // 1e-9 bound allows) writes the blend's first colour, clamps the next, and has no undefined
 // behaviour (the sanitizer build runs this test: before the fix a 32-bit step overflowed there);
-// an ordinary blend down a whole column lands on its colours.
+// an ordinary blend down a whole column lands on its colours; with n x n samples a pixel is the
+// rounded mean of its samples per channel (n = 2 has a path of its own, n = 3 the general one).
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -57,6 +58,39 @@ TEST(StripWriter, ABlendBetweenTwoAlmostEqualRowsHasNoOverflow) {
   EXPECT_EQ(s.image.at(2, 0).g, 0);
   EXPECT_EQ(s.image.at(2, 32).g, 128);
   EXPECT_EQ(s.image.at(2, 63).g, 251);
+}
+
+TEST(StripWriter, APixelIsTheRoundedMeanOfItsSamples) {
+  for (int n : {2, 3}) {
+    const int w = 5, h = 7;
+    OneStrip s(w, h);
+    s.cx.n = n;
+    s.cx.sky.assign(std::size_t(h) * n, 0);
+    StripWriter out(s.cx, s.image, nullptr, 0, w);
+    // Sample (column c, row r): channels from a hash, so that the sums of a pixel's samples take
+    // every remainder mod n^2 (every rounding case).
+    auto sample = [](int c, int r, int ch) {
+      std::uint32_t v = std::uint32_t(c * 1000003 + r * 7919 + ch * 104729);
+      v ^= v >> 13;
+      v *= 0x5bd1e995u;
+      v ^= v >> 15;
+      return std::uint8_t(v);
+    };
+    for (int c = 0; c < w * n; ++c)
+      for (int r = h * n - 1; r >= 0; --r)  // upwards, as the sweep draws (a span's block store covers rows above)
+        out.span(c, r, r + 1, pack_rgb({sample(c, r, 0), sample(c, r, 1), sample(c, r, 2)}), 1.0);
+    out.finish();
+    for (int x = 0; x < w; ++x)
+      for (int y = 0; y < h; ++y) {
+        int sum[3] = {0, 0, 0};
+        for (int a = 0; a < n; ++a)
+          for (int b = 0; b < n; ++b)
+            for (int ch = 0; ch < 3; ++ch) sum[ch] += sample(x * n + a, y * n + b, ch);
+        const Rgb want{std::uint8_t((sum[0] + n * n / 2) / (n * n)), std::uint8_t((sum[1] + n * n / 2) / (n * n)),
+                       std::uint8_t((sum[2] + n * n / 2) / (n * n))};
+        EXPECT_EQ(s.image.at(x, y), want) << "n " << n << " pixel " << x << ", " << y;
+      }
+  }
 }
 
 }  // namespace
