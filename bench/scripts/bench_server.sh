@@ -6,7 +6,8 @@
 #      and what happened to the reference ones after 2 s of the same mix uncounted (a fresh
 #      server's first 0.5 s decode tiles: 160-350 ms renders; bench/scripts/mixed_load.py);
 #   C. cold views on a freshly started server over a 16384^2 dataset: the first 1280x720 `fast`
-#      view, then a view moved to a part not seen yet (curl time_total);
+#      view, then a view moved to a part the process has not seen yet (curl time_total), the
+#      store's pages in the OS page cache (read by an earlier server, stopped);
 #   D. two concurrent 1280x720 `balanced` requests with render_threads 1 against one alone.
 # usage: bench/scripts/bench_server.sh BUILD_DIR [BASE_BUILD_DIR] [DURATION_S]
 # With BASE_BUILD_DIR (another checkout's build, e.g. the previous commit) every part runs for
@@ -138,9 +139,17 @@ cold_url() {
 }
 for round in 1 2 3; do
   for b in "${builds[@]}"; do
-    start_server "$b" "$(data_of "$b" d16384)"
-    # Different parts each round so that no view repeats one the OS cache saw as decoded pixels.
+    # Different parts each round. The views' store pages are first read by a server that is then
+    # stopped, so that each build's timed server starts with them in the OS page cache (the state
+    # the store is for: a fresh process, tiles served by the page cache): the store files of two
+    # copies of a 16384^2 dataset do not both fit this VM's page cache, and whichever copy was read
+    # last would otherwise have the advantage.
     off=$(( round * 3000 ))
+    start_server "$b" "$(data_of "$b" d16384)"
+    curl -fsS -o /dev/null "$(cold_url $((1000 + off)) 2000 30)"
+    curl -fsS -o /dev/null "$(cold_url $((1000 + off)) 9000 200)"
+    stop_server
+    start_server "$b" "$(data_of "$b" d16384)"
     first=$(curl -fsS -o /dev/null -w '%{time_total}' "$(cold_url $((1000 + off)) 2000 30)")
     moved=$(curl -fsS -o /dev/null -w '%{time_total}' "$(cold_url $((1000 + off)) 9000 200)")
     printf "  [%s round %d] first view %.1f ms, moved to an unseen part %.1f ms\n" "$(name_of "$b")" "$round" \
