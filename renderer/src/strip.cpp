@@ -16,6 +16,16 @@ namespace {
 constexpr std::size_t kKeep = std::size_t(1) << 20;  // samples (4 MB of pixels)
 thread_local StripBuffers t_buffers, t_large;
 
+// n pixels of colour c at out (3 bytes each), 16 at a time from a 48-byte pattern; exactly those
+// bytes (the next belong to another strip or lie past the image).
+void fill_rgb(std::uint8_t* out, int n, Pixel c) {
+  std::uint8_t pattern[48];
+  for (int i = 0; i < 16; ++i) std::memcpy(pattern + 3 * i, &c, 3);
+  int i = 0;
+  for (; i + 16 <= n; i += 16) std::memcpy(out + 3 * i, pattern, sizeof pattern);
+  std::memcpy(out + 3 * i, pattern, std::size_t(3) * (n - i));
+}
+
 }  // namespace
 
 StripWriter::StripWriter(const RenderContext& cx, Image& image, DepthImage* depth, int c0, int c1)
@@ -44,11 +54,14 @@ void StripWriter::finish() {
 void StripWriter::transpose() {
   const int n = cx_->n, columns = c1_ - c0_, h = image_->height;
   if (n == 1) {
-    transpose_to_rgb(column(s0_), stride_, columns, h, image_->pixel(c0_, 0), std::size_t(image_->width) * 3);
+    const int top = sky_top_;  // rows [0, top) are sky in every column: written row by row
+    for (int r = 0; r < top; ++r) fill_rgb(image_->pixel(c0_, r), columns, cx_->sky[r]);
+    transpose_to_rgb(column(s0_) + top, stride_, columns, h - top, image_->pixel(c0_, top),
+                     std::size_t(image_->width) * 3);
     if (depth_)
       for (int r = 0; r < h; ++r) {
         float* od = depth_->depth.data() + std::size_t(r) * depth_->width + c0_;
-        for (int k = 0; k < columns; ++k) od[k] = depth_column(s0_ + k)[r];
+        for (int k = 0; k < columns; ++k) od[k] = r < top ? INFINITY : depth_column(s0_ + k)[r];
       }
     return;
   }

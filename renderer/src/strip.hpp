@@ -105,10 +105,19 @@ class StripWriter {
     column(s)[r] = cx_->fogged(pack_rgb(c), d);
     if (dp_) depth_column(s)[r] = float(d);
   }
-  // Rows [0, r1) of sample column s are sky.
-  void sky_rows(int s, int r1) {
-    std::copy(cx_->sky.begin(), cx_->sky.begin() + r1, column(s));
-    if (dp_) std::fill(depth_column(s), depth_column(s) + r1, INFINITY);
+  // Rows [0, r1) of every sample column are sky (the sweep's lowest y-buffer entry). With one
+  // sample per pixel finish() writes those rows into the image itself, row by row, and transposes
+  // only the rows below (the sky above a frame's highest terrain is often a third of it); returns
+  // the rows it takes (0 with supersampling, whose mean reads the samples).
+  int sky_above(int r1) {
+    sky_top_ = cx_->n == 1 ? r1 : 0;
+    return sky_top_;
+  }
+  // Rows [r0, r1) of sample column s are sky.
+  void sky_rows(int s, int r0, int r1) {
+    if (r0 >= r1) return;
+    std::copy(cx_->sky.begin() + r0, cx_->sky.begin() + r1, column(s) + r0);
+    if (dp_) std::fill(depth_column(s) + r0, depth_column(s) + r1, INFINITY);
   }
   void sky(int s, int r) {
     column(s)[r] = cx_->sky[r];
@@ -134,6 +143,7 @@ class StripWriter {
   Image* image_;
   DepthImage* depth_;
   int c0_, c1_, s0_, rows_;
+  int sky_top_ = 0;     // sky_above()
   std::size_t stride_;  // rows_ + kBlock
   bool fog_;
   Pixel* px_;

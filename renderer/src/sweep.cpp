@@ -212,7 +212,9 @@ std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
     sweep_step<kBilinear, kBlend, kFixed>(
         cx, line, step.level, Projection(yh, F, cam.z + cx.curvature * d * d, z0, zs, d), d, s0, columns, cols, out);
   }
-  for (int k = 0; k < columns; ++k) out.sky_rows(s0 + k, cols.ybuf[k]);
+  // The sky: the rows above every column's y-buffer once for the strip, the rest column by column.
+  const int shared = out.sky_above(*std::min_element(cols.ybuf.begin(), cols.ybuf.end()));
+  for (int k = 0; k < columns; ++k) out.sky_rows(s0 + k, shared, cols.ybuf[k]);
   return steps;
 }
 
