@@ -13,7 +13,8 @@
 // gather keeps eight. 1280x720 `fast` over the 4096^2 synthetic dataset: 0.55-0.78x CPU; on a
 // 1024^2 map that stays in the L3 cache, the same as the scalar loop (within 4 %). Bilinear and
 // blended (`balanced`, `high`, C1W/D1 1920x1080, one thread): 0.62-0.64x of the scalar loop
-// (`voxel bench --scalar`), where the four reads and the colour blend are most of a step.
+// (`voxel bench --scalar`) with gathers alone, where the four reads and the colour blend are most
+// of a step; the 16-byte loads of a read's two texel pairs took `high` a further 0.89x.
 #include <cstdint>
 #include <type_traits>
 
@@ -153,8 +154,8 @@ struct WideSample {
   return _mm256_permute4x64_pd(_mm256_castps_pd(v), _MM_SHUFFLE(3, 1, 2, 0));
 }
 
-// Eight texels' codes and colours: two gathers of four whole texels (on this machine a gather
-// costs about its count of elements: half those of a code and a colour gather each).
+// Eight texels' codes and colours: two gathers of four whole texels, half the elements of a code
+// and a colour gather of eight each (`balanced` 0.93-0.96x of those, C1W/D1 1920x1080).
 [[gnu::target("avx2")]] inline void wide_texels(const Texel* texels, __m256i index, __m256& code, __m256i& color) {
   const auto* words = reinterpret_cast<const long long*>(texels);
   const __m256 lo = _mm256_castsi256_ps(_mm256_i32gather_epi64(words, _mm256_castsi256_si128(index), 8));
