@@ -153,13 +153,16 @@ void zlib_stream_in_parts(const Buffer& rows, std::size_t row_bytes, int level, 
   });
   std::size_t size = 2 + 4;
   for (const auto& b : part_bytes) size += b.size();
-  z.clear();
-  z.reserve(size);
-  z.push_back(0x78);  // CMF: deflate, 32 KB window
-  z.push_back(0x01);  // FLG: fastest, no dictionary ((0x78 << 8 | 0x01) % 31 == 0)
-  for (const auto& b : part_bytes) z.insert(z.end(), b.begin(), b.end());
+  z.resize(size);
+  z[0] = 0x78;  // CMF: deflate, 32 KB window
+  z[1] = 0x01;  // FLG: fastest, no dictionary ((0x78 << 8 | 0x01) % 31 == 0)
+  std::size_t at = 2;
+  for (const auto& b : part_bytes) {
+    std::memcpy(z.data() + at, b.data(), b.size());
+    at += b.size();
+  }
   const std::uint32_t adler = libdeflate_adler32(1, rows.data(), rows.size());
-  for (int shift = 24; shift >= 0; shift -= 8) z.push_back(std::uint8_t(adler >> shift));
+  for (int shift = 24; shift >= 0; shift -= 8) z[at++] = std::uint8_t(adler >> shift);
 }
 
 // `rows` holds the filtered scanlines (filter byte + row bytes, `row_bytes` in all).
