@@ -120,7 +120,9 @@ TEST_F(Ao, FlatGroundIsUnoccludedAndNodataNeverOccludes) {
   const auto grey = DatasetReader(o.out).color0(0);
   for (int j = 0; j < 60; ++j)
     for (int i = 0; i < 60; ++i)
-      if (!(i >= 20 && i < 40 && j >= 20 && j < 40)) EXPECT_EQ(grey.at(i, j), 255) << i << "," << j;
+      if (!(i >= 20 && i < 40 && j >= 20 && j < 40)) {
+        EXPECT_EQ(grey.at(i, j), 255) << i << "," << j;
+      }
   EXPECT_EQ(DatasetReader(o.out).m.extra["ambient_occlusion"]["radius_samples"], 32);
 }
 

@@ -120,7 +120,9 @@ TEST(Nodata, MarkedAsSeaIsWaterAtTheLowestHeightWithoutASeaLevel) {
       const double s = v.slope_at(r + 0.5);
       if (s >= 0) continue;
       const double d = (10 - c.z) / s;
-      if (d > 160 && d < 240) EXPECT_TRUE(same_color(img.pixel(50, r), scene.water, 2)) << name << " row " << r;
+      if (d > 160 && d < 240) {
+        EXPECT_TRUE(same_color(img.pixel(50, r), scene.water, 2)) << name << " row " << r;
+      }
     }
     EXPECT_GE(red, 2) << name;
   }

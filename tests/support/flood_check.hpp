@@ -53,7 +53,9 @@ inline FloodCounts check_flooding(const Image& dry, const Image& wet, double sea
         EXPECT_TRUE(water_hued(w)) << x << "," << y << ": terrain at " << metres << " m is not under water";
         ++n.below;
       } else if (metres > sea_m + 4) {
-        if (exact) EXPECT_TRUE(same) << x << "," << y << ": terrain at " << metres << " m changed";
+        if (exact) {
+          EXPECT_TRUE(same) << x << "," << y << ": terrain at " << metres << " m changed";
+        }
         ++n.above;
       }
     }
