@@ -107,8 +107,8 @@ class StripWriter {
   }
   // Rows [0, r1) of every sample column are sky (the sweep's lowest y-buffer entry). With one
   // sample per pixel finish() writes those rows into the image itself, row by row, and transposes
-  // only the rows below (the sky above a frame's highest terrain is often a third of it); returns
-  // the rows it takes (0 with supersampling, whose mean reads the samples).
+  // only the rows below (the issue-14 scene, `fast` on one thread: 0.90-0.93x); returns the rows
+  // it takes (0 with supersampling, whose mean reads the samples).
   int sky_above(int r1) {
     sky_top_ = cx_->n == 1 ? r1 : 0;
     return sky_top_;
