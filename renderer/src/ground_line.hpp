@@ -31,6 +31,21 @@ struct DepthStep {
 // The same for every strip, so it is made once per render.
 std::vector<DepthStep> depth_schedule(const Quality& q, const PinnedView& terrain, double near, double far);
 
+// Depths at which no terrain can show: with the camera above the highest terrain (z_top, water
+// included), a point no higher projects below the bottom sample row while d <= this depth
+// (horizon + F (z_cam - z_top) / d >= rows + 1). 0 when anything may show; infinite when the
+// horizon is at or below the bottom row (the ground is never on screen). Curvature only lowers
+// the terrain, so it keeps the bound.
+inline double hidden_depth(double horizon, double focal, int rows, double z_cam, double z_top) {
+  if (!(z_cam > z_top)) return 0;
+  const double below = rows + 1.0 - horizon;  // rows from the horizon to past the bottom row
+  return below > 0 ? focal * (z_cam - z_top) / below : INFINITY;
+}
+
+// Drops the steps that draw nothing: those before the last one at or under `hidden` (that one is
+// kept, since a blended span starts from the step before it). The image is unchanged.
+void drop_hidden_steps(std::vector<DepthStep>& steps, double hidden);
+
 // The ground line of one depth across a strip's sample columns k = 0, 1, ...: column k reads
 // level sample (x0 + k dx, y0 + k dy), i.e. P(d) of its column in the level's samples (minus 0.5
 // for bilinear reads, which are centred on samples).

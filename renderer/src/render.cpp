@@ -101,6 +101,8 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   if (!quality.reference) {
     pinned.pin_texels();
     cx.depths = depth_schedule(quality, pinned, std::min(camera.near, camera.distance), camera.distance);
+    drop_hidden_steps(cx.depths,
+                      hidden_depth(view.horizon * n, view.focal * n, camera.height * n, camera.z, pinned.z_max()));
   }
 
   // Strips of output columns: each strip's column-major buffer up to about 1 MB (the core's L2),

@@ -250,6 +250,12 @@ std::vector<DepthStep> depth_schedule(const Quality& q, const PinnedView& terrai
   return steps;
 }
 
+void drop_hidden_steps(std::vector<DepthStep>& steps, double hidden) {
+  std::size_t k = 0;  // steps[k + 1] hidden too: steps[k] is neither drawn nor blended from
+  while (k + 1 < steps.size() && steps[k + 1].d <= hidden) ++k;
+  steps.erase(steps.begin(), steps.begin() + std::ptrdiff_t(k));
+}
+
 std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out) {
   return dispatch(cx, s0, s1, out);
 }

@@ -106,6 +106,46 @@ TEST(FlatGround, HorizonRowIsTheContractsForAFarDrawDistance) {
   EXPECT_TRUE(same_color(img.pixel(32, horizon_row + 1), kGround));
 }
 
+// Flat ground whose red channel is the cell's row j: looking down from above, the bottom rows
+// show the ground the contract puts there (the steps before any terrain can be on screen are
+// skipped, render.cpp: skipping one too many would paint the bottom rows with a farther row's
+// colour, since the first span drawn reaches down to the bottom).
+TEST(FlatGround, TheBottomRowShowsTheGroundUnderItsRay) {
+  const int n = 512;
+  std::vector<Rgb> colors(std::size_t(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) colors[std::size_t(j) * n + i] = {std::uint8_t(j & 255), 100, 100};
+  auto terrain =
+      make_memory_terrain(n, n, std::vector<std::uint16_t>(colors.size(), 20), colors, 1.0, 0.0, true, "rows");
+  Scene scene;
+  scene.sky_flat = kSky;
+  struct Case {
+    double z, pitch;
+  };
+  for (const Case k : {Case{70, -20}, Case{200, -45}, Case{30, -5}, Case{120, -70}}) {
+    Camera c;
+    c.x = 100.5;
+    c.y = 250.5;
+    c.z = k.z;
+    c.pitch_deg = k.pitch;
+    c.width = 160;
+    c.height = 120;
+    c.distance = 240;
+    const View v(c);
+    for (const std::string name : {"fast", "balanced", "high"}) {
+      const Quality q = quality_preset(name);
+      const Image img = render(*terrain, c, scene, q).image;
+      // The centre column looks north (-y); its bottom row's ray meets the ground at depth d.
+      const double d = (20 - c.z) / v.slope_at(c.height - 0.5);
+      ASSERT_LT(d, 240);
+      // Within a depth step of the sweep there (and a cell of sampling): the row's red is j.
+      const double step = std::max(q.step_min, q.step_growth * d) + 1;
+      EXPECT_NEAR(img.pixel(c.width / 2, c.height - 1)[0], c.y - d, step)
+          << name << " z " << k.z << " pitch " << k.pitch << " d " << d;
+    }
+  }
+}
+
 // A wall of height 60 over rows [300, 310) of a flat map; the camera at y = 400 looks north.
 TEST(Wall, CoversThePredictedRows) {
   auto terrain = wall_terrain(512, 512, 300, 10, 60);
