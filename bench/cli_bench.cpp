@@ -11,6 +11,7 @@
 #include "bench_suite.hpp"
 #include "commands.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/sweep_culling.hpp"
 #include "voxel/render/sweep_simd.hpp"
 
 namespace voxel {
@@ -32,14 +33,17 @@ void add_bench_options(CLI::App* cmd) {
   auto frames = std::make_shared<int>(20);
   auto suite = std::make_shared<SuiteOptions>();
   auto scalar = std::make_shared<bool>(false);
+  auto no_culling = std::make_shared<bool>(false);
   flags->add_to(*cmd);
   cmd->add_flag("--scalar", *scalar, "the sweep's portable loop only, without its AVX2 loop (what that loop buys)");
+  cmd->add_flag("--no-culling", *no_culling,
+                "sweep every depth step, also those that cannot draw (what skipping them buys)");
   cmd->add_option("--frames", *frames, "timed frames (after one warm-up)");
   cmd->add_flag("--suite", suite->run, "run the fixed speed/accuracy suite (docs/accuracy.md)");
   cmd->add_option("--out", suite->out_dir, "suite: output folder for results.json and trade.png");
   cmd->add_flag("--update-docs", suite->update_docs, "suite: regenerate the table in docs/accuracy.md");
   add_suite_flags(*cmd, *suite);
-  cmd->callback([flags, frames, suite, scalar] {
+  cmd->callback([flags, frames, suite, scalar, no_culling] {
     if (suite->run) {
       run_bench_suite(*suite);
       return;
@@ -52,6 +56,7 @@ void add_bench_options(CLI::App* cmd) {
     RenderOptions options;
     options.threads = flags->threads;
     set_sweep_simd(!*scalar);
+    set_sweep_culling(!*no_culling);
     render(*terrain, camera, scene, quality, options);  // warm-up: tiles loaded, pool started
     std::vector<double> ms, cpu_ms;
     RenderStats stats;
@@ -71,12 +76,14 @@ void add_bench_options(CLI::App* cmd) {
                         {"frames", *frames},
                         {"threads", options.threads},
                         {"scalar", *scalar},
+                        {"culling", !*no_culling},
                         {"ms_median", bench::median(ms)},
                         {"ms_min", *std::min_element(ms.begin(), ms.end())},
                         {"ms_max", *std::max_element(ms.begin(), ms.end())},
                         {"cpu_ms_median", cpu_median},
                         {"depth_steps", stats.depth_steps},
                         {"column_steps", stats.column_steps},
+                        {"culled_steps", stats.culled_steps},
                         {"ns_per_column_step", ns_per_column_step},
                         {"terrain", terrain->info().name}};
     std::cout << j.dump() << "\n";

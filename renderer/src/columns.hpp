@@ -2,6 +2,7 @@
 // What the sweep's columns remember from one depth step to the next (sweep.cpp, and its
 // eight-column loop in sweep_avx2.hpp, which share it): the y-buffer and, for spans blended
 // between two samples, each column's previous sample: its projected edge, depth and colour.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -24,6 +25,13 @@ struct Columns {
     prev_color.assign(columns, 0);
   }
 };
+
+// The lowest row still empty in any column: a sample projecting at or below it draws nothing.
+inline int lowest_empty(const Columns& cols) {
+  int m = 0;
+  for (const int y : cols.ybuf) m = std::max(m, y);
+  return m;
+}
 
 // The span [top, empty) of sample column s for a sample at `edge` (depth d, colour c) when the
 // column's previous sample was at q_edge (q_d, q_color): blended between the two, t = 0 at

@@ -200,18 +200,53 @@ void PinnedView::pin_texels() {
   for (auto& g : grids_) {
     g.texel_tiles.assign(g.tiles.size(), nullptr);
     g.texel_stride.assign(g.tiles.size(), 0);
+    g.code_max.assign(g.tiles.size(), nullptr);
   }
   for (std::size_t i = 0; i < wanted_.size(); ++i) {
     LevelGrid& g = grids_[wanted_[i].level];
     const std::size_t k = std::size_t(wanted_[i].ty) * g.tiles_x + wanted_[i].tx;
     g.texel_tiles[k] = packed_[i]->texel.get();
     g.texel_stride[k] = packed_[i]->w;
+    g.code_max[k] = packed_[i]->code_max.empty() ? nullptr : packed_[i]->code_max.data();
   }
-  for (auto& g : grids_)
+  for (auto& g : grids_) {
     if (g.texel_tiles.size() == 1 && g.texel_tiles[0]) {
       g.texels = g.texel_tiles[0];
       if (g.wmask >= 0) g.w_shift = std::countr_zero(unsigned(g.w));
     }
+    // Tile origins on the 16-sample grid, and on periodic maps a period of whole blocks, so that
+    // a block-aligned index stays block-aligned wrapped.
+    g.code_blocks = (g.tiles.size() == 1 || g.tile_size % kCodeBlock == 0) &&
+                    (!info_->periodic || (g.w % kCodeBlock == 0 && g.h % kCodeBlock == 0));
+  }
+}
+
+float PinnedView::max_code(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1) const {
+  const LevelGrid& g = grids_[level];
+  if (!g.code_blocks) return INFINITY;
+  if (!info_->periodic) {
+    i0 = std::clamp<std::int64_t>(i0, 0, g.w - 1);
+    i1 = std::clamp<std::int64_t>(i1, 0, g.w - 1);
+    j0 = std::clamp<std::int64_t>(j0, 0, g.h - 1);
+    j1 = std::clamp<std::int64_t>(j1, 0, g.h - 1);
+  } else {  // a span of a whole period or more: the whole period, unwrapped
+    if (i1 - i0 >= g.w) i0 = 0, i1 = g.w - 1;
+    if (j1 - j0 >= g.h) j0 = 0, j1 = g.h - 1;
+  }
+  constexpr std::int64_t kAlign = ~std::int64_t(kCodeBlock - 1);
+  float m = -INFINITY;
+  for (std::int64_t j = j0 & kAlign; j <= j1; j += kCodeBlock)
+    for (std::int64_t i = i0 & kAlign; i <= i1; i += kCodeBlock) {
+      std::int64_t wi = i, wj = j;  // in the map already where it is not periodic
+      wrap_or_reject(g, wi, wj);
+      auto [tx, ty, li, lj] = g.tiles.size() == 1 ? TileIndex{0, 0, int(wi), int(wj)} : split(g, wi, wj);
+      const std::size_t k = std::size_t(ty) * g.tiles_x + tx;
+      const float* blocks = g.code_max[k];
+      if (!blocks) return INFINITY;
+      const int bw = (g.texel_stride[k] + kCodeBlock - 1) / kCodeBlock;
+      m = std::max(m, blocks[std::size_t(lj / kCodeBlock) * bw + std::size_t(li / kCodeBlock)]);
+    }
+  return m;
 }
 
 const Texel* PinnedView::texel_fallback(int level, std::int64_t i, std::int64_t j) const {

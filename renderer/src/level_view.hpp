@@ -37,6 +37,9 @@ struct LevelGrid {
   std::vector<int> texel_stride;          // per tile: its width (edge tiles may be narrower)
   const Texel* texels = nullptr;          // the whole level, when one tile holds it
   int w_shift = -1;                       // log2(w) when the level is one tile of power-of-two sides
+  // Per tile like `tiles`: its blocks' highest codes (PackedTile::code_max); null where not pinned.
+  std::vector<const float*> code_max;
+  bool code_blocks = false;  // the blocks lie on a global 16-sample grid (PinnedView::max_code)
 };
 
 // floor() without a libm call (the sweep's general reader converts a position per column).
@@ -111,6 +114,12 @@ class PinnedView {
     }
     return texel_at(level, i, j);
   }
+
+  // The highest code among a level's samples [i0, i1] x [j0, j1] (any indices: wrapped on
+  // periodic maps, clamped to others), from the pinned tiles' block maxima: an upper bound of
+  // every code the sweep can read there (a margin of a block), +inf where a tile is not pinned
+  // (its reads fall back to another level) or the blocks do not lie on the 16-sample grid.
+  float max_code(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1) const;
 
   // Exact surface: bilinear at level 0 in double precision (reference); max(terrain, sea) in the
   // water colour where the sea is above. A cell with a nodata corner is no surface (false), or

@@ -150,8 +150,12 @@ class StripWriter {
   float* dp_;  // null without depth
 };
 
-// The classic front-to-back sweep over sample columns [s0, s1); returns depth steps taken.
-std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out);
+// The depth steps a strip's sweep took, and how many of them it skipped as unable to draw.
+struct SweepSteps {
+  std::uint64_t steps = 0, culled = 0;
+};
+// The classic front-to-back sweep over sample columns [s0, s1).
+SweepSteps sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out);
 // The exact image (reference): Lipschitz-safe march with Illinois false position, per sample column.
 std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, StripWriter& out);
 

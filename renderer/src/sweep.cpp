@@ -29,6 +29,7 @@
 #include "strip.hpp"
 #include "sweep_avx2.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/sweep_culling.hpp"
 
 namespace voxel {
 
@@ -87,6 +88,29 @@ void clip(double x0, double dx, double lo, double hi, int n, int& k0, int& k1) {
   if (dx < 0) std::swap(a, b);
   k0 = std::max(k0, column(a));
   k1 = std::min(k1, column(b));
+}
+
+// Whether no column of the strip can draw at this depth step: the highest code under the ground
+// line (PinnedView::max_code, taken over pieces of the line no longer than a block) projects at
+// or below the lowest empty row of every column. A sample draws only where its edge is at most
+// lowest_empty - 1, so a half-row margin covers the loops' rounding (the AVX2 one in float).
+template <bool kBilinear>
+bool line_hidden(const PinnedView& terrain, int level, const GroundLine& g, int columns, const Projection& p,
+                 int lowest_empty) {
+  const double reach = lowest_empty - 0.5;
+  const double per_column = std::max(std::abs(g.dx), std::abs(g.dy));
+  const int piece = per_column > 0 ? int(std::clamp(kCodeBlock / per_column, 1.0, double(columns))) : columns;
+  for (int k = 0; k < columns; k += piece) {
+    const int last = std::min(columns - 1, k + piece - 1);
+    const double xa = g.x0 + k * g.dx, xb = g.x0 + last * g.dx, ya = g.y0 + k * g.dy, yb = g.y0 + last * g.dy;
+    // The samples the columns read (floor, and floor + 1 for bilinear), a sample of margin for
+    // the fixed-point line's rounding.
+    const float top =
+        terrain.max_code(level, floor_to_int(std::min(xa, xb)) - 1, floor_to_int(std::max(xa, xb)) + 1 + kBilinear,
+                         floor_to_int(std::min(ya, yb)) - 1, floor_to_int(std::max(ya, yb)) + 1 + kBilinear);
+    if (!(p.edge(top) >= reach)) return false;  // may draw (also +inf: no bound)
+  }
+  return true;
 }
 
 // A depth step's reader for the level's layout, then the inner loop.
@@ -179,7 +203,7 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
 }
 
 template <bool kBilinear, bool kBlend, bool kFixed, class Writer>
-std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
+SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
   const PinnedView& terrain = *cx.terrain;
   const Camera& cam = *cx.camera;
   const View& view = *cx.view;
@@ -193,14 +217,15 @@ std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
   const double z0 = terrain.z_of(0), zs = terrain.z_of(1) - z0;
 
   Columns cols(columns, rows, kBlend);
-  std::uint64_t steps = 0;
+  std::uint64_t steps = 0, culled = 0;
+  const bool cull = zs > 0 && sweep_culling();  // (a higher code is a higher point)
 
   for (const DepthStep& step : cx.depths) {
     if (cols.open == 0) break;
     ++steps;
     const double d = step.d;
     if ((steps & 15) == 0) {  // stop when no empty row can be reached any more
-      const int lowest_empty = *std::max_element(cols.ybuf.begin(), cols.ybuf.end());
+      const int lowest_empty = voxel::lowest_empty(cols);
       // Terrain below the camera rises towards the horizon with depth: bound it by the horizon.
       const Projection highest(yh, F, cam.z, std::max(terrain.z_max(), cam.z), 0, d);
       if (top_row(highest.a, rows) >= lowest_empty) break;
@@ -209,17 +234,24 @@ std::uint64_t sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
         ground_line(view, cx.cam_x, cx.cam_y, d, u0, F, terrain.grid(step.level).inv_cell, kBilinear ? 0.5 : 0.0);
     // Curvature: the ground drops by kappa s^2 at horizontal distance s; here s = d (the centre
     // column's), i.e. the camera rises by kappa d^2 (docs/camera.md states the error off-centre).
-    sweep_step<kBilinear, kBlend, kFixed>(
-        cx, line, step.level, Projection(yh, F, cam.z + cx.curvature * d * d, z0, zs, d), d, s0, columns, cols, out);
+    const Projection projection(yh, F, cam.z + cx.curvature * d * d, z0, zs, d);
+    // A step that cannot draw is skipped (flat spans only: a blended span needs every column's
+    // previous sample, which a skipped step would not leave).
+    if constexpr (!kBlend)
+      if (cull && line_hidden<kBilinear>(terrain, step.level, line, columns, projection, lowest_empty(cols))) {
+        ++culled;
+        continue;
+      }
+    sweep_step<kBilinear, kBlend, kFixed>(cx, line, step.level, projection, d, s0, columns, cols, out);
   }
   // The sky: the rows above every column's y-buffer once for the strip, the rest column by column.
   const int shared = out.sky_above(*std::min_element(cols.ybuf.begin(), cols.ybuf.end()));
   for (int k = 0; k < columns; ++k) out.sky_rows(s0 + k, shared, cols.ybuf[k]);
-  return steps;
+  return {steps, culled};
 }
 
 template <class Writer>
-std::uint64_t dispatch(const RenderContext& cx, int s0, int s1, Writer& out) {
+SweepSteps dispatch(const RenderContext& cx, int s0, int s1, Writer& out) {
   const bool bilinear = cx.quality->sampling == Sampling::bilinear;
   const bool blend = cx.quality->span_interpolation;
   if (cx.quality->fixed_point) {
@@ -231,8 +263,12 @@ std::uint64_t dispatch(const RenderContext& cx, int s0, int s1, Writer& out) {
 }
 
 std::atomic<bool> g_sweep_simd{true};
+std::atomic<bool> g_sweep_culling{true};
 
 }  // namespace
+
+void set_sweep_culling(bool allowed) { g_sweep_culling.store(allowed); }
+bool sweep_culling() { return g_sweep_culling.load(std::memory_order_relaxed); }
 
 void set_sweep_simd(bool allowed) { g_sweep_simd.store(allowed); }
 bool sweep_simd() { return g_sweep_simd.load(std::memory_order_relaxed); }
@@ -256,8 +292,6 @@ void drop_hidden_steps(std::vector<DepthStep>& steps, double hidden) {
   steps.erase(steps.begin(), steps.begin() + std::ptrdiff_t(k));
 }
 
-std::uint64_t sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out) {
-  return dispatch(cx, s0, s1, out);
-}
+SweepSteps sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out) { return dispatch(cx, s0, s1, out); }
 
 }  // namespace voxel

@@ -1,5 +1,7 @@
 #include "voxel/render/texel.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <mutex>
 #include <unordered_map>
 
@@ -21,7 +23,23 @@ TexelMap texel_map(const TerrainInfo& info, std::optional<double> sea_level_m, R
   return m;
 }
 
-PackedTile pack_tile(const Tile& tile, const TexelMap& map) {
+void fill_code_max(PackedTile& tile) {
+  const int bw = (tile.w + kCodeBlock - 1) / kCodeBlock, bh = (tile.h + kCodeBlock - 1) / kCodeBlock;
+  tile.code_max.assign(std::size_t(bw) * bh, -INFINITY);
+  for (int j = 0; j < tile.h; ++j) {
+    const Texel* t = tile.texel.get() + std::size_t(j) * tile.w;
+    float* row = tile.code_max.data() + std::size_t(j / kCodeBlock) * bw;
+    for (int b = 0; b < bw; ++b) {
+      float m = row[b];
+      for (int i = b * kCodeBlock, end = std::min(tile.w, i + kCodeBlock); i < end; ++i) m = std::max(m, t[i].code);
+      row[b] = m;
+    }
+  }
+}
+
+namespace {
+
+PackedTile pack_texels(const Tile& tile, const TexelMap& map) {
   PackedTile p;
   p.w = tile.w;
   p.h = tile.h;
@@ -43,6 +61,14 @@ PackedTile pack_tile(const Tile& tile, const TexelMap& map) {
       out[k] = {pack_rgb(tile.color[k]), float(code)};
     }
   }
+  return p;
+}
+
+}  // namespace
+
+PackedTile pack_tile(const Tile& tile, const TexelMap& map) {
+  PackedTile p = pack_texels(tile, map);
+  fill_code_max(p);
   return p;
 }
 

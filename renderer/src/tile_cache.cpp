@@ -16,7 +16,8 @@ std::shared_ptr<const PackedTile> TileCache::get_texels(
     const std::string& key, const std::function<std::shared_ptr<const PackedTile>()>& load) {
   return std::static_pointer_cast<const PackedTile>(find_or_load(key, [&] {
     std::shared_ptr<const PackedTile> t = load();
-    return std::pair<std::shared_ptr<const void>, std::uint64_t>(t, std::uint64_t(t->w) * t->h * sizeof(Texel));
+    return std::pair<std::shared_ptr<const void>, std::uint64_t>(
+        t, std::uint64_t(t->w) * t->h * sizeof(Texel) + t->code_max.size() * sizeof(float));
   }));
 }
 

@@ -16,6 +16,7 @@ set(RENDERER_TESTS
   transpose_test.cpp
   sweep_simd_test.cpp
   strip_writer_test.cpp
+  sweep_culling_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)

@@ -40,7 +40,14 @@ struct PackedTile {
   // w * h, row-major as Tile: a pooled block (voxel/core/block_pool.hpp), left as it comes (a
   // vector would zero it; pack_tile and the texel store write each texel once).
   std::shared_ptr<const Texel[]> texel;
+  // The highest code of each kCodeBlock x kCodeBlock block of the tile (row-major, ceil(w / 16)
+  // a row): the sweep skips a depth step whose ground line cannot rise above what it has drawn.
+  std::vector<float> code_max;
 };
+
+inline constexpr int kCodeBlock = 16;
+// Fills tile.code_max from its texels (a pass over the tile: ~30 us for 256 x 256).
+void fill_code_max(PackedTile& tile);
 
 // How codes map to packed texels (issue 10): nodata to kNoTerrainCode (void) or to the water
 // surface (sea); with a sea level, every code below it to the sea code in the water colour,

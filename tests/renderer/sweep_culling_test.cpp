@@ -1,0 +1,173 @@
+// The sweep's skipping of depth steps that cannot draw (renderer/src/sweep.cpp, line_hidden: the
+// highest code under a step's ground line, from the tiles' 16 x 16 block maxima, projects below
+// every empty row of the strip) leaves the image as it was: views of the flat-span presets over
+// every layout it bounds (a periodic map in one array, a bounded one, periodic and bounded terrains
+// in tiles over several levels, with water and nodata) with and without it, byte for byte, depth
+// included; and where it can bound nothing (tiles off the 16-sample grid) it skips nothing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include "test_terrain.hpp"
+#include "voxel/render/render.hpp"
+#include "voxel/render/sweep_culling.hpp"
+
+using namespace voxel;
+using namespace voxel::test;
+
+namespace {
+
+// Hills with texture and a few nodata holes (code 0 where `holes`).
+std::uint16_t hill_code(std::int64_t i, std::int64_t j, int side, bool holes) {
+  if (holes && (i / 7 + j / 5) % 23 == 0) return 0;
+  const double k = 2 * std::numbers::pi / side;
+  const double z = 40 + 25 * std::sin(3 * k * i) * std::cos(2 * k * j) + 10 * std::sin(7 * k * (i + j));
+  return std::uint16_t(std::lround(z * 256));
+}
+Rgb hill_color(std::int64_t i, std::int64_t j) {
+  return {std::uint8_t(i * 13 % 256), std::uint8_t(j * 7 % 256), std::uint8_t((i + j) * 3 % 256)};
+}
+
+// The hills in tiles of `tile` samples over four levels (level k samples the hills at (i 2^k, j 2^k)).
+class TiledHills final : public Terrain {
+ public:
+  TiledHills(int w, int h, bool periodic, int tile, bool holes) : tile_(tile), holes_(holes) {
+    info_.name = "tiled-hills";
+    info_.width = w;
+    info_.height = h;
+    info_.tile_size = tile;
+    info_.levels = 4;
+    info_.periodic = periodic;
+    info_.scale = 1.0 / 256;
+    info_.min_m = 0;
+    info_.max_m = 80;
+    if (holes) info_.nodata_code = 0;
+  }
+  const TerrainInfo& info() const override { return info_; }
+  std::shared_ptr<const Tile> tile(int level, int tx, int ty) const override {
+    auto t = std::make_shared<Tile>();
+    t->w = std::min(tile_, info_.level_width(level) - tx * tile_);
+    t->h = std::min(tile_, info_.level_height(level) - ty * tile_);
+    for (int r = 0; r < t->h; ++r)
+      for (int c = 0; c < t->w; ++c) {
+        const std::int64_t i = std::int64_t(tx * tile_ + c) << level, j = std::int64_t(ty * tile_ + r) << level;
+        t->code.push_back(hill_code(i, j, info_.width, holes_));
+        t->color.push_back(hill_color(i, j));
+      }
+    return t;
+  }
+
+ private:
+  TerrainInfo info_;
+  int tile_;
+  bool holes_;
+};
+
+std::shared_ptr<Terrain> hills_in_one_array(int w, int h, bool periodic) {
+  std::vector<std::uint16_t> codes;
+  std::vector<Rgb> colors;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      codes.push_back(hill_code(i, j, w, false));
+      colors.push_back(hill_color(i, j));
+    }
+  return make_memory_terrain(w, h, std::move(codes), std::move(colors), 1.0 / 256, 0.0, periodic, "hills");
+}
+
+struct Frames {
+  RenderOutput culled, full;
+};
+
+Frames with_and_without(const Terrain& terrain, const Camera& cam, const Scene& scene, const Quality& quality) {
+  RenderOptions options;
+  options.want_depth = true;
+  Frames f;
+  f.culled = render(terrain, cam, scene, quality, options);
+  set_sweep_culling(false);
+  f.full = render(terrain, cam, scene, quality, options);
+  set_sweep_culling(true);
+  return f;
+}
+
+// The classic loop's knobs (bench/bench_trade.cpp): nearest, flat spans, level 0, step 1 + 0.005 k.
+Quality classic() {
+  Quality q = quality_preset("fast");
+  q.step_growth = 0;
+  q.step_increment = 0.005;
+  q.lod_bias = -1e9;
+  return q;
+}
+
+}  // namespace
+
+TEST(SweepCulling, SkipsStepsAndKeepsEveryByteOnEveryLayout) {
+  const auto periodic_array = hills_in_one_array(256, 256, true);
+  const auto bounded_array = hills_in_one_array(300, 220, false);
+  const TiledHills periodic_tiles(512, 512, true, 64, false), bounded_tiles(600, 450, false, 64, true);
+  const std::vector<const Terrain*> terrains{periodic_array.get(), bounded_array.get(), &periodic_tiles,
+                                             &bounded_tiles};
+  std::mt19937 rng(20261217);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int compared = 0;
+  for (const Terrain* terrain : terrains) {
+    const TerrainInfo& info = terrain->info();
+    std::uint64_t culled = 0;
+    for (int view = 0; view < 8; ++view) {
+      Camera cam;
+      cam.x = info.width * unit(rng);
+      cam.y = info.height * unit(rng);
+      cam.z = 30 + 150 * unit(rng);
+      cam.heading_deg = 360 * unit(rng);
+      cam.pitch_deg = -40 + 45 * unit(rng);
+      cam.fov_deg = 40 + 100 * unit(rng);
+      cam.width = 157 + 40 * view;
+      cam.height = 97;
+      cam.distance = 300 + 1500 * unit(rng);
+      Scene scene;
+      if (view % 4 == 1) scene.fog_distance = 400;
+      if (view % 4 == 2) scene.sea_level = 45;  // water: codes below it lifted to the surface
+      for (const Quality& quality : {quality_preset("fast"), classic()}) {
+        const Frames f = with_and_without(*terrain, cam, scene, quality);
+        SCOPED_TRACE(testing::Message() << info.name << (info.periodic ? " periodic" : " bounded") << " view " << view
+                                        << " " << (quality.step_increment > 0 ? "classic" : "fast"));
+        ASSERT_EQ(f.culled.image.rgb.size(), f.full.image.rgb.size());
+        EXPECT_TRUE(f.culled.image.rgb == f.full.image.rgb);
+        EXPECT_TRUE(f.culled.depth.depth == f.full.depth.depth);
+        EXPECT_EQ(f.full.stats.culled_steps, 0u);
+        EXPECT_EQ(f.culled.stats.depth_steps, f.full.stats.depth_steps);
+        culled += f.culled.stats.culled_steps;
+        ++compared;
+      }
+    }
+    // The views skip steps on every layout (else the comparison above would test nothing).
+    EXPECT_GT(culled, 0u) << info.name << (info.periodic ? " periodic" : " bounded");
+  }
+  EXPECT_EQ(compared, 64);
+}
+
+TEST(SweepCulling, BlendedSpansAndTilesOffTheBlockGridSkipNothing) {
+  // Tiles of 40 samples: block maxima on a 16-sample grid cannot be looked up across them.
+  const TiledHills off_grid(400, 400, true, 40, false);
+  const TiledHills on_grid(512, 512, true, 64, false);
+  Camera cam;
+  cam.x = 100;
+  cam.y = 100;
+  cam.z = 120;
+  cam.pitch_deg = -10;
+  cam.width = 200;
+  cam.height = 120;
+  cam.distance = 1200;
+  const Frames off = with_and_without(off_grid, cam, Scene{}, quality_preset("fast"));
+  EXPECT_EQ(off.culled.stats.culled_steps, 0u);
+  EXPECT_TRUE(off.culled.image.rgb == off.full.image.rgb);
+  const Frames blended = with_and_without(on_grid, cam, Scene{}, quality_preset("balanced"));
+  EXPECT_EQ(blended.culled.stats.culled_steps, 0u);
+  EXPECT_TRUE(blended.culled.image.rgb == blended.full.image.rgb);
+  // The same view with flat spans on the grid does skip.
+  EXPECT_GT(with_and_without(on_grid, cam, Scene{}, quality_preset("fast")).culled.stats.culled_steps, 0u);
+  EXPECT_TRUE(sweep_culling());  // with_and_without() turned it back on
+}
