@@ -219,6 +219,13 @@ SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
   Columns cols(columns, rows, kBlend);
   std::uint64_t steps = 0, culled = 0;
   const bool cull = zs > 0 && sweep_culling();  // (a higher code is a higher point)
+  const DepthStep* held = nullptr;              // the last step skipped
+  auto line_at = [&](const DepthStep& s) {
+    return ground_line(view, cx.cam_x, cx.cam_y, s.d, u0, F, terrain.grid(s.level).inv_cell, kBilinear ? 0.5 : 0.0);
+  };
+  // Curvature: the ground drops by kappa s^2 at horizontal distance s; here s = d (the centre
+  // column's), i.e. the camera rises by kappa d^2 (docs/camera.md states the error off-centre).
+  auto projection_at = [&](double d) { return Projection(yh, F, cam.z + cx.curvature * d * d, z0, zs, d); };
 
   for (const DepthStep& step : cx.depths) {
     if (cols.open == 0) break;
@@ -230,18 +237,23 @@ SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
       const Projection highest(yh, F, cam.z, std::max(terrain.z_max(), cam.z), 0, d);
       if (top_row(highest.a, rows) >= lowest_empty) break;
     }
-    const GroundLine line =
-        ground_line(view, cx.cam_x, cx.cam_y, d, u0, F, terrain.grid(step.level).inv_cell, kBilinear ? 0.5 : 0.0);
-    // Curvature: the ground drops by kappa s^2 at horizontal distance s; here s = d (the centre
-    // column's), i.e. the camera rises by kappa d^2 (docs/camera.md states the error off-centre).
-    const Projection projection(yh, F, cam.z + cx.curvature * d * d, z0, zs, d);
-    // A step that cannot draw is skipped (flat spans only: a blended span needs every column's
-    // previous sample, which a skipped step would not leave).
-    if constexpr (!kBlend)
-      if (cull && line_hidden<kBilinear>(terrain, step.level, line, columns, projection, lowest_empty(cols))) {
-        ++culled;
-        continue;
-      }
+    const GroundLine line = line_at(step);
+    const Projection projection = projection_at(d);
+    // A step that cannot draw is skipped.
+    if (cull && line_hidden<kBilinear>(terrain, step.level, line, columns, projection, lowest_empty(cols))) {
+      ++culled;
+      held = &step;
+      continue;
+    }
+    // A blended span starts from its column's previous sample: the last step skipped leaves it
+    // (run now, it draws nothing, as its skip showed; what the ones before it left, it overwrites,
+    // but in columns that have left a bounded map, which draw nothing again).
+    if (kBlend && held) {
+      sweep_step<kBilinear, kBlend, kFixed>(cx, line_at(*held), held->level, projection_at(held->d), held->d, s0,
+                                            columns, cols, out);
+      --culled;
+    }
+    held = nullptr;
     sweep_step<kBilinear, kBlend, kFixed>(cx, line, step.level, projection, d, s0, columns, cols, out);
   }
   // The sky: the rows above every column's y-buffer once for the strip, the rest column by column.

@@ -3,7 +3,9 @@
 // every empty row of the strip) leaves the image as it was: views of the flat-span presets over
 // every layout it bounds (a periodic map in one array, a bounded one, periodic and bounded terrains
 // in tiles over several levels, with water and nodata) with and without it, byte for byte, depth
-// included; and where it can bound nothing (tiles off the 16-sample grid) it skips nothing.
+// included, for flat spans (`fast`, the classic loop) and blended ones (`balanced`, `high`: the
+// last skipped step is run before the next drawn one, for the columns' previous samples); and
+// where it can bound nothing (tiles off the 16-sample grid) it skips nothing.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -130,10 +132,11 @@ TEST(SweepCulling, SkipsStepsAndKeepsEveryByteOnEveryLayout) {
       Scene scene;
       if (view % 4 == 1) scene.fog_distance = 400;
       if (view % 4 == 2) scene.sea_level = 45;  // water: codes below it lifted to the surface
-      for (const Quality& quality : {quality_preset("fast"), classic()}) {
+      for (const Quality& quality :
+           {quality_preset("fast"), classic(), quality_preset("balanced"), quality_preset("high")}) {
         const Frames f = with_and_without(*terrain, cam, scene, quality);
         SCOPED_TRACE(testing::Message() << info.name << (info.periodic ? " periodic" : " bounded") << " view " << view
-                                        << " " << (quality.step_increment > 0 ? "classic" : "fast"));
+                                        << " " << (quality.step_increment > 0 ? "classic" : quality.name));
         ASSERT_EQ(f.culled.image.rgb.size(), f.full.image.rgb.size());
         EXPECT_TRUE(f.culled.image.rgb == f.full.image.rgb);
         EXPECT_TRUE(f.culled.depth.depth == f.full.depth.depth);
@@ -146,10 +149,10 @@ TEST(SweepCulling, SkipsStepsAndKeepsEveryByteOnEveryLayout) {
     // The views skip steps on every layout (else the comparison above would test nothing).
     EXPECT_GT(culled, 0u) << info.name << (info.periodic ? " periodic" : " bounded");
   }
-  EXPECT_EQ(compared, 64);
+  EXPECT_EQ(compared, 128);
 }
 
-TEST(SweepCulling, BlendedSpansAndTilesOffTheBlockGridSkipNothing) {
+TEST(SweepCulling, TilesOffTheBlockGridSkipNothing) {
   // Tiles of 40 samples: block maxima on a 16-sample grid cannot be looked up across them.
   const TiledHills off_grid(400, 400, true, 40, false);
   const TiledHills on_grid(512, 512, true, 64, false);
@@ -161,13 +164,14 @@ TEST(SweepCulling, BlendedSpansAndTilesOffTheBlockGridSkipNothing) {
   cam.width = 200;
   cam.height = 120;
   cam.distance = 1200;
-  const Frames off = with_and_without(off_grid, cam, Scene{}, quality_preset("fast"));
-  EXPECT_EQ(off.culled.stats.culled_steps, 0u);
-  EXPECT_TRUE(off.culled.image.rgb == off.full.image.rgb);
-  const Frames blended = with_and_without(on_grid, cam, Scene{}, quality_preset("balanced"));
-  EXPECT_EQ(blended.culled.stats.culled_steps, 0u);
-  EXPECT_TRUE(blended.culled.image.rgb == blended.full.image.rgb);
-  // The same view with flat spans on the grid does skip.
-  EXPECT_GT(with_and_without(on_grid, cam, Scene{}, quality_preset("fast")).culled.stats.culled_steps, 0u);
+  for (const char* preset : {"fast", "balanced"}) {
+    const Frames off = with_and_without(off_grid, cam, Scene{}, quality_preset(preset));
+    EXPECT_EQ(off.culled.stats.culled_steps, 0u) << preset;
+    EXPECT_TRUE(off.culled.image.rgb == off.full.image.rgb) << preset;
+    // The same view on the grid does skip.
+    const Frames on = with_and_without(on_grid, cam, Scene{}, quality_preset(preset));
+    EXPECT_GT(on.culled.stats.culled_steps, 0u) << preset;
+    EXPECT_TRUE(on.culled.image.rgb == on.full.image.rgb) << preset;
+  }
   EXPECT_TRUE(sweep_culling());  // with_and_without() turned it back on
 }

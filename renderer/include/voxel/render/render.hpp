@@ -40,7 +40,7 @@ struct RenderStats {
   std::uint64_t depth_steps = 0;   // depth steps summed over the column strips (threads' work units)
   std::uint64_t column_steps = 0;  // sample columns x depth steps, summed over strips
   // Depth steps (of depth_steps) skipped because their ground line could not rise above what the
-  // strip had drawn (the tiles' block maxima; flat spans only): their columns read nothing.
+  // strip had drawn (the tiles' block maxima): their columns read nothing.
   std::uint64_t culled_steps = 0;
   double ms = 0;  // wall time of the render (no loading outside it)
 };
