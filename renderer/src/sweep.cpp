@@ -20,7 +20,12 @@
 //   colour (columns.hpp), the colour made at the step that reads it (the wide loop makes eight at
 //   once; made only on drawing, it would need the sample's four texels kept instead);
 // - no per-column branch depends on the preset: sampling, span blending and fixed point are
-//   template parameters.
+//   template parameters;
+// - steps that cannot draw are not swept: before any terrain can be on screen (render.cpp,
+//   drop_hidden_steps), and where the highest code under a step's ground line (the tiles' 16 x 16
+//   block maxima) projects below every empty row of the strip (line_hidden: over a hill, most of
+//   the far steps; 40-65 % of a strip's steps in the views of the issue-14 scene and the HTTP
+//   benchmark's random views).
 #include <atomic>
 #include <cmath>
 
