@@ -26,14 +26,17 @@ TexelMap texel_map(const TerrainInfo& info, std::optional<double> sea_level_m, R
 void fill_code_max(PackedTile& tile) {
   const int bw = (tile.w + kCodeBlock - 1) / kCodeBlock, bh = (tile.h + kCodeBlock - 1) / kCodeBlock;
   tile.code_max.assign(std::size_t(bw) * bh, -INFINITY);
-  for (int j = 0; j < tile.h; ++j) {
-    const Texel* t = tile.texel.get() + std::size_t(j) * tile.w;
-    float* row = tile.code_max.data() + std::size_t(j / kCodeBlock) * bw;
-    for (int b = 0; b < bw; ++b) {
-      float m = row[b];
-      for (int i = b * kCodeBlock, end = std::min(tile.w, i + kCodeBlock); i < end; ++i) m = std::max(m, t[i].code);
-      row[b] = m;
+  // Each column's highest code over a band of 16 rows, then the band's blocks from those: the
+  // first pass is elementwise (vectorised), where a max per block would be a chain of 256.
+  std::vector<float> column(tile.w);
+  for (int band = 0; band < bh; ++band) {
+    std::fill(column.begin(), column.end(), -INFINITY);
+    for (int j = band * kCodeBlock, end = std::min(tile.h, j + kCodeBlock); j < end; ++j) {
+      const Texel* t = tile.texel.get() + std::size_t(j) * tile.w;
+      for (int i = 0; i < tile.w; ++i) column[i] = std::max(column[i], t[i].code);
     }
+    float* blocks = tile.code_max.data() + std::size_t(band) * bw;
+    for (int i = 0; i < tile.w; ++i) blocks[i / kCodeBlock] = std::max(blocks[i / kCodeBlock], column[i]);
   }
 }
 
