@@ -10,11 +10,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <random>
 #include <string>
 
 #include "test_terrain.hpp"
+#include "tiled_hills.hpp"
 #include "voxel/render/render.hpp"
 #include "voxel/render/sweep_culling.hpp"
 
@@ -22,63 +22,6 @@ using namespace voxel;
 using namespace voxel::test;
 
 namespace {
-
-// Hills with texture and a few nodata holes (code 0 where `holes`).
-std::uint16_t hill_code(std::int64_t i, std::int64_t j, int side, bool holes) {
-  if (holes && (i / 7 + j / 5) % 23 == 0) return 0;
-  const double k = 2 * std::numbers::pi / side;
-  const double z = 40 + 25 * std::sin(3 * k * i) * std::cos(2 * k * j) + 10 * std::sin(7 * k * (i + j));
-  return std::uint16_t(std::lround(z * 256));
-}
-Rgb hill_color(std::int64_t i, std::int64_t j) {
-  return {std::uint8_t(i * 13 % 256), std::uint8_t(j * 7 % 256), std::uint8_t((i + j) * 3 % 256)};
-}
-
-// The hills in tiles of `tile` samples over four levels (level k samples the hills at (i 2^k, j 2^k)).
-class TiledHills final : public Terrain {
- public:
-  TiledHills(int w, int h, bool periodic, int tile, bool holes) : tile_(tile), holes_(holes) {
-    info_.name = "tiled-hills";
-    info_.width = w;
-    info_.height = h;
-    info_.tile_size = tile;
-    info_.levels = 4;
-    info_.periodic = periodic;
-    info_.scale = 1.0 / 256;
-    info_.min_m = 0;
-    info_.max_m = 80;
-    if (holes) info_.nodata_code = 0;
-  }
-  const TerrainInfo& info() const override { return info_; }
-  std::shared_ptr<const Tile> tile(int level, int tx, int ty) const override {
-    auto t = std::make_shared<Tile>();
-    t->w = std::min(tile_, info_.level_width(level) - tx * tile_);
-    t->h = std::min(tile_, info_.level_height(level) - ty * tile_);
-    for (int r = 0; r < t->h; ++r)
-      for (int c = 0; c < t->w; ++c) {
-        const std::int64_t i = std::int64_t(tx * tile_ + c) << level, j = std::int64_t(ty * tile_ + r) << level;
-        t->code.push_back(hill_code(i, j, info_.width, holes_));
-        t->color.push_back(hill_color(i, j));
-      }
-    return t;
-  }
-
- private:
-  TerrainInfo info_;
-  int tile_;
-  bool holes_;
-};
-
-std::shared_ptr<Terrain> hills_in_one_array(int w, int h, bool periodic) {
-  std::vector<std::uint16_t> codes;
-  std::vector<Rgb> colors;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      codes.push_back(hill_code(i, j, w, false));
-      colors.push_back(hill_color(i, j));
-    }
-  return make_memory_terrain(w, h, std::move(codes), std::move(colors), 1.0 / 256, 0.0, periodic, "hills");
-}
 
 struct Frames {
   RenderOutput culled, full;
