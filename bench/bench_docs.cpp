@@ -40,7 +40,9 @@ std::string knobs_text(const json& k) {
   else
     s << step_min << " + " << growth << " d";
   s << ", " << k["supersample"].get<int>() << "x" << k["supersample"].get<int>() << ", spans "
-    << (k["span_interpolation"].get<bool>() ? "blended" : "flat") << ", ";
+    << (k["span_interpolation"].get<bool>() ? "blended" : "flat");
+  if (const double shift = k.value("span_shift", 0.0); shift > 0) s << " projected " << shift << " step on";
+  s << ", ";
   if (k["lod_bias"].get<double>() < -1e6)
     s << "level 0 only";
   else

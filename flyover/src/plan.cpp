@@ -24,6 +24,8 @@ json quality_json(const Quality& q) {
           {"bilinear", q.sampling == Sampling::bilinear},
           {"step_min", q.step_min},
           {"step_growth", q.step_growth},
+          {"step_increment", q.step_increment},
+          {"span_shift", q.span_shift},
           {"supersample", q.supersample},
           {"span_interpolation", q.span_interpolation},
           {"lod_bias", q.lod_bias},

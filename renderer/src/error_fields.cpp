@@ -10,7 +10,8 @@ const std::vector<std::string>& render_error_fields() {
       "camera.near", "camera.width", "camera.height", "scene.fog_distance", "scene.sea_level", "scene.refraction",
       "scene.earth_radius_m", "scene.vertical_exaggeration",
       // The preset name (quality_preset) and a custom Quality's knobs (render()).
-      "quality", "quality.supersample", "quality.step_min", "quality.step_increment", "quality.step_growth"};
+      "quality", "quality.supersample", "quality.step_min", "quality.step_increment", "quality.step_growth",
+      "quality.span_shift"};
   return fields;
 }
 

@@ -25,6 +25,7 @@ inline GroundPoint ground_point(const View& v, double cam_x, double cam_y, doubl
 struct DepthStep {
   double d;
   int level;
+  double d_project;  // where its sample is projected: d + span_shift x the step to the next depth
 };
 
 // d_0 = d_near, d_{k+1} = d_k + max(step_min + k step_increment, step_growth d_k), while d <= d_far.
@@ -42,7 +43,7 @@ inline double hidden_depth(double horizon, double focal, int rows, double z_cam,
   return below > 0 ? focal * (z_cam - z_top) / below : INFINITY;
 }
 
-// Drops the steps that draw nothing: those before the last one at or under `hidden` (that one is
+// Drops the steps that draw nothing: those before the last one projected at or under `hidden` (that one is
 // kept, since a blended span starts from the step before it). The image is unchanged.
 void drop_hidden_steps(std::vector<DepthStep>& steps, double hidden);
 

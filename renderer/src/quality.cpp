@@ -12,6 +12,7 @@ Quality quality_preset(const std::string& name) {
     q.sampling = Sampling::nearest;
     q.step_min = 1.0;
     q.step_growth = 0.015;
+    q.span_shift = 0.25;  // docs/accuracy.md: lower MAE on every view than 0, at the same time
     q.lod_bias = 0.0;
     q.fixed_point = true;
   } else if (name == "balanced") {  // bilinear, finer steps, spans blended between steps

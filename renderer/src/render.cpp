@@ -61,6 +61,8 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
     throw Error("quality.step_min", "step_min or step_growth must be > 0");
   if (!quality.reference && !(quality.step_increment >= 0 && std::isfinite(quality.step_increment)))
     throw Error("quality.step_increment", "must be >= 0");
+  if (!quality.reference && !(quality.span_shift >= 0 && quality.span_shift < 1))
+    throw Error("quality.span_shift", "must be in [0, 1)");
   const auto start = std::chrono::steady_clock::now();
   const TerrainInfo& info = terrain.info();
 

@@ -242,7 +242,7 @@ SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
       if (top_row(highest.a, rows) >= lowest_empty) break;
     }
     const GroundLine line = line_at(step);
-    const Projection projection = projection_at(d);
+    const Projection projection = projection_at(step.d_project);
     // A step that cannot draw is skipped.
     if (cull && line_hidden<kBilinear>(terrain, step.level, line, columns, projection, lowest_empty(cols))) {
       ++culled;
@@ -253,8 +253,8 @@ SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
     // (run now, it draws nothing, as its skip showed; what the ones before it left, it overwrites,
     // but in columns that have left a bounded map, which draw nothing again).
     if (kBlend && held) {
-      sweep_step<kBilinear, kBlend, kFixed>(cx, line_at(*held), held->level, projection_at(held->d), held->d, s0,
-                                            columns, cols, out);
+      sweep_step<kBilinear, kBlend, kFixed>(cx, line_at(*held), held->level, projection_at(held->d_project), held->d,
+                                            s0, columns, cols, out);
       --culled;
     }
     held = nullptr;
@@ -292,9 +292,11 @@ bool sweep_simd() { return g_sweep_simd.load(std::memory_order_relaxed); }
 std::vector<DepthStep> depth_schedule(const Quality& q, const PinnedView& terrain, double near, double far) {
   std::vector<DepthStep> steps;
   double increment = q.step_min;
-  for (double d = near; d <= far; d += std::max(increment, q.step_growth * d)) {
-    steps.push_back({d, terrain.level_for_depth(d)});
+  for (double d = near; d <= far;) {
     increment += q.step_increment;
+    const double step = std::max(increment, q.step_growth * d);  // to the next depth
+    steps.push_back({d, terrain.level_for_depth(d), d + q.span_shift * step});
+    d += step;
     if (steps.size() > (std::size_t(1) << 24))
       throw Error("quality.step_growth",
                   "the depth steps (step_min, step_growth) take more than 2^24 steps to the draw distance");
@@ -304,7 +306,7 @@ std::vector<DepthStep> depth_schedule(const Quality& q, const PinnedView& terrai
 
 void drop_hidden_steps(std::vector<DepthStep>& steps, double hidden) {
   std::size_t k = 0;  // steps[k + 1] hidden too: steps[k] is neither drawn nor blended from
-  while (k + 1 < steps.size() && steps[k + 1].d <= hidden) ++k;
+  while (k + 1 < steps.size() && steps[k + 1].d_project <= hidden) ++k;
   steps.erase(steps.begin(), steps.begin() + std::ptrdiff_t(k));
 }
 

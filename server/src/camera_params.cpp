@@ -97,8 +97,9 @@ std::optional<FieldNames> names_of_field(const std::string& field) {
 }
 
 bool internal_field(const std::string& field) {
-  static const char* const fields[] = {"camera.near",      "scene.earth_radius_m",   "quality.supersample",
-                                       "quality.step_min", "quality.step_increment", "quality.step_growth"};
+  static const char* const fields[] = {"camera.near",       "scene.earth_radius_m",   "quality.supersample",
+                                       "quality.step_min",  "quality.step_increment", "quality.step_growth",
+                                       "quality.span_shift"};
   return std::find(std::begin(fields), std::end(fields), field) != std::end(fields);
 }
 

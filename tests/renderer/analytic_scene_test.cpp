@@ -146,6 +146,39 @@ TEST(FlatGround, TheBottomRowShowsTheGroundUnderItsRay) {
   }
 }
 
+// A flat span stands for the ground between its step and the one before; projected at its own
+// depth (span_shift 0, the classic loop) every span is the colour of its far end, a bias of half
+// a step. Shifted a quarter or half a step on (span_shift, `fast`: 0.25), flat ground whose colour
+// changes along the view is closer to the exact image.
+TEST(FlatGround, ShiftedFlatSpansAreCloserToTheExactColours) {
+  const int n = 512;
+  std::vector<Rgb> colors(std::size_t(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) colors[std::size_t(j) * n + i] = {std::uint8_t(j & 255), 100, 100};
+  auto terrain =
+      make_memory_terrain(n, n, std::vector<std::uint16_t>(colors.size(), 20), colors, 1.0, 0.0, true, "rows");
+  Scene scene;
+  scene.sky_flat = kSky;
+  Camera c;
+  c.x = 100.5;
+  c.y = 250.5;
+  c.z = 60;
+  c.pitch_deg = -25;
+  c.width = 160;
+  c.height = 120;
+  c.distance = 240;
+  const Image exact = render(*terrain, c, scene, reference_one_sample()).image;
+  auto error_at = [&](double shift) {
+    Quality q = quality_preset("fast");
+    q.span_shift = shift;
+    return mean_abs_error(render(*terrain, c, scene, q).image, exact);
+  };
+  const double classic = error_at(0), quarter = error_at(0.25), half = error_at(0.5);
+  EXPECT_LT(quarter, 0.75 * classic) << classic << " " << quarter;  // measured 0.64x
+  EXPECT_LT(half, 0.55 * classic) << classic << " " << half;        // measured 0.42x
+  EXPECT_EQ(quality_preset("fast").span_shift, 0.25);
+}
+
 // A wall of height 60 over rows [300, 310) of a flat map; the camera at y = 400 looks north.
 TEST(Wall, CoversThePredictedRows) {
   auto terrain = wall_terrain(512, 512, 300, 10, 60);

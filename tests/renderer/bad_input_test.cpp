@@ -283,13 +283,19 @@ TEST(BadInput, ErrorsNameTheRenderersFieldsAndEveryNameIsListed) {
   q = fast;
   q.step_increment = -1;
   EXPECT_EQ(subject_of(Camera{}, Scene{}, q), "quality.step_increment");
+  for (const double shift : {-0.1, 1.0, double(NAN)}) {
+    q = fast;
+    q.span_shift = shift;
+    EXPECT_EQ(subject_of(Camera{}, Scene{}, q), "quality.span_shift") << shift;
+  }
   try {
     quality_preset("ultra");
     ADD_FAILURE() << "ultra is no preset";
   } catch (const Error& e) {
     EXPECT_EQ(e.subject(), "quality");
   }
-  for (const char* f : {"quality.supersample", "quality.step_min", "quality.step_increment", "quality"})
+  for (const char* f :
+       {"quality.supersample", "quality.step_min", "quality.step_increment", "quality.span_shift", "quality"})
     EXPECT_NE(std::find(listed.begin(), listed.end(), f), listed.end()) << f;
 }
 

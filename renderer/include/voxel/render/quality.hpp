@@ -17,8 +17,11 @@ struct Quality {
   double step_increment = 0;        // the classic loop's growth: +0.005 cells a step (s-macke/VoxelSpace)
   int supersample = 1;              // n: n x n samples per pixel
   bool span_interpolation = false;  // blend colour/depth along a span between two depth samples
-  double lod_bias = 0.0;            // level = floor(log2(d / F * 2^bias)); large negative = always level 0
-  bool fixed_point = false;         // 32.32 fixed point ground-line positions instead of double
+  // A sample is projected at d + span_shift x its step (to the next depth), [0, 1): a flat span
+  // then stands for the depths around d rather than only those before it (0: the classic loop).
+  double span_shift = 0;
+  double lod_bias = 0.0;     // level = floor(log2(d / F * 2^bias)); large negative = always level 0
+  bool fixed_point = false;  // 32.32 fixed point ground-line positions instead of double
 };
 
 // "fast", "balanced", "high", "reference"; throws Error naming `quality` otherwise.
