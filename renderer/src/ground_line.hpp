@@ -28,7 +28,8 @@ struct DepthStep {
   double d_project;  // where its sample is projected: d + span_shift x the step to the next depth
 };
 
-// d_0 = d_near, d_{k+1} = d_k + max(step_min + k step_increment, step_growth d_k), while d <= d_far.
+// d_0 = d_near, d_{k+1} = d_k + max(step_min + (k + 1) step_increment, step_growth d_k), while
+// d <= d_far (the classic loop grows its step before the first: 1.005, 1.010, ...).
 // The same for every strip, so it is made once per render.
 std::vector<DepthStep> depth_schedule(const Quality& q, const PinnedView& terrain, double near, double far);
 

@@ -32,6 +32,28 @@ int first_ground_row(const Camera& c, double h) {
   return c.height;
 }
 
+// Flat periodic ground at height 20 whose red channel is the cell's row j (mod 256).
+std::shared_ptr<Terrain> striped_ground() {
+  const int n = 512;
+  std::vector<Rgb> colors(std::size_t(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) colors[std::size_t(j) * n + i] = {std::uint8_t(j & 255), 100, 100};
+  return make_memory_terrain(n, n, std::vector<std::uint16_t>(colors.size(), 20), colors, 1.0, 0.0, true, "rows");
+}
+
+// A camera at (100.5, 250.5) looking north over the stripes (rows 10..250 within its 240 cells).
+Camera over_stripes(double z, double pitch) {
+  Camera c;
+  c.x = 100.5;
+  c.y = 250.5;
+  c.z = z;
+  c.pitch_deg = pitch;
+  c.width = 160;
+  c.height = 120;
+  c.distance = 240;
+  return c;
+}
+
 }  // namespace
 
 struct FlatCase {
@@ -111,26 +133,14 @@ TEST(FlatGround, HorizonRowIsTheContractsForAFarDrawDistance) {
 // skipped, render.cpp: skipping one too many would paint the bottom rows with a farther row's
 // colour, since the first span drawn reaches down to the bottom).
 TEST(FlatGround, TheBottomRowShowsTheGroundUnderItsRay) {
-  const int n = 512;
-  std::vector<Rgb> colors(std::size_t(n) * n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) colors[std::size_t(j) * n + i] = {std::uint8_t(j & 255), 100, 100};
-  auto terrain =
-      make_memory_terrain(n, n, std::vector<std::uint16_t>(colors.size(), 20), colors, 1.0, 0.0, true, "rows");
+  const auto terrain = striped_ground();
   Scene scene;
   scene.sky_flat = kSky;
   struct Case {
     double z, pitch;
   };
   for (const Case k : {Case{70, -20}, Case{200, -45}, Case{30, -5}, Case{120, -70}}) {
-    Camera c;
-    c.x = 100.5;
-    c.y = 250.5;
-    c.z = k.z;
-    c.pitch_deg = k.pitch;
-    c.width = 160;
-    c.height = 120;
-    c.distance = 240;
+    const Camera c = over_stripes(k.z, k.pitch);
     const View v(c);
     for (const std::string name : {"fast", "balanced", "high"}) {
       const Quality q = quality_preset(name);
@@ -151,22 +161,10 @@ TEST(FlatGround, TheBottomRowShowsTheGroundUnderItsRay) {
 // a step. Shifted a quarter or half a step on (span_shift, `fast`: 0.25), flat ground whose colour
 // changes along the view is closer to the exact image.
 TEST(FlatGround, ShiftedFlatSpansAreCloserToTheExactColours) {
-  const int n = 512;
-  std::vector<Rgb> colors(std::size_t(n) * n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) colors[std::size_t(j) * n + i] = {std::uint8_t(j & 255), 100, 100};
-  auto terrain =
-      make_memory_terrain(n, n, std::vector<std::uint16_t>(colors.size(), 20), colors, 1.0, 0.0, true, "rows");
+  const auto terrain = striped_ground();
   Scene scene;
   scene.sky_flat = kSky;
-  Camera c;
-  c.x = 100.5;
-  c.y = 250.5;
-  c.z = 60;
-  c.pitch_deg = -25;
-  c.width = 160;
-  c.height = 120;
-  c.distance = 240;
+  const Camera c = over_stripes(60, -25);
   const Image exact = render(*terrain, c, scene, reference_one_sample()).image;
   auto error_at = [&](double shift) {
     Quality q = quality_preset("fast");

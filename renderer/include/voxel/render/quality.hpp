@@ -13,7 +13,7 @@ struct Quality {
   bool reference = false;  // the exact image: Lipschitz-safe march + Illinois false position, double precision
   Sampling sampling = Sampling::nearest;
   double step_min = 1.0;            // depth step near the camera, cells
-  double step_growth = 0.02;        // step k is max(step_min + k * step_increment, step_growth * d), cells
+  double step_growth = 0.02;        // step k = 1, 2, ... is max(step_min + k * step_increment, step_growth * d), cells
   double step_increment = 0;        // the classic loop's growth: +0.005 cells a step (s-macke/VoxelSpace)
   int supersample = 1;              // n: n x n samples per pixel
   bool span_interpolation = false;  // blend colour/depth along a span between two depth samples
