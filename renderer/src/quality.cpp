@@ -13,7 +13,9 @@ Quality quality_preset(const std::string& name) {
     q.step_min = 1.0;
     q.step_growth = 0.015;
     q.span_shift = 0.25;  // docs/accuracy.md: lower MAE on every view than 0, at the same time
-    q.lod_bias = 0.0;
+    // Texels up to two pixels across: a flat span already stands for 3.6-14 pixels of ground in
+    // depth (480-1920 wide), and the coarser level is a quarter of the memory traffic (docs/accuracy.md).
+    q.lod_bias = 1.0;
     q.fixed_point = true;
   } else if (name == "balanced") {  // bilinear, finer steps, spans blended between steps
     q.sampling = Sampling::bilinear;

@@ -169,6 +169,7 @@ TEST(FlatGround, ShiftedFlatSpansAreCloserToTheExactColours) {
   auto error_at = [&](double shift) {
     Quality q = quality_preset("fast");
     q.span_shift = shift;
+    q.lod_bias = 0;  // the shift alone: coarser levels blur the stripes for every shift
     return mean_abs_error(render(*terrain, c, scene, q).image, exact);
   };
   const double classic = error_at(0), quarter = error_at(0.25), half = error_at(0.5);
