@@ -6,6 +6,8 @@
 #include <random>
 #include <sstream>
 
+#include "voxel/core/hash.hpp"
+
 namespace voxel::bench {
 
 namespace {
@@ -27,6 +29,7 @@ struct Measured {
   double ms = 0, ms_large = -1;
   std::uint64_t depth_steps = 0;
   ImageError error;
+  std::string image;  // hash of the pixels
 };
 
 }  // namespace
@@ -75,6 +78,7 @@ void mark_pareto(nlohmann::json& variants) {
     bool dominated = false;
     for (const auto& b : variants) {
       const double am = a["ms"], ae = a["mae"], bm = b["ms"], be = b["mae"];
+      if (a.contains("image") && b.contains("image") && a["image"] == b["image"]) continue;
       if (bm <= am && be <= ae && (bm < am || be < ae)) {
         dominated = true;
         break;
@@ -137,8 +141,11 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
       if (variants[k].family == "preset" || variants[k].family == "classic") presets.push_back(&variants[k].quality);
     }
     std::vector<Measured> m(distinct.size());
-    for (std::size_t k = 0; k < distinct.size(); ++k)
-      m[k].error = compare(render(*view.terrain, cam, view.scene, *distinct[k], with_depth), ref, ref_depth);
+    for (std::size_t k = 0; k < distinct.size(); ++k) {
+      const RenderOutput out = render(*view.terrain, cam, view.scene, *distinct[k], with_depth);
+      m[k].error = compare(out, ref, ref_depth);
+      m[k].image = std::to_string(fnv1a(out.image.rgb.data(), out.image.rgb.size()));
+    }
     const std::vector<double> ms = round_robin_ms(view, cam, distinct, sizes.reps);
     for (std::size_t k = 0; k < distinct.size(); ++k) {
       m[k].ms = ms[k];
@@ -157,7 +164,8 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
                             {"depth_steps", mk.depth_steps},
                             {"mae", mk.error.mae},
                             {"psnr", mk.error.psnr},
-                            {"depth_off_share", mk.error.depth_off_share}};
+                            {"depth_off_share", mk.error.depth_off_share},
+                            {"image", mk.image}};
       if (v.family == "preset" || v.family == "classic") row["ms_large"] = ms_large[preset_k++];
       rows.push_back(row);
     }

@@ -29,10 +29,13 @@ struct TradeSizes {
 };
 
 // results["views"][k] = {id, title, camera, reference{ms}, variants[{family, label, knobs, ms,
-// ms_large, depth_steps, mae, psnr, depth_off_share, pareto}]}, plus a per-preset summary.
+// ms_large, depth_steps, mae, psnr, depth_off_share, image, pareto}]}, plus a per-preset summary;
+// "image" is a hash of the variant's 8-bit image (the same string: the same pixels).
 nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes = {});
 
-// Marks "pareto": true on the variants no other variant beats in both ms and mae.
+// Marks "pareto": true on the variants no other variant beats in both ms and mae. Variants with
+// the same "image" are one point: only the timing noise of the shared machine tells them apart
+// (a level-of-detail bias where the map has no coarser level), so neither beats the other.
 void mark_pareto(nlohmann::json& variants);
 
 }  // namespace voxel::bench

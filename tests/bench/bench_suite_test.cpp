@@ -65,6 +65,22 @@ TEST(BenchSuite, ParetoFrontKeepsOnlyTheUndominated) {
   EXPECT_TRUE(rows[4]["pareto"].get<bool>());
 }
 
+TEST(BenchSuite, VariantsWithTheSameImageAreOnePointOnTheFront) {
+  // f draws c's pixels faster (timing noise): it does not push c off the front; d still does.
+  json rows = json::array({row("c", 3, 4), row("f", 2.5, 4), row("d", 2, 3)});
+  rows[0]["image"] = rows[1]["image"] = "17";
+  rows[2]["image"] = "18";
+  bench::mark_pareto(rows);
+  EXPECT_FALSE(rows[0]["pareto"].get<bool>());  // d is faster and closer
+  rows[2]["mae"] = 5.0;                         // d no longer closer
+  bench::mark_pareto(rows);
+  EXPECT_TRUE(rows[0]["pareto"].get<bool>());
+  EXPECT_TRUE(rows[1]["pareto"].get<bool>());
+  rows[1]["image"] = "19";  // a different image as close and faster does push c off
+  bench::mark_pareto(rows);
+  EXPECT_FALSE(rows[0]["pareto"].get<bool>());
+}
+
 TEST(BenchSuite, VariantsCoverEveryKnobAndThePresets) {
   std::set<std::string> families;
   for (const auto& v : bench::trade_variants()) families.insert(v.family);
