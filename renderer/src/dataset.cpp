@@ -430,7 +430,10 @@ void DatasetWriter::write_file(const std::string& relative_path, const std::stri
 
 void DatasetWriter::commit(const Manifest& final_manifest) {
   manifest_ = final_manifest;
-  write_file("manifest.json", manifest_.to_json().dump(2) + "\n");
+  // Text from the sources (a CRS name in the DEM's WKT, a file name) need not be UTF-8: bytes that
+  // are not are written as U+FFFD, so that the manifest is valid JSON (the fuzzer's find: a DEM
+  // whose CRS name is binary took the whole ingest down at its last step).
+  write_file("manifest.json", manifest_.to_json().dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   std::error_code ec;
   std::string old;
   if (fs::exists(target_)) {

@@ -182,3 +182,17 @@ TEST_F(BadInput, OptionsOutsideTheirDomain) {
 }
 
 }  // namespace
+
+TEST_F(BadInput, CrsNameThatIsNotUtf8IsWrittenWithReplacementCharacters) {
+  // The fuzzer's find: a DEM whose CRS name is binary got through the whole ingest and then failed
+  // to write its manifest (JSON text must be UTF-8). The bytes that are not are written as U+FFFD.
+  const std::string dem = path("binary_crs_name.tif");
+  write_dem(dem, 24, 20, {500000, 10, 0, 7000000, 0, -10}, "LOCAL_CS[\"grid \xff\xfe\x0c\",UNIT[\"metre\",1]]",
+            [](int i, int j) { return i + j; });
+  const voxel::IngestResult r = voxel::ingest(options(dem));
+  EXPECT_EQ(r.width, 24);
+  const voxel::Manifest m = voxel::read_manifest(path("ds"));  // parses: valid UTF-8 JSON
+  const std::string wkt = m.extra.at("crs").at("wkt").get<std::string>();
+  EXPECT_NE(wkt.find("grid \xEF\xBF\xBD"), std::string::npos) << wkt;
+  EXPECT_EQ(wkt.find('\xff'), std::string::npos) << wkt;
+}
