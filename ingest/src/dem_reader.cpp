@@ -9,6 +9,7 @@
 
 #include "gdal_util.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/ingest/georef.hpp"
 
 namespace voxel::ingest_detail {
 
@@ -174,6 +175,15 @@ DemSource open_dem(const IngestOptions& o) {
                     " samples, more than the limit of " + std::to_string(kMaxIngestSamples));
   dem.grid.width = w;
   dem.grid.height = h;
+  // A CRS that cannot be placed on the Earth (no transformation to WGS 84: an engineering or local
+  // CRS) would make a dataset that nothing opens (GeoRef::make is how the readers place it).
+  if (!dem.grid.wkt.empty()) try {
+      (void)GeoRef::make(dem.grid.wkt, dem.grid.gt, w, h, dem.grid.epsg);
+    } catch (const Error& e) {
+      throw Error(o.dem, "has a CRS that cannot be placed on the Earth (" + e.message() +
+                             "); to ingest it as a local grid, remove its CRS (gdal_edit.py -unsetsrs) and pass "
+                             "--cell-size METRES");
+    }
 
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
   int has_scale = 0, has_offset = 0;

@@ -183,16 +183,33 @@ TEST_F(BadInput, OptionsOutsideTheirDomain) {
 
 }  // namespace
 
-TEST_F(BadInput, CrsNameThatIsNotUtf8IsWrittenWithReplacementCharacters) {
-  // The fuzzer's find: a DEM whose CRS name is binary got through the whole ingest and then failed
-  // to write its manifest (JSON text must be UTF-8). The bytes that are not are written as U+FFFD.
-  const std::string dem = path("binary_crs_name.tif");
-  write_dem(dem, 24, 20, {500000, 10, 0, 7000000, 0, -10}, "LOCAL_CS[\"grid \xff\xfe\x0c\",UNIT[\"metre\",1]]",
+TEST_F(BadInput, CrsWithoutATransformationToWgs84) {
+  // A local engineering CRS (the fuzzer's find): ingested, it made a dataset that nothing opened.
+  const std::string dem = path("local_crs.tif");
+  write_dem(dem, 24, 20, {500000, 10, 0, 7000000, 0, -10}, "LOCAL_CS[\"site grid\",UNIT[\"metre\",1]]",
             [](int i, int j) { return i + j; });
+  const std::string msg = expect_error(options(dem), dem);
+  EXPECT_NE(msg.find("WGS 84"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--cell-size"), std::string::npos) << msg;
+  expect_no_dataset("ds");
+}
+
+TEST_F(BadInput, CrsNameThatIsNotUtf8IsWrittenWithReplacementCharacters) {
+  // A DEM whose CRS name is binary got through the whole ingest and then failed to write its
+  // manifest (JSON text must be UTF-8). The bytes that are not are written as U+FFFD.
+  // A user-defined transverse Mercator (no EPSG code for GDAL to put its own name back from).
+  const std::string wkt =
+      "PROJCS[\"grid \xff\xfe\x0c\",GEOGCS[\"WGS 84\",DATUM[\"WGS_1984\",SPHEROID[\"WGS 84\",6378137,"
+      "298.257223563]],PRIMEM[\"Greenwich\",0],UNIT[\"degree\",0.0174532925199433]],"
+      "PROJECTION[\"Transverse_Mercator\"],PARAMETER[\"latitude_of_origin\",0],PARAMETER[\"central_meridian\","
+      "15.1],PARAMETER[\"scale_factor\",0.9996],PARAMETER[\"false_easting\",500000],"
+      "PARAMETER[\"false_northing\",0],UNIT[\"metre\",1]]";
+  const std::string dem = path("binary_crs_name.tif");
+  write_dem(dem, 24, 20, {500000, 10, 0, 7000000, 0, -10}, wkt, [](int i, int j) { return i + j; });
   const voxel::IngestResult r = voxel::ingest(options(dem));
   EXPECT_EQ(r.width, 24);
   const voxel::Manifest m = voxel::read_manifest(path("ds"));  // parses: valid UTF-8 JSON
-  const std::string wkt = m.extra.at("crs").at("wkt").get<std::string>();
-  EXPECT_NE(wkt.find("grid \xEF\xBF\xBD"), std::string::npos) << wkt;
-  EXPECT_EQ(wkt.find('\xff'), std::string::npos) << wkt;
+  const std::string stored = m.extra.at("crs").at("wkt").get<std::string>();
+  EXPECT_NE(stored.find("grid \xEF\xBF\xBD"), std::string::npos) << stored;
+  EXPECT_EQ(stored.find('\xff'), std::string::npos) << stored;
 }
