@@ -99,6 +99,19 @@ DemSource open_dem(const IngestOptions& o) {
   DemSource dem;
   dem.source = open_raster(o.dem);
   GDALDatasetH ds = dem.source.get();
+  // The heights are band 1. A file with more bands (a fuzzed TIFF had 28526) is read through a
+  // view of band 1 alone, so that the warper does not set up every band (2 GB for that one).
+  if (GDALGetRasterCount(ds) > 1) {
+    char b[] = "-b", one[] = "1", of[] = "-of", vrt[] = "VRT";
+    char* argv[] = {b, one, of, vrt, nullptr};
+    GDALTranslateOptions* opts = GDALTranslateOptionsNew(argv, nullptr);
+    int usage_error = 0;
+    CPLErrorReset();
+    dem.band1.reset(GDALTranslate("", ds, opts, &usage_error));
+    GDALTranslateOptionsFree(opts);
+    if (!dem.band1) throw Error(o.dem, "its first band cannot be read" + last_gdal_error());
+    ds = dem.band1.get();
+  }
   const int sw = GDALGetRasterXSize(ds), sh = GDALGetRasterYSize(ds);
   if (sw < 2 || sh < 2)
     throw Error(o.dem,

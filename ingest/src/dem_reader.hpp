@@ -8,9 +8,10 @@
 namespace voxel::ingest_detail {
 
 struct DemSource {
-  DatasetPtr source;  // the file (declared first: destroyed after the warped view that reads it)
-  DatasetPtr warped;  // virtual warped dataset over `source` (--resampling kernel), or null when the grid is kept
-  GDALDatasetH dataset() const { return warped ? warped.get() : source.get(); }
+  DatasetPtr source;  // the file (declared first: destroyed after the views that read it)
+  DatasetPtr band1;   // a virtual view of its first band alone when it has more, or null
+  DatasetPtr warped;  // virtual warped dataset over the above (--resampling kernel), or null when the grid is kept
+  GDALDatasetH dataset() const { return warped ? warped.get() : band1 ? band1.get() : source.get(); }
   Grid grid;
   nlohmann::json georef;  // how the grid was obtained
   bool has_scale_offset = false;
