@@ -54,11 +54,12 @@ class Scratch : public ::testing::Test {
 };
 
 // Writes a one-band Float32 GeoTIFF whose sample (i, j) is f(i, j); srs empty: no georeferencing.
+// With `bands` > 1, band b holds f(i, j) + 1000 (b - 1): extra bands that ingest must not read.
 inline void write_dem(const std::string& path, int w, int h, const std::array<double, 6>& gt, const std::string& srs,
                       const std::function<double(int, int)>& f, std::optional<double> nodata = std::nullopt,
-                      GDALDataType type = GDT_Float32) {
+                      GDALDataType type = GDT_Float32, int bands = 1) {
   GDALDriverH drv = GDALGetDriverByName("GTiff");
-  GDALDatasetH ds = GDALCreate(drv, path.c_str(), w, h, 1, type, nullptr);
+  GDALDatasetH ds = GDALCreate(drv, path.c_str(), w, h, bands, type, nullptr);
   ASSERT_NE(ds, nullptr) << path;
   if (!srs.empty()) {
     GDALSetGeoTransform(ds, const_cast<double*>(gt.data()));
@@ -67,12 +68,14 @@ inline void write_dem(const std::string& path, int w, int h, const std::array<do
     GDALSetSpatialRef(ds, s);
     OSRDestroySpatialReference(s);
   }
-  GDALRasterBandH b = GDALGetRasterBand(ds, 1);
-  if (nodata) GDALSetRasterNoDataValue(b, *nodata);
   std::vector<double> row(w);
-  for (int j = 0; j < h; ++j) {
-    for (int i = 0; i < w; ++i) row[i] = f(i, j);
-    ASSERT_EQ(GDALRasterIO(b, GF_Write, 0, j, w, 1, row.data(), w, 1, GDT_Float64, 0, 0), CE_None);
+  for (int band = 1; band <= bands; ++band) {
+    GDALRasterBandH b = GDALGetRasterBand(ds, band);
+    if (nodata) GDALSetRasterNoDataValue(b, *nodata);
+    for (int j = 0; j < h; ++j) {
+      for (int i = 0; i < w; ++i) row[i] = f(i, j) + 1000.0 * (band - 1);
+      ASSERT_EQ(GDALRasterIO(b, GF_Write, 0, j, w, 1, row.data(), w, 1, GDT_Float64, 0, 0), CE_None);
+    }
   }
   GDALClose(ds);
 }

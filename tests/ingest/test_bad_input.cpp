@@ -181,8 +181,6 @@ TEST_F(BadInput, OptionsOutsideTheirDomain) {
   expect_no_dataset("ds");
 }
 
-}  // namespace
-
 TEST_F(BadInput, CrsWithoutATransformationToWgs84) {
   // A local engineering CRS (the fuzzer's find): ingested, it made a dataset that nothing opened.
   const std::string dem = path("local_crs.tif");
@@ -215,29 +213,18 @@ TEST_F(BadInput, CrsNameThatIsNotUtf8IsWrittenWithReplacementCharacters) {
 }
 
 TEST_F(BadInput, DemWithMoreBandsIsReadFromItsFirst) {
-  // Heights are band 1; the others (here 1000 m everywhere) are not read, and a geographic DEM is
-  // warped through a view of band 1 alone (a fuzzed TIFF with 28526 bands took 2 GB to set up).
+  // Heights are band 1 (0..48 m), the others 1000 m higher; a geographic DEM is warped, here
+  // through a view of band 1 alone (a fuzzed TIFF with 28526 bands took 2 GB to set up every band:
+  // that input is replayed from tests/fuzz/regressions by scripts/fuzz.sh).
   const std::string dem = path("three_bands.tif");
-  GDALDatasetH ds = GDALCreate(GDALGetDriverByName("GTiff"), dem.c_str(), 30, 20, 3, GDT_Float32, nullptr);
-  ASSERT_NE(ds, nullptr);
-  double gt[6] = {15.0, 0.001, 0, 78.2, 0, -0.0005};
-  GDALSetGeoTransform(ds, gt);
-  GDALSetProjection(ds, "EPSG:4326");
-  OGRSpatialReferenceH s = OSRNewSpatialReference(nullptr);
-  OSRImportFromEPSG(s, 4326);
-  GDALSetSpatialRef(ds, s);
-  OSRDestroySpatialReference(s);
-  std::vector<float> row(30);
-  for (int b = 1; b <= 3; ++b)
-    for (int j = 0; j < 20; ++j) {
-      for (int i = 0; i < 30; ++i) row[i] = b == 1 ? float(i + j) : 1000.0f;
-      ASSERT_EQ(GDALRasterIO(GDALGetRasterBand(ds, b), GF_Write, 0, j, 30, 1, row.data(), 30, 1, GDT_Float32, 0, 0),
-                CE_None);
-    }
-  GDALClose(ds);
+  write_dem(
+      dem, 30, 20, {15.0, 0.001, 0, 78.2, 0, -0.0005}, "EPSG:4326", [](int i, int j) { return i + j; }, std::nullopt,
+      GDT_Float32, 3);
   voxel::ingest(options(dem));
   const voxel::Manifest m = voxel::read_manifest(path("ds"));
   EXPECT_GE(m.min_m, -0.5);
-  EXPECT_LE(m.max_m, 48.5);  // band 1 spans 0..48
+  EXPECT_LE(m.max_m, 48.5);
   EXPECT_GT(m.max_m, 30.0);
 }
+
+}  // namespace
