@@ -17,6 +17,7 @@
 // of a step; the 16-byte loads of a read's two texel pairs took `high` a further 0.89x.
 #include <cstdint>
 #include <type_traits>
+#include <vector>
 
 #include "columns.hpp"
 #include "sampler.hpp"
@@ -251,10 +252,51 @@ template <bool kBilinear, bool kColor, class Reader>
   return _mm256_cvttpd_epi32(_mm256_ceil_pd(below));
 }
 
+// One group's read, projection and raised y-buffer: the first half of the loop's body.
+struct WideStep {
+  __m256i index, top, empty;
+  __m256d edge_lo, edge_hi;
+  WideSample t;
+  unsigned draw;  // the lanes that draw a span
+};
+template <bool kColor, class Reader>
+[[gnu::target("avx2")]] inline WideStep wide_step(const Reader& r, const Projection& p, const WidePositions& x,
+                                                  const WidePositions& y, int* ybuf, int& filled) {
+  constexpr bool kBilinear = std::is_same_v<typename Reader::Sample, Bilerp>;
+  WideStep s;
+  s.t = wide_sample<kBilinear, kColor>(r, x, y, s.index);  // read
+  s.empty = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ybuf));
+  s.edge_lo = wide_edge(p, _mm256_castps256_ps128(s.t.code));  // project
+  s.edge_hi = wide_edge(p, _mm256_extractf128_ps(s.t.code, 1));
+  s.top = _mm256_setr_m128i(wide_top_row(s.edge_lo, _mm256_castsi256_si128(s.empty)),
+                            wide_top_row(s.edge_hi, _mm256_extracti128_si256(s.empty, 1)));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(ybuf), s.top);  // raise the y-buffer
+  const __m256i draws = _mm256_cmpgt_epi32(s.empty, s.top);
+  const __m256i fills = _mm256_and_si256(draws, _mm256_cmpeq_epi32(s.top, _mm256_setzero_si256()));
+  filled += __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(fills))));
+  s.draw = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(draws)));
+  return s;
+}
+
+// A group's spans between the two passes below: rows, and the colours (bilinear) or the texels'
+// indices (nearest: a colour is read for a drawing column only).
+struct alignas(32) GroupSpans {
+  int top[8], empty[8];
+  Pixel color[8];
+  unsigned draw;
+};
+
 // Columns [k0, k1) in groups of eight; returns the first column not done (the scalar loop takes
-// the rest). `open` counts the columns not yet full. Blending, every column's sample is kept as
-// its previous one (Columns) and the drawing columns' spans are blended one by one as the scalar
-// loop blends them.
+// the rest). `open` counts the columns not yet full.
+// Without blending, in two passes: every group read, projected and its y-buffer raised first,
+// the spans noted; then the spans drawn. Whether a group draws depends on its read, and taken
+// group by group that branch held the reads of the next groups until the one before came in,
+// where a large map misses the caches (frame by frame interleaved against the one-pass loop:
+// `fast` 0.91-0.99x of its time, 1280x720 views of the 4096^2 dataset and the issue-14 scene, 1
+// and 2 threads; the HTTP benchmark's render 0.88-0.94x).
+// Blending, in one pass: a span blends from its column's previous sample, which the step then
+// replaces (every column's sample is kept, Columns); two passes measured no faster there (the
+// blend's arithmetic is most of a step) and would need the previous samples noted as well.
 template <bool kBlend, class Reader>
 [[gnu::target("avx2")]] int sweep_line_avx2(const Reader& shifted, const Projection p, double d, int k0, int k1, int s0,
                                             Columns& cols, int& open, StripWriter out) {
@@ -264,51 +306,54 @@ template <bool kBlend, class Reader>
   int* const ybuf = cols.ybuf.data();
   const int first = k0 - reader_shift(shifted);  // the reader's sample of column k0
   WidePositions x(r.line.x0, r.line.dx, first), y(r.line.y0, r.line.dy, first);
-  int k = k0, filled = 0;  // columns filled here (a local, kept in a register)
-  for (; k + 8 <= k1; k += 8, x.next(), y.next()) {
-    __m256i index;
-    const WideSample t = wide_sample<kBilinear, kColor>(r, x, y, index);  // read
-    const __m256i empty = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ybuf + k));
-    const __m256d edge_lo = wide_edge(p, _mm256_castps256_ps128(t.code));  // project
-    const __m256d edge_hi = wide_edge(p, _mm256_extractf128_ps(t.code, 1));
-    const __m256i top = _mm256_setr_m128i(wide_top_row(edge_lo, _mm256_castsi256_si128(empty)),
-                                          wide_top_row(edge_hi, _mm256_extracti128_si256(empty, 1)));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(ybuf + k), top);  // raise the y-buffer
-    const __m256i draws = _mm256_cmpgt_epi32(empty, top);
-    const __m256i fills = _mm256_and_si256(draws, _mm256_cmpeq_epi32(top, _mm256_setzero_si256()));
-    filled += __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(fills))));
-    unsigned draw = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(draws)));
-    if (draw) {  // draw the spans
-      alignas(32) int tv[8], ev[8], iv[8];
-      alignas(32) Pixel cv[8];
-      alignas(32) double edge[8];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(tv), top);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(ev), empty);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(iv), index);
-      if constexpr (kColor) _mm256_store_si256(reinterpret_cast<__m256i*>(cv), t.color);
-      if constexpr (kBlend) {
-        _mm256_store_pd(edge, edge_lo);
-        _mm256_store_pd(edge + 4, edge_hi);
-      }
-      for (; draw; draw &= draw - 1) {
-        const int c = __builtin_ctz(draw), kc = k + c;
-        if constexpr (kBlend)
+  const int groups = (k1 - k0) / 8;
+  int filled = 0;  // columns filled here (a local, kept in a register)
+  if constexpr (kBlend) {
+    for (int k = k0; k < k0 + 8 * groups; k += 8, x.next(), y.next()) {
+      const WideStep s = wide_step<kColor>(r, p, x, y, ybuf + k, filled);
+      if (s.draw) {  // draw the spans
+        alignas(32) int tv[8], ev[8];
+        alignas(32) Pixel cv[8];
+        alignas(32) double edge[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(tv), s.top);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(ev), s.empty);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(cv), s.t.color);
+        _mm256_store_pd(edge, s.edge_lo);
+        _mm256_store_pd(edge + 4, s.edge_hi);
+        for (unsigned draw = s.draw; draw; draw &= draw - 1) {
+          const int c = __builtin_ctz(draw), kc = k + c;
           blended_span(out, s0 + kc, tv[c], ev[c], cols.prev_edge[kc], cols.prev_d[kc], cols.prev_color[kc], edge[c], d,
                        cv[c]);
-        else
-          out.span(s0 + kc, tv[c], ev[c], kBilinear ? cv[c] : r.texels[iv[c]].color, d);
+        }
       }
-    }
-    if constexpr (kBlend) {  // every column's sample is its next step's previous one
-      _mm256_storeu_pd(cols.prev_edge.data() + k, edge_lo);
-      _mm256_storeu_pd(cols.prev_edge.data() + k + 4, edge_hi);
+      // every column's sample is its next step's previous one
+      _mm256_storeu_pd(cols.prev_edge.data() + k, s.edge_lo);
+      _mm256_storeu_pd(cols.prev_edge.data() + k + 4, s.edge_hi);
       _mm256_storeu_pd(cols.prev_d.data() + k, _mm256_set1_pd(d));
       _mm256_storeu_pd(cols.prev_d.data() + k + 4, _mm256_set1_pd(d));
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(cols.prev_color.data() + k), t.color);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(cols.prev_color.data() + k), s.t.color);
+    }
+  } else {
+    thread_local std::vector<GroupSpans> spans;  // grown to the widest run, then reused
+    if (spans.size() < std::size_t(groups)) spans.resize(std::size_t(groups));
+    for (int g = 0; g < groups; ++g, x.next(), y.next()) {  // read, project, raise the y-buffer
+      const WideStep s = wide_step<kColor>(r, p, x, y, ybuf + k0 + 8 * g, filled);
+      GroupSpans& n = spans[std::size_t(g)];
+      n.draw = s.draw;
+      _mm256_store_si256(reinterpret_cast<__m256i*>(n.top), s.top);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(n.empty), s.empty);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(n.color), kColor ? s.t.color : s.index);
+    }
+    for (int g = 0; g < groups; ++g) {  // draw the spans
+      const GroupSpans& n = spans[std::size_t(g)];
+      for (unsigned draw = n.draw; draw; draw &= draw - 1) {
+        const int c = __builtin_ctz(draw), kc = k0 + 8 * g + c;
+        out.span(s0 + kc, n.top[c], n.empty[c], kColor ? n.color[c] : r.texels[n.color[c]].color, d);
+      }
     }
   }
   open -= filled;
-  return k;
+  return k0 + 8 * groups;
 }
 
 #endif
