@@ -16,6 +16,8 @@
 // - reads in fixed point take the same loop eight columns at a time where the CPU has AVX2
 //   (sweep_avx2.hpp): gathers keep eight reads in flight where a large dataset misses the caches,
 //   a bilinear read and its colour blend are eight lanes' arithmetic, and the same bytes come out;
+//   without blending the loop goes over a run twice, reading, projecting and raising the y-buffer
+//   first and drawing the noted spans after, so that no branch on a read holds the reads after it;
 // - a blended span needs the column's previous sample: each column keeps its edge, depth and
 //   colour (columns.hpp), the colour made at the step that reads it (the wide loop makes eight at
 //   once; made only on drawing, it would need the sample's four texels kept instead);
