@@ -40,9 +40,10 @@ struct Job {
   const std::function<void(int)>* task = nullptr;
   int n = 0;
   std::atomic<int> next{0};
-  int helpers = 0;  // workers still wanted, guarded by the pool mutex
-  int active = 0;   // workers inside drain(), guarded by the pool mutex
-  std::exception_ptr error;
+  int helpers = 0;           // workers still wanted, guarded by the pool mutex
+  int active = 0;            // workers inside drain(), guarded by the pool mutex
+  std::exception_ptr error;  // of the lowest task that threw: the same error whatever the timing
+  int error_task = 0;
   std::mutex error_mutex;
 
   void drain() {
@@ -51,7 +52,10 @@ struct Job {
         (*task)(i);
       } catch (...) {
         std::lock_guard lock(error_mutex);
-        if (!error) error = std::current_exception();
+        if (!error || i < error_task) {
+          error = std::current_exception();
+          error_task = i;
+        }
       }
     }
   }

@@ -201,8 +201,8 @@ class PinnedView {
   };
   void want_level(int k, double d0, double d1, const Camera& camera, const View& view);
   void want_all(int k);
-  // Runs load(i) for every wanted tile on the view's threads; the first error is rethrown after
-  // all finished.
+  // Runs load(i) for every wanted tile on the view's threads; the error of the first failing tile
+  // (wanted order) is rethrown after all finished.
   void load_wanted(const std::function<void(int)>& load) const;
 
   const Terrain* terrain_;

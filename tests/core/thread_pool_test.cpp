@@ -7,9 +7,11 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -63,6 +65,34 @@ TEST(ThreadPool, BackgroundJobRethrowsTheFirstError) {
                    JobPriority::background),
                std::runtime_error);
   EXPECT_EQ(ran.load(), 64);  // the others still ran: the job finishes before the rethrow
+}
+
+TEST(ThreadPool, TheLowestFailingTasksErrorIsRethrownWhateverFailsFirst) {
+  // Task 3 throws after task 40 has thrown (it waits for it): the error is still task 3's, as
+  // on one thread, where the job stops at task 3.
+  for (JobPriority priority : {JobPriority::interactive, JobPriority::background}) {
+    std::atomic<bool> late_thrown{false};
+    std::string message;
+    try {
+      parallel_for(
+          64, 2,
+          [&](int i) {
+            if (i == 40) {
+              late_thrown = true;
+              throw std::runtime_error("task 40");
+            }
+            if (i == 3) {
+              for (int spin = 0; spin < 2000 && !late_thrown; ++spin)
+                std::this_thread::sleep_for(std::chrono::milliseconds(1));
+              throw std::runtime_error("task 3");
+            }
+          },
+          priority);
+    } catch (const std::runtime_error& e) {
+      message = e.what();
+    }
+    EXPECT_EQ(message, "task 3") << (priority == JobPriority::interactive ? "interactive" : "background");
+  }
 }
 
 TEST(ThreadPool, BackgroundAndInteractiveJobsRunAtOnce) {

@@ -20,7 +20,9 @@ enum class JobPriority { interactive, background };
 constexpr int kBackgroundNice = 10;
 
 // Runs task(0..n-1) on up to `threads` threads (0: every usable CPU), the caller among them for
-// interactive jobs. Exceptions from tasks are rethrown (the first one) after all tasks finished.
+// interactive jobs. An exception from a task is rethrown after all tasks finished: that of the
+// lowest task that threw, so that a job with several failures (a view over several bad tiles)
+// reports the same one on every run, as it does on one thread (which stops at the first).
 void parallel_for(int n, int threads, const std::function<void(int)>& task,
                   JobPriority priority = JobPriority::interactive);
 
