@@ -1,20 +1,23 @@
 #pragma once
-// The sweep's inner loop eight columns at a time (AVX2), for reads in fixed point on a level in
-// one array or a run in one tile, nearest or bilinear. Per group of eight neighbouring columns:
-// read their samples (gathers: the height codes, and the colours where the span needs them before
-// it is drawn, i.e. bilinear or blended), project them (in double, as the scalar loop does),
-// compare with their y-buffer entries, draw the spans of those that draw one by one, raise the
-// y-buffer; blending, keep every column's sample as its previous one (columns.hpp). Same pixels
-// as the scalar loop: each lane does the scalar loop's operations in the same order (no FMA: the
-// functions are compiled for "avx2" without "fma", so a multiply and an add stay two roundings).
+// The sweep's inner loop eight columns at a time (AVX2), for reads in fixed point on a level in one
+// array or a run in one tile, nearest or bilinear. Per group of eight neighbouring columns: read
+// their samples (gathers: the height codes, and the colours where the span needs them before it is
+// drawn, i.e. bilinear or blended), project them (in double, as the scalar loop does), compare with
+// their y-buffer entries, raise the y-buffer, draw the spans of those that draw one by one (without
+// blending, after every group of the run has been read: sweep_line_avx2); blending, keep every
+// column's sample as its previous one (columns.hpp). Same pixels as the scalar loop: each lane does
+// the scalar loop's operations in the same order (no FMA: the functions are compiled for "avx2"
+// without "fma", so a multiply and an add stay two roundings).
 //
 // Why it pays: on a large dataset most reads miss the caches, and the scalar loop, whose every
-// drawing column (one in five) is a branch the predictor misses, keeps few of them in flight; a
-// gather keeps eight. 1280x720 `fast` over the 4096^2 synthetic dataset: 0.55-0.78x CPU; on a
-// 1024^2 map that stays in the L3 cache, the same as the scalar loop (within 4 %). Bilinear and
-// blended (`balanced`, `high`, C1W/D1 1920x1080, one thread): 0.62-0.64x of the scalar loop
-// (`voxel bench --scalar`) with gathers alone, where the four reads and the colour blend are most
-// of a step; the 16-byte loads of a read's two texel pairs took `high` a further 0.89x.
+// drawing column (44 % of `fast`'s column steps on the HTTP benchmark's views) is a branch the
+// predictor misses, keeps few of them in flight; a gather keeps eight, and a pass over the run with
+// no branch on a read keeps those of several groups. 1280x720 `fast` over the 4096^2 synthetic
+// dataset: 0.55-0.78x CPU; on a 1024^2 map that stays in the L3 cache, the same as the scalar loop
+// (within 4 %). Bilinear and blended (`balanced`, `high`, C1W/D1 1920x1080, one thread): 0.62-0.64x
+// of the scalar loop (`voxel bench --scalar`) with gathers alone, where the four reads and the
+// colour blend are most of a step; the 16-byte loads of a read's two texel pairs took `high` a
+// further 0.89x.
 #include <cstdint>
 #include <type_traits>
 #include <vector>
