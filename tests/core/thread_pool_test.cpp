@@ -69,7 +69,9 @@ TEST(ThreadPool, BackgroundJobRethrowsTheFirstError) {
 
 TEST(ThreadPool, TheLowestFailingTasksErrorIsRethrownWhateverFailsFirst) {
   // Task 3 throws after task 40 has thrown (it waits for it): the error is still task 3's, as
-  // on one thread, where the job stops at task 3.
+  // on one thread, where the job stops at task 3. With one CPU the tasks run in order and task 40
+  // never throws first: nothing to check.
+  if (usable_cpus() < 2) GTEST_SKIP() << "one CPU: the tasks run one after the other";
   for (JobPriority priority : {JobPriority::interactive, JobPriority::background}) {
     std::atomic<bool> late_thrown{false};
     std::string message;
