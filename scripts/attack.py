@@ -328,11 +328,35 @@ def vanished_folder():
     report("datasets folder gone", status == 503, f"/readyz {status}")
 
 
+def smuggling():
+    """Issue 31: a second request hidden in the body of a GET, HEAD or OPTIONS (the front read the
+    length, httplib read no body, so the body was served as a request of its own), and framing
+    that two parsers read differently (space before the colon, obs-fold, a coding not chunked)."""
+    hidden = f"GET {VIEW} HTTP/1.1\r\nHost: x\r\n\r\n"
+    cases = [(m, f"{m} /v1/datasets HTTP/1.1\r\nHost: x\r\nContent-Length: {len(hidden)}\r\n\r\n")
+             for m in ("GET", "HEAD", "OPTIONS")]
+    cases += [("Content-Length :", "POST /v1/flyover?dataset=rmnp HTTP/1.1\r\nHost: x\r\nContent-Length : 2\r\n\r\n{}"),
+              ("obs-fold", "GET /v1/datasets HTTP/1.1\r\nHost: x\r\nX-A: 1\r\n 2\r\n\r\n"),
+              ("Transfer-Encoding: gzip",
+               "POST /v1/flyover?dataset=rmnp HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: gzip\r\n\r\n0\r\n\r\n")]
+    for name, first in cases:
+        s = connect()
+        s.sendall((first + hidden).encode())
+        data = read_until_closed_or(s, 4)
+        s.close()
+        answers = data.count(b"HTTP/1.1 ")
+        status = data[9:12].decode(errors="replace")
+        held = answers == 1 and (status.startswith("4") or status == "501")
+        held = held and b"image/png" not in data
+        report(f"smuggling, {name}", held, f"{answers} responses, first {status}, "
+               f"{'a render was served' if b'image/png' in data else 'no render'}")
+
+
 try:
     for attack in (slowloris, header_flood, one_lock, pipelining, lambda: huge_length(10**12, "1e12"),
                    lambda: huge_length(10**9, "1e9"), bad_utf8_name, tiny_fov, idle_keepalive, close_after_error,
                    nul_in_value, broken_tiles, symlinked_dataset, manifest_wrong_type, vanished_folder,
-                   flyover_outlives_client):
+                   flyover_outlives_client, smuggling):
         if server.poll() is not None:
             report("server alive", False, f"exited with {server.returncode}")
             break

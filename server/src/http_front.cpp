@@ -361,13 +361,13 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   c.head_len = end + term;
   // The request line: httplib answers a malformed one with 400 but would keep the connection
   // (it never reads its Connection header); answered here, the connection ends.
+  const std::string_view request_line = u.substr(0, std::min(u.find('\n'), end));
+  const auto sp1 = request_line.find(' '), sp2 = request_line.rfind(' ');
+  const std::string_view method = request_line.substr(0, std::min(sp1, request_line.size()));
+  std::string_view version = sp2 == std::string_view::npos ? "" : request_line.substr(sp2 + 1);
+  if (!version.empty() && version.back() == '\r') version.remove_suffix(1);
   {
-    const std::string_view line = u.substr(0, std::min(u.find('\n'), end));
-    const auto sp1 = line.find(' '), sp2 = line.rfind(' ');
     static const std::string_view methods[] = {"GET", "HEAD", "POST", "PUT", "DELETE", "OPTIONS", "PATCH"};
-    const std::string_view method = line.substr(0, std::min(sp1, line.size()));
-    std::string_view version = sp2 == std::string_view::npos ? "" : line.substr(sp2 + 1);
-    if (!version.empty() && version.back() == '\r') version.remove_suffix(1);
     const bool known = std::find(std::begin(methods), std::end(methods), method) != std::end(methods);
     if (sp1 == std::string_view::npos || sp1 == sp2 || !known || (version != "HTTP/1.1" && version != "HTTP/1.0")) {
       answer_early(c, {400, "",
@@ -377,19 +377,35 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
       return HeadState::Answered;
     }
   }
-  // The framing of the body: what the front must know to answer 413 without reading it.
+  // The framing of the body: what the front must know to answer 413 without reading it. The
+  // front and httplib must agree on where the body ends, or the rest is read as a second request
+  // (smuggling, RFC 9112 11.2): every header line that two parsers could read differently is
+  // refused here, and so is a body on any method but POST, which httplib would not read.
   std::string_view head = u.substr(0, end);
   std::optional<std::uint64_t> length;
   bool chunked = false, bad_length = false;
+  std::string transfer_encoding;
   std::size_t line_start = head.find('\n');
   while (line_start != std::string_view::npos && line_start < head.size()) {
     std::size_t next = head.find('\n', line_start + 1);
     std::string line(
         head.substr(line_start + 1, (next == std::string_view::npos ? head.size() : next) - line_start - 1));
     line_start = next;
-    auto colon = line.find(':');
-    if (colon == std::string::npos) continue;  // httplib answers 400
-    std::string name = lower(trim(line.substr(0, colon))), value = trim(line.substr(colon + 1));
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const auto colon = line.find(':');
+    const char* fault = nullptr;
+    if (line[0] == ' ' || line[0] == '\t')
+      fault = "a folded header line (obs-fold, RFC 9112 5.2) is not accepted";
+    else if (colon == std::string::npos)
+      fault = "a header line without a colon";
+    else if (colon == 0 || line.find_first_of(" \t") < colon)
+      fault = "whitespace in a header field name or before its colon (RFC 9112 5.1)";
+    if (fault) {
+      answer_early(c, {400, "", fault, ""});
+      return HeadState::Answered;
+    }
+    std::string name = lower(line.substr(0, colon)), value = trim(line.substr(colon + 1));
     if (name == "content-length") {
       std::uint64_t v = 0;
       bool digits = !value.empty() && value.size() <= 19 &&
@@ -399,11 +415,27 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
       length = v;
     } else if (name == "transfer-encoding") {
       chunked = true;
+      if (!transfer_encoding.empty()) transfer_encoding += ", ";
+      transfer_encoding += lower(value);
     }
   }
   if (bad_length || (length && chunked)) {
     answer_early(c,
                  {400, "Content-Length", "Content-Length must be one decimal number, without Transfer-Encoding", ""});
+    return HeadState::Answered;
+  }
+  if (chunked && version == "HTTP/1.0") {
+    answer_early(c, {400, "Transfer-Encoding", "Transfer-Encoding is not allowed on an HTTP/1.0 request", ""});
+    return HeadState::Answered;
+  }
+  if (chunked && transfer_encoding != "chunked") {
+    answer_early(
+        c, {501, "Transfer-Encoding",
+            "Transfer-Encoding must be exactly \"chunked\" (got \"" + transfer_encoding.substr(0, 64) + "\")", ""});
+    return HeadState::Answered;
+  }
+  if (method != "POST" && (chunked || length.value_or(0) > 0)) {
+    answer_early(c, {400, "body", std::string(method) + " requests carry no body (only POST reads one)", ""});
     return HeadState::Answered;
   }
   if (length && *length > std::uint64_t(limits_.max_body_bytes)) {
