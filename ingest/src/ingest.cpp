@@ -1,14 +1,16 @@
-// The ingest pipeline, streamed in strips of one tile row:
-//   1. open the DEM and decide its grid (kept or warped; dem_reader)
-//   2. materialise it once in a work folder inside the dataset's temporary folder, counting the
-//      voids and filling those within --fill-distance in the same pass (work_dem, void_fill); the
-//      rest stay nodata (NaN here, code 0 in the tiles)
-//   3. periodic: fit the wrap corrections from the edge rows (periodic)
-//   4. the height range (quantisation needs it before any tile): from the copy, or a pass over
-//      the corrected strips for a periodic map
-//   5. a pass over the strips with halo rows: hillshade, shadows, AO, imagery, colour; level-0 tiles
-//      and, through PyramidWriter, every coarser level
-//   6. level0.vrt, manifest, commit (the renderer's DatasetWriter renames into place).
+// The ingest pipeline, streamed in strips of one tile row. `ingest()` at the bottom reads as its
+// stages, each a named function here:
+//   1. open_dem (dem_reader) decides the grid (kept or warped); plan_color decides the colour base
+//   2. materialise_dem copies it once into a work folder inside the dataset's temporary folder,
+//      counting the voids and filling those within --fill-distance in the same pass (work_dem,
+//      void_fill); the rest stay nodata (NaN here, code 0 in the tiles)
+//   3. fit_wrap: for a periodic map, the wrap corrections from the edge rows (periodic)
+//   4. height_range (quantisation needs it before any tile): from the copy, or a pass over the
+//      corrected strips for a periodic map
+//   5. write_strips: a pass over the strips with halo rows (strip_shading): hillshade, shadows,
+//      AO, imagery, colour; level-0 tiles and, through PyramidWriter, every coarser level
+//   6. describe (the manifest's keys), then write_vrts_and_commit (the renderer's DatasetWriter
+//      renames into place).
 // Memory is bounded by the strip: (tile + 2 * halo) rows x width x ~20 bytes, halo = 1 row, or
 // with --shadows the rows the sun line can cross (relief * z / (tan(altitude) * cell)), plus the
 // pyramid buffers (~2 tile rows x width x 7 bytes) and GDAL's block cache (capped at 64 MiB).
@@ -112,6 +114,25 @@ void check_target(const IngestOptions& o) {
   fs::remove(probe, ec);
 }
 
+// GDAL once per process, its block cache capped (the strips bound the rest of the memory).
+void prepare_gdal() {
+  ensure_gdal();
+  if (GDALGetCacheMax64() > (std::int64_t(64) << 20)) GDALSetCacheMax64(std::int64_t(64) << 20);
+}
+
+// The manifest's grid keys; the rest (describe) once the pixels are known.
+Manifest grid_manifest(const IngestOptions& o, const Grid& grid) {
+  Manifest m;
+  m.width = grid.width;
+  m.height = grid.height;
+  m.tile_size = o.tile;
+  m.levels = levels_for(grid.width, grid.height, o.tile);
+  m.bits = o.bits;
+  m.cell_size_m = grid.cell_m;
+  m.periodic = o.periodic;
+  return m;
+}
+
 // The renderer's writer, with its errors re-said about --out.
 std::unique_ptr<DatasetWriter> open_writer(const IngestOptions& o, const Manifest& m) {
   try {
@@ -119,6 +140,312 @@ std::unique_ptr<DatasetWriter> open_writer(const IngestOptions& o, const Manifes
   } catch (const Error& e) {
     throw Error(o.out, std::string("cannot be written: ") + e.what());
   }
+}
+
+// What the colour options decide before any pixel is read.
+struct ColorPlan {
+  Base base = Base::tint;
+  ReliefRamp ramp;        // unresolved until the height range is known (resolve_ramp)
+  bool use_ramp = false;  // the ramp colours (relief) or fills imagery gaps
+  ImageryOptions imagery;
+};
+
+// Reads the ramp and checks the imagery's overlap first, so a bad file fails before pixel work.
+ColorPlan plan_color(const IngestOptions& o, const Grid& grid) {
+  ColorPlan c;
+  if (!o.relief_colors.empty()) c.ramp = read_relief_ramp(o.relief_colors);
+  if (o.color == ColorMode::shade)
+    c.base = Base::shade;
+  else if (o.color == ColorMode::relief ||
+           (o.color == ColorMode::automatic && o.imagery.empty() && !o.relief_colors.empty()))
+    c.base = Base::relief;
+  else if (o.color == ColorMode::imagery || (o.color == ColorMode::automatic && !o.imagery.empty()))
+    c.base = Base::imagery;
+  c.imagery.bands = o.bands;
+  c.imagery.resampling = resampling_name(o.resampling);
+  // Percentages of the ramp are of the valid range; imagery with gaps also falls back to the ramp.
+  c.use_ramp = !o.relief_colors.empty() && (c.base == Base::relief || c.base == Base::imagery);
+  if (c.base == Base::imagery) check_imagery_overlap(o.imagery, grid, c.imagery);
+  return c;
+}
+
+// The work raster lives inside the temporary dataset folder, so every exit path removes it.
+std::unique_ptr<WorkDem> materialise_dem(const IngestOptions& o, const DemSource& src, const std::string& work_dir) {
+  std::filesystem::create_directories(work_dir);
+  auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, o.tile, o.fill_distance);
+  if (o.periodic && work->nodata() > 0)
+    throw Error("--periodic", std::to_string(work->nodata()) + " samples of " + o.dem +
+                                  " stay nodata with --fill-distance " + std::to_string(o.fill_distance) +
+                                  "; a periodic map needs none (raise --fill-distance)");
+  return work;
+}
+
+// Mostly-nodata tiles are long runs of code 0 that zlib packs well unfiltered, and libpng's
+// adaptive filter choice was a large share of the CPU time on the mostly-nodata benchmark DEM
+// (docs/ingest.md): skip it when most samples are nodata (dense DEMs keep the adaptive filters).
+void choose_tile_encoding(DatasetWriter& writer, const WorkDem& work) {
+  if (2 * work.nodata() > std::int64_t(work.width()) * work.height()) writer.set_png_options({1, true});
+}
+
+// The periodic wrap corrections of heights and imagery, fitted once from the edge rows; both
+// fixes do nothing for a non-periodic map. Rows are fixed one by one, columns from the fixed
+// edge rows.
+struct WrapFix {
+  bool periodic = false;
+  int width = 0, height = 0, band = 0;
+  ColumnFix heights;
+  std::array<ColumnFix, 3> image;  // per colour channel
+
+  // r holds rows [first_row, first_row + r.height), which may reach outside the map (halo rows).
+  void fix_rows(Raster<float>& r, int first_row) const {
+    if (!periodic) return;
+    for (int j = 0; j < r.height; ++j) {
+      fix_line(&r.at(0, j), width, 1, band);
+      heights.apply(&r.at(0, j), ((first_row + j) % height + height) % height);
+    }
+  }
+  // im holds rows [first_row, first_row + rows) inside the map.
+  void fix_image(Imagery& im, int first_row) const {
+    if (!periodic) return;
+    Raster<float> plane(width, im.rgb.height);
+    for (int ch = 0; ch < 3; ++ch) {
+      for (std::size_t k = 0; k < plane.v.size(); ++k) plane.v[k] = im.rgb.rgb[3 * k + ch];
+      for (int j = 0; j < plane.height; ++j) {
+        fix_line(&plane.at(0, j), width, 1, band);
+        image[ch].apply(&plane.at(0, j), first_row + j);
+      }
+      for (std::size_t k = 0; k < plane.v.size(); ++k)
+        im.rgb.rgb[3 * k + ch] = std::uint8_t(std::clamp(std::lround(plane.v[k]), 0L, 255L));
+    }
+  }
+};
+
+// The column fix of one channel from its two top and two bottom rows (each row-fixed first).
+ColumnFix column_fix_from_edges(Raster<float> top, Raster<float> bottom, int band, int map_height) {
+  const int W = top.width;
+  for (int j = 0; j < 2; ++j) {
+    fix_line(&top.at(0, j), W, 1, band);
+    fix_line(&bottom.at(0, j), W, 1, band);
+  }
+  return ColumnFix::from_edge_rows(&top.at(0, 0), &top.at(0, 1), &bottom.at(0, 0), &bottom.at(0, 1), W, map_height,
+                                   band);
+}
+
+WrapFix fit_wrap(const IngestOptions& o, const WorkDem& work, const Grid& grid, const ColorPlan& color) {
+  WrapFix f;
+  f.periodic = o.periodic;
+  f.width = grid.width;
+  f.height = grid.height;
+  f.band = periodic_band(grid.width, grid.height);
+  if (!o.periodic) return f;
+  const int W = grid.width, H = grid.height;
+  f.heights = column_fix_from_edges(work.rows(0, 2, false), work.rows(H - 2, H, false), f.band, H);
+  if (color.base == Base::imagery) {
+    const Imagery top = warp_imagery(o.imagery, grid, 0, 2, color.imagery),
+                  bottom = warp_imagery(o.imagery, grid, H - 2, H, color.imagery);
+    for (int ch = 0; ch < 3; ++ch) {
+      Raster<float> t(W, 2), b(W, 2);
+      for (std::size_t k = 0; k < t.v.size(); ++k) {
+        t.v[k] = top.rgb.rgb[3 * k + ch];
+        b.v[k] = bottom.rgb.rgb[3 * k + ch];
+      }
+      f.image[ch] = column_fix_from_edges(std::move(t), std::move(b), f.band, H);
+    }
+  }
+  return f;
+}
+
+struct HeightRange {
+  double min_m = 0, max_m = 0;
+};
+
+// Known from the copy, unless the periodic corrections change it.
+HeightRange height_range(const WorkDem& work, const WrapFix& wrap, int strip_rows) {
+  if (!wrap.periodic) return {work.min_m(), work.max_m()};
+  HeightRange r{1e300, -1e300};
+  const int H = work.height();
+  for (int y0 = 0; y0 < H; y0 += strip_rows) {
+    Raster<float> rows = work.rows(y0, std::min(H, y0 + strip_rows), false);
+    wrap.fix_rows(rows, y0);
+    for (float v : rows.v) {
+      r.min_m = std::min(r.min_m, double(v));
+      r.max_m = std::max(r.max_m, double(v));
+    }
+  }
+  return r;
+}
+
+// How each strip is shaded, and the rows it needs beyond its own.
+struct StripShading {
+  ShadeParams shade;
+  AoParams ao;
+  int halo = 1;
+};
+
+StripShading strip_shading(const IngestOptions& o, const Grid& grid, HeightRange range) {
+  StripShading s;
+  s.shade.algorithm = o.hillshade;
+  s.shade.azimuth = o.azimuth;
+  s.shade.altitude = o.altitude;
+  s.shade.z = o.z_factor * o.exaggeration;
+  s.shade.periodic_x = o.periodic;
+  // 1 row for the 3 x 3 kernel; with shadows, as far as the sun line can travel before it clears
+  // the highest sample; with AO, the horizon search radius.
+  if (o.shadows) {
+    const double az = o.azimuth * std::numbers::pi / 180;
+    const double step_m = std::hypot(std::sin(az) * grid.cell_m[0], std::cos(az) * grid.cell_m[1]);
+    const double steps =
+        (range.max_m - range.min_m) * s.shade.z / (std::tan(o.altitude * std::numbers::pi / 180) * step_m);
+    s.halo = 2 + int(std::min(double(grid.height), std::ceil(steps * std::abs(std::cos(az)))));
+  }
+  s.ao.directions = o.ao_directions;
+  s.ao.radius = o.ao_radius;
+  s.ao.z = s.shade.z;
+  s.ao.periodic_x = o.periodic;
+  if (o.ao) s.halo = std::max(s.halo, o.ao_radius);
+  return s;
+}
+
+// Rows [first, first + n) of r.
+template <class R>
+R rows_of(const R& r, int first, int n) {
+  R out(r.width, n);
+  std::copy_n(r.v.begin() + std::ptrdiff_t(std::size_t(first) * r.width), out.v.size(), out.v.begin());
+  return out;
+}
+
+// One pass over the strips of one tile row each, read with their halo rows; each strip's own
+// rows go to the pyramid as heights and colours.
+void write_strips(const IngestOptions& o, const Grid& grid, const WorkDem& work, const WrapFix& wrap,
+                  const ColorPlan& color, const StripShading& shading, HeightRange range, PyramidWriter& pyramid,
+                  const ProgressFn& report) {
+  const int H = grid.height, ts = o.tile, halo = shading.halo;
+  const bool periodic = o.periodic;
+  const bool imagery = color.base == Base::imagery;
+  for (int y0 = 0; y0 < H; y0 += ts) {
+    const int y1 = std::min(H, y0 + ts);
+    const int ya = periodic ? y0 - halo : std::max(0, y0 - halo);
+    const int yb = periodic ? y1 + halo : std::min(H, y1 + halo);
+    Raster<float> win = work.rows(ya, yb, periodic);
+    wrap.fix_rows(win, ya);
+    Raster<float> shade = hillshade(win, grid.cell_m[0], grid.cell_m[1], shading.shade);
+    Raster<std::uint8_t> shadow;
+    if (o.shadows) shadow = cast_shadows(win, grid.cell_m[0], grid.cell_m[1], shading.shade);
+    const int off = y0 - ya, n = y1 - y0;
+    Raster<float> z = rows_of(win, off, n), s = rows_of(shade, off, n);
+    Raster<std::uint8_t> sh;
+    if (o.shadows) sh = rows_of(shadow, off, n);
+    Imagery im;
+    if (imagery) {
+      im = warp_imagery(o.imagery, grid, y0, y1, color.imagery);
+      wrap.fix_image(im, y0);
+    }
+    Raster<float> svf;
+    if (o.ao) svf = sky_view(win, off, off + n, grid.cell_m[0], grid.cell_m[1], shading.ao);
+    RgbRaster rgb = colorize(z, s, o.shadows ? &sh : nullptr, imagery ? &im : nullptr, color.base, range.min_m,
+                             range.max_m, color.use_ramp ? &color.ramp : nullptr, o.ao ? &svf : nullptr);
+    pyramid.push_level0(std::move(z), std::move(rgb));
+    report(0.2 + 0.75 * y1 / H, "tiles");
+  }
+}
+
+// sources[]: each input with its role and checksum.
+nlohmann::json source_list(const IngestOptions& o, const ColorPlan& color) {
+  nlohmann::json sources = nlohmann::json::array();
+  auto add_source = [&](const std::string& path, const char* role) {
+    sources.push_back({{"file", std::filesystem::path(path).filename().string()},
+                       {"path", path},
+                       {"role", role},
+                       {"sha256", sha256_file(path)}});
+  };
+  add_source(o.dem, "dem");
+  if (color.base == Base::imagery)
+    for (const auto& im : o.imagery) add_source(im, "imagery");
+  return sources;
+}
+
+// What the pixel work found (the heights' codes and voids).
+struct Elevation {
+  Quantizer q;
+  HeightRange range;
+  std::int64_t voids_filled = 0, nodata_samples = 0;
+};
+
+// The manifest's keys beyond the grid: docs/design.md's, the rest in extra.
+void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const ColorPlan& color, const Elevation& e,
+              const WrapFix& wrap, double max_error_m) {
+  m.scale = e.q.scale;
+  m.offset = e.q.offset;
+  m.min_m = e.range.min_m;
+  m.max_m = e.range.max_m;
+  m.voids_filled = e.voids_filled;
+  m.nodata_samples = e.nodata_samples;
+  if (e.nodata_samples > 0) m.nodata_code = 0;
+  m.nodata_as = o.nodata_as == NodataAs::sea ? "sea" : "void";
+  auto& x = m.extra;
+  const Grid& grid = src.grid;
+  if (!grid.wkt.empty()) x["crs"] = {{"wkt", grid.wkt}, {"epsg", grid.epsg}};
+  x["geotransform"] = grid.gt;
+  x["hillshade"] = {{"algorithm", algorithm_name(o.hillshade)},
+                    {"azimuth", o.azimuth},
+                    {"altitude", o.altitude},
+                    {"z_factor", o.z_factor},
+                    {"exaggeration", o.exaggeration},
+                    {"shadows", o.shadows},
+                    {"shadow_factor", 0.5},
+                    {"scale", "gdaldem: 1 + 254 * cos(incidence)"}};
+  x["color"] = color.base == Base::shade     ? "shade"
+               : color.base == Base::imagery ? "imagery x shade / 255"
+               : color.base == Base::relief  ? "relief ramp x shade / 255"
+                                             : "hypsometric tint x shade / 255";
+  if (color.use_ramp)
+    x["relief_colors"] = {
+        {"source", o.relief_colors}, {"file", color.ramp.source}, {"sha256", sha256_file(color.ramp.source)}};
+  if (color.base == Base::imagery)
+    x["imagery"] = {{"bands", o.bands.empty() ? nlohmann::json("auto") : nlohmann::json(o.bands)},
+                    {"resampling", resampling_name(o.resampling)}};
+  if (o.ao)
+    x["ambient_occlusion"] = {{"method", "sky-view factor 1 - mean sin(horizon angle)"},
+                              {"directions", o.ao_directions},
+                              {"radius_samples", o.ao_radius},
+                              {"applied", "colour x svf"}};
+  x["vertical_exaggeration"] = o.exaggeration;
+  x["georeferencing"] = src.georef;
+  x["pyramid"] = {{"color", "area mean"},
+                  {"height", o.lod_height == LodHeight::max ? "max" : "mean"},
+                  {"nodata", "only where all 2 x 2 children are; height and colour from the valid children"}};
+  x["fill_distance"] = o.fill_distance;
+  if (o.periodic) x["periodic_band"] = wrap.band;
+  x["sources"] = source_list(o, color);
+  x["generator"] = std::string("voxel ") + VOXEL_VERSION;
+  x["files"] = {{"level0_vrt", "level0.vrt"}, {"level0_color_vrt", "level0_color.vrt"}};
+  x["quantisation"] = {{"max_error_m", max_error_m}, {"bound_m", e.q.scale / 2}};
+}
+
+void write_vrts_and_commit(DatasetWriter& writer, const Manifest& m, const Grid& grid) {
+  writer.write_file("level0.vrt", level0_vrt(m, grid, false));
+  writer.write_file("level0_color.vrt", level0_vrt(m, grid, true));
+  writer.commit(m);
+}
+
+IngestResult result_of(const IngestOptions& o, const Manifest& m, const Elevation& e, const PyramidWriter& pyramid,
+                       std::chrono::steady_clock::time_point t0) {
+  IngestResult result;
+  result.out = o.out;
+  result.width = m.width;
+  result.height = m.height;
+  result.levels = m.levels;
+  result.tiles = pyramid.tiles();
+  result.scale = e.q.scale;
+  result.offset = e.q.offset;
+  result.min_m = e.range.min_m;
+  result.max_m = e.range.max_m;
+  result.voids_filled = e.voids_filled;
+  result.nodata_samples = e.nodata_samples;
+  result.max_quantisation_error_m = pyramid.max_error_level0();
+  result.manifest = m.to_json();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
 }
 
 }  // namespace
@@ -141,266 +468,48 @@ nlohmann::json IngestResult::summary() const {
 
 IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto report = [&](double f, const std::string& stage) {
+  const ProgressFn report = [&](double f, const std::string& stage) {
     if (progress) progress(f, stage);
   };
   validate(o);
   check_target(o);
-  ensure_gdal();
-  if (GDALGetCacheMax64() > (std::int64_t(64) << 20)) GDALSetCacheMax64(std::int64_t(64) << 20);
+  prepare_gdal();
 
+  // 1. The grid and the colour plan; the writer opens before the pixel work, so a target that
+  // cannot be written fails fast.
   report(0.0, "open");
   const DemSource src = open_dem(o);
-  const Grid& grid = src.grid;
-  const int W = grid.width, H = grid.height, ts = o.tile;
-  const bool periodic = o.periodic;
-  Manifest m;
-  m.width = W;
-  m.height = H;
-  m.tile_size = ts;
-  m.levels = levels_for(W, H, ts);
-  m.bits = o.bits;
-  m.cell_size_m = grid.cell_m;
-  m.periodic = periodic;
-  auto writer = open_writer(o, m);  // before the pixel work: a target that cannot be written fails fast
+  Manifest m = grid_manifest(o, src.grid);
+  auto writer = open_writer(o, m);
+  ColorPlan color = plan_color(o, src.grid);
 
-  Base base = Base::tint;
-  ReliefRamp ramp;
-  if (!o.relief_colors.empty()) ramp = read_relief_ramp(o.relief_colors);  // before pixel work: a bad file fails fast
-  if (o.color == ColorMode::shade)
-    base = Base::shade;
-  else if (o.color == ColorMode::relief ||
-           (o.color == ColorMode::automatic && o.imagery.empty() && !o.relief_colors.empty()))
-    base = Base::relief;
-  else if (o.color == ColorMode::imagery || (o.color == ColorMode::automatic && !o.imagery.empty()))
-    base = Base::imagery;
-  ImageryOptions imagery_options;
-  imagery_options.bands = o.bands;
-  imagery_options.resampling = resampling_name(o.resampling);
-  if (base == Base::imagery) check_imagery_overlap(o.imagery, grid, imagery_options);
-
-  // 2. The work raster lives inside the temporary dataset folder, so every exit path removes it.
+  // 2. The work copy of the DEM, voids filled.
   const std::string work_dir = writer->temp_dir() + "/.work";
-  std::filesystem::create_directories(work_dir);
   report(0.05, "read");
-  auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, ts, o.fill_distance);
-  const std::int64_t voids = work->filled(), nodata = work->nodata();
-  // Mostly-nodata tiles are long runs of code 0 that zlib packs well unfiltered, and libpng's
-  // adaptive filter choice was a fifth of the CPU time on the 93 % nodata benchmark DEM
-  // (docs/ingest.md): skip it when most samples are nodata (tiles +7 % there; +33 % on dense DEMs,
-  // which keep the adaptive filters).
-  if (2 * nodata > std::int64_t(W) * H) writer->set_png_options({1, true});
-  if (periodic && nodata > 0)
-    throw Error("--periodic", std::to_string(nodata) + " samples of " + o.dem + " stay nodata with --fill-distance " +
-                                  std::to_string(o.fill_distance) +
-                                  "; a periodic map needs none (raise --fill-distance)");
+  auto work = materialise_dem(o, src, work_dir);
+  choose_tile_encoding(*writer, *work);
 
-  // 3. Periodic corrections: rows are fixed one by one, columns from the fixed edge rows.
-  const int band = periodic_band(W, H);
-  ColumnFix column_fix;
-  auto fix_rows = [&](Raster<float>& r, int first_row) {
-    if (!periodic) return;
-    for (int j = 0; j < r.height; ++j) {
-      fix_line(&r.at(0, j), W, 1, band);
-      column_fix.apply(&r.at(0, j), ((first_row + j) % H + H) % H);
-    }
-  };
-  if (periodic) {
-    Raster<float> top = work->rows(0, 2, false), bottom = work->rows(H - 2, H, false);
-    for (int j = 0; j < 2; ++j) {
-      fix_line(&top.at(0, j), W, 1, band);
-      fix_line(&bottom.at(0, j), W, 1, band);
-    }
-    column_fix =
-        ColumnFix::from_edge_rows(&top.at(0, 0), &top.at(0, 1), &bottom.at(0, 0), &bottom.at(0, 1), W, H, band);
-  }
-
-  // 4. Height range: known from the copy, unless the periodic corrections change it.
-  double min_m = work->min_m(), max_m = work->max_m();
-  if (periodic) {
-    min_m = 1e300;
-    max_m = -1e300;
-    for (int y0 = 0; y0 < H; y0 += ts) {
-      Raster<float> r = work->rows(y0, std::min(H, y0 + ts), false);
-      fix_rows(r, y0);
-      for (float v : r.v) {
-        min_m = std::min(min_m, double(v));
-        max_m = std::max(max_m, double(v));
-      }
-    }
-  }
-  const Quantizer q = Quantizer::from_range(o.bits, min_m, max_m, nodata > 0);
-  // Percentages of the ramp are of the valid range; imagery with gaps also falls back to the ramp.
-  const bool use_ramp = !o.relief_colors.empty() && (base == Base::relief || base == Base::imagery);
-  if (use_ramp) ramp = ramp.resolved(min_m, max_m);
+  // 3.-4. The wrap corrections, then the height range and the codes.
+  const WrapFix wrap = fit_wrap(o, *work, src.grid, color);
+  Elevation e;
+  e.range = height_range(*work, wrap, o.tile);
+  e.voids_filled = work->filled();
+  e.nodata_samples = work->nodata();
+  e.q = Quantizer::from_range(o.bits, e.range.min_m, e.range.max_m, e.nodata_samples > 0);
+  if (color.use_ramp) color.ramp = color.ramp.resolved(e.range.min_m, e.range.max_m);
   report(0.2, "range");
 
-  ShadeParams sp;
-  sp.algorithm = o.hillshade;
-  sp.azimuth = o.azimuth;
-  sp.altitude = o.altitude;
-  sp.z = o.z_factor * o.exaggeration;
-  sp.periodic_x = periodic;
-  // Rows a strip needs beyond its own: 1 for the 3 x 3 kernel; with shadows, as far as the sun
-  // line can travel before it clears the highest sample.
-  int halo = 1;
-  if (o.shadows) {
-    const double az = o.azimuth * std::numbers::pi / 180;
-    const double step_m = std::hypot(std::sin(az) * grid.cell_m[0], std::cos(az) * grid.cell_m[1]);
-    const double steps = (max_m - min_m) * sp.z / (std::tan(o.altitude * std::numbers::pi / 180) * step_m);
-    halo = 2 + int(std::min(double(H), std::ceil(steps * std::abs(std::cos(az)))));
-  }
-  AoParams ao;
-  ao.directions = o.ao_directions;
-  ao.radius = o.ao_radius;
-  ao.z = sp.z;
-  ao.periodic_x = periodic;
-  if (o.ao) halo = std::max(halo, o.ao_radius);
-
-  // Periodic imagery: the same wrap corrections per colour channel.
-  std::array<ColumnFix, 3> image_fix;
-  auto fix_image = [&](Imagery& im, int first_row) {
-    if (!periodic) return;
-    Raster<float> plane(W, im.rgb.height);
-    for (int ch = 0; ch < 3; ++ch) {
-      for (std::size_t k = 0; k < plane.v.size(); ++k) plane.v[k] = im.rgb.rgb[3 * k + ch];
-      for (int j = 0; j < plane.height; ++j) {
-        fix_line(&plane.at(0, j), W, 1, band);
-        image_fix[ch].apply(&plane.at(0, j), first_row + j);
-      }
-      for (std::size_t k = 0; k < plane.v.size(); ++k)
-        im.rgb.rgb[3 * k + ch] = std::uint8_t(std::clamp(std::lround(plane.v[k]), 0L, 255L));
-    }
-  };
-  if (periodic && base == Base::imagery) {
-    Imagery top = warp_imagery(o.imagery, grid, 0, 2, imagery_options),
-            bottom = warp_imagery(o.imagery, grid, H - 2, H, imagery_options);
-    for (int ch = 0; ch < 3; ++ch) {
-      Raster<float> t(W, 2), b(W, 2);
-      for (std::size_t k = 0; k < t.v.size(); ++k) {
-        t.v[k] = top.rgb.rgb[3 * k + ch];
-        b.v[k] = bottom.rgb.rgb[3 * k + ch];
-      }
-      for (int j = 0; j < 2; ++j) {
-        fix_line(&t.at(0, j), W, 1, band);
-        fix_line(&b.at(0, j), W, 1, band);
-      }
-      image_fix[ch] = ColumnFix::from_edge_rows(&t.at(0, 0), &t.at(0, 1), &b.at(0, 0), &b.at(0, 1), W, H, band);
-    }
-  }
-
-  // 5. Strips.
-  PyramidWriter pyramid(*writer, m, q, o.lod_height);
-  for (int y0 = 0; y0 < H; y0 += ts) {
-    const int y1 = std::min(H, y0 + ts);
-    const int ya = periodic ? y0 - halo : std::max(0, y0 - halo);
-    const int yb = periodic ? y1 + halo : std::min(H, y1 + halo);
-    Raster<float> win = work->rows(ya, yb, periodic);
-    fix_rows(win, ya);
-    Raster<float> shade = hillshade(win, grid.cell_m[0], grid.cell_m[1], sp);
-    Raster<std::uint8_t> shadow;
-    if (o.shadows) shadow = cast_shadows(win, grid.cell_m[0], grid.cell_m[1], sp);
-    // The strip's own rows.
-    const int off = y0 - ya, n = y1 - y0;
-    auto inner = [&](auto& r) {
-      std::decay_t<decltype(r)> out(r.width, n);
-      std::copy_n(r.v.begin() + std::ptrdiff_t(std::size_t(off) * r.width), out.v.size(), out.v.begin());
-      return out;
-    };
-    Raster<float> z = inner(win), s = inner(shade);
-    Raster<std::uint8_t> sh;
-    if (o.shadows) sh = inner(shadow);
-    Imagery imagery;
-    if (base == Base::imagery) {
-      imagery = warp_imagery(o.imagery, grid, y0, y1, imagery_options);
-      fix_image(imagery, y0);
-    }
-    Raster<float> svf;
-    if (o.ao) svf = sky_view(win, off, off + n, grid.cell_m[0], grid.cell_m[1], ao);
-    RgbRaster color = colorize(z, s, o.shadows ? &sh : nullptr, base == Base::imagery ? &imagery : nullptr, base, min_m,
-                               max_m, use_ramp ? &ramp : nullptr, o.ao ? &svf : nullptr);
-    pyramid.push_level0(std::move(z), std::move(color));
-    report(0.2 + 0.75 * y1 / H, "tiles");
-  }
+  // 5. The strips, into every level's tiles.
+  PyramidWriter pyramid(*writer, m, e.q, o.lod_height);
+  write_strips(o, src.grid, *work, wrap, color, strip_shading(o, src.grid, e.range), e.range, pyramid, report);
   work.reset();
   std::filesystem::remove_all(work_dir);
 
-  // 6. Manifest (docs/design.md keys; the rest in extra), VRTs, commit.
-  m.scale = q.scale;
-  m.offset = q.offset;
-  m.min_m = min_m;
-  m.max_m = max_m;
-  m.voids_filled = voids;
-  m.nodata_samples = nodata;
-  if (nodata > 0) m.nodata_code = 0;
-  m.nodata_as = o.nodata_as == NodataAs::sea ? "sea" : "void";
-  auto& x = m.extra;
-  if (!grid.wkt.empty()) x["crs"] = {{"wkt", grid.wkt}, {"epsg", grid.epsg}};
-  x["geotransform"] = grid.gt;
-  x["hillshade"] = {{"algorithm", algorithm_name(o.hillshade)},
-                    {"azimuth", o.azimuth},
-                    {"altitude", o.altitude},
-                    {"z_factor", o.z_factor},
-                    {"exaggeration", o.exaggeration},
-                    {"shadows", o.shadows},
-                    {"shadow_factor", 0.5},
-                    {"scale", "gdaldem: 1 + 254 * cos(incidence)"}};
-  x["color"] = base == Base::shade     ? "shade"
-               : base == Base::imagery ? "imagery x shade / 255"
-               : base == Base::relief  ? "relief ramp x shade / 255"
-                                       : "hypsometric tint x shade / 255";
-  if (use_ramp)
-    x["relief_colors"] = {{"source", o.relief_colors}, {"file", ramp.source}, {"sha256", sha256_file(ramp.source)}};
-  if (base == Base::imagery)
-    x["imagery"] = {{"bands", o.bands.empty() ? nlohmann::json("auto") : nlohmann::json(o.bands)},
-                    {"resampling", resampling_name(o.resampling)}};
-  if (o.ao)
-    x["ambient_occlusion"] = {{"method", "sky-view factor 1 - mean sin(horizon angle)"},
-                              {"directions", o.ao_directions},
-                              {"radius_samples", o.ao_radius},
-                              {"applied", "colour x svf"}};
-  x["vertical_exaggeration"] = o.exaggeration;
-  x["georeferencing"] = src.georef;
-  x["pyramid"] = {{"color", "area mean"},
-                  {"height", o.lod_height == LodHeight::max ? "max" : "mean"},
-                  {"nodata", "only where all 2 x 2 children are; height and colour from the valid children"}};
-  x["fill_distance"] = o.fill_distance;
-  if (periodic) x["periodic_band"] = band;
-  nlohmann::json sources = nlohmann::json::array();
-  auto add_source = [&](const std::string& path, const char* role) {
-    sources.push_back({{"file", std::filesystem::path(path).filename().string()},
-                       {"path", path},
-                       {"role", role},
-                       {"sha256", sha256_file(path)}});
-  };
-  add_source(o.dem, "dem");
-  if (base == Base::imagery)
-    for (const auto& im : o.imagery) add_source(im, "imagery");
-  x["sources"] = sources;
-  x["generator"] = std::string("voxel ") + VOXEL_VERSION;
-  x["files"] = {{"level0_vrt", "level0.vrt"}, {"level0_color_vrt", "level0_color.vrt"}};
-  x["quantisation"] = {{"max_error_m", pyramid.max_error_level0()}, {"bound_m", q.scale / 2}};
-  writer->write_file("level0.vrt", level0_vrt(m, grid, false));
-  writer->write_file("level0_color.vrt", level0_vrt(m, grid, true));
-  writer->commit(m);
+  // 6. Manifest, VRTs, commit.
+  describe(m, o, src, color, e, wrap, pyramid.max_error_level0());
+  write_vrts_and_commit(*writer, m, src.grid);
   report(1.0, "done");
-
-  IngestResult result;
-  result.out = o.out;
-  result.width = W;
-  result.height = H;
-  result.levels = m.levels;
-  result.tiles = pyramid.tiles();
-  result.scale = q.scale;
-  result.offset = q.offset;
-  result.min_m = min_m;
-  result.max_m = max_m;
-  result.voids_filled = voids;
-  result.nodata_samples = nodata;
-  result.max_quantisation_error_m = pyramid.max_error_level0();
-  result.manifest = m.to_json();
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return result;
+  return result_of(o, m, e, pyramid, t0);
 }
 
 }  // namespace voxel
