@@ -3,8 +3,8 @@
 // gives each connection a worker thread for its whole life, so slow or idle clients (slowloris,
 // idle keep-alive, byte-a-time headers) hold every worker. Here one poll() thread owns every
 // connection that is waiting for a request head; a worker only gets a connection whose whole head
-// has arrived, and gives it back after the response. What the front enforces (docs/api.md,
-// "Hardening"):
+// has arrived, and gives it back after the response. What the front enforces
+// (docs/hardening.md):
 //   - a whole-head deadline (head_ms from the first byte or from accept; 408 when it passes with
 //     a partial head, silent close when nothing arrived) and a head size cap (431);
 //   - a cap on open connections in all and per client address (503 and close);
