@@ -4,11 +4,10 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <exception>
-#include <mutex>
 #include <sstream>
-#include <thread>
 #include <vector>
+
+#include "voxel/core/thread_pool.hpp"
 
 namespace voxel::ingest_detail {
 
@@ -62,58 +61,47 @@ int levels_for(int width, int height, int tile_size) {
 
 int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, const Raster<float>& z,
                    const RgbRaster& rgb, const Quantizer& q, double& max_error_m) {
-  const int tx_n = (z.width + tile_size - 1) / tile_size;
-  const int tiles = tx_n;
-  // PNG encoding dominates ingest time, so tiles are cut and written on several threads; each
-  // thread writes whole tiles (distinct files), and DatasetWriter::write_tile touches no shared state
-  // beyond creating the (same) level folders, which tolerates concurrent creation.
-  std::atomic<int> next{0};
-  std::mutex mutex;
-  std::exception_ptr failure;
-  double worst = 0;
-  auto work = [&] {
-    double local_worst = 0;
-    for (int t = next++; t < tiles; t = next++) {
-      const int tx = t;
-      const int x0 = tx * tile_size, y0 = 0;  // z and rgb hold exactly this tile row
-      const int w = std::min(tile_size, z.width - x0), h = std::min(tile_size, z.height - y0);
-      GreyImage heights;
-      heights.width = w;
-      heights.height = h;
-      heights.bits = q.bits;
-      heights.value.resize(std::size_t(w) * h);
-      Image colors(w, h);
-      for (int r = 0; r < h; ++r) {
-        for (int c = 0; c < w; ++c) {
-          const double m = z.at(x0 + c, y0 + r);
-          const std::uint16_t code = q.code(m);
-          heights.value[std::size_t(r) * w + c] = code;
-          if (!std::isnan(m)) local_worst = std::max(local_worst, std::abs(q.metres(code) - m));
-          const std::uint8_t* s = rgb.px(x0 + c, y0 + r);
-          std::uint8_t* d = colors.pixel(c, r);
-          d[0] = s[0];
-          d[1] = s[1];
-          d[2] = s[2];
-        }
-      }
-      try {
-        writer.write_tile(level, tx, ty, heights, colors);
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = tiles;  // stop the others
+  const int tiles = (z.width + tile_size - 1) / tile_size;
+  // PNG encoding dominates ingest time, so the tiles are cut and written as tasks of core's pool;
+  // each task writes one whole tile (distinct files), and DatasetWriter::write_tile touches no
+  // shared state beyond creating the (same) level folders, which tolerates concurrent creation.
+  std::vector<double> worst(std::size_t(tiles), 0.0);  // per tile: the maximum is order-free
+  std::atomic<bool> failed{false};
+  auto write_one = [&](int tx) {
+    if (failed) return;                     // a tile failed: leave the rest
+    const int x0 = tx * tile_size, y0 = 0;  // z and rgb hold exactly this tile row
+    const int w = std::min(tile_size, z.width - x0), h = std::min(tile_size, z.height - y0);
+    GreyImage heights;
+    heights.width = w;
+    heights.height = h;
+    heights.bits = q.bits;
+    heights.value.resize(std::size_t(w) * h);
+    Image colors(w, h);
+    double tile_worst = 0;
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        const double m = z.at(x0 + c, y0 + r);
+        const std::uint16_t code = q.code(m);
+        heights.value[std::size_t(r) * w + c] = code;
+        if (!std::isnan(m)) tile_worst = std::max(tile_worst, std::abs(q.metres(code) - m));
+        const std::uint8_t* s = rgb.px(x0 + c, y0 + r);
+        std::uint8_t* d = colors.pixel(c, r);
+        d[0] = s[0];
+        d[1] = s[1];
+        d[2] = s[2];
       }
     }
-    std::lock_guard lock(mutex);
-    worst = std::max(worst, local_worst);
+    worst[std::size_t(tx)] = tile_worst;
+    try {
+      writer.write_tile(level, tx, ty, heights, colors);
+    } catch (...) {
+      failed = true;
+      throw;  // parallel_for rethrows the lowest tile's error
+    }
   };
-  const int threads = std::max(1, std::min<int>(int(std::thread::hardware_concurrency()), std::min(tiles, 8)));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-  max_error_m = std::max(max_error_m, worst);
+  // At most 8 tiles at once, ingest's cap before the shared pool (the bytes do not depend on it).
+  parallel_for(tiles, std::min(tiles, 8), write_one);
+  for (double e : worst) max_error_m = std::max(max_error_m, e);
   return tiles;
 }
 

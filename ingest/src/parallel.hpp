@@ -1,26 +1,23 @@
 #pragma once
-// Splits rows [0, n) into contiguous blocks run on up to hardware_concurrency() threads (the
-// caller's thread takes the first). fn(r0, r1) must only write its own rows. Small jobs (fewer
-// than min_rows rows per thread) run on fewer threads.
+// Splits rows [0, n) into contiguous blocks run on core's shared pool (voxel/core/thread_pool.hpp),
+// so ingest uses the CPUs the process may use (affinity, cgroup quota), not the host's count.
+// fn(r0, r1) must only write its own rows. Small jobs (fewer than min_rows rows per thread) run
+// on fewer threads. The blocks do not depend on the thread count's timing: block t of `threads`
+// is rows [n t / threads, n (t + 1) / threads).
 #include <algorithm>
-#include <thread>
-#include <vector>
+
+#include "voxel/core/thread_pool.hpp"
 
 namespace voxel::ingest_detail {
 
 template <class Fn>
 void parallel_rows(int n, Fn&& fn, int min_rows = 16) {
-  const int hw = std::max(1, int(std::thread::hardware_concurrency()));
-  const int threads = std::max(1, std::min(hw, n / std::max(1, min_rows)));
+  const int threads = std::max(1, std::min(pool_threads(), n / std::max(1, min_rows)));
   if (threads == 1) {
     fn(0, n);
     return;
   }
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back([&fn, n, t, threads] { fn(n * t / threads, n * (t + 1) / threads); });
-  fn(0, n / threads);
-  for (auto& th : pool) th.join();
+  parallel_for(threads, threads, [&](int t) { fn(n * t / threads, n * (t + 1) / threads); });
 }
 
 }  // namespace voxel::ingest_detail
