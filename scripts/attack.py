@@ -352,6 +352,8 @@ def smuggling():
                f"{'a render was served' if b'image/png' in data else 'no render'}")
 
 
+# VOXEL_ATTACKS=name,name runs only those (the function names below).
+only = set(filter(None, os.environ.get("VOXEL_ATTACKS", "").split(",")))
 try:
     for attack in (slowloris, header_flood, one_lock, pipelining, lambda: huge_length(10**12, "1e12"),
                    lambda: huge_length(10**9, "1e9"), bad_utf8_name, tiny_fov, idle_keepalive, close_after_error,
@@ -360,6 +362,8 @@ try:
         if server.poll() is not None:
             report("server alive", False, f"exited with {server.returncode}")
             break
+        if only and getattr(attack, "__name__", "") not in only:
+            continue
         attack()
 finally:
     server.send_signal(signal.SIGKILL)
