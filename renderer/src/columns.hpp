@@ -35,9 +35,11 @@ inline int lowest_empty(const Columns& cols) {
 
 // The span [top, empty) of sample column s for a sample at `edge` (depth d, colour c) when the
 // column's previous sample was at q_edge (q_d, q_color): blended between the two, t = 0 at
-// q_edge, 1 at edge, linear in screen rows (within one depth step d changes by under 1 %, so
-// screen-linear is within 1 % of the perspective answer); flat in c without a previous sample
-// above this one.
+// q_edge, 1 at edge, linear in screen rows; flat in c without a previous sample above this one.
+// Screen-linear t is off the perspective-correct one (1/depth linear in rows) by at most
+// (sqrt(r) - 1) / (sqrt(r) + 1) of the way, r = d / q_d; one depth step, max(step_min, step_growth
+// d), makes r - 1 = max(step_min / d, step_growth): for `balanced` 10 % at d = 10 (2.4 % of the
+// way), 1 % from d = 100 cells on (0.25 %); for `high` 2.5 % at d = 10 (0.6 %).
 inline void blended_span(StripWriter& out, int s, int top, int empty, double q_edge, double q_d, Pixel q_color,
                          double edge, double d, Pixel c) {
   if (q_edge - edge > 1e-9) {  // (false for a NaN q_edge)

@@ -107,10 +107,10 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
                       hidden_depth(view.horizon * n, view.focal * n, camera.height * n, camera.z, pinned.z_max()));
   }
 
-  // Strips of output columns: each strip's column-major buffer up to about 1 MB (the core's L2),
+  // Strips of output columns: each strip's column-major buffer up to about 1 MB (a core's L2),
   // and at least eight strips so that uneven ones balance out over the cores. Wide strips pay: a
   // depth step's set-up is per strip, and a longer run of columns is a longer stream of reads
-  // (1920x1080 `fast` on 2 threads: 240 columns 1.05 ms, 120 1.26 ms, 60 1.7 ms, 30 2.8 ms).
+  // (docs/performance.md has the times by strip width).
   const int rows = camera.height * n;
   const int fit = std::max(1, int(262144 / (std::int64_t(rows) * n)));
   const int strip = std::clamp(std::min(fit, (camera.width + 7) / 8), 4, 256);

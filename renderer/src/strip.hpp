@@ -43,8 +43,8 @@ struct RenderContext {
 // sample column, top row first, each after a few pad rows), the order the sweep writes them, so
 // a span is a run of adjacent words instead of one cache line per row; finish() puts the strip
 // into the row-major RGB image once (averaging n x n samples per pixel). The buffer is the
-// thread's own and reused between renders: up to about 1 MB a strip (render.cpp), the size of
-// the core's L2 cache on this machine's Zen cores.
+// thread's own and reused between renders: up to about 1 MB a strip (render.cpp), so that it
+// stays in a core's L2 cache (docs/performance.md).
 //
 // Transpose: finish() walks the image row by row and the strip's columns across; a strip is at
 // most a few hundred sample columns, so the cache lines of 16 rows of every column stay in L1
@@ -68,7 +68,8 @@ class StripWriter {
   // kBlock - 1 rows above r0: the sweep's spans go up a column from its y-buffer, and every row
   // above a span is written later (by a further span or the sky), so those rows may hold anything
   // until then; above row 0 they land in the column's kBlock pad rows. One or two block stores a
-  // span instead of a loop whose length (8 rows on average in `fast`) the branch predictor misses.
+  // span instead of a loop whose length, a few rows that vary from span to span, the branch
+  // predictor misses.
   void span(int s, int r0, int r1, Pixel c, double d) {
     if (fog_) c = cx_->fogged(c, d);
     fill_up(column(s), r0, r1, c);
@@ -79,9 +80,10 @@ class StripWriter {
   void gradient_span(int s, int r0, int r1, Pixel a, Pixel b, double t0, double dt, double d0, double dd) {
     // Colours step the same way whether or not depth or fog is wanted, so that asking for depth
     // never changes the image. A step is at most 256 colour units a row: two samples that project
-    // almost to the same row give a dt of up to 1e9 (sweep.cpp's 1e-9 bound), whose step would
-    // overflow 32 bits; with t0 in [0, 1] (the sweep's spans) a steeper step saturates the same
-    // rows to 0 or 255, so the pixels are the same, and a span's sums stay below 2^31.
+    // almost to the same row give a dt of up to 1e9 (the 1e-9 bound of blended_span, columns.hpp),
+    // whose step would overflow 32 bits; with t0 in [0, 1] (the sweep's spans) a steeper step
+    // saturates the same rows to 0 or 255, so the pixels are the same, and a span's sums stay
+    // below 2^31.
     auto fixed = [](double v) { return std::int32_t(v * 65536.0); };
     std::int32_t c[3], step[3];
     for (int ch = 0; ch < 3; ++ch) {
@@ -107,8 +109,8 @@ class StripWriter {
   }
   // Rows [0, r1) of every sample column are sky (the sweep's lowest y-buffer entry). With one
   // sample per pixel finish() writes those rows into the image itself, row by row, and transposes
-  // only the rows below (the issue-14 scene, `fast` on one thread: 0.90-0.93x); returns the rows
-  // it takes (0 with supersampling, whose mean reads the samples).
+  // only the rows below (docs/performance.md); returns the rows it takes (0 with supersampling,
+  // whose mean reads the samples).
   int sky_above(int r1) {
     sky_top_ = cx_->n == 1 ? r1 : 0;
     return sky_top_;

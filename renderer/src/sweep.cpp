@@ -25,8 +25,8 @@
 //   template parameters;
 // - steps that cannot draw are not swept: before any terrain can be on screen (render.cpp,
 //   drop_hidden_steps), and where the highest code under a step's ground line (the tiles' 16 x 16
-//   block maxima) projects below every empty row of the strip (line_hidden: `fast` skips 36 % of
-//   the steps of the issue-14 scene, 41-50 % in two of the HTTP benchmark's random views).
+//   block maxima) projects below every empty row of the strip (line_hidden; docs/performance.md
+//   has the share of steps skipped).
 #include <atomic>
 #include <cmath>
 

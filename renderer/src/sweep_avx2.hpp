@@ -10,14 +10,10 @@
 // without "fma", so a multiply and an add stay two roundings).
 //
 // Why it pays: on a large dataset most reads miss the caches, and the scalar loop, whose every
-// drawing column (44 % of `fast`'s column steps on the HTTP benchmark's views) is a branch the
-// predictor misses, keeps few of them in flight; a gather keeps eight, and a pass over the run with
-// no branch on a read keeps those of several groups. 1280x720 `fast` over the 4096^2 synthetic
-// dataset: 0.55-0.78x CPU; on a 1024^2 map that stays in the L3 cache, the same as the scalar loop
-// (within 4 %). Bilinear and blended (`balanced`, `high`, C1W/D1 1920x1080, one thread): 0.62-0.64x
-// of the scalar loop (`voxel bench --scalar`) with gathers alone, where the four reads and the
-// colour blend are most of a step; the 16-byte loads of a read's two texel pairs took `high` a
-// further 0.89x.
+// drawing column is a branch the predictor misses, keeps few of them in flight; a gather keeps
+// eight, and a pass over the run with no branch on a read keeps those of several groups. Bilinear
+// and blended, the four reads and the colour blend are most of a step, and eight lanes do them at
+// once. docs/performance.md has the measured gains.
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -159,7 +155,7 @@ struct WideSample {
 }
 
 // Eight texels' codes and colours: two gathers of four whole texels, half the elements of a code
-// and a colour gather of eight each (`balanced` 0.93-0.96x of those, C1W/D1 1920x1080).
+// and a colour gather of eight each (docs/performance.md).
 [[gnu::target("avx2")]] inline void wide_texels(const Texel* texels, __m256i index, __m256& code, __m256i& color) {
   const auto* words = reinterpret_cast<const long long*>(texels);
   const __m256 lo = _mm256_castsi256_ps(_mm256_i32gather_epi64(words, _mm256_castsi256_si128(index), 8));
@@ -294,12 +290,11 @@ struct alignas(32) GroupSpans {
 // Without blending, in two passes: every group read, projected and its y-buffer raised first,
 // the spans noted; then the spans drawn. Whether a group draws depends on its read, and taken
 // group by group that branch held the reads of the next groups until the one before came in,
-// where a large map misses the caches (frame by frame interleaved against the one-pass loop:
-// `fast` 0.91-0.99x of its time, 1280x720 views of the 4096^2 dataset and the issue-14 scene, 1
-// and 2 threads; the HTTP benchmark's render 0.88-0.94x).
+// where a large map misses the caches.
 // Blending, in one pass: a span blends from its column's previous sample, which the step then
-// replaces (every column's sample is kept, Columns); two passes measured no faster there (the
-// blend's arithmetic is most of a step) and would need the previous samples noted as well.
+// replaces (every column's sample is kept, Columns); two passes would need the previous samples
+// noted as well, and the blend's arithmetic, most of a step, leaves them nothing to gain
+// (docs/performance.md).
 template <bool kBlend, class Reader>
 [[gnu::target("avx2")]] int sweep_line_avx2(const Reader& shifted, const Projection p, double d, int k0, int k1, int s0,
                                             Columns& cols, int& open, StripWriter out) {
