@@ -47,7 +47,6 @@ std::string knobs_text(const json& k) {
     s << "level 0 only";
   else
     s << "lod bias " << k["lod_bias"].get<double>();
-  s << ", " << (k["fixed_point"].get<bool>() ? "fixed point" : "double");
   return s.str();
 }
 

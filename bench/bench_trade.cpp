@@ -43,7 +43,6 @@ Quality classic_sweep() {
   q.step_increment = 0.005;
   q.span_interpolation = false;
   q.lod_bias = -1e9;  // level 0 only: the classic loop reads one map
-  q.fixed_point = true;
   return q;
 }
 
@@ -64,8 +63,6 @@ std::vector<Variant> trade_variants() {
   sweep("sampling", "nearest", [](Quality& q) { q.sampling = Sampling::nearest; });
   sweep("sampling", "bilinear", [](Quality& q) { q.sampling = Sampling::bilinear; });
   for (int n : {1, 2, 3}) sweep("supersample", std::to_string(n), [n](Quality& q) { q.supersample = n; });
-  sweep("fixed_point", "off", [](Quality& q) { q.fixed_point = false; });
-  sweep("fixed_point", "on", [](Quality& q) { q.fixed_point = true; });
   for (double b : {-1e9, -2.0, -1.0, -0.5, 0.0, 1.0})
     sweep("lod_bias", b < -1e6 ? "level0" : number(b), [b](Quality& q) { q.lod_bias = b; });
   sweep("span_interpolation", "off", [](Quality& q) { q.span_interpolation = false; });

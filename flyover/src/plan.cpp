@@ -28,8 +28,7 @@ json quality_json(const Quality& q) {
           {"span_shift", q.span_shift},
           {"supersample", q.supersample},
           {"span_interpolation", q.span_interpolation},
-          {"lod_bias", q.lod_bias},
-          {"fixed_point", q.fixed_point}};
+          {"lod_bias", q.lod_bias}};
 }
 
 json scene_json(const Scene& s) {

@@ -16,14 +16,12 @@ Quality quality_preset(const std::string& name) {
     // Texels up to two pixels across: a flat span already stands for 3.6-14 pixels of ground in
     // depth (480-1920 wide), and the coarser level is a quarter of the memory traffic (docs/accuracy.md).
     q.lod_bias = 1.0;
-    q.fixed_point = true;
   } else if (name == "balanced") {  // bilinear, finer steps, spans blended between steps
     q.sampling = Sampling::bilinear;
     q.step_min = 1.0;
     q.step_growth = 0.01;
     q.span_interpolation = true;
     q.lod_bias = -0.5;
-    q.fixed_point = true;
   } else if (name == "high") {  // as balanced, finer still, 2x2 samples per pixel
     q.sampling = Sampling::bilinear;
     q.step_min = 0.25;
@@ -31,7 +29,6 @@ Quality quality_preset(const std::string& name) {
     q.span_interpolation = true;
     q.supersample = 2;
     q.lod_bias = -1.0;
-    q.fixed_point = true;
   } else if (name == "reference") {  // the contract's exact image
     q.reference = true;
     q.sampling = Sampling::bilinear;

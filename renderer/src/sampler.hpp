@@ -3,8 +3,8 @@
 // bilinear, in the cheapest addressing the level allows. A reader is made per depth step and strip
 // and called once per column; sweep.cpp picks one with make_reader().
 //
-// Numbers: positions are level samples in double (x0 + k dx, one rounding per column; no drift
-// over the line), or in 32.32 fixed point stepped by a multiply-add (Quality::fixed_point). Before
+// Numbers: positions are level samples in 32.32 fixed point (x0 + k dx, one multiply-add per
+// column; no drift over the line; DoubleLine is the line before its conversion). Before
 // any conversion to an integer the line is brought into range: on a periodic map its start is
 // reduced into the map and moved so that the whole line is >= 0 (then truncation is floor), on
 // other maps the columns are clipped to those over the map; a line that would still leave

@@ -21,8 +21,8 @@
 // - a blended span needs the column's previous sample: each column keeps its edge, depth and
 //   colour (columns.hpp), the colour made at the step that reads it (the wide loop makes eight at
 //   once; made only on drawing, it would need the sample's four texels kept instead);
-// - no per-column branch depends on the preset: sampling, span blending and fixed point are
-//   template parameters;
+// - no per-column branch depends on the preset: sampling and span blending are template
+//   parameters;
 // - steps that cannot draw are not swept: before any terrain can be on screen (render.cpp,
 //   drop_hidden_steps), and where the highest code under a step's ground line (the tiles' 16 x 16
 //   block maxima) projects below every empty row of the strip (line_hidden; docs/performance.md
@@ -120,7 +120,7 @@ bool line_hidden(const PinnedView& terrain, int level, const GroundLine& g, int 
 }
 
 // A depth step's reader for the level's layout, then the inner loop.
-template <bool kBilinear, bool kBlend, bool kFixed, class Writer>
+template <bool kBilinear, bool kBlend, class Writer>
 void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const Projection& p, double d, int s0,
                 int columns, Columns& cols, Writer& out) {
   const PinnedView& terrain = *cx.terrain;
@@ -129,11 +129,7 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
   const double span_x = std::abs(g.dx) * columns, span_y = std::abs(g.dy) * columns;
   constexpr double kRange = 1073741824.0;  // 2^30 samples: fixed point and int64 stay in range
   auto run = [&](auto&& line_for, int k0, int k1) {
-    if constexpr (kFixed) {
-      sweep_line<kBlend>(line_for(FixedLine(line)), p, d, k0, k1, s0, cols, out);
-    } else {
-      sweep_line<kBlend>(line_for(line), p, d, k0, k1, s0, cols, out);
-    }
+    sweep_line<kBlend>(line_for(FixedLine(line)), p, d, k0, k1, s0, cols, out);
   };
   // A tiled level: the columns in runs under the same tiles (tile_runs), a run whose texels all
   // lie in one tile read from that tile alone (OneTileReader), others (a bilinear read across a
@@ -154,10 +150,7 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
           sweep_line<kBlend>(wrap(tiles), p, d, a + shift, b + shift, s0, cols, out);
       });
     };
-    if constexpr (kFixed)
-      go(FixedLine(line));
-    else
-      go(line);
+    go(FixedLine(line));
   };
   auto as_is = [](auto reader) { return reader; };
   const bool tiled = !grid.texels && grid.tile_shift >= 0;
@@ -208,7 +201,7 @@ void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const P
   }
 }
 
-template <bool kBilinear, bool kBlend, bool kFixed, class Writer>
+template <bool kBilinear, bool kBlend, class Writer>
 SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
   const PinnedView& terrain = *cx.terrain;
   const Camera& cam = *cx.camera;
@@ -255,12 +248,12 @@ SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
     // (run now, it draws nothing, as its skip showed; what the ones before it left, it overwrites,
     // but in columns that have left a bounded map, which draw nothing again).
     if (kBlend && held) {
-      sweep_step<kBilinear, kBlend, kFixed>(cx, line_at(*held), held->level, projection_at(held->d_project), held->d,
+      sweep_step<kBilinear, kBlend>(cx, line_at(*held), held->level, projection_at(held->d_project), held->d,
                                             s0, columns, cols, out);
       --culled;
     }
     held = nullptr;
-    sweep_step<kBilinear, kBlend, kFixed>(cx, line, step.level, projection, d, s0, columns, cols, out);
+    sweep_step<kBilinear, kBlend>(cx, line, step.level, projection, d, s0, columns, cols, out);
   }
   // The sky: the rows above every column's y-buffer once for the strip, the rest column by column.
   const int shared = out.sky_above(*std::min_element(cols.ybuf.begin(), cols.ybuf.end()));
@@ -272,12 +265,8 @@ template <class Writer>
 SweepSteps dispatch(const RenderContext& cx, int s0, int s1, Writer& out) {
   const bool bilinear = cx.quality->sampling == Sampling::bilinear;
   const bool blend = cx.quality->span_interpolation;
-  if (cx.quality->fixed_point) {
-    if (bilinear) return blend ? sweep<true, true, true>(cx, s0, s1, out) : sweep<true, false, true>(cx, s0, s1, out);
-    return blend ? sweep<false, true, true>(cx, s0, s1, out) : sweep<false, false, true>(cx, s0, s1, out);
-  }
-  if (bilinear) return blend ? sweep<true, true, false>(cx, s0, s1, out) : sweep<true, false, false>(cx, s0, s1, out);
-  return blend ? sweep<false, true, false>(cx, s0, s1, out) : sweep<false, false, false>(cx, s0, s1, out);
+  if (bilinear) return blend ? sweep<true, true>(cx, s0, s1, out) : sweep<true, false>(cx, s0, s1, out);
+  return blend ? sweep<false, true>(cx, s0, s1, out) : sweep<false, false>(cx, s0, s1, out);
 }
 
 std::atomic<bool> g_sweep_simd{true};

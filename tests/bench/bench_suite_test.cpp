@@ -84,8 +84,8 @@ TEST(BenchSuite, VariantsWithTheSameImageAreOnePointOnTheFront) {
 TEST(BenchSuite, VariantsCoverEveryKnobAndThePresets) {
   std::set<std::string> families;
   for (const auto& v : bench::trade_variants()) families.insert(v.family);
-  for (const char* f : {"preset", "classic", "step_growth", "step_min", "sampling", "supersample", "fixed_point",
-                        "lod_bias", "span_interpolation"})
+  for (const char* f :
+       {"preset", "classic", "step_growth", "step_min", "sampling", "supersample", "lod_bias", "span_interpolation"})
     EXPECT_TRUE(families.count(f)) << f;
 }
 

@@ -46,10 +46,7 @@ class TiledFlat final : public Terrain {
 std::vector<Quality> every_sweep_quality() {
   std::vector<Quality> qs;
   for (const char* name : {"fast", "balanced", "high"}) {
-    Quality q = quality_preset(name);
-    qs.push_back(q);
-    q.fixed_point = !q.fixed_point;
-    qs.push_back(q);
+    qs.push_back(quality_preset(name));
   }
   Quality ref = quality_preset("reference");
   ref.supersample = 1;

@@ -20,8 +20,7 @@ struct Quality {
   // A sample is projected at d + span_shift x its step (to the next depth), [0, 1): a flat span
   // then stands for the depths around d rather than only those before it (0: the classic loop).
   double span_shift = 0;
-  double lod_bias = 0.0;     // level = floor(log2(d / F * 2^bias)); large negative = always level 0
-  bool fixed_point = false;  // 32.32 fixed point ground-line positions instead of double
+  double lod_bias = 0.0;  // level = floor(log2(d / F * 2^bias)); large negative = always level 0
 };
 
 // "fast", "balanced", "high", "reference"; throws Error naming `quality` otherwise.
