@@ -1,15 +1,15 @@
 #pragma once
 // The sweep's readers: the texel under column k of a ground line (ground_line.hpp), nearest or
 // bilinear, in the cheapest addressing the level allows. A reader is made per depth step and strip
-// and called once per column; sweep.cpp picks one with make_reader().
+// and called once per column; make_reader() (make_reader.hpp) picks it for the level's layout.
 //
-// Numbers: positions are level samples in 32.32 fixed point (x0 + k dx, one multiply-add per
-// column; no drift over the line; DoubleLine is the line before its conversion). Before
-// any conversion to an integer the line is brought into range: on a periodic map its start is
-// reduced into the map and moved so that the whole line is >= 0 (then truncation is floor), on
-// other maps the columns are clipped to those over the map; a line that would still leave
-// +-2^30 samples (a fov near 180 degrees at the draw distance limit) takes the general reader,
-// which clamps before converting. So no conversion overflows for any valid camera.
+// Numbers: positions are level samples in 32.32 fixed point, x0 + k dx (one multiply-add a column,
+// exact: no drift over the line). Before the conversion the line is brought into range: on a
+// periodic map its start is reduced into the map and moved so that the whole line is >= 0 (then
+// truncation is floor), on other maps the columns are clipped to those over the map and the
+// positions carry kClampPad; a line that would still leave +-2^30 samples (a fov near 180 degrees
+// at the draw distance limit) takes the general reader, in double, which clamps before converting.
+// So no conversion overflows for any valid camera.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -52,21 +52,11 @@ struct Bilerp {
   return out;
 }
 
-// Column positions of a ground line: integer sample index and fraction.
-struct DoubleLine {
-  double x0, y0, dx, dy;
-  void at(int k, std::int64_t& i, std::int64_t& j, float& ax, float& ay) const {
-    const double x = x0 + k * dx, y = y0 + k * dy;  // >= 0 here: truncation is floor
-    i = std::int64_t(x);
-    j = std::int64_t(y);
-    ax = float(x - double(i));
-    ay = float(y - double(j));
-  }
-};
+// Column positions of a ground line in 32.32 fixed point: integer sample index and fraction.
 struct FixedLine {
   static constexpr double kOne = 4294967296.0;  // 32.32
   std::int64_t x0, y0, dx, dy;
-  explicit FixedLine(const DoubleLine& l)
+  explicit FixedLine(const GroundLine& l)
       : x0(std::int64_t(l.x0 * kOne)),
         y0(std::int64_t(l.y0 * kOne)),
         dx(std::int64_t(l.dx * kOne)),
@@ -80,99 +70,107 @@ struct FixedLine {
   }
 };
 
-// A periodic level in one tile with power-of-two sides: indices wrap by masking.
-template <bool kBilinear, class Line>
+// The samples of a bounded (non-periodic) level's line are offset by this many samples, added
+// where the line is made (make_reader) and taken off before the clamp to the map's edge, so that
+// the conversion, which truncates towards zero, is floor for every position down to -kClampPad:
+// clipped columns reach -1 (a bilinear read's left or upper texel off the edge) and rounding at
+// the clip a little further.
+inline constexpr int kClampPad = 2;
+inline std::int64_t clamp_index(std::int64_t i, std::int64_t n) { return std::clamp<std::int64_t>(i, 0, n - 1); }
+
+// The read every fixed-point reader below makes for column k: its level sample (i, j), less
+// kClampPad where Reader::kPadded, and the texel there (nearest) or the four from there (bilinear)
+// through r.at(i, j); false where at() finds none (Reader::kMayMiss: a tile the view did not pin).
+template <class Reader, class Sample>
+[[gnu::always_inline]] inline bool read_column(const Reader& r, int k, Sample& out) {
+  std::int64_t i, j;
+  float ax, ay;
+  r.line.at(k, i, j, ax, ay);
+  if constexpr (Reader::kPadded) {
+    i -= kClampPad;
+    j -= kClampPad;
+  }
+  if constexpr (std::is_same_v<Sample, Bilerp>) {
+    const Texel *a = r.at(i, j), *b = r.at(i + 1, j), *c = r.at(i, j + 1), *d = r.at(i + 1, j + 1);
+    if constexpr (Reader::kMayMiss)
+      if (!a || !b || !c || !d) return false;
+    out = Bilerp(a, b, c, d, ax, ay);
+  } else {
+    const Texel* t = r.at(i, j);
+    if constexpr (Reader::kMayMiss)
+      if (!t) return false;
+    out = *t;
+  }
+  return true;
+}
+
+// A periodic level in one array with power-of-two sides: indices wrap by masking.
+template <bool kBilinear>
 struct WrapReader {
   using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
-  Line line;
+  static constexpr bool kPadded = false, kMayMiss = false;
+  FixedLine line;
   const Texel* texels;
   int shift;  // log2(w)
   std::int64_t wmask, hmask;
-  bool operator()(int k, Sample& out) const {
-    std::int64_t i, j;
-    float ax, ay;
-    line.at(k, i, j, ax, ay);
-    auto at = [&](std::int64_t ii, std::int64_t jj) { return texels + ((jj & hmask) << shift | (ii & wmask)); };
-    if constexpr (kBilinear)
-      out = Bilerp(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), ax, ay);
-    else
-      out = *at(i, j);
-    return true;
-  }
+  const Texel* at(std::int64_t i, std::int64_t j) const { return texels + ((j & hmask) << shift | (i & wmask)); }
+  bool operator()(int k, Sample& out) const { return read_column(*this, k, out); }
 };
 
-// A non-periodic level in one tile, columns clipped to the map: indices clamped to the edge
+// A non-periodic level in one array, columns clipped to the map: indices clamped to the edge
 // (bilinear reads repeat the edge samples; the clamp also keeps rounding at the clip in bounds).
-// Positions carry an offset of +2 samples so that truncation is floor down to -2.
-template <bool kBilinear, class Line>
+template <bool kBilinear>
 struct ClampReader {
   using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
-  Line line;
+  static constexpr bool kPadded = true, kMayMiss = false;
+  FixedLine line;
   const Texel* texels;
   std::int64_t w, h;
-  bool operator()(int k, Sample& out) const {
-    std::int64_t i, j;
-    float ax, ay;
-    line.at(k, i, j, ax, ay);
-    i -= 2;
-    j -= 2;
-    auto at = [&](std::int64_t ii, std::int64_t jj) {
-      return texels + (std::clamp<std::int64_t>(jj, 0, h - 1) * w + std::clamp<std::int64_t>(ii, 0, w - 1));
-    };
-    if constexpr (kBilinear)
-      out = Bilerp(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), ax, ay);
-    else
-      out = *at(i, j);
-    return true;
+  const Texel* at(std::int64_t i, std::int64_t j) const { return texels + (clamp_index(j, h) * w + clamp_index(i, w)); }
+  bool operator()(int k, Sample& out) const { return read_column(*this, k, out); }
+};
+
+// What the two readers of a level in tiles whose side is a power of two share (a OneTileReader is
+// made from the TileReader of its run): the line, the level's size, and on a non-periodic level the
+// clamp to its edge (periodic levels, with power-of-two sides, wrap by masking, each reader its own
+// way; the line reduced as for WrapReader). Non-periodic: clipped and padded as for ClampReader.
+template <bool kBilinear, bool kPeriodic>
+struct TiledLine {
+  using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
+  static constexpr bool kWraps = kPeriodic, kBilinearReads = kBilinear, kPadded = !kPeriodic;
+  FixedLine line;
+  std::int64_t w, h;  // level size
+  void clamp_if_bounded(std::int64_t& i, std::int64_t& j) const {
+    if constexpr (!kPeriodic) {
+      i = clamp_index(i, w);
+      j = clamp_index(j, h);
+    }
   }
 };
 
-// A level in tiles whose side is a power of two: a table lookup per sample. Periodic levels with
-// power-of-two sides wrap by masking (the line reduced as for WrapReader); others are clipped and
-// clamped as for ClampReader (offset +2). A tile the view did not pin (rounding at a level's
+// A tiled level: a table lookup per texel. A tile the view did not pin (rounding at a level's
 // depth boundary) is read through PinnedView::texel_at, which falls back to the coarsest level.
-template <bool kBilinear, class Line, bool kPeriodic>
-struct TileReader {
-  using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
-  static constexpr bool kWraps = kPeriodic, kBilinearReads = kBilinear;
-  Line line;
+template <bool kBilinear, bool kPeriodic>
+struct TileReader : TiledLine<kBilinear, kPeriodic> {
+  using Sample = typename TiledLine<kBilinear, kPeriodic>::Sample;
+  static constexpr bool kMayMiss = true;
   const PinnedView* terrain;
   int level;
   const Texel* const* tiles;  // LevelGrid::texel_tiles
   const int* stride;          // LevelGrid::texel_stride
   int tiles_x, shift;         // log2(tile size)
-  std::int64_t w, h;          // level size (masks w - 1, h - 1 when periodic)
   const Texel* at(std::int64_t i, std::int64_t j) const {
     if constexpr (kPeriodic) {
-      i &= w - 1;
-      j &= h - 1;
+      i &= this->w - 1;
+      j &= this->h - 1;
     } else {
-      i = std::clamp<std::int64_t>(i, 0, w - 1);
-      j = std::clamp<std::int64_t>(j, 0, h - 1);
+      this->clamp_if_bounded(i, j);
     }
     const std::size_t t = std::size_t(j >> shift) * tiles_x + std::size_t(i >> shift);
     const std::int64_t mask = (std::int64_t(1) << shift) - 1;
     return tiles[t] ? tiles[t] + ((j & mask) * stride[t] + (i & mask)) : terrain->texel_at(level, i, j);
   }
-  bool operator()(int k, Sample& out) const {
-    std::int64_t i, j;
-    float ax, ay;
-    line.at(k, i, j, ax, ay);
-    if constexpr (!kPeriodic) {
-      i -= 2;
-      j -= 2;
-    }
-    if constexpr (kBilinear) {
-      const Texel *a = at(i, j), *b = at(i + 1, j), *c = at(i, j + 1), *d = at(i + 1, j + 1);
-      if (!a || !b || !c || !d) return false;
-      out = Bilerp(a, b, c, d, ax, ay);
-    } else {
-      const Texel* t = at(i, j);
-      if (!t) return false;
-      out = *t;
-    }
-    return true;
-  }
+  bool operator()(int k, Sample& out) const { return read_column(*this, k, out); }
 };
 
 // The tiles under a TileReader's sample k: the cells (tile column, tile row) of its first and of
@@ -188,14 +186,14 @@ TileCells tile_cells(const Reader& r, int k) {
   std::int64_t i, j;
   float ax, ay;
   r.line.at(k, i, j, ax, ay);
+  if constexpr (Reader::kPadded) {
+    i -= kClampPad;
+    j -= kClampPad;
+  }
   const std::int64_t last = Reader::kBilinearReads ? 1 : 0;
   std::int64_t i1 = i + last, j1 = j + last;
-  if constexpr (!Reader::kWraps) {
-    i = std::clamp<std::int64_t>(i - 2, 0, r.w - 1);
-    j = std::clamp<std::int64_t>(j - 2, 0, r.h - 1);
-    i1 = std::clamp<std::int64_t>(i1 - 2, 0, r.w - 1);
-    j1 = std::clamp<std::int64_t>(j1 - 2, 0, r.h - 1);
-  }
+  r.clamp_if_bounded(i, j);
+  r.clamp_if_bounded(i1, j1);
   return {i >> r.shift, j >> r.shift, i1 >> r.shift, j1 >> r.shift};
 }
 template <class Reader>
@@ -225,39 +223,28 @@ void tile_runs(const Reader& r, int k0, int k1, Each&& each) {
   }
 }
 
-// Reads of a run of samples whose texels all lie in one tile of a tiled level (tile_runs): the
+// Reads of a run of samples whose texels all lie in tile t of a tiled level (tile_runs): the
 // TileReader's indices, clamping and wrap, read from that tile alone, where the TileReader loads
 // the tile table's pointer and stride for every texel first.
-template <bool kBilinear, class Line, bool kPeriodic>
-struct OneTileReader {
-  using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
-  Line line;
+template <bool kBilinear, bool kPeriodic>
+struct OneTileReader : TiledLine<kBilinear, kPeriodic> {
+  using Sample = typename TiledLine<kBilinear, kPeriodic>::Sample;
+  static constexpr bool kMayMiss = false;
   const Texel* texels;  // the tile's packed texels
   std::int64_t stride;  // the tile's width
   std::int64_t mask;    // tile size - 1
-  std::int64_t w, h;    // level size
+  // (Periodic: the period is a multiple of the tile, so the mask wraps.)
   const Texel* at(std::int64_t i, std::int64_t j) const {
-    if constexpr (!kPeriodic) {  // (periodic: the period is a multiple of the tile: the mask wraps)
-      i = std::clamp<std::int64_t>(i, 0, w - 1);
-      j = std::clamp<std::int64_t>(j, 0, h - 1);
-    }
+    this->clamp_if_bounded(i, j);
     return texels + ((j & mask) * stride + (i & mask));
   }
-  bool operator()(int k, Sample& out) const {
-    std::int64_t i, j;
-    float ax, ay;
-    line.at(k, i, j, ax, ay);
-    if constexpr (!kPeriodic) {
-      i -= 2;
-      j -= 2;
-    }
-    if constexpr (kBilinear)
-      out = Bilerp(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), ax, ay);
-    else
-      out = *at(i, j);
-    return true;
-  }
+  bool operator()(int k, Sample& out) const { return read_column(*this, k, out); }
 };
+// The OneTileReader of a run in tile t (pinned) of `tiles`.
+template <bool kBilinear, bool kPeriodic>
+OneTileReader<kBilinear, kPeriodic> one_tile_reader(const TileReader<kBilinear, kPeriodic>& tiles, std::size_t t) {
+  return {tiles, tiles.tiles[t], tiles.stride[t], (std::int64_t(1) << tiles.shift) - 1};
+}
 
 // A reader of samples shifted by `shift` columns (the non-periodic readers start at the first
 // clipped column).
@@ -274,7 +261,7 @@ struct Shifted {
 template <bool kBilinear>
 struct AnyReader {
   using Sample = std::conditional_t<kBilinear, Bilerp, Texel>;
-  DoubleLine line;
+  GroundLine line;
   const PinnedView* terrain;
   int level;
   bool operator()(int k, Sample& out) const {

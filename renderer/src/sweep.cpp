@@ -1,23 +1,33 @@
-// The Voxel Space sweep (after NovaLogic's Comanche and s-macke/VoxelSpace): for each depth from
-// near to far, the ground line across the view, one height and colour read per column, one
-// vertical span drawn from the projected height up to that column's y-buffer, the y-buffer raised.
-// Steps grow with depth and coarser map levels are read further away. See docs/camera.md.
+// The Voxel Space sweep, the classic loop of NovaLogic's Comanche and s-macke/VoxelSpace
+// (docs/camera.md):
 //
-// Where the speed is (the loop itself is the classic one):
+//   for d from d_near to d_far, step growing with d:         (front to back)
+//       level = map level for d                              (coarser far away)
+//       for each column c:                                   (one ground line across the view)
+//           z, colour = sample(level, P(d))
+//           top = ceil(row(z, d) - 0.5)
+//           if top < ybuffer[c]:                             (each pixel written once)
+//               draw rows [top, ybuffer[c]) of column c      (one vertical span)
+//               ybuffer[c] = top                             (a column stops when full)
+//   rows still empty are sky
+//
+// sweep() below is that loop over one strip's columns, sweep_line() its inner loop; what feeds it
+// keeps the loop itself as it is:
 // - the depth schedule is made once per render (ground_line.hpp), the ground line and the
 //   projection once per depth step, so a column costs a read, a multiply-add and a compare;
-// - a read is one 8-byte texel (colour and height side by side, texel.hpp) through a reader chosen
-//   per depth step for the level's layout (sampler.hpp): a mask on periodic power-of-two maps, a
-//   clamp on other single-tile levels; on tiled levels the columns go in runs that stay in one
-//   tile, each read from its tile alone (the tile table only where a read straddles two tiles);
+// - a read is one 8-byte texel (colour and height side by side, texel.hpp) through a reader that
+//   make_reader() (make_reader.hpp) picks per depth step for the level's layout (sampler.hpp): a
+//   mask on periodic power-of-two maps, a clamp on other single-array levels; on tiled levels the
+//   columns go in runs that stay in one tile, each read from its tile alone (the tile table only
+//   where a read straddles two tiles);
 // - spans go down a column-major 32-bit strip buffer (strip.hpp) in whole 16-row blocks, and the
 //   strip is transposed into the image once; strips are as wide as the core's L2 allows (a depth
 //   step's set-up is per strip);
-// - reads in fixed point take the same loop eight columns at a time where the CPU has AVX2
-//   (sweep_avx2.hpp): gathers keep eight reads in flight where a large dataset misses the caches,
-//   a bilinear read and its colour blend are eight lanes' arithmetic, and the same bytes come out;
-//   without blending the loop goes over a run twice, reading, projecting and raising the y-buffer
-//   first and drawing the noted spans after, so that no branch on a read holds the reads after it;
+// - the inner loop takes eight columns at a time where the CPU has AVX2 (sweep_avx2.hpp): gathers
+//   keep eight reads in flight where a large dataset misses the caches, a bilinear read and its
+//   colour blend are eight lanes' arithmetic, and the same bytes come out; without blending the
+//   loop goes over a run twice, reading, projecting and raising the y-buffer first and drawing the
+//   noted spans after, so that no branch on a read holds the reads after it;
 // - a blended span needs the column's previous sample: each column keeps its edge, depth and
 //   colour (columns.hpp), the colour made at the step that reads it (the wide loop makes eight at
 //   once; made only on drawing, it would need the sample's four texels kept instead);
@@ -31,6 +41,7 @@
 #include <cmath>
 
 #include "columns.hpp"
+#include "make_reader.hpp"
 #include "sampler.hpp"
 #include "strip.hpp"
 #include "sweep_avx2.hpp"
@@ -83,19 +94,6 @@ template <bool kBlend, class Reader, class Writer>
   cols.open = open;
 }
 
-// Columns [k0, k1) of [0, n) where lo <= x0 + k dx < hi (a margin of rounding aside).
-void clip(double x0, double dx, double lo, double hi, int n, int& k0, int& k1) {
-  auto column = [n](double k) { return !(k > 0) ? 0 : k >= n ? n : int(std::ceil(k)); };
-  if (dx == 0) {
-    if (!(x0 >= lo && x0 < hi)) k1 = k0;
-    return;
-  }
-  double a = (lo - x0) / dx, b = (hi - x0) / dx;
-  if (dx < 0) std::swap(a, b);
-  k0 = std::max(k0, column(a));
-  k1 = std::min(k1, column(b));
-}
-
 // Whether no column of the strip can draw at this depth step: the highest code under the ground
 // line (PinnedView::max_code, taken over pieces of the line no longer than a block) projects at
 // or below the lowest empty row of every column. A sample draws only where its edge is at most
@@ -119,127 +117,94 @@ bool line_hidden(const PinnedView& terrain, int level, const GroundLine& g, int 
   return true;
 }
 
-// A depth step's reader for the level's layout, then the inner loop.
+// One strip's sweep: the ground line and the projection of a depth step, and the tests that
+// stop or skip a step, for sweep() below.
 template <bool kBilinear, bool kBlend, class Writer>
-void sweep_step(const RenderContext& cx, const GroundLine& g, int level, const Projection& p, double d, int s0,
-                int columns, Columns& cols, Writer& out) {
-  const PinnedView& terrain = *cx.terrain;
-  const LevelGrid& grid = terrain.grid(level);
-  DoubleLine line{g.x0, g.y0, g.dx, g.dy};
-  const double span_x = std::abs(g.dx) * columns, span_y = std::abs(g.dy) * columns;
-  constexpr double kRange = 1073741824.0;  // 2^30 samples: fixed point and int64 stay in range
-  auto run = [&](auto&& line_for, int k0, int k1) {
-    sweep_line<kBlend>(line_for(FixedLine(line)), p, d, k0, k1, s0, cols, out);
-  };
-  // A tiled level: the columns in runs under the same tiles (tile_runs), a run whose texels all
-  // lie in one tile read from that tile alone (OneTileReader), others (a bilinear read across a
-  // tile edge, a tile the view did not pin) through the TileReader. `wrap` maps a reader of
-  // samples to one of columns (from_k0 below), `shift` the columns' offset.
-  auto tile_by_tile = [&](auto&& tile_reader_for, auto&& wrap, int shift, int k0, int k1) {
-    auto go = [&](auto l) {
-      const auto tiles = tile_reader_for(l);
-      using Tiles = decltype(tiles);
-      tile_runs(tiles, k0 - shift, k1 - shift, [&](int a, int b, const TileCells& cells) {
-        const std::size_t t = tile_index(tiles, cells);
-        if (const Texel* texels = cells.one_tile() ? grid.texel_tiles[t] : nullptr)
-          sweep_line<kBlend>(
-              wrap(OneTileReader<kBilinear, decltype(l), Tiles::kWraps>{
-                  l, texels, grid.texel_stride[t], (std::int64_t(1) << grid.tile_shift) - 1, grid.w, grid.h}),
-              p, d, a + shift, b + shift, s0, cols, out);
-        else
-          sweep_line<kBlend>(wrap(tiles), p, d, a + shift, b + shift, s0, cols, out);
-      });
-    };
-    go(FixedLine(line));
-  };
-  auto as_is = [](auto reader) { return reader; };
-  const bool tiled = !grid.texels && grid.tile_shift >= 0;
-  if (terrain.periodic() && grid.wmask >= 0 && (grid.texels || tiled) && span_x < kRange && span_y < kRange) {
-    // Start reduced into the map, then moved by whole periods so that the line is >= 0.
-    auto reduce = [](double x0, double dx, double span, double w) {
-      x0 -= w * std::floor(x0 / w);
-      return x0 + w * std::ceil((dx < 0 ? span : 0) / w);
-    };
-    line.x0 = reduce(line.x0, line.dx, span_x, grid.w);
-    line.y0 = reduce(line.y0, line.dy, span_y, grid.h);
-    if (grid.texels)
-      run(
-          [&](auto l) {
-            return WrapReader<kBilinear, decltype(l)>{l, grid.texels, grid.w_shift, grid.wmask, grid.hmask};
-          },
-          0, columns);
-    else {
-      auto tiles = [&](auto l) {
-        return TileReader<kBilinear, decltype(l), true>{
-            l,      &terrain, level, grid.texel_tiles.data(), grid.texel_stride.data(), grid.tiles_x, grid.tile_shift,
-            grid.w, grid.h};
-      };
-      tile_by_tile(tiles, as_is, 0, 0, columns);
-    }
-  } else if (!terrain.periodic() && (grid.texels || tiled)) {
-    int k0 = 0, k1 = columns;
-    const double lo = kBilinear ? -1 : 0;
-    clip(line.x0, line.dx, lo, grid.w, columns, k0, k1);
-    clip(line.y0, line.dy, lo, grid.h, columns, k0, k1);
-    if (k0 >= k1) return;
-    // From the first clipped column, 2 samples to the right and down (the readers' offset).
-    line = {line.x0 + k0 * line.dx + 2, line.y0 + k0 * line.dy + 2, line.dx, line.dy};
-    const int shift = k0;
-    auto from_k0 = [shift](auto reader) { return Shifted<decltype(reader)>{reader, shift}; };
-    if (grid.texels)
-      run([&](auto l) { return from_k0(ClampReader<kBilinear, decltype(l)>{l, grid.texels, grid.w, grid.h}); }, k0, k1);
-    else {
-      auto tiles = [&](auto l) {
-        return TileReader<kBilinear, decltype(l), false>{
-            l,      &terrain, level, grid.texel_tiles.data(), grid.texel_stride.data(), grid.tiles_x, grid.tile_shift,
-            grid.w, grid.h};
-      };
-      tile_by_tile(tiles, from_k0, shift, k0, k1);
-    }
-  } else {
-    sweep_line<kBlend>(AnyReader<kBilinear>{line, &terrain, level}, p, d, 0, columns, s0, cols, out);
+class StripSweep {
+ public:
+  StripSweep(const RenderContext& cx, int s0, int s1, Writer& out)
+      : cx_(cx),
+        terrain_(*cx.terrain),
+        s0_(s0),
+        columns_(s1 - s0),
+        rows_(cx.camera->height * cx.n),
+        F_(cx.view->focal * cx.n),
+        yh_(cx.view->horizon * cx.n),
+        // Sample column s looks along f + u r with u = (s + 0.5 - W n / 2) / F.
+        u0_((s0 + 0.5 - 0.5 * cx.camera->width * cx.n) / F_),
+        z0_(terrain_.z_of(0)),
+        zs_(terrain_.z_of(1) - z0_),
+        out_(out),
+        cols_(columns_, rows_, kBlend) {}
+
+  bool every_column_full() const { return cols_.open == 0; }
+
+  // Culling is sound where a higher code is a higher point.
+  bool may_cull() const { return zs_ > 0 && sweep_culling(); }
+
+  // The ground line of a depth step across the strip's columns.
+  GroundLine line_at(const DepthStep& s) const {
+    return ground_line(*cx_.view, cx_.cam_x, cx_.cam_y, s.d, u0_, F_, terrain_.grid(s.level).inv_cell,
+                       kBilinear ? 0.5 : 0.0);
   }
-}
-
-template <bool kBilinear, bool kBlend, class Writer>
-SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
-  const PinnedView& terrain = *cx.terrain;
-  const Camera& cam = *cx.camera;
-  const View& view = *cx.view;
-  const int n = cx.n;
-  const int rows = cam.height * n;
-  const double F = view.focal * n;     // focal length in sample units
-  const double yh = view.horizon * n;  // horizon row in sample rows
-  const int columns = s1 - s0;
-  // Sample column s looks along f + u r with u = (s + 0.5 - W n / 2) / F.
-  const double u0 = (s0 + 0.5 - 0.5 * cam.width * n) / F;
-  const double z0 = terrain.z_of(0), zs = terrain.z_of(1) - z0;
-
-  Columns cols(columns, rows, kBlend);
-  std::uint64_t steps = 0, culled = 0;
-  const bool cull = zs > 0 && sweep_culling();  // (a higher code is a higher point)
-  const DepthStep* held = nullptr;              // the last step skipped
-  auto line_at = [&](const DepthStep& s) {
-    return ground_line(view, cx.cam_x, cx.cam_y, s.d, u0, F, terrain.grid(s.level).inv_cell, kBilinear ? 0.5 : 0.0);
-  };
   // Curvature: the ground drops by kappa s^2 at horizontal distance s; here s = d (the centre
   // column's), i.e. the camera rises by kappa d^2 (docs/camera.md states the error off-centre).
-  auto projection_at = [&](double d) { return Projection(yh, F, cam.z + cx.curvature * d * d, z0, zs, d); };
+  Projection projection_at(double d) const {
+    return Projection(yh_, F_, cx_.camera->z + cx_.curvature * d * d, z0_, zs_, d);
+  }
 
-  for (const DepthStep& step : cx.depths) {
-    if (cols.open == 0) break;
+  // Whether no empty row can be reached at depth d or beyond: terrain below the camera rises
+  // towards the horizon with depth, so the highest point projects no higher than the horizon bound.
+  bool out_of_reach(double d) const {
+    const Projection highest(yh_, F_, cx_.camera->z, std::max(terrain_.z_max(), cx_.camera->z), 0, d);
+    return top_row(highest.a, rows_) >= lowest_empty(cols_);
+  }
+
+  // Whether no column of the strip can draw at this depth step (line_hidden).
+  bool hidden(const DepthStep& s, const GroundLine& line, const Projection& row) const {
+    return line_hidden<kBilinear>(terrain_, s.level, line, columns_, row, lowest_empty(cols_));
+  }
+
+  // The inner loop over every column at one depth step, through the readers make_reader() picks.
+  void draw(const DepthStep& s, const GroundLine& line, const Projection& row) {
+    make_reader<kBilinear>(terrain_, s.level, line, columns_, [&](const auto& read, int k0, int k1) {
+      sweep_line<kBlend>(read, row, s.d, k0, k1, s0_, cols_, out_);
+    });
+  }
+
+  // The rows above every column's y-buffer are sky: those above all of them once for the strip,
+  // the rest column by column.
+  void fill_sky() {
+    const int shared = out_.sky_above(*std::min_element(cols_.ybuf.begin(), cols_.ybuf.end()));
+    for (int k = 0; k < columns_; ++k) out_.sky_rows(s0_ + k, shared, cols_.ybuf[k]);
+  }
+
+ private:
+  const RenderContext& cx_;
+  const PinnedView& terrain_;
+  const int s0_, columns_, rows_;
+  const double F_;        // focal length in sample units
+  const double yh_;       // horizon row in sample rows
+  const double u0_;       // u of the strip's first sample column
+  const double z0_, zs_;  // z of code 0, and of one code more
+  Writer& out_;
+  Columns cols_;  // the y-buffer (and, blending, each column's previous sample)
+};
+
+// The classic loop (the head of this file) over sample columns [s0, s1).
+template <bool kBilinear, bool kBlend, class Writer>
+SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
+  StripSweep<kBilinear, kBlend, Writer> strip(cx, s0, s1, out);
+  std::uint64_t steps = 0, culled = 0;
+  const bool cull = strip.may_cull();
+  const DepthStep* held = nullptr;           // the last step skipped
+  for (const DepthStep& step : cx.depths) {  // for d from d_near to d_far (and its level)
+    if (strip.every_column_full()) break;
     ++steps;
-    const double d = step.d;
-    if ((steps & 15) == 0) {  // stop when no empty row can be reached any more
-      const int lowest_empty = voxel::lowest_empty(cols);
-      // Terrain below the camera rises towards the horizon with depth: bound it by the horizon.
-      const Projection highest(yh, F, cam.z, std::max(terrain.z_max(), cam.z), 0, d);
-      if (top_row(highest.a, rows) >= lowest_empty) break;
-    }
-    const GroundLine line = line_at(step);
-    const Projection projection = projection_at(step.d_project);
-    // A step that cannot draw is skipped.
-    if (cull && line_hidden<kBilinear>(terrain, step.level, line, columns, projection, lowest_empty(cols))) {
+    if ((steps & 15) == 0 && strip.out_of_reach(step.d)) break;
+    const GroundLine line = strip.line_at(step);
+    const Projection row = strip.projection_at(step.d_project);
+    if (cull && strip.hidden(step, line, row)) {  // a step that cannot draw is skipped
       ++culled;
       held = &step;
       continue;
@@ -248,16 +213,13 @@ SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
     // (run now, it draws nothing, as its skip showed; what the ones before it left, it overwrites,
     // but in columns that have left a bounded map, which draw nothing again).
     if (kBlend && held) {
-      sweep_step<kBilinear, kBlend>(cx, line_at(*held), held->level, projection_at(held->d_project), held->d,
-                                            s0, columns, cols, out);
+      strip.draw(*held, strip.line_at(*held), strip.projection_at(held->d_project));
       --culled;
     }
     held = nullptr;
-    sweep_step<kBilinear, kBlend>(cx, line, step.level, projection, d, s0, columns, cols, out);
+    strip.draw(step, line, row);  // for each column: sample, project, draw the span, raise the y-buffer
   }
-  // The sky: the rows above every column's y-buffer once for the strip, the rest column by column.
-  const int shared = out.sky_above(*std::min_element(cols.ybuf.begin(), cols.ybuf.end()));
-  for (int k = 0; k < columns; ++k) out.sky_rows(s0 + k, shared, cols.ybuf[k]);
+  strip.fill_sky();  // rows still empty are sky
   return {steps, culled};
 }
 

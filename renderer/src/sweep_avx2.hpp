@@ -1,6 +1,6 @@
 #pragma once
-// The sweep's inner loop eight columns at a time (AVX2), for reads in fixed point on a level in one
-// array or a run in one tile, nearest or bilinear. Per group of eight neighbouring columns: read
+// The sweep's inner loop eight columns at a time (AVX2), for reads on a level in one array or a
+// run in one tile, nearest or bilinear. Per group of eight neighbouring columns: read
 // their samples (gathers: the height codes, and the colours where the span needs them before it is
 // drawn, i.e. bilinear or blended), project them (in double, as the scalar loop does), compare with
 // their y-buffer entries, raise the y-buffer, draw the spans of those that draw one by one (without
@@ -44,25 +44,24 @@ inline bool use_avx2() {
 // Texel indices of eight columns from their sample indices (i, j) (int32 lanes), as the reader's
 // at() computes them. Only for levels and tiles of fewer than 2^31 texels (wide_ok()).
 template <bool kBilinear>
-[[gnu::target("avx2")]] inline __m256i wide_index(const WrapReader<kBilinear, FixedLine>& r, __m256i i, __m256i j) {
+[[gnu::target("avx2")]] inline __m256i wide_index(const WrapReader<kBilinear>& r, __m256i i, __m256i j) {
   const __m256i wi = _mm256_and_si256(i, _mm256_set1_epi32(int(r.wmask)));
   const __m256i hj = _mm256_and_si256(j, _mm256_set1_epi32(int(r.hmask)));
   return _mm256_or_si256(_mm256_sll_epi32(hj, _mm_cvtsi32_si128(r.shift)), wi);
 }
 template <bool kBilinear>
-[[gnu::target("avx2")]] inline __m256i wide_index(const ClampReader<kBilinear, FixedLine>& r, __m256i i, __m256i j) {
-  const __m256i two = _mm256_set1_epi32(2);
-  i = wide_clamp(_mm256_sub_epi32(i, two), r.w);
-  j = wide_clamp(_mm256_sub_epi32(j, two), r.h);
+[[gnu::target("avx2")]] inline __m256i wide_index(const ClampReader<kBilinear>& r, __m256i i, __m256i j) {
+  const __m256i pad = _mm256_set1_epi32(kClampPad);
+  i = wide_clamp(_mm256_sub_epi32(i, pad), r.w);
+  j = wide_clamp(_mm256_sub_epi32(j, pad), r.h);
   return _mm256_add_epi32(_mm256_mullo_epi32(j, _mm256_set1_epi32(int(r.w))), i);
 }
 template <bool kBilinear, bool kPeriodic>
-[[gnu::target("avx2")]] inline __m256i wide_index(const OneTileReader<kBilinear, FixedLine, kPeriodic>& r, __m256i i,
-                                                  __m256i j) {
+[[gnu::target("avx2")]] inline __m256i wide_index(const OneTileReader<kBilinear, kPeriodic>& r, __m256i i, __m256i j) {
   if constexpr (!kPeriodic) {
-    const __m256i two = _mm256_set1_epi32(2);
-    i = wide_clamp(_mm256_sub_epi32(i, two), r.w);
-    j = wide_clamp(_mm256_sub_epi32(j, two), r.h);
+    const __m256i pad = _mm256_set1_epi32(kClampPad);
+    i = wide_clamp(_mm256_sub_epi32(i, pad), r.w);
+    j = wide_clamp(_mm256_sub_epi32(j, pad), r.h);
   }
   const __m256i mask = _mm256_set1_epi32(int(r.mask));
   return _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(j, mask), _mm256_set1_epi32(int(r.stride))),
@@ -73,11 +72,11 @@ template <bool kBilinear, bool kPeriodic>
 template <class Reader>
 struct Wide : std::false_type {};
 template <bool kBilinear>
-struct Wide<WrapReader<kBilinear, FixedLine>> : std::true_type {};
+struct Wide<WrapReader<kBilinear>> : std::true_type {};
 template <bool kBilinear>
-struct Wide<ClampReader<kBilinear, FixedLine>> : std::true_type {};
+struct Wide<ClampReader<kBilinear>> : std::true_type {};
 template <bool kBilinear, bool kPeriodic>
-struct Wide<OneTileReader<kBilinear, FixedLine, kPeriodic>> : std::true_type {};
+struct Wide<OneTileReader<kBilinear, kPeriodic>> : std::true_type {};
 template <class Reader>
 struct Wide<Shifted<Reader>> : Wide<Reader> {};
 
