@@ -1,6 +1,6 @@
 #pragma once
-// The sweep's inner loop eight columns at a time (AVX2), for reads in fixed point on a level in one
-// array or a run in one tile, nearest or bilinear. Per group of eight neighbouring columns: read
+// The sweep's inner loop eight columns at a time (AVX2), for reads on a level in one array or a
+// run in one tile, nearest or bilinear. Per group of eight neighbouring columns: read
 // their samples (gathers: the height codes, and the colours where the span needs them before it is
 // drawn, i.e. bilinear or blended), project them (in double, as the scalar loop does), compare with
 // their y-buffer entries, raise the y-buffer, draw the spans of those that draw one by one (without
@@ -10,14 +10,10 @@
 // without "fma", so a multiply and an add stay two roundings).
 //
 // Why it pays: on a large dataset most reads miss the caches, and the scalar loop, whose every
-// drawing column (44 % of `fast`'s column steps on the HTTP benchmark's views) is a branch the
-// predictor misses, keeps few of them in flight; a gather keeps eight, and a pass over the run with
-// no branch on a read keeps those of several groups. 1280x720 `fast` over the 4096^2 synthetic
-// dataset: 0.55-0.78x CPU; on a 1024^2 map that stays in the L3 cache, the same as the scalar loop
-// (within 4 %). Bilinear and blended (`balanced`, `high`, C1W/D1 1920x1080, one thread): 0.62-0.64x
-// of the scalar loop (`voxel bench --scalar`) with gathers alone, where the four reads and the
-// colour blend are most of a step; the 16-byte loads of a read's two texel pairs took `high` a
-// further 0.89x.
+// drawing column is a branch the predictor misses, keeps few of them in flight; a gather keeps
+// eight, and a pass over the run with no branch on a read keeps those of several groups. Bilinear
+// and blended, the four reads and the colour blend are most of a step, and eight lanes do them at
+// once. docs/performance.md has the measured gains.
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -48,25 +44,24 @@ inline bool use_avx2() {
 // Texel indices of eight columns from their sample indices (i, j) (int32 lanes), as the reader's
 // at() computes them. Only for levels and tiles of fewer than 2^31 texels (wide_ok()).
 template <bool kBilinear>
-[[gnu::target("avx2")]] inline __m256i wide_index(const WrapReader<kBilinear, FixedLine>& r, __m256i i, __m256i j) {
+[[gnu::target("avx2")]] inline __m256i wide_index(const WrapReader<kBilinear>& r, __m256i i, __m256i j) {
   const __m256i wi = _mm256_and_si256(i, _mm256_set1_epi32(int(r.wmask)));
   const __m256i hj = _mm256_and_si256(j, _mm256_set1_epi32(int(r.hmask)));
   return _mm256_or_si256(_mm256_sll_epi32(hj, _mm_cvtsi32_si128(r.shift)), wi);
 }
 template <bool kBilinear>
-[[gnu::target("avx2")]] inline __m256i wide_index(const ClampReader<kBilinear, FixedLine>& r, __m256i i, __m256i j) {
-  const __m256i two = _mm256_set1_epi32(2);
-  i = wide_clamp(_mm256_sub_epi32(i, two), r.w);
-  j = wide_clamp(_mm256_sub_epi32(j, two), r.h);
+[[gnu::target("avx2")]] inline __m256i wide_index(const ClampReader<kBilinear>& r, __m256i i, __m256i j) {
+  const __m256i pad = _mm256_set1_epi32(kClampPad);
+  i = wide_clamp(_mm256_sub_epi32(i, pad), r.w);
+  j = wide_clamp(_mm256_sub_epi32(j, pad), r.h);
   return _mm256_add_epi32(_mm256_mullo_epi32(j, _mm256_set1_epi32(int(r.w))), i);
 }
 template <bool kBilinear, bool kPeriodic>
-[[gnu::target("avx2")]] inline __m256i wide_index(const OneTileReader<kBilinear, FixedLine, kPeriodic>& r, __m256i i,
-                                                  __m256i j) {
+[[gnu::target("avx2")]] inline __m256i wide_index(const OneTileReader<kBilinear, kPeriodic>& r, __m256i i, __m256i j) {
   if constexpr (!kPeriodic) {
-    const __m256i two = _mm256_set1_epi32(2);
-    i = wide_clamp(_mm256_sub_epi32(i, two), r.w);
-    j = wide_clamp(_mm256_sub_epi32(j, two), r.h);
+    const __m256i pad = _mm256_set1_epi32(kClampPad);
+    i = wide_clamp(_mm256_sub_epi32(i, pad), r.w);
+    j = wide_clamp(_mm256_sub_epi32(j, pad), r.h);
   }
   const __m256i mask = _mm256_set1_epi32(int(r.mask));
   return _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(j, mask), _mm256_set1_epi32(int(r.stride))),
@@ -77,11 +72,11 @@ template <bool kBilinear, bool kPeriodic>
 template <class Reader>
 struct Wide : std::false_type {};
 template <bool kBilinear>
-struct Wide<WrapReader<kBilinear, FixedLine>> : std::true_type {};
+struct Wide<WrapReader<kBilinear>> : std::true_type {};
 template <bool kBilinear>
-struct Wide<ClampReader<kBilinear, FixedLine>> : std::true_type {};
+struct Wide<ClampReader<kBilinear>> : std::true_type {};
 template <bool kBilinear, bool kPeriodic>
-struct Wide<OneTileReader<kBilinear, FixedLine, kPeriodic>> : std::true_type {};
+struct Wide<OneTileReader<kBilinear, kPeriodic>> : std::true_type {};
 template <class Reader>
 struct Wide<Shifted<Reader>> : Wide<Reader> {};
 
@@ -159,7 +154,7 @@ struct WideSample {
 }
 
 // Eight texels' codes and colours: two gathers of four whole texels, half the elements of a code
-// and a colour gather of eight each (`balanced` 0.93-0.96x of those, C1W/D1 1920x1080).
+// and a colour gather of eight each (docs/performance.md).
 [[gnu::target("avx2")]] inline void wide_texels(const Texel* texels, __m256i index, __m256& code, __m256i& color) {
   const auto* words = reinterpret_cast<const long long*>(texels);
   const __m256 lo = _mm256_castsi256_ps(_mm256_i32gather_epi64(words, _mm256_castsi256_si128(index), 8));
@@ -294,12 +289,11 @@ struct alignas(32) GroupSpans {
 // Without blending, in two passes: every group read, projected and its y-buffer raised first,
 // the spans noted; then the spans drawn. Whether a group draws depends on its read, and taken
 // group by group that branch held the reads of the next groups until the one before came in,
-// where a large map misses the caches (frame by frame interleaved against the one-pass loop:
-// `fast` 0.91-0.99x of its time, 1280x720 views of the 4096^2 dataset and the issue-14 scene, 1
-// and 2 threads; the HTTP benchmark's render 0.88-0.94x).
+// where a large map misses the caches.
 // Blending, in one pass: a span blends from its column's previous sample, which the step then
-// replaces (every column's sample is kept, Columns); two passes measured no faster there (the
-// blend's arithmetic is most of a step) and would need the previous samples noted as well.
+// replaces (every column's sample is kept, Columns); two passes would need the previous samples
+// noted as well, and the blend's arithmetic, most of a step, leaves them nothing to gain
+// (docs/performance.md).
 template <bool kBlend, class Reader>
 [[gnu::target("avx2")]] int sweep_line_avx2(const Reader& shifted, const Projection p, double d, int k0, int k1, int s0,
                                             Columns& cols, int& open, StripWriter out) {
