@@ -51,7 +51,6 @@ Timing time_render(const Terrain& terrain, const Camera& camera, const Scene& sc
 
 std::uint64_t vm_rss_kib();     // resident set size of this process (/proc/self/status VmRSS)
 nlohmann::json machine_json();  // CPU model, cores, memory, compiler, date
-nlohmann::json quality_json(const Quality& q);
 nlohmann::json camera_json(const Camera& c);
 void progress(const std::string& line);  // to stderr, so stdout stays clean
 double seconds_since_start();

@@ -4,19 +4,14 @@
 #include <map>
 #include <numeric>
 #include <random>
-#include <sstream>
 
 #include "voxel/core/hash.hpp"
+#include "voxel/core/number_text.hpp"
+#include "voxel/render/quality_json.hpp"
 
 namespace voxel::bench {
 
 namespace {
-
-std::string number(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 // Everything that changes the image; equal keys are measured once per view.
 std::string knob_key(const Quality& q) {
@@ -59,15 +54,15 @@ std::vector<Variant> trade_variants() {
     v.push_back({family, q.name, q});
   };
   for (double g : {0.003, 0.006, 0.01, 0.015, 0.025, 0.04})
-    sweep("step_growth", number(g), [g](Quality& q) { q.step_growth = g; });
-  for (double m : {0.25, 0.5, 1.0, 2.0}) sweep("step_min", number(m), [m](Quality& q) { q.step_min = m; });
+    sweep("step_growth", number_text(g), [g](Quality& q) { q.step_growth = g; });
+  for (double m : {0.25, 0.5, 1.0, 2.0}) sweep("step_min", number_text(m), [m](Quality& q) { q.step_min = m; });
   sweep("sampling", "nearest", [](Quality& q) { q.sampling = Sampling::nearest; });
   sweep("sampling", "bilinear", [](Quality& q) { q.sampling = Sampling::bilinear; });
   for (int n : {1, 2, 3}) sweep("supersample", std::to_string(n), [n](Quality& q) { q.supersample = n; });
   sweep("fixed_point", "off", [](Quality& q) { q.fixed_point = false; });
   sweep("fixed_point", "on", [](Quality& q) { q.fixed_point = true; });
   for (double b : {-1e9, -2.0, -1.0, -0.5, 0.0, 1.0})
-    sweep("lod_bias", b < -1e6 ? "level0" : number(b), [b](Quality& q) { q.lod_bias = b; });
+    sweep("lod_bias", b < -1e6 ? "level0" : number_text(b), [b](Quality& q) { q.lod_bias = b; });
   sweep("span_interpolation", "off", [](Quality& q) { q.span_interpolation = false; });
   sweep("span_interpolation", "on", [](Quality& q) { q.span_interpolation = true; });
   return v;

@@ -11,6 +11,7 @@ add_library(voxel_renderer
   src/dataset.cpp
   src/dataset_file.cpp
   src/quality.cpp
+  src/quality_json.cpp
   src/level_view.cpp
   src/sweep.cpp
   src/strip.cpp

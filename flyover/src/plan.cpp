@@ -7,6 +7,7 @@
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
 #include "voxel/ingest/georef.hpp"
+#include "voxel/render/quality_json.hpp"
 
 #ifndef VOXEL_VERSION
 #define VOXEL_VERSION "unknown"
@@ -17,20 +18,6 @@ namespace voxel {
 using nlohmann::json;
 
 namespace {
-
-json quality_json(const Quality& q) {
-  return {{"name", q.name},
-          {"reference", q.reference},
-          {"bilinear", q.sampling == Sampling::bilinear},
-          {"step_min", q.step_min},
-          {"step_growth", q.step_growth},
-          {"step_increment", q.step_increment},
-          {"span_shift", q.span_shift},
-          {"supersample", q.supersample},
-          {"span_interpolation", q.span_interpolation},
-          {"lod_bias", q.lod_bias},
-          {"fixed_point", q.fixed_point}};
-}
 
 json scene_json(const Scene& s) {
   auto rgb = [](const Rgb& c) { return json::array({c.r, c.g, c.b}); };
