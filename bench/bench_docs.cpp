@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 
 namespace voxel::bench {
 
@@ -18,12 +19,7 @@ using nlohmann::json;
 constexpr const char* kBegin = "<!-- bench:begin -->";
 constexpr const char* kEnd = "<!-- bench:end -->";
 
-std::string fmt(double v, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-std::string pct(double share) { return fmt(100 * share, 1) + " %"; }
+std::string pct(double share) { return fixed_text(100 * share, 1) + " %"; }
 
 std::string knobs_text(const json& k) {
   if (k["reference"].get<bool>())
@@ -37,8 +33,8 @@ std::string knobs_text(const json& k) {
     s << "max(" << step_min << " + " << increment << " k, " << growth << " d)";
   else if (increment > 0)
     s << step_min << " + " << increment << " k (k: the step's number)";
-  else
-    s << step_min << " + " << growth << " d";
+  else  // the sweep's step is max(step_min + increment k, growth d) (quality.hpp)
+    s << "max(" << step_min << ", " << growth << " d)";
   s << ", " << k["supersample"].get<int>() << "x" << k["supersample"].get<int>() << ", spans "
     << (k["span_interpolation"].get<bool>() ? "blended" : "flat");
   if (const double shift = k.value("span_shift", 0.0); shift > 0) s << " projected " << shift << " step on";
@@ -83,13 +79,14 @@ void preset_tables(std::ostringstream& md, const json& trade) {
         for (const auto& w : view["variants"])
           if (w["mae"].get<double>() <= v["mae"].get<double>() && (!best || w["ms"] < (*best)["ms"])) best = &w;
         if (best)
-          front = "off: `" + (*best)["label"].get<std::string>() + "` " + fmt((*best)["ms"], 1) + " ms, MAE " +
-                  fmt((*best)["mae"], 2);
+          front = "off: `" + (*best)["label"].get<std::string>() + "` " + fixed_text((*best)["ms"], 1) + " ms, MAE " +
+                  fixed_text((*best)["mae"], 2);
       }
       md << "| " << view["title"].get<std::string>() << " | " << v["label"].get<std::string>() << " | "
-         << fmt(v["ms"], 1) << " | " << (v.contains("ms_large") ? fmt(v["ms_large"], 1) : std::string("-")) << " | "
-         << fmt(v["mae"], 2) << " | " << fmt(v["psnr"], 1) << " | " << pct(v["depth_off_share"]) << " | " << front
-         << " |\n";
+         << fixed_text(v["ms"], 1) << " | "
+         << (v.contains("ms_large") ? fixed_text(v["ms_large"], 1) : std::string("-")) << " | "
+         << fixed_text(v["mae"], 2) << " | " << fixed_text(v["psnr"], 1) << " | " << pct(v["depth_off_share"]) << " | "
+         << front << " |\n";
     }
   }
 }
@@ -118,8 +115,8 @@ void sweep_table(std::ostringstream& md, const json& trade) {
       ++n;
     }
     if (!n) continue;
-    md << "| " << label << " | " << fmt(std::exp(log_ratio / n), 2) << " | " << fmt(mae / n, 2) << " | "
-       << fmt(psnr / n, 1) << " | " << pct(off / n) << " | " << front << "/" << n << " |\n";
+    md << "| " << label << " | " << fixed_text(std::exp(log_ratio / n), 2) << " | " << fixed_text(mae / n, 2) << " | "
+       << fixed_text(psnr / n, 1) << " | " << pct(off / n) << " | " << front << "/" << n << " |\n";
   }
 }
 
@@ -135,10 +132,11 @@ void ingest_tables(std::ostringstream& md, const json& in) {
         "|---:|---:|---:|---:|---|---:|---:|---:|\n";
   for (const auto& r : in["bits"])
     for (const auto& im : r["image"])
-      md << "| " << r["bits"] << " | " << fmt(r["scale_m"], 4) << " | " << fmt(r["height_error"]["mean_abs_m"], 3)
-         << " / " << fmt(r["height_error"]["max_abs_m"], 3) << " | " << fmt(r["ingest_seconds"], 2) << " | "
-         << im["view"].get<std::string>() << " | " << fmt(im["high_vs_reference16"]["mae"], 2) << " | "
-         << fmt(im["high_vs_high16"]["mae"], 2) << " | " << pct(im["high_vs_high16"]["depth_off_share"]) << " |\n";
+      md << "| " << r["bits"] << " | " << fixed_text(r["scale_m"], 4) << " | "
+         << fixed_text(r["height_error"]["mean_abs_m"], 3) << " / " << fixed_text(r["height_error"]["max_abs_m"], 3)
+         << " | " << fixed_text(r["ingest_seconds"], 2) << " | " << im["view"].get<std::string>() << " | "
+         << fixed_text(im["high_vs_reference16"]["mae"], 2) << " | " << fixed_text(im["high_vs_high16"]["mae"], 2)
+         << " | " << pct(im["high_vs_high16"]["depth_off_share"]) << " |\n";
   md << "\n### Ingest: warp resampling (round trip UTM 33N -> WGS 84 -> UTM 33N with gdalwarp's engine)\n\n"
      << "| resampling | warp s (both ways) | height error mean / RMS / max m | view | MAE vs 16-bit high | depth off "
         "|\n"
@@ -146,10 +144,11 @@ void ingest_tables(std::ostringstream& md, const json& in) {
   for (const auto& r : in["warp"])
     for (const auto& im : r["image"]) {
       const auto& e = r["height_error_round_trip"];
-      md << "| " << r["resampling"].get<std::string>() << " | " << fmt(r["warp_seconds_both_ways"], 2) << " | "
-         << fmt(e["mean_abs_m"], 3) << " / " << fmt(e["rms_m"], 3) << " / " << fmt(e["max_abs_m"], 2) << " | "
-         << im["view"].get<std::string>() << " | " << fmt(im["high_vs_high16"]["mae"], 2) << " | "
-         << pct(im["high_vs_high16"]["depth_off_share"]) << " |\n";
+      md << "| " << r["resampling"].get<std::string>() << " | " << fixed_text(r["warp_seconds_both_ways"], 2) << " | "
+         << fixed_text(e["mean_abs_m"], 3) << " / " << fixed_text(e["rms_m"], 3) << " / "
+         << fixed_text(e["max_abs_m"], 2) << " | " << im["view"].get<std::string>() << " | "
+         << fixed_text(im["high_vs_high16"]["mae"], 2) << " | " << pct(im["high_vs_high16"]["depth_off_share"])
+         << " |\n";
     }
   md << "\n### Ingest: hillshade algorithm (grey levels 1..255; azimuth 315, altitude 45)\n\n"
      << "| algorithm | ingest s (Longyearbyen) | gdaldem s | vs gdaldem mean / max | vs exact shade of a Gaussian hill "
@@ -158,11 +157,11 @@ void ingest_tables(std::ostringstream& md, const json& in) {
   for (const auto& r : in["hillshade"]) {
     const auto& g = r["vs_gdaldem_longyearbyen"];
     const auto& x = r["vs_exact_gaussian_hill"];
-    md << "| " << r["algorithm"].get<std::string>() << " | " << fmt(r["ingest_seconds"], 2) << " | "
-       << fmt(r["gdaldem_seconds"], 3) << " | " << fmt(g["mean_abs_grey"], 3) << " / " << fmt(g["max_abs_grey"], 1)
-       << " | "
+    md << "| " << r["algorithm"].get<std::string>() << " | " << fixed_text(r["ingest_seconds"], 2) << " | "
+       << fixed_text(r["gdaldem_seconds"], 3) << " | " << fixed_text(g["mean_abs_grey"], 3) << " / "
+       << fixed_text(g["max_abs_grey"], 1) << " | "
        << (x.is_null() ? std::string("n/a (no single sun)")
-                       : fmt(x["mean_abs_grey"], 3) + " / " + fmt(x["max_abs_grey"], 1))
+                       : fixed_text(x["mean_abs_grey"], 3) + " / " + fixed_text(x["max_abs_grey"], 1))
        << " |\n";
   }
   for (const auto& n : in["notes"]) md << "\n- " << n.get<std::string>();
@@ -179,13 +178,15 @@ void scaling_tables(std::ostringstream& md, const json& sc) {
   for (const char* part : {"pixels", "distance"})
     for (const auto& r : sc[part])
       md << "| " << r["width"] << "x" << r["height"] << " | " << r["pixels"] << " | " << r["distance"] << " | "
-         << fmt(r["ms"], 1) << " | " << fmt(r["ms_median"], 1) << " | " << fmt(r["column_steps"].get<double>() / 1e6, 2)
-         << " | " << fmt(r["ns_per_column_step"], 2) << " | " << fmt(r["ns_per_pixel"], 1) << " |\n";
+         << fixed_text(r["ms"], 1) << " | " << fixed_text(r["ms_median"], 1) << " | "
+         << fixed_text(r["column_steps"].get<double>() / 1e6, 2) << " | " << fixed_text(r["ns_per_column_step"], 2)
+         << " | " << fixed_text(r["ns_per_pixel"], 1) << " |\n";
   if (sc.contains("model") && !sc["model"].is_null())
-    md << "\nLeast-squares line over these rows, ms = c + a x column steps: c = " << fmt(sc["model"]["ms_per_frame"], 2)
-       << " ms per frame, a = " << fmt(sc["model"]["ns_per_column_step"], 1)
+    md << "\nLeast-squares line over these rows, ms = c + a x column steps: c = "
+       << fixed_text(sc["model"]["ms_per_frame"], 2)
+       << " ms per frame, a = " << fixed_text(sc["model"]["ns_per_column_step"], 1)
        << " ns per column step; worst row off the line by "
-       << fmt(100 * sc["model"]["max_relative_residual"].get<double>(), 0) << " %.\n";
+       << fixed_text(100 * sc["model"]["max_relative_residual"].get<double>(), 0) << " %.\n";
   md << "\n### Same view over a small and a large dataset (tile cache budget "
      << (sc["cache_budget_bytes"].get<std::uint64_t>() >> 20)
      << " MiB; a tile is its height and colour PNG, decoded)\n\n"
@@ -194,16 +195,16 @@ void scaling_tables(std::ostringstream& md, const json& sc) {
         "|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : sc["dataset_size"])
     md << "| " << r["view"].get<std::string>() << " | " << r["side"] << "^2 | " << r["tiles_in_dataset"] << " | "
-       << r["tiles_loaded_after_timing"] << " | " << fmt(r["cache_bytes"].get<double>() / 1048576.0, 1) << " | "
+       << r["tiles_loaded_after_timing"] << " | " << fixed_text(r["cache_bytes"].get<double>() / 1048576.0, 1) << " | "
        << r["rss_before_kib"].get<std::uint64_t>() / 1024 << " / " << r["rss_after_kib"].get<std::uint64_t>() / 1024
-       << " | " << fmt(r["ms_first_frame"], 0) << " | " << fmt(r["ms"], 1) << " |\n";
+       << " | " << fixed_text(r["ms_first_frame"], 0) << " | " << fixed_text(r["ms"], 1) << " |\n";
   if (sc.contains("moving")) {
     md << "\n### Six wide views marching across the 16384^2 dataset through a 16 MiB cache\n\n"
           "| view | tiles read (total) | tiles pinned by the view | cache MiB (budget 16) | evictions | VmRSS MiB |\n"
           "|---:|---:|---:|---:|---:|---:|\n";
     for (const auto& r : sc["moving"])
       md << "| " << r["view"] << " | " << r["tiles_loaded"] << " | " << r["tiles_pinned"] << " | "
-         << fmt(r["cache_bytes"].get<double>() / 1048576.0, 1) << " | " << r["evictions"] << " | "
+         << fixed_text(r["cache_bytes"].get<double>() / 1048576.0, 1) << " | " << r["evictions"] << " | "
          << r["rss_kib"].get<std::uint64_t>() / 1024 << " |\n";
   }
 }
@@ -216,7 +217,7 @@ std::string results_markdown(const json& results) {
   md << "Generated by `voxel bench --suite --update-docs` on " << m["date"].get<std::string>() << ": "
      << m["cpu"].get<std::string>() << ", " << m["cores"] << " cores, "
      << (m["mem_total_kib"].get<std::uint64_t>() >> 20) << " GiB, " << m["compiler"].get<std::string>() << ". "
-     << m["note"].get<std::string>() << ". Suite run time " << fmt(results["seconds"], 0) << " s.\n\n";
+     << m["note"].get<std::string>() << ". Suite run time " << fixed_text(results["seconds"], 0) << " s.\n\n";
   for (const auto& s : results["skipped"]) md << "- skipped: " << s.get<std::string>() << "\n";
   if (results.contains("trade")) {
     preset_tables(md, results["trade"]);

@@ -3,21 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "voxel/core/angles.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 #include "voxel/render/render.hpp"
 
 namespace voxel::flyover {
 
 namespace {
-
-std::string show(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 double wrap360(double deg) {
   double w = std::fmod(deg, 360.0);
@@ -90,14 +84,14 @@ void CameraPath::resolve_keyframes() {
     if (on_map && !info_.periodic) {
       const char* kx = p.geographic ? "lon" : "x";
       const char* ky = p.geographic ? "lat" : "y";
-      const std::string where = p.geographic ? " (lat " + show(p.lat) + ", lon " + show(p.lon) + " is cell " +
-                                                   show(c[0]) + ", " + show(c[1]) + ")"
+      const std::string where = p.geographic ? " (lat " + number_text(p.lat) + ", lon " + number_text(p.lon) +
+                                                   " is cell " + number_text(c[0]) + ", " + number_text(c[1]) + ")"
                                              : "";
       if (!(c[0] >= 0 && c[0] < info_.width))
-        throw Error(pointer(base, kx), "x = " + show(c[0]) + " is off the map: cells [0, " +
+        throw Error(pointer(base, kx), "x = " + number_text(c[0]) + " is off the map: cells [0, " +
                                            std::to_string(info_.width) + ") (the map is not periodic)" + where);
       if (!(c[1] >= 0 && c[1] < info_.height))
-        throw Error(pointer(base, ky), "y = " + show(c[1]) + " is off the map: cells [0, " +
+        throw Error(pointer(base, ky), "y = " + number_text(c[1]) + " is off the map: cells [0, " +
                                            std::to_string(info_.height) + ") (the map is not periodic)" + where);
     }
     return c;
@@ -149,9 +143,10 @@ void CameraPath::build_orbit() {
   // On a bounded map the whole circle must be on it (its extreme points in x and y suffice).
   const double x = cells_[0][0], y = cells_[0][1];
   if (x - radius < 0 || x + radius >= info_.width || y - radius < 0 || y + radius >= info_.height)
-    throw Error("/path/radius_m", show(o.radius_m) + " m (" + show(radius) + " cells) around cell " + show(x) + ", " +
-                                      show(y) + " leaves the map: cells [0, " + std::to_string(info_.width) +
-                                      ") x [0, " + std::to_string(info_.height) + ") (the map is not periodic)");
+    throw Error("/path/radius_m", number_text(o.radius_m) + " m (" + number_text(radius) + " cells) around cell " +
+                                      number_text(x) + ", " + number_text(y) + " leaves the map: cells [0, " +
+                                      std::to_string(info_.width) + ") x [0, " + std::to_string(info_.height) +
+                                      ") (the map is not periodic)");
 }
 
 CameraPath::Base CameraPath::base_at(double t) const {

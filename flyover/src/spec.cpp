@@ -3,9 +3,9 @@
 
 #include <cmath>
 #include <initializer_list>
-#include <sstream>
 
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 #include "voxel/render/camera.hpp"
 
 namespace voxel::flyover {
@@ -28,12 +28,6 @@ std::string pointer(const std::string& base, const std::string& key) {
 std::string pointer(const std::string& base, std::size_t index) { return base + "/" + std::to_string(index); }
 
 namespace {
-
-std::string show(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 std::string type_name(const json& j) { return j.type_name(); }
 
@@ -73,7 +67,8 @@ double number(const json& obj, const std::string& ptr, const char* key) {
 std::optional<std::int64_t> opt_integer(const json& obj, const std::string& ptr, const char* key) {
   auto v = opt_number(obj, ptr, key);
   if (!v) return std::nullopt;
-  if (*v != std::floor(*v) || std::abs(*v) > 9e15) throw Error(pointer(ptr, key), show(*v) + " must be a whole number");
+  if (*v != std::floor(*v) || std::abs(*v) > 9e15)
+    throw Error(pointer(ptr, key), number_text(*v) + " must be a whole number");
   return std::int64_t(*v);
 }
 
@@ -103,8 +98,8 @@ void check_range(double v, double lo, double hi, bool lo_open, bool hi_open, con
   const bool below = lo_open ? v <= lo : v < lo;
   const bool above = hi_open ? v >= hi : v > hi;
   if (below || above)
-    throw Error(ptr, show(v) + " is outside " + (lo_open ? "(" : "[") + show(lo) + ", " + show(hi) +
-                         (hi_open ? ")" : "]") + (unit.empty() ? "" : " " + unit));
+    throw Error(ptr, number_text(v) + " is outside " + (lo_open ? "(" : "[") + number_text(lo) + ", " +
+                         number_text(hi) + (hi_open ? ")" : "]") + (unit.empty() ? "" : " " + unit));
 }
 
 bool parse_alt_ref(const json& obj, const std::string& ptr) {
@@ -307,10 +302,10 @@ void parse_times(Spec& s) {
     const std::string ptr = pointer(pointer("/keyframes", i), "t");
     const auto& t = s.keyframes[i].t;
     if (!t) throw Error(ptr, "is missing (every keyframe needs t in seconds, or give a top-level speed)");
-    if (i == 0 && *t != 0) throw Error(ptr, show(*t) + " must be 0: frame k is at time k / fps");
+    if (i == 0 && *t != 0) throw Error(ptr, number_text(*t) + " must be 0: frame k is at time k / fps");
     if (i > 0 && !(*t > *s.keyframes[i - 1].t))
-      throw Error(ptr, show(*t) + " is not after the previous keyframe's t = " + show(*s.keyframes[i - 1].t) +
-                           " (times must increase)");
+      throw Error(ptr, number_text(*t) + " is not after the previous keyframe's t = " +
+                           number_text(*s.keyframes[i - 1].t) + " (times must increase)");
   }
 }
 

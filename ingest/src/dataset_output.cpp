@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <sstream>
 #include <thread>
 #include <vector>
+
+#include "voxel/core/number_text.hpp"
 
 namespace voxel::ingest_detail {
 
@@ -42,12 +43,6 @@ std::string relative_tile(int level, int tx, int ty, bool color) {
   std::string p = tile_path(".", level, tx, ty, color);
   if (p.rfind("./", 0) == 0) p = p.substr(2);
   return p;
-}
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
 }
 
 }  // namespace
@@ -122,7 +117,7 @@ std::string level0_vrt(const Manifest& m, const Grid& grid, bool color) {
   x << "<VRTDataset rasterXSize=\"" << m.width << "\" rasterYSize=\"" << m.height << "\">\n";
   if (!grid.wkt.empty()) x << "  <SRS dataAxisToSRSAxisMapping=\"1,2\">" << xml_escape(grid.wkt) << "</SRS>\n";
   x << "  <GeoTransform>";
-  for (int k = 0; k < 6; ++k) x << (k ? ", " : "") << num(grid.gt[k]);
+  for (int k = 0; k < 6; ++k) x << (k ? ", " : "") << number_text(grid.gt[k]);
   x << "</GeoTransform>\n";
   const int tx_n = (m.width + m.tile_size - 1) / m.tile_size, ty_n = (m.height + m.tile_size - 1) / m.tile_size;
   const int bands = color ? 3 : 1;
@@ -133,7 +128,7 @@ std::string level0_vrt(const Manifest& m, const Grid& grid, bool color) {
       x << "    <ColorInterp>" << interp[b - 1] << "</ColorInterp>\n";
     } else {
       x << "    <Description>elevation code; metres = Offset + Scale * code</Description>\n";
-      x << "    <Offset>" << num(m.offset) << "</Offset>\n    <Scale>" << num(m.scale) << "</Scale>\n";
+      x << "    <Offset>" << number_text(m.offset) << "</Offset>\n    <Scale>" << number_text(m.scale) << "</Scale>\n";
       x << "    <UnitType>m</UnitType>\n";
       if (m.nodata_code) x << "    <NoDataValue>" << *m.nodata_code << "</NoDataValue>\n";
     }

@@ -1,19 +1,13 @@
 // Prometheus text exposition (see metrics.hpp).
 #include "metrics.hpp"
 
-#include <cstdio>
+#include "voxel/core/number_text.hpp"
 
 namespace voxel::server {
 namespace {
 
 const std::vector<double> kLatencyBounds = {0.001, 0.0025, 0.005, 0.01, 0.015, 0.025, 0.05,
                                             0.1,   0.25,   0.5,   1,    2.5,   5,     10};
-
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 std::string label(const std::string& key, const std::string& value) {
   std::string escaped;
@@ -33,7 +27,7 @@ void header(std::string& out, const std::string& name, const std::string& type, 
 }
 
 void sample(std::string& out, const std::string& name, const std::string& labels, double value) {
-  out += name + (labels.empty() ? "" : "{" + labels + "}") + " " + number(value) + "\n";
+  out += name + (labels.empty() ? "" : "{" + labels + "}") + " " + number_text(value) + "\n";
 }
 
 }  // namespace
@@ -53,7 +47,7 @@ void Histogram::write(std::string& out, const std::string& name, const std::stri
   std::uint64_t cumulative = 0;
   for (std::size_t i = 0; i <= bounds_.size(); ++i) {
     cumulative += counts_[i];
-    std::string le = i < bounds_.size() ? number(bounds_[i]) : "+Inf";
+    std::string le = i < bounds_.size() ? number_text(bounds_[i]) : "+Inf";
     sample(out, name + "_bucket", sep + label("le", le), double(cumulative));
   }
   sample(out, name + "_sum", labels, sum_);

@@ -5,9 +5,9 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 
 #include "http_error.hpp"
+#include "voxel/core/number_text.hpp"
 
 namespace voxel::server {
 namespace {
@@ -15,12 +15,6 @@ namespace {
 std::string shown_value(const std::string& s) {
   std::string shown = s.size() > 40 ? s.substr(0, 40) + "..." : s;
   return "\"" + shown + "\"";
-}
-
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 
 // Percent-decoding of a query key ('+' is a space in form encoding).
@@ -126,14 +120,14 @@ void QueryReader::refuse_unknown() const {
 void check_open_range(const std::string& name, double v, double lo, double hi, const std::string& unit) {
   if (!(v > lo && v < hi))
     throw HttpError(400, name,
-                    format_number(v) + " is outside (" + format_number(lo) + ", " + format_number(hi) + ")" +
+                    number_text(v) + " is outside (" + number_text(lo) + ", " + number_text(hi) + ")" +
                         (unit.empty() ? "" : " " + unit));
 }
 
 void check_closed_range(const std::string& name, double v, double lo, double hi, const std::string& unit) {
   if (!(v >= lo && v <= hi))
     throw HttpError(400, name,
-                    format_number(v) + " is outside [" + format_number(lo) + ", " + format_number(hi) + "]" +
+                    number_text(v) + " is outside [" + number_text(lo) + ", " + number_text(hi) + "]" +
                         (unit.empty() ? "" : " " + unit));
 }
 

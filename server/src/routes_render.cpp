@@ -2,7 +2,6 @@
 // (cancelled when the client goes away or the lane deadline passes), encode.
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 
 #include "camera_resolve.hpp"
 #include "client_watch.hpp"
@@ -10,6 +9,7 @@
 #include "http_error.hpp"
 #include "router.hpp"
 #include "voxel/codec/codec.hpp"
+#include "voxel/core/number_text.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"
 
@@ -17,12 +17,6 @@ namespace voxel::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string number(double v, const char* format = "%.17g") {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
 
 // Depth as 16-bit codes: code = round(d / distance * 65534), 65535 = sky (no terrain).
 GreyImage depth_codes(const DepthImage& depth, double distance) {
@@ -148,10 +142,10 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   ctx.metrics.observe_encode(encode_ms / 1000);
 
   res.set_header("X-Voxel-Camera", camera_header(view));
-  res.set_header("X-Voxel-Render-Ms", number(out.stats.ms, "%.3f"));
-  res.set_header("X-Voxel-Queue-Ms", number(queue_ms, "%.3f"));
-  res.set_header("X-Voxel-Encode-Ms", number(encode_ms, "%.3f"));
-  if (request.depth) res.set_header("X-Voxel-Depth-Scale", number(view.camera.distance / 65534.0));
+  res.set_header("X-Voxel-Render-Ms", fixed_text(out.stats.ms, 3));
+  res.set_header("X-Voxel-Queue-Ms", fixed_text(queue_ms, 3));
+  res.set_header("X-Voxel-Encode-Ms", fixed_text(encode_ms, 3));
+  if (request.depth) res.set_header("X-Voxel-Depth-Scale", number_text(view.camera.distance / 65534.0));
   res.set_content(reinterpret_cast<const char*>(bytes.data()), bytes.size(), mime);
 }
 

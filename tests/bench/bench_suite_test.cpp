@@ -13,6 +13,7 @@
 #include "bench_trade.hpp"
 #include "temp_dir.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/quality_json.hpp"
 
 using namespace voxel;
 using nlohmann::json;
@@ -87,6 +88,32 @@ TEST(BenchSuite, VariantsCoverEveryKnobAndThePresets) {
   for (const char* f : {"preset", "classic", "step_growth", "step_min", "sampling", "supersample", "fixed_point",
                         "lod_bias", "span_interpolation"})
     EXPECT_TRUE(families.count(f)) << f;
+}
+
+// The presets' knobs as docs/accuracy.md lists them, from the knobs results.json records.
+TEST(BenchSuite, PresetTableStatesTheStepAsTheSweepTakesIt) {
+  json variants = json::array();
+  for (const char* name : {"fast", "reference"}) {
+    json v = row(name, 1, 0);
+    v.update({{"knobs", quality_json(quality_preset(name))}, {"psnr", 40}, {"depth_off_share", 0}, {"pareto", true}});
+    variants.push_back(v);
+  }
+  const json results = {
+      {"machine", {{"date", "d"}, {"cpu", "c"}, {"cores", 2}, {"mem_total_kib", 0}, {"compiler", "g"}, {"note", "n"}}},
+      {"seconds", 1},
+      {"skipped", json::array()},
+      {"trade",
+       {{"views", {{{"title", "t"}, {"variants", variants}}}},
+        {"sizes", {{"error", {480, 270}}, {"large", {1280, 720}}}},
+        {"reps", 1}}}};
+  const std::string md = bench::results_markdown(results);
+  EXPECT_NE(md.find("| fast | nearest, step max(1, 0.015 d), 1x1, spans flat projected 0.25 step on, lod bias 1, "
+                    "fixed point |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| reference | exact march + Illinois false position, double, 3x3 samples, level 0 |"),
+            std::string::npos)
+      << md;
 }
 
 TEST(BenchSuite, DocsBlockIsReplacedBetweenWholeLineMarkersOnly) {

@@ -40,6 +40,14 @@ TEST(NumberText, IsTheShortestTextThatReadsBack) {
     EXPECT_EQ(std::strtod(number_text(v).c_str(), nullptr), v) << number_text(v);
 }
 
+TEST(NumberText, FixedTextRoundsToItsDecimals) {
+  EXPECT_EQ(fixed_text(2.5, 2), "2.50");
+  EXPECT_EQ(fixed_text(0.125, 1), "0.1");  // 0.125 is exact: round half to even
+  EXPECT_EQ(fixed_text(-3.14159, 3), "-3.142");
+  EXPECT_EQ(fixed_text(7.6, 0), "8");
+  EXPECT_EQ(fixed_text(1.7976931348623157e308, 17).size(), 309u + 1 + 17);  // the largest fits
+}
+
 TEST(Angles, ConvertWithTheStandardPi) {
   EXPECT_EQ(radians(180), std::numbers::pi);
   EXPECT_EQ(degrees(std::numbers::pi), 180);
