@@ -32,14 +32,20 @@ inline std::shared_ptr<Terrain> wall_terrain(int w, int h, int row0, int thickne
   return make_memory_terrain(w, h, std::move(codes), std::move(colors), 1.0, 0.0, false, "wall");
 }
 
+// The rolling hills of the renderer tests: heights 5-75 m at sample (i, j), periodic with period
+// `side` samples in both directions (3 and 2 waves across, and 7 along the diagonal).
+inline double rolling_hill_m(std::int64_t i, std::int64_t j, int side) {
+  const double k = 2 * std::numbers::pi / side;
+  return 40 + 25 * std::sin(3 * k * i) * std::cos(2 * k * j) + 10 * std::sin(7 * k * (i + j));
+}
+
 // Rolling periodic hills with a colour that follows height: something with texture and relief.
 inline std::shared_ptr<Terrain> hills_terrain(int n = 256) {
   std::vector<std::uint16_t> codes(std::size_t(n) * n);
   std::vector<Rgb> colors(codes.size());
-  const double k = 2 * std::numbers::pi / n;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
-      double z = 40 + 25 * std::sin(3 * k * i) * std::cos(2 * k * j) + 10 * std::sin(7 * k * (i + j));
+      const double z = rolling_hill_m(i, j, n);
       codes[std::size_t(j) * n + i] = std::uint16_t(std::lround(z * 256));
       colors[std::size_t(j) * n + i] = {std::uint8_t(60 + 2 * z), std::uint8_t(100 + (i * 7) % 90),
                                         std::uint8_t(40 + (j * 5) % 70)};

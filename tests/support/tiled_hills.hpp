@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <numbers>
 #include <vector>
 
+#include "test_terrain.hpp"
 #include "voxel/render/map_pair.hpp"
 #include "voxel/render/terrain.hpp"
 
@@ -16,9 +16,7 @@ namespace voxel::test {
 // Heights 5-75 m (code = metres * 256); code 0 (nodata where a terrain says so) in holes.
 inline std::uint16_t hill_code(std::int64_t i, std::int64_t j, int side, bool holes = false) {
   if (holes && (i / 7 + j / 5) % 23 == 0) return 0;
-  const double k = 2 * std::numbers::pi / side;
-  const double z = 40 + 25 * std::sin(3 * k * i) * std::cos(2 * k * j) + 10 * std::sin(7 * k * (i + j));
-  return std::uint16_t(std::lround(z * 256));
+  return std::uint16_t(std::lround(rolling_hill_m(i, j, side) * 256));
 }
 inline Rgb hill_color(std::int64_t i, std::int64_t j) {
   return {std::uint8_t(i * 13 % 256), std::uint8_t(j * 7 % 256), std::uint8_t((i + j) * 3 % 256)};
@@ -70,5 +68,18 @@ inline std::shared_ptr<Terrain> hills_in_one_array(int w, int h, bool periodic) 
     }
   return make_memory_terrain(w, h, std::move(codes), std::move(colors), 1.0 / 256, 0.0, periodic, "hills");
 }
+
+// The hills on the four layouts a sweep reads: one array or tiles, each periodic and bounded (the
+// bounded tiles with nodata holes if asked).
+struct HillLayouts {
+  explicit HillLayouts(bool holes_in_bounded_tiles)
+      : periodic_tiles(512, 512, true), bounded_tiles(600, 450, false, 64, holes_in_bounded_tiles) {}
+  std::vector<const Terrain*> all() const {
+    return {periodic_array.get(), bounded_array.get(), &periodic_tiles, &bounded_tiles};
+  }
+  std::shared_ptr<Terrain> periodic_array = hills_in_one_array(256, 256, true);
+  std::shared_ptr<Terrain> bounded_array = hills_in_one_array(300, 220, false);
+  TiledHills periodic_tiles, bounded_tiles;
+};
 
 }  // namespace voxel::test
