@@ -139,10 +139,9 @@ IngestResult timed_ingest(IngestOptions o) {
 nlohmann::json bits_trade(const Paths& paths, const SceneSet& scenes, const Grid& source, const Baseline& base) {
   nlohmann::json rows = nlohmann::json::array();
   for (int bits : {16, 8}) {
-    IngestOptions o;
-    o.dem = scenes.longyearbyen_dem;
-    o.out = (paths.out / "datasets" / ("ingest_bits" + std::to_string(bits))).string();
-    o.bits = bits;
+    IngestOptions o{.dem = scenes.longyearbyen_dem,
+                    .out = (paths.out / "datasets" / ("ingest_bits" + std::to_string(bits))).string(),
+                    .bits = bits};
     const IngestResult r = timed_ingest(o);
     auto terrain = open_dataset(o.out, std::make_shared<TileCache>());
     const Diff d = diff(read_level0(*terrain, false), source, 0);
@@ -193,9 +192,7 @@ nlohmann::json warp_trade(const Paths& paths, const SceneSet& scenes, const Grid
     VSIUnlink(geo.c_str());
     const Grid round_trip = read_gdal(back);
     const Diff d = diff(round_trip, source, 4, -9999);
-    IngestOptions o;
-    o.dem = back;
-    o.out = (paths.out / "datasets" / ("ingest_warp_" + method)).string();
+    IngestOptions o{.dem = back, .out = (paths.out / "datasets" / ("ingest_warp_" + method)).string()};
     const IngestResult r = timed_ingest(o);
     auto terrain = open_dataset(o.out, std::make_shared<TileCache>());
     rows.push_back({{"resampling", method == "near" ? "nearest" : method},
@@ -296,11 +293,10 @@ nlohmann::json hillshade_trade(const Paths& paths, const SceneSet& scenes) {
        {HillshadeAlgorithm::horn, HillshadeAlgorithm::zevenbergen_thorne, HillshadeAlgorithm::multidirectional}) {
     nlohmann::json row = {{"algorithm", alg_name(a)}};
     // Real DEM: the ingest's shade against gdaldem's (same algorithm), interior samples.
-    IngestOptions o;
-    o.dem = scenes.longyearbyen_dem;
-    o.out = (paths.out / "datasets" / (std::string("ingest_shade_") + alg_name(a))).string();
-    o.color = ColorMode::shade;
-    o.hillshade = a;
+    IngestOptions o{.dem = scenes.longyearbyen_dem,
+                    .out = (paths.out / "datasets" / (std::string("ingest_shade_") + alg_name(a))).string(),
+                    .hillshade = a,
+                    .color = ColorMode::shade};
     const IngestResult r = timed_ingest(o);
     const std::string gd = "/vsimem/voxel_bench_shade.tif";
     row["gdaldem_seconds"] = gdaldem(scenes.longyearbyen_dem, gd, a);

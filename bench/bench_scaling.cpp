@@ -17,16 +17,14 @@ constexpr std::uint64_t kCacheBudget = std::uint64_t(64) << 20;
 // Inside the small map, so both datasets show the same ground: looking north from near the
 // bottom edge, 1000 cells far, 90 degree fov (the frustum stays within x in [24, 2024]).
 Camera work_camera(int w, int h, double distance) {
-  Camera c;
-  c.x = 1024.3;
-  c.y = 2000.6;
-  c.z = 380;
-  c.heading_deg = 0;
-  c.pitch_deg = -12;
-  c.width = w;
-  c.height = h;
-  c.distance = distance;
-  return c;
+  return Camera{.x = 1024.3,
+                .y = 2000.6,
+                .z = 380,
+                .heading_deg = 0,
+                .pitch_deg = -12,
+                .width = w,
+                .height = h,
+                .distance = distance};
 }
 
 // Columns x depth steps: RenderStats.depth_steps sums the steps of each strip of columns; the

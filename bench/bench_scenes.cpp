@@ -14,9 +14,7 @@ namespace {
 // A camera `agl_cells` above the exact ground at (x, y), or at absolute altitude when agl is false.
 Camera camera_at(const Terrain& t, double x, double y, double z_cells, bool agl, double heading, double pitch,
                  double distance) {
-  Camera c;
-  c.x = x;
-  c.y = y;
+  Camera c{.x = x, .y = y};
   const double ground = terrain_height_cells(t, x, y);
   c.z = agl ? (std::isfinite(ground) ? ground : 0) + z_cells : z_cells;
   c.heading_deg = heading;
@@ -71,11 +69,7 @@ SceneSet load_scenes(const Paths& paths) {
   set.longyearbyen_dataset = (paths.out / "datasets" / "longyearbyen_16").string();
   if (!fs::exists(fs::path(set.longyearbyen_dataset) / "manifest.json")) {
     fs::create_directories(paths.out / "datasets");
-    IngestOptions o;
-    o.dem = set.longyearbyen_dem;
-    o.out = set.longyearbyen_dataset;
-    o.bits = 16;
-    o.force = true;
+    IngestOptions o{.dem = set.longyearbyen_dem, .out = set.longyearbyen_dataset, .bits = 16, .force = true};
     progress("ingesting " + o.dem);
     ingest(o);
   }

@@ -27,14 +27,13 @@ std::shared_ptr<Terrain> c1w() {
 
 void render_preset(benchmark::State& state, const std::string& quality) {
   auto terrain = c1w();
-  Camera c;
-  c.x = 512;
-  c.y = 800;
-  c.z = 120;
-  c.pitch_deg = -10;
-  c.width = int(state.range(0));
-  c.height = int(state.range(1));
-  c.distance = 1000;
+  Camera c{.x = 512,
+           .y = 800,
+           .z = 120,
+           .pitch_deg = -10,
+           .width = int(state.range(0)),
+           .height = int(state.range(1)),
+           .distance = 1000};
   Quality q = quality_preset(quality);
   for (auto _ : state) {
     RenderOutput out = render(*terrain, c, {}, q);

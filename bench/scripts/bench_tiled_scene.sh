@@ -23,26 +23,19 @@ for bits in 8 16; do
   fi
 done
 view=(--width 1920 --height 1080 --distance 1000 --x 512 --y 800 --alt 150 --heading 0 --pitch 0 --fov 90 --frames 30)
-declare -A ms
-for ((r = 0; r < rounds; ++r)); do
-  for q in $presets; do
-    for t in 1 2; do
-      for which in map t8 t16; do
-        if [[ $which == map ]]; then src=(--map "$data/C1W.png:$data/D1.png"); else src=(--dataset "$out/$which" --curvature off); fi
-        v=$("$build/bench/voxel-bench" "${src[@]}" "${view[@]}" --quality "$q" --threads "$t" | tail -1 |
-          sed 's/.*"ms_median":\([0-9.]*\).*/\1/')
-        ms[$q,$t,$which]="${ms[$q,$t,$which]:-} $v"
-      done
-    done
-  done
-done
-median() { tr ' ' '\n' <<<"$1" | grep . | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+# shellcheck source=interleave.sh
+source "$(dirname "$0")/interleave.sh"
+run() {
+  local src=(--dataset "$out/$3" --curvature off)
+  [[ $3 == map ]] && src=(--map "$data/C1W.png:$data/D1.png")
+  "$build/bench/voxel-bench" "${src[@]}" "${view[@]}" --quality "$1" --threads "$2"
+}
+interleave "$rounds" "$presets" "map t8 t16" run
 echo "| preset | threads | map pair ms | tiled 8-bit ms | tiled 16-bit ms | tiled 8 / map | 16 / 8-bit |"
 echo "|---|---:|---:|---:|---:|---:|---:|"
 for q in $presets; do
   for t in 1 2; do
     m=$(median "${ms[$q,$t,map]}") a=$(median "${ms[$q,$t,t8]}") b=$(median "${ms[$q,$t,t16]}")
-    echo "| $q | $t | $m | $a | $b | $(awk -v m="$m" -v a="$a" 'BEGIN {printf "%.2f", a / m}') |" \
-      "$(awk -v a="$a" -v b="$b" 'BEGIN {printf "%.2f", b / a}') |"
+    echo "| $q | $t | $m | $a | $b | $(ratio "$a" "$m") | $(ratio "$b" "$a") |"
   done
 done

@@ -9,24 +9,15 @@ old=$1 new=$2 rounds=${3:-3} presets=${4:-"fast balanced high"}
 data=${VOXEL_SHARED_DATA:-$(cd "$(dirname "$0")/../../.." && pwd)/shared/data}/comanche
 scene=(--map "$data/C1W.png:$data/D1.png" --width 1920 --height 1080 --distance 1000 --x 512 --y 800
        --alt 150 --heading 0 --pitch 0 --fov 90 --frames 30)
-declare -A ms
-for ((r = 0; r < rounds; ++r)); do
-  for q in $presets; do
-    for t in 1 2; do
-      for which in old new; do
-        bin=$old; [[ $which == new ]] && bin=$new
-        v=$("$bin" "${scene[@]}" --quality "$q" --threads "$t" | tail -1 | sed 's/.*"ms_median":\([0-9.]*\).*/\1/')
-        ms[$q,$t,$which]="${ms[$q,$t,$which]:-} $v"
-      done
-    done
-  done
-done
-median() { tr ' ' '\n' <<<"$1" | grep . | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+# shellcheck source=interleave.sh
+source "$(dirname "$0")/interleave.sh"
+run() { local bin=$old; [[ $3 == new ]] && bin=$new; "$bin" "${scene[@]}" --quality "$1" --threads "$2"; }
+interleave "$rounds" "$presets" "old new" run
 echo "| preset | threads | old ms | new ms | new / old |"
 echo "|---|---:|---:|---:|---:|"
 for q in $presets; do
   for t in 1 2; do
     o=$(median "${ms[$q,$t,old]}") n=$(median "${ms[$q,$t,new]}")
-    echo "| $q | $t | $o | $n | $(awk -v o="$o" -v n="$n" 'BEGIN {printf "%.2f", n / o}') |"
+    echo "| $q | $t | $o | $n | $(ratio "$n" "$o") |"
   done
 done

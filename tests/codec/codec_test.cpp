@@ -21,15 +21,7 @@ namespace {
 
 Image rendered_view(int w = 320, int h = 180) {
   auto terrain = test::hills_terrain(256);
-  Camera c;
-  c.x = 100;
-  c.y = 40;
-  c.z = 90;
-  c.heading_deg = 30;
-  c.pitch_deg = -15;
-  c.width = w;
-  c.height = h;
-  c.distance = 400;
+  Camera c{.x = 100, .y = 40, .z = 90, .heading_deg = 30, .pitch_deg = -15, .width = w, .height = h, .distance = 400};
   return render(*terrain, c, Scene{}, quality_preset("balanced")).image;
 }
 
@@ -55,10 +47,7 @@ TEST(Png, DecodesToTheExactPixelsWithLibpngAndPassesPngcheck) {
 
 TEST(Png, SixteenBitGreyRoundTripsExactly) {
   test::TempDir dir;
-  GreyImage g;
-  g.width = 37;
-  g.height = 11;
-  g.bits = 16;
+  GreyImage g{.width = 37, .height = 11, .bits = 16};
   for (int i = 0; i < g.width * g.height; ++i) g.value.push_back(std::uint16_t(i * 977 % 65536));
   write_bytes(dir / "g.png", codec::encode_png(g));
   GreyImage back = read_png_grey(dir / "g.png");
@@ -92,10 +81,7 @@ TEST(Png, PartsDeflatedAtOnceDecodeToTheExactPixels) {
       }
     }
   // 16-bit grey (depth images) in parts too.
-  GreyImage g;
-  g.width = 1024;
-  g.height = 700;
-  g.bits = 16;
+  GreyImage g{.width = 1024, .height = 700, .bits = 16};
   for (int i = 0; i < g.width * g.height; ++i) g.value.push_back(std::uint16_t(i * 977 % 65536));
   write_bytes(dir / "g.png", codec::encode_png(g, 1, 2));
   EXPECT_EQ(read_png_grey(dir / "g.png").value, g.value);

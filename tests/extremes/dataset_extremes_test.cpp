@@ -15,10 +15,7 @@ TEST(ExtremesDataset, Height65535AtAltitudeZeroThroughAnIngestedDataset) {
   TempDir dir;
   write_geotiff(dir / "wall.tif", 64, 64, {500000, 1, 0, 8600000, 0, -1}, "EPSG:32633",
                 [](int, int j) { return j == 10 ? 65535.0 : 0.0; });
-  IngestOptions o;
-  o.dem = dir / "wall.tif";
-  o.out = dir / "wall";
-  o.bits = 16;
+  IngestOptions o{.dem = dir / "wall.tif", .out = dir / "wall", .bits = 16};
   IngestResult r = ingest(o);
   EXPECT_DOUBLE_EQ(r.scale, 1.0);
   auto terrain = open_dataset(o.out, std::make_shared<TileCache>());
@@ -26,13 +23,7 @@ TEST(ExtremesDataset, Height65535AtAltitudeZeroThroughAnIngestedDataset) {
   EXPECT_EQ(tile->code[10 * 64 + 5], 65535);
   EXPECT_EQ(tile->code[30 * 64 + 5], 0);
   EXPECT_NEAR(terrain->info().offset + terrain->info().scale * tile->code[10 * 64 + 5], 65535, 0.5);
-  Camera c;
-  c.x = 32;
-  c.y = 60;
-  c.z = 0;
-  c.width = 32;
-  c.height = 32;
-  c.distance = 100;
+  Camera c{.x = 32, .y = 60, .z = 0, .width = 32, .height = 32, .distance = 100};
   for (const std::string q : {"fast", "balanced", "high", "reference"}) {
     const auto t0 = std::chrono::steady_clock::now();
     RenderOutput out = render(*terrain, c, flat_sky(), quality_preset(q), depth_too());
@@ -56,11 +47,7 @@ TEST(ExtremesDataset, FloatPrecisionAt1e15CellsOnAPeriodicTiledDataset) {
     return 300 + 120 * std::sin(2 * std::numbers::pi * i / 512.0 * 3) * std::cos(2 * std::numbers::pi * j / 384.0 * 2) +
            0.37 * ((i * 7 + j * 13) % 11);
   });
-  IngestOptions o;
-  o.dem = dir / "hills.tif";
-  o.out = dir / "hills";
-  o.tile = 128;
-  o.periodic = true;
+  IngestOptions o{.dem = dir / "hills.tif", .out = dir / "hills", .tile = 128, .periodic = true};
   ingest(o);
   auto terrain = open_dataset(o.out, std::make_shared<TileCache>());
   ASSERT_TRUE(terrain->info().periodic);
@@ -68,15 +55,14 @@ TEST(ExtremesDataset, FloatPrecisionAt1e15CellsOnAPeriodicTiledDataset) {
   const double ground = terrain_height_cells(*terrain, 100.5, 200.5);
   ASSERT_TRUE(std::isfinite(ground));
   for (double big : {1e12, 1e15}) {
-    Camera far;
-    far.x = big;
-    far.y = big + 0.5;
-    far.z = ground + 20;
-    far.heading_deg = 33;
-    far.pitch_deg = -10;
-    far.width = 64;
-    far.height = 40;
-    far.distance = 600;
+    Camera far{.x = big,
+               .y = big + 0.5,
+               .z = ground + 20,
+               .heading_deg = 33,
+               .pitch_deg = -10,
+               .width = 64,
+               .height = 40,
+               .distance = 600};
     Camera near = far;
     near.x = std::fmod(far.x, 512.0);
     near.y = std::fmod(far.y, 384.0);

@@ -71,11 +71,7 @@ inline double plane_shade(double dzdx_east, double dzdy_north, double azimuth, d
 
 inline constexpr Rgb kSkyColor{10, 20, 250};
 
-inline Scene flat_sky() {
-  Scene s;
-  s.sky_flat = kSkyColor;
-  return s;
-}
+inline Scene flat_sky() { return Scene{.sky_flat = kSkyColor}; }
 
 inline bool is_sky(const Image& img, int c, int r) { return img.at(c, r) == kSkyColor; }
 

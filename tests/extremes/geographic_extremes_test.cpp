@@ -40,14 +40,13 @@ void render_from_above(const std::string& dataset, double lon, double lat) {
   auto geo = GeoRef::from_manifest(read_manifest(dataset));
   ASSERT_TRUE(geo.has_value());
   const auto p = geo->lonlat_to_cells(lon, lat);
-  Camera c;
-  c.x = p[0];
-  c.y = p[1];
-  c.z = metres_to_cells(terrain->info(), 2000);
-  c.pitch_deg = -35;
-  c.width = 64;
-  c.height = 48;
-  c.distance = 200;
+  Camera c{.x = p[0],
+           .y = p[1],
+           .z = metres_to_cells(terrain->info(), 2000),
+           .pitch_deg = -35,
+           .width = 64,
+           .height = 48,
+           .distance = 200};
   for (const std::string q : {"fast", "balanced", "reference"}) {
     RenderOutput out = render(*terrain, c, flat_sky(), quality_preset(q), depth_too());
     expect_sane_depths(out, c.distance, q);
@@ -67,10 +66,7 @@ TEST(ExtremesGeographic, DemAt89Point9NorthIngestsAndRendersFinite) {
   const auto t0 = std::chrono::steady_clock::now();
   write_geotiff(dir / "north.tif", 300, 20, {10, 0.1, 0, 89.95, 0, -0.005}, "EPSG:4326",
                 [](int, int j) { return 500 + 1000 * (89.95 - (j + 0.5) * 0.005 - 89.85); });
-  IngestOptions o;
-  o.dem = dir / "north.tif";
-  o.out = dir / "north";
-  o.resolution = 100;
+  IngestOptions o{.dem = dir / "north.tif", .out = dir / "north", .resolution = 100};
   IngestResult r = ingest(o);
   EXPECT_EQ(read_manifest(o.out).extra["crs"]["epsg"].get<int>(), 32661) << "UPS North";
   EXPECT_TRUE(std::isfinite(r.min_m) && std::isfinite(r.max_m));
@@ -91,10 +87,7 @@ TEST(ExtremesGeographic, PolarCapContainingThePoleKeepsItsHeights) {
   TempDir dir;
   write_geotiff(dir / "pole.tif", 360, 40, {-180, 1.0, 0, 90, 0, -0.005}, "EPSG:4326",
                 [](int, int j) { return 500 + 1000 * (90 - (j + 0.5) * 0.005 - 89.8); });
-  IngestOptions o;
-  o.dem = dir / "pole.tif";
-  o.out = dir / "pole";
-  o.resolution = 250;
+  IngestOptions o{.dem = dir / "pole.tif", .out = dir / "pole", .resolution = 250};
   ingest(o);
   const Agreement a = heights_against_latitude(o.out, -180, 180, 89.82, 89.99, 500, 1000, 89.8, 2.0);
   ASSERT_GT(a.checked, 1000);
@@ -113,9 +106,7 @@ TEST(ExtremesGeographic, AntimeridianIsSeamlessInTheRenderedDataset) {
     const double lon = 179.7 + (i + 0.5) * 0.005, lat = -16.5 - (j + 0.5) * 0.005;
     return 1000 + 2000 * (lon - 179.7) + 500 * (lat + 16.5);
   });
-  IngestOptions o;
-  o.dem = dir / "fiji.tif";
-  o.out = dir / "fiji";
+  IngestOptions o{.dem = dir / "fiji.tif", .out = dir / "fiji"};
   IngestResult r = ingest(o);
   EXPECT_LT(r.width, 200) << "one compact grid, not one spanning the globe";
   auto terrain = open_dataset(o.out, std::make_shared<TileCache>());
@@ -136,9 +127,7 @@ TEST(ExtremesGeographic, AntimeridianIsSeamlessInTheRenderedDataset) {
     EXPECT_GT(z[k] - z[k - 1], -0.1 * mean_step) << k;
     EXPECT_LT(z[k] - z[k - 1], 2 * mean_step) << k;
   }
-  Camera c;
-  c.x = west[0];
-  c.y = west[1];
+  Camera c{.x = west[0], .y = west[1]};
   c.z = terrain_height_cells(*terrain, c.x, c.y) + 3;
   c.heading_deg = 90 - geo->convergence_deg(179.85, -16.75);
   c.pitch_deg = -5;

@@ -9,14 +9,8 @@ using namespace voxel::test;
 namespace {
 
 IngestOptions shade_ingest(const std::string& dem, const std::string& out, HillshadeAlgorithm a) {
-  IngestOptions o;
-  o.dem = dem;
-  o.out = out;
-  o.color = ColorMode::shade;
-  o.hillshade = a;
-  o.azimuth = 315;
-  o.altitude = 45;
-  return o;
+  return IngestOptions{
+      .dem = dem, .out = out, .hillshade = a, .azimuth = 315, .altitude = 45, .color = ColorMode::shade};
 }
 
 // Level-0 grey (channel 0) and metres of a one-tile dataset.
@@ -56,14 +50,13 @@ TEST(ExtremesHillshade, VerticalCliffShadesFiniteAndRendersAsAWall) {
     EXPECT_NEAR(l0.metres(32, j), 1000, r.scale / 2 + 1e-9);
   }
   // A camera on the low ground 22 cells west of the step, 5 m up, looking east at the 100-cell wall.
-  Camera c;
-  c.x = 10.5;
-  c.y = 16;
-  c.z = metres_to_cells(terrain->info(), 5);
-  c.heading_deg = 90;
-  c.width = 48;
-  c.height = 32;
-  c.distance = 200;
+  Camera c{.x = 10.5,
+           .y = 16,
+           .z = metres_to_cells(terrain->info(), 5),
+           .heading_deg = 90,
+           .width = 48,
+           .height = 32,
+           .distance = 200};
   for (const std::string q : {"fast", "balanced", "reference"}) {
     RenderOutput out = render(*terrain, c, flat_sky(), quality_preset(q), depth_too());
     expect_sane_depths(out, c.distance, q);
@@ -102,9 +95,7 @@ TEST(ExtremesHillshade, PerfectlyFlatDemIsOneGreyForEveryAlgorithm) {
         ASSERT_EQ(l0.grey(i, j), grey) << int(a) << " at " << i << "," << j;
         ASSERT_NEAR(l0.metres(i, j), height, 1e-6);
       }
-    Camera c;
-    c.x = 24;
-    c.y = 44;
+    Camera c{.x = 24, .y = 44};
     const double above = 5;  // cells
     c.z = metres_to_cells(terrain->info(), height) + above;
     c.pitch_deg = -30;

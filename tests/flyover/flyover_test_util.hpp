@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "voxel/render/map_pair.hpp"
+#include "voxel/render/png.hpp"
 #include "voxel/render/terrain.hpp"
 
 namespace flyover_test {
@@ -56,6 +57,29 @@ inline bool have_comanche() {
 
 inline std::shared_ptr<voxel::Terrain> comanche_c1w() {
   return voxel::open_map_pair(comanche_dir() + "/C1W.png", comanche_dir() + "/D1.png");
+}
+
+// A classic map pair of w x w samples, c.png (colour) and h.png (8-bit heights 10..110), in `dir`:
+// smooth waves whose colour follows the height. Returns the two images written.
+struct WaveMap {
+  voxel::Image color;
+  voxel::GreyImage height;
+};
+inline WaveMap write_wave_map_pair(const std::filesystem::path& dir, int w = 128) {
+  voxel::Image color(w, w);
+  voxel::GreyImage height{w, w, 8, std::vector<std::uint16_t>(std::size_t(w) * w)};
+  for (int j = 0; j < w; ++j)
+    for (int i = 0; i < w; ++i) {
+      const auto v = std::uint8_t(60 + 50 * std::sin(i * 0.1) * std::cos(j * 0.13));
+      height.value[std::size_t(j) * w + i] = v;
+      auto* p = color.pixel(i, j);
+      p[0] = v;
+      p[1] = std::uint8_t(255 - v);
+      p[2] = 90;
+    }
+  voxel::write_png((dir / "c.png").string(), color);
+  voxel::write_png((dir / "h.png").string(), height);
+  return {std::move(color), std::move(height)};
 }
 
 // A fresh folder under the build tree's temp dir, removed when the object goes.

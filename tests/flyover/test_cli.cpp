@@ -2,12 +2,10 @@
 // before any frame is written.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdio>
 #include <fstream>
 
 #include "flyover_test_util.hpp"
+#include "support/run_command.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/png.hpp"
 
@@ -17,14 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::pair<int, std::string> run(const std::string& args) {
-  std::string out;
-  FILE* p = popen((std::string(VOXEL_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return {-1, ""};
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return voxel::test::run_command(std::string(VOXEL_BINARY) + " " + args);
 }
 
 std::string smallest_spec() {
@@ -45,19 +36,7 @@ class Cli : public ::testing::Test {
   void SetUp() override {
     // A classic map pair (periodic) and a small non-periodic dataset, both generated.
     const int w = 128;
-    voxel::Image color(w, w);
-    voxel::GreyImage height{w, w, 8, std::vector<std::uint16_t>(std::size_t(w) * w)};
-    for (int j = 0; j < w; ++j)
-      for (int i = 0; i < w; ++i) {
-        const auto v = std::uint8_t(60 + 50 * std::sin(i * 0.1) * std::cos(j * 0.13));
-        height.value[std::size_t(j) * w + i] = v;
-        auto* p = color.pixel(i, j);
-        p[0] = v;
-        p[1] = std::uint8_t(255 - v);
-        p[2] = 90;
-      }
-    voxel::write_png((dir.path / "c.png").string(), color);
-    voxel::write_png((dir.path / "h.png").string(), height);
+    const flyover_test::WaveMap wave = flyover_test::write_wave_map_pair(dir.path, w);
     map = "--map " + (dir.path / "c.png").string() + ":" + (dir.path / "h.png").string();
 
     voxel::Manifest m;
@@ -68,9 +47,9 @@ class Cli : public ::testing::Test {
     m.min_m = 10;
     m.max_m = 110;
     m.periodic = false;
-    voxel::GreyImage codes{w, w, 16, std::vector<std::uint16_t>(height.value.begin(), height.value.end())};
+    voxel::GreyImage codes{w, w, 16, std::vector<std::uint16_t>(wave.height.value.begin(), wave.height.value.end())};
     voxel::DatasetWriter writer((dir.path / "ds").string(), m, true);
-    writer.write_tile(0, 0, 0, codes, color);
+    writer.write_tile(0, 0, 0, codes, wave.color);
     writer.commit(m);
     dataset = "--dataset " + (dir.path / "ds").string();
   }

@@ -48,10 +48,7 @@ class Geographic : public ::testing::Test {
     if (fs::exists(target / "manifest.json")) return target.string();
     fs::create_directories(target.parent_path());
     const fs::path mine = target.string() + ".part" + std::to_string(::getpid());
-    voxel::IngestOptions o;
-    o.dem = dem_path();
-    o.out = mine.string();
-    o.force = true;
+    voxel::IngestOptions o{.dem = dem_path(), .out = mine.string(), .force = true};
     voxel::ingest(o);
     std::error_code ec;
     fs::rename(mine, target, ec);  // fails when another process won the race: use theirs
@@ -182,10 +179,7 @@ TEST(DemoSpec, TheRmnpDemoPlansOnTheShippedData) {
   const std::string rgb = std::string(VOXEL_SOURCE_DIR) + "/data/rmnp_rgb.tif";
   if (!std::filesystem::exists(dem)) GTEST_SKIP() << "shipped demo DEM not found: " << dem;
   flyover_test::ScratchDir dir("rmnp");
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.imagery = {rgb};
-  o.out = (dir.path / "rmnp").string();
+  voxel::IngestOptions o{.dem = dem, .imagery = {rgb}, .out = (dir.path / "rmnp").string()};
   voxel::ingest(o);
   const auto terrain = voxel::open_dataset(o.out, std::make_shared<voxel::TileCache>(std::uint64_t(64) << 20));
   const auto georef = voxel::GeoRef::from_manifest(voxel::read_manifest(o.out));

@@ -173,18 +173,7 @@ class VideoCli : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!have_ffprobe()) GTEST_SKIP();
-    const int w = 128;
-    voxel::Image color(w, w);
-    voxel::GreyImage height{w, w, 8, std::vector<std::uint16_t>(std::size_t(w) * w)};
-    for (int j = 0; j < w; ++j)
-      for (int i = 0; i < w; ++i) {
-        const auto v = std::uint8_t(60 + 50 * std::sin(i * 0.1) * std::cos(j * 0.13));
-        height.value[std::size_t(j) * w + i] = v;
-        auto* p = color.pixel(i, j);
-        p[0] = v, p[1] = std::uint8_t(255 - v), p[2] = 90;
-      }
-    voxel::write_png((dir.path / "c.png").string(), color);
-    voxel::write_png((dir.path / "h.png").string(), height);
+    flyover_test::write_wave_map_pair(dir.path);
     std::ofstream(dir.path / "s.json")
         << R"({"fps": 10, "render": {"width": 96, "height": 60, "quality": "fast", "distance": 400},
       "keyframes": [{"t": 0, "x": 100, "y": 100, "alt": 200, "heading": 0, "pitch": 0},

@@ -27,11 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     GDALClose(ds);
     if (!small) return 0;
   }
-  voxel::IngestOptions o;
-  o.dem = file.path();
-  o.out = (out_root / "ds").string();
-  o.tile = 64;
-  o.force = true;
+  voxel::IngestOptions o{.dem = file.path(), .out = (out_root / "ds").string(), .tile = 64, .force = true};
   try {
     (void)voxel::ingest(o);
   } catch (const voxel::Error&) {

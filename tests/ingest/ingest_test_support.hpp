@@ -138,34 +138,30 @@ struct DatasetReader {
   }
   mutable std::map<std::tuple<int, int, int>, voxel::GreyImage> tiles_;  // decoded height tiles
   double metres(int level, int i, int j) const { return m.offset + m.scale * code(level, i, j); }
-  // Whole level-0 colour map (channel ch) assembled from its tiles.
-  GdalGrid color0(int ch = 0) const {
+  // A whole level-0 map assembled from its tiles: value(tile, c, r) of every sample of each tile
+  // that read_tile(tx, ty) decodes.
+  template <class ReadTile, class Value>
+  GdalGrid level0(ReadTile read_tile, Value value) const {
     GdalGrid g;
     g.w = m.width;
     g.h = m.height;
     g.v.resize(std::size_t(g.w) * g.h);
     for (int ty = 0; ty * m.tile_size < m.height; ++ty)
       for (int tx = 0; tx * m.tile_size < m.width; ++tx) {
-        auto img = voxel::read_png_rgb(voxel::tile_path(dir, 0, tx, ty, true));
+        const auto img = read_tile(tx, ty);
         for (int r = 0; r < img.height; ++r)
           for (int c = 0; c < img.width; ++c)
-            g.v[std::size_t(ty * m.tile_size + r) * g.w + tx * m.tile_size + c] = img.pixel(c, r)[ch];
+            g.v[std::size_t(ty * m.tile_size + r) * g.w + tx * m.tile_size + c] = value(img, c, r);
       }
     return g;
   }
-  GdalGrid heights0() const {
-    GdalGrid g;
-    g.w = m.width;
-    g.h = m.height;
-    g.v.resize(std::size_t(g.w) * g.h);
-    for (int ty = 0; ty * m.tile_size < m.height; ++ty)
-      for (int tx = 0; tx * m.tile_size < m.width; ++tx) {
-        auto img = voxel::read_png_grey(voxel::tile_path(dir, 0, tx, ty, false));
-        for (int r = 0; r < img.height; ++r)
-          for (int c = 0; c < img.width; ++c)
-            g.v[std::size_t(ty * m.tile_size + r) * g.w + tx * m.tile_size + c] = m.offset + m.scale * img.at(c, r);
-      }
-    return g;
+  GdalGrid color0(int ch = 0) const {  // channel ch of the colour
+    return level0([&](int tx, int ty) { return voxel::read_png_rgb(voxel::tile_path(dir, 0, tx, ty, true)); },
+                  [ch](const voxel::Image& img, int c, int r) { return img.pixel(c, r)[ch]; });
+  }
+  GdalGrid heights0() const {  // metres
+    return level0([&](int tx, int ty) { return voxel::read_png_grey(voxel::tile_path(dir, 0, tx, ty, false)); },
+                  [&](const voxel::GreyImage& img, int c, int r) { return m.offset + m.scale * img.at(c, r); });
   }
 };
 

@@ -27,17 +27,15 @@ int main(int argc, char** argv) {
   const char* names[2] = {"mean", "max"};
   auto cache = std::make_shared<voxel::TileCache>(std::size_t(512) << 20);
   for (int k = 0; k < 2; ++k) {
-    voxel::IngestOptions o;
-    o.dem = dem;
-    o.out = scratch + "/lod_" + names[k];
-    o.force = true;
-    o.lod_height = k == 0 ? voxel::LodHeight::mean : voxel::LodHeight::max;
+    voxel::IngestOptions o{.dem = dem,
+                           .out = scratch + "/lod_" + names[k],
+                           .lod_height = k == 0 ? voxel::LodHeight::mean : voxel::LodHeight::max,
+                           .force = true};
     voxel::ingest(o);
     terrains[k] = voxel::open_dataset(o.out, cache);
   }
   const auto& info = terrains[0]->info();
-  voxel::Scene scene;
-  scene.sky_flat = voxel::Rgb{0, 0, 255};
+  voxel::Scene scene{.sky_flat = voxel::Rgb{0, 0, 255}};
   struct View {
     double x, y, z_agl_m, heading, pitch;
   };
@@ -46,9 +44,7 @@ int main(int argc, char** argv) {
   for (const char* preset : {"fast", "balanced", "high"}) {
     double err[2] = {0, 0}, sil[2] = {0, 0};
     for (const auto& v : views) {
-      voxel::Camera cam;
-      cam.x = v.x * info.width;
-      cam.y = v.y * info.height;
+      voxel::Camera cam{.x = v.x * info.width, .y = v.y * info.height};
       const double ground = voxel::terrain_height_cells(*terrains[0], cam.x, cam.y);
       cam.z = ground + voxel::metres_to_cells(info, v.z_agl_m);
       cam.heading_deg = v.heading;

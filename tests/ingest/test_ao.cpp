@@ -50,14 +50,13 @@ Result run(Ao& test, const std::string& name, int w, int h, const std::function<
            const std::string& dir) {
   const std::string dem = dir + "/" + name + ".tif";
   write_dem(dem, w, h, {500000, kCell, 0, 7000000, 0, -kCell}, "EPSG:32633", [&](int i, int j) { return f(i, j); });
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = dir + "/" + name;
-  o.color = voxel::ColorMode::shade;
-  o.hillshade = voxel::HillshadeAlgorithm::none;
-  o.ao = true;
-  o.ao_directions = kDirections;
-  o.ao_radius = kRadius;
+  voxel::IngestOptions o{.dem = dem,
+                         .out = dir + "/" + name,
+                         .hillshade = voxel::HillshadeAlgorithm::none,
+                         .color = voxel::ColorMode::shade,
+                         .ao = true,
+                         .ao_directions = kDirections,
+                         .ao_radius = kRadius};
   o.tile = 32;  // several strips: the halo must carry the rays across strip borders
   voxel::ingest(o);
   const auto grey = DatasetReader(o.out).color0(0);
@@ -109,13 +108,12 @@ TEST_F(Ao, FlatGroundIsUnoccludedAndNodataNeverOccludes) {
   write_dem(
       dem, 60, 60, {500000, kCell, 0, 7000000, 0, -kCell}, "EPSG:32633",
       [](int i, int j) { return (i >= 20 && i < 40 && j >= 20 && j < 40) ? -9999.0 : 50.0; }, -9999.0);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
-  o.color = voxel::ColorMode::shade;
-  o.hillshade = voxel::HillshadeAlgorithm::none;
-  o.fill_distance = 0;
-  o.ao = true;
+  voxel::IngestOptions o{.dem = dem,
+                         .out = path("ds"),
+                         .hillshade = voxel::HillshadeAlgorithm::none,
+                         .color = voxel::ColorMode::shade,
+                         .fill_distance = 0,
+                         .ao = true};
   voxel::ingest(o);
   const auto grey = DatasetReader(o.out).color0(0);
   for (int j = 0; j < 60; ++j)

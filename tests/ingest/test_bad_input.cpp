@@ -28,12 +28,7 @@ class BadInput : public Scratch {
     for (const auto& entry : fs::directory_iterator(dir_))
       EXPECT_EQ(entry.path().filename().string().find(name), std::string::npos) << entry.path();
   }
-  voxel::IngestOptions options(const std::string& dem) {
-    voxel::IngestOptions o;
-    o.dem = dem;
-    o.out = path("ds");
-    return o;
-  }
+  voxel::IngestOptions options(const std::string& dem) { return voxel::IngestOptions{.dem = dem, .out = path("ds")}; }
   std::string good_dem() {
     const std::string dem = path("good.tif");
     write_dem(dem, 40, 30, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int i, int j) { return i + j; });

@@ -15,11 +15,7 @@ TEST_F(Bands, OlindaNaturalColourSwapsTheChannelsOfTheDefaultBands) {
   const std::string dem = shared_geotiff("olinda_dem_utm25s.tif"), img = shared_geotiff("olinda_L7_ETMs.tif");
   SKIP_WITHOUT_SHARED(dem);
   auto ingest = [&](std::vector<int> bands, const std::string& out) {
-    voxel::IngestOptions o;
-    o.dem = dem;
-    o.imagery = {img};
-    o.out = path(out);
-    o.bands = std::move(bands);
+    voxel::IngestOptions o{.dem = dem, .imagery = {img}, .out = path(out), .bands = std::move(bands)};
     voxel::ingest(o);
     return DatasetReader(o.out);
   };
@@ -29,11 +25,7 @@ TEST_F(Bands, OlindaNaturalColourSwapsTheChannelsOfTheDefaultBands) {
   EXPECT_EQ(natural.color0(2).v, plain.color0(0).v);
   EXPECT_EQ(natural.color0(1).v, plain.color0(1).v);
   // A band the file lacks is an error naming --bands.
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.imagery = {img};
-  o.out = path("bad");
-  o.bands = {7, 2, 1};
+  voxel::IngestOptions o{.dem = dem, .imagery = {img}, .out = path("bad"), .bands = {7, 2, 1}};
   try {
     voxel::ingest(o);
     ADD_FAILURE() << "no error";
@@ -50,11 +42,7 @@ TEST_F(Bands, NearestResamplingKeepsSourceHeightsAndIsRecorded) {
   const auto src = read_band(dem);
   std::set<int> values(src.v.begin(), src.v.end());
   auto fraction_of_source_values = [&](voxel::Resampling r, const std::string& out) {
-    voxel::IngestOptions o;
-    o.dem = dem;
-    o.out = path(out);
-    o.resampling = r;
-    o.fill_distance = 0;
+    voxel::IngestOptions o{.dem = dem, .out = path(out), .fill_distance = 0, .resampling = r};
     voxel::ingest(o);
     DatasetReader ds(o.out);
     EXPECT_EQ(ds.m.extra["georeferencing"]["resampling"], r == voxel::Resampling::nearest ? "near" : "bilinear");

@@ -14,10 +14,7 @@ using namespace ingest_test;
 class Dataset : public Scratch {};
 
 void expect_round_trip(const std::string& src, const std::string& out, int bits) {
-  voxel::IngestOptions o;
-  o.dem = src;
-  o.out = out;
-  o.bits = bits;
+  voxel::IngestOptions o{.dem = src, .out = out, .bits = bits};
   auto r = voxel::ingest(o);
   DatasetReader ds(out);
   EXPECT_EQ(ds.m.bits, bits);
@@ -52,9 +49,7 @@ TEST_F(Dataset, LongyearbyenHeightsRoundTripWithinHalfAStep8Bit) {
 TEST_F(Dataset, ManifestHasTheContractKeys) {
   const std::string src = shared_geotiff("longyearbyen_DEM_1995.tif");
   SKIP_WITHOUT_SHARED(src);
-  voxel::IngestOptions o;
-  o.dem = src;
-  o.out = path("lyb");
+  voxel::IngestOptions o{.dem = src, .out = path("lyb")};
   voxel::ingest(o);
   std::ifstream in(path("lyb/manifest.json"));
   auto j = nlohmann::json::parse(in);
@@ -82,11 +77,7 @@ TEST_F(Dataset, PyramidHalvesDownToOneTileWithMeanHeightsAndAreaMeanColour) {
   const std::string dem = path("ramp.tif");
   write_dem(dem, 300, 200, {0, 10, 0, 0, 0, -10}, "EPSG:32633",
             [](int i, int j) { return 50 + 3 * std::sin(i * 0.1) * std::cos(j * 0.07) + 0.2 * i; });
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
-  o.tile = 64;
-  o.lod_height = voxel::LodHeight::mean;
+  voxel::IngestOptions o{.dem = dem, .out = path("ds"), .tile = 64, .lod_height = voxel::LodHeight::mean};
   auto r = voxel::ingest(o);
   DatasetReader ds(o.out);
   ASSERT_EQ(ds.m.levels, 4);
@@ -121,10 +112,7 @@ TEST_F(Dataset, DefaultPyramidKeepsTheMaximumHeight) {
   const std::string dem = path("bumps.tif");
   write_dem(dem, 90, 70, {0, 10, 0, 0, 0, -10}, "EPSG:32633",
             [](int i, int j) { return 20 * std::sin(i * 0.7) * std::cos(j * 0.9) + ((i * 7 + j * 3) % 5); });
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
-  o.tile = 16;
+  voxel::IngestOptions o{.dem = dem, .out = path("ds"), .tile = 16};
   voxel::ingest(o);
   DatasetReader ds(o.out);
   EXPECT_EQ(ds.m.extra["pyramid"]["height"], "max");
@@ -146,10 +134,7 @@ TEST_F(Dataset, Level0VrtOpensInGdalAndReadsMetres) {
   const std::string dem = path("hill.tif");
   write_dem(dem, 130, 70, {400000, 30, 0, 6000000, 0, -30}, "EPSG:32631",
             [](int i, int j) { return -40 + 0.7 * i + 0.3 * j; });
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
-  o.tile = 32;
+  voxel::IngestOptions o{.dem = dem, .out = path("ds"), .tile = 32};
   voxel::ingest(o);
   DatasetReader ds(o.out);
   GDALDatasetH vrt = GDALOpen(path("ds/level0.vrt").c_str(), GA_ReadOnly);
@@ -189,9 +174,7 @@ TEST_F(Dataset, NodataAndNanVoidsAreFilledAndCounted) {
         return 100.0 + i + 0.5 * j;
       },
       -9999.0);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
+  voxel::IngestOptions o{.dem = dem, .out = path("ds")};
   auto r = voxel::ingest(o);
   EXPECT_EQ(r.voids_filled, 28);
   DatasetReader ds(o.out);
@@ -207,9 +190,7 @@ TEST_F(Dataset, NegativeElevationsAndIntegerDems) {
   write_dem(
       dem, 50, 50, {0, 10, 0, 0, 0, -10}, "EPSG:32636", [](int i, int j) { return -430 + 3 * i + 2 * j; }, std::nullopt,
       GDT_Int16);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
+  voxel::IngestOptions o{.dem = dem, .out = path("ds")};
   auto r = voxel::ingest(o);
   EXPECT_DOUBLE_EQ(r.min_m, -430);
   EXPECT_DOUBLE_EQ(r.max_m, -430 + 3 * 49 + 2 * 49);
@@ -222,10 +203,7 @@ TEST_F(Dataset, NegativeElevationsAndIntegerDems) {
 TEST_F(Dataset, UngeoreferencedDemWithExplicitCellSizeIsALocalGrid) {
   const std::string dem = path("plain.tif");
   write_dem(dem, 30, 20, {}, "", [](int i, int j) { return i * j; });
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
-  o.cell_size = 2.5;
+  voxel::IngestOptions o{.dem = dem, .out = path("ds"), .cell_size = 2.5};
   voxel::ingest(o);
   DatasetReader ds(o.out);
   EXPECT_EQ(ds.m.cell_size_m[0], 2.5);
@@ -237,9 +215,7 @@ TEST_F(Dataset, UngeoreferencedDemWithExplicitCellSizeIsALocalGrid) {
 TEST_F(Dataset, MissingParentFoldersAreCreated) {
   const std::string dem = path("a.tif");
   write_dem(dem, 20, 20, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int i, int) { return i; });
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("out/datasets/a");
+  voxel::IngestOptions o{.dem = dem, .out = path("out/datasets/a")};
   voxel::ingest(o);
   EXPECT_EQ(DatasetReader(o.out).m.width, 20);
 }
@@ -247,9 +223,7 @@ TEST_F(Dataset, MissingParentFoldersAreCreated) {
 TEST_F(Dataset, ForceReplacesAnExistingDataset) {
   const std::string dem = path("a.tif");
   write_dem(dem, 20, 20, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int i, int) { return i; });
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
+  voxel::IngestOptions o{.dem = dem, .out = path("ds")};
   voxel::ingest(o);
   write_dem(dem, 24, 20, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int i, int) { return 2 * i; });
   EXPECT_THROW(voxel::ingest(o), voxel::Error);
@@ -282,9 +256,7 @@ TEST_F(Mosaic, VrtMosaicOfTwoTilesIngestsLikeTheWholeDem) {
   GDALDatasetH vrt = GDALBuildVRT(path("mosaic.vrt").c_str(), 2, nullptr, inputs, nullptr, &usage_error);
   ASSERT_NE(vrt, nullptr);
   GDALClose(vrt);
-  voxel::IngestOptions o;
-  o.dem = path("mosaic.vrt");
-  o.out = path("ds");
+  voxel::IngestOptions o{.dem = path("mosaic.vrt"), .out = path("ds")};
   auto r = voxel::ingest(o);
   EXPECT_EQ(r.width, 80);
   EXPECT_EQ(r.voids_filled, 0);
@@ -298,10 +270,7 @@ TEST_F(Mosaic, OlindaDemPairsWithImageryInAnEquivalentButDifferentlyWrittenCrs) 
   // EPSG:31985: the same projection, so the imagery must be placed, not refused.
   const std::string dem = shared_geotiff("olinda_dem_utm25s.tif"), img = shared_geotiff("olinda_L7_ETMs.tif");
   SKIP_WITHOUT_SHARED(dem);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.imagery = {img};
-  o.out = path("ds");
+  voxel::IngestOptions o{.dem = dem, .imagery = {img}, .out = path("ds")};
   auto r = voxel::ingest(o);
   EXPECT_EQ(r.width, 111);
   DatasetReader ds(o.out);

@@ -68,8 +68,7 @@ TEST(EarthRadius, CurvatureDropsGroundBySSquaredOverTwoRPrime) {
   // The renderer's curvature with the radius of a 30 m UTM grid: at s = 10 km the ground drops
   // s^2 (1 - K) / (2 R) metres (6.81 m for K = 0.13 and R = 6389 km at 60 N), in cells of z.
   auto g = voxel::GeoRef::make("EPSG:32633", {350000, 30, 0, 6660000, 0, -30}, 1000, 1000);
-  voxel::Scene scene;
-  scene.earth_radius_m = g.earth_radius_m();
+  voxel::Scene scene{.earth_radius_m = g.earth_radius_m()};
   voxel::TerrainInfo info;
   info.cell_size_m = 30;
   info.georeferenced = true;

@@ -33,10 +33,7 @@ TEST_F(Geographic, At80NorthSlopesAreMetricUnlikeGdaldemWith111120) {
   };
   const std::string dem = path("arctic.tif");
   write_dem(dem, w, h, {lon0, dlon, 0, lat0, 0, -dlat}, "EPSG:4326", height);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
-  o.color = voxel::ColorMode::shade;
+  voxel::IngestOptions o{.dem = dem, .out = path("ds"), .color = voxel::ColorMode::shade};
   voxel::ingest(o);
   DatasetReader ds(o.out);
   EXPECT_EQ(ds.m.extra["georeferencing"]["method"], "warped");
@@ -71,9 +68,7 @@ TEST_F(Geographic, DemAcrossTheAntimeridianIsOneCompactGrid) {
     const double lon = 179.7 + (i + 0.5) * 0.005, lat = -16.5 - (j + 0.5) * 0.005;
     return 1000 + 2000 * (lon - 179.7) + 500 * (lat + 16.5);
   });
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
+  voxel::IngestOptions o{.dem = dem, .out = path("ds")};
   auto r = voxel::ingest(o);
   DatasetReader ds(o.out);
   const int epsg = ds.m.extra["crs"]["epsg"];
@@ -97,9 +92,7 @@ TEST_F(Geographic, BeyondEightyFourNorthGoesToPolarStereographicUps) {
   const std::string dem = path("ups.tif");
   write_dem(dem, 80, 60, {10, 0.05, 0, 86, 0, -0.01}, "EPSG:4326",
             [](int, int j) { return 100 + 2000 * (86 - (j + 0.5) * 0.01 - 85.4); });
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
+  voxel::IngestOptions o{.dem = dem, .out = path("ds")};
   voxel::ingest(o);
   DatasetReader ds(o.out);
   EXPECT_EQ(ds.m.extra["crs"]["epsg"], 32661);
@@ -114,10 +107,7 @@ TEST_F(Geographic, BeyondEightyFourNorthGoesToPolarStereographicUps) {
 TEST_F(Geographic, RmnpDemDrapedWithItsImageryEqualsGdalwarpTimesShade) {
   const std::string dem = shared_geotiff("rmnp_dem.tif"), img = shared_geotiff("rmnp_rgb.tif");
   SKIP_WITHOUT_SHARED(dem);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.imagery = {img};
-  o.out = path("color");
+  voxel::IngestOptions o{.dem = dem, .imagery = {img}, .out = path("color")};
   voxel::ingest(o);
   o.imagery.clear();
   o.out = path("shade");
@@ -156,9 +146,7 @@ TEST_F(Geographic, RmnpDemDrapedWithItsImageryEqualsGdalwarpTimesShade) {
 TEST_F(Geographic, LuxembourgNodataMaskIsFilledAndCountedWithALargeFillDistance) {
   const std::string dem = shared_geotiff("luxembourg_elev.tif");
   SKIP_WITHOUT_SHARED(dem);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
+  voxel::IngestOptions o{.dem = dem, .out = path("ds")};
   o.fill_distance = 1000;  // everything (the default 16 keeps the far outside as nodata)
   auto r = voxel::ingest(o);
   EXPECT_GE(r.voids_filled, 3000);  // 46 % of the source grid is outside the border

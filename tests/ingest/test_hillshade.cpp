@@ -12,11 +12,7 @@ using namespace ingest_test;
 class Hillshade : public Scratch {};
 
 voxel::IngestOptions shade_options(const std::string& dem, const std::string& out) {
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = out;
-  o.color = voxel::ColorMode::shade;
-  return o;
+  return voxel::IngestOptions{.dem = dem, .out = out, .color = voxel::ColorMode::shade};
 }
 
 TEST_F(Hillshade, PlaneOfKnownSlopeGivesTheExactShadeEverywhere) {
@@ -169,15 +165,14 @@ TEST_F(Streaming, StripsGiveTheSameDatasetAsOneStrip) {
   write_dem(dem, 70, 90, {0, 10, 0, 0, 0, -10}, "EPSG:32633",
             [](int i, int j) { return (j < 30 ? 100.0 : 0.0) + 5 * std::sin(i * 0.3) + 3 * std::cos(j * 0.2); });
   for (bool periodic : {false, true}) {
-    voxel::IngestOptions o;
-    o.dem = dem;
-    o.shadows = true;
-    o.azimuth = 10;
-    o.altitude = 40;
-    o.periodic = periodic;
-    o.tile = 16;
-    o.out = path("small");
-    o.force = true;
+    voxel::IngestOptions o{.dem = dem,
+                           .out = path("small"),
+                           .tile = 16,
+                           .periodic = periodic,
+                           .azimuth = 10,
+                           .altitude = 40,
+                           .shadows = true,
+                           .force = true};
     voxel::ingest(o);
     o.tile = 512;
     o.out = path("one");

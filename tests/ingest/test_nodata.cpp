@@ -36,10 +36,8 @@ double nearest_valid(int i, int j, int w, int h, bool (*is_void)(int, int)) {
 
 TEST_F(Nodata, OnlyVoidsWithinTheFillDistanceAreFilled) {
   for (int n : {0, 5, 16}) {
-    voxel::IngestOptions o;
-    o.dem = holes_dem(path("holes.tif"));
-    o.out = path("ds" + std::to_string(n));
-    o.fill_distance = n;
+    voxel::IngestOptions o{
+        .dem = holes_dem(path("holes.tif")), .out = path("ds" + std::to_string(n)), .fill_distance = n};
     o.tile = 32;  // several strips, so the rolling window's halo is exercised
     auto r = voxel::ingest(o);
     DatasetReader ds(o.out);
@@ -80,9 +78,7 @@ TEST_F(Nodata, OnlyVoidsWithinTheFillDistanceAreFilled) {
 TEST_F(Nodata, DemWithoutVoidsHasNoNodataCode) {
   const std::string dem = path("plane.tif");
   write_dem(dem, 40, 30, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", plane);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
+  voxel::IngestOptions o{.dem = dem, .out = path("ds")};
   voxel::ingest(o);
   const auto j = nlohmann::json::parse(std::ifstream(o.out + "/manifest.json"));
   EXPECT_FALSE(j["elevation"].contains("nodata_code"));
@@ -91,10 +87,7 @@ TEST_F(Nodata, DemWithoutVoidsHasNoNodataCode) {
 }
 
 TEST_F(Nodata, NodataAsSeaIsRecordedAndVrtReadsNodata) {
-  voxel::IngestOptions o;
-  o.dem = holes_dem(path("holes.tif"));
-  o.out = path("ds");
-  o.nodata_as = voxel::NodataAs::sea;
+  voxel::IngestOptions o{.dem = holes_dem(path("holes.tif")), .out = path("ds"), .nodata_as = voxel::NodataAs::sea};
   voxel::ingest(o);
   DatasetReader ds(o.out);
   EXPECT_EQ(ds.m.nodata_as, "sea");
@@ -114,11 +107,7 @@ TEST_F(Nodata, HillshadeBesideNodataIsTheExactPlaneShade) {
   write_dem(
       dem, 60, 40, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
       [](int i, int j) { return i >= 30 ? kNoData : 200.0 + 2.0 * i + 3.0 * j; }, kNoData);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
-  o.fill_distance = 0;
-  o.color = voxel::ColorMode::shade;
+  voxel::IngestOptions o{.dem = dem, .out = path("ds"), .color = voxel::ColorMode::shade, .fill_distance = 0};
   voxel::ingest(o);
   DatasetReader ds(o.out);
   const auto grey = ds.color0(0);
@@ -137,12 +126,8 @@ TEST_F(Nodata, ShadowsAreNotCastByNodata) {
   write_dem(
       dem, 60, 60, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
       [](int i, int j) { return (i < 20 && j < 20) ? kNoData : (i > 50 ? 400.0 : 100.0); }, kNoData);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
-  o.fill_distance = 0;
-  o.shadows = true;
-  o.color = voxel::ColorMode::shade;
+  voxel::IngestOptions o{
+      .dem = dem, .out = path("ds"), .color = voxel::ColorMode::shade, .shadows = true, .fill_distance = 0};
   voxel::ingest(o);
   const auto grey = DatasetReader(o.out).color0(0);
   const double flat = plane_shade(0, 0, 315, 45);
@@ -162,12 +147,8 @@ TEST_F(Nodata, CoarseSampleIsNodataOnlyWhenAllChildrenAre) {
   write_dem(
       dem, 40, 40, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633",
       [&](int i, int j) { return valid(i, j) ? 100.0 + 7 * i + 3 * j : kNoData; }, kNoData);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
-  o.fill_distance = 0;
-  o.tile = 16;
-  o.color = voxel::ColorMode::tint;
+  voxel::IngestOptions o{
+      .dem = dem, .out = path("ds"), .tile = 16, .color = voxel::ColorMode::tint, .fill_distance = 0};
   voxel::ingest(o);
   DatasetReader ds(o.out);
   const auto red0 = ds.color0(0);
@@ -202,10 +183,7 @@ TEST_F(Nodata, CoarseSampleIsNodataOnlyWhenAllChildrenAre) {
 TEST_F(Nodata, LuxembourgBorderStaysNodataBeyondTheFillDistance) {
   const std::string dem = shared_geotiff("luxembourg_elev.tif");
   SKIP_WITHOUT_SHARED(dem);
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
-  o.fill_distance = 2;
+  voxel::IngestOptions o{.dem = dem, .out = path("ds"), .fill_distance = 2};
   auto r = voxel::ingest(o);
   DatasetReader ds(o.out);
   // 46 % of the source grid is outside the border; the warp adds its rotated edges.

@@ -50,9 +50,7 @@ TEST_F(Periodic, SeamIsNoRougherThanTheInterior) {
   write_dem(dem, 160, 120, {0, 10, 0, 0, 0, -10}, "EPSG:32633", [](int i, int j) {
     return 300 + 1.5 * i - 0.8 * j + 40 * std::sin(i * 0.13) * std::cos(j * 0.09) + 15 * std::sin(0.31 * (i + j));
   });
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("plain");
+  voxel::IngestOptions o{.dem = dem, .out = path("plain")};
   voxel::ingest(o);
   o.out = path("periodic");
   o.periodic = true;

@@ -21,13 +21,12 @@ class Relief : public Scratch {
   Match compare_with_gdaldem(const std::string& dem, const std::string& ramp_arg, const std::string& ramp_file) {
     const std::string ref = path("gdaldem.tif");
     EXPECT_EQ(run_command("gdaldem color-relief -q '" + dem + "' '" + ramp_file + "' '" + ref + "'"), 0);
-    voxel::IngestOptions o;
-    o.dem = dem;
-    o.out = path("ds");
-    o.force = true;
-    o.color = voxel::ColorMode::relief;
-    o.relief_colors = ramp_arg;
-    o.hillshade = voxel::HillshadeAlgorithm::none;
+    voxel::IngestOptions o{.dem = dem,
+                           .out = path("ds"),
+                           .hillshade = voxel::HillshadeAlgorithm::none,
+                           .color = voxel::ColorMode::relief,
+                           .force = true,
+                           .relief_colors = ramp_arg};
     voxel::ingest(o);
     DatasetReader ds(o.out);
     Match m;
@@ -88,9 +87,7 @@ TEST_F(Relief, ReliefColourIsShadedUnlessHillshadeNone) {
   write_dem(dem, 40, 30, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int i, int) { return 100.0 + 5 * i; });
   const std::string ramp = path("ramp.txt");
   std::ofstream(ramp) << "0 200 200 200\n1000 200 200 200\n";
-  voxel::IngestOptions o;
-  o.dem = dem;
-  o.out = path("ds");
+  voxel::IngestOptions o{.dem = dem, .out = path("ds")};
   o.relief_colors = ramp;  // automatic colour: the ramp, shaded
   voxel::ingest(o);
   const double shade = plane_shade(0.5, 0, 315, 45);
@@ -103,11 +100,7 @@ TEST_F(Relief, BadColourFilesAndUnknownNamesAreClearErrors) {
   const std::string dem = path("plane.tif");
   write_dem(dem, 20, 20, {500000, 10, 0, 7000000, 0, -10}, "EPSG:32633", [](int i, int j) { return i + j; });
   auto expect = [&](const std::string& relief, const std::string& must_contain) {
-    voxel::IngestOptions o;
-    o.dem = dem;
-    o.out = path("ds");
-    o.color = voxel::ColorMode::relief;
-    o.relief_colors = relief;
+    voxel::IngestOptions o{.dem = dem, .out = path("ds"), .color = voxel::ColorMode::relief, .relief_colors = relief};
     try {
       voxel::ingest(o);
       ADD_FAILURE() << "no error for " << relief;

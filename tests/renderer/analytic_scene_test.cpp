@@ -43,15 +43,7 @@ std::shared_ptr<Terrain> striped_ground() {
 
 // A camera at (100.5, 250.5) looking north over the stripes (rows 10..250 within its 240 cells).
 Camera over_stripes(double z, double pitch) {
-  Camera c;
-  c.x = 100.5;
-  c.y = 250.5;
-  c.z = z;
-  c.pitch_deg = pitch;
-  c.width = 160;
-  c.height = 120;
-  c.distance = 240;
-  return c;
+  return Camera{.x = 100.5, .y = 250.5, .z = z, .pitch_deg = pitch, .width = 160, .height = 120, .distance = 240};
 }
 
 }  // namespace
@@ -64,18 +56,16 @@ class FlatGround : public ::testing::TestWithParam<FlatCase> {};
 
 TEST_P(FlatGround, GroundAndSkyRowsMatchTheFormula) {
   auto terrain = flat_terrain(512, 512, 20, true);
-  Scene scene;
-  scene.sky_flat = kSky;
-  Camera c;
-  c.x = 100.3;
-  c.y = 200.7;
-  c.z = 70;
-  c.heading_deg = 37;
-  c.pitch_deg = GetParam().pitch;
-  c.fov_deg = GetParam().fov;
-  c.width = 160;
-  c.height = 120;
-  c.distance = 900;
+  Scene scene{.sky_flat = kSky};
+  Camera c{.x = 100.3,
+           .y = 200.7,
+           .z = 70,
+           .heading_deg = 37,
+           .pitch_deg = GetParam().pitch,
+           .fov_deg = GetParam().fov,
+           .width = 160,
+           .height = 120,
+           .distance = 900};
   const int expected = first_ground_row(c, 20);
   for (const std::string name : {"fast", "balanced", "high", "reference-1spp"}) {
     Quality q = name == "reference-1spp" ? reference_one_sample() : quality_preset(name);
@@ -108,14 +98,8 @@ INSTANTIATE_TEST_SUITE_P(PitchesAndFovs, FlatGround,
 
 TEST(FlatGround, HorizonRowIsTheContractsForAFarDrawDistance) {
   auto terrain = flat_terrain(256, 256, 0, true);
-  Scene scene;
-  scene.sky_flat = kSky;
-  Camera c;
-  c.z = 10;
-  c.width = 64;
-  c.height = 200;
-  c.pitch_deg = 5;
-  c.distance = 1e6;
+  Scene scene{.sky_flat = kSky};
+  Camera c{.z = 10, .pitch_deg = 5, .width = 64, .height = 200, .distance = 1e6};
   View v(c);
   Image img = render(*terrain, c, scene, reference_one_sample()).image;
   // Rows whose centre is below the horizon row show ground; above it, sky.
@@ -134,8 +118,7 @@ TEST(FlatGround, HorizonRowIsTheContractsForAFarDrawDistance) {
 // colour, since the first span drawn reaches down to the bottom).
 TEST(FlatGround, TheBottomRowShowsTheGroundUnderItsRay) {
   const auto terrain = striped_ground();
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   struct Case {
     double z, pitch;
   };
@@ -162,8 +145,7 @@ TEST(FlatGround, TheBottomRowShowsTheGroundUnderItsRay) {
 // changes along the view is closer to the exact image.
 TEST(FlatGround, ShiftedFlatSpansAreCloserToTheExactColours) {
   const auto terrain = striped_ground();
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   const Camera c = over_stripes(60, -25);
   const Image exact = render(*terrain, c, scene, reference_one_sample()).image;
   auto error_at = [&](double shift) {
@@ -181,15 +163,8 @@ TEST(FlatGround, ShiftedFlatSpansAreCloserToTheExactColours) {
 // A wall of height 60 over rows [300, 310) of a flat map; the camera at y = 400 looks north.
 TEST(Wall, CoversThePredictedRows) {
   auto terrain = wall_terrain(512, 512, 300, 10, 60);
-  Scene scene;
-  scene.sky_flat = kSky;
-  Camera c;
-  c.x = 256;
-  c.y = 400;
-  c.z = 30;
-  c.width = 101;
-  c.height = 300;
-  c.distance = 2000;
+  Scene scene{.sky_flat = kSky};
+  Camera c{.x = 256, .y = 400, .z = 30, .width = 101, .height = 300, .distance = 2000};
   View v(c);
   // The exact (bilinear) surface: the wall's top plateau begins at the centre of its last row
   // (y = 309.5), the ground in front ends at the centre of the first row after it (y = 310.5).

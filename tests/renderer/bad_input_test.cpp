@@ -32,10 +32,7 @@ std::string error_of(F&& f) {
 void write_bytes(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
 
 GreyImage grey(int w, int h, int bits = 8) {
-  GreyImage g;
-  g.width = w;
-  g.height = h;
-  g.bits = bits;
+  GreyImage g{.width = w, .height = h, .bits = bits};
   g.value.assign(std::size_t(w) * h, 7);
   return g;
 }
@@ -115,16 +112,15 @@ namespace {
 
 // A small valid dataset of 3x2 tiles of 4 samples, 2 levels, written with DatasetWriter.
 std::string write_small_dataset(const TempDir& dir, const std::string& name = "ds") {
-  Manifest m;
-  m.width = 10;
-  m.height = 6;
-  m.tile_size = 4;
-  m.levels = 2;
-  m.bits = 16;
-  m.scale = 0.5;
-  m.offset = -10;
-  m.min_m = -10;
-  m.max_m = 100;
+  Manifest m{.width = 10,
+             .height = 6,
+             .tile_size = 4,
+             .levels = 2,
+             .bits = 16,
+             .scale = 0.5,
+             .offset = -10,
+             .min_m = -10,
+             .max_m = 100};
   DatasetWriter w(dir / name, m, false);
   TerrainInfo info = m.info(name);
   for (int k = 0; k < m.levels; ++k)
@@ -185,12 +181,7 @@ TEST(BadInput, AManifestThatLiesAboutItsTilesIsCaughtNamingTheTile) {
   EXPECT_NE(msg.find("8-bit"), std::string::npos) << msg;
   // A missing tile file, found when a render needs it.
   std::filesystem::remove(tile_path(ds2, 0, 0, 0, true));
-  Camera c;
-  c.x = 1;
-  c.y = 5;
-  c.z = 100;
-  c.width = 8;
-  c.height = 8;
+  Camera c{.x = 1, .y = 5, .z = 100, .width = 8, .height = 8};
   msg = error_of([&] { render(*open_dataset(ds2, nullptr), c, {}, quality_preset("fast")); });
   EXPECT_NE(msg.find("0_0.png"), std::string::npos) << msg;
 }
@@ -213,8 +204,7 @@ TEST(BadInput, WriterRefusesToReplaceWithoutOverwriteAndLeavesNothingHalfDone) {
 
 TEST(BadInput, SceneValuesAreChecked) {
   auto terrain = flat_terrain(16, 16, 0, true);
-  Scene s;
-  s.fog_distance = -1;
+  Scene s{.fog_distance = -1};
   auto msg = error_of([&] { render(*terrain, Camera{}, s, quality_preset("fast")); });
   EXPECT_NE(msg.find("fog"), std::string::npos) << msg;
   s.fog_distance.reset();

@@ -10,12 +10,7 @@
 using namespace voxel;
 
 TEST(Camera, ViewFollowsTheContractFormulas) {
-  Camera c;
-  c.heading_deg = 30;
-  c.pitch_deg = 10;
-  c.fov_deg = 60;
-  c.width = 800;
-  c.height = 600;
+  Camera c{.heading_deg = 30, .pitch_deg = 10, .fov_deg = 60, .width = 800, .height = 600};
   View v(c);
   const double psi = 30 * std::numbers::pi / 180;
   EXPECT_NEAR(v.fx, std::sin(psi), 1e-15);

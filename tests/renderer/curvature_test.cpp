@@ -28,9 +28,7 @@ std::shared_ptr<Terrain> sea_level_plain(bool georeferenced) {
 }
 
 Camera sea_camera() {
-  Camera c;
-  c.x = kW / 2.0;
-  c.y = kH - 1;
+  Camera c{.x = kW / 2.0, .y = kH - 1};
   c.z = 100 / kCell;  // 100 m
   c.heading_deg = 0;  // north, along the map's long side
   c.width = 32;
@@ -55,9 +53,7 @@ TEST(Curvature, TheSeaEndsAtTheDipAngleInEveryPreset) {
   View v(c);
   ASSERT_NEAR(v.focal, 960, 1e-9);
   for (double k : {0.13, 0.0}) {
-    Scene scene;
-    scene.sky_flat = kSky;
-    scene.refraction = k;
+    Scene scene{.sky_flat = kSky, .refraction = k};
     const double R = scene.earth_radius_m / (1 - k), h = 100;
     const double dip = std::acos(R / (R + h));
     // The ray through row r's centre descends at slope (r + 0.5 - y_h) / F: the first row whose ray
@@ -74,8 +70,7 @@ TEST(Curvature, TheSeaEndsAtTheDipAngleInEveryPreset) {
 TEST(Curvature, IsOffForMapPairsAndWhenTurnedOff) {
   const Camera c = sea_camera();
   View v(c);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   // Flat without curvature: the ground reaches the draw distance, (h / d_far) F rows below y_h.
   const double flat_edge = v.horizon + v.focal * (100 / kCell) / c.distance - 0.5;
   const int flat = int(std::ceil(flat_edge));

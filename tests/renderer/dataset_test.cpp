@@ -46,15 +46,14 @@ Raster halve(const Raster& f) {
 
 // Writes `r` as a dataset of tile_size 64 with `levels` levels (scale 0.1 m, cell 1 m).
 std::string write_dataset(const TempDir& dir, const Raster& r0, int levels) {
-  Manifest m;
-  m.width = r0.w;
-  m.height = r0.h;
-  m.tile_size = 64;
-  m.levels = levels;
-  m.scale = 0.1;
-  m.offset = 0;
-  m.min_m = 0;
-  m.max_m = 600;
+  Manifest m{.width = r0.w,
+             .height = r0.h,
+             .tile_size = 64,
+             .levels = levels,
+             .scale = 0.1,
+             .offset = 0,
+             .min_m = 0,
+             .max_m = 600};
   DatasetWriter writer(dir / "terrain", m, false);
   Raster r = r0;
   TerrainInfo info = m.info("terrain");
@@ -62,10 +61,7 @@ std::string write_dataset(const TempDir& dir, const Raster& r0, int levels) {
     for (int ty = 0; ty < info.tiles_y(k); ++ty)
       for (int tx = 0; tx < info.tiles_x(k); ++tx) {
         int w = std::min(64, r.w - tx * 64), h = std::min(64, r.h - ty * 64);
-        GreyImage g;
-        g.width = w;
-        g.height = h;
-        g.bits = 16;
+        GreyImage g{.width = w, .height = h, .bits = 16};
         Image c(w, h);
         for (int j = 0; j < h; ++j)
           for (int i = 0; i < w; ++i) {
@@ -81,9 +77,7 @@ std::string write_dataset(const TempDir& dir, const Raster& r0, int levels) {
 }
 
 Camera corner_camera() {
-  Camera c;
-  c.x = 20;
-  c.y = 280;
+  Camera c{.x = 20, .y = 280};
   c.z = 90;  // cells = metres here
   c.heading_deg = 45;
   c.pitch_deg = -10;

@@ -18,16 +18,8 @@ using namespace voxel::test;
 namespace {
 
 Camera hills_camera() {
-  Camera c;
-  c.x = 40.25;
-  c.y = 77.5;
-  c.z = 90;
-  c.heading_deg = 20;
-  c.pitch_deg = -8;
-  c.width = 96;
-  c.height = 64;
-  c.distance = 600;
-  return c;
+  return Camera{
+      .x = 40.25, .y = 77.5, .z = 90, .heading_deg = 20, .pitch_deg = -8, .width = 96, .height = 64, .distance = 600};
 }
 
 RenderOptions with_depth() {
@@ -77,13 +69,8 @@ TEST(Extremes, HeadingsThatDifferByWholeTurnsAreIdentical) {
 // looking down only ground.
 TEST(Extremes, PitchLimitsShowAllSkyOrAllGround) {
   auto terrain = flat_terrain(128, 128, 0, true);
-  Scene scene;
-  scene.sky_flat = kSky;
-  Camera c;
-  c.z = 50;
-  c.width = 40;
-  c.height = 30;
-  c.distance = 1e4;
+  Scene scene{.sky_flat = kSky};
+  Camera c{.z = 50, .width = 40, .height = 30, .distance = 1e4};
   for (const std::string q : {"fast", "high", "reference"}) {
     c.pitch_deg = 89;
     Image up = render(*terrain, c, scene, quality_preset(q)).image;
@@ -100,16 +87,9 @@ TEST(Extremes, PitchLimitsShowAllSkyOrAllGround) {
 // fov 1 and 179: the first ground row still follows the formula (within one row for sweeps).
 TEST(Extremes, FovLimitsKeepTheHorizon) {
   auto terrain = flat_terrain(128, 128, 0, true);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   for (double fov : {1.0, 179.0}) {
-    Camera c;
-    c.z = 10;
-    c.fov_deg = fov;
-    c.width = 64;
-    c.height = 48;
-    c.pitch_deg = fov < 10 ? -0.3 : -10;
-    c.distance = 5000;
+    Camera c{.z = 10, .pitch_deg = fov < 10 ? -0.3 : -10, .fov_deg = fov, .width = 64, .height = 48, .distance = 5000};
     View v(c);
     int expected = c.height;
     for (int r = 0; r < c.height; ++r) {
@@ -134,8 +114,7 @@ TEST(Extremes, FovLimitsKeepTheHorizon) {
 
 TEST(Extremes, CameraBelowTheGroundSeesOnlyGround) {
   auto terrain = flat_terrain(128, 128, 100, true);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   Camera c;
   c.z = 20;  // 80 cells under the surface
   c.width = 32;
@@ -189,15 +168,8 @@ TEST(Extremes, HeightsZeroAnd65535) {
   std::vector<Rgb> colors(n * n, kGround);
   for (int i = 0; i < n; ++i) codes[10 * n + i] = 65535, colors[10 * n + i] = kWall;
   auto terrain = make_memory_terrain(n, n, codes, colors, 1.0, 0.0, false, "extreme");
-  Scene scene;
-  scene.sky_flat = kSky;
-  Camera c;
-  c.x = 32;
-  c.y = 60;
-  c.z = 0;
-  c.width = 32;
-  c.height = 32;
-  c.distance = 100;
+  Scene scene{.sky_flat = kSky};
+  Camera c{.x = 32, .y = 60, .z = 0, .width = 32, .height = 32, .distance = 100};
   for (const std::string q : {"fast", "balanced", "reference"}) {
     RenderOutput out = render(*terrain, c, scene, quality_preset(q), with_depth());
     // A 65535-high wall 50 cells away covers every row above the horizon (pitch 0).
@@ -208,14 +180,8 @@ TEST(Extremes, HeightsZeroAnd65535) {
 
 TEST(Extremes, FarOutsideANonPeriodicMapIsAllSky) {
   auto terrain = flat_terrain(64, 64, 10, false);
-  Scene scene;
-  scene.sky_flat = kSky;
-  Camera c;
-  c.x = 1e12;
-  c.y = -1e12;
-  c.z = 50;
-  c.width = 16;
-  c.height = 16;
+  Scene scene{.sky_flat = kSky};
+  Camera c{.x = 1e12, .y = -1e12, .z = 50, .width = 16, .height = 16};
   for (const std::string q : {"fast", "reference"}) {
     Image img = render(*terrain, c, scene, quality_preset(q)).image;
     for (int i = 0; i < 16 * 16; ++i) ASSERT_TRUE(same_color(img.rgb.data() + 3 * i, kSky)) << q;

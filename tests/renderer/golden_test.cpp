@@ -20,17 +20,15 @@ class Golden : public ::testing::TestWithParam<std::string> {};
 TEST_P(Golden, PresetMatchesItsGoldenImage) {
   const std::string quality = GetParam();
   auto terrain = hills_terrain(256);
-  Camera c;
-  c.x = 30.5;
-  c.y = 200.25;
-  c.z = 85;
-  c.heading_deg = 25;
-  c.pitch_deg = -12;
-  c.width = 160;
-  c.height = 100;
-  c.distance = 700;
-  Scene scene;
-  scene.fog_distance = 900;
+  Camera c{.x = 30.5,
+           .y = 200.25,
+           .z = 85,
+           .heading_deg = 25,
+           .pitch_deg = -12,
+           .width = 160,
+           .height = 100,
+           .distance = 700};
+  Scene scene{.fog_distance = 900};
   Image img = render(*terrain, c, scene, quality_preset(quality)).image;
   const std::string path = std::string(VOXEL_SOURCE_DIR) + "/tests/golden/hills_" + quality + ".png";
   if (std::getenv("VOXEL_REGENERATE_GOLDEN")) {

@@ -18,16 +18,8 @@ struct Scenario {
 };
 
 Camera make_camera(double x, double y, double z, double heading, double pitch) {
-  Camera c;
-  c.x = x;
-  c.y = y;
-  c.z = z;
-  c.heading_deg = heading;
-  c.pitch_deg = pitch;
-  c.width = 240;
-  c.height = 160;
-  c.distance = 800;
-  return c;
+  return Camera{
+      .x = x, .y = y, .z = z, .heading_deg = heading, .pitch_deg = pitch, .width = 240, .height = 160, .distance = 800};
 }
 
 // Bounds, measured on these scenes with margin (docs/accuracy.md has the full table):

@@ -15,12 +15,7 @@ using namespace voxel;
 
 namespace {
 
-Camera sized(int w, int h) {
-  Camera c;
-  c.width = w;
-  c.height = h;
-  return c;
-}
+Camera sized(int w, int h) { return Camera{.width = w, .height = h}; }
 
 // One strip's context: a w x h frame with a flat sky of (1, 2, 3).
 struct OneStrip {

@@ -50,28 +50,23 @@ Quality classic() {
 }  // namespace
 
 TEST(SweepCulling, SkipsStepsAndKeepsEveryByteOnEveryLayout) {
-  const auto periodic_array = hills_in_one_array(256, 256, true);
-  const auto bounded_array = hills_in_one_array(300, 220, false);
-  const TiledHills periodic_tiles(512, 512, true, 64, false), bounded_tiles(600, 450, false, 64, true);
-  const std::vector<const Terrain*> terrains{periodic_array.get(), bounded_array.get(), &periodic_tiles,
-                                             &bounded_tiles};
+  const HillLayouts layouts(true);
   std::mt19937 rng(20261217);
   std::uniform_real_distribution<double> unit(0, 1);
   int compared = 0;
-  for (const Terrain* terrain : terrains) {
+  for (const Terrain* terrain : layouts.all()) {
     const TerrainInfo& info = terrain->info();
     std::uint64_t culled = 0;
     for (int view = 0; view < 8; ++view) {
-      Camera cam;
-      cam.x = info.width * unit(rng);
-      cam.y = info.height * unit(rng);
-      cam.z = 30 + 150 * unit(rng);
-      cam.heading_deg = 360 * unit(rng);
-      cam.pitch_deg = -40 + 45 * unit(rng);
-      cam.fov_deg = 40 + 100 * unit(rng);
-      cam.width = 157 + 40 * view;
-      cam.height = 97;
-      cam.distance = 300 + 1500 * unit(rng);
+      Camera cam{.x = info.width * unit(rng),
+                 .y = info.height * unit(rng),
+                 .z = 30 + 150 * unit(rng),
+                 .heading_deg = 360 * unit(rng),
+                 .pitch_deg = -40 + 45 * unit(rng),
+                 .fov_deg = 40 + 100 * unit(rng),
+                 .width = 157 + 40 * view,
+                 .height = 97,
+                 .distance = 300 + 1500 * unit(rng)};
       Scene scene;
       if (view % 4 == 1) scene.fog_distance = 400;
       if (view % 4 == 2) scene.sea_level = 45;  // water: codes below it lifted to the surface
@@ -99,14 +94,7 @@ TEST(SweepCulling, TilesOffTheBlockGridSkipNothing) {
   // Tiles of 40 samples: block maxima on a 16-sample grid cannot be looked up across them.
   const TiledHills off_grid(400, 400, true, 40, false);
   const TiledHills on_grid(512, 512, true, 64, false);
-  Camera cam;
-  cam.x = 100;
-  cam.y = 100;
-  cam.z = 120;
-  cam.pitch_deg = -10;
-  cam.width = 200;
-  cam.height = 120;
-  cam.distance = 1200;
+  Camera cam{.x = 100, .y = 100, .z = 120, .pitch_deg = -10, .width = 200, .height = 120, .distance = 1200};
   for (const char* preset : {"fast", "balanced"}) {
     const Frames off = with_and_without(off_grid, cam, Scene{}, quality_preset(preset));
     EXPECT_EQ(off.culled.stats.culled_steps, 0u) << preset;

@@ -84,13 +84,7 @@ TEST(SweepRange, FarOutsideANonPeriodicMapEveryPresetRendersSky) {
   for (const Terrain* t : std::vector<const Terrain*>{single.get(), &tiled})
     for (double x : {1e12, -1e12, 3e9, -3e9})
       for (const Quality& q : every_sweep_quality()) {
-        Camera c;
-        c.x = x;
-        c.y = 20;
-        c.z = 50;
-        c.pitch_deg = -20;
-        c.width = 24;
-        c.height = 16;
+        Camera c{.x = x, .y = 20, .z = 50, .pitch_deg = -20, .width = 24, .height = 16};
         c.distance = 1e7;  // the limit: still far short of the map
         const RenderOutput out = render_with_depth(*t, c, q);
         std::ostringstream what_s;
@@ -108,14 +102,7 @@ TEST(SweepRange, LookingAtANonPeriodicMapFromFarAwayStaysClean) {
   const TiledFlat tiled;
   for (const Terrain* t : std::vector<const Terrain*>{single.get(), &tiled})
     for (const Quality& q : every_sweep_quality()) {
-      Camera c;
-      c.x = 5e6;
-      c.y = 30;
-      c.z = 11;
-      c.heading_deg = 270;
-      c.width = 24;
-      c.height = 16;
-      c.distance = 1e7;
+      Camera c{.x = 5e6, .y = 30, .z = 11, .heading_deg = 270, .width = 24, .height = 16, .distance = 1e7};
       std::ostringstream what;
       what << t->info().name << " " << q.name;
       expect_clean(render_with_depth(*t, c, q), what.str());
@@ -133,15 +120,14 @@ TEST(SweepRange, ExtremeFieldsOfViewStayInRange) {
     for (double fov : {1e-320, 1e-9, 179.9999})
       for (double pitch : {0.0, -30.0})
         for (const Quality& q : every_sweep_quality()) {
-          Camera c;
-          c.x = 32.5;
-          c.y = 40.25;
-          c.z = 20;
-          c.fov_deg = fov;
-          c.pitch_deg = pitch;
-          c.width = 16;
-          c.height = 12;
-          c.distance = fov > 90 ? 1e7 : 500;
+          Camera c{.x = 32.5,
+                   .y = 40.25,
+                   .z = 20,
+                   .pitch_deg = pitch,
+                   .fov_deg = fov,
+                   .width = 16,
+                   .height = 12,
+                   .distance = fov > 90 ? 1e7 : 500};
           std::ostringstream what_s;
           what_s << t->info().name << " fov " << fov << " pitch " << pitch << " " << q.name;
           const std::string what = what_s.str();

@@ -45,22 +45,17 @@ class SweepSimd : public ::testing::Test {
 };
 
 TEST_F(SweepSimd, DrawsTheScalarLoopsBytesOnEveryLayout) {
-  const auto periodic_array = hills_in_one_array(256, 256, true);
-  const auto bounded_array = hills_in_one_array(300, 220, false);
-  const TiledHills periodic_tiles(512, 512, true), bounded_tiles(600, 450, false);
-  const std::vector<const Terrain*> terrains{periodic_array.get(), bounded_array.get(), &periodic_tiles,
-                                             &bounded_tiles};
+  const HillLayouts layouts(false);
   std::mt19937 rng(20261217);
   std::uniform_real_distribution<double> unit(0, 1);
   int compared = 0;
-  for (const Terrain* terrain : terrains) {
+  for (const Terrain* terrain : layouts.all()) {
     const TerrainInfo& info = terrain->info();
     for (int view = 0; view < 6; ++view) {
-      Camera cam;
-      cam.x = info.width * unit(rng);
-      cam.y = info.height * unit(rng);
-      cam.z = 80 + 120 * unit(rng);
-      cam.heading_deg = 360 * unit(rng);
+      Camera cam{.x = info.width * unit(rng),
+                 .y = info.height * unit(rng),
+                 .z = 80 + 120 * unit(rng),
+                 .heading_deg = 360 * unit(rng)};
       cam.pitch_deg = -45 + 40 * unit(rng);  // looking down: terrain in every frame
       cam.fov_deg = 40 + 100 * unit(rng);
       cam.width = 157 + 40 * view;  // columns not a multiple of 8: the scalar loop takes a tail
@@ -89,14 +84,7 @@ TEST_F(SweepSimd, TheSwitchChangesOnlyTheLoopNotThePixels) {
   // A steep look down onto tiles, where columns fill up (the loop's full-column count) and spans
   // reach the top of the frame.
   const TiledHills tiles(512, 512, true);
-  Camera cam;
-  cam.x = 100;
-  cam.y = 100;
-  cam.z = 90;
-  cam.pitch_deg = -80;
-  cam.width = 203;
-  cam.height = 151;
-  cam.distance = 600;
+  Camera cam{.x = 100, .y = 100, .z = 90, .pitch_deg = -80, .width = 203, .height = 151, .distance = 600};
   for (const char* preset : {"fast", "balanced", "high"}) {
     const Frames f = both_loops(tiles, cam, Scene{}, preset);
     EXPECT_TRUE(f.simd.image.rgb == f.scalar.image.rgb) << preset;

@@ -24,23 +24,14 @@ namespace {
 // tile of level 0 is 9 x 23 samples, an odd count, so that a tile's codes (2 bytes a sample) end
 // inside a checksum word and the colours read after them complete it (tile_store.cpp).
 std::string write_small_dataset(const test::TempDir& dir) {
-  Manifest m;
-  m.width = 201;
-  m.height = 151;
-  m.tile_size = 64;
-  m.levels = 2;
-  m.scale = 0.1;
-  m.max_m = 6553.5;
+  Manifest m{.width = 201, .height = 151, .tile_size = 64, .levels = 2, .scale = 0.1, .max_m = 6553.5};
   DatasetWriter writer(dir / "ds", m, false);
   const TerrainInfo info = m.info("ds");
   for (int k = 0; k < m.levels; ++k)
     for (int ty = 0; ty < info.tiles_y(k); ++ty)
       for (int tx = 0; tx < info.tiles_x(k); ++tx) {
         const int w = std::min(64, info.level_width(k) - tx * 64), h = std::min(64, info.level_height(k) - ty * 64);
-        GreyImage g;
-        g.width = w;
-        g.height = h;
-        g.bits = 16;
+        GreyImage g{.width = w, .height = h, .bits = 16};
         Image c(w, h);
         for (int j = 0; j < h; ++j)
           for (int i = 0; i < w; ++i) {
@@ -264,17 +255,9 @@ TEST(TexelStore, AnotherMapIsPackedFromTheTilesNotTheStore) {
 }
 
 TEST(TexelStore, AViewFromTheStoreIsTheViewFromDecodedTiles) {
-  Camera c;
-  c.x = 100;
-  c.y = 140;
-  c.z = 200;
-  c.heading_deg = 5;
-  c.pitch_deg = -30;
-  c.width = 160;
-  c.height = 120;
-  c.distance = 300;
-  Scene scene;
-  scene.vertical_exaggeration = 0.02;
+  Camera c{
+      .x = 100, .y = 140, .z = 200, .heading_deg = 5, .pitch_deg = -30, .width = 160, .height = 120, .distance = 300};
+  Scene scene{.vertical_exaggeration = 0.02};
   for (const char* preset : {"fast", "balanced"}) {
     test::TempDir dir;  // a dataset of its own per preset: the first view packs from decoded tiles
     const std::string ds = write_small_dataset(dir);

@@ -37,16 +37,7 @@ std::shared_ptr<Terrain> holed_terrain(bool wall, int nodata, bool sea = false) 
   return std::make_shared<NodataTerrain>(n, n, std::move(codes), std::move(colors), nodata, sea);
 }
 
-Camera north_camera() {
-  Camera c;
-  c.x = 256;
-  c.y = 400;
-  c.z = 30;
-  c.width = 101;
-  c.height = 300;
-  c.distance = 2000;
-  return c;
-}
+Camera north_camera() { return Camera{.x = 256, .y = 400, .z = 30, .width = 101, .height = 300, .distance = 2000}; }
 
 // The wall's face (red, blending into the ground's green along the bilinear ramp at its foot).
 bool is_red(const std::uint8_t* p) { return p[0] > p[1] + 50 && p[0] > p[2] + 50; }
@@ -175,15 +166,8 @@ TEST(Water, PresetsAreNearReferenceOnAWaterView) {
   auto terrain = hills_terrain();
   Scene scene;
   scene.sea_level = 40;
-  Camera c;
-  c.x = 30;
-  c.y = 200;
-  c.z = 90;
-  c.pitch_deg = -15;
-  c.heading_deg = 40;
-  c.width = 160;
-  c.height = 100;
-  c.distance = 600;
+  Camera c{
+      .x = 30, .y = 200, .z = 90, .heading_deg = 40, .pitch_deg = -15, .width = 160, .height = 100, .distance = 600};
   Image ref = render(*terrain, c, scene, quality_preset("reference")).image;
   for (const std::string name : {"fast", "balanced", "high"}) {
     Image img = render(*terrain, c, scene, quality_preset(name)).image;

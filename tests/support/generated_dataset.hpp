@@ -25,19 +25,18 @@ struct GeneratedDataset {
 
 // Writes the dataset (level-0 cell (x, y) at hill_height_m of its centre) to `dir`.
 inline void write_generated_dataset(const std::string& dir, const GeneratedDataset& spec = {}) {
-  Manifest m;
-  m.width = spec.width;
-  m.height = spec.height;
-  m.tile_size = spec.tile_size;
-  m.levels = spec.levels;
-  m.bits = 16;
-  m.scale = 0.01;
-  m.offset = 0;
-  m.min_m = 0;
-  m.max_m = 120;
-  m.cell_size_m = {spec.cell_size_m, spec.cell_size_m};
-  m.periodic = false;
-  m.extra = spec.extra;
+  Manifest m{.width = spec.width,
+             .height = spec.height,
+             .tile_size = spec.tile_size,
+             .levels = spec.levels,
+             .bits = 16,
+             .scale = 0.01,
+             .offset = 0,
+             .min_m = 0,
+             .max_m = 120,
+             .cell_size_m = {spec.cell_size_m, spec.cell_size_m},
+             .periodic = false,
+             .extra = spec.extra};
   DatasetWriter writer(dir, m, true);
   TerrainInfo info = m.info("generated");
   for (int k = 0; k < m.levels; ++k) {
@@ -45,10 +44,7 @@ inline void write_generated_dataset(const std::string& dir, const GeneratedDatas
     for (int ty = 0; ty < info.tiles_y(k); ++ty)
       for (int tx = 0; tx < info.tiles_x(k); ++tx) {
         const int w = std::min(m.tile_size, lw - tx * m.tile_size), h = std::min(m.tile_size, lh - ty * m.tile_size);
-        GreyImage heights;
-        heights.width = w;
-        heights.height = h;
-        heights.bits = 16;
+        GreyImage heights{.width = w, .height = h, .bits = 16};
         heights.value.resize(std::size_t(w) * h);
         Image colors(w, h);
         for (int j = 0; j < h; ++j)
