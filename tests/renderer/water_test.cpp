@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "../../renderer/src/water.hpp"
 #include "image_metrics.hpp"
@@ -170,7 +172,10 @@ TEST(Water, FlatSeaGivesTheAnalyticRowsAndTheDepthShade) {
 }
 
 // Hills half under water: the presets against reference, as docs/accuracy.md measures them
-// without water (bound set from measurement, see the message).
+// without water. Bounds per preset at about 1.3x the measured MAE, measured with
+//   build/tests/renderer/water_test --gtest_filter='*PresetsAreNear*'   (it prints MAE and PSNR):
+// fast 5.42 (25.0 dB), balanced 2.18 (30.6 dB), high 1.08 (36.2 dB); fast stays at its earlier
+// 6.0 (1.1x), which was already inside that.
 TEST(Water, PresetsAreNearReferenceOnAWaterView) {
   auto terrain = hills_terrain();
   Scene scene;
@@ -185,10 +190,11 @@ TEST(Water, PresetsAreNearReferenceOnAWaterView) {
   c.height = 100;
   c.distance = 600;
   Image ref = render(*terrain, c, scene, quality_preset("reference")).image;
-  for (const std::string name : {"fast", "balanced", "high"}) {
+  const std::pair<std::string, double> max_mae[] = {{"fast", 6.0}, {"balanced", 2.8}, {"high", 1.4}};
+  for (const auto& [name, bound] : max_mae) {
     Image img = render(*terrain, c, scene, quality_preset(name)).image;
     const double mae = mean_abs_error(img, ref);
     std::printf("water view: %s mean abs error %.2f, PSNR %.1f dB\n", name.c_str(), mae, psnr(img, ref));
-    EXPECT_LT(mae, 6.0) << name;
+    EXPECT_LE(mae, bound) << name;
   }
 }
