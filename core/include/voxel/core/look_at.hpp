@@ -21,7 +21,9 @@ inline LookAngles look_at_angles(double dx, double dy, double dz) {
   const double horizontal = std::hypot(dx, dy);
   if (horizontal > 0) {
     a.heading_deg = degrees(std::atan2(dx, -dy));
+    // A bearing a hair west of north is -tiny, and -tiny + 360 rounds to 360: that is north, 0.
     if (a.heading_deg < 0) a.heading_deg += 360;
+    if (a.heading_deg >= 360) a.heading_deg = 0;
   }
   if (horizontal > 0 || dz != 0) a.pitch_deg = std::clamp(degrees(std::atan2(dz, horizontal)), -89.0, 89.0);
   return a;
