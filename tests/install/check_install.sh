@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # `cmake --install BUILD --prefix P` gives a self-contained voxel: the binary, its man page, the
 # viewer, the default config and the docs, and P/bin/voxel ingests the demo DEM and renders the
-# demo's RMNP view (scripts/demo.sh) without the source or build tree.
-# Usage: check_install.sh BUILD_DIR SOURCE_DIR
+# demo's RMNP view (scripts/demo.sh) without the source or build tree, byte for byte the view the
+# build tree's binary renders from the same dataset.
+# Usage: check_install.sh BUILD_DIR SOURCE_DIR BUILD_VOXEL_BINARY
 set -euo pipefail
-build=$(realpath "$1") src=$(realpath "$2")
+build=$(realpath "$1") src=$(realpath "$2") build_voxel=$(realpath "$3")
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
@@ -23,6 +24,10 @@ cd "$prefix"   # nothing from the checkout but the demo DEM
 "$prefix/bin/voxel" render --dataset "$prefix/rmnp" --x 75 --y 200 --alt 5000 --heading 0 --pitch -10 --fov 75 \
   --width 320 --height 180 --distance 300 --exaggeration 1.5 --quality fast --out "$prefix/view.png"
 [[ -s "$prefix/view.png" ]] || { echo "FAIL: no view rendered"; fail=1; }
+"$build_voxel" render --dataset "$prefix/rmnp" --x 75 --y 200 --alt 5000 --heading 0 --pitch -10 --fov 75 \
+  --width 320 --height 180 --distance 300 --exaggeration 1.5 --quality fast --out "$prefix/build_view.png"
+cmp -s "$prefix/view.png" "$prefix/build_view.png" ||
+  { echo "FAIL: the installed binary's view differs from the build's ($build_voxel)"; fail=1; }
 # A named colour ramp is found beside the installed program, not in the source tree.
 VOXEL_RELIEF_DIR= "$prefix/bin/voxel" ingest "$src/data/rmnp_dem.tif" --color relief --relief-colors grey \
   --out "$prefix/rmnp_grey" >/dev/null || { echo "FAIL: named ramp not found from the install"; fail=1; }
