@@ -38,7 +38,12 @@ void write_bytes(const std::string& path, const std::vector<std::uint8_t>& b) {
   f.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
 }
 
+// pngcheck is one of scripts/deps.sh's packages: a machine without it fails these tests (a skip
+// inside the level loop would have passed every level after the first unchecked).
+bool have_pngcheck() { return std::system("command -v pngcheck >/dev/null 2>&1") == 0; }
+
 TEST(Png, DecodesToTheExactPixelsWithLibpngAndPassesPngcheck) {
+  ASSERT_TRUE(have_pngcheck()) << "pngcheck is not installed (scripts/deps.sh installs it)";
   test::TempDir dir;
   Image view = rendered_view();
   for (int level : {0, 1, 6, 12}) {
@@ -48,7 +53,6 @@ TEST(Png, DecodesToTheExactPixelsWithLibpngAndPassesPngcheck) {
     ASSERT_EQ(back.width, view.width);
     ASSERT_EQ(back.height, view.height);
     EXPECT_EQ(back.rgb, view.rgb) << "level " << level;
-    if (std::system("command -v pngcheck >/dev/null 2>&1") != 0) GTEST_SKIP() << "pngcheck not installed";
     EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
   }
 }
@@ -64,9 +68,8 @@ TEST(Png, SixteenBitGreyRoundTripsExactly) {
   GreyImage back = read_png_grey(dir / "g.png");
   EXPECT_EQ(back.bits, 16);
   EXPECT_EQ(back.value, g.value);
-  if (std::system("command -v pngcheck >/dev/null 2>&1") == 0) {
-    EXPECT_EQ(std::system(("pngcheck -q " + (dir / "g.png") + " >/dev/null").c_str()), 0);
-  }
+  ASSERT_TRUE(have_pngcheck()) << "pngcheck is not installed (scripts/deps.sh installs it)";
+  EXPECT_EQ(std::system(("pngcheck -q " + (dir / "g.png") + " >/dev/null").c_str()), 0);
 }
 
 // Deflate parts made at once and joined into the one zlib stream (level 1: ISA-L parts; others:
@@ -76,7 +79,7 @@ TEST(Png, PartsDeflatedAtOnceDecodeToTheExactPixels) {
   test::TempDir dir;
   const Image view = rendered_view(1280, 720);  // 2.7 MB of scanlines: above the 1 MB threshold
   const std::size_t one_stream = codec::encode_png(view, 1, 1).size();
-  const bool have_pngcheck = std::system("command -v pngcheck >/dev/null 2>&1") == 0;
+  ASSERT_TRUE(have_pngcheck()) << "pngcheck is not installed (scripts/deps.sh installs it)";
   for (int level : {1, 6, 9})
     for (int threads : {2, 3, 5}) {
       const std::string path = dir / ("parts" + std::to_string(level) + "_" + std::to_string(threads) + ".png");
@@ -87,9 +90,7 @@ TEST(Png, PartsDeflatedAtOnceDecodeToTheExactPixels) {
       if (level == 1) {
         EXPECT_LT(bytes.size(), one_stream * 1.15) << threads << " threads";
       }
-      if (have_pngcheck) {
-        EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
-      }
+      EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
     }
   // 16-bit grey (depth images) in parts too.
   GreyImage g;
@@ -113,7 +114,7 @@ TEST(Png, LevelOneDecodesExactlyAlsoWhereRowsDoNotCompress) {
     x = x * 1664525u + 1013904223u;
     v = std::uint8_t(x >> 24);
   }
-  const bool have_pngcheck = std::system("command -v pngcheck >/dev/null 2>&1") == 0;
+  ASSERT_TRUE(have_pngcheck()) << "pngcheck is not installed (scripts/deps.sh installs it)";
   for (const Image* image : {&view, static_cast<const Image*>(&noise)})
     for (int threads : {1, 2, 3}) {
       const bool is_view = image == &view;
@@ -121,9 +122,7 @@ TEST(Png, LevelOneDecodesExactlyAlsoWhereRowsDoNotCompress) {
       const auto bytes = codec::encode_png(*image, 1, threads);
       write_bytes(path, bytes);
       EXPECT_EQ(read_png_rgb(path).rgb, image->rgb) << threads << " threads";
-      if (have_pngcheck) {
-        EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
-      }
+      EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
       if (is_view) {
         EXPECT_LT(bytes.size(), image->rgb.size() * 2 / 3) << "a rendered view compresses";  // (measured 0.47)
       } else {
