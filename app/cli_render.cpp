@@ -6,12 +6,17 @@
 #include "error_names.hpp"
 #include "progress.hpp"
 #include "voxel/codec/codec.hpp"
+#include "voxel/codec/png.hpp"
+#include "voxel/core/atomic_file.hpp"
 #include "voxel/core/error.hpp"
-#include "voxel/render/png.hpp"
 
 namespace voxel {
 
 namespace {
+
+// Files are written once and kept, so the CLI's PNGs trade time for size: libpng at zlib level 6
+// with its adaptive filters (the server's default is the fast encoder).
+const codec::PngOptions kFilePng{codec::PngEncoder::libpng, 6};
 
 void render_and_write(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
                       const ViewFlags& flags, const std::string& out, codec::ImageFormat format, int image_quality,
@@ -21,7 +26,7 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
   options.want_depth = !depth_out.empty();
   RenderOutput result = render(terrain, camera, scene, quality, options);
   if (format == codec::ImageFormat::png) {
-    write_png(out, result.image);
+    codec::write_png(out, result.image, kFilePng);
   } else {
     codec::EncodeOptions eo;
     eo.quality = image_quality;
@@ -38,7 +43,7 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
       double v = result.depth.depth[i] / camera.distance;
       d.value[i] = std::uint16_t(std::isfinite(v) ? std::clamp(v, 0.0, 1.0) * 65534 + 0.5 : 65535);
     }
-    write_png(depth_out, d);
+    codec::write_png(depth_out, d, kFilePng);
   }
   if (cli::quiet()) return;
   std::cout << out << "  (" << camera.width << "x" << camera.height << ", " << quality.name << ", " << result.stats.ms

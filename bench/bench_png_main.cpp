@@ -1,5 +1,5 @@
 // voxel_bench_png [COLOR.png HEIGHT.png]: the encoding time of a served frame on its own: libpng for
-// each zlib level and filter choice (to choose config png.zlib_level / png.filter by measurement),
+// each zlib level and filter choice (to choose config png.zlib_level / png.encoder by measurement),
 // then every codec the server uses (PNG in one libdeflate stream and in 2 parts, TurboJPEG in 1 and
 // 2 strips, WebP).
 // Renders one 1280x720 and one 640x480 `fast` frame (a Comanche map pair if given, else the
@@ -11,6 +11,7 @@
 
 #include "server_test_support.hpp"
 #include "voxel/codec/codec.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
 #include "voxel/render/png.hpp"
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
     for (int level : {0, 1, 2, 3, 6, 9})
       for (bool none : {true, false}) {
         std::size_t bytes = 0;
-        double ms = median_ms([&] { return voxel::encode_png(image, voxel::PngOptions{level, none}); }, bytes);
+        double ms = median_ms([&] { return voxel::codec::encode_png_libpng(image, level, none); }, bytes);
         std::printf("%4dx%-4d %-5d %-9s %10.2f %10zu\n", image.width, image.height, level, none ? "none" : "adaptive",
                     ms, bytes);
       }

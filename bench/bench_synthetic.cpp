@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "voxel/core/error.hpp"
+#include "voxel/ingest/dataset_writer.hpp"
 #include "voxel/render/dataset.hpp"
 
 namespace voxel::bench {

@@ -16,11 +16,12 @@ add_library(voxel_ingest
   src/periodic.cpp
   src/pyramid.cpp
   src/dataset_output.cpp
+  src/dataset_writer.cpp
   src/sha256.cpp
 )
 target_include_directories(voxel_ingest PUBLIC include PRIVATE src)
 target_link_libraries(voxel_ingest
-  PUBLIC voxel_renderer GDAL::GDAL voxel_geographiclib
+  PUBLIC voxel_renderer voxel_codec GDAL::GDAL voxel_geographiclib
   PRIVATE OpenSSL::Crypto)
 # Named colour ramps (--relief-colors NAME) are found in the source tree when not installed.
 target_compile_definitions(voxel_ingest PRIVATE VOXEL_RELIEF_SOURCE_DIR="${VOXEL_SOURCE_DIR}/config/relief")

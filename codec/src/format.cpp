@@ -93,7 +93,7 @@ std::vector<std::uint8_t> encode(const Image& image, ImageFormat format, const E
   if (image.width < 1 || image.height < 1) throw Error("image", "has no pixels");
   switch (format) {
     case ImageFormat::png:
-      return encode_png(image, options.png_level, options.threads);
+      return encode_png(image, PngOptions{options.png_encoder, options.png_level, options.threads});
     case ImageFormat::jpeg:
       return encode_jpeg(image, options.quality, options.threads);
     case ImageFormat::webp:

@@ -108,11 +108,20 @@ void read_timeouts(ObjectReader r, ServerTimeouts& t) {
   r.refuse_unknown();
 }
 
-void read_png(ObjectReader r, PngServeOptions& p) {
+// png.filter ("none" / "adaptive") was the encoder's old key: still read, for one release, as
+// png.encoder "fast" / "libpng", with a notice.
+void read_png(ObjectReader r, PngServeOptions& p, std::vector<std::string>& notices) {
   r.integer("zlib_level", p.zlib_level, 0, 9);
-  std::string filter = p.filter_none ? "none" : "adaptive";
-  r.choice("filter", filter, {"none", "adaptive"});
-  p.filter_none = filter == "none";
+  const bool has_encoder = r.find("encoder") != nullptr;
+  r.choice("encoder", p.encoder, {"fast", "libpng"});
+  if (r.find("filter")) {
+    if (has_encoder) r.fail(r.key_path("filter"), "is replaced by png.encoder; give png.encoder alone");
+    std::string filter;
+    r.choice("filter", filter, {"none", "adaptive"});
+    p.encoder = filter == "none" ? "fast" : "libpng";
+    notices.push_back("png.filter is deprecated and will be refused in the next release: \"filter\": \"" + filter +
+                      "\" is read as \"encoder\": \"" + p.encoder + "\"");
+  }
   r.refuse_unknown();
 }
 
@@ -209,7 +218,7 @@ ServerConfig config_from_json(const json& j, const std::string& source) {
   r.integer("cache_max_age_s", c.cache_max_age_s, 0, kIntMax);
   r.choice("log_level", c.log_level, {"debug", "info", "warn", "error", "off"});
   r.string("instance", c.instance);
-  if (const json* p = r.find("png")) read_png(ObjectReader(*p, "png", source), c.png);
+  if (const json* p = r.find("png")) read_png(ObjectReader(*p, "png", source), c.png, c.notices);
   if (const json* o = r.find("output")) read_output(ObjectReader(*o, "output", source), c.output);
   if (const json* l = r.find("lanes")) read_lanes(ObjectReader(*l, "lanes", source), c.lanes, source);
   if (const json* l = r.find("limits")) read_limits(ObjectReader(*l, "limits", source), c.limits);
@@ -237,7 +246,7 @@ json config_to_json(const ServerConfig& c) {
       {"cache_max_age_s", c.cache_max_age_s},
       {"log_level", c.log_level},
       {"instance", c.instance},
-      {"png", {{"zlib_level", c.png.zlib_level}, {"filter", c.png.filter_none ? "none" : "adaptive"}}},
+      {"png", {{"zlib_level", c.png.zlib_level}, {"encoder", c.png.encoder}}},
       {"output",
        {{"default_format", c.output.default_format},
         {"jpeg_quality", c.output.jpeg_quality},

@@ -121,7 +121,7 @@ FlyoverPlan plan_flyover(const json& spec, const Terrain& terrain, const GeoRef*
   plan.duration = path.duration();
   plan.keyframe_times = path.keyframe_times();
   plan.contact_sheet = p.spec.contact_sheet;
-  plan.png.zlib_level = p.spec.png_level;
+  plan.png.level = p.spec.png_level;
   const TerrainInfo& info = terrain.info();
   plan.dataset_name = info.name;
   plan.dataset_version = info.version;

@@ -12,6 +12,7 @@
 #include <set>
 #include <system_error>
 
+#include "voxel/codec/png.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
 #include "voxel/render/png.hpp"
@@ -145,7 +146,7 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
         if (wanted.count(k)) thumbs[k] = out.image;
         pending.done =
             std::async(std::launch::async, [image = std::move(out.image), path = file.string(), &plan, &options, k] {
-              if (options.write_pngs) write_png(path, image, plan.png);
+              if (options.write_pngs) codec::write_png(path, image, plan.png);
               if (options.on_image) options.on_image(k, image);
             });
         ++result.rendered;
@@ -181,7 +182,7 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
     std::vector<Image> images;
     for (int k : shown) images.push_back(std::move(thumbs.at(k)));
     result.contact_sheet_path = (dir / options.contact_sheet_name).string();
-    write_png(result.contact_sheet_path, make_contact_sheet(images, plan.contact_sheet), plan.png);
+    codec::write_png(result.contact_sheet_path, make_contact_sheet(images, plan.contact_sheet), plan.png);
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;

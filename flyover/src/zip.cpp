@@ -7,9 +7,9 @@
 
 #include <memory>
 
+#include "voxel/codec/png.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
-#include "voxel/render/png.hpp"
 
 namespace voxel {
 
@@ -81,7 +81,7 @@ void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRan
       throw Error("zip", "aborted by the sink (client gone) before frame " + std::to_string(k));
     }
     RenderOutput out = render_flyover_frame(plan, terrain, k);
-    const std::vector<std::uint8_t> png = encode_png(out.image, plan.png);
+    const std::vector<std::uint8_t> png = codec::encode_png(out.image, plan.png);
     add_entry(a.get(), flyover_frame_name(k), png.data(), png.size(), state);
     indices.push_back(k);
     ms.push_back(out.stats.ms);

@@ -5,7 +5,7 @@
 
 #include "grid.hpp"
 #include "quantize.hpp"
-#include "voxel/render/dataset.hpp"
+#include "voxel/ingest/dataset_writer.hpp"
 
 namespace voxel::ingest_detail {
 

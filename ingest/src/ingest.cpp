@@ -9,8 +9,8 @@
 //      corrected strips for a periodic map
 //   5. write_strips: a pass over the strips with halo rows (strip_shading): hillshade, shadows,
 //      AO, imagery, colour; level-0 tiles and, through PyramidWriter, every coarser level
-//   6. describe (the manifest's keys), then write_vrts_and_commit (the renderer's DatasetWriter
-//      renames into place).
+//   6. describe (the manifest's keys), then write_vrts_and_commit (DatasetWriter renames into
+//      place).
 // Memory is bounded by the strip: (tile + 2 * halo) rows x width x ~20 bytes, halo = 1 row, or
 // with --shadows the rows the sun line can cross (relief * z / (tan(altitude) * cell)), plus the
 // pyramid buffers (~2 tile rows x width x 7 bytes) and GDAL's block cache (capped at 64 MiB).
@@ -38,7 +38,7 @@
 #include "relief_colors.hpp"
 #include "sha256.hpp"
 #include "voxel/core/error.hpp"
-#include "voxel/render/dataset.hpp"
+#include "voxel/ingest/dataset_writer.hpp"
 #include "work_dem.hpp"
 
 namespace voxel {
@@ -133,7 +133,7 @@ Manifest grid_manifest(const IngestOptions& o, const Grid& grid) {
   return m;
 }
 
-// The renderer's writer, with its errors re-said about --out.
+// The dataset writer, with its errors re-said about --out.
 std::unique_ptr<DatasetWriter> open_writer(const IngestOptions& o, const Manifest& m) {
   try {
     return std::make_unique<DatasetWriter>(o.out, m, o.force);
@@ -184,7 +184,8 @@ std::unique_ptr<WorkDem> materialise_dem(const IngestOptions& o, const DemSource
 // adaptive filter choice was a large share of the CPU time on the mostly-nodata benchmark DEM
 // (docs/ingest.md): skip it when most samples are nodata (dense DEMs keep the adaptive filters).
 void choose_tile_encoding(DatasetWriter& writer, const WorkDem& work) {
-  if (2 * work.nodata() > std::int64_t(work.width()) * work.height()) writer.set_png_options({1, true});
+  if (2 * work.nodata() > std::int64_t(work.width()) * work.height())
+    writer.set_png_options({codec::PngEncoder::libpng_unfiltered, 1});
 }
 
 // The periodic wrap corrections of heights and imagery, fitted once from the edge rows; both

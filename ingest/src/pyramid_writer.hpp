@@ -7,8 +7,8 @@
 
 #include "grid.hpp"
 #include "quantize.hpp"
+#include "voxel/ingest/dataset_writer.hpp"
 #include "voxel/ingest/ingest.hpp"
-#include "voxel/render/dataset.hpp"
 
 namespace voxel::ingest_detail {
 

@@ -1,4 +1,4 @@
-// PNG I/O over libpng. Reading errors never escape as longjmp: each call owns its setjmp frame and
+// PNG reading over libpng. Reading errors never escape as longjmp: each call owns its setjmp frame and
 // converts libpng's message into a voxel::Error naming the file.
 #include "voxel/render/png.hpp"
 
@@ -160,85 +160,5 @@ Image read_png_rgb(const std::string& path) { return rgb_of(path, File(path)); }
 GreyImage read_png_grey(const std::string& path) { return grey_of(path, File(path)); }
 Image read_png_rgb(int fd, const std::string& name) { return rgb_of(name, File(fd)); }
 GreyImage read_png_grey(int fd, const std::string& name) { return grey_of(name, File(fd)); }
-
-namespace {
-
-void append_bytes(png_structp png, png_bytep data, png_size_t n) {
-  auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(png));
-  out->insert(out->end(), data, data + n);
-}
-void no_flush(png_structp) {}
-
-// Encodes rows of `bytes_per_row` bytes; type/depth are libpng's.
-std::vector<std::uint8_t> encode(int w, int h, int type, int depth, const std::uint8_t* data, std::size_t bytes_per_row,
-                                 const PngOptions& options, bool swap16) {
-  std::vector<std::uint8_t> out;
-  std::string message;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &message, on_png_error, on_png_warning);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!info) throw Error("png", "out of memory creating a PNG writer");
-  std::vector<png_const_bytep> rows(h);
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw Error("png", "encoding failed: " + message);
-  }
-  png_set_write_fn(png, &out, append_bytes, no_flush);
-  png_set_IHDR(png, info, w, h, depth, type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, options.zlib_level);
-  if (options.filter_none) png_set_filter(png, 0, PNG_FILTER_NONE);
-  png_write_info(png, info);
-  if (swap16) png_set_swap(png);
-  for (int r = 0; r < h; ++r) rows[r] = data + std::size_t(r) * bytes_per_row;
-  png_write_image(png, const_cast<png_bytepp>(rows.data()));
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  return out;
-}
-
-}  // namespace
-
-void write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error(path, std::string("cannot write: ") + std::strerror(errno));
-    f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    f.flush();
-    if (!f) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Error(path, "write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(path, "cannot rename into place: " + ec.message());
-  }
-}
-
-std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options) {
-  return encode(image.width, image.height, PNG_COLOR_TYPE_RGB, 8, image.rgb.data(), std::size_t(image.width) * 3,
-                options, false);
-}
-
-std::vector<std::uint8_t> encode_png(const GreyImage& image, const PngOptions& options) {
-  if (image.bits == 16)
-    return encode(image.width, image.height, PNG_COLOR_TYPE_GRAY, 16,
-                  reinterpret_cast<const std::uint8_t*>(image.value.data()), std::size_t(image.width) * 2, options,
-                  true);
-  std::vector<std::uint8_t> bytes(image.value.size());
-  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = std::uint8_t(std::min<std::uint16_t>(image.value[i], 255));
-  return encode(image.width, image.height, PNG_COLOR_TYPE_GRAY, 8, bytes.data(), std::size_t(image.width), options,
-                false);
-}
-
-void write_png(const std::string& path, const Image& image, const PngOptions& options) {
-  write_file_atomically(path, encode_png(image, options));
-}
-void write_png(const std::string& path, const GreyImage& image, const PngOptions& options) {
-  write_file_atomically(path, encode_png(image, options));
-}
 
 }  // namespace voxel

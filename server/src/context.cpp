@@ -25,8 +25,9 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
   // measured 85 ms instead of 20 ms for a 1280x720 PNG on the loaded 2-core VM. Keep them instead.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
-  png.zlib_level = config.png.zlib_level;
-  png.filter_none = config.png.filter_none;
+  png.encoder = config.png.encoder == "libpng" ? codec::PngEncoder::libpng : codec::PngEncoder::fast;
+  png.level = config.png.zlib_level;
+  png.threads = 1;
   catalog = std::make_unique<Catalog>(config, cache);
   // The first requests' buffers in memory faulted in now, before the server listens: a fresh
   // server's first 1280x720 view of a 16384^2 dataset fills ~40 MB (its tiles' texels, the frame,
@@ -41,8 +42,10 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
 }
 
 std::string ServerContext::render_settings() const {
-  const char* png_encoder = !png.filter_none ? "libpng adaptive" : png.zlib_level == 1 ? "isa-l" : "libdeflate";
-  return std::string("voxel ") + VOXEL_VERSION + "|png " + png_encoder + " z" + std::to_string(png.zlib_level) +
+  const char* png_encoder = png.encoder == codec::PngEncoder::libpng ? "libpng adaptive"
+                            : png.level == 1                         ? "isa-l"
+                                                                     : "libdeflate";
+  return std::string("voxel ") + VOXEL_VERSION + "|png " + png_encoder + " z" + std::to_string(png.level) +
          "|jpeg turbo 420 fastdct|webp m0";
 }
 

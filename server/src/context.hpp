@@ -9,8 +9,8 @@
 #include "metrics.hpp"
 #include "render_gate.hpp"
 #include "render_request.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/config/config.hpp"
-#include "voxel/render/png.hpp"
 #include "voxel/render/tile_cache.hpp"
 
 namespace voxel::server {
@@ -25,7 +25,7 @@ struct ServerContext {
   RenderGate interactive;  // lanes by cost (config.lanes): fast and balanced
   RenderGate heavy;        // high and reference
   Logger logger;
-  PngOptions png;
+  codec::PngOptions png;                 // every PNG the server makes: config png.encoder and png.zlib_level
   std::atomic<bool> ready{false};        // false while starting and while draining (readyz answers 503)
   std::atomic<bool> cut_streams{false};  // draining and drain_s nearly over: streams end now
 

@@ -7,6 +7,7 @@
 #include "etag.hpp"
 #include "http_error.hpp"
 #include "router.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/render/render.hpp"
 
@@ -80,7 +81,9 @@ void preview(ServerContext& ctx, const httplib::Request& req, httplib::Response&
                         std::to_string(kMaxPreview) + "] pixels");
   auto d = ctx.catalog->get(req.matches[1].str(), "name");
   const TerrainInfo& info = d->terrain->info();
-  const std::string etag = strong_etag("preview/1|size=" + std::to_string(size), info.version, ctx.render_settings());
+  // A strong ETag promises the bytes: "preview/2" since the preview is encoded as png.encoder says
+  // (preview/1 was libpng without filters, the same pixels in other bytes).
+  const std::string etag = strong_etag("preview/2|size=" + std::to_string(size), info.version, ctx.render_settings());
   res.set_header("ETag", etag);
   res.set_header("Cache-Control", "public, max-age=" + std::to_string(ctx.config.cache_max_age_s));
   if (req.has_header("If-None-Match") && if_none_match_matches(req.get_header_value("If-None-Match"), etag)) {
@@ -91,7 +94,7 @@ void preview(ServerContext& ctx, const httplib::Request& req, httplib::Response&
   // The image covers the whole map: cells per pixel, for clients that place a camera on it.
   res.set_header("X-Voxel-Cells-Per-Pixel",
                  std::to_string(double(std::max(info.width, info.height)) / std::max(image.width, image.height)));
-  const auto png = encode_png(image, ctx.png);
+  const auto png = codec::encode_png(image, ctx.png);
   res.set_content(std::string(png.begin(), png.end()), "image/png");
 }
 

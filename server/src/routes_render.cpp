@@ -10,7 +10,7 @@
 #include "http_error.hpp"
 #include "router.hpp"
 #include "voxel/codec/codec.hpp"
-#include "voxel/render/png.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/render/render.hpp"
 
 namespace voxel::server {
@@ -131,14 +131,12 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   std::vector<std::uint8_t> bytes;
   const char* mime = "image/png";
   if (request.depth) {
-    GreyImage codes = depth_codes(out.depth, view.camera.distance);
-    bytes = ctx.png.filter_none ? codec::encode_png(codes, ctx.png.zlib_level) : encode_png(codes, ctx.png);
-  } else if (request.format == "png" && !ctx.png.filter_none) {
-    bytes = encode_png(out.image, ctx.png);  // libpng's adaptive filters, when configured
+    bytes = codec::encode_png(depth_codes(out.depth, view.camera.distance), ctx.png);
   } else {
     auto format = *codec::format_from_name(request.format);
     codec::EncodeOptions eo;
-    eo.png_level = ctx.png.zlib_level;
+    eo.png_encoder = ctx.png.encoder;
+    eo.png_level = ctx.png.level;
     eo.quality = request.image_quality.value_or(85);
     eo.threads = options.threads;  // as many strips at once as the render had threads
     bytes = codec::encode(out.image, format, eo);

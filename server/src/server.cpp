@@ -88,6 +88,7 @@ struct RenderServer::Impl {
   Impl(ServerConfig config, std::ostream* log)
       : ctx(config, default_instance(config), log), http(front_limits(ctx.config)), router(http, ctx) {
     configure();
+    for (const std::string& notice : ctx.config.notices) ctx.logger.log(LogLevel::warn, {{"msg", notice}});
     add_render_routes(router);
     add_dataset_view_routes(router);
     add_dataset_routes(router);

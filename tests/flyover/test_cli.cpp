@@ -8,6 +8,8 @@
 #include <fstream>
 
 #include "flyover_test_util.hpp"
+#include "voxel/codec/png.hpp"
+#include "voxel/ingest/dataset_writer.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/png.hpp"
 
@@ -56,8 +58,8 @@ class Cli : public ::testing::Test {
         p[1] = std::uint8_t(255 - v);
         p[2] = 90;
       }
-    voxel::write_png((dir.path / "c.png").string(), color);
-    voxel::write_png((dir.path / "h.png").string(), height);
+    voxel::codec::write_png((dir.path / "c.png").string(), color);
+    voxel::codec::write_png((dir.path / "h.png").string(), height);
     map = "--map " + (dir.path / "c.png").string() + ":" + (dir.path / "h.png").string();
 
     voxel::Manifest m;

@@ -14,6 +14,7 @@
 
 #include "flyover_test_util.hpp"
 #include "support/run_command.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/video.hpp"
 #include "voxel/render/png.hpp"
@@ -183,8 +184,8 @@ class VideoCli : public ::testing::Test {
         auto* p = color.pixel(i, j);
         p[0] = v, p[1] = std::uint8_t(255 - v), p[2] = 90;
       }
-    voxel::write_png((dir.path / "c.png").string(), color);
-    voxel::write_png((dir.path / "h.png").string(), height);
+    voxel::codec::write_png((dir.path / "c.png").string(), color);
+    voxel::codec::write_png((dir.path / "h.png").string(), height);
     std::ofstream(dir.path / "s.json")
         << R"({"fps": 10, "render": {"width": 96, "height": 60, "quality": "fast", "distance": 400},
       "keyframes": [{"t": 0, "x": 100, "y": 100, "alt": 200, "heading": 0, "pitch": 0},

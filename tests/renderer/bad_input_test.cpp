@@ -7,11 +7,16 @@
 
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/ingest/dataset_writer.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"
+
+using voxel::codec::encode_png;
+using voxel::codec::write_png;
 
 using namespace voxel;
 using namespace voxel::test;

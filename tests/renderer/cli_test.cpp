@@ -12,7 +12,10 @@
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
 #include "voxel/codec/codec.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/render/png.hpp"
+
+using voxel::codec::write_png;
 
 using namespace voxel;
 using namespace voxel::test;

@@ -5,6 +5,7 @@
 #include "image_metrics.hpp"
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
+#include "voxel/ingest/dataset_writer.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"

@@ -9,8 +9,11 @@
 
 #include "image_metrics.hpp"
 #include "test_terrain.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"
+
+using voxel::codec::write_png;
 
 using namespace voxel;
 using namespace voxel::test;

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "temp_dir.hpp"
+#include "voxel/ingest/dataset_writer.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"

@@ -40,6 +40,20 @@ TEST(Config, DocumentedDefaultFileEqualsBuiltInDefaults) {
   EXPECT_EQ(voxel::config_to_json(c), file);
 }
 
+TEST(Config, PngEncoderIsNamedAndTheOldFilterKeyStillReadWithANotice) {
+  auto libpng = voxel::config_from_json({{"png", {{"encoder", "libpng"}}}}, "t");
+  EXPECT_EQ(libpng.png.encoder, "libpng");
+  EXPECT_TRUE(libpng.notices.empty());
+  // png.filter (docs/api.md until this release): "none" was the fast encoder, "adaptive" libpng.
+  for (auto [filter, encoder] : {std::pair{"none", "fast"}, std::pair{"adaptive", "libpng"}}) {
+    auto c = voxel::config_from_json({{"png", {{"filter", filter}}}}, "t");
+    EXPECT_EQ(c.png.encoder, encoder) << filter;
+    ASSERT_EQ(c.notices.size(), 1u) << filter;
+    EXPECT_NE(c.notices[0].find("png.filter is deprecated"), std::string::npos) << c.notices[0];
+    EXPECT_EQ(voxel::config_to_json(c)["png"], json({{"zlib_level", 1}, {"encoder", encoder}})) << filter;
+  }
+}
+
 TEST(Config, PartialFileKeepsDefaults) {
   auto c = voxel::config_from_json({{"port", 9001}, {"limits", {{"max_width", 100}}}}, "t");
   EXPECT_EQ(c.port, 9001);
@@ -60,6 +74,8 @@ TEST(Config, EveryBadKeyIsNamed) {
   EXPECT_EQ(error_subject({{"log_level", "loud"}}), "log_level");
   EXPECT_EQ(error_subject({{"png", {{"filter", "paeth"}}}}), "png.filter");
   EXPECT_EQ(error_subject({{"png", {{"zlib_level", 10}}}}), "png.zlib_level");
+  EXPECT_EQ(error_subject({{"png", {{"encoder", "zopfli"}}}}), "png.encoder");
+  EXPECT_EQ(error_subject({{"png", {{"encoder", "fast"}, {"filter", "none"}}}}), "png.filter");
   EXPECT_EQ(error_subject({{"limits", {{"max_distance", 0}}}}), "limits.max_distance");
   EXPECT_EQ(error_subject({{"limits", {{"max_concurrent_renders", -1}}}}), "limits.max_concurrent_renders");
   EXPECT_EQ(error_subject({{"timeouts", {{"read_s", 0}}}}), "timeouts.read_s");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "voxel/core/image.hpp"
+#include "voxel/ingest/dataset_writer.hpp"
 #include "voxel/render/dataset.hpp"
 
 namespace voxel::test {

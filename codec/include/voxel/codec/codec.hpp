@@ -1,5 +1,5 @@
 #pragma once
-// Encoding rendered views for the wire and for files: PNG (lossless, libdeflate), JPEG (TurboJPEG)
+// Encoding rendered views for the wire and for files: PNG (lossless, png.hpp), JPEG (TurboJPEG)
 // and WebP (lossy, libwebp), chosen by name (`format=`), by file extension or by an Accept header.
 // Decoders are here for the tests that check each format against the rendered pixels.
 //
@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "voxel/codec/png.hpp"
 #include "voxel/core/image.hpp"
 
 namespace voxel::codec {
@@ -30,8 +31,11 @@ const char* mime_type(ImageFormat f);    // "image/png", ...
 
 struct EncodeOptions {
   int quality = 85;   // JPEG and WebP, 1..100
-  int png_level = 1;  // PNG deflate level, 0..12 (1: fastest that still compresses: ISA-L; others libdeflate's)
+  int png_level = 1;  // PNG deflate level, 0..12 for fast (1: fastest that still compresses: ISA-L; others
+                      // libdeflate's), 0..9 for libpng
   int threads = 1;    // JPEG strips, PNG deflate parts made at once on the shared pool (0: every usable CPU)
+  // Last, so that positional initializers {quality, png_level, threads} keep their meaning.
+  PngEncoder png_encoder = PngEncoder::fast;  // png.hpp
 };
 
 // Throws voxel::Error("format"/"quality", ...) on a bad option; never returns an empty buffer.

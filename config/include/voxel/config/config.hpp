@@ -44,9 +44,11 @@ struct ServerTimeouts {
   int drain_s = 10;      // on SIGTERM: longest wait for in-flight requests, >= 0
 };
 
+// The PNG encoder of views (voxel/codec/png.hpp): "fast" (filter none, ISA-L at level 1, else
+// libdeflate, in parts at once) or "libpng" (libpng's adaptive filters, zlib).
 struct PngServeOptions {
-  int zlib_level = 1;       // 0..9
-  bool filter_none = true;  // "none" or "adaptive"
+  int zlib_level = 1;            // 0..9
+  std::string encoder = "fast";  // "fast" or "libpng"
 };
 
 // Origins allowed to call the API from a browser page (CORS): "*" for any, or exact origins
@@ -99,6 +101,9 @@ struct ServerConfig {
   ServerLimits limits;
   ServerTimeouts timeouts;
   CorsConfig cors;
+  // Deprecated keys that were read (each a sentence naming the key and its replacement); the
+  // server logs them at start. Not part of the JSON form.
+  std::vector<std::string> notices;
 };
 
 // The built-in defaults as JSON (identical to config/voxel.json; a test checks that).

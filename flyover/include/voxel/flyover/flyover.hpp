@@ -14,9 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "voxel/codec/png.hpp"
 #include "voxel/core/image.hpp"
 #include "voxel/render/camera.hpp"
-#include "voxel/render/png.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/render/render.hpp"
 #include "voxel/render/terrain.hpp"
@@ -60,7 +60,7 @@ struct FlyoverPlan {
   double duration = 0;                 // seconds from the first to the last keyframe
   std::vector<double> keyframe_times;  // seconds (given, or derived from speed)
   ContactSheetSettings contact_sheet;
-  PngOptions png;  // frame encoding (spec "png_level", default 1: encoding dominates otherwise)
+  codec::PngOptions png;  // frame encoding (spec "png_level", default 1: encoding dominates otherwise)
   std::string dataset_name, dataset_version;
 };
 

@@ -3,8 +3,8 @@
 //   <name>/manifest.json
 //   <name>/L<k>/height/<tx>_<ty>.png   8- or 16-bit grey, tile_size x tile_size (edge tiles smaller)
 //   <name>/L<k>/color/<tx>_<ty>.png    8-bit RGB, shading baked in
-// Reading is lazy: tiles are decoded on first use through a TileCache. Writing goes to a
-// temporary folder beside the target that is renamed into place by commit().
+// Reading is lazy: tiles are decoded on first use through a TileCache. Datasets are written by
+// ingest's DatasetWriter (voxel/ingest/dataset_writer.hpp).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -57,33 +57,5 @@ TileStoreStats tile_store_stats(const Terrain& terrain);
 // The same for its texel store (the sweep's packed tiles, beside the tile store).
 TileStoreStats texel_store_stats(const Terrain& terrain);
 TileStoreStats fill_tile_store(const std::string& dataset_dir, int threads = 0);
-
-// Writes a dataset: construct, write every tile of every level, then commit().
-// Destroying the writer without commit() removes the temporary folder.
-class DatasetWriter {
- public:
-  // Fails (Error naming `target_dir`) if the target exists and !overwrite, or its parent is not writable.
-  DatasetWriter(std::string target_dir, Manifest manifest, bool overwrite);
-  ~DatasetWriter();
-  DatasetWriter(const DatasetWriter&) = delete;
-  DatasetWriter& operator=(const DatasetWriter&) = delete;
-
-  const std::string& temp_dir() const { return temp_dir_; }
-  // Tile PNG encoding; zlib level 1 by default: ~4x faster than 6 for ~14 % larger tiles, and
-  // tiles are decoded once into the cache, so their size matters little.
-  void set_png_options(const PngOptions& options) { png_ = options; }
-  // heights: bits as in the manifest; colors: RGB. Both must be the tile's expected size.
-  void write_tile(int level, int tx, int ty, const GreyImage& heights, const Image& colors);
-  // Writes an extra file (relative path) into the dataset, e.g. "level0.vrt".
-  void write_file(const std::string& relative_path, const std::string& content);
-  // Writes manifest.json (with `manifest` possibly updated) and renames the folder into place.
-  void commit(const Manifest& final_manifest);
-
- private:
-  std::string target_, temp_dir_;
-  Manifest manifest_;
-  bool overwrite_, committed_ = false;
-  PngOptions png_{1, false};
-};
 
 }  // namespace voxel

@@ -1,6 +1,7 @@
 #pragma once
-// PNG input and output (libpng). Every reader error names the file and says what is wrong with it
-// (missing, not a PNG, truncated, unsupported layout). Sizes above kMaxPngSide per side or
+// PNG input (libpng): tiles and maps. Every reader error names the file and says what is wrong
+// with it (missing, not a PNG, truncated, unsupported layout). Writing PNGs is codec's
+// (voxel/codec/png.hpp). Sizes above kMaxPngSide per side or
 // kMaxPngPixels in all are refused before any pixel memory is allocated.
 #include <cstdint>
 #include <string>
@@ -27,21 +28,5 @@ GreyImage read_png_grey(const std::string& path);
 // dataset_file.hpp), read from its start; `name` names it in errors. The descriptor stays open.
 Image read_png_rgb(int fd, const std::string& name);
 GreyImage read_png_grey(int fd, const std::string& name);
-
-// zlib level 0..9 and libpng filter choice: `fast` picks the settings measured best for serving.
-struct PngOptions {
-  int zlib_level = 6;
-  bool filter_none = false;  // true: PNG_FILTER_NONE (fastest); false: libpng's adaptive filters
-};
-
-std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options = {});
-std::vector<std::uint8_t> encode_png(const GreyImage& image, const PngOptions& options = {});
-
-// Writes bytes to `path` through a temporary file renamed into place (Error naming the path).
-void write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes);
-
-// Writes to `path` (through a temporary file renamed into place, so readers never see a half file).
-void write_png(const std::string& path, const Image& image, const PngOptions& options = {});
-void write_png(const std::string& path, const GreyImage& image, const PngOptions& options = {});
 
 }  // namespace voxel

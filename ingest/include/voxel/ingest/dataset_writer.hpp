@@ -1,0 +1,42 @@
+#pragma once
+// Writing a dataset of docs/design.md (contract) to disk: the tiles go to a temporary folder beside
+// the target, renamed into place by commit(), so an interrupted writer never leaves a half dataset
+// under the real name. Ingest is the only writer of datasets; the renderer reads them
+// (voxel/render/dataset.hpp).
+#include <string>
+
+#include "voxel/codec/png.hpp"
+#include "voxel/core/image.hpp"
+#include "voxel/render/dataset.hpp"
+
+namespace voxel {
+
+// Writes a dataset: construct, write every tile of every level, then commit().
+// Destroying the writer without commit() removes the temporary folder.
+class DatasetWriter {
+ public:
+  // Fails (Error naming `target_dir`) if the target exists and !overwrite, or its parent is not writable.
+  DatasetWriter(std::string target_dir, Manifest manifest, bool overwrite);
+  ~DatasetWriter();
+  DatasetWriter(const DatasetWriter&) = delete;
+  DatasetWriter& operator=(const DatasetWriter&) = delete;
+
+  const std::string& temp_dir() const { return temp_dir_; }
+  // Tile PNG encoding; libpng at zlib level 1 by default: tiles are decoded once into the cache,
+  // so their size matters less than the time to write them (docs/ingest.md).
+  void set_png_options(const codec::PngOptions& options) { png_ = options; }
+  // heights: bits as in the manifest; colors: RGB. Both must be the tile's expected size.
+  void write_tile(int level, int tx, int ty, const GreyImage& heights, const Image& colors);
+  // Writes an extra file (relative path) into the dataset, e.g. "level0.vrt".
+  void write_file(const std::string& relative_path, const std::string& content);
+  // Writes manifest.json (with `manifest` possibly updated) and renames the folder into place.
+  void commit(const Manifest& final_manifest);
+
+ private:
+  std::string target_, temp_dir_;
+  Manifest manifest_;
+  bool overwrite_, committed_ = false;
+  codec::PngOptions png_{codec::PngEncoder::libpng, 1};
+};
+
+}  // namespace voxel
