@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "voxel/render/map_pair.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/terrain.hpp"
 
@@ -77,8 +78,8 @@ inline WaveMap write_wave_map_pair(const std::filesystem::path& dir, int w = 128
       p[1] = std::uint8_t(255 - v);
       p[2] = 90;
     }
-  voxel::write_png((dir / "c.png").string(), color);
-  voxel::write_png((dir / "h.png").string(), height);
+  voxel::codec::write_png((dir / "c.png").string(), color);
+  voxel::codec::write_png((dir / "h.png").string(), height);
   return {std::move(color), std::move(height)};
 }
 

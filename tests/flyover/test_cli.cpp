@@ -6,6 +6,8 @@
 
 #include "flyover_test_util.hpp"
 #include "support/run_command.hpp"
+#include "voxel/codec/png.hpp"
+#include "voxel/ingest/dataset_writer.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/png.hpp"
 

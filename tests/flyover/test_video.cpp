@@ -14,6 +14,7 @@
 
 #include "flyover_test_util.hpp"
 #include "support/run_command.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/video.hpp"
 #include "voxel/render/png.hpp"
