@@ -13,6 +13,7 @@
 #include "voxel/ingest/georef.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
+#include "voxel/render/params.hpp"
 #include "voxel/render/render.hpp"
 
 namespace voxel {
@@ -128,10 +129,12 @@ std::vector<double> parse_look_at(const std::string& text) {
   return v;
 }
 
-void check_range(double v, double lo, double hi, const std::string& flag) {
-  if (!(v >= lo && v <= hi))
-    throw Error(flag,
-                std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "] degrees");
+// A value checked against its row of the parameter table (voxel/render/params.hpp); the error
+// names the row's flag ("--look-at" for look_at_x).
+double checked(const std::string& row, double v) {
+  const RenderParam& p = render_param(row);
+  if (auto e = domain_error(p, v)) throw Error(p.flag.substr(0, p.flag.find(' ')), *e);
+  return v;
 }
 
 }  // namespace
@@ -139,9 +142,15 @@ void check_range(double v, double lo, double hi, const std::string& flag) {
 Camera ViewFlags::camera(const Terrain& terrain) const {
   const TerrainInfo& info = terrain.info();
   nlohmann::json file = camera_file.empty() ? nlohmann::json::object() : read_camera_file(camera_file);
-  const double ex = exaggeration.value_or(file.value("exaggeration", 1.0));
-  if (!(ex > 0 && ex <= 1000)) throw Error("--exaggeration", std::to_string(ex) + " is outside (0, 1000]");
+  const double ex = checked("exaggeration", exaggeration.value_or(file.value("exaggeration", 1.0)));
   const bool geographic = lat || lon, look_geo = look_at_lat || look_at_lon;
+  // Domains before anything is looked up (a longitude of 200 is wrong whatever the dataset).
+  for (const auto& [row, value] : {std::pair{"lat", lat},
+                                   {"lon", lon},
+                                   {"look_at_lat", look_at_lat},
+                                   {"look_at_lon", look_at_lon},
+                                   {"look_at_alt", look_at_alt}})
+    if (value) checked(row, *value);
   std::optional<GeoRef> geo;
   if (geographic || look_geo) {
     if (geographic && (x || y)) throw Error("--lat", "give either --x/--y or --lat/--lon, not both");
@@ -156,25 +165,23 @@ Camera ViewFlags::camera(const Terrain& terrain) const {
   Camera c;
   double convergence = 0;
   if (geographic) {
-    check_range(*lat, -90, 90, "--lat");
-    check_range(*lon, -180, 180, "--lon");
     const auto cells = geo->lonlat_to_cells(*lon, *lat);
     c.x = cells[0];
     c.y = cells[1];
     convergence = geo->convergence_deg(*lon, *lat);  // grid heading = true heading - gamma
   } else {
-    c.x = pick(x, file, "x", info.width / 2.0, camera_file);
-    c.y = pick(y, file, "y", info.height / 2.0, camera_file);
+    c.x = checked("x", pick(x, file, "x", info.width / 2.0, camera_file));
+    c.y = checked("y", pick(y, file, "y", info.height / 2.0, camera_file));
   }
   const bool agl = alt_ref == "agl";
-  const double alt_m = pick(alt, file, "alt", agl ? 50 : info.max_m + 50, camera_file);
+  const double alt_m = checked("alt", pick(alt, file, "alt", agl ? 50 : info.max_m + 50, camera_file));
   c.z = metres_to_cells(info, alt_m, ex);
   if (agl) {  // as the server: the ground under the camera plus alt (differences of metres_to_cells)
     const double ground = terrain_height_cells(terrain, c.x, c.y, ex);
     if (!std::isfinite(ground)) throw Error("--alt-ref", "the camera is outside the map: no ground for agl");
     c.z = ground + c.z - metres_to_cells(info, 0, ex);
   }
-  c.heading_deg = pick(heading, file, "heading", c.heading_deg, camera_file) - convergence;
+  c.heading_deg = checked("heading", pick(heading, file, "heading", c.heading_deg, camera_file)) - convergence;
   c.pitch_deg = pick(pitch, file, "pitch", c.pitch_deg, camera_file);
   if (!look_at.empty() || look_geo) {
     if (!look_at.empty() && look_geo) throw Error("--look-at", "give either --look-at or --look-at-lat/--look-at-lon");
@@ -184,18 +191,17 @@ Camera ViewFlags::camera(const Terrain& terrain) const {
     double tx = 0, ty = 0;
     std::optional<double> talt = look_at_alt;
     if (look_geo) {
-      check_range(*look_at_lat, -90, 90, "--look-at-lat");
-      check_range(*look_at_lon, -180, 180, "--look-at-lon");
       const auto cells = geo->lonlat_to_cells(*look_at_lon, *look_at_lat);
       tx = cells[0];
       ty = cells[1];
     } else {
       const auto v = parse_look_at(look_at);
-      tx = v[0];
-      ty = v[1];
+      tx = checked("look_at_x", v[0]);
+      ty = checked("look_at_y", v[1]);
       if (v.size() == 3) {
         if (look_at_alt) throw Error("--look-at-alt", "given twice (also as Z of --look-at)");
         talt = v[2];
+        if (auto e = domain_error(render_param("look_at_alt"), *talt)) throw Error("--look-at", "Z: " + *e);
       }
     }
     const double tz = talt ? metres_to_cells(info, *talt, ex) : terrain_height_cells(terrain, tx, ty, ex);
@@ -220,11 +226,11 @@ Camera ViewFlags::camera(const Terrain& terrain) const {
 
 Scene ViewFlags::scene() const {
   Scene s;
-  if (!sky.empty()) s.sky_flat = hex_colour(sky, "--sky");
+  if (sky) s.sky_flat = hex_colour(*sky, "--sky");
   if (fog) s.fog_distance = *fog;
   if (exaggeration) s.vertical_exaggeration = *exaggeration;
   s.sea_level = sea_level;  // checked by validate_scene() (cli_render.cpp), as every scene value
-  if (!water.empty()) s.water = hex_colour(water, "--water");
+  if (water) s.water = hex_colour(*water, "--water");
   if (!curvature.empty()) s.curvature = curvature == "on";
   if (refraction) s.refraction = *refraction;
   // The Earth's radius at the dataset's centre, from its CRS's ellipsoid (map pairs: the mean).

@@ -30,12 +30,14 @@ struct ViewFlags {
   std::optional<double> lat, lon, look_at_lat, look_at_lon, look_at_alt;
   std::string alt_ref = "msl", look_at;  // look_at: "X,Y" or "X,Y,Z" (cells, cells, metres)
   std::optional<int> width, height;
-  std::string quality = "balanced", sky;
+  std::string quality = "balanced";
+  std::optional<std::string> sky;  // RRGGBB; given empty is an error, not "no sky colour"
   int threads = 0;
   // Water and Earth curvature (issue 10): --sea-level METRES --water RRGGBB --curvature on|off
   // (default on for georeferenced datasets) --refraction K (default 0.13).
   std::optional<double> sea_level, refraction;
-  std::string water, curvature;
+  std::optional<std::string> water;
+  std::string curvature;
 
   void add_to(CLI::App& cmd);
   std::shared_ptr<Terrain> open_terrain() const;  // notices go to stderr

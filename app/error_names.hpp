@@ -1,6 +1,6 @@
 #pragma once
 // How `voxel` reports a voxel::Error: the renderer names its own fields ("camera.fov_deg"); the
-// user gave a flag, so the parameter table (voxel/server/camera_params.hpp) names that ("--fov").
+// user gave a flag, so the parameter table (voxel/render/params.hpp) names that ("--fov").
 #include <string>
 
 #include "voxel/core/error.hpp"

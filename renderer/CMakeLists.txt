@@ -19,6 +19,7 @@ add_library(voxel_renderer
   src/reference.cpp
   src/render.cpp
   src/error_fields.cpp
+  src/params.cpp
   src/cancel.cpp
 )
 target_include_directories(voxel_renderer PUBLIC include PRIVATE src)

@@ -36,7 +36,6 @@ add_library(voxel_server
   src/openapi.cpp
   src/viewer.cpp
   src/cors.cpp
-  src/camera_params.cpp
   src/routes_dataset_views.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cpp
   src/docs.cpp

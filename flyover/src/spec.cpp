@@ -7,6 +7,7 @@
 
 #include "voxel/core/error.hpp"
 #include "voxel/render/camera.hpp"
+#include "voxel/render/params.hpp"
 
 namespace voxel::flyover {
 
@@ -107,15 +108,31 @@ void check_range(double v, double lo, double hi, bool lo_open, bool hi_open, con
                          (hi_open ? ")" : "]") + (unit.empty() ? "" : " " + unit));
 }
 
-bool parse_alt_ref(const json& obj, const std::string& ptr) {
-  auto ref = opt_string(obj, ptr, "alt_ref");
-  if (!ref || *ref == "msl") return false;
-  if (*ref == "agl") return true;
-  throw Error(pointer(ptr, "alt_ref"), "\"" + *ref + "\" is not msl or agl");
+// A value checked against its row of the parameter table (voxel/render/params.hpp), the domain
+// the same parameter has over HTTP and in `voxel render`; the error names the JSON pointer.
+double checked(const std::string& row, double v, const std::string& ptr) {
+  if (auto e = domain_error(render_param(row), v)) throw Error(ptr, *e);
+  return v;
 }
 
-// x, y (cells) or lat, lon (degrees); exactly one of the two pairs, both members present.
-Place parse_place(const json& obj, const std::string& ptr) {
+// A string that must be one of its row's choices.
+std::optional<std::string> opt_choice(const json& obj, const std::string& ptr, const char* key,
+                                      const std::string& row) {
+  auto v = opt_string(obj, ptr, key);
+  if (v)
+    if (auto e = choice_error(render_param(row), *v)) throw Error(pointer(ptr, key), *e);
+  return v;
+}
+
+bool parse_alt_ref(const json& obj, const std::string& ptr) {
+  return opt_choice(obj, ptr, "alt_ref", "alt_ref").value_or("msl") == "agl";
+}
+
+// x, y (cells) or lat, lon (degrees); exactly one of the two pairs, both members present. `row`
+// prefixes the table's rows: "" for the camera, "look_at_" for the target. Longitudes stay in
+// [-180, 180]: a path across the antimeridian needs no unwrapped ones (GeoRef wraps a longitude
+// into the dataset's branch, geodesics take the short way).
+Place parse_place(const json& obj, const std::string& ptr, const std::string& row = "") {
   const bool cells = obj.contains("x") || obj.contains("y");
   const bool geo = obj.contains("lat") || obj.contains("lon");
   if (cells && geo) throw Error(ptr, "give either x, y (cells) or lat, lon (degrees), not both");
@@ -123,15 +140,11 @@ Place parse_place(const json& obj, const std::string& ptr) {
   Place p;
   p.geographic = geo;
   if (geo) {
-    p.lat = number(obj, ptr, "lat");
-    p.lon = number(obj, ptr, "lon");
-    check_range(p.lat, -90, 90, false, false, pointer(ptr, "lat"), "degrees");
-    check_range(p.lon, -540, 540, false, false, pointer(ptr, "lon"), "degrees");
+    p.lat = checked(row + "lat", number(obj, ptr, "lat"), pointer(ptr, "lat"));
+    p.lon = checked(row + "lon", number(obj, ptr, "lon"), pointer(ptr, "lon"));
   } else {
-    p.x = number(obj, ptr, "x");
-    p.y = number(obj, ptr, "y");
-    check_range(p.x, -1e9, 1e9, false, false, pointer(ptr, "x"), "cells");
-    check_range(p.y, -1e9, 1e9, false, false, pointer(ptr, "y"), "cells");
+    p.x = checked(row + "x", number(obj, ptr, "x"), pointer(ptr, "x"));
+    p.y = checked(row + "y", number(obj, ptr, "y"), pointer(ptr, "y"));
   }
   return p;
 }
@@ -141,14 +154,13 @@ KeyframeSpec parse_keyframe(const json& k, const std::string& ptr) {
   check_keys(k, ptr, {"t", "x", "y", "lat", "lon", "alt", "alt_ref", "heading", "pitch"});
   KeyframeSpec f;
   f.place = parse_place(k, ptr);
-  f.alt_m = number(k, ptr, "alt");
-  check_range(f.alt_m, -1e6, 1e7, false, false, pointer(ptr, "alt"), "metres");
+  f.alt_m = checked("alt", number(k, ptr, "alt"), pointer(ptr, "alt"));
   f.agl = parse_alt_ref(k, ptr);
   f.t = opt_number(k, ptr, "t");
   f.heading = opt_number(k, ptr, "heading");
   f.pitch = opt_number(k, ptr, "pitch");
-  if (f.heading) check_range(*f.heading, -1e6, 1e6, false, false, pointer(ptr, "heading"), "degrees");
-  if (f.pitch) check_range(*f.pitch, -kMaxPitchDeg, kMaxPitchDeg, true, true, pointer(ptr, "pitch"), "degrees");
+  if (f.heading) checked("heading", *f.heading, pointer(ptr, "heading"));
+  if (f.pitch) checked("pitch", *f.pitch, pointer(ptr, "pitch"));
   return f;
 }
 
@@ -183,7 +195,7 @@ std::optional<AngleSpec> parse_angle(const json& spec, const char* key) {
     if (j.contains("deg")) throw Error(pointer(ptr, "deg"), "is only for mode fixed");
     a.value = opt_number(j, ptr, "offset").value_or(0);
   }
-  check_range(a.value, -1e6, 1e6, false, false, ptr, "degrees");
+  checked("heading", a.value, ptr);  // an angle or an offset: the domain of headings
   return a;
 }
 
@@ -204,43 +216,40 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   check_keys(j, ptr,
              {"width", "height", "quality", "fov", "distance", "fog", "sky", "vertical_exaggeration", "sea_level",
               "water", "curvature", "refraction"});
-  // The renderer's domains (validate(): kMinFovDeg, CameraLimits, ...), named by spec pointers.
-  const CameraLimits camera_limits;
+  // The table's domains (CameraLimits{} for width, height and distance), named by spec pointers.
   auto w = opt_integer(j, ptr, "width"), h = opt_integer(j, ptr, "height");
-  if (w) check_range(double(*w), 1, camera_limits.max_side, false, false, pointer(ptr, "width"), "pixels");
-  if (h) check_range(double(*h), 1, camera_limits.max_side, false, false, pointer(ptr, "height"), "pixels");
+  if (w) checked("width", double(*w), pointer(ptr, "width"));
+  if (h) checked("height", double(*h), pointer(ptr, "height"));
   r.width = int(w.value_or(r.width));
   r.height = int(h.value_or(r.height));
   if (std::int64_t(r.width) * r.height > limits.max_pixels_per_frame)
     throw Error(pointer(ptr, "width"), std::to_string(r.width) + " x " + std::to_string(r.height) +
                                            " pixels is over the limit of " +
                                            std::to_string(limits.max_pixels_per_frame) + " per frame");
-  r.quality = opt_string(j, ptr, "quality").value_or(r.quality);
-  r.fov = opt_number(j, ptr, "fov").value_or(r.fov);
-  check_range(r.fov, kMinFovDeg, kMaxFovDeg, false, false, pointer(ptr, "fov"), "degrees");
-  r.distance = opt_number(j, ptr, "distance").value_or(r.distance);
-  check_range(r.distance, 0, camera_limits.max_distance, true, false, pointer(ptr, "distance"), "cells");
+  r.quality = opt_choice(j, ptr, "quality", "quality").value_or(r.quality);
+  r.fov = checked("fov", opt_number(j, ptr, "fov").value_or(r.fov), pointer(ptr, "fov"));
+  r.distance = checked("distance", opt_number(j, ptr, "distance").value_or(r.distance), pointer(ptr, "distance"));
   r.fog = opt_number(j, ptr, "fog");
-  if (r.fog) check_range(*r.fog, 0, 1e9, true, false, pointer(ptr, "fog"), "cells");
+  if (r.fog) checked("fog", *r.fog, pointer(ptr, "fog"));
   r.sky = opt_rgb(j, ptr, "sky");
-  r.vertical_exaggeration = opt_number(j, ptr, "vertical_exaggeration").value_or(1.0);
-  check_range(r.vertical_exaggeration, 0, 1000, true, false, pointer(ptr, "vertical_exaggeration"), "");
-  // The domains of HTTP sea_level, water, curvature and refraction (server/src/render_request.cpp).
+  r.vertical_exaggeration =
+      checked("exaggeration", opt_number(j, ptr, "vertical_exaggeration").value_or(r.vertical_exaggeration),
+              pointer(ptr, "vertical_exaggeration"));
   r.sea_level = opt_number(j, ptr, "sea_level");
-  if (r.sea_level) check_range(*r.sea_level, -1e6, 1e7, false, false, pointer(ptr, "sea_level"), "metres");
+  if (r.sea_level) checked("sea_level", *r.sea_level, pointer(ptr, "sea_level"));
   r.water = opt_rgb(j, ptr, "water");
   if (j.contains("curvature") && !j["curvature"].is_null()) {
     const json& c = j["curvature"];
     const std::string cp = pointer(ptr, "curvature");
     if (c.is_boolean())
       r.curvature = c.get<bool>();
-    else if (c.is_string() && (c == "on" || c == "off"))
+    else if (c.is_string() && !choice_error(render_param("curvature"), c.get<std::string>()))
       r.curvature = c == "on";
     else
       throw Error(cp, c.dump() + " is not \"on\", \"off\", true or false");
   }
-  r.refraction = opt_number(j, ptr, "refraction").value_or(r.refraction);
-  check_range(r.refraction, -1, 1, false, true, pointer(ptr, "refraction"), "");
+  r.refraction =
+      checked("refraction", opt_number(j, ptr, "refraction").value_or(r.refraction), pointer(ptr, "refraction"));
   return r;
 }
 
@@ -289,8 +298,9 @@ std::optional<TargetSpec> parse_target(const json& spec) {
   require_object(j, ptr);
   check_keys(j, ptr, {"x", "y", "lat", "lon", "alt", "alt_ref"});
   TargetSpec t;
-  t.place = parse_place(j, ptr);
+  t.place = parse_place(j, ptr, "look_at_");
   t.alt_m = opt_number(j, ptr, "alt");
+  if (t.alt_m) checked("look_at_alt", *t.alt_m, pointer(ptr, "alt"));
   t.agl = parse_alt_ref(j, ptr);
   return t;
 }
@@ -326,8 +336,7 @@ void check_angle_sources(const Spec& s) {
     throw Error("/target", "is missing (heading or pitch mode target needs a target point)");
   if (s.pitch.mode == AngleMode::target && !s.target->alt_m)
     throw Error("/target/alt", "is missing (pitch mode target needs the target's altitude)");
-  if (s.pitch.mode == AngleMode::fixed)
-    check_range(s.pitch.value, -kMaxPitchDeg, kMaxPitchDeg, true, true, "/pitch/deg", "degrees");
+  if (s.pitch.mode == AngleMode::fixed) checked("pitch", s.pitch.value, "/pitch/deg");
 }
 
 // {"type": "orbit", "center": {x, y | lat, lon}, "radius_m", "alt", "alt_ref", "start_deg", "turns",
@@ -356,8 +365,7 @@ void parse_orbit(const json& j, Spec& s) {
   check_range(o.duration, 0, 1e6, true, false, pointer(ptr, "duration"), "seconds");
   KeyframeSpec k;
   k.place = centre;
-  k.alt_m = number(j, ptr, "alt");
-  check_range(k.alt_m, -1e6, 1e7, false, false, pointer(ptr, "alt"), "metres");
+  k.alt_m = checked("alt", number(j, ptr, "alt"), pointer(ptr, "alt"));
   k.agl = parse_alt_ref(j, ptr);
   k.t = 0;
   s.keyframes.push_back(k);
@@ -372,8 +380,7 @@ void parse_orbit(const json& j, Spec& s) {
     const std::string lp = pointer(ptr, "look_at");
     require_object(j["look_at"], lp);
     check_keys(j["look_at"], lp, {"alt", "alt_ref"});
-    t.alt_m = opt_number(j["look_at"], lp, "alt").value_or(0);
-    check_range(*t.alt_m, -1e6, 1e7, false, false, pointer(lp, "alt"), "metres");
+    t.alt_m = checked("look_at_alt", opt_number(j["look_at"], lp, "alt").value_or(0), pointer(lp, "alt"));
     t.agl = !j["look_at"].contains("alt_ref") || parse_alt_ref(j["look_at"], lp);
   }
   s.target = t;

@@ -9,6 +9,7 @@
 
 #include "voxel/flyover/flyover.hpp"
 #include "voxel/render/camera.hpp"
+#include "voxel/render/render.hpp"
 
 namespace voxel::flyover {
 
@@ -46,17 +47,18 @@ struct ClearanceSpec {
 };
 
 struct RenderSpec {
-  int width = Camera{}.width, height = Camera{}.height;  // unset: the renderer's defaults
+  // Unset: the renderer's defaults; domains: the parameter table (voxel/render/params.hpp).
+  int width = Camera{}.width, height = Camera{}.height;
   std::string quality = "balanced";
   double fov = Camera{}.fov_deg, distance = Camera{}.distance;  // degrees, cells
   std::optional<double> fog;                                    // cells
   std::optional<Rgb> sky;
-  double vertical_exaggeration = 1;
+  double vertical_exaggeration = Scene{}.vertical_exaggeration;
   // Water and Earth curvature (issue 10), as HTTP sea_level, water, curvature, refraction.
-  std::optional<double> sea_level;  // metres
-  std::optional<Rgb> water;         // default Scene's
-  std::optional<bool> curvature;    // unset: on for georeferenced datasets
-  double refraction = 0.13;         // K, [-1, 1)
+  std::optional<double> sea_level;         // metres
+  std::optional<Rgb> water;                // default Scene's
+  std::optional<bool> curvature;           // unset: on for georeferenced datasets
+  double refraction = Scene{}.refraction;  // K
 };
 
 // "path": {"type": "orbit", ...}: a circle around a centre at constant angular speed. The spec's

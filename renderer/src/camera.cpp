@@ -7,6 +7,7 @@
 #include "voxel/core/error.hpp"
 #include "voxel/core/image.hpp"
 #include "voxel/core/number_text.hpp"
+#include "voxel/render/params.hpp"
 
 namespace voxel {
 
@@ -28,12 +29,9 @@ void validate(const Camera& c, const CameraLimits& limits) {
   require_finite(c.fov_deg, "camera.fov_deg");
   require_finite(c.distance, "camera.distance");
   require_finite(c.near, "camera.near");
-  if (!(c.pitch_deg > -kMaxPitchDeg && c.pitch_deg < kMaxPitchDeg))
-    throw Error("camera.pitch_deg", number_text(c.pitch_deg) + " is outside (" + number_text(-kMaxPitchDeg) + ", " +
-                                        number_text(kMaxPitchDeg) + ") degrees");
-  if (!(c.fov_deg >= kMinFovDeg && c.fov_deg <= kMaxFovDeg))
-    throw Error("camera.fov_deg", number_text(c.fov_deg) + " is outside [" + number_text(kMinFovDeg) + ", " +
-                                      number_text(kMaxFovDeg) + "] degrees (the field of view the renderer resolves)");
+  // pitch and fov: the domains of the parameter table (params.cpp), the one statement of them.
+  if (auto e = domain_error(render_param("pitch"), c.pitch_deg)) throw Error("camera.pitch_deg", *e);
+  if (auto e = domain_error(render_param("fov"), c.fov_deg)) throw Error("camera.fov_deg", *e);
   if (!(c.distance > 0)) throw Error("camera.distance", number_text(c.distance) + " must be > 0 cells");
   if (c.distance > limits.max_distance)
     throw Error("camera.distance",

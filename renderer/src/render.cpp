@@ -10,20 +10,23 @@
 #include "voxel/core/error.hpp"
 #include "voxel/core/number_text.hpp"
 #include "voxel/core/thread_pool.hpp"
+#include "voxel/render/params.hpp"
 
 namespace voxel {
 
 void validate_scene(const Scene& scene) {
-  if (scene.fog_distance && !(std::isfinite(*scene.fog_distance) && *scene.fog_distance > 0))
+  // The domains are the parameter table's (params.cpp); fog's is (0, inf), as its message says.
+  if (scene.fog_distance && domain_error(render_param("fog"), *scene.fog_distance))
     throw Error("scene.fog_distance", number_text(*scene.fog_distance) + " must be a distance > 0 cells");
-  if (scene.sea_level && !std::isfinite(*scene.sea_level))
-    throw Error("scene.sea_level", "must be a finite height in metres");
-  if (!(scene.refraction >= -1 && scene.refraction < 1))
-    throw Error("scene.refraction", number_text(scene.refraction) + " is outside [-1, 1)");
+  if (scene.sea_level) {
+    if (!std::isfinite(*scene.sea_level)) throw Error("scene.sea_level", "must be a finite height in metres");
+    if (auto e = domain_error(render_param("sea_level"), *scene.sea_level)) throw Error("scene.sea_level", *e);
+  }
+  if (auto e = domain_error(render_param("refraction"), scene.refraction)) throw Error("scene.refraction", *e);
   if (!(std::isfinite(scene.earth_radius_m) && scene.earth_radius_m > 0))
     throw Error("scene.earth_radius_m", "must be a radius > 0 metres");
-  if (!(std::isfinite(scene.vertical_exaggeration) && scene.vertical_exaggeration > 0))
-    throw Error("scene.vertical_exaggeration", number_text(scene.vertical_exaggeration) + " must be > 0");
+  if (auto e = domain_error(render_param("exaggeration"), scene.vertical_exaggeration))
+    throw Error("scene.vertical_exaggeration", *e);
 }
 
 namespace {

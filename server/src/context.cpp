@@ -21,17 +21,15 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
             std::chrono::milliseconds(config.lanes.heavy.queue_wait_ms)),
       logger(log, parse_log_level(config.log_level), instance) {
   // Every request allocates and frees a few MB (the image, encoder buffers). glibc's defaults map
-  // such blocks fresh and trim freed memory back to the OS, so each request paid ~2000 page faults:
-  // measured 85 ms instead of 20 ms for a 1280x720 PNG on the loaded 2-core VM. Keep them instead.
+  // such blocks fresh and trim freed memory back to the OS, so each request would fault its pages
+  // in again (docs/performance.md, "Server"). Keep them instead.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   png.zlib_level = config.png.zlib_level;
   png.filter_none = config.png.filter_none;
   catalog = std::make_unique<Catalog>(config, cache);
-  // The first requests' buffers in memory faulted in now, before the server listens: a fresh
-  // server's first 1280x720 view of a 16384^2 dataset fills ~40 MB (its tiles' texels, the frame,
-  // the encoder's rows), which fresh cost 0.4-1.5 ms a 2 MiB page here (0.75-0.8x the first and a
-  // moved view's time with the reserve).
+  // The first requests' buffers in memory faulted in now, before the server listens, so that a
+  // fresh server's first views do not pay for the faults (docs/performance.md, "Server").
   const auto t0 = std::chrono::steady_clock::now();
   if (const std::size_t reserved = reserve_blocks(std::size_t(config.memory_reserve_mb) << 20))
     logger.log(LogLevel::info,
@@ -47,28 +45,27 @@ std::string ServerContext::render_settings() const {
 }
 
 namespace {
-bool heavy_quality(const std::string& quality) { return quality == "high" || quality == "reference"; }
+// The lane of a preset: high and reference are the slow ones (heavy), the rest interactive.
+bool heavy_quality(const Quality& quality) { return quality.reference || quality.name == "high"; }
 }  // namespace
 
-RenderGate& ServerContext::lane_gate(const std::string& quality) {
-  return heavy_quality(quality) ? heavy : interactive;
-}
+RenderGate& ServerContext::lane_gate(const Quality& quality) { return heavy_quality(quality) ? heavy : interactive; }
 
-const LaneConfig& ServerContext::lane_config(const std::string& quality) const {
+const LaneConfig& ServerContext::lane_config(const Quality& quality) const {
   return heavy_quality(quality) ? config.lanes.heavy : config.lanes.interactive;
 }
 
-// Weights: the presets' time per pixel relative to `fast` (docs/accuracy.md: 1280x720 fast ~3 ms,
-// balanced ~9 ms, high ~35 ms; reference ~1 s at 480x270, about 1000x fast).
-double ServerContext::render_cost(const std::string& quality, int width, int height) {
+// Weights: a preset's time per pixel relative to `fast`, rounded; the lanes' max_cost is in these
+// units, so they stay as configured (docs/performance.md, "Server", has the ratios measured now).
+double ServerContext::render_cost(const Quality& quality, int width, int height) {
   const double mpix = double(width) * height / 1e6;
   double weight = 1;
-  if (quality == "balanced")
-    weight = 3;
-  else if (quality == "high")
-    weight = 12;
-  else if (quality == "reference")
+  if (quality.reference)
     weight = 1000;
+  else if (quality.name == "high")
+    weight = 12;
+  else if (quality.name == "balanced")
+    weight = 3;
   return mpix * weight;
 }
 

@@ -11,6 +11,7 @@
 #include "render_request.hpp"
 #include "voxel/config/config.hpp"
 #include "voxel/render/png.hpp"
+#include "voxel/render/quality.hpp"
 #include "voxel/render/tile_cache.hpp"
 
 namespace voxel::server {
@@ -33,9 +34,9 @@ struct ServerContext {
   // Identifies everything besides the request and the dataset that changes the bytes of an image.
   std::string render_settings() const;
   // The lane of a quality preset and the cost of a render in it (megapixels x the preset's weight).
-  RenderGate& lane_gate(const std::string& quality);
-  const LaneConfig& lane_config(const std::string& quality) const;
-  static double render_cost(const std::string& quality, int width, int height);
+  RenderGate& lane_gate(const Quality& quality);
+  const LaneConfig& lane_config(const Quality& quality) const;
+  static double render_cost(const Quality& quality, int width, int height);
 };
 
 }  // namespace voxel::server

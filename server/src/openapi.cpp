@@ -1,9 +1,10 @@
 // The OpenAPI 3.0 description of the API, served at GET /v1/openapi.json. A test checks that its
 // paths are exactly the registered routes and that each answers on a real server; another runs
-// `redocly lint` (recommended rules) on it; the render parameters come from camera_params.cpp.
+// `redocly lint` (recommended rules) on it; the render parameters come from the
+// parameter table (voxel/render/params.hpp).
 #include "router.hpp"
 #include "voxel/config/config.hpp"
-#include "voxel/server/camera_params.hpp"
+#include "voxel/render/params.hpp"
 
 namespace voxel::server {
 namespace {
@@ -42,7 +43,7 @@ json operation(const std::string& id, const std::string& tag, const std::string&
   return {{"operationId", id}, {"tags", {tag}}, {"summary", summary}, {"responses", responses}};
 }
 
-json camera_schema(const CameraParam& p) {
+json camera_schema(const RenderParam& p) {
   json s = {{"type", p.type}};
   if (p.minimum) s["minimum"] = *p.minimum;
   if (p.maximum) s["maximum"] = *p.maximum;
@@ -50,15 +51,15 @@ json camera_schema(const CameraParam& p) {
   if (p.exclusive_maximum) s["exclusiveMaximum"] = true;
   if (!p.default_value.is_null()) s["default"] = p.default_value;
   if (!p.values.empty()) s["enum"] = p.values;
-  if (p.name == "sky" || p.name == "water") s["pattern"] = "^#?[0-9A-Fa-f]{6}$";
+  if (!p.pattern.empty()) s["pattern"] = p.pattern;
   return s;
 }
 
 json render_operation(const ServerConfig& config) {
   json params =
       json::array({query("dataset", {{"type", "string"}}, "Dataset folder name or configured map pair name.", true)});
-  for (const CameraParam& p :
-       camera_params(config.limits.max_width, config.limits.max_height, config.limits.max_distance)) {
+  for (const RenderParam& p :
+       render_params(config.limits.max_width, config.limits.max_height, config.limits.max_distance)) {
     json q =
         query(p.name, camera_schema(p), p.description + (p.unit.empty() ? "" : " Unit: " + p.unit + "."), p.required);
     q["x-voxel-flag"] = p.flag;

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "http_error.hpp"
+#include "voxel/render/params.hpp"
 
 namespace voxel::server {
 namespace {
@@ -15,12 +16,6 @@ namespace {
 std::string shown_value(const std::string& s) {
   std::string shown = s.size() > 40 ? s.substr(0, 40) + "..." : s;
   return "\"" + shown + "\"";
-}
-
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 
 // Percent-decoding of a query key ('+' is a space in form encoding).
@@ -123,18 +118,23 @@ void QueryReader::refuse_unknown() const {
     if (!asked_.count(key)) throw HttpError(400, key, "unknown parameter");
 }
 
-void check_open_range(const std::string& name, double v, double lo, double hi, const std::string& unit) {
-  if (!(v > lo && v < hi))
-    throw HttpError(400, name,
-                    format_number(v) + " is outside (" + format_number(lo) + ", " + format_number(hi) + ")" +
-                        (unit.empty() ? "" : " " + unit));
+std::optional<double> table_number(QueryReader& q, const std::string& name) {
+  auto v = q.number(name);
+  if (v)
+    if (auto e = domain_error(render_param(name), *v)) throw HttpError(400, name, *e);
+  return v;
 }
 
-void check_closed_range(const std::string& name, double v, double lo, double hi, const std::string& unit) {
-  if (!(v >= lo && v <= hi))
-    throw HttpError(400, name,
-                    format_number(v) + " is outside [" + format_number(lo) + ", " + format_number(hi) + "]" +
-                        (unit.empty() ? "" : " " + unit));
+double required_table_number(QueryReader& q, const std::string& name) {
+  if (!q.has(name)) (void)q.required_number(name);  // throws "missing required parameter"
+  return *table_number(q, name);
+}
+
+std::string table_choice(QueryReader& q, const std::string& name, const std::string& fallback) {
+  auto v = q.text(name);
+  if (!v) return fallback;
+  if (auto e = choice_error(render_param(name), *v)) throw HttpError(400, name, *e);
+  return *v;
 }
 
 }  // namespace voxel::server

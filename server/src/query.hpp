@@ -1,6 +1,6 @@
 #pragma once
-// Strict reading of query parameters: each at most once, numbers finite and whole, ranges checked,
-// unknown parameters refused. Every failure is an HttpError(400) naming the parameter.
+// Strict reading of query parameters: each at most once, numbers finite and whole, domains checked
+// through the parameter table, unknown parameters refused. Every failure is an HttpError(400) naming the parameter.
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -36,8 +36,11 @@ class QueryReader {
   std::set<std::string> asked_;
 };
 
-// Throws HttpError(400, name, ...) unless lo < v < hi (open) or lo <= v <= hi (closed).
-void check_open_range(const std::string& name, double v, double lo, double hi, const std::string& unit);
-void check_closed_range(const std::string& name, double v, double lo, double hi, const std::string& unit);
+// Parameters checked against their row of the parameter table (voxel/render/params.hpp); errors
+// name the parameter. A number, or nullopt when absent:
+std::optional<double> table_number(QueryReader& q, const std::string& name);
+double required_table_number(QueryReader& q, const std::string& name);
+// The choice given for `name` (its row's values), or `fallback` when absent.
+std::string table_choice(QueryReader& q, const std::string& name, const std::string& fallback);
 
 }  // namespace voxel::server

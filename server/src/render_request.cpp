@@ -10,8 +10,8 @@
 #include "voxel/core/error.hpp"
 #include "voxel/core/number_text.hpp"
 #include "voxel/core/rgb_hex.hpp"
+#include "voxel/render/params.hpp"
 #include "voxel/render/quality.hpp"
-#include "voxel/server/camera_params.hpp"
 
 namespace voxel::server {
 namespace {
@@ -48,20 +48,14 @@ Point read_point(QueryReader& q, const std::string& prefix) {
   p.given = cells || geo;
   p.geographic = geo;
   if (geo) {
-    p.lat = q.required_number(lat);
-    p.lon = q.required_number(lon);
-    check_closed_range(lat, p.lat, -90, 90, "degrees");
-    check_closed_range(lon, p.lon, -180, 180, "degrees");
+    p.lat = required_table_number(q, lat);
+    p.lon = required_table_number(q, lon);
   } else if (cells || prefix.empty()) {  // the camera needs a position; the look-at point is optional
-    p.x = q.required_number(x);
-    p.y = q.required_number(y);
-    // Beyond 2^40 cells a double no longer resolves a sub-cell step.
-    check_closed_range(x, p.x, -1099511627776.0, 1099511627776.0, "cells");
-    check_closed_range(y, p.y, -1099511627776.0, 1099511627776.0, "cells");
+    p.x = required_table_number(q, x);
+    p.y = required_table_number(q, y);
   }
   const std::string alt = prefix + "alt";
-  p.alt_m = prefix.empty() ? q.required_number(alt) : q.number(alt);
-  if (p.alt_m) check_closed_range(alt, *p.alt_m, -1e6, 1e7, "metres");
+  p.alt_m = prefix.empty() ? required_table_number(q, alt) : table_number(q, alt);
   return p;
 }
 
@@ -73,9 +67,7 @@ void read_position(QueryReader& q, RenderRequest& r) {
   r.lat = p.lat;
   r.lon = p.lon;
   r.alt_m = *p.alt_m;
-  auto ref = q.text("alt_ref").value_or("msl");
-  if (ref != "msl" && ref != "agl") throw HttpError(400, "alt_ref", "\"" + ref + "\" is not msl or agl");
-  r.alt_agl = ref == "agl";
+  r.alt_agl = table_choice(q, "alt_ref", "msl") == "agl";
 }
 
 // look_at_x/look_at_y or look_at_lat/look_at_lon [+ look_at_alt]: instead of heading and pitch.
@@ -95,9 +87,9 @@ Rgb colour(const std::string& text, const std::string& param) {
   throw HttpError(400, param, "\"" + text + "\" is not a colour RRGGBB (six hex digits)");
 }
 
-// The renderer's own checks (validate, validate_scene: the one domain of pitch, fov, distance,
-// fog, refraction, ...) on every value known before a dataset is opened; the error names the
-// query parameter (camera_params.cpp maps the renderer's field).
+// The renderer's own checks (validate, validate_scene: the table's domains of pitch, fov,
+// distance, fog, exaggeration, sea_level, refraction) on every value known before a dataset is
+// opened, so that each is checked once; the error names the query parameter (names_of_field).
 void check_with_renderer(const RenderRequest& r, const ServerLimits& limits) {
   Camera c;  // position and altitude need the dataset: they keep valid placeholders here
   c.heading_deg = r.heading;
@@ -134,8 +126,7 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
   RenderRequest r;  // what is not given keeps the renderer's defaults (Camera{}, Scene{})
   r.dataset = q.required_text("dataset");
   read_position(q, r);
-  r.heading = q.number("heading").value_or(r.heading);
-  check_closed_range("heading", r.heading, -1e6, 1e6, "degrees");
+  r.heading = table_number(q, "heading").value_or(r.heading);
   r.pitch = q.number("pitch").value_or(r.pitch);
   r.fov = q.number("fov").value_or(r.fov);
   r.width = read_side(q, "width", r.width, limits.max_width, "max_width");
@@ -158,37 +149,23 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
     }
     if (preset_given) throw HttpError(400, "quality", "two presets given; give one");
     preset_given = true;
-    r.quality = v;
-  }
-  try {
-    quality_preset(r.quality);
-  } catch (const std::exception&) {
-    std::string names;
-    for (auto& n : quality_names()) names += (names.empty() ? "" : ", ") + n;
-    throw HttpError(400, "quality", "\"" + r.quality + "\" is not one of " + names + " (or an image quality 1..100)");
+    if (auto e = choice_error(render_param("quality"), v))
+      throw HttpError(400, "quality", *e + " (or an image quality 1..100)");
+    r.quality = quality_preset(v);
   }
   if (auto sky = q.text("sky")) r.sky = colour(*sky, "sky");
   r.fog = q.number("fog");
   r.exaggeration = q.number("exaggeration").value_or(r.exaggeration);
-  if (!(r.exaggeration > 0 && r.exaggeration <= 1000))
-    throw HttpError(400, "exaggeration", number_text(r.exaggeration) + " is outside (0, 1000]");
-  if (auto sea = q.number("sea_level")) {
-    check_closed_range("sea_level", *sea, -1e6, 1e7, "metres");
-    r.sea_level = *sea;
-  }
+  r.sea_level = q.number("sea_level");
   if (auto water = q.text("water")) r.water = colour(*water, "water");
-  if (auto curvature = q.text("curvature")) {
-    if (*curvature != "on" && *curvature != "off")
-      throw HttpError(400, "curvature", "\"" + *curvature + "\" is not on or off");
-    r.curvature = *curvature == "on";
-  }
+  if (q.has("curvature")) r.curvature = table_choice(q, "curvature", "") == "on";
   r.refraction = q.number("refraction").value_or(r.refraction);
   read_look_at(q, r);
-  r.format = q.text("format").value_or("");
-  if (r.format == "jpg") r.format = "jpeg";
-  if (!r.format.empty() && r.format != "png" && r.format != "jpeg" && r.format != "webp" && r.format != "depth")
-    throw HttpError(400, "format", "\"" + r.format + "\" is not png, jpeg, webp or depth");
-  r.depth = r.format == "depth";
+  if (auto format = q.text("format")) {
+    r.depth = *format == "depth";
+    r.format = codec::format_from_name(*format);  // png, jpeg (or jpg), webp
+    if (!r.depth && !r.format) throw HttpError(400, "format", "\"" + *format + "\" is not png, jpeg, webp or depth");
+  }
   check_with_renderer(r, limits);
   q.refuse_unknown();
   return r;
@@ -203,11 +180,11 @@ std::string RenderRequest::canonical() const {
   s += "|alt=" + number_text(alt_m) + (alt_agl ? "|agl" : "|msl");
   s += "|heading=" + number_text(heading) + "|pitch=" + number_text(pitch) + "|fov=" + number_text(fov);
   s += "|size=" + std::to_string(width) + "x" + std::to_string(height);
-  s += "|distance=" + number_text(distance) + "|quality=" + quality;
+  s += "|distance=" + number_text(distance) + "|quality=" + quality.name;
   if (sky) s += "|sky=" + std::to_string(sky->r) + "," + std::to_string(sky->g) + "," + std::to_string(sky->b);
   if (fog) s += "|fog=" + number_text(*fog);
-  s += "|" + (depth ? std::string("depth") : format);
-  if (image_quality && (format == "jpeg" || format == "webp")) s += "|q=" + std::to_string(*image_quality);
+  s += "|" + std::string(depth ? "depth" : format ? codec::format_name(*format) : "");
+  if (image_quality && format && *format != codec::ImageFormat::png) s += "|q=" + std::to_string(*image_quality);
   // Appended only when given, so the ETags of requests without them are unchanged.
   if (exaggeration != 1) s += "|exaggeration=" + number_text(exaggeration);
   if (look_at) {

@@ -1,15 +1,18 @@
 #pragma once
-// GET /v1/render parameters, parsed and checked against the server limits, before any dataset is
-// touched. Cell mode: x, y in map cells, heading from grid north. Geographic mode: lat, lon
+// GET /v1/render parameters, parsed once into typed values and checked once (the parameter table,
+// voxel/render/params.hpp, and the renderer's validate()) against the server limits, before any
+// dataset is touched. Cell mode: x, y in map cells, heading from grid north. Geographic mode: lat, lon
 // (WGS 84 degrees), heading from true north. alt is metres in both, above mean sea level (the
 // dataset's vertical datum) or above the ground under the camera (alt_ref=agl).
 #include <optional>
 #include <string>
 
 #include "query.hpp"
+#include "voxel/codec/codec.hpp"
 #include "voxel/config/config.hpp"
 #include "voxel/core/image.hpp"
 #include "voxel/render/camera.hpp"
+#include "voxel/render/quality.hpp"
 #include "voxel/render/render.hpp"
 
 namespace voxel::server {
@@ -25,7 +28,7 @@ struct RenderRequest {
   double heading = Camera{}.heading_deg, pitch = Camera{}.pitch_deg;  // degrees
   double fov = Camera{}.fov_deg, distance = Camera{}.distance;        // degrees, cells
   int width = Camera{}.width, height = Camera{}.height;
-  std::string quality = "balanced";
+  Quality quality = quality_preset("balanced");  // the preset named by `quality`
   std::optional<Rgb> sky;
   std::optional<double> fog;                            // cells
   bool depth = false;                                   // format=depth
@@ -44,12 +47,13 @@ struct RenderRequest {
     std::optional<double> alt_m;
   };
   std::optional<LookAt> look_at;
-  std::string format;                // "png", "jpeg", "webp", "depth"; "" when not given (Accept decides)
+  // format=png|jpeg|webp; unset with depth (format=depth) and when not given (Accept decides).
+  std::optional<codec::ImageFormat> format;
   std::optional<int> image_quality;  // JPEG/WebP quality 1..100 (a numeric `quality`)
 
-  // Every effective value (`format` as negotiated: set it before calling) in a fixed order with exact number
-  // formatting: equal requests (however their query strings were ordered or spelled) give equal strings. The ETag
-  // hashes it.
+  // Every effective value (`format` as negotiated: set it before calling, unless depth) in a fixed order with exact
+  // number formatting: equal requests (however their query strings were ordered or spelled) give equal strings. The
+  // ETag hashes it.
   std::string canonical() const;
 };
 

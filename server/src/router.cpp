@@ -5,7 +5,7 @@
 
 #include "http_error.hpp"
 #include "voxel/core/error.hpp"
-#include "voxel/server/camera_params.hpp"
+#include "voxel/render/params.hpp"
 
 namespace voxel::server {
 

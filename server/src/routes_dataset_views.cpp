@@ -104,15 +104,11 @@ void point(ServerContext& ctx, const httplib::Request& req, httplib::Response& r
   if (!cells && !geo) throw HttpError(400, "x", "is missing (give x and y in cells, or lat and lon in degrees)");
   double x = 0, y = 0, lat = 0, lon = 0;
   if (geo) {
-    lat = q.required_number("lat");
-    lon = q.required_number("lon");
-    check_closed_range("lat", lat, -90, 90, "degrees");
-    check_closed_range("lon", lon, -180, 180, "degrees");
+    lat = required_table_number(q, "lat");  // the domains of GET /v1/render's camera
+    lon = required_table_number(q, "lon");
   } else {
-    x = q.required_number("x");
-    y = q.required_number("y");
-    check_closed_range("x", x, -1099511627776.0, 1099511627776.0, "cells");
-    check_closed_range("y", y, -1099511627776.0, 1099511627776.0, "cells");
+    x = required_table_number(q, "x");
+    y = required_table_number(q, "y");
   }
   q.refuse_unknown();
   auto d = ctx.catalog->get(req.matches[1].str(), "name");

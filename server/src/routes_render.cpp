@@ -53,13 +53,15 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
 // The image format: format= when given, else the first of png/jpeg/webp the Accept header admits,
 // else the configured default.
 void negotiate_format(ServerContext& ctx, const httplib::Request& req, httplib::Response& res, RenderRequest& r) {
-  if (r.format.empty()) {
+  if (r.depth) return;
+  if (!r.format) {
     res.set_header("Vary", "Accept");
     auto f = req.has_header("Accept") ? codec::format_from_accept(req.get_header_value("Accept")) : std::nullopt;
-    r.format = f ? codec::format_name(*f) : ctx.config.output.default_format;
+    // The config's loader admits only png, jpeg and webp.
+    r.format = f ? f : codec::format_from_name(ctx.config.output.default_format);
   }
-  if (r.format == "jpeg" && !r.image_quality) r.image_quality = ctx.config.output.jpeg_quality;
-  if (r.format == "webp" && !r.image_quality) r.image_quality = ctx.config.output.webp_quality;
+  if (r.format == codec::ImageFormat::jpeg && !r.image_quality) r.image_quality = ctx.config.output.jpeg_quality;
+  if (r.format == codec::ImageFormat::webp && !r.image_quality) r.image_quality = ctx.config.output.webp_quality;
 }
 
 [[noreturn]] void refuse_busy(ServerContext& ctx, httplib::Response& res, const std::string& what) {
@@ -102,7 +104,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   if (!lane_permit)
     refuse_busy(ctx, res,
                 std::string(&lane == &ctx.config.lanes.heavy ? "the heavy" : "the interactive") + " lane (" +
-                    request.quality + ") is full and its wait queue too");
+                    request.quality.name + ") is full and its wait queue too");
   auto permit = ctx.gate.try_enter(1, deadline);
   if (!permit)
     refuse_busy(
@@ -113,7 +115,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   ctx.metrics.observe_queue(queue_ms / 1000);
   RenderOutput out;
   try {
-    out = render(*dataset->terrain, view.camera, view.scene, quality_preset(request.quality), options);
+    out = render(*dataset->terrain, view.camera, view.scene, request.quality, options);
   } catch (const RenderCancelled& e) {
     ctx.metrics.count_cancelled(e.deadline_passed);
     res.set_header("Retry-After", "1");
@@ -133,10 +135,10 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   if (request.depth) {
     GreyImage codes = depth_codes(out.depth, view.camera.distance);
     bytes = ctx.png.filter_none ? codec::encode_png(codes, ctx.png.zlib_level) : encode_png(codes, ctx.png);
-  } else if (request.format == "png" && !ctx.png.filter_none) {
+  } else if (request.format == codec::ImageFormat::png && !ctx.png.filter_none) {
     bytes = encode_png(out.image, ctx.png);  // libpng's adaptive filters, when configured
   } else {
-    auto format = *codec::format_from_name(request.format);
+    const codec::ImageFormat format = *request.format;
     codec::EncodeOptions eo;
     eo.png_level = ctx.png.zlib_level;
     eo.quality = request.image_quality.value_or(85);

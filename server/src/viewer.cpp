@@ -3,7 +3,7 @@
 #include <string>
 
 #include "router.hpp"
-#include "voxel/server/camera_params.hpp"
+#include "voxel/render/params.hpp"
 
 namespace voxel::server {
 
@@ -17,7 +17,7 @@ namespace {
 std::string page_with_defaults() {
   std::string page = viewer_page();
   nlohmann::json defaults = nlohmann::json::object();
-  for (const CameraParam& p : camera_params(1, 1, 1))
+  for (const RenderParam& p : render_params())
     if (p.name == "heading" || p.name == "pitch" || p.name == "fov" || p.name == "distance")
       defaults[p.name] = p.default_value;
   const std::string begin = "/*camera-defaults*/", end = "/*end*/";

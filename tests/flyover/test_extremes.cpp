@@ -65,7 +65,8 @@ TEST_F(Extremes, FarCoordinatesOnAPeriodicMapWrapAndRender) {
   }
   const auto out = voxel::render_flyover_frame(plan, *terrain, 5);
   EXPECT_EQ(out.image.width, 48);
-  EXPECT_EQ(subject_of(spec_between(2e9, 0, 0, 0, 1), *terrain), "/keyframes/0/x");
+  // The domain of x over HTTP and in `voxel render` too (the parameter table): |x| <= 2^40 cells.
+  EXPECT_EQ(subject_of(spec_between(1099511627777.0, 0, 0, 0, 1), *terrain), "/keyframes/0/x");
 }
 
 TEST_F(Extremes, TinyAndHugeDurations) {

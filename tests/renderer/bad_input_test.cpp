@@ -267,6 +267,9 @@ TEST(BadInput, ErrorsNameTheRenderersFieldsAndEveryNameIsListed) {
       {[](Scene& s) { s.refraction = 1; }, "scene.refraction"},
       {[](Scene& s) { s.earth_radius_m = 0; }, "scene.earth_radius_m"},
       {[](Scene& s) { s.vertical_exaggeration = 0; }, "scene.vertical_exaggeration"},
+      // The caps of the parameter table (params.cpp), which the renderer checks itself.
+      {[](Scene& s) { s.vertical_exaggeration = 1000.5; }, "scene.vertical_exaggeration"},
+      {[](Scene& s) { s.sea_level = 1e7 + 1; }, "scene.sea_level"},
   };
   for (const auto& k : scene_cases) {
     Scene s;

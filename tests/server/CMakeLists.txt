@@ -21,6 +21,14 @@ target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_codec 
 add_dependencies(test_server voxel)
 gtest_discover_tests(test_server PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
 
+# One domain per parameter: the HTTP request parser, the CLI's flags and the spec parser against
+# the parameter table (their private headers: server/src, flyover/src, app).
+add_executable(param_domains_test param_domains_test.cpp)
+target_link_libraries(param_domains_test PRIVATE voxel_server_test_support voxel_view_flags voxel_flyover
+                      GTest::gtest_main)
+target_include_directories(param_domains_test PRIVATE ${VOXEL_SOURCE_DIR}/server/src ${VOXEL_SOURCE_DIR}/flyover/src)
+gtest_discover_tests(param_domains_test PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
+
 # Tests probing numeric extremes carry the "extremes" label too.
 add_executable(test_server_extremes test_extremes.cpp)
 target_link_libraries(test_server_extremes PRIVATE voxel_server_test_support GTest::gtest_main)

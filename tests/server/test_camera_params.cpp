@@ -1,5 +1,5 @@
 // One camera everywhere: docs/api.md's parameter table is exactly what the server's OpenAPI
-// document says (generated from server/src/camera_params.cpp), every parameter's `voxel render`
+// document says (generated from the parameter table, voxel/render/params.hpp), every parameter's `voxel render`
 // flag exists, and every documented default is the default the server really uses (a request
 // giving it explicitly has the same ETag as one leaving it out).
 #include <gtest/gtest.h>

@@ -1,13 +1,13 @@
 // One vocabulary (issue 12): the renderer names its own fields in errors ("camera.fov_deg"), the
-// server's parameter table (server/src/camera_params.cpp) names the query parameter and the
+// parameter table (voxel/render/params.hpp) names the query parameter and the
 // `voxel render` flag for each, and an HTTP client gets `param` = the query parameter.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "http_fixture.hpp"
+#include "voxel/render/params.hpp"
 #include "voxel/render/render.hpp"
-#include "voxel/server/camera_params.hpp"
 
 using voxel::test::expect_json_error;
 using voxel::test::parse_json;
@@ -18,9 +18,9 @@ class FieldNames : public voxel::test::HttpSuite {};
 
 TEST(FieldNamesTable, EveryFieldTheRendererNamesHasARowOrIsTheServersOwn) {
   for (const std::string& field : voxel::render_error_fields()) {
-    const auto names = voxel::server::names_of_field(field);
-    const bool internal = voxel::server::internal_field(field);
-    EXPECT_TRUE(names || internal) << field << " has no row in camera_params.cpp (and is not internal)";
+    const auto names = voxel::names_of_field(field);
+    const bool internal = voxel::internal_field(field);
+    EXPECT_TRUE(names || internal) << field << " has no row in the parameter table (and is not internal)";
     EXPECT_FALSE(names && internal) << field << " is both a parameter and internal";
     if (names) {
       EXPECT_FALSE(names->param.empty()) << field;
@@ -44,19 +44,19 @@ TEST(FieldNamesTable, RendererFieldsMapToTheirParameterAndFlag) {
                {"scene.refraction", "refraction", "--refraction"},
                {"quality", "quality", "--quality"}};
   for (const auto& c : cases) {
-    const auto names = voxel::server::names_of_field(c.field);
+    const auto names = voxel::names_of_field(c.field);
     ASSERT_TRUE(names) << c.field;
     EXPECT_EQ(names->param, c.param) << c.field;
     EXPECT_EQ(names->flag, c.flag) << c.field;
   }
-  EXPECT_FALSE(voxel::server::names_of_field("camera.near"));
-  EXPECT_FALSE(voxel::server::names_of_field("/render/fov"));  // flyover spec pointers pass unchanged
-  EXPECT_FALSE(voxel::server::names_of_field(""));
+  EXPECT_FALSE(voxel::names_of_field("camera.near"));
+  EXPECT_FALSE(voxel::names_of_field("/render/fov"));  // flyover spec pointers pass unchanged
+  EXPECT_FALSE(voxel::names_of_field(""));
 }
 
 TEST(FieldNamesTable, EveryRowsFieldIsUnique) {
   std::vector<std::string> seen;
-  for (const auto& p : voxel::server::camera_params(100, 100, 100)) {
+  for (const auto& p : voxel::render_params(100, 100, 100)) {
     if (p.field.empty()) continue;
     EXPECT_EQ(std::count(seen.begin(), seen.end(), p.field), 0) << p.field << " set by two parameters";
     seen.push_back(p.field);

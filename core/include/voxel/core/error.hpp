@@ -2,7 +2,7 @@
 // The one exception type the library throws. Messages name the parameter or file that was wrong,
 // the value, and what would be right: "camera.fov_deg: 0 is outside [0.1, 179] degrees". The
 // renderer names its own fields ("camera.z", "scene.fog_distance"); the server and the CLI map
-// those to their parameter names (server/src/camera_params.cpp).
+// those to their parameter names (the table of voxel/render/params.hpp).
 #include <stdexcept>
 #include <string>
 

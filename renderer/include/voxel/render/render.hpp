@@ -82,7 +82,7 @@ void validate_scene(const Scene& scene);
 
 // Every subject validate(), validate_scene() and render() can name in an Error ("camera.fov_deg",
 // "scene.fog_distance", "quality", ...): the server and the CLI keep a parameter for each
-// (server/src/camera_params.cpp; tests check that none is missing).
+// (the parameter table, voxel/render/params.hpp; tests check that none is missing).
 const std::vector<std::string>& render_error_fields();
 
 // Validates camera and scene (Error naming the field), then renders.

@@ -1,0 +1,149 @@
+// The camera/scene parameter table (params.hpp). Defaults are the renderer's (Camera{}, Scene{});
+// pitch and fov are validate()'s limits; every other domain is decided here, once.
+#include "voxel/render/params.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "voxel/core/number_text.hpp"
+#include "voxel/render/quality.hpp"
+#include "voxel/render/render.hpp"
+
+namespace voxel {
+namespace {
+
+std::string hex(Rgb c) {
+  char text[8];
+  std::snprintf(text, sizeof text, "%02X%02X%02X", c.r, c.g, c.b);
+  return text;
+}
+
+// Beyond 2^40 cells a double no longer resolves a sub-cell step.
+constexpr double kMaxCells = 1099511627776.0;
+// Altitudes and the sea level, metres: below the deepest trench, above any flight.
+constexpr double kMinMetres = -1e6, kMaxMetres = 1e7;
+// Headings: any angle a client may have accumulated by turning (View reduces it exactly).
+constexpr double kMaxHeadingDeg = 1e6;
+constexpr const char* kColour = "^#?[0-9A-Fa-f]{6}$";
+
+}  // namespace
+
+std::vector<RenderParam> render_params(int max_width, int max_height, double max_distance) {
+  using nlohmann::json;
+  const Camera cam;
+  const Scene scene;
+  std::vector<RenderParam> p;
+  auto add = [&](RenderParam c) { p.push_back(std::move(c)); };
+  // One row per parameter, as the table in docs/api.md reads: kept by hand, not by clang-format.
+  // Fields: name, field, type, unit, minimum, maximum, exclusive ends, default, choices, pattern,
+  // flag, spec field, description, required.
+  // clang-format off
+  add({"x", "camera.x", "number", "cells", -kMaxCells, kMaxCells, false, false, nullptr, {}, "", "--x", "keyframes[].x",
+       "Camera x, east; with y instead of lat/lon.", false});
+  add({"y", "camera.y", "number", "cells", -kMaxCells, kMaxCells, false, false, nullptr, {}, "", "--y", "keyframes[].y",
+       "Camera y, south.", false});
+  add({"lat", "", "number", "degrees", -90, 90, false, false, nullptr, {}, "", "--lat", "keyframes[].lat",
+       "Camera latitude (WGS 84), georeferenced datasets; with lon instead of x/y.", false});
+  add({"lon", "", "number", "degrees", -180, 180, false, false, nullptr, {}, "", "--lon", "keyframes[].lon",
+       "Camera longitude (WGS 84).", false});
+  add({"alt", "camera.z", "number", "metres", kMinMetres, kMaxMetres, false, false, nullptr, {}, "", "--alt", "keyframes[].alt",
+       "Camera altitude, above the datum (msl) or the ground below (agl).", true});
+  add({"alt_ref", "", "string", "", std::nullopt, std::nullopt, false, false, "msl", {"msl", "agl"}, "", "--alt-ref",
+       "keyframes[].alt_ref", "What alt is measured from.", false});
+  add({"heading", "camera.heading_deg", "number", "degrees", -kMaxHeadingDeg, kMaxHeadingDeg, false, false, cam.heading_deg, {}, "", "--heading", "keyframes[].heading",
+       "Clockwise from north: grid north with x/y, true north with lat/lon.", false});
+  add({"pitch", "camera.pitch_deg", "number", "degrees", -kMaxPitchDeg, kMaxPitchDeg, true, true, cam.pitch_deg, {}, "", "--pitch", "keyframes[].pitch",
+       "Positive looks up.", false});
+  add({"look_at_x", "", "number", "cells", -kMaxCells, kMaxCells, false, false, nullptr, {}, "", "--look-at X,Y[,Z]", "target.x",
+       "Look at this point instead of heading/pitch (with look_at_y).", false});
+  add({"look_at_y", "", "number", "cells", -kMaxCells, kMaxCells, false, false, nullptr, {}, "", "--look-at X,Y[,Z]", "target.y",
+       "The look-at point's y.", false});
+  add({"look_at_lat", "", "number", "degrees", -90, 90, false, false, nullptr, {}, "", "--look-at-lat", "target.lat",
+       "Look at this latitude (with look_at_lon).", false});
+  add({"look_at_lon", "", "number", "degrees", -180, 180, false, false, nullptr, {}, "", "--look-at-lon", "target.lon",
+       "Look at this longitude.", false});
+  add({"look_at_alt", "", "number", "metres", kMinMetres, kMaxMetres, false, false, nullptr, {}, "", "--look-at-alt", "target.alt",
+       "Altitude of the look-at point above the datum; default the ground there.", false});
+  add({"fov", "camera.fov_deg", "number", "degrees", kMinFovDeg, kMaxFovDeg, false, false, cam.fov_deg, {}, "", "--fov", "render.fov",
+       "Horizontal field of view.", false});
+  add({"width", "camera.width", "integer", "pixels", 1, double(max_width), false, false, cam.width, {}, "", "--width", "render.width",
+       "Image width (limits.max_width; width * height up to limits.max_pixels).", false});
+  add({"height", "camera.height", "integer", "pixels", 1, double(max_height), false, false, cam.height, {}, "", "--height", "render.height",
+       "Image height (limits.max_height).", false});
+  add({"distance", "camera.distance", "number", "cells", 0, max_distance, true, false, cam.distance, {}, "", "--distance", "render.distance",
+       "Draw distance (limits.max_distance).", false});
+  add({"quality", "quality", "string", "", std::nullopt, std::nullopt, false, false, "balanced", quality_names(), "", "--quality",
+       "render.quality", "Sampling quality (docs/accuracy.md).", false});
+  add({"sky", "scene.sky_flat", "string", "", std::nullopt, std::nullopt, false, false, nullptr, {}, kColour, "--sky", "render.sky",
+       "Flat sky colour RRGGBB (the spec: [r, g, b]); default the sky gradient.", false});
+  add({"fog", "scene.fog_distance", "number", "cells", 0, std::nullopt, true, false, nullptr, {}, "", "--fog", "render.fog",
+       "Fog distance; default no fog.", false});
+  add({"exaggeration", "scene.vertical_exaggeration", "number", "", 0, 1000, true, false, scene.vertical_exaggeration, {}, "", "--exaggeration", "render.vertical_exaggeration",
+       "Vertical exaggeration: z = metres * exaggeration / cell_size_m.", false});
+  // Water and Earth curvature (issue 10).
+  add({"sea_level", "scene.sea_level", "number", "metres", kMinMetres, kMaxMetres, false, false, nullptr, {}, "", "--sea-level",
+       "render.sea_level",
+       "Water surface: terrain below it (and nodata marked as sea) renders as flat water; default none.", false});
+  add({"water", "scene.water", "string", "", std::nullopt, std::nullopt, false, false, hex(scene.water), {}, kColour, "--water",
+       "render.water", "Water colour RRGGBB (the spec: [r, g, b]), darker with depth.", false});
+  add({"curvature", "scene.curvature", "string", "", std::nullopt, std::nullopt, false, false, nullptr, {"on", "off"}, "",
+       "--curvature", "render.curvature",
+       "Earth curvature: ground at distance s drops s^2 (1 - K) / (2 R); default on for georeferenced datasets.",
+       false});
+  add({"refraction", "scene.refraction", "number", "", -1, 1, false, true, scene.refraction, {}, "", "--refraction",
+       "render.refraction",
+       "Refraction coefficient K of the curvature.", false});
+  // clang-format on
+  return p;
+}
+
+const std::vector<RenderParam>& render_params() {
+  static const std::vector<RenderParam> rows = [] {
+    const CameraLimits limits;
+    return render_params(limits.max_side, limits.max_side, limits.max_distance);
+  }();
+  return rows;
+}
+
+const RenderParam& render_param(const std::string& name) {
+  for (const RenderParam& p : render_params())
+    if (p.name == name) return p;
+  throw std::logic_error("no parameter row named \"" + name + "\" (renderer/src/params.cpp)");
+}
+
+std::optional<std::string> domain_error(const RenderParam& p, double v) {
+  if (!std::isfinite(v)) return number_text(v) + " is not a finite number";
+  if (p.type == "integer" && v != std::floor(v)) return number_text(v) + " is not a whole number";
+  const bool below = p.minimum && (p.exclusive_minimum ? v <= *p.minimum : v < *p.minimum);
+  const bool above = p.maximum && (p.exclusive_maximum ? v >= *p.maximum : v > *p.maximum);
+  if (!below && !above) return std::nullopt;
+  const std::string lo = p.minimum ? number_text(*p.minimum) : "-inf", hi = p.maximum ? number_text(*p.maximum) : "inf";
+  return number_text(v) + " is outside " + (p.exclusive_minimum || !p.minimum ? "(" : "[") + lo + ", " + hi +
+         (p.exclusive_maximum || !p.maximum ? ")" : "]") + (p.unit.empty() ? "" : " " + p.unit);
+}
+
+std::optional<std::string> choice_error(const RenderParam& p, const std::string& text) {
+  if (std::find(p.values.begin(), p.values.end(), text) != p.values.end()) return std::nullopt;
+  std::string list;
+  for (std::size_t i = 0; i < p.values.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == p.values.size() && p.values.size() == 2 ? " or " : ", ") + p.values[i];
+  return "\"" + text + "\" is not " + (p.values.size() == 2 ? "" : "one of ") + list;
+}
+
+std::optional<FieldNames> names_of_field(const std::string& field) {
+  if (field.empty()) return std::nullopt;
+  for (const RenderParam& p : render_params())
+    if (p.field == field) return FieldNames{p.name, p.flag};
+  return std::nullopt;
+}
+
+bool internal_field(const std::string& field) {
+  static const char* const fields[] = {"camera.near",       "scene.earth_radius_m",   "quality.supersample",
+                                       "quality.step_min",  "quality.step_increment", "quality.step_growth",
+                                       "quality.span_shift"};
+  return std::find(std::begin(fields), std::end(fields), field) != std::end(fields);
+}
+
+}  // namespace voxel
