@@ -8,6 +8,7 @@
 
 #include "http_error.hpp"
 #include "voxel/core/number_text.hpp"
+#include "voxel/render/params.hpp"
 
 namespace voxel::server {
 namespace {
@@ -117,18 +118,23 @@ void QueryReader::refuse_unknown() const {
     if (!asked_.count(key)) throw HttpError(400, key, "unknown parameter");
 }
 
-void check_open_range(const std::string& name, double v, double lo, double hi, const std::string& unit) {
-  if (!(v > lo && v < hi))
-    throw HttpError(400, name,
-                    number_text(v) + " is outside (" + number_text(lo) + ", " + number_text(hi) + ")" +
-                        (unit.empty() ? "" : " " + unit));
+std::optional<double> table_number(QueryReader& q, const std::string& name) {
+  auto v = q.number(name);
+  if (v)
+    if (auto e = domain_error(render_param(name), *v)) throw HttpError(400, name, *e);
+  return v;
 }
 
-void check_closed_range(const std::string& name, double v, double lo, double hi, const std::string& unit) {
-  if (!(v >= lo && v <= hi))
-    throw HttpError(400, name,
-                    number_text(v) + " is outside [" + number_text(lo) + ", " + number_text(hi) + "]" +
-                        (unit.empty() ? "" : " " + unit));
+double required_table_number(QueryReader& q, const std::string& name) {
+  if (!q.has(name)) (void)q.required_number(name);  // throws "missing required parameter"
+  return *table_number(q, name);
+}
+
+std::string table_choice(QueryReader& q, const std::string& name, const std::string& fallback) {
+  auto v = q.text(name);
+  if (!v) return fallback;
+  if (auto e = choice_error(render_param(name), *v)) throw HttpError(400, name, *e);
+  return *v;
 }
 
 }  // namespace voxel::server
