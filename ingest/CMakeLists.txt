@@ -5,6 +5,7 @@ add_library(voxel_ingest
   src/ingest.cpp
   src/gdal_util.cpp
   src/dem_reader.cpp
+  src/vertical_unit.cpp
   src/work_dem.cpp
   src/void_fill.cpp
   src/pyramid_writer.cpp
@@ -17,6 +18,7 @@ add_library(voxel_ingest
   src/pyramid.cpp
   src/dataset_output.cpp
   src/sha256.cpp
+  src/source_entry.cpp
 )
 target_include_directories(voxel_ingest PUBLIC include PRIVATE src)
 target_link_libraries(voxel_ingest

@@ -52,6 +52,9 @@ DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::str
                    std::optional<double> resolution, const std::string& resampling) {
   std::vector<std::string> args = {"-of", "VRT", "-t_srs", target_wkt, "-r", resampling, "-ot", "Float32", "-dstnodata",
                                    "nan", "-et", "0",
+                                   // heights keep their datum and unit (the unit factor is applied
+                                   // on read): no vertical shift for a compound CRS
+                                   "-novshift",
                                    // sample a grid, not only chunk edges, when finding source windows:
                                    // without it chunks around a pole find no source pixels
                                    "-wo", "SAMPLE_GRID=YES"};
@@ -97,8 +100,13 @@ int utm_epsg_for(double lon, double lat) {
 
 DemSource open_dem(const IngestOptions& o) {
   DemSource dem;
+  dem.config = std::make_unique<GdalConfigScope>(o.gdal_config);
+  // --z-unit is checked before the DEM is opened (a remote open can take seconds).
+  std::optional<VerticalUnit> z_unit;
+  if (!o.z_unit.empty()) z_unit = parse_z_unit(o.z_unit);
   dem.source = open_raster(o.dem);
   GDALDatasetH ds = dem.source.get();
+  dem.unit = z_unit ? *z_unit : declared_unit(GDALGetRasterBand(ds, 1), GDALGetSpatialRef(ds), o.dem);
   // The heights are band 1. A file with more bands (a fuzzed TIFF had 28526) is read through a
   // view of band 1 alone, so that the warper does not set up every band (2 GB for that one).
   if (GDALGetRasterCount(ds) > 1) {
@@ -179,6 +187,9 @@ DemSource open_dem(const IngestOptions& o) {
     dem.grid.cell_m = {std::abs(gt[1]) * unit, std::abs(gt[5]) * unit};
     dem.grid.wkt = srs_wkt(srs);
     dem.grid.epsg = srs_epsg(srs);
+    const CompoundCodes parts = compound_epsg(srs);
+    dem.grid.horizontal_epsg = parts.horizontal;
+    dem.grid.vertical_epsg = parts.vertical;
   }
 
   const int w = GDALGetRasterXSize(ds), h = GDALGetRasterYSize(ds);
@@ -202,8 +213,23 @@ DemSource open_dem(const IngestOptions& o) {
   int has_scale = 0, has_offset = 0;
   dem.band_scale = GDALGetRasterScale(band, &has_scale);
   dem.band_offset = GDALGetRasterOffset(band, &has_offset);
-  dem.has_scale_offset = (has_scale && dem.band_scale != 1) || (has_offset && dem.band_offset != 0);
+  if (!has_scale) dem.band_scale = 1;
+  if (!has_offset) dem.band_offset = 0;
+  dem.band_scale *= dem.unit.to_metres;
+  dem.band_offset *= dem.unit.to_metres;
+  dem.has_scale_offset = dem.band_scale != 1 || dem.band_offset != 0;
   return dem;
+}
+
+void add_dem_keys(const DemSource& dem, nlohmann::json& extra) {
+  auto& e = extra["elevation"];
+  e["source_unit"] = dem.unit.name;
+  e["unit_factor"] = dem.unit.to_metres;
+  e["unit_from"] = dem.unit.from;
+  if (extra.contains("crs") && dem.grid.vertical_epsg != 0) {
+    extra["crs"]["horizontal_epsg"] = dem.grid.horizontal_epsg;
+    extra["crs"]["vertical_epsg"] = dem.grid.vertical_epsg;
+  }
 }
 
 }  // namespace voxel::ingest_detail

@@ -13,8 +13,10 @@ namespace voxel::ingest_detail {
 struct Grid {
   int width = 0, height = 0;
   std::array<double, 6> gt{0, 1, 0, 0, 0, -1};
-  std::string wkt;                     // empty for a local (ungeoreferenced) grid
-  int epsg = 0;                        // 0 when unknown
+  std::string wkt;          // empty for a local (ungeoreferenced) grid
+  int epsg = 0;             // 0 when unknown
+  int horizontal_epsg = 0;  // a compound CRS's parts (0 when not compound or no code)
+  int vertical_epsg = 0;
   std::array<double, 2> cell_m{1, 1};  // cell size in metres, x (east) and y (south), both > 0
   std::size_t samples() const { return std::size_t(width) * std::size_t(height); }
 };

@@ -37,6 +37,7 @@
 #include "quantize.hpp"
 #include "relief_colors.hpp"
 #include "sha256.hpp"
+#include "source_entry.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/render/dataset.hpp"
 #include "work_dem.hpp"
@@ -349,15 +350,10 @@ void write_strips(const IngestOptions& o, const Grid& grid, const WorkDem& work,
   }
 }
 
-// sources[]: each input with its role and checksum.
+// sources[]: each input with its role and checksum (a remote one with its GDAL path instead).
 nlohmann::json source_list(const IngestOptions& o, const ColorPlan& color) {
   nlohmann::json sources = nlohmann::json::array();
-  auto add_source = [&](const std::string& path, const char* role) {
-    sources.push_back({{"file", std::filesystem::path(path).filename().string()},
-                       {"path", path},
-                       {"role", role},
-                       {"sha256", sha256_file(path)}});
-  };
+  auto add_source = [&](const std::string& path, const char* role) { sources.push_back(source_entry(path, role)); };
   add_source(o.dem, "dem");
   if (color.base == Base::imagery)
     for (const auto& im : o.imagery) add_source(im, "imagery");
@@ -385,6 +381,7 @@ void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const C
   auto& x = m.extra;
   const Grid& grid = src.grid;
   if (!grid.wkt.empty()) x["crs"] = {{"wkt", grid.wkt}, {"epsg", grid.epsg}};
+  add_dem_keys(src, x);  // the heights' unit, a compound CRS's parts
   x["geotransform"] = grid.gt;
   x["hillshade"] = {{"algorithm", algorithm_name(o.hillshade)},
                     {"azimuth", o.azimuth},

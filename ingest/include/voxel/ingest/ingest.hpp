@@ -2,7 +2,9 @@
 // `voxel ingest` as a library call: a DEM that GDAL reads (+ optional imagery) becomes a tiled,
 // hillshaded dataset per the dataset contract of docs/design.md (manifest.json, L<k>/height, L<k>/color).
 //
-// Conventions: heights in metres (the DEM's vertical unit is taken as metres); angles in degrees;
+// Conventions: heights in metres (the DEM's are converted from z_unit, else from the band's
+// UnitType, else from the unit of a compound CRS's vertical part; metres when none is declared;
+// an unknown unit is refused); angles in degrees;
 // azimuth clockwise from grid north (-y), as gdaldem does; altitude above the horizon in (0, 90].
 // A projected DEM without target_crs/resolution keeps its grid: level-0 sample (i, j) is source
 // pixel (i, j). A geographic DEM is warped (bilinear) to the UTM/UPS zone of its centre
@@ -18,6 +20,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -34,7 +37,9 @@ enum class LodHeight { mean, max };
 enum class NodataAs { void_, sea };  // what nodata is: nothing (sky shows through) or sea
 
 struct IngestOptions {
-  std::string dem;                   // path of the DEM (any raster GDAL opens, e.g. GeoTIFF, VRT)
+  // Inputs are any name GDAL opens: a file (GeoTIFF, VRT...), /vsicurl/, /vsis3/, /vsigs/,
+  // /vsiaz/, /vsizip/... paths as they are, http(s):// URLs through /vsicurl/.
+  std::string dem;                   // the DEM
   std::vector<std::string> imagery;  // RGB(A), grey or palette rasters; later files win where both cover
   std::string out;                   // target dataset folder (its parent must exist and be writable)
   int bits = 16;                     // 8 or 16
@@ -60,6 +65,11 @@ struct IngestOptions {
   int ao_radius = 32;         // horizon search radius in samples, [1, 1024]
   std::vector<int> bands;     // imagery bands as R,G,B (1-based), e.g. {3, 2, 1}; empty: 1-3 / grey / palette
   Resampling resampling = Resampling::bilinear;  // for warping the DEM and the imagery
+  // The DEM's height unit: "m", "ft", "ftUS" (or another spelling GDAL uses) or a factor, metres
+  // per source unit (> 0); empty: as the DEM declares it. Overrides what the DEM declares.
+  std::string z_unit;
+  // GDAL configuration options (KEY, VALUE), set while the ingest runs (AWS_S3_ENDPOINT, ...).
+  std::vector<std::pair<std::string, std::string>> gdal_config;
 };
 
 struct IngestResult {
