@@ -10,6 +10,34 @@
 
 namespace voxel {
 
+namespace {
+
+// "EPSG:26913+8228" for a compound CRS (horizontal + vertical), "EPSG:32633" otherwise.
+std::string crs_text(const nlohmann::json& crs) {
+  auto code = [&](const char* key) {
+    return crs.contains(key) && crs[key].is_number_integer() ? crs[key].get<int>() : 0;
+  };
+  if (const int vertical = code("vertical_epsg"); vertical != 0)
+    return "EPSG:" + std::to_string(code("horizontal_epsg")) + "+" + std::to_string(vertical);
+  if (const int epsg = code("epsg"); epsg != 0) return "EPSG:" + std::to_string(epsg);
+  return "no EPSG code (the manifest's crs.wkt describes it)";
+}
+
+// "ft (0.3048 m per unit, from band UnitType 'foot')"; datasets made before the unit was
+// recorded say so.
+std::string unit_text(const nlohmann::json& elevation) {
+  if (!elevation.contains("source_unit") || !elevation["source_unit"].is_string() ||
+      !elevation.contains("unit_factor") || !elevation["unit_factor"].is_number())
+    return "not recorded (an older dataset: its heights were read as metres)";
+  std::string text = elevation["source_unit"].get<std::string>() + " (" +
+                     nlohmann::json(elevation["unit_factor"]).dump() + " m per unit";
+  if (elevation.contains("unit_from") && elevation["unit_from"].is_string())
+    text += ", from " + elevation["unit_from"].get<std::string>();
+  return text + ")";
+}
+
+}  // namespace
+
 void add_info_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "describe a dataset folder or a map pair");
   auto target = std::make_shared<std::string>();
@@ -39,10 +67,11 @@ void add_info_command(CLI::App& app) {
         std::cout << m.nodata_samples << " samples (code " << *m.nodata_code << ", as " << m.nodata_as << ")\n";
       else
         std::cout << "none\n";
+      std::cout << "  unit        " << unit_text(m.extra.value("elevation", nlohmann::json::object())) << "\n";
       std::cout << "  cell size   " << m.cell_size_m[0] << " x " << m.cell_size_m[1] << " m\n"
                 << "  periodic    " << (m.periodic ? "yes" : "no") << "\n";
-      if (m.extra.contains("crs") && m.extra["crs"].contains("epsg"))
-        std::cout << "  crs         EPSG:" << m.extra["crs"]["epsg"] << "\n";
+      if (m.extra.contains("crs") && m.extra["crs"].is_object())
+        std::cout << "  crs         " << crs_text(m.extra["crs"]) << "\n";
       if (m.extra.contains("generator"))
         std::cout << "  generator   " << m.extra["generator"].get<std::string>() << "\n";
       return;

@@ -86,8 +86,16 @@ void add_ingest_command(CLI::App& app) {
   auto flags = std::make_shared<IngestFlags>();
   auto& o = flags->o;
   auto* cmd = app.add_subcommand("ingest", "GeoTIFF (any GDAL raster) DEM + imagery -> tiled, hillshaded dataset");
-  cmd->add_option("DEM", o.dem, "DEM raster (GeoTIFF, VRT mosaic, any GDAL raster)")->required();
-  cmd->add_option("--imagery", o.imagery, "imagery raster(s) warped onto the DEM grid (RGB, grey or palette)");
+  cmd->add_option("DEM", o.dem,
+                  "DEM raster: a file GDAL reads (GeoTIFF, VRT...), a GDAL path (/vsicurl/, /vsis3/, /vsizip/...) "
+                  "or an http(s):// URL")
+      ->required();
+  cmd->add_option("--imagery", o.imagery,
+                  "imagery raster(s) warped onto the DEM grid (RGB, grey or palette; file, GDAL path or URL)");
+  cmd->add_option("--z-unit", o.z_unit,
+                  "the DEM's height unit, overriding what it declares: m, ft, ftUS or FACTOR (metres per unit)");
+  cmd->add_option("--config", o.gdal_config,
+                  "GDAL configuration option KEY VALUE, repeatable (AWS_S3_ENDPOINT, GDAL_HTTP_MAX_RETRY, ...)");
   cmd->add_option("--out", o.out, "dataset folder to write")->required();
   cmd->add_option("--bits", o.bits, "height code bits")->check(CLI::IsMember({8, 16}))->capture_default_str();
   cmd->add_option("--tile", o.tile, "tile side in samples")->check(CLI::Range(16, 4096))->capture_default_str();

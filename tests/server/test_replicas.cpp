@@ -16,25 +16,15 @@
 #include <sstream>
 
 #include "http_fixture.hpp"
+#include "support/nginx.hpp"
 
 using voxel::test::ChildProcess;
+using voxel::test::free_loopback_port;
+using voxel::test::kNginx;
+using voxel::test::NginxProcess;
 using voxel::test::TempDir;
 
 namespace {
-
-const char* kNginx = "/usr/sbin/nginx";
-
-int free_port() {
-  int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  close(fd);
-  return ntohs(a.sin_port);
-}
 
 // docker/nginx.conf with its upstream servers and listen port replaced, and every path nginx
 // writes moved into `prefix`.
@@ -55,10 +45,7 @@ std::string test_nginx_conf(const std::string& prefix, int listen_port, const st
   conf = std::regex_replace(conf, std::regex(R"(error_log /dev/stderr)"), "error_log " + prefix + "/error.log");
   conf = std::regex_replace(conf, std::regex(R"(worker_processes auto;)"),
                             "worker_processes 1;\npid " + prefix + "/nginx.pid;\nerror_log " + prefix + "/error.log;");
-  conf = std::regex_replace(conf, std::regex(R"(http \{\n)"),
-                            "http {\n  client_body_temp_path " + prefix + "/body;\n  proxy_temp_path " + prefix +
-                                "/proxy;\n  fastcgi_temp_path " + prefix + "/fastcgi;\n  uwsgi_temp_path " + prefix +
-                                "/uwsgi;\n  scgi_temp_path " + prefix + "/scgi;\n");
+  conf = std::regex_replace(conf, std::regex(R"(http \{\n)"), "http {\n" + voxel::test::nginx_temp_paths(prefix));
   return conf;
 }
 
@@ -84,25 +71,20 @@ class Replicas : public ::testing::Test {
       ports_.push_back(voxel::test::start_voxel_serve(*replicas_.back()));
     }
     chmod(dir_.path().c_str(), 0755);  // nginx workers run as an unprivileged user
-    nginx_port_ = free_port();
+    nginx_port_ = free_loopback_port();
     std::ofstream(dir_ / "nginx.conf") << test_nginx_conf(dir_.path(), nginx_port_, ports_);
-    nginx_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{kNginx, "-p", dir_.path(), "-c", dir_ / "nginx.conf", "-g", "daemon off;"},
-        std::map<std::string, std::string>{}, dir_ / "nginx.stderr");
+    nginx_ = std::make_unique<NginxProcess>(dir_.path(), dir_ / "nginx.conf");
     ASSERT_TRUE(voxel::test::wait_for_http(nginx_port_, "/healthz", std::chrono::seconds(10)))
         << "nginx did not come up; see " << dir_ / "error.log";
   }
   void TearDown() override {
-    if (nginx_) {
-      nginx_->signal(SIGQUIT);  // graceful nginx stop
-      nginx_->wait(std::chrono::seconds(5));
-    }
+    if (nginx_) nginx_->stop();  // graceful (SIGQUIT), bounded
   }
 
   TempDir dir_;
   std::vector<std::unique_ptr<ChildProcess>> replicas_;
   std::vector<int> ports_;
-  std::unique_ptr<ChildProcess> nginx_;
+  std::unique_ptr<NginxProcess> nginx_;
   int nginx_port_ = 0;
 };
 
