@@ -141,7 +141,18 @@ json schemas() {
   dataset["properties"]["height_range_m"] = {
       {"type", "object"}, {"properties", {{"min", {{"type", "number"}}}, {"max", {{"type", "number"}}}}}};
   dataset["properties"]["version"] = {{"type", "string"}};
-  dataset["properties"]["epsg"] = {{"type", "integer"}, {"nullable", true}};
+  dataset["properties"]["epsg"] = {
+      {"type", "integer"}, {"nullable", true}, {"description", "EPSG code; of the horizontal part for a compound CRS"}};
+  dataset["properties"]["vertical_epsg"] = {
+      {"type", "integer"}, {"nullable", true}, {"description", "EPSG code of a compound CRS's vertical part"}};
+  dataset["properties"]["unit"] = {
+      {"type", "object"},
+      {"nullable", true},
+      {"description", "The unit of the source heights (elevation.source_unit, unit_factor, unit_from)"},
+      {"properties",
+       {{"source_unit", {{"type", "string"}}},
+        {"unit_factor", {{"type", "number"}, {"description", "metres per source unit"}}},
+        {"from", {{"type", "string"}, {"nullable", true}}}}}};
   dataset["properties"]["bounds"] = {{"type", "object"},
                                      {"nullable", true},
                                      {"properties",

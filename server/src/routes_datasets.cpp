@@ -59,10 +59,29 @@ json details(const DatasetEntry& d) {
   j["height_range_m"] = {{"min", info.min_m}, {"max", info.max_m}};
   j["version"] = info.version;
   j["bounds"] = lonlat_bounds(d);
-  if (d.manifest && d.manifest->extra.contains("crs") && d.manifest->extra["crs"].contains("epsg"))
-    j["epsg"] = d.manifest->extra["crs"]["epsg"];
-  else
-    j["epsg"] = nullptr;
+  // A compound CRS (issue 26) answers its horizontal code as `epsg` and its vertical one beside it.
+  j["epsg"] = nullptr;
+  j["vertical_epsg"] = nullptr;
+  if (d.manifest && d.manifest->extra.contains("crs") && d.manifest->extra["crs"].is_object()) {
+    const json& crs = d.manifest->extra["crs"];
+    auto code = [&](const char* key) { return crs.contains(key) && crs[key].is_number_integer() ? crs[key] : json(); };
+    j["epsg"] = code("epsg");
+    if (!code("vertical_epsg").is_null()) {
+      j["epsg"] = code("horizontal_epsg");
+      j["vertical_epsg"] = code("vertical_epsg");
+    }
+  }
+  // The unit the source heights were in and its factor to metres; null when not recorded (map
+  // pairs, datasets made before the unit was recorded).
+  j["unit"] = nullptr;
+  if (d.manifest && d.manifest->extra.contains("elevation")) {
+    const json& e = d.manifest->extra["elevation"];
+    if (e.is_object() && e.contains("source_unit") && e["source_unit"].is_string() && e.contains("unit_factor") &&
+        e["unit_factor"].is_number())
+      j["unit"] = {{"source_unit", e["source_unit"]},
+                   {"unit_factor", e["unit_factor"]},
+                   {"from", e.contains("unit_from") ? e["unit_from"] : json()}};
+  }
   // Nodata (issue 10): null when the dataset has none (map pairs, fully filled DEMs).
   if (d.manifest && d.manifest->nodata_code)
     j["nodata"] = {{"code", *d.manifest->nodata_code},

@@ -16,6 +16,7 @@ add_executable(test_server
   test_field_names.cpp
   test_formats_lanes.cpp
   test_scene_params.cpp
+  dataset_unit_test.cpp
 )
 target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_codec voxel_geographiclib GTest::gtest_main)
 add_dependencies(test_server voxel)
