@@ -63,6 +63,7 @@ void run(IngestFlags& f, const CLI::App& cmd) {
   try {
     IngestResult r = ingest(o, progress);
     reporter->finish();
+    for (const auto& w : r.warnings) std::cerr << "voxel ingest: warning: " << w << "\n";
     if (f.json)
       std::cout << r.summary().dump(2) << "\n";
     else if (!cli::quiet())
@@ -112,7 +113,7 @@ void add_ingest_command(CLI::App& app) {
       ->check(CLI::IsMember({"mean", "max"}))
       ->capture_default_str();
   cmd->add_option("--fill-distance", o.fill_distance,
-                  "fill voids at most N samples from valid data (0: none); the rest stay nodata")
+                  "fill voids that valid data encloses, at most N samples from it (0: none); the rest stay nodata")
       ->capture_default_str();
   cmd->add_option("--nodata-as", flags->nodata_as, "what nodata is: void (no terrain) or sea (water at the sea level)")
       ->check(CLI::IsMember({"void", "sea"}))
@@ -126,6 +127,9 @@ void add_ingest_command(CLI::App& app) {
   cmd->add_option("--bands", o.bands, "imagery bands as R,G,B (1-based), e.g. 3,2,1 for Landsat natural colour")
       ->delimiter(',')
       ->expected(3);
+  cmd->add_option("--stretch", o.stretch,
+                  "imagery contrast stretch per band: none, minmax or pLOW-HIGH percent clip (default p2-98, none "
+                  "for 8-bit RGB)");
   cmd->add_option("--resampling", flags->resampling, "warp resampling of the DEM and the imagery")
       ->check(CLI::IsMember({"nearest", "bilinear", "cubic", "lanczos"}))
       ->capture_default_str();

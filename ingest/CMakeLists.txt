@@ -7,9 +7,11 @@ add_library(voxel_ingest
   src/dem_reader.cpp
   src/work_dem.cpp
   src/void_fill.cpp
+  src/enclosed_voids.cpp
   src/pyramid_writer.cpp
   src/hillshade.cpp
   src/imagery.cpp
+  src/imagery_bands.cpp
   src/colorize.cpp
   src/relief_colors.cpp
   src/ambient_occlusion.cpp

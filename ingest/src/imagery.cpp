@@ -16,29 +16,29 @@ std::vector<char*> argv_of(std::vector<std::string>& args) {
   return argv;
 }
 
-// A virtual RGB(A) view of one imagery file, chosen from its bands.
-DatasetPtr rgb_view(GDALDatasetH src, const std::string& path, const std::vector<int>& chosen) {
-  const int bands = GDALGetRasterCount(src);
-  GDALRasterBandH b1 = GDALGetRasterBand(src, 1);
-  std::vector<std::string> args = {"-of", "VRT"};
-  if (!chosen.empty()) {
-    for (int b : chosen) {
-      if (b > bands)
-        throw Error("--bands",
-                    "band " + std::to_string(b) + " asked for, but " + path + " has " + std::to_string(bands));
-      args.insert(args.end(), {"-b", std::to_string(b)});
-    }
-  } else if (GDALGetRasterColorTable(b1) != nullptr) {
+// A virtual 8-bit RGB(A) view of one imagery file: its plan's bands, stretched.
+DatasetPtr rgb_view(GDALDatasetH src, const std::string& path, const BandPlan& plan) {
+  std::vector<std::string> args = {"-of", "VRT", "-ot", "Byte"};
+  if (plan.palette) {
     args.insert(args.end(), {"-expand", "rgba"});
-  } else if (bands >= 3) {
-    args.insert(args.end(), {"-b", "1", "-b", "2", "-b", "3"});
-    for (int k = 4; k <= bands; ++k)
-      if (GDALGetRasterColorInterpretation(GDALGetRasterBand(src, k)) == GCI_AlphaBand) {
-        args.insert(args.end(), {"-b", std::to_string(k)});
-        break;
-      }
   } else {
-    args.insert(args.end(), {"-b", "1", "-b", "1", "-b", "1"});
+    for (int b : plan.colour) args.insert(args.end(), {"-b", std::to_string(b)});
+    if (plan.alpha) args.insert(args.end(), {"-b", std::to_string(plan.alpha)});
+  }
+  if (plan.stretch.kind != Stretch::Kind::none) {
+    // A nodata value survives the VRT as that value: stretched pixels go to [1, 255] and nodata
+    // to 0, so that no valid pixel is read as nodata by the warper.
+    bool nodata = false;
+    for (int b : plan.colour) {
+      int has = 0;
+      GDALGetRasterNoDataValue(GDALGetRasterBand(src, b), &has);
+      nodata = nodata || has;
+    }
+    const std::string out_low = nodata ? "1" : "0";
+    for (int i = 0; i < 3; ++i)
+      args.insert(args.end(), {"-scale_" + std::to_string(i + 1), std::to_string(plan.range[std::size_t(i)][0]),
+                               std::to_string(plan.range[std::size_t(i)][1]), out_low, "255"});
+    if (nodata) args.insert(args.end(), {"-a_nodata", "0"});
   }
   auto argv = argv_of(args);
   GDALTranslateOptions* opts = GDALTranslateOptionsNew(argv.data(), nullptr);
@@ -73,12 +73,15 @@ Imagery warp_onto(const std::vector<std::string>& paths, const Grid& grid, bool 
   GDALSetProjection(dst.get(), grid.wkt.c_str());
   GDALSetRasterColorInterpretation(GDALGetRasterBand(dst.get(), 4), GCI_AlphaBand);
 
-  for (const auto& path : paths) {
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    const std::string& path = paths[k];
     DatasetPtr src = open_raster(path);
     double gt[6];
     if (GDALGetGeoTransform(src.get(), gt) != CE_None || GDALGetSpatialRef(src.get()) == nullptr)
       throw Error(path, "has no georeferencing (CRS and geotransform), so it cannot be placed on the DEM");
-    DatasetPtr view = rgb_view(src.get(), path, options.bands);
+    const BandPlan plan =
+        k < options.plans.size() ? options.plans[k] : plan_bands(src.get(), path, options.bands, options.stretch);
+    DatasetPtr view = rgb_view(src.get(), path, plan);
     // Coverage of this file alone decides "does not overlap": warp into a scratch alpha first.
     DatasetPtr probe(GDALCreate(GDALGetDriverByName("MEM"), "", w, h, 4, GDT_Byte, nullptr));
     GDALSetGeoTransform(probe.get(), const_cast<double*>(grid.gt.data()));
@@ -141,7 +144,21 @@ void check_imagery_overlap(const std::vector<std::string>& paths, const Grid& gr
   coarse.width = (grid.width + f - 1) / f;
   coarse.height = (grid.height + f - 1) / f;
   for (int k : {1, 2, 4, 5}) coarse.gt[k] *= f;
-  for (const auto& p : paths) warp_onto({p}, coarse, true, options);
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    ImageryOptions one = options;
+    one.plans.clear();
+    if (k < options.plans.size()) one.plans = {options.plans[k]};
+    warp_onto({paths[k]}, coarse, true, one);
+  }
+}
+
+void plan_imagery(const std::vector<std::string>& paths, ImageryOptions& options) {
+  ensure_gdal();
+  options.plans.clear();
+  for (const auto& path : paths) {
+    DatasetPtr src = open_raster(path);
+    options.plans.push_back(plan_bands(src.get(), path, options.bands, options.stretch));
+  }
 }
 
 }  // namespace voxel::ingest_detail

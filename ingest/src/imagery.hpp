@@ -1,20 +1,25 @@
 #pragma once
 // Imagery reprojected and resampled (GDAL's warper; bilinear unless --resampling) onto the DEM's
-// ingest grid. With --bands R,G,B those bands (1-based) are the colour; otherwise RGB(A) rasters
-// use bands 1-3 (and an alpha band when one is marked so); a single grey band is used for R, G
-// and B; palette rasters are expanded to RGBA. Several files: later ones win where
-// they cover. Source nodata values are honoured (not painted).
+// ingest grid, as 8-bit RGB: the bands and the stretch of imagery_bands.hpp. Several files: later
+// ones win where they cover. Source nodata values are honoured (not painted).
 #include <string>
 #include <vector>
 
 #include "grid.hpp"
+#include "imagery_bands.hpp"
 
 namespace voxel::ingest_detail {
 
 struct ImageryOptions {
-  std::vector<int> bands;               // empty: automatic (see above)
+  std::vector<int> bands;               // --bands: empty for automatic (imagery_bands.hpp)
+  Stretch stretch;                      // --stretch
   std::string resampling = "bilinear";  // a gdalwarp -r kernel name
+  std::vector<BandPlan> plans;          // per file, from plan_imagery; empty: planned on each warp
 };
+
+// Plans every file's bands and stretch once (the stretch reads every pixel of its bands) into
+// options.plans. Throws Error(path, ...) for a file that is not a raster, Error("--bands", ...).
+void plan_imagery(const std::vector<std::string>& paths, ImageryOptions& options);
 
 struct Imagery {
   RgbRaster rgb;

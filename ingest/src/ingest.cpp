@@ -2,8 +2,9 @@
 // stages, each a named function here:
 //   1. open_dem (dem_reader) decides the grid (kept or warped); plan_color decides the colour base
 //   2. materialise_dem copies it once into a work folder inside the dataset's temporary folder,
-//      counting the voids and filling those within --fill-distance in the same pass (work_dem,
-//      void_fill); the rest stay nodata (NaN here, code 0 in the tiles)
+//      marking the voids, then fills those that valid data encloses within --fill-distance in a
+//      pass over the copy (work_dem, enclosed_voids, void_fill); the rest stay nodata (NaN here,
+//      code 0 in the tiles)
 //   3. fit_wrap: for a periodic map, the wrap corrections from the edge rows (periodic)
 //   4. height_range (quantisation needs it before any tile): from the copy, or a pass over the
 //      corrected strips for a periodic map
@@ -13,7 +14,8 @@
 //      renames into place).
 // Memory is bounded by the strip: (tile + 2 * halo) rows x width x ~20 bytes, halo = 1 row, or
 // with --shadows the rows the sun line can cross (relief * z / (tan(altitude) * cell)), plus the
-// pyramid buffers (~2 tile rows x width x 7 bytes) and GDAL's block cache (capped at 64 MiB).
+// pyramid buffers (~2 tile rows x width x 7 bytes) and GDAL's block cache (capped at 64 MiB), plus
+// the fill's one bit per sample (enclosed_voids.hpp).
 #include "voxel/ingest/ingest.hpp"
 
 #include <unistd.h>
@@ -89,6 +91,7 @@ void validate(const IngestOptions& o) {
     for (int b : o.bands)
       if (b < 1) throw Error("--bands", std::to_string(b) + " is not a band number (1-based)");
   }
+  parse_stretch(o.stretch);  // refused before any work
   if (o.color == ColorMode::relief && o.relief_colors.empty())
     throw Error("--color", "relief needs --relief-colors FILE or a named ramp (hypsometric, grey, bathymetric)");
   if (o.color == ColorMode::imagery && o.imagery.empty())
@@ -145,9 +148,10 @@ std::unique_ptr<DatasetWriter> open_writer(const IngestOptions& o, const Manifes
 // What the colour options decide before any pixel is read.
 struct ColorPlan {
   Base base = Base::tint;
-  ReliefRamp ramp;        // unresolved until the height range is known (resolve_ramp)
-  bool use_ramp = false;  // the ramp colours (relief) or fills imagery gaps
-  ImageryOptions imagery;
+  ReliefRamp ramp;         // unresolved until the height range is known (resolve_ramp)
+  bool use_ramp = false;   // the ramp colours (relief) or fills imagery gaps
+  ImageryOptions imagery;  // with every file's bands and stretch planned
+  std::vector<std::string> warnings;
 };
 
 // Reads the ramp and checks the imagery's overlap first, so a bad file fails before pixel work.
@@ -162,17 +166,23 @@ ColorPlan plan_color(const IngestOptions& o, const Grid& grid) {
   else if (o.color == ColorMode::imagery || (o.color == ColorMode::automatic && !o.imagery.empty()))
     c.base = Base::imagery;
   c.imagery.bands = o.bands;
+  c.imagery.stretch = parse_stretch(o.stretch);
   c.imagery.resampling = resampling_name(o.resampling);
   // Percentages of the ramp are of the valid range; imagery with gaps also falls back to the ramp.
   c.use_ramp = !o.relief_colors.empty() && (c.base == Base::relief || c.base == Base::imagery);
-  if (c.base == Base::imagery) check_imagery_overlap(o.imagery, grid, c.imagery);
+  if (c.base == Base::imagery) {
+    plan_imagery(o.imagery, c.imagery);
+    for (const auto& plan : c.imagery.plans)
+      if (!plan.warning.empty()) c.warnings.push_back(plan.warning);
+    check_imagery_overlap(o.imagery, grid, c.imagery);
+  }
   return c;
 }
 
 // The work raster lives inside the temporary dataset folder, so every exit path removes it.
 std::unique_ptr<WorkDem> materialise_dem(const IngestOptions& o, const DemSource& src, const std::string& work_dir) {
   std::filesystem::create_directories(work_dir);
-  auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, o.tile, o.fill_distance);
+  auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, o.tile, o.fill_distance, o.periodic);
   if (o.periodic && work->nodata() > 0)
     throw Error("--periodic", std::to_string(work->nodata()) + " samples of " + o.dem +
                                   " stay nodata with --fill-distance " + std::to_string(o.fill_distance) +
@@ -360,7 +370,10 @@ nlohmann::json source_list(const IngestOptions& o, const ColorPlan& color) {
   };
   add_source(o.dem, "dem");
   if (color.base == Base::imagery)
-    for (const auto& im : o.imagery) add_source(im, "imagery");
+    for (std::size_t k = 0; k < o.imagery.size(); ++k) {
+      add_source(o.imagery[k], "imagery");
+      sources.back().update(to_json(color.imagery.plans[k]));  // the bands and stretch used
+    }
   return sources;
 }
 
@@ -369,6 +382,7 @@ struct Elevation {
   Quantizer q;
   HeightRange range;
   std::int64_t voids_filled = 0, nodata_samples = 0;
+  std::int64_t voids = 0, enclosed_voids = 0;  // before filling; of which valid data encloses
 };
 
 // The manifest's keys beyond the grid: docs/design.md's, the rest in extra.
@@ -403,7 +417,8 @@ void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const C
         {"source", o.relief_colors}, {"file", color.ramp.source}, {"sha256", sha256_file(color.ramp.source)}};
   if (color.base == Base::imagery)
     x["imagery"] = {{"bands", o.bands.empty() ? nlohmann::json("auto") : nlohmann::json(o.bands)},
-                    {"resampling", resampling_name(o.resampling)}};
+                    {"resampling", resampling_name(o.resampling)},
+                    {"stretch", color.imagery.stretch.text()}};
   if (o.ao)
     x["ambient_occlusion"] = {{"method", "sky-view factor 1 - mean sin(horizon angle)"},
                               {"directions", o.ao_directions},
@@ -415,6 +430,10 @@ void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const C
                   {"height", o.lod_height == LodHeight::max ? "max" : "mean"},
                   {"nodata", "only where all 2 x 2 children are; height and colour from the valid children"}};
   x["fill_distance"] = o.fill_distance;
+  x["fill"] = {{"rule", "enclosed voids within fill_distance"},
+               {"method", "laplace"},
+               {"voids", e.voids},
+               {"enclosed_voids", e.enclosed_voids}};
   if (o.periodic) x["periodic_band"] = wrap.band;
   x["sources"] = source_list(o, color);
   x["generator"] = std::string("voxel ") + VOXEL_VERSION;
@@ -428,8 +447,8 @@ void write_vrts_and_commit(DatasetWriter& writer, const Manifest& m, const Grid&
   writer.commit(m);
 }
 
-IngestResult result_of(const IngestOptions& o, const Manifest& m, const Elevation& e, const PyramidWriter& pyramid,
-                       std::chrono::steady_clock::time_point t0) {
+IngestResult result_of(const IngestOptions& o, const Manifest& m, const Elevation& e, const ColorPlan& color,
+                       const PyramidWriter& pyramid, std::chrono::steady_clock::time_point t0) {
   IngestResult result;
   result.out = o.out;
   result.width = m.width;
@@ -442,6 +461,7 @@ IngestResult result_of(const IngestOptions& o, const Manifest& m, const Elevatio
   result.max_m = e.range.max_m;
   result.voids_filled = e.voids_filled;
   result.nodata_samples = e.nodata_samples;
+  result.warnings = color.warnings;
   result.max_quantisation_error_m = pyramid.max_error_level0();
   result.manifest = m.to_json();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -463,7 +483,8 @@ nlohmann::json IngestResult::summary() const {
           {"voids_filled", voids_filled},
           {"nodata_samples", nodata_samples},
           {"max_quantisation_error_m", max_quantisation_error_m},
-          {"seconds", seconds}};
+          {"seconds", seconds},
+          {"warnings", warnings}};
 }
 
 IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
@@ -483,7 +504,7 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   auto writer = open_writer(o, m);
   ColorPlan color = plan_color(o, src.grid);
 
-  // 2. The work copy of the DEM, voids filled.
+  // 2. The work copy of the DEM, the voids that valid data encloses filled.
   const std::string work_dir = writer->temp_dir() + "/.work";
   report(0.05, "read");
   auto work = materialise_dem(o, src, work_dir);
@@ -495,6 +516,8 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   e.range = height_range(*work, wrap, o.tile);
   e.voids_filled = work->filled();
   e.nodata_samples = work->nodata();
+  e.voids = work->voids();
+  e.enclosed_voids = work->enclosed();
   e.q = Quantizer::from_range(o.bits, e.range.min_m, e.range.max_m, e.nodata_samples > 0);
   if (color.use_ramp) color.ramp = color.ramp.resolved(e.range.min_m, e.range.max_m);
   report(0.2, "range");
@@ -509,7 +532,7 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   describe(m, o, src, color, e, wrap, pyramid.max_error_level0());
   write_vrts_and_commit(*writer, m, src.grid);
   report(1.0, "done");
-  return result_of(o, m, e, pyramid, t0);
+  return result_of(o, m, e, color, pyramid, t0);
 }
 
 }  // namespace voxel

@@ -43,7 +43,7 @@ void WorkDem::read_source(const DemSource& src, int y0, int y1, Raster<float>& w
 }
 
 WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::string& dem_path, int strip_rows,
-                 int fill_distance)
+                 int fill_distance, bool periodic)
     : path_(work_dir + "/dem.f32"),
       dir_(work_dir),
       dem_path_(dem_path),
@@ -51,36 +51,63 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
       height_(src.grid.height) {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
   if (fd_ < 0) throw Error(work_dir, "cannot create the work raster (" + std::string(std::strerror(errno)) + ")");
-  // A rolling window of source rows [wa, wb): the strip plus fill_distance rows either side,
-  // so one read of the source serves both the copy and the fill.
-  const int halo = std::max(0, fill_distance);
-  Raster<float> win(width_, 0);
-  int wa = 0, wb = 0;
+  // Pass 1: the copy, with the voids marked for the enclosure test.
+  const bool fill = fill_distance > 0;
+  EnclosedVoids voids(fill ? width_ : 0, fill ? height_ : 0);
   for (int y0 = 0; y0 < height_; y0 += strip_rows) {
     const int y1 = std::min(height_, y0 + strip_rows);
-    const int need = std::min(height_, y1 + halo);
-    if (need > wb) {
-      read_source(src, wb, need, win);
-      wb = need;
-    }
-    Raster<float> z = fill_rows(win, wa, y0, y1, fill_distance, filled_);
-    for (float v : z.v)
-      if (!std::isnan(v)) {
+    Raster<float> z(width_, 0);
+    read_source(src, y0, y1, z);
+    for (int r = 0; r < z.height; ++r)
+      for (int c = 0; c < width_; ++c) {
+        const float v = z.at(c, r);
+        if (std::isnan(v)) {
+          if (fill) voids.mark_void(c, y0 + r);
+          continue;
+        }
         min_ = std::min(min_, double(v));
         max_ = std::max(max_, double(v));
       }
     write_all(z.v.data(), z.v.size() * sizeof(float), off_t(y0) * width_ * off_t(sizeof(float)));
-    // Keep only the rows the next strip's fill can reach.
-    const int keep_from = std::max(wa, y1 - halo);
-    win.v.erase(win.v.begin(), win.v.begin() + std::ptrdiff_t(std::size_t(keep_from - wa) * width_));
-    win.height -= keep_from - wa;
-    wa = keep_from;
   }
   // The source's blocks are not needed again: drop them from GDAL's cache (peak memory).
   GDALFlushCache(src.dataset());
   if (src.warped) GDALFlushCache(src.source.get());
   const std::int64_t total = std::int64_t(width_) * height_;
   if (voids_ == total) throw Error(dem_path, "has no valid elevation samples (all nodata or NaN)");
+  if (!fill || voids_ == 0) return;
+  if (!periodic) voids.clear_outside();
+  enclosed_ = voids.count();
+  if (enclosed_ == 0) return;
+
+  // Pass 2: the fill, over a rolling window of unfilled rows [wa, wb) read back from the copy:
+  // the strip plus fill_halo rows either side. Rows are read before their strip is written, so
+  // only original valid samples are fixed values of the solve.
+  const int halo = fill_halo(fill_distance);
+  Raster<float> win(width_, 0);
+  int wa = 0, wb = 0;
+  for (int y0 = 0; y0 < height_; y0 += strip_rows) {
+    const int y1 = std::min(height_, y0 + strip_rows);
+    const int need = std::min(height_, y1 + halo);
+    if (need > wb) {
+      Raster<float> more = rows(wb, need, false);
+      win.v.insert(win.v.end(), more.v.begin(), more.v.end());
+      win.height += more.height;
+      wb = need;
+    }
+    const std::int64_t before = filled_;
+    Raster<float> z = fill_rows(win, wa, y0, y1, fill_distance, voids, filled_);
+    if (filled_ > before) {
+      // A harmonic fill stays within its rim's heights; the clamp only removes the solver's residue.
+      for (float& v : z.v)
+        if (!std::isnan(v)) v = float(std::clamp(double(v), min_, max_));
+      write_all(z.v.data(), z.v.size() * sizeof(float), off_t(y0) * width_ * off_t(sizeof(float)));
+    }
+    const int keep_from = std::max(wa, y1 - halo);
+    win.v.erase(win.v.begin(), win.v.begin() + std::ptrdiff_t(std::size_t(keep_from - wa) * width_));
+    win.height -= keep_from - wa;
+    wa = keep_from;
+  }
 }
 
 WorkDem::~WorkDem() {

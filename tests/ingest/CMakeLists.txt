@@ -10,6 +10,8 @@ add_executable(test_ingest
   test_bands_resampling.cpp
   test_pyramid_rule.cpp
   test_earth_radius.cpp
+  fill_rule_test.cpp
+  imagery_stretch_test.cpp
 )
 target_link_libraries(test_ingest PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
 gtest_discover_tests(test_ingest PROPERTIES LABELS "ingest" DISCOVERY_TIMEOUT 60)

@@ -137,6 +137,8 @@ TEST_F(Cli, BadInputsExitNonZeroNamingTheFileOrOption) {
       {cat(q(good), " --color relief"), "--color"},
       {cat(q(good), " --ao --ao-radius 0"), "--ao-radius"},
       {cat(q(good), " --bands 3,2"), "--bands"},
+      {cat(q(good), " --stretch p98-2"), "--stretch"},
+      {cat(q(good), " --stretch pfoo"), "--stretch"},
       {cat(q(good), " --resampling sinc"), "--resampling"},
   };
   for (const auto& c : cases) {

@@ -193,9 +193,11 @@ TEST_F(Dataset, NodataAndNanVoidsAreFilledAndCounted) {
   o.dem = dem;
   o.out = path("ds");
   auto r = voxel::ingest(o);
-  EXPECT_EQ(r.voids_filled, 28);
+  // 25 + 2 enclosed voids; the NaN in the last column touches the edge: outside, kept nodata.
+  EXPECT_EQ(r.voids_filled, 27);
   DatasetReader ds(o.out);
-  EXPECT_EQ(ds.m.voids_filled, 28);
+  EXPECT_EQ(ds.m.voids_filled, 27);
+  EXPECT_EQ(ds.code(0, 59, 30), 0);
   EXPECT_GE(ds.m.min_m, 100.0 - 1e-9);  // -9999 is not a height
   for (int j = 10; j < 15; ++j)
     for (int i = 20; i < 25; ++i) EXPECT_NEAR(ds.metres(0, i, j), 100.0 + i + 0.5 * j, 2.0) << i << "," << j;

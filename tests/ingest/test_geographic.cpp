@@ -153,19 +153,19 @@ TEST_F(Geographic, RmnpDemDrapedWithItsImageryEqualsGdalwarpTimesShade) {
   EXPECT_LE(worst, 2);
 }
 
-TEST_F(Geographic, LuxembourgNodataMaskIsFilledAndCountedWithALargeFillDistance) {
+TEST_F(Geographic, LuxembourgOutsideItsBorderStaysNodataEvenWithALargeFillDistance) {
   const std::string dem = shared_geotiff("luxembourg_elev.tif");
   SKIP_WITHOUT_SHARED(dem);
   voxel::IngestOptions o;
   o.dem = dem;
   o.out = path("ds");
-  o.fill_distance = 1000;  // everything (the default 16 keeps the far outside as nodata)
+  o.fill_distance = 1000;  // would reach every void: the outside is not enclosed, so none is filled
   auto r = voxel::ingest(o);
-  EXPECT_GE(r.voids_filled, 3000);  // 46 % of the source grid is outside the border
-  EXPECT_EQ(r.nodata_samples, 0);
-  EXPECT_GE(r.min_m, 141 - 1e-3);  // fills interpolate between valid heights
+  EXPECT_GE(r.nodata_samples, 3000);  // 46 % of the source grid is outside the border
+  EXPECT_GE(r.min_m, 141 - 1e-3);
   EXPECT_LE(r.max_m, 547 + 1e-3);
   EXPECT_EQ(DatasetReader(o.out).m.voids_filled, r.voids_filled);
+  EXPECT_EQ(r.manifest["fill"]["enclosed_voids"], r.voids_filled);  // every enclosed void is in reach
 }
 
 }  // namespace

@@ -8,9 +8,9 @@
 // pixel (i, j). A geographic DEM is warped (bilinear) to the UTM/UPS zone of its centre
 // (GeographicLib UTMUPS::StandardZone) unless target_crs is given.
 //
-// Nodata: voids (the DEM's nodata, NaN, outside a warp's footprint) within fill_distance samples of
-// valid data are filled; the rest stay nodata, stored with elevation.nodata_code and never read
-// as heights (hillshade, shadows, pyramid). docs/ingest.md has the details.
+// Nodata: voids (the DEM's nodata, NaN, outside a warp's footprint) that valid data encloses and
+// that lie within fill_distance samples of valid data are filled; the rest stay nodata, stored with
+// elevation.nodata_code and never read as heights (hillshade, shadows, pyramid). docs/ingest.md has the details.
 //
 // Memory is bounded by strips of one tile row (docs/ingest.md, "Streaming and memory"). Inputs
 // above kMaxIngestSamples are refused before any pixel is read.
@@ -58,7 +58,8 @@ struct IngestOptions {
   bool ao = false;            // bake the sky-view factor (ambient occlusion) into the colour
   int ao_directions = 16;     // horizon directions, [4, 360]
   int ao_radius = 32;         // horizon search radius in samples, [1, 1024]
-  std::vector<int> bands;     // imagery bands as R,G,B (1-based), e.g. {3, 2, 1}; empty: 1-3 / grey / palette
+  std::vector<int> bands;     // imagery bands as R,G,B (1-based), e.g. {3, 2, 1}; empty: by colour interpretation
+  std::string stretch;  // imagery stretch: "" (auto), none, minmax, pLOW-HIGH (percentiles, 0 <= LOW < HIGH <= 100)
   Resampling resampling = Resampling::bilinear;  // for warping the DEM and the imagery
 };
 
@@ -70,8 +71,9 @@ struct IngestResult {
   std::int64_t voids_filled = 0;
   std::int64_t nodata_samples = 0;  // level-0 samples left nodata (code 0) after filling
   double seconds = 0;
-  nlohmann::json manifest;         // the manifest written
-  nlohmann::json summary() const;  // what `--json` prints
+  std::vector<std::string> warnings;  // e.g. imagery bands guessed; the CLI prints them on stderr
+  nlohmann::json manifest;            // the manifest written
+  nlohmann::json summary() const;     // what `--json` prints
 };
 
 // fraction in [0, 1]; stage names the current step ("read", "hillshade", "tiles L0", ...).
