@@ -62,7 +62,7 @@ TEST(BadInput, TruncatedPngNamesTheFile) {
   TempDir dir;
   Image img(200, 200);
   for (std::size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = std::uint8_t(i * 31 % 251);
-  auto bytes = encode_png(img);
+  auto bytes = encode_png(img, {});
   write_bytes(dir / "cut.png", std::string(bytes.begin(), bytes.begin() + bytes.size() / 2));
   auto msg = error_of([&] { read_png_rgb(dir / "cut.png"); });
   EXPECT_NE(msg.find("cut.png"), std::string::npos) << msg;
