@@ -55,8 +55,8 @@ std::vector<std::uint8_t> encode(int w, int h, int type, int depth, const std::u
 }  // namespace
 
 std::vector<std::uint8_t> encode_png_libpng(const Image& image, int level, bool filter_none) {
-  return encode(image.width, image.height, PNG_COLOR_TYPE_RGB, 8, image.rgb.data(), std::size_t(image.width) * 3,
-                level, filter_none, false);
+  return encode(image.width, image.height, PNG_COLOR_TYPE_RGB, 8, image.rgb.data(), std::size_t(image.width) * 3, level,
+                filter_none, false);
 }
 
 std::vector<std::uint8_t> encode_png_libpng(const GreyImage& image, int level, bool filter_none) {

@@ -17,7 +17,6 @@ namespace fs = std::filesystem;
 
 namespace voxel {
 
-
 DatasetWriter::DatasetWriter(std::string target_dir, Manifest manifest, bool overwrite)
     : target_(std::move(target_dir)), manifest_(std::move(manifest)), overwrite_(overwrite) {
   fs::path target = fs::absolute(target_);

@@ -9,9 +9,9 @@
 #include "http_error.hpp"
 #include "router.hpp"
 #include "voxel/codec/codec.hpp"
+#include "voxel/codec/png.hpp"
 #include "voxel/core/number_text.hpp"
 #include "voxel/render/png.hpp"
-#include "voxel/codec/png.hpp"
 #include "voxel/render/render.hpp"
 
 namespace voxel::server {

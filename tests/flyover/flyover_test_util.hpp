@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "voxel/render/map_pair.hpp"
 #include "voxel/codec/png.hpp"
+#include "voxel/render/map_pair.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/terrain.hpp"
 

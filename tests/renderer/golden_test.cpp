@@ -17,8 +17,8 @@
 
 #include "image_metrics.hpp"
 #include "test_terrain.hpp"
-#include "voxel/core/hash.hpp"
 #include "voxel/codec/png.hpp"
+#include "voxel/core/hash.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"
 
