@@ -107,8 +107,7 @@ TEST(BenchSuite, PresetTableStatesTheStepAsTheSweepTakesIt) {
         {"sizes", {{"error", {480, 270}}, {"large", {1280, 720}}}},
         {"reps", 1}}}};
   const std::string md = bench::results_markdown(results);
-  EXPECT_NE(md.find("| fast | nearest, step max(1, 0.015 d), 1x1, spans flat projected 0.25 step on, lod bias 1, "
-                    "fixed point |"),
+  EXPECT_NE(md.find("| fast | nearest, step max(1, 0.015 d), 1x1, spans flat projected 0.25 step on, lod bias 1 |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| reference | exact march + Illinois false position, double, 3x3 samples, level 0 |"),
