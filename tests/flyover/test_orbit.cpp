@@ -48,9 +48,9 @@ TEST(Orbit, CameraRunsTheCircleAtConstantAngularSpeedLookingAtTheCentre) {
     // Bearing from the centre: start 90 (east) + 1.5 turns * 360 * t / 6, clockwise from north (-y).
     const double bearing = std::atan2(dx, -dy) * 180 / std::numbers::pi;
     EXPECT_NEAR(angle_diff(bearing, 90 + 540 * f.t / 6), 0, 1e-9) << f.index;
-    const auto look = voxel::look_at_angles(256 - f.camera.x, 256 - f.camera.y, zc - f.camera.z);
-    EXPECT_NEAR(angle_diff(f.camera.heading_deg, look.heading_deg), 0, 1e-6) << f.index;
-    EXPECT_NEAR(f.camera.pitch_deg, look.pitch_deg, 1e-6) << f.index;
+    // It looks back at the centre: heading the bearing plus 180, pitch down the drop over 100 cells.
+    EXPECT_NEAR(angle_diff(f.camera.heading_deg, 90 + 540 * f.t / 6 + 180), 0, 1e-6) << f.index;
+    EXPECT_NEAR(f.camera.pitch_deg, std::atan((zc - f.camera.z) / 100) * 180 / std::numbers::pi, 1e-6) << f.index;
     EXPECT_NEAR(f.alt_m, 900, 1e-9);
   }
   EXPECT_NEAR(angle_diff(plan.frames.back().camera.heading_deg, plan.frames.front().camera.heading_deg), 180, 1e-6)
