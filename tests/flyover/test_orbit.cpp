@@ -7,7 +7,6 @@
 
 #include "flyover_test_util.hpp"
 #include "voxel/core/error.hpp"
-#include "voxel/core/look_at.hpp"
 #include "voxel/flyover/flyover.hpp"
 #include "voxel/render/render.hpp"
 
