@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The attacks of issue 11, black-box, against any build of `voxel serve` (not a ctest test: the
-regression tests are tests/server/test_hardening.cpp; this script shows what an old build did).
+regression tests are tests/server/hardening_test.cpp; this script shows what an old build did).
 
 usage: scripts/attack.py VOXEL_BINARY [SHARED_DATA_DIR]
 

@@ -10,7 +10,7 @@
 // samples neither occlude nor get a value (NaN); the ray stops where its exact point t (cos a,
 // sin a) leaves the outermost sample centres (wraps in x for a periodic map). Nearest samples instead of an exact line
 // integral: against a brute-force bilinear horizon scan the SVF differs by at most the tolerance measured in
-// tests/ingest (test_ao.cpp). Cost: N x radius lookups per sample (docs/ingest.md has the timing).
+// tests/ingest (ao_test.cpp). Cost: N x radius lookups per sample (docs/ingest.md has the timing).
 #include "grid.hpp"
 
 namespace voxel::ingest_detail {

@@ -1,22 +1,22 @@
 # Flyover tests: paths, spec errors, plans, frames/ZIP output, geographic paths, the CLI.
 add_executable(test_flyover
-  test_path.cpp
-  test_spec_errors.cpp
-  test_plan.cpp
-  test_output.cpp
-  test_geographic.cpp
-  test_cli.cpp
-  test_video.cpp
-  test_orbit.cpp
-  test_scene.cpp
+  path_test.cpp
+  spec_errors_test.cpp
+  plan_test.cpp
+  output_test.cpp
+  geographic_test.cpp
+  cli_test.cpp
+  video_test.cpp
+  orbit_test.cpp
+  scene_test.cpp
 )
 target_link_libraries(test_flyover PRIVATE voxel_flyover voxel_ingest voxel_geographiclib
   GTest::gtest_main voxel_test_support)
-add_dependencies(test_flyover voxel)  # test_cli runs the real executable
+add_dependencies(test_flyover voxel)  # cli_test runs the real executable
 gtest_discover_tests(test_flyover PROPERTIES LABELS "flyover" DISCOVERY_TIMEOUT 60)
 
 # Numeric extremes get their own executable so they carry the "extremes" label too.
-add_executable(test_flyover_extremes test_extremes.cpp)
+add_executable(test_flyover_extremes extremes_test.cpp)
 target_link_libraries(test_flyover_extremes PRIVATE voxel_flyover voxel_geographiclib GTest::gtest_main voxel_test_support)
 # gtest_discover_tests (CMake 3.25) loses all but the first of several labels: add from the source.
 gtest_add_tests(TARGET test_flyover_extremes TEST_LIST test_flyover_extremes_tests)

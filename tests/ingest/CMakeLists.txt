@@ -1,15 +1,15 @@
 # Ingest and georeferencing tests (GDAL builds the small DEMs; real DEMs from VOXEL_SHARED_DATA).
 add_executable(test_ingest
-  test_hillshade.cpp
-  test_dataset.cpp
-  test_bad_input.cpp
-  test_periodic.cpp
-  test_nodata.cpp
-  test_relief.cpp
-  test_ao.cpp
-  test_bands_resampling.cpp
-  test_pyramid_rule.cpp
-  test_earth_radius.cpp
+  hillshade_test.cpp
+  dataset_test.cpp
+  bad_input_test.cpp
+  periodic_test.cpp
+  nodata_test.cpp
+  relief_test.cpp
+  ao_test.cpp
+  bands_resampling_test.cpp
+  pyramid_rule_test.cpp
+  earth_radius_test.cpp
   vertical_unit_test.cpp
   fill_rule_test.cpp
   imagery_stretch_test.cpp
@@ -19,8 +19,8 @@ gtest_discover_tests(test_ingest PROPERTIES LABELS "ingest" DISCOVERY_TIMEOUT 60
 
 # Domain edges: poles, 80N, the antimeridian, the lat/lon limits of GeoRef.
 add_executable(test_ingest_extremes
-  test_georef.cpp
-  test_geographic.cpp
+  georef_test.cpp
+  geographic_test.cpp
 )
 target_link_libraries(test_ingest_extremes PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
 # gtest_discover_tests flattens a list-valued LABELS property (CMake 3.25), so these tests are
@@ -29,7 +29,7 @@ gtest_add_tests(TARGET test_ingest_extremes TEST_LIST ingest_extremes_tests)
 set_tests_properties(${ingest_extremes_tests} PROPERTIES LABELS "ingest;extremes")
 
 # The CLI tests run the real `voxel` executable (remote_input_test also a real nginx on 127.0.0.1).
-add_executable(test_ingest_cli test_cli.cpp units_cli_test.cpp remote_input_test.cpp)
+add_executable(test_ingest_cli cli_test.cpp units_cli_test.cpp remote_input_test.cpp)
 target_link_libraries(test_ingest_cli PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
 add_dependencies(test_ingest_cli voxel)
 gtest_discover_tests(test_ingest_cli PROPERTIES LABELS "ingest" DISCOVERY_TIMEOUT 60)

@@ -219,7 +219,7 @@ TEST(BadInput, SceneValuesAreChecked) {
 }
 
 // The renderer names its own fields, and lists every name it can throw: the server and the CLI
-// map each to a parameter (tests/server/test_field_names.cpp checks their table against the list).
+// map each to a parameter (tests/server/field_names_test.cpp checks their table against the list).
 TEST(BadInput, ErrorsNameTheRenderersFieldsAndEveryNameIsListed) {
   auto terrain = flat_terrain(16, 16, 0, true);
   const auto& listed = render_error_fields();

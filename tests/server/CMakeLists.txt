@@ -4,18 +4,18 @@ add_library(voxel_server_test_support STATIC server_test_support.cpp)
 target_link_libraries(voxel_server_test_support PUBLIC voxel_server voxel_ingest voxel_renderer PkgConfig::HTTPLIB GTest::gtest voxel_test_support)
 
 add_executable(test_server
-  test_config.cpp
-  test_render_api.cpp
-  test_routes.cpp
-  test_limits.cpp
-  test_geo.cpp
-  test_process.cpp
-  test_replicas.cpp
-  test_views_cors.cpp
-  test_camera_params.cpp
-  test_field_names.cpp
-  test_formats_lanes.cpp
-  test_scene_params.cpp
+  config_test.cpp
+  render_api_test.cpp
+  routes_test.cpp
+  limits_test.cpp
+  geo_test.cpp
+  process_test.cpp
+  replicas_test.cpp
+  views_cors_test.cpp
+  camera_params_test.cpp
+  field_names_test.cpp
+  formats_lanes_test.cpp
+  scene_params_test.cpp
   dataset_unit_test.cpp
 )
 target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_codec voxel_geographiclib GTest::gtest_main)
@@ -31,7 +31,7 @@ target_include_directories(param_domains_test PRIVATE ${VOXEL_SOURCE_DIR}/server
 gtest_discover_tests(param_domains_test PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
 
 # Tests probing numeric extremes carry the "extremes" label too.
-add_executable(test_server_extremes test_extremes.cpp)
+add_executable(test_server_extremes extremes_test.cpp)
 target_link_libraries(test_server_extremes PRIVATE voxel_server_test_support GTest::gtest_main)
 # gtest_discover_tests (CMake 3.25) loses all but the first of several labels: add from the source.
 gtest_add_tests(TARGET test_server_extremes TEST_LIST test_server_extremes_tests)
@@ -49,7 +49,7 @@ add_test(NAME server.openapi_redocly_lint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ru
 set_tests_properties(server.openapi_redocly_lint PROPERTIES LABELS "server;openapi" SKIP_RETURN_CODE 77 TIMEOUT 120)
 
 # Hardening (issue 11): attacks against a real server, each bounded to a few seconds.
-add_executable(test_server_hardening test_hardening.cpp request_framing_test.cpp)
+add_executable(test_server_hardening hardening_test.cpp request_framing_test.cpp)
 target_link_libraries(test_server_hardening PRIVATE voxel_server_test_support GTest::gtest_main)
 add_dependencies(test_server_hardening voxel)
 gtest_discover_tests(test_server_hardening PROPERTIES LABELS "server;hardening" DISCOVERY_TIMEOUT 60)

@@ -41,7 +41,7 @@ class GeoRef {
   // The Earth's radius of curvature for the render's curvature (issue 10), metres: the Gaussian
   // mean radius sqrt(M N) of the CRS's ellipsoid (OGR semi-major axis and flattening) at the
   // dataset's centre latitude. WGS 84: b = 6356752 m at the equator to a^2 / b = 6399594 m at the
-  // poles (tests/ingest/test_earth_radius.cpp holds it to GeographicLib's radii of curvature).
+  // poles (tests/ingest/earth_radius_test.cpp holds it to GeographicLib's radii of curvature).
   double earth_radius_m() const;
   int epsg() const;  // 0 when unknown
 

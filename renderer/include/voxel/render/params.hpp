@@ -5,7 +5,7 @@
 // The server's query parser, the CLI's flags and the flyover spec parser check values through it
 // (domain_error, choice_error); validate() and validate_scene() check the renderer's fields with
 // the same rows; the OpenAPI document and docs/api.md's table are generated from it (checked by
-// tests/server/test_camera_params.cpp), and tests/server/param_domains_test.cpp proves the three
+// tests/server/camera_params_test.cpp), and tests/server/param_domains_test.cpp proves the three
 // parsers accept and refuse the same values for every row.
 //
 // The renderer names its own fields in errors ("camera.fov_deg"); a front end names the

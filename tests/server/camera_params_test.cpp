@@ -106,7 +106,7 @@ TEST(CameraParamsDocs, DocsTableIsTheOneTheServerDocumentGives) {
   const auto doc = parse_json(res->body);
   const std::string expected = expected_table(doc);
   const std::string docs = read_file(std::string(VOXEL_SOURCE_DIR) + "/docs/api.md");
-  const std::string begin = "<!-- camera-params:begin (checked by tests/server/test_camera_params.cpp) -->\n";
+  const std::string begin = "<!-- camera-params:begin (checked by tests/server/camera_params_test.cpp) -->\n";
   const std::string end = "<!-- camera-params:end -->";
   const auto b = docs.find(begin), e = docs.find(end);
   ASSERT_NE(b, std::string::npos) << "docs/api.md lacks the marker " << begin;
