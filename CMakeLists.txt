@@ -35,9 +35,10 @@ if(VOXEL_SANITIZE)
 endif()
 option(VOXEL_FUZZ "Build the libFuzzer targets (needs clang: CC=clang CXX=clang++)" OFF)
 if(VOXEL_FUZZ)
-  # Coverage for libFuzzer and the sanitizers over every library the targets link.
+  # Coverage for libFuzzer and the sanitizers over every library the targets link; line tables
+  # only (not -g): a crash's stack keeps its file:line at a fraction of the compile time.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g -O1)
+                      -fno-omit-frame-pointer -gline-tables-only -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -1,5 +1,7 @@
 # The team's benchmark room (built only with VOXEL_BENCHMARKS=ON): the speed/accuracy suite as a
 # library and the voxel-bench program, the Google Benchmark targets and the benchmark scripts.
+# Designated initializers leave fields at their defaults on purpose (tests/CMakeLists.txt says why).
+add_compile_options(-Wno-missing-field-initializers)
 file(GLOB VOXEL_BENCH_SUITE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 list(REMOVE_ITEM VOXEL_BENCH_SUITE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench_main.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/bench_png_main.cpp)

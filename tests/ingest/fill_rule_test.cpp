@@ -102,12 +102,15 @@ TEST_F(FillRule, FillDistanceZeroFillsNothingAndTheDistanceLimitsTheFill) {
         // The hole's centre is 7 samples from its rim: beyond 3.
         double d = 1e9;
         for (int jj = 0; jj < 70; ++jj)
-          for (int ii = 0; ii < 100; ++ii)
+          for (int ii = 0; ii < 100; ++ii) {
             if (!is_void(ii, jj)) d = std::min(d, std::hypot(ii - i, jj - j));
+          }
         const bool filled = ds.code(0, i, j) != 0;
         EXPECT_EQ(filled, !in_bay(i, j) && d <= n) << "n " << n << " at " << i << "," << j << " d " << d;
       }
-    if (n == 0) EXPECT_EQ(r.voids_filled, 0);
+    if (n == 0) {
+      EXPECT_EQ(r.voids_filled, 0);
+    }
   }
 }
 
@@ -175,7 +178,9 @@ TEST_F(FillRule, LuxembourgIsNeverFilledOutsideItsBorderWhileAHoleInsideIsAndABa
   auto bay = [&](int c, int r) { return r >= 30 && r < 33 && c >= 40; };
   for (int r = 0; r < l.z.h; ++r)
     for (int c = 0; c < l.z.w; ++c)
-      if (std::hypot(c - hc, r - hr) <= 5) ASSERT_NE(l.z.at(c, r), kNoData) << "the hole must be inside the data";
+      if (std::hypot(c - hc, r - hr) <= 5) {
+        ASSERT_NE(l.z.at(c, r), kNoData) << "the hole must be inside the data";
+      }
   ASSERT_NE(l.z.at(45, 31), kNoData) << "the bay must cut into the data";
   Lux cut = l;
   for (int r = 0; r < l.z.h; ++r)

@@ -175,6 +175,8 @@ TEST(SweepRange, ExtremeFieldsOfViewStayInRange) {
                 ++terrain_pixels;
               }
             }
-          if (pitch < 0 || fov > 90) EXPECT_GT(terrain_pixels, 0) << what;
+          if (pitch < 0 || fov > 90) {
+            EXPECT_GT(terrain_pixels, 0) << what;
+          }
         }
 }
