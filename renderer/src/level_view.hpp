@@ -70,6 +70,9 @@ class PinnedView {
   double z_of(std::uint16_t code) const { return z_scale_ * code + z_offset_; }
   double z_max() const { return z_max_; }
   double z_min() const { return z_min_; }
+  // The dataset's base, in cells: the sea level when water is shown, else its lowest height
+  // (min_m). Seen from outside, a non-periodic map's walls go down to it (map_edge.hpp).
+  double z_base() const { return map_.has_sea ? z_offset_ + z_scale_ * map_.sea_code : z_min_; }
 
   // Level the sweep reads at depth d: floor(log2(d / (n F)) + lod_bias), clamped to the pyramid.
   int level_for_depth(double d) const {

@@ -16,6 +16,7 @@
 #include <limits>
 
 #include "cancel.hpp"
+#include "map_edge.hpp"
 #include "strip.hpp"
 
 namespace voxel {
@@ -30,7 +31,7 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
   const int n = cx.n;
   const int rows = cam.height * n;
   const double F = view.focal * n, yh = view.horizon * n, zc = cam.z;
-  const double zmax = terrain.z_max();
+  const double zmax = terrain.z_max(), base = terrain.z_base();
   const double W = terrain.info().width, H = terrain.info().height;
   std::uint64_t steps = 0;
 
@@ -39,19 +40,12 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
     const double u = (s + 0.5 - 0.5 * cam.width * n) / F;
     const double vx = view.fx + u * view.rx, vy = view.fy + u * view.ry;
     const double speed = std::hypot(vx, vy);
-    double lo = std::min(cam.near, cam.distance), hi = cam.distance;
+    const double near = std::min(cam.near, cam.distance);
+    double lo = near, hi = cam.distance;
     if (!terrain.periodic()) {  // march only where the ground line is over the map
-      auto slab = [&](double p, double v, double size) {
-        if (std::abs(v) < 1e-300) {
-          if (p < 0 || p >= size) hi = -1;
-          return;
-        }
-        double t1 = (0 - p) / v, t2 = (size * (1 - 1e-15) - p) / v;
-        lo = std::max(lo, std::min(t1, t2));
-        hi = std::min(hi, std::max(t1, t2));
-      };
-      slab(cx.cam_x, vx, W);
-      slab(cx.cam_y, vy, H);
+      const DepthRange over = over_map(cx.cam_x, cx.cam_y, vx, vy, W, H, lo, hi);
+      lo = over.lo;
+      hi = over.hi;
     }
     int r = rows - 1;  // the lowest empty row: the next to be hit
     double z = 0, rgb[3];
@@ -66,6 +60,10 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
     auto gap = [&](double d, double slope) {
       return surface(d) ? zc + slope * d + drop * d * d - z : std::numeric_limits<double>::infinity();
     };
+    // Seen from outside, the map ends at its base: a ray below it where the column enters the
+    // map shows no terrain (map_edge.hpp).
+    if (lo > near && lo <= hi)
+      for (; r >= 0 && zc + (yh - (r + 0.5)) / F * lo + drop * lo * lo < base; --r) out.sky(s, r);
     double d = lo, bracket = lo;  // no row below r crosses before `bracket`
     bool first = true;
     while (r >= 0 && lo <= hi) {

@@ -33,6 +33,9 @@
 //   once; made only on drawing, it would need the sample's four texels kept instead);
 // - no per-column branch depends on the preset: sampling and span blending are template
 //   parameters;
+// - a column that enters a bounded map from outside starts its y-buffer at the row of the map's
+//   base instead of the image's bottom (floor_at_the_edge, map_edge.hpp): the map's side wall,
+//   its first span, stops at the base, and the loop itself is unchanged;
 // - steps that cannot draw are not swept: before any terrain can be on screen (render.cpp,
 //   drop_hidden_steps), and where the highest code under a step's ground line (the tiles' 16 x 16
 //   block maxima) projects below every empty row of the strip (line_hidden; docs/performance.md
@@ -42,6 +45,7 @@
 
 #include "columns.hpp"
 #include "make_reader.hpp"
+#include "map_edge.hpp"
 #include "sampler.hpp"
 #include "strip.hpp"
 #include "sweep_avx2.hpp"
@@ -135,7 +139,10 @@ class StripSweep {
         z0_(terrain_.z_of(0)),
         zs_(terrain_.z_of(1) - z0_),
         out_(out),
-        cols_(columns_, rows_, kBlend) {}
+        cols_(columns_, rows_, kBlend),
+        floor_(columns_, rows_) {
+    if (!terrain_.periodic()) floor_at_the_edge();
+  }
 
   bool every_column_full() const { return cols_.open == 0; }
 
@@ -176,10 +183,34 @@ class StripSweep {
   // the rest column by column.
   void fill_sky() {
     const int shared = out_.sky_above(*std::min_element(cols_.ybuf.begin(), cols_.ybuf.end()));
-    for (int k = 0; k < columns_; ++k) out_.sky_rows(s0_ + k, shared, cols_.ybuf[k]);
+    for (int k = 0; k < columns_; ++k) {
+      out_.sky_rows(s0_ + k, shared, cols_.ybuf[k]);
+      out_.sky_rows(s0_ + k, floor_[k], rows_);  // below the map's base (floor_at_the_edge)
+    }
   }
 
  private:
+  // Seen from outside, a bounded map ends at its base (map_edge.hpp): a column that enters the
+  // map at depth d_in > d_near starts with its y-buffer at the first row whose ray is below the
+  // base there, so its first sample's span, the map's side wall, stops at the base, and the rows
+  // below it stay sky. Columns from a camera over the map keep the whole column.
+  void floor_at_the_edge() {
+    const Camera& cam = *cx_.camera;
+    const View& v = *cx_.view;
+    const double near = std::min(cam.near, cam.distance);
+    const double w = terrain_.info().width, h = terrain_.info().height;
+    for (int k = 0; k < columns_; ++k) {
+      const double u = (s0_ + k + 0.5 - 0.5 * cam.width * cx_.n) / F_;  // as u0_ has it
+      const DepthRange over =
+          over_map(cx_.cam_x, cx_.cam_y, v.fx + u * v.rx, v.fy + u * v.ry, w, h, near, cam.distance);
+      if (!(over.lo > near && over.lo <= over.hi)) continue;
+      const double d = over.lo;
+      const Projection base(yh_, F_, cam.z + cx_.curvature * d * d, terrain_.z_base(), 0, d);
+      floor_[k] = cols_.ybuf[k] = top_row(base.a, rows_);
+      if (floor_[k] == 0) --cols_.open;
+    }
+  }
+
   const RenderContext& cx_;
   const PinnedView& terrain_;
   const int s0_, columns_, rows_;
@@ -188,7 +219,8 @@ class StripSweep {
   const double u0_;       // u of the strip's first sample column
   const double z0_, zs_;  // z of code 0, and of one code more
   Writer& out_;
-  Columns cols_;  // the y-buffer (and, blending, each column's previous sample)
+  Columns cols_;            // the y-buffer (and, blending, each column's previous sample)
+  std::vector<int> floor_;  // rows [floor_[k], rows_) of column k are below the map's base: sky
 };
 
 // The classic loop (the head of this file) over sample columns [s0, s1).

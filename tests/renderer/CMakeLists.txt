@@ -18,6 +18,7 @@ set(RENDERER_TESTS
   strip_writer_test.cpp
   sweep_culling_test.cpp
   ray_oracle_test.cpp
+  edge_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)

@@ -81,6 +81,33 @@ inline std::optional<Point> surface(const Field& f, double x, double y) {
   return p;
 }
 
+// The base of a bounded map: the sea level when there is one, else its lowest valid height.
+inline double base_of(const Field& f) {
+  if (f.sea) return *f.sea;
+  double m = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < f.z.size(); ++k)
+    if (f.valid.empty() || f.valid[k]) m = std::min(m, f.z[k]);
+  return m;
+}
+
+// The first depth >= 0 at which (x, y) + d (vx, vy) is inside [0, W) x [0, H) (0 when it starts
+// there, infinity when it never gets there).
+inline double entry_depth(const Field& f, double x, double y, double vx, double vy) {
+  double in = 0, out = std::numeric_limits<double>::infinity();
+  auto axis = [&](double p, double v, double size) {
+    if (v == 0) {
+      if (p < 0 || p >= size) in = std::numeric_limits<double>::infinity();
+      return;
+    }
+    const double a = -p / v, b = (size - p) / v;
+    in = std::max(in, std::min(a, b));
+    out = std::min(out, std::max(a, b));
+  };
+  axis(x, vx, f.width);
+  axis(y, vy, f.height);
+  return in < out ? in : std::numeric_limits<double>::infinity();
+}
+
 // Every pixel's first hit (one ray through each pixel centre), row-major.
 inline std::vector<Hit> trace(const Field& field, const Cam& cam) {
   const double deg = std::numbers::pi / 180;
@@ -103,6 +130,12 @@ inline std::vector<Hit> trace(const Field& field, const Cam& cam) {
     };
     const double lo = std::min(cam.near, cam.distance), step = kGroundStep / speed;
     int next_row = cam.height - 1;  // rows below it are hit; it and above are not yet
+    // Seen from outside, a bounded map is a block standing on its base: a ray below the base where
+    // it first crosses the map's outline sees nothing (docs/camera.md, "The map's own edge").
+    if (const double in = entry_depth(field, cam.x, cam.y, vx, vy); !field.periodic && in > lo) {
+      const double base = base_of(field), drop = field.curvature_kappa * (in * speed) * (in * speed);
+      while (next_row >= 0 && cam.z + (yh - (next_row + 0.5)) * in / F < base - drop) --next_row;
+    }
     double prev = lo;
     for (long k = 0; next_row >= 0; ++k) {
       const double d = std::min(lo + k * step, cam.distance);
