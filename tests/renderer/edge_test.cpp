@@ -12,6 +12,8 @@
 #include "test_terrain.hpp"
 #include "voxel/render/map_pair.hpp"
 #include "voxel/render/render.hpp"
+#include "voxel/render/sweep_culling.hpp"
+#include "voxel/render/sweep_simd.hpp"
 
 using namespace voxel;
 using namespace voxel::test;
@@ -39,8 +41,15 @@ std::shared_ptr<Terrain> hills(bool periodic) {
 // line enters the map at depth 150 (f = (1, 0), so the edge is at d = 150 whatever u).
 constexpr double kWallDepth = 150;
 Camera outside_camera() {
-  return Camera{.x = -kWallDepth, .y = 128, .z = 60, .heading_deg = 90, .pitch_deg = -10, .fov_deg = 60,
-                .width = 160, .height = 100, .distance = 1000};
+  return Camera{.x = -kWallDepth,
+                .y = 128,
+                .z = 60,
+                .heading_deg = 90,
+                .pitch_deg = -10,
+                .fov_deg = 60,
+                .width = 160,
+                .height = 100,
+                .distance = 1000};
 }
 
 bool is_sky(const Image& img, int c, int r) { return same_color(img.pixel(c, r), kSky, 0); }
@@ -94,8 +103,15 @@ TEST(MapEdge, AViewFromOverTheMapIsUnchanged) {
   Scene scene;
   scene.sky_flat = kSky;
   // 90 cells deep at most (fov 60: 104 cells to the image's edges) from the centre: inside the map.
-  const Camera c{.x = 128, .y = 128, .z = 80, .heading_deg = 30, .pitch_deg = -30, .fov_deg = 60,
-                 .width = 120, .height = 80, .distance = 90};
+  const Camera c{.x = 128,
+                 .y = 128,
+                 .z = 80,
+                 .heading_deg = 30,
+                 .pitch_deg = -30,
+                 .fov_deg = 60,
+                 .width = 120,
+                 .height = 80,
+                 .distance = 90};
   for (const std::string name : kPresets) {
     const Image a = render(*bounded, c, scene, quality_preset(name)).image;
     const Image b = render(*periodic, c, scene, quality_preset(name)).image;
@@ -136,4 +152,25 @@ TEST(MapEdge, ReferenceAgreesWithTheRayOracleFromOutside) {
   // The block's foot is in view: a band of sky below it.
   EXPECT_GT(oracle_sky, c.width * 5);
   EXPECT_LE(differ, 0) << "pixels where reference and the oracle disagree on sky";
+}
+
+// The wall's foot comes from the y-buffer the sweep starts with, so the eight-column loop (where
+// the CPU has AVX2) and the scalar one, and the sweep with and without culling, give the same bytes
+// from outside too (the water scene: the base is the sea level).
+TEST(MapEdge, TheWideAndScalarLoopsAndCullingGiveTheSameBytesFromOutside) {
+  auto t = hills(false);
+  Scene scene;
+  scene.sea_level = 20;
+  const Camera c = outside_camera();
+  for (const std::string name : {"fast", "balanced", "high"}) {
+    const Image wide = render(*t, c, scene, quality_preset(name)).image;
+    set_sweep_simd(false);
+    const Image scalar = render(*t, c, scene, quality_preset(name)).image;
+    set_sweep_simd(true);
+    set_sweep_culling(false);
+    const Image unculled = render(*t, c, scene, quality_preset(name)).image;
+    set_sweep_culling(true);
+    EXPECT_TRUE(wide.rgb == scalar.rgb) << name;
+    EXPECT_TRUE(wide.rgb == unculled.rgb) << name;
+  }
 }
