@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <future>
+#include <map>
 #include <regex>
 
 #include "http_fixture.hpp"
@@ -30,9 +31,14 @@ double metric(const std::string& text, const std::string& series) {
 
 class RenderFormats : public voxel::test::HttpSuite {};
 
-// PNG is exact (it decodes to the pixels the JPEG and WebP were made from); the lossy ones stay
-// within 28 dB of it at their default quality 85 (measured JPEG 30.2 dB, WebP 31.3 dB on this
-// 96 x 64 view, where edges are a large share of the pixels).
+// PNG is exact (it decodes to the pixels the JPEG and WebP were made from); the lossy ones at their
+// default quality 85 on this one 96 x 64 view (hills_query), where edges are a large share of the
+// pixels. Measured (build/tests/server/test_server --gtest_filter='RenderFormats.EachFormat*',
+// the printed lines): JPEG 30.2 dB, WebP 31.3 dB. Each bound sits 1 dB under its measured figure,
+// so a coarser quantiser, a dropped chroma plane or a wrong colour conversion fails (an earlier
+// 28 dB bound for both let JPEG lose 2.2 dB and WebP 3.3 dB unseen).
+const std::map<std::string, double> kMinPsnrDb = {{"jpeg", 29.2}, {"webp", 30.3}};
+
 TEST_F(RenderFormats, EachFormatDecodesBackToTheRenderedPixels) {
   auto c = client();
   auto png = c.Get(hills_query("&format=png").c_str());
@@ -48,8 +54,8 @@ TEST_F(RenderFormats, EachFormatDecodesBackToTheRenderedPixels) {
     voxel::Image img = decode(res->body, "image/" + f);
     ASSERT_EQ(img.width, truth.width);
     double db = voxel::codec::psnr(truth, img);
-    std::printf("%s PSNR %.1f dB, %zu bytes (PNG %zu)\n", f.c_str(), db, res->body.size(), png->body.size());
-    EXPECT_GE(db, 28.0) << f;
+    std::printf("%s PSNR %.2f dB, %zu bytes (PNG %zu)\n", f.c_str(), db, res->body.size(), png->body.size());
+    EXPECT_GE(db, kMinPsnrDb.at(f)) << f;
     EXPECT_TRUE(etags.insert(res->get_header_value("ETag")).second) << "ETag must differ per format: " << f;
     // A different image quality is a different image, so a different ETag too.
     auto q = c.Get(hills_query("&format=" + f + "&quality=40").c_str());
