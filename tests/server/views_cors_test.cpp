@@ -11,7 +11,6 @@
 #include "http_fixture.hpp"
 #include "support/run_command.hpp"
 #include "voxel/core/error.hpp"
-#include "voxel/core/look_at.hpp"
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"
@@ -149,7 +148,10 @@ TEST_F(Views, PreviewIsATopDownMapOfTheRequestedSize) {
 
 TEST_F(Views, LookAtComputesHeadingAndPitchLikeTheFormula) {
   auto c = client();
-  // Looking from (150, 190) at (200, 140) with an explicit target altitude: heading 45 degrees.
+  // Looking from (150, 190, 150) at (200, 140, 50) (metres = cells on hills, cell_size_m 1): the
+  // look is (50 east, 50 north, 100 down), so heading atan2(50, 50) = 45 degrees and pitch
+  // -atan(100 / (50 sqrt 2)) = -atan(sqrt 2) = -54.735610317245346 degrees, derived by hand.
+  constexpr double kHeading = 45.0, kPitch = -54.735610317245346;
   const std::string q =
       "/v1/render?dataset=hills&x=150&y=190&alt=150&width=64&height=48&quality=fast"
       "&look_at_x=200&look_at_y=140&look_at_alt=50";
@@ -157,15 +159,14 @@ TEST_F(Views, LookAtComputesHeadingAndPitchLikeTheFormula) {
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200) << res->body;
   auto cam = parse_json(res->get_header_value("X-Voxel-Camera"));
-  EXPECT_NEAR(cam["heading"].get<double>(), 45.0, 1e-9);
-  // The same picture as giving those angles by hand.
-  const double dz = 50 - 150;  // metres = cells on hills (cell_size_m 1)
-  const auto angles = voxel::look_at_angles(50, -50, dz);
+  EXPECT_NEAR(cam["heading"].get<double>(), kHeading, 1e-9);
+  // X-Voxel-Camera has no pitch: the pitch is checked by the picture, the same as giving both
+  // hand-derived angles.
   char manual[400];
   std::snprintf(
       manual, sizeof manual,
       "/v1/render?dataset=hills&x=150&y=190&alt=150&width=64&height=48&quality=fast&heading=%.17g&pitch=%.17g",
-      angles.heading_deg, angles.pitch_deg);
+      kHeading, kPitch);
   auto by_hand = c.Get(manual);
   ASSERT_TRUE(by_hand);
   EXPECT_EQ(voxel::test::decode_png_rgb(by_hand->body).rgb, voxel::test::decode_png_rgb(res->body).rgb);
