@@ -10,6 +10,7 @@
 #include <future>
 
 #include "http_fixture.hpp"
+#include "metrics_probe.hpp"
 
 using voxel::test::expect_json_error;
 using voxel::test::hills_query;
@@ -178,6 +179,9 @@ TEST(Concurrency, PastTheLimitAnswers503WithRetryAfter) {
   EXPECT_NE(m->body.find("voxel_renders_rejected_total " + std::to_string(busy)), std::string::npos) << m->body;
 }
 
+// One slot and room for four waiting: three slow renders at once must run one at a time, the
+// other two seen waiting (the voxel_renders_waiting gauge) while one is in flight, and all served.
+// A server that ignored the slot would show three in flight and none waiting, and fail here.
 TEST(Concurrency, BoundedQueueWaitsThenServes) {
   voxel::test::TempDir dir;
   std::filesystem::create_directories(dir / "datasets");
@@ -185,14 +189,41 @@ TEST(Concurrency, BoundedQueueWaitsThenServes) {
   auto config = voxel::test::test_config(dir / "datasets");
   config.limits.max_concurrent_renders = 1;
   config.limits.max_queued_renders = 4;
-  config.limits.queue_wait_ms = 20000;
+  // No wait or deadline may be the reason a request fails here, however slow the machine.
+  config.limits.queue_wait_ms = 600000;
+  config.lanes.heavy.max_queued = 4;
+  config.lanes.heavy.queue_wait_ms = 600000;
+  config.lanes.heavy.deadline_ms = 600000;
   voxel::test::LiveServer server(config);
-  std::vector<std::future<int>> replies;
-  for (int i = 0; i < 3; ++i)
+  const std::string slow =
+      "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=320&height=240&quality=reference";
+  constexpr int kRequests = 3;
+  std::vector<std::future<std::pair<int, double>>> replies;
+  for (int i = 0; i < kRequests; ++i)
     replies.push_back(std::async(std::launch::async, [&, i] {
       auto c = server.client();
-      auto r = c.Get(hills_query("&fov=" + std::to_string(60 + i)).c_str());
-      return r ? r->status : -1;
+      c.set_read_timeout(std::chrono::seconds(600));
+      auto r = c.Get((slow + "&fov=" + std::to_string(60 + i)).c_str());
+      if (!r || r->status != 200) return std::make_pair(r ? r->status : -1, -1.0);
+      return std::make_pair(r->status, std::stod(r->get_header_value("X-Voxel-Queue-Ms")));
     }));
-  for (auto& f : replies) EXPECT_EQ(f.get(), 200);
+  double most_in_flight = 0;
+  const bool queued = voxel::test::wait_until([&] {
+    auto m = server.client().Get("/metrics");
+    if (!m) return false;
+    const double running = voxel::test::metric(m->body, "voxel_renders_in_flight");
+    most_in_flight = std::max(most_in_flight, running);
+    return running == 1 && voxel::test::metric(m->body, "voxel_renders_waiting") == kRequests - 1;
+  });
+  EXPECT_TRUE(queued) << "never saw one render in flight and " << kRequests - 1 << " waiting";
+  int waited = 0;
+  for (auto& f : replies) {
+    auto [status, queue_ms] = f.get();
+    EXPECT_EQ(status, 200);
+    if (queue_ms > 0) ++waited;
+  }
+  EXPECT_LE(most_in_flight, 1) << "the one render slot was exceeded";
+  EXPECT_GE(waited, kRequests - 1) << "X-Voxel-Queue-Ms: the requests behind the first should have waited";
+  EXPECT_EQ(voxel::test::server_metric(server, "voxel_render_queue_seconds_count"), kRequests);
+  EXPECT_EQ(voxel::test::server_metric(server, "voxel_renders_waiting"), 0);
 }
