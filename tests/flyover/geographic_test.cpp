@@ -1,15 +1,14 @@
 // Geographic keyframes over a real ingested DEM (Longyearbyen, ETRS89 / UTM 33N, 20 m cells):
-// geodesic interpolation lands where GeographicLib's direct solution says, true headings become
-// grid headings, an agl path never dips below the ground plus the clearance.
+// geodesic interpolation lands on the geodesic (checked with Vincenty, not GeographicLib), true
+// headings become grid headings, an agl path never dips below the ground plus the clearance.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 #include <numbers>
 
-#include <GeographicLib/Geodesic.hpp>
-
 #include "flyover_test_util.hpp"
+#include "support/vincenty.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
 #include "voxel/flyover/flyover_path.hpp"
@@ -78,27 +77,54 @@ class Geographic : public ::testing::Test {
 
 }  // namespace
 
-TEST_F(Geographic, GeodesicFramesFollowGeographicLibDirect) {
+// The independent distance the geodesic checks below rest on, against Vincenty's own worked example
+// (Flinders Peak to Buninyong on GRS80: 54 972.271 m, azimuth 306 52 05.37, reverse 127 10 25.07).
+// Measured (build/tests/flyover/test_flyover --gtest_filter='Geographic.Geodesic*', its printed
+// line): worst 1.5e-9 m along the path and 2.7e-10 degree of azimuth, Vincenty and GeographicLib
+// agreeing to nanometres on these 10-20 km segments. The bounds leave room for other libm's
+// rounding, far below the 0.5 mm either algorithm promises, and far below a 20 m cell.
+constexpr double kPathMetres = 1e-6, kPathAzimuthDeg = 1e-8;
+
+TEST(Vincenty, MatchesItsPublishedFlindersPeakExample) {
+  auto dms = [](double d, double m, double s) { return d + m / 60 + s / 3600; };
+  const auto v = voxel::test::vincenty_inverse(-dms(37, 57, 3.72030), dms(144, 25, 29.52440), -dms(37, 39, 10.15610),
+                                               dms(143, 55, 35.38390), 6378137.0, 1 / 298.257222101);
+  EXPECT_NEAR(v.s12_m, 54972.271, 0.001);
+  EXPECT_NEAR(v.azi1_deg + 360, dms(306, 52, 5.37), 0.01 / 3600);  // published to 0.01 arc second
+  EXPECT_NEAR(v.azi2_deg + 180, dms(127, 10, 25.07), 0.01 / 3600);
+}
+
+// Each frame of a geodesic segment lies on the geodesic between its keyframes at the fraction of
+// its length that its time says, checked with Vincenty's inverse (tests/support/vincenty.hpp), not
+// with the GeographicLib steps the product takes: the distance from the first keyframe is
+// fraction x length and the azimuth to the frame is the segment's azimuth. An error h across the
+// path turns that azimuth by h / distance, so kPathAzimuthDeg is micrometres across the path here.
+TEST_F(Geographic, GeodesicFramesLieOnTheGeodesicAtTheirFraction) {
   const auto plan = voxel::plan_flyover(spec(), *terrain_, georef());
   ASSERT_EQ(plan.frames.size(), 101u);
-  const auto& g = GeographicLib::Geodesic::WGS84();
   const json given = spec();
   const auto& keys = given["keyframes"];
+  double worst_s = 0, worst_azi = 0;
   for (const auto& f : plan.frames) {
     const int seg = f.t < 30 ? 0 : 1;
     const double t0 = seg == 0 ? 0 : 30, t1 = seg == 0 ? 30 : 50;
     const double lat1 = keys[seg]["lat"], lon1 = keys[seg]["lon"];
     const double lat2 = keys[seg + 1]["lat"], lon2 = keys[seg + 1]["lon"];
-    double s12, azi1, azi2, lat, lon;
-    g.Inverse(lat1, lon1, lat2, lon2, s12, azi1, azi2);
-    g.Direct(lat1, lon1, azi1, s12 * (f.t - t0) / (t1 - t0), lat, lon);
     ASSERT_TRUE(f.lat && f.lon);
-    EXPECT_NEAR(*f.lat, lat, 1e-9) << f.index;
-    EXPECT_NEAR(*f.lon, lon, 1e-9) << f.index;
-    const auto cells = georef()->lonlat_to_cells(lon, lat);
+    const auto whole = voxel::test::vincenty_inverse(lat1, lon1, lat2, lon2);
+    const auto part = voxel::test::vincenty_inverse(lat1, lon1, *f.lat, *f.lon);
+    const double fraction = (f.t - t0) / (t1 - t0);
+    worst_s = std::max(worst_s, std::abs(part.s12_m - fraction * whole.s12_m));
+    EXPECT_NEAR(part.s12_m, fraction * whole.s12_m, kPathMetres) << f.index;
+    if (fraction > 0) {
+      worst_azi = std::max(worst_azi, std::abs(part.azi1_deg - whole.azi1_deg));
+      EXPECT_NEAR(part.azi1_deg, whole.azi1_deg, kPathAzimuthDeg) << f.index;
+    }
+    const auto cells = georef()->lonlat_to_cells(*f.lon, *f.lat);
     EXPECT_NEAR(f.camera.x, cells[0], 1e-6) << f.index;
     EXPECT_NEAR(f.camera.y, cells[1], 1e-6) << f.index;
   }
+  std::printf("geodesic frames: worst distance error %.3g m, worst azimuth error %.3g degree\n", worst_s, worst_azi);
   // 20 m cells: 1500 m is 75 cells
   EXPECT_NEAR(plan.frames[0].camera.z, 75, 1e-9);
   EXPECT_NEAR(plan.frames[0].alt_m, 1500, 1e-9);
