@@ -1,8 +1,10 @@
 // GeoRef against GeographicLib (UTM forward and meridian convergence) and at the edges of its
 // domain: poles, the antimeridian, flipped grids, bad input.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
+#include <GeographicLib/PolarStereographic.hpp>
 #include <GeographicLib/TransverseMercator.hpp>
 #include <GeographicLib/UTMUPS.hpp>
 
@@ -51,10 +53,42 @@ TEST(GeoRef, ConvergenceMatchesGeographicLibTransverseMercator) {
   EXPECT_GT(g.convergence_deg(16.2, 78.05), 0.9);
 }
 
-TEST(GeoRef, ConvergenceAtThePoleIsFinite) {
+// Measured (build/tests/ingest/test_ingest_extremes --gtest_filter='GeoRef.*Pole*', the printed
+// lines): worst 7e-10 degree off GeographicLib at and near both poles, in UTM 33N and UPS North.
+// The bound leaves room for another PROJ's rounding; the old check (finite) passed any value.
+constexpr double kPoleGammaDeg = 1e-8;
+
+// At a pole the meridian of longitude lon reaches the pole at a grid angle of its own: the
+// convergence there is GeographicLib's gamma at latitude +-90 (lon - lon0 north, -(lon - lon0)
+// south for transverse Mercator; lon - lon0 north, lon0 - lon south for polar stereographic).
+// The product differentiates the CRS 2e-4 degree short of the pole.
+TEST(GeoRef, ConvergenceAtThePoleMatchesGeographicLibTransverseMercator) {
   auto g = longyearbyen_grid();
-  EXPECT_TRUE(std::isfinite(g.convergence_deg(15.7, 90.0)));
-  EXPECT_TRUE(std::isfinite(g.convergence_deg(15.7, -90.0)));
+  const auto& tm = GeographicLib::TransverseMercator::UTM();
+  for (double lat : {90.0, -90.0}) {
+    for (double lon : {12.1, 15.7, 17.9}) {
+      double x, y, gamma, k;
+      tm.Forward(15.0, lat, lon, x, y, gamma, k);
+      const double got = g.convergence_deg(lon, lat);
+      std::printf("pole gamma at %g %g: %.12g (GeographicLib %.12g)\n", lon, lat, got, gamma);
+      EXPECT_NEAR(got, gamma, kPoleGammaDeg) << lon << " " << lat;
+    }
+  }
+}
+
+TEST(GeoRef, ConvergenceAtThePoleMatchesGeographicLibPolarStereographic) {
+  // WGS 84 / UPS North (EPSG:32661), a 2 km grid of 1000 x 1000 cells around the pole.
+  auto g = voxel::GeoRef::make("EPSG:32661", {1000000, 2000, 0, 3000000, 0, -2000}, 1000, 1000);
+  const auto& ups = GeographicLib::PolarStereographic::UPS();
+  for (double lat : {90.0, 89.5, 85.0}) {
+    for (double lon : {-135.0, 0.5, 15.7, 100.0}) {
+      double x, y, gamma, k;
+      ups.Forward(true, lat, lon, x, y, gamma, k);
+      const double got = g.convergence_deg(lon, lat);
+      std::printf("pole gamma at %g %g: %.12g (GeographicLib %.12g)\n", lon, lat, got, gamma);
+      EXPECT_NEAR(got, gamma, kPoleGammaDeg) << lon << " " << lat;
+    }
+  }
 }
 
 TEST(GeoRef, SouthUpGridHasConvergence180) {
