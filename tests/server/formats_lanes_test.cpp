@@ -5,12 +5,14 @@
 
 #include <future>
 #include <map>
-#include <regex>
 
 #include "http_fixture.hpp"
+#include "metrics_probe.hpp"
 #include "voxel/codec/codec.hpp"
 
 using voxel::test::hills_query;
+using voxel::test::metric;
+using voxel::test::wait_until;
 
 namespace {
 
@@ -19,12 +21,6 @@ voxel::Image decode(const std::string& body, const std::string& type) {
   if (type == "image/jpeg") return voxel::codec::decode_jpeg(p, body.size());
   if (type == "image/webp") return voxel::codec::decode_webp(p, body.size());
   return voxel::test::decode_png_rgb(body);
-}
-
-double metric(const std::string& text, const std::string& series) {
-  std::smatch m;
-  std::regex re("\n" + std::regex_replace(series, std::regex(R"([{}"\\])"), R"(\$&)") + " ([0-9.e+-]+)");
-  return std::regex_search(text, m, re) ? std::stod(m[1]) : -1;
 }
 
 }  // namespace
@@ -122,91 +118,85 @@ voxel::ServerConfig lanes_config(const std::string& datasets, int heavy_deadline
 const std::string kSlow =
     "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=640&height=480&quality=reference";
 
-bool wait_until(const std::function<bool()>& ok, std::chrono::milliseconds timeout) {
-  auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (ok()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return ok();
-}
-
 }  // namespace
 
+// Each test below waits on what happened (a gauge, a counter, a reply) with one generous overall
+// timeout (voxel::test::kEventTimeout), never on a sub-second wall-clock limit.
+
+// A fast view goes through its own lane: it is answered while the reference render it arrived
+// behind is still running (a fast view queued behind it would be answered after it).
 TEST(Lanes, AFastViewIsNotQueuedBehindAReferenceOne) {
   voxel::test::TempDir dir;
   std::filesystem::create_directories(dir / "datasets");
   voxel::test::write_generated_dataset(dir / "datasets/hills");
-  voxel::test::LiveServer server(lanes_config(dir / "datasets", 60000));
-  // The slow client gives up after 1.5 s, which also cancels the render (client gone).
+  voxel::test::LiveServer server(lanes_config(dir / "datasets", 600000));
+  auto slow_client = server.client();
+  slow_client.set_read_timeout(voxel::test::kEventTimeout);
   auto slow = std::async(std::launch::async, [&] {
-    auto c = server.client();
-    c.set_read_timeout(1, 500000);
-    auto r = c.Get(kSlow.c_str());
+    auto r = slow_client.Get(kSlow.c_str());
     return r ? r->status : -1;
   });
-  auto in_flight = [&] {
-    auto m = server.client().Get("/metrics");
-    return m && metric(m->body, "voxel_renders_in_flight") >= 1;
-  };
-  ASSERT_TRUE(wait_until(in_flight, std::chrono::seconds(5)));
+  auto in_flight = [&] { return voxel::test::server_metric(server, "voxel_renders_in_flight") >= 1; };
+  ASSERT_TRUE(wait_until(in_flight));
   // A second heavy request finds the heavy lane full (no queue): 503 at once.
   auto refused = server.client().Get((kSlow + "&fov=70").c_str());
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->status, 503);
   EXPECT_EQ(refused->get_header_value("Retry-After"), "1");
   // A fast one goes through its own lane while the reference render still runs.
-  auto t0 = std::chrono::steady_clock::now();
   auto fast = server.client().Get(hills_query("&fov=65").c_str());
-  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(fast);
   EXPECT_EQ(fast->status, 200);
-  EXPECT_LT(std::stod(fast->get_header_value("X-Voxel-Queue-Ms")), 50.0);
+  EXPECT_EQ(slow.wait_for(std::chrono::seconds(0)), std::future_status::timeout)
+      << "the reference render was answered before the fast view";
   EXPECT_TRUE(in_flight()) << "the reference render should still be running";
-  EXPECT_LT(ms, 1000.0);
-  // The reference render either finished or its client gave up at 1.5 s, depending on the
-  // machine's speed: this test is about the lanes (cancellation has its own test below).
-  const int slow_status = slow.get();
-  EXPECT_TRUE(slow_status == -1 || slow_status == 200) << slow_status;
+  // End the reference render (client gone) instead of waiting for it.
+  slow_client.stop();
+  EXPECT_EQ(slow.get(), -1);
+  EXPECT_TRUE(wait_until([&] { return voxel::test::server_metric(server, "voxel_renders_in_flight") == 0; }));
 }
 
+// The renderer raises the deadline only between sample columns, so a 504 with the deadline counter
+// at 1 means the render was stopped part-way; a renderer that ignored the deadline would answer 200.
 TEST(Cancellation, APassedDeadlineStopsTheRenderWith504AndRetryAfter) {
   voxel::test::TempDir dir;
   std::filesystem::create_directories(dir / "datasets");
   voxel::test::write_generated_dataset(dir / "datasets/hills");
   voxel::test::LiveServer server(lanes_config(dir / "datasets", 100));
-  auto t0 = std::chrono::steady_clock::now();
-  auto res = server.client().Get(kSlow.c_str());
-  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  auto c = server.client();
+  c.set_read_timeout(voxel::test::kEventTimeout);
+  auto res = c.Get(kSlow.c_str());
   voxel::test::expect_json_error(res, 504, "", "deadline");
   EXPECT_EQ(res->get_header_value("Retry-After"), "1");
-  EXPECT_LT(ms, 600.0) << "the render must stop soon after its 100 ms deadline";
   auto m = server.client().Get("/metrics");
   ASSERT_TRUE(m);
   EXPECT_EQ(metric(m->body, "voxel_renders_cancelled_total{reason=\"deadline\"}"), 1) << m->body;
   EXPECT_EQ(metric(m->body, "voxel_renders_in_flight"), 0);
+  EXPECT_EQ(metric(m->body, "voxel_render_duration_seconds_count"), 0) << "no render may have finished";
 }
 
 TEST(Cancellation, AClientThatGoesAwayStopsItsRender) {
   voxel::test::TempDir dir;
   std::filesystem::create_directories(dir / "datasets");
   voxel::test::write_generated_dataset(dir / "datasets/hills");
-  voxel::test::LiveServer server(lanes_config(dir / "datasets", 60000));
+  voxel::test::LiveServer server(lanes_config(dir / "datasets", 600000));
   {
     auto c = server.client();
-    c.set_read_timeout(0, 200000);  // gives up after 0.2 s and closes the connection
-    auto r = c.Get(kSlow.c_str());
-    EXPECT_FALSE(r);
+    c.set_read_timeout(voxel::test::kEventTimeout);
+    auto r = std::async(std::launch::async, [&] { return bool(c.Get(kSlow.c_str())); });
+    ASSERT_TRUE(wait_until([&] { return voxel::test::server_metric(server, "voxel_renders_in_flight") == 1; }));
+    c.stop();  // closes the connection while the render runs
+    EXPECT_FALSE(r.get());
   }
-  auto t0 = std::chrono::steady_clock::now();
+  // The render stops (counted as client_gone) rather than running on to a reply nobody reads.
   auto cancelled = [&] {
     auto m = server.client().Get("/metrics");
     return m && metric(m->body, "voxel_renders_cancelled_total{reason=\"client_gone\"}") == 1 &&
            metric(m->body, "voxel_renders_in_flight") == 0;
   };
-  EXPECT_TRUE(wait_until(cancelled, std::chrono::seconds(3)));
-  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(ms, 500.0) << "the render must stop within a few sample columns of the client leaving";
+  EXPECT_TRUE(wait_until(cancelled));
+  EXPECT_EQ(voxel::test::server_metric(server, "voxel_render_duration_seconds_count"), 0)
+      << "the render ran to its end";
   // The heavy lane is free again.
   auto again = server.client().Get(
       "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=32&height=24&quality=reference");

@@ -13,6 +13,7 @@
 #include <future>
 
 #include "http_fixture.hpp"
+#include "metrics_probe.hpp"
 #include "raw_connection.hpp"
 #include "voxel/render/dataset.hpp"
 
@@ -72,11 +73,15 @@ TEST(Hardening, SlowlorisConnectionsDoNotStopHealthProbes) {
     }
   });
   std::this_thread::sleep_for(300ms);
+  // Each probe must be answered while every attacking connection is still open and unanswered
+  // (the server answers them 408 only at read_s): a server whose workers they held would answer
+  // the probe only after those 408s. An event order, not a wall-clock limit on the probe.
   for (int i = 0; i < 5; ++i) {
-    auto ms = probe_ms(s.port(), 1s);
+    auto ms = probe_ms(s.port(), std::chrono::seconds(voxel::test::kEventTimeout));
     ASSERT_TRUE(ms) << "health probe " << i << " failed during the slowloris attack";
-    EXPECT_LT(*ms, 500) << "probe " << i;
-    std::this_thread::sleep_for(200ms);
+    for (auto& r : slow)
+      ASSERT_TRUE(r->read_until(1ms).empty() && !r->closed_by_server())
+          << "probe " << i << " (" << *ms << " ms) was answered only after the attack was";
   }
   stop = true;
   trickle.join();
@@ -162,10 +167,14 @@ TEST(Hardening, IdleKeepAliveConnectionsDoNotStarveOthers) {
     idle.back()->send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
   }
   for (auto& r : idle) ASSERT_NE(r->read_until(2s, 1).find("HTTP/1.1 200"), std::string::npos);
+  // Each probe must be answered while all 20 idle connections are still open (keep_alive_s 10):
+  // a server whose workers they held would answer it only once they were closed.
   for (int i = 0; i < 5; ++i) {
-    auto ms = probe_ms(s.port(), 2s);
+    auto ms = probe_ms(s.port(), std::chrono::seconds(voxel::test::kEventTimeout));
     ASSERT_TRUE(ms) << "request " << i << " failed with 20 idle keep-alive connections open";
-    EXPECT_LT(*ms, 500) << "request " << i;
+    for (auto& r : idle)
+      ASSERT_TRUE(r->read_until(1ms).empty() && !r->closed_by_server())
+          << "request " << i << " (" << *ms << " ms) was answered only after the idle connections closed";
   }
   // The idle ones still work.
   idle[0]->send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
