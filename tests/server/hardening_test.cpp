@@ -362,25 +362,52 @@ TEST(Hardening, UnreadableTilesAre500WithoutServerPaths) {
   }
 }
 
+// Root reads a mode-000 folder, so under root (as in CI) `voxel serve` runs as nobody (setpriv),
+// with the test's folders opened to others so that nobody reaches the datasets.
 TEST(Hardening, UnreadableOrVanishedDatasetsFolderMakesReadyz503) {
-  if (geteuid() == 0) GTEST_SKIP() << "root reads a mode-000 folder";
-  Server s;
-  httplib::Client c("127.0.0.1", s.port());
+  voxel::test::TempDir dir;
+  std::filesystem::create_directories(dir / "datasets");
+  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  nlohmann::json config = {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"log_level", "off"}};
+  std::ofstream(dir / "serve.json") << config.dump();
+  const auto readable = std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
+                        std::filesystem::perms::group_exec | std::filesystem::perms::others_read |
+                        std::filesystem::perms::others_exec;
+  std::vector<std::string> argv;
+  if (geteuid() == 0) {
+    argv = {"/usr/bin/setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", "--"};
+    for (auto& e : std::filesystem::recursive_directory_iterator(dir.path()))
+      std::filesystem::permissions(
+          e.path(), e.is_directory() ? readable
+                                     : std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
+                                           std::filesystem::perms::group_read | std::filesystem::perms::others_read);
+    std::filesystem::permissions(dir.path(), readable);
+  }
+  argv.insert(argv.end(), {VOXEL_BINARY, "serve", "--config", dir / "serve.json"});
+  voxel::test::ChildProcess serve(argv, {}, dir / "serve.err");
+  httplib::Client c("127.0.0.1", voxel::test::start_voxel_serve(serve));
+  if (geteuid() == 0) {  // the server really is unprivileged
+    std::ifstream status("/proc/" + std::to_string(serve.pid()) + "/status");
+    std::string line;
+    while (std::getline(status, line) && line.rfind("Uid:", 0) != 0) {
+    }
+    EXPECT_NE(line.find("65534"), std::string::npos) << line;
+  }
   ASSERT_EQ(c.Get("/readyz")->status, 200);
-  std::filesystem::permissions(s.dir / "datasets", std::filesystem::perms::none);
+  std::filesystem::permissions(dir / "datasets", std::filesystem::perms::none);
   auto r = c.Get("/readyz");
-  std::filesystem::permissions(s.dir / "datasets", std::filesystem::perms::owner_all);
+  std::filesystem::permissions(dir / "datasets", readable);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 503) << r->body;
   EXPECT_NE(r->body.find("cannot be read"), std::string::npos) << r->body;
-  std::filesystem::rename(s.dir / "datasets", s.dir / "moved");
+  std::filesystem::rename(dir / "datasets", dir / "moved");
   r = c.Get("/readyz");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 503) << r->body;
   r = c.Get("/v1/datasets");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 503) << r->body;
-  std::filesystem::rename(s.dir / "moved", s.dir / "datasets");
+  std::filesystem::rename(dir / "moved", dir / "datasets");
   EXPECT_EQ(c.Get("/readyz")->status, 200);
 }
 
