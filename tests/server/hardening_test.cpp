@@ -13,6 +13,7 @@
 #include <future>
 
 #include "http_fixture.hpp"
+#include "metrics_probe.hpp"
 #include "raw_connection.hpp"
 #include "voxel/render/dataset.hpp"
 
@@ -72,11 +73,15 @@ TEST(Hardening, SlowlorisConnectionsDoNotStopHealthProbes) {
     }
   });
   std::this_thread::sleep_for(300ms);
+  // Each probe must be answered while every attacking connection is still open and unanswered
+  // (the server answers them 408 only at read_s): a server whose workers they held would answer
+  // the probe only after those 408s. An event order, not a wall-clock limit on the probe.
   for (int i = 0; i < 5; ++i) {
-    auto ms = probe_ms(s.port(), 1s);
+    auto ms = probe_ms(s.port(), std::chrono::seconds(voxel::test::kEventTimeout));
     ASSERT_TRUE(ms) << "health probe " << i << " failed during the slowloris attack";
-    EXPECT_LT(*ms, 500) << "probe " << i;
-    std::this_thread::sleep_for(200ms);
+    for (auto& r : slow)
+      ASSERT_TRUE(r->read_until(1ms).empty() && !r->closed_by_server())
+          << "probe " << i << " (" << *ms << " ms) was answered only after the attack was";
   }
   stop = true;
   trickle.join();
@@ -162,10 +167,14 @@ TEST(Hardening, IdleKeepAliveConnectionsDoNotStarveOthers) {
     idle.back()->send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
   }
   for (auto& r : idle) ASSERT_NE(r->read_until(2s, 1).find("HTTP/1.1 200"), std::string::npos);
+  // Each probe must be answered while all 20 idle connections are still open (keep_alive_s 10):
+  // a server whose workers they held would answer it only once they were closed.
   for (int i = 0; i < 5; ++i) {
-    auto ms = probe_ms(s.port(), 2s);
+    auto ms = probe_ms(s.port(), std::chrono::seconds(voxel::test::kEventTimeout));
     ASSERT_TRUE(ms) << "request " << i << " failed with 20 idle keep-alive connections open";
-    EXPECT_LT(*ms, 500) << "request " << i;
+    for (auto& r : idle)
+      ASSERT_TRUE(r->read_until(1ms).empty() && !r->closed_by_server())
+          << "request " << i << " (" << *ms << " ms) was answered only after the idle connections closed";
   }
   // The idle ones still work.
   idle[0]->send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
@@ -353,25 +362,52 @@ TEST(Hardening, UnreadableTilesAre500WithoutServerPaths) {
   }
 }
 
+// Root reads a mode-000 folder, so under root (as in CI) `voxel serve` runs as nobody (setpriv),
+// with the test's folders opened to others so that nobody reaches the datasets.
 TEST(Hardening, UnreadableOrVanishedDatasetsFolderMakesReadyz503) {
-  if (geteuid() == 0) GTEST_SKIP() << "root reads a mode-000 folder";
-  Server s;
-  httplib::Client c("127.0.0.1", s.port());
+  voxel::test::TempDir dir;
+  std::filesystem::create_directories(dir / "datasets");
+  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  nlohmann::json config = {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"log_level", "off"}};
+  std::ofstream(dir / "serve.json") << config.dump();
+  const auto readable = std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
+                        std::filesystem::perms::group_exec | std::filesystem::perms::others_read |
+                        std::filesystem::perms::others_exec;
+  std::vector<std::string> argv;
+  if (geteuid() == 0) {
+    argv = {"/usr/bin/setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", "--"};
+    for (auto& e : std::filesystem::recursive_directory_iterator(dir.path()))
+      std::filesystem::permissions(
+          e.path(), e.is_directory() ? readable
+                                     : std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
+                                           std::filesystem::perms::group_read | std::filesystem::perms::others_read);
+    std::filesystem::permissions(dir.path(), readable);
+  }
+  argv.insert(argv.end(), {VOXEL_BINARY, "serve", "--config", dir / "serve.json"});
+  voxel::test::ChildProcess serve(argv, {}, dir / "serve.err");
+  httplib::Client c("127.0.0.1", voxel::test::start_voxel_serve(serve));
+  if (geteuid() == 0) {  // the server really is unprivileged
+    std::ifstream status("/proc/" + std::to_string(serve.pid()) + "/status");
+    std::string line;
+    while (std::getline(status, line) && line.rfind("Uid:", 0) != 0) {
+    }
+    EXPECT_NE(line.find("65534"), std::string::npos) << line;
+  }
   ASSERT_EQ(c.Get("/readyz")->status, 200);
-  std::filesystem::permissions(s.dir / "datasets", std::filesystem::perms::none);
+  std::filesystem::permissions(dir / "datasets", std::filesystem::perms::none);
   auto r = c.Get("/readyz");
-  std::filesystem::permissions(s.dir / "datasets", std::filesystem::perms::owner_all);
+  std::filesystem::permissions(dir / "datasets", readable);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 503) << r->body;
   EXPECT_NE(r->body.find("cannot be read"), std::string::npos) << r->body;
-  std::filesystem::rename(s.dir / "datasets", s.dir / "moved");
+  std::filesystem::rename(dir / "datasets", dir / "moved");
   r = c.Get("/readyz");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 503) << r->body;
   r = c.Get("/v1/datasets");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 503) << r->body;
-  std::filesystem::rename(s.dir / "moved", s.dir / "datasets");
+  std::filesystem::rename(dir / "moved", dir / "datasets");
   EXPECT_EQ(c.Get("/readyz")->status, 200);
 }
 
