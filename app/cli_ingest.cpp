@@ -3,6 +3,7 @@
 #include <malloc.h>
 #include <unistd.h>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -18,10 +19,21 @@ namespace {
 struct IngestFlags {
   IngestOptions o;
   std::string hillshade = "horn", color = "auto", lod = "max", nodata_as = "void", resampling = "bilinear";
-  double resolution = 0, cell_size = 0;
+  std::string resolution;  // dem, imagery or METRES
+  double cell_size = 0;
   bool json = false;
   std::string progress = "auto";
 };
+
+// --resolution METRES: a whole number text; the domain (> 0, finite, within the sample limit) is
+// the library's to check, so that both callers refuse the same values.
+double parse_resolution_metres(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size())
+    throw Error("--resolution", "'" + text + "' is not dem, imagery or a cell size in the DEM CRS's unit");
+  return v;
+}
 
 void run(IngestFlags& f, const CLI::App& cmd) {
   IngestOptions o = f.o;
@@ -49,7 +61,14 @@ void run(IngestFlags& f, const CLI::App& cmd) {
                  : f.resampling == "cubic"   ? Resampling::cubic
                  : f.resampling == "lanczos" ? Resampling::lanczos
                                              : Resampling::bilinear;
-  if (cmd.count("--resolution")) o.resolution = f.resolution;
+  if (cmd.count("--resolution")) {
+    if (f.resolution == "dem")
+      o.grid_from = GridFrom::dem;
+    else if (f.resolution == "imagery")
+      o.grid_from = GridFrom::imagery;
+    else
+      o.resolution = parse_resolution_metres(f.resolution);
+  }
   if (cmd.count("--cell-size")) o.cell_size = f.cell_size;
   // The strips allocate and free buffers of a few MiB each; glibc would mmap and unmap every one
   // (a page fault per 4 KiB on each reuse). Keeping them in the heap saves ~10 % of the CPU time
@@ -115,7 +134,10 @@ void add_ingest_command(CLI::App& app) {
   cmd->add_option("--exaggeration", o.exaggeration, "vertical exaggeration for shading/shadows (recorded)")
       ->capture_default_str();
   cmd->add_option("--target-crs", o.target_crs, "warp the DEM to this projected CRS (e.g. EPSG:32633)");
-  cmd->add_option("--resolution", flags->resolution, "warp the DEM to this cell size in metres");
+  cmd->add_option("--resolution", flags->resolution,
+                  "dataset grid: the DEM's (dem), the imagery's up to 4x the DEM's samples per axis (imagery, "
+                  "the default; the DEM's without imagery), or METRES per sample in the DEM CRS's horizontal unit "
+                  "(metres for UTM); heights cubic on a grid finer than the DEM");
   cmd->add_option("--cell-size", flags->cell_size, "cell size in metres for a DEM without georeferencing");
   cmd->add_option("--lod-height", flags->lod, "pyramid height downsampling")
       ->check(CLI::IsMember({"mean", "max"}))

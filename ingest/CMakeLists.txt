@@ -5,6 +5,7 @@ add_library(voxel_ingest
   src/ingest.cpp
   src/gdal_util.cpp
   src/dem_reader.cpp
+  src/grid_resolution.cpp
   src/vertical_unit.cpp
   src/work_dem.cpp
   src/void_fill.cpp

@@ -1,6 +1,8 @@
 #include "dem_reader.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 
 #include <gdal_utils.h>
 #include <gdalwarper.h>
@@ -49,7 +51,7 @@ std::string zone_name(int epsg) {
 
 // Runs GDALWarp into a virtual (VRT) dataset; pixels are computed when read.
 DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::string& target_wkt,
-                   std::optional<double> resolution, const std::string& resampling) {
+                   std::optional<std::array<double, 2>> cell, const std::string& resampling) {
   std::vector<std::string> args = {"-of", "VRT", "-t_srs", target_wkt, "-r", resampling, "-ot", "Float32", "-dstnodata",
                                    "nan", "-et", "0",
                                    // heights keep their datum and unit (the unit factor is applied
@@ -58,9 +60,12 @@ DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::str
                                    // sample a grid, not only chunk edges, when finding source windows:
                                    // without it chunks around a pole find no source pixels
                                    "-wo", "SAMPLE_GRID=YES"};
-  if (resolution) {
-    const std::string r = std::to_string(*resolution);
-    args.insert(args.end(), {"-tr", r, r});
+  if (cell) {
+    // Full precision: std::to_string's 6 decimals would shift a fine cell's grid by up to 5e-7.
+    char x[32], y[32];
+    std::snprintf(x, sizeof x, "%.17g", (*cell)[0]);
+    std::snprintf(y, sizeof y, "%.17g", (*cell)[1]);
+    args.insert(args.end(), {"-tr", x, y});
   }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -73,6 +78,23 @@ DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::str
   GDALWarpAppOptionsFree(opts);
   if (!out) throw Error(dem_path, "cannot be warped to the target CRS" + last_gdal_error());
   return out;
+}
+
+// Whether the colour comes from the imagery (as plan_color decides in ingest.cpp).
+bool drapes_imagery(const IngestOptions& o) {
+  return !o.imagery.empty() && (o.color == ColorMode::imagery || o.color == ColorMode::automatic);
+}
+
+// Refuses, before the warp is set up, a cell that would make the grid larger than the limit.
+void check_grid_size(const GridResolution& r, int base_w, int base_h) {
+  const auto k = r.refinement();
+  const double w = std::round(base_w * k[0]), h = std::round(base_h * k[1]);
+  if (w * h <= double(kMaxIngestSamples)) return;
+  std::ostringstream s;
+  s << "the ingest grid would be " << w << " x " << h << " samples (" << base_w << " x " << base_h
+    << " DEM samples at a cell of " << (*r.cell)[0] << " x " << (*r.cell)[1] << "), more than the limit of "
+    << kMaxIngestSamples << (r.source == "imagery" ? "; pass --resolution dem or a coarser METRES" : "");
+  throw Error("--resolution", s.str());
 }
 
 }  // namespace
@@ -162,19 +184,41 @@ DemSource open_dem(const IngestOptions& o) {
       target_wkt = srs_wkt(t.h);
       reason = "geographic DEM warped to the " + zone_name(epsg) +
                " zone of its centre (GeographicLib UTMUPS::StandardZone)";
-    } else if (o.resolution || !north_up) {
+    } else if (!north_up) {
       target_wkt = srs_wkt(srs);
-      reason = o.resolution ? "resampled to --resolution" : "rotated/flipped grid warped north-up";
+      reason = "rotated/flipped grid warped north-up";
     }
+    // The base grid (the DEM's, or its warp at the cell GDAL suggests), then the cell
+    // --resolution asks for (grid_resolution.hpp).
+    DatasetPtr base;
+    double base_gt[6];
+    std::copy(gt, gt + 6, base_gt);
+    const std::string grid_wkt = target_wkt.empty() ? srs_wkt(srs) : target_wkt;
     if (!target_wkt.empty()) {
-      if (o.resolution && !(*o.resolution > 0))
-        throw Error("--resolution", std::to_string(*o.resolution) + " must be > 0 metres");
-      dem.warped = warp_to(ds, o.dem, target_wkt, o.resolution, resampling_name(o.resampling));
+      base = warp_to(ds, o.dem, target_wkt, std::nullopt, resampling_name(o.resampling));
+      GDALGetGeoTransform(base.get(), base_gt);
+    }
+    const GDALDatasetH base_ds = base ? base.get() : ds;
+    dem.resolution = choose_resolution(o, drapes_imagery(o), {std::abs(base_gt[1]), std::abs(base_gt[5])}, grid_wkt);
+    const char* kernel = resampling_name(o.resampling);
+    if (dem.resolution.cell) {
+      check_grid_size(dem.resolution, GDALGetRasterXSize(base_ds), GDALGetRasterYSize(base_ds));
+      // Heights between DEM samples: cubic follows the terrain's curvature where bilinear leaves
+      // facets that the finer hillshade would show as creases.
+      if (dem.resolution.finer()) kernel = "cubic";
+      base = warp_to(ds, o.dem, grid_wkt, dem.resolution.cell, kernel);
+      const std::string why = dem.resolution.source == "metres"
+                                  ? "resampled to --resolution"
+                                  : "resampled to the imagery's cell (--resolution imagery)";
+      reason = reason.empty() ? why : reason + "; " + why;
+    }
+    if (base) {
+      dem.warped = std::move(base);
       ds = dem.warped.get();
       GDALGetGeoTransform(ds, gt);
       dem.georef = {{"method", "warped"},
                     {"reason", reason},
-                    {"resampling", resampling_name(o.resampling)},
+                    {"resampling", kernel},
                     {"source_crs", OSRGetName(srs) ? OSRGetName(srs) : ""},
                     {"source_epsg", srs_epsg(srs)}};
       srs = GDALGetSpatialRef(ds);

@@ -1,10 +1,12 @@
 #pragma once
 // Opens the DEM and decides its ingest grid: kept, or warped (GDAL's warper, bilinear, as a
-// virtual dataset computed on read) to UTM / a target CRS / a resolution. No pixel is read here.
+// virtual dataset computed on read) to UTM / a target CRS / a resolution (--resolution
+// dem|imagery|METRES, grid_resolution.hpp; heights cubic on a grid finer than the DEM's). No pixel is read here.
 #include <memory>
 
 #include "gdal_util.hpp"
 #include "grid.hpp"
+#include "grid_resolution.hpp"
 #include "vertical_unit.hpp"
 #include "voxel/ingest/ingest.hpp"
 
@@ -18,8 +20,9 @@ struct DemSource {
   DatasetPtr warped;  // virtual warped dataset over the above (--resampling kernel), or null when the grid is kept
   GDALDatasetH dataset() const { return warped ? warped.get() : band1 ? band1.get() : source.get(); }
   Grid grid;
-  nlohmann::json georef;  // how the grid was obtained
-  VerticalUnit unit;      // the heights' unit (--z-unit, band UnitType, vertical CRS, or metres)
+  nlohmann::json georef;      // how the grid was obtained
+  GridResolution resolution;  // whose cell size the grid has (--resolution)
+  VerticalUnit unit;          // the heights' unit (--z-unit, band UnitType, vertical CRS, or metres)
   // Source value v is band_offset + band_scale * v metres: the band's own scale/offset times the
   // unit's factor (so also set when only the unit is not metres).
   bool has_scale_offset = false;

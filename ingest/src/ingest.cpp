@@ -77,7 +77,8 @@ void validate(const IngestOptions& o) {
   if (!(o.exaggeration > 0 && std::isfinite(o.exaggeration)))
     throw Error("--exaggeration", std::to_string(o.exaggeration) + " must be > 0");
   if (o.resolution && !(*o.resolution > 0 && std::isfinite(*o.resolution)))
-    throw Error("--resolution", std::to_string(*o.resolution) + " must be > 0 metres");
+    throw Error("--resolution", std::to_string(*o.resolution) +
+                                    " must be a positive finite cell size (in the DEM CRS's horizontal unit)");
   if (o.cell_size && !(*o.cell_size > 0 && std::isfinite(*o.cell_size)))
     throw Error("--cell-size", std::to_string(*o.cell_size) + " must be > 0 metres");
   if (o.fill_distance < 0)
@@ -183,7 +184,8 @@ ColorPlan plan_color(const IngestOptions& o, const Grid& grid) {
 // The work raster lives inside the temporary dataset folder, so every exit path removes it.
 std::unique_ptr<WorkDem> materialise_dem(const IngestOptions& o, const DemSource& src, const std::string& work_dir) {
   std::filesystem::create_directories(work_dir);
-  auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, o.tile, o.fill_distance, o.periodic);
+  auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, o.tile,
+                                        fill_distance_on_grid(o.fill_distance, src.resolution), o.periodic);
   if (o.periodic && work->nodata() > 0)
     throw Error("--periodic", std::to_string(work->nodata()) + " samples of " + o.dem +
                                   " stay nodata with --fill-distance " + std::to_string(o.fill_distance) +
@@ -427,11 +429,14 @@ void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const C
   x["pyramid"] = {{"color", "area mean"},
                   {"height", o.lod_height == LodHeight::max ? "max" : "mean"},
                   {"nodata", "only where all 2 x 2 children are; height and colour from the valid children"}};
-  x["fill_distance"] = o.fill_distance;
+  x["fill_distance"] = o.fill_distance;  // DEM samples; fill.distance_grid_samples on the grid
+  // Only when imagery or --resolution could move the grid: a DEM-only manifest stays as it was.
+  if (o.resolution || !o.imagery.empty()) x["grid"] = src.resolution.to_json();
   x["fill"] = {{"rule", "enclosed voids within fill_distance"},
                {"method", "laplace"},
                {"voids", e.voids},
                {"enclosed_voids", e.enclosed_voids}};
+  if (src.resolution.cell) x["fill"]["distance_grid_samples"] = fill_distance_on_grid(o.fill_distance, src.resolution);
   if (o.periodic) x["periodic_band"] = wrap.band;
   x["sources"] = source_list(o, color);
   x["generator"] = std::string("voxel ") + VOXEL_VERSION;
@@ -501,6 +506,7 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   Manifest m = grid_manifest(o, src.grid);
   auto writer = open_writer(o, m);
   ColorPlan color = plan_color(o, src.grid);
+  if (const std::string n = src.resolution.notice(); !n.empty()) color.warnings.push_back(n);
 
   // 2. The work copy of the DEM, the voids that valid data encloses filled.
   const std::string work_dir = writer->temp_dir() + "/.work";

@@ -15,7 +15,10 @@ TEST_F(Bands, OlindaNaturalColourSwapsTheChannelsOfTheDefaultBands) {
   const std::string dem = shared_geotiff("olinda_dem_utm25s.tif"), img = shared_geotiff("olinda_L7_ETMs.tif");
   SKIP_WITHOUT_SHARED(dem);
   auto ingest = [&](std::vector<int> bands, const std::string& out) {
-    voxel::IngestOptions o{.dem = dem, .imagery = {img}, .out = path(out), .bands = std::move(bands)};
+    // The DEM's grid: on the imagery's, the DEM's last columns lie beyond the image and take the
+    // tint, whose channels do not swap with the bands.
+    voxel::IngestOptions o{
+        .dem = dem, .imagery = {img}, .out = path(out), .grid_from = voxel::GridFrom::dem, .bands = std::move(bands)};
     voxel::ingest(o);
     return DatasetReader(o.out);
   };

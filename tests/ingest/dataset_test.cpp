@@ -272,9 +272,9 @@ TEST_F(Mosaic, OlindaDemPairsWithImageryInAnEquivalentButDifferentlyWrittenCrs) 
   // EPSG:31985: the same projection, so the imagery must be placed, not refused.
   const std::string dem = shared_geotiff("olinda_dem_utm25s.tif"), img = shared_geotiff("olinda_L7_ETMs.tif");
   SKIP_WITHOUT_SHARED(dem);
-  voxel::IngestOptions o{.dem = dem, .imagery = {img}, .out = path("ds")};
+  voxel::IngestOptions o{.dem = dem, .imagery = {img}, .out = path("ds"), .grid_from = voxel::GridFrom::dem};
   auto r = voxel::ingest(o);
-  EXPECT_EQ(r.width, 111);
+  EXPECT_EQ(r.width, 111);  // the DEM's grid, as --resolution dem asks (the default is the imagery's)
   DatasetReader ds(o.out);
   EXPECT_EQ(ds.m.extra["georeferencing"]["method"], "kept");
   EXPECT_EQ(ds.m.extra["color"], "imagery x shade / 255");

@@ -35,6 +35,11 @@ enum class ColorMode { automatic, imagery, tint, shade, relief };
 enum class Resampling { nearest, bilinear, cubic, lanczos };  // GDAL warper kernels
 enum class LodHeight { mean, max };
 enum class NodataAs { void_, sea };  // what nodata is: nothing (sky shows through) or sea
+// Whose cell size the dataset grid takes when no METRES resolution is given (--resolution dem|imagery).
+// imagery: the finest imagery file's cell size (in the grid's CRS), at most kMaxRefinement times the
+// DEM's samples per axis, never coarser than the DEM's; the DEM's grid when no imagery is draped.
+enum class GridFrom { imagery, dem };
+inline constexpr int kMaxRefinement = 4;  // samples per DEM sample per axis that --resolution imagery allows
 
 struct IngestOptions {
   // Inputs are any name GDAL opens: a file (GeoTIFF, VRT...), /vsicurl/, /vsis3/, /vsigs/,
@@ -50,13 +55,16 @@ struct IngestOptions {
   double altitude = 45;  // degrees, (0, 90]
   double z_factor = 1;   // > 0, multiplies heights for shading only (as gdaldem -z)
   ColorMode color = ColorMode::automatic;
-  bool shadows = false;                   // cast shadows: march from each sample towards the sun
-  double exaggeration = 1;                // > 0, vertical exaggeration for shading/shadows; recorded
-  std::string target_crs;                 // anything OGR's SetFromUserInput takes ("EPSG:32633", WKT)
-  std::optional<double> resolution;       // target cell size in metres (> 0); warps the DEM
-  std::optional<double> cell_size;        // cell size in metres for a DEM with no georeferencing
-  LodHeight lod_height = LodHeight::max;  // measured slightly better than mean (docs/ingest.md)
-  bool force = false;                     // replace an existing dataset at `out`
+  bool shadows = false;     // cast shadows: march from each sample towards the sun
+  double exaggeration = 1;  // > 0, vertical exaggeration for shading/shadows; recorded
+  std::string target_crs;   // anything OGR's SetFromUserInput takes ("EPSG:32633", WKT)
+  // --resolution METRES: the cell size (> 0, finite) in the grid CRS's horizontal unit (metres for a
+  // projected CRS, the UTM zone of a geographic DEM); overrides grid_from. Warps the DEM.
+  std::optional<double> resolution;
+  GridFrom grid_from = GridFrom::imagery;  // without `resolution` (--resolution dem|imagery)
+  std::optional<double> cell_size;         // cell size in metres for a DEM with no georeferencing
+  LodHeight lod_height = LodHeight::max;   // measured slightly better than mean (docs/ingest.md)
+  bool force = false;                      // replace an existing dataset at `out`
   int fill_distance = 16;  // samples, >= 0: voids this close to valid data are filled, the rest stay nodata
   NodataAs nodata_as = NodataAs::void_;  // recorded as elevation.nodata_as for the renderer
   std::string relief_colors;  // gdaldem color-relief colour file, or a named ramp (hypsometric, grey, bathymetric)
