@@ -6,9 +6,9 @@
 // UnitType, else from the unit of a compound CRS's vertical part; metres when none is declared;
 // an unknown unit is refused); angles in degrees;
 // azimuth clockwise from grid north (-y), as gdaldem does; altitude above the horizon in (0, 90].
-// A projected DEM without target_crs/resolution keeps its grid: level-0 sample (i, j) is source
-// pixel (i, j). A geographic DEM is warped (bilinear) to the UTM/UPS zone of its centre
-// (GeographicLib UTMUPS::StandardZone) unless target_crs is given.
+// A projected DEM without target_crs/resolution, and without imagery finer than it (grid_from),
+// keeps its grid: level-0 sample (i, j) is source pixel (i, j). A geographic DEM is warped (bilinear) to the UTM/UPS
+// zone of its centre (GeographicLib UTMUPS::StandardZone) unless target_crs is given.
 //
 // Nodata: voids (the DEM's nodata, NaN, outside a warp's footprint) that valid data encloses and
 // that lie within fill_distance samples of valid data are filled; the rest stay nodata, stored with
