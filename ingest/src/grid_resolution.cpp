@@ -30,9 +30,9 @@ nlohmann::json GridResolution::to_json() const {
 std::string GridResolution::notice() const {
   if (!capped) return {};
   std::ostringstream s;
-  s << "--resolution imagery: the imagery's cell " << imagery_cell[0] << " x " << imagery_cell[1]
-    << " is finer than " << kMaxRefinement << "x the DEM's samples per axis; the grid is capped at " << (*cell)[0]
-    << " x " << (*cell)[1] << " (pass --resolution METRES for a finer one)";
+  s << "--resolution imagery: the imagery's cell " << imagery_cell[0] << " x " << imagery_cell[1] << " is finer than "
+    << kMaxRefinement << "x the DEM's samples per axis; the grid is capped at " << (*cell)[0] << " x " << (*cell)[1]
+    << " (pass --resolution METRES for a finer one)";
   return s.str();
 }
 

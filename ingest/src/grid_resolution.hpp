@@ -16,8 +16,8 @@
 namespace voxel::ingest_detail {
 
 struct GridResolution {
-  std::string source = "dem";             // "dem", "imagery" or "metres": whose cell size the grid takes
-  std::array<double, 2> base_cell{1, 1};  // the DEM's cell (x, y), in the grid CRS's unit, > 0
+  std::string source = "dem";                 // "dem", "imagery" or "metres": whose cell size the grid takes
+  std::array<double, 2> base_cell{1, 1};      // the DEM's cell (x, y), in the grid CRS's unit, > 0
   std::optional<std::array<double, 2>> cell;  // the grid's cell when it differs from base_cell
   std::array<double, 2> imagery_cell{0, 0};   // the finest imagery cell found (0: none asked for)
   bool capped = false;  // the imagery is finer than kMaxRefinement x the DEM: the grid stops there

@@ -151,7 +151,9 @@ TEST_F(Resolution, NodataAndFillDistanceCountDemSamples) {
   // Columns 0-7 are nodata (open to the edge: never filled), and a 6 x 6 hole inside that valid
   // data encloses, 3 DEM samples from its rim at most: --fill-distance 4 fills it on either grid
   // only if the distance counts DEM samples (on the 2x grid the hole's centre is 6 samples away).
-  auto f = [](int i, int j) { return i < 8 ? -9999.0 : (i >= 20 && i < 26 && j >= 12 && j < 18) ? -9999.0 : hills(i, j); };
+  auto f = [](int i, int j) {
+    return i < 8 ? -9999.0 : (i >= 20 && i < 26 && j >= 12 && j < 18) ? -9999.0 : hills(i, j);
+  };
   const auto fine = run({.dem = dem(f, -9999.0), .imagery = {imagery(2)}, .fill_distance = 4}, "fine");
   const auto coarse =
       run({.dem = dem(f, -9999.0), .imagery = {imagery(2)}, .grid_from = voxel::GridFrom::dem, .fill_distance = 4},
