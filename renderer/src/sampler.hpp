@@ -78,6 +78,18 @@ struct FixedLine {
 inline constexpr int kClampPad = 2;
 inline std::int64_t clamp_index(std::int64_t i, std::int64_t n) { return std::clamp<std::int64_t>(i, 0, n - 1); }
 
+// Column k's level sample (i, j) and its bilinear fractions, less kClampPad where
+// Reader::kPadded: the one place a reader's line becomes texel coordinates.
+template <class Reader>
+[[gnu::always_inline]] inline void sample_cell(const Reader& r, int k, std::int64_t& i, std::int64_t& j, float& ax,
+                                               float& ay) {
+  r.line.at(k, i, j, ax, ay);
+  if constexpr (Reader::kPadded) {
+    i -= kClampPad;
+    j -= kClampPad;
+  }
+}
+
 // The read every fixed-point reader below makes for column k: its level sample (i, j), less
 // kClampPad where Reader::kPadded, and the texel there (nearest) or the four from there (bilinear)
 // through r.at(i, j); false where at() finds none (Reader::kMayMiss: a tile the view did not pin).
@@ -85,11 +97,7 @@ template <class Reader, class Sample>
 [[gnu::always_inline]] inline bool read_column(const Reader& r, int k, Sample& out) {
   std::int64_t i, j;
   float ax, ay;
-  r.line.at(k, i, j, ax, ay);
-  if constexpr (Reader::kPadded) {
-    i -= kClampPad;
-    j -= kClampPad;
-  }
+  sample_cell(r, k, i, j, ax, ay);
   if constexpr (std::is_same_v<Sample, Bilerp>) {
     const Texel *a = r.at(i, j), *b = r.at(i + 1, j), *c = r.at(i, j + 1), *d = r.at(i + 1, j + 1);
     if constexpr (Reader::kMayMiss)
@@ -185,11 +193,7 @@ template <class Reader>
 TileCells tile_cells(const Reader& r, int k) {
   std::int64_t i, j;
   float ax, ay;
-  r.line.at(k, i, j, ax, ay);
-  if constexpr (Reader::kPadded) {
-    i -= kClampPad;
-    j -= kClampPad;
-  }
+  sample_cell(r, k, i, j, ax, ay);
   const std::int64_t last = Reader::kBilinearReads ? 1 : 0;
   std::int64_t i1 = i + last, j1 = j + last;
   r.clamp_if_bounded(i, j);
