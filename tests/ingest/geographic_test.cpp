@@ -108,6 +108,7 @@ TEST_F(Geographic, RmnpDemDrapedWithItsImageryEqualsGdalwarpTimesShade) {
   const std::string dem = shared_geotiff("rmnp_dem.tif"), img = shared_geotiff("rmnp_rgb.tif");
   SKIP_WITHOUT_SHARED(dem);
   voxel::IngestOptions o{.dem = dem, .imagery = {img}, .out = path("color")};
+  o.grid_from = voxel::GridFrom::dem;  // the shade below is on the DEM's grid (issue 26: else the imagery's)
   voxel::ingest(o);
   o.imagery.clear();
   o.out = path("shade");
