@@ -383,7 +383,13 @@ TEST(Hardening, UnreadableOrVanishedDatasetsFolderMakesReadyz503) {
                                            std::filesystem::perms::group_read | std::filesystem::perms::others_read);
     std::filesystem::permissions(dir.path(), readable);
   }
-  argv.insert(argv.end(), {VOXEL_BINARY, "serve", "--config", dir / "serve.json"});
+  std::string binary = VOXEL_BINARY;
+  if (geteuid() == 0) {  // nobody may not reach the build folder (a checkout under /root): a copy here
+    std::filesystem::copy_file(VOXEL_BINARY, dir / "voxel");
+    std::filesystem::permissions(dir / "voxel", readable);
+    binary = dir / "voxel";
+  }
+  argv.insert(argv.end(), {binary, "serve", "--config", dir / "serve.json"});
   voxel::test::ChildProcess serve(argv, {}, dir / "serve.err");
   httplib::Client c("127.0.0.1", voxel::test::start_voxel_serve(serve));
   if (geteuid() == 0) {  // the server really is unprivileged
