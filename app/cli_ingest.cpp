@@ -25,7 +25,7 @@ struct IngestFlags {
   std::string progress = "auto";
 };
 
-// --resolution METRES: a whole number text; the domain (> 0, finite, within the sample limit) is
+// --resolution METRES: the whole text a number; the domain (> 0, finite, within the sample limit) is
 // the library's to check, so that both callers refuse the same values.
 double parse_resolution_metres(const std::string& text) {
   char* end = nullptr;

@@ -80,11 +80,6 @@ DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::str
   return out;
 }
 
-// Whether the colour comes from the imagery (as plan_color decides in ingest.cpp).
-bool drapes_imagery(const IngestOptions& o) {
-  return !o.imagery.empty() && (o.color == ColorMode::imagery || o.color == ColorMode::automatic);
-}
-
 // Refuses, before the warp is set up, a cell that would make the grid larger than the limit.
 void check_grid_size(const GridResolution& r, int base_w, int base_h) {
   const auto k = r.refinement();
@@ -199,7 +194,7 @@ DemSource open_dem(const IngestOptions& o) {
       GDALGetGeoTransform(base.get(), base_gt);
     }
     const GDALDatasetH base_ds = base ? base.get() : ds;
-    dem.resolution = choose_resolution(o, drapes_imagery(o), {std::abs(base_gt[1]), std::abs(base_gt[5])}, grid_wkt);
+    dem.resolution = choose_resolution(o, {std::abs(base_gt[1]), std::abs(base_gt[5])}, grid_wkt);
     const char* kernel = resampling_name(o.resampling);
     if (dem.resolution.cell) {
       check_grid_size(dem.resolution, GDALGetRasterXSize(base_ds), GDALGetRasterYSize(base_ds));

@@ -72,7 +72,7 @@ std::array<double, 2> finest_imagery_cell(const std::vector<std::string>& paths,
   return best;
 }
 
-GridResolution choose_resolution(const IngestOptions& o, bool drapes_imagery, const std::array<double, 2>& base_cell,
+GridResolution choose_resolution(const IngestOptions& o, const std::array<double, 2>& base_cell,
                                  const std::string& target_wkt) {
   GridResolution r;
   r.base_cell = base_cell;
@@ -81,7 +81,7 @@ GridResolution choose_resolution(const IngestOptions& o, bool drapes_imagery, co
     r.cell = std::array<double, 2>{*o.resolution, *o.resolution};
     return r;
   }
-  if (o.grid_from == GridFrom::dem || !drapes_imagery || target_wkt.empty()) return r;
+  if (o.grid_from == GridFrom::dem || !drapes_imagery(o) || target_wkt.empty()) return r;
   r.imagery_cell = finest_imagery_cell(o.imagery, target_wkt);
   if (r.imagery_cell[0] <= 0 || r.imagery_cell[1] <= 0) return r;
   // Finer only: imagery coarser than the DEM on an axis leaves that axis at the DEM's cell. A

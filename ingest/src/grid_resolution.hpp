@@ -28,14 +28,20 @@ struct GridResolution {
   std::string notice() const;      // the stderr notice when capped, else empty
 };
 
+// Whether the colour comes from the imagery: --color imagery, or auto with imagery given. The
+// colour plan (ingest.cpp) and the grid's cell both follow it.
+inline bool drapes_imagery(const IngestOptions& o) {
+  return o.color == ColorMode::imagery || (o.color == ColorMode::automatic && !o.imagery.empty());
+}
+
 // The finest cell (x, y) of the imagery files in `target_wkt` (their own geotransform when their
 // CRS is the target's, else GDAL's suggested warp output). Files GDAL cannot place are skipped
 // (the imagery warp reports them, naming the file).
 std::array<double, 2> finest_imagery_cell(const std::vector<std::string>& paths, const std::string& target_wkt);
 
 // The decision for options `o` on a DEM grid of cell `base_cell` in CRS `target_wkt` (empty for a
-// local grid: no imagery can be draped there). `drapes_imagery`: the colour comes from the imagery.
-GridResolution choose_resolution(const IngestOptions& o, bool drapes_imagery, const std::array<double, 2>& base_cell,
+// local grid: no imagery can be draped there).
+GridResolution choose_resolution(const IngestOptions& o, const std::array<double, 2>& base_cell,
                                  const std::string& target_wkt);
 
 // Grid samples of a --fill-distance counted in DEM samples: the same ground distance on any grid

@@ -165,7 +165,7 @@ ColorPlan plan_color(const IngestOptions& o, const Grid& grid) {
   else if (o.color == ColorMode::relief ||
            (o.color == ColorMode::automatic && o.imagery.empty() && !o.relief_colors.empty()))
     c.base = Base::relief;
-  else if (o.color == ColorMode::imagery || (o.color == ColorMode::automatic && !o.imagery.empty()))
+  else if (drapes_imagery(o))
     c.base = Base::imagery;
   c.imagery.bands = o.bands;
   c.imagery.stretch = parse_stretch(o.stretch);
