@@ -13,6 +13,9 @@ namespace voxel {
 // [0, w) x [0, h); lo > hi when it never is.
 struct DepthRange {
   double lo, hi;
+  // The ground line enters the map from outside, beyond the near plane d_near: the map's edge is
+  // in view and rows below the base at `lo` show no terrain.
+  bool enters_from_outside(double d_near) const { return lo > d_near && lo <= hi; }
 };
 inline DepthRange over_map(double x, double y, double vx, double vy, double w, double h, double d0, double d1) {
   DepthRange r{d0, d1};

@@ -62,7 +62,7 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
     };
     // Seen from outside, the map ends at its base: a ray below it where the column enters the
     // map shows no terrain (map_edge.hpp).
-    if (lo > near && lo <= hi)
+    if (DepthRange{lo, hi}.enters_from_outside(near))
       for (; r >= 0 && zc + (yh - (r + 0.5)) / F * lo + drop * lo * lo < base; --r) out.sky(s, r);
     double d = lo, bracket = lo;  // no row below r crosses before `bracket`
     bool first = true;

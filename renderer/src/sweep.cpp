@@ -203,7 +203,7 @@ class StripSweep {
       const double u = (s0_ + k + 0.5 - 0.5 * cam.width * cx_.n) / F_;  // as u0_ has it
       const DepthRange over =
           over_map(cx_.cam_x, cx_.cam_y, v.fx + u * v.rx, v.fy + u * v.ry, w, h, near, cam.distance);
-      if (!(over.lo > near && over.lo <= over.hi)) continue;
+      if (!over.enters_from_outside(near)) continue;
       const double d = over.lo;
       const Projection base(yh_, F_, cam.z + cx_.curvature * d * d, terrain_.z_base(), 0, d);
       floor_[k] = cols_.ybuf[k] = top_row(base.a, rows_);
