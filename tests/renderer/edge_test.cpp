@@ -24,18 +24,7 @@ const char* const kPresets[] = {"fast", "balanced", "high", "reference"};
 constexpr int kSide = 256;
 
 // The rolling hills (5-75 m, cell 1 m), periodic or bounded.
-std::shared_ptr<Terrain> hills(bool periodic) {
-  std::vector<std::uint16_t> codes(std::size_t(kSide) * kSide);
-  std::vector<Rgb> colors(codes.size());
-  for (int j = 0; j < kSide; ++j)
-    for (int i = 0; i < kSide; ++i) {
-      const double z = rolling_hill_m(i, j, kSide);
-      codes[std::size_t(j) * kSide + i] = std::uint16_t(std::lround(z * 256));
-      colors[std::size_t(j) * kSide + i] = {std::uint8_t(60 + 2 * z), std::uint8_t(100 + (i * 7) % 90),
-                                            std::uint8_t(40 + (j * 5) % 70)};
-    }
-  return make_memory_terrain(kSide, kSide, std::move(codes), std::move(colors), 1.0 / 256, 0.0, periodic, "hills");
-}
+std::shared_ptr<Terrain> hills(bool periodic) { return hills_terrain(kSide, periodic); }
 
 // West of the map, looking east at its west wall x = 0 from 150 cells away: every column's ground
 // line enters the map at depth 150 (f = (1, 0), so the edge is at d = 150 whatever u).

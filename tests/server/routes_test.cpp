@@ -7,26 +7,15 @@
 #include <sstream>
 
 #include "http_fixture.hpp"
+#include "metrics_probe.hpp"
 #include "voxel/render/camera.hpp"
 
 using voxel::test::expect_json_error;
 using voxel::test::hills_query;
+using voxel::test::metric;
 using voxel::test::parse_json;
 
 class Routes : public voxel::test::HttpSuite {};
-
-namespace {
-
-// The value of one Prometheus sample line "name{labels} value", or -1 when absent.
-double metric(const std::string& text, const std::string& series) {
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind(series + " ", 0) == 0) return std::stod(line.substr(series.size() + 1));
-  return -1;
-}
-
-}  // namespace
 
 TEST_F(Routes, DatasetsAreListedAndDescribed) {
   auto c = client();

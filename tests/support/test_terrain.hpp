@@ -39,8 +39,9 @@ inline double rolling_hill_m(std::int64_t i, std::int64_t j, int side) {
   return 40 + 25 * std::sin(3 * k * i) * std::cos(2 * k * j) + 10 * std::sin(7 * k * (i + j));
 }
 
-// Rolling periodic hills with a colour that follows height: something with texture and relief.
-inline std::shared_ptr<Terrain> hills_terrain(int n = 256) {
+// Rolling hills with a colour that follows height: something with texture and relief; periodic
+// unless asked for a bounded map.
+inline std::shared_ptr<Terrain> hills_terrain(int n = 256, bool periodic = true) {
   std::vector<std::uint16_t> codes(std::size_t(n) * n);
   std::vector<Rgb> colors(codes.size());
   for (int j = 0; j < n; ++j)
@@ -50,7 +51,7 @@ inline std::shared_ptr<Terrain> hills_terrain(int n = 256) {
       colors[std::size_t(j) * n + i] = {std::uint8_t(60 + 2 * z), std::uint8_t(100 + (i * 7) % 90),
                                         std::uint8_t(40 + (j * 5) % 70)};
     }
-  return make_memory_terrain(n, n, std::move(codes), std::move(colors), 1.0 / 256, 0.0, true, "hills");
+  return make_memory_terrain(n, n, std::move(codes), std::move(colors), 1.0 / 256, 0.0, periodic, "hills");
 }
 
 inline std::string shared_data(const std::string& relative) { return std::string(VOXEL_SHARED_DATA) + "/" + relative; }
