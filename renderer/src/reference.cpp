@@ -10,8 +10,11 @@
 // L is taken locally where possible (per 8 x 8 block, valid for a step that stays within one block
 // of here) and globally otherwise, so flat valleys are crossed in long steps.
 // Nodata (issue 10): a cell with a nodata corner is no surface (or flat sea), and the surface jumps
-// at its edge, which no slope bound covers; there the march steps at most half a cell, so it can
-// miss only a corner of a valid cell shorter than that along the ray (far below a pixel).
+// at its edge, which no slope bound covers; there the march steps at most half a cell, and a step
+// out of such a cell goes back to where the surface begins (bisection to the hole's edge), so a
+// ray below the edge meets its face there (docs/camera.md: the far edge is a vertical face), and
+// the slope bound holds from that edge on. It can miss only a valid cell's corner shorter than
+// half a cell along the ray (far below a pixel).
 #include <cmath>
 #include <limits>
 
@@ -66,9 +69,21 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
       for (; r >= 0 && zc + (yh - (r + 0.5)) / F * lo + drop * lo * lo < base; --r) out.sky(s, r);
     double d = lo, bracket = lo;  // no row below r crosses before `bracket`
     bool first = true;
+    bool from_nodata = false;  // the march stepped to d from a point in a nodata cell
     while (r >= 0 && lo <= hi) {
       const double slope = (yh - (r + 0.5)) / F;
-      const double g = gap(d, slope);
+      double g = gap(d, slope);
+      if (from_nodata && !in_nodata && std::isfinite(g)) {
+        // Out of a hole: the surface begins at its edge somewhere in (bracket, d]; march from there.
+        double a = bracket, b = d;
+        for (int i = 0; i < 60 && b - a > 1e-9 * (1 + b); ++i) {
+          const double m = 0.5 * (a + b);
+          (surface(m) && !in_nodata ? b : a) = m;
+        }
+        bracket = a, d = b;
+        g = gap(d, slope);
+        from_nodata = false;
+      }
       if (g <= 0) {
         double hit = d;
         if (!first && d > bracket) {
@@ -112,6 +127,7 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
       if (in_nodata) step = std::min(step, 0.5 / speed);
       if (slope < 0 && ray > zmax) step = std::max(step, (zmax - ray) / slope);  // fly down to z_max
       step = std::max(step, 1e-3 + 1e-9 * d);
+      from_nodata = in_nodata;  // the last surface() was at d (gap above)
       bracket = d;
       d = std::min(d + step, hi);
     }

@@ -39,8 +39,8 @@ endforeach()
 target_include_directories(transpose_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 target_include_directories(sweep_simd_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 target_include_directories(strip_writer_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
-# Tests that write datasets (ingest's DatasetWriter) or PNG maps (codec's write_png).
-foreach(name bad_input_test dataset_test tile_store_test dataset_links_test cli_scene_test)
+# Tests that write datasets (ingest's DatasetWriter, or the ingest itself) or PNG maps (codec's write_png).
+foreach(name bad_input_test dataset_test tile_store_test dataset_links_test cli_scene_test ray_oracle_test)
   target_link_libraries(${name} PRIVATE voxel_ingest)
 endforeach()
 foreach(name golden_test cli_test)

@@ -10,7 +10,11 @@
 
 #include "nodata_terrain.hpp"
 #include "ray_oracle.hpp"
+#include "temp_dir.hpp"
 #include "test_terrain.hpp"
+#include "voxel/ingest/georef.hpp"
+#include "voxel/ingest/ingest.hpp"
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"
@@ -105,6 +109,26 @@ TEST(RayOracle, ACliffMeetsEachRayOnTheFlatTheRampOrTheTop) {
     if (s > 0) take((kTop - c.z) / s, kFoot + 1, 1e9);
     return best;
   });
+}
+
+TEST(RayOracle, ANodataHoleShowsItsFarFaceWhereTheClosedFormSays) {
+  // Flat ground at 10 with rows 60..89 of samples nodata: the cells with a nodata corner, no
+  // surface, span y in [59.5, 90.5]. Looking north from y = 150 a ray that would meet the ground
+  // there goes on and meets the hole's far edge (y = 59.5, d = 90.5) as a vertical face.
+  auto f = field_of(
+      64, 256, [](int, int) { return 10.0; }, true);
+  f.valid.assign(f.z.size(), true);
+  for (int j = 60; j < 90; ++j)
+    for (int i = 0; i < 64; ++i) f.valid[std::size_t(j) * 64 + i] = false;
+  const auto c = small_cam(20.3, 150, 50, 0, -20, 140);
+  int face = 0;
+  expect_depths(f, c, [&](int, int r) {
+    const double s = ray_slope(c, r);
+    double d = s < 0 ? (10 - c.z) / s : INFINITY;
+    if (d >= 150 - 90.5 && d < 150 - 59.5) d = 150 - 59.5, ++face;
+    return d >= c.near && d <= c.distance ? d : INFINITY;
+  });
+  EXPECT_GT(face, c.width * 2) << "the view should show the face";
 }
 
 namespace {
@@ -216,6 +240,50 @@ std::shared_ptr<Terrain> terrain_of(const oracle::Field& f) {
   return make_memory_terrain(f.width, f.height, std::move(codes), std::move(colors), 1.0 / 256, 0, f.periodic);
 }
 
+// The project's Longyearbyen DEM (data/, 1332 x 985, 20 m cells, bounded) ingested as `voxel ingest`
+// does by default, and the same level-0 heights (cells: metres / 20) and colours for the oracle.
+struct Longyearbyen {
+  TempDir dir;
+  std::shared_ptr<Terrain> terrain;
+  oracle::Field field;
+  double earth_radius_m = 0;
+  Longyearbyen();
+};
+
+Longyearbyen::Longyearbyen() {
+  const std::string out = dir / "longyearbyen";
+  voxel::ingest({.dem = std::string(VOXEL_SOURCE_DIR) + "/data/longyearbyen_DEM_1995.tif", .out = out});
+  terrain = open_dataset(out, std::make_shared<TileCache>());
+  earth_radius_m = GeoRef::from_manifest(read_manifest(out)).value().earth_radius_m();
+  const TerrainInfo& info = terrain->info();
+  field.width = info.width;
+  field.height = info.height;
+  field.periodic = info.periodic;
+  field.z.resize(std::size_t(field.width) * field.height);
+  field.rgb.resize(field.z.size());
+  for (int ty = 0; ty < info.tiles_y(0); ++ty)
+    for (int tx = 0; tx < info.tiles_x(0); ++tx) {
+      const auto tile = terrain->tile(0, tx, ty);
+      for (int j = 0; j < tile->h; ++j)
+        for (int i = 0; i < tile->w; ++i) {
+          const std::size_t k = std::size_t(j) * tile->w + i;
+          const std::size_t at = std::size_t(ty * info.tile_size + j) * field.width + tx * info.tile_size + i;
+          EXPECT_NE(int(tile->code[k]), info.nodata_code) << "the DEM has no voids";
+          field.z[at] = (info.offset + info.scale * tile->code[k]) / info.cell_size_m;
+          field.rgb[at] = {double(tile->color[k].r), double(tile->color[k].g), double(tile->color[k].b)};
+        }
+    }
+}
+
+// Ingested once per process (ctest runs each test in its own), removed at exit.
+const Longyearbyen& longyearbyen() {
+  static const Longyearbyen l;
+  return l;
+}
+
+// The oracle's ground height under (x, y), for cameras placed a given height above it.
+double ground_cells(const oracle::Field& f, double x, double y) { return oracle::surface(f, x, y).value().z; }
+
 // Rolling hills whose heights are multiples of 1/256 (so the codes above are exact).
 oracle::Field hills_field() {
   return field_of(
@@ -279,9 +347,18 @@ TEST(RayOracleAgainstReference, HillsHalfUnderWater) {
   check("water", a, {0, 2.9e-8, 7.4e-8, 0, 0});
 }
 
-TEST(RayOracleAgainstReference, HillsWithANodataHole) {
-  // A bounded 256 x 256 map (its edges out of reach) with a 40 x 30 hole of nodata in view.
-  auto field = hills_field();
+namespace {
+
+// The hills on a bounded 256 x 256 map (its edges out of reach) with a 40 x 30 hole of nodata,
+// for the oracle (heights rounded to whole metres: NodataTerrain is 1 m a code) and the renderer.
+struct HoledHills {
+  oracle::Field field;
+  std::unique_ptr<NodataTerrain> terrain;
+};
+
+HoledHills holed_hills() {
+  HoledHills h{hills_field(), nullptr};
+  oracle::Field& field = h.field;
   field.periodic = false;
   field.valid.assign(field.z.size(), true);
   constexpr int kNodata = 65535;
@@ -292,14 +369,59 @@ TEST(RayOracleAgainstReference, HillsWithANodataHole) {
       const std::size_t k = std::size_t(j) * 256 + i;
       const bool hole = i >= 110 && i < 150 && j >= 60 && j < 90;
       field.valid[k] = !hole;
-      field.z[k] = std::round(field.z[k]);  // NodataTerrain: 1 m a code
+      field.z[k] = std::round(field.z[k]);
       codes.push_back(hole ? kNodata : std::uint16_t(field.z[k]));
       colors.push_back({std::uint8_t(field.rgb[k][0]), std::uint8_t(field.rgb[k][1]), std::uint8_t(field.rgb[k][2])});
     }
-  NodataTerrain terrain(256, 256, std::move(codes), std::move(colors), kNodata, false);
-  const auto a = compare(terrain, {}, field, small_cam(128, 150, 80, 0, -20, 100));
-  // Measured: 2 of 2560 pixels mismatched (0.00078: at the hole's far face, where the march steps
-  // half a cell and the oracle 1/64), depth 1.73e-8 / 5.74e-8, colour MAE 0.0889, worst 206 (on
-  // those two pixels; 1.3x would be no bound, so the worst is held at what was measured).
-  check("nodata hole", a, {0.001, 2.3e-8, 7.5e-8, 0.116, 206});
+  h.terrain = std::make_unique<NodataTerrain>(256, 256, std::move(codes), std::move(colors), kNodata, false);
+  return h;
+}
+
+}  // namespace
+
+// Bounds of the nodata patches (the far face of the hole, docs/camera.md "Nodata"): before
+// `reference` went back to the hole's edge when it stepped out of a hole (renderer/src/reference.cpp),
+// 2 of the low view's 2560 pixels were sky in `reference` where the face stands (depth 80.46 and
+// 90.5 in the oracle), colour MAE 0.0889, worst 206; the bounds below would fail that.
+TEST(RayOracleAgainstReference, HillsWithANodataHole) {
+  const HoledHills h = holed_hills();
+  const auto a = compare(*h.terrain, {}, h.field, small_cam(128, 150, 80, 0, -20, 100));
+  // Measured: 0, depth 1.73e-8 / 5.74e-8 (the float depth's rounding), colour exact.
+  check("nodata hole", a, {0, 2.3e-8, 7.5e-8, 0, 0});
+}
+
+TEST(RayOracleAgainstReference, HillsWithANodataHoleSeenFromAbove) {
+  // Steeply down into the hole from high up: the march's steps over the valid ground before it are
+  // long (the gap is large), and most rays through the hole meet its far face.
+  const HoledHills h = holed_hills();
+  const auto a = compare(*h.terrain, {}, h.field, small_cam(130, 140, 160, 0, -50, 300));
+  // Measured: 0, depth 1.81e-8 / 5.78e-8, colour exact (before the fix too).
+  check("nodata hole from above", a, {0, 2.4e-8, 7.6e-8, 0, 0});
+}
+
+TEST(RayOracleAgainstReference, LongyearbyenValley) {
+  const Longyearbyen& l = longyearbyen();
+  // 35 % across the map, heading 60, 150 m (7.5 cells) above the ground, 16 km of draw distance.
+  const double x = 466, y = 345, z = ground_cells(l.field, x, y) + 7.5;
+  Scene scene;
+  scene.curvature = false;
+  const auto a = compare(*l.terrain, scene, l.field, small_cam(x, y, z, 60, -4, 800));
+  // Measured: 0, depth 2.14e-8 / 5.83e-8 (the float depth's rounding), colour exact.
+  check("Longyearbyen valley", a, {0, 2.8e-8, 7.6e-8, 0, 0});
+}
+
+TEST(RayOracleAgainstReference, LongyearbyenWithCurvature) {
+  // The same view with the Earth's curvature as the dataset has it by default (on, R from its
+  // ellipsoid at its centre, refraction 0.13): the ground 16 km off drops by about 0.9 cells.
+  const Longyearbyen& l = longyearbyen();
+  auto field = l.field;
+  Scene scene;
+  scene.curvature = true;
+  scene.earth_radius_m = l.earth_radius_m;
+  field.curvature_kappa = l.terrain->info().cell_size_m * (1 - scene.refraction) / (2 * scene.earth_radius_m);
+  const double x = 466, y = 345, z = ground_cells(field, x, y) + 7.5;
+  const auto a = compare(*l.terrain, scene, field, small_cam(x, y, z, 60, -4, 800));
+  // Measured: 0, depth 2.10e-8 / 5.93e-8, colour exact. Without the oracle's curvature: depth
+  // 8.08e-5 / 2.05e-3, colour MAE 0.0085, worst 1.
+  check("Longyearbyen curvature", a, {0, 2.8e-8, 7.7e-8, 0, 0});
 }

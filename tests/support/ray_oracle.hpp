@@ -2,9 +2,11 @@
 // An image oracle outside the renderer: brute-force rays against a bilinear height field, written
 // from the contract (docs/design.md "The camera model", docs/camera.md) and sharing no code with
 // renderer/. Double precision throughout; each column is marched in fine fixed steps of ground
-// (kGroundStep cells, whatever the slope), and each row's first crossing is refined by bisection.
-// Its one approximation: a crossing shorter than a step along the ray (a peak that the ray enters
-// and leaves within kGroundStep cells of ground) can be missed.
+// (kGroundStep cells, whatever the slope), each row's first crossing is refined by bisection, and
+// where the march steps from no surface onto it (out of a nodata hole, onto a bounded map) it
+// bisects back to the edge, whose face every ray below it meets there. Its one approximation: a
+// crossing shorter than a step along the ray (a peak that the ray enters and leaves within
+// kGroundStep cells of ground) can be missed.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -137,9 +139,27 @@ inline std::vector<Hit> trace(const Field& field, const Cam& cam) {
       while (next_row >= 0 && cam.z + (yh - (next_row + 0.5)) * in / F < base - drop) --next_row;
     }
     double prev = lo;
+    bool prev_on_surface = false;
     for (long k = 0; next_row >= 0; ++k) {
       const double d = std::min(lo + k * step, cam.distance);
       const auto p = ground(d);
+      if (p && k > 0 && !prev_on_surface) {
+        // From no surface (a nodata cell, off the map) onto it: the surface begins at an edge in
+        // (prev, d], and the edge's face (docs/camera.md, nodata) meets every ray below it there.
+        double a = prev, b = d;
+        for (int it = 0; it < 60; ++it) {
+          const double m = 0.5 * (a + b);
+          (ground(m) ? b : a) = m;
+        }
+        const auto edge = ground(b);
+        for (; next_row >= 0 && below_surface(next_row, b, edge); --next_row) {
+          Hit& h = hits[std::size_t(next_row) * cam.width + c];
+          h.d = b;
+          h.rgb = edge->rgb;
+        }
+        prev = b;
+      }
+      prev_on_surface = bool(p);
       while (next_row >= 0 && below_surface(next_row, d, p)) {
         // Bisection on [prev, d]: prev above the surface for this row (or d is the first depth).
         double a = prev, b = d;
