@@ -1,6 +1,8 @@
 // Attacks against a real server on 127.0.0.1 (issue 11): slow and idle clients, header floods,
-// pipelining, bodies too large or too slow, connection caps. Each is bounded to a few seconds and
-// fails on a server whose workers can be held by a connection that has not sent a whole head.
+// pipelining, bodies too large or too slow, connection caps. Each waits on what happened (a reply,
+// a close, a freed render slot) within one generous timeout (kEventTimeout), never on a wall-clock
+// limit, and fails on a server whose workers can be held by a connection that has not sent a whole
+// head.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -31,8 +33,9 @@ long rss_kib() {
   return -1;
 }
 
-// GET /healthz on a fresh connection: the time it took, or nullopt when it failed.
-std::optional<double> probe_ms(int port, std::chrono::seconds timeout = 2s) {
+// GET /healthz on a fresh connection: the time it took, or nullopt when it failed (or took longer
+// than the one generous timeout).
+std::optional<double> probe_ms(int port, std::chrono::seconds timeout = voxel::test::kEventTimeout) {
   httplib::Client c("127.0.0.1", port);
   c.set_connection_timeout(timeout);
   c.set_read_timeout(timeout);
@@ -77,7 +80,7 @@ TEST(Hardening, SlowlorisConnectionsDoNotStopHealthProbes) {
   // (the server answers them 408 only at read_s): a server whose workers they held would answer
   // the probe only after those 408s. An event order, not a wall-clock limit on the probe.
   for (int i = 0; i < 5; ++i) {
-    auto ms = probe_ms(s.port(), std::chrono::seconds(voxel::test::kEventTimeout));
+    auto ms = probe_ms(s.port());
     ASSERT_TRUE(ms) << "health probe " << i << " failed during the slowloris attack";
     for (auto& r : slow)
       ASSERT_TRUE(r->read_until(1ms).empty() && !r->closed_by_server())
@@ -86,7 +89,7 @@ TEST(Hardening, SlowlorisConnectionsDoNotStopHealthProbes) {
   stop = true;
   trickle.join();
   // test_config read_s = 2: the attack's heads never completed, so they were answered 408 and closed.
-  std::string reply = slow[0]->read_until(3s);
+  std::string reply = slow[0]->read_until(voxel::test::kEventTimeout);
   EXPECT_NE(reply.find("HTTP/1.1 408"), std::string::npos) << reply;
 }
 
@@ -103,7 +106,7 @@ TEST(Hardening, HeaderFloodIsRefusedWith431AndMemoryStaysBounded) {
       r.send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n");
       for (int i = 0; i < 13 && r.send_text(chunk); ++i) {
       }  // ~13 MB of headers, until the server closes
-      return r.read_until(3s);
+      return r.read_until(voxel::test::kEventTimeout);
     }));
   for (auto& f : floods) {
     std::string reply = f.get();
@@ -114,47 +117,69 @@ TEST(Hardening, HeaderFloodIsRefusedWith431AndMemoryStaysBounded) {
   EXPECT_TRUE(probe_ms(s.port()));
 }
 
+namespace {
+
+// The server's timeouts (slow_timeouts) lie far beyond the tests' one generous wait
+// (kEventTimeout): a reply that depended on one of them passing (a body or head deadline, the
+// keep-alive's end) cannot arrive within the wait, so an event seen within it happened at once.
+constexpr int kSlowTimeoutS = 600;
+static_assert(std::chrono::seconds(kSlowTimeoutS) > 10 * voxel::test::kEventTimeout);
+void slow_timeouts(voxel::ServerConfig& c) {
+  c.timeouts.read_s = kSlowTimeoutS;
+  c.timeouts.keep_alive_s = kSlowTimeoutS;
+  c.timeouts.body_ms = kSlowTimeoutS * 1000;
+}
+
+}  // namespace
+
+// All three answered, in order, and the connection closed after the third (Connection: close),
+// with no timeout left to pass: a server that answered a pipelined request only once more bytes or
+// a timeout came would still be waiting.
 TEST(Hardening, PipelinedRequestsAreAllAnsweredInOrder) {
-  Server s;
+  Server s(slow_timeouts);
   Raw r(s.port());
   ASSERT_TRUE(
       r.send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"
                   "GET /v1/nope HTTP/1.1\r\nHost: x\r\n\r\n"
                   "GET /readyz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
-  auto t0 = Clock::now();
-  std::string reply = r.read_until(3s, 3);
-  EXPECT_LT(Clock::now() - t0, 1s);
+  std::string reply = r.read_until(voxel::test::kEventTimeout, 3);
+  if (!r.closed_by_server()) reply += r.read_until(voxel::test::kEventTimeout);
+  EXPECT_TRUE(r.closed_by_server()) << "Connection: close on the third request was not honoured";
   ASSERT_EQ(Raw::count(reply, "HTTP/1.1 "), 3) << reply;
   auto first = reply.find("HTTP/1.1 200"), second = reply.find("HTTP/1.1 404"), third = reply.rfind("HTTP/1.1 200");
   EXPECT_TRUE(first < second && second < third) << reply;
   EXPECT_NE(reply.find("\"status\":\"ready\""), std::string::npos) << reply;
 }
 
+// The body is never sent and its deadline is kSlowTimeoutS: a 413 (not a 408) and the close within
+// the wait are the server's answer to the head alone.
 TEST(Hardening, HugeContentLengthIs413AtOnceWithoutReadingTheBody) {
-  Server s;
+  Server s(slow_timeouts);
   for (const char* length : {"1000000000", "1000000000000"}) {
     Raw r(s.port());
     ASSERT_TRUE(r.send_text(std::string("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\n"
                                         "Content-Type: application/json\r\nContent-Length: ") +
                             length + "\r\n\r\n{"));
-    auto t0 = Clock::now();
-    std::string reply = r.read_until(3s);
-    EXPECT_LT(Clock::now() - t0, 500ms) << length;
+    std::string reply = r.read_until(voxel::test::kEventTimeout);
+    EXPECT_TRUE(r.closed_by_server()) << length;
     EXPECT_NE(reply.find("HTTP/1.1 413"), std::string::npos) << reply;
     EXPECT_NE(reply.find("max_body_bytes"), std::string::npos) << reply;
     EXPECT_NE(reply.find("Connection: close"), std::string::npos) << reply;
   }
 }
 
+// The body deadline alone is short (body_ms 1000; the other timeouts kSlowTimeoutS): a 408 within
+// the wait is that deadline's.
 TEST(Hardening, StalledBodyIs408AfterTheBodyDeadline) {
-  Server s;  // test_config: body_ms = 1000, read_s = 2
+  Server s([](voxel::ServerConfig& c) {
+    slow_timeouts(c);
+    c.timeouts.body_ms = 1000;
+  });
   Raw r(s.port());
   ASSERT_TRUE(
       r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
                   "Content-Length: 400\r\n\r\n{"));
-  auto t0 = Clock::now();
-  std::string reply = r.read_until(5s);
-  EXPECT_LT(Clock::now() - t0, 3500ms);
+  std::string reply = r.read_until(voxel::test::kEventTimeout);
   EXPECT_NE(reply.find("HTTP/1.1 408"), std::string::npos) << reply;
   EXPECT_NE(reply.find("\"param\":\"body\""), std::string::npos) << reply;
 }
@@ -166,11 +191,11 @@ TEST(Hardening, IdleKeepAliveConnectionsDoNotStarveOthers) {
     idle.push_back(std::make_unique<Raw>(s.port()));
     idle.back()->send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
   }
-  for (auto& r : idle) ASSERT_NE(r->read_until(2s, 1).find("HTTP/1.1 200"), std::string::npos);
+  for (auto& r : idle) ASSERT_NE(r->read_until(voxel::test::kEventTimeout, 1).find("HTTP/1.1 200"), std::string::npos);
   // Each probe must be answered while all 20 idle connections are still open (keep_alive_s 10):
   // a server whose workers they held would answer it only once they were closed.
   for (int i = 0; i < 5; ++i) {
-    auto ms = probe_ms(s.port(), std::chrono::seconds(voxel::test::kEventTimeout));
+    auto ms = probe_ms(s.port());
     ASSERT_TRUE(ms) << "request " << i << " failed with 20 idle keep-alive connections open";
     for (auto& r : idle)
       ASSERT_TRUE(r->read_until(1ms).empty() && !r->closed_by_server())
@@ -178,24 +203,25 @@ TEST(Hardening, IdleKeepAliveConnectionsDoNotStarveOthers) {
   }
   // The idle ones still work.
   idle[0]->send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
-  EXPECT_NE(idle[0]->read_until(2s, 1).find("HTTP/1.1 200"), std::string::npos);
+  EXPECT_NE(idle[0]->read_until(voxel::test::kEventTimeout, 1).find("HTTP/1.1 200"), std::string::npos);
 }
 
+// One worker, keep-alive of kSlowTimeoutS: each connection must be closed within the wait (a
+// worker kept on it would close it only at the keep-alive's end), and the worker is free for the
+// next connection and the probe after the three.
 TEST(Hardening, MalformedRequestWithConnectionCloseIsClosedAtOnce) {
   Server s([](voxel::ServerConfig& c) {
-    c.timeouts.keep_alive_s = 10;
+    slow_timeouts(c);
     c.threads = 1;
   });
   for (int i = 0; i < 3; ++i) {
     Raw r(s.port());
     ASSERT_TRUE(r.send_text("BREW /pot HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
-    auto t0 = Clock::now();
-    std::string reply = r.read_until(5s);
-    EXPECT_TRUE(r.closed_by_server());
-    EXPECT_LT(Clock::now() - t0, 1s) << "the only worker was held after an error reply";
+    std::string reply = r.read_until(voxel::test::kEventTimeout);
+    EXPECT_TRUE(r.closed_by_server()) << "the only worker was held after an error reply";
     EXPECT_NE(reply.find("HTTP/1.1 400"), std::string::npos) << reply;
   }
-  EXPECT_TRUE(probe_ms(s.port(), 1s));
+  EXPECT_TRUE(probe_ms(s.port()));
 }
 
 TEST(Hardening, ConnectionsPerClientAddressAreCapped) {
@@ -204,11 +230,11 @@ TEST(Hardening, ConnectionsPerClientAddressAreCapped) {
   for (int i = 0; i < 4; ++i) held.push_back(std::make_unique<Raw>(s.port(), "127.0.0.2"));
   std::this_thread::sleep_for(100ms);  // accepted
   Raw extra(s.port(), "127.0.0.2");
-  std::string reply = extra.read_until(2s);
+  std::string reply = extra.read_until(voxel::test::kEventTimeout);
   EXPECT_NE(reply.find("HTTP/1.1 503"), std::string::npos) << reply;
   EXPECT_NE(reply.find("max_connections_per_client"), std::string::npos) << reply;
   // Another address is not affected.
-  EXPECT_TRUE(probe_ms(s.port(), 1s));
+  EXPECT_TRUE(probe_ms(s.port()));
 }
 
 TEST(Hardening, ErrorMessagesKeepNulAndInvalidUtf8Visible) {
@@ -239,6 +265,9 @@ void make_periodic(const std::string& dataset_dir) {
   std::ofstream(path) << j.dump(1);
 }
 
+// The most frames a flyover may have (config's limit): hours of rendering in every test below.
+constexpr int kLongFlyoverFrames = 100000;
+
 std::string long_path_spec(int frames, const std::string& quality, int width, int height) {
   return R"({"frame_count": )" + std::to_string(frames) + R"(, "render": {"width": )" + std::to_string(width) +
          R"(, "height": )" + std::to_string(height) + R"(, "quality": ")" + quality + R"(", "distance": 300},
@@ -250,45 +279,44 @@ std::string long_path_spec(int frames, const std::string& quality, int width, in
 TEST(Hardening, FlyoverPlanningCostDoesNotGrowWithPathLength) {
   Server s([](voxel::ServerConfig& c) { make_periodic(c.datasets + "/hills"); });
   httplib::Client c("127.0.0.1", s.port());
-  c.set_read_timeout(20s);
-  auto t0 = Clock::now();
-  // Before the bound: 222 s of CPU for a path 1e8 cells long (clearance sampling ~ length^2).
+  // Before the bound: 222 s of CPU for a path 1e8 cells long (clearance sampling ~ length^2), far
+  // beyond the one wait.
+  c.set_read_timeout(voxel::test::kEventTimeout);
   auto r = c.Post("/v1/flyover?dataset=hills", long_path_spec(2, "fast", 32, 24), "application/json");
-  ASSERT_TRUE(r);
+  ASSERT_TRUE(r) << "no answer within " << voxel::test::kEventTimeout.count() << " s";
   EXPECT_EQ(r->status, 200) << r->body;
-  EXPECT_LT(Clock::now() - t0, 3s);
 }
 
+// The flyover's frames would hold the only render slot far longer than the one wait (100000
+// `reference` frames): the slot is seen free within it only if the flyover stopped.
 TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
   Server s([](voxel::ServerConfig& c) {
     make_periodic(c.datasets + "/hills");
     c.limits.max_concurrent_renders = 1;
     c.limits.max_queued_renders = 0;
+    c.limits.max_flyover_frames = kLongFlyoverFrames;
   });
   // Frames slow to render but small as PNGs (many per 64 KiB block): only a check before each
   // frame stops the work soon after the client goes.
-  const std::string spec = long_path_spec(600, "reference", 96, 64);
+  const std::string spec = long_path_spec(kLongFlyoverFrames, "reference", 96, 64);
   {
     Raw r(s.port());
     ASSERT_TRUE(
         r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
                     "Content-Length: " +
                     std::to_string(spec.size()) + "\r\n\r\n" + spec));
-    std::string first = r.read_head(5s);  // the stream has started: the slot is taken
+    std::string first = r.read_head(voxel::test::kEventTimeout);  // the stream has started: the slot is taken
     ASSERT_NE(first.find("HTTP/1.1 200"), std::string::npos) << first.substr(0, 300);
   }  // disconnect mid-stream
   httplib::Client c("127.0.0.1", s.port());
   const std::string view = "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=64&height=48&quality=fast";
-  auto t0 = Clock::now();
   int status = 0;
-  while (Clock::now() - t0 < 3s) {
+  EXPECT_TRUE(voxel::test::wait_until([&] {
     auto res = c.Get(view.c_str());
     status = res ? res->status : -1;
-    if (status == 200) break;
-    std::this_thread::sleep_for(50ms);
-  }
-  EXPECT_EQ(status, 200) << "the flyover of a gone client still holds the only render slot";
-  EXPECT_LT(Clock::now() - t0, 1500ms);
+    return status == 200;
+  })) << "the flyover of a gone client still holds the only render slot (last status "
+      << status << ")";
 }
 
 TEST(Hardening, SigtermDuringALongFlyoverDrainsWithinDrainSAndExits0) {
@@ -296,31 +324,32 @@ TEST(Hardening, SigtermDuringALongFlyoverDrainsWithinDrainSAndExits0) {
   std::filesystem::create_directories(dir / "datasets");
   voxel::test::write_generated_dataset(dir / "datasets/hills");
   make_periodic(dir / "datasets/hills");
-  nlohmann::json config = {{"bind", "127.0.0.1"}, {"port", 0},           {"datasets", dir / "datasets"},
-                           {"log_level", "off"},  {"render_threads", 1}, {"timeouts", {{"drain_s", 2}}}};
+  nlohmann::json config = {{"bind", "127.0.0.1"},          {"port", 0},
+                           {"datasets", dir / "datasets"}, {"log_level", "off"},
+                           {"render_threads", 1},          {"limits", {{"max_flyover_frames", kLongFlyoverFrames}}},
+                           {"timeouts", {{"drain_s", 2}}}};
   std::ofstream(dir / "serve.json") << config.dump();
   voxel::test::ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json"}, {}, dir / "serve.err");
   int port = voxel::test::start_voxel_serve(serve);
-  const std::string spec = long_path_spec(600, "balanced", 640, 480);
+  // A stream far longer than the one wait: the process exits within it only if the drain cut it.
+  const std::string spec = long_path_spec(kLongFlyoverFrames, "balanced", 640, 480);
   Raw r(port);
   ASSERT_TRUE(
       r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
                   "Content-Length: " +
                   std::to_string(spec.size()) + "\r\n\r\n" + spec));
-  std::string first = r.read_head(5s);
+  std::string first = r.read_head(voxel::test::kEventTimeout);
   ASSERT_NE(first.find("HTTP/1.1 200"), std::string::npos) << first.substr(0, 300);
   std::atomic<bool> reading{true};
   std::thread reader([&] {  // a client that keeps reading, so only the drain can end the stream
     while (reading && !r.closed_by_server()) r.read_until(200ms);
   });
-  auto t0 = Clock::now();
   serve.signal(SIGTERM);
-  auto status = serve.wait(4s);
+  auto status = serve.wait(voxel::test::kEventTimeout);
   reading = false;
   reader.join();
-  ASSERT_TRUE(status.has_value()) << "voxel serve did not exit within drain_s + 2 s";
+  ASSERT_TRUE(status.has_value()) << "voxel serve did not exit: the drain did not end the stream";
   EXPECT_EQ(*status, 0);
-  EXPECT_LT(Clock::now() - t0, 2500ms);
 }
 
 namespace {
