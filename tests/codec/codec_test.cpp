@@ -170,7 +170,8 @@ TEST(Jpeg, StripsEncodedAtOnceDecodeToExactlyTheOneStripPixels) {
 TEST(Jpeg, StripsDecodeWithFfmpegsOwnDecoderToo) {
   // Another decoder than libjpeg-turbo's: FFmpeg's MJPEG decoder must follow the restart markers
   // through every strip (a wrong join decodes to noise from the first restart on).
-  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  ASSERT_EQ(std::system("command -v ffmpeg >/dev/null 2>&1"), 0)
+      << "ffmpeg is not installed (scripts/deps.sh installs it)";
   test::TempDir dir;
   Image view = rendered_view(1280, 720);
   write_bytes(dir / "strips.jpg", codec::encode_jpeg(view, 85, 4));

@@ -75,7 +75,7 @@ double mean_abs_diff(const voxel::Image& a, const voxel::Image& b) {
 class Video : public ::testing::TestWithParam<const char*> {
  protected:
   void SetUp() override {
-    if (!have_ffprobe()) GTEST_SKIP() << "ffprobe/ffmpeg not installed";
+    ASSERT_TRUE(have_ffprobe()) << "ffprobe/ffmpeg are not installed (scripts/deps.sh installs ffmpeg)";
   }
   flyover_test::ScratchDir dir{std::string("video_") + GetParam()};
 };
@@ -154,7 +154,8 @@ TEST(VideoFormat, OddSizesAndBadNamesAreHandled) {
   } catch (const voxel::Error& e) {
     EXPECT_EQ(e.subject(), "--video");
   }
-  if (!have_ffprobe() || !voxel::video_format_available(voxel::VideoFormat::mp4)) GTEST_SKIP();
+  ASSERT_TRUE(have_ffprobe()) << "ffprobe/ffmpeg are not installed (scripts/deps.sh installs ffmpeg)";
+  if (!voxel::video_format_available(voxel::VideoFormat::mp4)) GTEST_SKIP() << "no H.264 encoder in this FFmpeg";
   // H.264 4:2:0 cannot code an odd side: the encoder switches to 4:4:4, the size stays.
   flyover_test::ScratchDir dir("video_odd");
   const std::string file = (dir.path / "odd.mp4").string();
@@ -173,7 +174,7 @@ namespace {
 class VideoCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!have_ffprobe()) GTEST_SKIP();
+    ASSERT_TRUE(have_ffprobe()) << "ffprobe/ffmpeg are not installed (scripts/deps.sh installs ffmpeg)";
     flyover_test::write_wave_map_pair(dir.path);
     std::ofstream(dir.path / "s.json")
         << R"({"fps": 10, "render": {"width": 96, "height": 60, "quality": "fast", "distance": 400},

@@ -87,7 +87,7 @@ class RemoteInputs : public ::testing::Test {
     dir_ = nullptr;
   }
   void SetUp() override {
-    if (!nginx_) GTEST_SKIP() << "needs Debian's nginx (nginx-light) at " << voxel::test::kNginx;
+    ASSERT_TRUE(nginx_) << "needs Debian's nginx (nginx-light, scripts/deps.sh) at " << voxel::test::kNginx;
     out_.emplace();
   }
   static std::string url(const std::string& key) {

@@ -59,7 +59,7 @@ std::string render_path(int i) {
 class Replicas : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (access(kNginx, X_OK) != 0) GTEST_SKIP() << "needs Debian's nginx (nginx-light) at " << kNginx;
+    ASSERT_EQ(access(kNginx, X_OK), 0) << "needs Debian's nginx (nginx-light, scripts/deps.sh) at " << kNginx;
     std::filesystem::create_directories(dir_ / "datasets");
     voxel::test::write_generated_dataset(dir_ / "datasets/hills");
     for (const char* name : {"replica-a", "replica-b"}) {
