@@ -162,3 +162,35 @@ TEST_F(Geo, PointAndLookAtTakeLatLonThroughTheCrs) {
   // Due true north is grid heading -gamma here (about -2.9 degrees): the look-at is in the grid.
   EXPECT_NEAR(std::fmod(bearing + u.gamma + 540.0, 360.0) - 180.0, 0.0, 0.05) << "gamma " << u.gamma;
 }
+
+// The geographic look-at across the antimeridian, against a heading derived by hand: a dataset in
+// UTM zone 60 (central meridian 177 E) around 52 N 180, the camera at 179.97 E looking at 179.97 W
+// on the same latitude, 0.06 degrees of longitude east. By symmetry the geodesic runs due east at
+// its midpoint (180 E), where true east is grid heading 90 - gamma, with the convergence gamma =
+// dl sin(lat) + dl^3 sin(lat) cos^2(lat) / 3 (dl = 3 degrees = 0.05236 rad from the meridian):
+// 2.36403 + 0.00082 = 2.36485 degrees, so the grid heading is 87.6351 (the straight line in the
+// grid and the geodesic part by under 1e-6 rad over 4 km). Taking the target as 359.94 degrees to
+// the west would turn the camera round (about 270). Tolerance 0.005 degrees: the convergence
+// series' next terms and eta^2 = e'^2 cos^2(lat) = 0.0026 of its cubic term.
+TEST(GeoAntimeridian, LookAtAcrossTheAntimeridianFacesEast) {
+  voxel::test::TempDir dir;
+  const auto& tm = GeographicLib::TransverseMercator::UTM();
+  double e = 0, n = 0, gamma = 0, k = 0;
+  tm.Forward(177, 52, 180, e, n, gamma, k);  // only to place the dataset round 52 N 180
+  e += 500000;
+  voxel::test::GeneratedDataset spec;
+  spec.cell_size_m = kCell;
+  spec.extra = {{"crs", {{"wkt", "EPSG:32660"}, {"epsg", 32660}}},
+                {"geotransform", {e - 150 * kCell, kCell, 0, n + 100 * kCell, 0, -kCell}}};
+  std::filesystem::create_directories(dir / "datasets");
+  voxel::test::write_generated_dataset(dir / "datasets/dateline", spec);
+  voxel::test::LiveServer server(voxel::test::test_config(dir / "datasets"));
+  auto view = server.client().Get(
+      "/v1/render?dataset=dateline&lat=52&lon=179.97&alt=800&look_at_lat=52&look_at_lon=-179.97"
+      "&width=32&height=24&quality=fast");
+  ASSERT_TRUE(view);
+  ASSERT_EQ(view->status, 200) << view->body;
+  json cam = voxel::test::parse_json(view->get_header_value("X-Voxel-Camera"));
+  std::printf("look-at across the antimeridian: grid heading %.5f (derived 87.63515)\n", cam["heading"].get<double>());
+  EXPECT_NEAR(cam["heading"].get<double>(), 90 - 2.36485, 0.005) << cam.dump();
+}
