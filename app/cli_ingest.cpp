@@ -23,7 +23,24 @@ struct IngestFlags {
   double cell_size = 0;
   bool json = false;
   std::string progress = "auto";
+  int parts = 0, part = -1;  // partitioned ingest (docs/scale.md)
+  bool plan = false, finish = false;
 };
+
+enum class Step { whole, plan, part, finish };
+
+// --parts N with exactly one of --plan, --part K, --finish; none of them without --parts.
+Step partition_step(const IngestFlags& f, const CLI::App& cmd) {
+  const bool parts = cmd.count("--parts") > 0, part = cmd.count("--part") > 0;
+  const int steps = int(f.plan) + int(part) + int(f.finish);
+  if (!parts) {
+    if (steps > 0)
+      throw Error("--parts", "--plan, --part and --finish are steps of a partitioned ingest: give --parts N");
+    return Step::whole;
+  }
+  if (steps != 1) throw Error("--parts", "give exactly one of --plan, --part K or --finish with --parts N");
+  return f.plan ? Step::plan : part ? Step::part : Step::finish;
+}
 
 // --resolution METRES: the whole text a number; the domain (> 0, finite, within the sample limit) is
 // the library's to check, so that both callers refuse the same values.
@@ -80,7 +97,20 @@ void run(IngestFlags& f, const CLI::App& cmd) {
                                                                                  : cli::progress_mode(f.progress));
   if (reporter->active()) progress = [reporter](double fr, const std::string& stage) { reporter->stage(fr, stage); };
   try {
-    IngestResult r = ingest(o, progress);
+    const Step step = partition_step(f, cmd);
+    if (step == Step::plan) {
+      const int n = ingest_plan(o, f.parts, progress);
+      reporter->finish();
+      std::cout << n << "\n";
+      return;
+    }
+    if (step == Step::part) {
+      ingest_part(o, f.parts, f.part, progress);
+      reporter->finish();
+      if (!cli::quiet()) std::cerr << "voxel ingest: part " << f.part << " of " << f.parts << " done\n";
+      return;
+    }
+    IngestResult r = step == Step::finish ? ingest_finish(o, f.parts, progress) : ingest(o, progress);
     reporter->finish();
     for (const auto& w : r.warnings) std::cerr << "voxel ingest: warning: " << w << "\n";
     if (f.json)
@@ -164,6 +194,11 @@ void add_ingest_command(CLI::App& app) {
       ->check(CLI::IsMember({"nearest", "bilinear", "cubic", "lanczos"}))
       ->capture_default_str();
   cmd->add_flag("--force", o.force, "replace an existing dataset");
+  cmd->add_option("--parts", flags->parts,
+                  "partitioned ingest in N parts (docs/scale.md): with --plan, --part K or --finish");
+  cmd->add_flag("--plan", flags->plan, "partitioned ingest: write the plan beside --out and print N");
+  cmd->add_option("--part", flags->part, "partitioned ingest: run part K (0..N-1), in any order, on any machine");
+  cmd->add_flag("--finish", flags->finish, "partitioned ingest: check every part, build the pyramid, commit");
   cmd->add_flag("--json", flags->json, "print a JSON summary on stdout");
   cli::add_progress_option(*cmd, flags->progress);
   cmd->callback([flags, cmd] { run(*flags, *cmd); });

@@ -3,6 +3,8 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # sha256 of the sources (libss
 add_library(voxel_ingest
   src/georef.cpp
   src/ingest.cpp
+  src/ingest_stages.cpp
+  src/partition.cpp
   src/gdal_util.cpp
   src/dem_reader.cpp
   src/grid_resolution.cpp
@@ -10,6 +12,7 @@ add_library(voxel_ingest
   src/work_dem.cpp
   src/void_fill.cpp
   src/enclosed_voids.cpp
+  src/void_components.cpp
   src/pyramid_writer.cpp
   src/hillshade.cpp
   src/imagery.cpp

@@ -44,8 +44,20 @@ DatasetWriter::DatasetWriter(std::string target_dir, Manifest manifest, bool ove
     throw Error(target.parent_path().string(), "cannot write here: " + (ec ? ec.message() : std::string("exists")));
 }
 
+DatasetWriter::DatasetWriter(std::string target_dir, Manifest manifest, bool overwrite, std::string staging_dir)
+    : target_(std::move(target_dir)),
+      temp_dir_(std::move(staging_dir)),
+      manifest_(std::move(manifest)),
+      overwrite_(overwrite),
+      keep_(true) {
+  fs::path target = fs::absolute(target_);
+  if (target.filename().empty()) target = target.parent_path();
+  target_ = target.string();
+  if (!fs::is_directory(temp_dir_)) throw Error(temp_dir_, "is not a folder (the staging folder is missing)");
+}
+
 DatasetWriter::~DatasetWriter() {
-  if (!committed_) {
+  if (!committed_ && !keep_) {
     std::error_code ec;
     fs::remove_all(temp_dir_, ec);
   }

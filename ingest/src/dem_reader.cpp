@@ -80,15 +80,16 @@ DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::str
   return out;
 }
 
-// Refuses, before the warp is set up, a cell that would make the grid larger than the limit.
+// Refuses, before the warp is set up, a cell that would make a side longer than the format allows.
 void check_grid_size(const GridResolution& r, int base_w, int base_h) {
   const auto k = r.refinement();
   const double w = std::round(base_w * k[0]), h = std::round(base_h * k[1]);
-  if (w * h <= double(kMaxIngestSamples)) return;
+  if (w <= kMaxIngestSide && h <= kMaxIngestSide) return;
   std::ostringstream s;
   s << "the ingest grid would be " << w << " x " << h << " samples (" << base_w << " x " << base_h
-    << " DEM samples at a cell of " << (*r.cell)[0] << " x " << (*r.cell)[1] << "), more than the limit of "
-    << kMaxIngestSamples << (r.source == "imagery" ? "; pass --resolution dem or a coarser METRES" : "");
+    << " DEM samples at a cell of " << (*r.cell)[0] << " x " << (*r.cell)[1]
+    << "), more than the dataset format's limit of " << kMaxIngestSide << " samples a side; pass "
+    << (r.source == "imagery" ? "--resolution dem or " : "") << "a coarser --resolution METRES";
   throw Error("--resolution", s.str());
 }
 
@@ -232,10 +233,11 @@ DemSource open_dem(const IngestOptions& o) {
   }
 
   const int w = GDALGetRasterXSize(ds), h = GDALGetRasterYSize(ds);
-  if (std::int64_t(w) * h > kMaxIngestSamples)
+  if (w > kMaxIngestSide || h > kMaxIngestSide)
     throw Error(o.resolution ? std::string("--resolution") : o.dem,
                 "the ingest grid would be " + std::to_string(w) + " x " + std::to_string(h) +
-                    " samples, more than the limit of " + std::to_string(kMaxIngestSamples));
+                    " samples, more than the dataset format's limit of " + std::to_string(kMaxIngestSide) +
+                    " samples a side; pass a coarser --resolution METRES");
   dem.grid.width = w;
   dem.grid.height = h;
   // A CRS that cannot be placed on the Earth (no transformation to WGS 84: an engineering or local

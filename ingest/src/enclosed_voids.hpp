@@ -7,10 +7,8 @@
 // rasterised country outline is) still closes. The rest (beyond a country's border, a swath's
 // edge, a warp's footprint) is "outside" and never filled.
 //
-// The test needs the whole raster's connectivity while ingest streams strips, so the mask is one
-// bit per sample for the whole grid (W x H / 8 bytes: 128 MiB at kMaxIngestSamples), set row by
-// row as the strips are read, then flooded once from the edges with a scanline fill whose stack
-// holds one entry per void run on the flood's front.
+// The whole raster's connectivity is found in two streaming passes (void_components.hpp); this is
+// the answer for a window of rows [r0, r1), one bit per sample, in grid coordinates.
 #include <cstdint>
 #include <vector>
 
@@ -18,20 +16,19 @@ namespace voxel::ingest_detail {
 
 class EnclosedVoids {
  public:
-  EnclosedVoids(int width, int height);
+  EnclosedVoids() = default;
+  EnclosedVoids(int width, int r0, int r1);
   void mark_void(int c, int r) { bits_[index(c, r) >> 6] |= std::uint64_t(1) << (index(c, r) & 63); }
-  // Clears every void 4-connected to the raster's edge; afterwards a set bit is an enclosed void.
-  // A periodic map has no edge (its sides wrap), so it keeps every void: do not call this then.
-  void clear_outside();
-  bool enclosed(int c, int r) const { return (bits_[index(c, r) >> 6] >> (index(c, r) & 63)) & 1; }
+  // False outside the window's rows.
+  bool enclosed(int c, int r) const {
+    return r >= r0_ && r < r1_ && ((bits_[index(c, r) >> 6] >> (index(c, r) & 63)) & 1);
+  }
   // True when any sample of rows [y0, y1) is an enclosed void.
   bool any_in_rows(int y0, int y1) const;
-  std::int64_t count() const;
 
  private:
-  std::size_t index(int c, int r) const { return std::size_t(r) * std::size_t(width_) + std::size_t(c); }
-  void clear(int c, int r) { bits_[index(c, r) >> 6] &= ~(std::uint64_t(1) << (index(c, r) & 63)); }
-  int width_, height_;
+  std::size_t index(int c, int r) const { return std::size_t(r - r0_) * std::size_t(width_) + std::size_t(c); }
+  int width_ = 0, r0_ = 0, r1_ = 0;
   std::vector<std::uint64_t> bits_;
 };
 

@@ -38,13 +38,16 @@ RgbRaster take(RgbRaster& r, int n) {
 
 }  // namespace
 
-PyramidWriter::PyramidWriter(DatasetWriter& writer, const Manifest& m, const Quantizer& q, LodHeight mode)
-    : writer_(writer), m_(m), q_(q), mode_(mode) {
+PyramidWriter::PyramidWriter(DatasetWriter& writer, const Manifest& m, const Quantizer& q, LodHeight mode,
+                             PyramidSpan span)
+    : writer_(writer), m_(m), q_(q), mode_(mode), span_(span) {
   const TerrainInfo info = m.info("");
   for (int k = 0; k < m.levels; ++k) {
     Level l;
     l.width = info.level_width(k);
     l.height = info.level_height(k);
+    // first_row0 is a multiple of 2^k for every level this writer builds.
+    l.rows_done = l.rows_downsampled = k <= span.last ? span.first_row0 >> k : 0;
     levels_.push_back(l);
   }
 }
@@ -54,12 +57,18 @@ void PyramidWriter::push_level0(Raster<float> z, RgbRaster rgb) { push(0, std::m
 void PyramidWriter::push(int k, Raster<float> z, RgbRaster rgb) {
   Level& l = levels_[k];
   const int ts = m_.tile_size;
-  if (k + 1 < int(levels_.size())) {
+  const bool below_top = k + 1 < int(levels_.size());
+  if (below_top && k == span_.last) {  // the next level is another writer's
+    append(tail_z_, z);
+    append(tail_rgb_, rgb);
+  } else if (below_top) {
     append(l.dz, z);
     append(l.drgb, rgb);
   }
-  append(l.tz, z);
-  append(l.trgb, rgb);
+  if (k >= span_.first_written) {
+    append(l.tz, z);
+    append(l.trgb, rgb);
+  }
   // Complete tile rows (or the last, shorter one) go to disk.
   while (l.tz.height >= ts || (l.tz.height > 0 && l.rows_done + l.tz.height == l.height)) {
     const int n = std::min(ts, l.tz.height);
@@ -69,7 +78,7 @@ void PyramidWriter::push(int k, Raster<float> z, RgbRaster rgb) {
     l.rows_done += n;
   }
   // Pairs of rows (and a last odd row at the bottom) go down a level.
-  if (k + 1 < int(levels_.size())) {
+  if (below_top && k != span_.last) {
     const bool at_end = l.rows_downsampled + l.dz.height == l.height;
     const int n = at_end ? l.dz.height : l.dz.height - l.dz.height % 2;
     if (n > 0) {

@@ -12,6 +12,9 @@
 
 #include <cpl_conv.h>
 
+#include <memory>
+
+#include "void_components.hpp"
 #include "void_fill.hpp"
 #include "voxel/core/error.hpp"
 
@@ -35,59 +38,85 @@ void WorkDem::read_source(const DemSource& src, int y0, int y1, Raster<float>& w
     float& v = z[k];
     if (valid[k] == 0 || !std::isfinite(v)) {
       v = nan;
-      ++voids_;
+      ++voids_[std::size_t(y0 + int(k / std::size_t(width_))) / std::size_t(strip_)];
     } else if (src.has_scale_offset) {
       v = float(src.band_offset + src.band_scale * v);
     }
   }
 }
 
-WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::string& dem_path, int strip_rows,
-                 int fill_distance, bool periodic)
+WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::string& dem_path, const WorkSpec& spec)
     : path_(work_dir + "/dem.f32"),
       dir_(work_dir),
       dem_path_(dem_path),
       width_(src.grid.width),
-      height_(src.grid.height) {
-  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
-  if (fd_ < 0) throw Error(work_dir, "cannot create the work raster (" + std::string(std::strerror(errno)) + ")");
-  // Pass 1: the copy, with the voids marked for the enclosure test.
-  const bool fill = fill_distance > 0;
-  EnclosedVoids voids(fill ? width_ : 0, fill ? height_ : 0);
-  for (int y0 = 0; y0 < height_; y0 += strip_rows) {
-    const int y1 = std::min(height_, y0 + strip_rows);
+      height_(src.grid.height),
+      strip_(spec.strip_rows) {
+  const std::size_t strips = std::size_t((height_ + strip_ - 1) / strip_);
+  voids_.assign(strips, 0);
+  filled_.assign(strips, 0);
+  if (spec.store) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+    if (fd_ < 0) throw Error(work_dir, "cannot create the work raster (" + std::string(std::strerror(errno)) + ")");
+  }
+  const bool fill = spec.fill_distance > 0;
+  const int halo = fill_halo(spec.fill_distance);
+  const int y_begin = spec.y_begin, y_end = spec.y_end < 0 ? height_ : spec.y_end;
+  // The rows to copy: every row, or a part's rows and the fill's halo.
+  int ca = 0, cb = height_;
+  if (spec.plan) {
+    ca = std::max(0, y_begin - halo);
+    cb = std::min(height_, y_end + halo);
+    min_ = spec.plan->min_m;
+    max_ = spec.plan->max_m;
+  }
+  // Pass 1: the copy, the voids' rows streamed into the enclosure test.
+  std::unique_ptr<VoidComponents> components;
+  if (!spec.plan && fill && !spec.periodic)
+    components = std::make_unique<VoidComponents>(width_, height_, spec.runs_dir);
+  for (int y0 = ca; y0 < cb; y0 += strip_) {
+    const int y1 = std::min(cb, y0 + strip_);
     Raster<float> z(width_, 0);
     read_source(src, y0, y1, z);
-    for (int r = 0; r < z.height; ++r)
+    for (int r = 0; r < z.height; ++r) {
+      if (components) components->add_row(y0 + r, &z.at(0, r));
+      if (spec.plan) continue;
       for (int c = 0; c < width_; ++c) {
         const float v = z.at(c, r);
-        if (std::isnan(v)) {
-          if (fill) voids.mark_void(c, y0 + r);
-          continue;
-        }
+        if (std::isnan(v)) continue;
         min_ = std::min(min_, double(v));
         max_ = std::max(max_, double(v));
       }
-    write_all(z.v.data(), z.v.size() * sizeof(float), off_t(y0) * width_ * off_t(sizeof(float)));
+    }
+    if (spec.store) write_all(z.v.data(), z.v.size() * sizeof(float), off_t(y0) * width_ * off_t(sizeof(float)));
   }
   // The source's blocks are not needed again: drop them from GDAL's cache (peak memory).
   GDALFlushCache(src.dataset());
   if (src.warped) GDALFlushCache(src.source.get());
   const std::int64_t total = std::int64_t(width_) * height_;
-  if (voids_ == total) throw Error(dem_path, "has no valid elevation samples (all nodata or NaN)");
-  if (!fill || voids_ == 0) return;
-  if (!periodic) voids.clear_outside();
-  enclosed_ = voids.count();
-  if (enclosed_ == 0) return;
+  if (!spec.plan && voids() == total) throw Error(dem_path, "has no valid elevation samples (all nodata or NaN)");
+  std::int64_t read_voids = 0;
+  for (auto v : voids_) read_voids += v;
+  if (!fill || read_voids == 0) return;
+  std::string runs_dir = spec.plan ? spec.plan->runs_dir : spec.runs_dir;
+  if (!spec.plan) {
+    enclosed_ = spec.periodic ? read_voids : components->finish();
+    if (enclosed_ == 0) runs_dir.clear();
+  }
+  if (!spec.store || (!spec.periodic && runs_dir.empty())) return;
+  fill_voids(spec, halo, runs_dir, y_begin, y_end);
+}
 
-  // Pass 2: the fill, over a rolling window of unfilled rows [wa, wb) read back from the copy:
-  // the strip plus fill_halo rows either side. Rows are read before their strip is written, so
-  // only original valid samples are fixed values of the solve.
-  const int halo = fill_halo(fill_distance);
+// Pass 2: the fill, over a rolling window of unfilled rows [wa, wb) read back from the copy: the
+// strip plus `halo` rows either side. Rows are read before their strip is written, so only
+// original valid samples are fixed values of the solve. The window of strip [y0, y1) is
+// [y0 - halo, y1 + halo) clamped to the grid, whichever strip the pass starts from.
+void WorkDem::fill_voids(const WorkSpec& spec, int halo, const std::string& runs_dir, int y_begin, int y_end) {
+  const EnclosedRuns runs(runs_dir, width_, height_);
   Raster<float> win(width_, 0);
-  int wa = 0, wb = 0;
-  for (int y0 = 0; y0 < height_; y0 += strip_rows) {
-    const int y1 = std::min(height_, y0 + strip_rows);
+  int wa = std::max(0, y_begin - halo), wb = wa;
+  for (int y0 = y_begin; y0 < y_end; y0 += strip_) {
+    const int y1 = std::min(y_end, y0 + strip_);
     const int need = std::min(height_, y1 + halo);
     if (need > wb) {
       Raster<float> more = rows(wb, need, false);
@@ -95,9 +124,19 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
       win.height += more.height;
       wb = need;
     }
-    const std::int64_t before = filled_;
-    Raster<float> z = fill_rows(win, wa, y0, y1, fill_distance, voids, filled_);
-    if (filled_ > before) {
+    EnclosedVoids mask;
+    if (spec.periodic) {  // every void is enclosed: the window's own voids
+      mask = EnclosedVoids(width_, wa, wb);
+      for (int r = 0; r < win.height; ++r)
+        for (int c = 0; c < width_; ++c)
+          if (std::isnan(win.at(c, r))) mask.mark_void(c, wa + r);
+    } else {
+      mask = runs.window(wa, wb);
+    }
+    std::int64_t count = 0;
+    Raster<float> z = fill_rows(win, wa, y0, y1, spec.fill_distance, mask, count);
+    if (count > 0) {
+      filled_[std::size_t(y0 / strip_)] += count;
       // A harmonic fill stays within its rim's heights; the clamp only removes the solver's residue.
       for (float& v : z.v)
         if (!std::isnan(v)) v = float(std::clamp(double(v), min_, max_));
@@ -110,8 +149,21 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
   }
 }
 
+std::int64_t WorkDem::voids_in(int y0, int y1) const {
+  std::int64_t n = 0;
+  for (int s = y0 / strip_; s < (y1 + strip_ - 1) / strip_; ++s) n += voids_[std::size_t(s)];
+  return n;
+}
+
+std::int64_t WorkDem::filled_in(int y0, int y1) const {
+  std::int64_t n = 0;
+  for (int s = y0 / strip_; s < (y1 + strip_ - 1) / strip_; ++s) n += filled_[std::size_t(s)];
+  return n;
+}
+
 WorkDem::~WorkDem() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  ::close(fd_);
   ::unlink(path_.c_str());
 }
 

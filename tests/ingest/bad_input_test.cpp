@@ -101,11 +101,21 @@ TEST_F(BadInput, OneByOneDem) {
   expect_no_dataset("ds");
 }
 
-TEST_F(BadInput, GridLargerThanTheLimit) {
+TEST_F(BadInput, GridLargerThanTheFormatAllows) {
   auto o = options(good_dem());
-  o.resolution = 0.001;  // 400 m x 300 m at 1 mm: 1.2e11 samples
+  o.resolution = 1e-5;  // 400 m x 300 m at 0.01 mm: 4e7 samples a side, over the format's 2^24
   auto msg = expect_error(o, "--resolution");
-  EXPECT_NE(msg.find("limit"), std::string::npos);
+  EXPECT_NE(msg.find("limit of 16777216 samples a side"), std::string::npos) << msg;
+  expect_no_dataset("ds");
+}
+
+TEST_F(BadInput, GridLargerThanTheDiskIsRefusedNamingTheFigures) {
+  auto o = options(good_dem());
+  o.resolution = 1e-4;  // 400 m x 300 m at 0.1 mm: 1.2e13 samples, about 55 TiB of work raster and tiles
+  auto msg = expect_error(o, "--resolution");
+  EXPECT_NE(msg.find("4000000 x 3000000 samples"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("GiB free"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("coarser --resolution"), std::string::npos) << msg;
   expect_no_dataset("ds");
 }
 

@@ -17,6 +17,9 @@ class DatasetWriter {
  public:
   // Fails (Error naming `target_dir`) if the target exists and !overwrite, or its parent is not writable.
   DatasetWriter(std::string target_dir, Manifest manifest, bool overwrite);
+  // Writes into `staging_dir` (an existing folder beside the target that several writers fill in
+  // turn: the partitioned ingest), which stays when the writer is destroyed without commit().
+  DatasetWriter(std::string target_dir, Manifest manifest, bool overwrite, std::string staging_dir);
   ~DatasetWriter();
   DatasetWriter(const DatasetWriter&) = delete;
   DatasetWriter& operator=(const DatasetWriter&) = delete;
@@ -35,7 +38,7 @@ class DatasetWriter {
  private:
   std::string target_, temp_dir_;
   Manifest manifest_;
-  bool overwrite_, committed_ = false;
+  bool overwrite_, committed_ = false, keep_ = false;
   codec::PngOptions png_{codec::PngEncoder::libpng, 1};
 };
 

@@ -14,8 +14,9 @@
 // that lie within fill_distance samples of valid data are filled; the rest stay nodata, stored with
 // elevation.nodata_code and never read as heights (hillshade, shadows, pyramid). docs/ingest.md has the details.
 //
-// Memory is bounded by strips of one tile row (docs/ingest.md, "Streaming and memory"). Inputs
-// above kMaxIngestSamples are refused before any pixel is read.
+// Memory is bounded by strips of one tile row and the width, whatever the height (docs/ingest.md,
+// "Streaming and memory"). The only size limits are the format's (kMaxIngestSide) and the disk's
+// (the expected dataset size is checked against the free space before any pixel is read).
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -27,7 +28,8 @@
 
 namespace voxel {
 
-inline constexpr std::int64_t kMaxIngestSamples = std::int64_t(1) << 30;  // ~16 GiB of work memory
+// Samples a side the dataset contract allows (the readers' kMaxDatasetSide: tile indices stay in int range).
+inline constexpr int kMaxIngestSide = 1 << 24;
 
 enum class HillshadeAlgorithm { horn, zevenbergen_thorne, multidirectional, none };  // none: shade 255 (unshaded)
 // automatic: imagery if given, else relief if relief_colors is given, else tint
@@ -100,5 +102,18 @@ using ProgressFn = std::function<void(double fraction, const std::string& stage)
 // Throws voxel::Error naming the file or option that is wrong; on any error no dataset (and no
 // temporary folder) is left at or beside `out`.
 IngestResult ingest(const IngestOptions& options, const ProgressFn& progress = {});
+
+// Partitioned ingest (docs/scale.md): a plan, `parts` independent parts (any order, any machine
+// that sees the folder beside `out`), a finish; the dataset is byte for byte ingest()'s. Every
+// step takes the plan's options (a step given others is refused, naming the option); --force and
+// --config may differ. The work lives in `.<name>.parts/` beside `out` until the finish commits.
+// ingest_plan: the global pass (height range, voids, which voids are enclosed, imagery
+// statistics) into the plan; returns `parts`. ingest_part: level-0 rows of part `part` (and the
+// pyramid levels they fill alone), reading only those rows and their halo; can be re-run.
+// ingest_finish: checks that every part is there, builds the rest of the pyramid, writes the
+// manifest and commits.
+int ingest_plan(const IngestOptions& options, int parts, const ProgressFn& progress = {});
+void ingest_part(const IngestOptions& options, int parts, int part, const ProgressFn& progress = {});
+IngestResult ingest_finish(const IngestOptions& options, int parts, const ProgressFn& progress = {});
 
 }  // namespace voxel
