@@ -404,8 +404,8 @@ void write_vrts_and_commit(DatasetWriter& writer, const Manifest& m, const Grid&
   writer.commit(m);
 }
 
-IngestResult result_of(const IngestOptions& o, const Manifest& m, const Elevation& e, const ColorPlan& color,
-                       int tiles, double max_error_level0, std::chrono::steady_clock::time_point t0) {
+IngestResult result_of(const IngestOptions& o, const Manifest& m, const Elevation& e, const ColorPlan& color, int tiles,
+                       double max_error_level0, std::chrono::steady_clock::time_point t0) {
   IngestResult result;
   result.out = o.out;
   result.width = m.width;

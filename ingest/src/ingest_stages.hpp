@@ -120,7 +120,7 @@ void write_strips(const IngestOptions& o, const Grid& grid, const WorkDem& work,
 void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const ColorPlan& color, const Elevation& e,
               const WrapFix& wrap, double max_error_m);
 void write_vrts_and_commit(DatasetWriter& writer, const Manifest& m, const Grid& grid);
-IngestResult result_of(const IngestOptions& o, const Manifest& m, const Elevation& e, const ColorPlan& color,
-                       int tiles, double max_error_level0, std::chrono::steady_clock::time_point t0);
+IngestResult result_of(const IngestOptions& o, const Manifest& m, const Elevation& e, const ColorPlan& color, int tiles,
+                       double max_error_level0, std::chrono::steady_clock::time_point t0);
 
 }  // namespace voxel::ingest_detail

@@ -151,7 +151,8 @@ BandPlan band_plan_of(const nlohmann::json& j) {
 // The split level: the highest whose blocks (tile x 2^level rows) still give every part one.
 int split_level(int height, int tile, int levels, int parts) {
   int j = 0;
-  while (j + 1 < levels && (std::int64_t(height) + (std::int64_t(tile) << (j + 1)) - 1) / (std::int64_t(tile) << (j + 1)) >= parts)
+  while (j + 1 < levels &&
+         (std::int64_t(height) + (std::int64_t(tile) << (j + 1)) - 1) / (std::int64_t(tile) << (j + 1)) >= parts)
     ++j;
   return j;
 }
@@ -173,8 +174,7 @@ struct Plan {
 };
 
 void check_parts(int parts) {
-  if (parts < 1 || parts > 1000000)
-    throw Error("--parts", std::to_string(parts) + " is outside [1, 1000000]");
+  if (parts < 1 || parts > 1000000) throw Error("--parts", std::to_string(parts) + " is outside [1, 1000000]");
 }
 
 // Reads DIR's plan and checks that this step has its options and its --parts.
@@ -189,8 +189,9 @@ Plan read_plan(const IngestOptions& o, int parts) {
     p.parts = p.j.at("parts").get<int>();
     if (p.parts != parts)
       throw Error("--parts", "differs from the plan's (" + std::to_string(p.parts) + " in the plan, " +
-                                 std::to_string(parts) + " here); give every step of a partitioned ingest the plan's "
-                                                         "options");
+                                 std::to_string(parts) +
+                                 " here); give every step of a partitioned ingest the plan's "
+                                 "options");
     p.width = p.j.at("width").get<int>();
     p.height = p.j.at("height").get<int>();
     p.split = p.j.at("split_level").get<int>();
@@ -306,7 +307,8 @@ int ingest_plan(const IngestOptions& o, int parts, const ProgressFn& progress) {
   const std::int64_t voids = stats.voids(), enclosed = stats.enclosed();
   // nodata = voids - filled, filled <= enclosed: counted by filling only when it decides something.
   std::int64_t nodata = voids - enclosed;
-  const bool undecided = enclosed > 0 && (nodata == 0 || mostly_nodata(nodata, src.grid) != mostly_nodata(voids, src.grid));
+  const bool undecided =
+      enclosed > 0 && (nodata == 0 || mostly_nodata(nodata, src.grid) != mostly_nodata(voids, src.grid));
   if (undecided) {
     report(0.5, "fill count");
     const std::string work_dir = dir + "/work-plan";
@@ -356,8 +358,8 @@ void ingest_part(const IngestOptions& o, int parts, int part, const ProgressFn& 
   const Manifest m = grid_manifest(o, src.grid);
   const ColorPlan color = planned_color(o, src.grid, p);
   const auto [a, b] = p.rows(part);
-  nlohmann::json done = {{"part", part}, {"parts", parts}, {"rows", {a, b}}, {"voids", 0}, {"filled", 0},
-                         {"tiles", 0},   {"max_error_m", 0.0}};
+  nlohmann::json done = {{"part", part}, {"parts", parts}, {"rows", {a, b}},    {"voids", 0},
+                         {"filled", 0},  {"tiles", 0},     {"max_error_m", 0.0}};
   ::unlink(done_path(o.out, part).c_str());
   if (a < b) {
     const HeightRange range{p.work.min_m, p.work.max_m};

@@ -119,8 +119,7 @@ void VoidComponents::add_row(int r, const float* z) {
   std::vector<std::uint8_t> status(P + n, 0);
   std::copy(prev_status_.begin(), prev_status_.end(), status.begin());
   const bool edge_row = r == 0 || r == height_ - 1;
-  for (std::uint32_t i = 0; i < n; ++i)
-    status[P + i] = edge_row || runs[i].c0 == 0 || runs[i].c1 == width_ - 1;
+  for (std::uint32_t i = 0; i < n; ++i) status[P + i] = edge_row || runs[i].c0 == 0 || runs[i].c1 == width_ - 1;
   overlaps(runs, prev_runs_, [&](std::size_t i, std::size_t j) {
     const std::uint32_t a = find(parent, P + std::uint32_t(i)), b = find(parent, prev_class_[j]);
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
@@ -162,8 +161,8 @@ std::int64_t VoidComponents::finish() {
   std::FILE* out_index = open_append(file(dir_, "enclosed.index"));
   std::int64_t enclosed = 0;
   std::uint64_t out_bytes = 0;
-  std::vector<Run> next_runs;               // row r + 1
-  std::vector<std::uint8_t> next_final;     // per run of row r + 1: 1 = its component touches an edge
+  std::vector<Run> next_runs;            // row r + 1
+  std::vector<std::uint8_t> next_final;  // per run of row r + 1: 1 = its component touches an edge
   try {
     for (int r = height_ - 1; r >= 0; --r) {
       std::uint64_t at = index.value<std::uint64_t>(std::uint64_t(r) * 8);

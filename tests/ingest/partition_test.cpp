@@ -77,7 +77,7 @@ TEST_F(Partition, PartsMakeTheOneProcessDatasetByteForByte) {
   ASSERT_EQ(rc, 0) << text;
   const std::string whole = file_hashes(path("whole"));
   const auto manifest = nlohmann::json::parse(std::ifstream(path("whole/manifest.json")));
-  ASSERT_GT(manifest["elevation"]["voids_filled"].get<long>(), 0);   // the hole
+  ASSERT_GT(manifest["elevation"]["voids_filled"].get<long>(), 0);    // the hole
   ASSERT_GT(manifest["elevation"]["nodata_samples"].get<long>(), 0);  // the bay and the big hole
   EXPECT_GT(std::count(whole.begin(), whole.end(), '\n'), 100);
   // Parts in reverse order with part 1 twice (a re-run after a crash); more parts than blocks of
