@@ -7,9 +7,13 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <mutex>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "progress.hpp"
 #include "serve_cli.hpp"
@@ -28,7 +32,8 @@ struct ServeOptions {
 // server; if draining takes longer than drain_s the process exits 1 rather than hang.
 class SignalWatcher {
  public:
-  SignalWatcher(RenderServer& server, int drain_s) : server_(server), drain_s_(drain_s) {
+  SignalWatcher(RenderServer& server, int drain_s, std::string instance)
+      : server_(server), drain_s_(drain_s), instance_(std::move(instance)) {
     thread_ = std::thread([this] { watch(); });
   }
   ~SignalWatcher() {
@@ -55,17 +60,35 @@ class SignalWatcher {
       int sig = sigtimedwait(&set, nullptr, &poll);
       if (sig == SIGTERM || sig == SIGINT) break;
     }
-    std::cerr << R"({"msg":"signal received: draining","level":"info"})" << std::endl;
-    server_.stop();
+    server_.stop();  // logs "stop requested: draining" (the server's logger: ts, instance)
     std::unique_lock lock(mutex_);
     if (!done_.wait_for(lock, std::chrono::seconds(drain_s_), [this] { return finished_; })) {
-      std::cerr << R"({"msg":"drain timed out: exiting with requests in flight","level":"error"})" << std::endl;
+      std::cerr << nlohmann::json{{"msg", "drain timed out: exiting with requests in flight"},
+                                  {"level", "error"},
+                                  {"ts", utc_now()},
+                                  {"instance", instance_}}
+                       .dump()
+                << std::endl;
       std::_Exit(1);
     }
   }
 
+  // RFC 3339 UTC with milliseconds, as the server's log lines.
+  static std::string utc_now() {
+    const auto now = std::chrono::system_clock::now();
+    const std::time_t t = std::chrono::system_clock::to_time_t(now);
+    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
+                  tm.tm_hour, tm.tm_min, tm.tm_sec, int(ms));
+    return buf;
+  }
+
   RenderServer& server_;
   int drain_s_;
+  std::string instance_;
   std::mutex mutex_;
   std::condition_variable done_;
   bool finished_ = false;
@@ -85,10 +108,10 @@ void run_serve(const ServeOptions& options) {
   signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not kill the process
 
   RenderServer server(config, &std::cerr);
-  int port = server.bind();
-  std::cout << "voxel serve: listening on http://" << (config.bind == "0.0.0.0" ? "127.0.0.1" : config.bind) << ":"
-            << port << "/" << std::endl;
-  SignalWatcher watcher(server, config.timeouts.drain_s);
+  server.bind();
+  // One line per address actually bound (every interface's when bind is a wildcard).
+  for (const auto& url : server.urls()) std::cout << "voxel serve: listening on " << url << std::endl;
+  SignalWatcher watcher(server, config.timeouts.drain_s, config.instance);
   server.run();
 }
 

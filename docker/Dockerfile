@@ -30,7 +30,8 @@ COPY config/voxel.json /etc/voxel/voxel.json
 # Named colour ramps for `voxel ingest --relief-colors NAME` (looked up beside the program).
 COPY config/relief /usr/local/share/voxel/relief
 USER voxel
-ENV VOXEL_DATASETS=/data/datasets
+# The image listens on every interface (the config file defaults to loopback only).
+ENV VOXEL_DATASETS=/data/datasets VOXEL_BIND=0.0.0.0
 EXPOSE 8080
 HEALTHCHECK --interval=10s --timeout=2s --retries=3 CMD curl -fsS http://127.0.0.1:8080/healthz || exit 1
 # SIGTERM drains in-flight requests, then the process exits 0.

@@ -13,6 +13,7 @@ x-voxel: &voxel
   volumes:
     - ${VOXEL_DATASETS_DIR:-./datasets}:/data/datasets:ro
   environment: &voxel-env
+    VOXEL_BIND: "0.0.0.0"
     VOXEL_DATASETS: /data/datasets
     VOXEL_TILE_CACHE_MB: "512"
     VOXEL_RENDER_THREADS: "0"

@@ -33,6 +33,7 @@ spec:
           ports:
             - { name: http, containerPort: 8080 }
           env:
+            - { name: VOXEL_BIND, value: "0.0.0.0" }
             - { name: VOXEL_DATASETS, value: /data/datasets }
             - { name: VOXEL_TILE_CACHE_MB, value: "512" }
             - { name: VOXEL_RENDER_THREADS, value: "2" }

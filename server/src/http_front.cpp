@@ -274,6 +274,7 @@ int FrontServer::bind_front(const std::string& host, int port) {
   getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
   int bound = 0;
   numeric_host(a, len, bound);
+  bound_ = a;
   listen_fd_ = fd;
   svr_sock_ = fd;  // httplib's streaming writers stop when this is INVALID_SOCKET
   return bound;

@@ -56,6 +56,8 @@ class FrontServer : public httplib::Server {
 
   // Listens on host:port (0: any free port); returns the port or -1.
   int bind_front(const std::string& host, int port);
+  // The address bind_front bound (family AF_UNSPEC before).
+  const sockaddr_storage& bound_address() const { return bound_; }
   // Serves until stop_front(); returns after every worker has finished its connection.
   void run_front();
   // Stops accepting, closes idle connections, lets in-flight requests finish. Any thread.
@@ -94,6 +96,7 @@ class FrontServer : public httplib::Server {
   FrontLimits limits_;
   std::function<void(const httplib::Request&, httplib::Response&)> hook_;
   int listen_fd_ = -1;
+  sockaddr_storage bound_{};
   int wake_fds_[2] = {-1, -1};
   std::atomic<bool> stopping_{false}, running_{false};
 

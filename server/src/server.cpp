@@ -14,6 +14,7 @@
 
 #include "cors.hpp"
 #include "http_front.hpp"
+#include "listen_urls.hpp"
 #include "router.hpp"
 #include "voxel/core/error.hpp"
 
@@ -194,9 +195,11 @@ int RenderServer::bind() {
 void RenderServer::run() {
   auto& ctx = impl_->ctx;
   ctx.ready = true;
-  ctx.logger.log(
-      LogLevel::info,
-      {{"msg", "listening"}, {"bind", ctx.config.bind}, {"port", impl_->port}, {"datasets", ctx.catalog->names()}});
+  ctx.logger.log(LogLevel::info, {{"msg", "listening"},
+                                  {"bind", ctx.config.bind},
+                                  {"port", impl_->port},
+                                  {"urls", urls()},
+                                  {"datasets", ctx.catalog->names()}});
   impl_->http.run_front();  // returns after stop(), once the worker threads have finished
   ctx.ready = false;
   {
@@ -213,6 +216,10 @@ void RenderServer::stop() {
   {
     std::lock_guard lock(impl_->drain_mutex);
     if (!impl_->drain_timer.joinable() && !impl_->served) {
+      // The one line of a drain's start (SIGTERM in `voxel serve`), with ts and instance like
+      // every other line (issue 29).
+      impl_->ctx.logger.log(LogLevel::info,
+                            {{"msg", "stop requested: draining"}, {"drain_s", impl_->ctx.config.timeouts.drain_s}});
       auto cut_after = std::chrono::milliseconds(impl_->ctx.config.timeouts.drain_s * 800);
       impl_->drain_timer = std::thread([impl = impl_.get(), cut_after] {
         std::unique_lock lock(impl->drain_mutex);
@@ -225,6 +232,8 @@ void RenderServer::stop() {
 
 bool RenderServer::running() const { return impl_->http.front_running(); }
 int RenderServer::port() const { return impl_->port; }
+
+std::vector<std::string> RenderServer::urls() const { return server::listen_urls(impl_->http.bound_address()); }
 
 std::vector<ServedRoute> RenderServer::routes() const {
   std::vector<ServedRoute> out;

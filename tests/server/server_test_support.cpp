@@ -42,6 +42,7 @@ ServerConfig test_config(const std::string& datasets_dir) {
   c.render_threads = 1;
   c.tile_cache_mb = 64;
   c.instance = "test";
+  c.cors.allowed_origins = {"*"};  // the suites check CORS answers; the default allows none
   c.limits.max_width = 2000;
   c.limits.max_height = 2000;
   c.limits.max_pixels = 1000000;

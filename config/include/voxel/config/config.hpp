@@ -53,8 +53,9 @@ struct PngServeOptions {
 
 // Origins allowed to call the API from a browser page (CORS): "*" for any, or exact origins
 // "scheme://host[:port]". A request from another origin gets no Access-Control-Allow-Origin.
+// None by default: the viewer is served from the same origin and needs none.
 struct CorsConfig {
-  std::vector<std::string> allowed_origins{"*"};
+  std::vector<std::string> allowed_origins;
 };
 
 // A render lane: renders of its qualities are admitted by cost (RenderGate), cost = megapixels x
@@ -82,7 +83,7 @@ struct OutputConfig {
 };
 
 struct ServerConfig {
-  std::string bind = "0.0.0.0";
+  std::string bind = "127.0.0.1";     // loopback only unless configured (Docker sets 0.0.0.0)
   int port = 8080;                    // 0..65535 (0: any free port)
   std::string datasets = "datasets";  // folder whose sub-folders are datasets; "" for none
   std::vector<MapPairConfig> maps;

@@ -33,6 +33,9 @@ class RenderServer {
   void stop();
   bool running() const;
   int port() const;
+  // After bind(): the URLs the server answers on (every interface address when bound to a
+  // wildcard such as 0.0.0.0), loopback first.
+  std::vector<std::string> urls() const;
   std::vector<ServedRoute> routes() const;
 
  private:
