@@ -3,6 +3,7 @@
 //  (PNG frames too with --frames-png).
 // Exit codes: 0 done; 2 bad input (spec, options, terrain), found before any frame renders;
 // 1 a failure while rendering or writing.
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -72,6 +73,7 @@ int run(const FlyoverArgs& a) {
       const VideoFormat format = video_format_for_path(a.video, "--video");
       if (!video_format_available(format))
         throw Error("--video", "this build's FFmpeg cannot encode " + video_format_name(format));
+      flyover_video_fps(plan);  // a spec's fps that is no video rate is bad input, found now
     }
   } catch (const Error& e) {
     std::cerr << "voxel flyover: " << e.what() << "\n";
@@ -81,8 +83,14 @@ int run(const FlyoverArgs& a) {
     std::unique_ptr<VideoEncoder> video;
     if (!a.video.empty()) {
       const Camera& c = plan.frames.front().camera;
+      // The video's folder is made like --out's (`--out fly --video fly/orbit.mp4`).
+      const auto folder = std::filesystem::path(a.video).parent_path();
+      std::error_code ec;
+      if (!folder.empty() && !std::filesystem::create_directories(folder, ec) && ec)
+        throw Error("--video", "cannot make the folder " + folder.string() + ": " + ec.message());
       video = std::make_unique<VideoEncoder>(
-          VideoSettings{video_format_for_path(a.video, "--video"), c.width, c.height, plan.fps, 0}, a.video);
+          VideoSettings{video_format_for_path(a.video, "--video"), c.width, c.height, flyover_video_fps(plan), 0},
+          a.video);
     }
     if (cli::verbose())
       std::cerr << "voxel flyover: " << plan.frames.size() << " frames at " << plan.fps << " fps (" << plan.duration
@@ -109,7 +117,8 @@ int run(const FlyoverArgs& a) {
               << r.rendered << ", kept " << r.kept << " (render " << fps << " frames/s, wall " << r.wall_s << " s)\n"
               << r.frames_json_path << "\n";
     if (!r.contact_sheet_path.empty()) std::cout << r.contact_sheet_path << "\n";
-    if (video) std::cout << a.video << "  (" << video->frames() << " frames at " << plan.fps << " fps)\n";
+    if (video)
+      std::cout << a.video << "  (" << video->frames() << " frames at " << flyover_video_fps(plan) << " fps)\n";
     return 0;
   } catch (const Error& e) {
     std::cerr << "\nvoxel flyover: " << e.what() << "\n";

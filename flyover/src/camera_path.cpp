@@ -98,7 +98,8 @@ void CameraPath::resolve_keyframes() {
   };
   for (std::size_t i = 0; i < spec_.keyframes.size(); ++i) {
     const auto& k = spec_.keyframes[i];
-    const auto c = to_cells(k.place, pointer("/keyframes", i), true);
+    // A keyframe may lie off the map, as a camera of `voxel render` may (the ground there is the base).
+    const auto c = to_cells(k.place, pointer("/keyframes", i), false);
     const double h = metres_to_cells(info_, k.alt_m, exaggeration_);
     cells_.push_back({c[0], c[1], h});
     geo_.push_back({k.place.lat, k.place.lon, h});

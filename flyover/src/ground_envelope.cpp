@@ -50,6 +50,12 @@ double GroundBound::map_max() const {
   return std::max(code_to_cells(0), code_to_cells(double((1 << info_.bits) - 1)));
 }
 
+double GroundBound::map_min() const {
+  if (std::isfinite(info_.max_m) && std::isfinite(info_.min_m) && info_.max_m >= info_.min_m)
+    return metres_to_cells(info_, info_.min_m, exaggeration_);
+  return std::min(code_to_cells(0), code_to_cells(double((1 << info_.bits) - 1)));
+}
+
 double GroundBound::max_over_box(double x0, double y0, double x1, double y1) {
   // A box of more than kMaxBoxSamples samples (a long path sampled sparsely) is bounded by the
   // whole map's maximum instead: safe, more conservative, and the cost of a box stays bounded.
@@ -57,10 +63,17 @@ double GroundBound::max_over_box(double x0, double y0, double x1, double y1) {
   if (!((hi_x - lo_x + 2) * (hi_y - lo_y + 2) <= double(kMaxBoxSamples))) return map_max();
   // Bilinear patch (i, j) spans sample centres i + 0.5 .. i + 1.5; a point x lies in patch
   // floor(x - 0.5), whose corner samples are that index and the next.
-  const long long i0 = (long long)std::floor(lo_x - 0.5);
-  const long long i1 = (long long)std::floor(hi_x - 0.5) + 1;
-  const long long j0 = (long long)std::floor(lo_y - 0.5);
-  const long long j1 = (long long)std::floor(hi_y - 0.5) + 1;
+  long long i0 = (long long)std::floor(lo_x - 0.5);
+  long long i1 = (long long)std::floor(hi_x - 0.5) + 1;
+  long long j0 = (long long)std::floor(lo_y - 0.5);
+  long long j1 = (long long)std::floor(hi_y - 0.5) + 1;
+  double off_map = -1e300;  // the base, when the box reaches off a bounded map
+  if (!info_.periodic) {
+    const long long w = info_.width, h = info_.height;
+    if (i0 < 0 || j0 < 0 || i1 > w - 1 || j1 > h - 1) off_map = map_min();
+    i0 = std::max(i0, 0LL), j0 = std::max(j0, 0LL), i1 = std::min(i1, w - 1), j1 = std::min(j1, h - 1);
+    if (i0 > i1 || j0 > j1) return off_map;
+  }
   int lo = 1 << 30, hi = -1;
   for (long long j = j0; j <= j1; ++j)
     for (long long i = i0; i <= i1; ++i) {
@@ -69,7 +82,7 @@ double GroundBound::max_over_box(double x0, double y0, double x1, double y1) {
       hi = std::max(hi, c);
     }
   // max of both ends: correct whatever the sign of the manifest's scale
-  return std::max(code_to_cells(lo), code_to_cells(hi));
+  return std::max({code_to_cells(lo), code_to_cells(hi), off_map});
 }
 
 double GroundEnvelope::interpolate(const std::vector<double>& value, double t) const {

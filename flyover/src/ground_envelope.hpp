@@ -17,7 +17,8 @@
 namespace voxel::flyover {
 
 // Largest level-0 ground height (cells, with exaggeration) over axis-aligned boxes of the map.
-// Periodic maps wrap; a non-periodic map is clamped to its edge samples. Not thread-safe.
+// Periodic maps wrap; off a non-periodic map the ground is the dataset's base (map_min: the
+// renderer draws nothing there, the map's walls stand on that base). Not thread-safe.
 // Cost: at most kMaxBoxSamples sample reads per box; a larger box (or one with non-finite
 // corners) answers the whole map's maximum, which bounds every box.
 class GroundBound {
@@ -26,6 +27,7 @@ class GroundBound {
   GroundBound(const Terrain& terrain, double exaggeration);
   double max_over_box(double x0, double y0, double x1, double y1);
   double map_max() const;
+  double map_min() const;
   const Terrain& terrain() const { return terrain_; }
   double exaggeration() const { return exaggeration_; }
 

@@ -64,25 +64,31 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
     throw HttpError(400, "body", std::string("not valid JSON: ") + e.what());
   }
 
+  // The path may be longer than the server's frame limit: the limit counts the frames asked
+  // (frames=A-B), so planning takes the library's own cap and the range is checked below.
   FlyoverLimits limits;
-  limits.max_frames = ctx.config.limits.max_flyover_frames;
   limits.max_pixels_per_frame = ctx.config.limits.max_flyover_pixels;
   auto plan = std::make_shared<FlyoverPlan>([&] {
     std::unique_lock<std::mutex> lock;
     if (dataset->georef) lock = std::unique_lock(dataset->georef_mutex);
     return plan_flyover(spec, *dataset->terrain, dataset->georef ? &*dataset->georef : nullptr, limits);
   }());
-  int count = int(plan->frames.size());
-  if (count > limits.max_frames)  // plan_flyover enforces it too; the server limit must hold regardless
-    throw HttpError(413, "body",
-                    std::to_string(count) +
-                        " frames exceed the server limit max_flyover_frames = " + std::to_string(limits.max_frames));
-  for (const auto& f : plan->frames)
-    if (f.camera.distance > ctx.config.limits.max_distance)
+  const int count = int(plan->frames.size());
+  const FrameRange range = frames_text ? parse_frame_range(*frames_text, count) : FrameRange{0, count - 1};
+  const int asked = range.last - range.first + 1;
+  const int max_frames = ctx.config.limits.max_flyover_frames;
+  if (asked > max_frames)
+    throw HttpError(413, frames_text ? "frames" : "body",
+                    std::to_string(asked) + " frames asked (" +
+                        (frames_text ? "frames=" + *frames_text : "the whole path") + ", of " + std::to_string(count) +
+                        ") exceed the server limit max_flyover_frames = " + std::to_string(max_frames) +
+                        "; ask for fewer with frames=A-B");
+  for (int i = range.first; i <= range.last; ++i)
+    if (plan->frames[i].camera.distance > ctx.config.limits.max_distance)
       throw HttpError(
           413, "/render/distance",
           "exceeds the server limit max_distance = " + std::to_string(ctx.config.limits.max_distance) + " cells");
-  FrameRange range = frames_text ? parse_frame_range(*frames_text, count) : FrameRange{0, count - 1};
+  if (video) flyover_video_fps(*plan);  // a spec's fps that is no video rate: 400 before streaming
   if (current_client_gone()) throw HttpError(499, "", "client closed the connection while the flyover was planned");
 
   std::shared_ptr<RenderGate::Permit> permit = ctx.gate.try_enter();

@@ -6,6 +6,7 @@ add_executable(test_flyover
   output_test.cpp
   geographic_test.cpp
   cli_test.cpp
+  shipped_specs_test.cpp
   video_test.cpp
   orbit_test.cpp
   scene_test.cpp

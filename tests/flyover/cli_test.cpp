@@ -126,7 +126,6 @@ TEST_F(Cli, BadInputExitsWithCode2NamingTheFieldBeforeAnyFrame) {
       {"times", times.dump(), "/keyframes/1/t", false},
       {"interp", interp.dump(), "/interpolation", false},
       {"many", many.dump(), "/fps", false},
-      {"offmap", off_map.dump(), "/keyframes/0/x", true},
   };
   for (const auto& c : cases) {
     const auto spec = spec_file(std::string(c.name) + ".json", c.spec);
@@ -136,10 +135,15 @@ TEST_F(Cli, BadInputExitsWithCode2NamingTheFieldBeforeAnyFrame) {
     EXPECT_NE(text.find(c.pointer), std::string::npos) << c.name << ": " << text;
     EXPECT_EQ(count_frames(out), 0) << c.name;
   }
-  // the same on-map spec works on the bounded dataset
-  const auto spec = spec_file("onmap.json", on_map.dump());
-  auto [code, text] = run("flyover " + spec + " " + dataset + " --out " + (dir.path / "ok").string() + " --frames 0-1");
-  EXPECT_EQ(code, 0) << text;
+  // the same on-map spec works on the bounded dataset, and so does one starting off the map (as
+  // `voxel render` takes a camera off the map)
+  for (const auto& [name, s] : {std::pair{"onmap", on_map}, std::pair{"offmap", off_map}}) {
+    const auto spec = spec_file(std::string(name) + ".json", s.dump());
+    auto [code, text] =
+        run("flyover " + spec + " " + dataset + " --out " + (dir.path / name).string() + " --frames 0-1");
+    EXPECT_EQ(code, 0) << name << ": " << text;
+    EXPECT_EQ(count_frames(dir.path / name), 2) << name;
+  }
 }
 
 TEST_F(Cli, OptionsAreChecked) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "dataset_cache.hpp"
 #include "flyover_test_util.hpp"
 #include "support/vincenty.hpp"
 #include "voxel/core/error.hpp"
@@ -35,24 +36,8 @@ class Geographic : public ::testing::Test {
     terrain_.reset();
     delete georef_;
   }
-  // ctest runs every test in its own process: the DEM is ingested once per build of the ingest
-  // library (its file time is the key) into the build tree, by whichever process comes first.
   static std::string cached_dataset() {
-    namespace fs = std::filesystem;
-    const auto stamp = [](const std::string& p) {
-      return std::to_string(fs::last_write_time(p).time_since_epoch().count());
-    };
-    const fs::path target =
-        fs::path(FLYOVER_TEST_CACHE) / ("longyearbyen_" + stamp(FLYOVER_INGEST_LIBRARY) + "_" + stamp(dem_path()));
-    if (fs::exists(target / "manifest.json")) return target.string();
-    fs::create_directories(target.parent_path());
-    const fs::path mine = target.string() + ".part" + std::to_string(::getpid());
-    voxel::IngestOptions o{.dem = dem_path(), .out = mine.string(), .force = true};
-    voxel::ingest(o);
-    std::error_code ec;
-    fs::rename(mine, target, ec);  // fails when another process won the race: use theirs
-    if (ec) fs::remove_all(mine, ec);
-    return target.string();
+    return flyover_test::cached_ingest("longyearbyen", voxel::IngestOptions{.dem = dem_path()});
   }
   void SetUp() override {
     if (!terrain_) GTEST_SKIP() << "real DEM not found: " << dem_path();
@@ -169,15 +154,29 @@ TEST_F(Geographic, AglPathOverARealDemNeverBelowGroundPlusClearance) {
   EXPECT_LT(worst, 40.0) << "cells: the path hugs the ground, it is not simply high";
 }
 
-TEST_F(Geographic, KeyframeOffTheMapIsNamed) {
+// Off the map, as `voxel render` allows a camera there: an agl path keeps its clearance over the
+// map's ground and, off it, over the dataset's base (min_m), where the renderer draws nothing.
+TEST_F(Geographic, KeyframeOffTheMapFliesAboveTheBase) {
   json s = spec();
   s["keyframes"][1]["lat"] = 78.5;  // north of the DEM
-  try {
-    voxel::plan_flyover(s, *terrain_, georef());
-    FAIL() << "no error";
-  } catch (const voxel::Error& e) {
-    EXPECT_EQ(e.subject(), "/keyframes/1/lat") << e.what();
+  for (auto& k : s["keyframes"]) {
+    k["alt"] = 5;
+    k["alt_ref"] = "agl";
   }
+  s["clearance"] = {{"min_m", 60}, {"smoothing_m", 400}};
+  const auto plan = voxel::plan_flyover(s, *terrain_, georef());
+  const auto& info = terrain_->info();
+  const double clearance_cells = voxel::metres_to_cells(info, 60);
+  const double base = voxel::metres_to_cells(info, info.min_m);
+  int off = 0, on = 0;
+  for (const auto& f : plan.frames) {
+    const double ground = voxel::terrain_height_cells(*terrain_, f.camera.x, f.camera.y);
+    const double below = std::isfinite(ground) ? ground : base;
+    (std::isfinite(ground) ? on : off) += 1;
+    EXPECT_GE(f.camera.z - below - clearance_cells, -1e-9) << "frame " << f.index;
+  }
+  EXPECT_GT(off, 0) << "the path never left the map";
+  EXPECT_GT(on, 0);
 }
 
 TEST_F(Geographic, CatmullRomOverGeographicKeyframesPassesThem) {
@@ -214,7 +213,7 @@ TEST(DemoSpec, TheRmnpDemoPlansOnTheShippedData) {
   std::ifstream in(path);
   const json spec = voxel::parse_flyover_json(std::string(std::istreambuf_iterator<char>(in), {}), path);
   const auto plan = voxel::plan_flyover(spec, *terrain, &*georef);
-  ASSERT_EQ(plan.frames.size(), 60u);
+  ASSERT_EQ(plan.frames.size(), 289u);  // 12 s at 24 fps, both ends
   const auto summit = georef->lonlat_to_cells(-105.6151, 40.2549);
   for (const auto& f : plan.frames) {
     EXPECT_GE(f.alt_m, f.ground_m + 300 - 1e-6) << f.index;

@@ -16,6 +16,7 @@
 #include "support/run_command.hpp"
 #include "voxel/codec/png.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/flyover/flyover.hpp"
 #include "voxel/flyover/video.hpp"
 #include "voxel/render/png.hpp"
 
@@ -169,14 +170,14 @@ TEST(VideoFormat, OddSizesAndBadNamesAreHandled) {
 
 namespace {
 
-// A small classic map pair and a 2 s spec at 10 fps (21 frames), and the voxel command line for them.
+// A small classic map pair and a 2 s spec at 24 fps (49 frames), and the voxel command line for them.
 class VideoCli : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!have_ffprobe()) GTEST_SKIP();
     flyover_test::write_wave_map_pair(dir.path);
     std::ofstream(dir.path / "s.json")
-        << R"({"fps": 10, "render": {"width": 96, "height": 60, "quality": "fast", "distance": 400},
+        << R"({"fps": 24, "render": {"width": 96, "height": 60, "quality": "fast", "distance": 400},
       "keyframes": [{"t": 0, "x": 100, "y": 100, "alt": 200, "heading": 0, "pitch": 0},
                     {"t": 2, "x": 100, "y": -100, "alt": 200, "heading": 0, "pitch": 0}]})";
     base = std::string(VOXEL_BINARY) + " flyover " + (dir.path / "s.json").string() + " --map " +
@@ -196,7 +197,7 @@ TEST_F(VideoCli, AFrameRangeGivesAVideoOfExactlyThoseFramesAndPngsOnlyWhenAsked)
   EXPECT_EQ(p.frames, 8);
   EXPECT_EQ(p.width, 96);
   EXPECT_EQ(p.height, 60);
-  EXPECT_NEAR(p.rate, 10, 1e-6);
+  EXPECT_NEAR(p.rate, 24, 1e-6);
   EXPECT_FALSE(fs::exists(out / "frame_00004.png")) << "PNG frames without --frames-png";
   // With --frames-png: the PNGs too, and a rerun keeps them (resume) and still encodes every frame.
   const fs::path gif = dir.path / "range.gif";
@@ -232,4 +233,36 @@ TEST_F(VideoCli, ProgressJsonGivesOneLinePerFrameAndQuietPrintsNothing) {
   std::tie(code, text) = sh(base + " --out " + (dir.path / "q").string() + " --frames 0-2 -q");
   EXPECT_EQ(code, 0);
   EXPECT_EQ(text, "") << "-q prints nothing";
+}
+
+// Issue 29: `--out fly --video fly/orbit.mp4` makes the video's folder (it is made before --out's).
+TEST_F(VideoCli, TheVideosFolderIsMade) {
+  const fs::path out = dir.path / "fly", mp4 = out / "deeper" / "orbit.mp4";
+  auto [code, text] = sh(base + " --out " + out.string() + " --frames 0-2 --video " + mp4.string());
+  ASSERT_EQ(code, 0) << text;
+  EXPECT_EQ(probe(mp4.string()).frames, 3);
+}
+
+// A video plays at a standard rate: a spec's fps below 24 (a slideshow) is refused for a video
+// (exit 2, naming /fps, nothing rendered); a spec of frame_count alone is encoded at 30 fps.
+TEST_F(VideoCli, VideosPlayAtAStandardRate) {
+  std::ofstream(dir.path / "slow.json")
+      << R"({"fps": 10, "render": {"width": 96, "height": 60, "quality": "fast", "distance": 400},
+      "keyframes": [{"t": 0, "x": 100, "y": 100, "alt": 200}, {"t": 2, "x": 100, "y": -100, "alt": 200}]})";
+  const std::string map = " --map " + (dir.path / "c.png").string() + ":" + (dir.path / "h.png").string();
+  auto [code, text] = sh(std::string(VOXEL_BINARY) + " flyover " + (dir.path / "slow.json").string() + map + " --out " +
+                         (dir.path / "slow").string() + " --video " + (dir.path / "slow.mp4").string());
+  EXPECT_EQ(code, 2) << text;
+  EXPECT_NE(text.find("/fps"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(dir.path / "slow.mp4"));
+  std::ofstream(dir.path / "count.json")
+      << R"({"frame_count": 6, "render": {"width": 96, "height": 60, "quality": "fast", "distance": 400},
+      "keyframes": [{"t": 0, "x": 100, "y": 100, "alt": 200}, {"t": 12, "x": 100, "y": -100, "alt": 200}]})";
+  const fs::path mp4 = dir.path / "count.mp4";
+  std::tie(code, text) = sh(std::string(VOXEL_BINARY) + " flyover " + (dir.path / "count.json").string() + map +
+                            " --out " + (dir.path / "count").string() + " --video " + mp4.string());
+  ASSERT_EQ(code, 0) << text;
+  const Probe p = probe(mp4.string());
+  EXPECT_EQ(p.frames, 6);
+  EXPECT_NEAR(p.rate, voxel::kStandardVideoFps, 1e-6);
 }

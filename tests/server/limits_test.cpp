@@ -130,12 +130,30 @@ TEST_F(Limits, FlyoverErrorsAreJson) {
                     "no keyframes");
   expect_json_error(c.Post("/v1/flyover?dataset=hills&frames=2-9", kFlyoverSpec, "application/json"), 400, "frames",
                     "range");
-  std::string many = std::string(kFlyoverSpec).replace(std::string(kFlyoverSpec).find("3"), 1, "100000");
-  auto res = c.Post("/v1/flyover?dataset=hills", many, "application/json");
-  ASSERT_TRUE(res);
-  EXPECT_GE(res->status, 400);
-  EXPECT_LT(res->status, 500);
-  EXPECT_NE(res->body.find("600"), std::string::npos) << res->body;  // names the limit
+  // Past the library's own cap (10000 frames) the spec itself is refused.
+  std::string huge = std::string(kFlyoverSpec).replace(std::string(kFlyoverSpec).find("3"), 1, "100000");
+  expect_json_error(c.Post("/v1/flyover?dataset=hills", huge, "application/json"), 400, "/frame_count", "huge");
+}
+
+// The server's frame limit (max_flyover_frames, 600) counts the frames asked, not the whole path:
+// a 2000-frame path (between the server's 600 and the library's 10000) serves frames=0-5.
+TEST_F(Limits, FlyoverFrameLimitCountsTheFramesAsked) {
+  auto c = client();
+  const std::string many = std::string(kFlyoverSpec).replace(std::string(kFlyoverSpec).find("3"), 1, "2000");
+  auto part = c.Post("/v1/flyover?dataset=hills&frames=0-5", many, "application/json");
+  ASSERT_TRUE(part);
+  ASSERT_EQ(part->status, 200) << part->body;
+  EXPECT_EQ(part->get_header_value("X-Voxel-Frames"), "2000");
+  EXPECT_EQ(part->body.substr(0, 2), "PK");
+  auto whole = c.Post("/v1/flyover?dataset=hills", many, "application/json");
+  ASSERT_TRUE(whole);
+  expect_json_error(whole, 413, "body", "the whole path");
+  EXPECT_NE(whole->body.find("2000 frames asked"), std::string::npos) << whole->body;
+  EXPECT_NE(whole->body.find("600"), std::string::npos) << whole->body;  // names the limit
+  auto wide = c.Post("/v1/flyover?dataset=hills&frames=100-700", many, "application/json");
+  ASSERT_TRUE(wide);
+  expect_json_error(wide, 413, "frames", "601 frames");
+  EXPECT_NE(wide->body.find("601 frames asked"), std::string::npos) << wide->body;
 }
 
 TEST(Concurrency, PastTheLimitAnswers503WithRetryAfter) {

@@ -192,7 +192,7 @@ TEST_F(Views, ExaggerationOverHttpRaisesTheRelief) {
 TEST_F(Views, FlyoverVideosHaveExactlyTheFramesAsked) {
   if (sh("ffprobe -version").first != 0) GTEST_SKIP() << "ffprobe not installed";
   auto c = client();
-  const char* spec = R"({"fps": 8, "render": {"width": 64, "height": 48, "quality": "fast", "distance": 300},
+  const char* spec = R"({"fps": 24, "render": {"width": 64, "height": 48, "quality": "fast", "distance": 300},
     "keyframes": [{"t": 0, "x": 150, "y": 190, "alt": 150, "pitch": -10}, {"t": 2, "x": 150, "y": 120, "alt": 160, "pitch": -10}]})";
   for (const char* format : {"mp4", "webm", "gif"}) {
     SCOPED_TRACE(format);

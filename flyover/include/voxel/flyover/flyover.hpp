@@ -64,6 +64,13 @@ struct FlyoverPlan {
   std::string dataset_name, dataset_version;
 };
 
+// A flyover video's rate: the spec's fps, which must be a standard rate (kMinVideoFps to
+// kMaxVideoFps; else Error("/fps")), or kStandardVideoFps when the spec gives only frame_count
+// (the video then lasts frame_count / kStandardVideoFps seconds: the path's times only space the
+// cameras). A slideshow of a few frames a second is not a video.
+constexpr double kMinVideoFps = 24, kMaxVideoFps = 60, kStandardVideoFps = 30;
+double flyover_video_fps(const FlyoverPlan& plan);
+
 // Parses spec text; a text that is not JSON throws Error(subject, "is not JSON: ... at byte N").
 nlohmann::json parse_flyover_json(const std::string& text, const std::string& subject);
 
