@@ -9,6 +9,7 @@
 #include "voxel/codec/png.hpp"
 #include "voxel/core/atomic_file.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/params.hpp"
 
 namespace voxel {
 
@@ -66,8 +67,7 @@ void add_render_command(CLI::App& app) {
     // Everything about the input first (a voxel::Error: exit 2 in main), then the work (exit 1).
     auto format = codec::format_from_path(*out);
     if (!format) throw Error("--out", "\"" + *out + "\" must end in .png, .jpg, .jpeg or .webp");
-    if (*jpeg_quality < 1 || *jpeg_quality > 100)
-      throw Error("--jpeg-quality", std::to_string(*jpeg_quality) + " is outside [1, 100]");
+    if (auto e = domain_error(render_param("jpeg_quality"), *jpeg_quality)) throw Error("--jpeg-quality", *e);
     Quality quality = quality_preset(flags->quality);
     Scene scene = flags->scene();
     auto terrain = flags->open_terrain();

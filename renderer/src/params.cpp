@@ -76,6 +76,8 @@ std::vector<RenderParam> render_params(int max_width, int max_height, double max
        "Draw distance (limits.max_distance).", false});
   add({"quality", "quality", "string", "", std::nullopt, std::nullopt, false, false, "balanced", quality_names(), "", "--quality",
        "render.quality", "Sampling quality (docs/accuracy.md).", false});
+  add({"jpeg_quality", "", "integer", "", 1, 100, false, false, nullptr, {}, "", "--jpeg-quality", "",
+       "JPEG/WebP quality of format=jpeg or webp; default output.jpeg_quality / webp_quality (85). Not a flyover spec field (frames are PNG).", false});
   add({"sky", "scene.sky_flat", "string", "", std::nullopt, std::nullopt, false, false, nullptr, {}, kColour, "--sky", "render.sky",
        "Flat sky colour RRGGBB (the spec: [r, g, b]); default the sky gradient.", false});
   add({"fog", "scene.fog_distance", "number", "cells", 0, std::nullopt, true, false, nullptr, {}, "", "--fog", "render.fog",

@@ -73,7 +73,7 @@ json render_operation(const ServerConfig& config) {
             {{"type", "string"}, {"enum", {"png", "jpeg", "webp", "depth"}}, {"default", config.output.default_format}},
             "png, jpeg or webp: the view (absent: the Accept header decides, else the default); depth: "
             "16-bit grey PNG, code = depth / distance * 65534, 65535 = sky. The JPEG/WebP quality 1..100 "
-            "is `quality` given a second time as a number (quality=fast&quality=85)."));
+            "is `jpeg_quality`."));
   json op = operation("renderView", "render", "Render one view",
                       {{"200", binary_response("The view (or its depth)", {"image/png", "image/jpeg", "image/webp"})},
                        {"304", {{"description", "Not modified (If-None-Match matched the strong ETag)"}}},
@@ -132,7 +132,13 @@ json schemas() {
         {"width", {{"type", "integer"}, {"minimum", 1}}},
         {"height", {{"type", "integer"}, {"minimum", 1}}},
         {"periodic", {{"type", "boolean"}}},
-        {"geographic", {{"type", "boolean"}}},
+        {"georeferenced",
+         {{"type", "boolean"},
+          {"description", "Whether the dataset has a CRS and geotransform (lat/lon work); any CRS, UTM included"}}},
+        {"geographic",
+         {{"type", "boolean"},
+          {"deprecated", true},
+          {"description", "Deprecated: the old name of georeferenced, removed in the next release"}}},
         {"error",
          {{"type", "string"}, {"description", "Set instead of the rest for a dataset that cannot be opened"}}}}}};
   json dataset = summary;

@@ -135,24 +135,16 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
               "max_pixels (width * height)");
   r.distance = q.number("distance").value_or(r.distance);
   check_limit("distance", r.distance, limits.max_distance, "max_distance");
-  // `quality` is the preset (fast, ...) and, given a second time as a number, the JPEG/WebP quality:
-  // quality=fast&quality=85; a number alone keeps the default preset.
-  bool preset_given = false;
-  for (const std::string& v : q.texts("quality", 2)) {
-    char* end = nullptr;
-    long n = !v.empty() && std::isdigit(static_cast<unsigned char>(v[0])) ? std::strtol(v.c_str(), &end, 10) : -1;
-    if (end && *end == 0) {
-      if (r.image_quality) throw HttpError(400, "quality", "two image qualities given; give one number 1..100");
-      if (n < 1 || n > 100) throw HttpError(400, "quality", v + " is outside the image quality range 1..100");
-      r.image_quality = int(n);
-      continue;
+  // `quality` is only the preset (fast, ...); the JPEG/WebP quality is jpeg_quality (issue 29:
+  // one name had meant both, and a generated client could not set the second).
+  if (auto v = q.text("quality")) {
+    if (auto e = choice_error(render_param("quality"), *v)) {
+      const bool number = !v->empty() && std::isdigit(static_cast<unsigned char>((*v)[0]));
+      throw HttpError(400, "quality", *e + (number ? " (the JPEG/WebP quality 1..100 is jpeg_quality)" : ""));
     }
-    if (preset_given) throw HttpError(400, "quality", "two presets given; give one");
-    preset_given = true;
-    if (auto e = choice_error(render_param("quality"), v))
-      throw HttpError(400, "quality", *e + " (or an image quality 1..100)");
-    r.quality = quality_preset(v);
+    r.quality = quality_preset(*v);
   }
+  if (auto n = table_number(q, "jpeg_quality")) r.image_quality = int(*n);
   if (auto sky = q.text("sky")) r.sky = colour(*sky, "sky");
   r.fog = q.number("fog");
   r.exaggeration = q.number("exaggeration").value_or(r.exaggeration);

@@ -49,7 +49,7 @@ struct RenderRequest {
   std::optional<LookAt> look_at;
   // format=png|jpeg|webp; unset with depth (format=depth) and when not given (Accept decides).
   std::optional<codec::ImageFormat> format;
-  std::optional<int> image_quality;  // JPEG/WebP quality 1..100 (a numeric `quality`)
+  std::optional<int> image_quality;  // JPEG/WebP quality 1..100 (`jpeg_quality`)
 
   // Every effective value (`format` as negotiated: set it before calling, unless depth) in a fixed order with exact
   // number formatting: equal requests (however their query strings were ordered or spelled) give equal strings. The

@@ -47,6 +47,9 @@ json summary(const DatasetEntry& d) {
           {"width", info.width},
           {"height", info.height},
           {"periodic", info.periodic},
+          {"georeferenced", d.georef.has_value()},
+          // Deprecated (issue 29): the old name of georeferenced, said "geographic" of a UTM grid.
+          // Kept for one release; docs/api.md and the OpenAPI document mark it so.
           {"geographic", d.georef.has_value()}};
 }
 

@@ -54,10 +54,10 @@ TEST_F(RenderFormats, EachFormatDecodesBackToTheRenderedPixels) {
     EXPECT_GE(db, kMinPsnrDb.at(f)) << f;
     EXPECT_TRUE(etags.insert(res->get_header_value("ETag")).second) << "ETag must differ per format: " << f;
     // A different image quality is a different image, so a different ETag too.
-    auto q = c.Get(hills_query("&format=" + f + "&quality=40").c_str());
+    auto q = c.Get(hills_query("&format=" + f + "&jpeg_quality=40").c_str());
     ASSERT_TRUE(q);
     ASSERT_EQ(q->status, 200) << q->body;
-    EXPECT_TRUE(etags.insert(q->get_header_value("ETag")).second) << f << " quality=40";
+    EXPECT_TRUE(etags.insert(q->get_header_value("ETag")).second) << f << " jpeg_quality=40";
     EXPECT_LT(q->body.size(), res->body.size()) << f;
   }
 }
@@ -80,9 +80,17 @@ TEST_F(RenderFormats, AcceptPicksTheFormatWhenFormatIsAbsent) {
 TEST_F(RenderFormats, BadFormatOrQualityNamesTheParameter) {
   auto c = client();
   voxel::test::expect_json_error(c.Get(hills_query("&format=gif").c_str()), 400, "format", "gif");
-  voxel::test::expect_json_error(c.Get(hills_query("&format=jpeg&quality=0").c_str()), 400, "quality", "q0");
-  voxel::test::expect_json_error(c.Get(hills_query("&format=jpeg&quality=101").c_str()), 400, "quality", "q101");
-  voxel::test::expect_json_error(c.Get(hills_query("&quality=50&quality=60").c_str()), 400, "quality", "two");
+  voxel::test::expect_json_error(c.Get(hills_query("&format=jpeg&jpeg_quality=0").c_str()), 400, "jpeg_quality", "q0");
+  voxel::test::expect_json_error(c.Get(hills_query("&format=jpeg&jpeg_quality=101").c_str()), 400, "jpeg_quality",
+                                 "q101");
+  voxel::test::expect_json_error(c.Get(hills_query("&format=jpeg&jpeg_quality=85.5").c_str()), 400, "jpeg_quality",
+                                 "not whole");
+  // `quality` is only the preset (issue 29): a number there names jpeg_quality in the message.
+  auto number = c.Get("/v1/render?dataset=hills&x=150&y=190&alt=150&format=jpeg&quality=85");
+  voxel::test::expect_json_error(number, 400, "quality", "a number as quality");
+  ASSERT_TRUE(number);
+  EXPECT_NE(number->body.find("jpeg_quality"), std::string::npos) << number->body;
+  voxel::test::expect_json_error(c.Get(hills_query("&quality=high").c_str()), 400, "quality", "two presets");
 }
 
 TEST_F(RenderFormats, TimingHeadersSplitQueueRenderAndEncode) {

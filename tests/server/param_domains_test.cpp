@@ -21,6 +21,7 @@
 #include "render_request.hpp"
 #include "server_test_support.hpp"
 #include "spec.hpp"
+#include "support/run_command.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/rgb_hex.hpp"
 #include "voxel/render/params.hpp"
@@ -168,8 +169,20 @@ std::vector<std::string> cli_args(const RenderParam& p, const Value& v) {
   return a;
 }
 
+// An output flag (--jpeg-quality) is not a ViewFlags flag: the real `voxel render` decides, on an
+// 8 x 8 view (exit 2 and the flag named: refused; exit 0: accepted).
+std::string cli_output_refusal(const RenderParam& p, const Value& v, const std::string& dataset) {
+  const std::string out = dataset + "_out.jpg";
+  const auto [code, text] = voxel::test::run_command(std::string(VOXEL_BINARY) + " render --dataset " + dataset +
+                                                     " --x 10 --y 10 --alt 100 --width 8 --height 8 --out " + out +
+                                                     " '" + p.flag + "=" + v.text + "'");
+  if (code == 0) return "";
+  return code == 2 && text.find(p.flag) != std::string::npos ? p.flag : "(exit " + std::to_string(code) + ") " + text;
+}
+
 // The flag the CLI named in its refusal, or "" when it accepted.
 std::string cli_refusal(const RenderParam& p, const Value& v, const std::string& dataset) {
+  if (p.name == "jpeg_quality") return cli_output_refusal(p, v, dataset);
   std::vector<std::string> args = cli_args(p, v);
   args.push_back("--dataset=" + dataset);
   CLI::App app;
@@ -197,6 +210,7 @@ std::string cli_refusal(const RenderParam& p, const Value& v, const std::string&
 // ---- A flyover spec: the spec parser (what plan_flyover runs before it looks at the terrain).
 
 std::string spec_refusal(const RenderParam& p, const Value& v, std::string& pointer) {
+  if (p.spec.empty()) return "";  // not a spec field (jpeg_quality: frames are PNG)
   json k0 = {{"t", 0}, {"x", 10}, {"y", 10}, {"alt", 100}}, k1 = {{"t", 1}, {"x", 20}, {"y", 10}, {"alt", 100}};
   json spec = {{"fps", 10}};
   const std::string field = p.spec.substr(p.spec.find('.') + 1);
@@ -244,7 +258,7 @@ TEST_F(ParamDomains, EveryParserRefusesExactlyWhatTheTableRefuses) {
       const std::string http = http_refusal(p, v), cli = cli_refusal(p, v, dataset), spec = spec_refusal(p, v, pointer);
       EXPECT_EQ(http, refused ? p.name : "") << "GET /v1/render";
       EXPECT_EQ(cli, refused ? flag : "") << "voxel render";
-      EXPECT_EQ(spec, refused ? pointer : "") << "flyover spec";
+      if (!p.spec.empty()) EXPECT_EQ(spec, refused ? pointer : "") << "flyover spec";
       ++checked;
     }
   }
