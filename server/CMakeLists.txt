@@ -38,6 +38,7 @@ add_library(voxel_server
   src/viewer.cpp
   src/cors.cpp
   src/routes_dataset_views.cpp
+  src/dataset_bounds.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cpp
   src/docs.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/docs_page.cpp

@@ -243,9 +243,10 @@ json openapi_document(const ServerConfig& config) {
                            "Pixels on the longer side.")});
   paths["/v1/datasets/{name}/preview.png"]["get"] = preview;
   json point = operation("groundPoint", "datasets", "Ground height at a point (bilinear, metres)",
-                         {{"200", json_response("The height, or null with nodata true off the map", "Point")},
+                         {{"200", json_response("The height, or null with nodata true in a hole of the data", "Point")},
                           {"400", error_response("Missing or bad x/y or lat/lon")},
-                          {"404", error_response("Unknown dataset")}});
+                          {"404", error_response("Unknown dataset, or a point off a bounded map (the message gives "
+                                                 "the dataset's bounds)")}});
   point["parameters"] =
       json::array({name_param(), query("x", {{"type", "number"}}, "Cells (east); with y, instead of lat/lon."),
                    query("y", {{"type", "number"}}, "Cells (south)."),

@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dataset_bounds.hpp"
 #include "etag.hpp"
 #include "http_error.hpp"
 #include "router.hpp"
 #include "voxel/codec/png.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 #include "voxel/render/render.hpp"
 
 namespace voxel::server {
@@ -146,6 +148,20 @@ void point(ServerContext& ctx, const httplib::Request& req, httplib::Response& r
     }
   }
   const TerrainInfo& info = d->terrain->info();
+  // Outside a bounded map there is no data: 404 with where the data is (as TiTiler answers).
+  if (!info.periodic && !(x >= 0 && x <= info.width && y >= 0 && y <= info.height)) {
+    std::string where = "cells x [0, " + std::to_string(info.width) + "], y [0, " + std::to_string(info.height) + "]";
+    const json box = lonlat_bounds(*d);
+    if (!box.is_null())
+      where += "; lon [" + number_text(box["west"].get<double>()) + ", " + number_text(box["east"].get<double>()) +
+               "], lat [" + number_text(box["south"].get<double>()) + ", " + number_text(box["north"].get<double>()) +
+               "]";
+    const std::string asked = geo ? "lat " + number_text(lat) + ", lon " + number_text(lon) + " (cell " +
+                                        number_text(x) + ", " + number_text(y) + ")"
+                                  : "x " + number_text(x) + ", y " + number_text(y);
+    throw HttpError(404, geo ? "lat" : "x",
+                    asked + " is outside dataset \"" + d->name + "\", whose data covers " + where);
+  }
   // Metres from cells by differences of metres_to_cells (whatever offset the conversion has).
   const double zero = metres_to_cells(info, 0), per_metre = metres_to_cells(info, 1) - zero;
   const double height_m = (terrain_height_cells(*d->terrain, x, y) - zero) / per_metre;

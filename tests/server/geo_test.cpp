@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "http_fixture.hpp"
+#include "voxel/core/number_text.hpp"
 
 using nlohmann::json;
 
@@ -128,6 +129,53 @@ TEST_F(Geo, DatasetBoundsAreInLonLat) {
   EXPECT_GT(d["bounds"]["north"].get<double>(), kLat);
   // 300 cells of 30 m at 60 N span about 9 km / (111.4 km * cos 60) = 0.16 degrees of longitude.
   EXPECT_NEAR(d["bounds"]["east"].get<double>() - d["bounds"]["west"].get<double>(), 0.163, 0.01);
+}
+
+// Far off the data (issue 29: it answered 200 with nodata), a 404 whose message gives the bounds
+// in cells and degrees, as GET /v1/datasets/utm reports them.
+TEST_F(Geo, PointOutsideTheDataIs404WithTheBounds) {
+  auto c = server_->client();
+  auto res = c.Get("/v1/datasets/utm/point?lat=10&lon=10");
+  ASSERT_TRUE(res);
+  voxel::test::expect_json_error(res, 404, "lat", "lat/lon off the map");
+  const std::string message = voxel::test::parse_json(res->body)["error"]["message"];
+  json d = voxel::test::parse_json(c.Get("/v1/datasets/utm")->body);
+  EXPECT_NE(message.find("cells x [0, " + std::to_string(d["width"].get<int>()) + "]"), std::string::npos) << message;
+  EXPECT_NE(message.find("lon [" + voxel::number_text(d["bounds"]["west"].get<double>()) + ", "), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("lat [" + voxel::number_text(d["bounds"]["south"].get<double>()) + ", "), std::string::npos)
+      << message;
+}
+
+// Issue 29: `georeferenced` says whether lat/lon work (a UTM grid is georeferenced, not
+// geographic); the old key `geographic` stays one release with the same value. Both datasets are
+// written into the folder the server lists before it starts.
+TEST(DatasetKeys, GeoreferencedReplacesGeographicWhichStaysOneRelease) {
+  voxel::test::TempDir dir;
+  std::filesystem::create_directories(dir / "datasets");
+  voxel::test::GeneratedDataset utm;
+  utm.extra = {{"crs", {{"wkt", "EPSG:32633"}, {"epsg", 32633}}}, {"geotransform", {500000, 30, 0, 6650000, 0, -30}}};
+  voxel::test::write_generated_dataset(dir / "datasets/utm", utm);
+  voxel::test::write_generated_dataset(dir / "datasets/plain");
+  voxel::test::LiveServer server(voxel::test::test_config(dir / "datasets"));
+  auto c = server.client();
+  auto list = c.Get("/v1/datasets");
+  ASSERT_TRUE(list);
+  ASSERT_EQ(list->status, 200) << list->body;
+  const json j = voxel::test::parse_json(list->body);
+  const json& all = j["datasets"];
+  ASSERT_EQ(all.size(), 2u) << list->body;
+  for (const auto& d : all) {
+    const bool georef = d["name"] == "utm";
+    EXPECT_EQ(d["georeferenced"], georef) << d.dump();
+    EXPECT_EQ(d["geographic"], georef) << d.dump();
+    json one = voxel::test::parse_json(c.Get(("/v1/datasets/" + d["name"].get<std::string>()).c_str())->body);
+    EXPECT_EQ(one["georeferenced"], georef) << one.dump();
+  }
+  const json doc = voxel::test::parse_json(c.Get("/v1/openapi.json")->body);
+  const json& props = doc["components"]["schemas"]["DatasetSummary"]["properties"];
+  EXPECT_EQ(props["geographic"]["deprecated"], true) << props.dump();
+  EXPECT_FALSE(props["georeferenced"].contains("deprecated"));
 }
 
 // GET /point and a look-at point by lat/lon go through the same CRS conversion as the camera.

@@ -80,7 +80,7 @@ TEST(Cors, OnlyConfiguredOriginsAreAllowed) {
   }
 }
 
-TEST_F(Views, PointGivesTheBilinearGroundHeightOrNodata) {
+TEST_F(Views, PointGivesTheBilinearGroundHeightOr404OffTheMap) {
   auto c = client();
   voxel::Manifest m = voxel::read_manifest(*dir_ / "datasets/hills");
   auto terrain = voxel::open_dataset(*dir_ / "datasets/hills", std::make_shared<voxel::TileCache>(64 << 20));
@@ -97,12 +97,15 @@ TEST_F(Views, PointGivesTheBilinearGroundHeightOrNodata) {
     EXPECT_LE(j["height_m"].get<double>(), m.max_m + 1e-9);
     EXPECT_FALSE(j["nodata"].get<bool>());
   }
+  // Outside the data (issue 29): 404 naming the parameter, with the dataset's bounds in the message.
   auto off = c.Get("/v1/datasets/hills/point?x=-5&y=10");
   ASSERT_TRUE(off);
-  ASSERT_EQ(off->status, 200);
-  auto j = parse_json(off->body);
-  EXPECT_TRUE(j["height_m"].is_null());
-  EXPECT_TRUE(j["nodata"].get<bool>());
+  expect_json_error(off, 404, "x", "off the map");
+  EXPECT_NE(off->body.find("cells x [0, 300], y [0, 200]"), std::string::npos) << off->body;
+  expect_json_error(c.Get("/v1/datasets/hills/point?x=39520&y=-55448"), 404, "x", "far off the map");
+  auto edge = c.Get("/v1/datasets/hills/point?x=300&y=200");  // the map's far corner is still on it
+  ASSERT_TRUE(edge);
+  EXPECT_EQ(edge->status, 200) << edge->body;
   expect_json_error(c.Get("/v1/datasets/hills/point"), 400, "x", "no position");
   expect_json_error(c.Get("/v1/datasets/hills/point?lat=10&lon=20"), 400, "lat", "not georeferenced");
   expect_json_error(c.Get("/v1/datasets/hills/point?x=1&y=2&z=3"), 400, "z", "unknown parameter");
