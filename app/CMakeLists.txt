@@ -13,6 +13,7 @@ add_executable(voxel
   cli_flyover.cpp
   progress.cpp
   error_names.cpp
+  suggest.cpp
   cli_serve.cpp
   version.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp
@@ -38,6 +39,15 @@ if(VOXEL_HELP2MAN)
             --section 1 --output ${CMAKE_CURRENT_BINARY_DIR}/voxel.1 $<TARGET_FILE:voxel>
     COMMENT "man page voxel.1 (help2man)")
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/voxel.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  # One page per subcommand, voxel-render(1) ..., from `voxel SUB --help` (bench runs voxel-bench:
+  # its page is voxel.1's bench line).
+  foreach(sub render info ingest flyover serve)
+    add_custom_command(TARGET voxel POST_BUILD
+      COMMAND ${VOXEL_HELP2MAN} --no-info --no-discard-stderr --name "voxel ${sub}" --section 1
+              "--help-option=${sub} --help" --output ${CMAKE_CURRENT_BINARY_DIR}/voxel-${sub}.1 $<TARGET_FILE:voxel>
+      COMMENT "man page voxel-${sub}.1 (help2man)")
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/voxel-${sub}.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  endforeach()
 endif()
 
 install(TARGETS voxel RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

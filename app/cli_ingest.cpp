@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -79,6 +80,13 @@ void run(IngestFlags& f, const CLI::App& cmd) {
   auto reporter = std::make_shared<cli::Progress>(f.json && f.progress == "auto" ? cli::ProgressMode::none
                                                                                  : cli::progress_mode(f.progress));
   if (reporter->active()) progress = [reporter](double fr, const std::string& stage) { reporter->stage(fr, stage); };
+  // A usage problem found before any work (README's exit codes): an existing --out is bad input.
+  std::error_code exists_ec;
+  if (!o.force && std::filesystem::exists(o.out, exists_ec)) {
+    if (f.json) std::cout << nlohmann::json{{"error", o.out + " already exists"}, {"subject", "--out"}}.dump() << "\n";
+    std::cerr << "voxel ingest: error: --out: " << o.out << " already exists; pass --force to replace it\n";
+    std::exit(cli::kExitBadInput);
+  }
   try {
     IngestResult r = ingest(o, progress);
     reporter->finish();

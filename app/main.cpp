@@ -9,6 +9,7 @@
 #include "ingest_cli.hpp"
 #include "progress.hpp"
 #include "serve_cli.hpp"
+#include "suggest.hpp"
 #include "version.hpp"
 #include "voxel/core/error.hpp"
 
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
     return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     app.exit(e);  // prints the usage error
+    if (auto hint = voxel::cli::usage_suggestion(app, argc, argv)) std::cerr << "voxel: " << *hint << "\n";
     return voxel::cli::kExitBadInput;
   } catch (const voxel::Error& e) {
     std::cerr << "voxel: error: " << voxel::cli::error_text(e) << "\n";

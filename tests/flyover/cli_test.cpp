@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "flyover_test_util.hpp"
 #include "support/run_command.hpp"
@@ -161,4 +162,70 @@ TEST_F(Cli, OptionsAreChecked) {
   std::tie(code, text) =
       run("flyover " + spec + " " + map + " --out " + (dir.path / "x").string() + " --max-frames 20");
   EXPECT_EQ(code, 2) << text;  // 21 frames
+}
+
+// README's --progress json lines (between its progress-json markers) are what the commands print:
+// the same keys for `voxel flyover` (per frame) and `voxel ingest` (per stage).
+TEST_F(Cli, ReadmeProgressJsonIsWhatIsPrinted) {
+  std::ifstream readme(std::string(VOXEL_SOURCE_DIR) + "/README.md");
+  const std::string text((std::istreambuf_iterator<char>(readme)), {});
+  const auto b = text.find("<!-- progress-json:begin -->"), e = text.find("<!-- progress-json:end -->");
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_NE(e, std::string::npos);
+  std::vector<std::vector<std::string>> documented;
+  std::istringstream block(text.substr(b, e - b));
+  for (std::string line; std::getline(block, line);)
+    if (!line.empty() && line[0] == '{') {
+      std::vector<std::string> keys;
+      for (const auto& [k, v] : json::parse(line).items()) keys.push_back(k);
+      documented.push_back(keys);
+    }
+  ASSERT_EQ(documented.size(), 2u);
+  // nlohmann::json keeps keys sorted: the lists compare as sets of names.
+  auto keys_of = [](const std::string& output, const char* must_have) {
+    std::vector<std::vector<std::string>> out;
+    std::istringstream in(output);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty() && line[0] == '{' && line.find(must_have) != std::string::npos) {
+        std::vector<std::string> keys;
+        for (const auto& [k, v] : json::parse(line).items()) keys.push_back(k);
+        out.push_back(keys);
+      }
+    return out;
+  };
+  const auto spec = spec_file("progress.json", smallest_spec());
+  auto [code, output] =
+      run("flyover " + spec + " " + map + " --out " + (dir.path / "p").string() + " --frames 0-2 --progress json");
+  ASSERT_EQ(code, 0) << output;
+  const auto frames = keys_of(output, "\"done\"");
+  ASSERT_EQ(frames.size(), 3u) << output;
+  for (const auto& k : frames) EXPECT_EQ(k, documented[0]) << output;
+  std::tie(code, output) = run("ingest " + std::string(VOXEL_SOURCE_DIR) + "/data/rmnp_dem.tif --out " +
+                               (dir.path / "ingested").string() + " --progress json");
+  ASSERT_EQ(code, 0) << output;
+  const auto stages = keys_of(output, "\"stage\"");
+  ASSERT_GE(stages.size(), 2u) << output;
+  for (const auto& k : stages) EXPECT_EQ(k, documented[1]) << output;
+}
+
+// Issue 29, CLI habits: a mistyped flag or subcommand is a usage error (2) that names the nearest
+// one; an existing output folder is found before any work and is bad usage too (README's table).
+TEST_F(Cli, UsageMistakesSuggestTheNearestNameAndExit2) {
+  auto [code, text] = run("render --datset x --out y.png");
+  EXPECT_EQ(code, 2) << text;
+  EXPECT_NE(text.find("did you mean --dataset?"), std::string::npos) << text;
+  std::tie(code, text) = run("rendr --dataset x");
+  EXPECT_EQ(code, 2) << text;
+  EXPECT_NE(text.find("did you mean render?"), std::string::npos) << text;
+  std::tie(code, text) = run("flyover x.json --map a:b --out o --frame 1-2");
+  EXPECT_EQ(code, 2) << text;
+  EXPECT_NE(text.find("did you mean --frames?"), std::string::npos) << text;
+  std::tie(code, text) = run("render --zzzzzzzz 1");  // nothing near: no guess
+  EXPECT_EQ(code, 2) << text;
+  EXPECT_EQ(text.find("did you mean"), std::string::npos) << text;
+  fs::create_directories(dir.path / "taken");
+  std::tie(code, text) =
+      run("ingest " + std::string(VOXEL_SOURCE_DIR) + "/data/rmnp_dem.tif --out " + (dir.path / "taken").string());
+  EXPECT_EQ(code, 2) << text;
+  EXPECT_NE(text.find("already exists"), std::string::npos) << text;
 }

@@ -10,7 +10,9 @@ prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
 fail=0
-for f in bin/voxel share/man/man1/voxel.1 share/voxel/web/index.html share/voxel/config/voxel.json \
+for f in bin/voxel share/man/man1/voxel.1 share/man/man1/voxel-render.1 share/man/man1/voxel-info.1 \
+         share/man/man1/voxel-ingest.1 share/man/man1/voxel-flyover.1 share/man/man1/voxel-serve.1 \
+         share/voxel/web/index.html share/voxel/config/voxel.json \
          share/doc/voxel/design.md share/doc/voxel/api.md share/voxel/relief/hypsometric.txt; do
   [[ -e "$prefix/$f" ]] || { echo "FAIL: $f not installed"; fail=1; }
 done

@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <future>
+#include <sstream>
 
 #include "http_fixture.hpp"
 #include "voxel/render/png.hpp"
@@ -187,6 +188,17 @@ TEST(ServeProcess, SigtermDrainsInFlightRequestsAndExitsZero) {
   std::ifstream err(dir / "serve.err");
   std::string log((std::istreambuf_iterator<char>(err)), {});
   EXPECT_NE(log.find("draining"), std::string::npos) << log;
+  // Every log line (the drain's included) is one JSON object with ts and instance (issue 29).
+  std::istringstream lines(log);
+  int parsed = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    ASSERT_TRUE(j.is_object()) << line;
+    EXPECT_TRUE(j.contains("ts") && j.contains("instance")) << line;
+    ++parsed;
+  }
+  EXPECT_GE(parsed, 2) << log;
 }
 
 TEST(ServeProcess, ConfigErrorsNameTheKeyAndExitNonZero) {
