@@ -177,7 +177,8 @@ TEST_F(Cli, ReadmeProgressJsonIsWhatIsPrinted) {
   for (std::string line; std::getline(block, line);)
     if (!line.empty() && line[0] == '{') {
       std::vector<std::string> keys;
-      for (const auto& [k, v] : json::parse(line).items()) keys.push_back(k);
+      const json j = json::parse(line);  // kept: items() refers to it
+      for (const auto& [k, v] : j.items()) keys.push_back(k);
       documented.push_back(keys);
     }
   ASSERT_EQ(documented.size(), 2u);
@@ -188,7 +189,8 @@ TEST_F(Cli, ReadmeProgressJsonIsWhatIsPrinted) {
     for (std::string line; std::getline(in, line);)
       if (!line.empty() && line[0] == '{' && line.find(must_have) != std::string::npos) {
         std::vector<std::string> keys;
-        for (const auto& [k, v] : json::parse(line).items()) keys.push_back(k);
+        const json j = json::parse(line);
+        for (const auto& [k, v] : j.items()) keys.push_back(k);
         out.push_back(keys);
       }
     return out;

@@ -92,7 +92,7 @@ TEST(FlyoverShippedSpecs, EveryExampleRunsOnTheShippedDatasets) {
       }
     }
   }
-  EXPECT_EQ(runs, 10) << "6 examples: 3 in cells on both datasets, 3 geographic on their own";
+  EXPECT_EQ(runs, 9) << "6 examples: 3 in cells on both datasets, 3 geographic on their own";
 }
 
 // The demo's flyover is a smooth video: at least 24 frames a second as ffprobe reads it.
