@@ -66,8 +66,9 @@ std::string expected_table(const nlohmann::json& doc) {
     if (!p.contains("x-voxel-flag")) continue;
     const std::string unit = p["x-voxel-unit"];
     const std::string field = p.value("x-voxel-field", "");
-    t << "| `" << p["name"].get<std::string>() << "` | `" << p["x-voxel-flag"].get<std::string>() << "` | `"
-      << p["x-voxel-spec"].get<std::string>() << "` | " << (field.empty() ? "" : "`" + field + "`") << " | "
+    const std::string spec = p["x-voxel-spec"];  // empty for jpeg_quality: frames are PNG
+    t << "| `" << p["name"].get<std::string>() << "` | `" << p["x-voxel-flag"].get<std::string>() << "` | "
+      << (spec.empty() ? "" : "`" + spec + "`") << " | " << (field.empty() ? "" : "`" + field + "`") << " | "
       << (unit.empty() ? "" : unit) << " | " << range_of(p["schema"]) << " | " << default_of(p) << " |\n";
   }
   return t.str();

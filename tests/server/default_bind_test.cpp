@@ -1,6 +1,6 @@
 // Issue 29, safe by default: the default config listens on loopback only and allows no CORS
-// origin; the start line names every address actually bound. The second address is a dummy
-// interface's, made in a network namespace of the test's own (a forked child, as root), so the
+// origin; the start line names every address actually bound. The second address is a dummy (or
+// veth) interface's, made in a network namespace of the test's own (a forked child, as root), so the
 // machine's network is never touched; 127.0.0.2 would not do (loopback-routed, never a remote peer).
 #include <gtest/gtest.h>
 
@@ -53,10 +53,15 @@ int check_in_namespace(std::ostream& report, const std::string& datasets) {
     report << "unshare(CLONE_NEWNET) refused: " << std::strerror(errno);
     return kSkip;
   }
-  const std::string setup = std::string("ip link set lo up && ip link add vxbind0 type dummy && ip addr add ") +
-                            kOtherAddress + "/24 dev vxbind0 && ip link set vxbind0 up";
-  if (std::system((setup + " 2>&1").c_str()) != 0) {
-    report << "the kernel refused a dummy interface: " << setup;
+  // A dummy interface, or a veth pair where the kernel has no dummy driver (the namespace is ours:
+  // both vanish with it).
+  const std::string up = "ip link set lo up && ";
+  const std::string address = std::string(" && ip addr add ") + kOtherAddress + "/24 dev vxbind0";
+  const std::string dummy = up + "ip link add vxbind0 type dummy" + address + " && ip link set vxbind0 up";
+  const std::string veth = up + "ip link add vxbind0 type veth peer name vxbind1" + address +
+                           " && ip link set vxbind0 up && ip link set vxbind1 up";
+  if (std::system((dummy + " >/dev/null 2>&1").c_str()) != 0 && std::system((veth + " 2>&1").c_str()) != 0) {
+    report << "the kernel refused both a dummy interface and a veth pair: " << veth;
     return kSkip;
   }
   int failures = 0;
