@@ -2,6 +2,8 @@
 // (so before any frame renders).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "flyover_test_util.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/flyover/flyover.hpp"
@@ -64,13 +66,14 @@ TEST_F(SpecErrors, TimesNotIncreasing) {
   EXPECT_EQ(error_subject(s, *periodic), "/keyframes/1/t");
 }
 
-TEST_F(SpecErrors, KeyframeOffANonPeriodicMap) {
+// Issue 29: keyframes off a bounded map plan (as `voxel render` takes a camera there); the
+// frames off it have no ground below (NaN) and the ones on it keep theirs.
+TEST_F(SpecErrors, KeyframeOffANonPeriodicMapPlans) {
   json s = minimal_spec();  // y = -100 is off a bounded map
-  EXPECT_EQ(error_subject(s, *bounded), "/keyframes/1/y");
-  s["keyframes"][1]["y"] = 100;
-  s["keyframes"][0]["x"] = 256;  // the last cell is [255, 256)
-  EXPECT_EQ(error_subject(s, *bounded), "/keyframes/0/x");
-  s["keyframes"][0]["x"] = 255.999;
+  const auto plan = voxel::plan_flyover(s, *bounded, nullptr);
+  EXPECT_TRUE(std::isnan(plan.frames.back().ground_m)) << "the last frame is off the map";
+  EXPECT_TRUE(std::isfinite(plan.frames.front().ground_m));
+  s["keyframes"][0]["x"] = 256;  // the last cell is [255, 256): just off
   EXPECT_NO_THROW(voxel::plan_flyover(s, *bounded, nullptr));
   // the same keyframe on a periodic map wraps and is fine
   EXPECT_NO_THROW(voxel::plan_flyover(minimal_spec(), *periodic, nullptr));
