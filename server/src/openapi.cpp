@@ -73,7 +73,7 @@ json render_operation(const ServerConfig& config) {
             {{"type", "string"}, {"enum", {"png", "jpeg", "webp", "depth"}}, {"default", config.output.default_format}},
             "png, jpeg or webp: the view (absent: the Accept header decides, else the default); depth: "
             "16-bit grey PNG, code = depth / distance * 65534, 65535 = sky. The JPEG/WebP quality 1..100 "
-            "is `quality` given a second time as a number (quality=fast&quality=85)."));
+            "is `jpeg_quality`."));
   json op = operation("renderView", "render", "Render one view",
                       {{"200", binary_response("The view (or its depth)", {"image/png", "image/jpeg", "image/webp"})},
                        {"304", {{"description", "Not modified (If-None-Match matched the strong ETag)"}}},
@@ -132,7 +132,13 @@ json schemas() {
         {"width", {{"type", "integer"}, {"minimum", 1}}},
         {"height", {{"type", "integer"}, {"minimum", 1}}},
         {"periodic", {{"type", "boolean"}}},
-        {"geographic", {{"type", "boolean"}}},
+        {"georeferenced",
+         {{"type", "boolean"},
+          {"description", "Whether the dataset has a CRS and geotransform (lat/lon work); any CRS, UTM included"}}},
+        {"geographic",
+         {{"type", "boolean"},
+          {"deprecated", true},
+          {"description", "Deprecated: the old name of georeferenced, removed in the next release"}}},
         {"error",
          {{"type", "string"}, {"description", "Set instead of the rest for a dataset that cannot be opened"}}}}}};
   json dataset = summary;
@@ -237,9 +243,10 @@ json openapi_document(const ServerConfig& config) {
                            "Pixels on the longer side.")});
   paths["/v1/datasets/{name}/preview.png"]["get"] = preview;
   json point = operation("groundPoint", "datasets", "Ground height at a point (bilinear, metres)",
-                         {{"200", json_response("The height, or null with nodata true off the map", "Point")},
+                         {{"200", json_response("The height, or null with nodata true in a hole of the data", "Point")},
                           {"400", error_response("Missing or bad x/y or lat/lon")},
-                          {"404", error_response("Unknown dataset")}});
+                          {"404", error_response("Unknown dataset, or a point off a bounded map (the message gives "
+                                                 "the dataset's bounds)")}});
   point["parameters"] =
       json::array({name_param(), query("x", {{"type", "number"}}, "Cells (east); with y, instead of lat/lon."),
                    query("y", {{"type", "number"}}, "Cells (south)."),
