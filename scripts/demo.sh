@@ -18,8 +18,9 @@ echo "== ingest"
 "$VOXEL" info "$OUT/datasets/rmnp"
 
 echo "== stills"
-# RMNP: warped to UTM 13N, 153 x 188 cells of ~234 m; from the south, looking north.
-RMNP_VIEW=(--x 75 --y 200 --alt 5000 --heading 0 --pitch -10 --fov 75 --width 1280 --height 720 --distance 300)
+# RMNP: warped to UTM 13N, 250 x 307 cells of ~143 m (the imagery's cell, docs/ingest.md); from
+# the south, looking north (the view of the 153 x 188 grid of ~234 m before, scaled to the cells).
+RMNP_VIEW=(--x 122.5 --y 326.6 --alt 5000 --heading 0 --pitch -10 --fov 75 --width 1280 --height 720 --distance 490)
 "$VOXEL" render --dataset "$OUT/datasets/rmnp" "${RMNP_VIEW[@]}" --exaggeration 1.5 --quality high \
   --out "$OUT/stills/rmnp_high.png"
 "$VOXEL" render --dataset "$OUT/datasets/rmnp" "${RMNP_VIEW[@]}" --exaggeration 1.5 --quality fast \

@@ -11,7 +11,7 @@ const context = await chromium.launchPersistentContext(dir, {
 });
 try {
   const page = await context.newPage();
-  await page.goto(`${base}/?dataset=rmnp&x=75&y=185&alt=5000&heading=0&pitch=-10&fov=75&distance=300&exaggeration=1.5&quality=high`);
+  await page.goto(`${base}/?dataset=rmnp&x=122.5&y=302&alt=5000&heading=0&pitch=-10&fov=75&distance=490&exaggeration=1.5&quality=high`);
   await page.waitForFunction(() => Number(document.getElementById("view").dataset.frames || 0) >= 1, null, { timeout: 30000 });
   await page.waitForFunction(() => document.getElementById("readout").textContent.includes("lat"), null, { timeout: 10000 }).catch(() => {});
   await page.waitForTimeout(300);
