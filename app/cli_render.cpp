@@ -45,6 +45,8 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
     }
     codec::write_png(depth_out, d, kFilePng);
   }
+  // A view that shows nothing still renders (exit 0) and says so, also with -q (as ingest's warnings).
+  for (const std::string& w : view_warnings(result.stats)) std::cerr << "voxel render: warning: " << w << "\n";
   if (cli::quiet()) return;
   std::cout << out << "  (" << camera.width << "x" << camera.height << ", " << quality.name << ", " << result.stats.ms
             << " ms, " << result.stats.tiles_used << " tiles)\n";

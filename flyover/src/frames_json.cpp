@@ -17,11 +17,14 @@ RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrai
   return render(terrain, plan.frames.at(std::size_t(index)).camera, plan.scene, plan.quality, options);
 }
 
+FrameRecord frame_record(const RenderOutput& out) { return {out.stats.ms, view_warnings(out.stats)}; }
+
 namespace {
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(); }
 
-json frame_json(const FlyoverFrame& f, double ms) {
+json frame_json(const FlyoverFrame& f, const FrameRecord& rec) {
+  const double ms = rec.render_ms;
   const Camera& c = f.camera;
   json j = {{"index", f.index},
             {"file", flyover_frame_name(f.index)},
@@ -39,6 +42,8 @@ json frame_json(const FlyoverFrame& f, double ms) {
               {"distance", c.distance}}},
             {"ground_m", number_or_null(f.ground_m)},
             {"render_ms", ms >= 0 ? json(ms) : json()},
+            // [] for a view that shows terrain from above it (docs/flyover.md)
+            {"warnings", rec.warnings ? json(*rec.warnings) : json()},
             {"hash", f.hash}};
   if (f.lat) j["camera"]["lat"] = *f.lat;
   if (f.lon) j["camera"]["lon"] = *f.lon;
@@ -48,10 +53,10 @@ json frame_json(const FlyoverFrame& f, double ms) {
 }  // namespace
 
 json flyover_frames_json(const FlyoverPlan& plan, const std::vector<int>& frames,
-                         const std::vector<double>& render_ms) {
+                         const std::vector<FrameRecord>& records) {
   json list = json::array();
   for (std::size_t i = 0; i < frames.size(); ++i)
-    list.push_back(frame_json(plan.frames.at(std::size_t(frames[i])), i < render_ms.size() ? render_ms[i] : -1));
+    list.push_back(frame_json(plan.frames.at(std::size_t(frames[i])), i < records.size() ? records[i] : FrameRecord{}));
   const auto& first = plan.frames.front().camera;
   return {{"format", "voxel-flyover-frames"},
           {"version", 1},

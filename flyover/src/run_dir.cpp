@@ -28,8 +28,10 @@ constexpr const char* kProgressLog = ".flyover-progress.jsonl";
 
 struct Record {
   std::string hash;
-  double ms = -1;
+  FrameRecord frame;
 };
+
+json warnings_or_null(const FrameRecord& r) { return r.warnings ? json(*r.warnings) : json(); }
 
 // index -> record, from frames.json then the progress log (later lines win). Unreadable or
 // malformed records are ignored: the frames they describe are simply rendered again.
@@ -39,8 +41,14 @@ std::map<int, Record> read_records(const fs::path& dir) {
     if (!f.is_object() || !f.contains("index") || !f["index"].is_number_integer() || !f.contains("hash") ||
         !f["hash"].is_string())
       return;
-    Record r{f["hash"].get<std::string>(), -1};
-    if (f.contains("render_ms") && f["render_ms"].is_number()) r.ms = f["render_ms"].get<double>();
+    Record r{f["hash"].get<std::string>(), {}};
+    if (f.contains("render_ms") && f["render_ms"].is_number()) r.frame.render_ms = f["render_ms"].get<double>();
+    if (f.contains("warnings") && f["warnings"].is_array()) {
+      std::vector<std::string> w;
+      for (const auto& x : f["warnings"])
+        if (x.is_string()) w.push_back(x.get<std::string>());
+      r.frame.warnings = std::move(w);
+    }
     out[f["index"].get<int>()] = r;
   };
   std::ifstream frames(dir / "frames.json");
@@ -113,15 +121,21 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
   struct Pending {
     std::future<void> done;
     int index = -1;
-    double ms = 0;
+    FrameRecord frame;
   } pending;
   auto finish_pending = [&] {
     if (!pending.done.valid()) return;
     pending.done.get();               // rethrows a write error
     if (!options.write_pngs) return;  // no PNG on disk: nothing to record for a resume
     const FlyoverFrame& f = plan.frames[std::size_t(pending.index)];
-    records[pending.index] = {f.hash, pending.ms};
-    log << json{{"index", pending.index}, {"hash", f.hash}, {"render_ms", pending.ms}}.dump() << '\n' << std::flush;
+    records[pending.index] = {f.hash, pending.frame};
+    log << json{{"index", pending.index},
+                {"hash", f.hash},
+                {"render_ms", pending.frame.render_ms},
+                {"warnings", warnings_or_null(pending.frame)}}
+               .dump()
+        << '\n'
+        << std::flush;
   };
   try {
     for (int k = range.first; k <= range.last; ++k) {
@@ -142,7 +156,7 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
         RenderOutput out = render_flyover_frame(plan, terrain, k, options.threads);
         finish_pending();
         pending.index = k;
-        pending.ms = out.stats.ms;
+        pending.frame = frame_record(out);
         if (wanted.count(k)) thumbs[k] = out.image;
         pending.done =
             std::async(std::launch::async, [image = std::move(out.image), path = file.string(), &plan, &options, k] {
@@ -165,16 +179,16 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
 
   // frames.json: every frame of this plan present with a matching record, inside the range or not.
   std::vector<int> present;
-  std::vector<double> ms;
+  std::vector<FrameRecord> frame_records;
   for (const auto& [k, rec] : records) {
     if (k < 0 || k >= int(plan.frames.size()) || rec.hash != plan.frames[std::size_t(k)].hash) continue;
     const bool in_range = k >= range.first && k <= range.last;
     if (!in_range && !frame_on_disk(dir / flyover_frame_name(k), plan.frames[std::size_t(k)].camera)) continue;
     present.push_back(k);
-    ms.push_back(rec.ms);
+    frame_records.push_back(rec.frame);
   }
   result.frames_json_path = (dir / "frames.json").string();
-  write_text_atomically(result.frames_json_path, flyover_frames_json(plan, present, ms).dump(1) + "\n");
+  write_text_atomically(result.frames_json_path, flyover_frames_json(plan, present, frame_records).dump(1) + "\n");
   log.close();
   fs::remove(dir / kProgressLog, ec);  // its records are in frames.json now
 

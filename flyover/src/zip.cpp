@@ -71,7 +71,7 @@ void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRan
   check(a.get(), archive_write_open(a.get(), &state, nullptr, write_callback, nullptr), state, "the stream");
 
   std::vector<int> indices;
-  std::vector<double> ms;
+  std::vector<FrameRecord> records;
   for (int k = range.first; k <= range.last; ++k) {
     // A zero-length write before each frame lets the sink stop the work (client gone) before a
     // frame is rendered rather than at the next 64 KiB block, which may be frames away.
@@ -84,9 +84,9 @@ void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRan
     const std::vector<std::uint8_t> png = codec::encode_png(out.image, plan.png);
     add_entry(a.get(), flyover_frame_name(k), png.data(), png.size(), state);
     indices.push_back(k);
-    ms.push_back(out.stats.ms);
+    records.push_back(frame_record(out));
   }
-  const std::string frames = flyover_frames_json(plan, indices, ms).dump(1) + "\n";
+  const std::string frames = flyover_frames_json(plan, indices, records).dump(1) + "\n";
   add_entry(a.get(), "frames.json", frames.data(), frames.size(), state);
   check(a.get(), archive_write_close(a.get()), state, "the central directory");
 }

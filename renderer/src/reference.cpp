@@ -24,7 +24,7 @@ namespace voxel {
 namespace {
 
 template <class Writer>
-std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, Writer& out) {
+StripSteps march(const RenderContext& cx, int s0, int s1, double lipschitz, Writer& out) {
   const PinnedView& terrain = *cx.terrain;
   const Camera& cam = *cx.camera;
   const View& view = *cx.view;
@@ -33,7 +33,10 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
   const double F = view.focal * n, yh = view.horizon * n, zc = cam.z;
   const double zmax = terrain.z_max(), base = terrain.z_base();
   const double W = terrain.info().width, H = terrain.info().height;
-  std::uint64_t steps = 0;
+  // With water on a bounded map the sea goes on beyond its edge, at the base (the sea level).
+  const bool sea_beyond = !terrain.periodic() && terrain.texel_map().has_sea;
+  const Rgb water = terrain.texel_map().water;
+  std::uint64_t steps = 0, terrain_columns = 0;
 
   for (int s = s0; s < s1; ++s) {
     throw_if_cancelled();  // a sample column costs ~1 ms here: stop within one when asked
@@ -60,10 +63,24 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
     auto gap = [&](double d, double slope) {
       return surface(d) ? zc + slope * d + drop * d * d - z : std::numeric_limits<double>::infinity();
     };
+    // Rows that meet no terrain: sky, or with water on a bounded map the sea beyond its edge
+    // (map_edge.hpp), in the full water colour (its depth unknown) where the ray meets it.
+    const DepthRange over{lo, hi};
+    bool shows_sea = false;
+    auto no_terrain = [&](int row) {
+      const double at =
+          sea_beyond ? sea_beyond_edge(zc, (yh - (row + 0.5)) / F, drop, base, near, cam.distance, over) : NAN;
+      if (std::isnan(at))
+        out.sky(s, row);
+      else
+        out.put(s, row, water, at);
+      shows_sea = shows_sea || !std::isnan(at);
+    };
     // Seen from outside, the map ends at its base: a ray below it where the column enters the
     // map shows no terrain (map_edge.hpp).
-    if (DepthRange{lo, hi}.enters_from_outside(near))
-      for (; r >= 0 && zc + (yh - (r + 0.5)) / F * lo + drop * lo * lo < base; --r) out.sky(s, r);
+    if (over.enters_from_outside(near))
+      for (; r >= 0 && zc + (yh - (r + 0.5)) / F * lo + drop * lo * lo < base; --r) no_terrain(r);
+    const int r_floor = r;        // rows below it are below the map's base: no terrain
     double d = lo, bracket = lo;  // no row below r crosses before `bracket`
     bool first = true;
     while (r >= 0 && lo <= hi) {
@@ -115,15 +132,22 @@ std::uint64_t march(const RenderContext& cx, int s0, int s1, double lipschitz, W
       bracket = d;
       d = std::min(d + step, hi);
     }
-    for (; r >= 0; --r) out.sky(s, r);
+    const bool hit = r < r_floor;  // a row was hit (r only falls past r_floor by a hit)
+    for (; r >= 0; --r) no_terrain(r);
+    terrain_columns += hit || shows_sea;
   }
-  return steps;
+  return {steps, 0, terrain_columns};
 }
 
 }  // namespace
 
-std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, StripWriter& out) {
+StripSteps reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, StripWriter& out) {
   return march(cx, s0, s1, lipschitz, out);
+}
+
+bool reference_camera_below(const RenderContext& cx) {
+  double z, rgb[3];
+  return cx.terrain->exact(cx.cam_x, cx.cam_y, z, rgb) && cx.camera->z < z;
 }
 
 }  // namespace voxel

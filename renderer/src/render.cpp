@@ -118,7 +118,7 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   const int fit = std::max(1, int(262144 / (std::int64_t(rows) * n)));
   const int strip = std::clamp(std::min(fit, (camera.width + 7) / 8), 4, 256);
   const int strips = (camera.width + strip - 1) / strip;
-  std::vector<std::uint64_t> steps(strips, 0), column_steps(strips, 0), culled(strips, 0);
+  std::vector<std::uint64_t> steps(strips, 0), column_steps(strips, 0), culled(strips, 0), shown(strips, 0);
   const bool cancellable = options.cancelled || options.deadline;
   std::atomic<int> stopped{0};  // 0: running, 1: cancelled, 2: deadline
   parallel_for(
@@ -134,13 +134,11 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
         CancelScope scope(cancellable ? &options : nullptr);
         const int c0 = i * strip, c1 = std::min(camera.width, c0 + strip);
         StripWriter out(cx, result.image, depth, c0, c1);
-        if (quality.reference) {
-          steps[i] = reference_strip(cx, c0 * n, c1 * n, lipschitz, out);
-        } else {
-          const SweepSteps swept = sweep_strip(cx, c0 * n, c1 * n, out);
-          steps[i] = swept.steps;
-          culled[i] = swept.culled;
-        }
+        const StripSteps done = quality.reference ? reference_strip(cx, c0 * n, c1 * n, lipschitz, out)
+                                                  : sweep_strip(cx, c0 * n, c1 * n, out);
+        steps[i] = done.steps;
+        culled[i] = done.culled;
+        shown[i] = done.terrain_columns;
         column_steps[i] = quality.reference ? steps[i] : steps[i] * std::uint64_t(c1 - c0) * n;
         out.finish();
       },
@@ -150,10 +148,19 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
     result.stats.depth_steps += steps[i];
     result.stats.column_steps += column_steps[i];
     result.stats.culled_steps += culled[i];
+    result.stats.terrain_columns += shown[i];
   }
+  result.stats.camera_below_terrain = quality.reference ? reference_camera_below(cx) : sweep_camera_below(cx);
   result.stats.tiles_used = pinned.tiles_pinned();
   result.stats.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+std::vector<std::string> view_warnings(const RenderStats& stats) {
+  std::vector<std::string> out;
+  if (stats.camera_below_terrain) out.push_back(kWarnBelowTerrain);
+  if (stats.terrain_columns == 0) out.push_back(kWarnNoTerrain);
+  return out;
 }
 
 double curvature_per_cell2(const Scene& scene, const TerrainInfo& info) {

@@ -152,13 +152,21 @@ class StripWriter {
   float* dp_;  // null without depth
 };
 
-// The depth steps a strip's sweep took, and how many of them it skipped as unable to draw.
-struct SweepSteps {
-  std::uint64_t steps = 0, culled = 0;
+// What a strip's render did: the depth steps the sweep took (the reference: surface evaluations),
+// how many of them the sweep skipped as unable to draw, and the sample columns that drew terrain
+// (RenderStats::terrain_columns).
+struct StripSteps {
+  std::uint64_t steps = 0, culled = 0, terrain_columns = 0;
 };
 // The classic front-to-back sweep over sample columns [s0, s1).
-SweepSteps sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out);
+StripSteps sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out);
 // The exact image (reference): Lipschitz-safe march with Illinois false position, per sample column.
-std::uint64_t reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, StripWriter& out);
+StripSteps reference_strip(const RenderContext& cx, int s0, int s1, double lipschitz, StripWriter& out);
+
+// Whether the camera is below the surface at its own position (RenderStats::camera_below_terrain),
+// read from what the render pinned: the sweep's texels at the level and sampling it reads at
+// d_near, or the reference's exact surface. False off a non-periodic map or over a void.
+bool sweep_camera_below(const RenderContext& cx);
+bool reference_camera_below(const RenderContext& cx);
 
 }  // namespace voxel

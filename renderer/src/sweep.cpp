@@ -35,7 +35,8 @@
 //   parameters;
 // - a column that enters a bounded map from outside starts its y-buffer at the row of the map's
 //   base instead of the image's bottom (floor_at_the_edge, map_edge.hpp): the map's side wall,
-//   its first span, stops at the base, and the loop itself is unchanged;
+//   its first span, stops at the base, and the loop itself is unchanged; with water shown, the
+//   rows left empty that meet the sea beyond the edge are drawn as it after the loop (fill_sea);
 // - steps that cannot draw are not swept: before any terrain can be on screen (render.cpp,
 //   drop_hidden_steps), and where the highest code under a step's ground line (the tiles' 16 x 16
 //   block maxima) projects below every empty row of the strip (line_hidden; docs/performance.md
@@ -140,11 +141,21 @@ class StripSweep {
         zs_(terrain_.z_of(1) - z0_),
         out_(out),
         cols_(columns_, rows_, kBlend),
-        floor_(columns_, rows_) {
+        floor_(columns_, rows_),
+        sea_beyond_(!terrain_.periodic() && terrain_.texel_map().has_sea) {
     if (!terrain_.periodic()) floor_at_the_edge();
   }
 
   bool every_column_full() const { return cols_.open == 0; }
+
+  // The columns that drew terrain (or the sea beyond the edge, fill_sky): a y-buffer only falls
+  // by drawing, from the image's bottom or from the map's base where the column enters the map
+  // from outside (floor_at_the_edge), so a column drew where it is above its floor.
+  std::uint64_t terrain_columns() const {
+    std::uint64_t n = 0;
+    for (int k = 0; k < columns_; ++k) n += cols_.ybuf[k] < floor_[k] || (sea_beyond_ && sea_rows_[k] > 0);
+    return n;
+  }
 
   // Culling is sound where a higher code is a higher point.
   bool may_cull() const { return zs_ > 0 && sweep_culling(); }
@@ -180,12 +191,14 @@ class StripSweep {
   }
 
   // The rows above every column's y-buffer are sky: those above all of them once for the strip,
-  // the rest column by column.
+  // the rest column by column. With water on a bounded map, the sea beyond the edge first.
   void fill_sky() {
-    const int shared = out_.sky_above(*std::min_element(cols_.ybuf.begin(), cols_.ybuf.end()));
+    std::vector<int> sky_end = cols_.ybuf;  // rows [0, sky_end[k]) of column k are sky
+    if (sea_beyond_) fill_sea(sky_end);
+    const int shared = out_.sky_above(*std::min_element(sky_end.begin(), sky_end.end()));
     for (int k = 0; k < columns_; ++k) {
-      out_.sky_rows(s0_ + k, shared, cols_.ybuf[k]);
-      out_.sky_rows(s0_ + k, floor_[k], rows_);  // below the map's base (floor_at_the_edge)
+      out_.sky_rows(s0_ + k, shared, sky_end[k]);
+      if (!sea_beyond_) out_.sky_rows(s0_ + k, floor_[k], rows_);  // below the map's base (floor_at_the_edge)
     }
   }
 
@@ -211,6 +224,44 @@ class StripSweep {
     }
   }
 
+  // The sea that goes on beyond a bounded map's edge (sea_beyond_edge, map_edge.hpp) in the rows
+  // no sample drew: up from the y-buffer while rows meet it (the rows that do are contiguous
+  // there), and every row below the base's (floor_at_the_edge), each in the full water colour (its
+  // depth unknown) at the depth it meets the sea; rows that do not meet it within the draw
+  // distance stay sky. sky_end[k] becomes the top of column k's sea above its y-buffer.
+  void fill_sea(std::vector<int>& sky_end) {
+    const Camera& cam = *cx_.camera;
+    const View& v = *cx_.view;
+    const double near = std::min(cam.near, cam.distance);
+    const double w = terrain_.info().width, h = terrain_.info().height, z_sea = terrain_.z_base();
+    const Rgb water = terrain_.texel_map().water;
+    sea_rows_.assign(columns_, 0);
+    for (int k = 0; k < columns_; ++k) {
+      const double u = (s0_ + k + 0.5 - 0.5 * cam.width * cx_.n) / F_;  // as u0_ has it
+      const DepthRange over =
+          over_map(cx_.cam_x, cx_.cam_y, v.fx + u * v.rx, v.fy + u * v.ry, w, h, near, cam.distance);
+      auto sea = [&](int r) {
+        return sea_beyond_edge(cam.z, (yh_ - (r + 0.5)) / F_, cx_.curvature, z_sea, near, cam.distance, over);
+      };
+      for (int r = cols_.ybuf[k] - 1; r >= 0; --r) {
+        const double d = sea(r);
+        if (std::isnan(d)) break;
+        out_.put(s0_ + k, r, water, d);
+        sky_end[k] = r;
+        ++sea_rows_[k];
+      }
+      for (int r = floor_[k]; r < rows_; ++r) {
+        const double d = sea(r);
+        if (std::isnan(d)) {
+          out_.sky(s0_ + k, r);
+        } else {
+          out_.put(s0_ + k, r, water, d);
+          ++sea_rows_[k];
+        }
+      }
+    }
+  }
+
   const RenderContext& cx_;
   const PinnedView& terrain_;
   const int s0_, columns_, rows_;
@@ -219,13 +270,15 @@ class StripSweep {
   const double u0_;       // u of the strip's first sample column
   const double z0_, zs_;  // z of code 0, and of one code more
   Writer& out_;
-  Columns cols_;            // the y-buffer (and, blending, each column's previous sample)
-  std::vector<int> floor_;  // rows [floor_[k], rows_) of column k are below the map's base: sky
+  Columns cols_;               // the y-buffer (and, blending, each column's previous sample)
+  std::vector<int> floor_;     // rows [floor_[k], rows_) of column k are below the map's base: sky
+  const bool sea_beyond_;      // water shown on a bounded map: the sea goes on beyond its edge
+  std::vector<int> sea_rows_;  // per column: rows that show the sea beyond the edge (fill_sea)
 };
 
 // The classic loop (the head of this file) over sample columns [s0, s1).
 template <bool kBilinear, bool kBlend, class Writer>
-SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
+StripSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
   StripSweep<kBilinear, kBlend, Writer> strip(cx, s0, s1, out);
   std::uint64_t steps = 0, culled = 0;
   const bool cull = strip.may_cull();
@@ -252,11 +305,11 @@ SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
     strip.draw(step, line, row);  // for each column: sample, project, draw the span, raise the y-buffer
   }
   strip.fill_sky();  // rows still empty are sky
-  return {steps, culled};
+  return {steps, culled, strip.terrain_columns()};
 }
 
 template <class Writer>
-SweepSteps dispatch(const RenderContext& cx, int s0, int s1, Writer& out) {
+StripSteps dispatch(const RenderContext& cx, int s0, int s1, Writer& out) {
   const bool bilinear = cx.quality->sampling == Sampling::bilinear;
   const bool blend = cx.quality->span_interpolation;
   if (bilinear) return blend ? sweep<true, true>(cx, s0, s1, out) : sweep<true, false>(cx, s0, s1, out);
@@ -295,6 +348,35 @@ void drop_hidden_steps(std::vector<DepthStep>& steps, double hidden) {
   steps.erase(steps.begin(), steps.begin() + std::ptrdiff_t(k));
 }
 
-SweepSteps sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out) { return dispatch(cx, s0, s1, out); }
+StripSteps sweep_strip(const RenderContext& cx, int s0, int s1, StripWriter& out) { return dispatch(cx, s0, s1, out); }
+
+// The ground under the camera as the sweep reads it at d_near: the level of that depth, nearest
+// or bilinear (the sample grid offset half a sample, as line_at), from the pinned texels (the
+// view pins the camera's own cell: PinnedView::want_level).
+bool sweep_camera_below(const RenderContext& cx) {
+  const PinnedView& t = *cx.terrain;
+  const TerrainInfo& info = t.info();
+  if (!info.periodic && !(cx.cam_x >= 0 && cx.cam_y >= 0 && cx.cam_x < info.width && cx.cam_y < info.height))
+    return false;
+  const int level = t.level_for_depth(std::min(cx.camera->near, cx.camera->distance));
+  const double inv = t.grid(level).inv_cell;
+  double code;
+  if (cx.quality->sampling == Sampling::bilinear) {
+    const double u = cx.cam_x * inv - 0.5, v = cx.cam_y * inv - 0.5;
+    const std::int64_t i = floor_to_int(u), j = floor_to_int(v);
+    const double ax = u - double(i), ay = v - double(j);
+    const Texel* q[4] = {t.texel_clamped(level, i, j), t.texel_clamped(level, i + 1, j),
+                         t.texel_clamped(level, i, j + 1), t.texel_clamped(level, i + 1, j + 1)};
+    for (const Texel* p : q)
+      if (!p || p->code <= kNoTerrainCode) return false;
+    code =
+        (1 - ay) * (q[0]->code + (q[1]->code - q[0]->code) * ax) + ay * (q[2]->code + (q[3]->code - q[2]->code) * ax);
+  } else {
+    const Texel* p = t.texel_at(level, floor_to_int(cx.cam_x * inv), floor_to_int(cx.cam_y * inv));
+    if (!p || p->code <= kNoTerrainCode) return false;
+    code = p->code;
+  }
+  return cx.camera->z < t.z_of(0) + code * (t.z_of(1) - t.z_of(0));
+}
 
 }  // namespace voxel

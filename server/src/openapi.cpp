@@ -82,6 +82,12 @@ json render_operation(const ServerConfig& config) {
                        {"413", error_response("Over a server limit (width, height, pixels, distance)")},
                        {"503", error_response("Every render slot is busy, or the client went away; see Retry-After")},
                        {"504", error_response("The render passed its lane's deadline; see Retry-After")}});
+  // A view that shows nothing is still a 200, with one Warning header per fact (docs/api.md).
+  op["responses"]["200"]["headers"]["Warning"] = {
+      {"description",
+       "Present when the view shows nothing: 199 voxel \"camera below the terrain\" or 199 voxel \"no terrain "
+       "in view\" (one header each)"},
+      {"schema", {{"type", "string"}}}};
   op["parameters"] = params;
   op["x-voxel-max-pixels"] = config.limits.max_pixels;  // width * height (the viewer reads it)
   return op;

@@ -9,6 +9,7 @@ add_executable(test_flyover
   video_test.cpp
   orbit_test.cpp
   scene_test.cpp
+  frame_warnings_test.cpp
 )
 target_link_libraries(test_flyover PRIVATE voxel_flyover voxel_ingest voxel_geographiclib
   GTest::gtest_main voxel_test_support)

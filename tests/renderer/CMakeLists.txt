@@ -19,6 +19,8 @@ set(RENDERER_TESTS
   sweep_culling_test.cpp
   ray_oracle_test.cpp
   edge_test.cpp
+  view_facts_test.cpp
+  cli_warning_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -43,11 +45,12 @@ target_include_directories(strip_writer_test PRIVATE ${VOXEL_SOURCE_DIR}/rendere
 foreach(name bad_input_test dataset_test tile_store_test dataset_links_test cli_scene_test)
   target_link_libraries(${name} PRIVATE voxel_ingest)
 endforeach()
-foreach(name golden_test cli_test)
+foreach(name golden_test cli_test cli_warning_test)
   target_link_libraries(${name} PRIVATE voxel_codec)
 endforeach()
 add_dependencies(cli_test voxel)
 add_dependencies(cli_scene_test voxel)
+add_dependencies(cli_warning_test voxel)
 # `voxel bench` execs voxel-bench, built only with VOXEL_BENCHMARKS (the sanitizer build has none).
 if(VOXEL_BENCHMARKS)
   target_compile_definitions(cli_test PRIVATE VOXEL_HAVE_BENCH=1)

@@ -163,3 +163,61 @@ TEST(MapEdge, TheWideAndScalarLoopsAndCullingGiveTheSameBytesFromOutside) {
     EXPECT_TRUE(wide.rgb == unculled.rgb) << name;
   }
 }
+
+// With water shown the sea goes on beyond the edge (docs/camera.md): seen from outside, the rows
+// below the base's row at the wall are the sea (the full water colour: its depth is unknown there),
+// not sky, in every preset and in `reference`; without water they stay sky.
+TEST(MapEdge, WithWaterTheSeaGoesOnBelowTheBase) {
+  auto t = hills(false);
+  Scene scene;
+  scene.sky_flat = kSky;
+  scene.sea_level = 20;
+  const Camera c = outside_camera();
+  const double base_row = View(c).row_of(20, c.z, kWallDepth);
+  for (const std::string name : kPresets) {
+    const Image img = render(*t, c, scene, quality_preset(name)).image;
+    for (int col = 0; col < c.width; ++col)
+      for (int r = int(base_row) + 2; r < c.height; ++r)
+        ASSERT_TRUE(same_color(img.pixel(col, r), scene.water, 0)) << name << " col " << col << " row " << r;
+  }
+  scene.sea_level.reset();
+  for (const std::string name : kPresets) {
+    const Image img = render(*t, c, scene, quality_preset(name)).image;
+    EXPECT_TRUE(is_sky(img, c.width / 2, c.height - 1)) << name;
+  }
+}
+
+// From over the map near its east edge, looking east past it: the rays that clear the hills at
+// the edge (75 m at most) go on down to the sea beyond it within the draw distance.
+TEST(MapEdge, WithWaterTheSeaGoesOnBeyondTheFarEdge) {
+  auto t = hills(false);
+  Scene scene;
+  scene.sky_flat = kSky;
+  scene.sea_level = 20;
+  const Camera c{.x = 200,
+                 .y = 128,
+                 .z = 120,
+                 .heading_deg = 90,
+                 .pitch_deg = -10,
+                 .fov_deg = 60,
+                 .width = 160,
+                 .height = 100,
+                 .distance = 1000};
+  const View v(c);
+  // The rays at the edge (d = 56) above 80 m (slope > -40 / 56) and down to the sea (20 m) by
+  // d = 900 (slope < -100 / 900): rows r whose centre has those slopes, slope = (y_h - r - 0.5) / F.
+  const double r_top = v.horizon + 100.0 / 900 * v.focal;
+  const double r_bottom = std::min(v.horizon + 40.0 / 56 * v.focal, double(c.height));
+  const double r_far = v.horizon + 100.0 / c.distance * v.focal;  // the sea at the draw distance
+  ASSERT_LT(r_top + 10, r_bottom);
+  for (const std::string name : kPresets) {
+    const Image img = render(*t, c, scene, quality_preset(name)).image;
+    int water_rows = 0;
+    for (int r = int(r_top) + 1; r < int(r_bottom) - 1; ++r) {
+      EXPECT_TRUE(same_color(img.pixel(c.width / 2, r), scene.water, 0)) << name << " row " << r;
+      ++water_rows;
+    }
+    EXPECT_GT(water_rows, 3) << name;
+    EXPECT_TRUE(is_sky(img, c.width / 2, int(r_far) - 1)) << name;  // beyond the draw distance: sky
+  }
+}

@@ -89,10 +89,19 @@ std::string flyover_frame_name(int index);
 // Renders frame `index` of the plan (deterministic: the same image alone or within a run).
 RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrain, int index, int threads = 0);
 
-// frames.json for the given frames: settings, then per frame its camera, render time and hash.
-// render_ms[i] belongs to frames[i]; a negative value is written as null (unknown).
+// What a run knows of a rendered frame: its render time (negative: unknown) and its view's
+// warnings (voxel::view_warnings: "camera below the terrain", "no terrain in view"; unset: unknown,
+// a record of an older run).
+struct FrameRecord {
+  double render_ms = -1;
+  std::optional<std::vector<std::string>> warnings;
+};
+FrameRecord frame_record(const RenderOutput& out);
+
+// frames.json for the given frames: settings, then per frame its camera, render time, warnings
+// and hash. records[i] belongs to frames[i]; unknown values are written as null.
 nlohmann::json flyover_frames_json(const FlyoverPlan& plan, const std::vector<int>& frames,
-                                   const std::vector<double>& render_ms);
+                                   const std::vector<FrameRecord>& records);
 
 // A grid of thumbnails of `images` (row-major, settings.columns per row), with a grey gutter.
 Image make_contact_sheet(const std::vector<Image>& images, const ContactSheetSettings& settings);

@@ -43,7 +43,19 @@ struct RenderStats {
   // strip had drawn (the tiles' block maxima): their columns read nothing.
   std::uint64_t culled_steps = 0;
   double ms = 0;  // wall time of the render (no loading outside it)
+  // What the view shows (issue 26), from the render's own sweep or march: the sample columns
+  // (width x n) in which terrain (or water) was drawn, and whether the camera is below the surface
+  // at its own position as the render reads it there. view_warnings() turns them into words.
+  std::uint64_t terrain_columns = 0;
+  bool camera_below_terrain = false;
 };
+
+// The warnings of a render that shows nothing (docs/api.md, the Warning header): the CLI prints
+// each as a line on stderr, the server as `Warning: 199 voxel "TEXT"`, a flyover lists them per
+// frame. Empty for a view that shows terrain from above it.
+inline constexpr const char* kWarnBelowTerrain = "camera below the terrain";
+inline constexpr const char* kWarnNoTerrain = "no terrain in view";
+std::vector<std::string> view_warnings(const RenderStats& stats);
 
 struct RenderOutput {
   Image image;
