@@ -58,9 +58,12 @@ TEST_F(Cli, SeaLevelFloodsExactlyTheTerrainBelowIt) {
   const auto n = test::check_flooding(dry, wet, 60, true);
   EXPECT_GT(n.below, 200);
   EXPECT_GT(n.above, 200);
-  // The underscore spelling is the same flag; a sea below every hill changes nothing.
+  // The underscore spelling is the same flag; a sea below every hill changes no terrain pixel
+  // (beyond the map's edge the sea goes on: sky pixels there may turn to water, docs/camera.md).
   EXPECT_EQ(render("hills", view + " --sea_level 60 --water ff00ff").rgb, wet.rgb);
-  EXPECT_EQ(render("hills", view + " --sea-level -5 --water FF00FF").rgb, dry.rgb);
+  const auto low = test::check_flooding(dry, render("hills", view + " --sea-level -5 --water FF00FF"), -5, true);
+  EXPECT_EQ(low.below, 0);
+  EXPECT_GT(low.above, 200);
 }
 
 TEST_F(Cli, CurvatureIsOnByDefaultForAGeoreferencedDataset) {
