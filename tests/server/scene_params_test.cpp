@@ -61,7 +61,10 @@ TEST_F(SceneParams, WaterIsWhereTheTerrainIsBelowTheSeaLevelAndNowhereElse) {
 TEST_F(SceneParams, ASeaBelowTheTerrainChangesNothingAndOneAboveFloodsIt) {
   auto c = client();
   const voxel::Image dry = get_png(c, hills_query());
-  EXPECT_EQ(get_png(c, hills_query("&sea_level=-5&water=FF00FF")).rgb, dry.rgb);
+  // No terrain pixel changes (beyond the map's edge the sea goes on: sky there may be water).
+  const auto low = voxel::test::check_flooding(dry, get_png(c, hills_query("&sea_level=-5&water=FF00FF")), -5, true);
+  EXPECT_EQ(low.below, 0);
+  EXPECT_GT(low.above, 200);
   const voxel::Image flooded = get_png(c, hills_query("&sea_level=500&water=FF00FF"));
   int terrain_pixels = 0;
   for (int y = 0; y < dry.height; ++y)
