@@ -1,5 +1,6 @@
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -51,6 +52,16 @@ void ViewFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--curvature", curvature, "Earth curvature on|off (default on for georeferenced datasets)")
       ->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("--refraction", refraction, "refraction coefficient K in [-1, 1) (default 0.13)");
+  cmd.add_option("--tolerance", tolerance,
+                 "largest screen-space error from skipped terrain, pixels, in (0, 1e6] (default: every step)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {  // the parameter table's domain, as the other front ends
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (text.empty() || *end != 0) return "\"" + text + "\" is not a number";
+            return domain_error(render_param("tolerance"), v).value_or("");
+          },
+          "PX", "tolerance"));
   cmd.add_option("--threads", threads, "threads for the render and the JPEG encoding (0: every core)");
   cmd.add_option("--lat", lat, "camera latitude, WGS 84 degrees (instead of --x/--y; needs a georeferenced dataset)");
   cmd.add_option("--lon", lon, "camera longitude, WGS 84 degrees");
@@ -222,6 +233,12 @@ Camera ViewFlags::camera(const Terrain& terrain) const {
   c.width = size(width, "width", c.width);
   c.height = size(height, "height", c.height);
   return c;
+}
+
+Quality ViewFlags::quality_choice() const {
+  Quality q = quality_preset(quality);
+  q.tolerance = tolerance;
+  return q;
 }
 
 Scene ViewFlags::scene() const {

@@ -68,7 +68,7 @@ void add_render_command(CLI::App& app) {
     if (!format) throw Error("--out", "\"" + *out + "\" must end in .png, .jpg, .jpeg or .webp");
     if (*jpeg_quality < 1 || *jpeg_quality > 100)
       throw Error("--jpeg-quality", std::to_string(*jpeg_quality) + " is outside [1, 100]");
-    Quality quality = quality_preset(flags->quality);
+    Quality quality = flags->quality_choice();
     Scene scene = flags->scene();
     auto terrain = flags->open_terrain();
     Camera camera = flags->camera(*terrain);

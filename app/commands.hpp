@@ -38,12 +38,15 @@ struct ViewFlags {
   std::optional<double> sea_level, refraction;
   std::optional<std::string> water;
   std::string curvature;
+  // --tolerance PX: the sweep's screen-space tolerance (Quality::tolerance); unset: the preset's steps.
+  std::optional<double> tolerance;
 
   void add_to(CLI::App& cmd);
   std::shared_ptr<Terrain> open_terrain() const;  // notices go to stderr
   std::optional<GeoRef> georef() const;           // of --dataset, when its manifest has one
   Camera camera(const Terrain& terrain) const;
   Scene scene() const;
+  Quality quality_choice() const;  // --quality's preset with --tolerance
 };
 
 }  // namespace voxel

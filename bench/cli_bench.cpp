@@ -49,7 +49,7 @@ void add_bench_options(CLI::App* cmd) {
       return;
     }
     if (*frames < 1 || *frames > 100000) throw Error("--frames", "must be in [1, 100000]");
-    Quality quality = quality_preset(flags->quality);
+    Quality quality = flags->quality_choice();
     auto terrain = flags->open_terrain();
     Camera camera = flags->camera(*terrain);
     Scene scene = flags->scene();
@@ -86,6 +86,7 @@ void add_bench_options(CLI::App* cmd) {
                         {"culled_steps", stats.culled_steps},
                         {"ns_per_column_step", ns_per_column_step},
                         {"terrain", terrain->info().name}};
+    j["tolerance"] = quality.tolerance ? nlohmann::json(*quality.tolerance) : nlohmann::json();
     std::cout << j.dump() << "\n";
   });
 }

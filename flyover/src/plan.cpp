@@ -69,6 +69,7 @@ Prepared prepare(const json& j, const FlyoverLimits& limits) {
   p.spec = flyover::parse_spec(j, limits);
   try {
     p.quality = quality_preset(p.spec.render.quality);
+    p.quality.tolerance = p.spec.render.tolerance;
   } catch (const Error& e) {
     throw Error("/render/quality", e.what());
   }

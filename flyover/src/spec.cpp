@@ -210,7 +210,7 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   require_object(j, ptr);
   check_keys(j, ptr,
              {"width", "height", "quality", "fov", "distance", "fog", "sky", "vertical_exaggeration", "sea_level",
-              "water", "curvature", "refraction"});
+              "water", "curvature", "refraction", "tolerance"});
   // The table's domains (CameraLimits{} for width, height and distance), named by spec pointers.
   auto w = opt_integer(j, ptr, "width"), h = opt_integer(j, ptr, "height");
   if (w) checked("width", double(*w), pointer(ptr, "width"));
@@ -245,6 +245,8 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   }
   r.refraction =
       checked("refraction", opt_number(j, ptr, "refraction").value_or(r.refraction), pointer(ptr, "refraction"));
+  r.tolerance = opt_number(j, ptr, "tolerance");
+  if (r.tolerance) checked("tolerance", *r.tolerance, pointer(ptr, "tolerance"));
   return r;
 }
 

@@ -59,6 +59,7 @@ struct RenderSpec {
   std::optional<Rgb> water;                // default Scene's
   std::optional<bool> curvature;           // unset: on for georeferenced datasets
   double refraction = Scene{}.refraction;  // K
+  std::optional<double> tolerance;         // pixels (Quality::tolerance); unset: the preset's steps
 };
 
 // "path": {"type": "orbit", ...}: a circle around a centre at constant angular speed. The spec's

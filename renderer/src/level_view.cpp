@@ -201,13 +201,17 @@ void PinnedView::pin_texels() {
     g.texel_tiles.assign(g.tiles.size(), nullptr);
     g.texel_stride.assign(g.tiles.size(), 0);
     g.code_max.assign(g.tiles.size(), nullptr);
+    g.code_min.assign(g.tiles.size(), nullptr);
   }
   for (std::size_t i = 0; i < wanted_.size(); ++i) {
     LevelGrid& g = grids_[wanted_[i].level];
     const std::size_t k = std::size_t(wanted_[i].ty) * g.tiles_x + wanted_[i].tx;
     g.texel_tiles[k] = packed_[i]->texel.get();
     g.texel_stride[k] = packed_[i]->w;
-    g.code_max[k] = packed_[i]->code_max.empty() ? nullptr : packed_[i]->code_max.data();
+    // Both or neither: a block is known when its tile has its maxima and minima.
+    const bool blocks = !packed_[i]->code_max.empty() && !packed_[i]->code_min.empty();
+    g.code_max[k] = blocks ? packed_[i]->code_max.data() : nullptr;
+    g.code_min[k] = blocks ? packed_[i]->code_min.data() : nullptr;
   }
   for (auto& g : grids_) {
     if (g.texel_tiles.size() == 1 && g.texel_tiles[0]) {
@@ -221,9 +225,11 @@ void PinnedView::pin_texels() {
   }
 }
 
-float PinnedView::max_code(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1) const {
+template <class Visit>
+bool PinnedView::for_each_block(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1,
+                                Visit visit) const {
   const LevelGrid& g = grids_[level];
-  if (!g.code_blocks) return INFINITY;
+  if (!g.code_blocks) return false;
   if (!info_->periodic) {
     i0 = std::clamp<std::int64_t>(i0, 0, g.w - 1);
     i1 = std::clamp<std::int64_t>(i1, 0, g.w - 1);
@@ -234,19 +240,36 @@ float PinnedView::max_code(int level, std::int64_t i0, std::int64_t i1, std::int
     if (j1 - j0 >= g.h) j0 = 0, j1 = g.h - 1;
   }
   constexpr std::int64_t kAlign = ~std::int64_t(kCodeBlock - 1);
-  float m = -INFINITY;
   for (std::int64_t j = j0 & kAlign; j <= j1; j += kCodeBlock)
     for (std::int64_t i = i0 & kAlign; i <= i1; i += kCodeBlock) {
       std::int64_t wi = i, wj = j;  // in the map already where it is not periodic
       wrap_or_reject(g, wi, wj);
       auto [tx, ty, li, lj] = g.tiles.size() == 1 ? TileIndex{0, 0, int(wi), int(wj)} : split(g, wi, wj);
       const std::size_t k = std::size_t(ty) * g.tiles_x + tx;
-      const float* blocks = g.code_max[k];
-      if (!blocks) return INFINITY;
+      if (!g.code_max[k]) return false;
       const int bw = (g.texel_stride[k] + kCodeBlock - 1) / kCodeBlock;
-      m = std::max(m, blocks[std::size_t(lj / kCodeBlock) * bw + std::size_t(li / kCodeBlock)]);
+      visit(k, std::size_t(lj / kCodeBlock) * bw + std::size_t(li / kCodeBlock));
     }
-  return m;
+  return true;
+}
+
+float PinnedView::max_code(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1) const {
+  const LevelGrid& g = grids_[level];
+  float m = -INFINITY;
+  const bool known =
+      for_each_block(level, i0, i1, j0, j1, [&](std::size_t k, std::size_t b) { m = std::max(m, g.code_max[k][b]); });
+  return known ? m : INFINITY;
+}
+
+PinnedView::CodeRange PinnedView::code_range(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0,
+                                             std::int64_t j1) const {
+  const LevelGrid& g = grids_[level];
+  CodeRange r{INFINITY, -INFINITY};
+  const bool known = for_each_block(level, i0, i1, j0, j1, [&](std::size_t k, std::size_t b) {
+    r.lo = std::min(r.lo, g.code_min[k][b]);
+    r.hi = std::max(r.hi, g.code_max[k][b]);
+  });
+  return known ? r : CodeRange{-INFINITY, INFINITY};
 }
 
 const Texel* PinnedView::texel_fallback(int level, std::int64_t i, std::int64_t j) const {

@@ -39,7 +39,8 @@ struct LevelGrid {
   int w_shift = -1;                       // log2(w) when the level is one tile of power-of-two sides
   // Per tile like `tiles`: its blocks' highest codes (PackedTile::code_max); null where not pinned.
   std::vector<const float*> code_max;
-  bool code_blocks = false;  // the blocks lie on a global 16-sample grid (PinnedView::max_code)
+  std::vector<const float*> code_min;  // their lowest codes (PackedTile::code_min), likewise
+  bool code_blocks = false;            // the blocks lie on a global 16-sample grid (PinnedView::max_code)
 };
 
 // floor() without a libm call (the sweep's general reader converts a position per column).
@@ -123,6 +124,12 @@ class PinnedView {
   // every code the sweep can read there (a margin of a block), +inf where a tile is not pinned
   // (its reads fall back to another level) or the blocks do not lie on the 16-sample grid.
   float max_code(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1) const;
+  // The lowest and highest code among the same samples, from the blocks' minima and maxima: a
+  // range that holds every code the sweep can read there; {-inf, +inf} where max_code is +inf.
+  struct CodeRange {
+    float lo, hi;
+  };
+  CodeRange code_range(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1) const;
 
   // Exact surface: bilinear at level 0 in double precision (reference); max(terrain, sea) in the
   // water colour where the sea is above. A cell with a nodata corner is no surface (false), or
@@ -194,6 +201,10 @@ class PinnedView {
     return {tx, ty, int(i - std::int64_t(tx) * g.tile_size), int(j - std::int64_t(ty) * g.tile_size)};
   }
   const Texel* texel_fallback(int level, std::int64_t i, std::int64_t j) const;
+  // Calls visit(tile index k, block index b) for every block holding a sample of [i0, i1] x
+  // [j0, j1] (as max_code takes them); false, having stopped, where a block is not known.
+  template <class Visit>
+  bool for_each_block(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1, Visit visit) const;
   // A sample outside what was pinned for its level (rounding at a level boundary): the coarsest level.
   bool fetch_fallback(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;
   bool fetch_clamped(int level, std::int64_t i, std::int64_t j, std::uint16_t& code, Rgb& color) const;

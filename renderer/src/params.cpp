@@ -26,6 +26,8 @@ constexpr double kMaxCells = 1099511627776.0;
 constexpr double kMinMetres = -1e6, kMaxMetres = 1e7;
 // Headings: any angle a client may have accumulated by turning (View reduces it exactly).
 constexpr double kMaxHeadingDeg = 1e6;
+// Tolerances: beyond a million pixels every step skips as far as the sweep lets one skip.
+constexpr double kMaxTolerancePx = 1e6;
 constexpr const char* kColour = "^#?[0-9A-Fa-f]{6}$";
 
 }  // namespace
@@ -82,6 +84,8 @@ std::vector<RenderParam> render_params(int max_width, int max_height, double max
        "Fog distance; default no fog.", false});
   add({"exaggeration", "scene.vertical_exaggeration", "number", "", 0, 1000, true, false, scene.vertical_exaggeration, {}, "", "--exaggeration", "render.vertical_exaggeration",
        "Vertical exaggeration: z = metres * exaggeration / cell_size_m.", false});
+  add({"tolerance", "quality.tolerance", "number", "pixels", 0, kMaxTolerancePx, true, false, nullptr, {}, "", "--tolerance", "render.tolerance",
+       "Largest screen-space error from skipped terrain, pixels: the sweep skips depth steps over ground whose height range projects within it (docs/camera.md); default every step of the preset. reference ignores it.", false});
   // Water and Earth curvature (issue 10).
   add({"sea_level", "scene.sea_level", "number", "metres", kMinMetres, kMaxMetres, false, false, nullptr, {}, "", "--sea-level",
        "render.sea_level",

@@ -66,6 +66,8 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
     throw Error("quality.step_increment", "must be >= 0");
   if (!quality.reference && !(quality.span_shift >= 0 && quality.span_shift < 1))
     throw Error("quality.span_shift", "must be in [0, 1)");
+  if (quality.tolerance)  // the parameter table's domain; `reference` ignores a valid one
+    if (auto e = domain_error(render_param("tolerance"), *quality.tolerance)) throw Error("quality.tolerance", *e);
   const auto start = std::chrono::steady_clock::now();
   const TerrainInfo& info = terrain.info();
 

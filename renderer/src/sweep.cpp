@@ -39,9 +39,14 @@
 // - steps that cannot draw are not swept: before any terrain can be on screen (render.cpp,
 //   drop_hidden_steps), and where the highest code under a step's ground line (the tiles' 16 x 16
 //   block maxima) projects below every empty row of the strip (line_hidden; docs/performance.md
-//   has the share of steps skipped).
+//   has the share of steps skipped);
+// - with a tolerance in pixels, next_step() takes the schedule's steps as candidates and skips
+//   those over which the ground under the strip cannot change the image by more than it (the
+//   blocks' height range, projected): flat or far ground takes long steps (docs/camera.md).
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <optional>
 
 #include "columns.hpp"
 #include "make_reader.hpp"
@@ -140,8 +145,73 @@ class StripSweep {
         zs_(terrain_.z_of(1) - z0_),
         out_(out),
         cols_(columns_, rows_, kBlend),
-        floor_(columns_, rows_) {
+        floor_(columns_, rows_),
+        tolerance_(cx.quality->tolerance.value_or(0)) {
     if (!terrain_.periodic()) floor_at_the_edge();
+  }
+
+  // The step choice: the index of the step after step i of the render's schedule (cx.depths).
+  // Without a tolerance the next one, the classic loop. With one, the furthest step j for which
+  // what the ground between d_i and d_j can do to the image is within the tolerance: per piece of
+  // the strip's columns (no wider than a block), the height range of the blocks under them there
+  // (exaggeration included) plus the ground's drop by curvature over [d_i, d_j], projected at d_i
+  // (F range / d_i, in pixels); a piece whose highest code projects, anywhere in [d_i, d_j], at or
+  // below its columns' lowest empty row cannot draw (as line_hidden) and counts 0. The steps
+  // between are skipped. A block not known (tile not pinned, off the 16-sample grid) has an
+  // infinite range: no step over it is skipped.
+  std::size_t next_step(std::size_t i) {
+    const std::vector<DepthStep>& ds = cx_.depths;
+    if (!cx_.quality->tolerance || i + 2 >= ds.size()) return i + 1;
+    const DepthStep& from = ds[i];
+    const double limit = tolerance_ * from.d / cx_.view->focal;  // cells of height: F range / d = tolerance
+    const GroundLine first = line_at(from);
+    const double per_column = std::max(std::abs(first.dx), std::abs(first.dy));
+    const int piece = per_column > 0 ? int(std::clamp(kCodeBlock / per_column, 1.0, double(columns_))) : columns_;
+    const int pieces = (columns_ + piece - 1) / piece;
+    lo_.assign(pieces, INFINITY);
+    hi_.assign(pieces, -INFINITY);
+    reach_.resize(pieces);
+    for (int p = 0; p < pieces; ++p) {  // a sample draws where its edge is at most the lowest empty row - 1
+      const auto b = cols_.ybuf.begin() + p * piece;
+      reach_[p] = *std::max_element(b, b + std::min(piece, columns_ - p * piece)) - 0.5;
+    }
+    const Projection at_from = projection_at(from.d);
+    GroundLine near = first;
+    std::size_t j = i + 1;
+    for (std::size_t next = i + 1; next < ds.size() && next - i <= kMaxSkip; ++next) {
+      const double d = ds[next].d;
+      const GroundLine far = line_at({d, from.level, 0});  // in step i's level, which it reads
+      const Projection at_next = projection_at(d);
+      float widest = 0;
+      for (int p = 0; p < pieces; ++p) {  // each piece's columns between the two lines
+        const int k = p * piece, last = std::min(columns_ - 1, k + piece - 1);
+        const double xs[4] = {near.x0 + k * near.dx, near.x0 + last * near.dx, far.x0 + k * far.dx,
+                              far.x0 + last * far.dx};
+        const double ys[4] = {near.y0 + k * near.dy, near.y0 + last * near.dy, far.y0 + k * far.dy,
+                              far.y0 + last * far.dy};
+        const auto [x0, x1] = std::minmax_element(xs, xs + 4);
+        const auto [y0, y1] = std::minmax_element(ys, ys + 4);
+        // The samples the columns read (floor, and floor + 1 for bilinear), a sample of margin.
+        const PinnedView::CodeRange r =
+            terrain_.code_range(from.level, floor_to_int(*x0) - 1, floor_to_int(*x1) + 1 + kBilinear,
+                                floor_to_int(*y0) - 1, floor_to_int(*y1) + 1 + kBilinear);
+        lo_[p] = std::min(lo_[p], r.lo);
+        hi_[p] = std::max(hi_[p], r.hi);
+        if (!hidden_between(hi_[p], reach_[p], from.d, d, at_from, at_next)) widest = std::max(widest, hi_[p] - lo_[p]);
+      }
+      const double drop = cx_.curvature * (d * d - from.d * from.d);
+      if (!(std::abs(zs_) * widest + drop <= limit)) break;  // (also NaN: unknown blocks)
+      j = next;
+      near = far;
+    }
+    return j;
+  }
+
+  // Step i of the schedule, followed by step `next`: where it is projected follows the step taken.
+  DepthStep step_to(std::size_t i, std::size_t next) const {
+    const DepthStep& s = cx_.depths[i];
+    if (next == i + 1 || next >= cx_.depths.size()) return s;
+    return {s.d, s.level, s.d + cx_.quality->span_shift * (cx_.depths[next].d - s.d)};
   }
 
   bool every_column_full() const { return cols_.open == 0; }
@@ -190,6 +260,19 @@ class StripSweep {
   }
 
  private:
+  // Whether a code projects at or below `reach` at every depth of [d0, d1] (a, b: the projections
+  // at d0 and d1). Its edge is a + F (z_cam - z) / d + F kappa d over d: monotonic without
+  // curvature, and with it lowest at sqrt((z_cam - z) / kappa) when that is inside.
+  bool hidden_between(float code, double reach, double d0, double d1, const Projection& a, const Projection& b) const {
+    if (!(zs_ > 0) || !(a.edge(code) >= reach) || !(b.edge(code) >= reach)) return false;
+    const double below = cx_.camera->z - (z0_ + zs_ * double(code));  // cells under the camera
+    if (cx_.curvature > 0 && below > 0) {
+      const double d = std::sqrt(below / cx_.curvature);
+      if (d > d0 && d < d1 && !(projection_at(d).edge(code) >= reach)) return false;
+    }
+    return true;
+  }
+
   // Seen from outside, a bounded map ends at its base (map_edge.hpp): a column that enters the
   // map at depth d_in > d_near starts with its y-buffer at the first row whose ray is below the
   // base there, so its first sample's span, the map's side wall, stops at the base, and the rows
@@ -221,6 +304,12 @@ class StripSweep {
   Writer& out_;
   Columns cols_;            // the y-buffer (and, blending, each column's previous sample)
   std::vector<int> floor_;  // rows [floor_[k], rows_) of column k are below the map's base: sky
+  // next_step(): the tolerance in pixels, and each piece's lowest and highest code so far.
+  // A step skips at most kMaxSkip of the schedule's steps, which bounds the check's work.
+  static constexpr std::size_t kMaxSkip = 256;
+  const double tolerance_;
+  std::vector<float> lo_, hi_;
+  std::vector<double> reach_;  // per piece: the rows at or below which its samples cannot draw
 };
 
 // The classic loop (the head of this file) over sample columns [s0, s1).
@@ -229,16 +318,19 @@ SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
   StripSweep<kBilinear, kBlend, Writer> strip(cx, s0, s1, out);
   std::uint64_t steps = 0, culled = 0;
   const bool cull = strip.may_cull();
-  const DepthStep* held = nullptr;           // the last step skipped
-  for (const DepthStep& step : cx.depths) {  // for d from d_near to d_far (and its level)
+  std::optional<DepthStep> held;  // the last step skipped
+  const std::size_t count = cx.depths.size();
+  for (std::size_t i = 0, next = 1; i < count; i = next) {  // for d from d_near to d_far (and its level)
     if (strip.every_column_full()) break;
     ++steps;
-    if ((steps & 15) == 0 && strip.out_of_reach(step.d)) break;
+    if ((steps & 15) == 0 && strip.out_of_reach(cx.depths[i].d)) break;
+    next = strip.next_step(i);  // the next depth: the schedule's, or further with a tolerance
+    const DepthStep step = strip.step_to(i, next);
     const GroundLine line = strip.line_at(step);
     const Projection row = strip.projection_at(step.d_project);
     if (cull && strip.hidden(step, line, row)) {  // a step that cannot draw is skipped
       ++culled;
-      held = &step;
+      held = step;
       continue;
     }
     // A blended span starts from its column's previous sample: the last step skipped leaves it
@@ -248,7 +340,7 @@ SweepSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
       strip.draw(*held, strip.line_at(*held), strip.projection_at(held->d_project));
       --culled;
     }
-    held = nullptr;
+    held.reset();
     strip.draw(step, line, row);  // for each column: sample, project, draw the span, raise the y-buffer
   }
   strip.fill_sky();  // rows still empty are sky

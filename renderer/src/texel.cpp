@@ -23,20 +23,29 @@ TexelMap texel_map(const TerrainInfo& info, std::optional<double> sea_level_m, R
   return m;
 }
 
-void fill_code_max(PackedTile& tile) {
+void fill_code_blocks(PackedTile& tile) {
   const int bw = (tile.w + kCodeBlock - 1) / kCodeBlock, bh = (tile.h + kCodeBlock - 1) / kCodeBlock;
   tile.code_max.assign(std::size_t(bw) * bh, -INFINITY);
-  // Each column's highest code over a band of 16 rows, then the band's blocks from those: the
-  // first pass is elementwise (vectorised), where a max per block would be a chain of 256.
-  std::vector<float> column(tile.w);
+  tile.code_min.assign(std::size_t(bw) * bh, INFINITY);
+  // Each column's highest and lowest code over a band of 16 rows, then the band's blocks from
+  // those: the first pass is elementwise (vectorised), where a max per block would be a chain of 256.
+  std::vector<float> high(tile.w), low(tile.w);
   for (int band = 0; band < bh; ++band) {
-    std::fill(column.begin(), column.end(), -INFINITY);
+    std::fill(high.begin(), high.end(), -INFINITY);
+    std::fill(low.begin(), low.end(), INFINITY);
     for (int j = band * kCodeBlock, end = std::min(tile.h, j + kCodeBlock); j < end; ++j) {
       const Texel* t = tile.texel.get() + std::size_t(j) * tile.w;
-      for (int i = 0; i < tile.w; ++i) column[i] = std::max(column[i], t[i].code);
+      for (int i = 0; i < tile.w; ++i) {
+        high[i] = std::max(high[i], t[i].code);
+        low[i] = std::min(low[i], t[i].code);
+      }
     }
-    float* blocks = tile.code_max.data() + std::size_t(band) * bw;
-    for (int i = 0; i < tile.w; ++i) blocks[i / kCodeBlock] = std::max(blocks[i / kCodeBlock], column[i]);
+    float* maxima = tile.code_max.data() + std::size_t(band) * bw;
+    float* minima = tile.code_min.data() + std::size_t(band) * bw;
+    for (int i = 0; i < tile.w; ++i) {
+      maxima[i / kCodeBlock] = std::max(maxima[i / kCodeBlock], high[i]);
+      minima[i / kCodeBlock] = std::min(minima[i / kCodeBlock], low[i]);
+    }
   }
 }
 
@@ -71,7 +80,7 @@ PackedTile pack_texels(const Tile& tile, const TexelMap& map) {
 
 PackedTile pack_tile(const Tile& tile, const TexelMap& map) {
   PackedTile p = pack_texels(tile, map);
-  fill_code_max(p);
+  fill_code_blocks(p);
   return p;
 }
 

@@ -48,7 +48,7 @@ std::shared_ptr<const PackedTile> TexelStore::read(int tx, int ty) {
   tile->w = rec.w;
   tile->h = rec.h;
   tile->texel = std::move(texels);
-  fill_code_max(*tile);
+  fill_code_blocks(*tile);
   return tile;
 }
 

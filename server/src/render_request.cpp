@@ -153,6 +153,7 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
       throw HttpError(400, "quality", *e + " (or an image quality 1..100)");
     r.quality = quality_preset(v);
   }
+  if (auto tolerance = table_number(q, "tolerance")) r.quality.tolerance = *tolerance;  // after the preset
   if (auto sky = q.text("sky")) r.sky = colour(*sky, "sky");
   r.fog = q.number("fog");
   r.exaggeration = q.number("exaggeration").value_or(r.exaggeration);
@@ -197,6 +198,7 @@ std::string RenderRequest::canonical() const {
     s += "|water=" + std::to_string(water.r) + "," + std::to_string(water.g) + "," + std::to_string(water.b);
   if (curvature) s += *curvature ? "|curvature=on" : "|curvature=off";
   if (refraction != Scene{}.refraction) s += "|refraction=" + number_text(refraction);
+  if (quality.tolerance) s += "|tolerance=" + number_text(*quality.tolerance);
   return s;
 }
 

@@ -19,6 +19,7 @@ set(RENDERER_TESTS
   sweep_culling_test.cpp
   ray_oracle_test.cpp
   edge_test.cpp
+  tolerance_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)

@@ -1,6 +1,7 @@
 #pragma once
 // Quality presets: named sets of knobs over the sweep. See docs/accuracy.md for each preset's
 // measured time and error against `reference`.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ struct Quality {
   // then stands for the depths around d rather than only those before it (0: the classic loop).
   double span_shift = 0;
   double lod_bias = 0.0;  // level = floor(log2(d / F * 2^bias)); large negative = always level 0
+  // The screen-space error the sweep may make from skipped terrain, in pixels (`tolerance`):
+  // it skips the depth steps over which the blocks' height range, projected, stays within it
+  // (docs/camera.md). Unset: every step of the schedule (the presets). `reference` ignores it.
+  std::optional<double> tolerance;
 };
 
 // "fast", "balanced", "high", "reference"; throws Error naming `quality` otherwise.

@@ -43,11 +43,16 @@ struct PackedTile {
   // The highest code of each kCodeBlock x kCodeBlock block of the tile (row-major, ceil(w / 16)
   // a row): the sweep skips a depth step whose ground line cannot rise above what it has drawn.
   std::vector<float> code_max;
+  // The lowest code of each block, laid out as code_max (kNoTerrainCode where a block has
+  // nodata): max - min bounds what the terrain under a run of depth steps can do to the image,
+  // so that a sweep with a tolerance can skip steps over flat ground (docs/camera.md).
+  std::vector<float> code_min;
 };
 
 inline constexpr int kCodeBlock = 16;
-// Fills tile.code_max from its texels (a pass over the tile: 14.7 us for 256 x 256 measured).
-void fill_code_max(PackedTile& tile);
+// Fills tile.code_max and tile.code_min from its texels (one pass over the tile). Made on
+// packing and on reading the texel store, never stored: the store's layout is unchanged.
+void fill_code_blocks(PackedTile& tile);
 
 // How codes map to packed texels (issue 10): nodata to kNoTerrainCode (void) or to the water
 // surface (sea); with a sea level, every code below it to the sea code in the water colour,
