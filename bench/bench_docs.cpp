@@ -119,6 +119,41 @@ void sweep_table(std::ostringstream& md, const json& trade) {
   }
 }
 
+// Per view: the tolerance sweep's points, and whether at the time of `classic` and of `fast` a
+// tolerance has lower MAE than they do.
+void curve_table(std::ostringstream& md, const json& trade) {
+  const auto& views = trade["views"];
+  if (views.empty() || !views[0].contains("curve")) return;
+  md << "\n### Tolerance curves (" << knobs_text(views[0]["curve_knobs"])
+     << ", with `tolerance` in pixels; timed in the same rounds as the variants)\n\n"
+     << "Each cell of a curve is tolerance: ms / MAE. *At classic's time*: the closest curve point "
+        "no slower than `classic`, and whether its MAE is lower; likewise for `fast`.\n\n"
+     << "| scene | curve | at classic's time | at fast's time |\n|---|---|---|---|\n";
+  int views_n = 0, beat_classic = 0, beat_fast = 0;
+  auto at_time_of = [&](const json& view, const char* label, int& beaten) {
+    const json* v = find_label(view["variants"], label);
+    if (!v) return std::string("-");
+    const json* p = best_curve_point_within(view["curve"], (*v)["ms"].get<double>());
+    if (!p) return std::string("none as fast (") + fixed_text((*v)["ms"], 1) + " ms)";
+    const bool lower = (*p)["mae"].get<double>() < (*v)["mae"].get<double>();
+    beaten += lower;
+    return number_text((*p)["tolerance"].get<double>()) + " px: MAE " + fixed_text((*p)["mae"], 2) + " vs " +
+           fixed_text((*v)["mae"], 2) + (lower ? " (lower)" : " (not lower)");
+  };
+  for (const auto& view : views) {
+    if (!view.contains("curve")) continue;
+    ++views_n;
+    std::string cells;
+    for (const auto& p : view["curve"])
+      cells += (cells.empty() ? "" : ", ") + number_text(p["tolerance"].get<double>()) + ": " + fixed_text(p["ms"], 1) +
+               " / " + fixed_text(p["mae"], 2);
+    md << "| " << view["title"].get<std::string>() << " | " << cells << " | "
+       << at_time_of(view, "classic", beat_classic) << " | " << at_time_of(view, "fast", beat_fast) << " |\n";
+  }
+  md << "\nA tolerance beats `classic` at its time on " << beat_classic << " of " << views_n << " views, `fast` on "
+     << beat_fast << " of " << views_n << ".\n";
+}
+
 void ingest_tables(std::ostringstream& md, const json& in) {
   if (in.contains("skipped")) {
     md << "\n### Ingest\n\nSkipped: " << in["skipped"].get<std::string>() << "\n";
@@ -210,6 +245,13 @@ void scaling_tables(std::ostringstream& md, const json& sc) {
 
 }  // namespace
 
+const json* best_curve_point_within(const json& curve, double ms) {
+  const json* best = nullptr;
+  for (const auto& p : curve)
+    if (p["ms"].get<double>() <= ms && (!best || p["mae"].get<double>() < (*best)["mae"].get<double>())) best = &p;
+  return best;
+}
+
 std::string results_markdown(const json& results) {
   std::ostringstream md;
   const auto& m = results["machine"];
@@ -221,6 +263,7 @@ std::string results_markdown(const json& results) {
   if (results.contains("trade")) {
     preset_tables(md, results["trade"]);
     sweep_table(md, results["trade"]);
+    curve_table(md, results["trade"]);
   }
   if (results.contains("ingest")) ingest_tables(md, results["ingest"]);
   if (results.contains("scaling")) scaling_tables(md, results["scaling"]);

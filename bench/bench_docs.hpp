@@ -10,6 +10,10 @@ namespace voxel::bench {
 
 std::string results_markdown(const nlohmann::json& results);
 
+// The curve point (a view's "curve" in results.json) with the lowest MAE among those at most as
+// slow as `ms`; null when every point is slower.
+const nlohmann::json* best_curve_point_within(const nlohmann::json& curve, double ms);
+
 // Replaces the block between the markers (Error naming the file when they are missing) and copies
 // <out>/trade.png to docs/trade.png.
 void update_docs(const std::filesystem::path& source_root, const std::filesystem::path& out,

@@ -13,6 +13,9 @@ namespace voxel::bench {
 
 namespace {
 
+// The curve's schedule: a step of max(step_min, 0.004 d), finer than fast's (docs/accuracy.md).
+constexpr double kCurveStepGrowth = 0.004;
+
 // Everything that changes the image; equal keys are measured once per view.
 std::string knob_key(const Quality& q) {
   nlohmann::json j = quality_json(q);
@@ -40,6 +43,15 @@ Quality classic_sweep() {
   q.lod_bias = -1e9;  // level 0 only: the classic loop reads one map
   return q;
 }
+
+Quality tolerance_base() {
+  Quality q = quality_preset("fast");
+  q.name = "tolerance";
+  q.step_growth = kCurveStepGrowth;
+  return q;
+}
+
+std::vector<double> curve_tolerances() { return {0.25, 0.5, 1, 2, 4, 8, 16, 32}; }
 
 std::vector<Variant> trade_variants() {
   std::vector<Variant> v;
@@ -132,6 +144,17 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
       slot[k] = it->second;
       if (variants[k].family == "preset" || variants[k].family == "classic") presets.push_back(&variants[k].quality);
     }
+    std::vector<Quality> curve;  // the tolerance sweep, timed with the variants
+    for (double px : curve_tolerances()) {
+      curve.push_back(tolerance_base());
+      curve.back().tolerance = px;
+    }
+    std::vector<std::size_t> curve_slot;
+    for (const Quality& q : curve) {
+      auto [it, fresh] = index.emplace(knob_key(q), distinct.size());
+      if (fresh) distinct.push_back(&q);
+      curve_slot.push_back(it->second);
+    }
     std::vector<Measured> m(distinct.size());
     for (std::size_t k = 0; k < distinct.size(); ++k) {
       const RenderOutput out = render(*view.terrain, cam, view.scene, *distinct[k], with_depth);
@@ -170,13 +193,24 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
                     {"psnr", 99.0},
                     {"depth_off_share", compare(ref, ref, ref_depth).depth_off_share}});
     mark_pareto(rows);
+    nlohmann::json curve_rows = nlohmann::json::array();
+    for (std::size_t k = 0; k < curve.size(); ++k) {
+      const Measured& mk = m[curve_slot[k]];
+      curve_rows.push_back({{"tolerance", *curve[k].tolerance},
+                            {"ms", mk.ms},
+                            {"mae", mk.error.mae},
+                            {"psnr", mk.error.psnr},
+                            {"depth_steps", mk.depth_steps}});
+    }
     progress("trade: " + view.title + ": " + std::to_string(distinct.size()) + " distinct variants measured");
     out["views"].push_back({{"id", view.id},
                             {"title", view.title},
                             {"terrain", view.terrain->info().name},
                             {"camera", camera_json(cam)},
                             {"reference", {{"ms", ref.stats.ms}, {"depth_steps", ref.stats.depth_steps}}},
-                            {"variants", rows}});
+                            {"variants", rows},
+                            {"curve", curve_rows},
+                            {"curve_knobs", quality_json(tolerance_base())}});
   }
   return out;
 }

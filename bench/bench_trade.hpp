@@ -19,6 +19,11 @@ struct Variant {
 // samples of level 0, flat spans, a step of 1 cell growing by 0.005 cells a step.
 Quality classic_sweep();
 
+// The tolerance curve's base (Quality::tolerance): fast's sampling and spans on a finer schedule,
+// which the tolerance coarsens where the ground allows; and the tolerances the curve sweeps.
+Quality tolerance_base();
+std::vector<double> curve_tolerances();
+
 // fast, balanced, high, classic, then the sweeps (each sweep includes balanced's own value).
 std::vector<Variant> trade_variants();
 
@@ -29,8 +34,9 @@ struct TradeSizes {
 };
 
 // results["views"][k] = {id, title, camera, reference{ms}, variants[{family, label, knobs, ms,
-// ms_large, depth_steps, mae, psnr, depth_off_share, image, pareto}]}, plus a per-preset summary;
-// "image" is a hash of the variant's 8-bit image (the same string: the same pixels).
+// ms_large, depth_steps, mae, psnr, depth_off_share, image, pareto}], curve[{tolerance, ms, mae,
+// psnr, depth_steps}]}; "image" is a hash of the variant's 8-bit image (the same string: the same
+// pixels). The curve's points are timed in the same rounds as the variants.
 nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes = {});
 
 // Marks "pareto": true on the variants no other variant beats in both ms and mae. Variants with

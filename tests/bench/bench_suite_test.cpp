@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "bench_common.hpp"
 #include "bench_docs.hpp"
@@ -113,6 +114,42 @@ TEST(BenchSuite, PresetTableStatesTheStepAsTheSweepTakesIt) {
   EXPECT_NE(md.find("| reference | exact march + Illinois false position, double, 3x3 samples, level 0 |"),
             std::string::npos)
       << md;
+}
+
+// The tolerance curve (issue 28): per view a sweep of tolerances, and the docs say whether at the
+// time of `classic` and of `fast` a tolerance has lower MAE.
+TEST(BenchSuite, CurveTableComparesATolerancePointAtThePresetsTime) {
+  const json curve = json::array({{{"tolerance", 0.5}, {"ms", 5.0}, {"mae", 1.0}, {"psnr", 40}},
+                                  {{"tolerance", 2}, {"ms", 3.0}, {"mae", 2.0}, {"psnr", 35}},
+                                  {{"tolerance", 8}, {"ms", 1.5}, {"mae", 4.0}, {"psnr", 30}}});
+  EXPECT_EQ(bench::best_curve_point_within(curve, 1.0), nullptr);
+  EXPECT_EQ((*bench::best_curve_point_within(curve, 3.5))["tolerance"], 2);
+  EXPECT_EQ((*bench::best_curve_point_within(curve, 9))["tolerance"], 0.5);
+  json variants = json::array();
+  for (auto [name, ms, mae] : {std::tuple{"fast", 2.0, 4.5}, std::tuple{"classic", 4.0, 1.5}}) {
+    json v = row(name, ms, mae);
+    v.update({{"knobs", quality_json(quality_preset("fast"))}, {"psnr", 40}, {"depth_off_share", 0}, {"pareto", true}});
+    if (std::string(name) == "classic") v["family"] = "classic";
+    variants.push_back(v);
+  }
+  const json results = {
+      {"machine", {{"date", "d"}, {"cpu", "c"}, {"cores", 2}, {"mem_total_kib", 0}, {"compiler", "g"}, {"note", "n"}}},
+      {"seconds", 1},
+      {"skipped", json::array()},
+      {"trade",
+       {{"views",
+         {{{"title", "t"},
+           {"variants", variants},
+           {"curve", curve},
+           {"curve_knobs", quality_json(bench::tolerance_base())}}}},
+        {"sizes", {{"error", {480, 270}}, {"large", {1280, 720}}}},
+        {"reps", 1}}}};
+  const std::string md = bench::results_markdown(results);
+  EXPECT_NE(md.find("| t | 0.5: 5.0 / 1.00, 2: 3.0 / 2.00, 8: 1.5 / 4.00 | 2 px: MAE 2.00 vs 1.50 (not lower) | 8 px: "
+                    "MAE 4.00 vs 4.50 (lower) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("beats `classic` at its time on 0 of 1 views, `fast` on 1 of 1"), std::string::npos) << md;
 }
 
 TEST(BenchSuite, DocsBlockIsReplacedBetweenWholeLineMarkersOnly) {
