@@ -30,8 +30,8 @@ Quality with_tolerance(const char* preset, double px) {
 }
 
 Camera hills_camera() {
-  return Camera{.x = 100, .y = 180, .z = 110, .heading_deg = 30, .pitch_deg = -15, .width = 320, .height = 200,
-                .distance = 900};
+  return Camera{
+      .x = 100, .y = 180, .z = 110, .heading_deg = 30, .pitch_deg = -15, .width = 320, .height = 200, .distance = 900};
 }
 
 }  // namespace
@@ -86,8 +86,8 @@ TEST(ToleranceSweep, FlatGroundTakesFarFewerStepsThanRoughGround) {
   const std::uint64_t flat_all = render(*flat, hills_camera(), {}, quality_preset("fast")).stats.depth_steps;
   const std::uint64_t hill_steps = render(*hills, hills_camera(), {}, q).stats.depth_steps;
   const std::uint64_t hill_all = render(*hills, hills_camera(), {}, quality_preset("fast")).stats.depth_steps;
-  std::cout << "  depth steps at tolerance 2 px: flat " << flat_steps << " of " << flat_all << ", hills "
-            << hill_steps << " of " << hill_all << "\n";
+  std::cout << "  depth steps at tolerance 2 px: flat " << flat_steps << " of " << flat_all << ", hills " << hill_steps
+            << " of " << hill_all << "\n";
   EXPECT_LT(flat_steps * 10, flat_all);      // measured: see the line above
   EXPECT_GT(hill_steps * 10, hill_all * 3);  // rough near ground keeps its short steps
   EXPECT_LT(flat_steps * 10, hill_steps);
@@ -98,8 +98,8 @@ TEST(ToleranceSweep, FlatGroundTakesFarFewerStepsThanRoughGround) {
 TEST(ToleranceSweep, ErrorGrowsAndWorkFallsWithTheToleranceOnC1W) {
   VOXEL_REQUIRE_COMANCHE("C1W.png", "D1.png");
   auto terrain = comanche("C1W.png", "D1.png");
-  const Camera cam{.x = 512, .y = 800, .z = 150, .heading_deg = 20, .pitch_deg = -25, .width = 320, .height = 200,
-                   .distance = 800};
+  const Camera cam{
+      .x = 512, .y = 800, .z = 150, .heading_deg = 20, .pitch_deg = -25, .width = 320, .height = 200, .distance = 800};
   const Image ref = render(*terrain, cam, {}, quality_preset("reference")).image;
   const RenderOutput base = render(*terrain, cam, {}, quality_preset("fast"));
   double last_mae = mean_abs_error(base.image, ref);
