@@ -70,7 +70,7 @@ void add_render_command(CLI::App& app) {
     auto format = codec::format_from_path(*out);
     if (!format) throw Error("--out", "\"" + *out + "\" must end in .png, .jpg, .jpeg or .webp");
     if (auto e = domain_error(render_param("jpeg_quality"), *jpeg_quality)) throw Error("--jpeg-quality", *e);
-    Quality quality = quality_preset(flags->quality);
+    Quality quality = flags->quality_choice();
     Scene scene = flags->scene();
     auto terrain = flags->open_terrain();
     Camera camera = flags->camera(*terrain);

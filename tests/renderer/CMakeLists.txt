@@ -21,6 +21,7 @@ set(RENDERER_TESTS
   edge_test.cpp
   view_facts_test.cpp
   cli_warning_test.cpp
+  tolerance_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)
