@@ -17,6 +17,16 @@ RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrai
   return render(terrain, plan.frames.at(std::size_t(index)).camera, plan.scene, plan.quality, options);
 }
 
+RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrain, int index,
+                                  const FlyoverFrameOptions& options) {
+  RenderOptions render_options = options.render;
+  if (options.frame_deadline.count() > 0) {
+    const auto frame_end = std::chrono::steady_clock::now() + options.frame_deadline;
+    if (!render_options.deadline || frame_end < *render_options.deadline) render_options.deadline = frame_end;
+  }
+  return render(terrain, plan.frames.at(std::size_t(index)).camera, plan.scene, plan.quality, render_options);
+}
+
 namespace {
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(); }

@@ -59,7 +59,8 @@ void add_entry(struct archive* a, const std::string& name, const void* data, std
 }  // namespace
 
 void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRange range,
-                       const std::function<bool(const void* data, std::size_t size)>& sink) {
+                       const std::function<bool(const void* data, std::size_t size)>& sink,
+                       const FlyoverFrameOptions& frame_options) {
   range = resolve_frame_range(range, int(plan.frames.size()));
   SinkState state{&sink};
   std::unique_ptr<struct archive, ArchiveDeleter> a(archive_write_new());
@@ -80,7 +81,13 @@ void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRan
       state.gone = true;  // freeing the writer then flushes nothing into the sink
       throw Error("zip", "aborted by the sink (client gone) before frame " + std::to_string(k));
     }
-    RenderOutput out = render_flyover_frame(plan, terrain, k);
+    RenderOutput out;
+    try {
+      out = render_flyover_frame(plan, terrain, k, frame_options);
+    } catch (const RenderCancelled&) {
+      state.gone = true;  // a cut stream: no central directory makes it look whole
+      throw;
+    }
     const std::vector<std::uint8_t> png = codec::encode_png(out.image, plan.png);
     add_entry(a.get(), flyover_frame_name(k), png.data(), png.size(), state);
     indices.push_back(k);

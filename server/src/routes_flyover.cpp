@@ -1,8 +1,9 @@
 // POST /v1/flyover?dataset=NAME[&frames=A-B][&format=zip|mp4|webm|gif]: a flyover spec (JSON body, docs/flyover.md) in,
 // a streamed ZIP of PNG frames (or one video) out. The body is bounded in size and in time; the frame count and
-// frame size by the limits; the whole stream holds one render slot.
+// frame size by the limits; the whole stream holds the heavy lane by the cost of one frame.
 #include <chrono>
 
+#include "client_watch.hpp"
 #include "http_error.hpp"
 #include "http_front.hpp"
 #include "router.hpp"
@@ -40,6 +41,7 @@ std::string read_body(const httplib::ContentReader& reader, const httplib::Respo
 
 void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Response& res,
                     const httplib::ContentReader& reader) {
+  const auto t_arrival = Clock::now();
   QueryReader query(req.params, req.target);
   std::string name = query.required_text("dataset");
   auto frames_text = query.text("frames");
@@ -85,44 +87,72 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
   FrameRange range = frames_text ? parse_frame_range(*frames_text, count) : FrameRange{0, count - 1};
   if (current_client_gone()) throw HttpError(499, "", "client closed the connection while the flyover was planned");
 
-  std::shared_ptr<RenderGate::Permit> permit = ctx.gate.try_enter();
+  // The heavy lane by the cost of one frame (frames render one at a time), waiting at most until
+  // the lane's deadline; every frame at the lane's priority (background workers) and within the
+  // lane's deadline; the client's leaving or a drain stops a frame mid-render.
+  const LaneConfig& lane = ctx.config.lanes.heavy;
+  const Camera& shape = plan->frames.front().camera;
+  const double cost = ServerContext::render_cost(plan->quality, shape.width, shape.height);
+  std::shared_ptr<RenderGate::Permit> permit =
+      ctx.heavy.try_enter(cost, t_arrival + std::chrono::milliseconds(lane.deadline_ms));
   if (!permit) {
     ctx.metrics.count_rejected();
     res.set_header("Retry-After", "1");
-    throw HttpError(503, "", "server busy: every render slot is taken; retry after 1 s");
+    throw HttpError(503, "", "server busy: the heavy lane is full and its wait queue too; retry after 1 s");
   }
+  auto watch = std::make_shared<ClientWatch>(req.local_addr, req.local_port, req.remote_addr, req.remote_port);
+  FlyoverFrameOptions frames;
+  frames.render.threads = lane.render_threads > 0 ? lane.render_threads : ctx.config.render_threads;
+  frames.render.limits = camera_limits(ctx.config.limits);
+  frames.render.background = true;
+  frames.render.cancelled = [watch, &ctx] { return ctx.cut_streams.load() || watch->gone(); };
+  frames.frame_deadline = std::chrono::milliseconds(lane.deadline_ms);
+  // A frame stopped (deadline, client gone, drain) is counted, and the stream ends without its
+  // terminating chunk: the client sees it cut.
+  auto stream = [permit, &ctx](const std::function<void()>& write) {
+    try {
+      write();
+    } catch (const RenderCancelled& e) {
+      ctx.metrics.count_cancelled(e.deadline_passed);
+      return false;
+    } catch (const std::exception&) {
+      return false;  // headers are gone: abort the stream
+    }
+    return true;
+  };
   res.set_header("Content-Disposition", "attachment; filename=\"flyover." + format_name + "\"");
   res.set_header("X-Voxel-Frames", std::to_string(count));
   if (video) {
-    res.set_chunked_content_provider(
-        video_mime_type(*video), [plan, dataset, range, permit, format = *video](std::size_t, httplib::DataSink& sink) {
-          try {
-            write_flyover_video(*plan, *dataset->terrain, range, format, [&](const void* data, std::size_t n) {
-              return sink.write(static_cast<const char*>(data), n);
-            });
-          } catch (const std::exception&) {
-            return false;  // headers are gone: abort the stream
-          }
-          sink.done();
-          return true;
-        });
+    res.set_chunked_content_provider(video_mime_type(*video), [plan, dataset, range, frames, stream, format = *video](
+                                                                  std::size_t, httplib::DataSink& sink) {
+      if (!stream([&] {
+            write_flyover_video(
+                *plan, *dataset->terrain, range, format,
+                [&](const void* data, std::size_t n) { return sink.write(static_cast<const char*>(data), n); }, frames);
+          }))
+        return false;
+      sink.done();
+      return true;
+    });
     return;
   }
-  res.set_chunked_content_provider(
-      "application/zip", [plan, dataset, range, permit, &ctx](std::size_t, httplib::DataSink& sink) {
-        try {
-          // Before each frame and each 64 KiB block: is the client
-          // still there, is a drain ending? Work stops within a frame.
-          write_flyover_zip(*plan, *dataset->terrain, range, [&](const void* data, std::size_t n) {
-            if (ctx.cut_streams || current_client_gone()) return false;
-            return n == 0 || sink.write(static_cast<const char*>(data), n);
-          });
-        } catch (const std::exception&) {
-          return false;  // headers are gone: abort the stream
-        }
-        sink.done();
-        return true;
-      });
+  res.set_chunked_content_provider("application/zip",
+                                   [plan, dataset, range, frames, stream, &ctx](std::size_t, httplib::DataSink& sink) {
+                                     // Before each frame and each 64 KiB block: is the client still there, is a drain
+                                     // ending?
+                                     if (!stream([&] {
+                                           write_flyover_zip(
+                                               *plan, *dataset->terrain, range,
+                                               [&](const void* data, std::size_t n) {
+                                                 if (ctx.cut_streams || current_client_gone()) return false;
+                                                 return n == 0 || sink.write(static_cast<const char*>(data), n);
+                                               },
+                                               frames);
+                                         }))
+                                       return false;
+                                     sink.done();
+                                     return true;
+                                   });
 }
 
 }  // namespace

@@ -262,11 +262,11 @@ TEST(Hardening, FlyoverPlanningCostDoesNotGrowWithPathLength) {
 TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
   Server s([](voxel::ServerConfig& c) {
     make_periodic(c.datasets + "/hills");
-    c.limits.max_concurrent_renders = 1;
-    c.limits.max_queued_renders = 0;
+    c.lanes.heavy.max_cost = 1;  // the flyover's frames (cost 6) run alone in the heavy lane
+    c.lanes.heavy.max_queued = 0;
   });
   // Frames slow to render but small as PNGs (many per 64 KiB block): only a check before each
-  // frame stops the work soon after the client goes.
+  // frame (or inside it) stops the work soon after the client goes.
   const std::string spec = long_path_spec(600, "reference", 96, 64);
   {
     Raw r(s.port());
@@ -278,7 +278,7 @@ TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
     ASSERT_NE(first.find("HTTP/1.1 200"), std::string::npos) << first.substr(0, 300);
   }  // disconnect mid-stream
   httplib::Client c("127.0.0.1", s.port());
-  const std::string view = "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=64&height=48&quality=fast";
+  const std::string view = "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=64&height=48&quality=high";
   auto t0 = Clock::now();
   int status = 0;
   while (Clock::now() - t0 < 3s) {
@@ -287,7 +287,7 @@ TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
     if (status == 200) break;
     std::this_thread::sleep_for(50ms);
   }
-  EXPECT_EQ(status, 200) << "the flyover of a gone client still holds the only render slot";
+  EXPECT_EQ(status, 200) << "the flyover of a gone client still holds the heavy lane";
   EXPECT_LT(Clock::now() - t0, 1500ms);
 }
 

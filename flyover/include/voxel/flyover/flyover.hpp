@@ -6,6 +6,7 @@
 // Units: times in seconds; keyframe x, y in level-0 cells (camera contract); lat, lon in degrees
 // (WGS 84); alt, clearance and smoothing in metres; speed in metres per second; render.distance
 // and render.fog in cells (as Camera.distance and Scene.fog_distance); angles in degrees.
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -89,6 +90,16 @@ std::string flyover_frame_name(int index);
 // Renders frame `index` of the plan (deterministic: the same image alone or within a run).
 RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrain, int index, int threads = 0);
 
+// How the frames of a streamed flyover render: `render` as for one render (threads, background
+// priority, cancelled()); frame_deadline > 0 gives each frame that long from its start, past which
+// render() throws RenderCancelled. Cancellation is checked inside a frame, not only between frames.
+struct FlyoverFrameOptions {
+  RenderOptions render;
+  std::chrono::milliseconds frame_deadline{0};
+};
+RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrain, int index,
+                                  const FlyoverFrameOptions& options);
+
 // frames.json for the given frames: settings, then per frame its camera, render time and hash.
 // render_ms[i] belongs to frames[i]; a negative value is written as null (unknown).
 nlohmann::json flyover_frames_json(const FlyoverPlan& plan, const std::vector<int>& frames,
@@ -103,8 +114,11 @@ std::vector<int> contact_sheet_frames(FrameRange range, int count);
 // Streams a ZIP (frame_00000.png ..., frames.json) of the frames in `range` to `sink`;
 // sink returns false to abort (client gone): then it throws Error("zip", "aborted by the sink").
 // Before each frame is rendered the sink is called with size 0 (a probe: nothing to write).
+// A frame stopped by `frames` (RenderCancelled) ends the stream: the exception propagates and
+// nothing more reaches the sink.
 void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRange range,
-                       const std::function<bool(const void* data, std::size_t size)>& sink);
+                       const std::function<bool(const void* data, std::size_t size)>& sink,
+                       const FlyoverFrameOptions& frames = {});
 
 // Rendering into a folder with resume (what `voxel flyover` does).
 struct FlyoverRunOptions {

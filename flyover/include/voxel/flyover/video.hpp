@@ -64,11 +64,13 @@ class VideoEncoder {
 
 struct FlyoverPlan;
 struct FrameRange;
+struct FlyoverFrameOptions;
 class Terrain;
 
 // Renders the frames in `range` of a plan and streams them as one video to `sink` (the server's
-// POST /v1/flyover?format=mp4|webm|gif). The sink returning false aborts with Error("video", ...).
+// POST /v1/flyover?format=mp4|webm|gif). The sink returning false aborts with Error("video", ...);
+// a frame stopped by `frames` throws RenderCancelled (flyover.hpp).
 void write_flyover_video(const FlyoverPlan& plan, const Terrain& terrain, FrameRange range, VideoFormat format,
-                         const VideoEncoder::Sink& sink, int threads = 0);
+                         const VideoEncoder::Sink& sink, const FlyoverFrameOptions& frames);
 
 }  // namespace voxel

@@ -1,0 +1,116 @@
+// Heavy flyovers (issue 31, item 2): POST /v1/flyover goes through the heavy lane by the cost of a
+// frame, at its priority and deadline, and stops inside a frame when its client leaves. Fails on
+// the server whose flyovers held a global render slot for the whole stream and looked for a gone
+// client only between frames (no cancellation was ever counted).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "metrics_probe.hpp"
+#include "raw_connection.hpp"
+#include "server_test_support.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using voxel::test::Raw;
+
+const char* kFastView = "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=64&height=48&quality=fast";
+const char* kClientGone = "voxel_renders_cancelled_total{reason=\"client_gone\"}";
+const char* kDeadline = "voxel_renders_cancelled_total{reason=\"deadline\"}";
+
+// A periodic hills dataset and a server with one render slot in all, tuned further by `tune`.
+struct FlyoverServer {
+  voxel::test::TempDir dir;
+  std::unique_ptr<voxel::test::LiveServer> live;
+  explicit FlyoverServer(const std::function<void(voxel::ServerConfig&)>& tune = {}) {
+    std::filesystem::create_directories(dir / "datasets");
+    voxel::test::write_generated_dataset(dir / "datasets/hills");
+    const std::string manifest = dir / "datasets/hills/manifest.json";
+    auto j = voxel::test::parse_json([&] {
+      std::ifstream f(manifest);
+      return std::string(std::istreambuf_iterator<char>(f), {});
+    }());
+    j["periodic"] = true;
+    std::ofstream(manifest) << j.dump(1);
+    auto config = voxel::test::test_config(dir / "datasets");
+    config.threads = 4;
+    config.limits.max_concurrent_renders = 1;
+    config.limits.max_queued_renders = 0;
+    config.lanes.heavy.deadline_ms = 120000;  // only the client's leaving stops these frames
+    if (tune) tune(config);
+    live = std::make_unique<voxel::test::LiveServer>(config);
+  }
+  int port() const { return live->port(); }
+  double metric(const std::string& series) const { return voxel::test::server_metric(*live, series); }
+};
+
+// `frames` reference frames of width x height: each takes seconds with one render thread.
+std::string reference_spec(int frames, int width, int height) {
+  return R"({"frame_count": )" + std::to_string(frames) + R"(, "render": {"width": )" + std::to_string(width) +
+         R"(, "height": )" + std::to_string(height) + R"(, "quality": "reference", "distance": 300},
+    "keyframes": [{"t": 0, "x": 10, "y": 10, "alt": 300, "pitch": -10}, {"t": 1, "x": 900, "y": 700, "alt": 300, "pitch": -10}]})";
+}
+
+// Starts the flyover on `r` and waits for its response head (the stream has begun).
+void start_flyover(Raw& r, const std::string& spec) {
+  ASSERT_TRUE(r.connected());
+  ASSERT_TRUE(
+      r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                  "Content-Length: " +
+                  std::to_string(spec.size()) + "\r\n\r\n" + spec));
+  const std::string head = r.read_head(voxel::test::kEventTimeout);
+  ASSERT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << head.substr(0, 300);
+}
+
+}  // namespace
+
+TEST(Hardening, FastRendersAnswerWhileAHeavyFlyoverRuns) {
+  FlyoverServer s;
+  Raw r(s.port());
+  start_flyover(r, reference_spec(4, 640, 480));
+  // The only render slot is free: the flyover holds the heavy lane, not the server-wide slot.
+  httplib::Client c("127.0.0.1", s.port());
+  c.set_read_timeout(voxel::test::kEventTimeout);
+  for (int i = 0; i < 3; ++i) {
+    auto res = c.Get(kFastView);
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 200) << res->body;
+  }
+  // A second heavy flyover finds the heavy lane taken (its cost alone exceeds max_cost): 503.
+  auto second = c.Post("/v1/flyover?dataset=hills", reference_spec(4, 640, 480), "application/json");
+  ASSERT_TRUE(second);
+  EXPECT_EQ(second->status, 503) << second->body;
+}
+
+TEST(Hardening, AFlyoverWhoseClientLeftStopsInsideItsFrame) {
+  FlyoverServer s([](voxel::ServerConfig& c) { c.lanes.heavy.max_queued = 0; });
+  ASSERT_EQ(s.metric(kClientGone), 0);
+  {
+    Raw r(s.port());
+    // Frame 0 takes seconds (1000 x 1000 reference, one thread); the client leaves 300 ms into
+    // it. Only a check inside the frame counts a cancelled render: one between frames stops the
+    // stream as a ZIP error instead.
+    start_flyover(r, reference_spec(2, 1000, 1000));
+    std::this_thread::sleep_for(300ms);
+  }  // the client leaves mid-frame
+  EXPECT_TRUE(voxel::test::wait_until([&] { return s.metric(kClientGone) == 1; }))
+      << "the frame of a gone client was not cancelled (cancelled by deadline: " << s.metric(kDeadline) << ")";
+  // The lane is free again: a heavy render is admitted (it would be 503 with the lane held).
+  httplib::Client c("127.0.0.1", s.port());
+  c.set_read_timeout(voxel::test::kEventTimeout);
+  auto res = c.Get("/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=32&height=24&quality=high");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200) << res->body;
+}
+
+TEST(Hardening, AFlyoverFrameOverTheHeavyDeadlineEndsTheStreamCut) {
+  FlyoverServer s([](voxel::ServerConfig& c) { c.lanes.heavy.deadline_ms = 50; });
+  Raw r(s.port());
+  start_flyover(r, reference_spec(3, 640, 480));
+  const std::string rest = r.read_until(voxel::test::kEventTimeout);
+  EXPECT_TRUE(r.closed_by_server());
+  EXPECT_EQ(rest.find("\r\n0\r\n\r\n"), std::string::npos) << "a cut stream must not end with the last chunk";
+  EXPECT_EQ(s.metric(kDeadline), 1);
+}
