@@ -82,6 +82,50 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
+// Whether a Range value is one the server honours: "bytes=" and at most kMaxRanges ranges; with
+// several, each "A-B" or "A-" in ascending order, none overlapping the one before (a suffix range
+// "-N" only alone: its start depends on the length). Anything else is served whole (RFC 9110
+// 14.2 lets a server ignore Range), so no multipart body is built from thousands of ranges.
+constexpr int kMaxRanges = 4;
+bool honoured_range(const std::string& value) {
+  if (value.rfind("bytes=", 0) != 0) return false;
+  std::string_view rest(value);
+  rest.remove_prefix(6);
+  int count = 0;
+  std::optional<std::uint64_t> previous_end;  // inclusive end of the range before; nullopt: open
+  bool previous_open = false, suffix = false;
+  while (true) {
+    if (++count > kMaxRanges) return false;
+    const auto comma = rest.find(',');
+    std::string_view spec = rest.substr(0, comma);
+    while (!spec.empty() && (spec.front() == ' ' || spec.front() == '\t')) spec.remove_prefix(1);
+    while (!spec.empty() && (spec.back() == ' ' || spec.back() == '\t')) spec.remove_suffix(1);
+    const auto dash = spec.find('-');
+    if (dash == std::string_view::npos) return false;
+    auto number = [](std::string_view d, std::uint64_t& v) {
+      if (d.empty() || d.size() > 18) return false;
+      v = 0;
+      for (char ch : d) {
+        if (ch < '0' || ch > '9') return false;
+        v = v * 10 + std::uint64_t(ch - '0');
+      }
+      return true;
+    };
+    std::uint64_t a = 0, b = 0;
+    const bool has_a = number(spec.substr(0, dash), a), has_b = number(spec.substr(dash + 1), b);
+    if (!has_a && !(dash == 0 && has_b)) return false;
+    if (!has_a) suffix = true;
+    if (has_a && !has_b && dash + 1 != spec.size()) return false;
+    if (has_a && has_b && b < a) return false;
+    if (count > 1 && (suffix || previous_open || !has_a || (previous_end && a <= *previous_end))) return false;
+    previous_open = has_a && !has_b;
+    previous_end = has_b ? std::optional<std::uint64_t>(b) : std::nullopt;
+    if (comma == std::string_view::npos) break;
+    rest.remove_prefix(comma + 1);
+  }
+  return true;
+}
+
 }  // namespace
 
 struct FrontServer::Conn {
@@ -385,9 +429,12 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   std::optional<std::uint64_t> length;
   bool chunked = false, bad_length = false;
   std::string transfer_encoding;
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;  // Range lines (offset, length) in u
+  bool honour_range = true;
   std::size_t line_start = head.find('\n');
   while (line_start != std::string_view::npos && line_start < head.size()) {
     std::size_t next = head.find('\n', line_start + 1);
+    const std::size_t line_offset = line_start + 1;
     std::string line(
         head.substr(line_start + 1, (next == std::string_view::npos ? head.size() : next) - line_start - 1));
     line_start = next;
@@ -413,6 +460,10 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
       if (digits) v = std::stoull(value);
       if (!digits || (length && *length != v)) bad_length = true;
       length = v;
+    } else if (name == "range") {
+      // with its newline (the last line's is at `end`, outside `head`)
+      ranges.emplace_back(line_offset, (next == std::string_view::npos ? end : next) + 1 - line_offset);
+      honour_range = honour_range && ranges.size() == 1 && honoured_range(value);
     } else if (name == "transfer-encoding") {
       chunked = true;
       if (!transfer_encoding.empty()) transfer_encoding += ", ";
@@ -447,6 +498,11 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   }
   c.content_length = length.value_or(0);
   c.has_body = chunked || c.content_length > 0;
+  if (!honour_range)  // the head without its Range lines: httplib then serves the whole body
+    for (auto it = ranges.rbegin(); it != ranges.rend(); ++it) {
+      c.in.erase(c.pos + it->first, it->second);
+      c.head_len -= it->second;
+    }
   return HeadState::Ready;
 }
 
