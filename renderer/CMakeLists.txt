@@ -10,6 +10,7 @@ add_library(voxel_renderer
   src/pyramid.cpp
   src/dataset.cpp
   src/dataset_file.cpp
+  src/tile_failures.cpp
   src/quality.cpp
   src/quality_json.cpp
   src/level_view.cpp

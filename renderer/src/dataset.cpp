@@ -12,6 +12,7 @@
 
 #include "dataset_file.hpp"
 #include "texel_store.hpp"
+#include "tile_failures.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/hash.hpp"
 #include "voxel/core/thread_pool.hpp"
@@ -296,32 +297,49 @@ class DatasetTerrain final : public Terrain {
     return t;
   }
 
-  // The tile from its PNGs (the interchange format), checked against the manifest.
+  // The tile from its PNGs (the interchange format), checked against the manifest: the headers
+  // (IHDR) first, so that a tile of the wrong size or depth is refused before any pixel memory is
+  // allocated; a failure is remembered until either file changes (tile_failures.hpp).
   std::shared_ptr<Tile> decode(int level, int tx, int ty, int w, int h) const {
     std::string hp = tile_path(dir_, level, tx, ty, false), cp = tile_path(dir_, level, tx, ty, true);
     // Opened without following links (dataset_file.hpp): a tile linked to /etc/passwd is an error.
     const std::string level_dir = "L" + std::to_string(level);
     const std::string file = std::to_string(tx) + "_" + std::to_string(ty) + ".png";
-    GreyImage heights = read_png_grey(open_dataset_file(dir_, {level_dir, "height", file}).get(), hp);
-    auto expect = std::to_string(w) + "x" + std::to_string(h);
-    if (heights.width != w || heights.height != h)
-      throw Error(hp, "tile is " + std::to_string(heights.width) + "x" + std::to_string(heights.height) +
-                          " but the manifest implies " + expect);
-    if (heights.bits != info_.bits)
-      throw Error(
-          hp, "tile is " + std::to_string(heights.bits) + "-bit but the manifest says " + std::to_string(info_.bits));
-    Image colors = read_png_rgb(open_dataset_file(dir_, {level_dir, "color", file}).get(), cp);
-    if (colors.width != w || colors.height != h)
-      throw Error(cp, "tile is " + std::to_string(colors.width) + "x" + std::to_string(colors.height) +
-                          " but the manifest implies " + expect);
-    auto t = std::make_shared<Tile>();
-    t->w = w;
-    t->h = h;
-    t->code = std::move(heights.value);
-    t->color.resize(std::size_t(w) * h);
-    std::memcpy(t->color.data(), colors.rgb.data(), colors.rgb.size());
-    ++loaded_;
-    return t;
+    const UniqueFd height_fd = open_dataset_file(dir_, {level_dir, "height", file});
+    const UniqueFd color_fd = open_dataset_file(dir_, {level_dir, "color", file});
+    const FileIdentity height_id = file_identity(height_fd.get(), hp), color_id = file_identity(color_fd.get(), cp);
+    const TileFailures::Key key{level, tx, ty};
+    if (auto known = failures_.find(key, height_id, color_id)) throw *known;
+    try {
+      const auto expect = std::to_string(w) + "x" + std::to_string(h);
+      auto check_header = [&](int fd, const std::string& path, bool grey) {
+        const PngHeader header = read_png_header(fd, path);
+        if (header.width != w || header.height != h)
+          throw Error(path, "tile is " + std::to_string(header.width) + "x" + std::to_string(header.height) +
+                                " but the manifest implies " + expect);
+        if (grey && header.bit_depth != info_.bits)
+          throw Error(path, "tile is " + std::to_string(header.bit_depth) + "-bit but the manifest says " +
+                                std::to_string(info_.bits));
+      };
+      check_header(height_fd.get(), hp, true);
+      check_header(color_fd.get(), cp, false);
+      GreyImage heights = read_png_grey(height_fd.get(), hp);
+      if (heights.width != w || heights.height != h || heights.bits != info_.bits)
+        throw Error(hp, "tile changed while it was read");
+      Image colors = read_png_rgb(color_fd.get(), cp);
+      if (colors.width != w || colors.height != h) throw Error(cp, "tile changed while it was read");
+      auto t = std::make_shared<Tile>();
+      t->w = w;
+      t->h = h;
+      t->code = std::move(heights.value);
+      t->color.resize(std::size_t(w) * h);
+      std::memcpy(t->color.data(), colors.rgb.data(), colors.rgb.size());
+      ++loaded_;
+      return t;
+    } catch (const Error& e) {
+      failures_.remember(key, height_id, color_id, e);
+      throw;
+    }
   }
 
   std::string dir_;
@@ -333,6 +351,7 @@ class DatasetTerrain final : public Terrain {
   mutable std::vector<PerLevel<TexelStore>> texel_stores_;
   TexelMap store_map_;
   mutable std::atomic<std::uint64_t> loaded_{0};
+  mutable TileFailures failures_;
 };
 
 }  // namespace

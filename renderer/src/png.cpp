@@ -158,6 +158,7 @@ GreyImage grey_of(const std::string& path, const File& file) {
 PngHeader read_png_header(const std::string& path) { return header_of(path, File(path)); }
 Image read_png_rgb(const std::string& path) { return rgb_of(path, File(path)); }
 GreyImage read_png_grey(const std::string& path) { return grey_of(path, File(path)); }
+PngHeader read_png_header(int fd, const std::string& name) { return header_of(name, File(fd)); }
 Image read_png_rgb(int fd, const std::string& name) { return rgb_of(name, File(fd)); }
 GreyImage read_png_grey(int fd, const std::string& name) { return grey_of(name, File(fd)); }
 

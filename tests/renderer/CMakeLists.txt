@@ -19,6 +19,7 @@ set(RENDERER_TESTS
   sweep_culling_test.cpp
   ray_oracle_test.cpp
   edge_test.cpp
+  tile_header_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -40,7 +41,7 @@ target_include_directories(transpose_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/s
 target_include_directories(sweep_simd_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 target_include_directories(strip_writer_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 # Tests that write datasets (ingest's DatasetWriter) or PNG maps (codec's write_png).
-foreach(name bad_input_test dataset_test tile_store_test dataset_links_test cli_scene_test)
+foreach(name bad_input_test dataset_test tile_store_test dataset_links_test cli_scene_test tile_header_test)
   target_link_libraries(${name} PRIVATE voxel_ingest)
 endforeach()
 foreach(name golden_test cli_test)

@@ -19,6 +19,8 @@ struct PngHeader {
 };
 
 PngHeader read_png_header(const std::string& path);
+// The header of a file the caller opened (read from its start; the descriptor stays open).
+PngHeader read_png_header(int fd, const std::string& name);
 
 // Any PNG (palette, grey, grey+alpha, RGB, RGBA, 8 or 16 bit) as 8-bit RGB; alpha is dropped.
 Image read_png_rgb(const std::string& path);
