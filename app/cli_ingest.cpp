@@ -116,6 +116,8 @@ void add_ingest_command(CLI::App& app) {
                   "the DEM's height unit, overriding what it declares: m, ft, ftUS or FACTOR (metres per unit)");
   cmd->add_option("--config", o.gdal_config,
                   "GDAL configuration option KEY VALUE, repeatable (AWS_S3_ENDPOINT, GDAL_HTTP_MAX_RETRY, ...)");
+  cmd->add_flag("--allow-vrt-sources", o.allow_vrt_sources,
+                "VRT inputs may read any file (sources outside their folder, raw raster bands): trusted inputs only");
   cmd->add_option("--out", o.out, "dataset folder to write")->required();
   cmd->add_option("--bits", o.bits, "height code bits")->check(CLI::IsMember({8, 16}))->capture_default_str();
   cmd->add_option("--tile", o.tile, "tile side in samples")->check(CLI::Range(16, 4096))->capture_default_str();

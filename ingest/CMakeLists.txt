@@ -4,6 +4,7 @@ add_library(voxel_ingest
   src/georef.cpp
   src/ingest.cpp
   src/gdal_util.cpp
+  src/vrt_sources.cpp
   src/dem_reader.cpp
   src/grid_resolution.cpp
   src/vertical_unit.cpp

@@ -1,4 +1,5 @@
 #include "dem_reader.hpp"
+#include "vrt_sources.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -117,7 +118,10 @@ int utm_epsg_for(double lon, double lat) {
 
 DemSource open_dem(const IngestOptions& o) {
   DemSource dem;
-  dem.config = std::make_unique<GdalConfigScope>(o.gdal_config);
+  // The VRT restrictions first, so that an explicit --config of the same key wins.
+  auto config = vrt_gdal_options(o.allow_vrt_sources);
+  config.insert(config.end(), o.gdal_config.begin(), o.gdal_config.end());
+  dem.config = std::make_unique<GdalConfigScope>(config);
   // --z-unit is checked before the DEM is opened (a remote open can take seconds).
   std::optional<VerticalUnit> z_unit;
   if (!o.z_unit.empty()) z_unit = parse_z_unit(o.z_unit);

@@ -8,6 +8,7 @@
 #include <ogr_spatialref.h>
 
 #include "voxel/core/error.hpp"
+#include "vrt_sources.hpp"
 
 namespace voxel::ingest_detail {
 
@@ -58,6 +59,7 @@ DatasetPtr open_raster(const std::string& path) {
     throw Error(path, "is not a raster GDAL can read" + last_gdal_error());
   }
   if (GDALGetRasterCount(ds.get()) < 1) throw Error(path, "has no raster band");
+  check_vrt_sources(ds.get(), path);
   return ds;
 }
 

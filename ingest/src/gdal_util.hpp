@@ -32,7 +32,8 @@ std::string gdal_path(const std::string& input);
 bool is_remote_path(const std::string& input);
 
 // Opens a raster read-only; throws Error(path, ...) naming the input as given and GDAL's message
-// when it is missing, unreachable or not a raster.
+// when it is missing, unreachable or not a raster, or a VRT with a source outside its folder
+// (vrt_sources.hpp).
 DatasetPtr open_raster(const std::string& path);
 
 // GDAL configuration options (`--config KEY VALUE`, as GDAL's utilities take them) set with

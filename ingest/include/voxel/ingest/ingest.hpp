@@ -79,6 +79,10 @@ struct IngestOptions {
   std::string z_unit;
   // GDAL configuration options (KEY, VALUE), set while the ingest runs (AWS_S3_ENDPOINT, ...).
   std::vector<std::pair<std::string, std::string>> gdal_config;
+  // false (the default): VRT inputs are read with raw raster bands (VRTRawRasterBand) and Python
+  // pixel functions disabled, and every VRT source must lie in the input VRT's folder (docs/ingest.md,
+  // "VRT inputs"). true: any source (--allow-vrt-sources), for trusted inputs only.
+  bool allow_vrt_sources = false;
 };
 
 struct IngestResult {
