@@ -137,6 +137,7 @@ struct FrontServer::Conn {
   std::size_t head_len = 0;  // of the whole head at `pos` (when ready)
   std::uint64_t content_length = 0;
   bool has_body = false;
+  bool body_wait = false;  // head ready, its body arriving in the poll thread (length reserved)
   Clock::time_point deadline;
   bool head_started = false;  // a byte of the next head has arrived
   bool lingering = false;
@@ -506,6 +507,29 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   return HeadState::Ready;
 }
 
+bool FrontServer::body_complete(const Conn& c) const {
+  return !c.has_body || c.unread() >= c.head_len + c.content_length;
+}
+
+bool FrontServer::wait_for_body(Conn& c) {
+  // Chunked bodies (no length known) and bodies past the poller's budget go to a worker.
+  if (body_complete(c) || c.content_length == 0 ||
+      buffered_bodies_ + std::int64_t(c.content_length) > limits_.max_buffered_body_bytes)
+    return false;
+  c.body_wait = true;
+  buffered_bodies_ += std::int64_t(c.content_length);
+  const std::int64_t rate_ms =
+      1000 + std::int64_t(c.content_length) * 1000 / std::max<std::int64_t>(1, limits_.min_body_bytes_per_s);
+  c.deadline = Clock::now() + milliseconds(std::min<std::int64_t>(limits_.body_ms, rate_ms));
+  return true;
+}
+
+void FrontServer::release_body(Conn& c) {
+  if (!c.body_wait) return;
+  c.body_wait = false;
+  buffered_bodies_ -= std::int64_t(c.content_length);
+}
+
 void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
   while (true) {
     sockaddr_storage a{};
@@ -565,12 +589,24 @@ void FrontServer::poll_loop() {
       } else {
         c->head_started = c->unread() > 0;
         c->deadline = now + milliseconds(c->head_started ? limits_.head_ms : limits_.keep_alive_ms);
+        // A pipelined head whose body has not all arrived (serve() gave it back): its body waits here.
+        if (c->head_started && c->head_len > 0 && check_head(*c) == HeadState::Ready && !wait_for_body(*c)) {
+          {
+            std::lock_guard lock(mutex_);
+            ready_.push_back(std::move(c));
+          }
+          ready_cv_.notify_one();
+          continue;
+        }
       }
       conns.push_back(std::move(c));
     }
     if (stopping_) {
       if (listening) ::close(listen_fd_), listen_fd_ = -1, listening = false;
-      for (auto& c : conns) close_conn(std::move(c));
+      for (auto& c : conns) {
+        release_body(*c);
+        close_conn(std::move(c));
+      }
       conns.clear();
       std::lock_guard lock(mutex_);
       if (returned_.empty()) {
@@ -609,20 +645,32 @@ void FrontServer::poll_loop() {
           close_conn(std::move(conns[i]));
         continue;
       }
-      std::size_t room = limits_.max_head_bytes + 1 - std::min(limits_.max_head_bytes, c.unread());
-      ssize_t n = ::recv(c.fd, sink, std::min(sizeof sink, room + 4), MSG_DONTWAIT);
+      std::size_t room = c.body_wait ? c.head_len + c.content_length - c.unread()
+                                     : limits_.max_head_bytes + 1 - std::min(limits_.max_head_bytes, c.unread()) + 4;
+      ssize_t n = ::recv(c.fd, sink, std::min(sizeof sink, room), MSG_DONTWAIT);
       if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
+        release_body(c);
         close_conn(std::move(conns[i]));
         continue;
       }
       if (n < 0) continue;
       c.in.append(sink, std::size_t(n));
+      if (c.body_wait) {
+        if (!body_complete(c)) continue;
+        release_body(c);
+        {
+          std::lock_guard lock(mutex_);
+          ready_.push_back(std::move(conns[i]));
+        }
+        ready_cv_.notify_one();
+        continue;
+      }
       if (!c.head_started) {
         c.head_started = true;
         c.deadline = Clock::now() + milliseconds(limits_.head_ms);
       }
       HeadState s = check_head(c);
-      if (s == HeadState::Ready) {
+      if (s == HeadState::Ready && !wait_for_body(c)) {
         {
           std::lock_guard lock(mutex_);
           ready_.push_back(std::move(conns[i]));
@@ -636,6 +684,12 @@ void FrontServer::poll_loop() {
       if (!c || after < c->deadline) continue;
       if (c->lingering || !c->head_started) {
         close_conn(std::move(c));  // done lingering, or idle: nothing to answer
+      } else if (c->body_wait) {
+        release_body(*c);
+        answer_early(*c, {408, "body",
+                          "request body did not arrive within body_ms = " + std::to_string(limits_.body_ms) +
+                              " ms or at " + std::to_string(limits_.min_body_bytes_per_s) + " bytes/s",
+                          ""});
       } else {
         answer_early(
             *c,
@@ -697,9 +751,10 @@ void FrontServer::serve(std::unique_ptr<Conn> c) {
       return give_back(std::move(c));
     }
     c->compact();
+    c->head_len = 0;
     HeadState s = check_head(*c);
-    if (s == HeadState::Ready) continue;  // pipelined: the next head is here already
-    return give_back(std::move(c));
+    if (s == HeadState::Ready && body_complete(*c)) continue;  // pipelined: the next request is here already
+    return give_back(std::move(c));                            // the poller waits for the rest of the head or body
   }
 }
 

@@ -8,8 +8,10 @@
 //   - a whole-head deadline (head_ms from the first byte or from accept; 408 when it passes with
 //     a partial head, silent close when nothing arrived) and a head size cap (431);
 //   - a cap on open connections in all and per client address (503 and close);
-//   - Content-Length over the body limit answered 413 at once, the body never read; a body that
-//     does not arrive within body_ms fails its reads (the route answers 408);
+//   - Content-Length over the body limit answered 413 at once, the body never read; a body of
+//     known length waits in the poll thread (no worker) until it is whole, for at most body_ms and
+//     at no less than min_body_bytes_per_s (408 otherwise), up to max_buffered_body_bytes in all
+//     (beyond, a worker reads the rest); a chunked body is read by the worker within body_ms;
 //   - idle keep-alive connections wait in the poll set (no worker) for at most keep_alive_ms;
 //   - pipelined requests: bytes after a request stay buffered and are served in order;
 //   - an error reply that leaves the stream in an unknown state closes the connection.
@@ -41,6 +43,9 @@ struct FrontLimits {
   int max_connections = 512;              // open connections, in all (fds stay < FD_SETSIZE)
   int max_connections_per_client = 128;   // open connections from one client address
   int max_requests_per_connection = 1000;
+  // A body waiting in the poll thread must arrive within min(body_ms, 1 s + length at this rate).
+  std::int64_t min_body_bytes_per_s = 8192;
+  std::int64_t max_buffered_body_bytes = std::int64_t(64) << 20;  // bodies waiting in the poll thread, in all
 };
 
 // An answer the front gives itself (no route ran): status, header or parameter, message.
@@ -83,6 +88,11 @@ class FrontServer : public httplib::Server {
   // Whether c's buffer holds a whole request head; answers 400/413/431 itself (Answered: the
   // connection is lingering then).
   HeadState check_head(Conn& c);
+  // After check_head said Ready: whether the body still has to arrive (then the connection waits
+  // in the poll set, its length reserved) or the connection can go to a worker. Poll thread only.
+  bool wait_for_body(Conn& c);
+  bool body_complete(const Conn& c) const;
+  void release_body(Conn& c);
   void serve(std::unique_ptr<Conn> c);
   // Sends the reply, half-closes and marks the connection lingering (its unread input is
   // drained for a moment so that closing does not reset the reply away).
@@ -102,6 +112,7 @@ class FrontServer : public httplib::Server {
   std::deque<std::unique_ptr<Conn>> ready_;      // whole head buffered: for a worker
   std::vector<std::unique_ptr<Conn>> returned_;  // keep-alive, back from a worker: for the poller
   std::map<std::string, int> per_client_;
+  std::int64_t buffered_bodies_ = 0;  // lengths reserved by connections in body_wait (poll thread)
   int open_ = 0;
   bool workers_exit_ = false, poller_exited_ = false;
   std::vector<std::thread> workers_;

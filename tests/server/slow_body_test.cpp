@@ -1,0 +1,81 @@
+// Slow bodies (issue 31, item 4): a body of known length waits in the poll thread until it is
+// whole, at a minimum upload rate, so connections trickling their bodies hold no worker. Fails on
+// the front that handed a connection to a worker once its head had arrived (60 such connections
+// from one address held every worker, and /healthz went unanswered, for body_ms).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "metrics_probe.hpp"
+#include "raw_connection.hpp"
+#include "server_test_support.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using voxel::test::Raw;
+
+struct SlowBodyServer {
+  voxel::test::TempDir dir;
+  std::unique_ptr<voxel::test::LiveServer> live;
+  SlowBodyServer() {
+    std::filesystem::create_directories(dir / "datasets");
+    voxel::test::write_generated_dataset(dir / "datasets/hills");
+    auto config = voxel::test::test_config(dir / "datasets");
+    config.threads = 4;
+    config.timeouts.body_ms = 60000;  // only the minimum rate can end a trickling body soon
+    config.limits.max_body_bytes = 200000;
+    live = std::make_unique<voxel::test::LiveServer>(config);
+  }
+  int port() const { return live->port(); }
+};
+
+std::string post_head(std::size_t length) {
+  return "POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: " +
+         std::to_string(length) + "\r\n\r\n";
+}
+
+}  // namespace
+
+TEST(Hardening, SixtySlowBodiesFromOneAddressDoNotStopHealthz) {
+  SlowBodyServer s;
+  std::vector<std::unique_ptr<Raw>> slow;
+  for (int i = 0; i < 60; ++i) {
+    slow.push_back(std::make_unique<Raw>(s.port()));
+    ASSERT_TRUE(slow.back()->send_text(post_head(100000) + "{"));
+  }
+  // Every probe answered while the 60 bodies are still arriving (4 workers: a server whose
+  // workers they held would answer none until body_ms = 60 s had passed).
+  for (int i = 0; i < 3; ++i) {
+    httplib::Client c("127.0.0.1", s.port());
+    c.set_read_timeout(voxel::test::kEventTimeout);
+    auto res = c.Get("/healthz");
+    ASSERT_TRUE(res) << "probe " << i << " unanswered behind 60 slow bodies";
+    EXPECT_EQ(res->status, 200);
+  }
+  for (auto& r : slow) EXPECT_FALSE(r->closed_by_server());
+}
+
+TEST(Hardening, ABodyBelowTheMinimumRateIs408) {
+  SlowBodyServer s;
+  Raw r(s.port());
+  // 20 000 bytes at 8192 bytes/s may take 1 s + 2.4 s; one byte arrives, then nothing.
+  ASSERT_TRUE(r.send_text(post_head(20000) + "{"));
+  const std::string reply = r.read_until(voxel::test::kEventTimeout);
+  EXPECT_EQ(reply.rfind("HTTP/1.1 408", 0), 0u) << reply;
+  EXPECT_NE(reply.find("\"param\":\"body\""), std::string::npos) << reply;
+  EXPECT_TRUE(r.closed_by_server());
+}
+
+TEST(Hardening, AWholeBodyArrivingInPiecesIsServed) {
+  SlowBodyServer s;
+  const std::string spec =
+      R"({"frame_count": 2, "render": {"width": 32, "height": 24, "quality": "fast", "distance": 300},
+    "keyframes": [{"t": 0, "x": 150, "y": 150, "alt": 300, "pitch": -10}, {"t": 1, "x": 160, "y": 150, "alt": 300, "pitch": -10}]})";
+  Raw r(s.port());
+  ASSERT_TRUE(r.send_text(post_head(spec.size()) + spec.substr(0, 10)));
+  std::this_thread::sleep_for(100ms);  // the rest in another segment
+  ASSERT_TRUE(r.send_text(spec.substr(10)));
+  const std::string head = r.read_head(voxel::test::kEventTimeout);
+  EXPECT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << head;
+}
