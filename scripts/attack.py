@@ -39,6 +39,7 @@ with open(os.path.join(datasets, "periodic/manifest.json")) as f:
 manifest["periodic"] = True
 with open(os.path.join(datasets, "periodic/manifest.json"), "w") as f:
     json.dump(manifest, f)
+shutil.copytree(os.path.join(datasets, "rmnp"), os.path.join(datasets, "bigtile"))  # gets an oversized tile
 color, height = os.path.join(shared, "comanche/C1W.png"), os.path.join(shared, "comanche/D1.png")
 maps = [{"name": "c1w", "color": color, "height": height}] if os.path.exists(color) else []
 config = {"bind": "127.0.0.1", "port": 0, "datasets": datasets, "log_level": "error", "maps": maps}
@@ -352,13 +353,65 @@ def smuggling():
                f"{'a render was served' if b'image/png' in data else 'no render'}")
 
 
+def range_flood():
+    """Issue 31, item 3: 2000 ranges `0-` on a render were answered with a multipart body of
+    2000 copies, built in memory."""
+    plain = get(VIEW)[1]
+    r0 = rss_mib()
+    status, body, _ = get(VIEW, timeout=30, headers={"Range": "bytes=0-" + ",0-" * 1999})
+    grew = rss_mib() - r0
+    report("2000 ranges on a render", status == 200 and len(body) == len(plain),
+           f"status {status}, {len(body) / 1e6:.1f} MB for a {len(plain) / 1e3:.0f} KB view, RSS +{grew:.0f} MiB")
+
+
+def oversized_tile():
+    """Issue 31, item 6: a tile PNG replaced by an 8000x8000 one was decoded on every request
+    before its size was checked, and the failure was not remembered."""
+    import struct, zlib
+
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    row = b"\0" + b"\0" * 16000  # filter byte + 8000 16-bit samples
+    idat = zlib.compress(row * 8000, 9)
+    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 8000, 8000, 16, 0, 0, 0, 0)) +
+           chunk(b"IDAT", idat) + chunk(b"IEND", b""))
+    with open(os.path.join(datasets, "bigtile/L0/height/0_0.png"), "wb") as f:
+        f.write(png)
+    c0 = cpu_s()
+    statuses = [get("/v1/datasets/bigtile/point?x=10&y=10", timeout=20)[0] for _ in range(6)]
+    used = cpu_s() - c0
+    report("an 8000x8000 tile, 6 /point requests", all(s == 500 for s in statuses) and used < 1.0,
+           f"statuses {sorted(set(statuses))}, {used:.2f} s CPU ({len(png) // 1000} KB tile)")
+
+
+def vrt_raw_band():
+    """Issue 31, item 7: a VRTRawRasterBand over any local file ingested, and /point then served
+    that file's bytes; a VRT source outside the VRT's folder was read too."""
+    folder = os.path.join(work, "vrt")
+    os.makedirs(folder, exist_ok=True)
+    raw = os.path.join(folder, "raw.vrt")
+    with open(raw, "w") as f:
+        f.write('<VRTDataset rasterXSize="64" rasterYSize="16"><SRS>EPSG:32633</SRS>'
+                '<GeoTransform>500000, 10, 0, 7000000, 0, -10</GeoTransform>'
+                '<VRTRasterBand dataType="Byte" band="1" subClass="VRTRawRasterBand">'
+                f'<SourceFilename relativeToVRT="0">{os.path.abspath(__file__)}</SourceFilename>'
+                '<ImageOffset>0</ImageOffset><PixelOffset>1</PixelOffset><LineOffset>64</LineOffset>'
+                '</VRTRasterBand></VRTDataset>')
+    out = os.path.join(work, "vrt_ds")
+    r = subprocess.run([binary, "ingest", raw, "--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    report("a VRTRawRasterBand over a local file", r.returncode != 0,
+           "ingested" if r.returncode == 0 else f"refused, exit {r.returncode}")
+
+
 # VOXEL_ATTACKS=name,name runs only those (the function names below).
 only = set(filter(None, os.environ.get("VOXEL_ATTACKS", "").split(",")))
 try:
     for attack in (slowloris, header_flood, one_lock, pipelining, lambda: huge_length(10**12, "1e12"),
                    lambda: huge_length(10**9, "1e9"), bad_utf8_name, tiny_fov, idle_keepalive, close_after_error,
                    nul_in_value, broken_tiles, symlinked_dataset, manifest_wrong_type, vanished_folder,
-                   flyover_outlives_client, smuggling):
+                   flyover_outlives_client, smuggling, range_flood, oversized_tile,
+                   vrt_raw_band):
         if server.poll() is not None:
             report("server alive", False, f"exited with {server.returncode}")
             break
