@@ -183,6 +183,18 @@ void read_maps(const json& list, const std::string& source, std::vector<MapPairC
   }
 }
 
+// Strings that reach response headers (the instance name, CORS origins): printable ASCII and
+// bounded, so that no CR/LF splits a header and no value outgrows every response's head.
+constexpr std::size_t kMaxHeaderValue = 256;
+std::string header_value_fault(const std::string& s) {
+  if (s.size() > kMaxHeaderValue)
+    return "is " + std::to_string(s.size()) + " bytes long; at most " + std::to_string(kMaxHeaderValue);
+  for (unsigned char ch : s)
+    if (ch < 0x20 || ch >= 0x7f)
+      return "holds a control or non-ASCII byte (" + std::to_string(ch) + "); it goes into a response header";
+  return "";
+}
+
 void read_cors(ObjectReader r, CorsConfig& c) {
   if (const json* list = r.find("allowed_origins")) {
     const std::string key = r.key_path("allowed_origins");
@@ -191,6 +203,7 @@ void read_cors(ObjectReader r, CorsConfig& c) {
     for (const auto& o : *list) {
       if (!o.is_string()) r.fail(key, "must hold strings, got " + o.dump());
       const std::string s = o.get<std::string>();
+      if (const std::string fault = header_value_fault(s); !fault.empty()) r.fail(key, "an origin " + fault);
       const auto scheme = s.find("://");
       const bool origin = scheme != std::string::npos && scheme > 0 && s.size() > scheme + 3 &&
                           s.find('/', scheme + 3) == std::string::npos;
@@ -218,6 +231,7 @@ ServerConfig config_from_json(const json& j, const std::string& source) {
   r.integer("cache_max_age_s", c.cache_max_age_s, 0, kIntMax);
   r.choice("log_level", c.log_level, {"debug", "info", "warn", "error", "off"});
   r.string("instance", c.instance);
+  if (const std::string fault = header_value_fault(c.instance); !fault.empty()) r.fail("instance", fault);
   if (const json* p = r.find("png")) read_png(ObjectReader(*p, "png", source), c.png, c.notices);
   if (const json* o = r.find("output")) read_output(ObjectReader(*o, "output", source), c.output);
   if (const json* l = r.find("lanes")) read_lanes(ObjectReader(*l, "lanes", source), c.lanes, source);

@@ -149,3 +149,25 @@ TEST(Config, MissingOrBrokenFileIsNamed) {
     EXPECT_NE(std::string(e.what()).find("typo.json"), std::string::npos) << e.what();
   }
 }
+
+// Issue 31: `instance` and the CORS origins go into response headers; a CR/LF in them split a
+// header (and a 100 KB instance name broke every response) on the loader that took any string.
+TEST(Config, StringsThatReachHeadersRefuseControlCharacters) {
+  EXPECT_EQ(error_subject({{"instance", "a\r\nSet-Cookie: x=1"}}), "instance");
+  EXPECT_EQ(error_subject({{"instance", "tab\there"}}), "instance");
+  EXPECT_EQ(error_subject({{"instance", std::string(100000, 'a')}}), "instance");
+  EXPECT_EQ(error_subject({{"instance", "replica-1:8080"}}), "");
+  EXPECT_EQ(error_subject({{"cors", {{"allowed_origins", {"https://a.example\r\nX-Evil: 1"}}}}}),
+            "cors.allowed_origins");
+  EXPECT_EQ(error_subject({{"cors", {{"allowed_origins", {"https://a.example:8443"}}}}}), "");
+  auto subject_of_env = [](const std::string& value) {
+    try {
+      voxel::load_server_config("", env({{"VOXEL_INSTANCE", value}}), {});
+    } catch (const Error& e) {
+      return e.subject();
+    }
+    return std::string();
+  };
+  EXPECT_EQ(subject_of_env("x\ny"), "VOXEL_INSTANCE");
+  EXPECT_EQ(subject_of_env("replica-2"), "");
+}
