@@ -6,6 +6,7 @@ add_library(voxel_ingest
   src/ingest_stages.cpp
   src/partition.cpp
   src/gdal_util.cpp
+  src/vrt_sources.cpp
   src/dem_reader.cpp
   src/grid_resolution.cpp
   src/vertical_unit.cpp

@@ -82,6 +82,50 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
+// Whether a Range value is one the server honours: "bytes=" and at most kMaxRanges ranges; with
+// several, each "A-B" or "A-" in ascending order, none overlapping the one before (a suffix range
+// "-N" only alone: its start depends on the length). Anything else is served whole (RFC 9110
+// 14.2 lets a server ignore Range), so no multipart body is built from thousands of ranges.
+constexpr int kMaxRanges = 4;
+bool honoured_range(const std::string& value) {
+  if (value.rfind("bytes=", 0) != 0) return false;
+  std::string_view rest(value);
+  rest.remove_prefix(6);
+  int count = 0;
+  std::optional<std::uint64_t> previous_end;  // inclusive end of the range before; nullopt: open
+  bool previous_open = false, suffix = false;
+  while (true) {
+    if (++count > kMaxRanges) return false;
+    const auto comma = rest.find(',');
+    std::string_view spec = rest.substr(0, comma);
+    while (!spec.empty() && (spec.front() == ' ' || spec.front() == '\t')) spec.remove_prefix(1);
+    while (!spec.empty() && (spec.back() == ' ' || spec.back() == '\t')) spec.remove_suffix(1);
+    const auto dash = spec.find('-');
+    if (dash == std::string_view::npos) return false;
+    auto number = [](std::string_view d, std::uint64_t& v) {
+      if (d.empty() || d.size() > 18) return false;
+      v = 0;
+      for (char ch : d) {
+        if (ch < '0' || ch > '9') return false;
+        v = v * 10 + std::uint64_t(ch - '0');
+      }
+      return true;
+    };
+    std::uint64_t a = 0, b = 0;
+    const bool has_a = number(spec.substr(0, dash), a), has_b = number(spec.substr(dash + 1), b);
+    if (!has_a && !(dash == 0 && has_b)) return false;
+    if (!has_a) suffix = true;
+    if (has_a && !has_b && dash + 1 != spec.size()) return false;
+    if (has_a && has_b && b < a) return false;
+    if (count > 1 && (suffix || previous_open || !has_a || (previous_end && a <= *previous_end))) return false;
+    previous_open = has_a && !has_b;
+    previous_end = has_b ? std::optional<std::uint64_t>(b) : std::nullopt;
+    if (comma == std::string_view::npos) break;
+    rest.remove_prefix(comma + 1);
+  }
+  return true;
+}
+
 }  // namespace
 
 struct FrontServer::Conn {
@@ -93,6 +137,7 @@ struct FrontServer::Conn {
   std::size_t head_len = 0;  // of the whole head at `pos` (when ready)
   std::uint64_t content_length = 0;
   bool has_body = false;
+  bool body_wait = false;  // head ready, its body arriving in the poll thread (length reserved)
   Clock::time_point deadline;
   bool head_started = false;  // a byte of the next head has arrived
   bool lingering = false;
@@ -386,9 +431,12 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   std::optional<std::uint64_t> length;
   bool chunked = false, bad_length = false;
   std::string transfer_encoding;
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;  // Range lines (offset, length) in u
+  bool honour_range = true;
   std::size_t line_start = head.find('\n');
   while (line_start != std::string_view::npos && line_start < head.size()) {
     std::size_t next = head.find('\n', line_start + 1);
+    const std::size_t line_offset = line_start + 1;
     std::string line(
         head.substr(line_start + 1, (next == std::string_view::npos ? head.size() : next) - line_start - 1));
     line_start = next;
@@ -414,6 +462,10 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
       if (digits) v = std::stoull(value);
       if (!digits || (length && *length != v)) bad_length = true;
       length = v;
+    } else if (name == "range") {
+      // with its newline (the last line's is at `end`, outside `head`)
+      ranges.emplace_back(line_offset, (next == std::string_view::npos ? end : next) + 1 - line_offset);
+      honour_range = honour_range && ranges.size() == 1 && honoured_range(value);
     } else if (name == "transfer-encoding") {
       chunked = true;
       if (!transfer_encoding.empty()) transfer_encoding += ", ";
@@ -448,7 +500,35 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   }
   c.content_length = length.value_or(0);
   c.has_body = chunked || c.content_length > 0;
+  if (!honour_range)  // the head without its Range lines: httplib then serves the whole body
+    for (auto it = ranges.rbegin(); it != ranges.rend(); ++it) {
+      c.in.erase(c.pos + it->first, it->second);
+      c.head_len -= it->second;
+    }
   return HeadState::Ready;
+}
+
+bool FrontServer::body_complete(const Conn& c) const {
+  return !c.has_body || c.unread() >= c.head_len + c.content_length;
+}
+
+bool FrontServer::wait_for_body(Conn& c) {
+  // Chunked bodies (no length known) and bodies past the poller's budget go to a worker.
+  if (body_complete(c) || c.content_length == 0 ||
+      buffered_bodies_ + std::int64_t(c.content_length) > limits_.max_buffered_body_bytes)
+    return false;
+  c.body_wait = true;
+  buffered_bodies_ += std::int64_t(c.content_length);
+  const std::int64_t rate_ms =
+      1000 + std::int64_t(c.content_length) * 1000 / std::max<std::int64_t>(1, limits_.min_body_bytes_per_s);
+  c.deadline = Clock::now() + milliseconds(std::min<std::int64_t>(limits_.body_ms, rate_ms));
+  return true;
+}
+
+void FrontServer::release_body(Conn& c) {
+  if (!c.body_wait) return;
+  c.body_wait = false;
+  buffered_bodies_ -= std::int64_t(c.content_length);
 }
 
 void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
@@ -510,12 +590,24 @@ void FrontServer::poll_loop() {
       } else {
         c->head_started = c->unread() > 0;
         c->deadline = now + milliseconds(c->head_started ? limits_.head_ms : limits_.keep_alive_ms);
+        // A pipelined head whose body has not all arrived (serve() gave it back): its body waits here.
+        if (c->head_started && c->head_len > 0 && check_head(*c) == HeadState::Ready && !wait_for_body(*c)) {
+          {
+            std::lock_guard lock(mutex_);
+            ready_.push_back(std::move(c));
+          }
+          ready_cv_.notify_one();
+          continue;
+        }
       }
       conns.push_back(std::move(c));
     }
     if (stopping_) {
       if (listening) ::close(listen_fd_), listen_fd_ = -1, listening = false;
-      for (auto& c : conns) close_conn(std::move(c));
+      for (auto& c : conns) {
+        release_body(*c);
+        close_conn(std::move(c));
+      }
       conns.clear();
       std::lock_guard lock(mutex_);
       if (returned_.empty()) {
@@ -554,20 +646,32 @@ void FrontServer::poll_loop() {
           close_conn(std::move(conns[i]));
         continue;
       }
-      std::size_t room = limits_.max_head_bytes + 1 - std::min(limits_.max_head_bytes, c.unread());
-      ssize_t n = ::recv(c.fd, sink, std::min(sizeof sink, room + 4), MSG_DONTWAIT);
+      std::size_t room = c.body_wait ? c.head_len + c.content_length - c.unread()
+                                     : limits_.max_head_bytes + 1 - std::min(limits_.max_head_bytes, c.unread()) + 4;
+      ssize_t n = ::recv(c.fd, sink, std::min(sizeof sink, room), MSG_DONTWAIT);
       if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
+        release_body(c);
         close_conn(std::move(conns[i]));
         continue;
       }
       if (n < 0) continue;
       c.in.append(sink, std::size_t(n));
+      if (c.body_wait) {
+        if (!body_complete(c)) continue;
+        release_body(c);
+        {
+          std::lock_guard lock(mutex_);
+          ready_.push_back(std::move(conns[i]));
+        }
+        ready_cv_.notify_one();
+        continue;
+      }
       if (!c.head_started) {
         c.head_started = true;
         c.deadline = Clock::now() + milliseconds(limits_.head_ms);
       }
       HeadState s = check_head(c);
-      if (s == HeadState::Ready) {
+      if (s == HeadState::Ready && !wait_for_body(c)) {
         {
           std::lock_guard lock(mutex_);
           ready_.push_back(std::move(conns[i]));
@@ -581,6 +685,12 @@ void FrontServer::poll_loop() {
       if (!c || after < c->deadline) continue;
       if (c->lingering || !c->head_started) {
         close_conn(std::move(c));  // done lingering, or idle: nothing to answer
+      } else if (c->body_wait) {
+        release_body(*c);
+        answer_early(*c, {408, "body",
+                          "request body did not arrive within body_ms = " + std::to_string(limits_.body_ms) +
+                              " ms or at " + std::to_string(limits_.min_body_bytes_per_s) + " bytes/s",
+                          ""});
       } else {
         answer_early(
             *c,
@@ -642,9 +752,10 @@ void FrontServer::serve(std::unique_ptr<Conn> c) {
       return give_back(std::move(c));
     }
     c->compact();
+    c->head_len = 0;
     HeadState s = check_head(*c);
-    if (s == HeadState::Ready) continue;  // pipelined: the next head is here already
-    return give_back(std::move(c));
+    if (s == HeadState::Ready && body_complete(*c)) continue;  // pipelined: the next request is here already
+    return give_back(std::move(c));                            // the poller waits for the rest of the head or body
   }
 }
 

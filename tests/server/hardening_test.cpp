@@ -287,17 +287,17 @@ TEST(Hardening, FlyoverPlanningCostDoesNotGrowWithPathLength) {
   EXPECT_EQ(r->status, 200) << r->body;
 }
 
-// The flyover's frames would hold the only render slot far longer than the one wait (100000
-// `reference` frames): the slot is seen free within it only if the flyover stopped.
+// The flyover's frames would hold the heavy lane far longer than the one wait (100000
+// `reference` frames): a `high` view (heavy lane) is served within it only if the flyover stopped.
 TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
   Server s([](voxel::ServerConfig& c) {
     make_periodic(c.datasets + "/hills");
-    c.limits.max_concurrent_renders = 1;
-    c.limits.max_queued_renders = 0;
+    c.lanes.heavy.max_cost = 1;  // the flyover's frames (cost 6) run alone in the heavy lane
+    c.lanes.heavy.max_queued = 0;
     c.limits.max_flyover_frames = kLongFlyoverFrames;
   });
   // Frames slow to render but small as PNGs (many per 64 KiB block): only a check before each
-  // frame stops the work soon after the client goes.
+  // frame (or inside it) stops the work soon after the client goes.
   const std::string spec = long_path_spec(kLongFlyoverFrames, "reference", 96, 64);
   {
     Raw r(s.port());
@@ -309,13 +309,13 @@ TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
     ASSERT_NE(first.find("HTTP/1.1 200"), std::string::npos) << first.substr(0, 300);
   }  // disconnect mid-stream
   httplib::Client c("127.0.0.1", s.port());
-  const std::string view = "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=64&height=48&quality=fast";
+  const std::string view = "/v1/render?dataset=hills&x=150&y=190&alt=150&pitch=-20&width=64&height=48&quality=high";
   int status = 0;
   EXPECT_TRUE(voxel::test::wait_until([&] {
     auto res = c.Get(view.c_str());
     status = res ? res->status : -1;
     return status == 200;
-  })) << "the flyover of a gone client still holds the only render slot (last status "
+  })) << "the flyover of a gone client still holds the heavy lane (last status "
       << status << ")";
 }
 
