@@ -10,6 +10,7 @@ add_library(voxel_codec
   src/format.cpp
   src/png.cpp
   src/png_fast.cpp
+  src/png_filter.cpp
   src/png_libpng.cpp
   src/jpeg.cpp
   src/webp.cpp

@@ -14,6 +14,8 @@ std::vector<std::uint8_t> encode_with(const Img& image, const PngOptions& o) {
   switch (o.encoder) {
     case PngEncoder::fast:
       return encode_png(image, o.level, o.threads);
+    case PngEncoder::filtered:
+      return encode_png_filtered(image, o.level, o.threads);
     case PngEncoder::libpng:
       return encode_png_libpng(image, o.level, false);
     case PngEncoder::libpng_unfiltered:

@@ -1,6 +1,7 @@
 // PNG writing without libpng: signature, IHDR, one IDAT holding a zlib stream, IEND; CRCs by
-// libdeflate_crc32. Every row uses filter 0 (none): on these views the other filters cost more
-// time than they save.
+// libdeflate_crc32. Views use filter 0 (none) on every row: on them the other filters cost more
+// time than they save. Dataset tiles (smooth heights, shaded colours) use one filter for the whole
+// image, the one png_filter.hpp's choose_filter() estimates smallest.
 //
 // The zlib stream: at level 1 (the server's default), ISA-L's igzip (isal_deflate_stateless) in
 // parts of whole rows made at once and joined (as parallel encoders such as pigz do): every part
@@ -16,6 +17,7 @@
 #include <cstring>
 #include <memory>
 
+#include "png_filter.hpp"
 #include "voxel/codec/codec.hpp"
 #include "voxel/core/block_pool.hpp"
 #include "voxel/core/error.hpp"
@@ -128,6 +130,9 @@ void deflate_part_isal(const std::uint8_t* begin, std::size_t n, bool last, Buff
   out.resize(s.total_out);
 }
 
+// choose_filter() looks at every 8th row: a tenth of the time of one filter pass over the image.
+constexpr int kFilterSampleStep = 8;
+
 // Below this many bytes of scanlines one stream on one core is as fast.
 constexpr std::size_t kParallelBytes = std::size_t(1) << 20;
 
@@ -208,37 +213,64 @@ std::vector<std::uint8_t> assemble(int w, int h, int bit_depth, int color_type, 
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_png(const Image& image, int level, int threads) {
+namespace {
+
+// Rows of n bytes each (the image's samples as PNG orders them) as scanlines: "none" on every row,
+// or with `choose`, the one filter of choose_filter() on every row.
+void scanlines(const std::uint8_t* raw, std::size_t n, int h, int bpp, bool choose, Buffer& rows) {
+  rows.resize((n + 1) * std::size_t(h));
+  const PngFilter f = choose ? choose_filter(raw, n, h, bpp, kFilterSampleStep) : PngFilter::none;
+  for (int r = 0; r < h; ++r) {
+    std::uint8_t* out = &rows[std::size_t(r) * (n + 1)];
+    const std::uint8_t* cur = raw + std::size_t(r) * n;
+    out[0] = std::uint8_t(f);
+    if (f == PngFilter::none)
+      std::memcpy(out + 1, cur, n);
+    else
+      filter_row(f, cur, r > 0 ? cur - n : nullptr, n, bpp, out + 1);
+  }
+}
+
+std::vector<std::uint8_t> encode_rgb(const Image& image, int level, int threads, bool choose) {
   const std::size_t stride = std::size_t(image.width) * 3;
   if (image.width < 1 || image.height < 1 || image.rgb.size() != stride * image.height)
     throw Error("png", "image has no pixels or a wrong buffer size");
   Buffer rows;
-  rows.resize((stride + 1) * image.height);
-  for (int r = 0; r < image.height; ++r) {
-    rows[r * (stride + 1)] = 0;
-    std::memcpy(&rows[r * (stride + 1) + 1], image.rgb.data() + r * stride, stride);
-  }
+  scanlines(image.rgb.data(), stride, image.height, 3, choose, rows);
   return assemble(image.width, image.height, 8, 2, rows, stride + 1, level, threads);
 }
 
-std::vector<std::uint8_t> encode_png(const GreyImage& image, int level, int threads) {
+std::vector<std::uint8_t> encode_grey(const GreyImage& image, int level, int threads, bool choose) {
   if (image.bits != 8 && image.bits != 16) throw Error("png", "grey image bits must be 8 or 16");
   if (image.width < 1 || image.height < 1 || image.value.size() != std::size_t(image.width) * image.height)
     throw Error("png", "image has no pixels or a wrong buffer size");
   const int bytes = image.bits / 8;
   const std::size_t stride = std::size_t(image.width) * bytes;
-  Buffer rows;
-  rows.resize((stride + 1) * image.height);
-  for (int r = 0; r < image.height; ++r) {
-    std::uint8_t* p = &rows[r * (stride + 1)];
-    *p++ = 0;
-    const std::uint16_t* v = image.value.data() + std::size_t(r) * image.width;
-    for (int c = 0; c < image.width; ++c) {
-      if (bytes == 2) *p++ = std::uint8_t(v[c] >> 8);  // PNG samples are big-endian
-      *p++ = std::uint8_t(bytes == 2 ? v[c] : std::min<std::uint16_t>(v[c], 255));
-    }
+  Buffer raw;
+  raw.resize(stride * image.height);
+  std::uint8_t* p = raw.data();
+  for (const std::uint16_t v : image.value) {
+    if (bytes == 2) *p++ = std::uint8_t(v >> 8);  // PNG samples are big-endian
+    *p++ = std::uint8_t(bytes == 2 ? v : std::min<std::uint16_t>(v, 255));
   }
+  Buffer rows;
+  scanlines(raw.data(), stride, image.height, bytes, choose, rows);
   return assemble(image.width, image.height, image.bits, 0, rows, stride + 1, level, threads);
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_png(const Image& image, int level, int threads) {
+  return encode_rgb(image, level, threads, false);
+}
+std::vector<std::uint8_t> encode_png(const GreyImage& image, int level, int threads) {
+  return encode_grey(image, level, threads, false);
+}
+std::vector<std::uint8_t> encode_png_filtered(const Image& image, int level, int threads) {
+  return encode_rgb(image, level, threads, true);
+}
+std::vector<std::uint8_t> encode_png_filtered(const GreyImage& image, int level, int threads) {
+  return encode_grey(image, level, threads, true);
 }
 
 }  // namespace voxel::codec

@@ -193,14 +193,6 @@ std::unique_ptr<WorkDem> materialise_dem(const IngestOptions& o, const DemSource
   return work;
 }
 
-// Mostly-nodata tiles are long runs of code 0 that zlib packs well unfiltered, and libpng's
-// adaptive filter choice was a large share of the CPU time on the mostly-nodata benchmark DEM
-// (docs/ingest.md): skip it when most samples are nodata (dense DEMs keep the adaptive filters).
-void choose_tile_encoding(DatasetWriter& writer, const WorkDem& work) {
-  if (2 * work.nodata() > std::int64_t(work.width()) * work.height())
-    writer.set_png_options({codec::PngEncoder::libpng_unfiltered, 1});
-}
-
 // The periodic wrap corrections of heights and imagery, fitted once from the edge rows; both
 // fixes do nothing for a non-periodic map. Rows are fixed one by one, columns from the fixed
 // edge rows.
@@ -512,7 +504,6 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   const std::string work_dir = writer->temp_dir() + "/.work";
   report(0.05, "read");
   auto work = materialise_dem(o, src, work_dir);
-  choose_tile_encoding(*writer, *work);
 
   // 3.-4. The wrap corrections, then the height range and the codes.
   const WrapFix wrap = fit_wrap(o, *work, src.grid, color);

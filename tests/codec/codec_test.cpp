@@ -4,9 +4,11 @@
 // 33.3 / 33.1); the tests ask 29 dB at 85 and that quality orders the error.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <tuple>
 
 #include "temp_dir.hpp"
@@ -115,6 +117,58 @@ TEST(Png, LevelOneDecodesExactlyAlsoWhereRowsDoNotCompress) {
         EXPECT_GT(bytes.size(), image->rgb.size()) << "noise is stored";
       }
     }
+}
+
+// Dataset tiles' encoder (one filter per image, chosen from a sample of rows): images made so that
+// each filter wins (a row ramp: sub; a column ramp: up; a smooth surface: average or paeth; noise:
+// none) decode exactly at 8-bit RGB and 8- and 16-bit grey, at edge sizes (1 pixel wide, 1 row),
+// and pass pngcheck; on smooth terrain the filter makes the file smaller than "none".
+TEST(Png, OneFilterPerImageDecodesExactlyAndPassesPngcheck) {
+  ASSERT_TRUE(have_pngcheck()) << "pngcheck is not installed (scripts/deps.sh installs it)";
+  test::TempDir dir;
+  std::uint32_t seed = 27;
+  auto noise = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return seed >> 16;
+  };
+  using Surface = std::function<int(int, int)>;
+  const std::vector<std::pair<const char*, Surface>> surfaces = {
+      {"row_ramp", [](int c, int) { return c * 37; }},
+      {"column_ramp", [](int, int r) { return r * 53; }},
+      {"smooth", [](int c, int r) { return int(20000 + 9000 * std::sin(c * 0.05) * std::cos(r * 0.04)); }},
+      {"noise", [&](int, int) { return int(noise()); }},
+  };
+  int checked = 0;
+  for (const auto& [name, z] : surfaces)
+    for (auto [w, h] : {std::pair{256, 256}, std::pair{1, 40}, std::pair{40, 1}, std::pair{3, 3}}) {
+      GreyImage g16{.width = w, .height = h, .bits = 16}, g8{.width = w, .height = h, .bits = 8};
+      Image rgb(w, h);
+      for (int r = 0; r < h; ++r)
+        for (int c = 0; c < w; ++c) {
+          const int v = z(c, r);
+          g16.value.push_back(std::uint16_t(v));
+          g8.value.push_back(std::uint16_t(v & 255));
+          std::uint8_t* p = rgb.pixel(c, r);
+          p[0] = std::uint8_t(v), p[1] = std::uint8_t(v >> 3), p[2] = std::uint8_t(255 - (v >> 5));
+        }
+      const std::string base = dir / (std::string(name) + "_" + std::to_string(w) + "x" + std::to_string(h));
+      write_bytes(base + "_16.png", codec::encode_png_filtered(g16));
+      write_bytes(base + "_8.png", codec::encode_png_filtered(g8));
+      write_bytes(base + "_rgb.png", codec::encode_png_filtered(rgb));
+      EXPECT_EQ(read_png_grey(base + "_16.png").value, g16.value) << base;
+      EXPECT_EQ(read_png_grey(base + "_8.png").value, g8.value) << base;
+      EXPECT_EQ(read_png_rgb(base + "_rgb.png").rgb, rgb.rgb) << base;
+      for (const char* suffix : {"_16.png", "_8.png", "_rgb.png"})
+        EXPECT_EQ(std::system(("pngcheck -q " + base + suffix + " >/dev/null").c_str()), 0) << base << suffix;
+      ++checked;
+    }
+  EXPECT_EQ(checked, 16);
+  // A real terrain's heights: filtered against unfiltered, the same deflate (level 1).
+  auto terrain = test::hills_terrain(256);
+  const auto tile = terrain->tile(0, 0, 0);
+  GreyImage heights{.width = tile->w, .height = tile->h, .bits = 16};
+  heights.value.assign(tile->code.begin(), tile->code.end());
+  EXPECT_LT(codec::encode_png_filtered(heights).size(), codec::encode_png(heights).size() * 0.9);
 }
 
 TEST(Png, CorruptingOneByteIsCaughtByTheCrc) {

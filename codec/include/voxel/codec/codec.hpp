@@ -48,6 +48,10 @@ std::vector<std::uint8_t> encode(const Image& image, ImageFormat format, const E
 // parts by zlib, the last by libdeflate. The same pixels every way.
 std::vector<std::uint8_t> encode_png(const Image& image, int level = 1, int threads = 1);
 std::vector<std::uint8_t> encode_png(const GreyImage& image, int level = 1, int threads = 1);  // bits 8 or 16
+// The same with one PNG filter on every row instead of "none": the filter (sub, up, average or
+// paeth, or none) whose output has the smallest sum of absolute bytes over a sample of the rows.
+std::vector<std::uint8_t> encode_png_filtered(const Image& image, int level = 1, int threads = 1);
+std::vector<std::uint8_t> encode_png_filtered(const GreyImage& image, int level = 1, int threads = 1);
 // 4:2:0 chroma, TurboJPEG's fast DCT. With threads > 1 and an image of 128 K pixels or more, strips
 // of whole MCU rows are encoded at once and joined with restart markers (a standard baseline JPEG
 // that decodes to exactly the pixels of the one-strip encoding).

@@ -1,8 +1,10 @@
 #pragma once
 // The one PNG path: every PNG the project writes (views over HTTP and from the CLI, dataset tiles,
-// flyover frames) is made here, by one of two encoders picked by PngOptions::encoder:
+// flyover frames) is made here, by one of the encoders picked by PngOptions::encoder:
 //   fast                ISA-L at level 1, else libdeflate (zlib for parts), filter "none" on every
 //                       row, parts of whole rows deflated at once with threads > 1 (codec.hpp)
+//   filtered            the same deflate, with one filter for the whole image chosen from a sample
+//                       of its rows (codec.hpp's encode_png_filtered; dataset tiles)
 //   libpng              libpng with zlib at `level` and libpng's adaptive filter choice per row
 //   libpng_unfiltered   the same with filter "none" (long runs of one code pack well unfiltered)
 // Every encoder gives a standard PNG that decodes to the same pixels; the bytes differ.
@@ -14,7 +16,7 @@
 
 namespace voxel::codec {
 
-enum class PngEncoder { fast, libpng, libpng_unfiltered };
+enum class PngEncoder { fast, filtered, libpng, libpng_unfiltered };
 
 struct PngOptions {
   PngEncoder encoder = PngEncoder::libpng;

@@ -22,8 +22,9 @@ class DatasetWriter {
   DatasetWriter& operator=(const DatasetWriter&) = delete;
 
   const std::string& temp_dir() const { return temp_dir_; }
-  // Tile PNG encoding; libpng at zlib level 1 by default: tiles are decoded once into the cache,
-  // so their size matters less than the time to write them (docs/ingest.md).
+  // Tile PNG encoding: by default ISA-L at level 1 with one filter per tile (codec's `filtered`):
+  // tiles are decoded once into the store, so their size matters less than the time to write
+  // them (docs/ingest.md, "Where ingest time goes").
   void set_png_options(const codec::PngOptions& options) { png_ = options; }
   // heights: bits as in the manifest; colors: RGB. Both must be the tile's expected size.
   void write_tile(int level, int tx, int ty, const GreyImage& heights, const Image& colors);
@@ -36,7 +37,7 @@ class DatasetWriter {
   std::string target_, temp_dir_;
   Manifest manifest_;
   bool overwrite_, committed_ = false;
-  codec::PngOptions png_{codec::PngEncoder::libpng, 1};
+  codec::PngOptions png_{codec::PngEncoder::filtered, 1};
 };
 
 }  // namespace voxel
