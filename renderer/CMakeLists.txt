@@ -6,6 +6,7 @@ add_library(voxel_renderer
   src/slot_file.cpp
   src/tile_store.cpp
   src/texel_store.cpp
+  src/texel_store_writer.cpp
   src/map_pair.cpp
   src/pyramid.cpp
   src/dataset.cpp

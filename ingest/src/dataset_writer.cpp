@@ -70,6 +70,12 @@ void DatasetWriter::write_tile(int level, int tx, int ty, const GreyImage& heigh
   if (ec) throw Error(temp_dir_, "cannot create tile folders: " + ec.message());
   codec::write_png(hp, heights, png_);
   codec::write_png(cp, colors, png_);
+  if (texels_) texels_->write(level, tx, ty, heights.value.data(), colors.rgb.data(), w, h);
+}
+
+void DatasetWriter::write_texel_store(const Manifest& elevation) {
+  texels_ = std::make_unique<TexelStoreWriter>(temp_dir_, elevation.info(""));
+  if (!texels_->usable()) texels_.reset();
 }
 
 void DatasetWriter::write_file(const std::string& relative_path, const std::string& content) {
@@ -88,6 +94,7 @@ void DatasetWriter::commit(const Manifest& final_manifest) {
   // are not are written as U+FFFD, so that the manifest is valid JSON (the fuzzer's find: a DEM
   // whose CRS name is binary took the whole ingest down at its last step).
   write_file("manifest.json", manifest_.to_json().dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  if (texels_) texels_->finish();  // names the manifest just written
   std::error_code ec;
   std::string old;
   if (fs::exists(target_)) {

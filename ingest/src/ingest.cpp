@@ -376,9 +376,8 @@ struct Elevation {
   std::int64_t voids = 0, enclosed_voids = 0;  // before filling; of which valid data encloses
 };
 
-// The manifest's keys beyond the grid: docs/design.md's, the rest in extra.
-void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const ColorPlan& color, const Elevation& e,
-              const WrapFix& wrap, double max_error_m) {
+// The manifest's height codes (docs/design.md), known before any tile is written.
+void set_elevation(Manifest& m, const IngestOptions& o, const Elevation& e) {
   m.scale = e.q.scale;
   m.offset = e.q.offset;
   m.min_m = e.range.min_m;
@@ -387,6 +386,11 @@ void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const C
   m.nodata_samples = e.nodata_samples;
   if (e.nodata_samples > 0) m.nodata_code = 0;
   m.nodata_as = o.nodata_as == NodataAs::sea ? "sea" : "void";
+}
+
+// The manifest's keys beyond the grid and the height codes: docs/design.md's, the rest in extra.
+void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const ColorPlan& color, const Elevation& e,
+              const WrapFix& wrap, double max_error_m) {
   auto& x = m.extra;
   const Grid& grid = src.grid;
   if (!grid.wkt.empty()) x["crs"] = {{"wkt", grid.wkt}, {"epsg", grid.epsg}};
@@ -517,7 +521,9 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   if (color.use_ramp) color.ramp = color.ramp.resolved(e.range.min_m, e.range.max_m);
   report(0.2, "range");
 
-  // 5. The strips, into every level's tiles.
+  // 5. The strips, into every level's tiles (and the texel store, so that first views decode nothing).
+  set_elevation(m, o, e);
+  writer->write_texel_store(m);
   PyramidWriter pyramid(*writer, m, e.q, o.lod_height);
   write_strips(o, src.grid, *work, wrap, color, strip_shading(o, src.grid, e.range), e.range, pyramid, report);
   work.reset();

@@ -1,6 +1,5 @@
 #include "voxel/render/dataset.hpp"
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -204,12 +203,7 @@ class DatasetTerrain final : public Terrain {
     if (!cache_) cache_ = std::make_shared<TileCache>();
     // The fast store is made from exactly this manifest file: a re-ingested dataset (a new
     // manifest inode or mtime) never reads an old store.
-    struct stat st {};
-    std::string manifest_id = "0";
-    if (::stat((fs::path(dir_) / "manifest.json").c_str(), &st) == 0)
-      manifest_id = std::to_string(st.st_ino) + "." + std::to_string(st.st_mtim.tv_sec) + "." +
-                    std::to_string(st.st_mtim.tv_nsec);
-    store_key_ = info_.version + "|" + manifest_id;
+    store_key_ = TileStore::version_key(dir_, info_.version);
     store_dir_ = TileStore::folder_for(dir_);
     stores_ = std::vector<PerLevel<TileStore>>(std::size_t(info_.levels));
     texel_stores_ = std::vector<PerLevel<TexelStore>>(std::size_t(info_.levels));

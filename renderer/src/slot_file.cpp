@@ -19,14 +19,21 @@ namespace {
 constexpr std::uint64_t kHeaderBytes = 4096;
 constexpr std::uint32_t kFilled = 0x600D7115;
 
-struct Header {
+}  // namespace
+
+struct SlotHeader {
   char magic[8];
   std::uint32_t level, tiles_x, tiles_y, tile_size, bits, reserved;
   char version[64];
   std::uint64_t check;  // FNV-1a of everything above
 };
 
-std::uint64_t header_check(const Header& h) { return fnv1a(&h, offsetof(Header, check)); }
+namespace {
+
+std::uint64_t header_check(const SlotHeader& h) { return fnv1a(&h, offsetof(SlotHeader, check)); }
+
+// Keys over 63 bytes are stored as their hash.
+std::string stored_key(std::string key) { return key.size() > 63 ? hex16(fnv1a(key)) : key; }
 
 bool pread_all(int fd, void* buf, std::size_t n, std::uint64_t off) {
   auto* p = static_cast<char*>(buf);
@@ -95,31 +102,40 @@ SlotFile::SlotFile(const std::string& dir, const std::string& name, const char (
   slot_bytes_ = (std::uint64_t(tile_size_) * tile_size_ * bytes_per_sample + 4095) / 4096 * 4096;
   const std::uint64_t records = std::uint64_t(tiles_x_) * tiles_y_ * sizeof(SlotRecord);
   data_offset_ = kHeaderBytes + (records + 4095) / 4096 * 4096;
-  if (version_key.size() > 63) version_key = hex16(fnv1a(version_key));
-  open_or_rebuild(magic, version_key);
+  open_or_rebuild(magic, stored_key(std::move(version_key)));
 }
 
 SlotFile::~SlotFile() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+SlotHeader SlotFile::header(const char (&magic)[9], const std::string& version_key) const {
+  SlotHeader h{};
+  std::memcpy(h.magic, magic, 8);
+  h.level = std::uint32_t(level_);
+  h.tiles_x = std::uint32_t(tiles_x_);
+  h.tiles_y = std::uint32_t(tiles_y_);
+  h.tile_size = std::uint32_t(tile_size_);
+  h.bits = std::uint32_t(bits_);
+  std::memcpy(h.version, version_key.data(), std::min(version_key.size(), sizeof h.version - 1));
+  h.check = header_check(h);
+  return h;
+}
+
+bool SlotFile::rekey(const char (&magic)[9], std::string version_key) {
+  const SlotHeader h = header(magic, stored_key(std::move(version_key)));
+  return fd_ >= 0 && pwrite_all(fd_, &h, sizeof h, 0);
+}
+
 bool SlotFile::open_or_rebuild(const char (&magic)[9], const std::string& version_key) {
-  Header want{};
-  std::memcpy(want.magic, magic, 8);
-  want.level = std::uint32_t(level_);
-  want.tiles_x = std::uint32_t(tiles_x_);
-  want.tiles_y = std::uint32_t(tiles_y_);
-  want.tile_size = std::uint32_t(tile_size_);
-  want.bits = std::uint32_t(bits_);
-  std::memcpy(want.version, version_key.data(), version_key.size());
-  want.check = header_check(want);
+  const SlotHeader want = header(magic, version_key);
   const std::uint64_t size = file_bytes();
 
   // O_NOFOLLOW: a store file that is a link (to a crafted store, to a file to overwrite) is never
   // read or written through; it is replaced by a fresh file below.
   int fd = ::open(path_.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW);
   if (fd >= 0) {
-    Header have{};
+    SlotHeader have{};
     struct stat st {};
     if (pread_all(fd, &have, sizeof have, 0) && std::memcmp(&have, &want, sizeof have) == 0 && ::fstat(fd, &st) == 0 &&
         std::uint64_t(st.st_size) == size) {

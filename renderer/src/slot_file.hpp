@@ -39,6 +39,8 @@ class SlotChecksum {
   std::size_t fill_ = 0;
 };
 
+struct SlotHeader;  // the file's first bytes (slot_file.cpp)
+
 struct SlotRecord {
   std::uint32_t state;
   std::uint16_t w, h;
@@ -62,6 +64,9 @@ class SlotFile {
   SlotFile& operator=(const SlotFile&) = delete;
 
   bool usable() const { return fd_ >= 0; }
+  // Stamps the header with another version key (a writer that made the file before the key was
+  // known: ingest, texel_store_writer.hpp); false when the header could not be written.
+  bool rekey(const char (&magic)[9], std::string version_key);
   int fd() const { return fd_; }
   const std::string& path() const { return path_; }
   int tiles_x() const { return tiles_x_; }
@@ -84,6 +89,7 @@ class SlotFile {
 
  private:
   bool open_or_rebuild(const char (&magic)[9], const std::string& version_key);
+  SlotHeader header(const char (&magic)[9], const std::string& version_key) const;
   void no_readahead() const;
   std::string path_;
   int level_, tiles_x_, tiles_y_, tile_size_, bits_;

@@ -42,26 +42,28 @@ void fill_code_max(PackedTile& tile) {
 
 namespace {
 
-PackedTile pack_texels(const Tile& tile, const TexelMap& map) {
+// rgb: 3 bytes a sample.
+PackedTile pack_texels(const std::uint16_t* code, const std::uint8_t* rgb, int w, int h, const TexelMap& map) {
   PackedTile p;
-  p.w = tile.w;
-  p.h = tile.h;
-  const std::size_t n = tile.code.size();
+  p.w = w;
+  p.h = h;
+  const std::size_t n = std::size_t(w) * h;
+  auto color = [rgb](std::size_t k) { return pack_rgb({rgb[3 * k], rgb[3 * k + 1], rgb[3 * k + 2]}); };
   std::shared_ptr<Texel[]> storage = make_block_array<Texel>(n);  // huge pages, reused blocks
   p.texel = storage;
   Texel* out = storage.get();
   if (map.nodata < 0 && !map.has_sea) {  // the common case, in a loop of its own
-    for (std::size_t k = 0; k < n; ++k) out[k] = {pack_rgb(tile.color[k]), float(tile.code[k])};
+    for (std::size_t k = 0; k < n; ++k) out[k] = {color(k), float(code[k])};
     return p;
   }
   for (std::size_t k = 0; k < n; ++k) {
-    const int code = tile.code[k];
-    if (code == map.nodata) {
+    const int c = code[k];
+    if (c == map.nodata) {
       out[k] = map.nodata_sea ? Texel{pack_rgb(map.water), map.sea_code} : Texel{0, kNoTerrainCode};
-    } else if (map.has_sea && float(code) < map.sea_code) {
-      out[k] = {pack_rgb(water_color(map.water, (map.sea_code - code) * map.metres_per_code)), map.sea_code};
+    } else if (map.has_sea && float(c) < map.sea_code) {
+      out[k] = {pack_rgb(water_color(map.water, (map.sea_code - c) * map.metres_per_code)), map.sea_code};
     } else {
-      out[k] = {pack_rgb(tile.color[k]), float(code)};
+      out[k] = {color(k), float(c)};
     }
   }
   return p;
@@ -70,7 +72,12 @@ PackedTile pack_texels(const Tile& tile, const TexelMap& map) {
 }  // namespace
 
 PackedTile pack_tile(const Tile& tile, const TexelMap& map) {
-  PackedTile p = pack_texels(tile, map);
+  static_assert(sizeof(Rgb) == 3);  // tile.color read as bytes
+  return pack_tile(tile.code.data(), reinterpret_cast<const std::uint8_t*>(tile.color.data()), tile.w, tile.h, map);
+}
+
+PackedTile pack_tile(const std::uint16_t* code, const std::uint8_t* rgb, int w, int h, const TexelMap& map) {
+  PackedTile p = pack_texels(code, rgb, w, h, map);
   fill_code_max(p);
   return p;
 }

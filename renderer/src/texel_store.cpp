@@ -18,12 +18,17 @@ std::string map_key(const TexelMap& m) {
   return buf;
 }
 
+constexpr char kMagic[9] = "VOXTX001";
+
 }  // namespace
 
 TexelStore::TexelStore(const std::string& dir, int level, const TerrainInfo& info, const TexelMap& map,
                        const std::string& version_key)
-    : file_(std::make_unique<SlotFile>(dir, "L" + std::to_string(level) + ".texels", "VOXTX001", level, info,
-                                       version_key + "|" + map_key(map), sizeof(Texel))) {}
+    : file_(std::make_unique<SlotFile>(dir, "L" + std::to_string(level) + ".texels", kMagic, level, info,
+                                       version_key + "|" + map_key(map), sizeof(Texel))),
+      map_key_(map_key(map)) {}
+
+bool TexelStore::rekey(const std::string& version_key) { return file_->rekey(kMagic, version_key + "|" + map_key_); }
 
 TexelStore::~TexelStore() = default;
 

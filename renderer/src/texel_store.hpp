@@ -30,12 +30,15 @@ class TexelStore {
   // Tile (tx, ty)'s texels; null when not stored yet or corrupt (a repair: the caller packs the
   // decoded tile and writes it again).
   std::shared_ptr<const PackedTile> read(int tx, int ty);
-  // Stores a packed tile (best effort, as the tile store).
+  // Stores a packed tile (best effort, as the tile store). Thread-safe for distinct tiles.
   void write(int tx, int ty, const PackedTile& tile);
+  // The file made for `version_key` from now on (texel_store_writer.hpp); false when not stamped.
+  bool rekey(const std::string& version_key);
   TileStoreStats stats() const;
 
  private:
   std::unique_ptr<SlotFile> file_;
+  std::string map_key_;
 };
 
 }  // namespace voxel

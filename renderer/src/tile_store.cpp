@@ -1,6 +1,7 @@
 // The decoded tiles' store (see tile_store.hpp), on the level files of slot_file.hpp.
 #include "voxel/render/tile_store.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -38,6 +39,15 @@ std::string TileStore::folder_for(const std::string& dataset_dir) {
   if (writable_dir(shared)) return shared.string();
   shared = fs::path("/tmp") / "voxel-tilestore" / hex16(fnv1a(abs));
   return writable_dir(shared) ? shared.string() : "";
+}
+
+std::string TileStore::version_key(const std::string& dataset_dir, const std::string& manifest_hash) {
+  struct stat st {};
+  std::string manifest_id = "0";
+  if (::stat((fs::path(dataset_dir) / "manifest.json").c_str(), &st) == 0)
+    manifest_id =
+        std::to_string(st.st_ino) + "." + std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec);
+  return manifest_hash + "|" + manifest_id;
 }
 
 TileStore::TileStore(std::string dir, int level, const TerrainInfo& info, std::string version_key)

@@ -14,6 +14,7 @@ add_executable(test_ingest
   fill_rule_test.cpp
   imagery_stretch_test.cpp
   resolution_test.cpp
+  texel_store_test.cpp
 )
 target_link_libraries(test_ingest PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
 gtest_discover_tests(test_ingest PROPERTIES LABELS "ingest" DISCOVERY_TIMEOUT 60)

@@ -3,11 +3,13 @@
 // the target, renamed into place by commit(), so an interrupted writer never leaves a half dataset
 // under the real name. Ingest is the only writer of datasets; the renderer reads them
 // (voxel/render/dataset.hpp).
+#include <memory>
 #include <string>
 
 #include "voxel/codec/png.hpp"
 #include "voxel/core/image.hpp"
 #include "voxel/render/dataset.hpp"
+#include "voxel/render/texel_store_writer.hpp"
 
 namespace voxel {
 
@@ -26,7 +28,12 @@ class DatasetWriter {
   // tiles are decoded once into the store, so their size matters less than the time to write
   // them (docs/ingest.md, "Where ingest time goes").
   void set_png_options(const codec::PngOptions& options) { png_ = options; }
+  // From now on every tile is also packed into the dataset's texel store (texel_store_writer.hpp),
+  // under the height codes of `elevation` (the manifest as it will be committed: scale, offset,
+  // nodata), so that the dataset's first views read no PNG.
+  void write_texel_store(const Manifest& elevation);
   // heights: bits as in the manifest; colors: RGB. Both must be the tile's expected size.
+  // Thread-safe for distinct tiles.
   void write_tile(int level, int tx, int ty, const GreyImage& heights, const Image& colors);
   // Writes an extra file (relative path) into the dataset, e.g. "level0.vrt".
   void write_file(const std::string& relative_path, const std::string& content);
@@ -38,6 +45,7 @@ class DatasetWriter {
   Manifest manifest_;
   bool overwrite_, committed_ = false;
   codec::PngOptions png_{codec::PngEncoder::filtered, 1};
+  std::unique_ptr<TexelStoreWriter> texels_;
 };
 
 }  // namespace voxel

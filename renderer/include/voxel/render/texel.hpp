@@ -68,6 +68,8 @@ struct TexelMap {
 TexelMap texel_map(const TerrainInfo& info, std::optional<double> sea_level_m, Rgb water);
 
 PackedTile pack_tile(const Tile& tile, const TexelMap& map = {});
+// The same from w x h codes and RGB bytes (3 a sample), row-major: a tile not yet in a Tile.
+PackedTile pack_tile(const std::uint16_t* code, const std::uint8_t* rgb, int w, int h, const TexelMap& map);
 
 // The packed form of a tile under a map: made on first use, shared by every render while the
 // tile lives (one packed form per map in use). Thread-safe.

@@ -46,6 +46,9 @@ class TileStore {
 
   // The folder for a dataset's store (see above); "" when disabled.
   static std::string folder_for(const std::string& dataset_dir);
+  // The version key of a dataset's stores: `manifest_hash` (of manifest.json's bytes) with the
+  // manifest file's inode and mtime.
+  static std::string version_key(const std::string& dataset_dir, const std::string& manifest_hash);
 
  private:
   std::unique_ptr<SlotFile> file_;
