@@ -68,7 +68,6 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   const std::string work_dir = writer->temp_dir() + "/.work";
   report(0.05, "read");
   auto work = materialise_dem(o, src, work_dir);
-  choose_tile_encoding(*writer, mostly_nodata(work->nodata(), src.grid));
 
   // 3.-4. The wrap corrections, then the height range and the codes.
   const WrapFix wrap = fit_wrap(o, *work, src.grid, color);
@@ -82,7 +81,9 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   if (color.use_ramp) color.ramp = color.ramp.resolved(e.range.min_m, e.range.max_m);
   report(0.2, "range");
 
-  // 5. The strips, into every level's tiles.
+  // 5. The strips, into every level's tiles (and the texel store, so that first views decode nothing).
+  set_elevation(m, o, e);
+  writer->write_texel_store(m);
   PyramidWriter pyramid(*writer, m, e.q, o.lod_height);
   write_strips(o, src.grid, *work, wrap, color, strip_shading(o, src.grid, e.range), e.range, pyramid, report, 0,
                src.grid.height);

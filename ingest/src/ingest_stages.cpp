@@ -196,15 +196,8 @@ std::unique_ptr<WorkDem> materialise_dem(const IngestOptions& o, const DemSource
   return work;
 }
 
-// Mostly-nodata tiles are long runs of code 0 that zlib packs well unfiltered, and libpng's
-// adaptive filter choice was a large share of the CPU time on the mostly-nodata benchmark DEM
-// (docs/ingest.md): skip it when most samples are nodata (dense DEMs keep the adaptive filters).
 bool mostly_nodata(std::int64_t nodata_samples, const Grid& grid) {
   return 2 * nodata_samples > std::int64_t(grid.width) * grid.height;
-}
-
-void choose_tile_encoding(DatasetWriter& writer, bool mostly_nodata) {
-  if (mostly_nodata) writer.set_png_options({codec::PngEncoder::libpng_unfiltered, 1});
 }
 
 // The column fix of one channel from its two top and two bottom rows (each row-fixed first).
@@ -338,9 +331,7 @@ nlohmann::json source_list(const IngestOptions& o, const ColorPlan& color) {
   return sources;
 }
 
-// The manifest's keys beyond the grid: docs/design.md's, the rest in extra.
-void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const ColorPlan& color, const Elevation& e,
-              const WrapFix& wrap, double max_error_m) {
+void set_elevation(Manifest& m, const IngestOptions& o, const Elevation& e) {
   m.scale = e.q.scale;
   m.offset = e.q.offset;
   m.min_m = e.range.min_m;
@@ -349,6 +340,11 @@ void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const C
   m.nodata_samples = e.nodata_samples;
   if (e.nodata_samples > 0) m.nodata_code = 0;
   m.nodata_as = o.nodata_as == NodataAs::sea ? "sea" : "void";
+}
+
+void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const ColorPlan& color, const Elevation& e,
+              const WrapFix& wrap, double max_error_m) {
+  set_elevation(m, o, e);
   auto& x = m.extra;
   const Grid& grid = src.grid;
   if (!grid.wkt.empty()) x["crs"] = {{"wkt", grid.wkt}, {"epsg", grid.epsg}};

@@ -104,9 +104,8 @@ std::unique_ptr<DatasetWriter> open_writer(const IngestOptions& o, const Manifes
 ColorPlan plan_color(const IngestOptions& o, const Grid& grid, bool plan_files = true);
 // The work raster lives inside the temporary dataset folder, so every exit path removes it.
 std::unique_ptr<WorkDem> materialise_dem(const IngestOptions& o, const DemSource& src, const std::string& work_dir);
-// True when most of the level-0 samples stay nodata (their tiles are encoded unfiltered).
+// True when most of the level-0 samples stay nodata.
 bool mostly_nodata(std::int64_t nodata_samples, const Grid& grid);
-void choose_tile_encoding(DatasetWriter& writer, bool mostly_nodata);
 WrapFix fit_wrap(const IngestOptions& o, const WorkDem& work, const Grid& grid, const ColorPlan& color);
 // Known from the copy, unless the periodic corrections change it.
 HeightRange height_range(const WorkDem& work, const WrapFix& wrap, int strip_rows);
@@ -116,7 +115,10 @@ StripShading strip_shading(const IngestOptions& o, const Grid& grid, HeightRange
 void write_strips(const IngestOptions& o, const Grid& grid, const WorkDem& work, const WrapFix& wrap,
                   const ColorPlan& color, const StripShading& shading, HeightRange range, PyramidWriter& pyramid,
                   const ProgressFn& report, int y_begin, int y_end);
-// The manifest's keys beyond the grid: docs/design.md's, the rest in extra.
+// The manifest's height codes (docs/design.md), known before any tile is written.
+void set_elevation(Manifest& m, const IngestOptions& o, const Elevation& e);
+// The manifest's keys beyond the grid: docs/design.md's (the height codes by set_elevation), the
+// rest in extra.
 void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const ColorPlan& color, const Elevation& e,
               const WrapFix& wrap, double max_error_m);
 void write_vrts_and_commit(DatasetWriter& writer, const Manifest& m, const Grid& grid);

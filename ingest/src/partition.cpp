@@ -378,7 +378,6 @@ void ingest_part(const IngestOptions& o, int parts, int part, const ProgressFn& 
     report(0.05, "read");
     auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, spec);
     DatasetWriter writer(o.out, m, true, staging_dir(o.out));
-    choose_tile_encoding(writer, p.mostly_nodata);
     PyramidWriter pyramid(writer, m, planned_quantizer(o, p), o.lod_height, {a, p.split, 0});
     write_strips(o, src.grid, *work, WrapFix{}, color, shading, range, pyramid, report, a, b);
     done["voids"] = work->voids_in(a, b);
@@ -442,7 +441,6 @@ IngestResult ingest_finish(const IngestOptions& o, int parts, const ProgressFn& 
 
   // The levels above the split, from the parts' tails in order.
   DatasetWriter writer(o.out, m, o.force, staging_dir(o.out));
-  choose_tile_encoding(writer, p.mostly_nodata);
   PyramidWriter pyramid(writer, m, e.q, o.lod_height, {0, 1 << 30, p.split + 1});
   for (int k = 0; k < parts; ++k) {
     Raster<float> z;

@@ -16,9 +16,13 @@ using voxel::test::run_command;
 
 std::string q(const std::string& p) { return "'" + p + "'"; }
 
-// The sha256 of every file of a dataset, by relative path (one line each, sorted).
+// The sha256 of every file of a dataset, by relative path (one line each, sorted). The texel
+// store (.tilestore/, a cache whose headers name the manifest's inode and mtime) is not the
+// dataset: a one-process ingest writes it, a partitioned one leaves it to the server.
 std::string file_hashes(const std::string& dataset) {
-  return run_command("cd " + q(dataset) + " && find . -type f | LC_ALL=C sort | xargs sha256sum").second;
+  return run_command("cd " + q(dataset) +
+                     " && find . -type f -not -path './.tilestore/*' | LC_ALL=C sort | xargs sha256sum")
+      .second;
 }
 
 class Partition : public Scratch {
