@@ -265,8 +265,9 @@ void make_periodic(const std::string& dataset_dir) {
   std::ofstream(path) << j.dump(1);
 }
 
-// The most frames a flyover may have (config's limit): hours of rendering in every test below.
-constexpr int kLongFlyoverFrames = 100000;
+// The most frames a flyover path may have (the library's cap, 10000): minutes of rendering at the
+// sizes below in every test, far beyond the one wait.
+constexpr int kLongFlyoverFrames = 10000;
 
 std::string long_path_spec(int frames, const std::string& quality, int width, int height) {
   return R"({"frame_count": )" + std::to_string(frames) + R"(, "render": {"width": )" + std::to_string(width) +
@@ -287,7 +288,7 @@ TEST(Hardening, FlyoverPlanningCostDoesNotGrowWithPathLength) {
   EXPECT_EQ(r->status, 200) << r->body;
 }
 
-// The flyover's frames would hold the heavy lane far longer than the one wait (100000
+// The flyover's frames would hold the heavy lane far longer than the one wait (10000
 // `reference` frames): a `high` view (heavy lane) is served within it only if the flyover stopped.
 TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
   Server s([](voxel::ServerConfig& c) {
@@ -298,7 +299,7 @@ TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
   });
   // Frames slow to render but small as PNGs (many per 64 KiB block): only a check before each
   // frame (or inside it) stops the work soon after the client goes.
-  const std::string spec = long_path_spec(kLongFlyoverFrames, "reference", 96, 64);
+  const std::string spec = long_path_spec(kLongFlyoverFrames, "reference", 192, 128);
   {
     Raw r(s.port());
     ASSERT_TRUE(
@@ -332,7 +333,7 @@ TEST(Hardening, SigtermDuringALongFlyoverDrainsWithinDrainSAndExits0) {
   voxel::test::ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json"}, {}, dir / "serve.err");
   int port = voxel::test::start_voxel_serve(serve);
   // A stream far longer than the one wait: the process exits within it only if the drain cut it.
-  const std::string spec = long_path_spec(kLongFlyoverFrames, "balanced", 640, 480);
+  const std::string spec = long_path_spec(kLongFlyoverFrames, "balanced", 1280, 720);
   Raw r(port);
   ASSERT_TRUE(
       r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
