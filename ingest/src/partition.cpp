@@ -262,6 +262,7 @@ void read_tail(const std::string& path, Raster<float>& z, RgbRaster& rgb) {
   if (bytes.size() != 8 + n * 7) throw Error(path, "is truncated; run its part again");
   z = Raster<float>(dims[0], dims[1]);
   rgb = RgbRaster(dims[0], dims[1]);
+  if (n == 0) return;  // an empty part's tail: no rows (memcpy's pointers may not be null)
   std::memcpy(z.v.data(), bytes.data() + 8, n * sizeof(float));
   std::memcpy(rgb.rgb.data(), bytes.data() + 8 + n * sizeof(float), n * 3);
 }
