@@ -7,8 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <cstdio>
-#include <ctime>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -18,6 +16,7 @@
 #include "progress.hpp"
 #include "serve_cli.hpp"
 #include "voxel/config/config.hpp"
+#include "voxel/core/utc_timestamp.hpp"
 #include "voxel/server/server.hpp"
 
 namespace voxel {
@@ -65,25 +64,12 @@ class SignalWatcher {
     if (!done_.wait_for(lock, std::chrono::seconds(drain_s_), [this] { return finished_; })) {
       std::cerr << nlohmann::json{{"msg", "drain timed out: exiting with requests in flight"},
                                   {"level", "error"},
-                                  {"ts", utc_now()},
+                                  {"ts", utc_timestamp_ms()},
                                   {"instance", instance_}}
                        .dump()
                 << std::endl;
       std::_Exit(1);
     }
-  }
-
-  // RFC 3339 UTC with milliseconds, as the server's log lines.
-  static std::string utc_now() {
-    const auto now = std::chrono::system_clock::now();
-    const std::time_t t = std::chrono::system_clock::to_time_t(now);
-    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
-                  tm.tm_hour, tm.tm_min, tm.tm_sec, int(ms));
-    return buf;
   }
 
   RenderServer& server_;
