@@ -8,9 +8,8 @@
 #include "flyover_test_util.hpp"
 #include "support/run_command.hpp"
 #include "voxel/codec/png.hpp"
-#include "voxel/ingest/dataset_writer.hpp"
-#include "voxel/render/dataset.hpp"
 #include "voxel/render/png.hpp"
+#include "wave_dataset.hpp"
 
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -38,23 +37,9 @@ class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
     // A classic map pair (periodic) and a small non-periodic dataset, both generated.
-    const int w = 128;
-    const flyover_test::WaveMap wave = flyover_test::write_wave_map_pair(dir.path, w);
+    const fs::path ds = flyover_test::write_wave_dataset(dir.path);
     map = "--map " + (dir.path / "c.png").string() + ":" + (dir.path / "h.png").string();
-
-    voxel::Manifest m;
-    m.width = m.height = m.tile_size = w;
-    m.levels = 1;
-    m.bits = 16;
-    m.scale = 1;
-    m.min_m = 10;
-    m.max_m = 110;
-    m.periodic = false;
-    voxel::GreyImage codes{w, w, 16, std::vector<std::uint16_t>(wave.height.value.begin(), wave.height.value.end())};
-    voxel::DatasetWriter writer((dir.path / "ds").string(), m, true);
-    writer.write_tile(0, 0, 0, codes, wave.color);
-    writer.commit(m);
-    dataset = "--dataset " + (dir.path / "ds").string();
+    dataset = "--dataset " + ds.string();
   }
 
   std::string spec_file(const std::string& name, const std::string& text) {

@@ -9,9 +9,8 @@
 
 #include "flyover_test_util.hpp"
 #include "support/run_command.hpp"
-#include "voxel/ingest/dataset_writer.hpp"
-#include "voxel/render/dataset.hpp"
 #include "voxel/render/png.hpp"
+#include "wave_dataset.hpp"
 
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -30,23 +29,7 @@ bool all_sky(const voxel::Image& img) {
 }
 
 // 128 x 128 cells of 30 m, heights 10..110 m (the wave map), not periodic.
-void write_dataset(const fs::path& dir) {
-  const int w = 128;
-  const flyover_test::WaveMap wave = flyover_test::write_wave_map_pair(dir, w);
-  voxel::Manifest m;
-  m.width = m.height = m.tile_size = w;
-  m.levels = 1;
-  m.bits = 16;
-  m.scale = 1;
-  m.min_m = 10;
-  m.max_m = 110;
-  m.cell_size_m = {30, 30};
-  m.periodic = false;
-  voxel::GreyImage codes{w, w, 16, std::vector<std::uint16_t>(wave.height.value.begin(), wave.height.value.end())};
-  voxel::DatasetWriter writer((dir / "ds").string(), m, true);
-  writer.write_tile(0, 0, 0, codes, wave.color);
-  writer.commit(m);
-}
+void write_dataset(const fs::path& dir) { flyover_test::write_wave_dataset(dir, 128, {30, 30}); }
 
 // t = 0: half a cell inside the west edge at 300 m (10 cells; the ground is under 4) looking
 // east across the map, pitch -10; t = 1: the same place looking west, off the map (its bottom

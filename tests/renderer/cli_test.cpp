@@ -1,21 +1,17 @@
 // The `voxel render` / `voxel info` / `voxel bench` commands as a user runs them.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
+#include "map_pair_files.hpp"
+#include "run_command.hpp"
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
 #include "voxel/codec/codec.hpp"
 #include "voxel/codec/png.hpp"
 #include "voxel/render/png.hpp"
-
-using voxel::codec::write_png;
 
 using namespace voxel;
 using namespace voxel::test;
@@ -23,35 +19,18 @@ using namespace voxel::test;
 namespace {
 
 struct Run {
-  int status;
+  int status;          // the exit code (-1 if it did not exit)
   std::string output;  // stdout and stderr
 };
 
 Run run(const std::string& args) {
-  std::string cmd = std::string(VOXEL_BINARY) + " " + args + " 2>&1";
-  Run r{0, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.output.append(buf.data(), n);
-  r.status = pclose(p);
-  return r;
+  auto [status, output] = run_command(std::string(VOXEL_BINARY) + " " + args);
+  return {status, std::move(output)};
 }
 
-// A small generated map pair in the temp dir.
+// A small generated map pair in the temp dir: heights (i * j) % 200.
 std::string make_pair(const TempDir& dir) {
-  Image c(64, 64);
-  GreyImage h;
-  h.width = h.height = 64;
-  h.bits = 8;
-  for (int j = 0; j < 64; ++j)
-    for (int i = 0; i < 64; ++i) {
-      h.value.push_back(std::uint16_t((i * j) % 200));
-      std::uint8_t* p = c.pixel(i, j);
-      p[0] = std::uint8_t(i * 4), p[1] = std::uint8_t(j * 4), p[2] = 90;
-    }
-  write_png(dir / "c.png", c);
-  write_png(dir / "h.png", h);
-  return dir / "c.png" + ":" + dir / "h.png";
+  return write_map_pair_files(dir, [](int i, int j) { return (i * j) % 200; });
 }
 
 }  // namespace
@@ -150,7 +129,7 @@ TEST(Cli, RendererErrorsNameTheFlag) {
                {" --alt inf", "--alt: ", "inf is not a finite number"}};
   for (const auto& c : cases) {
     auto r = run(base + c.args);
-    EXPECT_EQ(WEXITSTATUS(r.status), 2) << c.args << ": " << r.output;  // bad input
+    EXPECT_EQ(r.status, 2) << c.args << ": " << r.output;  // bad input
     EXPECT_NE(r.output.find(c.flag + c.message), std::string::npos) << c.args << ": " << r.output;
     EXPECT_EQ(r.output.find("camera."), std::string::npos) << c.args << ": " << r.output;
     EXPECT_EQ(r.output.find("scene."), std::string::npos) << c.args << ": " << r.output;

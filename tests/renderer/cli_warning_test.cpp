@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "map_pair_files.hpp"
 #include "temp_dir.hpp"
 #include "voxel/codec/png.hpp"
 #include "voxel/render/png.hpp"
@@ -34,19 +35,7 @@ CliRun render_cli(const TempDir& dir, const std::string& args) {
 
 // A 64 x 64 map pair (periodic): flat ground at code 100, coloured so that it is not the sky.
 std::string make_pair(const TempDir& dir) {
-  Image c(64, 64);
-  GreyImage h;
-  h.width = h.height = 64;
-  h.bits = 8;
-  for (int j = 0; j < 64; ++j)
-    for (int i = 0; i < 64; ++i) {
-      h.value.push_back(100);
-      std::uint8_t* p = c.pixel(i, j);
-      p[0] = std::uint8_t(i * 4), p[1] = std::uint8_t(j * 4), p[2] = 90;
-    }
-  codec::write_png(dir / "c.png", c);
-  codec::write_png(dir / "h.png", h);
-  return dir / "c.png" + ":" + dir / "h.png";
+  return write_map_pair_files(dir, [](int, int) { return 100; });
 }
 
 std::string view(const TempDir& dir, const std::string& camera) {
