@@ -14,6 +14,12 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/web/redoc/redoc.standalone.js REDOC_JS)
 string(REPLACE "https://cdn.redoc.ly/redoc/logo-mini.svg" "data:image/svg+xml,%3Csvg xmlns=%27http://www.w3.org/2000/svg%27/%3E"
        REDOC_JS "${REDOC_JS}")
 configure_file(src/docs_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/docs_page.cpp @ONLY)
+# GET /web/maplibre-gl.js and .css: the vendored MapLibre GL JS for web maps of the tiles.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/maplibre/maplibre-gl.js
+             ${CMAKE_CURRENT_SOURCE_DIR}/web/maplibre/maplibre-gl.css)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/web/maplibre/maplibre-gl.js MAPLIBRE_JS)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/web/maplibre/maplibre-gl.css MAPLIBRE_CSS)
+configure_file(src/maplibre_bundle.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/maplibre_bundle.cpp @ONLY)
 
 add_library(voxel_server
   src/server.cpp
@@ -39,9 +45,14 @@ add_library(voxel_server
   src/cors.cpp
   src/routes_dataset_views.cpp
   src/dataset_bounds.cpp
+  src/web_mercator.cpp
+  src/tile_warp.cpp
+  src/routes_tiles.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.cpp
   src/docs.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/docs_page.cpp
+  src/maplibre.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/maplibre_bundle.cpp
 )
 target_include_directories(voxel_server PUBLIC include PRIVATE src)
 target_link_libraries(voxel_server

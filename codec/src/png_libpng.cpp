@@ -70,4 +70,10 @@ std::vector<std::uint8_t> encode_png_libpng(const GreyImage& image, int level, b
                 filter_none, false);
 }
 
+std::vector<std::uint8_t> encode_png_rgba(int width, int height, const std::uint8_t* rgba, int level) {
+  if (width <= 0 || height <= 0) throw Error("png", "an RGBA image without pixels");
+  return encode(width, height, PNG_COLOR_TYPE_RGBA, 8, rgba, std::size_t(width) * 4, std::clamp(level, 0, 9), false,
+                false);
+}
+
 }  // namespace voxel::codec

@@ -55,6 +55,62 @@ json camera_schema(const RenderParam& p) {
   return s;
 }
 
+json path_integer(const std::string& name, const std::string& description) {
+  return {{"name", name},
+          {"in", "path"},
+          {"required", true},
+          {"description", description},
+          {"schema", {{"type", "integer"}, {"minimum", 0}, {"maximum", 16777215}}}};
+}
+
+// Web maps (routes_tiles.cpp): XYZ colour tiles, Terrain-RGB and their TileJSON.
+void add_tile_operations(json& paths) {
+  const json zxy = json::array(
+      {name_param(),
+       path_integer("z", "Zoom, 0 to the TileJSON's maxzoom (the zoom whose pixels are no larger than a cell)."),
+       path_integer("x", "Column, 0 to 2^z - 1 from the antimeridian eastwards."),
+       path_integer("y", "Row, 0 to 2^z - 1 from the north (XYZ, not TMS).")});
+  auto tile_op = [&](const std::string& id, const std::string& summary, const std::string& body) {
+    json op = operation(id, "maps", summary,
+                        {{"200", binary_response(body, {"image/png"})},
+                         {"304", {{"description", "Not modified (If-None-Match matched the strong ETag)"}}},
+                         {"400", error_response("Malformed name, z out of [0, maxzoom], x or y out of [0, 2^z)")},
+                         {"404", error_response("Unknown or ungeoreferenced dataset, or a tile outside its bounds")},
+                         {"503", error_response("Every render slot is busy; see Retry-After")}});
+    op["parameters"] = zxy;
+    return op;
+  };
+  paths["/v1/datasets/{name}/tiles/{z}/{x}/{y}.png"]["get"] =
+      tile_op("mapTile", "A Web Mercator (EPSG:3857) XYZ tile of the dataset's colour",
+              "256 x 256 RGBA PNG, bilinear from the matching pyramid level; alpha 0 off the data and on nodata");
+  paths["/v1/datasets/{name}/terrain-rgb/{z}/{x}/{y}.png"]["get"] =
+      tile_op("terrainRgbTile", "A Mapbox Terrain-RGB tile of the dataset's heights",
+              "256 x 256 RGBA PNG: metres = -10000 + (R * 65536 + G * 256 + B) * 0.1; alpha 0 on nodata");
+  json tilejson = operation(
+      "tileJson", "maps", "TileJSON 3.0.0 of the colour tiles or (layer=terrain-rgb) of the Terrain-RGB tiles",
+      {{"200",
+        {{"description",
+          "tilejson, tiles (absolute URLs from the Host header), bounds, center, minzoom, maxzoom; "
+          "encoding mapbox for terrain-rgb"},
+         {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}}},
+       {"304", {{"description", "Not modified"}}},
+       {"400", error_response("Malformed name or layer, or a bad Host header")},
+       {"404", error_response("Unknown or ungeoreferenced dataset")}});
+  tilejson["parameters"] = json::array(
+      {name_param(), query("layer", {{"type", "string"}, {"enum", {"tiles", "terrain-rgb"}}, {"default", "tiles"}},
+                           "tiles: the colour (a raster source); terrain-rgb: the heights (a raster-dem source).")});
+  paths["/v1/datasets/{name}/tilejson.json"]["get"] = tilejson;
+  auto script = [](const std::string& id, const std::string& summary, const std::string& type) {
+    return operation(
+        id, "maps", summary,
+        {{"200", {{"description", "The vendored file"}, {"content", {{type, {{"schema", {{"type", "string"}}}}}}}}},
+         {"404", error_response("Never: the route exists")}});
+  };
+  paths["/web/maplibre-gl.js"]["get"] = script(
+      "mapLibreScript", "MapLibre GL JS (vendored, BSD-3-Clause), for web maps of the tiles", "application/javascript");
+  paths["/web/maplibre-gl.css"]["get"] = script("mapLibreStyle", "MapLibre GL JS's style sheet", "text/css");
+}
+
 json render_operation(const ServerConfig& config) {
   json params =
       json::array({query("dataset", {{"type", "string"}}, "Dataset folder name or configured map pair name.", true)});
@@ -259,6 +315,7 @@ json openapi_document(const ServerConfig& config) {
                    query("lat", {{"type", "number"}, {"minimum", -90}, {"maximum", 90}}, "WGS 84 degrees; with lon."),
                    query("lon", {{"type", "number"}, {"minimum", -180}, {"maximum", 180}}, "WGS 84 degrees.")});
   paths["/v1/datasets/{name}/point"]["get"] = point;
+  add_tile_operations(paths);
   paths["/v1/flyover"]["post"] = flyover_operation(config);
   paths["/healthz"]["get"] =
       operation("healthz", "operations", "Liveness",
@@ -292,6 +349,8 @@ json openapi_document(const ServerConfig& config) {
   json tags = json::array({
       {{"name", "render"}, {"description", "Views of a dataset as images"}},
       {{"name", "datasets"}, {"description", "What can be rendered, previews and ground heights"}},
+      {{"name", "maps"},
+       {"description", "Web maps: XYZ colour tiles, Terrain-RGB and TileJSON for MapLibre and others"}},
       {{"name", "flyover"}, {"description", "Camera paths rendered as frames or videos"}},
       {{"name", "operations"}, {"description", "Health, readiness, metrics and this document"}},
       {{"name", "viewer"}, {"description", "The web page"}},

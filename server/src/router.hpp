@@ -49,6 +49,8 @@ void guarded(ServerContext& ctx, httplib::Response& res, const std::function<voi
 void add_render_routes(Router& router);
 void add_dataset_routes(Router& router);
 void add_dataset_view_routes(Router& router);  // preview.png and point (before add_dataset_routes)
+// Web maps: XYZ colour tiles, Terrain-RGB and TileJSON (routes_tiles.cpp; before add_dataset_routes).
+void add_tile_routes(Router& router);
 void add_ops_routes(Router& router);
 void add_flyover_routes(Router& router);
 void add_viewer_routes(Router& router);
@@ -58,5 +60,7 @@ nlohmann::json openapi_document();
 nlohmann::json openapi_document(const ServerConfig& config);  // limits and port from the config
 // GET /docs: the OpenAPI document rendered by the vendored Redoc bundle (docs_page.cpp).
 void add_docs_routes(Router& router);
+// GET /web/maplibre-gl.js and .css: the vendored MapLibre GL JS (maplibre.cpp).
+void add_maplibre_routes(Router& router);
 
 }  // namespace voxel::server

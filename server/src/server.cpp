@@ -92,12 +92,14 @@ struct RenderServer::Impl {
     for (const std::string& notice : ctx.config.notices) ctx.logger.log(LogLevel::warn, {{"msg", notice}});
     add_render_routes(router);
     add_dataset_view_routes(router);
+    add_tile_routes(router);
     add_dataset_routes(router);
     add_flyover_routes(router);
     add_ops_routes(router);
     add_openapi_route(router);
     add_viewer_routes(router);
     add_docs_routes(router);
+    add_maplibre_routes(router);
     add_cors_preflight(router, http);
   }
 

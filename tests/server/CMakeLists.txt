@@ -32,6 +32,13 @@ target_link_libraries(param_domains_test PRIVATE voxel_server_test_support voxel
 target_include_directories(param_domains_test PRIVATE ${VOXEL_SOURCE_DIR}/server/src ${VOXEL_SOURCE_DIR}/flyover/src)
 gtest_discover_tests(param_domains_test PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
 
+# Web maps: the tile math (server/src/web_mercator.hpp) and the tile routes on a real server,
+# against GET /point and gdalwarp.
+add_executable(test_server_tiles web_mercator_test.cpp tiles_test.cpp)
+target_link_libraries(test_server_tiles PRIVATE voxel_server_test_support GDAL::GDAL GTest::gtest_main)
+target_include_directories(test_server_tiles PRIVATE ${VOXEL_SOURCE_DIR}/server/src)
+gtest_discover_tests(test_server_tiles PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
+
 # Tests probing numeric extremes carry the "extremes" label too.
 add_executable(test_server_extremes extremes_test.cpp)
 target_link_libraries(test_server_extremes PRIVATE voxel_server_test_support GTest::gtest_main)
@@ -45,6 +52,10 @@ target_link_libraries(voxel_test_make_dataset PRIVATE voxel_server_test_support)
 add_test(NAME server.viewer_in_chromium
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
 set_tests_properties(server.viewer_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 120)
+# MapLibre GL JS (vendored, server/web/maplibre) on the web-map tiles, in the same Chromium.
+add_test(NAME server.maplibre_tiles_in_chromium
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_maplibre_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
+set_tests_properties(server.maplibre_tiles_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 150)
 
 # The API document against Redocly's recommended rules (npm @redocly/cli, installed on demand).
 add_test(NAME server.openapi_redocly_lint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_openapi_lint.sh $<TARGET_FILE:voxel>)

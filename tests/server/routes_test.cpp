@@ -119,11 +119,18 @@ TEST_F(Routes, OpenApiDescribesExactlyTheRealRoutes) {
     path = std::regex_replace(path, std::regex(R"(\{name\})"), "hills");
     if (path == "/v1/render") path = hills_query();
     if (path.size() > 6 && path.substr(path.size() - 6) == "/point") path += "?x=10&y=10";
+    // Web-map tiles need a georeference, which hills has not: the route answers 404 naming it
+    // (tests/server/tiles_test.cpp has them on a georeferenced dataset).
+    const bool web_map = path.find("{z}") != std::string::npos || path.find("tilejson") != std::string::npos;
+    path = std::regex_replace(path, std::regex(R"(\{z\}/\{x\}/\{y\})"), "0/0/0");
     auto r =
         method == "GET" ? c.Get(path.c_str()) : c.Post((path + "?dataset=hills").c_str(), "{}", "application/json");
     ASSERT_TRUE(r) << route;
     EXPECT_EQ(r->body.find("no route"), std::string::npos) << route << ": " << r->body;
-    if (method == "GET") {
+    if (web_map) {
+      EXPECT_EQ(r->status, 404) << route;
+      EXPECT_NE(r->body.find("no georeference"), std::string::npos) << route << ": " << r->body;
+    } else if (method == "GET") {
       EXPECT_EQ(r->status, 200) << route;
     }
   }

@@ -36,5 +36,8 @@ void write_png(const std::string& path, const GreyImage& image, const PngOptions
 // libpng alone (filter_none: every row "none"; else libpng's adaptive choice), zlib at level 0..9.
 std::vector<std::uint8_t> encode_png_libpng(const Image& image, int level, bool filter_none);
 std::vector<std::uint8_t> encode_png_libpng(const GreyImage& image, int level, bool filter_none);
+// 8-bit RGBA (web-map tiles with transparency): `rgba` holds width * height * 4 bytes, row-major.
+// libpng with its adaptive filters, zlib at level 0..9.
+std::vector<std::uint8_t> encode_png_rgba(int width, int height, const std::uint8_t* rgba, int level);
 
 }  // namespace voxel::codec
