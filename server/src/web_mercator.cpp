@@ -39,9 +39,10 @@ std::array<double, 2> lonlat_to_tile(double lon, double lat, int z) {
 TileRange tiles_covering(const LonLatBox& box, int z) {
   const int last = (1 << z) - 1;
   const auto nw = lonlat_to_tile(box.west, box.north, z), se = lonlat_to_tile(box.east, box.south, z);
-  auto index = [last](double t) { return std::clamp(int(std::floor(t)), 0, last); };
-  // A box edge on a tile edge belongs to the tile before it (the box ends there).
-  auto index_end = [last](double t) { return std::clamp(int(std::ceil(t)) - 1, 0, last); };
+  // A box edge on a tile edge (within 1e-9 tile, the round trip through degrees) belongs to the
+  // tile after it when it starts the box and to the tile before it when it ends the box.
+  auto index = [last](double t) { return std::clamp(int(std::floor(t + 1e-9)), 0, last); };
+  auto index_end = [last](double t) { return std::clamp(int(std::ceil(t - 1e-9)) - 1, 0, last); };
   return {index(nw[0]), index(nw[1]), std::max(index(nw[0]), index_end(se[0])),
           std::max(index(nw[1]), index_end(se[1]))};
 }

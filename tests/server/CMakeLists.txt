@@ -55,7 +55,7 @@ set_tests_properties(server.viewer_in_chromium PROPERTIES LABELS "server;browser
 # MapLibre GL JS (vendored, server/web/maplibre) on the web-map tiles, in the same Chromium.
 add_test(NAME server.maplibre_tiles_in_chromium
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_maplibre_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
-set_tests_properties(server.maplibre_tiles_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 150)
+set_tests_properties(server.maplibre_tiles_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 200)
 
 # The API document against Redocly's recommended rules (npm @redocly/cli, installed on demand).
 add_test(NAME server.openapi_redocly_lint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_openapi_lint.sh $<TARGET_FILE:voxel>)

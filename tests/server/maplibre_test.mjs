@@ -7,18 +7,24 @@
 // usage: node maplibre_test.mjs VOXEL_BINARY MAKE_DATASET_BINARY
 import { chromium } from "playwright-core";
 import { spawn, execFileSync } from "node:child_process";
-import { mkdtempSync, rmSync, mkdirSync } from "node:fs";
+import { mkdtempSync, rmSync, mkdirSync, writeFileSync } from "node:fs";
 
 const [voxel, makeDataset] = process.argv.slice(2);
 if (!voxel || !makeDataset) {
   console.error("usage: node maplibre_test.mjs VOXEL_BINARY MAKE_DATASET_BINARY");
   process.exit(2);
 }
-const watchdog = setTimeout(() => { console.error("FAIL: timed out after 100 s"); process.exit(1); }, 100000);
+const watchdog = setTimeout(() => { console.error("FAIL: timed out after 170 s"); process.exit(1); }, 170000);
 
 const work = mkdtempSync("/tmp/voxel-maplibre-test-");
 mkdirSync(`${work}/datasets`);
 execFileSync(makeDataset, [`${work}/datasets/utm`, "--utm"]);
+// A web map asks for a screenful of tiles at once (MapLibre: up to 16 in flight): queues with room
+// for them, and waits long enough for this machine's software WebGL and shared cores.
+writeFileSync(`${work}/serve.json`, JSON.stringify({
+  limits: { max_queued_renders: 64, queue_wait_ms: 20000 },
+  lanes: { interactive: { max_queued: 64, queue_wait_ms: 20000, deadline_ms: 30000 } },
+}));
 
 let server, browser;
 const failures = [];
@@ -26,7 +32,7 @@ const check = (ok, what) => { console.log(`${ok ? "ok  " : "FAIL"} ${what}`); if
 
 function startServer() {
   return new Promise((resolve, reject) => {
-    server = spawn(voxel, ["serve", "--bind", "127.0.0.1", "--port", "0", "--datasets", `${work}/datasets`],
+    server = spawn(voxel, ["serve", "--config", `${work}/serve.json`, "--bind", "127.0.0.1", "--port", "0", "--datasets", `${work}/datasets`],
                    { stdio: ["ignore", "pipe", "ignore"], env: { ...process.env, VOXEL_LOG_LEVEL: "warn" } });
     let out = "";
     server.stdout.on("data", (d) => {
@@ -46,10 +52,15 @@ const mapPixels = (page) => page.evaluate(() => {
   g.drawImage(src, 0, 0);
   return { w: c.width, h: c.height, data: Array.from(g.getImageData(0, 0, c.width, c.height).data) };
 });
-const idle = (page) => page.evaluate(() => new Promise((resolve) => {
-  if (window.map.loaded() && window.map.areTilesLoaded()) window.map.once("idle", resolve), window.map.triggerRepaint();
-  else window.map.once("idle", resolve);
+// Resolves once the map has drawn with every tile loaded (a repaint is asked for, so an idle map
+// answers too); false after 30 s.
+const settle = (page) => page.evaluate(() => new Promise((resolve) => {
+  const timer = setTimeout(() => resolve(false), 30000);
+  window.map.once("idle", () => { clearTimeout(timer); resolve(true); });
+  window.map.triggerRepaint();
 }));
+const t0 = Date.now();
+const step = (what) => console.log(`     ${((Date.now() - t0) / 1000).toFixed(1)} s: ${what}`);
 
 try {
   const port = await startServer();
@@ -61,10 +72,14 @@ try {
     args: ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist",
            "--disable-background-networking"],
   });
-  const page = await browser.newPage({ viewport: { width: 512, height: 512 }, deviceScaleFactor: 1 });
+  const page = await browser.newPage({ viewport: { width: 256, height: 256 }, deviceScaleFactor: 1 });
   const errors = [], external = [];
-  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+  // The browser's own favicon.ico request (a 404 on this server) is not the map's.
+  const consoleError = (m) => { if (m.type() === "error" && !m.location().url.endsWith("/favicon.ico")) errors.push(`${m.text()} (${m.location().url})`); };
+  page.on("console", consoleError);
   page.on("pageerror", (e) => errors.push(e.message));
+  const failed = [];
+  page.on("response", (r) => { if (r.status() >= 400) failed.push(`${r.status()} ${r.url()}`); });
   page.on("request", (r) => {
     const u = r.url();
     if (!u.startsWith(base) && !u.startsWith("blob:") && !u.startsWith("data:")) external.push(u);
@@ -72,7 +87,7 @@ try {
   await page.goto(`${base}/healthz`);
   await page.setContent(`<!doctype html><html><head>
     <link rel="stylesheet" href="${base}/web/maplibre-gl.css"><script src="${base}/web/maplibre-gl.js"></script>
-    <style>html, body, #map { margin: 0; width: 512px; height: 512px; }</style></head>
+    <style>html, body, #map { margin: 0; width: 256px; height: 256px; }</style></head>
     <body><div id="map"></div></body></html>`);
   const tilejson = await (await fetch(`${base}/v1/datasets/utm/tilejson.json`)).json();
   const [lon, lat] = [tilejson.center[0], tilejson.center[1]];
@@ -90,7 +105,8 @@ try {
                         { id: "color", type: "raster", source: "color", paint: { "raster-fade-duration": 0 } }] },
     });
   }, { base, lon, lat, zoom });
-  await page.evaluate(() => new Promise((resolve) => window.map.once("idle", resolve)));
+  check(await settle(page), "the raster map settles");
+  step("raster map drawn");
   const flat = await mapPixels(page);
   let lit = 0;
   for (let i = 0; i < flat.data.length; i += 4) if (flat.data[i] + flat.data[i + 1] + flat.data[i + 2] > 0) ++lit;
@@ -119,7 +135,8 @@ try {
     window.map.setTerrain({ source: "dem", exaggeration: 1 });
     window.map.jumpTo({ pitch: 60, bearing: 30, zoom: window.map.getZoom() - 1 });
   }, { base });
-  await page.evaluate(() => new Promise((resolve) => window.map.once("idle", resolve)));
+  check(await settle(page), "the terrain map settles");
+  step("terrain drawn");
   const elevation = await page.evaluate(({ lon, lat }) => window.map.queryTerrainElevation([lon, lat]), { lon, lat });
   const point = await (await fetch(`${base}/v1/datasets/utm/point?lat=${lat}&lon=${lon}`)).json();
   // MapLibre samples the DEM tile of its own zoom bilinearly; 0.05 m Terrain-RGB step plus the
@@ -128,7 +145,8 @@ try {
         `terrain elevation at the centre ${elevation} m is /point's ${point.height_m} m`);
   const low = await mapPixels(page);
   await page.evaluate(() => window.map.setTerrain({ source: "dem", exaggeration: 40 }));
-  await page.evaluate(() => new Promise((resolve) => { window.map.once("idle", resolve); window.map.triggerRepaint(); }));
+  check(await settle(page), "the exaggerated terrain settles");
+  step("exaggerated terrain drawn");
   const high = await mapPixels(page);
   let changed = 0, litLow = 0;
   for (let i = 0; i < low.data.length; i += 4) {
@@ -143,6 +161,8 @@ try {
   const tileRequests = [];
   viewer.on("request", (r) => { if (r.url().includes("/v1/datasets/utm/tiles/")) tileRequests.push(r.url()); });
   viewer.on("pageerror", (e) => errors.push(e.message));
+  viewer.on("console", consoleError);
+  viewer.on("response", (r) => { if (r.status() >= 400) failed.push(`${r.status()} ${r.url()}`); });
   await viewer.goto(`${base}/?dataset=utm`);
   const drawn = await viewer.waitForFunction(() => {
     const c = document.getElementById("map"), g = c.getContext("2d");
@@ -151,9 +171,11 @@ try {
     for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0) ++lit;
     return lit > c.width * c.height * 0.3;
   }, null, { timeout: 20000 }).then(() => true, () => false);
+  step("viewer minimap");
   check(drawn && tileRequests.length > 0, `the viewer's minimap is drawn from ${tileRequests.length} web-map tile(s)`);
 
   check(external.length === 0, `nothing is fetched from outside the server${external.length ? ": " + external.join(" ") : ""}`);
+  check(failed.length === 0, `every request of the map succeeds${failed.length ? ": " + failed.join(" ") : ""}`);
   check(errors.length === 0, `no console errors${errors.length ? ": " + errors.join(" | ") : ""}`);
 } catch (e) {
   check(false, `exception: ${e.stack || e}`);
