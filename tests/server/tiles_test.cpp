@@ -242,3 +242,70 @@ TEST_F(Tiles, TerrainRgbDecodesToTheDatasetHeights) {
   EXPECT_EQ(level, 1);
   EXPECT_GT(coarse.compared, 10);
   EXPECT_LE(coarse.max, 0.45);
+  std::printf(
+      "terrain-rgb vs /point: zoom 12 (level 0) max %.4f m over %d pixels; zoom 10 (level 1) max %.4f m "
+      "over %d\n",
+      fine.max, fine.compared, coarse.max, coarse.compared);
+}
+
+// The colour tile against gdalwarp (gdal-bin) of level 0's colour as a GeoTIFF with the dataset's
+// CRS and geotransform, to the same box and size, bilinear, exact transformer.
+TEST_F(Tiles, ColourTileMatchesGdalwarpOfTheSameSource) {
+  if (std::system("command -v gdalwarp >/dev/null 2>&1") != 0) GTEST_SKIP() << "gdalwarp (gdal-bin) is missing";
+  const voxel::Manifest m = voxel::read_manifest(dataset_dir());
+  const std::string src = *dir_ / "level0_color.tif", out = *dir_ / "warped.tif";
+  {
+    GDALDatasetH ds = GDALCreate(GDALGetDriverByName("GTiff"), src.c_str(), m.width, m.height, 3, GDT_Byte, nullptr);
+    ASSERT_NE(ds, nullptr);
+    double gt[6];
+    for (int k = 0; k < 6; ++k) gt[k] = m.extra["geotransform"][k].get<double>();
+    GDALSetGeoTransform(ds, gt);
+    OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
+    OSRSetFromUserInput(srs, "EPSG:32633");
+    GDALSetSpatialRef(ds, srs);
+    OSRDestroySpatialReference(srs);
+    for (int ty = 0; ty * m.tile_size < m.height; ++ty)
+      for (int tx = 0; tx * m.tile_size < m.width; ++tx) {
+        const Rgba t = read_rgba(voxel::tile_path(dataset_dir(), 0, tx, ty, true));
+        ASSERT_GT(t.w, 0);
+        int list[3] = {1, 2, 3};
+        ASSERT_EQ(
+            GDALDatasetRasterIO(ds, GF_Write, tx * m.tile_size, ty * m.tile_size, t.w, t.h,
+                                const_cast<std::uint8_t*>(t.px.data()), t.w, t.h, GDT_Byte, 3, list, 4, 4 * t.w, 1),
+            CE_None);
+      }
+    GDALClose(ds);
+  }
+  const auto t = lonlat_to_tile(kLon, kLat, 12);
+  const auto box = tile_box(12, int(t[0]), int(t[1]));
+  char cmd[1024];
+  std::snprintf(cmd, sizeof cmd,
+                "gdalwarp -q -overwrite -t_srs EPSG:3857 -te %.10f %.10f %.10f %.10f -ts 256 256 -r bilinear -et 0 "
+                "-dstalpha '%s' '%s'",
+                box.west, box.south, box.east, box.north, src.c_str(), out.c_str());
+  ASSERT_EQ(std::system(cmd), 0) << cmd;
+  const Rgba want = read_rgba(out);
+  auto res = server_->client().Get(("/v1/datasets/utm/tiles/" + centre_tile(12) + ".png").c_str());
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  const Rgba got = decode_rgba_png(res->body);
+  ASSERT_EQ(want.w, 256);
+  ASSERT_EQ(got.w, 256);
+  int max_diff = 0, compared = 0, alpha_disagree = 0;
+  for (int r = 0; r < 256; ++r)
+    for (int col = 0; col < 256; ++col) {
+      const std::uint8_t *a = got.at(col, r), *b = want.at(col, r);
+      if ((a[3] == 0) != (b[3] == 0)) ++alpha_disagree;
+      if (a[3] != 255 || b[3] != 255) continue;
+      for (int ch = 0; ch < 3; ++ch) max_diff = std::max(max_diff, std::abs(int(a[ch]) - int(b[ch])));
+      ++compared;
+    }
+  std::printf("colour tile vs gdalwarp: %d opaque pixels, max channel difference %d, %d differ in coverage\n", compared,
+              max_diff, alpha_disagree);
+  EXPECT_GT(compared, 10000);
+  // Measured 0: the same warper, kernel and transformer over the same samples; 1 admits rounding.
+  EXPECT_LE(max_diff, 1);
+  EXPECT_LE(alpha_disagree, 256);  // the data's edge only (one pixel row or column of the tile)
+}
+
+}  // namespace
