@@ -21,6 +21,8 @@ PACKAGES=(
   clang libclang-rt-14-dev
   # the format check of the test command (scripts/check_format.sh, .clang-format)
   clang-format
+  # a one-node Slurm cluster on 127.0.0.1 for the partitioned ingest's test (tests/ingest/slurm_array.sh)
+  slurm-wlm munge
 )
 
 missing=()

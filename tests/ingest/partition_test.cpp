@@ -6,52 +6,23 @@
 #include <fstream>
 #include <sstream>
 
-#include "ingest_test_support.hpp"
-#include "support/run_command.hpp"
+#include "partition_support.hpp"
 
 namespace {
 
 using namespace ingest_test;
 using voxel::test::run_command;
 
-std::string q(const std::string& p) { return "'" + p + "'"; }
-
-// The sha256 of every file of a dataset, by relative path (one line each, sorted). The texel
-// store (.tilestore/, a cache whose headers name the manifest's inode and mtime) is not the
-// dataset: a one-process ingest writes it, a partitioned one leaves it to the server.
-std::string file_hashes(const std::string& dataset) {
-  return run_command("cd " + q(dataset) +
-                     " && find . -type f -not -path './.tilestore/*' | LC_ALL=C sort | xargs sha256sum")
-      .second;
-}
+const auto& q = quoted;
 
 class Partition : public Scratch {
  protected:
   std::pair<int, std::string> voxel(const std::string& args) {
     return run_command("timeout 120 " + q(VOXEL_BINARY) + " ingest " + args);
   }
-  // A DEM with nodata: Olinda's heights with an enclosed hole (filled), a bay open to the west
-  // edge (left nodata) and a hole larger than the fill distance (its centre left nodata).
   std::string dem_with_voids() {
-    const std::string src = shared_geotiff("olinda_dem_utm25s.tif");
     const std::string out = path("voids.tif");
-    auto [rc, log] = run_command("gdal_translate -q -ot Float32 -a_nodata -9999 " + q(src) + " " + q(out));
-    EXPECT_EQ(rc, 0) << log;
-    GDALDatasetH ds = GDALOpen(out.c_str(), GA_Update);
-    EXPECT_NE(ds, nullptr);
-    GDALRasterBandH b = GDALGetRasterBand(ds, 1);
-    const int w = GDALGetRasterXSize(ds), h = GDALGetRasterYSize(ds);
-    std::vector<float> z(std::size_t(w) * h);
-    EXPECT_EQ(GDALRasterIO(b, GF_Read, 0, 0, w, h, z.data(), w, h, GDT_Float32, 0, 0), CE_None);
-    for (int j = 0; j < h; ++j)
-      for (int i = 0; i < w; ++i) {
-        const bool hole = (i - 60) * (i - 60) + (j - 30) * (j - 30) < 16;
-        const bool bay = i < 25 && j > 50 && j < 62;
-        const bool big = std::abs(i - 70) < 12 && std::abs(j - 80) < 12;
-        if (hole || bay || big) z[std::size_t(j) * w + i] = -9999;
-      }
-    EXPECT_EQ(GDALRasterIO(b, GF_Write, 0, 0, w, h, z.data(), w, h, GDT_Float32, 0, 0), CE_None);
-    GDALClose(ds);
+    write_dem_with_voids(out);
     return out;
   }
   // Plan, parts in the order given, finish; returns the dataset's file hashes.
@@ -74,9 +45,7 @@ class Partition : public Scratch {
 TEST_F(Partition, PartsMakeTheOneProcessDatasetByteForByte) {
   SKIP_WITHOUT_SHARED(shared_geotiff("olinda_L7_ETMs.tif"));
   const std::string dem = dem_with_voids();
-  // Imagery finer than the DEM: the grid is a warp (351 x 351); tiles of 32 give 11 tile rows.
-  const std::string args = q(dem) + " --imagery " + q(shared_geotiff("olinda_L7_ETMs.tif")) +
-                           " --bands 3,2,1 --shadows --altitude 25 --tile 32 --fill-distance 6 -q";
+  const std::string args = q(dem) + " " + voids_imagery_shadows_options();
   auto [rc, text] = voxel(args + " --out " + q(path("whole")));
   ASSERT_EQ(rc, 0) << text;
   const std::string whole = file_hashes(path("whole"));
