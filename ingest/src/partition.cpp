@@ -10,6 +10,9 @@
 //           passes down go to tail-K.bin.
 //   finish: the tails in order through levels split+1.., the manifest from the plan and the
 //           parts' counts, the VRTs, one rename into place.
+// The texel store (.tilestore/, texel_store_writer.hpp) is made empty by the plan, so that no two
+// parts race to create its files; every part packs its tiles into their fixed slots and the finish
+// its levels, then stamps it with the committed manifest's key, as a one-process ingest does.
 // Every file a step writes is whole before it is renamed to its name, so a step killed at any
 // moment is re-run from the start without harm.
 #include "partition.hpp"
@@ -29,6 +32,7 @@
 #include "ingest_stages.hpp"
 #include "void_fill.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/texel_store_writer.hpp"
 
 namespace voxel {
 
@@ -233,6 +237,25 @@ Quantizer planned_quantizer(const IngestOptions& o, const Plan& p) {
   return Quantizer::from_range(o.bits, p.work.min_m, p.work.max_m, p.has_nodata);
 }
 
+// The manifest's height codes as the finish commits them (scale, offset, nodata code, min_m: what
+// the texel store's map is made from), known from the plan: only whether any sample is left
+// nodata decides the codes, not how many.
+Manifest planned_elevation(const IngestOptions& o, const Grid& grid, const Plan& p) {
+  Manifest m = grid_manifest(o, grid);
+  Elevation e;
+  e.q = planned_quantizer(o, p);
+  e.range = {p.work.min_m, p.work.max_m};
+  e.nodata_samples = p.has_nodata ? 1 : 0;
+  set_elevation(m, o, e);
+  return m;
+}
+
+// The parts and the finish write into the store only when the plan made it (VOXEL_TILE_STORE=off
+// at the plan: no store, as a one-process ingest makes none).
+void write_planned_texel_store(DatasetWriter& writer, const IngestOptions& o, const Grid& grid, const Plan& p) {
+  if (fs::is_directory(staging_dir(o.out) + "/.tilestore")) writer.write_texel_store(planned_elevation(o, grid, p));
+}
+
 void refuse_periodic(const IngestOptions& o) {
   if (o.periodic)
     throw Error("--periodic",
@@ -343,6 +366,8 @@ int ingest_plan(const IngestOptions& o, int parts, const ProgressFn& progress) {
                                {"warnings", color.warnings},
                                {"samples", samples}};
   write_whole(dir + "/plan.json", plan.dump(2) + "\n");
+  // The texel store's files, empty (sparse) and keyed "unfinished" until the finish stamps them.
+  const TexelStoreWriter store(staging, planned_elevation(o, src.grid, read_plan(o, parts)).info(""));
   report(1.0, "planned");
   return parts;
 }
@@ -379,6 +404,7 @@ void ingest_part(const IngestOptions& o, int parts, int part, const ProgressFn& 
     report(0.05, "read");
     auto work = std::make_unique<WorkDem>(src, work_dir, o.dem, spec);
     DatasetWriter writer(o.out, m, true, staging_dir(o.out));
+    write_planned_texel_store(writer, o, src.grid, p);
     PyramidWriter pyramid(writer, m, planned_quantizer(o, p), o.lod_height, {a, p.split, 0});
     write_strips(o, src.grid, *work, WrapFix{}, color, shading, range, pyramid, report, a, b);
     done["voids"] = work->voids_in(a, b);
@@ -442,6 +468,7 @@ IngestResult ingest_finish(const IngestOptions& o, int parts, const ProgressFn& 
 
   // The levels above the split, from the parts' tails in order.
   DatasetWriter writer(o.out, m, o.force, staging_dir(o.out));
+  write_planned_texel_store(writer, o, src.grid, p);
   PyramidWriter pyramid(writer, m, e.q, o.lod_height, {0, 1 << 30, p.split + 1});
   for (int k = 0; k < parts; ++k) {
     Raster<float> z;

@@ -1,6 +1,7 @@
 // Partitioned ingest (docs/scale.md) through the real `voxel` executable: a plan, parts run out
 // of order (one twice, as after a crash), a finish; the dataset equals the one-process ingest's
-// byte for byte (sha256 of every file). Wrong steps are refused naming the option.
+// byte for byte (sha256 of every file, the texel store's after its header) and its texel store
+// serves a first view. Wrong steps are refused naming the option.
 #include <sys/wait.h>
 
 #include <fstream>
@@ -38,6 +39,7 @@ class Partition : public Scratch {
     auto [frc, ftext] = voxel(common + " --finish -q");
     EXPECT_EQ(frc, 0) << ftext;
     EXPECT_FALSE(fs::exists(path("." + fs::path(out).filename().string() + ".parts")));
+    expect_store_current(out);
     return file_hashes(out);
   }
 };

@@ -36,6 +36,7 @@ TEST_F(Slurm, ArrayOfPartsMakesTheOneProcessDatasetByteForByte) {
   EXPECT_NE(stext.find("3 parts and the finish completed"), std::string::npos) << stext;
   EXPECT_FALSE(fs::exists(path(".slurm.parts")));
   EXPECT_EQ(file_hashes(out), whole);
+  expect_store_current(out);
 }
 
 }  // namespace
