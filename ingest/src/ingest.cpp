@@ -12,9 +12,10 @@
 //      AO, imagery, colour; level-0 tiles and, through PyramidWriter, every coarser level
 //   6. describe (the manifest's keys), then write_vrts_and_commit (DatasetWriter renames into
 //      place).
-// Memory is bounded by the strip: (tile + 2 * halo) rows x width x ~20 bytes, halo = 1 row, or
-// with --shadows the rows the sun line can cross (relief * z / (tan(altitude) * cell)), plus the
-// pyramid buffers (~2 tile rows x width x 7 bytes) and GDAL's block cache (capped at 64 MiB);
+// Memory is bounded by the strip: (tile + 2 * halo) rows x width x ~12 bytes at its peak, halo = 1
+// row, or with --shadows the rows the sun line can cross (relief * z / (tan(altitude) * cell)),
+// plus its rows (7 bytes a sample; level 0 takes them without a copy), the coarser levels' rows
+// waiting (under tile x width samples) and GDAL's block cache (capped at 64 MiB);
 // the enclosed voids are found in streaming passes (void_components.hpp). Nothing grows with the
 // height.
 #include "voxel/ingest/ingest.hpp"

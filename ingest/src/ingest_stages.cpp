@@ -283,36 +283,45 @@ R rows_of(const R& r, int first, int n) {
   return out;
 }
 
+// Level-0 rows [y0, y1) as heights and colours, from a window with halo rows. Each raster with
+// halo rows is released as soon as its rows are cut out, so that at most the window, its shade
+// and the rows' copies are alive at once, and only the rows reach the pyramid.
+static std::pair<Raster<float>, RgbRaster> strip_rows(const IngestOptions& o, const Grid& grid, const WorkDem& work,
+                                                      const WrapFix& wrap, const ColorPlan& color,
+                                                      const StripShading& shading, HeightRange range, int y0, int y1) {
+  const int H = grid.height, halo = shading.halo;
+  const bool periodic = o.periodic;
+  const bool imagery = color.base == Base::imagery;
+  const int ya = periodic ? y0 - halo : std::max(0, y0 - halo);
+  const int yb = periodic ? y1 + halo : std::min(H, y1 + halo);
+  const int off = y0 - ya, n = y1 - y0;
+  Raster<float> win = work.rows(ya, yb, periodic);
+  wrap.fix_rows(win, ya);
+  Raster<std::uint8_t> sh;
+  if (o.shadows) sh = rows_of(cast_shadows(win, grid.cell_m[0], grid.cell_m[1], shading.shade), off, n);
+  Raster<float> svf;
+  if (o.ao) svf = sky_view(win, off, off + n, grid.cell_m[0], grid.cell_m[1], shading.ao);
+  Raster<float> s = rows_of(hillshade(win, grid.cell_m[0], grid.cell_m[1], shading.shade), off, n);
+  Raster<float> z = rows_of(win, off, n);
+  win = Raster<float>();
+  Imagery im;
+  if (imagery) {
+    im = warp_imagery(o.imagery, grid, y0, y1, color.imagery);
+    wrap.fix_image(im, y0);
+  }
+  RgbRaster rgb = colorize(z, s, o.shadows ? &sh : nullptr, imagery ? &im : nullptr, color.base, range.min_m,
+                           range.max_m, color.use_ramp ? &color.ramp : nullptr, o.ao ? &svf : nullptr);
+  return {std::move(z), std::move(rgb)};
+}
+
 // One pass over the strips of one tile row each, read with their halo rows; each strip's own
 // rows go to the pyramid as heights and colours.
 void write_strips(const IngestOptions& o, const Grid& grid, const WorkDem& work, const WrapFix& wrap,
                   const ColorPlan& color, const StripShading& shading, HeightRange range, PyramidWriter& pyramid,
                   const ProgressFn& report, int y_begin, int y_end) {
-  const int H = grid.height, ts = o.tile, halo = shading.halo;
-  const bool periodic = o.periodic;
-  const bool imagery = color.base == Base::imagery;
-  for (int y0 = y_begin; y0 < y_end; y0 += ts) {
-    const int y1 = std::min(y_end, y0 + ts);
-    const int ya = periodic ? y0 - halo : std::max(0, y0 - halo);
-    const int yb = periodic ? y1 + halo : std::min(H, y1 + halo);
-    Raster<float> win = work.rows(ya, yb, periodic);
-    wrap.fix_rows(win, ya);
-    Raster<float> shade = hillshade(win, grid.cell_m[0], grid.cell_m[1], shading.shade);
-    Raster<std::uint8_t> shadow;
-    if (o.shadows) shadow = cast_shadows(win, grid.cell_m[0], grid.cell_m[1], shading.shade);
-    const int off = y0 - ya, n = y1 - y0;
-    Raster<float> z = rows_of(win, off, n), s = rows_of(shade, off, n);
-    Raster<std::uint8_t> sh;
-    if (o.shadows) sh = rows_of(shadow, off, n);
-    Imagery im;
-    if (imagery) {
-      im = warp_imagery(o.imagery, grid, y0, y1, color.imagery);
-      wrap.fix_image(im, y0);
-    }
-    Raster<float> svf;
-    if (o.ao) svf = sky_view(win, off, off + n, grid.cell_m[0], grid.cell_m[1], shading.ao);
-    RgbRaster rgb = colorize(z, s, o.shadows ? &sh : nullptr, imagery ? &im : nullptr, color.base, range.min_m,
-                             range.max_m, color.use_ramp ? &color.ramp : nullptr, o.ao ? &svf : nullptr);
+  for (int y0 = y_begin; y0 < y_end; y0 += o.tile) {
+    const int y1 = std::min(y_end, y0 + o.tile);
+    auto [z, rgb] = strip_rows(o, grid, work, wrap, color, shading, range, y0, y1);
     pyramid.push_level0(std::move(z), std::move(rgb));
     report(0.2 + 0.75 * (y1 - y_begin) / std::max(1, y_end - y_begin), "tiles");
   }

@@ -56,37 +56,63 @@ void PyramidWriter::push_level0(Raster<float> z, RgbRaster rgb) { push(0, std::m
 
 void PyramidWriter::push(int k, Raster<float> z, RgbRaster rgb) {
   Level& l = levels_[k];
-  const int ts = m_.tile_size;
   const bool below_top = k + 1 < int(levels_.size());
-  if (below_top && k == span_.last) {  // the next level is another writer's
+  if (k >= span_.first_written) write_tiles(l, k, z, rgb);
+  if (!below_top) return;
+  if (k == span_.last) {  // the next level is another writer's
     append(tail_z_, z);
     append(tail_rgb_, rgb);
-  } else if (below_top) {
-    append(l.dz, z);
-    append(l.drgb, rgb);
+    return;
   }
-  if (k >= span_.first_written) {
-    append(l.tz, z);
-    append(l.trgb, rgb);
+  // Pairs of rows (and a last odd row at the bottom) go down a level. Rows that pair up on their
+  // own (a strip of an even number of rows, nothing waiting) go down without a copy, and are
+  // released before the next level is built: level 0's rows are the largest thing held.
+  if (l.dz.height == 0 && z.height > 0 && (z.height % 2 == 0 || l.rows_downsampled + z.height == l.height)) {
+    l.rows_downsampled += z.height;
+    Raster<float> dz = downsample(z, mode_);
+    RgbRaster drgb = downsample(rgb, z);
+    z = Raster<float>();
+    rgb = RgbRaster();
+    push(k + 1, std::move(dz), std::move(drgb));
+    return;
   }
+  append(l.dz, z);
+  append(l.drgb, rgb);
+  z = Raster<float>();
+  rgb = RgbRaster();
+  const bool at_end = l.rows_downsampled + l.dz.height == l.height;
+  const int n = at_end ? l.dz.height : l.dz.height - l.dz.height % 2;
+  if (n > 0) {
+    Raster<float> bz = take(l.dz, n);
+    RgbRaster brgb = take(l.drgb, n);
+    l.rows_downsampled += n;
+    Raster<float> dz = downsample(bz, mode_);
+    RgbRaster drgb = downsample(brgb, bz);
+    bz = Raster<float>();
+    brgb = RgbRaster();
+    push(k + 1, std::move(dz), std::move(drgb));
+  }
+}
+
+void PyramidWriter::write_tiles(Level& l, int k, const Raster<float>& z, const RgbRaster& rgb) {
+  const int ts = m_.tile_size;
+  double& error = k == 0 ? error0_ : error_;
+  // A strip that is exactly the next tile row (or the level's last, shorter one) is written from
+  // itself: no copy of level 0's rows (issue 27: the copies were a third of a wide part's peak).
+  if (l.tz.height == 0 && (z.height == ts || (z.height < ts && l.rows_done + z.height == l.height))) {
+    tiles_ += write_tile_row(writer_, k, ts, l.rows_done / ts, z, rgb, q_, error);
+    l.rows_done += z.height;
+    return;
+  }
+  append(l.tz, z);
+  append(l.trgb, rgb);
   // Complete tile rows (or the last, shorter one) go to disk.
   while (l.tz.height >= ts || (l.tz.height > 0 && l.rows_done + l.tz.height == l.height)) {
     const int n = std::min(ts, l.tz.height);
     Raster<float> bz = take(l.tz, n);
     RgbRaster brgb = take(l.trgb, n);
-    tiles_ += write_tile_row(writer_, k, ts, l.rows_done / ts, bz, brgb, q_, k == 0 ? error0_ : error_);
+    tiles_ += write_tile_row(writer_, k, ts, l.rows_done / ts, bz, brgb, q_, error);
     l.rows_done += n;
-  }
-  // Pairs of rows (and a last odd row at the bottom) go down a level.
-  if (below_top && k != span_.last) {
-    const bool at_end = l.rows_downsampled + l.dz.height == l.height;
-    const int n = at_end ? l.dz.height : l.dz.height - l.dz.height % 2;
-    if (n > 0) {
-      Raster<float> bz = take(l.dz, n);
-      RgbRaster brgb = take(l.drgb, n);
-      l.rows_downsampled += n;
-      push(k + 1, downsample(bz, mode_), downsample(brgb, bz));
-    }
   }
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // Streams rows of level 0 into tiles of every level: each level buffers at most one tile row
 // (plus one odd row awaiting its pair), writes it when complete, and passes its 2 x 2
-// downsampled rows (pyramid.hpp) to the next level. Memory: about 2 * tile_size * width samples
+// downsampled rows (pyramid.hpp) to the next level. Pushes of exactly a tile row (ingest's strips)
+// are written and sent down from the pushed rows themselves, without a copy; coarser levels
+// collect under one tile row of their (halved) width each: under tile_size * width samples
 // over all levels together, whatever the height.
 #include <vector>
 
@@ -45,6 +47,7 @@ class PyramidWriter {
     RgbRaster drgb;
   };
   void push(int k, Raster<float> z, RgbRaster rgb);
+  void write_tiles(Level& l, int k, const Raster<float>& z, const RgbRaster& rgb);
   DatasetWriter& writer_;
   Manifest m_;
   Quantizer q_;
