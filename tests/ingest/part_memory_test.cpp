@@ -9,7 +9,7 @@ namespace {
 using namespace ingest_test;
 using voxel::test::run_command;
 
-class PartMemory : public Scratch {
+class PartitionMemory : public Scratch {
  protected:
   // Peak RSS in KiB of part 0 of 2 of a w x 512 DEM (tile 256: one strip of 256 rows and a halo).
   long part_peak_kib(int w) {
@@ -26,7 +26,7 @@ class PartMemory : public Scratch {
   }
 };
 
-TEST_F(PartMemory, PeakGrowsWithTheWidthAsMeasured) {
+TEST_F(PartitionMemory, PeakGrowsWithTheWidthAsMeasured) {
   if (!fs::exists("/usr/bin/time")) GTEST_SKIP() << "/usr/bin/time absent (Debian's time: scripts/deps.sh)";
   const int narrow = 4096, wide = 20480;
   const long a = part_peak_kib(narrow), b = part_peak_kib(wide);
