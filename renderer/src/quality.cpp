@@ -1,6 +1,7 @@
 #include "voxel/render/quality.hpp"
 
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 
 namespace voxel {
 
@@ -43,5 +44,10 @@ Quality quality_preset(const std::string& name) {
 }
 
 std::vector<std::string> quality_names() { return {"fast", "balanced", "high", "reference"}; }
+
+std::string tolerance_text(const Quality& q) {
+  if (q.reference) return "exact";
+  return q.tolerance ? number_text(*q.tolerance) : "0";
+}
 
 }  // namespace voxel

@@ -88,6 +88,11 @@ json render_operation(const ServerConfig& config) {
        "Present when the view shows nothing: 199 voxel \"camera below the terrain\" or 199 voxel \"no terrain "
        "in view\" (one header each)"},
       {"schema", {{"type", "string"}}}};
+  op["responses"]["200"]["headers"]["X-Voxel-Tolerance"] = {
+      {"description",
+       "The screen-space tolerance the render worked to, pixels: the tolerance given or the one budget_ms chose; "
+       "0 for a preset's full schedule (no step skipped); exact for quality=reference"},
+      {"schema", {{"type", "string"}}}};
   op["parameters"] = params;
   op["x-voxel-max-pixels"] = config.limits.max_pixels;  // width * height (the viewer reads it)
   return op;

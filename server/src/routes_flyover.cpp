@@ -9,6 +9,7 @@
 #include "router.hpp"
 #include "voxel/flyover/flyover.hpp"
 #include "voxel/flyover/video.hpp"
+#include "voxel/render/quality.hpp"
 
 namespace voxel::server {
 namespace {
@@ -128,6 +129,7 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
   };
   res.set_header("Content-Disposition", "attachment; filename=\"flyover." + format_name + "\"");
   res.set_header("X-Voxel-Frames", std::to_string(count));
+  res.set_header("X-Voxel-Tolerance", tolerance_text(plan->quality));  // every frame's
   if (video) {
     res.set_chunked_content_provider(video_mime_type(*video), [plan, dataset, range, frames, stream, format = *video](
                                                                   std::size_t, httplib::DataSink& sink) {

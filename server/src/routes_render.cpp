@@ -146,6 +146,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   res.set_header("X-Voxel-Render-Ms", fixed_text(out.stats.ms, 3));
   res.set_header("X-Voxel-Queue-Ms", fixed_text(queue_ms, 3));
   res.set_header("X-Voxel-Encode-Ms", fixed_text(encode_ms, 3));
+  res.set_header("X-Voxel-Tolerance", tolerance_text(request.quality));
   // A view that shows nothing is still a 200 (RFC 7234's miscellaneous warning, 199), one
   // header per warning (docs/api.md).
   for (const std::string& w : view_warnings(out.stats)) res.set_header("Warning", "199 voxel \"" + w + "\"");

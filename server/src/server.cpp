@@ -108,7 +108,7 @@ struct RenderServer::Impl {
                                  {"Access-Control-Allow-Origin", "*"},
                                  {"Access-Control-Expose-Headers",
                                   "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Queue-Ms, X-Voxel-Encode-Ms, "
-                                  "X-Voxel-Depth-Scale, X-Voxel-Instance, Warning"}};
+                                  "X-Voxel-Depth-Scale, X-Voxel-Tolerance, X-Voxel-Instance, Warning"}};
     http.set_default_headers(defaults);
     http.early_reply_headers = defaults;
     // Replies the front gives before any route (431, 413, 408, 503 over the connection caps).

@@ -32,4 +32,9 @@ struct Quality {
 Quality quality_preset(const std::string& name);
 std::vector<std::string> quality_names();
 
+// The tolerance a render with `q` works to, as the X-Voxel-Tolerance header says it: "exact" for
+// `reference` (no sweep), the tolerance in pixels when set, else "0" (a preset sweeps every step
+// of its schedule: it skips none).
+std::string tolerance_text(const Quality& q);
+
 }  // namespace voxel
