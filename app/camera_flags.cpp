@@ -18,6 +18,21 @@
 #include "voxel/render/render.hpp"
 
 namespace voxel {
+namespace {
+
+// A number flag checked against the parameter table's domain, as the other front ends check it.
+CLI::Validator table_domain(const char* name, const char* metavar) {
+  return CLI::Validator(
+      [name](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != 0) return "\"" + text + "\" is not a number";
+        return domain_error(render_param(name), v).value_or("");
+      },
+      metavar, name);
+}
+
+}  // namespace
 
 void ViewFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--map", map, "classic map pair COLOR.png:HEIGHT.png");
@@ -54,14 +69,11 @@ void ViewFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--refraction", refraction, "refraction coefficient K in [-1, 1) (default 0.13)");
   cmd.add_option("--tolerance", tolerance,
                  "largest screen-space error from skipped terrain, pixels, in (0, 1e6] (default: every step)")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {  // the parameter table's domain, as the other front ends
-            char* end = nullptr;
-            const double v = std::strtod(text.c_str(), &end);
-            if (text.empty() || *end != 0) return "\"" + text + "\" is not a number";
-            return domain_error(render_param("tolerance"), v).value_or("");
-          },
-          "PX", "tolerance"));
+      ->check(table_domain("tolerance", "PX"));
+  cmd.add_option("--budget-ms", budget_ms,
+                 "render time to aim at, ms, in (0, 60000]: the tolerance is chosen from a cost model (not with "
+                 "--tolerance)")
+      ->check(table_domain("budget_ms", "N"));
   cmd.add_option("--threads", threads, "threads for the render and the JPEG encoding (0: every core)");
   cmd.add_option("--lat", lat, "camera latitude, WGS 84 degrees (instead of --x/--y; needs a georeferenced dataset)");
   cmd.add_option("--lon", lon, "camera longitude, WGS 84 degrees");
@@ -238,6 +250,10 @@ Camera ViewFlags::camera(const Terrain& terrain) const {
 Quality ViewFlags::quality_choice() const {
   Quality q = quality_preset(quality);
   q.tolerance = tolerance;
+  if (budget_ms && tolerance)
+    throw Error("--budget-ms", "give --budget-ms or --tolerance, not both: the budget chooses the tolerance");
+  if (budget_ms && q.reference)
+    throw Error("--budget-ms", "--quality reference is exact: it has no tolerance to choose");
   return q;
 }
 

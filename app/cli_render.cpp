@@ -9,6 +9,7 @@
 #include "voxel/codec/png.hpp"
 #include "voxel/core/atomic_file.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/budget.hpp"
 #include "voxel/render/params.hpp"
 
 namespace voxel {
@@ -49,8 +50,23 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
   // A view that shows nothing still renders (exit 0) and says so, also with -q (as ingest's warnings).
   for (const std::string& w : view_warnings(result.stats)) std::cerr << "voxel render: warning: " << w << "\n";
   if (cli::quiet()) return;
-  std::cout << out << "  (" << camera.width << "x" << camera.height << ", " << quality.name << ", " << result.stats.ms
-            << " ms, " << result.stats.tiles_used << " tiles)\n";
+  std::cout << out << "  (" << camera.width << "x" << camera.height << ", " << quality.name << ", tolerance "
+            << tolerance_text(quality) << ", " << result.stats.ms << " ms, " << result.stats.tiles_used << " tiles)\n";
+}
+
+// --budget-ms: a one-shot process has no renders of this view yet, so two probes (1 and 16 px,
+// not written) fit the cost model before the tolerance of the render it writes is chosen.
+Quality within_budget(const Terrain& terrain, const Camera& camera, const Scene& scene, Quality quality,
+                      const ViewFlags& flags) {
+  CostModel model;
+  RenderOptions options;
+  options.threads = flags.threads;
+  for (double probe : {1.0, 16.0}) {
+    quality.tolerance = probe;
+    model.observe(probe, render(terrain, camera, scene, quality, options).stats.ms);
+  }
+  quality.tolerance = model.choose(*flags.budget_ms);
+  return quality;
 }
 
 }  // namespace
@@ -80,6 +96,7 @@ void add_render_command(CLI::App& app) {
       std::cerr << "voxel render: camera x " << camera.x << " y " << camera.y << " z " << camera.z << " cells, heading "
                 << camera.heading_deg << ", pitch " << camera.pitch_deg << "\n";
     try {
+      if (flags->budget_ms) quality = within_budget(*terrain, camera, scene, quality, *flags);
       render_and_write(*terrain, camera, scene, quality, *flags, *out, *format, *jpeg_quality, *depth_out);
     } catch (const Error& e) {
       std::cerr << "voxel render: error: " << cli::error_text(e) << "\n";

@@ -40,13 +40,17 @@ struct ViewFlags {
   std::string curvature;
   // --tolerance PX: the sweep's screen-space tolerance (Quality::tolerance); unset: the preset's steps.
   std::optional<double> tolerance;
+  // --budget-ms N: the render time to aim at (voxel/render/budget.hpp); not with --tolerance.
+  std::optional<double> budget_ms;
 
   void add_to(CLI::App& cmd);
   std::shared_ptr<Terrain> open_terrain() const;  // notices go to stderr
   std::optional<GeoRef> georef() const;           // of --dataset, when its manifest has one
   Camera camera(const Terrain& terrain) const;
   Scene scene() const;
-  Quality quality_choice() const;  // --quality's preset with --tolerance
+  // --quality's preset with --tolerance; Error naming --budget-ms when it is given with
+  // --tolerance or --quality reference (nothing to choose).
+  Quality quality_choice() const;
 };
 
 }  // namespace voxel

@@ -50,6 +50,8 @@ void add_bench_options(CLI::App* cmd) {
     }
     if (*frames < 1 || *frames > 100000) throw Error("--frames", "must be in [1, 100000]");
     Quality quality = flags->quality_choice();
+    if (flags->budget_ms)  // a bench times one fixed sweep; bench/scripts/budget_hits.py times budgets
+      throw Error("--budget-ms", "voxel bench times a fixed --tolerance; a budget is for voxel render and budget_ms");
     auto terrain = flags->open_terrain();
     Camera camera = flags->camera(*terrain);
     Scene scene = flags->scene();

@@ -13,6 +13,7 @@ add_library(voxel_renderer
   src/dataset_file.cpp
   src/tile_failures.cpp
   src/quality.cpp
+  src/budget.cpp
   src/quality_json.cpp
   src/level_view.cpp
   src/sweep.cpp

@@ -28,6 +28,8 @@ constexpr double kMinMetres = -1e6, kMaxMetres = 1e7;
 constexpr double kMaxHeadingDeg = 1e6;
 // Tolerances: beyond a million pixels every step skips as far as the sweep lets one skip.
 constexpr double kMaxTolerancePx = 1e6;
+// Time budgets: a minute, beyond every lane's deadline.
+constexpr double kMaxBudgetMs = 60000;
 constexpr const char* kColour = "^#?[0-9A-Fa-f]{6}$";
 
 }  // namespace
@@ -88,6 +90,8 @@ std::vector<RenderParam> render_params(int max_width, int max_height, double max
        "Vertical exaggeration: z = metres * exaggeration / cell_size_m.", false});
   add({"tolerance", "quality.tolerance", "number", "pixels", 0, kMaxTolerancePx, true, false, nullptr, {}, "", "--tolerance", "render.tolerance",
        "Largest screen-space error from skipped terrain, pixels: the sweep skips depth steps over ground whose height range projects within it (docs/camera.md); default every step of the preset. reference ignores it.", false});
+  add({"budget_ms", "", "number", "ms", 0, kMaxBudgetMs, true, false, nullptr, {}, "", "--budget-ms", "",
+       "Render time to aim at: the tolerance is chosen from a cost model of this dataset, image size and preset, fitted from its measured renders (docs/camera.md); not with tolerance or quality=reference. Not a flyover spec field.", false});
   // Water and Earth curvature (issue 10).
   add({"sea_level", "scene.sea_level", "number", "metres", kMinMetres, kMaxMetres, false, false, nullptr, {}, "", "--sea-level",
        "render.sea_level",

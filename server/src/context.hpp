@@ -11,6 +11,7 @@
 #include "render_request.hpp"
 #include "voxel/codec/png.hpp"
 #include "voxel/config/config.hpp"
+#include "voxel/render/budget.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/render/tile_cache.hpp"
 
@@ -26,6 +27,7 @@ struct ServerContext {
   RenderGate interactive;  // lanes by cost (config.lanes): fast and balanced
   RenderGate heavy;        // high and reference
   Logger logger;
+  CostModels cost_models;                // budget_ms: one cost model per dataset, image size and preset
   codec::PngOptions png;                 // every PNG the server makes: config png.encoder and png.zlib_level
   std::atomic<bool> ready{false};        // false while starting and while draining (readyz answers 503)
   std::atomic<bool> cut_streams{false};  // draining and drain_s nearly over: streams end now

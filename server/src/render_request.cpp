@@ -146,6 +146,11 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
   }
   if (auto n = table_number(q, "jpeg_quality")) r.image_quality = int(*n);
   if (auto tolerance = table_number(q, "tolerance")) r.quality.tolerance = *tolerance;  // after the preset
+  r.budget_ms = table_number(q, "budget_ms");
+  if (r.budget_ms && r.quality.tolerance)
+    throw HttpError(400, "budget_ms", "give budget_ms or tolerance, not both: the budget chooses the tolerance");
+  if (r.budget_ms && r.quality.reference)
+    throw HttpError(400, "budget_ms", "quality=reference is exact: it has no tolerance to choose");
   if (auto sky = q.text("sky")) r.sky = colour(*sky, "sky");
   r.fog = q.number("fog");
   r.exaggeration = q.number("exaggeration").value_or(r.exaggeration);

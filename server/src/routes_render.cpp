@@ -71,6 +71,11 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   RenderRequest request = parse_render_request(query, ctx.config.limits);
   negotiate_format(ctx, req, res, request);
   auto dataset = ctx.catalog->get(request.dataset);
+  CostModel* model = nullptr;  // budget_ms: the tolerance from the model, before the ETag names it
+  if (request.budget_ms) {
+    model = &ctx.cost_models.at(cost_model_key(request.dataset, request.width, request.height, request.quality.name));
+    request.quality.tolerance = model->choose(*request.budget_ms);
+  }
 
   std::string etag = strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings());
   res.set_header("ETag", etag);
@@ -121,6 +126,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     throw HttpError(503, "", "the client went away; the render was stopped");
   }
   ctx.metrics.observe_render(out.stats.ms / 1000);
+  if (model) model->observe(*request.quality.tolerance, out.stats.ms);
   permit.reset();  // encoding overlaps the next render
   lane_permit.reset();
 

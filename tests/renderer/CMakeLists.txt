@@ -22,6 +22,7 @@ set(RENDERER_TESTS
   view_facts_test.cpp
   cli_warning_test.cpp
   tolerance_test.cpp
+  budget_test.cpp
   tile_header_test.cpp
 )
 foreach(src ${RENDERER_TESTS})

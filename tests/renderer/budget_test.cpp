@@ -1,0 +1,92 @@
+// The time budget's cost model (voxel/render/budget.hpp): its choice is non-increasing in the
+// budget for every state, its fit recovers a power law it is fed, and it follows real renders.
+// Times are fed to the model, never asserted against the clock.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "test_terrain.hpp"
+#include "voxel/render/budget.hpp"
+#include "voxel/render/render.hpp"
+
+using namespace voxel;
+
+namespace {
+
+std::vector<double> budgets() {  // 0.01 ms .. 100 s, 2^(1/4) apart
+  std::vector<double> b;
+  for (double ms = 0.01; ms < 1e5; ms *= std::pow(2.0, 0.25)) b.push_back(ms);
+  return b;
+}
+
+void expect_monotone(const CostModel& model, const char* state) {
+  double last = INFINITY;
+  for (double ms : budgets()) {
+    const double t = model.choose(ms);
+    EXPECT_LE(t, last) << state << ", budget " << ms << " ms";
+    EXPECT_GE(t, kBudgetMinTolerance);
+    EXPECT_LE(t, kBudgetMaxTolerance);
+    last = t;
+  }
+}
+
+}  // namespace
+
+// Before any render: 1 px for every budget (nothing is known); after each observation, of any
+// shape (falling, flat, rising with the tolerance: noise), still non-increasing.
+TEST(ToleranceBudget, ABiggerBudgetNeverGetsALargerTolerance) {
+  CostModel model;
+  for (double ms : budgets()) EXPECT_EQ(model.choose(ms), 1.0);
+  const double feed[][2] = {{1, 8}, {16, 2}, {4, 4}, {0.25, 20}, {64, 30}, {2, 1}, {2, 1}, {256, 0.1}};
+  for (const auto& [t, ms] : feed) {
+    model.observe(t, ms);
+    expect_monotone(model, "after an observation");
+  }
+}
+
+// Fed ms = 12 t^-0.5 at 1 and 16 px (as voxel render's probes), the model's choice for a budget
+// of 12 t^-0.5 is t within a grid step (2^(1/8)) plus the prior's pull on the slope.
+TEST(ToleranceBudget, TheFitRecoversAPowerLaw) {
+  CostModel model;
+  for (int round = 0; round < 6; ++round)
+    for (double t : {1.0, 16.0}) model.observe(t, 12 / std::sqrt(t));
+  for (double t : {1.0, 2.0, 4.0, 8.0, 16.0}) {
+    const double chosen = model.choose(12 / std::sqrt(t));
+    EXPECT_NEAR(std::log2(chosen), std::log2(t), 0.25) << t;
+  }
+  EXPECT_EQ(model.observations(), 12);
+}
+
+// Observations that are not a render (zero, negative, infinite) are ignored.
+TEST(ToleranceBudget, ObservationsThatAreNoRenderAreIgnored) {
+  CostModel model;
+  model.observe(0, 5);
+  model.observe(1, -1);
+  model.observe(INFINITY, 5);
+  model.observe(1, NAN);
+  EXPECT_EQ(model.observations(), 0);
+  EXPECT_EQ(model.choose(3), 1.0);
+}
+
+// Real renders of the hills (320 x 200): the tolerance chosen for a budget is monotone in it at
+// every state the measured renders leave, and a large tolerance measurably costs fewer steps.
+TEST(ToleranceBudget, FollowsRealRenders) {
+  const auto terrain = test::hills_terrain();
+  const Camera camera{
+      .x = 100, .y = 180, .z = 110, .heading_deg = 30, .pitch_deg = -15, .width = 320, .height = 200, .distance = 900};
+  CostModels models;
+  CostModel& model = models.at(cost_model_key("hills", 320, 200, "balanced"));
+  EXPECT_EQ(&model, &models.at(cost_model_key("hills", 320, 200, "balanced")));
+  EXPECT_NE(&model, &models.at(cost_model_key("hills", 320, 201, "balanced")));
+  Quality q = quality_preset("balanced");
+  for (double budget : {0.5, 50.0, 2.0, 5.0, 0.2, 20.0}) {
+    q.tolerance = model.choose(budget);
+    model.observe(*q.tolerance, render(*terrain, camera, {}, q).stats.ms);
+    expect_monotone(model, "after a render");
+  }
+  q.tolerance = kBudgetMinTolerance;
+  const auto fine = render(*terrain, camera, {}, q).stats.depth_steps;
+  q.tolerance = kBudgetMaxTolerance;
+  EXPECT_LT(render(*terrain, camera, {}, q).stats.depth_steps, fine);
+}
