@@ -52,6 +52,13 @@ class ObjectReader {
     out = d;
   }
 
+  void boolean(const std::string& key, bool& out) {
+    const json* v = find(key);
+    if (!v) return;
+    if (!v->is_boolean()) fail(key_path(key), "must be true or false, got " + v->dump());
+    out = v->get<bool>();
+  }
+
   void string(const std::string& key, std::string& out) {
     const json* v = find(key);
     if (!v) return;
@@ -235,6 +242,7 @@ ServerConfig config_from_json(const json& j, const std::string& source) {
   if (const json* p = r.find("png")) read_png(ObjectReader(*p, "png", source), c.png, c.notices);
   if (const json* o = r.find("output")) read_output(ObjectReader(*o, "output", source), c.output);
   if (const json* l = r.find("lanes")) read_lanes(ObjectReader(*l, "lanes", source), c.lanes, source);
+  r.boolean("degrade", c.degrade);
   if (const json* l = r.find("limits")) read_limits(ObjectReader(*l, "limits", source), c.limits);
   if (const json* t = r.find("timeouts")) read_timeouts(ObjectReader(*t, "timeouts", source), c.timeouts);
   if (const json* o = r.find("cors")) read_cors(ObjectReader(*o, "cors", source), c.cors);
@@ -266,6 +274,7 @@ json config_to_json(const ServerConfig& c) {
         {"jpeg_quality", c.output.jpeg_quality},
         {"webp_quality", c.output.webp_quality}}},
       {"lanes", {{"interactive", lane_json(c.lanes.interactive)}, {"heavy", lane_json(c.lanes.heavy)}}},
+      {"degrade", c.degrade},
       {"limits",
        {{"max_width", l.max_width},
         {"max_height", l.max_height},

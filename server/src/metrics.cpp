@@ -87,6 +87,11 @@ void Metrics::count_rejected() {
   ++rejected_;
 }
 
+void Metrics::count_degraded() {
+  std::lock_guard lock(mutex_);
+  ++degraded_;
+}
+
 std::string Metrics::prometheus_text(const GaugeValues& g) const {
   std::lock_guard lock(mutex_);
   std::string out;
@@ -109,6 +114,9 @@ std::string Metrics::prometheus_text(const GaugeValues& g) const {
   sample(out, "voxel_renders_cancelled_total", label("reason", "client_gone"), double(cancelled_client_));
   header(out, "voxel_renders_rejected_total", "counter", "Renders refused with 503 past the concurrency limit.");
   sample(out, "voxel_renders_rejected_total", "", double(rejected_));
+  header(out, "voxel_renders_degraded_total", "counter",
+         "Interactive renders served at a larger tolerance instead of a 503 (degrade: true).");
+  sample(out, "voxel_renders_degraded_total", "", double(degraded_));
   header(out, "voxel_renders_in_flight", "gauge", "Renders running now.");
   sample(out, "voxel_renders_in_flight", "", g.renders_running);
   header(out, "voxel_renders_waiting", "gauge", "Renders waiting for a slot now.");

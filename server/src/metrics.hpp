@@ -43,6 +43,7 @@ class Metrics {
   void observe_encode(double seconds);
   void observe_queue(double seconds);      // wait for the lane and the render slot
   void count_rejected();                   // 503 past the concurrency limit
+  void count_degraded();                   // served at a larger tolerance instead of a 503 (degrade)
   void count_cancelled(bool by_deadline);  // renders stopped: deadline (504) or client gone
   std::string prometheus_text(const GaugeValues& gauges) const;
 
@@ -51,7 +52,7 @@ class Metrics {
   std::map<std::pair<std::string, int>, std::uint64_t> requests_;
   std::map<std::string, Histogram> latency_;  // by route
   Histogram render_, encode_, queue_;
-  std::uint64_t rejected_ = 0, cancelled_deadline_ = 0, cancelled_client_ = 0;
+  std::uint64_t rejected_ = 0, degraded_ = 0, cancelled_deadline_ = 0, cancelled_client_ = 0;
 };
 
 }  // namespace voxel::server

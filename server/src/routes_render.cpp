@@ -1,5 +1,6 @@
 // GET /v1/render: parse, negotiate the format, look up, ETag / 304, admission by lane, render
 // (cancelled when the client goes away or the lane deadline passes), encode.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -18,6 +19,10 @@ namespace voxel::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// degrade: the tolerance of a render the full interactive lane would have refused, pixels (or 4x
+// the request's own, when larger): flat and far ground in long steps (docs/api.md, Lanes).
+constexpr double kDegradeTolerancePx = 32;
 
 // Depth as 16-bit codes: code = round(d / distance * 65534), 65535 = sky (no terrain).
 GreyImage depth_codes(const DepthImage& depth, double distance) {
@@ -101,10 +106,17 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   // The lane (by cost) first, then the server-wide count; queue time is both waits.
   const double cost = ServerContext::render_cost(request.quality, view.camera.width, view.camera.height);
   auto lane_permit = ctx.lane_gate(request.quality).try_enter(cost, deadline);
-  if (!lane_permit)
+  const bool interactive = &lane == &ctx.config.lanes.interactive;
+  if (!lane_permit && !(ctx.config.degrade && interactive))
     refuse_busy(ctx, res,
-                std::string(&lane == &ctx.config.lanes.heavy ? "the heavy" : "the interactive") + " lane (" +
-                    request.quality.name + ") is full and its wait queue too");
+                std::string(interactive ? "the interactive" : "the heavy") + " lane (" + request.quality.name +
+                    ") is full and its wait queue too");
+  if (!lane_permit) {  // degrade: a coarser render now, past the lane (the server-wide gate still counts it)
+    request.quality.tolerance = std::max(kDegradeTolerancePx, request.quality.tolerance.value_or(0) * 4);
+    res.set_header("ETag", strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings()));
+    res.set_header("Cache-Control", "no-store");  // not the URL's image: a later request gets the full one
+    ctx.metrics.count_degraded();
+  }
   auto permit = ctx.gate.try_enter(1, deadline);
   if (!permit)
     refuse_busy(

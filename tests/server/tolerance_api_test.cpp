@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <future>
 #include <string>
+#include <vector>
 
 #include "http_fixture.hpp"
 #include "support/run_command.hpp"
@@ -110,4 +113,80 @@ TEST(ToleranceCli, BudgetFlagsDomainAndConflictsExitTwoNamingTheFlag) {
   const auto [code, text] = voxel::test::run_command(base + " --budget-ms 5");
   EXPECT_EQ(code, 0) << text;
   EXPECT_NE(text.find("tolerance "), std::string::npos) << text;
+}
+
+namespace {
+
+struct Reply {
+  int status = -1;
+  std::string tolerance, cache_control;
+};
+
+// Rounds of six 1280x720 `balanced` views sent at once to a server whose interactive lane runs one
+// render at a time and queues none, until some request found the lane full (at most five rounds).
+std::vector<Reply> saturate(voxel::test::LiveServer& server, bool& lane_was_full) {
+  std::vector<Reply> all;
+  lane_was_full = false;
+  for (int round = 0; round < 5 && !lane_was_full; ++round) {
+    std::vector<std::future<Reply>> replies;
+    for (int i = 0; i < 6; ++i)
+      replies.push_back(std::async(std::launch::async, [&server, i, round] {
+        auto c = server.client();
+        const std::string q = view("&width=1280&height=720&quality=balanced&fov=" + std::to_string(70 + i + 6 * round));
+        auto r = c.Get(q.c_str());
+        if (!r) return Reply{};
+        return Reply{r->status, r->get_header_value("X-Voxel-Tolerance"), r->get_header_value("Cache-Control")};
+      }));
+    for (auto& f : replies) {
+      all.push_back(f.get());
+      lane_was_full |= all.back().status == 503 || all.back().tolerance == "32";
+    }
+  }
+  return all;
+}
+
+voxel::ServerConfig one_lane_slot(const std::string& datasets, bool degrade) {
+  auto config = voxel::test::test_config(datasets);
+  config.lanes.interactive.max_cost = 1e-3;  // every render is costlier: one at a time
+  config.lanes.interactive.max_queued = 0;
+  config.lanes.interactive.deadline_ms = 120000;  // not a test of the deadline (sanitizer builds)
+  config.degrade = degrade;
+  return config;
+}
+
+}  // namespace
+
+// degrade: true: with the interactive lane saturated no request is a 503; those the lane had no
+// room for are served at 32 px, say so (X-Voxel-Tolerance, Cache-Control: no-store: not the URL's
+// image) and are counted (voxel_renders_degraded_total). Without it the same load gets 503s.
+TEST(ToleranceDegrade, AFullInteractiveLaneServesCoarserInsteadOf503) {
+  voxel::test::TempDir dir;
+  std::filesystem::create_directories(dir / "datasets");
+  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  {
+    voxel::test::LiveServer server(one_lane_slot(dir / "datasets", false));
+    bool full = false;
+    const auto replies = saturate(server, full);
+    EXPECT_TRUE(full) << "the lane never filled: no 503 without degrade";
+    for (const Reply& r : replies) EXPECT_NE(r.tolerance, "32");
+  }
+  voxel::test::LiveServer server(one_lane_slot(dir / "datasets", true));
+  bool full = false;
+  const auto replies = saturate(server, full);
+  ASSERT_TRUE(full) << "the lane never filled: nothing degraded";
+  int degraded = 0;
+  for (const Reply& r : replies) {
+    EXPECT_EQ(r.status, 200);
+    if (r.tolerance == "32") {
+      ++degraded;
+      EXPECT_EQ(r.cache_control, "no-store");
+    } else {
+      EXPECT_EQ(r.tolerance, "0");
+      EXPECT_NE(r.cache_control, "no-store");
+    }
+  }
+  auto m = server.client().Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_NE(m->body.find("voxel_renders_degraded_total " + std::to_string(degraded)), std::string::npos) << m->body;
+  EXPECT_NE(m->body.find("voxel_renders_rejected_total 0"), std::string::npos) << m->body;
 }

@@ -99,6 +99,9 @@ struct ServerConfig {
   PngServeOptions png;
   OutputConfig output;
   LanesConfig lanes;
+  // An interactive render the full lane would refuse (503) is served at a larger tolerance
+  // instead (kDegradeTolerancePx, docs/api.md "Degrade"), outside the lane's count.
+  bool degrade = false;
   ServerLimits limits;
   ServerTimeouts timeouts;
   CorsConfig cors;
