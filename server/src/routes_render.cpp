@@ -113,6 +113,8 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
                     ") is full and its wait queue too");
   if (!lane_permit) {  // degrade: a coarser render now, past the lane (the server-wide gate still counts it)
     request.quality.tolerance = std::max(kDegradeTolerancePx, request.quality.tolerance.value_or(0) * 4);
+    res.headers.erase("ETag");  // set_header adds: the tag and caching of the full render go
+    res.headers.erase("Cache-Control");
     res.set_header("ETag", strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings()));
     res.set_header("Cache-Control", "no-store");  // not the URL's image: a later request gets the full one
     ctx.metrics.count_degraded();

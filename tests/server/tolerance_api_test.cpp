@@ -17,10 +17,12 @@ class ToleranceApi : public voxel::test::HttpSuite {};
 
 namespace {
 
-// A view of "hills" without a quality (hills_query names one).
-std::string view(const std::string& extra) {
-  return "/v1/render?dataset=hills&x=150&y=190&alt=150&heading=0&pitch=-20&width=96&height=64" + extra;
+// A view of "hills" of that size without a quality (hills_query names one).
+std::string sized_view(int width, int height, const std::string& extra) {
+  return "/v1/render?dataset=hills&x=150&y=190&alt=150&heading=0&pitch=-20&width=" + std::to_string(width) +
+         "&height=" + std::to_string(height) + extra;
 }
+std::string view(const std::string& extra) { return sized_view(96, 64, extra); }
 
 }  // namespace
 
@@ -86,9 +88,9 @@ TEST_F(ToleranceApi, ABudgetsRenderSaysTheToleranceItChose) {
 TEST_F(ToleranceApi, ABiggerBudgetNeverGetsALargerTolerance) {
   auto c = client();
   for (const char* warm : {"&budget_ms=1", "&budget_ms=10"})  // observations at two tolerances
-    ASSERT_EQ(c.Get(view(std::string("&width=80&height=60") + warm).c_str())->status, 200);
-  auto big = c.Get(view("&width=80&height=60&budget_ms=1000").c_str());
-  auto small = c.Get(view("&width=80&height=60&budget_ms=0.01").c_str());
+    ASSERT_EQ(c.Get(sized_view(80, 60, warm).c_str())->status, 200);
+  auto big = c.Get(sized_view(80, 60, "&budget_ms=1000").c_str());
+  auto small = c.Get(sized_view(80, 60, "&budget_ms=0.01").c_str());
   ASSERT_TRUE(big && small);
   ASSERT_EQ(big->status, 200) << big->body;
   ASSERT_EQ(small->status, 200) << small->body;
@@ -120,6 +122,7 @@ namespace {
 struct Reply {
   int status = -1;
   std::string tolerance, cache_control;
+  std::size_t etags = 0;
 };
 
 // Rounds of six 1280x720 `balanced` views sent at once to a server whose interactive lane runs one
@@ -132,10 +135,11 @@ std::vector<Reply> saturate(voxel::test::LiveServer& server, bool& lane_was_full
     for (int i = 0; i < 6; ++i)
       replies.push_back(std::async(std::launch::async, [&server, i, round] {
         auto c = server.client();
-        const std::string q = view("&width=1280&height=720&quality=balanced&fov=" + std::to_string(70 + i + 6 * round));
+        const std::string q = sized_view(1280, 720, "&quality=balanced&fov=" + std::to_string(70 + i + 6 * round));
         auto r = c.Get(q.c_str());
         if (!r) return Reply{};
-        return Reply{r->status, r->get_header_value("X-Voxel-Tolerance"), r->get_header_value("Cache-Control")};
+        return Reply{r->status, r->get_header_value("X-Voxel-Tolerance"), r->get_header_value("Cache-Control"),
+                     r->get_header_value_count("ETag")};
       }));
     for (auto& f : replies) {
       all.push_back(f.get());
@@ -180,6 +184,7 @@ TEST(ToleranceDegrade, AFullInteractiveLaneServesCoarserInsteadOf503) {
     if (r.tolerance == "32") {
       ++degraded;
       EXPECT_EQ(r.cache_control, "no-store");
+      EXPECT_EQ(r.etags, 1);
     } else {
       EXPECT_EQ(r.tolerance, "0");
       EXPECT_NE(r.cache_control, "no-store");
