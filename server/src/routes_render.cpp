@@ -1,5 +1,6 @@
 // GET /v1/render: parse, negotiate the format, look up, ETag / 304, admission by lane, render
 // (cancelled when the client goes away or the lane deadline passes), encode.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -18,6 +19,10 @@ namespace voxel::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// degrade: the tolerance of a render the full interactive lane would have refused, pixels (or 4x
+// the request's own, when larger): flat and far ground in long steps (docs/api.md, Lanes).
+constexpr double kDegradeTolerancePx = 32;
 
 // Depth as 16-bit codes: code = round(d / distance * 65534), 65535 = sky (no terrain).
 GreyImage depth_codes(const DepthImage& depth, double distance) {
@@ -71,6 +76,11 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   RenderRequest request = parse_render_request(query, ctx.config.limits);
   negotiate_format(ctx, req, res, request);
   auto dataset = ctx.catalog->get(request.dataset);
+  CostModel* model = nullptr;  // budget_ms: the tolerance from the model, before the ETag names it
+  if (request.budget_ms) {
+    model = &ctx.cost_models.at(cost_model_key(request.dataset, request.width, request.height, request.quality.name));
+    request.quality.tolerance = model->choose(*request.budget_ms);
+  }
 
   std::string etag = strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings());
   res.set_header("ETag", etag);
@@ -96,10 +106,19 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   // The lane (by cost) first, then the server-wide count; queue time is both waits.
   const double cost = ServerContext::render_cost(request.quality, view.camera.width, view.camera.height);
   auto lane_permit = ctx.lane_gate(request.quality).try_enter(cost, deadline);
-  if (!lane_permit)
+  const bool interactive = &lane == &ctx.config.lanes.interactive;
+  if (!lane_permit && !(ctx.config.degrade && interactive))
     refuse_busy(ctx, res,
-                std::string(&lane == &ctx.config.lanes.heavy ? "the heavy" : "the interactive") + " lane (" +
-                    request.quality.name + ") is full and its wait queue too");
+                std::string(interactive ? "the interactive" : "the heavy") + " lane (" + request.quality.name +
+                    ") is full and its wait queue too");
+  if (!lane_permit) {  // degrade: a coarser render now, past the lane (the server-wide gate still counts it)
+    request.quality.tolerance = std::max(kDegradeTolerancePx, request.quality.tolerance.value_or(0) * 4);
+    res.headers.erase("ETag");  // set_header adds: the tag and caching of the full render go
+    res.headers.erase("Cache-Control");
+    res.set_header("ETag", strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings()));
+    res.set_header("Cache-Control", "no-store");  // not the URL's image: a later request gets the full one
+    ctx.metrics.count_degraded();
+  }
   auto permit = ctx.gate.try_enter(1, deadline);
   if (!permit)
     refuse_busy(
@@ -121,6 +140,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     throw HttpError(503, "", "the client went away; the render was stopped");
   }
   ctx.metrics.observe_render(out.stats.ms / 1000);
+  if (model) model->observe(*request.quality.tolerance, out.stats.ms);
   permit.reset();  // encoding overlaps the next render
   lane_permit.reset();
 
@@ -146,6 +166,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   res.set_header("X-Voxel-Render-Ms", fixed_text(out.stats.ms, 3));
   res.set_header("X-Voxel-Queue-Ms", fixed_text(queue_ms, 3));
   res.set_header("X-Voxel-Encode-Ms", fixed_text(encode_ms, 3));
+  res.set_header("X-Voxel-Tolerance", tolerance_text(request.quality));
   // A view that shows nothing is still a 200 (RFC 7234's miscellaneous warning, 199), one
   // header per warning (docs/api.md).
   for (const std::string& w : view_warnings(out.stats)) res.set_header("Warning", "199 voxel \"" + w + "\"");
