@@ -404,6 +404,65 @@ def vrt_raw_band():
            "ingested" if r.returncode == 0 else f"refused, exit {r.returncode}")
 
 
+def open_idle(count, addresses):
+    """`count` connections from 127.0.0.1..127.0.0.<addresses>, connected without blocking (past the
+    backlog a connect waits for the server), none sending a byte."""
+    import resource
+    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    if soft < count + 64:
+        resource.setrlimit(resource.RLIMIT_NOFILE, (min(hard, count + 64), hard))
+    conns = []
+    for i in range(count):
+        s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        s.bind((f"127.0.0.{1 + i % addresses}", 0))
+        s.setblocking(False)
+        s.connect_ex(("127.0.0.1", port))
+        conns.append(s)
+    return conns
+
+
+def idle_flood():
+    """Issue 31, item 5: 2000 idle connections from 20 loopback addresses filled the connection
+    table (max_connections 512) and nothing idle was evicted: /healthz went unanswered until they
+    timed out."""
+    conns = open_idle(2000, 20)
+    time.sleep(0.5)
+    answered, worst = 0, 0.0
+    for _ in range(6):
+        status, _, t = get("/healthz", timeout=2)
+        answered += status == 200
+        worst = max(worst, t)
+        time.sleep(0.3)
+    for s in conns:
+        s.close()
+    report("2000 idle connections from 20 addresses, /healthz", answered == 6,
+           f"{answered} of 6 probes answered, worst {worst:.2f} s")
+
+
+def emfile():
+    """Issue 31, item 5: with RLIMIT_NOFILE at 64 (lowered on the running server) and 200
+    connections, accept4 failed with EMFILE while the listening socket stayed readable: the poll
+    thread spun."""
+    import resource
+    soft, hard = resource.prlimit(server.pid, resource.RLIMIT_NOFILE)
+    resource.prlimit(server.pid, resource.RLIMIT_NOFILE, (64, hard))
+    try:
+        conns = open_idle(200, 20)
+        time.sleep(0.5)
+        c0 = cpu_s()
+        time.sleep(2)
+        used = cpu_s() - c0
+        status, _, t = get(VIEW, timeout=5)  # while the 200 are open
+        for s in conns:
+            s.close()
+    finally:
+        resource.prlimit(server.pid, resource.RLIMIT_NOFILE, (soft, hard))
+    time.sleep(0.5)
+    after, _, _ = get(VIEW, timeout=10)
+    report("200 connections at RLIMIT_NOFILE 64", used < 0.5 and status == 200 and after == 200,
+           f"{used:.2f} s CPU in 2 s; a render during: {status} in {t:.2f} s, after: {after}")
+
+
 # VOXEL_ATTACKS=name,name runs only those (the function names below).
 only = set(filter(None, os.environ.get("VOXEL_ATTACKS", "").split(",")))
 try:
@@ -411,7 +470,7 @@ try:
                    lambda: huge_length(10**9, "1e9"), bad_utf8_name, tiny_fov, idle_keepalive, close_after_error,
                    nul_in_value, broken_tiles, symlinked_dataset, manifest_wrong_type, vanished_folder,
                    flyover_outlives_client, smuggling, range_flood, oversized_tile,
-                   vrt_raw_band):
+                   vrt_raw_band, idle_flood, emfile):
         if server.poll() is not None:
             report("server alive", False, f"exited with {server.returncode}")
             break

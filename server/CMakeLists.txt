@@ -18,6 +18,7 @@ configure_file(src/docs_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/docs_page.cpp @O
 add_library(voxel_server
   src/server.cpp
   src/http_front.cpp
+  src/descriptor_budget.cpp
   src/listen_urls.cpp
   src/context.cpp
   src/router.cpp

@@ -28,6 +28,7 @@ constexpr std::size_t kRecvChunk = 16384;
 constexpr milliseconds kLinger{1000};          // drain time of a connection answered early
 constexpr std::size_t kLingerBytes = 1 << 20;  // at most this much is drained before closing
 constexpr std::size_t kChunkFraming = 65536;   // allowance for chunk-size lines in a body
+constexpr milliseconds kAcceptPause{100};      // out of descriptors, none to free: accept waits
 
 int ms_until(Clock::time_point t) {
   auto d = std::chrono::duration_cast<milliseconds>(t - Clock::now()).count();
@@ -139,7 +140,8 @@ struct FrontServer::Conn {
   bool has_body = false;
   bool body_wait = false;  // head ready, its body arriving in the poll thread (length reserved)
   Clock::time_point deadline;
-  bool head_started = false;  // a byte of the next head has arrived
+  Clock::time_point waiting_since;  // entered the poll set (accepted, or given back by a worker)
+  bool head_started = false;        // a byte of the next head has arrived
   bool lingering = false;
   std::size_t drained = 0;  // bytes dropped while lingering
   int requests = 0;
@@ -258,6 +260,7 @@ bool current_client_gone() { return current_stream && current_stream->client_gon
 
 FrontServer::FrontServer(FrontLimits limits) : limits_(limits) {
   if (::pipe2(wake_fds_, O_NONBLOCK | O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+  spare_fd_ = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   set_keep_alive_timeout(std::max(1, limits_.keep_alive_ms / 1000));
   set_keep_alive_max_count(std::size_t(limits_.max_requests_per_connection));
   set_payload_max_length(std::size_t(limits_.max_body_bytes));
@@ -284,6 +287,7 @@ FrontServer::~FrontServer() {
   if (listen_fd_ >= 0) ::close(listen_fd_);
   ::close(wake_fds_[0]);
   ::close(wake_fds_[1]);
+  if (spare_fd_ >= 0) ::close(spare_fd_);
 }
 
 void FrontServer::set_response_hook(std::function<void(const httplib::Request&, httplib::Response&)> hook) {
@@ -531,12 +535,46 @@ void FrontServer::release_body(Conn& c) {
   buffered_bodies_ -= std::int64_t(c.content_length);
 }
 
+bool FrontServer::evict_oldest(std::vector<std::unique_ptr<Conn>>& conns) {
+  // Connections in body_wait have a request in progress; those on workers are not in `conns`.
+  std::unique_ptr<Conn>* oldest = nullptr;
+  for (auto& c : conns)
+    if (c && !c->body_wait && (!oldest || c->waiting_since < (*oldest)->waiting_since)) oldest = &c;
+  if (!oldest) return false;
+  ++evicted_;
+  close_conn(std::move(*oldest));
+  return true;
+}
+
+void FrontServer::refuse_without_descriptor() {
+  if (spare_fd_ < 0) return;
+  ::close(spare_fd_);
+  spare_fd_ = -1;
+  int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+  if (fd >= 0) {
+    static constexpr std::string_view reply =
+        "HTTP/1.1 503 Service Unavailable\r\nRetry-After: 1\r\nContent-Length: 0\r\nConnection: close\r\n\r\n";
+    [[maybe_unused]] auto n = ::send(fd, reply.data(), reply.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    ::close(fd);
+    if (on_early_reply) on_early_reply({503, "", "out of file descriptors (RLIMIT_NOFILE)", ""});
+  }
+  spare_fd_ = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+}
+
 void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
   while (true) {
     sockaddr_storage a{};
     socklen_t len = sizeof a;
     int fd = ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len, SOCK_NONBLOCK | SOCK_CLOEXEC);
-    if (fd < 0) return;  // EAGAIN, or out of descriptors: the backlog waits
+    if (fd < 0) {
+      if (errno != EMFILE && errno != ENFILE) return;  // EAGAIN: the backlog is empty
+      // Out of descriptors while the listening socket stays readable: free one by closing the
+      // oldest waiting connection, or refuse one and stop polling the socket for a moment.
+      if (evict_oldest(conns)) continue;
+      refuse_without_descriptor();
+      accept_paused_until_ = Clock::now() + kAcceptPause;
+      return;
+    }
     auto c = std::make_unique<Conn>();
     c->fd = fd;
     c->ip = numeric_host(a, len, c->port);
@@ -546,7 +584,10 @@ void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
     c->local_ip = numeric_host(l, llen, c->local_port);
     int yes = 1;
     setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
-    c->deadline = Clock::now() + milliseconds(limits_.head_ms);
+    c->waiting_since = Clock::now();
+    c->deadline = c->waiting_since + milliseconds(limits_.head_ms);
+    // At the cap, the oldest connection with no request in progress makes room.
+    if (open_connections() >= limits_.max_connections) evict_oldest(conns);
     bool over_client = false, over_total = false;
     {
       std::lock_guard lock(mutex_);
@@ -559,7 +600,7 @@ void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
         per_client_.erase(c->ip);
       }
     }
-    if (over_total) {  // no room even to linger
+    if (over_total) {  // every connection has a request in progress: no room even to linger
       ::close(fd);
       if (on_early_reply) on_early_reply({503, "", "connection limit max_connections reached", c->ip});
       continue;
@@ -585,6 +626,7 @@ void FrontServer::poll_loop() {
     }
     const auto now = Clock::now();
     for (auto& c : back) {
+      c->waiting_since = now;
       if (c->lingering) {
         c->deadline = now + kLinger;
       } else {
@@ -619,9 +661,12 @@ void FrontServer::poll_loop() {
 
     fds.clear();
     fds.push_back({wake_fds_[0], POLLIN, 0});
-    bool accepting = listening && open_connections() < limits_.max_connections;
-    fds.push_back({accepting ? listen_fd_ : -1, POLLIN, 0});
-    int timeout = 1000;
+    // At the cap, accepting goes on while a waiting connection can make room (evict_oldest).
+    const bool room = open_connections() < limits_.max_connections ||
+                      std::any_of(conns.begin(), conns.end(), [](const auto& c) { return !c->body_wait; });
+    const bool paused = Clock::now() < accept_paused_until_;
+    fds.push_back({listening && room && !paused ? listen_fd_ : -1, POLLIN, 0});
+    int timeout = paused ? std::max(1, ms_until(accept_paused_until_)) : 1000;
     for (auto& c : conns) {
       fds.push_back({c->fd, POLLIN, 0});
       timeout = std::min(timeout, ms_until(c->deadline));

@@ -7,7 +7,12 @@
 // (docs/hardening.md):
 //   - a whole-head deadline (head_ms from the first byte or from accept; 408 when it passes with
 //     a partial head, silent close when nothing arrived) and a head size cap (431);
-//   - a cap on open connections in all and per client address (503 and close);
+//   - a cap on open connections in all and per client address (503 and close); at the cap in all,
+//     the oldest connection waiting in the poll set with no request in progress (idle keep-alive
+//     or a head still arriving) is closed to make room, so idle floods cannot shut clients out;
+//   - out of descriptors (EMFILE/ENFILE), the oldest such connection is closed, or else a spare
+//     descriptor is spent to accept and refuse one connection and accepting pauses for a moment,
+//     so a readable listening socket cannot make the poll thread spin;
 //   - Content-Length over the body limit answered 413 at once, the body never read; a body of
 //     known length waits in the poll thread (no worker) until it is whole, for at most body_ms and
 //     at no less than min_body_bytes_per_s (408 otherwise), up to max_buffered_body_bytes in all
@@ -41,6 +46,7 @@ struct FrontLimits {
   int body_ms = 10000;                    // whole body deadline (from the end of the head)
   std::int64_t max_body_bytes = 1 << 20;  // Content-Length above: 413 without reading
   int max_connections = 512;              // open connections, in all (fds stay < FD_SETSIZE)
+                                          // (see descriptor_budget.hpp)
   int max_connections_per_client = 128;   // open connections from one client address
   int max_requests_per_connection = 1000;
   // A body waiting in the poll thread must arrive within min(body_ms, 1 s + length at this rate).
@@ -79,6 +85,8 @@ class FrontServer : public httplib::Server {
 
   // Open connections (for tests and /metrics).
   int open_connections() const;
+  // Connections closed to make room (at the cap or out of descriptors), since start.
+  std::int64_t evicted_connections() const { return evicted_; }
 
  private:
   struct Conn;
@@ -87,6 +95,11 @@ class FrontServer : public httplib::Server {
   void poll_loop();
   void worker_loop();
   void accept_ready(std::vector<std::unique_ptr<Conn>>& conns);
+  // Closes the connection of `conns` that has waited longest with no request in progress
+  // (idle, a partial head, or lingering after an early reply); false when there is none.
+  bool evict_oldest(std::vector<std::unique_ptr<Conn>>& conns);
+  // Out of descriptors: accepts one connection on the spare descriptor, refuses it with 503.
+  void refuse_without_descriptor();
   // Whether c's buffer holds a whole request head; answers 400/413/431 itself (Answered: the
   // connection is lingering then).
   HeadState check_head(Conn& c);
@@ -106,6 +119,9 @@ class FrontServer : public httplib::Server {
   FrontLimits limits_;
   std::function<void(const httplib::Request&, httplib::Response&)> hook_;
   int listen_fd_ = -1;
+  int spare_fd_ = -1;  // /dev/null, given up to accept-and-refuse when out of descriptors
+  std::chrono::steady_clock::time_point accept_paused_until_{};  // poll thread only
+  std::atomic<std::int64_t> evicted_{0};
   sockaddr_storage bound_{};
   int wake_fds_[2] = {-1, -1};
   std::atomic<bool> stopping_{false}, running_{false};

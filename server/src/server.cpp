@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cors.hpp"
+#include "descriptor_budget.hpp"
 #include "http_front.hpp"
 #include "listen_urls.hpp"
 #include "router.hpp"
@@ -57,7 +58,11 @@ std::string default_error_message(const httplib::Request& req, int status) {
   }
 }
 
-FrontLimits front_limits(const ServerConfig& c) {
+// The front's limits; lowers c's connection cap to what RLIMIT_NOFILE can hold (a notice).
+FrontLimits front_limits(ServerConfig& c) {
+  std::string notice;
+  c.limits.max_connections = fit_connections_to_descriptors(c.limits.max_connections, notice);
+  if (!notice.empty()) c.notices.push_back(notice);
   FrontLimits f;
   f.workers = c.threads;
   f.max_head_bytes = std::size_t(c.limits.max_header_bytes);
@@ -232,6 +237,8 @@ void RenderServer::stop() {
 
 bool RenderServer::running() const { return impl_->http.front_running(); }
 int RenderServer::port() const { return impl_->port; }
+int RenderServer::open_connections() const { return impl_->http.open_connections(); }
+std::int64_t RenderServer::evicted_connections() const { return impl_->http.evicted_connections(); }
 
 std::vector<std::string> RenderServer::urls() const { return server::listen_urls(impl_->http.bound_address()); }
 

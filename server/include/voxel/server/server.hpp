@@ -2,6 +2,7 @@
 // The HTTP render service behind `voxel serve` (docs/api.md), usable in-process by tests:
 //   RenderServer s(config, &std::cerr);  int port = s.bind();  std::thread t([&]{ s.run(); });
 //   ...  s.stop();  t.join();
+#include <cstdint>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -33,6 +34,9 @@ class RenderServer {
   void stop();
   bool running() const;
   int port() const;
+  // Connections open now, and those closed to make room at the cap or out of descriptors.
+  int open_connections() const;
+  std::int64_t evicted_connections() const;
   // After bind(): the URLs the server answers on (every interface address when bound to a
   // wildcard such as 0.0.0.0), loopback first.
   std::vector<std::string> urls() const;
