@@ -56,10 +56,10 @@ void ViewFlags::add_to(CLI::App& cmd) {
                  "largest screen-space error from skipped terrain, pixels, in (0, 1e6] (default: every step)")
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {  // the parameter table's domain, as the other front ends
-            char* end = nullptr;
-            const double v = std::strtod(text.c_str(), &end);
-            if (text.empty() || *end != 0) return "\"" + text + "\" is not a number";
-            return domain_error(render_param("tolerance"), v).value_or("");
+            std::string error;
+            const auto v = number_from_text(text, error);
+            if (!v) return "\"" + text + "\" " + error;
+            return domain_error(render_param("tolerance"), *v).value_or("");
           },
           "PX", "tolerance"));
   cmd.add_option("--threads", threads, "threads for the render and the JPEG encoding (0: every core)");

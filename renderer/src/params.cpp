@@ -3,6 +3,7 @@
 #include "voxel/render/params.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -128,6 +129,27 @@ std::optional<std::string> domain_error(const RenderParam& p, double v) {
   const std::string lo = p.minimum ? number_text(*p.minimum) : "-inf", hi = p.maximum ? number_text(*p.maximum) : "inf";
   return number_text(v) + " is outside " + (p.exclusive_minimum || !p.minimum ? "(" : "[") + lo + ", " + hi +
          (p.exclusive_maximum || !p.maximum ? ")" : "]") + (p.unit.empty() ? "" : " " + p.unit);
+}
+
+std::optional<double> number_from_text(const std::string& text, std::string& error) {
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  // from_chars takes a '-' but no '+': one '+' is skipped, and a sign after it is refused.
+  if (begin != end && *begin == '+' && (end - begin == 1 || begin[1] == '-' || begin[1] == '+'))
+    begin = end;
+  else if (begin != end && *begin == '+')
+    ++begin;
+  double v = 0;
+  auto [ptr, ec] = std::from_chars(begin, end, v);
+  if (text.empty() || begin == end || ec == std::errc::invalid_argument || ptr != end) {
+    error = "is not a number";
+    return std::nullopt;
+  }
+  if (ec == std::errc::result_out_of_range || !std::isfinite(v)) {
+    error = "is not a finite number";
+    return std::nullopt;
+  }
+  return v;
 }
 
 std::optional<std::string> choice_error(const RenderParam& p, const std::string& text) {

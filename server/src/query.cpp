@@ -81,15 +81,9 @@ std::string QueryReader::required_text(const std::string& name) {
 std::optional<double> QueryReader::number(const std::string& name) {
   auto t = text(name);
   if (!t) return std::nullopt;
-  double v = 0;
-  const char* begin = t->data();
-  const char* end = begin + t->size();
-  if (!t->empty() && *begin == '+') ++begin;  // from_chars refuses a leading '+'
-  auto [ptr, ec] = std::from_chars(begin, end, v);
-  if (t->empty() || ec == std::errc::invalid_argument || ptr != end)
-    throw HttpError(400, name, shown_value(*t) + " is not a number");
-  if (ec == std::errc::result_out_of_range || !std::isfinite(v))
-    throw HttpError(400, name, shown_value(*t) + " is not a finite number");
+  std::string error;
+  auto v = number_from_text(*t, error);
+  if (!v) throw HttpError(400, name, shown_value(*t) + " " + error);
   return v;
 }
 
@@ -105,7 +99,7 @@ std::optional<std::int64_t> QueryReader::integer(const std::string& name) {
   std::int64_t v = 0;
   const char* begin = t->data();
   const char* end = begin + t->size();
-  if (!t->empty() && *begin == '+') ++begin;
+  if (!t->empty() && *begin == '+' && t->size() > 1 && begin[1] != '-' && begin[1] != '+') ++begin;
   auto [ptr, ec] = std::from_chars(begin, end, v);
   if (t->empty() || ec == std::errc::invalid_argument || ptr != end)
     throw HttpError(400, name, shown_value(*t) + " is not an integer");

@@ -48,6 +48,10 @@ const RenderParam& render_param(const std::string& name);
 // Why `v` is outside the row's domain ("200 is outside [-180, 180] degrees", "nan is not a finite
 // number", "1.5 is not a whole number"), or nullopt when it is inside. Callers prefix their name.
 std::optional<std::string> domain_error(const RenderParam& p, double v);
+// A number's text as every front end reads it (HTTP query values, CLI flags): decimal or
+// exponent form with at most one sign and nothing around it (no space, no NUL, no "+-5").
+// nullopt with `error` set ("is not a number", "is not a finite number") otherwise.
+std::optional<double> number_from_text(const std::string& text, std::string& error);
 // Why `text` is not one of the row's choices ("\"sea\" is not msl or agl"), or nullopt.
 std::optional<std::string> choice_error(const RenderParam& p, const std::string& text);
 
