@@ -111,7 +111,7 @@ void run_serve(const ServeOptions& options) {
   server.bind();
   // One line per address actually bound (every interface's when bind is a wildcard).
   for (const auto& url : server.urls()) std::cout << "voxel serve: listening on " << url << std::endl;
-  SignalWatcher watcher(server, config.timeouts.drain_s, config.instance);
+  SignalWatcher watcher(server, config.timeouts.drain_s, server.instance());
   server.run();
 }
 

@@ -20,6 +20,8 @@ class Logger {
   // Adds "ts", "level", "instance" to `fields` and writes it as one line.
   void log(LogLevel level, nlohmann::json fields);
   void event(LogLevel level, const std::string& message) { log(level, {{"msg", message}}); }
+  // Before serving only (log() reads it unlocked): the name once the port is bound.
+  void set_instance(std::string instance) { instance_ = std::move(instance); }
 
  private:
   std::ostream* out_;

@@ -34,11 +34,12 @@ std::optional<Clock::time_point>& request_start() {
   return start;
 }
 
-std::string default_instance(const ServerConfig& c) {
+// config.instance, or host:port (port: the one bound, once bind() knows it).
+std::string default_instance(const ServerConfig& c, int port) {
   if (!c.instance.empty()) return c.instance;
   char host[256] = {0};
   if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "voxel");
-  return std::string(host) + ":" + std::to_string(c.port);
+  return std::string(host) + ":" + std::to_string(port);
 }
 
 std::string default_error_message(const httplib::Request& req, int status) {
@@ -92,7 +93,7 @@ struct RenderServer::Impl {
   std::thread drain_timer;
 
   Impl(ServerConfig config, std::ostream* log)
-      : ctx(config, default_instance(config), log), http(front_limits(ctx.config)), router(http, ctx) {
+      : ctx(config, default_instance(config, config.port), log), http(front_limits(ctx.config)), router(http, ctx) {
     configure();
     for (const std::string& notice : ctx.config.notices) ctx.logger.log(LogLevel::warn, {{"msg", notice}});
     add_render_routes(router);
@@ -106,8 +107,10 @@ struct RenderServer::Impl {
     add_cors_preflight(router, http);
   }
 
-  void configure() {
-    // Timeouts, keep-alive, body and header limits are the front's (http_front.hpp).
+  // The instance name in every response's headers and in the log.
+  void apply_instance(std::string instance) {
+    ctx.instance = std::move(instance);
+    ctx.logger.set_instance(ctx.instance);
     // A public read-only API: pages on other origins may fetch views and depth to composite.
     httplib::Headers defaults = {{"X-Voxel-Instance", ctx.instance},
                                  {"Access-Control-Allow-Origin", "*"},
@@ -116,6 +119,11 @@ struct RenderServer::Impl {
                                   "X-Voxel-Depth-Scale, X-Voxel-Instance, Warning"}};
     http.set_default_headers(defaults);
     http.early_reply_headers = defaults;
+  }
+
+  void configure() {
+    // Timeouts, keep-alive, body and header limits are the front's (http_front.hpp).
+    apply_instance(ctx.instance);
     // Replies the front gives before any route (431, 413, 408, 503 over the connection caps).
     http.on_early_reply = [this](const EarlyReply& r) {
       ctx.metrics.observe_request("unmatched", r.status, 0);
@@ -194,6 +202,7 @@ int RenderServer::bind() {
   if (port <= 0)
     throw Error("port", "cannot listen on " + c.bind + ":" + std::to_string(c.port) + " (in use, or a bad address)");
   impl_->port = port;
+  if (c.instance.empty() && port != c.port) impl_->apply_instance(default_instance(c, port));  // port 0: the one bound
   return port;
 }
 
@@ -237,6 +246,7 @@ void RenderServer::stop() {
 
 bool RenderServer::running() const { return impl_->http.front_running(); }
 int RenderServer::port() const { return impl_->port; }
+const std::string& RenderServer::instance() const { return impl_->ctx.instance; }
 int RenderServer::open_connections() const { return impl_->http.open_connections(); }
 std::int64_t RenderServer::evicted_connections() const { return impl_->http.evicted_connections(); }
 

@@ -1,5 +1,5 @@
 // Lesser findings of issue 31, each against a real server: a number's text with two signs or a
-// NUL (the shared parser, renderer/src/params.cpp).
+// NUL (the shared parser, renderer/src/params.cpp), and the default instance name's port.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -63,4 +63,17 @@ TEST(Hardening, TwoSignsOrANulInAValueAre400NamingIt) {
   EXPECT_EQ(refusal(*s.live, kView + "&x=150&format=jpeg&jpeg_quality=5%00"),
             std::make_pair(400, std::string("jpeg_quality")));
   EXPECT_EQ(refusal(*s.live, kView + "&x=%2B150").first, 200);  // one '+' (as %2B) is still a sign
+}
+
+// Before: "host:0" with port 0 in the config.
+TEST(Hardening, TheDefaultInstanceNameHasThePortBound) {
+  HillsServer s("");
+  auto res = s.live->client().Get("/healthz");
+  ASSERT_TRUE(res);
+  const std::string suffix = ":" + std::to_string(s.live->port());
+  const std::string instance = voxel::test::parse_json(res->body)["instance"];
+  ASSERT_GE(instance.size(), suffix.size());
+  EXPECT_EQ(instance.substr(instance.size() - suffix.size()), suffix) << instance;
+  EXPECT_EQ(res->get_header_value("X-Voxel-Instance"), instance);
+  EXPECT_EQ(s.live->server().instance(), instance);
 }

@@ -34,6 +34,8 @@ class RenderServer {
   void stop();
   bool running() const;
   int port() const;
+  // The replica name (X-Voxel-Instance, logs): config.instance, or host:port with the port bound.
+  const std::string& instance() const;
   // Connections open now, and those closed to make room at the cap or out of descriptors.
   int open_connections() const;
   std::int64_t evicted_connections() const;
