@@ -19,6 +19,7 @@ add_library(voxel_server
   src/server.cpp
   src/http_front.cpp
   src/descriptor_budget.cpp
+  src/memory_budget.cpp
   src/listen_urls.cpp
   src/context.cpp
   src/router.cpp

@@ -5,7 +5,9 @@
 
 #include <chrono>
 
+#include "memory_budget.hpp"
 #include "voxel/core/block_pool.hpp"
+#include "voxel/core/error.hpp"
 
 namespace voxel::server {
 
@@ -31,8 +33,15 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
   catalog = std::make_unique<Catalog>(config, cache);
   // The first requests' buffers in memory faulted in now, before the server listens, so that a
   // fresh server's first views do not pay for the faults (docs/performance.md, "Server").
+  check_memory_reserve(config.memory_reserve_mb);
   const auto t0 = std::chrono::steady_clock::now();
-  if (const std::size_t reserved = reserve_blocks(std::size_t(config.memory_reserve_mb) << 20))
+  std::size_t reserved = 0;
+  try {
+    reserved = reserve_blocks(std::size_t(config.memory_reserve_mb) << 20);
+  } catch (const std::bad_alloc&) {  // the memory went between the check and the mapping
+    throw Error("memory_reserve_mb", std::to_string(config.memory_reserve_mb) + " MiB could not be allocated");
+  }
+  if (reserved)
     logger.log(LogLevel::info,
                {{"msg", "memory reserved"},
                 {"mb", reserved >> 20},

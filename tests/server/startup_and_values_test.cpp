@@ -1,5 +1,6 @@
 // Lesser findings of issue 31, each against a real server: a number's text with two signs or a
-// NUL (the shared parser, renderer/src/params.cpp), and the default instance name's port.
+// NUL (the shared parser, renderer/src/params.cpp), the default instance name's port, and a
+// memory reserve over the memory available.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -76,4 +77,25 @@ TEST(Hardening, TheDefaultInstanceNameHasThePortBound) {
   EXPECT_EQ(instance.substr(instance.size() - suffix.size()), suffix) << instance;
   EXPECT_EQ(res->get_header_value("X-Voxel-Instance"), instance);
   EXPECT_EQ(s.live->server().instance(), instance);
+}
+
+// Before: `voxel serve` exited with a bare "std::bad_alloc".
+TEST(Hardening, AMemoryReserveOverWhatIsAvailableIsAConfigError) {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  long long kib = 0;
+  while (meminfo >> key >> kib && key != "MemAvailable:") meminfo.ignore(256, '\n');
+  ASSERT_EQ(key, "MemAvailable:");
+  if ((kib >> 10) > 60000) GTEST_SKIP() << "more than the config's largest memory_reserve_mb is available";
+  voxel::test::TempDir dir;
+  nlohmann::json config = {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", ""}, {"memory_reserve_mb", 65536}};
+  std::ofstream(dir / "serve.json") << config.dump();
+  voxel::test::ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json"}, {}, dir / "serve.err");
+  auto status = serve.wait(30s);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(*status, 2);
+  std::ifstream f(dir / "serve.err");
+  const std::string err((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_NE(err.find("memory_reserve_mb: 65536 MiB is more than the memory available ("), std::string::npos) << err;
+  EXPECT_EQ(err.find("bad_alloc"), std::string::npos) << err;
 }
