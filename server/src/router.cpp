@@ -14,6 +14,11 @@ std::string& current_route() {
   return route;
 }
 
+int& stream_cut_status() {
+  thread_local int status = 0;
+  return status;
+}
+
 void send_error(httplib::Response& res, int status, const std::string& param, const std::string& message) {
   // Headers of the success path (ETag, Cache-Control, ...) must not describe an error; the
   // replica name and Retry-After stay.

@@ -19,6 +19,9 @@ struct RouteInfo {
 
 // The route pattern of the request being handled on this thread (for the access log).
 std::string& current_route();
+// A streamed response that ends cut (no last chunk) sets the status /metrics counts it under on
+// the thread that streamed it: 499 client gone, 503 drain, 504 deadline, 500 otherwise.
+int& stream_cut_status();
 
 class Router {
  public:

@@ -120,8 +120,10 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
       write();
     } catch (const RenderCancelled& e) {
       ctx.metrics.count_cancelled(e.deadline_passed);
+      stream_cut_status() = e.deadline_passed ? 504 : ctx.cut_streams ? 503 : 499;
       return false;
     } catch (const std::exception&) {
+      stream_cut_status() = ctx.cut_streams ? 503 : current_client_gone() ? 499 : 500;
       return false;  // headers are gone: abort the stream
     }
     return true;

@@ -163,12 +163,44 @@ struct RenderServer::Impl {
     });
   }
 
-  void log_request(const httplib::Request& req, const httplib::Response& res) {
+  // A streamed response is counted when its stream ends: its status when whole, the status
+  // stream_cut_status() gives when cut (not the 200 its head said).
+  void count_when_streamed(httplib::Response& res, const std::string& route, Clock::time_point start) {
+    res.content_provider_ = [this, inner = std::move(res.content_provider_), route, start, status = res.status](
+                                std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+      bool finished = false;
+      auto done = sink.done;
+      sink.done = [&finished, &done] {
+        finished = true;
+        done();
+      };
+      stream_cut_status() = 0;
+      const bool ok = inner(offset, length, sink);
+      sink.done = done;
+      if (ok && !finished) return true;  // more chunks to come
+      // Whole: done() was called and the last chunk could be written (a write to a gone client
+      // fails, and is_writable says so).
+      const bool whole = ok && (!sink.is_writable || sink.is_writable());
+      const int cut = stream_cut_status()     ? stream_cut_status()
+                      : ctx.cut_streams       ? 503
+                      : current_client_gone() ? 499
+                                              : 500;
+      ctx.metrics.observe_request(route, whole ? status : cut,
+                                  std::chrono::duration<double>(Clock::now() - start).count());
+      return ok;
+    };
+  }
+
+  void log_request(const httplib::Request& req, httplib::Response& res) {
     double ms =
         request_start() ? std::chrono::duration<double, std::milli>(Clock::now() - *request_start()).count() : 0.0;
     std::string route = request_start() ? current_route() : "unmatched";
+    const auto start = request_start();
     request_start().reset();
-    ctx.metrics.observe_request(route, res.status, ms / 1000);
+    if (res.content_provider_ && res.is_chunked_content_provider_)
+      count_when_streamed(res, route, start.value_or(Clock::now()));
+    else
+      ctx.metrics.observe_request(route, res.status, ms / 1000);
     LogLevel level = res.status >= 500 ? LogLevel::error : res.status >= 400 ? LogLevel::warn : LogLevel::info;
     if (!ctx.logger.enabled(level)) return;
     nlohmann::json line = {{"msg", "request"},         {"method", req.method},     {"path", req.path},

@@ -114,3 +114,39 @@ TEST(Hardening, AFlyoverFrameOverTheHeavyDeadlineEndsTheStreamCut) {
   EXPECT_EQ(rest.find("\r\n0\r\n\r\n"), std::string::npos) << "a cut stream must not end with the last chunk";
   EXPECT_EQ(s.metric(kDeadline), 1);
 }
+
+// A streamed flyover is counted in /metrics when its stream ends (issue 31): a cut one under the
+// status of its cut, not the 200 its head said. Fails on the server that counted every flyover
+// 200 as its head was written.
+TEST(Hardening, ACutFlyoverIsCountedAsCutInMetrics) {
+  const std::string ok = "voxel_http_requests_total{route=\"/v1/flyover\",status=\"200\"}";
+  const std::string deadline = "voxel_http_requests_total{route=\"/v1/flyover\",status=\"504\"}";
+  const std::string gone = "voxel_http_requests_total{route=\"/v1/flyover\",status=\"499\"}";
+  {
+    FlyoverServer s([](voxel::ServerConfig& c) { c.lanes.heavy.deadline_ms = 50; });
+    Raw r(s.port());
+    start_flyover(r, reference_spec(3, 640, 480));
+    r.read_until(voxel::test::kEventTimeout);
+    ASSERT_TRUE(r.closed_by_server());
+    EXPECT_TRUE(voxel::test::wait_until([&] { return s.metric(deadline) == 1; })) << s.metric(deadline);
+    EXPECT_EQ(s.metric(ok), -1);
+  }
+  FlyoverServer s([](voxel::ServerConfig& c) { c.lanes.heavy.max_queued = 0; });
+  {
+    Raw r(s.port());
+    start_flyover(r, reference_spec(2, 1000, 1000));
+    std::this_thread::sleep_for(300ms);
+  }  // the client leaves mid-frame
+  EXPECT_TRUE(voxel::test::wait_until([&] { return s.metric(gone) == 1; })) << s.metric(gone);
+  EXPECT_EQ(s.metric(ok), -1);
+  // A whole stream is still counted 200, when it has ended.
+  httplib::Client c("127.0.0.1", s.port());
+  c.set_read_timeout(voxel::test::kEventTimeout);
+  const std::string fast =
+      R"({"frame_count": 2, "render": {"width": 32, "height": 24, "quality": "fast", "distance": 300},
+    "keyframes": [{"t": 0, "x": 10, "y": 10, "alt": 300, "pitch": -10}, {"t": 1, "x": 20, "y": 10, "alt": 300, "pitch": -10}]})";
+  auto res = c.Post("/v1/flyover?dataset=hills", fast, "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200) << res->body.substr(0, 300);
+  EXPECT_TRUE(voxel::test::wait_until([&] { return s.metric(ok) == 1; })) << s.metric(ok);
+}
