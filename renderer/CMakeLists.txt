@@ -4,6 +4,7 @@ add_library(voxel_renderer
   src/png.cpp
   src/tile_cache.cpp
   src/slot_file.cpp
+  src/store_disk_budget.cpp
   src/tile_store.cpp
   src/texel_store.cpp
   src/texel_store_writer.cpp

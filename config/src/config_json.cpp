@@ -228,6 +228,7 @@ ServerConfig config_from_json(const json& j, const std::string& source) {
   r.integer("render_threads", c.render_threads, 0, 256);
   r.integer("tile_cache_mb", c.tile_cache_mb, 1, 1048576);
   r.integer("memory_reserve_mb", c.memory_reserve_mb, 0, 65536);
+  r.integer("tile_store_mb", c.tile_store_mb, 0, 16777216);
   r.integer("cache_max_age_s", c.cache_max_age_s, 0, kIntMax);
   r.choice("log_level", c.log_level, {"debug", "info", "warn", "error", "off"});
   r.string("instance", c.instance);
@@ -257,6 +258,7 @@ json config_to_json(const ServerConfig& c) {
       {"render_threads", c.render_threads},
       {"tile_cache_mb", c.tile_cache_mb},
       {"memory_reserve_mb", c.memory_reserve_mb},
+      {"tile_store_mb", c.tile_store_mb},
       {"cache_max_age_s", c.cache_max_age_s},
       {"log_level", c.log_level},
       {"instance", c.instance},

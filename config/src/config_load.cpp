@@ -25,6 +25,7 @@ constexpr EnvKey kEnvKeys[] = {
     {"VOXEL_RENDER_THREADS", "/render_threads", true},
     {"VOXEL_TILE_CACHE_MB", "/tile_cache_mb", true},
     {"VOXEL_MEMORY_RESERVE_MB", "/memory_reserve_mb", true},
+    {"VOXEL_TILE_STORE_MB", "/tile_store_mb", true},
     {"VOXEL_LOG_LEVEL", "/log_level", false},
     {"VOXEL_INSTANCE", "/instance", false},
     {"VOXEL_MAX_CONCURRENT_RENDERS", "/limits/max_concurrent_renders", true},

@@ -1,6 +1,8 @@
 // The fast stores' level files (see slot_file.hpp).
 #include "slot_file.hpp"
 
+#include "store_disk_budget.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -106,7 +108,15 @@ SlotFile::SlotFile(const std::string& dir, const std::string& name, const char (
 }
 
 SlotFile::~SlotFile() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ >= 0) ::close(fd_);  // the file stays on disk: its bytes stay counted
+}
+
+void SlotFile::recount_disk() {
+  struct stat st {};
+  if (fd_ < 0 || ::fstat(fd_, &st) != 0) return;
+  const std::int64_t now = std::int64_t(st.st_blocks) * 512;
+  store_disk_change(now - disk_bytes_);
+  disk_bytes_ = now;
 }
 
 SlotHeader SlotFile::header(const char (&magic)[9], const std::string& version_key) const {
@@ -141,6 +151,7 @@ bool SlotFile::open_or_rebuild(const char (&magic)[9], const std::string& versio
         std::uint64_t(st.st_size) == size) {
       fd_ = fd;
       no_readahead();
+      recount_disk();
       return true;
     }
     ::close(fd);  // stale (another dataset version) or corrupt: build a fresh one
@@ -159,6 +170,7 @@ bool SlotFile::open_or_rebuild(const char (&magic)[9], const std::string& versio
   ++rebuilds;
   fd_ = fd;
   no_readahead();
+  recount_disk();
   return true;
 }
 
@@ -183,6 +195,21 @@ bool SlotFile::write(std::uint64_t index, int w, int h, std::initializer_list<Sl
   std::uint64_t total = 0;
   for (const SlotPart& p : parts) total += p.bytes;
   if (total > slot_bytes_) return false;
+  // A slot not on disk yet takes up to slot_bytes_ more, and its record maybe a fresh 4 KiB page
+  // (reserved in the budget while it is written, so that writers at once cannot all pass it); a
+  // rewritten one takes no more.
+  SlotRecord old{};
+  const bool fresh = !(read_record(index, old) && valid(old));
+  const std::uint64_t reserve = slot_bytes_ + 4096;
+  if (fresh && !store_disk_room(reserve, path_)) return false;
+  const bool ok = write_slot(index, w, h, parts, total);
+  recount_disk();
+  if (fresh) store_disk_change(-std::int64_t(reserve));  // the reservation, now counted by recount_disk
+  return ok;
+}
+
+bool SlotFile::write_slot(std::uint64_t index, int w, int h, std::initializer_list<SlotPart> parts,
+                          std::uint64_t total) {
   SlotChecksum sum(total);
   std::uint64_t at = slot_offset(index);
   for (const SlotPart& p : parts) {

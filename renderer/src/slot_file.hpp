@@ -95,6 +95,10 @@ class SlotFile {
   int level_, tiles_x_, tiles_y_, tile_size_, bits_;
   std::uint64_t slot_bytes_ = 0, data_offset_ = 0;
   int fd_ = -1;
+  std::int64_t disk_bytes_ = 0;  // what the file takes on disk, as counted in the budget
+  // Recounts disk_bytes_ from fstat (the budget follows).
+  void recount_disk();
+  bool write_slot(std::uint64_t index, int w, int h, std::initializer_list<SlotPart> parts, std::uint64_t total);
 };
 
 }  // namespace voxel

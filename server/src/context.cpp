@@ -8,6 +8,7 @@
 #include "memory_budget.hpp"
 #include "voxel/core/block_pool.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/tile_store.hpp"
 
 namespace voxel::server {
 
@@ -30,6 +31,11 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
   png.encoder = config.png.encoder == "libpng" ? codec::PngEncoder::libpng : codec::PngEncoder::fast;
   png.level = config.png.zlib_level;
   png.threads = 1;
+  // The budget is the process's (the stores are shared by every dataset); the last server made
+  // sets it, and its log reports the store full.
+  set_store_disk_budget(std::uint64_t(config.tile_store_mb) << 20, [this](const std::string& message) {
+    logger.log(LogLevel::warn, {{"msg", message}});
+  });
   catalog = std::make_unique<Catalog>(config, cache);
   // The first requests' buffers in memory faulted in now, before the server listens, so that a
   // fresh server's first views do not pay for the faults (docs/performance.md, "Server").
@@ -47,6 +53,8 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
                 {"mb", reserved >> 20},
                 {"ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()}});
 }
+
+ServerContext::~ServerContext() { set_store_disk_budget(0, nullptr); }
 
 std::string ServerContext::render_settings() const {
   const char* png_encoder = png.encoder == codec::PngEncoder::libpng ? "libpng adaptive"

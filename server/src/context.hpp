@@ -31,6 +31,9 @@ struct ServerContext {
   std::atomic<bool> cut_streams{false};  // draining and drain_s nearly over: streams end now
 
   ServerContext(ServerConfig c, std::string instance_name, std::ostream* log);
+  ~ServerContext();  // the tile stores' budget unset (its report wrote to this logger)
+  ServerContext(const ServerContext&) = delete;
+  ServerContext& operator=(const ServerContext&) = delete;
   // Identifies everything besides the request and the dataset that changes the bytes of an image.
   std::string render_settings() const;
   // The lane of a quality preset and the cost of a render in it (megapixels x the preset's weight).

@@ -93,6 +93,9 @@ struct ServerConfig {
   // Memory faulted in at start for the first requests' large buffers (packed tiles, frames,
   // encoders), 0..65536 MiB; 0: none (voxel/core/block_pool.hpp, reserve_blocks).
   std::int64_t memory_reserve_mb = 64;
+  // Disk the fast tile stores may take (every dataset's level files), 0..16777216 MiB; 0: no
+  // bound. Past it tiles are no longer stored (a warning in the log), renders decode them.
+  std::int64_t tile_store_mb = 16384;
   int cache_max_age_s = 3600;      // Cache-Control max-age of renders, >= 0
   std::string log_level = "info";  // "debug", "info", "warn", "error", "off"
   std::string instance;            // replica name in logs and X-Voxel-Instance; "" = host:port

@@ -11,6 +11,7 @@
 // Where: <dataset>/.tilestore when writable, else $XDG_CACHE_HOME (or ~/.cache, or /tmp)
 // /voxel-tilestore/<hash of the dataset path>; VOXEL_TILE_STORE=off disables the store.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -19,6 +20,14 @@
 namespace voxel {
 
 class SlotFile;
+
+// The disk the fast stores' level files may take, for the whole process (every dataset and
+// level; the server's tile_store_mb): past it no slot is written (reads and renders go on, the
+// tiles decoded instead). 0: unbounded (the default). `on_full` is called once, with a message
+// naming the budget, when a write is first refused.
+void set_store_disk_budget(std::uint64_t bytes, std::function<void(const std::string&)> on_full);
+// Bytes the level files this process opened take on disk (st_blocks), as last seen.
+std::uint64_t store_disk_used();
 
 struct TileStoreStats {
   std::uint64_t hits = 0;      // tiles read from the store
