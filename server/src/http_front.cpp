@@ -29,6 +29,7 @@ constexpr milliseconds kLinger{1000};          // drain time of a connection ans
 constexpr std::size_t kLingerBytes = 1 << 20;  // at most this much is drained before closing
 constexpr std::size_t kChunkFraming = 65536;   // allowance for chunk-size lines in a body
 constexpr milliseconds kAcceptPause{100};      // out of descriptors, none to free: accept waits
+constexpr int kFilesHeadroom = 8;              // descriptors left for files when EMFILE lowers the cap
 
 int ms_until(Clock::time_point t) {
   auto d = std::chrono::duration_cast<milliseconds>(t - Clock::now()).count();
@@ -258,7 +259,7 @@ class FrontServer::ConnStream : public httplib::Stream, public FrontStreamHandle
 
 bool current_client_gone() { return current_stream && current_stream->client_gone(); }
 
-FrontServer::FrontServer(FrontLimits limits) : limits_(limits) {
+FrontServer::FrontServer(FrontLimits limits) : limits_(limits), cap_(limits.max_connections) {
   if (::pipe2(wake_fds_, O_NONBLOCK | O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
   spare_fd_ = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   set_keep_alive_timeout(std::max(1, limits_.keep_alive_ms / 1000));
@@ -568,9 +569,19 @@ void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
     int fd = ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (fd < 0) {
       if (errno != EMFILE && errno != ENFILE) return;  // EAGAIN: the backlog is empty
-      // Out of descriptors while the listening socket stays readable: free one by closing the
-      // oldest waiting connection, or refuse one and stop polling the socket for a moment.
-      if (evict_oldest(conns)) continue;
+      // Out of descriptors while the listening socket stays readable: the cap comes down to
+      // leave kFilesHeadroom descriptors for the requests' files, the oldest waiting connections
+      // close to get there; with none to close, one connection is refused and accepting pauses.
+      const int open = open_connections();
+      if (open - kFilesHeadroom < cap_) {
+        cap_ = std::max(1, open - kFilesHeadroom);
+        if (on_warning)
+          on_warning("out of file descriptors (RLIMIT_NOFILE) at " + std::to_string(open) +
+                     " connections: connection cap lowered to " + std::to_string(cap_));
+      }
+      bool freed = false;
+      while (open_connections() >= cap_ && evict_oldest(conns)) freed = true;
+      if (freed) continue;
       refuse_without_descriptor();
       accept_paused_until_ = Clock::now() + kAcceptPause;
       return;
@@ -587,11 +598,11 @@ void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
     c->waiting_since = Clock::now();
     c->deadline = c->waiting_since + milliseconds(limits_.head_ms);
     // At the cap, the oldest connection with no request in progress makes room.
-    if (open_connections() >= limits_.max_connections) evict_oldest(conns);
+    if (open_connections() >= cap_) evict_oldest(conns);
     bool over_client = false, over_total = false;
     {
       std::lock_guard lock(mutex_);
-      over_total = open_ >= limits_.max_connections;
+      over_total = open_ >= cap_;
       over_client = per_client_[c->ip] >= limits_.max_connections_per_client;
       if (!over_total) {
         ++open_;
@@ -662,7 +673,7 @@ void FrontServer::poll_loop() {
     fds.clear();
     fds.push_back({wake_fds_[0], POLLIN, 0});
     // At the cap, accepting goes on while a waiting connection can make room (evict_oldest).
-    const bool room = open_connections() < limits_.max_connections ||
+    const bool room = open_connections() < cap_ ||
                       std::any_of(conns.begin(), conns.end(), [](const auto& c) { return !c->body_wait; });
     const bool paused = Clock::now() < accept_paused_until_;
     fds.push_back({listening && room && !paused ? listen_fd_ : -1, POLLIN, 0});

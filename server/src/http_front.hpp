@@ -10,9 +10,10 @@
 //   - a cap on open connections in all and per client address (503 and close); at the cap in all,
 //     the oldest connection waiting in the poll set with no request in progress (idle keep-alive
 //     or a head still arriving) is closed to make room, so idle floods cannot shut clients out;
-//   - out of descriptors (EMFILE/ENFILE), the oldest such connection is closed, or else a spare
-//     descriptor is spent to accept and refuse one connection and accepting pauses for a moment,
-//     so a readable listening socket cannot make the poll thread spin;
+//   - out of descriptors (EMFILE/ENFILE), the cap comes down to leave a few descriptors for
+//     files and the oldest such connections close to meet it, or else a spare descriptor is spent
+//     to accept and refuse one connection and accepting pauses for a moment, so a readable
+//     listening socket cannot make the poll thread spin;
 //   - Content-Length over the body limit answered 413 at once, the body never read; a body of
 //     known length waits in the poll thread (no worker) until it is whole, for at most body_ms and
 //     at no less than min_body_bytes_per_s (408 otherwise), up to max_buffered_body_bytes in all
@@ -80,6 +81,8 @@ class FrontServer : public httplib::Server {
   void set_response_hook(std::function<void(const httplib::Request&, httplib::Response&)> hook);
   // Observes each early reply (metrics, log); set before bind_front. Runs on the poll thread.
   std::function<void(const EarlyReply&)> on_early_reply;
+  // Observes the front's own warnings (the cap lowered out of descriptors); set before bind_front.
+  std::function<void(const std::string&)> on_warning;
   // Headers every early reply carries besides Content-Type, Content-Length, Connection.
   httplib::Headers early_reply_headers;
 
@@ -120,6 +123,7 @@ class FrontServer : public httplib::Server {
   std::function<void(const httplib::Request&, httplib::Response&)> hook_;
   int listen_fd_ = -1;
   int spare_fd_ = -1;  // /dev/null, given up to accept-and-refuse when out of descriptors
+  int cap_;            // max_connections, lowered when accept meets EMFILE below it (poll thread)
   std::chrono::steady_clock::time_point accept_paused_until_{};  // poll thread only
   std::atomic<std::int64_t> evicted_{0};
   sockaddr_storage bound_{};

@@ -131,6 +131,7 @@ struct RenderServer::Impl {
           LogLevel::warn,
           {{"msg", "request refused by the front"}, {"status", r.status}, {"remote", r.remote}, {"error", r.message}});
     };
+    http.on_warning = [this](const std::string& message) { ctx.logger.log(LogLevel::warn, {{"msg", message}}); };
     http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
       request_start() = Clock::now();
       current_route() = "unmatched";
