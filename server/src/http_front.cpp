@@ -29,7 +29,7 @@ constexpr milliseconds kLinger{1000};          // drain time of a connection ans
 constexpr std::size_t kLingerBytes = 1 << 20;  // at most this much is drained before closing
 constexpr std::size_t kChunkFraming = 65536;   // allowance for chunk-size lines in a body
 constexpr milliseconds kAcceptPause{100};      // out of descriptors, none to free: accept waits
-constexpr int kFilesHeadroom = 8;              // descriptors left for files when EMFILE lowers the cap
+constexpr int kFilesHeadroom = 24;             // descriptors left for files when EMFILE lowers the cap
 
 int ms_until(Clock::time_point t) {
   auto d = std::chrono::duration_cast<milliseconds>(t - Clock::now()).count();
