@@ -24,10 +24,10 @@ namespace {
 CLI::Validator table_domain(const char* name, const char* metavar) {
   return CLI::Validator(
       [name](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != 0) return "\"" + text + "\" is not a number";
-        return domain_error(render_param(name), v).value_or("");
+        std::string error;
+        const auto v = number_from_text(text, error);
+        if (!v) return "\"" + text + "\" " + error;
+        return domain_error(render_param(name), *v).value_or("");
       },
       metavar, name);
 }

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cors.hpp"
+#include "descriptor_budget.hpp"
 #include "http_front.hpp"
 #include "listen_urls.hpp"
 #include "router.hpp"
@@ -33,11 +34,12 @@ std::optional<Clock::time_point>& request_start() {
   return start;
 }
 
-std::string default_instance(const ServerConfig& c) {
+// config.instance, or host:port (port: the one bound, once bind() knows it).
+std::string default_instance(const ServerConfig& c, int port) {
   if (!c.instance.empty()) return c.instance;
   char host[256] = {0};
   if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "voxel");
-  return std::string(host) + ":" + std::to_string(c.port);
+  return std::string(host) + ":" + std::to_string(port);
 }
 
 std::string default_error_message(const httplib::Request& req, int status) {
@@ -57,7 +59,11 @@ std::string default_error_message(const httplib::Request& req, int status) {
   }
 }
 
-FrontLimits front_limits(const ServerConfig& c) {
+// The front's limits; lowers c's connection cap to what RLIMIT_NOFILE can hold (a notice).
+FrontLimits front_limits(ServerConfig& c) {
+  std::string notice;
+  c.limits.max_connections = fit_connections_to_descriptors(c.limits.max_connections, notice);
+  if (!notice.empty()) c.notices.push_back(notice);
   FrontLimits f;
   f.workers = c.threads;
   f.max_head_bytes = std::size_t(c.limits.max_header_bytes);
@@ -87,7 +93,7 @@ struct RenderServer::Impl {
   std::thread drain_timer;
 
   Impl(ServerConfig config, std::ostream* log)
-      : ctx(config, default_instance(config), log), http(front_limits(ctx.config)), router(http, ctx) {
+      : ctx(config, default_instance(config, config.port), log), http(front_limits(ctx.config)), router(http, ctx) {
     configure();
     for (const std::string& notice : ctx.config.notices) ctx.logger.log(LogLevel::warn, {{"msg", notice}});
     add_render_routes(router);
@@ -103,8 +109,10 @@ struct RenderServer::Impl {
     add_cors_preflight(router, http);
   }
 
-  void configure() {
-    // Timeouts, keep-alive, body and header limits are the front's (http_front.hpp).
+  // The instance name in every response's headers and in the log.
+  void apply_instance(std::string instance) {
+    ctx.instance = std::move(instance);
+    ctx.logger.set_instance(ctx.instance);
     // A public read-only API: pages on other origins may fetch views and depth to composite.
     httplib::Headers defaults = {{"X-Voxel-Instance", ctx.instance},
                                  {"Access-Control-Allow-Origin", "*"},
@@ -113,6 +121,11 @@ struct RenderServer::Impl {
                                   "X-Voxel-Depth-Scale, X-Voxel-Tolerance, X-Voxel-Instance, Warning"}};
     http.set_default_headers(defaults);
     http.early_reply_headers = defaults;
+  }
+
+  void configure() {
+    // Timeouts, keep-alive, body and header limits are the front's (http_front.hpp).
+    apply_instance(ctx.instance);
     // Replies the front gives before any route (431, 413, 408, 503 over the connection caps).
     http.on_early_reply = [this](const EarlyReply& r) {
       ctx.metrics.observe_request("unmatched", r.status, 0);
@@ -120,6 +133,7 @@ struct RenderServer::Impl {
           LogLevel::warn,
           {{"msg", "request refused by the front"}, {"status", r.status}, {"remote", r.remote}, {"error", r.message}});
     };
+    http.on_warning = [this](const std::string& message) { ctx.logger.log(LogLevel::warn, {{"msg", message}}); };
     http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
       request_start() = Clock::now();
       current_route() = "unmatched";
@@ -152,12 +166,44 @@ struct RenderServer::Impl {
     });
   }
 
-  void log_request(const httplib::Request& req, const httplib::Response& res) {
+  // A streamed response is counted when its stream ends: its status when whole, the status
+  // stream_cut_status() gives when cut (not the 200 its head said).
+  void count_when_streamed(httplib::Response& res, const std::string& route, Clock::time_point start) {
+    res.content_provider_ = [this, inner = std::move(res.content_provider_), route, start, status = res.status](
+                                std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+      bool finished = false;
+      auto done = sink.done;
+      sink.done = [&finished, &done] {
+        finished = true;
+        done();
+      };
+      stream_cut_status() = 0;
+      const bool ok = inner(offset, length, sink);
+      sink.done = done;
+      if (ok && !finished) return true;  // more chunks to come
+      // Whole: done() was called and the last chunk could be written (a write to a gone client
+      // fails, and is_writable says so).
+      const bool whole = ok && (!sink.is_writable || sink.is_writable());
+      const int cut = stream_cut_status()     ? stream_cut_status()
+                      : ctx.cut_streams       ? 503
+                      : current_client_gone() ? 499
+                                              : 500;
+      ctx.metrics.observe_request(route, whole ? status : cut,
+                                  std::chrono::duration<double>(Clock::now() - start).count());
+      return ok;
+    };
+  }
+
+  void log_request(const httplib::Request& req, httplib::Response& res) {
     double ms =
         request_start() ? std::chrono::duration<double, std::milli>(Clock::now() - *request_start()).count() : 0.0;
     std::string route = request_start() ? current_route() : "unmatched";
+    const auto start = request_start();
     request_start().reset();
-    ctx.metrics.observe_request(route, res.status, ms / 1000);
+    if (res.content_provider_ && res.is_chunked_content_provider_)
+      count_when_streamed(res, route, start.value_or(Clock::now()));
+    else
+      ctx.metrics.observe_request(route, res.status, ms / 1000);
     LogLevel level = res.status >= 500 ? LogLevel::error : res.status >= 400 ? LogLevel::warn : LogLevel::info;
     if (!ctx.logger.enabled(level)) return;
     nlohmann::json line = {{"msg", "request"},         {"method", req.method},     {"path", req.path},
@@ -191,6 +237,7 @@ int RenderServer::bind() {
   if (port <= 0)
     throw Error("port", "cannot listen on " + c.bind + ":" + std::to_string(c.port) + " (in use, or a bad address)");
   impl_->port = port;
+  if (c.instance.empty() && port != c.port) impl_->apply_instance(default_instance(c, port));  // port 0: the one bound
   return port;
 }
 
@@ -234,6 +281,9 @@ void RenderServer::stop() {
 
 bool RenderServer::running() const { return impl_->http.front_running(); }
 int RenderServer::port() const { return impl_->port; }
+const std::string& RenderServer::instance() const { return impl_->ctx.instance; }
+int RenderServer::open_connections() const { return impl_->http.open_connections(); }
+std::int64_t RenderServer::evicted_connections() const { return impl_->http.evicted_connections(); }
 
 std::vector<std::string> RenderServer::urls() const { return server::listen_urls(impl_->http.bound_address()); }
 
