@@ -60,6 +60,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 set(VOXEL_VERSION_STRING "${PROJECT_VERSION}")
 set(VOXEL_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
+include(cmake/VoxelPackage.cmake)
 add_subdirectory(core)
 add_subdirectory(renderer)
 add_subdirectory(codec)
@@ -89,3 +90,5 @@ install(DIRECTORY config/flyover DESTINATION ${CMAKE_INSTALL_DATADIR}/voxel/conf
 install(DIRECTORY config/relief DESTINATION ${CMAKE_INSTALL_DATADIR}/voxel)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The C++ package: headers, static and shared libraries, CMake config and pkg-config files.
+voxel_install_package()

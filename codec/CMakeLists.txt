@@ -17,3 +17,4 @@ add_library(voxel_codec
 )
 target_include_directories(voxel_codec PUBLIC include PRIVATE src)
 target_link_libraries(voxel_codec PUBLIC voxel_core PRIVATE PNG::PNG PkgConfig::LIBDEFLATE PkgConfig::LIBISAL PkgConfig::TURBOJPEG PkgConfig::LIBWEBP PkgConfig::ZLIB_PC)
+voxel_package_library(voxel_codec codec)  # static + shared, exported as voxel::codec (cmake/VoxelPackage.cmake)

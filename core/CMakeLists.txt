@@ -3,3 +3,4 @@
 add_library(voxel_core STATIC src/thread_pool.cpp src/block_pool.cpp src/atomic_file.cpp)
 target_include_directories(voxel_core PUBLIC include)
 target_link_libraries(voxel_core PUBLIC Threads::Threads)
+voxel_package_library(voxel_core core)  # static + shared, exported as voxel::core (cmake/VoxelPackage.cmake)

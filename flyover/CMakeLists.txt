@@ -21,3 +21,4 @@ target_include_directories(voxel_flyover PUBLIC include PRIVATE src)
 target_link_libraries(voxel_flyover
   PUBLIC voxel_renderer voxel_codec
   PRIVATE voxel_ingest voxel_geographiclib LibArchive::LibArchive PkgConfig::FFMPEG)
+voxel_package_library(voxel_flyover flyover)  # static + shared, exported as voxel::flyover (cmake/VoxelPackage.cmake)

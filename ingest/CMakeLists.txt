@@ -34,3 +34,4 @@ target_link_libraries(voxel_ingest
   PRIVATE OpenSSL::Crypto)
 # Named colour ramps (--relief-colors NAME) are found in the source tree when not installed.
 target_compile_definitions(voxel_ingest PRIVATE VOXEL_RELIEF_SOURCE_DIR="${VOXEL_SOURCE_DIR}/config/relief")
+voxel_package_library(voxel_ingest ingest)  # static + shared, exported as voxel::ingest (cmake/VoxelPackage.cmake)

@@ -28,3 +28,4 @@ add_library(voxel_renderer
 target_include_directories(voxel_renderer PUBLIC include PRIVATE src)
 target_link_libraries(voxel_renderer PUBLIC voxel_core nlohmann_json::nlohmann_json PRIVATE PNG::PNG Threads::Threads)
 target_compile_definitions(voxel_renderer PUBLIC VOXEL_VERSION="${VOXEL_VERSION_STRING}")
+voxel_package_library(voxel_renderer render)  # static + shared, exported as voxel::render (cmake/VoxelPackage.cmake)

@@ -47,3 +47,4 @@ target_include_directories(voxel_server PUBLIC include PRIVATE src)
 target_link_libraries(voxel_server
   PUBLIC voxel_renderer voxel_config voxel_codec
   PRIVATE voxel_ingest voxel_flyover PkgConfig::HTTPLIB Threads::Threads)
+voxel_package_library(voxel_server server)  # static + shared, exported as voxel::server (cmake/VoxelPackage.cmake)
