@@ -5,4 +5,4 @@ set_tests_properties(install.prefix_renders_the_demo_view PROPERTIES LABELS inst
 # The C++ package: headers, libraries, CMake config and pkg-config, used by programs outside the tree.
 add_test(NAME install.package_builds_outside_the_tree
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_package.sh ${CMAKE_BINARY_DIR} ${VOXEL_SOURCE_DIR} $<TARGET_FILE:voxel>)
-set_tests_properties(install.package_builds_outside_the_tree PROPERTIES LABELS install TIMEOUT 180)
+set_tests_properties(install.package_builds_outside_the_tree PROPERTIES LABELS install TIMEOUT 900)

@@ -31,18 +31,21 @@ fi
 
 # find_package(voxel): the consumer project, configured with the prefix alone.
 cmake -S "$src/tests/install/consumer" -B "$prefix/consumer" -DCMAKE_PREFIX_PATH="$prefix" \
-      -DCMAKE_BUILD_TYPE=Release >/dev/null
+      -DCMAKE_BUILD_TYPE= >/dev/null   # -O0: the test checks linking and pixels, not speed
 cmake --build "$prefix/consumer" -j 2 >/dev/null
 # pkg-config: one g++ line each, shared (voxel.pc, RUNPATH to the prefix) and static (voxel-static.pc).
 export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
 main="$src/tests/install/consumer/render_view.cpp"
-g++ -std=c++20 -O1 "$main" $(pkg-config --cflags --libs voxel) -o "$prefix/pc_render_view"
-g++ -std=c++20 -O1 "$main" $(pkg-config --cflags --libs voxel-static) -o "$prefix/pc_render_view_static"
+g++ -std=c++20 "$main" $(pkg-config --cflags --libs voxel) -o "$prefix/pc_render_view"
+g++ -std=c++20 "$main" $(pkg-config --cflags --libs voxel-static) -o "$prefix/pc_render_view_static"
 for exe in consumer/render_view consumer/ingest_dem pc_render_view; do
-  ldd "$prefix/$exe" | grep -q "libvoxel_.*=> $prefix/lib/" || { echo "FAIL: $exe does not load the prefix's shared libraries"; fail=1; }
+  libs=$(ldd "$prefix/$exe")
+  [[ "$libs" == *"libvoxel_renderer.so.0.1 => $prefix/lib/"* ]] ||
+    { echo "FAIL: $exe does not load the prefix's shared libraries"; fail=1; }
 done
 for exe in consumer/render_view_static consumer/ingest_dem_static pc_render_view_static; do
-  ! ldd "$prefix/$exe" | grep -q libvoxel_ || { echo "FAIL: $exe loads a shared voxel library"; fail=1; }
+  libs=$(ldd "$prefix/$exe")
+  [[ "$libs" != *libvoxel_* ]] || { echo "FAIL: $exe loads a shared voxel library"; fail=1; }
 done
 
 cd "$prefix"   # nothing from the checkout but the demo DEM and the consumer's sources
