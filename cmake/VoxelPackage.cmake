@@ -41,7 +41,7 @@ endfunction()
 # and voxel::render.
 function(voxel_package_library target name)
   # -fno-semantic-interposition: calls within a library stay direct and inlinable as under the
-  # default -fPIE, so PIC does not change the code the in-tree programs run.
+  # default -fPIE (what PIC still costs the sweep: docs/performance.md, "PIC libraries").
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name}_static)
   target_compile_options(${target} PRIVATE -fno-semantic-interposition)
   voxel_install_interface(${target})
