@@ -7,6 +7,7 @@ target_link_libraries(voxel_view_flags PUBLIC voxel_renderer voxel_ingest CLI11:
 add_executable(voxel
   main.cpp
   cli_render.cpp
+  overlay_flags.cpp
   cli_info.cpp
   cli_bench_adapter.cpp
   cli_ingest.cpp
@@ -18,7 +19,7 @@ add_executable(voxel
   version.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp
 )
-target_link_libraries(voxel PRIVATE voxel_view_flags voxel_renderer voxel_ingest voxel_flyover voxel_server
+target_link_libraries(voxel PRIVATE voxel_view_flags voxel_overlay voxel_renderer voxel_ingest voxel_flyover voxel_server
                       voxel_config voxel_codec voxel_geographiclib CLI11::CLI11 Threads::Threads)
 target_link_libraries(voxel PRIVATE PNG::PNG GDAL::GDAL)
 target_compile_definitions(voxel PRIVATE VOXEL_HTTPLIB_VERSION="${HTTPLIB_VERSION}")

@@ -4,11 +4,13 @@
 
 #include "commands.hpp"
 #include "error_names.hpp"
+#include "overlay_flags.hpp"
 #include "progress.hpp"
 #include "voxel/codec/codec.hpp"
 #include "voxel/codec/png.hpp"
 #include "voxel/core/atomic_file.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/overlay/overlay.hpp"
 #include "voxel/render/params.hpp"
 
 namespace voxel {
@@ -21,11 +23,14 @@ const codec::PngOptions kFilePng{codec::PngEncoder::libpng, 6};
 
 void render_and_write(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
                       const ViewFlags& flags, const std::string& out, codec::ImageFormat format, int image_quality,
-                      const std::string& depth_out) {
+                      const std::string& depth_out, const overlay::Spec& overlays) {
   RenderOptions options;
   options.threads = flags.threads;
-  options.want_depth = !depth_out.empty();
+  options.want_depth = !depth_out.empty() || overlays.any();  // labels and the scale bar read depth
   RenderOutput result = render(terrain, camera, scene, quality, options);
+  if (overlays.any())
+    for (const std::string& w : overlay::apply(result.image, terrain, camera, scene, result.depth, overlays).warnings)
+      std::cerr << "voxel render: warning: " << w << "\n";
   if (format == codec::ImageFormat::png) {
     codec::write_png(out, result.image, kFilePng);
   } else {
@@ -62,10 +67,12 @@ void add_render_command(CLI::App& app) {
   auto depth_out = std::make_shared<std::string>();
   auto jpeg_quality = std::make_shared<int>(85);
   flags->add_to(*cmd);
+  auto overlay_flags = std::make_shared<OverlayFlags>();
+  overlay_flags->add_to(*cmd);
   cmd->add_option("--out", *out, "output image: FILE.png, FILE.jpg (or .jpeg) or FILE.webp")->required();
   cmd->add_option("--jpeg-quality", *jpeg_quality, "JPEG/WebP quality 1..100 (default 85)");
   cmd->add_option("--depth-out", *depth_out, "also write depth as a 16-bit PNG (depth / distance * 65535; sky 65535)");
-  cmd->callback([flags, out, depth_out, jpeg_quality] {
+  cmd->callback([flags, out, depth_out, jpeg_quality, overlay_flags] {
     // Everything about the input first (a voxel::Error: exit 2 in main), then the work (exit 1).
     auto format = codec::format_from_path(*out);
     if (!format) throw Error("--out", "\"" + *out + "\" must end in .png, .jpg, .jpeg or .webp");
@@ -76,11 +83,12 @@ void add_render_command(CLI::App& app) {
     Camera camera = flags->camera(*terrain);
     validate(camera);  // the renderer's own checks, before any work (errors name the flag: main.cpp)
     validate_scene(scene);
+    const overlay::Spec overlays = overlay_flags->spec(flags->georef(), camera);
     if (cli::verbose())
       std::cerr << "voxel render: camera x " << camera.x << " y " << camera.y << " z " << camera.z << " cells, heading "
                 << camera.heading_deg << ", pitch " << camera.pitch_deg << "\n";
     try {
-      render_and_write(*terrain, camera, scene, quality, *flags, *out, *format, *jpeg_quality, *depth_out);
+      render_and_write(*terrain, camera, scene, quality, *flags, *out, *format, *jpeg_quality, *depth_out, overlays);
     } catch (const Error& e) {
       std::cerr << "voxel render: error: " << cli::error_text(e) << "\n";
       throw CLI::RuntimeError(cli::kExitFailure);

@@ -9,7 +9,7 @@ RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-ins
       libpng-dev zlib1g-dev libcli11-dev nlohmann-json3-dev \
       libgdal-dev libgeographiclib-dev libcpp-httplib-dev libarchive-dev libssl-dev \
       libisal-dev libdeflate-dev libturbojpeg0-dev libwebp-dev \
-      libavcodec-dev libavformat-dev libavutil-dev libswscale-dev \
+      libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libfreetype-dev \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
@@ -22,6 +22,7 @@ FROM debian:12-slim AS runtime
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libpng16-16 zlib1g libgdal32 libgeographiclib23 libcpp-httplib0.11 libarchive13 ca-certificates curl \
       libisal2 libdeflate0 libturbojpeg0 libwebp7 libavcodec59 libavformat59 libavutil57 libswscale6 \
+      libfreetype6 fonts-dejavu-core \
     && rm -rf /var/lib/apt/lists/* \
     && useradd --system --uid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin voxel \
     && mkdir -p /data/datasets /etc/voxel

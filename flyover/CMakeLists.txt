@@ -19,5 +19,5 @@ add_library(voxel_flyover
 )
 target_include_directories(voxel_flyover PUBLIC include PRIVATE src)
 target_link_libraries(voxel_flyover
-  PUBLIC voxel_renderer voxel_codec
+  PUBLIC voxel_renderer voxel_overlay voxel_codec
   PRIVATE voxel_ingest voxel_geographiclib LibArchive::LibArchive PkgConfig::FFMPEG)

@@ -21,6 +21,8 @@ PACKAGES=(
   clang libclang-rt-14-dev
   # the format check of the test command (scripts/check_format.sh, .clang-format)
   clang-format
+  # issue 29: overlay text (labels, title, scale bar) with FreeType in DejaVu Sans
+  libfreetype-dev fonts-dejavu-core
 )
 
 missing=()

@@ -23,6 +23,7 @@ add_library(voxel_server
   src/router.cpp
   src/query.cpp
   src/render_request.cpp
+  src/overlay_request.cpp
   src/camera_resolve.cpp
   src/catalog.cpp
   src/etag.cpp
@@ -45,5 +46,5 @@ add_library(voxel_server
 )
 target_include_directories(voxel_server PUBLIC include PRIVATE src)
 target_link_libraries(voxel_server
-  PUBLIC voxel_renderer voxel_config voxel_codec
+  PUBLIC voxel_renderer voxel_overlay voxel_config voxel_codec
   PRIVATE voxel_ingest voxel_flyover PkgConfig::HTTPLIB Threads::Threads)

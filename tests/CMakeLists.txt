@@ -21,7 +21,7 @@ target_compile_definitions(voxel_test_support INTERFACE
   VOXEL_SOURCE_DIR="${VOXEL_SOURCE_DIR}"
   VOXEL_BINARY="$<TARGET_FILE:voxel>")
 
-foreach(part core renderer codec ingest flyover server bench extremes docker install)
+foreach(part core renderer codec ingest overlay flyover server bench extremes docker install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

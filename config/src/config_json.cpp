@@ -144,6 +144,7 @@ void read_output(ObjectReader r, OutputConfig& o) {
   r.choice("default_format", o.default_format, {"png", "jpeg", "webp"});
   r.integer("jpeg_quality", o.jpeg_quality, 1, 100);
   r.integer("webp_quality", o.webp_quality, 1, 100);
+  r.string("font", o.font);
   r.refuse_unknown();
 }
 
@@ -264,7 +265,8 @@ json config_to_json(const ServerConfig& c) {
       {"output",
        {{"default_format", c.output.default_format},
         {"jpeg_quality", c.output.jpeg_quality},
-        {"webp_quality", c.output.webp_quality}}},
+        {"webp_quality", c.output.webp_quality},
+        {"font", c.output.font}}},
       {"lanes", {{"interactive", lane_json(c.lanes.interactive)}, {"heavy", lane_json(c.lanes.heavy)}}},
       {"limits",
        {{"max_width", l.max_width},

@@ -11,10 +11,28 @@ namespace voxel {
 
 using nlohmann::json;
 
+namespace {
+
+// The render of a frame, with the plan's overlays drawn over it (they need the depth buffer).
+RenderOutput render_with_overlays(const FlyoverPlan& plan, const Terrain& terrain, int index, RenderOptions options) {
+  const FlyoverFrame& f = plan.frames.at(std::size_t(index));
+  const bool overlays = plan.overlays.any();
+  options.want_depth = options.want_depth || overlays;
+  RenderOutput out = render(terrain, f.camera, plan.scene, plan.quality, options);
+  if (overlays) {
+    overlay::Spec spec = plan.overlays;
+    spec.convergence_deg = f.convergence_deg;
+    overlay::apply(out.image, terrain, f.camera, plan.scene, out.depth, spec);
+  }
+  return out;
+}
+
+}  // namespace
+
 RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrain, int index, int threads) {
   RenderOptions options;
   options.threads = threads;
-  return render(terrain, plan.frames.at(std::size_t(index)).camera, plan.scene, plan.quality, options);
+  return render_with_overlays(plan, terrain, index, options);
 }
 
 FrameRecord frame_record(const RenderOutput& out) { return {out.stats.ms, view_warnings(out.stats)}; }
@@ -26,7 +44,7 @@ RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrai
     const auto frame_end = std::chrono::steady_clock::now() + options.frame_deadline;
     if (!render_options.deadline || frame_end < *render_options.deadline) render_options.deadline = frame_end;
   }
-  return render(terrain, plan.frames.at(std::size_t(index)).camera, plan.scene, plan.quality, render_options);
+  return render_with_overlays(plan, terrain, index, render_options);
 }
 
 namespace {

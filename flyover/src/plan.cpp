@@ -83,6 +83,35 @@ Prepared prepare(const json& j, const FlyoverLimits& limits) {
   return p;
 }
 
+// The spec's labels in cells through the dataset's georeference (Error naming the label's pointer).
+overlay::Spec overlays_of(const flyover::RenderSpec& r, const GeoRef* georef) {
+  overlay::Spec s;
+  s.north_arrow = r.north_arrow;
+  s.scale_bar = r.scale_bar;
+  s.title = r.title;
+  for (std::size_t i = 0; i < r.labels.size(); ++i) {
+    const std::string ptr = "/render/labels/" + std::to_string(i);
+    if (!georef) throw Error(ptr, "labels at latitude/longitude need a georeferenced dataset");
+    try {
+      const auto cells = georef->lonlat_to_cells(r.labels[i].lon, r.labels[i].lat);
+      s.labels.push_back({r.labels[i].text, cells[0], cells[1]});
+    } catch (const Error& e) {
+      throw Error(ptr, e.what());
+    }
+  }
+  if (s.any()) overlay::check_font(s.font);  // before any frame renders
+  return s;
+}
+
+double convergence_at(const GeoRef& georef, const Camera& c) {
+  try {
+    const auto ll = georef.cells_to_lonlat(c.x, c.y);
+    return georef.convergence_deg(ll[0], ll[1]);
+  } catch (const Error&) {
+    return 0;  // a camera beyond the CRS's domain: grid north
+  }
+}
+
 }  // namespace
 
 json parse_flyover_json(const std::string& text, const std::string& subject) {
@@ -114,11 +143,13 @@ FlyoverPlan plan_flyover(const json& spec, const Terrain& terrain, const GeoRef*
   plan.dataset_name = info.name;
   plan.dataset_version = info.version;
 
-  const json common = {{"scene", scene_json(plan.scene)},
-                       {"quality", quality_json(plan.quality)},
-                       {"dataset", info.name},
-                       {"dataset_version", info.version},
-                       {"renderer", VOXEL_VERSION}};
+  json common = {{"scene", scene_json(plan.scene)},
+                 {"quality", quality_json(plan.quality)},
+                 {"dataset", info.name},
+                 {"dataset_version", info.version},
+                 {"renderer", VOXEL_VERSION}};
+  plan.overlays = overlays_of(p.spec.render, georef);
+  if (plan.overlays.any()) common["overlays"] = spec["render"];  // a frame's image includes them
   plan.frames.reserve(timing.count);
   for (int k = 0; k < timing.count; ++k) {
     FlyoverFrame f = path.camera_at(k / timing.fps);
@@ -128,6 +159,7 @@ FlyoverPlan plan_flyover(const json& spec, const Terrain& terrain, const GeoRef*
     } catch (const Error& e) {
       throw Error("/render", "frame " + std::to_string(k) + ": " + e.what());
     }
+    if (plan.overlays.north_arrow && georef) f.convergence_deg = convergence_at(*georef, f.camera);
     json id = common;
     id["camera"] = camera_json(f.camera);
     f.hash = flyover::content_hash(id.dump());

@@ -202,6 +202,33 @@ Interpolation parse_interpolation(const json& spec) {
   throw Error("/interpolation", "\"" + *s + "\" is not one of linear, catmull-rom, geodesic");
 }
 
+// render.labels ["TEXT@LAT,LON", ...], render.north_arrow, render.scale_bar (booleans),
+// render.title: the parameter table's rows, errors naming the pointer.
+void parse_overlays(const json& j, const std::string& ptr, RenderSpec& r) {
+  if (j.contains("labels") && !j["labels"].is_null()) {
+    const std::string lp = pointer(ptr, "labels");
+    if (!j["labels"].is_array()) throw Error(lp, "must be an array of \"TEXT@LAT,LON\" strings");
+    overlay::check_label_count(j["labels"].size(), lp);
+    for (std::size_t i = 0; i < j["labels"].size(); ++i) {
+      const json& l = j["labels"][i];
+      const std::string ip = lp + "/" + std::to_string(i);
+      if (!l.is_string()) throw Error(ip, l.dump() + " is not a \"TEXT@LAT,LON\" string");
+      r.labels.push_back(overlay::parse_label(l.get<std::string>(), ip));
+    }
+  }
+  for (const char* key : {"north_arrow", "scale_bar"}) {
+    if (!j.contains(key) || j[key].is_null()) continue;
+    if (!j[key].is_boolean()) throw Error(pointer(ptr, key), j[key].dump() + " is not true or false");
+    (std::string(key) == "north_arrow" ? r.north_arrow : r.scale_bar) = j[key].get<bool>();
+  }
+  if (j.contains("title") && !j["title"].is_null()) {
+    const std::string tp = pointer(ptr, "title");
+    if (!j["title"].is_string()) throw Error(tp, j["title"].dump() + " is not a string");
+    r.title = j["title"].get<std::string>();
+    if (auto e = text_error(render_param("title"), r.title)) throw Error(tp, *e);
+  }
+}
+
 RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   RenderSpec r;
   if (!spec.contains("render")) return r;
@@ -210,7 +237,7 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   require_object(j, ptr);
   check_keys(j, ptr,
              {"width", "height", "quality", "fov", "distance", "fog", "sky", "vertical_exaggeration", "sea_level",
-              "water", "curvature", "refraction", "tolerance"});
+              "water", "curvature", "refraction", "tolerance", "labels", "north_arrow", "scale_bar", "title"});
   // The table's domains (CameraLimits{} for width, height and distance), named by spec pointers.
   auto w = opt_integer(j, ptr, "width"), h = opt_integer(j, ptr, "height");
   if (w) checked("width", double(*w), pointer(ptr, "width"));
@@ -247,6 +274,7 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
       checked("refraction", opt_number(j, ptr, "refraction").value_or(r.refraction), pointer(ptr, "refraction"));
   r.tolerance = opt_number(j, ptr, "tolerance");
   if (r.tolerance) checked("tolerance", *r.tolerance, pointer(ptr, "tolerance"));
+  parse_overlays(j, ptr, r);
   return r;
 }
 

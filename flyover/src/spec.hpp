@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "voxel/flyover/flyover.hpp"
+#include "voxel/overlay/label_text.hpp"
 #include "voxel/render/camera.hpp"
 #include "voxel/render/render.hpp"
 
@@ -60,6 +61,10 @@ struct RenderSpec {
   std::optional<bool> curvature;           // unset: on for georeferenced datasets
   double refraction = Scene{}.refraction;  // K
   std::optional<double> tolerance;         // pixels (Quality::tolerance); unset: the preset's steps
+  // Overlays (issue 29), as HTTP label, north_arrow, scale_bar, title: drawn on every frame.
+  std::vector<overlay::GeoLabel> labels;
+  bool north_arrow = false, scale_bar = false;
+  std::string title;
 };
 
 // "path": {"type": "orbit", ...}: a circle around a centre at constant angular speed. The spec's

@@ -71,4 +71,12 @@ View::View(const Camera& c) {
   horizon = c.height / 2.0 + focal * std::tan(radians(c.pitch_deg));
 }
 
+ScreenPoint project_point(const Camera& camera, const View& view, double x, double y, double z) {
+  const double dx = x - camera.x, dy = y - camera.y;
+  const double d = dx * view.fx + dy * view.fy;
+  if (!(d > 0)) return {std::nan(""), std::nan(""), d};
+  const double u = (dx * view.rx + dy * view.ry) / d;  // P(d) - (x, y) = d (f + u r)
+  return {0.5 * camera.width + u * view.focal, view.row_of(z, camera.z, d), d};
+}
+
 }  // namespace voxel

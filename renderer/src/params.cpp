@@ -29,6 +29,28 @@ constexpr double kMaxHeadingDeg = 1e6;
 // Tolerances: beyond a million pixels every step skips as far as the sweep lets one skip.
 constexpr double kMaxTolerancePx = 1e6;
 constexpr const char* kColour = "^#?[0-9A-Fa-f]{6}$";
+// Overlay texts: a label is a name, a title a line; more labels than this is a map, not a view.
+constexpr int kMaxLabelChars = 64, kMaxTitleChars = 120, kMaxLabels = 32;
+
+// The code points of UTF-8 text, or -1 when it is not UTF-8 (overlong forms and surrogates too).
+long utf8_length(const std::string& s) {
+  long n = 0;
+  for (std::size_t i = 0; i < s.size(); ++n) {
+    const unsigned char c = s[i];
+    const int extra = c < 0x80 ? 0 : (c >> 5) == 6 ? 1 : (c >> 4) == 14 ? 2 : (c >> 3) == 30 ? 3 : -1;
+    if (extra < 0 || (extra > 0 && i + extra >= s.size())) return -1;
+    unsigned cp = extra == 0 ? c : c & (0x3F >> extra);
+    for (int k = 1; k <= extra; ++k) {
+      const unsigned char t = s[i + k];
+      if ((t >> 6) != 2) return -1;
+      cp = (cp << 6) | (t & 0x3F);
+    }
+    const unsigned least[] = {0, 0x80, 0x800, 0x10000};
+    if (cp < least[extra] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return -1;
+    i += extra + 1;
+  }
+  return n;
+}
 
 }  // namespace
 
@@ -101,6 +123,15 @@ std::vector<RenderParam> render_params(int max_width, int max_height, double max
   add({"refraction", "scene.refraction", "number", "", -1, 1, false, true, scene.refraction, {}, "", "--refraction",
        "render.refraction",
        "Refraction coefficient K of the curvature.", false});
+  // Overlays drawn after the render (issue 29, overlay/): texts capped so a label stays a label.
+  add({"label", "", "string", "", std::nullopt, std::nullopt, false, false, nullptr, {}, "", "--label", "render.labels",
+       "A label TEXT@LAT,LON (WGS 84 degrees) at the terrain there, with a leader line; hidden where the terrain occludes the point. Repeatable; the spec: an array of such strings.", false, kMaxLabelChars, kMaxLabels});
+  add({"north_arrow", "", "boolean", "", std::nullopt, std::nullopt, false, false, false, {"true", "false"}, "", "--north-arrow",
+       "render.north_arrow", "Draw a north arrow pointing to true north (the grid convergence at the camera).", false});
+  add({"scale_bar", "", "boolean", "", std::nullopt, std::nullopt, false, false, false, {"true", "false"}, "", "--scale-bar",
+       "render.scale_bar", "Draw a scale bar true at the depth of the image's centre (1, 2 or 5 x 10^k metres).", false});
+  add({"title", "", "string", "", std::nullopt, std::nullopt, false, false, nullptr, {}, "", "--title", "render.title",
+       "A title at the top of the image.", false, kMaxTitleChars, 0});
   // clang-format on
   return p;
 }
@@ -136,6 +167,17 @@ std::optional<std::string> choice_error(const RenderParam& p, const std::string&
   for (std::size_t i = 0; i < p.values.size(); ++i)
     list += (i == 0 ? "" : i + 1 == p.values.size() && p.values.size() == 2 ? " or " : ", ") + p.values[i];
   return "\"" + text + "\" is not " + (p.values.size() == 2 ? "" : "one of ") + list;
+}
+
+std::optional<std::string> text_error(const RenderParam& p, const std::string& text) {
+  if (text.empty()) return std::string("an empty text");
+  const long n = utf8_length(text);
+  if (n < 0) return std::string("the text is not UTF-8");
+  for (unsigned char c : text)
+    if (c < 0x20 || c == 0x7F) return std::string("the text has a control character");
+  if (p.max_length > 0 && n > p.max_length)
+    return "the text has " + std::to_string(n) + " characters, more than " + std::to_string(p.max_length);
+  return std::nullopt;
 }
 
 std::optional<FieldNames> names_of_field(const std::string& field) {

@@ -44,7 +44,17 @@ json operation(const std::string& id, const std::string& tag, const std::string&
 }
 
 json camera_schema(const RenderParam& p) {
+  if (p.type == "boolean") return {{"type", "boolean"}, {"default", p.default_value}};
+  if (p.max_count > 0) {  // repeatable (label=...&label=...): an array in form style, exploded
+    json item = {{"type", p.type}, {"minLength", 1}};
+    if (p.max_length > 0) item["maxLength"] = p.max_length;
+    return {{"type", "array"}, {"maxItems", p.max_count}, {"items", item}};
+  }
   json s = {{"type", p.type}};
+  if (p.max_length > 0) {
+    s["minLength"] = 1;
+    s["maxLength"] = p.max_length;
+  }
   if (p.minimum) s["minimum"] = *p.minimum;
   if (p.maximum) s["maximum"] = *p.maximum;
   if (p.exclusive_minimum) s["exclusiveMinimum"] = true;

@@ -159,6 +159,7 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
     r.format = codec::format_from_name(*format);  // png, jpeg (or jpg), webp
     if (!r.depth && !r.format) throw HttpError(400, "format", "\"" + *format + "\" is not png, jpeg, webp or depth");
   }
+  r.overlays = read_overlay_request(q);
   check_with_renderer(r, limits);
   q.refuse_unknown();
   return r;
@@ -191,6 +192,7 @@ std::string RenderRequest::canonical() const {
   if (curvature) s += *curvature ? "|curvature=on" : "|curvature=off";
   if (refraction != Scene{}.refraction) s += "|refraction=" + number_text(refraction);
   if (quality.tolerance) s += "|tolerance=" + number_text(*quality.tolerance);
+  s += overlays.canonical();
   return s;
 }
 

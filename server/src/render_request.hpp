@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "overlay_request.hpp"
 #include "query.hpp"
 #include "voxel/codec/codec.hpp"
 #include "voxel/config/config.hpp"
@@ -50,6 +51,7 @@ struct RenderRequest {
   // format=png|jpeg|webp; unset with depth (format=depth) and when not given (Accept decides).
   std::optional<codec::ImageFormat> format;
   std::optional<int> image_quality;  // JPEG/WebP quality 1..100 (`jpeg_quality`)
+  OverlayRequest overlays;           // issue 29: labels, north arrow, scale bar, title
 
   // Every effective value (`format` as negotiated: set it before calling, unless depth) in a fixed order with exact
   // number formatting: equal requests (however their query strings were ordered or spelled) give equal strings. The

@@ -7,9 +7,11 @@
 #include "client_watch.hpp"
 #include "etag.hpp"
 #include "http_error.hpp"
+#include "overlay_request.hpp"
 #include "router.hpp"
 #include "voxel/codec/codec.hpp"
 #include "voxel/codec/png.hpp"
+#include "voxel/core/error.hpp"
 #include "voxel/core/number_text.hpp"
 #include "voxel/render/png.hpp"
 #include "voxel/render/render.hpp"
@@ -81,10 +83,11 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   }
 
   ResolvedView view = resolve_view(request, *dataset);
+  const overlay::Spec overlays = overlay_spec(request.overlays, *dataset, view.camera, ctx.config.output.font);
   const LaneConfig& lane = ctx.lane_config(request.quality);
   const auto deadline = t_arrival + std::chrono::milliseconds(lane.deadline_ms);
   RenderOptions options;
-  options.want_depth = request.depth;
+  options.want_depth = request.depth || overlays.any();  // labels and the scale bar read depth
   options.threads = lane.render_threads > 0 ? lane.render_threads : ctx.config.render_threads;
   options.limits = camera_limits(ctx.config.limits);
   options.deadline = deadline;
@@ -123,6 +126,16 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   ctx.metrics.observe_render(out.stats.ms / 1000);
   permit.reset();  // encoding overlaps the next render
   lane_permit.reset();
+  std::vector<std::string> warnings = view_warnings(out.stats);
+  if (overlays.any() && !request.depth) {
+    try {
+      const overlay::Geometry g =
+          overlay::apply(out.image, *dataset->terrain, view.camera, view.scene, out.depth, overlays);
+      warnings.insert(warnings.end(), g.warnings.begin(), g.warnings.end());
+    } catch (const Error& e) {  // the configured font (output.font) is missing: the server's fault
+      throw HttpError(500, "", std::string("overlay: ") + e.what());
+    }
+  }
 
   const auto t_encode = Clock::now();
   std::vector<std::uint8_t> bytes;
@@ -148,7 +161,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   res.set_header("X-Voxel-Encode-Ms", fixed_text(encode_ms, 3));
   // A view that shows nothing is still a 200 (RFC 7234's miscellaneous warning, 199), one
   // header per warning (docs/api.md).
-  for (const std::string& w : view_warnings(out.stats)) res.set_header("Warning", "199 voxel \"" + w + "\"");
+  for (const std::string& w : warnings) res.set_header("Warning", "199 voxel \"" + w + "\"");
   if (request.depth) res.set_header("X-Voxel-Depth-Scale", number_text(view.camera.distance / 65534.0));
   res.set_content(reinterpret_cast<const char*>(bytes.data()), bytes.size(), mime);
 }

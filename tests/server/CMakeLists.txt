@@ -32,6 +32,12 @@ target_link_libraries(param_domains_test PRIVATE voxel_server_test_support voxel
 target_include_directories(param_domains_test PRIVATE ${VOXEL_SOURCE_DIR}/server/src ${VOXEL_SOURCE_DIR}/flyover/src)
 gtest_discover_tests(param_domains_test PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
 
+# Overlay parameters (issue 29): HTTP and `voxel render` refusals, drawn overlays.
+add_executable(label_params_test label_params_test.cpp)
+target_link_libraries(label_params_test PRIVATE voxel_server_test_support voxel_overlay voxel_geographiclib GTest::gtest_main)
+add_dependencies(label_params_test voxel)
+gtest_discover_tests(label_params_test PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
+
 # Tests probing numeric extremes carry the "extremes" label too.
 add_executable(test_server_extremes extremes_test.cpp)
 target_link_libraries(test_server_extremes PRIVATE voxel_server_test_support GTest::gtest_main)

@@ -29,6 +29,12 @@ std::string number(double v) {
 }
 
 std::string range_of(const nlohmann::json& s) {
+  // Overlays (issue 29): booleans, texts of 1 to maxLength characters, repeatable texts.
+  if (s.value("type", "") == "boolean") return "`true`, `false`";
+  if (s.value("type", "") == "array")
+    return "at most " + number(s["maxItems"].get<double>()) + ", each " + range_of(s["items"]);
+  if (s.contains("maxLength"))
+    return number(s["minLength"].get<double>()) + "-" + number(s["maxLength"].get<double>()) + " characters";
   if (s.contains("enum")) {
     std::string out;
     for (const auto& e : s["enum"]) {
@@ -50,6 +56,7 @@ std::string default_of(const nlohmann::json& p) {
   const auto& s = p["schema"];
   if (p.value("required", false)) return "required";
   if (!s.contains("default")) return "none";
+  if (s["default"].is_boolean()) return s["default"].get<bool>() ? "`true`" : "`false`";
   if (!s["default"].is_string()) return number(s["default"].get<double>());
   std::string quoted = "`";
   quoted += s["default"].get<std::string>();
@@ -140,7 +147,9 @@ TEST_F(CameraParams, DocumentedDefaultsAreTheServersDefaults) {
   for (const auto& p : doc["paths"]["/v1/render"]["get"]["parameters"]) {
     if (!p["schema"].contains("default")) continue;
     const auto& d = p["schema"]["default"];
-    const std::string value = d.is_string() ? d.get<std::string>() : number(d.get<double>());
+    const std::string value = d.is_string()    ? d.get<std::string>()
+                              : d.is_boolean() ? std::string(d.get<bool>() ? "true" : "false")
+                                               : number(d.get<double>());
     const std::string q = base + "&" + p["name"].get<std::string>() + "=" + value;
     auto r = c.Get(q.c_str(), {{"If-None-Match", etag}});
     ASSERT_TRUE(r) << q;

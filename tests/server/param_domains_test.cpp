@@ -24,6 +24,7 @@
 #include "support/run_command.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/rgb_hex.hpp"
+#include "voxel/overlay/label_text.hpp"
 #include "voxel/render/params.hpp"
 #include "voxel/render/quality.hpp"
 
@@ -63,7 +64,24 @@ std::vector<Value> number_values(const RenderParam& p) {
   return out;
 }
 
+// The overlay rows (issue 29): booleans, and free texts under the table's text rule.
+bool overlay_row(const RenderParam& p) { return p.type == "boolean" || p.max_length > 0; }
+
+std::vector<Value> overlay_values(const RenderParam& p) {
+  if (p.type == "boolean") return {{"true", true}, {"false", false}, {"nope", "nope"}, {"1", "1"}, {"", ""}};
+  const std::string at = p.name == "label" ? "@10,20" : "";
+  std::vector<Value> out;
+  for (const std::string& t :
+       {std::string("Peak"), std::string("Pic du Midi d'Oss\xC3\xA9"), std::string("P\x01k"), std::string("a\tb"),
+        std::string(p.max_length, 'a'), std::string(p.max_length + 1, 'a'), std::string("\xFF\xFE"), std::string()})
+    out.push_back({t + at, t + at});
+  if (p.name == "label")
+    for (const char* t : {"Peak", "Peak@95,0", "Peak@10,181", "Peak@x,1", "@10,20"}) out.push_back({t, t});
+  return out;
+}
+
 std::vector<Value> string_values(const RenderParam& p) {
+  if (overlay_row(p)) return overlay_values(p);
   std::vector<Value> out;
   if (!p.values.empty()) {
     for (const std::string& v : p.values) out.push_back({v, v});
@@ -81,6 +99,16 @@ std::vector<Value> string_values(const RenderParam& p) {
 
 // What the table says of the value: refused or not.
 bool table_refuses(const RenderParam& p, const Value& v) {
+  if (p.type == "boolean") return voxel::choice_error(p, v.text).has_value();
+  if (p.name == "label") {
+    try {
+      (void)voxel::overlay::parse_label(v.text, "label");
+      return false;
+    } catch (const voxel::Error&) {
+      return true;
+    }
+  }
+  if (p.max_length > 0) return voxel::text_error(p, v.text).has_value();
   if (p.type != "string") return voxel::domain_error(p, v.spec.get<double>()).has_value();
   if (!p.values.empty()) return voxel::choice_error(p, v.text).has_value();
   return !voxel::parse_rgb_hex(v.text);
@@ -182,7 +210,7 @@ std::string cli_output_refusal(const RenderParam& p, const Value& v, const std::
 
 // The flag the CLI named in its refusal, or "" when it accepted.
 std::string cli_refusal(const RenderParam& p, const Value& v, const std::string& dataset) {
-  if (p.name == "jpeg_quality") return cli_output_refusal(p, v, dataset);
+  if (p.name == "jpeg_quality" || overlay_row(p)) return cli_output_refusal(p, v, dataset);
   std::vector<std::string> args = cli_args(p, v);
   args.push_back("--dataset=" + dataset);
   CLI::App app;
@@ -228,6 +256,9 @@ std::string spec_refusal(const RenderParam& p, const Value& v, std::string& poin
     t[field] = v.spec;
     spec["target"] = t;
     pointer = "/target/" + field;
+  } else if (p.name == "label") {  // an array of labels in a spec
+    spec["render"] = {{field, json::array({v.spec})}};
+    pointer = "/render/" + field + "/0";
   } else {
     spec["render"] = {{field, v.spec}};
     pointer = "/render/" + field;
@@ -249,7 +280,7 @@ TEST_F(ParamDomains, EveryParserRefusesExactlyWhatTheTableRefuses) {
   const std::string dataset = *dir_ / "world";
   int checked = 0;
   for (const RenderParam& p : voxel::render_params()) {
-    const std::vector<Value> values = p.type == "string" ? string_values(p) : number_values(p);
+    const std::vector<Value> values = p.type == "string" || p.type == "boolean" ? string_values(p) : number_values(p);
     const std::string flag = p.flag.substr(0, p.flag.find(' '));
     for (const Value& v : values) {
       SCOPED_TRACE(p.name + " = \"" + v.text + "\"");

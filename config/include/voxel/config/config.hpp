@@ -80,6 +80,9 @@ struct OutputConfig {
   std::string default_format = "png";  // when neither format= nor Accept picks one: png, jpeg, webp
   int jpeg_quality = 85;               // 1..100
   int webp_quality = 85;               // 1..100
+  // The TrueType font of overlay texts (labels, title, scale): fonts-dejavu-core's sans face by
+  // default (voxel::overlay::kDefaultFont, the same path; a test holds them equal).
+  std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 };
 
 struct ServerConfig {

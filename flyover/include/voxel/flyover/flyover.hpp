@@ -17,6 +17,7 @@
 
 #include "voxel/codec/png.hpp"
 #include "voxel/core/image.hpp"
+#include "voxel/overlay/overlay.hpp"
 #include "voxel/render/camera.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/render/render.hpp"
@@ -43,6 +44,7 @@ struct FlyoverFrame {
   double ground_m = 0;             // bilinear ground height under the camera, metres (NaN off the map)
   std::optional<double> lat, lon;  // set for geographic paths
   std::string hash;                // identifies this frame's image: camera + scene + quality + dataset
+  double convergence_deg = 0;      // grid convergence at the camera (the north arrow), 0 without a georef
 };
 
 struct ContactSheetSettings {
@@ -63,6 +65,9 @@ struct FlyoverPlan {
   ContactSheetSettings contact_sheet;
   codec::PngOptions png;  // frame encoding (spec "png_level", default 1: encoding dominates otherwise)
   std::string dataset_name, dataset_version;
+  // Labels (in cells), north arrow, scale bar, title of the spec's render (issue 29), drawn on
+  // every frame with that frame's convergence.
+  overlay::Spec overlays;
 };
 
 // A flyover video's rate: the spec's fps, which must be a standard rate (kMinVideoFps to

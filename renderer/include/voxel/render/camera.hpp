@@ -66,6 +66,15 @@ struct View {
   double row_of(double z, double z_cam, double d) const { return horizon - focal * (z - z_cam) / d; }
 };
 
+// Where a world point (cells) appears: the inverse of the ground line P(d) = (x, y) + d (f + u r)
+// and of row(z, d). column and row are image positions in pixels (column c's centre is c + 0.5),
+// depth is d along f; depth <= 0: the point is not in front of the camera (column and row NaN).
+// Curvature is the caller's: pass z already dropped by kappa s^2.
+struct ScreenPoint {
+  double column, row, depth;
+};
+ScreenPoint project_point(const Camera& camera, const View& view, double x, double y, double z);
+
 // Reduces a coordinate into [0, period) exactly (fmod is exact in binary floating point).
 inline double wrap_coordinate(double v, double period) {
   double w = std::fmod(v, period);

@@ -35,6 +35,10 @@ struct RenderParam {
   std::string spec;                 // flyover spec field
   std::string description;
   bool required = false;
+  // Free texts (overlay labels, title): at most max_length code points of UTF-8 without control
+  // characters (text_error); a repeatable parameter at most max_count times. 0: no such rule.
+  int max_length = 0;
+  int max_count = 0;
 };
 
 // Every row, with the limits that depend on the front end filled in: width up to max_width, ...
@@ -50,6 +54,10 @@ const RenderParam& render_param(const std::string& name);
 std::optional<std::string> domain_error(const RenderParam& p, double v);
 // Why `text` is not one of the row's choices ("\"sea\" is not msl or agl"), or nullopt.
 std::optional<std::string> choice_error(const RenderParam& p, const std::string& text);
+
+// Why `text` breaks the row's text rule (not UTF-8, a control character, longer than max_length
+// code points, empty), or nullopt. For rows with max_length.
+std::optional<std::string> text_error(const RenderParam& p, const std::string& text);
 
 // The parameter and the flag that set a renderer field (render_error_fields() in
 // voxel/render/render.hpp): "camera.fov_deg" -> {"fov", "--fov"}. nullopt when none does.
