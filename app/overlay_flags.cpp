@@ -13,14 +13,19 @@ void OverlayFlags::add_to(CLI::App& cmd) {
                  "label TEXT@LAT,LON (WGS 84) with a leader line; repeatable (at most " +
                      std::to_string(render_param("label").max_count) + ")");
   cmd.add_option("--labels", labels_file, "labels from a GeoJSON file of Points with a \"name\" property");
-  cmd.add_flag("--north-arrow", north_arrow, "draw a north arrow (true north)");
-  cmd.add_flag("--scale-bar", scale_bar, "draw a scale bar, true at the depth of the image's centre");
+  north_arrow_option = cmd.add_flag("--north-arrow", north_arrow, "draw a north arrow (true north)");
+  scale_bar_option =
+      cmd.add_flag("--scale-bar", scale_bar, "draw a scale bar, true at the depth of the image's centre");
   cmd.add_option("--title", title, "a title at the top of the image");
   cmd.add_option("--font", font,
                  std::string("TrueType font of the overlay texts (default ") + overlay::kDefaultFont + ")");
 }
 
 overlay::Spec OverlayFlags::spec(const std::optional<GeoRef>& geo, const Camera& camera) const {
+  for (const auto& [option, row] : {std::pair{north_arrow_option, "north_arrow"}, {scale_bar_option, "scale_bar"}})
+    if (option)
+      for (const std::string& given : option->results())
+        if (auto e = choice_error(render_param(row), given)) throw Error(render_param(row).flag, *e);
   overlay::Spec s;
   s.north_arrow = north_arrow;
   s.scale_bar = scale_bar;

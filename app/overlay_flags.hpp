@@ -20,6 +20,10 @@ struct OverlayFlags {
   std::optional<std::string> title;  // given: checked (an empty title is refused, as over HTTP)
   std::string font = overlay::kDefaultFont;
 
+  // The flags as given: --north-arrow=VALUE takes the table's true/false only (CLI11 alone would
+  // also take 1, yes, on...).
+  CLI::Option *north_arrow_option = nullptr, *scale_bar_option = nullptr;
+
   void add_to(CLI::App& cmd);
   // The texts and coordinates checked (Error naming the flag), the font opened; lat/lon turned
   // into cells through the dataset's georeference, the convergence taken at the camera.

@@ -8,6 +8,7 @@
 
 #include "support/temp_dir.hpp"
 #include "support/test_terrain.hpp"
+#include "voxel/core/error.hpp"
 #include "voxel/core/look_at.hpp"
 #include "voxel/ingest/georef.hpp"
 #include "voxel/ingest/ingest.hpp"
@@ -143,13 +144,18 @@ TEST(OverlayOcclusion, ALabelBehindARidgeIsHiddenAndOneInFrontIsShown) {
   EXPECT_FALSE(g.labels[0].visible);
   EXPECT_TRUE(g.labels[1].visible);
   EXPECT_FALSE(g.labels[2].visible);
-  // From 100 cells up the wall no longer hides the ground behind it.
-  c.z = 100;
-  c.pitch_deg = -30;
+  // From 300 cells up the wall no longer hides the ground behind it (the ray to (100, 60) passes
+  // the wall's far side, y = 104, at z = 300 (1 - 76 / 120) = 110 > 60; to (60, 40) at 138).
+  c.z = 300;
+  c.pitch_deg = -65;
   out = render_with_depth(*t, c, scene, "balanced");
   g = ov::layout(*t, c, scene, out.depth, spec);
-  EXPECT_TRUE(g.labels[0].visible);
-  EXPECT_TRUE(g.labels[1].visible);
+  // (The label in front is below this view: pitch is a vertical shear, docs/camera.md.)
+  ASSERT_TRUE(g.labels[0].in_view && g.labels[2].in_view);
+  for (int k : {0, 2})
+    EXPECT_TRUE(g.labels[k].visible) << g.labels[k].text << " at " << g.labels[k].column << ", " << g.labels[k].row
+                                     << " depth " << g.labels[k].depth << "; the buffer there: "
+                                     << out.depth.at(int(g.labels[k].column), int(g.labels[k].row));
 }
 
 TEST(OverlayScaleBar, ItsLengthIsTheAnalyticOneAtTheCentreDepth) {
