@@ -72,7 +72,7 @@ std::vector<Value> overlay_values(const RenderParam& p) {
   const std::string at = p.name == "label" ? "@10,20" : "";
   std::vector<Value> out;
   for (const std::string& t :
-       {std::string("Peak"), std::string("Pic du Midi d'Oss\xC3\xA9"), std::string("P\x01k"), std::string("a\tb"),
+       {std::string("Peak"), std::string("Piz Pal\xC3\xBC"), std::string("P\x01k"), std::string("a\tb"),
         std::string(p.max_length, 'a'), std::string(p.max_length + 1, 'a'), std::string("\xFF\xFE"), std::string()})
     out.push_back({t + at, t + at});
   if (p.name == "label")
