@@ -23,6 +23,8 @@ PACKAGES=(
   clang-format
   # a one-node Slurm cluster on 127.0.0.1 for the partitioned ingest's test (tests/ingest/slurm_array.sh)
   slurm-wlm munge
+  # issue 29: overlay text (labels, title, scale bar) with FreeType in DejaVu Sans
+  libfreetype-dev fonts-dejavu-core
 )
 
 missing=()
