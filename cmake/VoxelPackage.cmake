@@ -21,7 +21,7 @@ endfunction()
 # The libraries each CMakeLists.txt packages at its end (in its own directory, where its imported
 # dependencies such as PkgConfig::FFMPEG are visible).
 set(VOXEL_PACKAGED_LIBRARIES voxel_core voxel_renderer voxel_codec voxel_config voxel_ingest voxel_flyover
-                             voxel_server)
+                             voxel_server voxel_overlay)
 
 # voxel_X -> voxel_X_shared for the project's packaged libraries; other items unchanged.
 function(voxel_shared_names out)

@@ -9,3 +9,4 @@ add_library(voxel_overlay
 )
 target_include_directories(voxel_overlay PUBLIC include PRIVATE src)
 target_link_libraries(voxel_overlay PUBLIC voxel_renderer PRIVATE PkgConfig::FREETYPE)
+voxel_package_library(voxel_overlay overlay)  # static + shared, exported as voxel::overlay (cmake/VoxelPackage.cmake)

@@ -20,7 +20,7 @@ done
 
 # The installed headers are the libraries' include/ trees, nothing more (no src/, no test support).
 diff <(cd "$prefix/include" && find . -type f | sort) \
-     <(cd "$src" && for d in core renderer codec config ingest flyover server; do (cd $d/include && find . -type f); done | sort) ||
+     <(cd "$src" && for d in core renderer codec config ingest flyover server overlay; do (cd $d/include && find . -type f); done | sort) ||
   { echo "FAIL: the installed headers are not exactly the public include/ trees"; fail=1; }
 # Each one compiles on its own with the prefix as the only voxel include path.
 cflags="-std=c++20 -fsyntax-only -I$prefix/include $(pkg-config --cflags nlohmann_json)"
