@@ -3,6 +3,10 @@
 add_library(voxel_view_flags STATIC camera_flags.cpp)
 target_include_directories(voxel_view_flags PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(voxel_view_flags PUBLIC voxel_renderer voxel_ingest CLI11::CLI11)
+# The options of `voxel ingest`, shared with the Python module (python/).
+add_library(voxel_ingest_flags STATIC ingest_flags.cpp)
+target_include_directories(voxel_ingest_flags PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(voxel_ingest_flags PUBLIC voxel_ingest CLI11::CLI11)
 
 add_executable(voxel
   main.cpp
@@ -18,7 +22,7 @@ add_executable(voxel
   version.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp
 )
-target_link_libraries(voxel PRIVATE voxel_view_flags voxel_renderer voxel_ingest voxel_flyover voxel_server
+target_link_libraries(voxel PRIVATE voxel_view_flags voxel_ingest_flags voxel_renderer voxel_ingest voxel_flyover voxel_server
                       voxel_config voxel_codec voxel_geographiclib CLI11::CLI11 Threads::Threads)
 target_link_libraries(voxel PRIVATE PNG::PNG GDAL::GDAL)
 target_compile_definitions(voxel PRIVATE VOXEL_HTTPLIB_VERSION="${HTTPLIB_VERSION}")

@@ -21,6 +21,8 @@ PACKAGES=(
   clang libclang-rt-14-dev
   # the format check of the test command (scripts/check_format.sh, .clang-format)
   clang-format
+  # issue 30: the Python module (python/, pybind11) and its tests (pytest, numpy; Debian's python3)
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
 )
 
 missing=()
