@@ -119,6 +119,7 @@ py::object lonlat_bounds(const PyDataset& ds) {
 }  // namespace
 
 void bind_dataset(py::module_& m) {
+  static const std::string render_doc = render_keywords_doc();  // lives as long as the module: passed by pointer
   py::class_<PyDataset>(m, "Dataset", "A dataset folder (manifest.json + tiles), opened by voxel.open(DIR).")
       .def_readonly("path", &PyDataset::path)
       .def_property_readonly("name", [](const PyDataset& d) { return d.terrain->info().name; })
@@ -143,7 +144,7 @@ void bind_dataset(py::module_& m) {
                              })
       .def_property_readonly("bounds", &bounds, "(min x, min y, max x, max y) in the dataset's CRS, or None")
       .def_property_readonly("lonlat_bounds", &lonlat_bounds, "(west, south, east, north) in WGS 84 degrees, or None")
-      .def("render", &render_view, render_keywords_doc().c_str())
+      .def("render", &render_view, render_doc.c_str())
       .def("__repr__", [](const PyDataset& d) {
         return "<voxel.Dataset '" + d.path + "' " + std::to_string(d.manifest.width) + "x" +
                std::to_string(d.manifest.height) + ">";

@@ -22,15 +22,18 @@ std::string flag_of(std::string keyword) {
 
 std::string token(py::handle v) { return py::str(v).cast<std::string>(); }  // os.PathLike: its path
 
-// "--z-unit: ..." -> "z_unit: ..." for every keyword given (CLI11 names the flag).
-std::string keyword_message(std::string message, const std::vector<std::string>& keywords) {
-  for (const std::string& k : keywords) {
-    const std::string flag = flag_of(k);
-    for (std::size_t at = message.find(flag); at != std::string::npos; at = message.find(flag, at + k.size()))
-      if (at + flag.size() == message.size() ||
-          (!std::isalnum(static_cast<unsigned char>(message[at + flag.size()])) && message[at + flag.size()] != '-'))
-        message.replace(at, flag.size(), k);
-  }
+// "--z-unit: ..." -> "z_unit: ..." for every option of `app` (CLI11 names the flag).
+std::string keyword_message(std::string message, const CLI::App& app) {
+  for (const CLI::Option* opt : app.get_options())
+    for (std::string keyword : opt->get_lnames()) {
+      const std::string flag = "--" + keyword;
+      std::replace(keyword.begin(), keyword.end(), '-', '_');
+      for (std::size_t at = message.find(flag); at != std::string::npos; at = message.find(flag, at + 1)) {
+        const std::size_t end = at + flag.size();
+        if (end == message.size() || (!std::isalnum(static_cast<unsigned char>(message[end])) && message[end] != '-'))
+          message.replace(at, flag.size(), keyword);
+      }
+    }
   return message;
 }
 
@@ -38,13 +41,12 @@ py::object ingest(const py::object& dem, const py::kwargs& kwargs) {
   CLI::App app{"voxel.ingest"};
   IngestFlags flags;
   flags.add_to(app);
-  std::vector<std::string> args, keywords;  // as on the command line; the DEM after "--"
+  std::vector<std::string> args;  // as on the command line; the DEM after "--"
   for (const auto& [key, value] : kwargs) {
     const std::string name = key.cast<std::string>(), flag = flag_of(name);
     const CLI::Option* opt = app.get_option_no_throw(flag);
     if (!opt || opt->get_positional() || name == "help" || name.find('-') != std::string::npos)
       throw py::type_error("ingest() got an unexpected keyword argument '" + name + "'");
-    keywords.push_back(name);
     if (value.is_none()) continue;  // None: not given (the default)
     const bool is_flag = opt->get_type_size_max() == 0;
     if (is_flag != py::isinstance<py::bool_>(value))
@@ -69,7 +71,7 @@ py::object ingest(const py::object& dem, const py::kwargs& kwargs) {
     app.parse(args);
     options = flags.options(app);
   } catch (const CLI::ParseError& e) {
-    throw py::value_error(keyword_message(e.what(), keywords));
+    throw py::value_error(keyword_message(e.what(), app));
   } catch (const Error& e) {
     throw value_error(e);
   }

@@ -50,11 +50,11 @@ def test_array_api(ds):
 
 
 def test_depth(ds):
-    img = ds.render(x=75, y=200, alt=5000, pitch=-10, width=64, height=40, quality="fast", depth=True)
+    img = ds.render(x=75, y=200, alt=5000, pitch=-10, width=64, height=40, distance=300, quality="fast", depth=True)
     assert img.depth.shape == (40, 64) and img.depth.dtype == np.float32
     ground = np.isfinite(img.depth)
     assert ground[-1].all() and not ground[0].all()  # ground at the bottom, sky at the top
-    assert (img.depth[ground] > 0).all() and (img.depth[ground] <= 300 * 2).all()  # within the draw distance
+    assert (img.depth[ground] > 0).all() and (img.depth[ground] <= 300).all()  # within the draw distance
 
 
 def test_repr_png(ds):
@@ -92,7 +92,7 @@ BAD = [
     (dict(look_at_x=10), "look_at_y: is missing"),
     (dict(look_at_x=10, look_at_y=10, heading=3), "heading: a look-at point computes heading and pitch"),
     (dict(lat=40.3), "lon: is missing"),
-    (dict(width=16384, height=8193), "width: "),  # width * height over max_pixels
+    (dict(width=16384, height=8193), "width: 16384x8193 is over the limit of"),  # max_pixels
 ]
 
 
