@@ -17,7 +17,9 @@ if(NOT pybind11_FOUND)
   return()
 endif()
 
-pybind11_add_module(voxel_python MODULE
+# NO_EXTRAS: no link-time optimisation (the static libraries are not LTO objects, and an LTO link
+# of the module took minutes on the shared machine), no stripping.
+pybind11_add_module(voxel_python MODULE NO_EXTRAS
   src/module.cpp
   src/py_dataset.cpp
   src/py_image.cpp

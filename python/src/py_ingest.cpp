@@ -47,8 +47,8 @@ py::object ingest(const py::object& dem, const py::kwargs& kwargs) {
     const CLI::Option* opt = app.get_option_no_throw(flag);
     if (!opt || opt->get_positional() || name == "help" || name.find('-') != std::string::npos)
       throw py::type_error("ingest() got an unexpected keyword argument '" + name + "'");
-    if (value.is_none()) continue;  // None: not given (the default)
-    const bool is_flag = opt->get_type_size_max() == 0;
+    if (value.is_none()) continue;                      // None: not given (the default)
+    const bool is_flag = opt->get_expected_max() == 0;  // add_flag: no value
     if (is_flag != py::isinstance<py::bool_>(value))
       throw py::value_error(name + ": " + py::repr(value).cast<std::string>() +
                             (is_flag ? " is not True or False" : " is not a value (True/False are for flags)"));

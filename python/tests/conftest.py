@@ -29,9 +29,12 @@ def rmnp(tmp_path_factory, voxel_binary):
     return out
 
 
-def cli_render(voxel_binary, dataset, out, **flags):
+def cli_render(voxel_binary, dataset, out, **keywords):
     """`voxel render --dataset DATASET --out OUT --KEY VALUE...` (keywords spelt as the flags with _)."""
+    flags = dict(keywords)
     args = [voxel_binary, "render", "--dataset", str(dataset), "--out", str(out), "-q"]
+    if "look_at_x" in flags:  # the CLI's one flag --look-at X,Y
+        args += ["--look-at", f"{flags.pop('look_at_x')},{flags.pop('look_at_y')}"]
     for key, value in flags.items():
         args += ["--" + key.replace("_", "-"), str(value)]
     subprocess.run(args, check=True)

@@ -12,7 +12,7 @@ def test_ingest_writes_a_dataset_that_renders(tmp_path):
     out = tmp_path / "rmnp"
     summary = voxel.ingest(DEM, out=str(out), hillshade="multidirectional", lod_height="mean", tile=64,
                            resolution="dem")
-    assert summary["out"] == str(out)
+    assert summary["dataset"] == str(out)
     ds = voxel.open(str(out))
     assert ds.manifest["tile_size"] == 64 and (ds.width, ds.height) == (summary["width"], summary["height"])
     img = ds.render(x=ds.width / 2, y=ds.height, alt=5000, width=64, height=40)

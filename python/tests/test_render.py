@@ -91,7 +91,7 @@ BAD = [
     (dict(refraction=1), "refraction: 1 is outside [-1, 1)"),
     (dict(look_at_x=10), "look_at_y: is missing"),
     (dict(look_at_x=10, look_at_y=10, heading=3), "heading: a look-at point computes heading and pitch"),
-    (dict(lat=40.3), "lon: is missing"),
+    (dict(lat=40.3), "lat: give either --x/--y or --lat/--lon, not both"),
     (dict(width=16384, height=8193), "width: 16384x8193 is over the limit of"),  # max_pixels
 ]
 
@@ -115,13 +115,18 @@ def test_bad_values_match_the_cli(ds, rmnp, voxel_binary, tmp_path):
         assert str(e.value).split(": ", 1)[1] in run.stderr
 
 
+def test_lat_without_lon(ds):
+    with pytest.raises(ValueError, match="^lon: is missing"):
+        ds.render(lat=40.3, alt=5000)
+
+
 def test_unknown_keyword_raises_type_error(ds):
     with pytest.raises(TypeError, match="'zoom'"):
         ds.render(zoom=2)
 
 
 def test_open_missing_dataset(tmp_path):
-    with pytest.raises(ValueError, match="manifest"):
+    with pytest.raises(ValueError, match="none: not a dataset folder"):
         voxel.open(str(tmp_path / "none"))
 
 
