@@ -25,6 +25,8 @@ PACKAGES=(
   slurm-wlm munge
   # issue 29: overlay text (labels, title, scale bar) with FreeType in DejaVu Sans
   libfreetype-dev fonts-dejavu-core
+  # issue 30: the Python module (python/, pybind11) and its tests (pytest, numpy; Debian's python3)
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
 )
 
 missing=()
