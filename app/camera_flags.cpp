@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "voxel/codec/codec.hpp"
+#include "voxel/codec/metadata.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/look_at.hpp"
 #include "voxel/core/rgb_hex.hpp"
@@ -15,14 +17,18 @@
 #include "voxel/render/dataset.hpp"
 #include "voxel/render/map_pair.hpp"
 #include "voxel/render/params.hpp"
+#include "voxel/render/pose.hpp"
 #include "voxel/render/render.hpp"
+#include "voxel/render/suggested_camera.hpp"
 
 namespace voxel {
 
 void ViewFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--map", map, "classic map pair COLOR.png:HEIGHT.png");
   cmd.add_option("--dataset", dataset, "dataset folder (manifest.json + tiles)");
-  cmd.add_option("--camera", camera_file, "JSON camera file (keys as the flags); flags override it");
+  cmd.add_option("--camera", camera_file,
+                 "JSON camera file (keys as the flags), a pose file (--pose-out) or a still this program wrote "
+                 "(FILE.png/.jpg/.webp: its pose); flags override it");
   cmd.add_option("--x", x, "camera x in cells");
   cmd.add_option("--y", y, "camera y in cells");
   cmd.add_option("--alt", alt, "camera altitude in metres (map pairs: cells)");
@@ -43,7 +49,7 @@ void ViewFlags::add_to(CLI::App& cmd) {
   cmd.add_option("--width", width, "output width in pixels (default " + num(d.width) + ")");
   cmd.add_option("--height", height, "output height in pixels (default " + num(d.height) + ")");
   cmd.add_option("--distance", distance, "draw distance in cells (default " + num(d.distance) + ")");
-  cmd.add_option("--quality", quality, "fast|balanced|high|reference");
+  cmd.add_option("--quality", quality, "fast|balanced|high|reference (default balanced; --camera STILL: its own)");
   cmd.add_option("--sky", sky, "flat sky colour RRGGBB (default: a gradient)");
   cmd.add_option("--fog", fog, "fog distance in cells (default: no fog)");
   cmd.add_option("--exaggeration", exaggeration, "vertical exaggeration (default 1)");
@@ -99,14 +105,58 @@ Rgb hex_colour(const std::string& text, const std::string& flag) {
   throw Error(flag, "'" + text + "' is not a colour RRGGBB (six hex digits)");
 }
 
-nlohmann::json read_camera_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw Error(path, "cannot open the camera file");
-  std::stringstream s;
-  s << f.rdbuf();
-  auto j = nlohmann::json::parse(s.str(), nullptr, false);
+// A camera file, a pose file or a still's pose (by the extension: .png, .jpg, .jpeg, .webp).
+nlohmann::json read_camera_source(const std::string& path) {
+  std::string text;
+  if (codec::format_from_path(path)) {
+    auto pose = codec::read_pose_text_file(path);
+    if (!pose)
+      throw Error(path, std::string("the image has no pose (no ") + codec::kPoseKey +
+                            " metadata): only stills written by voxel render or GET /v1/render carry one");
+    text = *pose;
+  } else {
+    std::ifstream f(path);
+    if (!f) throw Error(path, "cannot open the camera file");
+    std::stringstream s;
+    s << f.rdbuf();
+    text = s.str();
+  }
+  auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw Error(path, "camera file is not a JSON object");
+  if (codec::format_from_path(path) && !is_pose(j)) throw Error(path, "the image's pose has no camera object");
   return j;
+}
+
+// The camera keys of a camera file, or of a pose (its camera, with the scene's exaggeration, which
+// converts metres to cells).
+nlohmann::json read_camera_file(const std::string& path) {
+  nlohmann::json j = read_camera_source(path);
+  if (!is_pose(j)) return j;
+  nlohmann::json c = j["camera"];
+  if (j.contains("scene") && j["scene"].is_object() && j["scene"].contains("exaggeration"))
+    c["exaggeration"] = j["scene"]["exaggeration"];
+  return c;
+}
+
+// The pose's `section` object ("scene", "quality") when --camera is a pose; {} otherwise.
+nlohmann::json pose_section(const std::string& path, const char* section) {
+  if (path.empty()) return nlohmann::json::object();
+  nlohmann::json j = read_camera_source(path);
+  if (!is_pose(j) || !j.contains(section)) return nlohmann::json::object();
+  if (!j[section].is_object()) throw Error(path, std::string("pose key '") + section + "' must be an object");
+  return j[section];
+}
+
+std::optional<double> pose_number(const nlohmann::json& section, const char* key, const std::string& path) {
+  if (!section.contains(key)) return std::nullopt;
+  if (!section[key].is_number()) throw Error(path, std::string("pose key '") + key + "' must be a number");
+  return section[key].get<double>();
+}
+
+std::optional<std::string> pose_text(const nlohmann::json& section, const char* key, const std::string& path) {
+  if (!section.contains(key)) return std::nullopt;
+  if (!section[key].is_string()) throw Error(path, std::string("pose key '") + key + "' must be a string");
+  return section[key].get<std::string>();
 }
 
 double pick(const std::optional<double>& flag, const nlohmann::json& file, const char* key, double fallback,
@@ -175,18 +225,29 @@ Camera ViewFlags::camera(const Terrain& terrain) const {
   }
   Camera c;
   double convergence = 0;
+  // No position from a flag or the file: the dataset's suggested camera, as GET /v1/render
+  // without x/y (its heading, pitch and distance too, unless given); no altitude: its altitude.
+  const SuggestedCamera sc = suggested_camera(info);
+  const bool suggested = !geographic && !x && !y && !file.contains("x") && !file.contains("y");
+  if (suggested) {
+    c.heading_deg = sc.heading_deg;
+    c.pitch_deg = sc.pitch_deg;
+    c.distance = sc.distance;
+  }
   if (geographic) {
     const auto cells = geo->lonlat_to_cells(*lon, *lat);
     c.x = cells[0];
     c.y = cells[1];
     convergence = geo->convergence_deg(*lon, *lat);  // grid heading = true heading - gamma
   } else {
-    c.x = checked("x", pick(x, file, "x", info.width / 2.0, camera_file));
-    c.y = checked("y", pick(y, file, "y", info.height / 2.0, camera_file));
+    c.x = checked("x", pick(x, file, "x", sc.x, camera_file));
+    c.y = checked("y", pick(y, file, "y", sc.y, camera_file));
   }
   const bool agl = alt_ref == "agl";
-  const double alt_m = checked("alt", pick(alt, file, "alt", agl ? 50 : info.max_m + 50, camera_file));
+  const double alt_m = checked("alt", pick(alt, file, "alt", agl ? 50 : sc.alt_m, camera_file));
   c.z = metres_to_cells(info, alt_m, ex);
+  // A pose's z is the camera's own altitude in cells: exact, where alt went through metres.
+  if (!alt && !agl && file.contains("z")) c.z = pick(std::nullopt, file, "z", c.z, camera_file);
   if (agl) {  // as the server: the ground under the camera plus alt (differences of metres_to_cells)
     const double ground = terrain_height_cells(terrain, c.x, c.y, ex);
     if (!std::isfinite(ground)) throw Error("--alt-ref", "the camera is outside the map: no ground for agl");
@@ -236,20 +297,39 @@ Camera ViewFlags::camera(const Terrain& terrain) const {
 }
 
 Quality ViewFlags::quality_choice() const {
-  Quality q = quality_preset(quality);
-  q.tolerance = tolerance;
+  // Unset flags: the pose's when --camera is one (a still renders itself again), else balanced.
+  const nlohmann::json pq = pose_section(camera_file, "quality");
+  Quality q = quality_preset(!quality.empty() ? quality : pose_text(pq, "name", camera_file).value_or("balanced"));
+  q.tolerance = tolerance ? tolerance : pose_number(pq, "tolerance", camera_file);
   return q;
 }
 
 Scene ViewFlags::scene() const {
   Scene s;
-  if (sky) s.sky_flat = hex_colour(*sky, "--sky");
-  if (fog) s.fog_distance = *fog;
-  if (exaggeration) s.vertical_exaggeration = *exaggeration;
-  s.sea_level = sea_level;  // checked by validate_scene() (cli_render.cpp), as every scene value
-  if (water) s.water = hex_colour(*water, "--water");
-  if (!curvature.empty()) s.curvature = curvature == "on";
-  if (refraction) s.refraction = *refraction;
+  const nlohmann::json ps = pose_section(camera_file, "scene");  // {} unless --camera is a pose
+  const auto pose_colour = [&](const char* key) -> std::optional<Rgb> {
+    if (auto t = pose_text(ps, key, camera_file)) return hex_colour(*t, camera_file);
+    return std::nullopt;
+  };
+  if (sky)
+    s.sky_flat = hex_colour(*sky, "--sky");
+  else
+    s.sky_flat = pose_colour("sky");
+  s.fog_distance = fog ? fog : pose_number(ps, "fog", camera_file);
+  s.vertical_exaggeration = exaggeration.value_or(pose_number(ps, "exaggeration", camera_file).value_or(1.0));
+  // checked by validate_scene() (cli_render.cpp), as every scene value
+  s.sea_level = sea_level ? sea_level : pose_number(ps, "sea_level", camera_file);
+  if (water)
+    s.water = hex_colour(*water, "--water");
+  else if (auto w = pose_colour("water"))
+    s.water = *w;
+  if (!curvature.empty())
+    s.curvature = curvature == "on";
+  else if (auto c = pose_text(ps, "curvature", camera_file)) {
+    if (*c != "on" && *c != "off") throw Error(camera_file, "pose key 'curvature' must be \"on\" or \"off\"");
+    s.curvature = *c == "on";
+  }
+  s.refraction = refraction.value_or(pose_number(ps, "refraction", camera_file).value_or(s.refraction));
   // The Earth's radius at the dataset's centre, from its CRS's ellipsoid (map pairs: the mean).
   if (auto geo = georef()) s.earth_radius_m = geo->earth_radius_m();
   return s;

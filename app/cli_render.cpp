@@ -10,6 +10,7 @@
 #include "voxel/core/atomic_file.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/render/params.hpp"
+#include "voxel/render/pose.hpp"
 
 namespace voxel {
 
@@ -17,22 +18,32 @@ namespace {
 
 // Files are written once and kept, so the CLI's PNGs trade time for size: libpng at zlib level 6
 // with its adaptive filters (the server's default is the fast encoder).
-const codec::PngOptions kFilePng{codec::PngEncoder::libpng, 6};
+const codec::PngOptions kFilePng{codec::PngEncoder::libpng, 6, 1, {}};
 
 void render_and_write(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
                       const ViewFlags& flags, const std::string& out, codec::ImageFormat format, int image_quality,
-                      const std::string& depth_out) {
+                      const std::string& depth_out, const std::string& pose_out) {
   RenderOptions options;
   options.threads = flags.threads;
   options.want_depth = !depth_out.empty();
   RenderOutput result = render(terrain, camera, scene, quality, options);
+  // Every still carries its pose (docs/api.md); --pose-out writes the same JSON beside it.
+  const std::string dataset = flags.dataset.empty() ? flags.map : flags.dataset;
+  const std::string pose = pose_json(dataset, terrain.info(), camera, scene, quality).dump();
+  codec::PngOptions png = kFilePng;
+  png.pose = pose;
   if (format == codec::ImageFormat::png) {
-    codec::write_png(out, result.image, kFilePng);
+    codec::write_png(out, result.image, png);
   } else {
     codec::EncodeOptions eo;
     eo.quality = image_quality;
     eo.threads = flags.threads;
+    eo.pose = pose;
     write_file_atomically(out, codec::encode(result.image, format, eo));
+  }
+  if (!pose_out.empty()) {
+    const std::string text = pose + "\n";
+    write_file_atomically(pose_out, std::vector<std::uint8_t>(text.begin(), text.end()));
   }
   if (!depth_out.empty()) {
     GreyImage d;
@@ -44,7 +55,7 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
       double v = result.depth.depth[i] / camera.distance;
       d.value[i] = std::uint16_t(std::isfinite(v) ? std::clamp(v, 0.0, 1.0) * 65534 + 0.5 : 65535);
     }
-    codec::write_png(depth_out, d, kFilePng);
+    codec::write_png(depth_out, d, png);
   }
   // A view that shows nothing still renders (exit 0) and says so, also with -q (as ingest's warnings).
   for (const std::string& w : view_warnings(result.stats)) std::cerr << "voxel render: warning: " << w << "\n";
@@ -60,12 +71,15 @@ void add_render_command(CLI::App& app) {
   auto flags = std::make_shared<ViewFlags>();
   auto out = std::make_shared<std::string>();
   auto depth_out = std::make_shared<std::string>();
+  auto pose_out = std::make_shared<std::string>();
   auto jpeg_quality = std::make_shared<int>(85);
   flags->add_to(*cmd);
   cmd->add_option("--out", *out, "output image: FILE.png, FILE.jpg (or .jpeg) or FILE.webp")->required();
   cmd->add_option("--jpeg-quality", *jpeg_quality, "JPEG/WebP quality 1..100 (default 85)");
   cmd->add_option("--depth-out", *depth_out, "also write depth as a 16-bit PNG (depth / distance * 65535; sky 65535)");
-  cmd->callback([flags, out, depth_out, jpeg_quality] {
+  cmd->add_option("--pose-out", *pose_out,
+                  "also write the still's pose JSON (as in its metadata; --camera reads it back)");
+  cmd->callback([flags, out, depth_out, pose_out, jpeg_quality] {
     // Everything about the input first (a voxel::Error: exit 2 in main), then the work (exit 1).
     auto format = codec::format_from_path(*out);
     if (!format) throw Error("--out", "\"" + *out + "\" must end in .png, .jpg, .jpeg or .webp");
@@ -80,7 +94,7 @@ void add_render_command(CLI::App& app) {
       std::cerr << "voxel render: camera x " << camera.x << " y " << camera.y << " z " << camera.z << " cells, heading "
                 << camera.heading_deg << ", pitch " << camera.pitch_deg << "\n";
     try {
-      render_and_write(*terrain, camera, scene, quality, *flags, *out, *format, *jpeg_quality, *depth_out);
+      render_and_write(*terrain, camera, scene, quality, *flags, *out, *format, *jpeg_quality, *depth_out, *pose_out);
     } catch (const Error& e) {
       std::cerr << "voxel render: error: " << cli::error_text(e) << "\n";
       throw CLI::RuntimeError(cli::kExitFailure);

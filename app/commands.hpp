@@ -21,7 +21,8 @@ void add_info_command(CLI::App& app);
 int exec_bench(int argc, char** argv);
 
 // Flags shared by `render` and `bench`. Unset camera values fall back to the camera file, then to
-// the map centre, 50 m above the highest point, and the renderer's defaults (Camera{}).
+// the dataset's suggested camera (voxel/render/suggested_camera.hpp: position, altitude, and with
+// no position given its heading, pitch and distance), then the renderer's defaults (Camera{}).
 struct ViewFlags {
   std::string map, dataset, camera_file;
   std::optional<double> x, y, alt, heading, pitch, fov, distance, fog, exaggeration;
@@ -30,7 +31,7 @@ struct ViewFlags {
   std::optional<double> lat, lon, look_at_lat, look_at_lon, look_at_alt;
   std::string alt_ref = "msl", look_at;  // look_at: "X,Y" or "X,Y,Z" (cells, cells, metres)
   std::optional<int> width, height;
-  std::string quality = "balanced";
+  std::string quality;             // empty: the pose's (--camera STILL), else balanced
   std::optional<std::string> sky;  // RRGGBB; given empty is an error, not "no sky colour"
   int threads = 0;
   // Water and Earth curvature (issue 10): --sea-level METRES --water RRGGBB --curvature on|off

@@ -8,6 +8,7 @@ pkg_check_modules(LIBWEBP REQUIRED IMPORTED_TARGET libwebp)
 pkg_check_modules(ZLIB_PC REQUIRED IMPORTED_TARGET zlib)
 add_library(voxel_codec
   src/format.cpp
+  src/metadata.cpp
   src/png.cpp
   src/png_fast.cpp
   src/png_filter.cpp

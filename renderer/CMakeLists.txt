@@ -14,6 +14,8 @@ add_library(voxel_renderer
   src/tile_failures.cpp
   src/quality.cpp
   src/quality_json.cpp
+  src/pose.cpp
+  src/suggested_camera.cpp
   src/level_view.cpp
   src/sweep.cpp
   src/strip.cpp

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "voxel/codec/codec.hpp"
+#include "voxel/codec/metadata.hpp"
 #include "voxel/core/error.hpp"
 
 namespace voxel::codec {
@@ -93,11 +94,13 @@ std::vector<std::uint8_t> encode(const Image& image, ImageFormat format, const E
   if (image.width < 1 || image.height < 1) throw Error("image", "has no pixels");
   switch (format) {
     case ImageFormat::png:
-      return encode_png(image, PngOptions{options.png_encoder, options.png_level, options.threads});
+      return encode_png(image, PngOptions{options.png_encoder, options.png_level, options.threads, options.pose});
     case ImageFormat::jpeg:
-      return encode_jpeg(image, options.quality, options.threads);
+      if (options.pose.empty()) return encode_jpeg(image, options.quality, options.threads);
+      return with_jpeg_metadata(encode_jpeg(image, options.quality, options.threads), options.pose);
     case ImageFormat::webp:
-      return encode_webp(image, options.quality);
+      if (options.pose.empty()) return encode_webp(image, options.quality);
+      return with_webp_metadata(encode_webp(image, options.quality), image.width, image.height, options.pose);
   }
   throw Error("format", "unknown image format");
 }

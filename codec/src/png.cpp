@@ -3,6 +3,7 @@
 #include "voxel/codec/png.hpp"
 
 #include "voxel/codec/codec.hpp"
+#include "voxel/codec/metadata.hpp"
 #include "voxel/core/atomic_file.hpp"
 
 namespace voxel::codec {
@@ -27,10 +28,12 @@ std::vector<std::uint8_t> encode_with(const Img& image, const PngOptions& o) {
 }  // namespace
 
 std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options) {
-  return encode_with(image, options);
+  if (options.pose.empty()) return encode_with(image, options);
+  return with_png_metadata(encode_with(image, options), options.pose);
 }
 std::vector<std::uint8_t> encode_png(const GreyImage& image, const PngOptions& options) {
-  return encode_with(image, options);
+  if (options.pose.empty()) return encode_with(image, options);
+  return with_png_metadata(encode_with(image, options), options.pose);
 }
 
 void write_png(const std::string& path, const Image& image, const PngOptions& options) {

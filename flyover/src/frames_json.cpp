@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "voxel/flyover/flyover.hpp"
+#include "voxel/render/pose.hpp"
 
 #ifndef VOXEL_VERSION
 #define VOXEL_VERSION "unknown"
@@ -29,15 +30,26 @@ RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrai
   return render(terrain, plan.frames.at(std::size_t(index)).camera, plan.scene, plan.quality, render_options);
 }
 
+json flyover_frame_pose(const FlyoverPlan& plan, int index) {
+  const FlyoverFrame& f = plan.frames.at(std::size_t(index));
+  return pose_json(plan.dataset_name, plan.dataset_version, f.alt_m, f.camera, plan.scene, plan.quality);
+}
+
+codec::PngOptions flyover_frame_png(const FlyoverPlan& plan, int index) {
+  codec::PngOptions png = plan.png;
+  png.pose = flyover_frame_pose(plan, index).dump();
+  return png;
+}
+
 namespace {
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(); }
 
-json frame_json(const FlyoverFrame& f, const FrameRecord& rec) {
+json frame_json(const FlyoverPlan& plan, const FlyoverFrame& f, const FrameRecord& rec) {
   const double ms = rec.render_ms;
   const Camera& c = f.camera;
   json j = {{"index", f.index},
-            {"file", flyover_frame_name(f.index)},
+            {"file", rec.has_png ? json(flyover_frame_name(f.index)) : json()},
             {"t", f.t},
             {"camera",
              {{"x", c.x},
@@ -54,7 +66,8 @@ json frame_json(const FlyoverFrame& f, const FrameRecord& rec) {
             {"render_ms", ms >= 0 ? json(ms) : json()},
             // [] for a view that shows terrain from above it (docs/flyover.md)
             {"warnings", rec.warnings ? json(*rec.warnings) : json()},
-            {"hash", f.hash}};
+            {"hash", f.hash},
+            {"pose", flyover_frame_pose(plan, f.index)}};
   if (f.lat) j["camera"]["lat"] = *f.lat;
   if (f.lon) j["camera"]["lon"] = *f.lon;
   return j;
@@ -66,7 +79,8 @@ json flyover_frames_json(const FlyoverPlan& plan, const std::vector<int>& frames
                          const std::vector<FrameRecord>& records) {
   json list = json::array();
   for (std::size_t i = 0; i < frames.size(); ++i)
-    list.push_back(frame_json(plan.frames.at(std::size_t(frames[i])), i < records.size() ? records[i] : FrameRecord{}));
+    list.push_back(
+        frame_json(plan, plan.frames.at(std::size_t(frames[i])), i < records.size() ? records[i] : FrameRecord{}));
   const auto& first = plan.frames.front().camera;
   return {{"format", "voxel-flyover-frames"},
           {"version", 1},

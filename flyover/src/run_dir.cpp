@@ -41,6 +41,7 @@ std::map<int, Record> read_records(const fs::path& dir) {
     if (!f.is_object() || !f.contains("index") || !f["index"].is_number_integer() || !f.contains("hash") ||
         !f["hash"].is_string())
       return;
+    if (f.contains("file") && f["file"].is_null()) return;  // listed for its pose only: no PNG was written
     Record r{f["hash"].get<std::string>(), {}};
     if (f.contains("render_ms") && f["render_ms"].is_number()) r.frame.render_ms = f["render_ms"].get<double>();
     if (f.contains("warnings") && f["warnings"].is_array()) {
@@ -123,10 +124,15 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
     int index = -1;
     FrameRecord frame;
   } pending;
+  std::map<int, FrameRecord> without_png;  // rendered in this run with no PNG (video only): frames.json's
   auto finish_pending = [&] {
     if (!pending.done.valid()) return;
-    pending.done.get();               // rethrows a write error
-    if (!options.write_pngs) return;  // no PNG on disk: nothing to record for a resume
+    pending.done.get();         // rethrows a write error
+    if (!options.write_pngs) {  // no PNG on disk: nothing to record for a resume
+      without_png[pending.index] = pending.frame;
+      without_png[pending.index].has_png = false;
+      return;
+    }
     const FlyoverFrame& f = plan.frames[std::size_t(pending.index)];
     records[pending.index] = {f.hash, pending.frame};
     log << json{{"index", pending.index},
@@ -160,7 +166,7 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
         if (wanted.count(k)) thumbs[k] = out.image;
         pending.done =
             std::async(std::launch::async, [image = std::move(out.image), path = file.string(), &plan, &options, k] {
-              if (options.write_pngs) codec::write_png(path, image, plan.png);
+              if (options.write_pngs) codec::write_png(path, image, flyover_frame_png(plan, k));
               if (options.on_image) options.on_image(k, image);
             });
         ++result.rendered;
@@ -177,18 +183,25 @@ FlyoverRunResult run_flyover_to_dir(const FlyoverPlan& plan, const Terrain& terr
     throw;
   }
 
-  // frames.json: every frame of this plan present with a matching record, inside the range or not.
-  std::vector<int> present;
+  // frames.json: every frame of the plan with its pose; a frame's file and record when its PNG is
+  // present with a matching record (inside the range or not), else "file" null (docs/flyover.md).
+  std::vector<int> all;
   std::vector<FrameRecord> frame_records;
-  for (const auto& [k, rec] : records) {
-    if (k < 0 || k >= int(plan.frames.size()) || rec.hash != plan.frames[std::size_t(k)].hash) continue;
-    const bool in_range = k >= range.first && k <= range.last;
-    if (!in_range && !frame_on_disk(dir / flyover_frame_name(k), plan.frames[std::size_t(k)].camera)) continue;
-    present.push_back(k);
-    frame_records.push_back(rec.frame);
+  for (int k = 0; k < int(plan.frames.size()); ++k) {
+    all.push_back(k);
+    FrameRecord frame;
+    frame.has_png = false;
+    if (auto shown = without_png.find(k); shown != without_png.end()) frame = shown->second;
+    auto rec = records.find(k);
+    if (rec != records.end() && rec->second.hash == plan.frames[std::size_t(k)].hash) {
+      const bool in_range = k >= range.first && k <= range.last;
+      if (in_range || frame_on_disk(dir / flyover_frame_name(k), plan.frames[std::size_t(k)].camera))
+        frame = rec->second.frame;
+    }
+    frame_records.push_back(frame);
   }
   result.frames_json_path = (dir / "frames.json").string();
-  write_text_atomically(result.frames_json_path, flyover_frames_json(plan, present, frame_records).dump(1) + "\n");
+  write_text_atomically(result.frames_json_path, flyover_frames_json(plan, all, frame_records).dump(1) + "\n");
   log.close();
   fs::remove(dir / kProgressLog, ec);  // its records are in frames.json now
 

@@ -88,7 +88,7 @@ void write_flyover_zip(const FlyoverPlan& plan, const Terrain& terrain, FrameRan
       state.gone = true;  // a cut stream: no central directory makes it look whole
       throw;
     }
-    const std::vector<std::uint8_t> png = codec::encode_png(out.image, plan.png);
+    const std::vector<std::uint8_t> png = codec::encode_png(out.image, flyover_frame_png(plan, k));
     add_entry(a.get(), flyover_frame_name(k), png.data(), png.size(), state);
     indices.push_back(k);
     records.push_back(frame_record(out));

@@ -43,7 +43,7 @@ std::vector<RenderParam> render_params(int max_width, int max_height, double max
   // flag, spec field, description, required.
   // clang-format off
   add({"x", "camera.x", "number", "cells", -kMaxCells, kMaxCells, false, false, nullptr, {}, "", "--x", "keyframes[].x",
-       "Camera x, east; with y instead of lat/lon.", false});
+       "Camera x, east; with y instead of lat/lon. Without x/y and lat/lon: the dataset's suggested_camera (its position, and its heading, pitch and distance unless given).", false});
   add({"y", "camera.y", "number", "cells", -kMaxCells, kMaxCells, false, false, nullptr, {}, "", "--y", "keyframes[].y",
        "Camera y, south.", false});
   add({"lat", "", "number", "degrees", -90, 90, false, false, nullptr, {}, "", "--lat", "keyframes[].lat",
@@ -51,7 +51,7 @@ std::vector<RenderParam> render_params(int max_width, int max_height, double max
   add({"lon", "", "number", "degrees", -180, 180, false, false, nullptr, {}, "", "--lon", "keyframes[].lon",
        "Camera longitude (WGS 84).", false});
   add({"alt", "camera.z", "number", "metres", kMinMetres, kMaxMetres, false, false, nullptr, {}, "", "--alt", "keyframes[].alt",
-       "Camera altitude, above the datum (msl) or the ground below (agl).", true});
+       "Camera altitude, above the datum (msl) or the ground below (agl). Absent: the suggested_camera's (msl).", false});
   add({"alt_ref", "", "string", "", std::nullopt, std::nullopt, false, false, "msl", {"msl", "agl"}, "", "--alt-ref",
        "keyframes[].alt_ref", "What alt is measured from.", false});
   add({"heading", "camera.heading_deg", "number", "degrees", -kMaxHeadingDeg, kMaxHeadingDeg, false, false, cam.heading_deg, {}, "", "--heading", "keyframes[].heading",

@@ -1,15 +1,20 @@
 // Request -> camera (see camera_resolve.hpp).
 #include "camera_resolve.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "http_error.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/look_at.hpp"
+#include "voxel/render/suggested_camera.hpp"
 
 namespace voxel::server {
 
-ResolvedView resolve_view(const RenderRequest& r, const DatasetEntry& dataset) {
+namespace {
+
+// The camera of a request whose values are all given (resolve_view fills in the suggested ones).
+ResolvedView resolve_given(const RenderRequest& r, const DatasetEntry& dataset) {
   ResolvedView v;
   const TerrainInfo& info = dataset.terrain->info();
   Camera& c = v.camera;
@@ -83,6 +88,24 @@ ResolvedView resolve_view(const RenderRequest& r, const DatasetEntry& dataset) {
     v.scene.earth_radius_m = dataset.georef->earth_radius_m();
   }
   return v;
+}
+
+}  // namespace
+
+ResolvedView resolve_view(const RenderRequest& r, const DatasetEntry& dataset, double max_distance) {
+  if (!r.suggested_position && !r.suggested_alt) return resolve_given(r, dataset);
+  const SuggestedCamera suggested = suggested_camera(dataset.terrain->info());
+  RenderRequest given = r;
+  if (r.suggested_position) {
+    given.geographic = false;
+    given.x = suggested.x;
+    given.y = suggested.y;
+    if (!r.has_heading && !r.look_at) given.heading = suggested.heading_deg;
+    if (!r.has_pitch && !r.look_at) given.pitch = suggested.pitch_deg;
+    if (!r.has_distance) given.distance = std::min(suggested.distance, max_distance);
+  }
+  if (r.suggested_alt) given.alt_m = suggested.alt_m;
+  return resolve_given(given, dataset);
 }
 
 }  // namespace voxel::server

@@ -16,7 +16,9 @@ struct ResolvedView {
   double ground_cells = 0;     // terrain height under the camera when alt_ref=agl, else 0
 };
 
-// Throws HttpError(400) naming lat/lon/x/alt_ref when the position cannot be used.
-ResolvedView resolve_view(const RenderRequest& request, const DatasetEntry& dataset);
+// Throws HttpError(400) naming lat/lon/x/alt_ref when the position cannot be used. Values the
+// request leaves to the dataset's suggested camera (RenderRequest::suggested_position/alt) come
+// from suggested_camera(), its distance capped at max_distance (the server's limit).
+ResolvedView resolve_view(const RenderRequest& request, const DatasetEntry& dataset, double max_distance);
 
 }  // namespace voxel::server

@@ -173,6 +173,7 @@ json schemas() {
                                        {"south", {{"type", "number"}}},
                                        {"east", {{"type", "number"}}},
                                        {"north", {{"type", "number"}}}}}};
+  // The camera GET /v1/render uses without x/y/alt, and the viewer's first view.
   dataset["properties"]["suggested_camera"] = {{"type", "object"},
                                                {"properties",
                                                 {{"x", {{"type", "number"}}},

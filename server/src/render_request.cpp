@@ -50,12 +50,11 @@ Point read_point(QueryReader& q, const std::string& prefix) {
   if (geo) {
     p.lat = required_table_number(q, lat);
     p.lon = required_table_number(q, lon);
-  } else if (cells || prefix.empty()) {  // the camera needs a position; the look-at point is optional
+  } else if (cells) {  // no position: the camera's is the suggested one, the look-at point is optional
     p.x = required_table_number(q, x);
     p.y = required_table_number(q, y);
   }
-  const std::string alt = prefix + "alt";
-  p.alt_m = prefix.empty() ? required_table_number(q, alt) : table_number(q, alt);
+  p.alt_m = table_number(q, prefix + "alt");
   return p;
 }
 
@@ -66,8 +65,11 @@ void read_position(QueryReader& q, RenderRequest& r) {
   r.y = p.y;
   r.lat = p.lat;
   r.lon = p.lon;
-  r.alt_m = *p.alt_m;
+  r.suggested_position = !p.given;
+  r.suggested_alt = !p.alt_m;
+  r.alt_m = p.alt_m.value_or(0);
   r.alt_agl = table_choice(q, "alt_ref", "msl") == "agl";
+  if (r.suggested_alt && r.alt_agl) throw HttpError(400, "alt_ref", "agl needs alt (metres above the ground)");
 }
 
 // look_at_x/look_at_y or look_at_lat/look_at_lon [+ look_at_alt]: instead of heading and pitch.
@@ -126,6 +128,9 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
   RenderRequest r;  // what is not given keeps the renderer's defaults (Camera{}, Scene{})
   r.dataset = q.required_text("dataset");
   read_position(q, r);
+  r.has_heading = q.has("heading");
+  r.has_pitch = q.has("pitch");
+  r.has_distance = q.has("distance");
   r.heading = table_number(q, "heading").value_or(r.heading);
   r.pitch = q.number("pitch").value_or(r.pitch);
   r.fov = q.number("fov").value_or(r.fov);
@@ -170,7 +175,12 @@ std::string RenderRequest::canonical() const {
     s += "|lat=" + number_text(lat) + "|lon=" + number_text(lon);
   else
     s += "|x=" + number_text(x) + "|y=" + number_text(y);
-  s += "|alt=" + number_text(alt_m) + (alt_agl ? "|agl" : "|msl");
+  s += suggested_alt ? std::string("|alt=suggested") : "|alt=" + number_text(alt_m) + (alt_agl ? "|agl" : "|msl");
+  // The suggested camera is a function of the dataset's version (in the ETag); which of its values
+  // the query replaced is part of the request.
+  if (suggested_position)
+    s += std::string("|camera=suggested") + (has_heading ? "+heading" : "") + (has_pitch ? "+pitch" : "") +
+         (has_distance ? "+distance" : "");
   s += "|heading=" + number_text(heading) + "|pitch=" + number_text(pitch) + "|fov=" + number_text(fov);
   s += "|size=" + std::to_string(width) + "x" + std::to_string(height);
   s += "|distance=" + number_text(distance) + "|quality=" + quality.name;

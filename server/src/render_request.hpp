@@ -24,6 +24,11 @@ struct RenderRequest {
   double lat = 0, lon = 0;  // degrees (geographic mode)
   double alt_m = 0;
   bool alt_agl = false;
+  // The dataset's suggested camera (voxel/render/suggested_camera.hpp) where the query gives none:
+  // no x/y/lat/lon: its position, and its heading, pitch and distance unless given; no alt: its
+  // altitude (msl).
+  bool suggested_position = false, suggested_alt = false;
+  bool has_heading = false, has_pitch = false, has_distance = false;
   // Unset parameters keep the renderer's defaults (Camera{}, Scene{}), as `voxel render` does.
   double heading = Camera{}.heading_deg, pitch = Camera{}.pitch_deg;  // degrees
   double fov = Camera{}.fov_deg, distance = Camera{}.distance;        // degrees, cells

@@ -6,6 +6,7 @@
 #include "http_error.hpp"
 #include "router.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/render/suggested_camera.hpp"
 
 namespace voxel::server {
 namespace {
@@ -65,13 +66,15 @@ json details(const DatasetEntry& d) {
                    {"voids_filled", d.manifest->voids_filled}};
   else
     j["nodata"] = nullptr;
-  // A camera that sees something: the map centre, a little above the highest point.
-  j["suggested_camera"] = {{"x", info.width / 2.0},
-                           {"y", info.height / 2.0},
-                           {"alt", info.max_m + 50 * info.cell_size_m},
-                           {"heading", 0},
-                           {"pitch", -10},
-                           {"distance", std::min(2000.0, std::max(100.0, double(std::max(info.width, info.height))))}};
+  // The one default camera: GET /v1/render without x/y/alt and `voxel render` without a position
+  // use it too (voxel/render/suggested_camera.hpp).
+  const SuggestedCamera sc = suggested_camera(info);
+  j["suggested_camera"] = {{"x", sc.x},
+                           {"y", sc.y},
+                           {"alt", sc.alt_m},
+                           {"heading", sc.heading_deg},
+                           {"pitch", sc.pitch_deg},
+                           {"distance", sc.distance}};
   return j;
 }
 

@@ -12,6 +12,7 @@
 #include "voxel/codec/png.hpp"
 #include "voxel/core/number_text.hpp"
 #include "voxel/render/png.hpp"
+#include "voxel/render/pose.hpp"
 #include "voxel/render/render.hpp"
 
 namespace voxel::server {
@@ -80,7 +81,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     return;
   }
 
-  ResolvedView view = resolve_view(request, *dataset);
+  ResolvedView view = resolve_view(request, *dataset, ctx.config.limits.max_distance);
   const LaneConfig& lane = ctx.lane_config(request.quality);
   const auto deadline = t_arrival + std::chrono::milliseconds(lane.deadline_ms);
   RenderOptions options;
@@ -127,8 +128,14 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   const auto t_encode = Clock::now();
   std::vector<std::uint8_t> bytes;
   const char* mime = "image/png";
+  // The still's pose (docs/api.md): a function of the request, the dataset's version and the
+  // server's version, which the ETag hashes, so equal ETags still mean equal bytes.
+  const std::string pose =
+      pose_json(request.dataset, dataset->terrain->info(), view.camera, view.scene, request.quality).dump();
   if (request.depth) {
-    bytes = codec::encode_png(depth_codes(out.depth, view.camera.distance), ctx.png);
+    codec::PngOptions png = ctx.png;
+    png.pose = pose;
+    bytes = codec::encode_png(depth_codes(out.depth, view.camera.distance), png);
   } else {
     const codec::ImageFormat format = *request.format;
     codec::EncodeOptions eo;
@@ -136,6 +143,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     eo.png_level = ctx.png.level;
     eo.quality = request.image_quality.value_or(85);
     eo.threads = options.threads;  // as many strips at once as the render had threads
+    eo.pose = pose;
     bytes = codec::encode(out.image, format, eo);
     mime = codec::mime_type(format);
   }

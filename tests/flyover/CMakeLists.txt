@@ -7,6 +7,7 @@ add_executable(test_flyover
   geographic_test.cpp
   cli_test.cpp
   shipped_specs_test.cpp
+  default_view_test.cpp
   video_test.cpp
   orbit_test.cpp
   scene_test.cpp

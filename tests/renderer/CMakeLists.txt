@@ -7,6 +7,7 @@ set(RENDERER_TESTS
   quality_test.cpp
   cli_test.cpp
   cli_scene_test.cpp
+  cli_pose_test.cpp
   golden_test.cpp
   sweep_range_test.cpp
   tile_store_test.cpp
@@ -47,12 +48,13 @@ target_include_directories(strip_writer_test PRIVATE ${VOXEL_SOURCE_DIR}/rendere
 foreach(name bad_input_test dataset_test tile_store_test dataset_links_test cli_scene_test ray_oracle_test tile_header_test)
   target_link_libraries(${name} PRIVATE voxel_ingest)
 endforeach()
-foreach(name golden_test cli_test cli_warning_test)
+foreach(name golden_test cli_test cli_warning_test cli_pose_test)
   target_link_libraries(${name} PRIVATE voxel_codec)
 endforeach()
 add_dependencies(cli_test voxel)
 add_dependencies(cli_scene_test voxel)
 add_dependencies(cli_warning_test voxel)
+add_dependencies(cli_pose_test voxel)
 # `voxel bench` execs voxel-bench, built only with VOXEL_BENCHMARKS (the sanitizer build has none).
 if(VOXEL_BENCHMARKS)
   target_compile_definitions(cli_test PRIVATE VOXEL_HAVE_BENCH=1)

@@ -19,6 +19,8 @@ add_executable(test_server
   scene_params_test.cpp
   dataset_unit_test.cpp
   render_warning_test.cpp
+  still_pose_test.cpp
+  default_camera_test.cpp
 )
 target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_codec voxel_geographiclib GTest::gtest_main)
 add_dependencies(test_server voxel)

@@ -36,6 +36,9 @@ struct EncodeOptions {
   int threads = 1;    // JPEG strips, PNG deflate parts made at once on the shared pool (0: every usable CPU)
   // Last, so that positional initializers {quality, png_level, threads} keep their meaning.
   PngEncoder png_encoder = PngEncoder::fast;  // png.hpp
+  // Non-empty: the still's pose JSON, in the file as metadata.hpp says (PNG iTXt + sRGB, JPEG and
+  // WebP XMP); the pixels are the same either way.
+  std::string pose;
 };
 
 // Throws voxel::Error("format"/"quality", ...) on a bad option; never returns an empty buffer.

@@ -22,6 +22,9 @@ struct PngOptions {
   PngEncoder encoder = PngEncoder::libpng;
   int level = 6;    // deflate level: 0..9 for libpng; 0..12 for fast (1: ISA-L)
   int threads = 1;  // fast only: parts deflated at once on the shared pool (0: every usable CPU)
+  // Non-empty: the still's pose JSON, added as an iTXt chunk (key kPoseKey) with an sRGB chunk
+  // after IHDR, whichever encoder (metadata.hpp). Empty: the encoder's bytes alone (tiles).
+  std::string pose;
 };
 
 // Throws voxel::Error("png", ...) on an image without pixels or a grey image not of 8 or 16 bits.

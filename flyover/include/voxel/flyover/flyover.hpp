@@ -103,6 +103,7 @@ RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrai
 struct FrameRecord {
   double render_ms = -1;
   std::optional<std::vector<std::string>> warnings;
+  bool has_png = true;  // false: not on disk (a video-only run, or outside the range): "file" is null
 };
 FrameRecord frame_record(const RenderOutput& out);
 
@@ -116,8 +117,13 @@ struct FlyoverFrameOptions {
 RenderOutput render_flyover_frame(const FlyoverPlan& plan, const Terrain& terrain, int index,
                                   const FlyoverFrameOptions& options);
 
-// frames.json for the given frames: settings, then per frame its camera, render time, warnings
-// and hash. records[i] belongs to frames[i]; unknown values are written as null.
+// A frame's pose (voxel/render/pose.hpp): what its PNG carries and frames.json lists.
+nlohmann::json flyover_frame_pose(const FlyoverPlan& plan, int index);
+// The frame encoding of plan.png with the frame's pose in the PNG.
+codec::PngOptions flyover_frame_png(const FlyoverPlan& plan, int index);
+
+// frames.json for the given frames: settings, then per frame its camera, pose, render time,
+// warnings and hash. records[i] belongs to frames[i]; unknown values are written as null.
 nlohmann::json flyover_frames_json(const FlyoverPlan& plan, const std::vector<int>& frames,
                                    const std::vector<FrameRecord>& records);
 

@@ -47,7 +47,7 @@ class DatasetWriter {
   std::string target_, temp_dir_;
   Manifest manifest_;
   bool overwrite_, committed_ = false, keep_ = false;
-  codec::PngOptions png_{codec::PngEncoder::filtered, 1};
+  codec::PngOptions png_{codec::PngEncoder::filtered, 1, 1, {}};
   std::unique_ptr<TexelStoreWriter> texels_;
 };
 
