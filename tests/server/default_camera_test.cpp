@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "http_fixture.hpp"
-#include "run_command.hpp"
+#include "support/run_command.hpp"
 #include "voxel/codec/metadata.hpp"
 #include "voxel/render/png.hpp"
 

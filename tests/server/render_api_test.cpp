@@ -86,7 +86,8 @@ TEST_F(RenderApi, EveryBadParameterIsNamed) {
       {"/v1/render?x=1&y=1&alt=1", 400, "dataset"},
       {base + "&y=190&alt=150", 400, "x"},
       {base + "&x=150&alt=150", 400, "y"},
-      {base + "&x=150&y=190", 400, "alt"},
+      // no alt: the suggested camera's (issue 29); alt_ref=agl still needs one
+      {base + "&x=150&y=190&alt_ref=agl", 400, "alt_ref"},
       {base + pos + "&x=3", 400, "x"},
       {base + pos + "&dataset=hills", 400, "dataset"},
       {base + "&x=abc&y=190&alt=150", 400, "x"},

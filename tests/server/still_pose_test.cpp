@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "http_fixture.hpp"
-#include "run_command.hpp"
+#include "support/run_command.hpp"
 #include "voxel/codec/metadata.hpp"
 #include "voxel/render/png.hpp"
 
@@ -54,7 +54,7 @@ TEST_F(ServerPose, EveryFormatCarriesTheSamePose) {
 
 TEST_F(ServerPose, TheCliRendersAServersStillAgainToTheSamePixels) {
   auto c = client();
-  auto png = c.Get(hills_query("&heading=33.3&exaggeration=1.5").c_str());
+  auto png = c.Get(hills_query("&fov=70.5&exaggeration=1.5").c_str());
   ASSERT_TRUE(png);
   ASSERT_EQ(png->status, 200) << png->body;
   const std::string still = *dir_ / "server.png", again = *dir_ / "again.png";
