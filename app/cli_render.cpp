@@ -13,6 +13,7 @@
 #include "voxel/overlay/overlay.hpp"
 #include "voxel/render/budget.hpp"
 #include "voxel/render/params.hpp"
+#include "voxel/render/pose.hpp"
 
 namespace voxel {
 
@@ -20,11 +21,11 @@ namespace {
 
 // Files are written once and kept, so the CLI's PNGs trade time for size: libpng at zlib level 6
 // with its adaptive filters (the server's default is the fast encoder).
-const codec::PngOptions kFilePng{codec::PngEncoder::libpng, 6};
+const codec::PngOptions kFilePng{codec::PngEncoder::libpng, 6, 1, {}};
 
 void render_and_write(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
                       const ViewFlags& flags, const std::string& out, codec::ImageFormat format, int image_quality,
-                      const std::string& depth_out, const overlay::Spec& overlays) {
+                      const std::string& depth_out, const overlay::Spec& overlays, const std::string& pose_out) {
   RenderOptions options;
   options.threads = flags.threads;
   options.want_depth = !depth_out.empty() || overlays.any();  // labels and the scale bar read depth
@@ -32,13 +33,23 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
   if (overlays.any())
     for (const std::string& w : overlay::apply(result.image, terrain, camera, scene, result.depth, overlays).warnings)
       std::cerr << "voxel render: warning: " << w << "\n";
+  // Every still carries its pose (docs/api.md); --pose-out writes the same JSON beside it.
+  const std::string dataset = flags.dataset.empty() ? flags.map : flags.dataset;
+  const std::string pose = pose_json(dataset, terrain.info(), camera, scene, quality).dump();
+  codec::PngOptions png = kFilePng;
+  png.pose = pose;
   if (format == codec::ImageFormat::png) {
-    codec::write_png(out, result.image, kFilePng);
+    codec::write_png(out, result.image, png);
   } else {
     codec::EncodeOptions eo;
     eo.quality = image_quality;
     eo.threads = flags.threads;
+    eo.pose = pose;
     write_file_atomically(out, codec::encode(result.image, format, eo));
+  }
+  if (!pose_out.empty()) {
+    const std::string text = pose + "\n";
+    write_file_atomically(pose_out, std::vector<std::uint8_t>(text.begin(), text.end()));
   }
   if (!depth_out.empty()) {
     GreyImage d;
@@ -50,7 +61,7 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
       double v = result.depth.depth[i] / camera.distance;
       d.value[i] = std::uint16_t(std::isfinite(v) ? std::clamp(v, 0.0, 1.0) * 65534 + 0.5 : 65535);
     }
-    codec::write_png(depth_out, d, kFilePng);
+    codec::write_png(depth_out, d, png);
   }
   // A view that shows nothing still renders (exit 0) and says so, also with -q (as ingest's warnings).
   for (const std::string& w : view_warnings(result.stats)) std::cerr << "voxel render: warning: " << w << "\n";
@@ -81,6 +92,7 @@ void add_render_command(CLI::App& app) {
   auto flags = std::make_shared<ViewFlags>();
   auto out = std::make_shared<std::string>();
   auto depth_out = std::make_shared<std::string>();
+  auto pose_out = std::make_shared<std::string>();
   auto jpeg_quality = std::make_shared<int>(85);
   flags->add_to(*cmd);
   auto overlay_flags = std::make_shared<OverlayFlags>();
@@ -88,7 +100,9 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--out", *out, "output image: FILE.png, FILE.jpg (or .jpeg) or FILE.webp")->required();
   cmd->add_option("--jpeg-quality", *jpeg_quality, "JPEG/WebP quality 1..100 (default 85)");
   cmd->add_option("--depth-out", *depth_out, "also write depth as a 16-bit PNG (depth / distance * 65535; sky 65535)");
-  cmd->callback([flags, out, depth_out, jpeg_quality, overlay_flags] {
+  cmd->add_option("--pose-out", *pose_out,
+                  "also write the still's pose JSON (as in its metadata; --camera reads it back)");
+  cmd->callback([flags, out, depth_out, pose_out, jpeg_quality, overlay_flags] {
     // Everything about the input first (a voxel::Error: exit 2 in main), then the work (exit 1).
     auto format = codec::format_from_path(*out);
     if (!format) throw Error("--out", "\"" + *out + "\" must end in .png, .jpg, .jpeg or .webp");
@@ -105,7 +119,8 @@ void add_render_command(CLI::App& app) {
                 << camera.heading_deg << ", pitch " << camera.pitch_deg << "\n";
     try {
       if (flags->budget_ms) quality = within_budget(*terrain, camera, scene, quality, *flags);
-      render_and_write(*terrain, camera, scene, quality, *flags, *out, *format, *jpeg_quality, *depth_out, overlays);
+      render_and_write(*terrain, camera, scene, quality, *flags, *out, *format, *jpeg_quality, *depth_out, overlays,
+                       *pose_out);
     } catch (const Error& e) {
       std::cerr << "voxel render: error: " << cli::error_text(e) << "\n";
       throw CLI::RuntimeError(cli::kExitFailure);

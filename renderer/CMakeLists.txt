@@ -16,6 +16,8 @@ add_library(voxel_renderer
   src/quality.cpp
   src/budget.cpp
   src/quality_json.cpp
+  src/pose.cpp
+  src/suggested_camera.cpp
   src/level_view.cpp
   src/sweep.cpp
   src/strip.cpp
