@@ -91,7 +91,7 @@ function(voxel_install_package)
 
   # The public headers: every library's include/voxel/<lib>/ (the contract, docs/design.md); src/
   # headers and test support stay out.
-  foreach(dir core renderer codec config ingest flyover server)
+  foreach(dir core renderer codec config ingest flyover server overlay)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endforeach()
 

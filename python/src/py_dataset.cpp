@@ -11,6 +11,7 @@
 #include "render_kwargs.hpp"
 #include "voxel/ingest/georef.hpp"
 #include "voxel/render/dataset.hpp"
+#include "voxel/render/pose.hpp"
 #include "voxel/render/render.hpp"
 
 namespace voxel::python {
@@ -72,6 +73,7 @@ PyImage render_view(const PyDataset& ds, const py::kwargs& kwargs) {
     RenderOutput result = render(*ds.terrain, camera, scene, quality, options);
     const auto finished = std::chrono::steady_clock::now();
     out.image = std::move(result.image);
+    out.pose = pose_json(ds.path, ds.terrain->info(), camera, scene, quality).dump();
     if (call.depth) out.depth = std::move(result.depth);
     out.stats = {{"ms", result.stats.ms},
                  {"tiles_used", result.stats.tiles_used},

@@ -31,17 +31,20 @@ py::object depth(py::object self) {
 }
 
 // As `voxel render --out PATH [--jpeg-quality Q]` (cli_render.cpp): the format from the extension,
-// PNG by libpng at zlib level 6, so the file is byte for byte the CLI's for the same pixels.
+// PNG by libpng at zlib level 6, the pose as metadata, so the file is byte for byte the CLI's.
 void save(const PyImage& img, const std::string& path, int jpeg_quality) {
   const auto format = codec::format_from_path(path);
   if (!format) throw py::value_error("path: \"" + path + "\" must end in .png, .jpg, .jpeg or .webp");
   if (auto e = domain_error(render_param("jpeg_quality"), jpeg_quality)) throw py::value_error("jpeg_quality: " + *e);
   py::gil_scoped_release release;
   if (*format == codec::ImageFormat::png) {
-    codec::write_png(path, img.image, codec::PngOptions{codec::PngEncoder::libpng, 6});
+    codec::PngOptions png{codec::PngEncoder::libpng, 6};
+    png.pose = img.pose;
+    codec::write_png(path, img.image, png);
   } else {
     codec::EncodeOptions eo;
     eo.quality = jpeg_quality;
+    eo.pose = img.pose;
     write_file_atomically(path, codec::encode(img.image, *format, eo));
   }
 }
@@ -78,6 +81,14 @@ void bind_image(py::module_& m) {
             return a;
           },
           py::arg("dtype") = py::none(), py::arg("copy") = py::none())
+      .def_property_readonly(
+          "pose",
+          [](const PyImage& i) -> py::object {
+            if (i.pose.empty()) return py::none();
+            return py::module_::import("json").attr("loads")(i.pose);
+          },
+          "render(): the still's pose (camera, scene, quality, dataset; what `voxel render --camera` reads back), "
+          "else None")
       .def("save", &save, py::arg("path"), py::arg("jpeg_quality") = 85,
            "Write PNG, JPEG or WebP by the extension, as `voxel render --out PATH`.")
       .def("_repr_png_", &repr_png, "PNG bytes (Jupyter shows the image)")
@@ -90,7 +101,7 @@ void bind_image(py::module_& m) {
       [](const std::string& path) {
         try {
           py::gil_scoped_release release;
-          return PyImage{read_png_rgb(path), std::nullopt, nlohmann::json::object()};
+          return PyImage{read_png_rgb(path), std::nullopt, nlohmann::json::object(), {}};
         } catch (const Error& e) {
           throw py::value_error(e.what());
         }

@@ -34,7 +34,8 @@ def test_pixels_equal_the_cli(ds, rmnp, voxel_binary, tmp_path, camera):
     assert img.pixels.dtype == np.uint8
     assert np.array_equal(np.asarray(img), np.asarray(cli))
     assert img.pixels.std() > 0  # a view of terrain, not one flat colour
-    # save() writes the CLI's PNG: the same encoder and level, so the same bytes.
+    assert img.pose["dataset"]["name"] == str(rmnp) and img.pose["camera"]["width"] == camera["width"]
+    # save() writes the CLI's PNG: the same encoder and level and pose, so the same bytes.
     img.save(str(tmp_path / "py.png"))
     assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
 

@@ -219,7 +219,7 @@ std::string cli_refusal(const RenderParam& p, const Value& v, const std::string&
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 parses a reversed vector
     app.parse(reversed);
-    (void)voxel::quality_preset(flags.quality);
+    (void)flags.quality_choice();  // the preset (empty: balanced) and the tolerance, as voxel render
     const voxel::Scene scene = flags.scene();
     const auto terrain = flags.open_terrain();
     voxel::validate(flags.camera(*terrain));

@@ -75,7 +75,7 @@ TEST_F(Routes, MetricsCountRequestsByRouteAndStatus) {
   double ok0 = std::max(0.0, metric(before->body, ok)), bad0 = std::max(0.0, metric(before->body, bad));
   double renders0 = std::max(0.0, metric(before->body, "voxel_render_duration_seconds_count"));
   for (int i = 0; i < 3; ++i) ASSERT_EQ(c.Get(hills_query("&fov=" + std::to_string(70 + i)).c_str())->status, 200);
-  ASSERT_EQ(c.Get("/v1/render?dataset=hills")->status, 400);
+  ASSERT_EQ(c.Get(hills_query("&fov=500").c_str())->status, 400);
   auto after = c.Get("/metrics");
   ASSERT_TRUE(after);
   EXPECT_EQ(metric(after->body, ok), ok0 + 3);

@@ -190,6 +190,25 @@ try {
   await settled(second, 1);
   check((await picture(second)) === final, "the URL reproduces the same view in a fresh page");
 
+  // A page without a camera starts from the dataset's suggested camera (issue 29: the CLI, HTTP and
+  // the viewer share one default), and says when its first frame was on screen (ms after the
+  // navigation started; a figure for the note, not asserted: wall-clock bounds are for benchmarks).
+  const plain = await context.newPage();
+  watch(plain);
+  await plain.setViewportSize({ width: 800, height: 600 });
+  const renders = [];
+  plain.on("request", (r) => { if (r.url().includes("/v1/render?")) renders.push(new URL(r.url())); });
+  await plain.goto(`${base}?dataset=hills`);
+  await settled(plain, 1);
+  const suggested = (await (await fetch(`${base}v1/datasets/hills`)).json()).suggested_camera;
+  const first = renders[0];
+  const near = (k, tol) => first && Math.abs(Number(first.searchParams.get(k)) - suggested[k]) <= tol;
+  check(suggested && near("x", 1e-3) && near("y", 1e-3) && near("alt", 1e-2) && near("heading", 1e-2) &&
+        near("pitch", 1e-2),
+        `the first view without a camera is the suggested camera (${first ? first.search : "no request"} vs ${JSON.stringify(suggested)})`);
+  const firstMs = await plain.evaluate(() => Number(document.getElementById("view").dataset.firstFrameMs));
+  console.log(`figure: first frame on screen ${firstMs} ms after navigation (800 x 600, ${first ? first.searchParams.get("quality") : "?"})`);
+
   // GET /docs renders the API document with the vendored Redoc (no internet on these machines).
   const docs = await context.newPage();
   watch(docs);
