@@ -32,4 +32,8 @@ add_library(voxel_renderer
 target_include_directories(voxel_renderer PUBLIC include PRIVATE src)
 target_link_libraries(voxel_renderer PUBLIC voxel_core nlohmann_json::nlohmann_json PRIVATE PNG::PNG Threads::Threads)
 target_compile_definitions(voxel_renderer PUBLIC VOXEL_VERSION="${VOXEL_VERSION_STRING}")
+# The sweep's thread_local scratch (strip.cpp, sweep_avx2.hpp, cancel.cpp) at %fs offsets, as under
+# -fPIE, not through __tls_get_addr as PIC would have it (docs/performance.md, "PIC libraries").
+# A few hundred bytes: within what glibc keeps for libraries loaded later (the Python module).
+target_compile_options(voxel_renderer PRIVATE -ftls-model=initial-exec)
 voxel_package_library(voxel_renderer render)  # static + shared, exported as voxel::render (cmake/VoxelPackage.cmake)
