@@ -2,6 +2,12 @@
 # Optional: skipped with a message when pybind11 or Python with numpy is missing. Built for the
 # interpreter that has numpy: Debian's /usr/bin/python3 when it exists (a python3 earlier on PATH,
 # pyenv's, may have none), else the first python3 found.
+if(VOXEL_SANITIZE OR VOXEL_FUZZ)
+  # An instrumented module cannot load into the uninstrumented interpreter (the ASan runtime must
+  # come first): the sanitizer and fuzz builds check the same code through the C++ suites.
+  message(STATUS "python: module skipped in the sanitizer and fuzz builds")
+  return()
+endif()
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the voxel module and its tests")
 endif()

@@ -56,19 +56,20 @@ gtest_add_tests(TARGET test_server_extremes TEST_LIST test_server_extremes_tests
 set_tests_properties(${test_server_extremes_tests} PROPERTIES LABELS "server;extremes" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
 # The browser test: the viewer in Debian's headless Chromium via playwright-core (npm ci on demand).
+# The three tests that `npm ci` into this folder hold one lock: two installs at once corrupt it.
 add_executable(voxel_test_make_dataset make_dataset_main.cpp)
 target_link_libraries(voxel_test_make_dataset PRIVATE voxel_server_test_support)
 add_test(NAME server.viewer_in_chromium
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
-set_tests_properties(server.viewer_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(server.viewer_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 120 RESOURCE_LOCK tests_server_node_modules)
 # MapLibre GL JS (vendored, server/web/maplibre) on the web-map tiles, in the same Chromium.
 add_test(NAME server.maplibre_tiles_in_chromium
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_maplibre_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
-set_tests_properties(server.maplibre_tiles_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 200)
+set_tests_properties(server.maplibre_tiles_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 200 RESOURCE_LOCK tests_server_node_modules)
 
 # The API document against Redocly's recommended rules (npm @redocly/cli, installed on demand).
 add_test(NAME server.openapi_redocly_lint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_openapi_lint.sh $<TARGET_FILE:voxel>)
-set_tests_properties(server.openapi_redocly_lint PROPERTIES LABELS "server;openapi" SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(server.openapi_redocly_lint PROPERTIES LABELS "server;openapi" SKIP_RETURN_CODE 77 TIMEOUT 120 RESOURCE_LOCK tests_server_node_modules)
 
 # Hardening (issue 11): attacks against a real server, each bounded to a few seconds.
 add_executable(test_server_hardening hardening_test.cpp request_framing_test.cpp heavy_flyover_test.cpp
