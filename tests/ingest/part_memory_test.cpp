@@ -27,6 +27,10 @@ class PartitionMemory : public Scratch {
 };
 
 TEST_F(PartitionMemory, PeakGrowsWithTheWidthAsMeasured) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the figure is the Release build's: ASan's redzones and quarantine add their own growth (15.3 KiB a "
+                  "column measured)";
+#endif
   if (!fs::exists("/usr/bin/time")) GTEST_SKIP() << "/usr/bin/time absent (Debian's time: scripts/deps.sh)";
   const int narrow = 4096, wide = 20480;
   const long a = part_peak_kib(narrow), b = part_peak_kib(wide);
