@@ -9,7 +9,7 @@ function(voxel_fuzz_target name)
   target_link_libraries(${name} PRIVATE ${ARGN})
 endfunction()
 
-voxel_fuzz_target(fuzz_render_query voxel_server PkgConfig::HTTPLIB)
+voxel_fuzz_target(fuzz_render_query voxel_server voxel_ingest PkgConfig::HTTPLIB)  # server/src headers include ingest's
 target_include_directories(fuzz_render_query PRIVATE ${CMAKE_SOURCE_DIR}/server/src)
 voxel_fuzz_target(fuzz_manifest voxel_renderer)
 voxel_fuzz_target(fuzz_tile_png voxel_renderer)
