@@ -60,11 +60,11 @@ set_tests_properties(${test_server_extremes_tests} PROPERTIES LABELS "server;ext
 add_executable(voxel_test_make_dataset make_dataset_main.cpp)
 target_link_libraries(voxel_test_make_dataset PRIVATE voxel_server_test_support)
 add_test(NAME server.viewer_in_chromium
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_viewer_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_browser_test.sh viewer_test.mjs $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
 set_tests_properties(server.viewer_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 120 RESOURCE_LOCK tests_server_node_modules)
 # MapLibre GL JS (vendored, server/web/maplibre) on the web-map tiles, in the same Chromium.
 add_test(NAME server.maplibre_tiles_in_chromium
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_maplibre_test.sh $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_browser_test.sh maplibre_test.mjs $<TARGET_FILE:voxel> $<TARGET_FILE:voxel_test_make_dataset>)
 set_tests_properties(server.maplibre_tiles_in_chromium PROPERTIES LABELS "server;browser" SKIP_RETURN_CODE 77 TIMEOUT 200 RESOURCE_LOCK tests_server_node_modules)
 
 # The API document against Redocly's recommended rules (npm @redocly/cli, installed on demand).
