@@ -40,8 +40,10 @@ inline int lowest_empty(const Columns& cols) {
 // (sqrt(r) - 1) / (sqrt(r) + 1) of the way, r = d / q_d; one depth step, max(step_min, step_growth
 // d), makes r - 1 = max(step_min / d, step_growth): for `balanced` 10 % at d = 10 (2.4 % of the
 // way), 1 % from d = 100 cells on (0.25 %); for `high` 2.5 % at d = 10 (0.6 %).
-inline void blended_span(StripWriter& out, int s, int top, int empty, double q_edge, double q_d, Pixel q_color,
-                         double edge, double d, Pixel c) {
+// Always inlined: called once per span from the sweep's innermost loop, where GCC's size
+// heuristics once left it out of line (docs/performance.md, "Inlining").
+[[gnu::always_inline]] inline void blended_span(StripWriter& out, int s, int top, int empty, double q_edge, double q_d,
+                                                Pixel q_color, double edge, double d, Pixel c) {
   if (q_edge - edge > 1e-9) {  // (false for a NaN q_edge)
     const double dt = -1.0 / (q_edge - edge), t0 = (q_edge - top) / (q_edge - edge);
     out.gradient_span(s, top, empty, q_color, c, t0, dt, q_d + (d - q_d) * t0, (d - q_d) * dt);

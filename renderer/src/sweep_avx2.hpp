@@ -174,9 +174,11 @@ struct WideSample {
 }
 
 // Eight columns' texels at `index` and the texels after them in memory (a bilinear read's right
-// neighbours away from an edge), one 16-byte load a column: cheaper than two gathers.
-[[gnu::target("avx2")]] inline void wide_texel_pairs(const Texel* texels, __m256i index, __m256& code0, __m256i& color0,
-                                                     __m256& code1, __m256i& color1) {
+// neighbours away from an edge), one 16-byte load a column: cheaper than two gathers. Always
+// inlined, as blended_span (columns.hpp).
+[[gnu::target("avx2"), gnu::always_inline]] inline void wide_texel_pairs(const Texel* texels, __m256i index,
+                                                                         __m256& code0, __m256i& color0, __m256& code1,
+                                                                         __m256i& color1) {
   alignas(32) int at[8];
   _mm256_store_si256(reinterpret_cast<__m256i*>(at), index);
   __m256i p[4];  // columns 2k and 2k + 1: 64-bit lanes t t' | u u'
