@@ -320,6 +320,10 @@ Quality ViewFlags::quality_choice() const {
   return q;
 }
 
+bool ViewFlags::preset_given() const {
+  return !quality.empty() || pose_text(pose_section(camera_file, "quality"), "name", camera_file).has_value();
+}
+
 Scene ViewFlags::scene() const {
   Scene s;
   const nlohmann::json ps = pose_section(camera_file, "scene");  // {} unless --camera is a pose

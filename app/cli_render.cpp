@@ -71,17 +71,31 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
 }
 
 // --budget-ms: a one-shot process has no renders of this view yet, so two probes (1 and 16 px,
-// not written) fit the cost model before the tolerance of the render it writes is chosen.
+// not written) fit the cost model before the tolerance of the render it writes is chosen; of the
+// named preset, or without --quality of every preset of the budget's ladder, which then picks
+// the preset too (as the server does).
 Quality within_budget(const Terrain& terrain, const Camera& camera, const Scene& scene, Quality quality,
-                      const ViewFlags& flags) {
-  CostModel model;
+                      const ViewFlags& flags, bool preset_given) {
+  CostModels models;
   RenderOptions options;
   options.threads = flags.threads;
-  for (double probe : {1.0, 16.0}) {
-    quality.tolerance = probe;
-    model.observe(probe, render(terrain, camera, scene, quality, options).stats.ms);
+  const std::vector<std::string> presets = preset_given ? std::vector{quality.name} : budget_ladder();
+  for (const std::string& preset : presets) {
+    Quality probe = quality_preset(preset);
+    CostModel& model = models.at(cost_model_key("", camera.width, camera.height, preset));
+    for (double t : {1.0, 16.0}) {
+      probe.tolerance = t;
+      model.observe(t, render(terrain, camera, scene, probe, options).stats.ms);
+    }
   }
-  quality.tolerance = model.choose(*flags.budget_ms);
+  if (preset_given) {
+    quality.tolerance =
+        models.at(cost_model_key("", camera.width, camera.height, quality.name)).choose(*flags.budget_ms);
+    return quality;
+  }
+  const BudgetChoice choice = choose_preset_and_tolerance(models, "", camera.width, camera.height, *flags.budget_ms);
+  quality = quality_preset(choice.preset);
+  quality.tolerance = choice.tolerance;
   return quality;
 }
 
@@ -118,7 +132,7 @@ void add_render_command(CLI::App& app) {
       std::cerr << "voxel render: camera x " << camera.x << " y " << camera.y << " z " << camera.z << " cells, heading "
                 << camera.heading_deg << ", pitch " << camera.pitch_deg << "\n";
     try {
-      if (flags->budget_ms) quality = within_budget(*terrain, camera, scene, quality, *flags);
+      if (flags->budget_ms) quality = within_budget(*terrain, camera, scene, quality, *flags, flags->preset_given());
       render_and_write(*terrain, camera, scene, quality, *flags, *out, *format, *jpeg_quality, *depth_out, overlays,
                        *pose_out);
     } catch (const Error& e) {

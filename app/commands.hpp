@@ -52,6 +52,8 @@ struct ViewFlags {
   // --quality's preset with --tolerance; Error naming --budget-ms when it is given with
   // --tolerance or --quality reference (nothing to choose).
   Quality quality_choice() const;
+  // A preset named by --quality or by the --camera pose (a budget then keeps it).
+  bool preset_given() const;
 };
 
 }  // namespace voxel

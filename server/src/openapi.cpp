@@ -159,6 +159,10 @@ json render_operation(const ServerConfig& config) {
        "The screen-space tolerance the render worked to, pixels: the tolerance given or the one budget_ms chose; "
        "0 for a preset's full schedule (no step skipped); exact for quality=reference"},
       {"schema", {{"type", "string"}}}};
+  op["responses"]["200"]["headers"]["X-Voxel-Quality"] = {
+      {"description",
+       "The preset the render used: quality as given, or the one budget_ms chose when quality was not given"},
+      {"schema", {{"type", "string"}}}};
   op["parameters"] = params;
   op["x-voxel-max-pixels"] = config.limits.max_pixels;  // width * height (the viewer reads it)
   return op;

@@ -148,6 +148,7 @@ RenderRequest parse_render_request(QueryReader& q, const ServerLimits& limits) {
       throw HttpError(400, "quality", *e + (number ? " (the JPEG/WebP quality 1..100 is jpeg_quality)" : ""));
     }
     r.quality = quality_preset(*v);
+    r.has_quality = true;
   }
   if (auto n = table_number(q, "jpeg_quality")) r.image_quality = int(*n);
   if (auto tolerance = table_number(q, "tolerance")) r.quality.tolerance = *tolerance;  // after the preset

@@ -35,6 +35,7 @@ struct RenderRequest {
   double fov = Camera{}.fov_deg, distance = Camera{}.distance;        // degrees, cells
   int width = Camera{}.width, height = Camera{}.height;
   Quality quality = quality_preset("balanced");  // the preset named by `quality`
+  bool has_quality = false;                      // `quality` given: a budget keeps that preset
   // budget_ms: the render time to aim at; the route sets quality.tolerance from the cost model
   // before the ETag (the tag names the tolerance chosen, not the budget). Not with tolerance.
   std::optional<double> budget_ms;

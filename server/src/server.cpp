@@ -114,11 +114,12 @@ struct RenderServer::Impl {
     ctx.instance = std::move(instance);
     ctx.logger.set_instance(ctx.instance);
     // A public read-only API: pages on other origins may fetch views and depth to composite.
-    httplib::Headers defaults = {{"X-Voxel-Instance", ctx.instance},
-                                 {"Access-Control-Allow-Origin", "*"},
-                                 {"Access-Control-Expose-Headers",
-                                  "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Queue-Ms, X-Voxel-Encode-Ms, "
-                                  "X-Voxel-Depth-Scale, X-Voxel-Tolerance, X-Voxel-Instance, Warning"}};
+    httplib::Headers defaults = {
+        {"X-Voxel-Instance", ctx.instance},
+        {"Access-Control-Allow-Origin", "*"},
+        {"Access-Control-Expose-Headers",
+         "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Queue-Ms, X-Voxel-Encode-Ms, "
+         "X-Voxel-Depth-Scale, X-Voxel-Tolerance, X-Voxel-Quality, X-Voxel-Instance, Warning"}};
     http.set_default_headers(defaults);
     http.early_reply_headers = defaults;
   }

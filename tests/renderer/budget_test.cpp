@@ -3,6 +3,7 @@
 // Times are fed to the model, never asserted against the clock.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -89,4 +90,38 @@ TEST(ToleranceBudget, FollowsRealRenders) {
   const auto fine = render(*terrain, camera, {}, q).stats.depth_steps;
   q.tolerance = kBudgetMaxTolerance;
   EXPECT_LT(render(*terrain, camera, {}, q).stats.depth_steps, fine);
+}
+
+// Without a named preset the budget climbs the ladder: nothing rendered yet, `balanced` at 1 px;
+// once `fast` has been measured (ms = 2 t^-0.4), a tiny budget takes `fast` at its coarsest, a
+// huge one `high` (predicted through the ladder's cost priors) at its finest, and along growing
+// budgets the choice never moves down the ladder nor, on one rung, to a larger tolerance.
+TEST(ToleranceBudget, WithoutAPresetTheBudgetClimbsTheLadder) {
+  CostModels models;
+  const BudgetChoice none = choose_preset_and_tolerance(models, "d", 640, 360, 5);
+  EXPECT_EQ(none.preset, "balanced");
+  EXPECT_EQ(none.tolerance, 1.0);
+  CostModel& fast = models.at(cost_model_key("d", 640, 360, "fast"));
+  for (double t : {1.0, 16.0}) fast.observe(t, 2 * std::pow(t, -0.4));
+  const std::vector<std::string> ladder = budget_ladder();
+  ASSERT_EQ(ladder.front(), "high");
+  ASSERT_EQ(ladder.back(), "fast");
+  EXPECT_EQ(choose_preset_and_tolerance(models, "d", 640, 360, 1e-3).preset, "fast");
+  EXPECT_EQ(choose_preset_and_tolerance(models, "d", 640, 360, 1e-3).tolerance, kBudgetMaxTolerance);
+  EXPECT_EQ(choose_preset_and_tolerance(models, "d", 640, 360, 1e5).preset, "high");
+  EXPECT_EQ(choose_preset_and_tolerance(models, "d", 640, 360, 1e5).tolerance, kBudgetMinTolerance);
+  auto rung = [&](const std::string& p) { return std::find(ladder.begin(), ladder.end(), p) - ladder.begin(); };
+  std::ptrdiff_t last_rung = ladder.size();
+  double last_t = INFINITY;
+  for (double ms : budgets()) {
+    const BudgetChoice c = choose_preset_and_tolerance(models, "d", 640, 360, ms);
+    ASSERT_LT(rung(c.preset), std::ptrdiff_t(ladder.size())) << c.preset;
+    EXPECT_LE(rung(c.preset), last_rung) << ms << " ms";
+    if (rung(c.preset) == last_rung) EXPECT_LE(c.tolerance, last_t) << ms << " ms";
+    last_rung = rung(c.preset);
+    last_t = c.tolerance;
+  }
+  // A model of another size or dataset is not this one's.
+  EXPECT_EQ(choose_preset_and_tolerance(models, "d", 640, 361, 5).preset, "balanced");
+  EXPECT_EQ(choose_preset_and_tolerance(models, "e", 640, 360, 5).preset, "balanced");
 }

@@ -3,6 +3,7 @@
 // from the cost model (voxel/render/budget.hpp) and says which.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <future>
@@ -11,6 +12,7 @@
 
 #include "http_fixture.hpp"
 #include "support/run_command.hpp"
+#include "voxel/core/number_text.hpp"
 #include "voxel/render/budget.hpp"
 
 class ToleranceApi : public voxel::test::HttpSuite {};
@@ -82,20 +84,46 @@ TEST_F(ToleranceApi, ABudgetsRenderSaysTheToleranceItChose) {
   }
 }
 
-// For one state of the model a bigger budget never gets a larger tolerance: after renders of
-// this size have fitted it, a budget of 1000 ms asks for the smallest tolerance and one of 0.01
-// ms for the largest, and the renders say so.
+// For one state of the models a bigger budget never gets a cheaper render: after renders of this
+// size have fitted them, a budget of 1000 ms asks for the best preset at the smallest tolerance
+// and one of 0.1 us for the cheapest preset, and the renders say so.
 TEST_F(ToleranceApi, ABiggerBudgetNeverGetsALargerTolerance) {
   auto c = client();
   for (const char* warm : {"&budget_ms=1", "&budget_ms=10"})  // observations at two tolerances
     ASSERT_EQ(c.Get(sized_view(80, 60, warm).c_str())->status, 200);
   auto big = c.Get(sized_view(80, 60, "&budget_ms=1000").c_str());
-  auto small = c.Get(sized_view(80, 60, "&budget_ms=0.01").c_str());
+  auto small = c.Get(sized_view(80, 60, "&budget_ms=0.0001").c_str());
   ASSERT_TRUE(big && small);
   ASSERT_EQ(big->status, 200) << big->body;
   ASSERT_EQ(small->status, 200) << small->body;
+  EXPECT_EQ(big->get_header_value("X-Voxel-Quality"), "high");  // no preset named: the top of the ladder
+  EXPECT_EQ(small->get_header_value("X-Voxel-Quality"), "fast");
+  EXPECT_EQ(big->get_header_value("X-Voxel-Tolerance"), voxel::number_text(voxel::kBudgetMinTolerance));
   EXPECT_LE(std::stod(big->get_header_value("X-Voxel-Tolerance")),
             std::stod(small->get_header_value("X-Voxel-Tolerance")));
+}
+
+// A budget with a preset named keeps it; without one the response names the preset it chose,
+// and that preset and tolerance given outright are the same image under the same ETag.
+TEST_F(ToleranceApi, WithoutQualityABudgetSaysThePresetItChose) {
+  auto c = client();
+  auto kept = c.Get(view("&quality=high&budget_ms=0.01").c_str());
+  ASSERT_TRUE(kept);
+  ASSERT_EQ(kept->status, 200) << kept->body;
+  EXPECT_EQ(kept->get_header_value("X-Voxel-Quality"), "high");
+  EXPECT_NE(kept->get_header_value("Access-Control-Expose-Headers").find("X-Voxel-Quality"), std::string::npos);
+  for (const char* budget : {"&budget_ms=2", "&budget_ms=0.01", "&budget_ms=60000"}) {
+    auto res = c.Get(view(budget).c_str());
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200) << budget << ": " << res->body;
+    const std::string preset = res->get_header_value("X-Voxel-Quality");
+    const auto ladder = voxel::budget_ladder();
+    EXPECT_NE(std::find(ladder.begin(), ladder.end(), preset), ladder.end()) << budget << ": " << preset;
+    auto same = c.Get(view("&quality=" + preset + "&tolerance=" + res->get_header_value("X-Voxel-Tolerance")).c_str());
+    ASSERT_TRUE(same);
+    EXPECT_EQ(same->get_header_value("ETag"), res->get_header_value("ETag")) << budget;
+    EXPECT_EQ(same->body, res->body) << budget;
+  }
 }
 
 // voxel render --budget-ms: out of its domain or with --tolerance, exit 2 naming the flag; a good
