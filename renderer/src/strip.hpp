@@ -78,7 +78,8 @@ class StripWriter {
   // Rows [r0, r1) blending from colour a at parameter t0 towards b, t rising by dt a row; depth
   // likewise from d0 by dd a row. Fixed point 16.16 so that a pixel costs a few additions.
   // Always inlined into the sweep, as blended_span (columns.hpp).
-  [[gnu::always_inline]] void gradient_span(int s, int r0, int r1, Pixel a, Pixel b, double t0, double dt, double d0, double dd) {
+  [[gnu::always_inline]] void gradient_span(int s, int r0, int r1, Pixel a, Pixel b, double t0, double dt, double d0,
+                                            double dd) {
     // Colours step the same way whether or not depth or fog is wanted, so that asking for depth
     // never changes the image. A step is at most 256 colour units a row: two samples that project
     // almost to the same row give a dt of up to 1e9 (the 1e-9 bound of blended_span, columns.hpp),
