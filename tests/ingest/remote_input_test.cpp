@@ -1,15 +1,17 @@
 // Inputs where they live (issue 26): `voxel ingest` reads COGs from a real nginx on 127.0.0.1
-// through /vsicurl/, plain http:// URLs and /vsis3/ (nginx serving a folder as bucket/key,
-// --config AWS_S3_ENDPOINT ...), to the same tiles as the same files read locally, with ranged
-// reads only; a missing, unreachable or half-sent input is an error naming it, exit 2, no
-// dataset. Every GDAL request is bounded (--config GDAL_HTTP_TIMEOUT / MAX_RETRY) and every
-// run is under `timeout`.
+// through /vsicurl/, plain http:// URLs, /vsis3/, /vsigs/ and /vsiaz/ (nginx serving a folder as
+// bucket/key, each store's endpoint option pointed at it, requests unsigned or signed with a
+// made-up key nginx ignores) and from a zip (/vsizip/, local and over /vsicurl/), to the same
+// tiles as the same files read locally, with ranged reads only; a missing, unreachable or
+// half-sent input is an error naming it, exit 2, no dataset. Every GDAL request is bounded (--config GDAL_HTTP_TIMEOUT
+// / MAX_RETRY) and every run is under `timeout`.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <regex>
@@ -71,6 +73,13 @@ class RemoteInputs : public ::testing::Test {
                                          q(from) + " " + q(*dir_ / ("www/bucket/" + std::string(to))));
       if (rc != 0) ADD_FAILURE() << "gdal_translate -of COG " << from << ": " << out;
     }
+    // The DEM's COG in a zip (deflated, as zip tools make them), and the Azure layout
+    // /ACCOUNT/CONTAINER/KEY as a link to the same folder.
+    const auto [zrc, zout] =
+        run_command("cd " + q(*dir_ / "www/bucket") + " && /usr/bin/python3 -m zipfile -c dem.zip dem.tif");
+    if (zrc != 0) ADD_FAILURE() << "python3 -m zipfile: " << zout;
+    fs::create_directories(*dir_ / ("www/" + std::string(kAzureAccount)));
+    fs::create_directory_symlink("../bucket", *dir_ / ("www/" + std::string(kAzureAccount) + "/bucket"));
     port_ = voxel::test::free_loopback_port();
     std::ofstream(*dir_ / "nginx.conf") << "worker_processes 1;\npid " << prefix << "/nginx.pid;\nerror_log " << prefix
                                         << "/error.log;\nevents { worker_connections 64; }\nhttp {\n"
@@ -104,6 +113,33 @@ class RemoteInputs : public ::testing::Test {
     return lines;
   }
   static void clear_log() { std::ofstream(*dir_ / "access.log", std::ios::trunc); }
+  // The GETs of one key in the access log: each must be a ranged read (206), never the whole
+  // file (200). Returns their count and bytes.
+  static std::pair<int, long long> expect_only_ranged_gets(const std::string& key) {
+    const std::regex get(R"re("GET [^"]*" (\d{3}) (\d+))re");
+    int gets = 0;
+    long long bytes = 0;
+    for (const auto& line : log_lines(key)) {
+      std::smatch mt;
+      if (!std::regex_search(line, mt, get)) continue;
+      ++gets;
+      EXPECT_EQ(mt[1].str(), "206") << line;
+      bytes += std::stoll(mt[2].str());
+    }
+    EXPECT_GT(gets, 0) << "no GET of " << key << " reached nginx";
+    return {gets, bytes};
+  }
+  // The tiles of the DEM ingested from its local COG, made once for the tests that compare.
+  static const std::string& local_dem_tiles() {
+    static const std::string tiles = [] {
+      voxel::test::TempDir d;
+      const auto r = run_voxel("ingest " + q(local("dem.tif")) + " --out " + q(d / "local"));
+      EXPECT_EQ(r.status, 0) << r.output;
+      return tile_hashes(d / "local");
+    }();
+    return tiles;
+  }
+  static constexpr const char* kAzureAccount = "voxelaccount";
 
   static inline voxel::test::TempDir* dir_ = nullptr;
   static inline voxel::test::NginxProcess* nginx_ = nullptr;
@@ -150,24 +186,64 @@ TEST_F(RemoteInputs, VsiS3ThroughAnS3EndpointIngestsTheSameTiles) {
   EXPECT_FALSE(log_lines("dem.tif").empty()) << "no request reached nginx";
 }
 
+// GDAL's own zip reader: a local archive and one read through /vsicurl/ with byte ranges.
+TEST_F(RemoteInputs, VsizipLocalAndOverVsicurlIngestTheSameTiles) {
+  auto r = run_voxel("ingest " + q("/vsizip/" + local("dem.zip") + "/dem.tif") + " --out " + q(out("zip")));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(tile_hashes(out("zip")), local_dem_tiles());
+  clear_log();
+  r = run_voxel("ingest " + q("/vsizip//vsicurl/" + url("dem.zip") + "/dem.tif") + " --out " + q(out("zip_remote")) +
+                kBounded);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(tile_hashes(out("zip_remote")), local_dem_tiles());
+  expect_only_ranged_gets("dem.zip");
+}
+
+// Google Cloud Storage's API as GDAL 3.6 reads it: CPL_GS_ENDPOINT + BUCKET/KEY, unsigned.
+TEST_F(RemoteInputs, VsigsThroughAGsEndpointIngestsTheSameTiles) {
+  clear_log();
+  const auto r = run_voxel("ingest /vsigs/bucket/dem.tif --out " + q(out("gs")) + kBounded +
+                           " --config CPL_GS_ENDPOINT http://127.0.0.1:" + std::to_string(port_) +
+                           "/ --config GS_NO_SIGN_REQUEST YES");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(tile_hashes(out("gs")), local_dem_tiles());
+  expect_only_ranged_gets("dem.tif");
+}
+
+// Azure Blob Storage both ways GDAL 3.6 takes an endpoint: unsigned with the account and
+// CPL_AZURE_ENDPOINT, and a connection string whose BlobEndpoint is nginx (its AccountKey is
+// made up: GDAL signs with it, nginx ignores the signature). Both read ENDPOINT/CONTAINER/KEY.
+TEST_F(RemoteInputs, VsiazThroughABlobEndpointIngestsTheSameTiles) {
+  const std::string endpoint = "http://127.0.0.1:" + std::to_string(port_) + "/" + kAzureAccount;
+  clear_log();
+  auto r =
+      run_voxel("ingest /vsiaz/bucket/dem.tif --out " + q(out("az")) + kBounded + " --config CPL_AZURE_ENDPOINT " +
+                endpoint + " --config AZURE_STORAGE_ACCOUNT " + kAzureAccount + " --config AZURE_NO_SIGN_REQUEST YES");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(tile_hashes(out("az")), local_dem_tiles());
+  expect_only_ranged_gets("dem.tif");
+  const auto lines = log_lines("dem.tif");
+  EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.find(std::string("/") + kAzureAccount + "/bucket/") != std::string::npos;
+  })) << "no request went to the account's path";
+
+  clear_log();
+  const std::string connection = "DefaultEndpointsProtocol=http;AccountName=" + std::string(kAzureAccount) +
+                                 ";AccountKey=bm90LWEta2V5LWp1c3QtYS10ZXN0;BlobEndpoint=" + endpoint;
+  r = run_voxel("ingest /vsiaz/bucket/dem.tif --out " + q(out("az_cs")) + kBounded +
+                " --config AZURE_STORAGE_CONNECTION_STRING " + q(connection));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(tile_hashes(out("az_cs")), local_dem_tiles());
+  expect_only_ranged_gets("dem.tif");
+}
+
 // A coarse --resolution lets GDAL's warper read the COG's overview: only byte ranges of it are
 // fetched (206), never the whole file (200), and far fewer bytes than the file holds.
 TEST_F(RemoteInputs, ACoarseResolutionReadsRangesOfTheOverviewNotTheWholeFile) {
   clear_log();
   auto r = run_voxel("ingest " + q(url("lyb.tif")) + " --resolution 80 --out " + q(out("coarse")) + kBounded);
   ASSERT_EQ(r.status, 0) << r.output;
-  const auto lines = log_lines("lyb.tif");
-  const std::regex get(R"re("GET [^"]*" (\d{3}) (\d+))re");
-  long long bytes = 0;
-  int gets = 0;
-  for (const auto& line : lines) {
-    std::smatch mt;
-    if (!std::regex_search(line, mt, get)) continue;
-    ++gets;
-    EXPECT_EQ(mt[1].str(), "206") << line;
-    bytes += std::stoll(mt[2].str());
-  }
-  EXPECT_GT(gets, 0);
+  const auto [gets, bytes] = expect_only_ranged_gets("lyb.tif");
   const auto size = static_cast<long long>(fs::file_size(local("lyb.tif")));
   // The 333 x 246 overview is 1/16 of the samples; allow for the header and block edges.
   EXPECT_LT(bytes, size / 4) << gets << " GETs, " << bytes << " of " << size << " bytes";
