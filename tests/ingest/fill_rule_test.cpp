@@ -1,6 +1,7 @@
 // The fill rule (issue 26): only voids that valid data encloses are filled, up to
 // --fill-distance samples from valid data, and the fill is smooth (Laplace), not streaked.
 #include <cmath>
+#include <cstdio>
 
 #include <ogr_srs_api.h>
 
@@ -224,6 +225,55 @@ TEST_F(FillRule, LuxembourgIsNeverFilledOutsideItsBorderWhileAHoleInsideIsAndABa
     EXPECT_GT(bay_checked, 5) << n;
     EXPECT_GT(r.voids_filled, 0) << n;
   }
+}
+
+// The file as shipped, with the default --fill-distance 16 (the before/after of docs/ingest.md):
+// no sample well outside the border (its source pixel and their 8 neighbours nodata) is filled.
+// The distance-only rule this replaced filled every void within 16 samples of valid data; the
+// count of those well outside the border is printed beside the new count; it must be large, so
+// that the check above is one the old rule fails.
+TEST_F(FillRule, LuxembourgAsShippedFillsNothingOutsideItsBorder) {
+  const std::string src = shared_geotiff("luxembourg_elev.tif");
+  SKIP_WITHOUT_SHARED(src);
+  const Lux l = read_lux(src);
+  voxel::IngestOptions o;
+  o.dem = src;
+  o.out = path("ds");
+  const auto r = voxel::ingest(o);
+  DatasetReader ds(o.out);
+  const auto px = source_pixels(ds, l);
+  const int w = ds.m.width, h = ds.m.height;
+  std::vector<bool> nodata(std::size_t(w) * h);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) nodata[std::size_t(j) * w + i] = ds.code(0, i, j) == 0;
+  // The old rule's reach: a void whose nearest valid sample is at most 16 samples away (brute force).
+  auto within_16 = [&](int i, int j) {
+    for (int jj = std::max(0, j - 16); jj <= std::min(h - 1, j + 16); ++jj)
+      for (int ii = std::max(0, i - 16); ii <= std::min(w - 1, i + 16); ++ii)
+        if (!nodata[std::size_t(jj) * w + ii] && std::hypot(ii - i, jj - j) <= 16) return true;
+    return false;
+  };
+  std::int64_t outside = 0, filled_outside = 0, old_rule_outside = 0, old_rule_all = 0;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      old_rule_all += nodata[std::size_t(j) * w + i] && within_16(i, j);
+      const auto [c, rr] = px[std::size_t(j) * w + i];
+      if (!all_void_around(l, c, rr)) continue;
+      ++outside;
+      const bool valid = !nodata[std::size_t(j) * w + i];
+      filled_outside += valid;
+      old_rule_outside += !valid && within_16(i, j);
+    }
+  std::printf(
+      "luxembourg_elev.tif, grid %d x %d: %lld samples well outside the border, %lld filled; "
+      "voids_filled %lld, nodata %lld; the distance-only rule would fill %lld of them (%lld voids in all)\n",
+      w, h, static_cast<long long>(outside), static_cast<long long>(filled_outside),
+      static_cast<long long>(r.voids_filled), static_cast<long long>(r.nodata_samples),
+      static_cast<long long>(old_rule_outside), static_cast<long long>(old_rule_all));
+  EXPECT_EQ(filled_outside, 0);
+  EXPECT_EQ(r.voids_filled, 0) << "the shipped file has no enclosed void";
+  EXPECT_GT(outside, 2000);
+  EXPECT_GT(old_rule_outside, 1000);
 }
 
 }  // namespace
