@@ -45,6 +45,7 @@ add_library(voxel_server
   src/routes_flyover.cpp
   src/openapi.cpp
   src/viewer.cpp
+  src/static_content.cpp
   src/cors.cpp
   src/routes_dataset_views.cpp
   src/dataset_bounds.cpp
@@ -58,7 +59,9 @@ add_library(voxel_server
   ${CMAKE_CURRENT_BINARY_DIR}/maplibre_bundle.cpp
 )
 target_include_directories(voxel_server PUBLIC include PRIVATE src)
+# zlib: the static files' gzip, made once (src/static_content.cpp).
+pkg_check_modules(ZLIB_PC REQUIRED IMPORTED_TARGET zlib)
 target_link_libraries(voxel_server
   PUBLIC voxel_renderer voxel_overlay voxel_config voxel_codec
-  PRIVATE voxel_ingest voxel_flyover PkgConfig::HTTPLIB Threads::Threads)
+  PRIVATE voxel_ingest voxel_flyover PkgConfig::HTTPLIB PkgConfig::ZLIB_PC Threads::Threads)
 voxel_package_library(voxel_server server)  # static + shared, exported as voxel::server (cmake/VoxelPackage.cmake)

@@ -22,6 +22,7 @@ add_executable(test_server
   tolerance_api_test.cpp
   still_pose_test.cpp
   default_camera_test.cpp
+  static_files_test.cpp
 )
 target_link_libraries(test_server PRIVATE voxel_server_test_support voxel_codec voxel_geographiclib GTest::gtest_main)
 add_dependencies(test_server voxel)

@@ -49,9 +49,25 @@ const size = (page) => page.evaluate(() => [document.getElementById("view").widt
 const param = (page, k) => Number(new URL(page.url()).searchParams.get(k));
 const frames = (page) => page.evaluate(() => Number(document.getElementById("view").dataset.frames || 0));
 
-// Waits until the page has drawn at least `n` frames and then stayed idle for a moment.
+// The page's start in ms after its navigation started (issue 29): the HTML's arrival, the first
+// render request (sent) and its response (resource timing), the first frame drawn.
+const timeline = (page) => page.evaluate(() => {
+  const nav = performance.getEntriesByType("navigation")[0];
+  const renders = performance.getEntriesByType("resource").filter((e) => e.name.includes("/v1/render?"));
+  const v = document.getElementById("view").dataset;
+  return { html: Math.round(nav.responseEnd), request: Number(v.firstRequestMs),
+           response: renders.length ? Math.round(renders[0].responseEnd) : NaN, frame: Number(v.firstFrameMs) };
+});
+const printTimeline = (t, what) =>
+  console.log(`figure: timeline of ${what} (ms after navigation start): HTML ${t.html} -> first render request ` +
+              `${t.request} -> its response ${t.response} -> first frame on screen ${t.frame}`);
+
+// Waits until the page has drawn at least `n` frames, shows a full frame (not the small first one)
+// and then stayed idle for a moment.
 async function settled(page, n) {
   await page.waitForFunction((n) => Number(document.getElementById("view").dataset.frames || 0) >= n, n, { timeout: 20000 });
+  await page.waitForFunction(() => document.getElementById("view").dataset.state === "rest", null, { timeout: 20000 })
+    .catch(() => {});
   let last = -1;
   for (let i = 0; i < 50; ++i) {
     const f = await frames(page);
@@ -71,6 +87,8 @@ try {
     args: ["--no-sandbox", "--disable-gpu", "--disable-background-networking"],
   });
   const errors = [];
+  const apiDocument = [];  // the viewer's start must not wait for /v1/openapi.json: it asks for none
+  context.on("request", (r) => { if (r.url().includes("/v1/openapi.json")) apiDocument.push(r.url()); });
   const watch = (page) => {
     page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
     page.on("pageerror", (e) => errors.push(e.message));
@@ -82,6 +100,7 @@ try {
   await page.goto(`${base}?dataset=hills&x=150&y=190&alt=150&heading=0&pitch=-20&quality=fast`);
   const f0 = await settled(page, 1);
   check(f0 >= 1, "the page loads and draws a first picture");
+  printTimeline(await timeline(page), "a URL with a position (800 x 600)");
   const [w1, h1] = await size(page);
   check(w1 === 800 && h1 === 600, `the view fills an 800 x 600 window at 1x (${w1} x ${h1})`);
   const box0 = await page.locator("#view").boundingBox();
@@ -206,8 +225,15 @@ try {
   check(suggested && near("x", 1e-3) && near("y", 1e-3) && near("alt", 1e-2) && near("heading", 1e-2) &&
         near("pitch", 1e-2),
         `the first view without a camera is the suggested camera (${first ? first.search : "no request"} vs ${JSON.stringify(suggested)})`);
-  const firstMs = await plain.evaluate(() => Number(document.getElementById("view").dataset.firstFrameMs));
-  console.log(`figure: first frame on screen ${firstMs} ms after navigation (800 x 600, ${first ? first.searchParams.get("quality") : "?"})`);
+  // The first frame is small and fast (a quarter of each side), the full one follows.
+  const full = renders.find((u) => u.searchParams.get("width") === "800");
+  check(first && first.searchParams.get("quality") === "fast" && first.searchParams.get("width") === "200" &&
+        first.searchParams.get("height") === "150" && full && full.searchParams.get("height") === "600",
+        `a small fast first frame, then the full one (${renders.map((u) => `${u.searchParams.get("width")}x${u.searchParams.get("height")} ${u.searchParams.get("quality")}`).join(", ")})`);
+  const t = await timeline(plain);
+  printTimeline(t, "a URL with only the dataset (800 x 600)");
+  console.log(`figure: first frame on screen ${t.frame} ms after navigation (800 x 600, ${first ? first.searchParams.get("quality") : "?"})`);
+  check(apiDocument.length === 0, `the viewer does not fetch the API document (${apiDocument.length})`);
 
   // GET /docs renders the API document with the vendored Redoc (no internet on these machines).
   const docs = await context.newPage();
