@@ -62,8 +62,8 @@ const printTimeline = (t, what) =>
   console.log(`figure: timeline of ${what} (ms after navigation start): HTML ${t.html} -> first render request ` +
               `${t.request} -> its response ${t.response} -> first frame on screen ${t.frame}`);
 
-// Waits until the page has drawn at least `n` frames, shows a full frame (not the small first one)
-// and then stayed idle for a moment.
+// Waits until the page has drawn at least `n` frames, shows its rest frame (issue 28: the view at
+// the chosen quality, nothing in flight or due) and then stayed idle for a moment.
 async function settled(page, n) {
   await page.waitForFunction((n) => Number(document.getElementById("view").dataset.frames || 0) >= n, n, { timeout: 20000 });
   await page.waitForFunction(() => document.getElementById("view").dataset.state === "rest", null, { timeout: 20000 })
@@ -208,6 +208,89 @@ try {
   await second.goto(shared);
   await settled(second, 1);
   check((await picture(second)) === final, "the URL reproduces the same view in a fresh page");
+
+  // Issue 28: a drag at 1280 x 720 is drawn with moving frames (fast, within a budget) at the
+  // frame rate the budget holds, one request in flight at a time; when the drag stops, the same
+  // view follows at `high` (the default) and is what the screen shows.
+  const drag = await context.newPage();
+  watch(drag);
+  // The page's render requests open at once, counted in the page (fetch called to body read or
+  // failure): the browser's network events from two processes arrive in no fixed order.
+  await drag.addInitScript(() => {
+    const fetch0 = window.fetch;
+    window.renderRequests = { open: 0, most: 0 };
+    window.fetch = (url, ...rest) => {
+      if (!String(url).includes("/v1/render?")) return fetch0(url, ...rest);
+      const c = window.renderRequests;
+      c.most = Math.max(c.most, ++c.open);
+      let closed = false;
+      const close = () => { if (!closed) { closed = true; --c.open; } };
+      return fetch0(url, ...rest).then((res) => {
+        for (const read of ["blob", "json"]) {
+          const f = res[read].bind(res);
+          res[read] = () => f().finally(close);
+        }
+        return res;
+      }, (e) => { close(); throw e; });
+    };
+  });
+  await drag.setViewportSize({ width: 1280, height: 720 });
+  await drag.goto(`${base}?dataset=hills&x=150&y=190&alt=150&heading=0&pitch=-20`);
+  await settled(drag, 1);
+  const sent = [];
+  let aborted = 0;
+  drag.on("request", (r) => { if (r.url().includes("/v1/render?")) sent.push(new URL(r.url())); });
+  drag.on("requestfailed", (r) => { if (r.url().includes("/v1/render?")) ++aborted; });
+  const tolerances = [];
+  drag.on("response", (r) => {
+    if (r.url().includes("budget_ms=")) tolerances.push(Number(r.headers()["x-voxel-tolerance"]));
+  });
+  await drag.mouse.move(640, 360);
+  await drag.mouse.down();
+  const dragStart = Date.now(), framesBefore = await frames(drag);
+  for (let i = 0; Date.now() - dragStart < 3000; ++i) {
+    await drag.mouse.move(640 + 200 * Math.sin(i / 15), 360 + 40 * Math.sin(i / 40));
+    await drag.waitForTimeout(8);
+  }
+  const dragMs = Date.now() - dragStart, drawnInDrag = (await frames(drag)) - framesBefore;
+  await drag.mouse.up();
+  const fps = drawnInDrag / (dragMs / 1000);
+  const moving = sent.filter((u) => u.searchParams.has("budget_ms"));
+  const budgets = moving.map((u) => Number(u.searchParams.get("budget_ms")));
+  console.log(`figure: ${fps.toFixed(1)} frames a second shown while dragging at 1280 x 720 (${drawnInDrag} in ` +
+              `${dragMs} ms; budget_ms ${Math.min(...budgets)}..${Math.max(...budgets)}, tolerance ` +
+              `${Math.min(...tolerances).toFixed(2)}..${Math.max(...tolerances).toFixed(2)} px; ${aborted} rest frame(s) aborted)`);
+  // Generous: the machine running the tests is loaded (the figure above is measured quietly).
+  check(fps > 5, `the view follows a drag at more than 5 frames a second (${fps.toFixed(1)})`);
+  check(moving.length > 0 && moving.every((u) => u.searchParams.get("quality") === "fast" &&
+                                                 u.searchParams.get("width") === "1280" && u.searchParams.get("height") === "720"),
+        `moving frames are fast at the window's size within a budget (${moving.length})`);
+  await settled(drag, 1);
+  const most = await drag.evaluate(() => window.renderRequests.most);
+  check(most === 1, `never more than one render request in flight (${most})`);
+  const last = sent[sent.length - 1], lastMoving = moving[moving.length - 1];
+  const pose = (u) => ["dataset", "x", "y", "alt", "heading", "pitch", "fov", "distance", "width", "height"]
+    .map((k) => u.searchParams.get(k)).join(",");
+  const pageUrl = new URL(drag.url());
+  check(last && last.searchParams.get("quality") === "high" && !last.searchParams.has("budget_ms") &&
+        lastMoving && pose(last) === pose(lastMoving) &&
+        ["x", "y", "alt", "heading", "pitch"].every((k) => last.searchParams.get(k) === pageUrl.searchParams.get(k)),
+        `after the drag, the same view at high (${last ? last.search : "none"} after ${lastMoving ? lastMoving.search : "none"})`);
+  // The picture on screen is that response: the same URL fetched and decoded again, pixel for pixel.
+  const onScreen = await drag.evaluate(async (want) => {
+    const view = document.getElementById("view");
+    if (!view.dataset.request || !want.endsWith(view.dataset.request)) return "the view shows " + view.dataset.request;
+    const bitmap = await createImageBitmap(await (await fetch(view.dataset.request)).blob());
+    const c = document.createElement("canvas");
+    c.width = bitmap.width; c.height = bitmap.height;
+    c.getContext("2d").drawImage(bitmap, 0, 0);
+    return c.toDataURL("image/png") === view.toDataURL("image/png") ? "same" : "different pixels";
+  }, last ? last.href : "");
+  check(onScreen === "same", `the screen shows the high frame (${onScreen})`);
+  const readout = await drag.textContent("#readout");
+  check(/high/.test(readout) && /(tolerance [0-9.]+ px|own steps)/.test(readout),
+        `the readout shows the quality and tolerance of the frame on screen (${readout.split("\n")[0]})`);
+  await drag.close();
 
   // A page without a camera starts from the dataset's suggested camera (issue 29: the CLI, HTTP and
   // the viewer share one default), and says when its first frame was on screen (ms after the
