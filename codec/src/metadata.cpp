@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include "voxel/core/error.hpp"
+#include "voxel/core/xml_text.hpp"
 
 namespace voxel::codec {
 
@@ -48,30 +49,6 @@ Bytes png_chunk(const char* type, const Bytes& data) {
   out.insert(out.end(), type, type + 4);
   out.insert(out.end(), data.begin(), data.end());
   put32be(out, libdeflate_crc32(0, out.data() + 4, data.size() + 4));
-  return out;
-}
-
-std::string xml_escaped(std::string_view text) {
-  std::string out;
-  for (char c : text) switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\n':
-        out += "&#10;";
-        break;
-      default:
-        out += c;
-    }
   return out;
 }
 

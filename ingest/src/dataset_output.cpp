@@ -8,33 +8,11 @@
 
 #include "voxel/core/number_text.hpp"
 #include "voxel/core/thread_pool.hpp"
+#include "voxel/core/xml_text.hpp"
 
 namespace voxel::ingest_detail {
 
 namespace {
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
 
 // Tile path relative to the dataset folder, as the renderer names it.
 std::string relative_tile(int level, int tx, int ty, bool color) {
@@ -102,7 +80,7 @@ int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, cons
 std::string level0_vrt(const Manifest& m, const Grid& grid, bool color) {
   std::ostringstream x;
   x << "<VRTDataset rasterXSize=\"" << m.width << "\" rasterYSize=\"" << m.height << "\">\n";
-  if (!grid.wkt.empty()) x << "  <SRS dataAxisToSRSAxisMapping=\"1,2\">" << xml_escape(grid.wkt) << "</SRS>\n";
+  if (!grid.wkt.empty()) x << "  <SRS dataAxisToSRSAxisMapping=\"1,2\">" << xml_escaped(grid.wkt) << "</SRS>\n";
   x << "  <GeoTransform>";
   for (int k = 0; k < 6; ++k) x << (k ? ", " : "") << number_text(grid.gt[k]);
   x << "</GeoTransform>\n";
@@ -124,7 +102,7 @@ std::string level0_vrt(const Manifest& m, const Grid& grid, bool color) {
         const int w = std::min(m.tile_size, m.width - tx * m.tile_size);
         const int h = std::min(m.tile_size, m.height - ty * m.tile_size);
         x << "    <SimpleSource>\n      <SourceFilename relativeToVRT=\"1\">"
-          << xml_escape(relative_tile(0, tx, ty, color)) << "</SourceFilename>\n"
+          << xml_escaped(relative_tile(0, tx, ty, color)) << "</SourceFilename>\n"
           << "      <SourceBand>" << b << "</SourceBand>\n"
           << "      <SrcRect xOff=\"0\" yOff=\"0\" xSize=\"" << w << "\" ySize=\"" << h << "\"/>\n"
           << "      <DstRect xOff=\"" << tx * m.tile_size << "\" yOff=\"" << ty * m.tile_size << "\" xSize=\"" << w
