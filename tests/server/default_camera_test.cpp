@@ -6,19 +6,13 @@
 #include <fstream>
 
 #include "http_fixture.hpp"
+#include "still_pose.hpp"
 #include "support/run_command.hpp"
-#include "voxel/codec/metadata.hpp"
 #include "voxel/render/png.hpp"
 
 class ServerDefaultCamera : public voxel::test::HttpSuite {};
 
-namespace {
-nlohmann::json pose_of(const std::string& body) {
-  auto text = voxel::codec::read_pose_text(reinterpret_cast<const std::uint8_t*>(body.data()), body.size());
-  EXPECT_TRUE(text);
-  return text ? nlohmann::json::parse(*text) : nlohmann::json();
-}
-}  // namespace
+using voxel::test::pose_of;
 
 TEST_F(ServerDefaultCamera, HttpCliAndTheDescriptionAgree) {
   auto c = client();

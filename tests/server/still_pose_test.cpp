@@ -6,21 +6,15 @@
 #include <fstream>
 
 #include "http_fixture.hpp"
+#include "still_pose.hpp"
 #include "support/run_command.hpp"
-#include "voxel/codec/metadata.hpp"
 #include "voxel/render/png.hpp"
 
 using voxel::test::hills_query;
 
 class ServerPose : public voxel::test::HttpSuite {};
 
-namespace {
-nlohmann::json pose_of(const std::string& body) {
-  auto text = voxel::codec::read_pose_text(reinterpret_cast<const std::uint8_t*>(body.data()), body.size());
-  EXPECT_TRUE(text);
-  return text ? nlohmann::json::parse(*text) : nlohmann::json();
-}
-}  // namespace
+using voxel::test::pose_of;
 
 TEST_F(ServerPose, EveryFormatCarriesTheSamePose) {
   auto c = client();
