@@ -11,26 +11,16 @@
 #include <functional>
 #include <tuple>
 
+#include "hills_view.hpp"
 #include "temp_dir.hpp"
 #include "test_terrain.hpp"
 #include "voxel/codec/codec.hpp"
+#include "voxel/core/atomic_file.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/render/png.hpp"
-#include "voxel/render/render.hpp"
 
 namespace voxel {
 namespace {
-
-Image rendered_view(int w = 320, int h = 180) {
-  auto terrain = test::hills_terrain(256);
-  Camera c{.x = 100, .y = 40, .z = 90, .heading_deg = 30, .pitch_deg = -15, .width = w, .height = h, .distance = 400};
-  return render(*terrain, c, Scene{}, quality_preset("balanced")).image;
-}
-
-void write_bytes(const std::string& path, const std::vector<std::uint8_t>& b) {
-  std::ofstream f(path, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
-}
 
 // pngcheck is one of scripts/deps.sh's packages: a machine without it fails these tests (a skip
 // inside the level loop would have passed every level after the first unchecked).
@@ -39,10 +29,10 @@ bool have_pngcheck() { return std::system("command -v pngcheck >/dev/null 2>&1")
 TEST(Png, DecodesToTheExactPixelsWithLibpngAndPassesPngcheck) {
   ASSERT_TRUE(have_pngcheck()) << "pngcheck is not installed (scripts/deps.sh installs it)";
   test::TempDir dir;
-  Image view = rendered_view();
+  Image view = test::hills_view(320, 180);
   for (int level : {0, 1, 6, 12}) {
     std::string path = dir / ("view" + std::to_string(level) + ".png");
-    write_bytes(path, codec::encode_png(view, level));
+    write_file_atomically(path, codec::encode_png(view, level));
     Image back = read_png_rgb(path);
     ASSERT_EQ(back.width, view.width);
     ASSERT_EQ(back.height, view.height);
@@ -55,7 +45,7 @@ TEST(Png, SixteenBitGreyRoundTripsExactly) {
   test::TempDir dir;
   GreyImage g{.width = 37, .height = 11, .bits = 16};
   for (int i = 0; i < g.width * g.height; ++i) g.value.push_back(std::uint16_t(i * 977 % 65536));
-  write_bytes(dir / "g.png", codec::encode_png(g));
+  write_file_atomically(dir / "g.png", codec::encode_png(g));
   GreyImage back = read_png_grey(dir / "g.png");
   EXPECT_EQ(back.bits, 16);
   EXPECT_EQ(back.value, g.value);
@@ -68,14 +58,14 @@ TEST(Png, SixteenBitGreyRoundTripsExactly) {
 // the zlib levels; the size stays within a few percent of one stream's.
 TEST(Png, PartsDeflatedAtOnceDecodeToTheExactPixels) {
   test::TempDir dir;
-  const Image view = rendered_view(1280, 720);  // 2.7 MB of scanlines: above the 1 MB threshold
+  const Image view = test::hills_view(1280, 720);  // 2.7 MB of scanlines: above the 1 MB threshold
   const std::size_t one_stream = codec::encode_png(view, 1, 1).size();
   ASSERT_TRUE(have_pngcheck()) << "pngcheck is not installed (scripts/deps.sh installs it)";
   for (int level : {1, 6, 9})
     for (int threads : {2, 3, 5}) {
       const std::string path = dir / ("parts" + std::to_string(level) + "_" + std::to_string(threads) + ".png");
       const auto bytes = codec::encode_png(view, level, threads);
-      write_bytes(path, bytes);
+      write_file_atomically(path, bytes);
       const Image back = read_png_rgb(path);
       EXPECT_EQ(back.rgb, view.rgb) << "level " << level << ", " << threads << " threads";
       if (level == 1) {
@@ -86,7 +76,7 @@ TEST(Png, PartsDeflatedAtOnceDecodeToTheExactPixels) {
   // 16-bit grey (depth images) in parts too.
   GreyImage g{.width = 1024, .height = 700, .bits = 16};
   for (int i = 0; i < g.width * g.height; ++i) g.value.push_back(std::uint16_t(i * 977 % 65536));
-  write_bytes(dir / "g.png", codec::encode_png(g, 1, 2));
+  write_file_atomically(dir / "g.png", codec::encode_png(g, 1, 2));
   EXPECT_EQ(read_png_grey(dir / "g.png").value, g.value);
 }
 
@@ -95,7 +85,7 @@ TEST(Png, PartsDeflatedAtOnceDecodeToTheExactPixels) {
 // pixels, in one part and in several.
 TEST(Png, LevelOneDecodesExactlyAlsoWhereRowsDoNotCompress) {
   test::TempDir dir;
-  const Image view = rendered_view(1280, 720);
+  const Image view = test::hills_view(1280, 720);
   Image noise = view;
   std::uint32_t x = 20261217;
   for (std::uint8_t& v : noise.rgb) {
@@ -108,7 +98,7 @@ TEST(Png, LevelOneDecodesExactlyAlsoWhereRowsDoNotCompress) {
       const bool is_view = image == &view;
       const std::string path = dir / ("l1_" + std::to_string(is_view) + "_" + std::to_string(threads) + ".png");
       const auto bytes = codec::encode_png(*image, 1, threads);
-      write_bytes(path, bytes);
+      write_file_atomically(path, bytes);
       EXPECT_EQ(read_png_rgb(path).rgb, image->rgb) << threads << " threads";
       EXPECT_EQ(std::system(("pngcheck -q " + path + " >/dev/null").c_str()), 0) << path;
       if (is_view) {
@@ -152,9 +142,9 @@ TEST(Png, OneFilterPerImageDecodesExactlyAndPassesPngcheck) {
           p[0] = std::uint8_t(v), p[1] = std::uint8_t(v >> 3), p[2] = std::uint8_t(255 - (v >> 5));
         }
       const std::string base = dir / (std::string(name) + "_" + std::to_string(w) + "x" + std::to_string(h));
-      write_bytes(base + "_16.png", codec::encode_png_filtered(g16));
-      write_bytes(base + "_8.png", codec::encode_png_filtered(g8));
-      write_bytes(base + "_rgb.png", codec::encode_png_filtered(rgb));
+      write_file_atomically(base + "_16.png", codec::encode_png_filtered(g16));
+      write_file_atomically(base + "_8.png", codec::encode_png_filtered(g8));
+      write_file_atomically(base + "_rgb.png", codec::encode_png_filtered(rgb));
       EXPECT_EQ(read_png_grey(base + "_16.png").value, g16.value) << base;
       EXPECT_EQ(read_png_grey(base + "_8.png").value, g8.value) << base;
       EXPECT_EQ(read_png_rgb(base + "_rgb.png").rgb, rgb.rgb) << base;
@@ -173,14 +163,14 @@ TEST(Png, OneFilterPerImageDecodesExactlyAndPassesPngcheck) {
 
 TEST(Png, CorruptingOneByteIsCaughtByTheCrc) {
   test::TempDir dir;
-  auto bytes = codec::encode_png(rendered_view(64, 32));
+  auto bytes = codec::encode_png(test::hills_view(64, 32));
   bytes[bytes.size() / 2] ^= 0x55;  // inside IDAT
-  write_bytes(dir / "bad.png", bytes);
+  write_file_atomically(dir / "bad.png", bytes);
   EXPECT_THROW(read_png_rgb(dir / "bad.png"), Error);
 }
 
 TEST(Jpeg, DecodesWithinThePsnrBoundAndQualityOrdersIt) {
-  Image view = rendered_view();
+  Image view = test::hills_view(320, 180);
   auto at = [&](int q) {
     auto bytes = codec::encode_jpeg(view, q);
     EXPECT_EQ(bytes[0], 0xFF);
@@ -206,7 +196,7 @@ TEST(Jpeg, StripsEncodedAtOnceDecodeToExactlyTheOneStripPixels) {
   // Heights that are and are not whole MCU rows, widths that are and are not whole MCUs, and more
   // strips than eight (the restart markers RST0..RST7 cycle).
   for (auto [w, h, threads] : {std::tuple{1280, 720, 2}, std::tuple{1000, 333, 3}, std::tuple{720, 1283, 11}}) {
-    Image view = rendered_view(w, h);
+    Image view = test::hills_view(w, h);
     auto one = codec::encode_jpeg(view, 85, 1);
     auto strips = codec::encode_jpeg(view, 85, threads);
     Image a = codec::decode_jpeg(one.data(), one.size()), b = codec::decode_jpeg(strips.data(), strips.size());
@@ -227,8 +217,8 @@ TEST(Jpeg, StripsDecodeWithFfmpegsOwnDecoderToo) {
   ASSERT_EQ(std::system("command -v ffmpeg >/dev/null 2>&1"), 0)
       << "ffmpeg is not installed (scripts/deps.sh installs it)";
   test::TempDir dir;
-  Image view = rendered_view(1280, 720);
-  write_bytes(dir / "strips.jpg", codec::encode_jpeg(view, 85, 4));
+  Image view = test::hills_view(1280, 720);
+  write_file_atomically(dir / "strips.jpg", codec::encode_jpeg(view, 85, 4));
   const std::string raw = dir / "strips.rgb";
   ASSERT_EQ(std::system(("ffmpeg -v error -i " + (dir / "strips.jpg") + " -f rawvideo -pix_fmt rgb24 " + raw).c_str()),
             0);
@@ -243,13 +233,13 @@ TEST(Jpeg, StripsDecodeWithFfmpegsOwnDecoderToo) {
 }
 
 TEST(Jpeg, SmallImagesAreOneStripWhateverTheThreads) {
-  Image view = rendered_view(200, 100);  // 20 K pixels: a thread would cost more than it saves
+  Image view = test::hills_view(200, 100);  // 20 K pixels: a thread would cost more than it saves
   EXPECT_EQ(codec::encode_jpeg(view, 85, 8), codec::encode_jpeg(view, 85, 1));
   EXPECT_THROW(codec::encode_jpeg(view, 0, 2), Error);
 }
 
 TEST(Webp, DecodesWithinThePsnrBoundAndQualityOrdersIt) {
-  Image view = rendered_view();
+  Image view = test::hills_view(320, 180);
   auto at = [&](int q) {
     auto bytes = codec::encode_webp(view, q);
     EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 4), "RIFF");
@@ -273,7 +263,7 @@ TEST(Formats, NamesExtensionsAndAcceptNegotiation) {
   EXPECT_EQ(codec::format_from_accept("image/png;q=0.5, image/jpeg"), ImageFormat::jpeg);
   EXPECT_FALSE(codec::format_from_accept("*/*"));
   EXPECT_FALSE(codec::format_from_accept("text/html"));
-  EXPECT_THROW(codec::encode(rendered_view(8, 8), ImageFormat::jpeg, {0, 1}), Error);
+  EXPECT_THROW(codec::encode(test::hills_view(8, 8), ImageFormat::jpeg, {0, 1}), Error);
 }
 
 }  // namespace

@@ -9,15 +9,15 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "hills_view.hpp"
 #include "run_command.hpp"
 #include "temp_dir.hpp"
-#include "test_terrain.hpp"
 #include "voxel/codec/codec.hpp"
 #include "voxel/codec/metadata.hpp"
 #include "voxel/codec/png.hpp"
+#include "voxel/core/atomic_file.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/render/png.hpp"
-#include "voxel/render/render.hpp"
 
 using namespace voxel;
 
@@ -28,17 +28,6 @@ const std::string kPose =
     R"({"camera":{"x":100.25,"y":40},"dataset":{"name":"a \"b\" <c> & d","version":"v1"},"note":"line1)"
     "\n"
     R"(line2 caf\u00e9 – Ω"})";
-
-Image rendered_view(int w = 160, int h = 90) {
-  auto terrain = test::hills_terrain(256);
-  Camera c{.x = 100, .y = 40, .z = 90, .heading_deg = 30, .pitch_deg = -15, .width = w, .height = h, .distance = 400};
-  return render(*terrain, c, Scene{}, quality_preset("balanced")).image;
-}
-
-void write_bytes(const std::string& path, const std::vector<std::uint8_t>& b) {
-  std::ofstream f(path, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
-}
 
 // GDAL's XMP of a file (the "xml:XMP" metadata domain of its JPEG and WebP drivers).
 std::string gdal_xmp(const std::string& path) {
@@ -53,12 +42,12 @@ std::string gdal_xmp(const std::string& path) {
 
 TEST(PngPose, EveryEncoderCarriesTheSrgbAndITxtChunksAndTheSamePixels) {
   test::TempDir dir;
-  const Image view = rendered_view();
+  const Image view = test::hills_view(160, 90);
   for (auto encoder : {codec::PngEncoder::fast, codec::PngEncoder::filtered, codec::PngEncoder::libpng,
                        codec::PngEncoder::libpng_unfiltered}) {
     const std::string path = dir / ("v" + std::to_string(int(encoder)) + ".png");
     const auto bytes = codec::encode_png(view, codec::PngOptions{encoder, 6, 1, kPose});
-    write_bytes(path, bytes);
+    write_file_atomically(path, bytes);
     EXPECT_EQ(read_png_rgb(path).rgb, view.rgb);
     EXPECT_EQ(codec::read_pose_text(bytes.data(), bytes.size()), kPose);
     EXPECT_EQ(codec::read_pose_text_file(path), kPose);
@@ -78,7 +67,7 @@ TEST(PngPose, EveryEncoderCarriesTheSrgbAndITxtChunksAndTheSamePixels) {
 
 TEST(JpegPose, AnXmpPacketGdalReadsAndTheSamePixels) {
   test::TempDir dir;
-  const Image view = rendered_view();
+  const Image view = test::hills_view(160, 90);
   codec::EncodeOptions with;
   with.pose = kPose;
   const auto plain = codec::encode(view, codec::ImageFormat::jpeg, {});
@@ -86,14 +75,14 @@ TEST(JpegPose, AnXmpPacketGdalReadsAndTheSamePixels) {
   EXPECT_EQ(codec::decode_jpeg(bytes.data(), bytes.size()).rgb, codec::decode_jpeg(plain.data(), plain.size()).rgb);
   EXPECT_EQ(codec::read_pose_text(bytes.data(), bytes.size()), kPose);
   EXPECT_EQ(codec::read_pose_text(plain.data(), plain.size()), std::nullopt);
-  write_bytes(dir / "v.jpg", bytes);
+  write_file_atomically(dir / "v.jpg", bytes);
   const std::string xmp = gdal_xmp(dir / "v.jpg");
   EXPECT_NE(xmp.find(std::string("xmlns:voxel=\"") + codec::kXmpNamespace), std::string::npos) << xmp;
   EXPECT_NE(xmp.find("voxel:pose=\"{&quot;camera&quot;"), std::string::npos) << xmp;
 }
 
 TEST(WebpPose, AnExtendedFileWithXmpLibwebpReadsAndTheSamePixels) {
-  const Image view = rendered_view(161, 91);  // odd sizes: the canvas fields and the chunk padding
+  const Image view = test::hills_view(161, 91);  // odd sizes: the canvas fields and the chunk padding
   codec::EncodeOptions with;
   with.pose = kPose;
   const auto plain = codec::encode(view, codec::ImageFormat::webp, {});
@@ -117,7 +106,7 @@ TEST(WebpPose, AnExtendedFileWithXmpLibwebpReadsAndTheSamePixels) {
 }
 
 TEST(StillPose, BadBytesAreRefusedOrHaveNoPoseAndNeverReadPastTheEnd) {
-  const Image view = rendered_view(32, 16);
+  const Image view = test::hills_view(32, 16);
   EXPECT_THROW(codec::with_png_metadata({1, 2, 3}, kPose), Error);
   EXPECT_THROW(codec::with_jpeg_metadata({0xFF, 0xD9}, kPose), Error);
   EXPECT_THROW(codec::with_webp_metadata({'R', 'I', 'F', 'F'}, 4, 4, kPose), Error);
