@@ -8,6 +8,7 @@
 # Usage: bash scripts/docs_images.sh [BUILD_DIR]   (after building voxel)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/serve_port.sh
 BUILD=${1:-build}
 VOXEL=$BUILD/app/voxel
 work=$(mktemp -d /tmp/voxel-docs-images-XXXXXX)
@@ -29,8 +30,7 @@ cp "$work/orbit/frame_00030.png" docs/images/orbit_frame.png
   --north-arrow --scale-bar --title "Rocky Mountain National Park" --out docs/images/rmnp_labels.png -q
 "$VOXEL" serve --bind 127.0.0.1 --port 0 --datasets "$work/datasets" -q >"$work/serve.out" 2>&1 &
 serve_pid=$!
-for _ in $(seq 100); do grep -q listening "$work/serve.out" && break; sleep 0.1; done
-port=$(grep -o 'listening on http://[^:]*:[0-9]*' "$work/serve.out" | grep -o '[0-9]*$')
+port=$(serve_port "$work/serve.out")
 (cd tests/server && { [[ -d node_modules/playwright-core ]] || npm ci --no-audit --no-fund --loglevel=error; } &&
   node screenshot_viewer.mjs "http://127.0.0.1:$port" "$OLDPWD/docs/images/viewer.png")
 ls -la docs/images/orbit_frame.png docs/images/rmnp_drape.png docs/images/rmnp.png docs/images/rmnp_labels.png docs/images/viewer.png

@@ -8,6 +8,7 @@
 # Exit status 1 when a request got a status outside its class's expected ones, or the server died.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/serve_port.sh
 MINUTES=${1:-10}
 BUILD=${BUILD_DIR:-build}
 VOXEL=$BUILD/app/voxel
@@ -35,12 +36,7 @@ cat >"$WORK/serve.json" <<EOF
 EOF
 "$VOXEL" serve --config "$WORK/serve.json" >"$WORK/serve.out" 2>"$WORK/serve.err" &
 SERVER=$!
-for _ in $(seq 100); do
-  PORT=$(grep -o '127.0.0.1:[0-9]*' "$WORK/serve.out" 2>/dev/null | head -1 | cut -d: -f2) || true
-  [ -n "${PORT:-}" ] && break
-  sleep 0.1
-done
-[ -n "${PORT:-}" ] || { echo "soak: voxel serve did not start"; cat "$WORK/serve.err"; exit 1; }
+PORT=$(serve_port "$WORK/serve.out") || { echo "soak: voxel serve did not start"; cat "$WORK/serve.err"; exit 1; }
 URL=http://127.0.0.1:$PORT
 DS=hills
 [ -d "$WORK/datasets/rmnp" ] && DS=rmnp

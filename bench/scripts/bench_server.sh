@@ -21,6 +21,7 @@ build="$(realpath "${1:?usage: bench_server.sh BUILD_DIR [BASE_BUILD_DIR] [DURAT
 base="${2:+$(realpath "$2")}"
 duration="${3:-8}"
 here="$(cd "$(dirname "$0")" && pwd)"
+source "$here/../../scripts/serve_port.sh"
 data="${VOXEL_BENCH_DATA:-/tmp/voxel-bench-data}"
 work="$(mktemp -d /tmp/voxel-bench-XXXXXX)"
 server_pid=""
@@ -52,13 +53,7 @@ start_server() {
   echo "{\"bind\": \"127.0.0.1\", \"port\": 0, \"datasets\": \"$dir\", \"log_level\": \"warn\", \"tile_cache_mb\": 2048 $extra}" > "$work/serve.json"
   "$b/app/voxel" serve --config "$work/serve.json" > "$work/serve.out" 2> "$work/serve.err" &
   server_pid=$!
-  port=""
-  for _ in $(seq 200); do
-    port="$(grep -o 'http://127.0.0.1:[0-9]*' "$work/serve.out" | cut -d: -f3 || true)"
-    [[ -n "$port" ]] && break
-    sleep 0.05
-  done
-  [[ -n "$port" ]] || { echo "server did not start"; cat "$work/serve.err"; exit 1; }
+  port="$(serve_port "$work/serve.out")" || { echo "server did not start"; cat "$work/serve.err"; exit 1; }
 }
 stop_server() { kill "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; server_pid=""; }
 

@@ -11,6 +11,7 @@ voxel="$(realpath "${1:?usage: degrade_load.sh VOXEL_BINARY COLOR.png HEIGHT.png
 color="$(realpath "$2")" height="$(realpath "$3")"
 seconds="${4:-8}" conns="${5:-12}" rounds="${6:-2}"
 here="$(cd "$(dirname "$0")" && pwd)"
+source "$here/../../scripts/serve_port.sh"
 work="$(mktemp -d /tmp/voxel-degrade-XXXXXX)"
 server_pid=""
 trap '[[ -n "$server_pid" ]] && kill "$server_pid" 2>/dev/null; rm -rf "$work"' EXIT
@@ -24,13 +25,7 @@ for round in $(seq "$rounds"); do
 JSON
     "$voxel" serve --config "$work/serve.json" > "$work/serve.out" 2> "$work/serve.err" &
     server_pid=$!
-    port=""
-    for _ in $(seq 200); do
-      port="$(grep -o 'http://127.0.0.1:[0-9]*' "$work/serve.out" | cut -d: -f3 || true)"
-      [[ -n "$port" ]] && break
-      sleep 0.05
-    done
-    [[ -n "$port" ]] || { cat "$work/serve.err"; exit 1; }
+    port="$(serve_port "$work/serve.out")" || { cat "$work/serve.err"; exit 1; }
     echo -n "round $round, degrade $degrade: "
     python3 "$here/mixed_load.py" "$port" comanche 1024 "$seconds" "$conns" 0.1 1 | head -1
     echo "  $(curl -s "http://127.0.0.1:$port/metrics" | grep -E '^voxel_renders_(degraded|rejected)_total' | tr '\n' ' ')"

@@ -5,6 +5,7 @@
 # usage: run_openapi_lint.sh VOXEL_BINARY
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
+source "$here/../../scripts/serve_port.sh"
 for tool in node npm curl; do
   if ! command -v "$tool" >/dev/null 2>&1; then
     echo "skipped: $tool is not installed (scripts/deps.sh installs it)"
@@ -25,13 +26,7 @@ if [[ ! -f node_modules/@redocly/cli/package.json ]]; then
 fi
 VOXEL_LOG_LEVEL=off "$voxel" serve --bind 127.0.0.1 --port 0 --datasets "" >"$work/serve.out" 2>&1 &
 serve_pid=$!
-port=""
-for _ in $(seq 100); do
-  port="$(grep -o 'listening on http://[^:]*:[0-9]*' "$work/serve.out" | grep -o '[0-9]*$' || true)"
-  [[ -n "$port" ]] && break
-  sleep 0.1
-done
-[[ -n "$port" ]] || { echo "FAIL: voxel serve did not start"; cat "$work/serve.out"; exit 1; }
+port="$(serve_port "$work/serve.out")" || { echo "FAIL: voxel serve did not start"; cat "$work/serve.out"; exit 1; }
 curl -sf "http://127.0.0.1:$port/v1/openapi.json" -o "$work/openapi.json"
 # Node 20 prints a deprecation banner; the verdict is the exit status and the summary line.
 NO_UPDATE_NOTIFIER=1 REDOCLY_TELEMETRY=off REDOCLY_SUPPRESS_UPDATE_NOTICE=true \
