@@ -43,8 +43,7 @@ struct ServeChild {
   int port = 0;
   // `prefix`: a command the server runs under (prlimit).
   explicit ServeChild(const std::vector<std::string>& prefix = {}) {
-    std::filesystem::create_directories(dir / "datasets");
-    voxel::test::write_generated_dataset(dir / "datasets/hills");
+    voxel::test::write_hills_datasets(dir);
     nlohmann::json config = {{"bind", "127.0.0.1"},          {"port", 0},
                              {"datasets", dir / "datasets"}, {"log_level", "warn"},
                              {"memory_reserve_mb", 0},       {"timeouts", {{"read_s", 30}, {"keep_alive_s", 30}}}};
@@ -67,9 +66,7 @@ struct ServeChild {
 // client is served, the oldest waiting connections close to make room.
 TEST(Hardening, AtTheConnectionCapTheOldestIdleConnectionsMakeRoom) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
-  auto config = voxel::test::test_config(dir / "datasets");
+  auto config = voxel::test::test_config(voxel::test::write_hills_datasets(dir));
   config.limits.max_connections = 50;
   config.timeouts.read_s = 60;  // no deadline closes an idle connection during the test
   config.timeouts.keep_alive_s = 60;

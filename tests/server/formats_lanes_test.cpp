@@ -135,9 +135,7 @@ const std::string kSlow =
 // behind is still running (a fast view queued behind it would be answered after it).
 TEST(Lanes, AFastViewIsNotQueuedBehindAReferenceOne) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
-  voxel::test::LiveServer server(lanes_config(dir / "datasets", 600000));
+  voxel::test::LiveServer server(lanes_config(voxel::test::write_hills_datasets(dir), 600000));
   auto slow_client = server.client();
   slow_client.set_read_timeout(voxel::test::kEventTimeout);
   auto slow = std::async(std::launch::async, [&] {
@@ -168,9 +166,7 @@ TEST(Lanes, AFastViewIsNotQueuedBehindAReferenceOne) {
 // at 1 means the render was stopped part-way; a renderer that ignored the deadline would answer 200.
 TEST(Cancellation, APassedDeadlineStopsTheRenderWith504AndRetryAfter) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
-  voxel::test::LiveServer server(lanes_config(dir / "datasets", 100));
+  voxel::test::LiveServer server(lanes_config(voxel::test::write_hills_datasets(dir), 100));
   auto c = server.client();
   c.set_read_timeout(voxel::test::kEventTimeout);
   auto res = c.Get(kSlow.c_str());
@@ -185,9 +181,7 @@ TEST(Cancellation, APassedDeadlineStopsTheRenderWith504AndRetryAfter) {
 
 TEST(Cancellation, AClientThatGoesAwayStopsItsRender) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
-  voxel::test::LiveServer server(lanes_config(dir / "datasets", 600000));
+  voxel::test::LiveServer server(lanes_config(voxel::test::write_hills_datasets(dir), 600000));
   {
     auto c = server.client();
     c.set_read_timeout(voxel::test::kEventTimeout);

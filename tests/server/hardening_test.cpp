@@ -49,9 +49,7 @@ struct Server {
   voxel::test::TempDir dir;
   std::unique_ptr<voxel::test::LiveServer> live;
   explicit Server(const std::function<void(voxel::ServerConfig&)>& tune = {}) {
-    std::filesystem::create_directories(dir / "datasets");
-    voxel::test::write_generated_dataset(dir / "datasets/hills");
-    auto config = voxel::test::test_config(dir / "datasets");
+    auto config = voxel::test::test_config(voxel::test::write_hills_datasets(dir));
     config.threads = 4;
     if (tune) tune(config);
     live = std::make_unique<voxel::test::LiveServer>(config);
@@ -322,8 +320,7 @@ TEST(Hardening, FlyoverStopsWhenItsClientDisconnects) {
 
 TEST(Hardening, SigtermDuringALongFlyoverDrainsWithinDrainSAndExits0) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  voxel::test::write_hills_datasets(dir);
   make_periodic(dir / "datasets/hills");
   nlohmann::json config = {{"bind", "127.0.0.1"},          {"port", 0},
                            {"datasets", dir / "datasets"}, {"log_level", "off"},
@@ -396,8 +393,7 @@ TEST(Hardening, UnreadableTilesAre500WithoutServerPaths) {
 // with the test's folders opened to others so that nobody reaches the datasets.
 TEST(Hardening, UnreadableOrVanishedDatasetsFolderMakesReadyz503) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  voxel::test::write_hills_datasets(dir);
   nlohmann::json config = {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"log_level", "off"}};
   std::ofstream(dir / "serve.json") << config.dump();
   const auto readable = std::filesystem::perms::owner_all | std::filesystem::perms::group_read |

@@ -25,8 +25,7 @@ struct FlyoverServer {
   voxel::test::TempDir dir;
   std::unique_ptr<voxel::test::LiveServer> live;
   explicit FlyoverServer(const std::function<void(voxel::ServerConfig&)>& tune = {}) {
-    std::filesystem::create_directories(dir / "datasets");
-    voxel::test::write_generated_dataset(dir / "datasets/hills");
+    voxel::test::write_hills_datasets(dir);
     const std::string manifest = dir / "datasets/hills/manifest.json";
     auto j = voxel::test::parse_json([&] {
       std::ifstream f(manifest);

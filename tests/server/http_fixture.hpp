@@ -11,9 +11,7 @@ class HttpSuite : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
-    std::filesystem::create_directories(*dir_ / "datasets");
-    write_generated_dataset(*dir_ / "datasets/hills");
-    server_ = new LiveServer(test_config(*dir_ / "datasets"));
+    server_ = new LiveServer(test_config(write_hills_datasets(*dir_)));
   }
   static void TearDownTestSuite() {
     delete server_;

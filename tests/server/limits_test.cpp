@@ -158,9 +158,7 @@ TEST_F(Limits, FlyoverFrameLimitCountsTheFramesAsked) {
 
 TEST(Concurrency, PastTheLimitAnswers503WithRetryAfter) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
-  auto config = voxel::test::test_config(dir / "datasets");
+  auto config = voxel::test::test_config(voxel::test::write_hills_datasets(dir));
   config.limits.max_concurrent_renders = 1;
   config.limits.max_queued_renders = 0;
   // Not a test of the heavy lane's deadline (10 s): under the sanitizers on a busy 2-core machine
@@ -202,9 +200,7 @@ TEST(Concurrency, PastTheLimitAnswers503WithRetryAfter) {
 // A server that ignored the slot would show three in flight and none waiting, and fail here.
 TEST(Concurrency, BoundedQueueWaitsThenServes) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
-  auto config = voxel::test::test_config(dir / "datasets");
+  auto config = voxel::test::test_config(voxel::test::write_hills_datasets(dir));
   config.limits.max_concurrent_renders = 1;
   config.limits.max_queued_renders = 4;
   // No wait or deadline may be the reason a request fails here, however slow the machine.

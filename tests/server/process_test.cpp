@@ -89,8 +89,7 @@ void write_config(const std::string& path, const nlohmann::json& j) { std::ofstr
 
 TEST(ServeProcess, RendersTheSamePixelsAsVoxelRender) {
   TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  voxel::test::write_hills_datasets(dir);
   write_config(dir / "serve.json",
                {{"bind", "127.0.0.1"}, {"port", 0}, {"datasets", dir / "datasets"}, {"log_level", "off"}});
   ChildProcess serve({VOXEL_BINARY, "serve", "--config", dir / "serve.json"}, {}, dir / "serve.err");
@@ -150,8 +149,7 @@ TEST(ServeProcess, MapPairFromTheConfigRendersAsVoxelRenderMap) {
 
 TEST(ServeProcess, SigtermDrainsInFlightRequestsAndExitsZero) {
   TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  voxel::test::write_hills_datasets(dir);
   // Neither the heavy lane's deadline nor the drain's limit (10 s each) is what this tests: under
   // the sanitizers on a busy 2-core machine the reference render below took longer (504).
   write_config(dir / "serve.json", {{"bind", "127.0.0.1"},

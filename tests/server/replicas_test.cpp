@@ -60,8 +60,7 @@ class Replicas : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_EQ(access(kNginx, X_OK), 0) << "needs Debian's nginx (nginx-light, scripts/deps.sh) at " << kNginx;
-    std::filesystem::create_directories(dir_ / "datasets");
-    voxel::test::write_generated_dataset(dir_ / "datasets/hills");
+    voxel::test::write_hills_datasets(dir_);
     for (const char* name : {"replica-a", "replica-b"}) {
       replicas_.push_back(std::make_unique<ChildProcess>(
           std::vector<std::string>{VOXEL_BINARY, "serve", "--bind", "127.0.0.1", "--port", "0", "--datasets",

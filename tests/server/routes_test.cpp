@@ -168,8 +168,7 @@ TEST_F(Routes, ViewerPageIsServed) {
 
 TEST(Logs, OneJsonLinePerRequestWithStatusAndTime) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  voxel::test::write_hills_datasets(dir);
   std::ostringstream log;
   auto config = voxel::test::test_config(dir / "datasets");
   config.log_level = "info";

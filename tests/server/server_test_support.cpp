@@ -54,6 +54,12 @@ ServerConfig test_config(const std::string& datasets_dir) {
   return c;
 }
 
+std::string write_hills_datasets(const TempDir& dir) {
+  fs::create_directories(dir / "datasets");
+  write_generated_dataset(dir / "datasets/hills");
+  return dir / "datasets";
+}
+
 LiveServer::LiveServer(ServerConfig config, std::ostream* log)
     : server_(std::make_unique<RenderServer>(std::move(config), log)) {
   port_ = server_->bind();

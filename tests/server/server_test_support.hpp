@@ -51,6 +51,10 @@ class LiveServer {
 // A config for tests: bind 127.0.0.1, port 0, no logs, small limits.
 ServerConfig test_config(const std::string& datasets_dir);
 
+// Writes the generated dataset "hills" (300 x 200 cells, 2 levels) to `dir`/datasets/hills and
+// returns `dir`/datasets, the folder a server's config names.
+std::string write_hills_datasets(const TempDir& dir);
+
 // A child process with stdout captured (stderr to a file).
 class ChildProcess {
  public:

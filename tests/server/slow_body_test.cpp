@@ -19,9 +19,7 @@ struct SlowBodyServer {
   voxel::test::TempDir dir;
   std::unique_ptr<voxel::test::LiveServer> live;
   SlowBodyServer() {
-    std::filesystem::create_directories(dir / "datasets");
-    voxel::test::write_generated_dataset(dir / "datasets/hills");
-    auto config = voxel::test::test_config(dir / "datasets");
+    auto config = voxel::test::test_config(voxel::test::write_hills_datasets(dir));
     config.threads = 4;
     config.timeouts.body_ms = 60000;  // only the minimum rate can end a trickling body soon
     config.limits.max_body_bytes = 200000;

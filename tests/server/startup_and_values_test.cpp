@@ -19,9 +19,7 @@ struct HillsServer {
   voxel::test::TempDir dir;
   std::unique_ptr<voxel::test::LiveServer> live;
   explicit HillsServer(const std::string& instance = "test") {
-    std::filesystem::create_directories(dir / "datasets");
-    voxel::test::write_generated_dataset(dir / "datasets/hills");
-    auto config = voxel::test::test_config(dir / "datasets");
+    auto config = voxel::test::test_config(voxel::test::write_hills_datasets(dir));
     config.instance = instance;
     live = std::make_unique<voxel::test::LiveServer>(config);
   }

@@ -165,8 +165,7 @@ voxel::ServerConfig one_lane_slot(const std::string& datasets, bool degrade) {
 // image) and are counted (voxel_renders_degraded_total). Without it the same load gets 503s.
 TEST(ToleranceDegrade, AFullInteractiveLaneServesCoarserInsteadOf503) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
+  voxel::test::write_hills_datasets(dir);
   {
     voxel::test::LiveServer server(one_lane_slot(dir / "datasets", false));
     bool full = false;

@@ -54,9 +54,7 @@ TEST_F(Views, EveryRouteAnswersAPreflightWithItsMethods) {
 
 TEST(Cors, OnlyConfiguredOriginsAreAllowed) {
   voxel::test::TempDir dir;
-  std::filesystem::create_directories(dir / "datasets");
-  voxel::test::write_generated_dataset(dir / "datasets/hills");
-  auto config = voxel::test::test_config(dir / "datasets");
+  auto config = voxel::test::test_config(voxel::test::write_hills_datasets(dir));
   config.cors.allowed_origins = {"https://good.example"};
   voxel::test::LiveServer server(config);
   auto c = server.client();
