@@ -40,12 +40,9 @@ class Geo : public ::testing::Test {
     // 300 x 200 cells of 30 m with the point of interest at cell (150, 100).
     origin_x_ = centre.easting - 150 * kCell;
     origin_y_ = centre.northing + 100 * kCell;
-    voxel::test::GeneratedDataset spec;
-    spec.cell_size_m = kCell;
-    spec.extra = {{"crs", {{"wkt", "EPSG:32633"}, {"epsg", 32633}}},
-                  {"geotransform", {origin_x_, kCell, 0, origin_y_, 0, -kCell}}};
     std::filesystem::create_directories(*dir_ / "datasets");
-    voxel::test::write_generated_dataset(*dir_ / "datasets/utm", spec);
+    voxel::test::write_generated_dataset(*dir_ / "datasets/utm",
+                                         voxel::test::utm33_dataset(kCell, origin_x_, origin_y_));
     server_ = new voxel::test::LiveServer(voxel::test::test_config(*dir_ / "datasets"));
   }
   static void TearDownTestSuite() {
@@ -153,9 +150,7 @@ TEST_F(Geo, PointOutsideTheDataIs404WithTheBounds) {
 TEST(DatasetKeys, GeoreferencedReplacesGeographicWhichStaysOneRelease) {
   voxel::test::TempDir dir;
   std::filesystem::create_directories(dir / "datasets");
-  voxel::test::GeneratedDataset utm;
-  utm.extra = {{"crs", {{"wkt", "EPSG:32633"}, {"epsg", 32633}}}, {"geotransform", {500000, 30, 0, 6650000, 0, -30}}};
-  voxel::test::write_generated_dataset(dir / "datasets/utm", utm);
+  voxel::test::write_generated_dataset(dir / "datasets/utm", voxel::test::utm33_dataset(30, 500000, 6650000));
   voxel::test::write_generated_dataset(dir / "datasets/plain");
   voxel::test::LiveServer server(voxel::test::test_config(dir / "datasets"));
   auto c = server.client();

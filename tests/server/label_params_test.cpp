@@ -23,12 +23,9 @@ class LabelParams : public ::testing::Test {
     dir_ = new voxel::test::TempDir();
     double e = 0, n = 0, gamma = 0, k = 0;
     GeographicLib::TransverseMercator::UTM().Forward(15, kLat, kLon, e, n, gamma, k);
-    voxel::test::GeneratedDataset spec;
-    spec.cell_size_m = kCell;
-    spec.extra = {{"crs", {{"wkt", "EPSG:32633"}, {"epsg", 32633}}},
-                  {"geotransform", {e + 500000 - 150 * kCell, kCell, 0, n + 100 * kCell, 0, -kCell}}};
     std::filesystem::create_directories(*dir_ / "datasets");
-    voxel::test::write_generated_dataset(*dir_ / "datasets/utm", spec);
+    voxel::test::write_generated_dataset(*dir_ / "datasets/utm",
+                                         voxel::test::utm33_dataset(kCell, e + 500000 - 150 * kCell, n + 100 * kCell));
     voxel::test::write_generated_dataset(*dir_ / "datasets/plain");
     server_ = new voxel::test::LiveServer(voxel::test::test_config(*dir_ / "datasets"));
   }

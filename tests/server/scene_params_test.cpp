@@ -34,11 +34,7 @@ class SceneParams : public voxel::test::HttpSuite {
  protected:
   static void SetUpTestSuite() {
     HttpSuite::SetUpTestSuite();
-    voxel::test::GeneratedDataset spec;
-    spec.cell_size_m = kKmCell;
-    spec.extra = {{"crs", {{"wkt", "EPSG:32633"}, {"epsg", 32633}}},
-                  {"geotransform", {350000, kKmCell, 0, 6800000, 0, -kKmCell}}};
-    voxel::test::write_generated_dataset(*dir_ / "datasets/wide", spec);
+    voxel::test::write_generated_dataset(*dir_ / "datasets/wide", voxel::test::utm33_dataset(kKmCell, 350000, 6800000));
   }
 };
 

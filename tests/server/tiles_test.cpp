@@ -76,12 +76,9 @@ class Tiles : public ::testing::Test {
     OSRDestroySpatialReference(wgs);
     OSRDestroySpatialReference(utm);
     dir_ = new voxel::test::TempDir();
-    voxel::test::GeneratedDataset spec;
-    spec.cell_size_m = kCell;
-    spec.extra = {{"crs", {{"wkt", "EPSG:32633"}, {"epsg", 32633}}},
-                  {"geotransform", {e - kW / 2 * kCell, kCell, 0, n + kH / 2 * kCell, 0, -kCell}}};
     std::filesystem::create_directories(*dir_ / "datasets");
-    voxel::test::write_generated_dataset(*dir_ / "datasets/utm", spec);
+    voxel::test::write_generated_dataset(*dir_ / "datasets/utm",
+                                         voxel::test::utm33_dataset(kCell, e - kW / 2 * kCell, n + kH / 2 * kCell));
     voxel::test::write_generated_dataset(*dir_ / "datasets/plain");
     server_ = new voxel::test::LiveServer(voxel::test::test_config(*dir_ / "datasets"));
   }

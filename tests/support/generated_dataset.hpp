@@ -24,6 +24,16 @@ struct GeneratedDataset {
   nlohmann::json extra = nlohmann::json::object();  // crs, geotransform for a georeferenced one
 };
 
+// A georeferenced one on UTM 33N (EPSG:32633), `cell_m` metre cells, its north-west corner at
+// (west, north) metres.
+inline GeneratedDataset utm33_dataset(double cell_m, double west, double north) {
+  GeneratedDataset spec;
+  spec.cell_size_m = cell_m;
+  spec.extra = {{"crs", {{"wkt", "EPSG:32633"}, {"epsg", 32633}}},
+                {"geotransform", {west, cell_m, 0, north, 0, -cell_m}}};
+  return spec;
+}
+
 // Writes the dataset (level-0 cell (x, y) at hill_height_m of its centre) to `dir`.
 inline void write_generated_dataset(const std::string& dir, const GeneratedDataset& spec = {}) {
   Manifest m{.width = spec.width,
