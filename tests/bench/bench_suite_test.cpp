@@ -34,6 +34,23 @@ json row(const std::string& label, double ms, double mae) {
   return {{"family", "preset"}, {"label", label}, {"ms", ms}, {"mae", mae}};
 }
 
+// A row of the trade table on the Pareto front, with the knobs of `q`.
+json pareto_row(const std::string& label, double ms, double mae, const Quality& q) {
+  json v = row(label, ms, mae);
+  v.update({{"knobs", quality_json(q)}, {"psnr", 40}, {"depth_off_share", 0}, {"pareto", true}});
+  return v;
+}
+
+// A results.json whose trade part is the one view (the suite's two sizes, one repetition).
+json trade_results(const json& view) {
+  return {
+      {"machine", {{"date", "d"}, {"cpu", "c"}, {"cores", 2}, {"mem_total_kib", 0}, {"compiler", "g"}, {"note", "n"}}},
+      {"seconds", 1},
+      {"skipped", json::array()},
+      {"trade",
+       {{"views", json::array({view})}, {"sizes", {{"error", {480, 270}}, {"large", {1280, 720}}}}, {"reps", 1}}}};
+}
+
 std::string read(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
@@ -94,19 +111,8 @@ TEST(BenchSuite, VariantsCoverEveryKnobAndThePresets) {
 // The presets' knobs as docs/accuracy.md lists them, from the knobs results.json records.
 TEST(BenchSuite, PresetTableStatesTheStepAsTheSweepTakesIt) {
   json variants = json::array();
-  for (const char* name : {"fast", "reference"}) {
-    json v = row(name, 1, 0);
-    v.update({{"knobs", quality_json(quality_preset(name))}, {"psnr", 40}, {"depth_off_share", 0}, {"pareto", true}});
-    variants.push_back(v);
-  }
-  const json results = {
-      {"machine", {{"date", "d"}, {"cpu", "c"}, {"cores", 2}, {"mem_total_kib", 0}, {"compiler", "g"}, {"note", "n"}}},
-      {"seconds", 1},
-      {"skipped", json::array()},
-      {"trade",
-       {{"views", {{{"title", "t"}, {"variants", variants}}}},
-        {"sizes", {{"error", {480, 270}}, {"large", {1280, 720}}}},
-        {"reps", 1}}}};
+  for (const char* name : {"fast", "reference"}) variants.push_back(pareto_row(name, 1, 0, quality_preset(name)));
+  const json results = trade_results({{"title", "t"}, {"variants", variants}});
   const std::string md = bench::results_markdown(results);
   EXPECT_NE(md.find("| fast | nearest, step max(1, 0.015 d), 1x1, spans flat projected 0.25 step on, lod bias 1 |"),
             std::string::npos)
@@ -127,23 +133,14 @@ TEST(BenchSuite, CurveTableComparesATolerancePointAtThePresetsTime) {
   EXPECT_EQ((*bench::best_curve_point_within(curve, 9))["tolerance"], 0.5);
   json variants = json::array();
   for (auto [name, ms, mae] : {std::tuple{"fast", 2.0, 4.5}, std::tuple{"classic", 4.0, 1.5}}) {
-    json v = row(name, ms, mae);
-    v.update({{"knobs", quality_json(quality_preset("fast"))}, {"psnr", 40}, {"depth_off_share", 0}, {"pareto", true}});
+    json v = pareto_row(name, ms, mae, quality_preset("fast"));
     if (std::string(name) == "classic") v["family"] = "classic";
     variants.push_back(v);
   }
-  const json results = {
-      {"machine", {{"date", "d"}, {"cpu", "c"}, {"cores", 2}, {"mem_total_kib", 0}, {"compiler", "g"}, {"note", "n"}}},
-      {"seconds", 1},
-      {"skipped", json::array()},
-      {"trade",
-       {{"views",
-         {{{"title", "t"},
-           {"variants", variants},
-           {"curve", curve},
-           {"curve_knobs", quality_json(bench::tolerance_base())}}}},
-        {"sizes", {{"error", {480, 270}}, {"large", {1280, 720}}}},
-        {"reps", 1}}}};
+  const json results = trade_results({{"title", "t"},
+                                      {"variants", variants},
+                                      {"curve", curve},
+                                      {"curve_knobs", quality_json(bench::tolerance_base())}});
   const std::string md = bench::results_markdown(results);
   EXPECT_NE(md.find("| t | 0.5: 5.0 / 1.00, 2: 3.0 / 2.00, 8: 1.5 / 4.00 | 2 px: MAE 2.00 vs 1.50 (not lower) | 8 px: "
                     "MAE 4.00 vs 4.50 (lower) |"),
