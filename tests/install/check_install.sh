@@ -5,17 +5,11 @@
 # build tree's binary renders from the same dataset.
 # Usage: check_install.sh BUILD_DIR SOURCE_DIR BUILD_VOXEL_BINARY
 set -euo pipefail
-build=$(realpath "$1") src=$(realpath "$2") build_voxel=$(realpath "$3")
-prefix=$(mktemp -d)
-trap 'rm -rf "$prefix"' EXIT
-cmake --install "$build" --prefix "$prefix" >/dev/null
-fail=0
-for f in bin/voxel share/man/man1/voxel.1 share/man/man1/voxel-render.1 share/man/man1/voxel-info.1 \
-         share/man/man1/voxel-ingest.1 share/man/man1/voxel-flyover.1 share/man/man1/voxel-serve.1 \
-         share/voxel/web/index.html share/voxel/config/voxel.json \
-         share/doc/voxel/design.md share/doc/voxel/api.md share/voxel/relief/hypsometric.txt; do
-  [[ -e "$prefix/$f" ]] || { echo "FAIL: $f not installed"; fail=1; }
-done
+source "$(dirname "$0")/installed_prefix.sh" "$@"
+expect_installed bin/voxel share/man/man1/voxel.1 share/man/man1/voxel-render.1 share/man/man1/voxel-info.1 \
+                 share/man/man1/voxel-ingest.1 share/man/man1/voxel-flyover.1 share/man/man1/voxel-serve.1 \
+                 share/voxel/web/index.html share/voxel/config/voxel.json \
+                 share/doc/voxel/design.md share/doc/voxel/api.md share/voxel/relief/hypsometric.txt
 [[ -e "$prefix/bin/voxel-bench" ]] && { echo "FAIL: the benchmark program is installed"; fail=1; }
 if strings "$prefix/bin/voxel" | grep -q -e gnuplot -e 'accuracy.md'; then
   echo "FAIL: bin/voxel holds benchmark-suite code (gnuplot / docs rewriting)"; fail=1

@@ -6,17 +6,11 @@
 # the demo DEM, render a view and match `voxel render`'s pixels for the same camera.
 # Usage: check_package.sh BUILD_DIR SOURCE_DIR BUILD_VOXEL_BINARY
 set -euo pipefail
-build=$(realpath "$1") src=$(realpath "$2") build_voxel=$(realpath "$3")
-prefix=$(mktemp -d)
-trap 'rm -rf "$prefix"' EXIT
-cmake --install "$build" --prefix "$prefix" >/dev/null
-fail=0
-for f in lib/libvoxel_renderer.a lib/libvoxel_renderer.so lib/libvoxel_core.a lib/libvoxel_core.so \
-         lib/libvoxel_ingest.so lib/libvoxel_flyover.so lib/libvoxel_server.so lib/libvoxel_codec.so \
-         lib/cmake/voxel/voxelConfig.cmake lib/cmake/voxel/voxelConfigVersion.cmake \
-         lib/cmake/voxel/voxelTargets.cmake lib/pkgconfig/voxel.pc lib/pkgconfig/voxel-static.pc; do
-  [[ -e "$prefix/$f" ]] || { echo "FAIL: $f not installed"; fail=1; }
-done
+source "$(dirname "$0")/installed_prefix.sh" "$@"
+expect_installed lib/libvoxel_renderer.a lib/libvoxel_renderer.so lib/libvoxel_core.a lib/libvoxel_core.so \
+                 lib/libvoxel_ingest.so lib/libvoxel_flyover.so lib/libvoxel_server.so lib/libvoxel_codec.so \
+                 lib/cmake/voxel/voxelConfig.cmake lib/cmake/voxel/voxelConfigVersion.cmake \
+                 lib/cmake/voxel/voxelTargets.cmake lib/pkgconfig/voxel.pc lib/pkgconfig/voxel-static.pc
 
 # The installed headers are the libraries' include/ trees, nothing more (no src/, no test support).
 diff <(cd "$prefix/include" && find . -type f | sort) \
