@@ -4,10 +4,6 @@
 #include "voxel/flyover/flyover.hpp"
 #include "voxel/render/pose.hpp"
 
-#ifndef VOXEL_VERSION
-#define VOXEL_VERSION "unknown"
-#endif
-
 namespace voxel {
 
 using nlohmann::json;

@@ -9,10 +9,6 @@
 #include "voxel/ingest/georef.hpp"
 #include "voxel/render/quality_json.hpp"
 
-#ifndef VOXEL_VERSION
-#define VOXEL_VERSION "unknown"
-#endif
-
 namespace voxel {
 
 using nlohmann::json;
