@@ -2,7 +2,6 @@
 #include "vrt_sources.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
 #include <gdal_utils.h>
@@ -12,6 +11,7 @@
 
 #include "gdal_util.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 #include "voxel/ingest/georef.hpp"
 
 namespace voxel::ingest_detail {
@@ -63,10 +63,7 @@ DatasetPtr warp_to(GDALDatasetH src, const std::string& dem_path, const std::str
                                    "-wo", "SAMPLE_GRID=YES"};
   if (cell) {
     // Full precision: std::to_string's 6 decimals would shift a fine cell's grid by up to 5e-7.
-    char x[32], y[32];
-    std::snprintf(x, sizeof x, "%.17g", (*cell)[0]);
-    std::snprintf(y, sizeof y, "%.17g", (*cell)[1]);
-    args.insert(args.end(), {"-tr", x, y});
+    args.insert(args.end(), {"-tr", number_text((*cell)[0]), number_text((*cell)[1])});
   }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

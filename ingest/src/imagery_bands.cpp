@@ -6,17 +6,11 @@
 
 #include "gdal_util.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 
 namespace voxel::ingest_detail {
 
 namespace {
-
-std::string number_text(double v) {
-  std::string s = std::to_string(v);
-  s.erase(s.find_last_not_of('0') + 1);
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
 
 // Histogram of the band's valid pixels over [lo, hi] in n buckets, computed from every pixel.
 std::vector<GUIntBig> histogram(GDALRasterBandH b, double lo, double hi, int n, const std::string& path) {

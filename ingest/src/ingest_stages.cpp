@@ -7,7 +7,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <numbers>
@@ -26,6 +25,7 @@
 #include "sha256.hpp"
 #include "source_entry.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 #include "voxel/ingest/dataset_writer.hpp"
 #include "work_dem.hpp"
 
@@ -114,11 +114,7 @@ void check_disk_space(const IngestOptions& o, const Grid& grid, bool work_raster
   const double samples = double(grid.width) * double(grid.height);
   const double work = work_raster ? 4 * samples : 0, tiles = kTileBytesPerSample * samples;
   if (work + tiles <= double(space.available)) return;
-  auto gib = [](double b) {
-    char t[32];
-    std::snprintf(t, sizeof t, "%.1f GiB", b / double(1 << 30));
-    return std::string(t);
-  };
+  auto gib = [](double b) { return fixed_text(b / double(1 << 30), 1) + " GiB"; };
   std::string how = "free space there or write --out on a larger disk";
   if (o.resolution) how += ", or pass a coarser --resolution";
   if (work_raster) how += ", or ingest in parts (--parts N, docs/scale.md: no work raster)";

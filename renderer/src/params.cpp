@@ -5,21 +5,15 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include "voxel/core/number_text.hpp"
+#include "voxel/core/rgb_hex.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/render/render.hpp"
 
 namespace voxel {
 namespace {
-
-std::string hex(Rgb c) {
-  char text[8];
-  std::snprintf(text, sizeof text, "%02X%02X%02X", c.r, c.g, c.b);
-  return text;
-}
 
 // Beyond 2^40 cells a double no longer resolves a sub-cell step.
 constexpr double kMaxCells = 1099511627776.0;
@@ -119,7 +113,7 @@ std::vector<RenderParam> render_params(int max_width, int max_height, double max
   add({"sea_level", "scene.sea_level", "number", "metres", kMinMetres, kMaxMetres, false, false, nullptr, {}, "", "--sea-level",
        "render.sea_level",
        "Water surface: terrain below it (and nodata marked as sea) renders as flat water; default none.", false});
-  add({"water", "scene.water", "string", "", std::nullopt, std::nullopt, false, false, hex(scene.water), {}, kColour, "--water",
+  add({"water", "scene.water", "string", "", std::nullopt, std::nullopt, false, false, rgb_hex(scene.water), {}, kColour, "--water",
        "render.water", "Water colour RRGGBB (the spec: [r, g, b]), darker with depth.", false});
   add({"curvature", "scene.curvature", "string", "", std::nullopt, std::nullopt, false, false, nullptr, {"on", "off"}, "",
        "--curvature", "render.curvature",

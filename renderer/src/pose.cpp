@@ -1,17 +1,9 @@
 // A still's pose as JSON (see pose.hpp).
 #include "voxel/render/pose.hpp"
 
-#include <cstdio>
+#include "voxel/core/rgb_hex.hpp"
 
 namespace voxel {
-
-namespace {
-std::string hex(const Rgb& c) {
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "%02X%02X%02X", c.r, c.g, c.b);
-  return buf;
-}
-}  // namespace
 
 nlohmann::json pose_json(const std::string& dataset, const TerrainInfo& info, const Camera& camera, const Scene& scene,
                          const Quality& quality) {
@@ -33,8 +25,8 @@ nlohmann::json pose_json(const std::string& dataset, const std::string& version,
                         {"width", camera.width},
                         {"height", camera.height},
                         {"distance", camera.distance}};
-  nlohmann::json sc = {{"exaggeration", ex}, {"refraction", scene.refraction}, {"water", hex(scene.water)}};
-  if (scene.sky_flat) sc["sky"] = hex(*scene.sky_flat);
+  nlohmann::json sc = {{"exaggeration", ex}, {"refraction", scene.refraction}, {"water", rgb_hex(scene.water)}};
+  if (scene.sky_flat) sc["sky"] = rgb_hex(*scene.sky_flat);
   if (scene.fog_distance) sc["fog"] = *scene.fog_distance;
   if (scene.sea_level) sc["sea_level"] = *scene.sea_level;
   if (scene.curvature) sc["curvature"] = *scene.curvature ? "on" : "off";

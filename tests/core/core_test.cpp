@@ -1,5 +1,6 @@
-// voxel/core: the one hex colour parser (server `sky`/`water`, `voxel render --sky/--water`), the
-// one number formatting of error messages, and the degree conversions from std::numbers::pi.
+// voxel/core: the one hex colour parser (server `sky`/`water`, `voxel render --sky/--water`) and
+// writer (a still's pose, the parameter table), the one number formatting of error messages, and
+// the degree conversions from std::numbers::pi.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,6 +28,16 @@ TEST(RgbHex, RefusesAnythingElse) {
       parse_rgb_hex(std::string_view("12\0"
                                      "456",
                                      6)));  // a NUL is no digit
+}
+
+TEST(RgbHex, WritesUpperCaseRrggbbThatReadsBack) {
+  EXPECT_EQ(rgb_hex(Rgb{0x1E, 0x50, 0x82}), "1E5082");
+  EXPECT_EQ(rgb_hex(Rgb{0, 0, 0}), "000000");
+  EXPECT_EQ(rgb_hex(Rgb{0xFF, 0x0A, 0xA0}), "FF0AA0");
+  for (int v = 0; v < 256; ++v) {
+    const Rgb c{std::uint8_t(v), std::uint8_t(255 - v), std::uint8_t(v * 7)};
+    EXPECT_EQ(parse_rgb_hex(rgb_hex(c)), c) << v;
+  }
 }
 
 TEST(NumberText, IsTheShortestTextThatReadsBack) {

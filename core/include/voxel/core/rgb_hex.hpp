@@ -2,6 +2,7 @@
 // Colours as the HTTP API and the CLI spell them: "RRGGBB", six hex digits, an optional '#'.
 #include <cctype>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "voxel/core/image.hpp"
@@ -23,6 +24,14 @@ inline std::optional<Rgb> parse_rgb_hex(std::string_view text) {
     v[i] = std::uint8_t(byte);
   }
   return Rgb{v[0], v[1], v[2]};
+}
+
+// The colour as RRGGBB, upper-case hex digits (what a still's pose and the parameter table write).
+inline std::string rgb_hex(Rgb c) {
+  const char* digits = "0123456789ABCDEF";
+  std::string out;
+  for (std::uint8_t v : {c.r, c.g, c.b}) out += {digits[v >> 4], digits[v & 15]};
+  return out;
 }
 
 }  // namespace voxel
