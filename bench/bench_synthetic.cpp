@@ -1,14 +1,13 @@
 #include "bench_synthetic.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <thread>
 #include <vector>
 
 #include "voxel/core/error.hpp"
+#include "voxel/core/thread_pool.hpp"
 #include "voxel/ingest/dataset_writer.hpp"
 #include "voxel/render/dataset.hpp"
 
@@ -121,23 +120,15 @@ SyntheticInfo make_synthetic_dataset(const std::string& dir, int side) {
     for (const char* kind : {"height", "color"})
       std::filesystem::create_directories(std::filesystem::path(writer.temp_dir()) /
                                           std::string("L").append(std::to_string(k)) / kind);
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::string failure;
-  auto worker = [&] {
-    for (std::size_t n; (n = next++) < jobs.size() && !failed;) {
-      const Job& j = jobs[n];
-      try {
-        write_tile(writer, info, j.level, j.tx, j.ty);
-      } catch (const std::exception& e) {
-        if (!failed.exchange(true)) failure = e.what();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < std::max(1u, std::thread::hardware_concurrency()); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (failed) throw Error(dir, "writing the synthetic dataset failed: " + failure);
+  // On core's shared pool: the CPUs the process may use (affinity, cgroup quota), not the host's.
+  try {
+    parallel_for(int(jobs.size()), 0, [&](int n) {
+      const Job& j = jobs[std::size_t(n)];
+      write_tile(writer, info, j.level, j.tx, j.ty);
+    });
+  } catch (const std::exception& e) {
+    throw Error(dir, std::string("writing the synthetic dataset failed: ") + e.what());
+  }
   writer.commit(m);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
