@@ -30,6 +30,12 @@ void sample(std::string& out, const std::string& name, const std::string& labels
   out += name + (labels.empty() ? "" : "{" + labels + "}") + " " + number_text(value) + "\n";
 }
 
+// A metric of one unlabelled sample: its header and its value.
+void single(std::string& out, const std::string& name, const std::string& type, const std::string& help, double value) {
+  header(out, name, type, help);
+  sample(out, name, "", value);
+}
+
 }  // namespace
 
 Histogram::Histogram(std::vector<double> bounds) : bounds_(std::move(bounds)), counts_(bounds_.size() + 1, 0) {}
@@ -112,29 +118,23 @@ std::string Metrics::prometheus_text(const GaugeValues& g) const {
   header(out, "voxel_renders_cancelled_total", "counter", "Renders stopped: deadline passed (504) or client gone.");
   sample(out, "voxel_renders_cancelled_total", label("reason", "deadline"), double(cancelled_deadline_));
   sample(out, "voxel_renders_cancelled_total", label("reason", "client_gone"), double(cancelled_client_));
-  header(out, "voxel_renders_rejected_total", "counter", "Renders refused with 503 past the concurrency limit.");
-  sample(out, "voxel_renders_rejected_total", "", double(rejected_));
-  header(out, "voxel_renders_degraded_total", "counter",
-         "Interactive renders served at a larger tolerance instead of a 503 (degrade: true).");
-  sample(out, "voxel_renders_degraded_total", "", double(degraded_));
-  header(out, "voxel_renders_in_flight", "gauge", "Renders running now.");
-  sample(out, "voxel_renders_in_flight", "", g.renders_running);
-  header(out, "voxel_renders_waiting", "gauge", "Renders waiting for a slot now.");
-  sample(out, "voxel_renders_waiting", "", g.renders_waiting);
-  header(out, "voxel_ready", "gauge", "1 while the server accepts traffic, 0 while starting or draining.");
-  sample(out, "voxel_ready", "", g.ready ? 1 : 0);
-  header(out, "voxel_tile_cache_hits_total", "counter", "Tile cache lookups answered from memory.");
-  sample(out, "voxel_tile_cache_hits_total", "", double(g.cache.hits));
-  header(out, "voxel_tile_cache_misses_total", "counter", "Tile cache lookups that loaded a tile.");
-  sample(out, "voxel_tile_cache_misses_total", "", double(g.cache.misses));
-  header(out, "voxel_tile_cache_evictions_total", "counter", "Tiles evicted to stay within the budget.");
-  sample(out, "voxel_tile_cache_evictions_total", "", double(g.cache.evictions));
-  header(out, "voxel_tile_cache_bytes", "gauge", "Bytes of decoded tiles held by the cache.");
-  sample(out, "voxel_tile_cache_bytes", "", double(g.cache.bytes));
-  header(out, "voxel_tile_cache_budget_bytes", "gauge", "Tile cache memory budget.");
-  sample(out, "voxel_tile_cache_budget_bytes", "", double(g.cache.budget));
-  header(out, "voxel_tile_cache_entries", "gauge", "Tiles held by the cache.");
-  sample(out, "voxel_tile_cache_entries", "", double(g.cache.entries));
+  single(out, "voxel_renders_rejected_total", "counter", "Renders refused with 503 past the concurrency limit.",
+         double(rejected_));
+  single(out, "voxel_renders_degraded_total", "counter",
+         "Interactive renders served at a larger tolerance instead of a 503 (degrade: true).", double(degraded_));
+  single(out, "voxel_renders_in_flight", "gauge", "Renders running now.", g.renders_running);
+  single(out, "voxel_renders_waiting", "gauge", "Renders waiting for a slot now.", g.renders_waiting);
+  single(out, "voxel_ready", "gauge", "1 while the server accepts traffic, 0 while starting or draining.",
+         g.ready ? 1 : 0);
+  single(out, "voxel_tile_cache_hits_total", "counter", "Tile cache lookups answered from memory.",
+         double(g.cache.hits));
+  single(out, "voxel_tile_cache_misses_total", "counter", "Tile cache lookups that loaded a tile.",
+         double(g.cache.misses));
+  single(out, "voxel_tile_cache_evictions_total", "counter", "Tiles evicted to stay within the budget.",
+         double(g.cache.evictions));
+  single(out, "voxel_tile_cache_bytes", "gauge", "Bytes of decoded tiles held by the cache.", double(g.cache.bytes));
+  single(out, "voxel_tile_cache_budget_bytes", "gauge", "Tile cache memory budget.", double(g.cache.budget));
+  single(out, "voxel_tile_cache_entries", "gauge", "Tiles held by the cache.", double(g.cache.entries));
   return out;
 }
 
