@@ -1,51 +1,18 @@
 // Limits against a real server: concurrency (503 + Retry-After, no unbounded queue), request
 // bodies too large or too slow, stalled headers, and the flyover route's frame limits.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <future>
 
 #include "http_fixture.hpp"
 #include "metrics_probe.hpp"
+#include "raw_connection.hpp"
 
 using voxel::test::expect_json_error;
 using voxel::test::hills_query;
 
 namespace {
-
-// A raw loopback connection, for requests no well-behaved client sends.
-class RawSocket {
- public:
-  explicit RawSocket(int port) {
-    fd_ = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(std::uint16_t(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-    timeval tv{10, 0};
-    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  }
-  ~RawSocket() { close(fd_); }
-  bool connected() const { return connected_; }
-  bool send_text(const std::string& s) { return ::send(fd_, s.data(), s.size(), MSG_NOSIGNAL) == ssize_t(s.size()); }
-  // Everything until the server closes the connection (or 10 s pass).
-  std::string read_all() {
-    std::string out;
-    char buf[4096];
-    ssize_t n;
-    while ((n = recv(fd_, buf, sizeof buf, 0)) > 0) out.append(buf, std::size_t(n));
-    return out;
-  }
-
- private:
-  int fd_ = -1;
-  bool connected_ = false;
-};
 
 const char* kFlyoverSpec =
     R"({"frame_count": 3, "render": {"width": 48, "height": 32, "quality": "fast", "distance": 300},
@@ -66,7 +33,7 @@ TEST_F(Limits, BodyOverTheLimitIs413Json) {
 }
 
 TEST_F(Limits, SlowBodyIsCutOffWith408) {
-  RawSocket s(port());
+  voxel::test::Raw s(port());
   ASSERT_TRUE(s.connected());
   ASSERT_TRUE(
       s.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
@@ -78,18 +45,18 @@ TEST_F(Limits, SlowBodyIsCutOffWith408) {
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
     if (!s.send_text(std::string(10, ' '))) break;
   }
-  std::string reply = s.read_all();
+  std::string reply = s.read_until(std::chrono::seconds(10));  // until the server closes
   EXPECT_NE(reply.find("HTTP/1.1 408"), std::string::npos) << reply;
   EXPECT_NE(reply.find("\"param\":\"body\""), std::string::npos) << reply;
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(8));
 }
 
 TEST_F(Limits, StalledHeadersAreDroppedAfterTheReadTimeout) {
-  RawSocket s(port());
+  voxel::test::Raw s(port());
   ASSERT_TRUE(s.connected());
   ASSERT_TRUE(s.send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n"));  // never finishes the headers
   auto start = std::chrono::steady_clock::now();
-  std::string reply = s.read_all();  // returns when the server closes
+  std::string reply = s.read_until(std::chrono::seconds(10));  // returns when the server closes
   auto waited = std::chrono::steady_clock::now() - start;
   EXPECT_EQ(reply.find("200 OK"), std::string::npos) << reply;
   // test_config: read_s = 2, keep_alive_s = 1.
