@@ -61,28 +61,43 @@ void on_png_error(png_structp png, png_const_charp msg) {
 }
 void on_png_warning(png_structp, png_const_charp) {}
 
+// A libpng reader on `file` (its signature checked first) whose errors longjmp, with their text
+// in `message`, to the setjmp(png_jmpbuf(png)) frame of the function that holds it; destroyed
+// with it, on every path out of that function.
+struct PngReader {
+  std::string message;
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  PngReader(const std::string& path, const File& file) {
+    open_check(path, file);
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, on_png_error, on_png_warning);
+    info = png ? png_create_info_struct(png) : nullptr;
+    if (!info) {
+      png_destroy_read_struct(&png, nullptr, nullptr);
+      throw Error(path, "out of memory creating a PNG reader");
+    }
+    png_init_io(png, file.f);
+  }
+  PngReader(const PngReader&) = delete;
+  PngReader& operator=(const PngReader&) = delete;
+  ~PngReader() { png_destroy_read_struct(&png, &info, nullptr); }
+};
+
 }  // namespace
 
 namespace {
 
 PngHeader header_of(const std::string& path, const File& file) {
-  open_check(path, file);
-  std::string message;
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, on_png_error, on_png_warning);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!info) throw Error(path, "out of memory creating a PNG reader");
   PngHeader header;
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw Error(path, "corrupt PNG: " + message);
+  {
+    PngReader r(path, file);
+    if (setjmp(png_jmpbuf(r.png))) throw Error(path, "corrupt PNG: " + r.message);
+    png_read_info(r.png, r.info);
+    header.width = int(png_get_image_width(r.png, r.info));
+    header.height = int(png_get_image_height(r.png, r.info));
+    header.bit_depth = png_get_bit_depth(r.png, r.info);
+    header.color_type = png_get_color_type(r.png, r.info);
   }
-  png_init_io(png, file.f);
-  png_read_info(png, info);
-  header.width = int(png_get_image_width(png, info));
-  header.height = int(png_get_image_height(png, info));
-  header.bit_depth = png_get_bit_depth(png, info);
-  header.color_type = png_get_color_type(png, info);
-  png_destroy_read_struct(&png, &info, nullptr);
   std::rewind(file.f);
   return header;
 }
@@ -105,20 +120,14 @@ Image rgb_of(const std::string& path, const File& file) {
 }
 
 GreyImage grey_of(const std::string& path, const File& file) {
-  open_check(path, file);
-  std::string message;
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, on_png_error, on_png_warning);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!info) throw Error(path, "out of memory creating a PNG reader");
+  PngReader r(path, file);
+  png_structp png = r.png;
+  png_infop info = r.info;
   GreyImage out;
   std::vector<png_bytep> rows;
   std::vector<std::uint8_t> raw;
   std::string refusal;
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw Error(path, "corrupt or truncated PNG: " + message);
-  }
-  png_init_io(png, file.f);
+  if (setjmp(png_jmpbuf(png))) throw Error(path, "corrupt or truncated PNG: " + r.message);
   png_read_info(png, info);
   png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
   int depth = png_get_bit_depth(png, info), type = png_get_color_type(png, info);
@@ -127,10 +136,7 @@ GreyImage grey_of(const std::string& path, const File& file) {
   else if (w == 0 || h == 0 || w > std::uint32_t(kMaxPngSide) || h > std::uint32_t(kMaxPngSide) ||
            std::int64_t(w) * h > kMaxPngPixels)
     refusal = "PNG is " + std::to_string(w) + "x" + std::to_string(h) + ", outside the size limits";
-  if (!refusal.empty()) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw Error(path, refusal);
-  }
+  if (!refusal.empty()) throw Error(path, refusal);
   if (depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if (type == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_strip_alpha(png);
   if (depth == 16) png_set_swap(png);  // little-endian uint16 in memory
@@ -141,7 +147,6 @@ GreyImage grey_of(const std::string& path, const File& file) {
   for (png_uint_32 r = 0; r < h; ++r) rows[r] = raw.data() + std::size_t(r) * w * bytes;
   png_read_image(png, rows.data());
   png_read_end(png, nullptr);
-  png_destroy_read_struct(&png, &info, nullptr);
   out.width = int(w);
   out.height = int(h);
   out.bits = depth == 16 ? 16 : 8;
