@@ -169,19 +169,27 @@ TEST(Png, CorruptingOneByteIsCaughtByTheCrc) {
   EXPECT_THROW(read_png_rgb(dir / "bad.png"), Error);
 }
 
-TEST(Jpeg, DecodesWithinThePsnrBoundAndQualityOrdersIt) {
-  Image view = test::hills_view(320, 180);
+// The header's bounds for a lossy format: the test view at quality 85 decodes within 29 dB, and
+// quality orders the error (30 < 85 < 100). `magic`: the bytes every encoding starts with.
+void expect_psnr_bound_and_order(const char* format, const std::string& magic,
+                                 std::vector<std::uint8_t> (*encode)(const Image&, int),
+                                 Image (*decode)(const std::uint8_t*, std::size_t)) {
+  const Image view = test::hills_view(320, 180);
   auto at = [&](int q) {
-    auto bytes = codec::encode_jpeg(view, q);
-    EXPECT_EQ(bytes[0], 0xFF);
-    EXPECT_EQ(bytes[1], 0xD8);
-    return codec::psnr(view, codec::decode_jpeg(bytes.data(), bytes.size()));
+    const auto bytes = encode(view, q);
+    EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + std::ptrdiff_t(magic.size())), magic) << format;
+    return codec::psnr(view, decode(bytes.data(), bytes.size()));
   };
-  double p85 = at(85), p30 = at(30), p100 = at(100);
-  std::printf("JPEG PSNR q30 %.1f q85 %.1f q100 %.1f dB\n", p30, p85, p100);
-  EXPECT_GE(p85, 29.0);
-  EXPECT_GT(p100, p85);
-  EXPECT_GT(p85, p30);
+  const double p85 = at(85), p30 = at(30), p100 = at(100);
+  std::printf("%s PSNR q30 %.1f q85 %.1f q100 %.1f dB\n", format, p30, p85, p100);
+  EXPECT_GE(p85, 29.0) << format;
+  EXPECT_GT(p100, p85) << format;
+  EXPECT_GT(p85, p30) << format;
+}
+
+TEST(Jpeg, DecodesWithinThePsnrBoundAndQualityOrdersIt) {
+  expect_psnr_bound_and_order(
+      "JPEG", "\xFF\xD8", [](const Image& v, int q) { return codec::encode_jpeg(v, q); }, codec::decode_jpeg);
 }
 
 // Counts JPEG markers FF xx in the entropy-coded data too (stuffed FF 00 bytes are not markers).
@@ -239,17 +247,7 @@ TEST(Jpeg, SmallImagesAreOneStripWhateverTheThreads) {
 }
 
 TEST(Webp, DecodesWithinThePsnrBoundAndQualityOrdersIt) {
-  Image view = test::hills_view(320, 180);
-  auto at = [&](int q) {
-    auto bytes = codec::encode_webp(view, q);
-    EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 4), "RIFF");
-    return codec::psnr(view, codec::decode_webp(bytes.data(), bytes.size()));
-  };
-  double p85 = at(85), p30 = at(30), p100 = at(100);
-  std::printf("WebP PSNR q30 %.1f q85 %.1f q100 %.1f dB\n", p30, p85, p100);
-  EXPECT_GE(p85, 29.0);
-  EXPECT_GT(p100, p85);
-  EXPECT_GT(p85, p30);
+  expect_psnr_bound_and_order("WebP", "RIFF", codec::encode_webp, codec::decode_webp);
 }
 
 TEST(Formats, NamesExtensionsAndAcceptNegotiation) {
