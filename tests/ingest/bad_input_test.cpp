@@ -156,33 +156,22 @@ TEST_F(BadInput, ExistingDatasetWithoutForce) {
 
 TEST_F(BadInput, OptionsOutsideTheirDomain) {
   const std::string dem = good_dem();
-  auto o = options(dem);
-  o.bits = 12;
-  expect_error(o, "--bits");
-  o = options(dem);
-  o.tile = 8;
-  expect_error(o, "--tile");
-  o = options(dem);
-  o.altitude = 0;
-  expect_error(o, "--altitude");
-  o = options(dem);
-  o.altitude = 91;
-  expect_error(o, "--altitude");
-  o = options(dem);
-  o.z_factor = -1;
-  expect_error(o, "--z-factor");
-  o = options(dem);
-  o.exaggeration = 0;
-  expect_error(o, "--exaggeration");
-  o = options(dem);
-  o.target_crs = "EPSG:999999";
-  expect_error(o, "--target-crs");
-  o = options(dem);
-  o.target_crs = "EPSG:4326";  // geographic: not a metric grid
-  expect_error(o, "--target-crs");
-  o = options(dem);
-  o.color = voxel::ColorMode::imagery;
-  expect_error(o, "--color");
+  using Options = voxel::IngestOptions;
+  const std::pair<void (*)(Options&), const char*> cases[] = {
+      {[](Options& o) { o.bits = 12; }, "--bits"},
+      {[](Options& o) { o.tile = 8; }, "--tile"},
+      {[](Options& o) { o.altitude = 0; }, "--altitude"},
+      {[](Options& o) { o.altitude = 91; }, "--altitude"},
+      {[](Options& o) { o.z_factor = -1; }, "--z-factor"},
+      {[](Options& o) { o.exaggeration = 0; }, "--exaggeration"},
+      {[](Options& o) { o.target_crs = "EPSG:999999"; }, "--target-crs"},
+      {[](Options& o) { o.target_crs = "EPSG:4326"; }, "--target-crs"},  // geographic: not a metric grid
+      {[](Options& o) { o.color = voxel::ColorMode::imagery; }, "--color"}};
+  for (const auto& [change, flag] : cases) {
+    auto o = options(dem);
+    change(o);
+    expect_error(o, flag);
+  }
   expect_no_dataset("ds");
 }
 
