@@ -67,6 +67,14 @@ void expect_same_tiles(const std::vector<std::shared_ptr<const Tile>>& a,
 
 std::shared_ptr<Terrain> open(const std::string& dir) { return open_dataset(dir, std::make_shared<TileCache>()); }
 
+// A store's counts after reading all `n` slots once, one of them scribbled on: that one found
+// bad, made again and written back, every other one read from the store.
+void expect_one_repair(const TileStoreStats& s, std::size_t n) {
+  EXPECT_EQ(s.repairs, 1u);
+  EXPECT_EQ(s.fills, 1u);
+  EXPECT_EQ(s.hits, n - 1);
+}
+
 // Overwrites `n` bytes at `offset` of a file with 0xA5.
 void scribble(const std::string& path, std::uint64_t offset, int n) {
   int fd = ::open(path.c_str(), O_RDWR);
@@ -115,10 +123,7 @@ TEST(TileStore, ACorruptTileIsDecodedAgainAndRewritten) {
   scribble(ds + "/.tilestore/L0.tiles", 4096 + 4096 + 1000, 64);
   auto repaired = open(ds);
   expect_same_tiles(truth, all_tiles(repaired));
-  TileStoreStats s = tile_store_stats(*repaired);
-  EXPECT_EQ(s.repairs, 1u);
-  EXPECT_EQ(s.fills, 1u);
-  EXPECT_EQ(s.hits, truth.size() - 1);
+  expect_one_repair(tile_store_stats(*repaired), truth.size());
   auto again = open(ds);
   all_tiles(again);
   EXPECT_EQ(tile_store_stats(*again).repairs, 0u);
@@ -215,10 +220,7 @@ TEST(TexelStore, ACorruptSlotIsPackedAgainAndRewritten) {
   auto repaired = open(ds);
   const TexelMap map = default_map(*repaired);
   expect_packed(truth, all_texels(repaired, map), map);
-  TileStoreStats s = texel_store_stats(*repaired);
-  EXPECT_EQ(s.repairs, 1u);
-  EXPECT_EQ(s.fills, 1u);
-  EXPECT_EQ(s.hits, truth.size() - 1);
+  expect_one_repair(texel_store_stats(*repaired), truth.size());
   auto again = open(ds);
   all_texels(again, map);
   EXPECT_EQ(texel_store_stats(*again).repairs, 0u);
