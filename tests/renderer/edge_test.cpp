@@ -71,15 +71,13 @@ void expect_block(const Terrain& t, const Scene& scene, double base_m, const std
 
 TEST(MapEdge, SeenFromOutsideTheWallsStopAtTheLowestHeight) {
   auto t = hills(false);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   expect_block(*t, scene, t->info().min_m, "no water");
 }
 
 TEST(MapEdge, WithWaterTheWallsStopAtTheSeaLevel) {
   auto t = hills(false);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   scene.sea_level = 20;  // above the lowest height (about 5 m)
   ASSERT_LT(t->info().min_m, 19);
   expect_block(*t, scene, 20, "sea 20 m");
@@ -89,8 +87,7 @@ TEST(MapEdge, WithWaterTheWallsStopAtTheSeaLevel) {
 // the base), and a view that does not reach the edge is the periodic map's, byte for byte.
 TEST(MapEdge, AViewFromOverTheMapIsUnchanged) {
   auto bounded = hills(false), periodic = hills(true);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   // 90 cells deep at most (fov 60: 104 cells to the image's edges) from the centre: inside the map.
   const Camera c{.x = 128,
                  .y = 128,
@@ -126,8 +123,7 @@ TEST(MapEdge, ReferenceAgreesWithTheRayOracleFromOutside) {
   c.height = 40;
   const oracle::Cam oc{c.x, c.y, c.z, c.heading_deg, c.pitch_deg, c.fov_deg, c.width, c.height, c.near, c.distance};
   const auto hits = oracle::trace(f, oc);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   Quality q = quality_preset("reference");
   q.supersample = 1;  // one ray per pixel centre, as the oracle traces
   const Image img = render(*t, c, scene, q).image;
@@ -169,8 +165,7 @@ TEST(MapEdge, TheWideAndScalarLoopsAndCullingGiveTheSameBytesFromOutside) {
 // not sky, in every preset and in `reference`; without water they stay sky.
 TEST(MapEdge, WithWaterTheSeaGoesOnBelowTheBase) {
   auto t = hills(false);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   scene.sea_level = 20;
   const Camera c = outside_camera();
   const double base_row = View(c).row_of(20, c.z, kWallDepth);
@@ -191,8 +186,7 @@ TEST(MapEdge, WithWaterTheSeaGoesOnBelowTheBase) {
 // the edge (75 m at most) go on down to the sea beyond it within the draw distance.
 TEST(MapEdge, WithWaterTheSeaGoesOnBeyondTheFarEdge) {
   auto t = hills(false);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   scene.sea_level = 20;
   const Camera c{.x = 200,
                  .y = 128,

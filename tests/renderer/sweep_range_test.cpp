@@ -74,8 +74,7 @@ void expect_clean(const RenderOutput& out, const std::string& what) {
 }
 
 RenderOutput render_with_depth(const Terrain& t, const Camera& c, const Quality& q) {
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   RenderOptions o;
   o.want_depth = true;
   return render(t, c, scene, q, o);

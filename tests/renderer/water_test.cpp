@@ -50,8 +50,7 @@ bool is_red(const std::uint8_t* p) { return p[0] > p[1] + 50 && p[0] > p[2] + 50
 // (tall), it does not.
 TEST(Nodata, ShowsTheSkyThroughAHoleInEveryPreset) {
   auto plain = holed_terrain(false, -1), holed = holed_terrain(false, kHole);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   const Camera c = north_camera();
   View v(c);
   for (const std::string name : kPresets) {
@@ -75,8 +74,7 @@ TEST(Nodata, ShowsTheSkyThroughAHoleInEveryPreset) {
 // the contract puts it (y = 109.5, as the analytic wall test has it); as terrain, it hides it.
 TEST(Nodata, TerrainBehindAHoleIsVisibleInEveryPreset) {
   auto plain = holed_terrain(true, -1), holed = holed_terrain(true, kHole);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   const Camera c = north_camera();
   View v(c);
   const int col = 50;
@@ -100,8 +98,7 @@ TEST(Nodata, TerrainBehindAHoleIsVisibleInEveryPreset) {
 TEST(Nodata, MarkedAsSeaIsWaterAtTheLowestHeightWithoutASeaLevel) {
   auto marked_ptr = holed_terrain(true, kHole, true);
   const Terrain& marked = *marked_ptr;
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   const Camera c = north_camera();
   View v(c);
   ASSERT_EQ(marked.info().min_m, 10);  // the ground's height: the water lies flush with it
@@ -125,8 +122,7 @@ TEST(Nodata, MarkedAsSeaIsWaterAtTheLowestHeightWithoutASeaLevel) {
 // ground at 25 m, in the water colour shaded for 15 m of depth.
 TEST(Water, FlatSeaGivesTheAnalyticRowsAndTheDepthShade) {
   auto terrain = flat_terrain(1024, 1024, 10, true);
-  Scene scene;
-  scene.sky_flat = kSky;
+  Scene scene{.sky_flat = kSky};
   scene.sea_level = 25;
   Camera c;
   c.x = c.y = 512;
