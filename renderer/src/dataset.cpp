@@ -27,6 +27,9 @@ namespace {
 
 constexpr int kMaxDatasetSide = 1 << 24;  // 16.7 M samples a side: tile indices stay in int range
 
+// tile_source_counts()'s, for the whole process.
+std::atomic<std::uint64_t> g_png_decodes{0}, g_tile_store_reads{0}, g_texel_store_reads{0};
+
 const nlohmann::json& need(const nlohmann::json& j, const char* key, const std::string& where,
                            const std::string& source) {
   if (!j.is_object() || !j.contains(key)) throw Error(source, "manifest key '" + where + key + "' is missing");
@@ -247,6 +250,7 @@ class DatasetTerrain final : public Terrain {
       if (p && p->w == std::min(ts, info_.level_width(level) - tx * ts) &&
           p->h == std::min(ts, info_.level_height(level) - ty * ts)) {
         ++loaded_;
+        ++g_texel_store_reads;
         return p;
       }
       auto packed = std::make_shared<const PackedTile>(pack_tile(*tile(level, tx, ty), map));
@@ -283,6 +287,7 @@ class DatasetTerrain final : public Terrain {
       auto t = std::make_shared<Tile>();
       if (fast->read(tx, ty, *t) && t->w == w && t->h == h) {
         ++loaded_;
+        ++g_tile_store_reads;
         return t;
       }
     }
@@ -304,6 +309,7 @@ class DatasetTerrain final : public Terrain {
     const FileIdentity height_id = file_identity(height_fd.get(), hp), color_id = file_identity(color_fd.get(), cp);
     const TileFailures::Key key{level, tx, ty};
     if (auto known = failures_.find(key, height_id, color_id)) throw *known;
+    ++g_png_decodes;  // counted when attempted: a tile that fails to decode was still read
     try {
       const auto expect = std::to_string(w) + "x" + std::to_string(h);
       auto check_header = [&](int fd, const std::string& path, bool grey) {
@@ -364,6 +370,10 @@ TileStoreStats fill_tile_store(const std::string& dataset_dir, int threads) {
   DatasetTerrain terrain(dataset_dir, std::make_shared<TileCache>(1));
   terrain.fill_store(threads);
   return terrain.store_stats();
+}
+
+TileSourceCounts tile_source_counts() {
+  return {g_png_decodes.load(), g_tile_store_reads.load(), g_texel_store_reads.load()};
 }
 
 std::shared_ptr<Terrain> open_dataset(const std::string& dataset_dir, std::shared_ptr<TileCache> cache) {

@@ -1,5 +1,6 @@
 #include "voxel/render/render.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include "voxel/core/number_text.hpp"
 #include "voxel/core/thread_pool.hpp"
 #include "voxel/render/params.hpp"
+#include "voxel/render/texel.hpp"
 
 namespace voxel {
 
@@ -177,20 +179,49 @@ double terrain_height_cells(const Terrain& terrain, double x, double y, double e
     x = wrap_coordinate(x, info.width);
     y = wrap_coordinate(y, info.height);
   }
-  // A one-pixel camera looking at the point pins exactly the tiles around it.
-  Camera c;
-  c.x = x;
-  c.y = y;
-  c.width = 1;
-  c.height = 1;
-  c.distance = 1;
-  Quality q;
-  q.lod_bias = -1e9;
-  View view(c);
-  PinnedView pinned(terrain, c, view, q, exaggeration, 1);
-  pinned.pin_tiles();
-  double z, rgb[3];
-  return pinned.exact(x, y, z, rgb) ? z : NAN;
+  if (info.nodata_is_sea) {
+    // Nodata as sea packs to the sea code, which a real sample may hold too: the decoded tiles
+    // tell them apart (exact() puts the point at the sea when a corner is nodata).
+    Camera c;
+    c.x = x;
+    c.y = y;
+    c.width = 1;
+    c.height = 1;
+    c.distance = 1;
+    Quality q;
+    q.lod_bias = -1e9;
+    View view(c);
+    PinnedView pinned(terrain, c, view, q, exaggeration, 1);
+    pinned.pin_tiles();
+    double z, rgb[3];
+    return pinned.exact(x, y, z, rgb) ? z : NAN;
+  }
+  if (!info.periodic && (x < 0 || y < 0 || x >= info.width || y >= info.height)) return NAN;
+  // The bilinear surface of PinnedView::exact() over level 0, read from the packed texels under
+  // the default map (a view without a sea level): a dataset's texel store answers them, so a
+  // fresh server's ground probe (alt_ref=agl) decodes no PNG. Their codes are the tiles' codes
+  // as floats (exact), void nodata as kNoTerrainCode (no ground there).
+  const TexelMap map = texel_map(info, std::nullopt, Scene{}.water);
+  const double u = x - 0.5, v = y - 0.5;
+  const double fu = std::floor(u), fv = std::floor(v);
+  const std::int64_t i0 = std::int64_t(fu), j0 = std::int64_t(fv);
+  const double ax = u - fu, ay = v - fv;
+  auto index = [&](std::int64_t i, std::int64_t n) {
+    return info.periodic ? int(((i % n) + n) % n) : int(std::clamp<std::int64_t>(i, 0, n - 1));
+  };
+  const int ts = info.tile_size;
+  double code[4];
+  for (int c = 0; c < 4; ++c) {
+    const int i = index(i0 + (c & 1), info.width), j = index(j0 + (c >> 1), info.height);
+    const auto tile = terrain.texels(0, i / ts, j / ts, map);
+    const float k = tile->texel[std::size_t(j % ts) * std::size_t(tile->w) + std::size_t(i % ts)].code;
+    if (k == kNoTerrainCode) return NAN;
+    code[c] = k;
+  }
+  const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+  const double z_scale = info.scale * exaggeration / info.cell_size_m;
+  const double z_offset = info.offset * exaggeration / info.cell_size_m;
+  return z_offset + z_scale * (w[0] * code[0] + w[1] * code[1] + w[2] * code[2] + w[3] * code[3]);
 }
 
 }  // namespace voxel

@@ -100,10 +100,12 @@ std::string Catalog::shown_path(const std::string& path) const {
 
 namespace {
 
-// Calls on_link(path) for every symlink under the folder open as `dir` (consumed), not following
-// links; returns 0, or the errno of a folder that could not be listed. readdir's entry types, no
-// stat and no path per entry: a 16384^2 dataset's 11 000 tiles in ~2.5 ms
-// (recursive_directory_iterator took ~6 ms of a fresh server's first view).
+// Calls on_link(path) for every symlink among the entries of the folder open as `dir` (consumed),
+// not below them; returns 0, or the errno of a folder that could not be listed. One folder only:
+// the dataset's tiles are opened component by component without following links
+// (dataset_file.hpp), so a link at any depth below the dataset's own entries is refused when a
+// tile under it is read, and opening a dataset costs the same whatever its number of tiles
+// (no listing of its level folders: test ServerScale.OpeningADatasetOf100000TilesTouchesNoTileFolder).
 int each_symlink(int dir, const fs::path& path, const std::function<void(const fs::path&)>& on_link) {
   std::unique_ptr<DIR, int (*)(DIR*)> d(::fdopendir(dir), ::closedir);
   if (!d) {
@@ -121,23 +123,17 @@ int each_symlink(int dir, const fs::path& path, const std::function<void(const f
     if (type == DT_UNKNOWN) {  // file systems without entry types
       struct stat st {};
       if (::fstatat(::dirfd(d.get()), e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0) return errno;
-      type = S_ISLNK(st.st_mode) ? DT_LNK : S_ISDIR(st.st_mode) ? DT_DIR : DT_REG;
+      type = S_ISLNK(st.st_mode) ? DT_LNK : DT_REG;
     }
-    if (type == DT_LNK) {
-      on_link(path / e->d_name);
-    } else if (type == DT_DIR) {
-      const int sub = ::openat(::dirfd(d.get()), e->d_name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-      if (sub < 0) return errno;
-      if (int err = each_symlink(sub, path / e->d_name, on_link)) return err;
-    }
+    if (type == DT_LNK) on_link(path / e->d_name);
   }
 }
 
 }  // namespace
 
 std::shared_ptr<const DatasetEntry> Catalog::open_folder(const std::string& name, const fs::path& dir) {
-  // A symlink inside the dataset (a tile, a level folder) must not lead outside the datasets
-  // folder: the server would read and serve any file the process can.
+  // A symlink among the dataset's entries (a level folder, the manifest, .tilestore) must not lead
+  // outside the datasets folder: the server would read, serve or write any file the process can.
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);  // the folder itself may be a link
   const int err = fd < 0 ? errno : each_symlink(fd, dir, [&](const fs::path& link) {
     if (!inside_folder(link)) throw Error(shown_path(link.string()), "is a symlink to outside the datasets folder");

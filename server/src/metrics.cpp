@@ -135,6 +135,11 @@ std::string Metrics::prometheus_text(const GaugeValues& g) const {
   sample(out, "voxel_tile_cache_budget_bytes", "", double(g.cache.budget));
   header(out, "voxel_tile_cache_entries", "gauge", "Tiles held by the cache.");
   sample(out, "voxel_tile_cache_entries", "", double(g.cache.entries));
+  header(out, "voxel_tile_png_decodes_total", "counter", "Dataset tiles decoded from their PNG files.");
+  sample(out, "voxel_tile_png_decodes_total", "", double(g.tiles_read.png_decodes));
+  header(out, "voxel_tile_store_reads_total", "counter", "Dataset tiles read from a fast store instead of PNGs.");
+  sample(out, "voxel_tile_store_reads_total", label("store", "texels"), double(g.tiles_read.texel_store_reads));
+  sample(out, "voxel_tile_store_reads_total", label("store", "tiles"), double(g.tiles_read.tile_store_reads));
   return out;
 }
 

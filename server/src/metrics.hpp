@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "voxel/render/dataset.hpp"
 #include "voxel/render/tile_cache.hpp"
 
 namespace voxel::server {
@@ -33,6 +34,7 @@ struct GaugeValues {
   int renders_running = 0, renders_waiting = 0;
   bool ready = false;
   TileCacheStats cache;
+  TileSourceCounts tiles_read;
 };
 
 class Metrics {

@@ -28,6 +28,7 @@ void add_ops_routes(Router& router) {
     g.renders_waiting = ctx.gate.waiting() + ctx.interactive.waiting() + ctx.heavy.waiting();
     g.ready = ctx.ready.load();
     g.cache = ctx.cache->stats();
+    g.tiles_read = tile_source_counts();
     res.set_header("Cache-Control", "no-store");
     res.set_content(ctx.metrics.prometheus_text(g), "text/plain; version=0.0.4; charset=utf-8");
   });

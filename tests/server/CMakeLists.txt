@@ -78,3 +78,9 @@ add_executable(test_server_hardening hardening_test.cpp request_framing_test.cpp
 target_link_libraries(test_server_hardening PRIVATE voxel_server_test_support GTest::gtest_main)
 add_dependencies(test_server_hardening voxel)
 gtest_discover_tests(test_server_hardening PROPERTIES LABELS "server;hardening" DISCOVERY_TIMEOUT 60)
+
+# Scale (issue 27): a fresh server's first views read the ingest's store (no PNG decode), and
+# opening a dataset of 100 000 tiles touches no tile folder.
+add_executable(test_server_scale scale_test.cpp)
+target_link_libraries(test_server_scale PRIVATE voxel_server_test_support GTest::gtest_main)
+gtest_discover_tests(test_server_scale PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)

@@ -471,15 +471,34 @@ TEST(Hardening, SymlinksOutOfTheDatasetsFolderAreRefused) {
   EXPECT_EQ(list->body.find("linked"), std::string::npos) << list->body;
   EXPECT_NE(list->body.find("alias"), std::string::npos) << list->body;
   EXPECT_EQ(c.Get("/v1/datasets/linked")->status, 404);
-  // A tile that is a symlink to a file outside (here /etc/passwd) makes the dataset unusable.
-  const std::string tile = voxel::tile_path(s.dir / "datasets/hills", 0, 0, 0, true);
-  fs::remove(tile);
-  fs::create_symlink("/etc/passwd", tile);
+  // A level folder that is a symlink to a folder outside makes the dataset unusable.
+  fs::rename(s.dir / "datasets/hills/L1", s.dir / "datasets/hills-L1");
+  fs::create_directory_symlink(outside / "elsewhere/L1", s.dir / "datasets/hills/L1");
   std::ofstream(s.dir / "datasets/hills/manifest.json", std::ios::app) << " ";  // reopened on change
   auto r = c.Get("/v1/datasets/hills");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 500) << r->body;
   EXPECT_NE(r->body.find("symlink to outside"), std::string::npos) << r->body;
+  EXPECT_EQ(r->body.find(s.dir.path()), std::string::npos) << r->body;
+  fs::remove(s.dir / "datasets/hills/L1");
+  fs::rename(s.dir / "datasets/hills-L1", s.dir / "datasets/hills/L1");
+  // Tiles that are symlinks to a file outside (here /etc/passwd) are never followed: opening the
+  // dataset lists no level folder (its cost does not grow with its tiles), and the view that
+  // needs the tile is refused naming it.
+  for (int level : {0, 1})
+    for (auto& f : fs::directory_iterator(s.dir / ("datasets/hills/L" + std::to_string(level) + "/color"))) {
+      fs::remove(f.path());
+      fs::create_symlink("/etc/passwd", f.path());
+    }
+  fs::remove_all(s.dir / "datasets/hills/.tilestore");  // the view must read the tile's PNGs
+  std::ofstream(s.dir / "datasets/hills/manifest.json", std::ios::app) << " ";
+  ASSERT_EQ(c.Get("/v1/datasets/hills")->status, 200);
+  r = c.Get(kWideView);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 500) << r->body;
+  EXPECT_NE(r->body.find("file hills/L"), std::string::npos) << r->body;
+  EXPECT_NE(r->body.find("symbolic link"), std::string::npos) << r->body;
+  EXPECT_EQ(r->body.find("root:"), std::string::npos) << r->body;
   EXPECT_EQ(r->body.find(s.dir.path()), std::string::npos) << r->body;
 }
 

@@ -58,4 +58,11 @@ TileStoreStats tile_store_stats(const Terrain& terrain);
 TileStoreStats texel_store_stats(const Terrain& terrain);
 TileStoreStats fill_tile_store(const std::string& dataset_dir, int threads = 0);
 
+// Where this process's dataset tiles came from, over every dataset it opened (a server's /metrics):
+// tiles decoded from their PNGs, read from the decoded-tile store, read from the texel store.
+struct TileSourceCounts {
+  std::uint64_t png_decodes = 0, tile_store_reads = 0, texel_store_reads = 0;
+};
+TileSourceCounts tile_source_counts();
+
 }  // namespace voxel
