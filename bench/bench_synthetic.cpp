@@ -80,7 +80,7 @@ void write_tile(DatasetWriter& writer, const TerrainInfo& info, int level, int t
 
 }  // namespace
 
-SyntheticInfo make_synthetic_dataset(const std::string& dir, int side) {
+SyntheticInfo make_synthetic_dataset(const std::string& dir, int side, bool texel_store) {
   SyntheticInfo s;
   s.dir = dir;
   s.side = side;
@@ -109,6 +109,7 @@ SyntheticInfo make_synthetic_dataset(const std::string& dir, int side) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   DatasetWriter writer(dir, m, true);
+  if (texel_store) writer.write_texel_store(m);
   struct Job {
     int level, tx, ty;
   };

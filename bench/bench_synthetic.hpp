@@ -15,7 +15,9 @@ struct SyntheticInfo {
 };
 
 // Writes <dir> (side x side samples, tile 256, 16-bit, 1 m cells) unless a dataset of that side is
-// already there. Uses every core.
-SyntheticInfo make_synthetic_dataset(const std::string& dir, int side);
+// already there. Uses every core. With `texel_store` the dataset's texel store is written with its
+// tiles, as ingest writes it (DatasetWriter::write_texel_store), so that its first views read no
+// PNG; a dataset reused keeps the store it has.
+SyntheticInfo make_synthetic_dataset(const std::string& dir, int side, bool texel_store = false);
 
 }  // namespace voxel::bench

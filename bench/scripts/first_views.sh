@@ -29,7 +29,7 @@ if [[ ! -f "$data/datasets/lyb8192/manifest.json" ]]; then
   gdal_translate -q -of VRT -srcwin 0 0 8192 8192 "$data/mosaic.vrt" "$data/dem8192.vrt"
   mkdir -p "$data/datasets"
   t0=$(date +%s.%N)
-  "$build/app/voxel" ingest "$data/dem8192.vrt" --out "$data/datasets/lyb8192" --force -q
+  "$build/app/voxel" ingest "$data/dem8192.vrt" --out "$data/datasets/lyb8192" --allow-vrt-sources --force -q
   echo "ingested 8192^2 in $(echo "$(date +%s.%N) - $t0" | bc -l | xargs printf '%.1f') s" >&2
 fi
 
