@@ -9,21 +9,22 @@ set -euo pipefail
 bench=bench_big_mosaic
 # shellcheck source=ingest_bench_setup.sh
 source "$(dirname "$0")/ingest_bench_setup.sh" "$@"
+# The VRT lies in the scratch folder, its source elsewhere: --allow-vrt-sources at every step.
 nx="${NX:-4}" ny="${NY:-2}" parts="${PARTS:-4}" part="${PART:-0}"
 vrt="$scratch/mosaic_${nx}x${ny}.vrt"
 python3 "$here/make_mosaic_vrt.py" "$src" "$nx" "$ny" "$vrt" >&2
 out="$scratch/mosaic"
 rm -rf "$out" "$scratch/.mosaic.parts"
 printf '%-28s %10s %10s\n' "step" "seconds" "RSS MiB"
-read -r t r < <(measure "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --plan)
+read -r t r < <(measure "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --allow-vrt-sources --plan)
 printf '%-28s %10s %10s\n' "plan" "$t" "$r"
-read -r t r < <(measure "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --part "$part" -q)
+read -r t r < <(measure "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --allow-vrt-sources --part "$part" -q)
 printf '%-28s %10s %10s\n' "part $part of $parts" "$t" "$r"
 if [[ "${ALL:-0}" == 1 ]]; then
   for ((k = 0; k < parts; ++k)); do
-    [[ $k == "$part" ]] || "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --part "$k" -q
+    [[ $k == "$part" ]] || "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --allow-vrt-sources --part "$k" -q
   done
-  read -r t r < <(measure "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --finish -q)
+  read -r t r < <(measure "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --allow-vrt-sources --finish -q)
   printf '%-28s %10s %10s\n' "finish" "$t" "$r"
   echo "dataset: $(du -sb "$out" | cut -f1) bytes"
 fi

@@ -26,7 +26,9 @@ for bin in munged mungekey slurmctld slurmd sbatch squeue scontrol scancel sinfo
 done
 
 readonly WAIT_NODE_S=60  # slurmd registers in about a second; a node not idle by then is broken
-readonly WAIT_JOBS_S=240 # the test's parts take seconds each; bounded so that a hang fails
+# The test's parts take seconds each; bounded so that a hang fails (a benchmark's bigger input
+# sets VOXEL_SLURM_WAIT_S: bench/scripts/bench_slurm_vs_one.sh).
+readonly WAIT_JOBS_S=${VOXEL_SLURM_WAIT_S:-240}
 # munged refuses a socket folder without execute permission for all, and a key folder writable by
 # anyone but its owner: the folder is made here with known modes, not under the caller's.
 dir=$(mktemp -d "${TMPDIR:-/tmp}/voxel_slurm.XXXXXX")
@@ -148,6 +150,7 @@ wait_for "node $node idle" "$WAIT_NODE_S" node_idle
 # The shipped script as shipped; only its resources are fitted to the test's two-CPU node, one
 # CPU a part so that two parts run at once. The finish is the recipe's dependent job.
 export VOXEL=$voxel
+submitted=$(date +%s.%N)
 array=$(sbatch --parsable --array="0-$((parts - 1))" --cpus-per-task=1 --mem=256M \
   --output="$dir/log/part-%a.log" "$sbatch_script" "$dem" "$out" "$parts" "$@")
 finish_cmd=$(printf '%q ' "$voxel" ingest "$dem" --out "$out" --parts "$parts" --finish "$@")
@@ -158,6 +161,8 @@ echo "submitted array $array (parts 0-$((parts - 1))) and finish $finish"
 # Finished jobs stay in slurmctld's memory for MinJobAge (300 s): their states are read there.
 no_jobs() { [[ -z $(squeue -h -o %i) ]]; }
 wait_for "the jobs' end" "$WAIT_JOBS_S" no_jobs
+# Polled every 0.5 s (wait_for): the figure is up to that late.
+echo "slurm: jobs took $(awk -v a="$submitted" -v b="$(date +%s.%N)" 'BEGIN {printf "%.2f", b - a}') s from submission to the finish's end"
 scontrol show job -o | tr ' ' '\n' | grep -E '^(JobId|ArrayTaskId|JobState|ExitCode|NodeList)=' |
   paste -s -d ' ' | sed 's/ JobId=/\nJobId=/g'
 done_parts=$(grep -c 'JobState=COMPLETED .*ExitCode=0:0' <<<"$(scontrol show job -o "$array")" || true)
