@@ -135,6 +135,11 @@ std::string Metrics::prometheus_text(const GaugeValues& g) const {
   single(out, "voxel_tile_cache_bytes", "gauge", "Bytes of decoded tiles held by the cache.", double(g.cache.bytes));
   single(out, "voxel_tile_cache_budget_bytes", "gauge", "Tile cache memory budget.", double(g.cache.budget));
   single(out, "voxel_tile_cache_entries", "gauge", "Tiles held by the cache.", double(g.cache.entries));
+  single(out, "voxel_tile_png_decodes_total", "counter", "Dataset tiles decoded from their PNG files.",
+         double(g.tiles_read.png_decodes));
+  header(out, "voxel_tile_store_reads_total", "counter", "Dataset tiles read from a fast store instead of PNGs.");
+  sample(out, "voxel_tile_store_reads_total", label("store", "texels"), double(g.tiles_read.texel_store_reads));
+  sample(out, "voxel_tile_store_reads_total", label("store", "tiles"), double(g.tiles_read.tile_store_reads));
   return out;
 }
 
