@@ -161,6 +161,7 @@ class FrontStreamHandle {
   virtual ~FrontStreamHandle() = default;
   virtual bool client_gone() const = 0;
   bool close_after = false;
+  bool write_failed = false;  // a write returned -1 (set once, never cleared for this request)
 };
 
 namespace {
@@ -194,11 +195,11 @@ class FrontServer::ConnStream : public httplib::Stream, public FrontStreamHandle
       if (n > 0) {
         sent += std::size_t(n);
       } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-        if (!wait_fd(c_.fd, POLLOUT, limits_.write_ms)) return -1;
+        if (!wait_fd(c_.fd, POLLOUT, limits_.write_ms)) return write_failed = true, -1;
       } else if (n < 0 && errno == EINTR) {
         continue;
       } else {
-        peer_gone = true;
+        peer_gone = write_failed = true;
         return -1;
       }
     }
@@ -258,6 +259,7 @@ class FrontServer::ConnStream : public httplib::Stream, public FrontStreamHandle
 };
 
 bool current_client_gone() { return current_stream && current_stream->client_gone(); }
+bool current_response_write_failed() { return current_stream && current_stream->write_failed; }
 
 FrontServer::FrontServer(FrontLimits limits) : limits_(limits), cap_(limits.max_connections) {
   if (::pipe2(wake_fds_, O_NONBLOCK | O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");

@@ -145,5 +145,9 @@ class FrontServer : public httplib::Server {
 // connection). Long work (flyover planning and frames) polls it to stop early. False when the
 // thread is not serving a request.
 bool current_client_gone();
+// Whether a write of the response on this thread has failed (the client gone, or a write over
+// write_ms) since its request began. A streamed response is whole when done() was called and
+// this is false. False when the thread is not serving a request.
+bool current_response_write_failed();
 
 }  // namespace voxel::server

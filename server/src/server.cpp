@@ -181,9 +181,10 @@ struct RenderServer::Impl {
       const bool ok = inner(offset, length, sink);
       sink.done = done;
       if (ok && !finished) return true;  // more chunks to come
-      // Whole: done() was called and the last chunk could be written (a write to a gone client
-      // fails, and is_writable says so).
-      const bool whole = ok && (!sink.is_writable || sink.is_writable());
+      // Whole: done() was called and every write, the last chunk's too, succeeded. Not asked
+      // of is_writable(): a client that has read the last chunk may close at once, and the
+      // socket then looks gone, so a whole stream was counted 499 when the client was quick.
+      const bool whole = ok && !current_response_write_failed();
       const int cut = stream_cut_status()     ? stream_cut_status()
                       : ctx.cut_streams       ? 503
                       : current_client_gone() ? 499

@@ -53,13 +53,15 @@ std::string reference_spec(int frames, int width, int height) {
     "keyframes": [{"t": 0, "x": 10, "y": 10, "alt": 300, "pitch": -10}, {"t": 1, "x": 900, "y": 700, "alt": 300, "pitch": -10}]})";
 }
 
+std::string flyover_request(const std::string& spec) {
+  return "POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: " +
+         std::to_string(spec.size()) + "\r\n\r\n" + spec;
+}
+
 // Starts the flyover on `r` and waits for its response head (the stream has begun).
 void start_flyover(Raw& r, const std::string& spec) {
   ASSERT_TRUE(r.connected());
-  ASSERT_TRUE(
-      r.send_text("POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                  "Content-Length: " +
-                  std::to_string(spec.size()) + "\r\n\r\n" + spec));
+  ASSERT_TRUE(r.send_text(flyover_request(spec)));
   const std::string head = r.read_head(voxel::test::kEventTimeout);
   ASSERT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << head.substr(0, 300);
 }
@@ -139,7 +141,22 @@ TEST(Hardening, ACutFlyoverIsCountedAsCutInMetrics) {
   }  // the client leaves mid-frame
   EXPECT_TRUE(voxel::test::wait_until([&] { return s.metric(gone) == 1; })) << s.metric(gone);
   EXPECT_EQ(s.metric(ok), -1);
-  // (A whole stream's 200 is not checked here: under load it was sometimes not counted within
-  // the wait, in Release and ASan builds alike; a race of the stream's end with the client's
-  // close, open in issue 31's note.)
+  // Whole streams are counted 200 even when their clients close the moment the last chunk has
+  // arrived: the server counts after writing that chunk, and once asked whether the socket was
+  // still writable, which a quick client had closed by then (counted 499, some of the time;
+  // 20 clients make that likely).
+  const std::string fast =
+      R"({"frame_count": 2, "render": {"width": 32, "height": 24, "quality": "fast", "distance": 300},
+    "keyframes": [{"t": 0, "x": 10, "y": 10, "alt": 300, "pitch": -10}, {"t": 1, "x": 20, "y": 10, "alt": 300, "pitch": -10}]})";
+  constexpr int kWhole = 20;
+  const std::string last_chunk = "\r\n0\r\n\r\n";
+  for (int i = 0; i < kWhole; ++i) {
+    Raw r(s.port());
+    ASSERT_TRUE(r.send_text(flyover_request(fast)));
+    const std::string all = r.read_until_text(last_chunk, voxel::test::kEventTimeout);
+    ASSERT_EQ(all.rfind("HTTP/1.1 200", 0), 0u) << all.substr(0, 300);
+    ASSERT_TRUE(all.size() > last_chunk.size() && all.ends_with(last_chunk)) << "stream " << i << " did not end whole";
+  }  // each client closes as soon as its last chunk has arrived
+  EXPECT_TRUE(voxel::test::wait_until([&] { return s.metric(ok) == kWhole; }))
+      << s.metric(ok) << " of " << kWhole << " whole streams counted 200 (499: " << s.metric(gone) - 1 << ")";
 }

@@ -68,6 +68,23 @@ class Raw {
     }
     return out;
   }
+  // Reads until `marker` has arrived, the server closes, or the timeout passes.
+  std::string read_until_text(const std::string& marker, std::chrono::milliseconds timeout) {
+    std::string out;
+    auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end && out.find(marker) == std::string::npos) {
+      pollfd p{fd_, POLLIN, 0};
+      if (poll(&p, 1, 50) <= 0) continue;
+      char buf[8192];
+      ssize_t n = recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) {
+        closed_ = true;
+        break;
+      }
+      out.append(buf, std::size_t(n));
+    }
+    return out;
+  }
   bool closed_by_server() const { return closed_; }
   static int count(const std::string& s, const std::string& what) {
     int n = 0;
