@@ -24,6 +24,7 @@ configure_file(src/maplibre_bundle.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/maplibre_b
 add_library(voxel_server
   src/server.cpp
   src/http_front.cpp
+  src/chunked_body.cpp
   src/descriptor_budget.cpp
   src/memory_budget.cpp
   src/listen_urls.cpp

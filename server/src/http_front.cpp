@@ -16,6 +16,7 @@
 #include <optional>
 #include <string_view>
 
+#include "chunked_body.hpp"
 #include "http_error.hpp"
 
 namespace voxel::server {
@@ -139,7 +140,11 @@ struct FrontServer::Conn {
   std::size_t head_len = 0;  // of the whole head at `pos` (when ready)
   std::uint64_t content_length = 0;
   bool has_body = false;
-  bool body_wait = false;  // head ready, its body arriving in the poll thread (length reserved)
+  bool chunked = false;
+  std::size_t chunk_at = 0;  // chunked: the scan's offset in the body (chunked_body.hpp)
+  bool body_wait = false;    // head ready, its body arriving in the poll thread (`reserved` bytes)
+  std::int64_t reserved = 0;
+  Clock::time_point body_start;  // the body began to wait in the poll thread
   Clock::time_point deadline;
   Clock::time_point waiting_since;  // entered the poll set (accepted, or given back by a worker)
   bool head_started = false;        // a byte of the next head has arrived
@@ -507,6 +512,8 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   }
   c.content_length = length.value_or(0);
   c.has_body = chunked || c.content_length > 0;
+  c.chunked = chunked;
+  c.chunk_at = 0;
   if (!honour_range)  // the head without its Range lines: httplib then serves the whole body
     for (auto it = ranges.rbegin(); it != ranges.rend(); ++it) {
       c.in.erase(c.pos + it->first, it->second);
@@ -515,27 +522,52 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   return HeadState::Ready;
 }
 
-bool FrontServer::body_complete(const Conn& c) const {
-  return !c.has_body || c.unread() >= c.head_len + c.content_length;
+ChunkedScan FrontServer::body_state(Conn& c) {
+  if (!c.has_body) return ChunkedScan::Whole;
+  if (!c.chunked) return c.unread() >= c.head_len + c.content_length ? ChunkedScan::Whole : ChunkedScan::More;
+  return scan_chunked(std::string_view(c.in).substr(c.pos + c.head_len), c.chunk_at);
+}
+
+bool FrontServer::body_complete(Conn& c) { return body_state(c) == ChunkedScan::Whole; }
+
+Clock::time_point FrontServer::body_deadline(const Conn& c) const {
+  // Content-Length: the whole length at the rate. Chunked (no length): the bytes so far, so the
+  // deadline moves on as they arrive, at no less than the rate on average.
+  const std::int64_t bytes = c.chunked ? std::int64_t(c.unread() - c.head_len) : std::int64_t(c.content_length);
+  const std::int64_t rate_ms = 1000 + bytes * 1000 / std::max<std::int64_t>(1, limits_.min_body_bytes_per_s);
+  return c.body_start + milliseconds(std::min<std::int64_t>(limits_.body_ms, rate_ms));
+}
+
+void FrontServer::answer_bad_chunking(Conn& c) {
+  answer_early(c, {400, "body",
+                   "malformed chunked body (each chunk size 1 to 15 hex digits with an optional ;extension and "
+                   "CRLF, each chunk's data and the last chunk followed by CRLF, no trailer fields)",
+                   ""});
 }
 
 bool FrontServer::wait_for_body(Conn& c) {
-  // Chunked bodies (no length known) and bodies past the poller's budget go to a worker.
-  if (body_complete(c) || c.content_length == 0 ||
-      buffered_bodies_ + std::int64_t(c.content_length) > limits_.max_buffered_body_bytes)
-    return false;
+  const ChunkedScan state = body_state(c);
+  if (state == ChunkedScan::Bad) {
+    answer_bad_chunking(c);
+    return true;
+  }
+  // A chunked body reserves the most it may take; bodies past the poller's budget go to a worker.
+  const std::int64_t reserve =
+      c.chunked ? limits_.max_body_bytes + std::int64_t(kChunkFraming) : std::int64_t(c.content_length);
+  if (state == ChunkedScan::Whole || buffered_bodies_ + reserve > limits_.max_buffered_body_bytes) return false;
   c.body_wait = true;
-  buffered_bodies_ += std::int64_t(c.content_length);
-  const std::int64_t rate_ms =
-      1000 + std::int64_t(c.content_length) * 1000 / std::max<std::int64_t>(1, limits_.min_body_bytes_per_s);
-  c.deadline = Clock::now() + milliseconds(std::min<std::int64_t>(limits_.body_ms, rate_ms));
+  c.reserved = reserve;
+  buffered_bodies_ += reserve;
+  c.body_start = Clock::now();
+  c.deadline = body_deadline(c);
   return true;
 }
 
 void FrontServer::release_body(Conn& c) {
   if (!c.body_wait) return;
   c.body_wait = false;
-  buffered_bodies_ -= std::int64_t(c.content_length);
+  buffered_bodies_ -= c.reserved;
+  c.reserved = 0;
 }
 
 bool FrontServer::evict_oldest(std::vector<std::unique_ptr<Conn>>& conns) {
@@ -704,8 +736,18 @@ void FrontServer::poll_loop() {
           close_conn(std::move(conns[i]));
         continue;
       }
-      std::size_t room = c.body_wait ? c.head_len + c.content_length - c.unread()
-                                     : limits_.max_head_bytes + 1 - std::min(limits_.max_head_bytes, c.unread()) + 4;
+      std::size_t room =
+          c.body_wait
+              ? std::size_t(std::max<std::int64_t>(0, std::int64_t(c.head_len) + c.reserved - std::int64_t(c.unread())))
+              : limits_.max_head_bytes + 1 - std::min(limits_.max_head_bytes, c.unread()) + 4;
+      if (c.body_wait && room == 0) {  // a chunked body that has not ended within its reservation
+        release_body(c);
+        answer_early(c, {413, "body",
+                         "chunked request body exceeds the server limit max_body_bytes = " +
+                             std::to_string(limits_.max_body_bytes),
+                         ""});
+        continue;
+      }
       ssize_t n = ::recv(c.fd, sink, std::min(sizeof sink, room), MSG_DONTWAIT);
       if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
         release_body(c);
@@ -715,8 +757,16 @@ void FrontServer::poll_loop() {
       if (n < 0) continue;
       c.in.append(sink, std::size_t(n));
       if (c.body_wait) {
-        if (!body_complete(c)) continue;
+        const ChunkedScan state = body_state(c);
+        if (state == ChunkedScan::More) {
+          if (c.chunked) c.deadline = body_deadline(c);
+          continue;
+        }
         release_body(c);
+        if (state == ChunkedScan::Bad) {
+          answer_bad_chunking(c);
+          continue;
+        }
         {
           std::lock_guard lock(mutex_);
           ready_.push_back(std::move(conns[i]));

@@ -14,10 +14,11 @@
 //     files and the oldest such connections close to meet it, or else a spare descriptor is spent
 //     to accept and refuse one connection and accepting pauses for a moment, so a readable
 //     listening socket cannot make the poll thread spin;
-//   - Content-Length over the body limit answered 413 at once, the body never read; a body of
-//     known length waits in the poll thread (no worker) until it is whole, for at most body_ms and
-//     at no less than min_body_bytes_per_s (408 otherwise), up to max_buffered_body_bytes in all
-//     (beyond, a worker reads the rest); a chunked body is read by the worker within body_ms;
+//   - Content-Length over the body limit answered 413 at once, the body never read; a body
+//     waits in the poll thread (no worker) until it is whole, for at most body_ms and at no less
+//     than min_body_bytes_per_s (408 otherwise), up to max_buffered_body_bytes in all (beyond, a
+//     worker reads the rest); a chunked one reserves max_body_bytes and its framing is checked
+//     as it arrives (400 for framing httplib could read differently, 413 past the limit);
 //   - idle keep-alive connections wait in the poll set (no worker) for at most keep_alive_ms;
 //   - pipelined requests: bytes after a request stay buffered and are served in order;
 //   - an error reply that leaves the stream in an unknown state closes the connection.
@@ -34,6 +35,8 @@
 #include <vector>
 
 #include <httplib.h>
+
+#include "chunked_body.hpp"
 
 namespace voxel::server {
 
@@ -108,8 +111,14 @@ class FrontServer : public httplib::Server {
   HeadState check_head(Conn& c);
   // After check_head said Ready: whether the body still has to arrive (then the connection waits
   // in the poll set, its length reserved) or the connection can go to a worker. Poll thread only.
+  // (true also when the body's chunked framing is bad: answered 400, the connection lingering).
   bool wait_for_body(Conn& c);
-  bool body_complete(const Conn& c) const;
+  // Whether the body has arrived whole (More/Whole/Bad: chunked framing is scanned as it comes).
+  ChunkedScan body_state(Conn& c);
+  bool body_complete(Conn& c);
+  // When a body waiting in the poll thread must have arrived (body_ms and min_body_bytes_per_s).
+  std::chrono::steady_clock::time_point body_deadline(const Conn& c) const;
+  void answer_bad_chunking(Conn& c);
   void release_body(Conn& c);
   void serve(std::unique_ptr<Conn> c);
   // Sends the reply, half-closes and marks the connection lingering (its unread input is

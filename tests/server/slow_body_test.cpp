@@ -79,3 +79,79 @@ TEST(Hardening, AWholeBodyArrivingInPiecesIsServed) {
   const std::string head = r.read_head(voxel::test::kEventTimeout);
   EXPECT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << head;
 }
+
+// Chunked bodies (issue 31's third pass): they wait in the poll thread as bodies of known length
+// do, at the same minimum rate, their framing checked as it arrives. Fails on the front that gave
+// a chunked body to a worker at once (60 such connections held the 4 workers for read_s each, in
+// turn: /healthz unanswered within 5 s; 60 / 4 x read_s 2 s = 30 s).
+namespace {
+
+const char* kChunkedHead =
+    "POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+    "Transfer-Encoding: chunked\r\n\r\n";
+
+std::string chunk(const std::string& data) {
+  char size[32];
+  std::snprintf(size, sizeof size, "%zx\r\n", data.size());
+  return size + data + "\r\n";
+}
+
+}  // namespace
+
+TEST(Hardening, SixtySlowChunkedBodiesDoNotStopHealthz) {
+  SlowBodyServer s;
+  std::vector<std::unique_ptr<Raw>> slow;
+  for (int i = 0; i < 60; ++i) {
+    slow.push_back(std::make_unique<Raw>(s.port()));
+    ASSERT_TRUE(slow.back()->send_text(kChunkedHead + chunk("{")));
+  }
+  // 5 s: several times what a probe takes on a loaded machine, a sixth of the old wait.
+  for (int i = 0; i < 3; ++i) {
+    httplib::Client c("127.0.0.1", s.port());
+    c.set_read_timeout(5);
+    auto res = c.Get("/healthz");
+    ASSERT_TRUE(res) << "probe " << i << " unanswered behind 60 slow chunked bodies";
+    EXPECT_EQ(res->status, 200);
+  }
+  // Each gets the front's 408 (one byte, then nothing: below 8192 B/s after the first second).
+  for (auto& r : slow) {
+    const std::string reply = r->read_until(voxel::test::kEventTimeout);
+    EXPECT_EQ(reply.rfind("HTTP/1.1 408", 0), 0u) << reply;
+    EXPECT_NE(reply.find("\"param\":\"body\""), std::string::npos) << reply;
+  }
+}
+
+TEST(Hardening, AChunkedBodyArrivingInPiecesIsServed) {
+  SlowBodyServer s;
+  const std::string spec =
+      R"({"frame_count": 2, "render": {"width": 32, "height": 24, "quality": "fast", "distance": 300},
+    "keyframes": [{"t": 0, "x": 150, "y": 150, "alt": 300, "pitch": -10}, {"t": 1, "x": 160, "y": 150, "alt": 300, "pitch": -10}]})";
+  Raw r(s.port());
+  ASSERT_TRUE(r.send_text(kChunkedHead + chunk(spec.substr(0, 10)) + "1"));  // a chunk-size line cut
+  std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(r.send_text("0;ext=1\r\n" + spec.substr(10, 16) + "\r"));  // its data's CRLF cut
+  std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(r.send_text("\n" + chunk(spec.substr(26)) + "0\r\n"));
+  std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(r.send_text("\r\nGET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"));  // and one pipelined after it
+  const std::string all = r.read_until_text("\r\n0\r\n\r\nHTTP/1.1 200", voxel::test::kEventTimeout);
+  EXPECT_EQ(all.rfind("HTTP/1.1 200", 0), 0u) << all.substr(0, 300);
+  EXPECT_NE(all.find("\r\n0\r\n\r\nHTTP/1.1 200"), std::string::npos) << "the pipelined /healthz after the flyover";
+}
+
+// Framing that httplib would read otherwise than the front (a "+5" or "0x5" size, a bare LF, data
+// not followed by CRLF: httplib ended the body there and read the rest as a request) or not at
+// all (trailer fields): one 400 from the front, the connection closed, nothing behind it served.
+TEST(Hardening, MalformedChunkedFramingIs400AndCloses) {
+  SlowBodyServer s;
+  const std::string hidden = "GET /v1/datasets HTTP/1.1\r\nHost: x\r\n\r\n";
+  for (const std::string body : {"+2\r\n{}\r\n0\r\n\r\n", "0x2\r\n{}\r\n0\r\n\r\n", "2\n{}\r\n0\r\n\r\n", "2\r\n{}",
+                                 "2 \r\n{}\r\n0\r\n\r\n", "0\r\nX-Trailer: 1\r\n\r\n", "1000000000000000\r\n"}) {
+    Raw r(s.port());
+    ASSERT_TRUE(r.send_text(kChunkedHead + body + hidden));
+    const std::string reply = r.read_until(voxel::test::kEventTimeout);
+    EXPECT_EQ(reply.rfind("HTTP/1.1 400", 0), 0u) << body << ": " << reply.substr(0, 200);
+    EXPECT_EQ(Raw::count(reply, "HTTP/1.1 "), 1) << body;
+    EXPECT_TRUE(r.closed_by_server()) << body;
+  }
+}
