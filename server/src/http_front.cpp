@@ -7,6 +7,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -17,6 +18,7 @@
 #include <string_view>
 
 #include "chunked_body.hpp"
+#include "descriptor_budget.hpp"
 #include "http_error.hpp"
 
 namespace voxel::server {
@@ -31,6 +33,12 @@ constexpr std::size_t kLingerBytes = 1 << 20;  // at most this much is drained b
 constexpr std::size_t kChunkFraming = 65536;   // allowance for chunk-size lines in a body
 constexpr milliseconds kAcceptPause{100};      // out of descriptors, none to free: accept waits
 constexpr int kFilesHeadroom = 24;             // descriptors left for files when EMFILE lowers the cap
+
+long long soft_nofile() {
+  rlimit r{};
+  if (getrlimit(RLIMIT_NOFILE, &r) != 0 || r.rlim_cur == RLIM_INFINITY) return -1;
+  return static_cast<long long>(r.rlim_cur);
+}
 
 int ms_until(Clock::time_point t) {
   auto d = std::chrono::duration_cast<milliseconds>(t - Clock::now()).count();
@@ -266,7 +274,7 @@ class FrontServer::ConnStream : public httplib::Stream, public FrontStreamHandle
 bool current_client_gone() { return current_stream && current_stream->client_gone(); }
 bool current_response_write_failed() { return current_stream && current_stream->write_failed; }
 
-FrontServer::FrontServer(FrontLimits limits) : limits_(limits), cap_(limits.max_connections) {
+FrontServer::FrontServer(FrontLimits limits) : limits_(limits), cap_(limits.max_connections), nofile_(soft_nofile()) {
   if (::pipe2(wake_fds_, O_NONBLOCK | O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
   spare_fd_ = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   set_keep_alive_timeout(std::max(1, limits_.keep_alive_ms / 1000));
@@ -596,7 +604,30 @@ void FrontServer::refuse_without_descriptor() {
   spare_fd_ = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
 }
 
+void FrontServer::follow_descriptor_limit(std::vector<std::unique_ptr<Conn>>& conns) {
+  const long long nofile = soft_nofile();
+  if (nofile == nofile_) return;
+  nofile_ = nofile;
+  // Fitted before accept reaches EMFILE: at EMFILE no descriptor is left for anything (a tile
+  // file; under UBSan, the pipe its vptr check probes memory with, whose failure aborted the
+  // sanitizer build's server in OutOfDescriptorsThePollThreadDoesNotSpin).
+  std::string notice;
+  int fitted = 1;
+  try {
+    fitted = fit_connections_to_descriptors(limits_.max_connections, notice);
+  } catch (const std::exception&) {  // no room at all: one connection at a time
+  }
+  if (fitted != cap_ && on_warning)
+    on_warning("RLIMIT_NOFILE is now " + (nofile < 0 ? std::string("unlimited") : std::to_string(nofile)) +
+               ": connection cap " + std::to_string(cap_) + " -> " + std::to_string(fitted) + " (" +
+               std::to_string(kDescriptorReserve) + " descriptors kept for files)");
+  cap_ = fitted;
+  while (open_connections() > cap_ && evict_oldest(conns)) {
+  }
+}
+
 void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
+  follow_descriptor_limit(conns);
   while (true) {
     sockaddr_storage a{};
     socklen_t len = sizeof a;

@@ -10,6 +10,7 @@
 //   - a cap on open connections in all and per client address (503 and close); at the cap in all,
 //     the oldest connection waiting in the poll set with no request in progress (idle keep-alive
 //     or a head still arriving) is closed to make room, so idle floods cannot shut clients out;
+//   - RLIMIT_NOFILE changed while running, the cap is fitted to it again at the next accept;
 //   - out of descriptors (EMFILE/ENFILE), the cap comes down to leave a few descriptors for
 //     files and the oldest such connections close to meet it, or else a spare descriptor is spent
 //     to accept and refuse one connection and accepting pauses for a moment, so a readable
@@ -101,6 +102,9 @@ class FrontServer : public httplib::Server {
   void poll_loop();
   void worker_loop();
   void accept_ready(std::vector<std::unique_ptr<Conn>>& conns);
+  // RLIMIT_NOFILE changed under the running server (prlimit): the cap is fitted to it again, as
+  // at start, and connections over it close, oldest waiting first. Poll thread, before accepting.
+  void follow_descriptor_limit(std::vector<std::unique_ptr<Conn>>& conns);
   // Closes the connection of `conns` that has waited longest with no request in progress
   // (idle, a partial head, or lingering after an early reply); false when there is none.
   bool evict_oldest(std::vector<std::unique_ptr<Conn>>& conns);
@@ -131,8 +135,9 @@ class FrontServer : public httplib::Server {
   FrontLimits limits_;
   std::function<void(const httplib::Request&, httplib::Response&)> hook_;
   int listen_fd_ = -1;
-  int spare_fd_ = -1;  // /dev/null, given up to accept-and-refuse when out of descriptors
-  int cap_;            // max_connections, lowered when accept meets EMFILE below it (poll thread)
+  int spare_fd_ = -1;      // /dev/null, given up to accept-and-refuse when out of descriptors
+  int cap_;                // max_connections, lowered when accept meets EMFILE below it (poll thread)
+  long long nofile_ = -1;  // RLIMIT_NOFILE (soft) the cap was last fitted to; -1 unlimited
   std::chrono::steady_clock::time_point accept_paused_until_{};  // poll thread only
   std::atomic<std::int64_t> evicted_{0};
   sockaddr_storage bound_{};

@@ -101,12 +101,11 @@ TEST(Hardening, AtTheConnectionCapTheOldestIdleConnectionsMakeRoom) {
 }
 
 // RLIMIT_NOFILE lowered to 64 under a running server (its start check saw the usual limit), then
-// 200 connections: accept4 fails with EMFILE while the backlog is full.
+// 200 connections: the cap follows the new limit at the next accept (32), so accept does not use
+// the last descriptors. Before, accept4 ran into EMFILE with none left for anything else: in the
+// sanitizer build UBSan's vptr check could not open the pipe it probes memory with, reported an
+// "invalid vptr" and the server aborted (the render got no answer).
 TEST(Hardening, OutOfDescriptorsThePollThreadDoesNotSpin) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP()
-      << "under ASan the render at RLIMIT_NOFILE 64 got no answer (to investigate); the Release build holds it";
-#endif
   ServeChild serve;
   serve.port = voxel::test::start_voxel_serve(*serve.process);
   const rlimit low{64, 64};
@@ -134,6 +133,9 @@ TEST(Hardening, OutOfDescriptorsThePollThreadDoesNotSpin) {
   auto res = c.Get(kView);
   ASSERT_TRUE(res) << "no render after the flood closed";
   EXPECT_EQ(res->status, 200) << res->body;
+  const std::string log = serve.log();
+  EXPECT_NE(log.find("RLIMIT_NOFILE is now 64: connection cap 512 -> 32"), std::string::npos) << log;
+  EXPECT_EQ(log.find("runtime error"), std::string::npos) << log;
 }
 
 // The cap is checked against RLIMIT_NOFILE at start: lowered with a warning naming both figures,
