@@ -3,6 +3,9 @@
 regression tests are tests/server/hardening_test.cpp; this script shows what an old build did).
 
 usage: scripts/attack.py VOXEL_BINARY [SHARED_DATA_DIR]
+       scripts/attack.py --against PORT --pid PID --seconds S --log FILE [--dataset NAME]
+         (the hostile share of scripts/soak.sh against a server running on 127.0.0.1:PORT:
+         smuggling, slow bodies, Range floods, idle connections in loops, a line per round)
 
 Starts VOXEL_BINARY serve on 127.0.0.1 (a port of its choosing) with a config of keys every build
 knows, on data/rmnp_dem.tif ingested by that same binary and, when the shared data folder has them,
@@ -12,17 +15,32 @@ and prints `held` or `BROKE` with what was measured; exits 1 when any broke. Eve
 """
 import json, os, shutil, signal, socket, subprocess, sys, tempfile, threading, time, urllib.request
 
-binary = os.path.abspath(sys.argv[1])
-shared = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), "../../shared/data")
 root = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
-work = tempfile.mkdtemp(prefix="voxel_attack.")
-datasets = os.path.join(work, "datasets")
-os.makedirs(datasets)
 results = []
+# `--against PORT --pid PID --seconds S --log FILE [--dataset NAME]`: no server of its own; the
+# hostile share of scripts/soak.sh (hostile_loop below) against a server already running.
+against = "--against" in sys.argv
+if against:
+    opts = dict(zip(sys.argv[1::2], sys.argv[2::2]))
+    port, server_pid = int(opts["--against"]), int(opts["--pid"])
+    hostile_log = open(opts["--log"], "a", buffering=1)
+    hostile_dataset = opts.get("--dataset", "rmnp")
+    report_lock = threading.Lock()
+    maps = []
+else:
+    binary = os.path.abspath(sys.argv[1])
+    shared = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), "../../shared/data")
+    work = tempfile.mkdtemp(prefix="voxel_attack.")
+    datasets = os.path.join(work, "datasets")
+    os.makedirs(datasets)
 
 
 def report(name, held, what):
     results.append(held)
+    if against:
+        with report_lock:
+            hostile_log.write(f"{int(time.time())} {'held' if held else 'BROKE'} {name}: {what}\n")
+        return
     print(f"  {'held ' if held else 'BROKE'}  {name}: {what}", flush=True)
 
 
@@ -31,35 +49,41 @@ def ingest(name, dem, *extra):
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
-ingest("rmnp", os.path.join(root, "data/rmnp_dem.tif"), "--imagery", os.path.join(root, "data/rmnp_rgb.tif"))
-shutil.copytree(os.path.join(datasets, "rmnp"), os.path.join(datasets, "broken"))
-shutil.copytree(os.path.join(datasets, "rmnp"), os.path.join(datasets, "periodic"))  # wraps around: paths unbounded
-with open(os.path.join(datasets, "periodic/manifest.json")) as f:
-    manifest = json.load(f)
-manifest["periodic"] = True
-with open(os.path.join(datasets, "periodic/manifest.json"), "w") as f:
-    json.dump(manifest, f)
-shutil.copytree(os.path.join(datasets, "rmnp"), os.path.join(datasets, "bigtile"))  # gets an oversized tile
-color, height = os.path.join(shared, "comanche/C1W.png"), os.path.join(shared, "comanche/D1.png")
-maps = [{"name": "c1w", "color": color, "height": height}] if os.path.exists(color) else []
-config = {"bind": "127.0.0.1", "port": 0, "datasets": datasets, "log_level": "error", "maps": maps}
-with open(os.path.join(work, "serve.json"), "w") as f:
-    json.dump(config, f)
-serve_out = open(os.path.join(work, "serve.out"), "w+")
-server = subprocess.Popen([binary, "serve", "--config", os.path.join(work, "serve.json")], stdout=serve_out,
-                          stderr=subprocess.STDOUT)
-port = None
-for _ in range(200):
-    serve_out.seek(0)
-    text = serve_out.read()
-    if "http://127.0.0.1:" in text:
-        port = int(text.split("http://127.0.0.1:")[1].split("/")[0].split()[0])
-        break
-    time.sleep(0.05)
-if not port:
+def start_server():
+    """Ingests the datasets, starts `binary serve`; returns (the process, its port)."""
+    global maps
+    ingest("rmnp", os.path.join(root, "data/rmnp_dem.tif"), "--imagery", os.path.join(root, "data/rmnp_rgb.tif"))
+    shutil.copytree(os.path.join(datasets, "rmnp"), os.path.join(datasets, "broken"))
+    shutil.copytree(os.path.join(datasets, "rmnp"), os.path.join(datasets, "periodic"))  # wraps around: paths unbounded
+    with open(os.path.join(datasets, "periodic/manifest.json")) as f:
+        manifest = json.load(f)
+    manifest["periodic"] = True
+    with open(os.path.join(datasets, "periodic/manifest.json"), "w") as f:
+        json.dump(manifest, f)
+    shutil.copytree(os.path.join(datasets, "rmnp"), os.path.join(datasets, "bigtile"))  # gets an oversized tile
+    color, height = os.path.join(shared, "comanche/C1W.png"), os.path.join(shared, "comanche/D1.png")
+    maps = [{"name": "c1w", "color": color, "height": height}] if os.path.exists(color) else []
+    config = {"bind": "127.0.0.1", "port": 0, "datasets": datasets, "log_level": "error", "maps": maps}
+    with open(os.path.join(work, "serve.json"), "w") as f:
+        json.dump(config, f)
+    serve_out = open(os.path.join(work, "serve.out"), "w+")
+    process = subprocess.Popen([binary, "serve", "--config", os.path.join(work, "serve.json")], stdout=serve_out,
+                               stderr=subprocess.STDOUT)
+    text = ""
+    for _ in range(200):
+        serve_out.seek(0)
+        text = serve_out.read()
+        if "http://127.0.0.1:" in text:
+            return process, int(text.split("http://127.0.0.1:")[1].split("/")[0].split()[0])
+        time.sleep(0.05)
     print("the server did not start:", text)
     sys.exit(2)
-print(f"== {binary}: serving on 127.0.0.1:{port}")
+
+
+if not against:
+    server, port = start_server()
+    server_pid = server.pid
+    print(f"== {binary}: serving on 127.0.0.1:{port}")
 
 
 def get(path, timeout=5.0, headers=None):
@@ -76,7 +100,7 @@ def get(path, timeout=5.0, headers=None):
 
 
 def rss_mib():
-    with open(f"/proc/{server.pid}/status") as f:
+    with open(f"/proc/{server_pid}/status") as f:
         for line in f:
             if line.startswith("VmRSS:"):
                 return int(line.split()[1]) / 1024
@@ -84,7 +108,7 @@ def rss_mib():
 
 
 def cpu_s():
-    with open(f"/proc/{server.pid}/stat") as f:
+    with open(f"/proc/{server_pid}/stat") as f:
         fields = f.read().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
@@ -115,6 +139,8 @@ def read_until_closed_or(s, seconds, want=None):
 
 
 VIEW = "/v1/render?dataset=rmnp&x=400&y=400&alt=600&pitch=-20&width=160&height=90&quality=fast"
+if against and hostile_dataset != "rmnp":
+    VIEW = f"/v1/render?dataset={hostile_dataset}&x=150&y=190&alt=150&pitch=-20&width=160&height=90&quality=fast"
 FLYOVER = ('{"frame_count": 2, "clearance": true, '
            '"render": {"width": 32, "height": 24, "quality": "fast", "distance": 300}, '
            '"keyframes": [{"t": 0, "x": 10, "y": 10, "alt": 300, "pitch": -10}, '
@@ -463,6 +489,78 @@ def emfile():
            f"{used:.2f} s CPU in 2 s; a render during: {status} in {t:.2f} s, after: {after}")
 
 
+def slow_bodies(count=60, seconds=4):
+    """Issue 31, item 4 and its third pass: `count` connections from one address trickle POST bodies
+    a byte a second, half with Content-Length 100000 and half chunked (the chunked ones were still
+    read on a worker: 60 of them held every worker); /healthz must keep answering."""
+    head = "POST /v1/flyover?dataset=rmnp HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+    socks = []
+    for i in range(count):
+        try:
+            s = connect()
+            s.sendall((head + ("Content-Length: 100000\r\n\r\n{" if i % 2 == 0 else
+                               "Transfer-Encoding: chunked\r\n\r\n1\r\n{\r\n")).encode())
+            socks.append((s, i % 2 == 1))
+        except OSError:
+            pass
+    stop = threading.Event()
+
+    def drip():
+        while not stop.wait(1):
+            for s, chunked in socks:
+                try:
+                    s.send(b"1\r\n \r\n" if chunked else b" ")
+                except OSError:
+                    pass
+
+    t = threading.Thread(target=drip)
+    t.start()
+    worst = health_worst(seconds)
+    stop.set()
+    t.join()
+    for s, _ in socks:
+        s.close()
+    report(f"{len(socks)} slow bodies from one address (half chunked), /healthz", worst < 1,
+           f"worst /healthz {worst:.2f} s" if worst < 99 else "a /healthz probe unanswered in 2 s")
+
+
+def idle_hold(count=200, seconds=10):
+    """The soak's idle share: `count` connections from 20 addresses that send nothing, held for
+    `seconds` (below max_connections, so no normal client is evicted for them)."""
+    conns = open_idle(count, 20)
+    time.sleep(seconds)
+    for s in conns:
+        s.close()
+    status, _, t = get("/healthz", timeout=5)
+    report(f"{count} idle connections for {seconds} s, then /healthz", status == 200, f"{status} in {t:.2f} s")
+
+
+def hostile_loop(seconds):
+    """scripts/soak.sh's hostile share: smuggling attempts, slow bodies, Range floods and idle
+    connections, each kind in a loop of its own (a second between rounds) for `seconds`; each
+    round's outcome is a line of the log."""
+    end = time.monotonic() + seconds
+
+    def run(attack):
+        while time.monotonic() < end:
+            try:
+                attack()
+            except Exception as e:  # the soak goes on; the round is logged as broken
+                report(getattr(attack, "__name__", "attack"), False, f"raised {e!r}")
+            time.sleep(1)
+
+    threads = [threading.Thread(target=run, args=(a,))
+               for a in (smuggling, lambda: slow_bodies(30, 3), range_flood, idle_hold)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+
+
+if against:
+    hostile_loop(float(opts["--seconds"]))
+    sys.exit(0)
+
 # VOXEL_ATTACKS=name,name runs only those (the function names below).
 only = set(filter(None, os.environ.get("VOXEL_ATTACKS", "").split(",")))
 try:
@@ -470,7 +568,7 @@ try:
                    lambda: huge_length(10**9, "1e9"), bad_utf8_name, tiny_fov, idle_keepalive, close_after_error,
                    nul_in_value, broken_tiles, symlinked_dataset, manifest_wrong_type, vanished_folder,
                    flyover_outlives_client, smuggling, range_flood, oversized_tile,
-                   vrt_raw_band, idle_flood, emfile):
+                   vrt_raw_band, slow_bodies, idle_flood, emfile):
         if server.poll() is not None:
             report("server alive", False, f"exited with {server.returncode}")
             break
