@@ -7,6 +7,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -16,6 +17,8 @@
 #include <optional>
 #include <string_view>
 
+#include "chunked_body.hpp"
+#include "descriptor_budget.hpp"
 #include "http_error.hpp"
 
 namespace voxel::server {
@@ -30,6 +33,12 @@ constexpr std::size_t kLingerBytes = 1 << 20;  // at most this much is drained b
 constexpr std::size_t kChunkFraming = 65536;   // allowance for chunk-size lines in a body
 constexpr milliseconds kAcceptPause{100};      // out of descriptors, none to free: accept waits
 constexpr int kFilesHeadroom = 24;             // descriptors left for files when EMFILE lowers the cap
+
+long long soft_nofile() {
+  rlimit r{};
+  if (getrlimit(RLIMIT_NOFILE, &r) != 0 || r.rlim_cur == RLIM_INFINITY) return -1;
+  return static_cast<long long>(r.rlim_cur);
+}
 
 int ms_until(Clock::time_point t) {
   auto d = std::chrono::duration_cast<milliseconds>(t - Clock::now()).count();
@@ -139,7 +148,11 @@ struct FrontServer::Conn {
   std::size_t head_len = 0;  // of the whole head at `pos` (when ready)
   std::uint64_t content_length = 0;
   bool has_body = false;
-  bool body_wait = false;  // head ready, its body arriving in the poll thread (length reserved)
+  bool chunked = false;
+  std::size_t chunk_at = 0;  // chunked: the scan's offset in the body (chunked_body.hpp)
+  bool body_wait = false;    // head ready, its body arriving in the poll thread (`reserved` bytes)
+  std::int64_t reserved = 0;
+  Clock::time_point body_start;  // the body began to wait in the poll thread
   Clock::time_point deadline;
   Clock::time_point waiting_since;  // entered the poll set (accepted, or given back by a worker)
   bool head_started = false;        // a byte of the next head has arrived
@@ -161,6 +174,7 @@ class FrontStreamHandle {
   virtual ~FrontStreamHandle() = default;
   virtual bool client_gone() const = 0;
   bool close_after = false;
+  bool write_failed = false;  // a write returned -1 (set once, never cleared for this request)
 };
 
 namespace {
@@ -194,11 +208,11 @@ class FrontServer::ConnStream : public httplib::Stream, public FrontStreamHandle
       if (n > 0) {
         sent += std::size_t(n);
       } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-        if (!wait_fd(c_.fd, POLLOUT, limits_.write_ms)) return -1;
+        if (!wait_fd(c_.fd, POLLOUT, limits_.write_ms)) return write_failed = true, -1;
       } else if (n < 0 && errno == EINTR) {
         continue;
       } else {
-        peer_gone = true;
+        peer_gone = write_failed = true;
         return -1;
       }
     }
@@ -258,8 +272,9 @@ class FrontServer::ConnStream : public httplib::Stream, public FrontStreamHandle
 };
 
 bool current_client_gone() { return current_stream && current_stream->client_gone(); }
+bool current_response_write_failed() { return current_stream && current_stream->write_failed; }
 
-FrontServer::FrontServer(FrontLimits limits) : limits_(limits), cap_(limits.max_connections) {
+FrontServer::FrontServer(FrontLimits limits) : limits_(limits), cap_(limits.max_connections), nofile_(soft_nofile()) {
   if (::pipe2(wake_fds_, O_NONBLOCK | O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
   spare_fd_ = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   set_keep_alive_timeout(std::max(1, limits_.keep_alive_ms / 1000));
@@ -505,6 +520,8 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   }
   c.content_length = length.value_or(0);
   c.has_body = chunked || c.content_length > 0;
+  c.chunked = chunked;
+  c.chunk_at = 0;
   if (!honour_range)  // the head without its Range lines: httplib then serves the whole body
     for (auto it = ranges.rbegin(); it != ranges.rend(); ++it) {
       c.in.erase(c.pos + it->first, it->second);
@@ -513,27 +530,52 @@ FrontServer::HeadState FrontServer::check_head(Conn& c) {
   return HeadState::Ready;
 }
 
-bool FrontServer::body_complete(const Conn& c) const {
-  return !c.has_body || c.unread() >= c.head_len + c.content_length;
+ChunkedScan FrontServer::body_state(Conn& c) {
+  if (!c.has_body) return ChunkedScan::Whole;
+  if (!c.chunked) return c.unread() >= c.head_len + c.content_length ? ChunkedScan::Whole : ChunkedScan::More;
+  return scan_chunked(std::string_view(c.in).substr(c.pos + c.head_len), c.chunk_at);
+}
+
+bool FrontServer::body_complete(Conn& c) { return body_state(c) == ChunkedScan::Whole; }
+
+Clock::time_point FrontServer::body_deadline(const Conn& c) const {
+  // Content-Length: the whole length at the rate. Chunked (no length): the bytes so far, so the
+  // deadline moves on as they arrive, at no less than the rate on average.
+  const std::int64_t bytes = c.chunked ? std::int64_t(c.unread() - c.head_len) : std::int64_t(c.content_length);
+  const std::int64_t rate_ms = 1000 + bytes * 1000 / std::max<std::int64_t>(1, limits_.min_body_bytes_per_s);
+  return c.body_start + milliseconds(std::min<std::int64_t>(limits_.body_ms, rate_ms));
+}
+
+void FrontServer::answer_bad_chunking(Conn& c) {
+  answer_early(c, {400, "body",
+                   "malformed chunked body (each chunk size 1 to 15 hex digits with an optional ;extension and "
+                   "CRLF, each chunk's data and the last chunk followed by CRLF, no trailer fields)",
+                   ""});
 }
 
 bool FrontServer::wait_for_body(Conn& c) {
-  // Chunked bodies (no length known) and bodies past the poller's budget go to a worker.
-  if (body_complete(c) || c.content_length == 0 ||
-      buffered_bodies_ + std::int64_t(c.content_length) > limits_.max_buffered_body_bytes)
-    return false;
+  const ChunkedScan state = body_state(c);
+  if (state == ChunkedScan::Bad) {
+    answer_bad_chunking(c);
+    return true;
+  }
+  // A chunked body reserves the most it may take; bodies past the poller's budget go to a worker.
+  const std::int64_t reserve =
+      c.chunked ? limits_.max_body_bytes + std::int64_t(kChunkFraming) : std::int64_t(c.content_length);
+  if (state == ChunkedScan::Whole || buffered_bodies_ + reserve > limits_.max_buffered_body_bytes) return false;
   c.body_wait = true;
-  buffered_bodies_ += std::int64_t(c.content_length);
-  const std::int64_t rate_ms =
-      1000 + std::int64_t(c.content_length) * 1000 / std::max<std::int64_t>(1, limits_.min_body_bytes_per_s);
-  c.deadline = Clock::now() + milliseconds(std::min<std::int64_t>(limits_.body_ms, rate_ms));
+  c.reserved = reserve;
+  buffered_bodies_ += reserve;
+  c.body_start = Clock::now();
+  c.deadline = body_deadline(c);
   return true;
 }
 
 void FrontServer::release_body(Conn& c) {
   if (!c.body_wait) return;
   c.body_wait = false;
-  buffered_bodies_ -= std::int64_t(c.content_length);
+  buffered_bodies_ -= c.reserved;
+  c.reserved = 0;
 }
 
 bool FrontServer::evict_oldest(std::vector<std::unique_ptr<Conn>>& conns) {
@@ -562,7 +604,30 @@ void FrontServer::refuse_without_descriptor() {
   spare_fd_ = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
 }
 
+void FrontServer::follow_descriptor_limit(std::vector<std::unique_ptr<Conn>>& conns) {
+  const long long nofile = soft_nofile();
+  if (nofile == nofile_) return;
+  nofile_ = nofile;
+  // Fitted before accept reaches EMFILE: at EMFILE no descriptor is left for anything (a tile
+  // file; under UBSan, the pipe its vptr check probes memory with, whose failure aborted the
+  // sanitizer build's server in OutOfDescriptorsThePollThreadDoesNotSpin).
+  std::string notice;
+  int fitted = 1;
+  try {
+    fitted = fit_connections_to_descriptors(limits_.max_connections, notice);
+  } catch (const std::exception&) {  // no room at all: one connection at a time
+  }
+  if (fitted != cap_ && on_warning)
+    on_warning("RLIMIT_NOFILE is now " + (nofile < 0 ? std::string("unlimited") : std::to_string(nofile)) +
+               ": connection cap " + std::to_string(cap_) + " -> " + std::to_string(fitted) + " (" +
+               std::to_string(kDescriptorReserve) + " descriptors kept for files)");
+  cap_ = fitted;
+  while (open_connections() > cap_ && evict_oldest(conns)) {
+  }
+}
+
 void FrontServer::accept_ready(std::vector<std::unique_ptr<Conn>>& conns) {
+  follow_descriptor_limit(conns);
   while (true) {
     sockaddr_storage a{};
     socklen_t len = sizeof a;
@@ -702,8 +767,18 @@ void FrontServer::poll_loop() {
           close_conn(std::move(conns[i]));
         continue;
       }
-      std::size_t room = c.body_wait ? c.head_len + c.content_length - c.unread()
-                                     : limits_.max_head_bytes + 1 - std::min(limits_.max_head_bytes, c.unread()) + 4;
+      std::size_t room =
+          c.body_wait
+              ? std::size_t(std::max<std::int64_t>(0, std::int64_t(c.head_len) + c.reserved - std::int64_t(c.unread())))
+              : limits_.max_head_bytes + 1 - std::min(limits_.max_head_bytes, c.unread()) + 4;
+      if (c.body_wait && room == 0) {  // a chunked body that has not ended within its reservation
+        release_body(c);
+        answer_early(c, {413, "body",
+                         "chunked request body exceeds the server limit max_body_bytes = " +
+                             std::to_string(limits_.max_body_bytes),
+                         ""});
+        continue;
+      }
       ssize_t n = ::recv(c.fd, sink, std::min(sizeof sink, room), MSG_DONTWAIT);
       if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
         release_body(c);
@@ -713,8 +788,16 @@ void FrontServer::poll_loop() {
       if (n < 0) continue;
       c.in.append(sink, std::size_t(n));
       if (c.body_wait) {
-        if (!body_complete(c)) continue;
+        const ChunkedScan state = body_state(c);
+        if (state == ChunkedScan::More) {
+          if (c.chunked) c.deadline = body_deadline(c);
+          continue;
+        }
         release_body(c);
+        if (state == ChunkedScan::Bad) {
+          answer_bad_chunking(c);
+          continue;
+        }
         {
           std::lock_guard lock(mutex_);
           ready_.push_back(std::move(conns[i]));

@@ -10,14 +10,16 @@
 //   - a cap on open connections in all and per client address (503 and close); at the cap in all,
 //     the oldest connection waiting in the poll set with no request in progress (idle keep-alive
 //     or a head still arriving) is closed to make room, so idle floods cannot shut clients out;
+//   - RLIMIT_NOFILE changed while running, the cap is fitted to it again at the next accept;
 //   - out of descriptors (EMFILE/ENFILE), the cap comes down to leave a few descriptors for
 //     files and the oldest such connections close to meet it, or else a spare descriptor is spent
 //     to accept and refuse one connection and accepting pauses for a moment, so a readable
 //     listening socket cannot make the poll thread spin;
-//   - Content-Length over the body limit answered 413 at once, the body never read; a body of
-//     known length waits in the poll thread (no worker) until it is whole, for at most body_ms and
-//     at no less than min_body_bytes_per_s (408 otherwise), up to max_buffered_body_bytes in all
-//     (beyond, a worker reads the rest); a chunked body is read by the worker within body_ms;
+//   - Content-Length over the body limit answered 413 at once, the body never read; a body
+//     waits in the poll thread (no worker) until it is whole, for at most body_ms and at no less
+//     than min_body_bytes_per_s (408 otherwise), up to max_buffered_body_bytes in all (beyond, a
+//     worker reads the rest); a chunked one reserves max_body_bytes and its framing is checked
+//     as it arrives (400 for framing httplib could read differently, 413 past the limit);
 //   - idle keep-alive connections wait in the poll set (no worker) for at most keep_alive_ms;
 //   - pipelined requests: bytes after a request stay buffered and are served in order;
 //   - an error reply that leaves the stream in an unknown state closes the connection.
@@ -34,6 +36,8 @@
 #include <vector>
 
 #include <httplib.h>
+
+#include "chunked_body.hpp"
 
 namespace voxel::server {
 
@@ -98,6 +102,9 @@ class FrontServer : public httplib::Server {
   void poll_loop();
   void worker_loop();
   void accept_ready(std::vector<std::unique_ptr<Conn>>& conns);
+  // RLIMIT_NOFILE changed under the running server (prlimit): the cap is fitted to it again, as
+  // at start, and connections over it close, oldest waiting first. Poll thread, before accepting.
+  void follow_descriptor_limit(std::vector<std::unique_ptr<Conn>>& conns);
   // Closes the connection of `conns` that has waited longest with no request in progress
   // (idle, a partial head, or lingering after an early reply); false when there is none.
   bool evict_oldest(std::vector<std::unique_ptr<Conn>>& conns);
@@ -108,8 +115,14 @@ class FrontServer : public httplib::Server {
   HeadState check_head(Conn& c);
   // After check_head said Ready: whether the body still has to arrive (then the connection waits
   // in the poll set, its length reserved) or the connection can go to a worker. Poll thread only.
+  // (true also when the body's chunked framing is bad: answered 400, the connection lingering).
   bool wait_for_body(Conn& c);
-  bool body_complete(const Conn& c) const;
+  // Whether the body has arrived whole (More/Whole/Bad: chunked framing is scanned as it comes).
+  ChunkedScan body_state(Conn& c);
+  bool body_complete(Conn& c);
+  // When a body waiting in the poll thread must have arrived (body_ms and min_body_bytes_per_s).
+  std::chrono::steady_clock::time_point body_deadline(const Conn& c) const;
+  void answer_bad_chunking(Conn& c);
   void release_body(Conn& c);
   void serve(std::unique_ptr<Conn> c);
   // Sends the reply, half-closes and marks the connection lingering (its unread input is
@@ -122,8 +135,9 @@ class FrontServer : public httplib::Server {
   FrontLimits limits_;
   std::function<void(const httplib::Request&, httplib::Response&)> hook_;
   int listen_fd_ = -1;
-  int spare_fd_ = -1;  // /dev/null, given up to accept-and-refuse when out of descriptors
-  int cap_;            // max_connections, lowered when accept meets EMFILE below it (poll thread)
+  int spare_fd_ = -1;      // /dev/null, given up to accept-and-refuse when out of descriptors
+  int cap_;                // max_connections, lowered when accept meets EMFILE below it (poll thread)
+  long long nofile_ = -1;  // RLIMIT_NOFILE (soft) the cap was last fitted to; -1 unlimited
   std::chrono::steady_clock::time_point accept_paused_until_{};  // poll thread only
   std::atomic<std::int64_t> evicted_{0};
   sockaddr_storage bound_{};
@@ -145,5 +159,9 @@ class FrontServer : public httplib::Server {
 // connection). Long work (flyover planning and frames) polls it to stop early. False when the
 // thread is not serving a request.
 bool current_client_gone();
+// Whether a write of the response on this thread has failed (the client gone, or a write over
+// write_ms) since its request began. A streamed response is whole when done() was called and
+// this is false. False when the thread is not serving a request.
+bool current_response_write_failed();
 
 }  // namespace voxel::server
