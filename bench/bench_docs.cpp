@@ -119,39 +119,70 @@ void sweep_table(std::ostringstream& md, const json& trade) {
   }
 }
 
+// Whether at the time of `label` (classic, fast) a point of the view's tolerance curve has lower
+// MAE: the cell text, and `beaten` counts the views where one has.
+std::string at_time_of(const json& view, const char* label, int& beaten) {
+  const json* v = find_label(view["variants"], label);
+  if (!v) return "-";
+  const json* p = best_curve_point_within(view["curve"], (*v)["ms"].get<double>());
+  if (!p) return std::string("none as fast (") + fixed_text((*v)["ms"], 1) + " ms)";
+  const bool lower = (*p)["mae"].get<double>() < (*v)["mae"].get<double>();
+  beaten += lower;
+  return number_text((*p)["tolerance"].get<double>()) + " px: MAE " + fixed_text((*p)["mae"], 2) + " vs " +
+         fixed_text((*v)["mae"], 2) + (lower ? " (lower)" : " (not lower)");
+}
+
+struct Dominance {
+  int views = 0, classic = 0, fast = 0;
+};
+
+// One row a view: the curve's points (tolerance: ms / MAE) and the two comparisons.
+Dominance curve_rows(std::ostringstream& md, const json& views, bool with_camera) {
+  Dominance n;
+  for (const auto& view : views) {
+    if (!view.contains("curve")) continue;
+    ++n.views;
+    std::string cells;
+    for (const auto& p : view["curve"])
+      cells += (cells.empty() ? "" : ", ") + number_text(p["tolerance"].get<double>()) + ": " + fixed_text(p["ms"], 1) +
+               " / " + fixed_text(p["mae"], 2);
+    md << "| " << view["title"].get<std::string>();
+    if (with_camera) {
+      const json& c = view["camera"];
+      md << " | " << fixed_text(c["x"], 0) << ", " << fixed_text(c["y"], 0) << ", " << fixed_text(c["z_cells"], 0)
+         << " / " << fixed_text(c["heading"], 0) << " / " << fixed_text(c["pitch"], 0);
+    }
+    md << " | " << cells << " | " << at_time_of(view, "classic", n.classic) << " | " << at_time_of(view, "fast", n.fast)
+       << " |\n";
+  }
+  return n;
+}
+
 // Per view: the tolerance sweep's points, and whether at the time of `classic` and of `fast` a
-// tolerance has lower MAE than they do.
+// tolerance has lower MAE than they do; then the random views (issue 28) and the count of both.
 void curve_table(std::ostringstream& md, const json& trade) {
   const auto& views = trade["views"];
   if (views.empty() || !views[0].contains("curve")) return;
   md << "\n### Tolerance curves (" << knobs_text(views[0]["curve_knobs"])
      << ", with `tolerance` in pixels; timed in the same rounds as the variants)\n\n"
-     << "Each cell of a curve is tolerance: ms / MAE. *At classic's time*: the closest curve point "
+     << "Each cell of a curve is tolerance: ms / MAE. *At classic's time*: the curve point of lowest MAE "
         "no slower than `classic`, and whether its MAE is lower; likewise for `fast`.\n\n"
      << "| scene | curve | at classic's time | at fast's time |\n|---|---|---|---|\n";
-  int views_n = 0, beat_classic = 0, beat_fast = 0;
-  auto at_time_of = [&](const json& view, const char* label, int& beaten) {
-    const json* v = find_label(view["variants"], label);
-    if (!v) return std::string("-");
-    const json* p = best_curve_point_within(view["curve"], (*v)["ms"].get<double>());
-    if (!p) return std::string("none as fast (") + fixed_text((*v)["ms"], 1) + " ms)";
-    const bool lower = (*p)["mae"].get<double>() < (*v)["mae"].get<double>();
-    beaten += lower;
-    return number_text((*p)["tolerance"].get<double>()) + " px: MAE " + fixed_text((*p)["mae"], 2) + " vs " +
-           fixed_text((*v)["mae"], 2) + (lower ? " (lower)" : " (not lower)");
-  };
-  for (const auto& view : views) {
-    if (!view.contains("curve")) continue;
-    ++views_n;
-    std::string cells;
-    for (const auto& p : view["curve"])
-      cells += (cells.empty() ? "" : ", ") + number_text(p["tolerance"].get<double>()) + ": " + fixed_text(p["ms"], 1) +
-               " / " + fixed_text(p["mae"], 2);
-    md << "| " << view["title"].get<std::string>() << " | " << cells << " | "
-       << at_time_of(view, "classic", beat_classic) << " | " << at_time_of(view, "fast", beat_fast) << " |\n";
-  }
-  md << "\nA tolerance beats `classic` at its time on " << beat_classic << " of " << views_n << " views, `fast` on "
-     << beat_fast << " of " << views_n << ".\n";
+  const Dominance fixed = curve_rows(md, views, false);
+  md << "\nA tolerance beats `classic` at its time on " << fixed.classic << " of " << fixed.views
+     << " views, `fast` on " << fixed.fast << " of " << fixed.views << ".\n";
+  if (!trade.contains("random_views") || trade["random_views"].empty()) return;
+  const auto& random = trade["random_views"];
+  md << "\n### Tolerance curves on random views (seed " << trade.value("random_seed", 0) << ", " << random.size()
+     << " views over the three terrains: camera over the middle 80 % of the map, any heading, pitch -40..0 deg, "
+        "15..600 m above the ground; presets and classic timed with the curve as above)\n\n"
+     << "| view | camera x, y, z (cells) / heading / pitch | curve | at classic's time | at fast's time |\n"
+        "|---|---|---|---|---|\n";
+  const Dominance r = curve_rows(md, random, true);
+  md << "\n**Dominance.** At `classic`'s time a tolerance has lower MAE on " << fixed.classic << " of " << fixed.views
+     << " views of the suite and " << r.classic << " of " << r.views << " random views (" << fixed.classic + r.classic
+     << " of " << fixed.views + r.views << "); at `fast`'s time on " << fixed.fast << " of " << fixed.views << " and "
+     << r.fast << " of " << r.views << " (" << fixed.fast + r.fast << " of " << fixed.views + r.views << ").\n";
 }
 
 void ingest_tables(std::ostringstream& md, const json& in) {

@@ -1,6 +1,9 @@
 #include "bench_scenes.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <random>
 
 #include "voxel/core/error.hpp"
 #include "voxel/ingest/ingest.hpp"
@@ -54,6 +57,32 @@ std::vector<SceneView> longyearbyen_views(const std::shared_ptr<Terrain>& terrai
   // flight at 2500 m looking down over the whole map.
   return {{"longyearbyen-low", "Longyearbyen low", terrain, longyearbyen_camera(*terrain, 150, true, 60, -4), {}},
           {"longyearbyen-high", "Longyearbyen high", terrain, longyearbyen_camera(*terrain, 2500, false, 60, -30), {}}};
+}
+
+std::vector<SceneView> random_views(const std::vector<SceneView>& fixed, std::uint32_t seed, int n) {
+  std::vector<const SceneView*> firsts;  // each terrain's first view, in the order of `fixed`
+  for (const SceneView& v : fixed)
+    if (std::none_of(firsts.begin(), firsts.end(), [&](const SceneView* f) { return f->terrain == v.terrain; }))
+      firsts.push_back(&v);
+  std::vector<SceneView> out;
+  if (firsts.empty()) return out;
+  std::mt19937 rng(seed);
+  auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  for (int k = 0; k < n; ++k) {
+    const SceneView& base = *firsts[std::size_t(k) % firsts.size()];
+    const TerrainInfo& info = base.terrain->info();
+    const double x = uniform(0.1, 0.9) * info.width, y = uniform(0.1, 0.9) * info.height;
+    const double heading = uniform(0, 360), pitch = uniform(-40, 0);
+    const double agl_m = std::exp(uniform(std::log(15.0), std::log(600.0)));
+    char id[32];
+    std::snprintf(id, sizeof id, "random-%02d", k);
+    const std::string name = info.name.empty() ? base.id : info.name;
+    out.push_back(
+        {id, std::string(id) + " " + name, base.terrain,
+         camera_at(*base.terrain, x, y, metres_to_cells(info, agl_m), true, heading, pitch, base.camera.distance),
+         base.scene});
+  }
+  return out;
 }
 
 SceneSet load_scenes(const Paths& paths) {

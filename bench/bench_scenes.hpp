@@ -1,6 +1,7 @@
 #pragma once
 // The suite's real scenes: two Comanche map pairs (from the shared data) and the Longyearbyen DEM
 // (data/longyearbyen_DEM_1995.tif, ingested by the suite), each seen in a low and a high flight.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,6 +27,11 @@ struct SceneSet {
 
 // Ingests Longyearbyen into <out>/datasets/ (reused when already there) and opens every scene.
 SceneSet load_scenes(const Paths& paths);
+
+// `n` views from a seed over the terrains of `fixed` (in turn): the camera anywhere over the
+// middle 80 % of the map, any heading, pitch -40..0 deg, 15..600 m above the ground (log-uniform),
+// the draw distance of that terrain's first fixed view. The same seed gives the same views.
+std::vector<SceneView> random_views(const std::vector<SceneView>& fixed, std::uint32_t seed, int n);
 
 // The Longyearbyen cameras over any dataset of that DEM (used by the ingest trade too).
 std::vector<SceneView> longyearbyen_views(const std::shared_ptr<Terrain>& terrain);

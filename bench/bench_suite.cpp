@@ -70,7 +70,12 @@ void run_bench_suite(const SuiteOptions& options_in) {
       results["skipped"].push_back(s);
     }
   }
-  if (parts.count("trade")) results["trade"] = bench::run_trade(scenes.views);
+  if (parts.count("trade")) {
+    results["trade"] = bench::run_trade(scenes.views);
+    const auto random = bench::random_views(scenes.views, options.seed, options.random_views);
+    results["trade"]["random_seed"] = options.seed;
+    results["trade"]["random_views"] = bench::run_trade(random, {}, false)["views"];
+  }
   if (parts.count("ingest")) results["ingest"] = bench::run_ingest_trade(paths, scenes);
   results["seconds"] = bench::seconds_since_start();
   write_json(paths.out / "results.json", results);
@@ -93,6 +98,9 @@ void run_bench_suite(const SuiteOptions& options_in) {
 void add_suite_flags(CLI::App& cmd, SuiteOptions& options) {
   cmd.add_option("--data", options.data_dir, "suite: shared data folder (default ../shared/data beside the checkout)");
   cmd.add_option("--parts", options.parts, "suite: comma-separated parts: trade, ingest, scaling");
+  cmd.add_option("--seed", options.seed, "suite: seed of the trade's random views");
+  cmd.add_option("--random-views", options.random_views, "suite: how many random views the trade adds (0: none)")
+      ->check(CLI::Range(0, 200));
 }
 
 }  // namespace voxel

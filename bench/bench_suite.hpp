@@ -6,6 +6,7 @@
 //   scaling: time against pixels and draw distance; tiles and memory, small vs 16384^2 dataset
 // Writes <out>/results.json and <out>/trade.png; with update_docs also the generated block of
 // docs/accuracy.md and docs/trade.png.
+#include <cstdint>
 #include <string>
 
 namespace CLI {
@@ -22,6 +23,9 @@ struct SuiteOptions {
   // VOXEL_BENCH_PARTS set them too.
   std::string data_dir;                        // shared data folder; empty: located
   std::string parts = "trade,ingest,scaling";  // comma-separated subset
+  // The trade's random views (issue 28): --seed and --random-views (0: none).
+  std::uint32_t seed = 28;
+  int random_views = 20;
 };
 
 void run_bench_suite(const SuiteOptions& options);

@@ -13,8 +13,8 @@ namespace voxel::bench {
 
 namespace {
 
-// The curve's schedule: a step of max(step_min, 0.004 d), finer than fast's (docs/accuracy.md).
-constexpr double kCurveStepGrowth = 0.004;
+// The curve's schedule: a step of max(step_min, 0.01 d), finer than fast's (docs/accuracy.md).
+constexpr double kCurveStepGrowth = 0.01;
 
 // Everything that changes the image; equal keys are measured once per view.
 std::string knob_key(const Quality& q) {
@@ -45,9 +45,15 @@ Quality classic_sweep() {
 }
 
 Quality tolerance_base() {
+  // Nearest samples of level_for_depth's level (lod bias 0) with blended spans: the spans blend
+  // the skipped ground's colours where flat spans would repeat one (measured against fast's flat
+  // spans on a finer schedule in docs/accuracy.md: lower MAE in fewer steps on every view).
   Quality q = quality_preset("fast");
   q.name = "tolerance";
   q.step_growth = kCurveStepGrowth;
+  q.lod_bias = 0;
+  q.span_interpolation = true;
+  q.span_shift = 0;
   return q;
 }
 
@@ -112,8 +118,10 @@ std::vector<double> round_robin_ms(const SceneView& view, const Camera& cam, con
   return medians;
 }
 
-nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes) {
-  const std::vector<Variant> variants = trade_variants();
+nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes, bool knobs) {
+  std::vector<Variant> variants = trade_variants();
+  if (!knobs)  // the presets and classic only
+    std::erase_if(variants, [](const Variant& v) { return v.family != "preset" && v.family != "classic"; });
   nlohmann::json out = {
       {"sizes", {{"error", {sizes.error_w, sizes.error_h}}, {"large", {sizes.large_w, sizes.large_h}}}},
       {"reps", sizes.reps},
@@ -166,7 +174,8 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
       m[k].ms = ms[k];
       m[k].depth_steps = render(*view.terrain, cam, view.scene, *distinct[k]).stats.depth_steps;
     }
-    const std::vector<double> ms_large = round_robin_ms(view, cam_large, presets, std::max(3, sizes.reps / 2));
+    const std::vector<double> ms_large =
+        knobs ? round_robin_ms(view, cam_large, presets, std::max(3, sizes.reps / 2)) : std::vector<double>();
     nlohmann::json rows = nlohmann::json::array();
     std::size_t preset_k = 0;
     for (std::size_t k = 0; k < variants.size(); ++k) {
@@ -181,7 +190,7 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
                             {"psnr", mk.error.psnr},
                             {"depth_off_share", mk.error.depth_off_share},
                             {"image", mk.image}};
-      if (v.family == "preset" || v.family == "classic") row["ms_large"] = ms_large[preset_k++];
+      if (knobs && (v.family == "preset" || v.family == "classic")) row["ms_large"] = ms_large[preset_k++];
       rows.push_back(row);
     }
     rows.push_back({{"family", "reference"},

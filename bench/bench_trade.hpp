@@ -19,8 +19,9 @@ struct Variant {
 // samples of level 0, flat spans, a step of 1 cell growing by 0.005 cells a step.
 Quality classic_sweep();
 
-// The tolerance curve's base (Quality::tolerance): fast's sampling and spans on a finer schedule,
-// which the tolerance coarsens where the ground allows; and the tolerances the curve sweeps.
+// The tolerance curve's base (Quality::tolerance): nearest samples and blended spans on a finer
+// schedule than fast's, which the tolerance coarsens where the ground allows; and the tolerances
+// the curve sweeps.
 Quality tolerance_base();
 std::vector<double> curve_tolerances();
 
@@ -37,7 +38,9 @@ struct TradeSizes {
 // ms_large, depth_steps, mae, psnr, depth_off_share, image, pareto}], curve[{tolerance, ms, mae,
 // psnr, depth_steps}]}; "image" is a hash of the variant's 8-bit image (the same string: the same
 // pixels). The curve's points are timed in the same rounds as the variants.
-nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes = {});
+// Without `knobs`, only the presets, classic and the curve, and no time at the large size (the
+// random views).
+nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes = {}, bool knobs = true);
 
 // Marks "pareto": true on the variants no other variant beats in both ms and mae. Variants with
 // the same "image" are one point: only the timing noise of the shared machine tells them apart

@@ -78,7 +78,9 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
   for (int k = 0; k < info.levels; ++k) {
     double d0 = near, d1 = far;
     if (lod_bias_ >= -1e6) {
-      if (k > 0) d0 = std::max(near, focal * std::exp2(k - lod_bias_));
+      // (a tolerance reads a level up to kStepLevels nearer than its depths: level_for_step)
+      const int up = quality.tolerance ? kStepLevels : 0;
+      if (k > 0) d0 = std::max(near, focal * std::exp2(k - up - lod_bias_));
       if (k + 1 < info.levels) d1 = std::min(far, focal * std::exp2(k + 1 - lod_bias_));
     } else if (k > 0) {
       continue;
@@ -202,6 +204,7 @@ void PinnedView::pin_texels() {
     g.texel_stride.assign(g.tiles.size(), 0);
     g.code_max.assign(g.tiles.size(), nullptr);
     g.code_min.assign(g.tiles.size(), nullptr);
+    g.code_slope.assign(g.tiles.size(), nullptr);
   }
   for (std::size_t i = 0; i < wanted_.size(); ++i) {
     LevelGrid& g = grids_[wanted_[i].level];
@@ -209,9 +212,11 @@ void PinnedView::pin_texels() {
     g.texel_tiles[k] = packed_[i]->texel.get();
     g.texel_stride[k] = packed_[i]->w;
     // Both or neither: a block is known when its tile has its maxima and minima.
-    const bool blocks = !packed_[i]->code_max.empty() && !packed_[i]->code_min.empty();
+    const bool blocks =
+        !packed_[i]->code_max.empty() && !packed_[i]->code_min.empty() && !packed_[i]->code_slope.empty();
     g.code_max[k] = blocks ? packed_[i]->code_max.data() : nullptr;
     g.code_min[k] = blocks ? packed_[i]->code_min.data() : nullptr;
+    g.code_slope[k] = blocks ? packed_[i]->code_slope.data() : nullptr;
   }
   for (auto& g : grids_) {
     if (g.texel_tiles.size() == 1 && g.texel_tiles[0]) {
@@ -264,12 +269,13 @@ float PinnedView::max_code(int level, std::int64_t i0, std::int64_t i1, std::int
 PinnedView::CodeRange PinnedView::code_range(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0,
                                              std::int64_t j1) const {
   const LevelGrid& g = grids_[level];
-  CodeRange r{INFINITY, -INFINITY};
+  CodeRange r{INFINITY, -INFINITY, 0};
   const bool known = for_each_block(level, i0, i1, j0, j1, [&](std::size_t k, std::size_t b) {
     r.lo = std::min(r.lo, g.code_min[k][b]);
     r.hi = std::max(r.hi, g.code_max[k][b]);
+    r.slope = std::max(r.slope, g.code_slope[k][b]);
   });
-  return known ? r : CodeRange{-INFINITY, INFINITY};
+  return known ? r : CodeRange{-INFINITY, INFINITY, INFINITY};
 }
 
 const Texel* PinnedView::texel_fallback(int level, std::int64_t i, std::int64_t j) const {

@@ -39,8 +39,9 @@ struct LevelGrid {
   int w_shift = -1;                       // log2(w) when the level is one tile of power-of-two sides
   // Per tile like `tiles`: its blocks' highest codes (PackedTile::code_max); null where not pinned.
   std::vector<const float*> code_max;
-  std::vector<const float*> code_min;  // their lowest codes (PackedTile::code_min), likewise
-  bool code_blocks = false;            // the blocks lie on a global 16-sample grid (PinnedView::max_code)
+  std::vector<const float*> code_min;    // their lowest codes (PackedTile::code_min), likewise
+  std::vector<const float*> code_slope;  // their neighbour differences (PackedTile::code_slope)
+  bool code_blocks = false;              // the blocks lie on a global 16-sample grid (PinnedView::max_code)
 };
 
 // floor() without a libm call (the sweep's general reader converts a position per column).
@@ -84,6 +85,18 @@ class PinnedView {
     return int(l);
   }
 
+  // With a tolerance (issue 28), the level a skip of `step` cells from depth d reads: from the
+  // mean of the log2 of the columns' spacing (d / F) and of the step, with the lod bias; never
+  // finer than `level` (level_for_depth(d)) nor more than kStepLevels coarser (the constructor
+  // pins each level that much nearer).
+  static constexpr int kStepLevels = 1;
+  int level_for_step(int level, double d, double step) const {
+    if (lod_bias_ < -1e6) return level;
+    const double l = 0.5 * (std::log2(d * inv_focal_) + std::log2(step)) + lod_bias_;
+    const int top = std::min(level + kStepLevels, int(grids_.size()) - 1);
+    if (!(l >= double(level + 1)) || top <= level) return level;  // also NaN and -inf
+    return l < double(top) ? int(l) : top;
+  }
   const LevelGrid& grid(int level) const { return grids_[level]; }
 
   // Water (issue 10): the sea level in metres (unset: none) and the water colour; sets the code
@@ -126,8 +139,9 @@ class PinnedView {
   float max_code(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1) const;
   // The lowest and highest code among the same samples, from the blocks' minima and maxima: a
   // range that holds every code the sweep can read there; {-inf, +inf} where max_code is +inf.
+  // `slope`: the largest neighbour difference there (PackedTile::code_slope); +inf with max_code.
   struct CodeRange {
-    float lo, hi;
+    float lo, hi, slope;
   };
   CodeRange code_range(int level, std::int64_t i0, std::int64_t i1, std::int64_t j0, std::int64_t j1) const;
 

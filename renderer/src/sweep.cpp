@@ -153,17 +153,23 @@ class StripSweep {
   }
 
   // The step choice: the index of the step after step i of the render's schedule (cx.depths).
-  // Without a tolerance the next one, the classic loop. With one, the furthest step j for which
-  // what the ground between d_i and d_j can do to the image is within the tolerance: per piece of
-  // the strip's columns (no wider than a block), the height range of the blocks under them there
-  // (exaggeration included) plus the ground's drop by curvature over [d_i, d_j], projected at d_i
-  // (F range / d_i, in pixels); a piece whose highest code projects, anywhere in [d_i, d_j], at or
-  // below its columns' lowest empty row cannot draw (as line_hidden) and counts 0. The steps
-  // between are skipped. A block not known (tile not pinned, off the 16-sample grid) has an
-  // infinite range: no step over it is skipped.
+  // Without a tolerance the next one, the classic loop. With one, a step j = i + 1, i + 2, i + 4,
+  // ... (each candidate doubles the jump, so the check's work grows with the log of the skip, not
+  // with the skip) as long as what the ground between d_i and d_j can do to the image is within
+  // the tolerance: per piece of the strip's columns (no wider than a block), the height range of
+  // the blocks under them there (exaggeration included) plus the ground's drop by curvature over
+  // [d_i, d_j], projected at d_i (F range / d_i, in pixels); a piece whose highest code projects,
+  // anywhere in [d_i, d_j], at or below its columns' lowest empty row cannot draw (as line_hidden)
+  // and counts 0. A block not known (tile not pinned, off the 16-sample grid) has an infinite
+  // range: no step over it is skipped.
   std::size_t next_step(std::size_t i) {
     const std::vector<DepthStep>& ds = cx_.depths;
+    skip_draws_ = false;
     if (!cx_.quality->tolerance || i + 2 >= ds.size()) return i + 1;
+    if (wait_ > 0) {  // a check that skipped nothing waits before the next (backoff_)
+      --wait_;
+      return i + 1;
+    }
     const DepthStep& from = ds[i];
     const double limit = tolerance_ * from.d / cx_.view->focal;  // cells of height: F range / d = tolerance
     const GroundLine first = line_at(from);
@@ -172,16 +178,23 @@ class StripSweep {
     const int pieces = (columns_ + piece - 1) / piece;
     lo_.assign(pieces, INFINITY);
     hi_.assign(pieces, -INFINITY);
+    slope_.assign(pieces, 0);
     reach_.resize(pieces);
     for (int p = 0; p < pieces; ++p) {  // a sample draws where its edge is at most the lowest empty row - 1
       const auto b = cols_.ybuf.begin() + p * piece;
       reach_[p] = *std::max_element(b, b + std::min(piece, columns_ - p * piece)) - 0.5;
     }
+    // The samples the columns read (floor, and floor + 1 for bilinear), a sample of margin, and
+    // the samples of from.level under a coarser one's (level_for_step: up to kStepLevels coarser).
+    const int margin = 1 << PinnedView::kStepLevels, bilinear = kBilinear << PinnedView::kStepLevels;
     const Projection at_from = projection_at(from.d);
     GroundLine near = first;
     std::size_t j = i + 1;
-    for (std::size_t next = i + 1; next < ds.size() && next - i <= kMaxSkip; ++next) {
+    bool draws = false;
+    for (std::size_t jump = 1;; jump *= 2) {
+      const std::size_t next = std::min(i + jump, ds.size() - 1);
       const double d = ds[next].d;
+      if (jump > 1 && d > kMaxReach * from.d) break;
       const GroundLine far = line_at({d, from.level, 0});  // in step i's level, which it reads
       const Projection at_next = projection_at(d);
       float widest = 0;
@@ -193,27 +206,50 @@ class StripSweep {
                               far.y0 + last * far.dy};
         const auto [x0, x1] = std::minmax_element(xs, xs + 4);
         const auto [y0, y1] = std::minmax_element(ys, ys + 4);
-        // The samples the columns read (floor, and floor + 1 for bilinear), a sample of margin.
         const PinnedView::CodeRange r =
-            terrain_.code_range(from.level, floor_to_int(*x0) - 1, floor_to_int(*x1) + 1 + kBilinear,
-                                floor_to_int(*y0) - 1, floor_to_int(*y1) + 1 + kBilinear);
+            terrain_.code_range(from.level, floor_to_int(*x0) - margin, floor_to_int(*x1) + margin + bilinear,
+                                floor_to_int(*y0) - margin, floor_to_int(*y1) + margin + bilinear);
         lo_[p] = std::min(lo_[p], r.lo);
         hi_[p] = std::max(hi_[p], r.hi);
-        if (!hidden_between(hi_[p], reach_[p], from.d, d, at_from, at_next)) widest = std::max(widest, hi_[p] - lo_[p]);
+        slope_[p] = std::max(slope_[p], r.slope);
+        if (!hidden_between(hi_[p], reach_[p], from.d, d, at_from, at_next)) {
+          // A column's ray crosses at most |dx| + |dy| samples from d_i: its ground leaves the
+          // code read at d_i by at most slope per sample crossed (plus the margin).
+          const double travel = std::max(std::abs(far.x0 + k * far.dx - first.x0 - k * first.dx) +
+                                             std::abs(far.y0 + k * far.dy - first.y0 - k * first.dy),
+                                         std::abs(far.x0 + last * far.dx - first.x0 - last * first.dx) +
+                                             std::abs(far.y0 + last * far.dy - first.y0 - last * first.dy));
+          const float along = float(slope_[p] * (travel + kSlopeMargin));
+          widest = std::max(widest, std::min(hi_[p] - lo_[p], along));
+          draws = true;
+          if (!(std::abs(zs_) * widest <= limit)) break;  // this candidate fails: the rest need no check
+        }
       }
       const double drop = cx_.curvature * (d * d - from.d * from.d);
       if (!(std::abs(zs_) * widest + drop <= limit)) break;  // (also NaN: unknown blocks)
       j = next;
+      skip_draws_ = draws;
       near = far;
+      if (next + 1 >= ds.size() || jump >= kMaxSkip) break;
+    }
+    if (j == i + 1) {
+      wait_ = backoff_;
+      backoff_ = std::min(2 * backoff_, kMaxBackoff);
+    } else {
+      backoff_ = 1;
     }
     return j;
   }
 
-  // Step i of the schedule, followed by step `next`: where it is projected follows the step taken.
+  // Step i of the schedule, followed by step `next`: where it is projected follows the step taken,
+  // and a skip that may draw reads the level of its length (level_for_step). A skip over ground
+  // that cannot draw keeps the level: the colour a blended span starts from is the preset's.
   DepthStep step_to(std::size_t i, std::size_t next) const {
     const DepthStep& s = cx_.depths[i];
     if (next == i + 1 || next >= cx_.depths.size()) return s;
-    return {s.d, s.level, s.d + cx_.quality->span_shift * (cx_.depths[next].d - s.d)};
+    const double length = cx_.depths[next].d - s.d;
+    const int level = skip_draws_ ? terrain_.level_for_step(s.level, s.d, length) : s.level;
+    return {s.d, level, s.d + cx_.quality->span_shift * length};
   }
 
   bool every_column_full() const { return cols_.open == 0; }
@@ -358,11 +394,22 @@ class StripSweep {
   const bool sea_beyond_;      // water shown on a bounded map: the sea goes on beyond its edge
   std::vector<int> sea_rows_;  // per column: rows that show the sea beyond the edge (fill_sea)
   // next_step(): the tolerance in pixels, and each piece's lowest and highest code so far.
-  // A step skips at most kMaxSkip of the schedule's steps, which bounds the check's work.
-  static constexpr std::size_t kMaxSkip = 256;
+  // A step skips at most kMaxSkip of the schedule's steps (a bound on the area one check covers).
+  static constexpr std::size_t kMaxSkip = 1024;
+  // Nor beyond kMaxReach d_i: the ground one check reads grows with the square of the skip.
+  static constexpr double kMaxReach = 1.5;
   const double tolerance_;
-  std::vector<float> lo_, hi_;
+  std::vector<float> lo_, hi_, slope_;  // slope_: the largest neighbour difference (code_slope)
+  // Samples of margin on the slope bound: nearest reads cross up to two more sample edges than the
+  // ray, and a coarser level's sample (level_for_step) averages the samples up to 2 away.
+  static constexpr double kSlopeMargin = 2 + (1 << PinnedView::kStepLevels);
   std::vector<double> reach_;  // per piece: the rows at or below which its samples cannot draw
+  bool skip_draws_ = false;    // the last next_step() skipped ground that may draw (step_to)
+  // Rough ground fails check after check: after a check that skips nothing the next waits
+  // backoff_ steps, doubling up to kMaxBackoff while they fail, so that the checks cost a small
+  // share of the steps they cannot skip.
+  static constexpr int kMaxBackoff = 8;
+  int wait_ = 0, backoff_ = 1;
 };
 
 // The classic loop (the head of this file) over sample columns [s0, s1).

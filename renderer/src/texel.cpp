@@ -47,6 +47,24 @@ void fill_code_blocks(PackedTile& tile) {
       minima[i / kCodeBlock] = std::min(minima[i / kCodeBlock], low[i]);
     }
   }
+  tile.code_slope.assign(std::size_t(bw) * bh, 0);
+  for (int j = 0; j < tile.h; ++j) {
+    const Texel* t = tile.texel.get() + std::size_t(j) * tile.w;
+    float* slope = tile.code_slope.data() + std::size_t(j / kCodeBlock) * bw;
+    for (int i = 0; i < tile.w; ++i) {
+      const int b = i / kCodeBlock;
+      if (i + 1 < tile.w) {
+        const float dx = std::abs(t[i + 1].code - t[i].code);
+        slope[b] = std::max(slope[b], dx);
+        if ((i + 1) % kCodeBlock == 0) slope[b + 1] = std::max(slope[b + 1], dx);
+      }
+      if (j + 1 < tile.h) {
+        const float dy = std::abs(t[i + tile.w].code - t[i].code);
+        slope[b] = std::max(slope[b], dy);
+        if ((j + 1) % kCodeBlock == 0) slope[b + bw] = std::max(slope[b + bw], dy);
+      }
+    }
+  }
 }
 
 namespace {

@@ -17,7 +17,8 @@ std::shared_ptr<const PackedTile> TileCache::get_texels(
   return std::static_pointer_cast<const PackedTile>(find_or_load(key, [&] {
     std::shared_ptr<const PackedTile> t = load();
     return std::pair<std::shared_ptr<const void>, std::uint64_t>(
-        t, std::uint64_t(t->w) * t->h * sizeof(Texel) + (t->code_max.size() + t->code_min.size()) * sizeof(float));
+        t, std::uint64_t(t->w) * t->h * sizeof(Texel) +
+               (t->code_max.size() + t->code_min.size() + t->code_slope.size()) * sizeof(float));
   }));
 }
 

@@ -13,6 +13,7 @@
 #include "bench_suite.hpp"
 #include "bench_trade.hpp"
 #include "temp_dir.hpp"
+#include "test_terrain.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/render/quality_json.hpp"
 
@@ -150,6 +151,65 @@ TEST(BenchSuite, CurveTableComparesATolerancePointAtThePresetsTime) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find("beats `classic` at its time on 0 of 1 views, `fast` on 1 of 1"), std::string::npos) << md;
+}
+
+// The random views (issue 28): a seed gives the same views, over the fixed views' terrains in
+// turn, within the stated ranges; the docs count the dominated views of both sets.
+TEST(BenchSuite, RandomViewsComeFromTheSeedOverEveryTerrain) {
+  const std::shared_ptr<Terrain> hills = test::hills_terrain(256, true);
+  const std::shared_ptr<Terrain> flat = test::flat_terrain(128, 128, 40, false);
+  std::vector<bench::SceneView> fixed = {{"h", "hills", hills, Camera{.distance = 700}, {}},
+                                         {"h2", "hills 2", hills, Camera{.distance = 10}, {}},
+                                         {"f", "flat", flat, Camera{.distance = 300}, {}}};
+  const auto a = bench::random_views(fixed, 7, 5), b = bench::random_views(fixed, 7, 5);
+  const auto c = bench::random_views(fixed, 8, 5);
+  ASSERT_EQ(a.size(), 5u);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].terrain, k % 2 ? flat : hills) << k;  // each terrain's first view, in turn
+    EXPECT_EQ(a[k].camera.distance, k % 2 ? 300 : 700) << k;
+    EXPECT_EQ(a[k].camera.x, b[k].camera.x);
+    EXPECT_EQ(a[k].camera.heading_deg, b[k].camera.heading_deg);
+    EXPECT_NE(a[k].camera.x, c[k].camera.x);
+    const TerrainInfo& info = a[k].terrain->info();
+    EXPECT_GE(a[k].camera.x, 0.1 * info.width);
+    EXPECT_LE(a[k].camera.y, 0.9 * info.height);
+    EXPECT_GE(a[k].camera.pitch_deg, -40);
+    EXPECT_LE(a[k].camera.pitch_deg, 0);
+    const double agl = a[k].camera.z - terrain_height_cells(*a[k].terrain, a[k].camera.x, a[k].camera.y);
+    EXPECT_GE(agl, metres_to_cells(info, 15) - 1e-9);
+    EXPECT_LE(agl, metres_to_cells(info, 600) + 1e-9);
+  }
+  EXPECT_TRUE(bench::random_views({}, 7, 5).empty());
+
+  json variants = json::array();
+  for (auto [name, ms, mae] : {std::tuple{"fast", 2.0, 4.5}, std::tuple{"classic", 4.0, 1.5}}) {
+    json v = row(name, ms, mae);
+    v.update({{"knobs", quality_json(quality_preset("fast"))}, {"psnr", 40}, {"depth_off_share", 0}, {"pareto", true}});
+    variants.push_back(v);
+  }
+  const json curve = json::array({{{"tolerance", 2}, {"ms", 1.9}, {"mae", 1.0}, {"psnr", 40}}});
+  const json view = {
+      {"title", "t"}, {"variants", variants}, {"curve", curve}, {"curve_knobs", quality_json(bench::tolerance_base())}};
+  json random = view;
+  random["title"] = "random-00 hills";
+  random["camera"] = bench::camera_json(a[0].camera);
+  const json results = {
+      {"machine", {{"date", "d"}, {"cpu", "c"}, {"cores", 2}, {"mem_total_kib", 0}, {"compiler", "g"}, {"note", "n"}}},
+      {"seconds", 1},
+      {"skipped", json::array()},
+      {"trade",
+       {{"views", {view}},
+        {"random_seed", 7},
+        {"random_views", {random, random}},
+        {"sizes", {{"error", {480, 270}}, {"large", {1280, 720}}}},
+        {"reps", 1}}}};
+  const std::string md = bench::results_markdown(results);
+  EXPECT_NE(md.find("random views (seed 7, 2 views"), std::string::npos) << md;
+  EXPECT_NE(md.find("| random-00 hills | "), std::string::npos) << md;
+  EXPECT_NE(md.find("on 1 of 1 views of the suite and 2 of 2 random views (3 of 3); at `fast`'s time on 1 of 1 and 2 "
+                    "of 2 (3 of 3)"),
+            std::string::npos)
+      << md;
 }
 
 TEST(BenchSuite, DocsBlockIsReplacedBetweenWholeLineMarkersOnly) {

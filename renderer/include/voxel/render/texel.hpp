@@ -47,10 +47,15 @@ struct PackedTile {
   // nodata): max - min bounds what the terrain under a run of depth steps can do to the image,
   // so that a sweep with a tolerance can skip steps over flat ground (docs/camera.md).
   std::vector<float> code_min;
+  // The largest difference of two neighbouring codes (in x or in y, within the tile) in each
+  // block, laid out as code_max, a pair across a block edge in both blocks: along a ray the ground
+  // leaves a sample's code by at most this per sample crossed, a bound far tighter than max - min
+  // over short skips (the tolerance's, docs/camera.md).
+  std::vector<float> code_slope;
 };
 
 inline constexpr int kCodeBlock = 16;
-// Fills tile.code_max and tile.code_min from its texels (one pass over the tile). Made on
+// Fills tile.code_max, code_min and code_slope from its texels (two passes over the tile). Made on
 // packing and on reading the texel store, never stored: the store's layout is unchanged.
 void fill_code_blocks(PackedTile& tile);
 
