@@ -112,6 +112,11 @@ void deflate_part_isal(const std::uint8_t* begin, std::size_t n, bool last, Buff
   const std::shared_ptr<std::uint8_t[]> level_buf = make_block_array<std::uint8_t>(ISAL_DEF_LVL1_DEFAULT);
   isal_zstream s;
   isal_deflate_stateless_init(&s);
+  // isal_deflate_stateless_init (ISA-L 2.30) leaves hist_bits unset, and a nonzero one caps the
+  // match distance at 2^hist_bits: the stack's garbage there changed the streams (valid, but a
+  // smaller window compresses worse) from one run to the next. 0 is the full window. (valgrind
+  // memcheck finds no other field read unset.)
+  s.hist_bits = 0;
   s.level = 1;
   s.level_buf = level_buf.get();
   s.level_buf_size = ISAL_DEF_LVL1_DEFAULT;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <tuple>
@@ -169,6 +170,46 @@ TEST(Png, OneFilterPerImageDecodesExactlyAndPassesPngcheck) {
   GreyImage heights{.width = tile->w, .height = tile->h, .bits = 16};
   heights.value.assign(tile->code.begin(), tile->code.end());
   EXPECT_LT(codec::encode_png_filtered(heights).size(), codec::encode_png(heights).size() * 0.9);
+}
+
+// Fills `bytes` of the stack below the caller with the 16-bit `value`: what an encoder's locals
+// would read if it left a field unset.
+[[gnu::noinline]] void fill_stack(std::uint16_t value, std::size_t bytes = std::size_t(1) << 19) {
+  std::vector<std::uint16_t> pattern(bytes / 2, value);
+  auto* junk = static_cast<std::uint8_t*>(__builtin_alloca(bytes));
+  std::memcpy(junk, pattern.data(), bytes);
+  asm volatile("" : : "r"(junk) : "memory");  // the stores are kept
+}
+
+// The same image encodes to the same bytes whatever the stack held before. ISA-L's
+// isal_deflate_stateless_init leaves isal_zstream::hist_bits unset: garbage from 1 to 14 there
+// caps back-references at 2^hist_bits bytes (a 256 x 256 8-bit tile: 3141 bytes with 0, 3964 with
+// 8, 28 384 with 1), and two ingests wrote different (valid) tiles.
+// Every encoder that dataset tiles and views use, 8- and 16-bit grey and RGB, one and two threads.
+TEST(Png, TheSameImageEncodesToTheSameBytesWhateverTheStackHeld) {
+  auto terrain = test::hills_terrain(512);
+  const auto tile = terrain->tile(0, 0, 0);
+  GreyImage g16{.width = tile->w, .height = tile->h, .bits = 16}, g8{.width = tile->w, .height = tile->h, .bits = 8};
+  g16.value.assign(tile->code.begin(), tile->code.end());
+  for (std::uint16_t v : g16.value) g8.value.push_back(std::uint16_t(v >> 8));
+  const Image view = rendered_view(1280, 720);  // over 1 MiB of rows: in parts on two threads
+  using Encode = std::function<std::vector<std::uint8_t>()>;
+  const std::vector<std::pair<std::string, Encode>> encoders = {
+      {"filtered 16-bit", [&] { return codec::encode_png_filtered(g16); }},
+      {"filtered 8-bit", [&] { return codec::encode_png_filtered(g8); }},
+      {"fast 8-bit", [&] { return codec::encode_png(g8); }},
+      {"fast rgb, 1 thread", [&] { return codec::encode_png(view, 1, 1); }},
+      {"fast rgb, 2 threads", [&] { return codec::encode_png(view, 1, 2); }},
+      {"filtered rgb, 2 threads", [&] { return codec::encode_png_filtered(view, 1, 2); }},
+  };
+  for (const auto& [name, encode] : encoders) {
+    fill_stack(0);
+    const auto zeros = encode();
+    for (std::uint16_t junk : {8, 3, 12, 1}) {
+      fill_stack(junk);
+      EXPECT_EQ(encode(), zeros) << name << " after a stack of " << junk << "s";
+    }
+  }
 }
 
 TEST(Png, CorruptingOneByteIsCaughtByTheCrc) {
