@@ -8,6 +8,8 @@
 # Prints per round: wall seconds, CPU seconds (user + sys), peak RSS, bytes on disk (du -sb) of
 # the dataset's PNG tiles and of its texel store (.tilestore), and gdaldem's; then the median
 # wall-time ratio and the load average before and after.
+# The copies' VRTs name the DEM, outside SCRATCH_DIR, so the ingest passes
+# --allow-vrt-sources (docs/ingest.md, VRT inputs).
 # Usage: [COLS=6 ROWS=8 ROUNDS=3] bench/scripts/ingest_dense.sh [VOXEL_BINARY] [SCRATCH_DIR]
 set -euo pipefail
 bench=ingest_dense
@@ -51,7 +53,7 @@ printf '%-5s | %8s %8s %7s %13s %13s | %8s %8s %7s %13s | %s\n' round "ingest s"
 ratios=()
 for ((r = 1; r <= rounds; ++r)); do
   rm -rf "$scratch/ds" "$scratch/hillshade.tif"
-  read -r it ic ir < <(run "$voxel" ingest "$mosaic" --out "$scratch/ds" --force -q)
+  read -r it ic ir < <(run "$voxel" ingest "$mosaic" --allow-vrt-sources --out "$scratch/ds" --force -q)
   store=$(bytes "$scratch/ds/.tilestore")
   tiles=$(( $(bytes "$scratch/ds") - store ))
   read -r gt gc gr < <(run gdaldem hillshade -q "$mosaic" "$scratch/hillshade.tif")
