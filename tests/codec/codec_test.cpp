@@ -182,7 +182,7 @@ TEST(Png, TheSameImageEncodesToTheSameBytesWhateverTheStackHeld) {
   GreyImage g16{.width = tile->w, .height = tile->h, .bits = 16}, g8{.width = tile->w, .height = tile->h, .bits = 8};
   g16.value.assign(tile->code.begin(), tile->code.end());
   for (std::uint16_t v : g16.value) g8.value.push_back(std::uint16_t(v >> 8));
-  const Image view = rendered_view(1280, 720);  // over 1 MiB of rows: in parts on two threads
+  const Image view = test::hills_view(1280, 720);  // over 1 MiB of rows: in parts on two threads
   using Encode = std::function<std::vector<std::uint8_t>()>;
   const std::vector<std::pair<std::string, Encode>> encoders = {
       {"filtered 16-bit", [&] { return codec::encode_png_filtered(g16); }},
