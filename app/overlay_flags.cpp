@@ -17,8 +17,9 @@ void OverlayFlags::add_to(CLI::App& cmd) {
   scale_bar_option =
       cmd.add_flag("--scale-bar", scale_bar, "draw a scale bar, true at the depth of the image's centre");
   cmd.add_option("--title", title, "a title at the top of the image");
-  cmd.add_option("--font", font,
-                 std::string("TrueType font of the overlay texts (default ") + overlay::kDefaultFont + ")");
+  cmd.add_option(
+      "--font", font,
+      std::string("TrueType/OpenType font file of the overlay texts (default ") + overlay::kDefaultFont + ")");
 }
 
 overlay::Spec OverlayFlags::spec(const std::optional<GeoRef>& geo, const Camera& camera) const {
@@ -29,6 +30,7 @@ overlay::Spec OverlayFlags::spec(const std::optional<GeoRef>& geo, const Camera&
   overlay::Spec s;
   s.north_arrow = north_arrow;
   s.scale_bar = scale_bar;
+  if (auto e = text_error(render_param("font"), font)) throw Error("--font", *e);
   s.font = font;
   if (title) {
     if (auto e = text_error(render_param("title"), *title)) throw Error("--title", *e);
@@ -58,7 +60,13 @@ overlay::Spec OverlayFlags::spec(const std::optional<GeoRef>& geo, const Camera&
       s.convergence_deg = 0;  // a camera beyond the CRS's domain: grid north
     }
   }
-  if (s.any()) overlay::check_font(font);
+  if (s.any()) {
+    try {
+      overlay::check_font(font);
+    } catch (const Error& e) {  // "--font: /x.ttf: font file not found"
+      throw Error("--font", e.what());
+    }
+  }
   return s;
 }
 

@@ -83,12 +83,20 @@ Prepared prepare(const json& j, const FlyoverLimits& limits) {
   return p;
 }
 
-// The spec's labels in cells through the dataset's georeference (Error naming the label's pointer).
-overlay::Spec overlays_of(const flyover::RenderSpec& r, const GeoRef* georef) {
+// The spec's labels in cells through the dataset's georeference (Error naming the label's pointer);
+// the font the spec's render.font where the front end takes one, else the front end's.
+overlay::Spec overlays_of(const flyover::RenderSpec& r, const GeoRef* georef, const FlyoverLimits& limits) {
   overlay::Spec s;
   s.north_arrow = r.north_arrow;
   s.scale_bar = r.scale_bar;
   s.title = r.title;
+  s.font = limits.default_font;
+  if (r.font) {
+    if (!limits.spec_font)
+      throw Error("/render/font",
+                  "a spec sent to the server names no font file: the server draws in its own (output.font)");
+    s.font = *r.font;
+  }
   for (std::size_t i = 0; i < r.labels.size(); ++i) {
     const std::string ptr = "/render/labels/" + std::to_string(i);
     if (!georef) throw Error(ptr, "labels at latitude/longitude need a georeferenced dataset");
@@ -99,7 +107,14 @@ overlay::Spec overlays_of(const flyover::RenderSpec& r, const GeoRef* georef) {
       throw Error(ptr, e.what());
     }
   }
-  if (s.any()) overlay::check_font(s.font);  // before any frame renders
+  if (s.any()) {  // before any frame renders
+    try {
+      overlay::check_font(s.font);
+    } catch (const Error& e) {  // "/render/font: /x.ttf: font file not found"
+      if (r.font) throw Error("/render/font", e.what());
+      throw;
+    }
+  }
   return s;
 }
 
@@ -148,8 +163,11 @@ FlyoverPlan plan_flyover(const json& spec, const Terrain& terrain, const GeoRef*
                  {"dataset", info.name},
                  {"dataset_version", info.version},
                  {"renderer", VOXEL_VERSION}};
-  plan.overlays = overlays_of(p.spec.render, georef);
-  if (plan.overlays.any()) common["overlays"] = spec["render"];  // a frame's image includes them
+  plan.overlays = overlays_of(p.spec.render, georef, limits);
+  if (plan.overlays.any()) {  // a frame's image includes them, in this font
+    common["overlays"] = spec["render"];
+    common["font"] = plan.overlays.font;
+  }
   plan.frames.reserve(timing.count);
   for (int k = 0; k < timing.count; ++k) {
     FlyoverFrame f = path.camera_at(k / timing.fps);

@@ -203,7 +203,7 @@ Interpolation parse_interpolation(const json& spec) {
 }
 
 // render.labels ["TEXT@LAT,LON", ...], render.north_arrow, render.scale_bar (booleans),
-// render.title: the parameter table's rows, errors naming the pointer.
+// render.title, render.font: the parameter table's rows, errors naming the pointer.
 void parse_overlays(const json& j, const std::string& ptr, RenderSpec& r) {
   if (j.contains("labels") && !j["labels"].is_null()) {
     const std::string lp = pointer(ptr, "labels");
@@ -227,6 +227,12 @@ void parse_overlays(const json& j, const std::string& ptr, RenderSpec& r) {
     r.title = j["title"].get<std::string>();
     if (auto e = text_error(render_param("title"), r.title)) throw Error(tp, *e);
   }
+  if (j.contains("font") && !j["font"].is_null()) {  // a path; whether it is a font: plan_flyover
+    const std::string fp = pointer(ptr, "font");
+    if (!j["font"].is_string()) throw Error(fp, j["font"].dump() + " is not a string (a font file's path)");
+    r.font = j["font"].get<std::string>();
+    if (auto e = text_error(render_param("font"), *r.font)) throw Error(fp, *e);
+  }
 }
 
 RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
@@ -237,7 +243,7 @@ RenderSpec parse_render(const json& spec, const FlyoverLimits& limits) {
   require_object(j, ptr);
   check_keys(j, ptr,
              {"width", "height", "quality", "fov", "distance", "fog", "sky", "vertical_exaggeration", "sea_level",
-              "water", "curvature", "refraction", "tolerance", "labels", "north_arrow", "scale_bar", "title"});
+              "water", "curvature", "refraction", "tolerance", "labels", "north_arrow", "scale_bar", "title", "font"});
   // The table's domains (CameraLimits{} for width, height and distance), named by spec pointers.
   auto w = opt_integer(j, ptr, "width"), h = opt_integer(j, ptr, "height");
   if (w) checked("width", double(*w), pointer(ptr, "width"));

@@ -65,6 +65,7 @@ struct RenderSpec {
   std::vector<overlay::GeoLabel> labels;
   bool north_arrow = false, scale_bar = false;
   std::string title;
+  std::optional<std::string> font;  // render.font, a font file; unset: the front end's (FlyoverLimits)
 };
 
 // "path": {"type": "orbit", ...}: a circle around a centre at constant angular speed. The spec's

@@ -54,9 +54,10 @@ struct Font::Impl {
 Font::Font(const std::string& path, int pixel_size) : impl_(std::make_unique<Impl>()) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
-    throw Error(path, "font file not found (--font / output.font; Debian: fonts-dejavu-core)");
+    throw Error(path, "font file not found (the default is fonts-dejavu-core's)");
   if (FT_Init_FreeType(&impl_->library)) throw Error(path, "FreeType failed to start");
-  if (FT_New_Face(impl_->library, path.c_str(), 0, &impl_->face)) throw Error(path, "not a font FreeType can read");
+  if (FT_New_Face(impl_->library, path.c_str(), 0, &impl_->face))
+    throw Error(path, "not a font FreeType can read (TrueType/OpenType), or unreadable");
   if (FT_Set_Pixel_Sizes(impl_->face, 0, FT_UInt(std::max(pixel_size, 1))))
     throw Error(path, "the font has no size " + std::to_string(pixel_size) + " px");
 }

@@ -12,9 +12,9 @@ namespace py = pybind11;
 namespace {
 
 // The table's rows render() takes: every row `voxel render` has a flag for, but the encoder's
-// jpeg_quality (Image.save's).
+// jpeg_quality (Image.save's) and the overlays' font (render() draws no overlay).
 const RenderParam* render_row(const std::string& name) {
-  if (name == "jpeg_quality") return nullptr;
+  if (name == "jpeg_quality" || name == "font") return nullptr;
   for (const RenderParam& p : render_params())
     if (p.name == name) return &p;
   return nullptr;

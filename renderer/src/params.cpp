@@ -34,6 +34,8 @@ constexpr double kMaxBudgetMs = 60000;
 constexpr const char* kColour = "^#?[0-9A-Fa-f]{6}$";
 // Overlay texts: a label is a name, a title a line; more labels than this is a map, not a view.
 constexpr int kMaxLabelChars = 64, kMaxTitleChars = 120, kMaxLabels = 32;
+// A font is a file path: at most PATH_MAX.
+constexpr int kMaxFontPathChars = 4096;
 
 // The code points of UTF-8 text, or -1 when it is not UTF-8 (overlong forms and surrogates too).
 long utf8_length(const std::string& s) {
@@ -137,6 +139,8 @@ std::vector<RenderParam> render_params(int max_width, int max_height, double max
        "render.scale_bar", "Draw a scale bar true at the depth of the image's centre (1, 2 or 5 x 10^k metres).", false});
   add({"title", "", "string", "", std::nullopt, std::nullopt, false, false, nullptr, {}, "", "--title", "render.title",
        "A title at the top of the image.", false, kMaxTitleChars, 0});
+  add({"font", "", "string", "", std::nullopt, std::nullopt, false, false, nullptr, {}, "", "--font", "render.font",
+       "TrueType/OpenType font file of the overlay texts (FreeType opens it; a missing or unreadable file is an error naming it); default DejaVu Sans (fonts-dejavu-core). Not an HTTP parameter: the server draws in its config's output.font, and a spec posted to it names no font.", false, kMaxFontPathChars, 0, false});
   // clang-format on
   return p;
 }

@@ -126,6 +126,7 @@ json render_operation(const ServerConfig& config) {
       json::array({query("dataset", {{"type", "string"}}, "Dataset folder name or configured map pair name.", true)});
   for (const RenderParam& p :
        render_params(config.limits.max_width, config.limits.max_height, config.limits.max_distance)) {
+    if (!p.http) continue;  // the font: the server's own (output.font)
     json q =
         query(p.name, camera_schema(p), p.description + (p.unit.empty() ? "" : " Unit: " + p.unit + "."), p.required);
     q["x-voxel-flag"] = p.flag;

@@ -71,6 +71,8 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
   // (frames=A-B), so planning takes the library's own cap and the range is checked below.
   FlyoverLimits limits;
   limits.max_pixels_per_frame = ctx.config.limits.max_flyover_pixels;
+  limits.spec_font = false;  // overlays in the server's font, output.font
+  limits.default_font = ctx.config.output.font;
   auto plan = std::make_shared<FlyoverPlan>([&] {
     std::unique_lock<std::mutex> lock;
     if (dataset->georef) lock = std::unique_lock(dataset->georef_mutex);

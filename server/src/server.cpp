@@ -18,6 +18,7 @@
 #include "listen_urls.hpp"
 #include "router.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/overlay/overlay.hpp"
 
 namespace voxel {
 
@@ -94,6 +95,13 @@ struct RenderServer::Impl {
 
   Impl(ServerConfig config, std::ostream* log)
       : ctx(config, default_instance(config, config.port), log), http(front_limits(ctx.config)), router(http, ctx) {
+    // The overlays' font is the server's (GET /v1/render and POST /v1/flyover name none): a
+    // missing or unreadable one is a bad config, refused at start, not a 500 on the first label.
+    try {
+      overlay::check_font(ctx.config.output.font);
+    } catch (const Error& e) {
+      throw Error("output.font", e.what());
+    }
     configure();
     for (const std::string& notice : ctx.config.notices) ctx.logger.log(LogLevel::warn, {{"msg", notice}});
     add_render_routes(router);

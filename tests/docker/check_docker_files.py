@@ -2,7 +2,9 @@
 """The deployment files say what they mean: every compose replica gets the shared settings (a
 service's own `environment:` replaces a merged map unless it merges the anchor itself), the image
 build context leaves out history, build trees and data, the runtime image installs no test or
-benchmark packages, and the Kubernetes manifests parse with the kinds and mounts the docs name."""
+benchmark packages, and the Kubernetes manifests parse with the kinds and mounts the docs name;
+the image, compose and Kubernetes bind 0.0.0.0 explicitly over the loopback default."""
+import json
 import pathlib
 import sys
 
@@ -53,6 +55,17 @@ for name, dep in kinds.get("Deployment", []):
     mounts = dep["spec"]["template"]["spec"]["containers"][0]["volumeMounts"]
     check(all(m.get("readOnly") for m in mounts if m["name"] == "datasets"),
           f"k8s {name}: replicas must mount datasets read-only")
+    env = {e["name"]: e.get("value") for e in dep["spec"]["template"]["spec"]["containers"][0].get("env", [])}
+    check(env.get("VOXEL_BIND") == "0.0.0.0", f"k8s {name}: VOXEL_BIND is not set to 0.0.0.0 explicitly")
+
+# Safe by default (issue 29): the server's own default is loopback, so a container, whose
+# clients come from outside it, sets 0.0.0.0 explicitly in the image and in compose; the image
+# carries the overlays' default font, which the server opens at start (output.font).
+check(json.loads((root / "config/voxel.json").read_text()).get("bind") == "127.0.0.1",
+      "config/voxel.json: bind is not 127.0.0.1")
+check("VOXEL_BIND=0.0.0.0" in dockerfile, "Dockerfile: VOXEL_BIND=0.0.0.0 is not set")
+check(shared.get("VOXEL_BIND") == "0.0.0.0", "compose: the shared environment does not set VOXEL_BIND 0.0.0.0")
+check("fonts-dejavu-core" in dockerfile, "Dockerfile: the runtime image lacks fonts-dejavu-core (output.font)")
 
 for f in failures:
     print("FAIL:", f)

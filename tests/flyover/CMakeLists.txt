@@ -28,3 +28,11 @@ set_tests_properties(${test_flyover_extremes_tests} PROPERTIES LABELS "flyover;e
 target_compile_definitions(test_flyover PRIVATE
   FLYOVER_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}/dataset_cache"
   FLYOVER_INGEST_LIBRARY="$<TARGET_FILE:voxel_ingest>")
+
+# Flyovers with overlays (issue 29) through `voxel flyover` and POST /v1/flyover (a real server on
+# 127.0.0.1), and the overlays' font in both and in `voxel render`.
+add_executable(overlay_frames_test overlay_frames_test.cpp)
+target_link_libraries(overlay_frames_test PRIVATE voxel_server_test_support voxel_geographiclib GTest::gtest_main)
+target_include_directories(overlay_frames_test PRIVATE ${VOXEL_SOURCE_DIR}/tests/server)
+add_dependencies(overlay_frames_test voxel)
+gtest_discover_tests(overlay_frames_test PROPERTIES LABELS "flyover" DISCOVERY_TIMEOUT 60)

@@ -64,7 +64,8 @@ std::vector<Value> number_values(const RenderParam& p) {
   return out;
 }
 
-// The overlay rows (issue 29): booleans, and free texts under the table's text rule.
+// The overlay rows (issue 29): booleans, and free texts under the table's text rule (labels, the
+// title, the font's path: `voxel render` opens the font only when it draws an overlay).
 bool overlay_row(const RenderParam& p) { return p.type == "boolean" || p.max_length > 0; }
 
 std::vector<Value> overlay_values(const RenderParam& p) {
@@ -287,7 +288,8 @@ TEST_F(ParamDomains, EveryParserRefusesExactlyWhatTheTableRefuses) {
       const bool refused = table_refuses(p, v);
       std::string pointer;
       const std::string http = http_refusal(p, v), cli = cli_refusal(p, v, dataset), spec = spec_refusal(p, v, pointer);
-      EXPECT_EQ(http, refused ? p.name : "") << "GET /v1/render";
+      // A row that is no HTTP parameter (the font) is an unknown parameter there, whatever its value.
+      EXPECT_EQ(http, refused || !p.http ? p.name : "") << "GET /v1/render";
       // CLI11 reads `--north-arrow=` as the bare flag, its true: the one value a flag cannot refuse.
       if (!(p.type == "boolean" && v.text.empty())) EXPECT_EQ(cli, refused ? flag : "") << "voxel render";
       if (!p.spec.empty()) EXPECT_EQ(spec, refused ? pointer : "") << "flyover spec";

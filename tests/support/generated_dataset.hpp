@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +23,9 @@ struct GeneratedDataset {
   int width = 300, height = 200, tile_size = 128, levels = 2;
   double cell_size_m = 1;
   nlohmann::json extra = nlohmann::json::object();  // crs, geotransform for a georeferenced one
+  // Another terrain: metres at a level-0 point (unset: hill_height_m), within [0, max_m].
+  std::function<double(double, double)> height_m;
+  double max_m = 120;
 };
 
 // Writes the dataset (level-0 cell (x, y) at hill_height_m of its centre) to `dir`.
@@ -34,7 +38,7 @@ inline void write_generated_dataset(const std::string& dir, const GeneratedDatas
              .scale = 0.01,
              .offset = 0,
              .min_m = 0,
-             .max_m = 120,
+             .max_m = spec.max_m,
              .cell_size_m = {spec.cell_size_m, spec.cell_size_m},
              .periodic = false,
              .extra = spec.extra};
@@ -52,11 +56,11 @@ inline void write_generated_dataset(const std::string& dir, const GeneratedDatas
           for (int i = 0; i < w; ++i) {
             // Sample centre of level k in level-0 cells.
             double x = (tx * m.tile_size + i + 0.5) * (1 << k), y = (ty * m.tile_size + j + 0.5) * (1 << k);
-            double metres = hill_height_m(x, y);
+            double metres = spec.height_m ? spec.height_m(x, y) : hill_height_m(x, y);
             heights.value[std::size_t(j) * w + i] = std::uint16_t(std::lround(metres / m.scale));
             auto* p = colors.pixel(i, j);
-            p[0] = std::uint8_t(40 + metres);
-            p[1] = std::uint8_t(90 + metres);
+            p[0] = std::uint8_t(std::min(255.0, 40 + metres));
+            p[1] = std::uint8_t(std::min(255.0, 90 + metres));
             p[2] = std::uint8_t(int(x + y) % 64 + 20);
           }
         writer.write_tile(k, tx, ty, heights, colors);

@@ -30,6 +30,11 @@ class GeoRef;
 struct FlyoverLimits {
   int max_frames = 10000;
   std::int64_t max_pixels_per_frame = std::int64_t(3840) * 2160;
+  // The overlays' font: the spec's render.font where spec_font (voxel flyover: the user's own
+  // files), else refused naming /render/font (the server: a client names no file of the server's);
+  // default_font when the spec gives none (the server: its output.font).
+  bool spec_font = true;
+  std::string default_font = overlay::kDefaultFont;
 };
 
 struct FrameRange {

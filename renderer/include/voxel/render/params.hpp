@@ -35,10 +35,14 @@ struct RenderParam {
   std::string spec;                 // flyover spec field
   std::string description;
   bool required = false;
-  // Free texts (overlay labels, title): at most max_length code points of UTF-8 without control
-  // characters (text_error); a repeatable parameter at most max_count times. 0: no such rule.
+  // Free texts (overlay labels, title, the font's path): at most max_length code points of UTF-8
+  // without control characters (text_error); a repeatable parameter at most max_count times. 0: no
+  // such rule.
   int max_length = 0;
   int max_count = 0;
+  // false: not a GET /v1/render parameter (the font: a client names no file of the server's; the
+  // server draws in its output.font). Such a row is absent from the OpenAPI document.
+  bool http = true;
 };
 
 // Every row, with the limits that depend on the front end filled in: width up to max_width, ...
