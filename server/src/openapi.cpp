@@ -277,7 +277,9 @@ json schemas() {
        {{"status", {{"type", "string"}, {"enum", {"ok", "ready", "not ready"}}}}, {"instance", {{"type", "string"}}}}}};
   json spec = {
       {"type", "object"},
-      {"description", "A flyover spec (docs/flyover.md): keyframes or an orbit path, timing, angles, render settings."},
+      {"description",
+       "A flyover spec (docs/flyover.md): keyframes or an orbit path, timing, angles, render settings. Overlays "
+       "are drawn in the server's font (output.font): a render.font is refused (400, /render/font)."},
       {"properties",
        {{"keyframes", {{"type", "array"}, {"minItems", 2}, {"items", {{"type", "object"}}}}},
         {"path",

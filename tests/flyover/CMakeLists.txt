@@ -12,6 +12,7 @@ add_executable(test_flyover
   orbit_test.cpp
   scene_test.cpp
   frame_warnings_test.cpp
+  frames_pose_test.cpp
 )
 target_link_libraries(test_flyover PRIVATE voxel_flyover voxel_ingest voxel_geographiclib
   GTest::gtest_main voxel_test_support)
