@@ -2,6 +2,9 @@
 // camera (a JSON camera file, as --camera), threads (as --threads) and depth.
 #include "render_kwargs.hpp"
 
+#include <algorithm>
+#include <iterator>
+
 #include "voxel/core/number_text.hpp"
 #include "voxel/render/params.hpp"
 
@@ -11,10 +14,21 @@ namespace py = pybind11;
 
 namespace {
 
-// The table's rows render() takes: every row `voxel render` has a flag for, but the encoder's
-// jpeg_quality (Image.save's) and the overlays' font (render() draws no overlay).
+// The table's rows render() sets, each a field of ViewFlags below. The others are refused by name
+// (TypeError), never taken and dropped: the encoder's jpeg_quality (Image.save's), the overlays
+// (label, north_arrow, scale_bar, title, font: render() draws none) and budget_ms (a one-shot call
+// has no cost model), until render() sets them.
+constexpr const char* kTextRows[] = {"quality", "alt_ref", "sky", "water", "curvature"};
+constexpr const char* kNumberRows[] = {"width",        "height",    "x",         "y",           "alt",
+                                       "heading",      "pitch",     "fov",       "distance",    "fog",
+                                       "exaggeration", "lat",       "lon",       "look_at_lat", "look_at_lon",
+                                       "look_at_alt",  "tolerance", "sea_level", "refraction",  "look_at_x",
+                                       "look_at_y"};
+
 const RenderParam* render_row(const std::string& name) {
-  if (name == "jpeg_quality" || name == "font") return nullptr;
+  const bool taken = std::find(std::begin(kTextRows), std::end(kTextRows), name) != std::end(kTextRows) ||
+                     std::find(std::begin(kNumberRows), std::end(kNumberRows), name) != std::end(kNumberRows);
+  if (!taken) return nullptr;
   for (const RenderParam& p : render_params())
     if (p.name == name) return &p;
   return nullptr;
@@ -69,6 +83,9 @@ RenderCall render_call(const py::kwargs& kwargs) {
       continue;
     }
     const RenderParam* p = render_row(name);
+    const auto& rows = render_params();
+    if (!p && std::any_of(rows.begin(), rows.end(), [&](const RenderParam& r) { return r.name == name; }))
+      throw py::type_error("render() does not take '" + name + "' (voxel render and GET /v1/render do; docs/api.md)");
     if (!p) throw py::type_error("render() got an unexpected keyword argument '" + name + "'");
     if (value.is_none()) continue;  // None: not given (the default)
     if (p->type == "string") {

@@ -126,6 +126,14 @@ def test_unknown_keyword_raises_type_error(ds):
         ds.render(zoom=2)
 
 
+@pytest.mark.parametrize("keyword,value", [("label", "Peak@40.3,-105.6"), ("title", "RMNP"), ("north_arrow", True),
+                                           ("scale_bar", True), ("font", "/x.ttf"), ("budget_ms", 5),
+                                           ("jpeg_quality", 80)])
+def test_a_cli_parameter_render_does_not_set_is_refused_not_dropped(ds, keyword, value):
+    with pytest.raises(TypeError, match=f"does not take '{keyword}'"):
+        ds.render(**{keyword: value})
+
+
 def test_open_missing_dataset(tmp_path):
     with pytest.raises(ValueError, match="none: not a dataset folder"):
         voxel.open(str(tmp_path / "none"))
