@@ -47,22 +47,30 @@ void fill_code_blocks(PackedTile& tile) {
       minima[i / kCodeBlock] = std::min(minima[i / kCodeBlock], low[i]);
     }
   }
+  // The neighbour differences likewise: per band, each column's largest |dx| (to the next column)
+  // and |dy| (to the next row) elementwise, then per block; a pair across a block edge counts in
+  // both blocks (the band's last row's dy also in the band below).
   tile.code_slope.assign(std::size_t(bw) * bh, 0);
-  for (int j = 0; j < tile.h; ++j) {
-    const Texel* t = tile.texel.get() + std::size_t(j) * tile.w;
-    float* slope = tile.code_slope.data() + std::size_t(j / kCodeBlock) * bw;
+  std::vector<float> dx(tile.w), dy(tile.w), edge_dy(tile.w);
+  for (int band = 0; band < bh; ++band) {
+    std::fill(dx.begin(), dx.end(), 0.0f);
+    std::fill(dy.begin(), dy.end(), 0.0f);
+    std::fill(edge_dy.begin(), edge_dy.end(), 0.0f);
+    const int end = std::min(tile.h, (band + 1) * kCodeBlock);
+    for (int j = band * kCodeBlock; j < end; ++j) {
+      const Texel* t = tile.texel.get() + std::size_t(j) * tile.w;
+      for (int i = 0; i + 1 < tile.w; ++i) dx[i] = std::max(dx[i], std::abs(t[i + 1].code - t[i].code));
+      if (j + 1 >= tile.h) continue;
+      float* into = j + 1 == end ? edge_dy.data() : dy.data();  // the band's last row crosses the edge
+      for (int i = 0; i < tile.w; ++i) into[i] = std::max(into[i], std::abs(t[i + tile.w].code - t[i].code));
+    }
+    float* slope = tile.code_slope.data() + std::size_t(band) * bw;
+    float* below = band + 1 < bh ? slope + bw : nullptr;
     for (int i = 0; i < tile.w; ++i) {
-      const int b = i / kCodeBlock;
-      if (i + 1 < tile.w) {
-        const float dx = std::abs(t[i + 1].code - t[i].code);
-        slope[b] = std::max(slope[b], dx);
-        if ((i + 1) % kCodeBlock == 0) slope[b + 1] = std::max(slope[b + 1], dx);
-      }
-      if (j + 1 < tile.h) {
-        const float dy = std::abs(t[i + tile.w].code - t[i].code);
-        slope[b] = std::max(slope[b], dy);
-        if ((j + 1) % kCodeBlock == 0) slope[b + bw] = std::max(slope[b + bw], dy);
-      }
+      const int blk = i / kCodeBlock;
+      slope[blk] = std::max({slope[blk], dx[i], dy[i], edge_dy[i]});
+      if (below) below[blk] = std::max(below[blk], edge_dy[i]);
+      if ((i + 1) % kCodeBlock == 0 && i + 1 < tile.w) slope[blk + 1] = std::max(slope[blk + 1], dx[i]);
     }
   }
 }
