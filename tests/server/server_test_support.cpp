@@ -84,6 +84,20 @@ httplib::Client LiveServer::client() const {
 
 ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::map<std::string, std::string>& extra_env,
                            const std::string& stderr_path) {
+  // Everything the child needs is made before fork: the test process has threads (servers, pools),
+  // and between fork and exec only async-signal-safe calls are allowed (no allocation, no setenv).
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e; ++e) {
+    const std::string entry = *e;
+    const auto eq = entry.find('=');
+    if (eq == std::string::npos || !extra_env.count(entry.substr(0, eq))) env_text.push_back(entry);
+  }
+  for (const auto& [k, v] : extra_env) env_text.push_back(k + "=" + v);
+  std::vector<char*> env, args;
+  for (auto& e : env_text) env.push_back(e.data());
+  env.push_back(nullptr);
+  for (auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
   int pipefd[2];
   if (pipe(pipefd) != 0) throw std::runtime_error("pipe failed");
   pid_ = fork();
@@ -94,15 +108,11 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::map<
     if (err >= 0) dup2(err, 2);
     close(pipefd[0]);
     close(pipefd[1]);
-    for (auto& [k, v] : extra_env) setenv(k.c_str(), v.c_str(), 1);
     // Signals blocked by the test runner must not stay blocked in the child.
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
-    std::vector<char*> args;
-    for (auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
+    execve(args[0], args.data(), env.data());
     _exit(127);
   }
   close(pipefd[1]);
