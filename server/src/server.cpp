@@ -92,12 +92,6 @@ struct RenderServer::Impl {
   std::condition_variable drain_cv;
   bool served = false;
   std::thread drain_timer;
-  // Opens the first kOpenAtStart datasets while the server already answers: a dataset's first
-  // opening reads its manifest and makes its coordinate transformation (PROJ opens its database
-  // the first time, tens of ms), which the first view of it would otherwise wait for (issue 27,
-  // bench/scripts/first_views.sh). Stops early once the server is no longer ready.
-  static constexpr std::size_t kOpenAtStart = 16;
-  std::thread open_at_start;
 
   Impl(ServerConfig config, std::ostream* log)
       : ctx(config, default_instance(config, config.port), log), http(front_limits(ctx.config)), router(http, ctx) {
@@ -244,7 +238,6 @@ RenderServer::~RenderServer() {
   }
   impl_->drain_cv.notify_all();
   if (impl_->drain_timer.joinable()) impl_->drain_timer.join();
-  if (impl_->open_at_start.joinable()) impl_->open_at_start.join();
 }
 
 int RenderServer::bind() {
@@ -266,19 +259,7 @@ void RenderServer::run() {
                                   {"port", impl_->port},
                                   {"urls", urls()},
                                   {"datasets", ctx.catalog->names()}});
-  impl_->open_at_start = std::thread([&ctx] {
-    std::vector<std::string> names = ctx.catalog->names();
-    if (names.size() > Impl::kOpenAtStart) names.resize(Impl::kOpenAtStart);
-    for (const std::string& name : names) {
-      if (!ctx.ready) return;
-      try {
-        ctx.catalog->get(name);
-      } catch (...) {  // a broken dataset answers its own error when it is asked for
-      }
-    }
-  });
   impl_->http.run_front();  // returns after stop(), once the worker threads have finished
-  if (impl_->open_at_start.joinable()) impl_->open_at_start.join();
   ctx.ready = false;
   {
     std::lock_guard lock(impl_->drain_mutex);

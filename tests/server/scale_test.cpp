@@ -152,8 +152,8 @@ TEST(ServerScale, OpeningADatasetOf100000TilesTouchesNoTileFolder) {
   // 100 tiles, all written; 100 000 tiles, of which 2000 are on disk (a listing would meet them).
   write_sparse_dataset(dir / "datasets/small", 10, 10, 100);
   write_sparse_dataset(dir / "datasets/big", 400, 250, 2000);
-  // Watched before the server starts: it opens its first datasets in the background at start, and
-  // each dataset is opened once, by that or by the first request for it.
+  voxel::test::LiveServer live(voxel::test::test_config(dir / "datasets"));
+  auto c = live.client();
   FolderWatch w;
   ASSERT_TRUE(w.ok());
   const std::vector<std::string> tile_folders = {"L0", "L0/height", "L0/color"};
@@ -161,18 +161,13 @@ TEST(ServerScale, OpeningADatasetOf100000TilesTouchesNoTileFolder) {
     w.watch(dir / ("datasets/" + std::string(name)));
     for (const std::string& f : tile_folders) w.watch(dir / ("datasets/" + std::string(name) + "/" + f));
   }
-  voxel::test::LiveServer live(voxel::test::test_config(dir / "datasets"));
-  auto c = live.client();
+  std::map<std::string, std::map<std::string, int>> seen;  // dataset -> folder -> events
   for (const char* name : {"small", "big"}) {
     auto r = c.Get(std::string("/v1/datasets/") + name);
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 200) << r->body;
+    seen[name] = w.take();
   }
-  const std::map<std::string, int> events = w.take();      // folder -> events
-  std::map<std::string, std::map<std::string, int>> seen;  // dataset -> folder -> events
-  for (const auto& [folder, n] : events)
-    for (const char* name : {"small", "big"})
-      if (folder.rfind(dir / ("datasets/" + std::string(name)), 0) == 0) seen[name][folder] = n;
   for (const char* name : {"small", "big"}) {
     const std::string root = dir / ("datasets/" + std::string(name));
     EXPECT_GT(seen[name][root], 0) << name << ": the manifest's reads were not seen (is inotify counting?)";
