@@ -21,8 +21,14 @@ const work = mkdtempSync("/tmp/voxel-viewer-test-");
 mkdirSync(`${work}/datasets`);
 execFileSync(makeDataset, [`${work}/datasets/hills`]);
 // A pixel limit below what a 2x screen of 800 x 600 asks for (1600 x 1200), to see it respected.
+// Waits in the render queues long enough for a loaded test machine (ctest -j with builds beside
+// it): the viewer's handling of a busy server (503, Retry-After) is not what this test checks,
+// and Chromium logs every 503 as a console error.
 const kMaxPixels = 1000000;
-writeFileSync(`${work}/serve.json`, JSON.stringify({ limits: { max_pixels: kMaxPixels } }));
+writeFileSync(`${work}/serve.json`, JSON.stringify({
+  limits: { max_pixels: kMaxPixels, queue_wait_ms: 10000 },
+  lanes: { interactive: { queue_wait_ms: 10000, deadline_ms: 20000 } },
+}));
 
 let server, context, userDataDir, touchDir;
 const failures = [];
@@ -341,5 +347,6 @@ try {
   if (touchDir) rmSync(touchDir, { recursive: true, force: true });
   clearTimeout(watchdog);
 }
-console.log(failures.length ? `FAILED: ${failures.length} check(s)` : "PASSED");
+// (the failed checks again last: a CI log keeps only the tail of a failing test's output)
+console.log(failures.length ? `FAILED: ${failures.length} check(s): ${failures.join(" | ")}` : "PASSED");
 process.exit(failures.length ? 1 : 0);
