@@ -185,5 +185,6 @@ try {
   rmSync(work, { recursive: true, force: true });
   clearTimeout(watchdog);
 }
-console.log(failures.length ? `FAILED: ${failures.length} check(s)` : "PASSED");
+// (the failed checks again last: a CI log keeps only the tail of a failing test's output)
+console.log(failures.length ? `FAILED: ${failures.length} check(s): ${failures.join(" | ")}` : "PASSED");
 process.exit(failures.length ? 1 : 0);
