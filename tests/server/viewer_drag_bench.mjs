@@ -4,7 +4,7 @@
 // frames shown per second of each and their ratio, with where a moving frame's time went (from the
 // page: request to response headers, headers to body, X-Voxel-Queue/Render/Encode-Ms).
 // usage: node viewer_drag_bench.mjs VOXEL_A VOXEL_B MAKE_DATASET_BINARY [ROUNDS] [DRAG_MS]
-// (bench/scripts/viewer_drag.sh runs it from a build; cd tests/server for playwright-core)
+// (bench/scripts/viewer_drag.sh runs it: from tests/server, where playwright-core is installed)
 import { chromium } from "playwright-core";
 import { spawn, execFileSync } from "node:child_process";
 import { mkdtempSync, rmSync, mkdirSync, writeFileSync } from "node:fs";
@@ -100,12 +100,12 @@ async function dragOnce(context, base) {
     ipc: median(log.map((e) => e.body - e.resEnd)),
     toHeaders: median(log.map((e) => e.headers - e.t0)), toBody: median(log.map((e) => e.body - e.headers)),
     queue: median(log.map((e) => e.queue)), render: median(log.map((e) => e.render)),
-    encode: median(log.map((e) => e.encode)), kb: median(log.map((e) => e.bytes / 1024)),
+    encode: median(log.map((e) => e.encode)), budget: median(log.map((e) => Number(new URL(e.url, "http://h").searchParams.get("budget_ms")))), kb: median(log.map((e) => e.bytes / 1024)),
   };
 }
 
 const fmt = (r) => `${r.fps.toFixed(1)} fps (median moving frame: headers ${r.toHeaders.toFixed(1)} ms, body +${r.toBody.toFixed(1)}; ` +
-  `queue ${r.queue.toFixed(1)}, render ${r.render.toFixed(1)}, encode ${r.encode.toFixed(1)}; ${r.kb.toFixed(0)} KB; ` +
+  `budget_ms ${r.budget}, queue ${r.queue.toFixed(1)}, render ${r.render.toFixed(1)}, encode ${r.encode.toFixed(1)}; ${r.kb.toFixed(0)} KB; ` +
   `fetch to request ${r.net.toFixed(1)}, server beyond its work ${r.server.toFixed(1)}, response end to body read ` +
   `${r.ipc.toFixed(1)}; body to next fetch ${r.gap.toFixed(1)}; ${r.sent.toFixed(1)} moving requests/s; mouse moves ` +
   `${r.input.toFixed(1)}/s sent, ${r.events.toFixed(1)}/s pointermove events)`;
