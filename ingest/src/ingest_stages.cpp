@@ -27,6 +27,7 @@
 #include "voxel/core/error.hpp"
 #include "voxel/core/number_text.hpp"
 #include "voxel/ingest/dataset_writer.hpp"
+#include "voxel/ingest/georef.hpp"
 #include "work_dem.hpp"
 
 namespace voxel::ingest_detail {
@@ -352,7 +353,11 @@ void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const C
   set_elevation(m, o, e);
   auto& x = m.extra;
   const Grid& grid = src.grid;
-  if (!grid.wkt.empty()) x["crs"] = {{"wkt", grid.wkt}, {"epsg", grid.epsg}};
+  if (!grid.wkt.empty()) {
+    // The render's curvature radius, kept so that a server's views need no PROJ (GeoRef).
+    const double radius = GeoRef::make(grid.wkt, grid.gt, m.width, m.height, grid.epsg).earth_radius_m();
+    x["crs"] = {{"wkt", grid.wkt}, {"epsg", grid.epsg}, {"earth_radius_m", radius}};
+  }
   add_dem_keys(src, x);  // the heights' unit, a compound CRS's parts
   x["geotransform"] = grid.gt;
   x["hillshade"] = {{"algorithm", algorithm_name(o.hillshade)},

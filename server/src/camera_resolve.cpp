@@ -22,6 +22,7 @@ ResolvedView resolve_given(const RenderRequest& r, const DatasetEntry& dataset) 
   if (r.geographic) {
     if (!dataset.georef)
       throw HttpError(400, "lat", "dataset \"" + dataset.name + "\" has no georeference; give x and y in cells");
+    crs_of(dataset);
     std::lock_guard lock(dataset.georef_mutex);
     try {
       auto cells = dataset.georef->lonlat_to_cells(r.lon, r.lat);
@@ -54,6 +55,7 @@ ResolvedView resolve_given(const RenderRequest& r, const DatasetEntry& dataset) 
       if (!dataset.georef)
         throw HttpError(400, "look_at_lat",
                         "dataset \"" + dataset.name + "\" has no georeference; give look_at_x and look_at_y");
+      crs_of(dataset);
       std::lock_guard lock(dataset.georef_mutex);
       try {
         const auto cells = dataset.georef->lonlat_to_cells(a.lon, a.lat);
@@ -84,6 +86,7 @@ ResolvedView resolve_given(const RenderRequest& r, const DatasetEntry& dataset) 
   v.scene.curvature = r.curvature;
   v.scene.refraction = r.refraction;
   if (dataset.georef) {
+    if (!dataset.georef->earth_radius_known()) crs_of(dataset);  // a dataset ingested before the key
     std::lock_guard lock(dataset.georef_mutex);
     v.scene.earth_radius_m = dataset.georef->earth_radius_m();
   }

@@ -131,6 +131,15 @@ int each_symlink(int dir, const fs::path& path, const std::function<void(const f
 
 }  // namespace
 
+const GeoRef& crs_of(const DatasetEntry& d, const std::string& param) {
+  try {
+    d.georef->check();
+  } catch (const Error& e) {
+    throw HttpError(500, param, "dataset \"" + d.name + "\" cannot be opened: " + e.what());
+  }
+  return *d.georef;
+}
+
 std::shared_ptr<const DatasetEntry> Catalog::open_folder(const std::string& name, const fs::path& dir) {
   // A symlink among the dataset's entries (a level folder, the manifest, .tilestore) must not lead
   // outside the datasets folder: the server would read, serve or write any file the process can.

@@ -29,6 +29,11 @@ struct DatasetEntry {
   mutable std::mutex georef_mutex;
 };
 
+// The dataset's GeoRef with its CRS built: the first geographic request of a dataset builds it
+// (PROJ), views need none (GeoRef::from_manifest). `d.georef` must be set. Throws HttpError 500
+// naming `param`, as opening the dataset did when the CRS was parsed then, while it is unusable.
+const GeoRef& crs_of(const DatasetEntry& d, const std::string& param = "dataset");
+
 // 1-128 of [A-Za-z0-9._-], not starting with '.', no "..": never a path outside the folder.
 bool valid_dataset_name(const std::string& name);
 

@@ -14,6 +14,7 @@ json lonlat_bounds(const DatasetEntry& d) {
   const TerrainInfo& info = d.terrain->info();
   double west = 1e9, east = -1e9, south = 1e9, north = -1e9;
   constexpr int kSteps = 16;
+  crs_of(d);
   std::lock_guard lock(d.georef_mutex);
   try {
     for (int i = 0; i <= kSteps; ++i) {

@@ -52,6 +52,7 @@ overlay::Spec overlay_spec(const OverlayRequest& r, const DatasetEntry& dataset,
                     "labels at latitude/longitude need a georeferenced dataset; '" + dataset.name +
                         "' has no crs and geotransform");
   if (!dataset.georef) return s;
+  if (!r.labels.empty() || r.north_arrow) crs_of(dataset);
   std::lock_guard lock(dataset.georef_mutex);  // GDAL's transformations are not thread-safe
   for (const auto& l : r.labels) {
     try {

@@ -120,6 +120,7 @@ void point(ServerContext& ctx, const httplib::Request& req, httplib::Response& r
   if (geo) {
     if (!d->georef)
       throw HttpError(400, "lat", "dataset \"" + d->name + "\" has no georeference; give x and y in cells");
+    crs_of(*d, "name");
     std::lock_guard lock(d->georef_mutex);
     try {
       const auto c = d->georef->lonlat_to_cells(lon, lat);
@@ -129,6 +130,7 @@ void point(ServerContext& ctx, const httplib::Request& req, httplib::Response& r
       throw HttpError(400, e.subject() == "lon" ? "lon" : "lat", e.what());
     }
   } else if (d->georef) {
+    crs_of(*d, "name");
     std::lock_guard lock(d->georef_mutex);
     try {
       const auto ll = d->georef->cells_to_lonlat(x, y);

@@ -75,7 +75,10 @@ void handle_flyover(ServerContext& ctx, const httplib::Request& req, httplib::Re
   limits.default_font = ctx.config.output.font;
   auto plan = std::make_shared<FlyoverPlan>([&] {
     std::unique_lock<std::mutex> lock;
-    if (dataset->georef) lock = std::unique_lock(dataset->georef_mutex);
+    if (dataset->georef) {
+      crs_of(*dataset);
+      lock = std::unique_lock(dataset->georef_mutex);
+    }
     return plan_flyover(spec, *dataset->terrain, dataset->georef ? &*dataset->georef : nullptr, limits);
   }());
   const int count = int(plan->frames.size());

@@ -158,4 +158,45 @@ TEST(GeoRef, FromManifestWithoutCrsIsEmpty) {
   EXPECT_THROW(voxel::GeoRef::from_manifest(m), voxel::Error);
 }
 
+// from_manifest parses no CRS (PROJ): the first call that needs one does, once, and a CRS that
+// cannot be used is named by every such call. The manifest's radius is returned as stored.
+TEST(GeoRef, FromManifestBuildsTheCrsOnFirstUse) {
+  voxel::Manifest m;
+  m.width = 1332;
+  m.height = 985;
+  m.extra["crs"] = {{"wkt", "EPSG:25833"}, {"epsg", 25833}, {"earth_radius_m", 6390000.5}};
+  m.extra["geotransform"] = {502810, 20, 0, 8674030, 0, -20};
+  const auto before = voxel::GeoRef::projections_built();
+  auto g = voxel::GeoRef::from_manifest(m);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_TRUE(g->earth_radius_known());
+  EXPECT_EQ(g->earth_radius_m(), 6390000.5);
+  EXPECT_EQ(g->epsg(), 25833);
+  EXPECT_EQ(voxel::GeoRef::projections_built(), before) << "from_manifest parsed the CRS";
+  const auto cells = g->lonlat_to_cells(15.6, 78.2);
+  EXPECT_EQ(voxel::GeoRef::projections_built(), before + 1);
+  (void)g->convergence_deg(15.6, 78.2);
+  EXPECT_EQ(voxel::GeoRef::projections_built(), before + 1) << "the CRS is built once";
+  const auto eager = longyearbyen_grid().lonlat_to_cells(15.6, 78.2);
+  EXPECT_EQ(cells, eager);
+
+  m.extra["crs"].erase("earth_radius_m");
+  EXPECT_EQ(voxel::GeoRef::from_manifest(m)->earth_radius_m(), longyearbyen_grid().earth_radius_m());
+  m.extra["crs"]["earth_radius_m"] = -1;
+  EXPECT_THROW(voxel::GeoRef::from_manifest(m), voxel::Error);
+
+  m.extra["crs"] = {{"wkt", "this is not a CRS"}, {"epsg", 0}};
+  auto bad = voxel::GeoRef::from_manifest(m);
+  ASSERT_TRUE(bad.has_value());
+  for (int i = 0; i < 2; ++i) {
+    try {
+      bad->check();
+      FAIL() << "no error";
+    } catch (const voxel::Error& e) {
+      EXPECT_EQ(e.subject(), "manifest.crs");
+    }
+    EXPECT_THROW(bad->lonlat_to_cells(15.6, 78.2), voxel::Error);
+  }
+}
+
 }  // namespace

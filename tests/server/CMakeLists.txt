@@ -85,3 +85,9 @@ gtest_discover_tests(test_server_hardening PROPERTIES LABELS "server;hardening" 
 add_executable(test_server_scale scale_test.cpp)
 target_link_libraries(test_server_scale PRIVATE voxel_server_test_support GTest::gtest_main)
 gtest_discover_tests(test_server_scale PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
+
+# No PROJ on the render path (issue 27): views of a fresh `voxel serve` open no proj.db.
+add_executable(test_server_lazy_georef lazy_georef_test.cpp)
+target_link_libraries(test_server_lazy_georef PRIVATE voxel_server_test_support GTest::gtest_main)
+add_dependencies(test_server_lazy_georef voxel)
+gtest_discover_tests(test_server_lazy_georef PROPERTIES LABELS "server" DISCOVERY_TIMEOUT 60)
