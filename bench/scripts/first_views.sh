@@ -24,7 +24,9 @@ trap '[[ -n "$server_pid" ]] && kill "$server_pid" 2>/dev/null; rm -rf "$work"' 
 src="$root/../shared/data/geotiff/longyearbyen_DEM_1995.tif"
 [[ -f "$src" ]] || src="$root/data/longyearbyen_DEM_1995.tif"
 mkdir -p "$data"
-if [[ ! -f "$data/datasets/lyb8192/manifest.json" ]]; then
+# A dataset ingested before crs.earth_radius_m (docs/design.md) makes the first view open PROJ:
+# ingest again with BUILD then.
+if [[ ! -f "$data/datasets/lyb8192/manifest.json" ]] || ! grep -q earth_radius_m "$data/datasets/lyb8192/manifest.json"; then
   /usr/bin/python3 "$here/make_mosaic_vrt.py" "$src" 7 9 "$data/mosaic.vrt" >&2
   gdal_translate -q -of VRT -srcwin 0 0 8192 8192 "$data/mosaic.vrt" "$data/dem8192.vrt"
   mkdir -p "$data/datasets"
