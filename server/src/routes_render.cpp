@@ -79,7 +79,11 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   RenderRequest request = parse_render_request(query, ctx.config.limits);
   negotiate_format(ctx, req, res, request);
   auto dataset = ctx.catalog->get(request.dataset);
-  CostModel* model = nullptr;  // budget_ms: preset and tolerance from the models, before the ETag names them
+  ResolvedView view = resolve_view(request, *dataset, ctx.config.limits.max_distance);
+  // budget_ms: preset and tolerance from the models, before the ETag names them
+  CostModel* model = nullptr;
+  WorkCostModel* work_model = nullptr;
+  double probe_ms = 0, probed_work = 0;
   if (request.budget_ms) {
     if (!request.has_quality) {  // no preset named: the budget picks it (voxel/render/budget.hpp)
       const BudgetChoice choice = choose_preset_and_tolerance(ctx.cost_models, request.dataset, request.width,
@@ -89,6 +93,20 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     }
     model = &ctx.cost_models.at(cost_model_key(request.dataset, request.width, request.height, request.quality.name));
     if (request.has_quality) request.quality.tolerance = model->choose(*request.budget_ms);
+    // The view's own work (voxel/render/budget_view.hpp): probes steer the tolerance, before the
+    // ETag names it; they run on the render's threads, outside the lanes (about 1/8 of its work).
+    work_model =
+        &ctx.work_models.at(cost_model_key(request.dataset, request.width, request.height, request.quality.name));
+    RenderOptions probe_options;
+    probe_options.threads = ctx.lane_config(request.quality).render_threads > 0
+                                ? ctx.lane_config(request.quality).render_threads
+                                : ctx.config.render_threads;
+    probe_options.limits = camera_limits(ctx.config.limits);
+    const ViewProbe p = tolerance_for_budget(*dataset->terrain, view.camera, view.scene, request.quality, probe_options,
+                                             *work_model, *request.budget_ms, *request.quality.tolerance);
+    request.quality.tolerance = p.tolerance;
+    probe_ms = p.ms;
+    probed_work = p.work;
   }
 
   std::string etag = strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings());
@@ -99,7 +117,6 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     return;
   }
 
-  ResolvedView view = resolve_view(request, *dataset, ctx.config.limits.max_distance);
   const overlay::Spec overlays = overlay_spec(request.overlays, *dataset, view.camera, ctx.config.output.font);
   const LaneConfig& lane = ctx.lane_config(request.quality);
   const auto deadline = t_arrival + std::chrono::milliseconds(lane.deadline_ms);
@@ -151,6 +168,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   }
   ctx.metrics.observe_render(out.stats.ms / 1000);
   if (model) model->observe(*request.quality.tolerance, out.stats.ms);
+  if (work_model) work_model->observe(probed_work > 0 ? probed_work : render_work(out.stats), out.stats.ms);
   permit.reset();  // encoding overlaps the next render
   lane_permit.reset();
   std::vector<std::string> warnings = view_warnings(out.stats);
@@ -190,7 +208,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   ctx.metrics.observe_encode(encode_ms / 1000);
 
   res.set_header("X-Voxel-Camera", camera_header(view));
-  res.set_header("X-Voxel-Render-Ms", fixed_text(out.stats.ms, 3));
+  res.set_header("X-Voxel-Render-Ms", fixed_text(out.stats.ms + probe_ms, 3));  // a budget's probes count
   res.set_header("X-Voxel-Queue-Ms", fixed_text(queue_ms, 3));
   res.set_header("X-Voxel-Encode-Ms", fixed_text(encode_ms, 3));
   res.set_header("X-Voxel-Tolerance", tolerance_text(request.quality));
