@@ -79,7 +79,6 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   RenderRequest request = parse_render_request(query, ctx.config.limits);
   negotiate_format(ctx, req, res, request);
   auto dataset = ctx.catalog->get(request.dataset);
-  ResolvedView view = resolve_view(request, *dataset, ctx.config.limits.max_distance);
   // budget_ms: preset and tolerance from the models, before the ETag names them
   CostModel* model = nullptr;
   WorkCostModel* work_model = nullptr;
@@ -93,29 +92,23 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     }
     model = &ctx.cost_models.at(cost_model_key(request.dataset, request.width, request.height, request.quality.name));
     if (request.has_quality) request.quality.tolerance = model->choose(*request.budget_ms);
-    // The view's own work (voxel/render/budget_view.hpp): probes steer the tolerance, before the
-    // ETag names it; they run on the render's threads, outside the lanes (about 1/8 of its work).
     work_model =
         &ctx.work_models.at(cost_model_key(request.dataset, request.width, request.height, request.quality.name));
-    RenderOptions probe_options;
-    probe_options.threads = ctx.lane_config(request.quality).render_threads > 0
-                                ? ctx.lane_config(request.quality).render_threads
-                                : ctx.config.render_threads;
-    probe_options.limits = camera_limits(ctx.config.limits);
-    const ViewProbe p = tolerance_for_budget(*dataset->terrain, view.camera, view.scene, request.quality, probe_options,
-                                             *work_model, *request.budget_ms, *request.quality.tolerance);
-    request.quality.tolerance = p.tolerance;
-    probe_ms = p.ms;
-    probed_work = p.work;
   }
 
-  std::string etag = strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings());
-  res.set_header("ETag", etag);
-  res.set_header("Cache-Control", "public, max-age=" + std::to_string(ctx.config.cache_max_age_s));
-  if (req.has_header("If-None-Match") && if_none_match_matches(req.get_header_value("If-None-Match"), etag)) {
+  // The ETag names the tolerance: a budgeted render's comes from its probes, after admission.
+  const auto not_modified = [&] {
+    const std::string etag = strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings());
+    res.set_header("ETag", etag);
+    res.set_header("Cache-Control", "public, max-age=" + std::to_string(ctx.config.cache_max_age_s));
+    if (!req.has_header("If-None-Match") || !if_none_match_matches(req.get_header_value("If-None-Match"), etag))
+      return false;
     res.status = 304;
-    return;
-  }
+    return true;
+  };
+  if (!request.budget_ms && not_modified()) return;
+
+  ResolvedView view = resolve_view(request, *dataset, ctx.config.limits.max_distance);
 
   const overlay::Spec overlays = overlay_spec(request.overlays, *dataset, view.camera, ctx.config.output.font);
   const LaneConfig& lane = ctx.lane_config(request.quality);
@@ -138,6 +131,11 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     refuse_busy(ctx, res,
                 std::string(interactive ? "the interactive" : "the heavy") + " lane (" + request.quality.name +
                     ") is full and its wait queue too");
+  auto permit = ctx.gate.try_enter(1, deadline);
+  if (!permit)
+    refuse_busy(
+        ctx, res,
+        std::to_string(ctx.config.limits.max_concurrent_renders) + " renders running and the wait queue is full");
   if (!lane_permit) {  // degrade: a coarser render now, past the lane (the server-wide gate still counts it)
     request.quality.tolerance = std::max(kDegradeTolerancePx, request.quality.tolerance.value_or(0) * 4);
     res.headers.erase("ETag");  // set_header adds: the tag and caching of the full render go
@@ -146,16 +144,22 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     res.set_header("Cache-Control", "no-store");  // not the URL's image: a later request gets the full one
     ctx.metrics.count_degraded();
   }
-  auto permit = ctx.gate.try_enter(1, deadline);
-  if (!permit)
-    refuse_busy(
-        ctx, res,
-        std::to_string(ctx.config.limits.max_concurrent_renders) + " renders running and the wait queue is full");
   const auto t_render = Clock::now();
   const double queue_ms = ms_between(t_arrival, t_render);
   ctx.metrics.observe_queue(queue_ms / 1000);
   RenderOutput out;
   try {
+    if (lane_permit && request.budget_ms) {
+      // The view's own work (voxel/render/budget_view.hpp): probes steer the tolerance. They run
+      // admitted, on the render's threads (about 1/8 of its work), cancelled as the render is, so
+      // a flood of budgeted requests waits in the lanes like any other.
+      const ViewProbe p = tolerance_for_budget(*dataset->terrain, view.camera, view.scene, request.quality, options,
+                                               *work_model, *request.budget_ms, *request.quality.tolerance);
+      request.quality.tolerance = p.tolerance;
+      probe_ms = p.ms;
+      probed_work = p.work;
+      if (not_modified()) return;
+    }
     out = render(*dataset->terrain, view.camera, view.scene, request.quality, options);
   } catch (const RenderCancelled& e) {
     ctx.metrics.count_cancelled(e.deadline_passed);
