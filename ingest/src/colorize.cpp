@@ -1,6 +1,7 @@
 #include "colorize.hpp"
 
 #include "parallel.hpp"
+#include "round_half_away.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,7 +24,7 @@ std::array<std::uint8_t, 3> tint(double t) {
   const double u = (t - stops[k].t) / (stops[k + 1].t - stops[k].t);
   std::array<std::uint8_t, 3> out{};
   for (int i = 0; i < 3; ++i)
-    out[i] = std::uint8_t(std::lround(stops[k].c[i] + u * (stops[k + 1].c[i] - stops[k].c[i])));
+    out[i] = std::uint8_t(round_half_away(stops[k].c[i] + u * (stops[k + 1].c[i] - stops[k].c[i])));
   return out;
 }
 
@@ -41,7 +42,7 @@ RgbRaster colorize(const Raster<float>& z, const Raster<float>& shade, const Ras
         if (svf) s *= svf->at(c, r);
         std::uint8_t* px = out.px(c, r);
         if (base == Base::shade) {
-          px[0] = px[1] = px[2] = std::uint8_t(std::clamp(std::lround(s), 0L, 255L));
+          px[0] = px[1] = px[2] = round_to_byte(s);
           continue;
         }
         auto col = ramp ? ramp->color(z.at(c, r)) : tint((z.at(c, r) - min_m) / range);
@@ -50,7 +51,7 @@ RgbRaster colorize(const Raster<float>& z, const Raster<float>& shade, const Ras
           const std::uint8_t* im = imagery->rgb.px(c, r);
           for (int i = 0; i < 3; ++i) col[i] = std::uint8_t((im[i] * a + col[i] * (255 - a) + 127) / 255);
         }
-        for (int i = 0; i < 3; ++i) px[i] = std::uint8_t(std::clamp(std::lround(col[i] * s / 255.0), 0L, 255L));
+        for (int i = 0; i < 3; ++i) px[i] = round_to_byte(col[i] * s / 255.0);
       }
     }
   });

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "round_half_away.hpp"
+
 namespace voxel::ingest_detail {
 
 struct Quantizer {
@@ -26,11 +28,12 @@ struct Quantizer {
     q.offset = min_m - q.first() * q.scale;
     return q;
   }
-  // NaN (nodata) gives code 0.
+  // NaN (nodata) gives code 0. Clamped before rounding, which gives round-then-clamp's code (the
+  // bounds are whole numbers) and keeps round_half_away's argument in range.
   std::uint16_t code(double metres) const {
     if (std::isnan(metres)) return 0;
-    const double c = std::round((metres - offset) / scale);
-    return std::uint16_t(c < first() ? first() : c > top() ? top() : c);
+    const double c = (metres - offset) / scale;
+    return std::uint16_t(c < first() ? first() : c > top() ? top() : round_half_away(c));
   }
   double metres(std::uint16_t code) const { return offset + scale * code; }
 };
