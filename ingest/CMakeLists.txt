@@ -29,6 +29,9 @@ add_library(voxel_ingest
   src/source_entry.cpp
 )
 target_include_directories(voxel_ingest PUBLIC include PRIVATE src)
+# The shade's row loop vectorises only without errno (its square roots) and without trapping math
+# (its max, which GCC otherwise keeps as a branch); neither changes a value, only FP flags and errno.
+set_source_files_properties(src/hillshade.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_link_libraries(voxel_ingest
   PUBLIC voxel_renderer voxel_codec GDAL::GDAL voxel_geographiclib
   PRIVATE OpenSSL::Crypto)

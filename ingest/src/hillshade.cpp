@@ -45,6 +45,32 @@ void gradient(const double* a, HillshadeAlgorithm alg, double inv_ewres, double 
   }
 }
 
+// Horn or Zevenbergen-Thorne shade (not multidirectional) of the interior samples 1 .. w - 2 of a
+// row from the rows above and below it, with the arithmetic of hillshade()'s general path in the
+// same order (so the same floats) where the kernel reads no nodata, and NaN where it reads one.
+// No branch or call per sample, so that the compiler vectorises the loop (hillshade.cpp is built
+// with -fno-math-errno -fno-trapping-math for it: ingest/CMakeLists.txt).
+struct RowShade {
+  double inv_ewres, inv_nsres, sin_alt, cos_az, sin_az, square_z;
+  template <HillshadeAlgorithm alg>
+  void interior(const float* up, const float* mid, const float* down, int w, float* out) const {
+    for (int c = 1; c + 1 < w; ++c) {
+      double x, y;
+      if constexpr (alg == HillshadeAlgorithm::zevenbergen_thorne) {
+        x = (double(mid[c - 1]) - double(mid[c + 1])) * inv_ewres;
+        y = (double(down[c]) - double(up[c])) * inv_nsres;
+      } else {
+        const double a0 = up[c - 1], a1 = up[c], a2 = up[c + 1], a3 = mid[c - 1], a5 = mid[c + 1];
+        const double a6 = down[c - 1], a7 = down[c], a8 = down[c + 1];
+        x = ((a0 + a3 + a3 + a6) - (a2 + a5 + a5 + a8)) * inv_ewres;
+        y = ((a6 + a7 + a7 + a8) - (a0 + a1 + a1 + a2)) * inv_nsres;
+      }
+      const double cang = (sin_alt - (y * cos_az - x * sin_az)) / std::sqrt(1 + square_z * (x * x + y * y));
+      out[c] = float(1.0 + 254.0 * std::max(cang, 0.0));  // cang <= 0 ? 1 : 1 + 254 cang, NaN kept
+    }
+  }
+};
+
 }  // namespace
 
 Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const ShadeParams& p) {
@@ -65,37 +91,53 @@ Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const 
   const HillshadeAlgorithm grad = p.algorithm == HillshadeAlgorithm::zevenbergen_thorne
                                       ? HillshadeAlgorithm::zevenbergen_thorne
                                       : HillshadeAlgorithm::horn;
-  parallel_rows(z.height, [&](int ra, int rb) {
+  // The shade of one sample through window(): edges, wrap and nodata neighbours.
+  auto shade_at = [&](int c, int r) {
+    if (std::isnan(z.at(c, r))) return z.at(c, r);  // nodata has no shade
     double win[9];
+    window(z, c, r, p.periodic_x, p.periodic_y, win);
+    double x, y;
+    gradient(win, grad, inv_ewres, inv_nsres, x, y);
+    const double xx_plus_yy = x * x + y * y;
+    double shade;
+    if (p.algorithm != HillshadeAlgorithm::multidirectional) {
+      const double cang = (sin_alt - (y * cos_az - x * sin_az)) / std::sqrt(1 + square_z * xx_plus_yy);
+      shade = cang <= 0 ? 1.0 : 1.0 + 254.0 * cang;
+    } else if (xx_plus_yy == 0.0) {
+      shade = 1.0 + 254.0 * sin_alt;
+    } else {
+      // USGS multidirectional oblique weighting (Mark 1992), as gdaldem -multidirectional.
+      const double v225 = std::max(0.0, sin_alt + (x - y) * c225);
+      const double v270 = std::max(0.0, sin_alt - x * cos_alt_z);
+      const double v315 = std::max(0.0, sin_alt + (x + y) * c225);
+      const double v360 = std::max(0.0, sin_alt - y * cos_alt_z);
+      const double w225 = 0.5 * xx_plus_yy - x * y, w270 = x * x, w315 = xx_plus_yy - w225, w360 = y * y;
+      const double cang =
+          (w225 * v225 + w270 * v270 + w315 * v315 + w360 * v360) / xx_plus_yy / std::sqrt(1 + square_z * xx_plus_yy);
+      shade = 1.0 + 127.0 * cang;
+    }
+    return float(shade);
+  };
+  const int w = z.width, h = z.height;
+  const bool fast = p.algorithm != HillshadeAlgorithm::multidirectional && w >= 3;
+  const RowShade row_shade{inv_ewres, inv_nsres, sin_alt, cos_az, sin_az, square_z};
+  parallel_rows(h, [&](int ra, int rb) {
     for (int r = ra; r < rb; ++r) {
-      for (int c = 0; c < z.width; ++c) {
-        if (std::isnan(z.at(c, r))) {
-          out.at(c, r) = z.at(c, r);  // nodata has no shade
-          continue;
-        }
-        window(z, c, r, p.periodic_x, p.periodic_y, win);
-        double x, y;
-        gradient(win, grad, inv_ewres, inv_nsres, x, y);
-        const double xx_plus_yy = x * x + y * y;
-        double shade;
-        if (p.algorithm != HillshadeAlgorithm::multidirectional) {
-          const double cang = (sin_alt - (y * cos_az - x * sin_az)) / std::sqrt(1 + square_z * xx_plus_yy);
-          shade = cang <= 0 ? 1.0 : 1.0 + 254.0 * cang;
-        } else if (xx_plus_yy == 0.0) {
-          shade = 1.0 + 254.0 * sin_alt;
-        } else {
-          // USGS multidirectional oblique weighting (Mark 1992), as gdaldem -multidirectional.
-          const double v225 = std::max(0.0, sin_alt + (x - y) * c225);
-          const double v270 = std::max(0.0, sin_alt - x * cos_alt_z);
-          const double v315 = std::max(0.0, sin_alt + (x + y) * c225);
-          const double v360 = std::max(0.0, sin_alt - y * cos_alt_z);
-          const double w225 = 0.5 * xx_plus_yy - x * y, w270 = x * x, w315 = xx_plus_yy - w225, w360 = y * y;
-          const double cang = (w225 * v225 + w270 * v270 + w315 * v315 + w360 * v360) / xx_plus_yy /
-                              std::sqrt(1 + square_z * xx_plus_yy);
-          shade = 1.0 + 127.0 * cang;
-        }
-        out.at(c, r) = float(shade);
+      float* o = &out.at(0, r);
+      if (!fast || r == 0 || r + 1 == h) {
+        for (int c = 0; c < w; ++c) o[c] = shade_at(c, r);
+        continue;
       }
+      const float* mid = &z.at(0, r);
+      if (grad == HillshadeAlgorithm::horn)
+        row_shade.interior<HillshadeAlgorithm::horn>(mid - w, mid, mid + w, w, o);
+      else
+        row_shade.interior<HillshadeAlgorithm::zevenbergen_thorne>(mid - w, mid, mid + w, w, o);
+      o[0] = shade_at(0, r);
+      o[w - 1] = shade_at(w - 1, r);
+      // A nodata sample the kernel read made the shade NaN; a nodata centre it did not read.
+      for (int c = 1; c + 1 < w; ++c)
+        if (std::isnan(o[c]) || std::isnan(mid[c])) o[c] = shade_at(c, r);
     }
   });
   return out;
