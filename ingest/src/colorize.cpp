@@ -8,7 +8,10 @@
 
 namespace voxel::ingest_detail {
 
-std::array<std::uint8_t, 3> tint(double t) {
+namespace {
+
+// tint(), inlined into the colour pass (a call a sample otherwise).
+[[gnu::always_inline]] inline std::array<std::uint8_t, 3> tint_of(double t) {
   struct Stop {
     double t;
     double c[3];
@@ -28,6 +31,10 @@ std::array<std::uint8_t, 3> tint(double t) {
   return out;
 }
 
+}  // namespace
+
+std::array<std::uint8_t, 3> tint(double t) { return tint_of(t); }
+
 RgbRaster colorize(const Raster<float>& z, const Raster<float>& shade, const Raster<std::uint8_t>* shadow,
                    const Imagery* imagery, Base base, double min_m, double max_m, const ReliefRamp* ramp,
                    const Raster<float>* svf) {
@@ -45,7 +52,7 @@ RgbRaster colorize(const Raster<float>& z, const Raster<float>& shade, const Ras
           px[0] = px[1] = px[2] = round_to_byte(s);
           continue;
         }
-        auto col = ramp ? ramp->color(z.at(c, r)) : tint((z.at(c, r) - min_m) / range);
+        auto col = ramp ? ramp->color(z.at(c, r)) : tint_of((z.at(c, r) - min_m) / range);
         if (base == Base::imagery && imagery) {
           const int a = imagery->alpha.at(c, r);
           const std::uint8_t* im = imagery->rgb.px(c, r);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <vector>
 
@@ -38,6 +39,7 @@ int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, cons
   // each task writes one whole tile (distinct files), and DatasetWriter::write_tile touches no
   // shared state beyond creating the (same) level folders, which tolerates concurrent creation.
   std::vector<double> worst(std::size_t(tiles), 0.0);  // per tile: the maximum is order-free
+  const double inv_scale = 1 / q.scale;
   std::atomic<bool> failed{false};
   auto write_one = [&](int tx) {
     if (failed) return;                     // a tile failed: leave the rest
@@ -51,17 +53,15 @@ int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, cons
     Image colors(w, h);
     double tile_worst = 0;
     for (int r = 0; r < h; ++r) {
+      const float* zr = &z.at(x0, y0 + r);
+      std::uint16_t* codes = heights.value.data() + std::size_t(r) * w;
       for (int c = 0; c < w; ++c) {
-        const double m = z.at(x0 + c, y0 + r);
-        const std::uint16_t code = q.code(m);
-        heights.value[std::size_t(r) * w + c] = code;
+        const double m = zr[c];
+        const std::uint16_t code = q.code(m, inv_scale);
+        codes[c] = code;
         if (!std::isnan(m)) tile_worst = std::max(tile_worst, std::abs(q.metres(code) - m));
-        const std::uint8_t* s = rgb.px(x0 + c, y0 + r);
-        std::uint8_t* d = colors.pixel(c, r);
-        d[0] = s[0];
-        d[1] = s[1];
-        d[2] = s[2];
       }
+      std::memcpy(colors.pixel(0, r), rgb.px(x0, y0 + r), std::size_t(w) * 3);
     }
     worst[std::size_t(tx)] = tile_worst;
     try {
