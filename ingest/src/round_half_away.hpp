@@ -10,7 +10,9 @@ namespace voxel::ingest_detail {
 inline std::int64_t round_half_away(double x) {
   const auto i = std::int64_t(x);  // towards zero
   const double f = x - double(i);
-  return f >= 0.5 ? i + 1 : f <= -0.5 ? i - 1 : i;
+  // Comparisons as 0/1, not branches: f is as often above a half as below it, so a branch would
+  // mispredict every other sample (what made the first version slower than lround's libm call).
+  return i + std::int64_t(f >= 0.5) - std::int64_t(f <= -0.5);
 }
 
 // round_half_away(a / b) from inv_b = 1 / b, for |a / b| < 2^20: a product instead of a division.
