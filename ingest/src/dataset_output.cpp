@@ -39,7 +39,6 @@ int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, cons
   // each task writes one whole tile (distinct files), and DatasetWriter::write_tile touches no
   // shared state beyond creating the (same) level folders, which tolerates concurrent creation.
   std::vector<double> worst(std::size_t(tiles), 0.0);  // per tile: the maximum is order-free
-  const double inv_scale = 1 / q.scale;
   std::atomic<bool> failed{false};
   auto write_one = [&](int tx) {
     if (failed) return;                     // a tile failed: leave the rest
@@ -57,7 +56,7 @@ int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, cons
       std::uint16_t* codes = heights.value.data() + std::size_t(r) * w;
       for (int c = 0; c < w; ++c) {
         const double m = zr[c];
-        const std::uint16_t code = q.code(m, inv_scale);
+        const std::uint16_t code = q.code(m);
         codes[c] = code;
         if (!std::isnan(m)) tile_worst = std::max(tile_worst, std::abs(q.metres(code) - m));
       }

@@ -35,14 +35,6 @@ struct Quantizer {
     const double c = (metres - offset) / scale;
     return std::uint16_t(c < first() ? first() : c > top() ? top() : round_half_away(c));
   }
-  // code(metres) from inv_scale = 1 / scale: a product instead of a division, the same code (the
-  // product is within 1e-9 of the quotient, so it falls on the same side of each whole bound, and
-  // round_quotient rounds as the quotient does).
-  std::uint16_t code(double metres, double inv_scale) const {
-    if (std::isnan(metres)) return 0;
-    const double c = (metres - offset) * inv_scale;
-    return std::uint16_t(c < first() ? first() : c > top() ? top() : round_quotient(metres - offset, scale, inv_scale));
-  }
   double metres(std::uint16_t code) const { return offset + scale * code; }
 };
 

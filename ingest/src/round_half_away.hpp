@@ -15,17 +15,6 @@ inline std::int64_t round_half_away(double x) {
   return i + std::int64_t(f >= 0.5) - std::int64_t(f <= -0.5);
 }
 
-// round_half_away(a / b) from inv_b = 1 / b, for |a / b| < 2^20: a product instead of a division.
-// The product is within 3 ulp of the quotient (under 1e-9 here), so the two round alike except
-// within 1e-9 of a half; only there (within 1e-6 of one) is the quotient itself taken.
-inline std::int64_t round_quotient(double a, double b, double inv_b) {
-  const double y = a * inv_b;
-  const double f = y - double(std::int64_t(y));
-  const double to_half = f < 0 ? f + 0.5 : f - 0.5;
-  if (to_half < 1e-6 && to_half > -1e-6) return round_half_away(a / b);
-  return round_half_away(y);
-}
-
 // std::clamp(std::lround(v), 0, 255) as a byte; NaN gives 0, as lround's LONG_MIN clamped does.
 inline std::uint8_t round_to_byte(double v) { return !(v > 0) ? 0 : v >= 255 ? 255 : std::uint8_t(round_half_away(v)); }
 
