@@ -93,6 +93,24 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
+// The first Origin header among the whole header lines of `in` (a head, complete or not), read as
+// check_head reads names: a line with whitespace before its colon is no Origin. Stops at the
+// head's end; a line not yet ended by its LF is not read.
+std::optional<std::string> origin_in_head(std::string_view in) {
+  std::size_t start = in.find('\n');  // past the request line
+  while (start != std::string_view::npos) {
+    const std::size_t next = in.find('\n', start + 1);
+    if (next == std::string_view::npos) break;
+    std::string_view line = in.substr(start + 1, next - start - 1);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty()) break;
+    const auto colon = line.find(':');
+    if (colon == 6 && lower(std::string(line.substr(0, 6))) == "origin") return trim(std::string(line.substr(7)));
+    start = next;
+  }
+  return std::nullopt;
+}
+
 // Whether a Range value is one the server honours: "bytes=" and at most kMaxRanges ranges; with
 // several, each "A-B" or "A-" in ascending order, none overlapping the one before (a suffix range
 // "-N" only alone: its start depends on the length). Anything else is served whole (RFC 9110
@@ -381,7 +399,15 @@ void FrontServer::answer_early(Conn& c, EarlyReply reply) {
   reply.remote = c.ip;
   std::string body = error_body(reply.status, reply.param, reply.message).dump() + "\n";
   std::string text = "HTTP/1.1 " + std::to_string(reply.status) + " " + reason(reply.status) + "\r\n";
-  for (auto& [k, v] : early_reply_headers) text += k + ": " + v + "\r\n";
+  httplib::Response res;
+  res.headers = early_reply_headers;
+  if (early_reply_hook) {
+    httplib::Request req;
+    if (auto origin = origin_in_head(std::string_view(c.in).substr(std::min(c.pos, c.in.size()))))
+      req.headers.emplace("Origin", *origin);
+    early_reply_hook(req, res);
+  }
+  for (auto& [k, v] : res.headers) text += k + ": " + v + "\r\n";
   if (reply.status == 503) text += "Retry-After: 1\r\n";
   text +=
       "Cache-Control: no-store\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +

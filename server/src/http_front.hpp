@@ -89,6 +89,10 @@ class FrontServer : public httplib::Server {
   std::function<void(const std::string&)> on_warning;
   // Headers every early reply carries besides Content-Type, Content-Length, Connection.
   httplib::Headers early_reply_headers;
+  // Called for each early reply, before it is written, with the request's Origin header when the
+  // head got that far (the only header it holds) and the reply's headers to change (CORS, which
+  // must follow the rule of every other reply). Set before bind_front. Runs on the poll thread.
+  std::function<void(const httplib::Request&, httplib::Response&)> early_reply_hook;
 
   // Open connections (for tests and /metrics).
   int open_connections() const;

@@ -121,10 +121,9 @@ struct RenderServer::Impl {
   void apply_instance(std::string instance) {
     ctx.instance = std::move(instance);
     ctx.logger.set_instance(ctx.instance);
-    // A public read-only API: pages on other origins may fetch views and depth to composite.
+    // Access-Control-Allow-Origin is apply_cors's alone (cors.allowed_origins), on every reply.
     httplib::Headers defaults = {
         {"X-Voxel-Instance", ctx.instance},
-        {"Access-Control-Allow-Origin", "*"},
         {"Access-Control-Expose-Headers",
          "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Queue-Ms, X-Voxel-Encode-Ms, "
          "X-Voxel-Depth-Scale, X-Voxel-Tolerance, X-Voxel-Quality, X-Voxel-Instance, Warning"}};
@@ -141,6 +140,9 @@ struct RenderServer::Impl {
       ctx.logger.log(
           LogLevel::warn,
           {{"msg", "request refused by the front"}, {"status", r.status}, {"remote", r.remote}, {"error", r.message}});
+    };
+    http.early_reply_hook = [this](const httplib::Request& req, httplib::Response& res) {
+      apply_cors(ctx.config.cors, req, res);
     };
     http.on_warning = [this](const std::string& message) { ctx.logger.log(LogLevel::warn, {{"msg", message}}); };
     http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {

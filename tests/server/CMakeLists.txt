@@ -12,6 +12,7 @@ add_executable(test_server
   process_test.cpp
   replicas_test.cpp
   views_cors_test.cpp
+  cors_early_reply_test.cpp
   default_bind_test.cpp
   camera_params_test.cpp
   field_names_test.cpp
