@@ -20,6 +20,7 @@ set -euo pipefail
 build="$(realpath "${1:?usage: bench_big_server.sh BUILD_DIR}")"
 side="${SIDE:-46336}" budget="${BUDGET_MB:-512}" duration="${DURATION:-8}" rounds="${ROUNDS:-2}"
 data="${VOXEL_BENCH_DATA:-/tmp/voxel-bench-data}/bigserver"
+source "$(dirname "$0")/../../scripts/serve_port.sh"
 work="$(mktemp -d /tmp/voxel-big-server-XXXXXX)"
 server_pid="" sampler_pid=""
 trap '[[ -n "$sampler_pid" ]] && kill "$sampler_pid" 2>/dev/null; [[ -n "$server_pid" ]] && kill "$server_pid" 2>/dev/null; rm -rf "$work"' EXIT
@@ -39,13 +40,7 @@ start_server() {  # TILE_CACHE_MB: sets $port, $server_pid, $listen_ms
   t0=$(now)
   "$build/app/voxel" serve --config "$work/serve.json" > "$work/serve.out" 2> "$work/serve.err" &
   server_pid=$!
-  port=""
-  for _ in $(seq 2000); do
-    port="$(grep -o 'http://127.0.0.1:[0-9]*' "$work/serve.out" | cut -d: -f3 || true)"
-    [[ -n "$port" ]] && break
-    sleep 0.005
-  done
-  [[ -n "$port" ]] || { echo "server did not start"; cat "$work/serve.err"; exit 1; }
+  port="$(serve_port "$work/serve.out" 0.005)" || { echo "server did not start"; cat "$work/serve.err"; exit 1; }
   listen_ms=$(ms_since "$t0")
   # CPU time so far (utime + stime, clock ticks): on a loaded machine the wall time is mostly waiting.
   listen_cpu_ms=$(awk -v hz="$(getconf CLK_TCK)" '{printf "%.0f", ($14 + $15) * 1000 / hz}' "/proc/$server_pid/stat")

@@ -16,6 +16,7 @@ base="${2:+$(realpath "$2")}"
 rounds="${ROUNDS:-5}"
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
+source "$root/scripts/serve_port.sh"
 data="${VOXEL_BENCH_DATA:-/tmp/voxel-bench-data}/first8192"
 work="$(mktemp -d /tmp/voxel-first-views-XXXXXX)"
 server_pid=""
@@ -39,13 +40,7 @@ start_server() {  # BUILD: sets $port and $server_pid
   echo "{\"bind\": \"127.0.0.1\", \"port\": 0, \"datasets\": \"$data/datasets\", \"log_level\": \"warn\", \"tile_cache_mb\": 2048}" > "$work/serve.json"
   "$1/app/voxel" serve --config "$work/serve.json" > "$work/serve.out" 2> "$work/serve.err" &
   server_pid=$!
-  port=""
-  for _ in $(seq 400); do
-    port="$(grep -o 'http://127.0.0.1:[0-9]*' "$work/serve.out" | cut -d: -f3 || true)"
-    [[ -n "$port" ]] && break
-    sleep 0.025
-  done
-  [[ -n "$port" ]] || { echo "server did not start"; cat "$work/serve.err"; exit 1; }
+  port="$(serve_port "$work/serve.out")" || { echo "server did not start"; cat "$work/serve.err"; exit 1; }
 }
 stop_server() { kill "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; server_pid=""; }
 

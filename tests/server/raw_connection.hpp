@@ -36,54 +36,17 @@ class Raw {
   bool send_text(const std::string& s) { return ::send(fd_, s.data(), s.size(), MSG_NOSIGNAL) == ssize_t(s.size()); }
   // What arrives until the server closes, `count` responses have arrived, or the timeout passes.
   std::string read_until(std::chrono::milliseconds timeout, int responses = 1 << 30) {
-    std::string out;
-    auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-      pollfd p{fd_, POLLIN, 0};
-      int ms =
-          int(std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count());
-      if (poll(&p, 1, std::max(ms, 1)) <= 0) break;
-      char buf[8192];
-      ssize_t n = recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) {
-        closed_ = true;
-        break;
-      }
-      out.append(buf, std::size_t(n));
-      if (count(out, "HTTP/1.1 ") >= responses && out.rfind("}\n") == out.size() - 2) break;
-    }
-    return out;
+    return read_while(timeout, [responses](const std::string& out) {
+      return count(out, "HTTP/1.1 ") >= responses && out.rfind("}\n") == out.size() - 2;
+    });
   }
   // Reads until a whole response head has arrived (for streamed responses).
   std::string read_head(std::chrono::milliseconds timeout) {
-    std::string out;
-    auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end && out.find("\r\n\r\n") == std::string::npos) {
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, 50) <= 0) continue;
-      char buf[4096];
-      ssize_t n = recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) break;
-      out.append(buf, std::size_t(n));
-    }
-    return out;
+    return read_while(timeout, [](const std::string& out) { return out.find("\r\n\r\n") != std::string::npos; });
   }
   // Reads until `marker` has arrived, the server closes, or the timeout passes.
   std::string read_until_text(const std::string& marker, std::chrono::milliseconds timeout) {
-    std::string out;
-    auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end && out.find(marker) == std::string::npos) {
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, 50) <= 0) continue;
-      char buf[8192];
-      ssize_t n = recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) {
-        closed_ = true;
-        break;
-      }
-      out.append(buf, std::size_t(n));
-    }
-    return out;
+    return read_while(timeout, [&marker](const std::string& out) { return out.find(marker) != std::string::npos; });
   }
   bool closed_by_server() const { return closed_; }
   static int count(const std::string& s, const std::string& what) {
@@ -93,6 +56,31 @@ class Raw {
   }
 
  private:
+  // What arrives until done(what arrived) holds, the server closes (closed_by_server()), or the
+  // timeout passes.
+  template <class Done>
+  std::string read_while(std::chrono::milliseconds timeout, Done done) {
+    std::string out;
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (!done(out)) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count();
+      if (left <= 0) break;
+      pollfd p{fd_, POLLIN, 0};
+      const int r = poll(&p, 1, int(left));
+      if (r == 0) break;  // the timeout passed
+      if (r < 0) continue;
+      char buf[8192];
+      const ssize_t n = recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) {
+        closed_ = true;
+        break;
+      }
+      out.append(buf, std::size_t(n));
+    }
+    return out;
+  }
+
   int fd_ = -1;
   bool connected_ = false, closed_ = false;
 };

@@ -28,29 +28,45 @@ struct SlowBodyServer {
   int port() const { return live->port(); }
 };
 
+// A two-frame flyover small enough to render at once: the body the piecewise tests send.
+const char* kSmallFlyover =
+    R"({"frame_count": 2, "render": {"width": 32, "height": 24, "quality": "fast", "distance": 300},
+    "keyframes": [{"t": 0, "x": 150, "y": 150, "alt": 300, "pitch": -10}, {"t": 1, "x": 160, "y": 150, "alt": 300, "pitch": -10}]})";
+
 std::string post_head(std::size_t length) {
   return "POST /v1/flyover?dataset=hills HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: " +
          std::to_string(length) + "\r\n\r\n";
+}
+
+// 60 connections from one address, each having sent `start` (a head and the first byte of its body).
+std::vector<std::unique_ptr<Raw>> sixty_slow_bodies(int port, const std::string& start) {
+  std::vector<std::unique_ptr<Raw>> slow;
+  for (int i = 0; i < 60; ++i) {
+    slow.push_back(std::make_unique<Raw>(port));
+    EXPECT_TRUE(slow.back()->send_text(start)) << "connection " << i;
+  }
+  return slow;
+}
+
+// Three /healthz probes, each answered 200 within read_timeout_s.
+void expect_healthz_answers(int port, int read_timeout_s, const std::string& behind) {
+  for (int i = 0; i < 3; ++i) {
+    httplib::Client c("127.0.0.1", port);
+    c.set_read_timeout(read_timeout_s);
+    auto res = c.Get("/healthz");
+    ASSERT_TRUE(res) << "probe " << i << " unanswered behind " << behind;
+    EXPECT_EQ(res->status, 200);
+  }
 }
 
 }  // namespace
 
 TEST(Hardening, SixtySlowBodiesFromOneAddressDoNotStopHealthz) {
   SlowBodyServer s;
-  std::vector<std::unique_ptr<Raw>> slow;
-  for (int i = 0; i < 60; ++i) {
-    slow.push_back(std::make_unique<Raw>(s.port()));
-    ASSERT_TRUE(slow.back()->send_text(post_head(100000) + "{"));
-  }
+  auto slow = sixty_slow_bodies(s.port(), post_head(100000) + "{");
   // Every probe answered while the 60 bodies are still arriving (4 workers: a server whose
   // workers they held would answer none until body_ms = 60 s had passed).
-  for (int i = 0; i < 3; ++i) {
-    httplib::Client c("127.0.0.1", s.port());
-    c.set_read_timeout(voxel::test::kEventTimeout);
-    auto res = c.Get("/healthz");
-    ASSERT_TRUE(res) << "probe " << i << " unanswered behind 60 slow bodies";
-    EXPECT_EQ(res->status, 200);
-  }
+  expect_healthz_answers(s.port(), int(voxel::test::kEventTimeout.count()), "60 slow bodies");
   for (auto& r : slow) EXPECT_FALSE(r->closed_by_server());
 }
 
@@ -67,9 +83,7 @@ TEST(Hardening, ABodyBelowTheMinimumRateIs408) {
 
 TEST(Hardening, AWholeBodyArrivingInPiecesIsServed) {
   SlowBodyServer s;
-  const std::string spec =
-      R"({"frame_count": 2, "render": {"width": 32, "height": 24, "quality": "fast", "distance": 300},
-    "keyframes": [{"t": 0, "x": 150, "y": 150, "alt": 300, "pitch": -10}, {"t": 1, "x": 160, "y": 150, "alt": 300, "pitch": -10}]})";
+  const std::string spec = kSmallFlyover;
   Raw r(s.port());
   ASSERT_TRUE(r.send_text(post_head(spec.size()) + spec.substr(0, 10)));
   std::this_thread::sleep_for(100ms);  // the rest in another segment
@@ -98,19 +112,9 @@ std::string chunk(const std::string& data) {
 
 TEST(Hardening, SixtySlowChunkedBodiesDoNotStopHealthz) {
   SlowBodyServer s;
-  std::vector<std::unique_ptr<Raw>> slow;
-  for (int i = 0; i < 60; ++i) {
-    slow.push_back(std::make_unique<Raw>(s.port()));
-    ASSERT_TRUE(slow.back()->send_text(kChunkedHead + chunk("{")));
-  }
+  auto slow = sixty_slow_bodies(s.port(), kChunkedHead + chunk("{"));
   // 5 s: several times what a probe takes on a loaded machine, a sixth of the old wait.
-  for (int i = 0; i < 3; ++i) {
-    httplib::Client c("127.0.0.1", s.port());
-    c.set_read_timeout(5);
-    auto res = c.Get("/healthz");
-    ASSERT_TRUE(res) << "probe " << i << " unanswered behind 60 slow chunked bodies";
-    EXPECT_EQ(res->status, 200);
-  }
+  expect_healthz_answers(s.port(), 5, "60 slow chunked bodies");
   // Each gets the front's 408 (one byte, then nothing: below 8192 B/s after the first second).
   for (auto& r : slow) {
     const std::string reply = r->read_until(voxel::test::kEventTimeout);
@@ -121,9 +125,7 @@ TEST(Hardening, SixtySlowChunkedBodiesDoNotStopHealthz) {
 
 TEST(Hardening, AChunkedBodyArrivingInPiecesIsServed) {
   SlowBodyServer s;
-  const std::string spec =
-      R"({"frame_count": 2, "render": {"width": 32, "height": 24, "quality": "fast", "distance": 300},
-    "keyframes": [{"t": 0, "x": 150, "y": 150, "alt": 300, "pitch": -10}, {"t": 1, "x": 160, "y": 150, "alt": 300, "pitch": -10}]})";
+  const std::string spec = kSmallFlyover;
   Raw r(s.port());
   ASSERT_TRUE(r.send_text(kChunkedHead + chunk(spec.substr(0, 10)) + "1"));  // a chunk-size line cut
   std::this_thread::sleep_for(100ms);
