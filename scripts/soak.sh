@@ -8,7 +8,13 @@
 # (the same mix beside scripts/attack.py --against: smuggling attempts, slow bodies, Range floods,
 # idle connections, each in a loop; their rounds per minute are printed too); then the fast class's
 # p99 of both and their ratio (the bound is 2), the RSS of each soak's first and last minute.
-# Usage: bash scripts/soak.sh [--minutes N] [--only clean|hostile]    (or: soak.sh N)
+# --alternate: one server, the normal mix throughout, the hostile share only in even minutes
+# (clean, hostile, clean, ...): the two compared in one run on one loaded machine. Per minute a
+# row: the load average, requests, statuses by class (2xx 4xx 5xx 000), those outside their
+# request class, fast p50/p99, RSS, descriptors and hostile rounds held/broke; at the end the fast
+# p99 over the hostile minutes / over the clean ones and the RSS slope (least squares, MiB a
+# minute), both from minute 2 (the first is warm-up) when there are 3 minutes or more.
+# Usage: bash scripts/soak.sh [--minutes N] [--only clean|hostile | --alternate]    (or: soak.sh N)
 #        BUILD_DIR=build (needs voxel, voxel_test_make_dataset); /usr/bin/python3 for the hostile share
 # Exit status 1 when a normal request got a status outside its class's expected ones, or the server died.
 set -euo pipefail
@@ -16,14 +22,17 @@ cd "$(dirname "$0")/.."
 source scripts/serve_port.sh
 MINUTES=10
 ONLY=
+ALTERNATE=
 while [ $# -gt 0 ]; do
   case $1 in
     --minutes) MINUTES=$2; shift 2 ;;
     --only) ONLY=$2; shift 2 ;;
+    --alternate) ALTERNATE=1; shift ;;
     [0-9]*) MINUTES=$1; shift ;;
-    *) echo "soak: unknown argument $1 (--minutes N, --only clean|hostile)"; exit 2 ;;
+    *) echo "soak: unknown argument $1 (--minutes N, --only clean|hostile, --alternate)"; exit 2 ;;
   esac
 done
+[ -z "$ALTERNATE" ] || [ -z "$ONLY" ] || { echo "soak: --alternate and --only exclude each other"; exit 2; }
 [[ $MINUTES =~ ^[0-9]+$ ]] && [ "$MINUTES" -ge 1 ] || { echo "soak: --minutes must be a whole number >= 1"; exit 2; }
 case $ONLY in ''|clean|hostile) ;; *) echo "soak: --only must be clean or hostile"; exit 2 ;; esac
 BUILD=${BUILD_DIR:-build}
@@ -104,23 +113,17 @@ fast_p99() {
   sed -n "$(( (99 * n + 99) / 100 ))p" "$WORK/times"
 }
 
-# One soak of MINUTES on a fresh server: $1 clean or hostile. Leaves $WORK/$1.log (requests),
-# $WORK/$1.unexpected, $WORK/$1.rss (the RSS in MiB of each minute), $WORK/$1.hostile (rounds).
-soak_once() {
-  local mode=$1
-  LOG=$WORK/$mode.log  # epoch_seconds class status seconds
-  UNEXPECTED=$WORK/$mode.unexpected
-  : >"$LOG"
-  : >"$UNEXPECTED"
-  : >"$WORK/$mode.rss"
-  : >"$WORK/$mode.hostile"
+# Starts `voxel serve`: sets SERVER (its pid), PORT and URL.
+start_server() {
   "$VOXEL" serve --config "$WORK/serve.json" >"$WORK/serve.out" 2>"$WORK/serve.err" &
   SERVER=$!
-  local port
-  port=$(serve_port "$WORK/serve.out") || { echo "soak: voxel serve did not start"; cat "$WORK/serve.err"; exit 1; }
-  local URL=http://127.0.0.1:$port
-  echo "soak ($mode): voxel serve pid $SERVER on $URL, dataset $DS, $MINUTES min"
+  PORT=$(serve_port "$WORK/serve.out") || { echo "soak: voxel serve did not start"; cat "$WORK/serve.err"; exit 1; }
+  URL=http://127.0.0.1:$PORT
+}
 
+# The normal mix against $URL (its clients' pids in PIDS), each result a line of $LOG.
+start_normal_mix() {
+  local port=$PORT
   # Renders and flyovers: 200, or the overload answers with Retry-After (503 full, 504 the lane's
   # deadline_ms passed; docs/api.md).
   client fast '200|503|504' --max-time 30 "$URL/v1/render?$CAM&width=640&height=360&quality=fast" & PIDS+=($!)
@@ -143,6 +146,22 @@ soak_once() {
         exec 3>&- ) 2>/dev/null &
       sleep 2
     done ) & PIDS+=($!)
+}
+
+# One soak of MINUTES on a fresh server: $1 clean or hostile. Leaves $WORK/$1.log (requests),
+# $WORK/$1.unexpected, $WORK/$1.rss (the RSS in MiB of each minute), $WORK/$1.hostile (rounds).
+soak_once() {
+  local mode=$1
+  LOG=$WORK/$mode.log  # epoch_seconds class status seconds
+  UNEXPECTED=$WORK/$mode.unexpected
+  : >"$LOG"
+  : >"$UNEXPECTED"
+  : >"$WORK/$mode.rss"
+  : >"$WORK/$mode.hostile"
+  start_server
+  local port=$PORT
+  echo "soak ($mode): voxel serve pid $SERVER on $URL, dataset $DS, $MINUTES min"
+  start_normal_mix
   if [ "$mode" = hostile ]; then
     /usr/bin/python3 scripts/attack.py --against "$port" --pid "$SERVER" --seconds $((MINUTES * 60)) \
       --log "$WORK/$mode.hostile" --dataset "$DS" & PIDS+=($!)
@@ -176,6 +195,77 @@ soak_once() {
   fi
 }
 
+# The fast class's p50 or p99 ($1) over the lines of $LOG in the windows of $2 ("start end" lines).
+fast_pct_in() {
+  awk 'NR == FNR { a[NR] = $1; b[NR] = $2; w = NR; next }
+       $2 == "fast" { for (i = 1; i <= w; i++) if ($1 >= a[i] && $1 < b[i]) { print $4; break } }' "$2" "$LOG" |
+    sort -n >"$WORK/times"
+  local n
+  n=$(wc -l <"$WORK/times")
+  [ "$n" -gt 0 ] || { echo 0; return; }
+  sed -n "$(( ($1 * n + 99) / 100 ))p" "$WORK/times"
+}
+
+# --alternate: one server; odd minutes the normal mix alone, even ones with scripts/attack.py
+# beside it (started at the minute's start, killed at its end, so no hostile connection outlives
+# its minute). A request is counted in the minute it ended in.
+soak_alternate() {
+  LOG=$WORK/alt.log UNEXPECTED=$WORK/alt.unexpected
+  : >"$LOG"; : >"$UNEXPECTED"; : >"$WORK/alt.hostile"; : >"$WORK/clean.windows"; : >"$WORK/hostile.windows"
+  : >"$WORK/alt.rss"
+  start_server
+  echo "soak (alternate): voxel serve pid $SERVER on $URL, dataset $DS, $MINUTES min, clean and hostile minutes in turn"
+  start_normal_mix
+  printf '%-6s %-7s %-5s %6s %-26s %5s %-15s %7s %4s %-11s\n' minute kind load requests "2xx/4xx/5xx/000" \
+    "other" "fast p50/p99 s" "RSS MiB" fds "held/broke"
+  local t0 minute start end wait_s kind attack rss fds
+  t0=$(date +%s)
+  for minute in $(seq "$MINUTES"); do
+    kind=clean attack=
+    if [ $((minute % 2)) -eq 0 ]; then
+      kind=hostile
+      /usr/bin/python3 scripts/attack.py --against "$PORT" --pid "$SERVER" --seconds 60 \
+        --log "$WORK/alt.hostile" --dataset "$DS" & attack=$!
+    fi
+    start=$(date +%s)
+    wait_s=$((t0 + minute * 60 - start))
+    [ "$wait_s" -le 0 ] || sleep "$wait_s"
+    end=$(date +%s)
+    if [ -n "$attack" ]; then kill "$attack" 2>/dev/null || true; wait "$attack" 2>/dev/null || true; fi
+    kill -0 "$SERVER" 2>/dev/null || { echo "soak: the server died"; tail -20 "$WORK/serve.err"; exit 1; }
+    rss=$(( $(awk '/VmRSS/ {print $2}' /proc/$SERVER/status) / 1024 ))
+    fds=$(ls /proc/$SERVER/fd | wc -l)
+    echo "$minute $rss" >>"$WORK/alt.rss"
+    echo "$((end - 60)) $end" >"$WORK/minute.window"
+    # Minute 1 (warm-up: the first tiles read, the caches filled) is in neither pool of the ratio.
+    [ "$minute" -eq 1 ] && [ "$MINUTES" -ge 3 ] || echo "$((end - 60)) $end" >>"$WORK/$kind.windows"
+    local counts other held
+    counts=$(awk -v a=$((end - 60)) -v b="$end" '$1 >= a && $1 < b { n++; c[substr($3, 1, 1)]++ }
+      END { printf "%d %d/%d/%d/%d", n, c["2"], c["4"], c["5"], c["0"] }' "$LOG")
+    other=$(awk -v a=$((end - 60)) -v b="$end" '$1 >= a && $1 < b' "$UNEXPECTED" | wc -l)
+    held=-
+    [ "$kind" = hostile ] && held=$(awk -v a=$((end - 60)) -v b="$end" '$1 >= a && $1 < b { n[$2]++ }
+      END { printf "%d/%d", n["held"], n["BROKE"] }' "$WORK/alt.hostile")
+    printf '%-6s %-7s %-5s %6s %-26s %5s %-15s %7s %4s %-11s\n' "$minute" "$kind" "$(cut -d' ' -f1 /proc/loadavg)" \
+      "${counts%% *}" "${counts#* }" "$other" \
+      "$(printf '%.3f/%.3f' "$(fast_pct_in 50 "$WORK/minute.window")" "$(fast_pct_in 99 "$WORK/minute.window")")" \
+      "$rss" "$fds" "$held"
+  done
+  stop_all
+  local c h
+  c=$(fast_pct_in 99 "$WORK/clean.windows") h=$(fast_pct_in 99 "$WORK/hostile.windows")
+  echo "summary (alternate): $(wc -l <"$LOG") requests, $(wc -l <"$UNEXPECTED") with a status outside their class"
+  awk -v c="$c" -v h="$h" -v m="$MINUTES" 'BEGIN { printf "summary: fast p99 hostile minutes %.3f s / clean minutes %.3f s = %.2f (bound 2; %s)\n",
+    h, c, (c > 0 ? h / c : 0), (m >= 3 ? "minute 1, the warm-up, left out" : "every minute") }'
+  awk -v m="$MINUTES" 'NR > 1 || m < 3 { n++; sx += $1; sy += $2; sxx += $1 * $1; sxy += $1 * $2 }
+    END { d = n * sxx - sx * sx; printf "summary: RSS slope %+.2f MiB/minute over minutes %d-%d\n",
+          (d > 0 ? (n * sxy - sx * sy) / d : 0), (m < 3 ? 1 : 2), m }' "$WORK/alt.rss"
+  grep BROKE "$WORK/alt.hostile" | cut -d' ' -f3- | cut -d: -f1 | sort | uniq -c | head -10 || true
+  if [ -s "$UNEXPECTED" ]; then head -20 "$UNEXPECTED"; exit 1; fi
+  exit 0
+}
+
+[ -z "$ALTERNATE" ] || soak_alternate
 modes="clean hostile"
 [ -n "$ONLY" ] && modes=$ONLY
 for m in $modes; do soak_once "$m"; done
