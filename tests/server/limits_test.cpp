@@ -54,13 +54,23 @@ TEST_F(Limits, SlowBodyIsCutOffWith408) {
 TEST_F(Limits, StalledHeadersAreDroppedAfterTheReadTimeout) {
   voxel::test::Raw s(port());
   ASSERT_TRUE(s.connected());
-  ASSERT_TRUE(s.send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n"));  // never finishes the headers
-  auto start = std::chrono::steady_clock::now();
-  std::string reply = s.read_until(std::chrono::seconds(10));  // returns when the server closes
-  auto waited = std::chrono::steady_clock::now() - start;
-  EXPECT_EQ(reply.find("200 OK"), std::string::npos) << reply;
-  // test_config: read_s = 2, keep_alive_s = 1.
-  EXPECT_LT(waited, std::chrono::seconds(5)) << "server kept a stalled connection open";
+  // Before the send: the server's read_s runs from its first read of these bytes, which follows
+  // the send; a clock started after it could lose a preemption between the two.
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_TRUE(s.send_text("GET /healthz HTTP/1.1\r\nHost: x\r\n"));    // never finishes the headers
+  const std::string reply = s.read_until(voxel::test::kEventTimeout);  // returns when the server closes
+  const auto waited = std::chrono::steady_clock::now() - start;
+  const auto waited_ms = std::chrono::duration_cast<std::chrono::milliseconds>(waited).count();
+  RecordProperty("waited_ms", int(waited_ms));  // in --gtest_output=xml: the margin's measurements
+  // The read timeout, and nothing else, ended it: the front's 408 naming read_s, then its close.
+  EXPECT_EQ(reply.rfind("HTTP/1.1 408", 0), 0u) << reply;
+  EXPECT_NE(reply.find("within read_s = 2 s"), std::string::npos) << reply;
+  EXPECT_TRUE(s.closed_by_server()) << "still open after " << waited_ms << " ms";
+  // test_config: read_s = 2: never before it; after it, the poll thread's wake-up and this
+  // thread's, which a loaded 2-core machine under ctest -j2 once stretched past 3 s (the old
+  // bound, 5 s); 8 s of slack is room for that, and a server that forgot the timeout still fails.
+  EXPECT_GE(waited_ms, 2000) << "dropped before read_s";
+  EXPECT_LT(waited_ms, 10000) << "server kept a stalled connection open";
 }
 
 TEST_F(Limits, HugeHeaderOrUriIsRefused) {
