@@ -25,7 +25,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
+#include <string_view>
 
 #include "dataset_output.hpp"
 #include "grid_resolution.hpp"
@@ -96,12 +98,14 @@ namespace {
 
 std::string plan_dir(const std::string& out) { return staging_dir(out) + "/.plan"; }
 
-// Writes `bytes` to `path` through a temporary name and a rename: the file is whole or absent.
-void write_whole(const std::string& path, const std::string& bytes) {
+// Writes `pieces` one after another to `path` through a temporary name and a rename: the file is
+// whole or absent. Nothing joins the pieces in memory: a part's tail is a strip's heights and
+// colours, and a joined copy of them raised the part's peak (docs/scale.md).
+void write_whole(const std::string& path, std::initializer_list<std::string_view> pieces) {
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(bytes.data(), std::streamsize(bytes.size()));
+    for (std::string_view bytes : pieces) f.write(bytes.data(), std::streamsize(bytes.size()));
     f.flush();
     if (!f) throw Error(path, "cannot be written (disk full?)");
   }
@@ -269,12 +273,10 @@ std::string tail_path(const std::string& out, int k) { return plan_dir(out) + "/
 std::string done_path(const std::string& out, int k) { return plan_dir(out) + "/part-" + std::to_string(k) + ".json"; }
 
 void write_tail(const std::string& path, const Raster<float>& z, const RgbRaster& rgb) {
-  std::string bytes(8, '\0');
   const std::int32_t dims[2] = {z.width, z.height};
-  std::memcpy(bytes.data(), dims, 8);
-  bytes.append(reinterpret_cast<const char*>(z.v.data()), z.v.size() * sizeof(float));
-  bytes.append(reinterpret_cast<const char*>(rgb.rgb.data()), rgb.rgb.size());
-  write_whole(path, bytes);
+  write_whole(path, {{reinterpret_cast<const char*>(dims), sizeof dims},
+                     {reinterpret_cast<const char*>(z.v.data()), z.v.size() * sizeof(float)},
+                     {reinterpret_cast<const char*>(rgb.rgb.data()), rgb.rgb.size()}});
 }
 
 void read_tail(const std::string& path, Raster<float>& z, RgbRaster& rgb) {
@@ -365,7 +367,7 @@ int ingest_plan(const IngestOptions& o, int parts, const ProgressFn& progress) {
                                {"imagery_plans", imagery},
                                {"warnings", color.warnings},
                                {"samples", samples}};
-  write_whole(dir + "/plan.json", plan.dump(2) + "\n");
+  write_whole(dir + "/plan.json", {plan.dump(2) + "\n"});
   // The texel store's files, empty (sparse) and keyed "unfinished" until the finish stamps them.
   const TexelStoreWriter store(staging, planned_elevation(o, src.grid, read_plan(o, parts)).info(""));
   report(1.0, "planned");
@@ -417,7 +419,7 @@ void ingest_part(const IngestOptions& o, int parts, int part, const ProgressFn& 
   } else {
     write_tail(tail_path(o.out, part), Raster<float>(), RgbRaster());
   }
-  write_whole(done_path(o.out, part), done.dump() + "\n");
+  write_whole(done_path(o.out, part), {done.dump() + "\n"});
   report(1.0, "done");
 }
 

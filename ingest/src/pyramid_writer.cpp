@@ -59,7 +59,14 @@ void PyramidWriter::push(int k, Raster<float> z, RgbRaster rgb) {
   const bool below_top = k + 1 < int(levels_.size());
   if (k >= span_.first_written) write_tiles(l, k, z, rgb);
   if (!below_top) return;
-  if (k == span_.last) {  // the next level is another writer's
+  // The next level is another writer's: the rows wait in the tail, the first ones moved there
+  // (a part of one strip keeps the strip itself, not a copy of it).
+  if (k == span_.last) {
+    if (tail_z_.height == 0) {
+      tail_z_ = std::move(z);
+      tail_rgb_ = std::move(rgb);
+      return;
+    }
     append(tail_z_, z);
     append(tail_rgb_, rgb);
     return;

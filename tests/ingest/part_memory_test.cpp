@@ -36,12 +36,12 @@ TEST_F(PartitionMemory, PeakGrowsWithTheWidthAsMeasured) {
   const long a = part_peak_kib(narrow), b = part_peak_kib(wide);
   const double kib_per_column = double(b - a) / (wide - narrow);
   // docs/scale.md: 4.8 KiB a column at tile 256 (19 bytes a sample of the strip's 256 rows), from
-  // parts 25 308 and 101 232 wide; at these widths 6.0-6.1, against 12.0 before level 0
-  // stopped copying the strips. 8.5 KiB a column still keeps a 100 000-wide part under 1 GiB
-  // (100 MiB of base + 830); below 2 the figure measured nothing.
+  // parts 25 308 and 101 232 wide; at these widths 4.5-6.1 quiet or beside two busy loops, 6.3 or
+  // 8.6 while the tail was copied (7 bytes a sample, twice) and 12.0 before level 0 stopped
+  // copying the strips. 7.5 fails if a copy of the strip comes back; below 2 it measured nothing.
   std::cout << "part peak " << a << " KiB at " << narrow << " columns, " << b << " KiB at " << wide << ": "
             << kib_per_column << " KiB a column\n";
-  EXPECT_LT(kib_per_column, 8.5) << a << " KiB at " << narrow << " columns, " << b << " KiB at " << wide;
+  EXPECT_LT(kib_per_column, 7.5) << a << " KiB at " << narrow << " columns, " << b << " KiB at " << wide;
   EXPECT_GT(kib_per_column, 2.0) << a << " KiB at " << narrow << " columns, " << b << " KiB at " << wide;
 }
 
