@@ -29,6 +29,7 @@ add_library(voxel_server
   src/memory_budget.cpp
   src/listen_urls.cpp
   src/context.cpp
+  src/idle_trim.cpp
   src/router.cpp
   src/query.cpp
   src/render_request.cpp

@@ -127,6 +127,21 @@ void free_block(void* block, std::size_t bytes) noexcept {
   p.free[std::bit_width(size) - 1].push_back(block);  // within the capacity reserved when carved
 }
 
+std::size_t release_kept_blocks(std::size_t keep_bytes) {
+  Pool& p = pool();
+  std::lock_guard lock(p.mutex);
+  std::size_t freed = 0;
+  for (auto it = p.large.end(); it != p.large.begin() && p.large_kept > keep_bytes;) {
+    --it;
+    if (p.in_reserve(it->second)) continue;
+    free_huge_pages(it->second);
+    p.large_kept -= it->first;
+    freed += it->first;
+    it = p.large.erase(it);
+  }
+  return freed;
+}
+
 std::size_t reserve_blocks(std::size_t bytes) {
   const std::size_t whole = whole_huge_pages(bytes);
   Pool& p = pool();

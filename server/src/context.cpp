@@ -25,8 +25,10 @@ ServerContext::ServerContext(ServerConfig c, std::string instance_name, std::ost
       logger(log, parse_log_level(config.log_level), instance) {
   // Every request allocates and frees a few MB (the image, encoder buffers). glibc's defaults map
   // such blocks fresh and trim freed memory back to the OS, so each request would fault its pages
-  // in again (docs/performance.md, "Server"). Keep them instead.
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  // in again (docs/performance.md, "Server"). Keep them instead, up to 8 MiB: larger ones (a 4K
+  // frame's buffers) are mapped and unmapped, so that a burst of them is not kept by the workers'
+  // arenas (issue 31; IdleTrim returns the rest after idle).
+  mallopt(M_MMAP_THRESHOLD, 8 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   png.encoder = config.png.encoder == "libpng" ? codec::PngEncoder::libpng : codec::PngEncoder::fast;
   png.level = config.png.zlib_level;

@@ -15,6 +15,7 @@
 #include "cors.hpp"
 #include "descriptor_budget.hpp"
 #include "http_front.hpp"
+#include "idle_trim.hpp"
 #include "listen_urls.hpp"
 #include "router.hpp"
 #include "voxel/core/error.hpp"
@@ -92,6 +93,8 @@ struct RenderServer::Impl {
   std::condition_variable drain_cv;
   bool served = false;
   std::thread drain_timer;
+  // Freed memory back to the OS after 1 s without a request (issue 31, docs/hardening.md).
+  IdleTrim idle_trim{std::chrono::milliseconds(1000)};
 
   Impl(ServerConfig config, std::ostream* log)
       : ctx(config, default_instance(config, config.port), log), http(front_limits(ctx.config)), router(http, ctx) {
@@ -205,6 +208,7 @@ struct RenderServer::Impl {
   }
 
   void log_request(const httplib::Request& req, httplib::Response& res) {
+    idle_trim.note_request();
     double ms =
         request_start() ? std::chrono::duration<double, std::milli>(Clock::now() - *request_start()).count() : 0.0;
     std::string route = request_start() ? current_route() : "unmatched";

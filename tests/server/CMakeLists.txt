@@ -75,7 +75,7 @@ set_tests_properties(server.openapi_redocly_lint PROPERTIES LABELS "server;opena
 # Hardening (issue 11): attacks against a real server, each bounded to a few seconds.
 add_executable(test_server_hardening hardening_test.cpp request_framing_test.cpp heavy_flyover_test.cpp
   range_test.cpp slow_body_test.cpp connection_cap_test.cpp startup_and_values_test.cpp
-  tile_store_budget_test.cpp)
+  tile_store_budget_test.cpp memory_return_test.cpp)
 target_link_libraries(test_server_hardening PRIVATE voxel_server_test_support GTest::gtest_main)
 add_dependencies(test_server_hardening voxel)
 gtest_discover_tests(test_server_hardening PROPERTIES LABELS "server;hardening" DISCOVERY_TIMEOUT 60)

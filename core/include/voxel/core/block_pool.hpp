@@ -20,6 +20,11 @@ constexpr std::size_t kLargeBufferBytes = std::size_t(1) << 20;
 void* allocate_block(std::size_t bytes);
 void free_block(void* p, std::size_t bytes) noexcept;
 
+// Frees kept large blocks (none cut from the reserve), the largest first, until at most
+// `keep_bytes` of them are left; returns the bytes freed. An idle server calls it so that a burst
+// of large frames does not hold 128 MiB for good (issue 31), while a warm view's frames stay.
+std::size_t release_kept_blocks(std::size_t keep_bytes);
+
 // Maps and faults in `bytes` (rounded up to whole huge pages) from which later blocks are cut
 // before any fresh memory is mapped: a server calls it once at start, so that its first requests
 // do not pay the first touch of their memory (on the development VM 0.4-1.5 ms per fresh 2 MiB
