@@ -31,6 +31,9 @@ std::string view_4k(int client) {
 }  // namespace
 
 TEST(Memory, RssReturnsNearItsLevelAfterABurstOf4kRenders) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the figure is glibc's allocator's: ASan's allocator and quarantine keep freed memory by design";
+#endif
   voxel::test::TempDir dir;
   auto config = voxel::test::test_config(voxel::test::write_hills_datasets(dir));
   constexpr int kClients = 16;
