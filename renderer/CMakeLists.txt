@@ -15,7 +15,6 @@ add_library(voxel_renderer
   src/tile_failures.cpp
   src/quality.cpp
   src/budget.cpp
-  src/budget_view.cpp
   src/quality_json.cpp
   src/pose.cpp
   src/suggested_camera.cpp

@@ -12,7 +12,6 @@
 #include "voxel/codec/png.hpp"
 #include "voxel/config/config.hpp"
 #include "voxel/render/budget.hpp"
-#include "voxel/render/budget_view.hpp"
 #include "voxel/render/quality.hpp"
 #include "voxel/render/tile_cache.hpp"
 
@@ -29,7 +28,6 @@ struct ServerContext {
   RenderGate heavy;        // high and reference
   Logger logger;
   CostModels cost_models;                // budget_ms: one cost model per dataset, image size and preset
-  WorkCostModels work_models;            // budget_ms: ms per unit of work, per key as cost_models
   codec::PngOptions png;                 // every PNG the server makes: config png.encoder and png.zlib_level
   std::atomic<bool> ready{false};        // false while starting and while draining (readyz answers 503)
   std::atomic<bool> cut_streams{false};  // draining and drain_s nearly over: streams end now

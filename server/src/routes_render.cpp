@@ -79,10 +79,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   RenderRequest request = parse_render_request(query, ctx.config.limits);
   negotiate_format(ctx, req, res, request);
   auto dataset = ctx.catalog->get(request.dataset);
-  // budget_ms: preset and tolerance from the models, before the ETag names them
-  CostModel* model = nullptr;
-  WorkCostModel* work_model = nullptr;
-  double probe_ms = 0, probed_work = 0;
+  CostModel* model = nullptr;  // budget_ms: preset and tolerance from the models, before the ETag names them
   if (request.budget_ms) {
     if (!request.has_quality) {  // no preset named: the budget picks it (voxel/render/budget.hpp)
       const BudgetChoice choice = choose_preset_and_tolerance(ctx.cost_models, request.dataset, request.width,
@@ -92,24 +89,17 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     }
     model = &ctx.cost_models.at(cost_model_key(request.dataset, request.width, request.height, request.quality.name));
     if (request.has_quality) request.quality.tolerance = model->choose(*request.budget_ms);
-    work_model =
-        &ctx.work_models.at(cost_model_key(request.dataset, request.width, request.height, request.quality.name));
   }
 
-  // The ETag names the tolerance: a budgeted render's comes from its probes, after admission.
-  const auto not_modified = [&] {
-    const std::string etag = strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings());
-    res.set_header("ETag", etag);
-    res.set_header("Cache-Control", "public, max-age=" + std::to_string(ctx.config.cache_max_age_s));
-    if (!req.has_header("If-None-Match") || !if_none_match_matches(req.get_header_value("If-None-Match"), etag))
-      return false;
+  std::string etag = strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings());
+  res.set_header("ETag", etag);
+  res.set_header("Cache-Control", "public, max-age=" + std::to_string(ctx.config.cache_max_age_s));
+  if (req.has_header("If-None-Match") && if_none_match_matches(req.get_header_value("If-None-Match"), etag)) {
     res.status = 304;
-    return true;
-  };
-  if (!request.budget_ms && not_modified()) return;
+    return;
+  }
 
   ResolvedView view = resolve_view(request, *dataset, ctx.config.limits.max_distance);
-
   const overlay::Spec overlays = overlay_spec(request.overlays, *dataset, view.camera, ctx.config.output.font);
   const LaneConfig& lane = ctx.lane_config(request.quality);
   const auto deadline = t_arrival + std::chrono::milliseconds(lane.deadline_ms);
@@ -131,11 +121,6 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     refuse_busy(ctx, res,
                 std::string(interactive ? "the interactive" : "the heavy") + " lane (" + request.quality.name +
                     ") is full and its wait queue too");
-  auto permit = ctx.gate.try_enter(1, deadline);
-  if (!permit)
-    refuse_busy(
-        ctx, res,
-        std::to_string(ctx.config.limits.max_concurrent_renders) + " renders running and the wait queue is full");
   if (!lane_permit) {  // degrade: a coarser render now, past the lane (the server-wide gate still counts it)
     request.quality.tolerance = std::max(kDegradeTolerancePx, request.quality.tolerance.value_or(0) * 4);
     res.headers.erase("ETag");  // set_header adds: the tag and caching of the full render go
@@ -144,22 +129,16 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     res.set_header("Cache-Control", "no-store");  // not the URL's image: a later request gets the full one
     ctx.metrics.count_degraded();
   }
+  auto permit = ctx.gate.try_enter(1, deadline);
+  if (!permit)
+    refuse_busy(
+        ctx, res,
+        std::to_string(ctx.config.limits.max_concurrent_renders) + " renders running and the wait queue is full");
   const auto t_render = Clock::now();
   const double queue_ms = ms_between(t_arrival, t_render);
   ctx.metrics.observe_queue(queue_ms / 1000);
   RenderOutput out;
   try {
-    if (lane_permit && request.budget_ms) {
-      // The view's own work (voxel/render/budget_view.hpp): probes steer the tolerance. They run
-      // admitted, on the render's threads (about 1/8 of its work), cancelled as the render is, so
-      // a flood of budgeted requests waits in the lanes like any other.
-      const ViewProbe p = tolerance_for_budget(*dataset->terrain, view.camera, view.scene, request.quality, options,
-                                               *work_model, *request.budget_ms, *request.quality.tolerance);
-      request.quality.tolerance = p.tolerance;
-      probe_ms = p.ms;
-      probed_work = p.work;
-      if (not_modified()) return;
-    }
     out = render(*dataset->terrain, view.camera, view.scene, request.quality, options);
   } catch (const RenderCancelled& e) {
     ctx.metrics.count_cancelled(e.deadline_passed);
@@ -172,7 +151,6 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   }
   ctx.metrics.observe_render(out.stats.ms / 1000);
   if (model) model->observe(*request.quality.tolerance, out.stats.ms);
-  if (work_model) work_model->observe(probed_work > 0 ? probed_work : render_work(out.stats), out.stats.ms);
   permit.reset();  // encoding overlaps the next render
   lane_permit.reset();
   std::vector<std::string> warnings = view_warnings(out.stats);
@@ -212,7 +190,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   ctx.metrics.observe_encode(encode_ms / 1000);
 
   res.set_header("X-Voxel-Camera", camera_header(view));
-  res.set_header("X-Voxel-Render-Ms", fixed_text(out.stats.ms + probe_ms, 3));  // a budget's probes count
+  res.set_header("X-Voxel-Render-Ms", fixed_text(out.stats.ms, 3));
   res.set_header("X-Voxel-Queue-Ms", fixed_text(queue_ms, 3));
   res.set_header("X-Voxel-Encode-Ms", fixed_text(encode_ms, 3));
   res.set_header("X-Voxel-Tolerance", tolerance_text(request.quality));

@@ -24,7 +24,6 @@ set(RENDERER_TESTS
   cli_warning_test.cpp
   tolerance_test.cpp
   budget_test.cpp
-  budget_view_test.cpp
   tile_header_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
