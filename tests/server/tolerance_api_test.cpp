@@ -85,13 +85,15 @@ TEST_F(ToleranceApi, ABudgetsRenderSaysTheToleranceItChose) {
 }
 
 // For one state of the models a bigger budget never gets a cheaper render: after renders of this
-// size have fitted them, a budget of 1000 ms asks for the best preset at the smallest tolerance
-// and one of 0.1 us for the cheapest preset, and the renders say so.
+// size have fitted them, the largest budget (60 s) asks for the best preset at the smallest
+// tolerance and one of 0.1 us for the cheapest preset, and the renders say so. (1000 ms was not
+// enough on a loaded machine: warm 80x60 renders preempted for ~100 ms fitted a model that put
+// the smallest tolerance past 1 s.)
 TEST_F(ToleranceApi, ABiggerBudgetNeverGetsALargerTolerance) {
   auto c = client();
   for (const char* warm : {"&budget_ms=1", "&budget_ms=10"})  // observations at two tolerances
     ASSERT_EQ(c.Get(sized_view(80, 60, warm).c_str())->status, 200);
-  auto big = c.Get(sized_view(80, 60, "&budget_ms=1000").c_str());
+  auto big = c.Get(sized_view(80, 60, "&budget_ms=60000").c_str());
   auto small = c.Get(sized_view(80, 60, "&budget_ms=0.0001").c_str());
   ASSERT_TRUE(big && small);
   ASSERT_EQ(big->status, 200) << big->body;
