@@ -43,7 +43,14 @@ TEST_F(ServerPose, EveryFormatCarriesTheSamePose) {
   auto again = c.Get(hills_query("&fog=300&sky=102030").c_str());
   ASSERT_TRUE(again);
   EXPECT_EQ(again->get_header_value("ETag"), png->get_header_value("ETag"));
-  EXPECT_EQ(again->body, png->body);
+  if (again->body != png->body) {  // (once under ASan in CI, not reproduced: say which side differs)
+    const auto a = voxel::test::decode_png_rgb(png->body), b = voxel::test::decode_png_rgb(again->body);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < std::min(a.rgb.size(), b.rgb.size()); ++i) differ += a.rgb[i] != b.rgb[i];
+    ADD_FAILURE() << "the same request twice gave different bytes (" << png->body.size() << " and "
+                  << again->body.size() << "): " << differ << " of " << a.rgb.size()
+                  << " channel values differ (0: the encoder's bytes, else the render's pixels)";
+  }
 }
 
 TEST_F(ServerPose, TheCliRendersAServersStillAgainToTheSamePixels) {
