@@ -24,14 +24,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 using voxel::test::Raw;
-
-long rss_kib() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
-}
+using voxel::test::rss_kib;
 
 // GET /healthz on a fresh connection: the time it took, or nullopt when it failed (or took longer
 // than the one generous timeout).

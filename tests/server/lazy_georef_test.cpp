@@ -28,6 +28,15 @@ bool has_proj_db_open(pid_t pid) {
   return false;
 }
 
+// The shipped Longyearbyen DEM ingested with the defaults into `out` (its parent made).
+void ingest_longyearbyen(const fs::path& out) {
+  fs::create_directories(out.parent_path());
+  voxel::IngestOptions o;
+  o.dem = std::string(VOXEL_SOURCE_DIR) + "/data/longyearbyen_DEM_1995.tif";
+  o.out = out;
+  voxel::ingest(o);
+}
+
 std::string view_url(const std::string& dataset) {
   return "/v1/render?dataset=" + dataset +
          "&x=666&y=492&heading=30&alt=300&alt_ref=agl&pitch=-10&width=320&height=180&distance=1500&quality=fast&format="
@@ -36,11 +45,7 @@ std::string view_url(const std::string& dataset) {
 
 TEST(ServerGeoRef, ViewsOpenNoProjAndGeoRequestsAnswerAsBefore) {
   voxel::test::TempDir dir;
-  fs::create_directories(dir / "datasets");
-  voxel::IngestOptions o;
-  o.dem = std::string(VOXEL_SOURCE_DIR) + "/data/longyearbyen_DEM_1995.tif";
-  o.out = dir / "datasets/lyb";
-  voxel::ingest(o);
+  ingest_longyearbyen(dir / "datasets/lyb");
   // The same dataset as one ingested before crs.earth_radius_m: its views build the CRS (PROJ).
   fs::copy(dir / "datasets/lyb", dir / "datasets/old", fs::copy_options::recursive);
   json manifest = json::parse(std::ifstream(dir / "datasets/old/manifest.json"));
@@ -93,11 +98,7 @@ TEST(ServerGeoRef, ViewsOpenNoProjAndGeoRequestsAnswerAsBefore) {
 // is refused with the error opening it gave when the CRS was parsed there.
 TEST(ServerGeoRef, AnUnusableCrsIsReportedByTheGeoRequest) {
   voxel::test::TempDir dir;
-  fs::create_directories(dir / "datasets");
-  voxel::IngestOptions o;
-  o.dem = std::string(VOXEL_SOURCE_DIR) + "/data/longyearbyen_DEM_1995.tif";
-  o.out = dir / "datasets/bad";
-  voxel::ingest(o);
+  ingest_longyearbyen(dir / "datasets/bad");
   json manifest = json::parse(std::ifstream(dir / "datasets/bad/manifest.json"));
   manifest["crs"]["wkt"] = "this is not a CRS";
   std::ofstream(dir / "datasets/bad/manifest.json") << manifest.dump();

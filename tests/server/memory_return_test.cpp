@@ -15,14 +15,7 @@ namespace {
 using namespace std::chrono_literals;
 
 // The server runs in this process (LiveServer), so its RSS is this process's.
-long rss_kib() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
-}
-
+using voxel::test::rss_kib;
 std::string view_4k(int client) {
   return "/v1/render?dataset=hills&x=" + std::to_string(120 + 4 * client) +
          "&y=190&alt=150&heading=0&pitch=-20&width=3840&height=2160&quality=fast";

@@ -204,4 +204,12 @@ bool wait_for_http(int port, const std::string& path, std::chrono::milliseconds 
 
 nlohmann::json parse_json(const std::string& body) { return nlohmann::json::parse(body, nullptr, false); }
 
+long rss_kib() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
 }  // namespace voxel::test

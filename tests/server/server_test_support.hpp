@@ -87,4 +87,7 @@ bool wait_for_http(int port, const std::string& path, std::chrono::milliseconds 
 
 nlohmann::json parse_json(const std::string& body);
 
+// This process's resident set (VmRSS of /proc/self/status) in KiB, -1 when unreadable.
+long rss_kib();
+
 }  // namespace voxel::test
