@@ -4,6 +4,8 @@
 # partitioned ingest of PARTS parts: the plan, part PART alone, and (with ALL=1) every part and
 # the finish; wall time and peak RSS (/usr/bin/time -v) of each step. Defaults are a small run
 # (NX=4 NY=2, PARTS=4): do not run it big on a shared machine.
+# With KEEP_PLAN=1 and a SCRATCH_DIR holding this mosaic's plan, the plan is not made again (it
+# reads every sample: minutes at the size), so the part can be timed on its own.
 # Usage: NX=36 NY=48 PARTS=64 bench/scripts/bench_big_mosaic.sh [VOXEL_BINARY] [SCRATCH_DIR]
 set -euo pipefail
 bench=bench_big_mosaic
@@ -14,10 +16,14 @@ nx="${NX:-4}" ny="${NY:-2}" parts="${PARTS:-4}" part="${PART:-0}"
 vrt="$scratch/mosaic_${nx}x${ny}.vrt"
 python3 "$here/make_mosaic_vrt.py" "$src" "$nx" "$ny" "$vrt" >&2
 out="$scratch/mosaic"
-rm -rf "$out" "$scratch/.mosaic.parts"
 printf '%-28s %10s %10s\n' "step" "seconds" "RSS MiB"
-read -r t r < <(measure "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --allow-vrt-sources --plan)
-printf '%-28s %10s %10s\n' "plan" "$t" "$r"
+if [[ "${KEEP_PLAN:-0}" == 1 && -d "$scratch/.mosaic.parts" ]]; then
+  echo "plan                         (kept from an earlier run)"
+else
+  rm -rf "$out" "$scratch/.mosaic.parts"
+  read -r t r < <(measure "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --allow-vrt-sources --plan)
+  printf '%-28s %10s %10s\n' "plan" "$t" "$r"
+fi
 read -r t r < <(measure "$voxel" ingest "$vrt" --out "$out" --parts "$parts" --allow-vrt-sources --part "$part" -q)
 printf '%-28s %10s %10s\n' "part $part of $parts" "$t" "$r"
 if [[ "${ALL:-0}" == 1 ]]; then
