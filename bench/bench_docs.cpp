@@ -128,8 +128,9 @@ std::string at_time_of(const json& view, const char* label, int& beaten) {
   if (!p) return std::string("none as fast (") + fixed_text((*v)["ms"], 1) + " ms)";
   const bool lower = (*p)["mae"].get<double>() < (*v)["mae"].get<double>();
   beaten += lower;
-  return number_text((*p)["tolerance"].get<double>()) + " px: MAE " + fixed_text((*p)["mae"], 2) + " vs " +
-         fixed_text((*v)["mae"], 2) + (lower ? " (lower)" : " (not lower)");
+  const std::string spans = p->value("spans", "");
+  return (spans.empty() ? "" : spans + " ") + number_text((*p)["tolerance"].get<double>()) + " px: MAE " +
+         fixed_text((*p)["mae"], 2) + " vs " + fixed_text((*v)["mae"], 2) + (lower ? " (lower)" : " (not lower)");
 }
 
 struct Dominance {
@@ -142,10 +143,16 @@ Dominance curve_rows(std::ostringstream& md, const json& views, bool with_camera
   for (const auto& view : views) {
     if (!view.contains("curve")) continue;
     ++n.views;
-    std::string cells;
-    for (const auto& p : view["curve"])
-      cells += (cells.empty() ? "" : ", ") + number_text(p["tolerance"].get<double>()) + ": " + fixed_text(p["ms"], 1) +
-               " / " + fixed_text(p["mae"], 2);
+    std::string cells, spans;  // each curve's points after its name ("flat: ", "blended: ") when it has one
+    for (const auto& p : view["curve"]) {
+      const std::string s = p.value("spans", "");
+      const bool first = cells.empty() || s != spans;
+      if (!cells.empty()) cells += first ? "; " : ", ";
+      if (first && !s.empty()) cells += s + ": ";
+      spans = s;
+      cells +=
+          number_text(p["tolerance"].get<double>()) + ": " + fixed_text(p["ms"], 1) + " / " + fixed_text(p["mae"], 2);
+    }
     md << "| " << view["title"].get<std::string>();
     if (with_camera) {
       const json& c = view["camera"];
@@ -163,7 +170,13 @@ Dominance curve_rows(std::ostringstream& md, const json& views, bool with_camera
 void curve_table(std::ostringstream& md, const json& trade) {
   const auto& views = trade["views"];
   if (views.empty() || !views[0].contains("curve")) return;
-  md << "\n### Tolerance curves (" << knobs_text(views[0]["curve_knobs"])
+  std::string bases;  // the curves' knobs: one curve (curve_knobs), or each of curve_bases by its spans
+  if (views[0].contains("curve_bases"))
+    for (const auto& b : views[0]["curve_bases"])
+      bases += (bases.empty() ? "" : "; ") + b["spans"].get<std::string>() + ": " + knobs_text(b["knobs"]);
+  else
+    bases = knobs_text(views[0]["curve_knobs"]);
+  md << "\n### Tolerance curves (" << bases
      << ", with `tolerance` in pixels; timed in the same rounds as the variants)\n\n"
      << "Each cell of a curve is tolerance: ms / MAE. *At classic's time*: the curve point of lowest MAE "
         "no slower than `classic`, and whether its MAE is lower; likewise for `fast`.\n\n"

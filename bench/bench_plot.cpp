@@ -69,9 +69,17 @@ void write_trade_plot(const nlohmann::json& trade, const fs::path& out) {
     for (auto& [name, f] : family_files) f.close();
     presets.close();
     const bool curve = view.contains("curve") && !view["curve"].empty();  // the tolerance sweep (issue 28)
+    std::vector<std::string> curves;  // one data file per curve, by its spans ("" without)
     if (curve) {
-      std::ofstream c(dir / (id + "_tolerance.dat"));
-      for (const auto& p : view["curve"]) c << p["ms"].get<double>() << " " << p["mae"].get<double>() << "\n";
+      std::map<std::string, std::ofstream> c;
+      for (const auto& p : view["curve"]) {
+        const std::string spans = p.value("spans", "");
+        if (!c.count(spans)) {
+          curves.push_back(spans);
+          c.emplace(spans, std::ofstream(dir / (id + "_tolerance" + (spans.empty() ? "" : "_" + spans) + ".dat")));
+        }
+        c[spans] << p["ms"].get<double>() << " " << p["mae"].get<double>() << "\n";
+      }
     }
     write_front(view["variants"], dir / (id + "_front.dat"));
     gp << "set title " << quoted(view["title"].get<std::string>()) << "\n"
@@ -79,9 +87,10 @@ void write_trade_plot(const nlohmann::json& trade, const fs::path& out) {
     for (const auto& family : families)
       gp << quoted((dir / (id + "_" + family + ".dat")).string()) << " using 1:2 with linespoints pt 7 ps 0.5 title "
          << quoted(family) << ", ";
-    if (curve)
-      gp << quoted((dir / (id + "_tolerance.dat")).string())
-         << " using 1:2 with linespoints lw 2 pt 9 ps 0.8 lc rgb 'blue' title 'tolerance curve', ";
+    for (const std::string& spans : curves)
+      gp << quoted((dir / (id + "_tolerance" + (spans.empty() ? "" : "_" + spans) + ".dat")).string())
+         << " using 1:2 with linespoints lw 2 pt 9 ps 0.8 lc rgb " << (spans == "flat" ? "'dark-cyan'" : "'blue'")
+         << " title " << quoted("tolerance curve" + (spans.empty() ? "" : ", " + spans + " spans")) << ", ";
     gp << quoted((dir / (id + "_front.dat")).string())
        << " using 1:2 with steps dt 2 lw 2 lc rgb 'black' title 'Pareto front', "
        << quoted((dir / (id + "_presets.dat")).string())

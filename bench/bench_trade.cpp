@@ -57,7 +57,18 @@ Quality tolerance_base() {
   return q;
 }
 
-std::vector<double> curve_tolerances() { return {0.25, 0.5, 1, 2, 4, 8, 16, 32}; }
+Quality tolerance_flat_base() {
+  // fast's sampling and span writer (nearest reads of its level, flat spans projected a quarter
+  // step on): at fast's cost per column step, so that its time is reached by skipping steps.
+  Quality q = quality_preset("fast");
+  q.name = "tolerance-flat";
+  q.step_growth = kCurveStepGrowth;
+  return q;
+}
+
+std::vector<CurveBase> curve_bases() { return {{"flat", tolerance_flat_base()}, {"blended", tolerance_base()}}; }
+
+std::vector<double> curve_tolerances() { return {0.5, 1, 2, 4, 8, 16, 32, 64}; }
 
 std::vector<Variant> trade_variants() {
   std::vector<Variant> v;
@@ -152,11 +163,14 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
       slot[k] = it->second;
       if (variants[k].family == "preset" || variants[k].family == "classic") presets.push_back(&variants[k].quality);
     }
-    std::vector<Quality> curve;  // the tolerance sweep, timed with the variants
-    for (double px : curve_tolerances()) {
-      curve.push_back(tolerance_base());
-      curve.back().tolerance = px;
-    }
+    std::vector<Quality> curve;  // the tolerance sweeps, timed with the variants
+    std::vector<std::string> curve_spans;
+    for (const CurveBase& base : curve_bases())
+      for (double px : curve_tolerances()) {
+        curve.push_back(base.quality);
+        curve.back().tolerance = px;
+        curve_spans.push_back(base.spans);
+      }
     std::vector<std::size_t> curve_slot;
     for (const Quality& q : curve) {
       auto [it, fresh] = index.emplace(knob_key(q), distinct.size());
@@ -206,11 +220,15 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
     for (std::size_t k = 0; k < curve.size(); ++k) {
       const Measured& mk = m[curve_slot[k]];
       curve_rows.push_back({{"tolerance", *curve[k].tolerance},
+                            {"spans", curve_spans[k]},
                             {"ms", mk.ms},
                             {"mae", mk.error.mae},
                             {"psnr", mk.error.psnr},
                             {"depth_steps", mk.depth_steps}});
     }
+    nlohmann::json bases = nlohmann::json::array();
+    for (const CurveBase& base : curve_bases())
+      bases.push_back({{"spans", base.spans}, {"knobs", quality_json(base.quality)}});
     progress("trade: " + view.title + ": " + std::to_string(distinct.size()) + " distinct variants measured");
     out["views"].push_back({{"id", view.id},
                             {"title", view.title},
@@ -219,7 +237,8 @@ nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& 
                             {"reference", {{"ms", ref.stats.ms}, {"depth_steps", ref.stats.depth_steps}}},
                             {"variants", rows},
                             {"curve", curve_rows},
-                            {"curve_knobs", quality_json(tolerance_base())}});
+                            {"curve_knobs", quality_json(tolerance_base())},
+                            {"curve_bases", bases}});
   }
   return out;
 }

@@ -23,6 +23,14 @@ Quality classic_sweep();
 // schedule than fast's, which the tolerance coarsens where the ground allows; and the tolerances
 // the curve sweeps.
 Quality tolerance_base();
+// The curves drawn per view: "flat", fast's sampling and flat span writer on the same finer
+// schedule (tolerance_flat_base), and "blended", tolerance_base's.
+Quality tolerance_flat_base();
+struct CurveBase {
+  std::string spans;  // "flat" or "blended"
+  Quality quality;
+};
+std::vector<CurveBase> curve_bases();
 std::vector<double> curve_tolerances();
 
 // fast, balanced, high, classic, then the sweeps (each sweep includes balanced's own value).
@@ -35,11 +43,10 @@ struct TradeSizes {
 };
 
 // results["views"][k] = {id, title, camera, reference{ms}, variants[{family, label, knobs, ms,
-// ms_large, depth_steps, mae, psnr, depth_off_share, image, pareto}], curve[{tolerance, ms, mae,
-// psnr, depth_steps}]}; "image" is a hash of the variant's 8-bit image (the same string: the same
-// pixels). The curve's points are timed in the same rounds as the variants.
-// Without `knobs`, only the presets, classic and the curve, and no time at the large size (the
-// random views).
+// ms_large, depth_steps, mae, psnr, depth_off_share, image, pareto}], curve[{tolerance, spans, ms,
+// mae, psnr, depth_steps}], curve_bases[{spans, knobs}]}; "image" is a hash of the variant's 8-bit image (the same
+// string: the same pixels). The curve's points are timed in the same rounds as the variants. Without `knobs`, only the
+// presets, classic and the curve, and no time at the large size (the random views).
 nlohmann::json run_trade(const std::vector<SceneView>& views, const TradeSizes& sizes = {}, bool knobs = true);
 
 // Marks "pareto": true on the variants no other variant beats in both ms and mae. Variants with

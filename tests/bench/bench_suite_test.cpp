@@ -150,6 +150,34 @@ TEST(BenchSuite, CurveTableComparesATolerancePointAtThePresetsTime) {
   EXPECT_NE(md.find("beats `classic` at its time on 0 of 1 views, `fast` on 1 of 1"), std::string::npos) << md;
 }
 
+// Two curves (flat and blended spans, issue 28): each listed after its name, the comparison naming
+// the curve of the point it took, the header each base's knobs.
+TEST(BenchSuite, CurveTableNamesEachCurveByItsSpans) {
+  const json curve = json::array({{{"tolerance", 1}, {"spans", "flat"}, {"ms", 1.8}, {"mae", 4.0}, {"psnr", 30}},
+                                  {{"tolerance", 8}, {"spans", "flat"}, {"ms", 1.0}, {"mae", 5.0}, {"psnr", 28}},
+                                  {{"tolerance", 1}, {"spans", "blended"}, {"ms", 3.5}, {"mae", 1.0}, {"psnr", 40}}});
+  json variants = json::array();
+  for (auto [name, ms, mae] : {std::tuple{"fast", 2.0, 4.5}, std::tuple{"classic", 4.0, 1.5}}) {
+    json v = pareto_row(name, ms, mae, quality_preset("fast"));
+    if (std::string(name) == "classic") v["family"] = "classic";
+    variants.push_back(v);
+  }
+  json bases = json::array();
+  for (const auto& b : bench::curve_bases()) bases.push_back({{"spans", b.spans}, {"knobs", quality_json(b.quality)}});
+  const json results = trade_results({{"title", "t"},
+                                      {"variants", variants},
+                                      {"curve", curve},
+                                      {"curve_knobs", quality_json(bench::tolerance_base())},
+                                      {"curve_bases", bases}});
+  const std::string md = bench::results_markdown(results);
+  EXPECT_NE(md.find("| t | flat: 1: 1.8 / 4.00, 8: 1.0 / 5.00; blended: 1: 3.5 / 1.00 | blended 1 px: MAE 1.00 vs "
+                    "1.50 (lower) | flat 1 px: MAE 4.00 vs 4.50 (lower) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("### Tolerance curves (flat: nearest"), std::string::npos) << md;
+  EXPECT_NE(md.find("; blended: nearest"), std::string::npos) << md;
+}
+
 // The random views (issue 28): a seed gives the same views, over the fixed views' terrains in
 // turn, within the stated ranges; the docs count the dominated views of both sets.
 TEST(BenchSuite, RandomViewsComeFromTheSeedOverEveryTerrain) {
