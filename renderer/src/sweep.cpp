@@ -147,8 +147,7 @@ class StripSweep {
         out_(out),
         cols_(columns_, rows_, kBlend),
         floor_(columns_, rows_),
-        sea_beyond_(!terrain_.periodic() && terrain_.texel_map().has_sea),
-        tolerance_(cx.quality->tolerance.value_or(0)) {
+        sea_beyond_(!terrain_.periodic() && terrain_.texel_map().has_sea) {
     if (!terrain_.periodic()) floor_at_the_edge();
   }
 
@@ -163,15 +162,21 @@ class StripSweep {
   // and counts 0. A block not known (tile not pinned, off the 16-sample grid) has an infinite
   // range: no step over it is skipped.
   std::size_t next_step(std::size_t i) {
-    const std::vector<DepthStep>& ds = cx_.depths;
     skip_draws_ = false;
-    if (!cx_.quality->tolerance || i + 2 >= ds.size()) return i + 1;
+    if (!cx_.quality->tolerance || i + 2 >= cx_.depths.size()) return i + 1;
     if (wait_ > 0) {  // a check that skipped nothing waits before the next (backoff_)
       --wait_;
       return i + 1;
     }
+    return check_skip(i);
+  }
+
+  // next_step()'s check, out of line: the steps that take no check stay a few instructions.
+  [[gnu::noinline]] std::size_t check_skip(std::size_t i) {
+    const std::vector<DepthStep>& ds = cx_.depths;
     const DepthStep& from = ds[i];
-    const double limit = tolerance_ * from.d / cx_.view->focal;  // cells of height: F range / d = tolerance
+    // (read at each check: the tolerance may change during a frame)
+    const double limit = *cx_.quality->tolerance * from.d / cx_.view->focal;  // F range / d = tolerance
     const GroundLine first = line_at(from);
     const double per_column = std::max(std::abs(first.dx), std::abs(first.dy));
     const int piece = per_column > 0 ? int(std::clamp(kCodeBlock / per_column, 1.0, double(columns_))) : columns_;
@@ -398,7 +403,6 @@ class StripSweep {
   static constexpr std::size_t kMaxSkip = 1024;
   // Nor beyond kMaxReach d_i: the ground one check reads grows with the square of the skip.
   static constexpr double kMaxReach = 1.5;
-  const double tolerance_;
   std::vector<float> lo_, hi_, slope_;  // slope_: the largest neighbour difference (code_slope)
   // Samples of margin on the slope bound: nearest reads cross up to two more sample edges than the
   // ray, and a coarser level's sample (level_for_step) averages the samples up to 2 away.
