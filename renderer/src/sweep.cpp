@@ -218,13 +218,15 @@ class StripSweep {
         hi_[p] = std::max(hi_[p], r.hi);
         slope_[p] = std::max(slope_[p], r.slope);
         if (!hidden_between(hi_[p], reach_[p], from.d, d, at_from, at_next)) {
-          // A column's ray crosses at most |dx| + |dy| samples from d_i: its ground leaves the
-          // code read at d_i by at most slope per sample crossed (plus the margin).
+          // A column's ray crosses at most t = |dx| + |dy| samples from d_i to d_j, and a skipped
+          // sample changes the image only where it rises above both samples drawn either side of
+          // it (else the nearer one's span or the further one's covers its rows): it lies within
+          // t / 2 of one of them, so it leaves that one's code by at most slope (t / 2 + margin).
           const double travel = std::max(std::abs(far.x0 + k * far.dx - first.x0 - k * first.dx) +
                                              std::abs(far.y0 + k * far.dy - first.y0 - k * first.dy),
                                          std::abs(far.x0 + last * far.dx - first.x0 - last * first.dx) +
                                              std::abs(far.y0 + last * far.dy - first.y0 - last * first.dy));
-          const float along = float(slope_[p] * (travel + kSlopeMargin));
+          const float along = float(slope_[p] * (0.5 * travel + kSlopeMargin));
           widest = std::max(widest, std::min(hi_[p] - lo_[p], along));
           draws = true;
           if (!(std::abs(zs_) * widest <= limit)) break;  // this candidate fails: the rest need no check
@@ -405,8 +407,9 @@ class StripSweep {
   static constexpr double kMaxReach = 1.5;
   std::vector<float> lo_, hi_, slope_;  // slope_: the largest neighbour difference (code_slope)
   // Samples of margin on the slope bound: nearest reads cross up to two more sample edges than the
-  // ray, and a coarser level's sample (level_for_step) averages the samples up to 2 away.
-  static constexpr double kSlopeMargin = 2 + (1 << PinnedView::kStepLevels);
+  // ray (a bilinear read is as smooth as the ray: none), and a coarser level's sample
+  // (level_for_step) averages the samples up to 2 away.
+  static constexpr double kSlopeMargin = (kBilinear ? 0 : 2) + (1 << PinnedView::kStepLevels);
   std::vector<double> reach_;  // per piece: the rows at or below which its samples cannot draw
   bool skip_draws_ = false;    // the last next_step() skipped ground that may draw (step_to)
   // Rough ground fails check after check: after a check that skips nothing the next waits
