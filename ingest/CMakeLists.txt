@@ -4,6 +4,7 @@ add_library(voxel_ingest
   src/georef.cpp
   src/ingest.cpp
   src/ingest_stages.cpp
+  src/ingest_trace.cpp
   src/partition.cpp
   src/gdal_util.cpp
   src/vrt_sources.cpp

@@ -1,5 +1,6 @@
 #include "colorize.hpp"
 
+#include "ingest_trace.hpp"
 #include "parallel.hpp"
 #include "round_half_away.hpp"
 
@@ -41,6 +42,7 @@ RgbRaster colorize(const Raster<float>& z, const Raster<float>& shade, const Ras
   RgbRaster out(z.width, z.height);
   const double range = max_m > min_m ? max_m - min_m : 1.0;
   parallel_rows(z.height, [&](int ra, int rb) {
+    TraceSpan span("colour rows");
     for (int r = ra; r < rb; ++r) {
       for (int c = 0; c < z.width; ++c) {
         if (std::isnan(z.at(c, r))) continue;  // nodata: black, never shown as terrain

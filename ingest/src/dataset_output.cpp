@@ -4,9 +4,11 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <vector>
 
+#include "ingest_trace.hpp"
 #include "voxel/core/number_text.hpp"
 #include "voxel/core/thread_pool.hpp"
 #include "voxel/core/xml_text.hpp"
@@ -41,7 +43,8 @@ int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, cons
   std::vector<double> worst(std::size_t(tiles), 0.0);  // per tile: the maximum is order-free
   std::atomic<bool> failed{false};
   auto write_one = [&](int tx) {
-    if (failed) return;                     // a tile failed: leave the rest
+    if (failed) return;  // a tile failed: leave the rest
+    std::optional<TraceSpan> span(std::in_place, "cut tile", level);
     const int x0 = tx * tile_size, y0 = 0;  // z and rgb hold exactly this tile row
     const int w = std::min(tile_size, z.width - x0), h = std::min(tile_size, z.height - y0);
     GreyImage heights;
@@ -63,6 +66,7 @@ int write_tile_row(DatasetWriter& writer, int level, int tile_size, int ty, cons
       std::memcpy(colors.pixel(0, r), rgb.px(x0, y0 + r), std::size_t(w) * 3);
     }
     worst[std::size_t(tx)] = tile_worst;
+    span.emplace("write tile", level);
     try {
       writer.write_tile(level, tx, ty, heights, colors);
     } catch (...) {

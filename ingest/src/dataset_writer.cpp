@@ -11,11 +11,14 @@
 #include <fstream>
 #include <random>
 
+#include "ingest_trace.hpp"
 #include "voxel/core/error.hpp"
 
 namespace fs = std::filesystem;
 
 namespace voxel {
+
+using ingest_detail::TraceSpan;
 
 DatasetWriter::DatasetWriter(std::string target_dir, Manifest manifest, bool overwrite)
     : target_(std::move(target_dir)), manifest_(std::move(manifest)), overwrite_(overwrite) {
@@ -80,8 +83,15 @@ void DatasetWriter::write_tile(int level, int tx, int ty, const GreyImage& heigh
   fs::create_directories(fs::path(hp).parent_path(), ec);
   fs::create_directories(fs::path(cp).parent_path(), ec);
   if (ec) throw Error(temp_dir_, "cannot create tile folders: " + ec.message());
-  codec::write_png(hp, heights, png_);
-  codec::write_png(cp, colors, png_);
+  {
+    TraceSpan span("png heights");
+    codec::write_png(hp, heights, png_);
+  }
+  {
+    TraceSpan span("png colours");
+    codec::write_png(cp, colors, png_);
+  }
+  TraceSpan span("texel store");
   if (texels_) texels_->write(level, tx, ty, heights.value.data(), colors.rgb.data(), w, h);
 }
 

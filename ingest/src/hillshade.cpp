@@ -1,5 +1,6 @@
 #include "hillshade.hpp"
 
+#include "ingest_trace.hpp"
 #include "parallel.hpp"
 #include "voxel/core/angles.hpp"
 
@@ -122,6 +123,7 @@ Raster<float> hillshade(const Raster<float>& z, double dx_m, double dy_m, const 
   const bool fast = p.algorithm != HillshadeAlgorithm::multidirectional && w >= 3;
   const RowShade row_shade{inv_ewres, inv_nsres, sin_alt, cos_az, sin_az, square_z};
   parallel_rows(h, [&](int ra, int rb) {
+    TraceSpan span("hillshade rows");
     for (int r = ra; r < rb; ++r) {
       float* o = &out.at(0, r);
       if (!fast || r == 0 || r + 1 == h) {

@@ -22,8 +22,10 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 
 #include "ingest_stages.hpp"
+#include "ingest_trace.hpp"
 
 namespace voxel {
 
@@ -58,6 +60,7 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   // 1. The grid and the colour plan; the writer opens before the pixel work, so a target that
   // cannot be written fails fast.
   report(0.0, "open");
+  std::optional<TraceSpan> phase(std::in_place, "open");
   const DemSource src = open_dem(o);
   check_disk_space(o, src.grid, true);
   Manifest m = grid_manifest(o, src.grid);
@@ -68,9 +71,11 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   // 2. The work copy of the DEM, the voids that valid data encloses filled.
   const std::string work_dir = writer->temp_dir() + "/.work";
   report(0.05, "read");
+  phase.emplace("materialise");
   auto work = materialise_dem(o, src, work_dir);
 
   // 3.-4. The wrap corrections, then the height range and the codes.
+  phase.emplace("range");
   const WrapFix wrap = fit_wrap(o, *work, src.grid, color);
   Elevation e;
   e.range = height_range(*work, wrap, o.tile);
@@ -83,6 +88,7 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   report(0.2, "range");
 
   // 5. The strips, into every level's tiles (and the texel store, so that first views decode nothing).
+  phase.emplace("strips");
   set_elevation(m, o, e);
   writer->write_texel_store(m);
   PyramidWriter pyramid(*writer, m, e.q, o.lod_height);
@@ -92,9 +98,12 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   std::filesystem::remove_all(work_dir);
 
   // 6. Manifest, VRTs, commit.
+  phase.emplace("describe and commit");
   describe(m, o, src, color, e, wrap, pyramid.max_error_level0());
   write_vrts_and_commit(*writer, m, src.grid);
   report(1.0, "done");
+  phase.reset();
+  write_trace();
   return result_of(o, m, e, color, pyramid.tiles(), pyramid.max_error_level0(), t0);
 }
 

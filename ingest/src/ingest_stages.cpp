@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "ambient_occlusion.hpp"
 #include "colorize.hpp"
@@ -18,6 +19,7 @@
 #include "gdal_util.hpp"
 #include "hillshade.hpp"
 #include "imagery.hpp"
+#include "ingest_trace.hpp"
 #include "periodic.hpp"
 #include "pyramid_writer.hpp"
 #include "quantize.hpp"
@@ -298,14 +300,17 @@ static std::pair<Raster<float>, RgbRaster> strip_rows(const IngestOptions& o, co
   if (o.shadows) sh = rows_of(cast_shadows(win, grid.cell_m[0], grid.cell_m[1], shading.shade), off, n);
   Raster<float> svf;
   if (o.ao) svf = sky_view(win, off, off + n, grid.cell_m[0], grid.cell_m[1], shading.ao);
+  std::optional<TraceSpan> span(std::in_place, "hillshade");
   Raster<float> s = rows_of(hillshade(win, grid.cell_m[0], grid.cell_m[1], shading.shade), off, n);
   Raster<float> z = rows_of(win, off, n);
   win = Raster<float>();
+  span.emplace("imagery");
   Imagery im;
   if (imagery) {
     im = warp_imagery(o.imagery, grid, y0, y1, color.imagery);
     wrap.fix_image(im, y0);
   }
+  span.emplace("colour");
   RgbRaster rgb = colorize(z, s, o.shadows ? &sh : nullptr, imagery ? &im : nullptr, color.base, range.min_m,
                            range.max_m, color.use_ramp ? &color.ramp : nullptr, o.ao ? &svf : nullptr);
   return {std::move(z), std::move(rgb)};
@@ -319,6 +324,7 @@ void write_strips(const IngestOptions& o, const Grid& grid, const WorkDem& work,
   for (int y0 = y_begin; y0 < y_end; y0 += o.tile) {
     const int y1 = std::min(y_end, y0 + o.tile);
     auto [z, rgb] = strip_rows(o, grid, work, wrap, color, shading, range, y0, y1);
+    TraceSpan span("pyramid", y0 / o.tile);
     pyramid.push_level0(std::move(z), std::move(rgb));
     report(0.2 + 0.75 * (y1 - y_begin) / std::max(1, y_end - y_begin), "tiles");
   }

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cstring>
+#include <optional>
 
 #include "dataset_output.hpp"
+#include "ingest_trace.hpp"
 #include "pyramid.hpp"
 
 namespace voxel::ingest_detail {
@@ -76,8 +78,10 @@ void PyramidWriter::push(int k, Raster<float> z, RgbRaster rgb) {
   // released before the next level is built: level 0's rows are the largest thing held.
   if (l.dz.height == 0 && z.height > 0 && (z.height % 2 == 0 || l.rows_downsampled + z.height == l.height)) {
     l.rows_downsampled += z.height;
+    std::optional<TraceSpan> span(std::in_place, "downsample", k + 1);
     Raster<float> dz = downsample(z, mode_);
     RgbRaster drgb = downsample(rgb, z);
+    span.reset();
     z = Raster<float>();
     rgb = RgbRaster();
     push(k + 1, std::move(dz), std::move(drgb));
@@ -93,8 +97,10 @@ void PyramidWriter::push(int k, Raster<float> z, RgbRaster rgb) {
     Raster<float> bz = take(l.dz, n);
     RgbRaster brgb = take(l.drgb, n);
     l.rows_downsampled += n;
+    std::optional<TraceSpan> span(std::in_place, "downsample", k + 1);
     Raster<float> dz = downsample(bz, mode_);
     RgbRaster drgb = downsample(brgb, bz);
+    span.reset();
     bz = Raster<float>();
     brgb = RgbRaster();
     push(k + 1, std::move(dz), std::move(drgb));

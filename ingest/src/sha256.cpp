@@ -7,11 +7,13 @@
 
 #include <openssl/evp.h>
 
+#include "ingest_trace.hpp"
 #include "voxel/core/error.hpp"
 
 namespace voxel::ingest_detail {
 
 std::string sha256_file(const std::string& path) {
+  TraceSpan span("sha256");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path, "cannot be opened to compute its sha256");
   std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);

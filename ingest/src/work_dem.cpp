@@ -13,7 +13,9 @@
 #include <cpl_conv.h>
 
 #include <memory>
+#include <optional>
 
+#include "ingest_trace.hpp"
 #include "void_components.hpp"
 #include "void_fill.hpp"
 #include "voxel/core/error.hpp"
@@ -30,9 +32,17 @@ void WorkDem::read_source(const DemSource& src, int y0, int y1, Raster<float>& w
   float* z = win.v.data() + first;
   std::vector<std::uint8_t> valid(count);
   CPLErrorReset();
-  if (GDALRasterIO(in, GF_Read, 0, y0, width_, rows, z, width_, rows, GDT_Float32, 0, 0) != CE_None ||
-      GDALRasterIO(mask, GF_Read, 0, y0, width_, rows, valid.data(), width_, rows, GDT_Byte, 0, 0) != CE_None)
-    throw Error(dem_path_, "cannot be read" + last_gdal_error());
+  {
+    TraceSpan span("gdal read");
+    if (GDALRasterIO(in, GF_Read, 0, y0, width_, rows, z, width_, rows, GDT_Float32, 0, 0) != CE_None)
+      throw Error(dem_path_, "cannot be read" + last_gdal_error());
+  }
+  {
+    TraceSpan span("gdal mask");
+    if (GDALRasterIO(mask, GF_Read, 0, y0, width_, rows, valid.data(), width_, rows, GDT_Byte, 0, 0) != CE_None)
+      throw Error(dem_path_, "cannot be read" + last_gdal_error());
+  }
+  TraceSpan span("void scan");
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t k = 0; k < count; ++k) {
     float& v = z[k];
@@ -78,6 +88,7 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
     const int y1 = std::min(cb, y0 + strip_);
     Raster<float> z(width_, 0);
     read_source(src, y0, y1, z);
+    std::optional<TraceSpan> span(std::in_place, "range scan");
     for (int r = 0; r < z.height; ++r) {
       if (components) components->add_row(y0 + r, &z.at(0, r));
       if (spec.plan) continue;
@@ -88,6 +99,7 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
         max_ = std::max(max_, double(v));
       }
     }
+    span.emplace("work write");
     if (spec.store) write_all(z.v.data(), z.v.size() * sizeof(float), off_t(y0) * width_ * off_t(sizeof(float)));
   }
   // The source's blocks are not needed again: drop them from GDAL's cache (peak memory).
@@ -112,6 +124,7 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
 // original valid samples are fixed values of the solve. The window of strip [y0, y1) is
 // [y0 - halo, y1 + halo) clamped to the grid, whichever strip the pass starts from.
 void WorkDem::fill_voids(const WorkSpec& spec, int halo, const std::string& runs_dir, int y_begin, int y_end) {
+  TraceSpan span("fill");
   const EnclosedRuns runs(runs_dir, width_, height_);
   Raster<float> win(width_, 0);
   int wa = std::max(0, y_begin - halo), wb = wa;
@@ -182,6 +195,7 @@ void WorkDem::write_all(const void* data, std::size_t bytes, off_t at) {
 }
 
 Raster<float> WorkDem::rows(int y0, int y1, bool wrap) const {
+  TraceSpan span("work read");
   Raster<float> r(width_, y1 - y0);
   int y = y0;
   while (y < y1) {

@@ -33,7 +33,7 @@ set_tests_properties(${ingest_extremes_tests} PROPERTIES LABELS "ingest;extremes
 
 # The CLI tests run the real `voxel` executable (remote_input_test also a real nginx on 127.0.0.1).
 add_executable(test_ingest_cli cli_test.cpp units_cli_test.cpp remote_input_test.cpp resolution_cli_test.cpp
-  partition_test.cpp slurm_partition_test.cpp part_memory_test.cpp determinism_test.cpp)
+  partition_test.cpp slurm_partition_test.cpp part_memory_test.cpp determinism_test.cpp ingest_trace_test.cpp)
 target_link_libraries(test_ingest_cli PRIVATE voxel_ingest GTest::gtest_main voxel_test_support)
 add_dependencies(test_ingest_cli voxel)
 gtest_discover_tests(test_ingest_cli PROPERTIES LABELS "ingest" DISCOVERY_TIMEOUT 60)
