@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include <cpl_conv.h>
+#include <gdal_priv.h>  // ARE_REAL_EQUAL, the test GDAL's nodata mask makes
 
 #include <memory>
 #include <optional>
@@ -22,31 +23,67 @@
 
 namespace voxel::ingest_detail {
 
+namespace {
+
+// How voids are told from the values. GDAL's mask band is read beside them, except where that mask
+// is a test of the values themselves (a nodata value: GDALNoDataMaskBand, which would read the band
+// a second time) and the Float32 values just read allow the same test exactly: a Float32 band (the
+// same ARE_REAL_EQUAL GDAL makes) or an 8/16-bit integer band with an integral nodata in its range
+// (every such value is exact in a float). Everything else (masks, alpha, Float64, 32-bit integers)
+// reads the mask band.
+struct VoidTest {
+  enum Kind { mask_band, all_valid, nodata_near, nodata_exact } kind = mask_band;
+  float nodata = 0;
+  bool is_void(float v) const {
+    return kind == nodata_near ? ARE_REAL_EQUAL(v, nodata) : kind == nodata_exact && v == nodata;
+  }
+};
+
+VoidTest void_test(GDALRasterBandH band) {
+  const int flags = GDALGetMaskFlags(band);
+  if (flags == GMF_ALL_VALID) return {VoidTest::all_valid};
+  if (flags != GMF_NODATA) return {};
+  int has = 0;
+  const double nodata = GDALGetRasterNoDataValue(band, &has);
+  if (!has) return {};
+  const GDALDataType type = GDALGetRasterDataType(band);
+  if (type == GDT_Float32) return {VoidTest::nodata_near, float(nodata)};
+  const bool integral = std::isfinite(nodata) && nodata == std::floor(nodata);
+  if (type == GDT_Byte && integral && nodata >= 0 && nodata <= 255) return {VoidTest::nodata_exact, float(nodata)};
+  if (type == GDT_UInt16 && integral && nodata >= 0 && nodata <= 65535) return {VoidTest::nodata_exact, float(nodata)};
+  if (type == GDT_Int16 && integral && nodata >= -32768 && nodata <= 32767)
+    return {VoidTest::nodata_exact, float(nodata)};
+  return {};
+}
+
+}  // namespace
+
 void WorkDem::read_source(const DemSource& src, int y0, int y1, Raster<float>& win) {
   GDALRasterBandH in = GDALGetRasterBand(src.dataset(), 1);
-  GDALRasterBandH mask = GDALGetMaskBand(in);
+  const VoidTest test = void_test(in);
   const int rows = y1 - y0;
   const std::size_t first = win.v.size(), count = std::size_t(width_) * rows;
   win.v.resize(first + count);  // read straight into the window's tail
   win.height += rows;
   float* z = win.v.data() + first;
-  std::vector<std::uint8_t> valid(count);
+  std::vector<std::uint8_t> valid(test.kind == VoidTest::mask_band ? count : 0);
   CPLErrorReset();
   {
     TraceSpan span("gdal read");
     if (GDALRasterIO(in, GF_Read, 0, y0, width_, rows, z, width_, rows, GDT_Float32, 0, 0) != CE_None)
       throw Error(dem_path_, "cannot be read" + last_gdal_error());
   }
-  {
+  if (test.kind == VoidTest::mask_band) {
     TraceSpan span("gdal mask");
-    if (GDALRasterIO(mask, GF_Read, 0, y0, width_, rows, valid.data(), width_, rows, GDT_Byte, 0, 0) != CE_None)
+    if (GDALRasterIO(GDALGetMaskBand(in), GF_Read, 0, y0, width_, rows, valid.data(), width_, rows, GDT_Byte, 0, 0) !=
+        CE_None)
       throw Error(dem_path_, "cannot be read" + last_gdal_error());
   }
   TraceSpan span("void scan");
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t k = 0; k < count; ++k) {
     float& v = z[k];
-    if (valid[k] == 0 || !std::isfinite(v)) {
+    if (!std::isfinite(v) || (valid.empty() ? test.is_void(v) : valid[k] == 0)) {
       v = nan;
       ++voids_[std::size_t(y0 + int(k / std::size_t(width_))) / std::size_t(strip_)];
     } else if (src.has_scale_offset) {
