@@ -16,6 +16,7 @@ add_library(voxel_ingest
   src/enclosed_voids.cpp
   src/void_components.cpp
   src/pyramid_writer.cpp
+  src/pyramid_feeder.cpp
   src/hillshade.cpp
   src/imagery.cpp
   src/imagery_bands.cpp

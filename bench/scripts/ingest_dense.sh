@@ -10,7 +10,9 @@
 # wall-time ratio and the load average before and after.
 # The copies' VRTs name the DEM, outside SCRATCH_DIR, so the ingest passes
 # --allow-vrt-sources (docs/ingest.md, VRT inputs).
-# Usage: [COLS=6 ROWS=8 ROUNDS=3] bench/scripts/ingest_dense.sh [VOXEL_BINARY] [SCRATCH_DIR]
+# BEFORE=OTHER_VOXEL_BINARY adds, first in every round, an ingest by that build (e.g. main's), and
+# its wall time over gdaldem's to the line: before and after measured under the same load.
+# Usage: [COLS=6 ROWS=8 ROUNDS=3 BEFORE=BIN] bench/scripts/ingest_dense.sh [VOXEL_BINARY] [SCRATCH_DIR]
 set -euo pipefail
 bench=ingest_dense
 # shellcheck source=ingest_bench_setup.sh
@@ -52,6 +54,10 @@ printf '%-5s | %8s %8s %7s %13s %13s | %8s %8s %7s %13s | %s\n' round "ingest s"
   "store bytes" "gdaldem" "cpu s" "RSS MiB" "bytes" ratio
 ratios=()
 for ((r = 1; r <= rounds; ++r)); do
+  if [[ -n "${BEFORE:-}" ]]; then
+    rm -rf "$scratch/ds"
+    read -r bt bc br < <(run "$BEFORE" ingest "$mosaic" --allow-vrt-sources --out "$scratch/ds" --force -q)
+  fi
   rm -rf "$scratch/ds" "$scratch/hillshade.tif"
   read -r it ic ir < <(run "$voxel" ingest "$mosaic" --allow-vrt-sources --out "$scratch/ds" --force -q)
   store=$(bytes "$scratch/ds/.tilestore")
@@ -60,8 +66,10 @@ for ((r = 1; r <= rounds; ++r)); do
   gb=$(bytes "$scratch/hillshade.tif")
   ratio=$(awk -v a="$it" -v b="$gt" 'BEGIN { printf "%.2f", (b > 0 ? a / b : 0) }')
   ratios+=("$ratio")
-  printf '%-5s | %8s %8s %7s %13s %13s | %8s %8s %7s %13s | %s\n' "$r" "$it" "$ic" "$ir" "$tiles" "$store" \
-    "$gt" "$gc" "$gr" "$gb" "$ratio"
+  before=""
+  [[ -n "${BEFORE:-}" ]] && before=$(awk -v a="$bt" -v c="$bc" -v b="$gt" 'BEGIN { printf " | before: %s s, cpu %s s, ratio %.2f", a, c, a / b }')
+  printf '%-5s | %8s %8s %7s %13s %13s | %8s %8s %7s %13s | %s%s\n' "$r" "$it" "$ic" "$ir" "$tiles" "$store" \
+    "$gt" "$gc" "$gr" "$gb" "$ratio" "$before"
 done
 median=$(printf '%s\n' "${ratios[@]}" | sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}')
 echo "median ingest / gdaldem wall time: $median"

@@ -11,8 +11,8 @@ import collections
 import sys
 
 TOP = ["open", "materialise", "range", "strips", "describe and commit"]
-# Spans that contain others on the same thread (counting them too would count time twice).
-OUTER = set(TOP) | {"pyramid", "write tile", "hillshade", "colour", "imagery"}
+# Spans that contain others on the same thread (counting them too would count time twice), or wait.
+OUTER = set(TOP) | {"pyramid", "write tile", "hillshade", "colour", "imagery", "hand over"}
 
 
 def main(path):

@@ -21,6 +21,7 @@
 #include "imagery.hpp"
 #include "ingest_trace.hpp"
 #include "periodic.hpp"
+#include "pyramid_feeder.hpp"
 #include "pyramid_writer.hpp"
 #include "quantize.hpp"
 #include "relief_colors.hpp"
@@ -317,17 +318,20 @@ static std::pair<Raster<float>, RgbRaster> strip_rows(const IngestOptions& o, co
 }
 
 // One pass over the strips of one tile row each, read with their halo rows; each strip's own
-// rows go to the pyramid as heights and colours.
+// rows go to the pyramid as heights and colours, on the feeder's thread while the next strip is
+// made on this one (pyramid_feeder.hpp).
 void write_strips(const IngestOptions& o, const Grid& grid, const WorkDem& work, const WrapFix& wrap,
                   const ColorPlan& color, const StripShading& shading, HeightRange range, PyramidWriter& pyramid,
                   const ProgressFn& report, int y_begin, int y_end) {
+  PyramidFeeder feeder(pyramid);
   for (int y0 = y_begin; y0 < y_end; y0 += o.tile) {
     const int y1 = std::min(y_end, y0 + o.tile);
     auto [z, rgb] = strip_rows(o, grid, work, wrap, color, shading, range, y0, y1);
-    TraceSpan span("pyramid", y0 / o.tile);
-    pyramid.push_level0(std::move(z), std::move(rgb));
+    TraceSpan span("hand over", y0 / o.tile);
+    feeder.push_level0(std::move(z), std::move(rgb));
     report(0.2 + 0.75 * (y1 - y_begin) / std::max(1, y_end - y_begin), "tiles");
   }
+  feeder.finish();
 }
 
 // sources[]: each input with its role and checksum (a remote one with its GDAL path instead).

@@ -54,7 +54,10 @@ PyramidWriter::PyramidWriter(DatasetWriter& writer, const Manifest& m, const Qua
   }
 }
 
-void PyramidWriter::push_level0(Raster<float> z, RgbRaster rgb) { push(0, std::move(z), std::move(rgb)); }
+void PyramidWriter::push_level0(Raster<float> z, RgbRaster rgb) {
+  TraceSpan span("pyramid", levels_[0].rows_done / m_.tile_size);
+  push(0, std::move(z), std::move(rgb));
+}
 
 void PyramidWriter::push(int k, Raster<float> z, RgbRaster rgb) {
   Level& l = levels_[k];
