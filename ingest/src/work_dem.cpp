@@ -20,6 +20,7 @@
 #include "void_components.hpp"
 #include "void_fill.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/thread_pool.hpp"
 
 namespace voxel::ingest_detail {
 
@@ -58,8 +59,8 @@ VoidTest void_test(GDALRasterBandH band) {
 
 }  // namespace
 
-void WorkDem::read_source(const DemSource& src, int y0, int y1, Raster<float>& win) {
-  GDALRasterBandH in = GDALGetRasterBand(src.dataset(), 1);
+void WorkDem::read_source(const DemSource& src, GDALDatasetH ds, int y0, int y1, Raster<float>& win) {
+  GDALRasterBandH in = GDALGetRasterBand(ds, 1);
   const VoidTest test = void_test(in);
   const int rows = y1 - y0;
   const std::size_t first = win.v.size(), count = std::size_t(width_) * rows;
@@ -121,24 +122,47 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
   std::unique_ptr<VoidComponents> components;
   if (!spec.plan && fill && !spec.periodic)
     components = std::make_unique<VoidComponents>(width_, height_, spec.runs_dir);
-  for (int y0 = ca; y0 < cb; y0 += strip_) {
-    const int y1 = std::min(cb, y0 + strip_);
-    Raster<float> z(width_, 0);
-    read_source(src, y0, y1, z);
-    std::optional<TraceSpan> span(std::in_place, "range scan");
-    for (int r = 0; r < z.height; ++r) {
-      if (components) components->add_row(y0 + r, &z.at(0, r));
-      if (spec.plan) continue;
-      for (int c = 0; c < width_; ++c) {
-        const float v = z.at(c, r);
-        if (std::isnan(v)) continue;
-        min_ = std::min(min_, double(v));
-        max_ = std::max(max_, double(v));
+  // Strips are read in batches, one per reader (each its own GDAL handle), in parallel; each
+  // reader scans and writes its own strip (distinct counters and file ranges); the enclosure test
+  // then takes the batch's rows in order. At most one strip a reader is alive.
+  const std::vector<GDALDatasetH> handles = readers(src);
+  const int batch = int(handles.size());
+  struct Strip {
+    Raster<float> z;
+    double min_m = 1e300, max_m = -1e300;
+  };
+  std::vector<Strip> read(std::size_t(batch), Strip{});
+  for (int b0 = ca; b0 < cb; b0 += batch * strip_) {
+    const int n = std::min(batch, (cb - b0 + strip_ - 1) / strip_);
+    parallel_for(n, n, [&](int t) {
+      const int y0 = b0 + t * strip_, y1 = std::min(cb, y0 + strip_);
+      Strip& s = read[std::size_t(t)];
+      s.z = Raster<float>(width_, 0);
+      read_source(src, handles[std::size_t(t)], y0, y1, s.z);
+      std::optional<TraceSpan> span(std::in_place, "range scan");
+      if (!spec.plan)
+        for (const float v : s.z.v) {
+          if (std::isnan(v)) continue;
+          s.min_m = std::min(s.min_m, double(v));
+          s.max_m = std::max(s.max_m, double(v));
+        }
+      span.emplace("work write");
+      if (spec.store) write_all(s.z.v.data(), s.z.v.size() * sizeof(float), off_t(y0) * width_ * off_t(sizeof(float)));
+    });
+    for (int t = 0; t < n; ++t) {
+      Strip& s = read[std::size_t(t)];
+      min_ = std::min(min_, s.min_m);
+      max_ = std::max(max_, s.max_m);
+      s.min_m = 1e300;
+      s.max_m = -1e300;
+      if (components) {
+        TraceSpan span("void runs");
+        for (int r = 0; r < s.z.height; ++r) components->add_row(b0 + t * strip_ + r, &s.z.at(0, r));
       }
     }
-    span.emplace("work write");
-    if (spec.store) write_all(z.v.data(), z.v.size() * sizeof(float), off_t(y0) * width_ * off_t(sizeof(float)));
   }
+  read.clear();
+  readers_.clear();
   // The source's blocks are not needed again: drop them from GDAL's cache (peak memory).
   GDALFlushCache(src.dataset());
   if (src.warped) GDALFlushCache(src.source.get());
@@ -209,6 +233,23 @@ std::int64_t WorkDem::filled_in(int y0, int y1) const {
   std::int64_t n = 0;
   for (int s = y0 / strip_; s < (y1 + strip_ - 1) / strip_; ++s) n += filled_[std::size_t(s)];
   return n;
+}
+
+// The DEM's own handle, and while there are strips for two a second handle of the same file: GDAL
+// handles are not shared by threads. Only a dataset opened from its path is opened again (not the
+// virtual band-1 view or warped grid, which stay on one reader), and one that cannot be opened
+// again is read by one reader.
+std::vector<GDALDatasetH> WorkDem::readers(const DemSource& src) {
+  std::vector<GDALDatasetH> handles{src.dataset()};
+  const int wanted = std::min(2, std::min(pool_threads(), (height_ + strip_ - 1) / strip_));
+  if (src.warped || src.band1 || wanted < 2) return handles;
+  try {
+    readers_.push_back(open_raster(dem_path_));
+    handles.push_back(readers_.back().get());
+  } catch (const Error&) {
+    readers_.clear();  // one reader, as before
+  }
+  return handles;
 }
 
 WorkDem::~WorkDem() {

@@ -65,8 +65,12 @@ class WorkDem {
   Raster<float> rows(int y0, int y1, bool wrap) const;
 
  private:
-  // Appends source rows [y0, y1) to `win`, voids as NaN (counted).
-  void read_source(const DemSource& src, int y0, int y1, Raster<float>& win);
+  // Appends source rows [y0, y1) to `win` through `ds` (a handle of src's dataset), voids as NaN
+  // (counted). Thread-safe for distinct strips and handles.
+  void read_source(const DemSource& src, GDALDatasetH ds, int y0, int y1, Raster<float>& win);
+  // The handles the copy reads with in parallel (the first is src's own); opened ones in readers_.
+  std::vector<GDALDatasetH> readers(const DemSource& src);
+  std::vector<DatasetPtr> readers_;
   void write_all(const void* data, std::size_t bytes, off_t at);
   void fill_voids(const WorkSpec& spec, int halo, const std::string& runs_dir, int y_begin, int y_end);
   int fd_ = -1;
