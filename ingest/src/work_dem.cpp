@@ -236,13 +236,14 @@ std::int64_t WorkDem::filled_in(int y0, int y1) const {
 }
 
 // The DEM's own handle, and while there are strips for two a second handle of the same file: GDAL
-// handles are not shared by threads. Only a dataset opened from its path is opened again (not the
-// virtual band-1 view or warped grid, which stay on one reader), and one that cannot be opened
-// again is read by one reader.
+// handles are not shared by threads. Only a local dataset opened from its path is opened again
+// (not the virtual band-1 view or warped grid, which stay on one reader; nor a remote input, whose
+// reads are the network's and whose ranges a second handle would fetch again), and one that
+// cannot be opened again is read by one reader.
 std::vector<GDALDatasetH> WorkDem::readers(const DemSource& src) {
   std::vector<GDALDatasetH> handles{src.dataset()};
   const int wanted = std::min(2, std::min(pool_threads(), (height_ + strip_ - 1) / strip_));
-  if (src.warped || src.band1 || wanted < 2) return handles;
+  if (src.warped || src.band1 || wanted < 2 || is_remote_path(dem_path_)) return handles;
   try {
     readers_.push_back(open_raster(dem_path_));
     handles.push_back(readers_.back().get());
