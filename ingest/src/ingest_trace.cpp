@@ -1,6 +1,8 @@
 #include "ingest_trace.hpp"
 
+#include <time.h>
 #include <atomic>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +18,7 @@ struct Span {
   double start, end;
   const char* phase;
   int index;
+  double cpu;
 };
 
 struct Trace {
@@ -30,6 +33,12 @@ struct Trace {
 Trace& trace() {
   static Trace t;
   return t;
+}
+
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 bool tracing() {
@@ -48,14 +57,15 @@ TraceSpan::TraceSpan(const char* phase, int index) : phase_(phase), index_(index
   if (!tracing()) return;
   thread_number();  // numbered in order of first span: the caller's first
   start_ = trace().now();
+  cpu_start_ = thread_cpu_s();
 }
 
 TraceSpan::~TraceSpan() {
   if (start_ < 0) return;
   Trace& t = trace();
-  const double end = t.now();
+  const double end = t.now(), cpu = thread_cpu_s() - cpu_start_;
   std::lock_guard lock(t.mutex);
-  t.spans.push_back({thread_number(), start_, end, phase_, index_});
+  t.spans.push_back({thread_number(), start_, end, phase_, index_, cpu});
 }
 
 void write_trace() {
@@ -64,7 +74,7 @@ void write_trace() {
   std::lock_guard lock(t.mutex);
   if (FILE* f = std::fopen(t.file, "w")) {
     for (const Span& s : t.spans)
-      std::fprintf(f, "%d\t%.6f\t%.6f\t%s\t%d\n", s.thread, s.start, s.end, s.phase, s.index);
+      std::fprintf(f, "%d\t%.6f\t%.6f\t%s\t%d\t%.6f\n", s.thread, s.start, s.end, s.phase, s.index, s.cpu);
     std::fclose(f);
   }
   t.spans.clear();

@@ -12,8 +12,9 @@
 
 namespace voxel::ingest_detail {
 
-std::string sha256_file(const std::string& path) {
-  TraceSpan span("sha256");
+namespace {
+
+std::string digest(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path, "cannot be opened to compute its sha256");
   std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
@@ -33,6 +34,13 @@ std::string sha256_file(const std::string& path) {
     hex += two;
   }
   return hex;
+}
+
+}  // namespace
+
+std::string sha256_file(const std::string& path) {
+  TraceSpan span("sha256");
+  return digest(path);
 }
 
 }  // namespace voxel::ingest_detail

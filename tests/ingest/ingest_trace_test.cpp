@@ -1,5 +1,5 @@
 // VOXEL_INGEST_TRACE=FILE: `voxel ingest` writes its timeline (docs/ingest.md, "The timeline"),
-// one span a line: thread, start, end, phase, index.
+// one span a line: thread, start, end, phase, index, the thread's CPU seconds in it.
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -31,14 +31,16 @@ TEST_F(IngestTrace, EveryPhaseOfAnIngestIsASpanOfTheTimeline) {
   for (std::string line; std::getline(in, line);) {
     std::istringstream fields(line);
     int thread = -1, index = -2;
-    double start = -1, end = -1;
+    double start = -1, end = -1, cpu = -1;
     std::string phase;
     ASSERT_TRUE(fields >> thread >> start >> end) << line;
     fields.ignore(1);  // the tab before the phase, which has spaces
-    ASSERT_TRUE(std::getline(fields, phase, '\t') && fields >> index) << line;
+    ASSERT_TRUE(std::getline(fields, phase, '\t') && fields >> index >> cpu) << line;
     EXPECT_GE(start, 0) << line;
     EXPECT_LE(start, end) << line;
     EXPECT_GE(index, -1) << line;
+    EXPECT_GE(cpu, 0) << line;
+    EXPECT_LE(cpu, end - start + 0.01) << line;  // a thread runs no longer than the span lasts (clock steps)
     ++spans[phase];
     threads.insert(thread);
     last_end = std::max(last_end, end);
