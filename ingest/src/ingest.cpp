@@ -22,6 +22,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <future>
 #include <optional>
 
 #include "ingest_stages.hpp"
@@ -67,6 +68,9 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
   auto writer = open_writer(o, m);
   ColorPlan color = plan_color(o, src.grid);
   if (const std::string n = src.resolution.notice(); !n.empty()) color.warnings.push_back(n);
+  // The inputs' sha256 for the manifest (a read of every input file: seconds for a large GeoTIFF)
+  // on a thread of its own beside the pixel work, not serially at the end.
+  auto sources = std::async(std::launch::async, [&o, plan = color] { return source_list(o, plan); });
 
   // 2. The work copy of the DEM, the voids that valid data encloses filled.
   const std::string work_dir = writer->temp_dir() + "/.work";
@@ -99,7 +103,7 @@ IngestResult ingest(const IngestOptions& o, const ProgressFn& progress) {
 
   // 6. Manifest, VRTs, commit.
   phase.emplace("describe and commit");
-  describe(m, o, src, color, e, wrap, pyramid.max_error_level0());
+  describe(m, o, src, color, e, wrap, pyramid.max_error_level0(), sources.get());
   write_vrts_and_commit(*writer, m, src.grid);
   report(1.0, "done");
   phase.reset();

@@ -359,7 +359,7 @@ void set_elevation(Manifest& m, const IngestOptions& o, const Elevation& e) {
 }
 
 void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const ColorPlan& color, const Elevation& e,
-              const WrapFix& wrap, double max_error_m) {
+              const WrapFix& wrap, double max_error_m, nlohmann::json sources) {
   set_elevation(m, o, e);
   auto& x = m.extra;
   const Grid& grid = src.grid;
@@ -408,7 +408,7 @@ void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const C
                {"enclosed_voids", e.enclosed_voids}};
   if (src.resolution.cell) x["fill"]["distance_grid_samples"] = fill_distance_on_grid(o.fill_distance, src.resolution);
   if (o.periodic) x["periodic_band"] = wrap.band;
-  x["sources"] = source_list(o, color);
+  x["sources"] = sources.is_null() ? source_list(o, color) : std::move(sources);
   x["generator"] = std::string("voxel ") + VOXEL_VERSION;
   x["files"] = {{"level0_vrt", "level0.vrt"}, {"level0_color_vrt", "level0_color.vrt"}};
   x["quantisation"] = {{"max_error_m", max_error_m}, {"bound_m", e.q.scale / 2}};

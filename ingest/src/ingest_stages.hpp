@@ -117,10 +117,13 @@ void write_strips(const IngestOptions& o, const Grid& grid, const WorkDem& work,
                   const ProgressFn& report, int y_begin, int y_end);
 // The manifest's height codes (docs/design.md), known before any tile is written.
 void set_elevation(Manifest& m, const IngestOptions& o, const Elevation& e);
+// The manifest's sources[]: each input with its role and sha256 (a read of every local input file),
+// or its GDAL path for a remote one.
+nlohmann::json source_list(const IngestOptions& o, const ColorPlan& color);
 // The manifest's keys beyond the grid: docs/design.md's (the height codes by set_elevation), the
-// rest in extra.
+// rest in extra. sources: source_list(o, color) when already computed, else null.
 void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const ColorPlan& color, const Elevation& e,
-              const WrapFix& wrap, double max_error_m);
+              const WrapFix& wrap, double max_error_m, nlohmann::json sources = nullptr);
 void write_vrts_and_commit(DatasetWriter& writer, const Manifest& m, const Grid& grid);
 IngestResult result_of(const IngestOptions& o, const Manifest& m, const Elevation& e, const ColorPlan& color, int tiles,
                        double max_error_level0, std::chrono::steady_clock::time_point t0);
