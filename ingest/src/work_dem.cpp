@@ -235,17 +235,27 @@ std::int64_t WorkDem::filled_in(int y0, int y1) const {
   return n;
 }
 
-// The DEM's own handle, and while there are strips for two a second handle of the same file: GDAL
-// handles are not shared by threads. Only a local dataset opened from its path is opened again
-// (not the virtual band-1 view or warped grid, which stay on one reader; nor a remote input, whose
-// reads are the network's and whose ranges a second handle would fetch again), and one that
-// cannot be opened again is read by one reader.
+// The DEM's own handle, and while there are strips for two a second handle of the same dataset:
+// GDAL handles are not shared by threads. A file is opened again from its path; a warped grid
+// (GDAL's in-memory warped VRT) from its own VRT description (metadata domain xml:VRT), which
+// names the file and the warp options, so that both compute the same samples. A remote input
+// keeps one reader (its reads are the network's, and a second handle would fetch its header and
+// blocks again), as do the band-1 view and a dataset that cannot be opened again.
 std::vector<GDALDatasetH> WorkDem::readers(const DemSource& src) {
   std::vector<GDALDatasetH> handles{src.dataset()};
   const int wanted = std::min(2, std::min(pool_threads(), (height_ + strip_ - 1) / strip_));
-  if (src.warped || src.band1 || wanted < 2 || is_remote_path(dem_path_)) return handles;
+  if (src.band1 || wanted < 2 || is_remote_path(dem_path_)) return handles;
   try {
-    readers_.push_back(open_raster(dem_path_));
+    if (src.warped) {
+      char** xml = GDALGetMetadata(src.warped.get(), "xml:VRT");
+      if (!xml || !xml[0]) return handles;
+      DatasetPtr again(GDALOpenEx(xml[0], GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
+      if (!again || GDALGetRasterXSize(again.get()) != width_ || GDALGetRasterYSize(again.get()) != height_)
+        return handles;
+      readers_.push_back(std::move(again));
+    } else {
+      readers_.push_back(open_raster(dem_path_));
+    }
     handles.push_back(readers_.back().get());
   } catch (const Error&) {
     readers_.clear();  // one reader, as before
