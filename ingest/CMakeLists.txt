@@ -17,6 +17,7 @@ add_library(voxel_ingest
   src/void_components.cpp
   src/pyramid_writer.cpp
   src/pyramid_feeder.cpp
+  src/side_thread.cpp
   src/hillshade.cpp
   src/imagery.cpp
   src/imagery_bands.cpp

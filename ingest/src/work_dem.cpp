@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "ingest_trace.hpp"
+#include "side_thread.hpp"
 #include "void_components.hpp"
 #include "void_fill.hpp"
 #include "voxel/core/error.hpp"
@@ -122,10 +123,19 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
   std::unique_ptr<VoidComponents> components;
   if (!spec.plan && fill && !spec.periodic)
     components = std::make_unique<VoidComponents>(width_, height_, spec.runs_dir);
-  // Strips are read in batches, one per reader (each its own GDAL handle), in parallel; each
-  // reader scans and writes its own strip (distinct counters and file ranges); the enclosure test
-  // then takes the batch's rows in order. At most one strip a reader is alive.
-  const std::vector<GDALDatasetH> handles = readers(src);
+  // Strips are read in batches, one per reader (each its own GDAL handle), in parallel: the caller
+  // with the DEM's handle, a side thread with a second one that it opened itself (side_thread.hpp:
+  // a handle stays on its thread); each reader scans and writes its own strip (distinct counters
+  // and file ranges); the enclosure test then takes the batch's rows in order. At most one strip a
+  // reader is alive.
+  std::optional<SideThread> side;
+  std::vector<GDALDatasetH> handles{src.dataset()};
+  if (second_reader_possible(src)) {
+    side.emplace();
+    side->run([&] { open_second_reader(src); });
+    side->wait();
+    if (!readers_.empty()) handles.push_back(readers_.back().get());
+  }
   const int batch = int(handles.size());
   struct Strip {
     Raster<float> z;
@@ -134,7 +144,7 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
   std::vector<Strip> read(std::size_t(batch), Strip{});
   for (int b0 = ca; b0 < cb; b0 += batch * strip_) {
     const int n = std::min(batch, (cb - b0 + strip_ - 1) / strip_);
-    parallel_for(n, n, [&](int t) {
+    auto read_strip = [&](int t) {
       const int y0 = b0 + t * strip_, y1 = std::min(cb, y0 + strip_);
       Strip& s = read[std::size_t(t)];
       s.z = Raster<float>(width_, 0);
@@ -148,7 +158,15 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
         }
       span.emplace("work write");
       if (spec.store) write_all(s.z.v.data(), s.z.v.size() * sizeof(float), off_t(y0) * width_ * off_t(sizeof(float)));
-    });
+    };
+    if (n > 1) side->run([&] { read_strip(1); });
+    try {
+      read_strip(0);
+    } catch (...) {
+      if (n > 1) side->run([] {});  // waits until the side's strip is done: it reads this frame
+      throw;
+    }
+    if (n > 1) side->wait();
     for (int t = 0; t < n; ++t) {
       Strip& s = read[std::size_t(t)];
       min_ = std::min(min_, s.min_m);
@@ -162,7 +180,8 @@ WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::s
     }
   }
   read.clear();
-  readers_.clear();
+  if (side) side->run([&] { readers_.clear(); });  // closed on the thread that opened it
+  side.reset();
   // The source's blocks are not needed again: drop them from GDAL's cache (peak memory).
   GDALFlushCache(src.dataset());
   if (src.warped) GDALFlushCache(src.source.get());
@@ -235,32 +254,31 @@ std::int64_t WorkDem::filled_in(int y0, int y1) const {
   return n;
 }
 
-// The DEM's own handle, and while there are strips for two a second handle of the same dataset:
-// GDAL handles are not shared by threads. A file is opened again from its path; a warped grid
+// A second handle of the same dataset (GDAL handles are not shared by threads), while there are
+// strips for two readers and CPUs for two: a file is opened again from its path; a warped grid
 // (GDAL's in-memory warped VRT) from its own VRT description (metadata domain xml:VRT), which
 // names the file and the warp options, so that both compute the same samples. A remote input
 // keeps one reader (its reads are the network's, and a second handle would fetch its header and
 // blocks again), as do the band-1 view and a dataset that cannot be opened again.
-std::vector<GDALDatasetH> WorkDem::readers(const DemSource& src) {
-  std::vector<GDALDatasetH> handles{src.dataset()};
+bool WorkDem::second_reader_possible(const DemSource& src) const {
   const int wanted = std::min(2, std::min(pool_threads(), (height_ + strip_ - 1) / strip_));
-  if (src.band1 || wanted < 2 || is_remote_path(dem_path_)) return handles;
+  return !src.band1 && wanted >= 2 && !is_remote_path(dem_path_);
+}
+
+void WorkDem::open_second_reader(const DemSource& src) {
   try {
     if (src.warped) {
       char** xml = GDALGetMetadata(src.warped.get(), "xml:VRT");
-      if (!xml || !xml[0]) return handles;
+      if (!xml || !xml[0]) return;
       DatasetPtr again(GDALOpenEx(xml[0], GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
-      if (!again || GDALGetRasterXSize(again.get()) != width_ || GDALGetRasterYSize(again.get()) != height_)
-        return handles;
+      if (!again || GDALGetRasterXSize(again.get()) != width_ || GDALGetRasterYSize(again.get()) != height_) return;
       readers_.push_back(std::move(again));
     } else {
       readers_.push_back(open_raster(dem_path_));
     }
-    handles.push_back(readers_.back().get());
   } catch (const Error&) {
     readers_.clear();  // one reader, as before
   }
-  return handles;
 }
 
 WorkDem::~WorkDem() {

@@ -68,8 +68,10 @@ class WorkDem {
   // Appends source rows [y0, y1) to `win` through `ds` (a handle of src's dataset), voids as NaN
   // (counted). Thread-safe for distinct strips and handles.
   void read_source(const DemSource& src, GDALDatasetH ds, int y0, int y1, Raster<float>& win);
-  // The handles the copy reads with in parallel (the first is src's own); opened ones in readers_.
-  std::vector<GDALDatasetH> readers(const DemSource& src);
+  // A second handle of src's dataset for a second reader of the copy, into readers_ (left empty
+  // when it cannot be opened); opened, read and closed on the same thread.
+  bool second_reader_possible(const DemSource& src) const;
+  void open_second_reader(const DemSource& src);
   std::vector<DatasetPtr> readers_;
   void write_all(const void* data, std::size_t bytes, off_t at);
   void fill_voids(const WorkSpec& spec, int halo, const std::string& runs_dir, int y_begin, int y_end);
