@@ -4,6 +4,7 @@ add_library(voxel_ingest
   src/georef.cpp
   src/ingest.cpp
   src/ingest_stages.cpp
+  src/ingest_trace.cpp
   src/partition.cpp
   src/gdal_util.cpp
   src/vrt_sources.cpp
@@ -15,6 +16,8 @@ add_library(voxel_ingest
   src/enclosed_voids.cpp
   src/void_components.cpp
   src/pyramid_writer.cpp
+  src/pyramid_feeder.cpp
+  src/side_thread.cpp
   src/hillshade.cpp
   src/imagery.cpp
   src/imagery_bands.cpp

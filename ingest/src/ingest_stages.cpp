@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "ambient_occlusion.hpp"
 #include "colorize.hpp"
@@ -18,7 +19,9 @@
 #include "gdal_util.hpp"
 #include "hillshade.hpp"
 #include "imagery.hpp"
+#include "ingest_trace.hpp"
 #include "periodic.hpp"
+#include "pyramid_feeder.hpp"
 #include "pyramid_writer.hpp"
 #include "quantize.hpp"
 #include "relief_colors.hpp"
@@ -298,30 +301,37 @@ static std::pair<Raster<float>, RgbRaster> strip_rows(const IngestOptions& o, co
   if (o.shadows) sh = rows_of(cast_shadows(win, grid.cell_m[0], grid.cell_m[1], shading.shade), off, n);
   Raster<float> svf;
   if (o.ao) svf = sky_view(win, off, off + n, grid.cell_m[0], grid.cell_m[1], shading.ao);
+  std::optional<TraceSpan> span(std::in_place, "hillshade");
   Raster<float> s = rows_of(hillshade(win, grid.cell_m[0], grid.cell_m[1], shading.shade), off, n);
   Raster<float> z = rows_of(win, off, n);
   win = Raster<float>();
+  span.emplace("imagery");
   Imagery im;
   if (imagery) {
     im = warp_imagery(o.imagery, grid, y0, y1, color.imagery);
     wrap.fix_image(im, y0);
   }
+  span.emplace("colour");
   RgbRaster rgb = colorize(z, s, o.shadows ? &sh : nullptr, imagery ? &im : nullptr, color.base, range.min_m,
                            range.max_m, color.use_ramp ? &color.ramp : nullptr, o.ao ? &svf : nullptr);
   return {std::move(z), std::move(rgb)};
 }
 
 // One pass over the strips of one tile row each, read with their halo rows; each strip's own
-// rows go to the pyramid as heights and colours.
+// rows go to the pyramid as heights and colours, on the feeder's thread while the next strip is
+// made on this one (pyramid_feeder.hpp).
 void write_strips(const IngestOptions& o, const Grid& grid, const WorkDem& work, const WrapFix& wrap,
                   const ColorPlan& color, const StripShading& shading, HeightRange range, PyramidWriter& pyramid,
                   const ProgressFn& report, int y_begin, int y_end) {
+  PyramidFeeder feeder(pyramid);
   for (int y0 = y_begin; y0 < y_end; y0 += o.tile) {
     const int y1 = std::min(y_end, y0 + o.tile);
     auto [z, rgb] = strip_rows(o, grid, work, wrap, color, shading, range, y0, y1);
-    pyramid.push_level0(std::move(z), std::move(rgb));
+    TraceSpan span("hand over", y0 / o.tile);
+    feeder.push_level0(std::move(z), std::move(rgb));
     report(0.2 + 0.75 * (y1 - y_begin) / std::max(1, y_end - y_begin), "tiles");
   }
+  feeder.finish();
 }
 
 // sources[]: each input with its role and checksum (a remote one with its GDAL path instead).
@@ -349,7 +359,7 @@ void set_elevation(Manifest& m, const IngestOptions& o, const Elevation& e) {
 }
 
 void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const ColorPlan& color, const Elevation& e,
-              const WrapFix& wrap, double max_error_m) {
+              const WrapFix& wrap, double max_error_m, nlohmann::json sources) {
   set_elevation(m, o, e);
   auto& x = m.extra;
   const Grid& grid = src.grid;
@@ -398,7 +408,7 @@ void describe(Manifest& m, const IngestOptions& o, const DemSource& src, const C
                {"enclosed_voids", e.enclosed_voids}};
   if (src.resolution.cell) x["fill"]["distance_grid_samples"] = fill_distance_on_grid(o.fill_distance, src.resolution);
   if (o.periodic) x["periodic_band"] = wrap.band;
-  x["sources"] = source_list(o, color);
+  x["sources"] = sources.is_null() ? source_list(o, color) : std::move(sources);
   x["generator"] = std::string("voxel ") + VOXEL_VERSION;
   x["files"] = {{"level0_vrt", "level0.vrt"}, {"level0_color_vrt", "level0_color.vrt"}};
   x["quantisation"] = {{"max_error_m", max_error_m}, {"bound_m", e.q.scale / 2}};
