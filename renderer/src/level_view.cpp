@@ -63,6 +63,8 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
     g.tile_size = info.tile_size;
     g.tiles_x = info.tiles_x(k);
     g.tiles_y = info.tiles_y(k);
+    g.box.tiles_x = g.tiles_x;
+    g.box.tiles_y = g.tiles_y;
     g.tile_shift = (info.tile_size & (info.tile_size - 1)) == 0 ? int(std::log2(info.tile_size)) : -1;
     g.inv_cell = std::ldexp(1.0, -k);
     auto pow2 = [](int v) { return v > 0 && (v & (v - 1)) == 0; };
@@ -70,7 +72,6 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
       g.wmask = g.w - 1;
       g.hmask = g.h - 1;
     }
-    g.tiles.assign(std::size_t(g.tiles_x) * g.tiles_y, nullptr);
   }
   // Each level over the depths that read it; the coarsest is also the fallback, so pin it whole
   // when small.
@@ -90,9 +91,47 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
   // The coarsest level is the sweep's fallback at level boundaries; level-0-only views
   // (reference, height probes) never read it, so they do not load it.
   const int last = info.levels - 1;
-  if (lod_bias_ >= -1e6 && grids_[last].tiles.size() <= 16) want_all(last);
+  if (lod_bias_ >= -1e6 && std::int64_t(grids_[last].tiles_x) * grids_[last].tiles_y <= 16) want_all(last);
   std::sort(wanted_.begin(), wanted_.end());
   wanted_.erase(std::unique(wanted_.begin(), wanted_.end()), wanted_.end());
+  size_tables();
+}
+
+void PinnedView::size_tables() {
+  // The shortest run of indices mod n holding every value of `v` (sorted, each once): on a
+  // periodic map it starts after the widest gap between neighbours, the one across the seam
+  // included; else from the first to the last.
+  auto cover = [periodic = info_->periodic](const std::vector<int>& v, int n, int& start, int& length) {
+    start = 0, length = 0;
+    if (v.empty()) return;
+    start = v.front();
+    int gap = n - (v.back() - v.front() + 1);  // across the seam
+    for (std::size_t i = 0; periodic && i + 1 < v.size(); ++i)
+      if (v[i + 1] - v[i] - 1 > gap) gap = v[i + 1] - v[i] - 1, start = v[i + 1];
+    length = n - gap;
+  };
+  std::vector<int> xs, ys;
+  for (std::size_t a = 0; a < wanted_.size();) {  // wanted_ is sorted by level, then row
+    std::size_t b = a;
+    xs.clear(), ys.clear();
+    for (; b < wanted_.size() && wanted_[b].level == wanted_[a].level; ++b) {
+      xs.push_back(wanted_[b].tx);
+      if (ys.empty() || ys.back() != wanted_[b].ty) ys.push_back(wanted_[b].ty);
+    }
+    std::sort(xs.begin(), xs.end());
+    xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+    TileBox& box = grids_[wanted_[a].level].box;
+    cover(xs, box.tiles_x, box.x0, box.w);
+    cover(ys, box.tiles_y, box.y0, box.h);
+    a = b;
+  }
+  for (auto& g : grids_) g.tiles.assign(g.box.slots(), nullptr);
+}
+
+std::size_t PinnedView::table_slots() const {
+  std::size_t n = 0;
+  for (const auto& g : grids_) n += g.tiles.size();
+  return n;
 }
 
 void PinnedView::want_all(int k) {
@@ -115,10 +154,10 @@ void PinnedView::pin_tiles() {
   load_wanted([&](int i) { pinned_[i] = terrain_->tile(wanted_[i].level, wanted_[i].tx, wanted_[i].ty); });
   for (std::size_t i = 0; i < wanted_.size(); ++i) {
     LevelGrid& g = grids_[wanted_[i].level];
-    g.tiles[std::size_t(wanted_[i].ty) * g.tiles_x + wanted_[i].tx] = pinned_[i].get();
+    g.tiles[g.box.slot(wanted_[i].tx, wanted_[i].ty)] = pinned_[i].get();
   }
   for (auto& g : grids_)
-    if (g.tiles.size() == 1) g.single = g.tiles[0];
+    if (g.one_tile()) g.single = g.tiles[g.box.slot(0, 0)];
 }
 
 void PinnedView::want_level(int k, double d0, double d1, const Camera& camera, const View& view) {
@@ -208,7 +247,7 @@ void PinnedView::pin_texels() {
   }
   for (std::size_t i = 0; i < wanted_.size(); ++i) {
     LevelGrid& g = grids_[wanted_[i].level];
-    const std::size_t k = std::size_t(wanted_[i].ty) * g.tiles_x + wanted_[i].tx;
+    const std::size_t k = g.box.slot(wanted_[i].tx, wanted_[i].ty);
     g.texel_tiles[k] = packed_[i]->texel.get();
     g.texel_stride[k] = packed_[i]->w;
     // Both or neither: a block is known when its tile has its maxima and minima.
@@ -219,13 +258,13 @@ void PinnedView::pin_texels() {
     g.code_slope[k] = blocks ? packed_[i]->code_slope.data() : nullptr;
   }
   for (auto& g : grids_) {
-    if (g.texel_tiles.size() == 1 && g.texel_tiles[0]) {
-      g.texels = g.texel_tiles[0];
+    if (g.one_tile() && g.texel_tiles[g.box.slot(0, 0)]) {
+      g.texels = g.texel_tiles[g.box.slot(0, 0)];
       if (g.wmask >= 0) g.w_shift = std::countr_zero(unsigned(g.w));
     }
     // Tile origins on the 16-sample grid, and on periodic maps a period of whole blocks, so that
     // a block-aligned index stays block-aligned wrapped.
-    g.code_blocks = (g.tiles.size() == 1 || g.tile_size % kCodeBlock == 0) &&
+    g.code_blocks = (g.one_tile() || g.tile_size % kCodeBlock == 0) &&
                     (!info_->periodic || (g.w % kCodeBlock == 0 && g.h % kCodeBlock == 0));
   }
 }
@@ -249,8 +288,8 @@ bool PinnedView::for_each_block(int level, std::int64_t i0, std::int64_t i1, std
     for (std::int64_t i = i0 & kAlign; i <= i1; i += kCodeBlock) {
       std::int64_t wi = i, wj = j;  // in the map already where it is not periodic
       wrap_or_reject(g, wi, wj);
-      auto [tx, ty, li, lj] = g.tiles.size() == 1 ? TileIndex{0, 0, int(wi), int(wj)} : split(g, wi, wj);
-      const std::size_t k = std::size_t(ty) * g.tiles_x + tx;
+      auto [tx, ty, li, lj] = g.one_tile() ? TileIndex{0, 0, int(wi), int(wj)} : split(g, wi, wj);
+      const std::size_t k = g.box.slot(tx, ty);
       if (!g.code_max[k]) return false;
       const int bw = (g.texel_stride[k] + kCodeBlock - 1) / kCodeBlock;
       visit(k, std::size_t(lj / kCodeBlock) * bw + std::size_t(li / kCodeBlock));
@@ -347,25 +386,24 @@ void PinnedView::build_slope_blocks() {
     return true;
   };
   float pinned_max = 0;
-  for (int ty = 0; ty < g.tiles_y; ++ty)
-    for (int tx = 0; tx < g.tiles_x; ++tx) {
-      if (!g.tiles[std::size_t(ty) * g.tiles_x + tx]) continue;
-      const std::int64_t i0 = std::int64_t(tx) * g.tile_size, j0 = std::int64_t(ty) * g.tile_size;
-      const std::int64_t i1 = std::min<std::int64_t>(i0 + g.tile_size, g.w),
-                         j1 = std::min<std::int64_t>(j0 + g.tile_size, g.h);
-      for (std::int64_t j = j0; j < j1; ++j)
-        for (std::int64_t i = i0; i < i1; ++i) {
-          double c = 0, r = 0, b = 0;
-          if (!surface_code(i, j, c)) continue;
-          if (!surface_code(i + 1, j, r)) r = c;
-          if (!surface_code(i, j + 1, b)) b = c;
-          const double dx = std::abs(r - c), dy = std::abs(b - c);
-          float& slot = own[std::size_t(j / B) * blocks_x_ + i / B];
-          float v = float(z_scale_ * std::sqrt(dx * dx + dy * dy));
-          slot = std::max(slot, v);
-          pinned_max = std::max(pinned_max, v);
-        }
-    }
+  for (const Wanted& t : wanted_) {  // the pinned level-0 tiles
+    if (t.level != 0 || !g.tiles[g.box.slot(t.tx, t.ty)]) continue;
+    const std::int64_t i0 = std::int64_t(t.tx) * g.tile_size, j0 = std::int64_t(t.ty) * g.tile_size;
+    const std::int64_t i1 = std::min<std::int64_t>(i0 + g.tile_size, g.w),
+                       j1 = std::min<std::int64_t>(j0 + g.tile_size, g.h);
+    for (std::int64_t j = j0; j < j1; ++j)
+      for (std::int64_t i = i0; i < i1; ++i) {
+        double c = 0, r = 0, b = 0;
+        if (!surface_code(i, j, c)) continue;
+        if (!surface_code(i + 1, j, r)) r = c;
+        if (!surface_code(i, j + 1, b)) b = c;
+        const double dx = std::abs(r - c), dy = std::abs(b - c);
+        float& slot = own[std::size_t(j / B) * blocks_x_ + i / B];
+        float v = float(z_scale_ * std::sqrt(dx * dx + dy * dy));
+        slot = std::max(slot, v);
+        pinned_max = std::max(pinned_max, v);
+      }
+  }
   // Blocks the view never pinned read the coarsest level: bound them by the largest seen.
   for (auto& v : own)
     if (v < 0) v = pinned_max;

@@ -23,13 +23,32 @@
 
 namespace voxel {
 
+// The tiles of a level that a view's tables hold: tile columns x0 .. x0 + w - 1 and rows y0 ..
+// y0 + h - 1, modulo the level's tiles_x and tiles_y (on a periodic map a box may cross the seam),
+// the smallest such box around the tiles the view wants, so that a view's tables grow with what it
+// reads, not with the dataset. slot() is the one index into them; a tile outside the box has the
+// last slot, which stays null: it reads as a tile the view did not pin.
+struct TileBox {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+  int tiles_x = 0, tiles_y = 0;  // the level's
+  std::size_t slots() const { return std::size_t(w) * h + 1; }
+  // Tile (tx, ty) of the level, tx in [0, tiles_x) and ty in [0, tiles_y).
+  std::size_t slot(int tx, int ty) const {
+    int dx = tx - x0, dy = ty - y0;
+    dx += dx < 0 ? tiles_x : 0;
+    dy += dy < 0 ? tiles_y : 0;
+    return dx < w && dy < h ? std::size_t(dy) * w + dx : std::size_t(w) * h;
+  }
+};
+
 struct LevelGrid {
   int level = 0;
   int w = 0, h = 0;  // samples in this level
   int tile_size = 1, tiles_x = 0, tiles_y = 0;
   int tile_shift = -1;                  // log2(tile_size) when a power of two, else -1
   double inv_cell = 1;                  // level samples per level-0 cell: 2^-level
-  std::vector<const Tile*> tiles;       // tiles_y * tiles_x, after pin_tiles(); null where not pinned
+  TileBox box;                          // what the per-tile tables below hold (box.slot(tx, ty))
+  std::vector<const Tile*> tiles;       // per slot, after pin_tiles(); null where not pinned
   std::int64_t wmask = -1, hmask = -1;  // w - 1 and h - 1 when both are powers of two, else -1
   const Tile* single = nullptr;         // the level's only tile, when it has one (pinned)
   // The sweep's packed samples (texel.hpp), after PinnedView::pin_texels().
@@ -42,6 +61,7 @@ struct LevelGrid {
   std::vector<const float*> code_min;    // their lowest codes (PackedTile::code_min), likewise
   std::vector<const float*> code_slope;  // their neighbour differences (PackedTile::code_slope)
   bool code_blocks = false;              // the blocks lie on a global 16-sample grid (PinnedView::max_code)
+  bool one_tile() const { return tiles_x == 1 && tiles_y == 1; }  // the level is one tile
 };
 
 // floor() without a libm call (the sweep's general reader converts a position per column).
@@ -69,6 +89,9 @@ class PinnedView {
   bool periodic() const { return info_->periodic; }
   int levels() const { return int(grids_.size()); }
   std::size_t tiles_pinned() const { return wanted_.size(); }
+  // Entries of the per-tile tables over all levels (LevelGrid::box): bounded by the tiles the view
+  // wants, whatever the dataset's size.
+  std::size_t table_slots() const;
   double z_of(std::uint16_t code) const { return z_scale_ * code + z_offset_; }
   double z_max() const { return z_max_; }
   double z_min() const { return z_min_; }
@@ -117,7 +140,7 @@ class PinnedView {
     if (!wrap_or_reject(g, i, j)) return nullptr;
     if (g.texels) return g.texels + (std::size_t(j) * g.w + std::size_t(i));
     auto [tx, ty, li, lj] = split(g, i, j);
-    const std::size_t k = std::size_t(ty) * g.tiles_x + tx;
+    const std::size_t k = g.box.slot(tx, ty);
     const Texel* t = g.texel_tiles[k];
     if (!t) return texel_fallback(level, i, j);
     return t + (std::size_t(lj) * g.texel_stride[k] + li);
@@ -183,7 +206,7 @@ class PinnedView {
       li = int(i - std::int64_t(tx) * g.tile_size);
       lj = int(j - std::int64_t(ty) * g.tile_size);
     }
-    const Tile* t = g.tiles[std::size_t(ty) * g.tiles_x + tx];
+    const Tile* t = g.tiles[g.box.slot(tx, ty)];
     if (!t) return fetch_fallback(level, i, j, code, color);
     const std::size_t k = std::size_t(lj) * t->w + li;
     code = t->code[k];
@@ -229,6 +252,8 @@ class PinnedView {
   };
   void want_level(int k, double d0, double d1, const Camera& camera, const View& view);
   void want_all(int k);
+  // Sets each level's box around its wanted tiles and sizes its tables (all null).
+  void size_tables();
   // Runs load(i) for every wanted tile on the view's threads; the error of the first failing tile
   // (wanted order) is rethrown after all finished.
   void load_wanted(const std::function<void(int)>& load) const;

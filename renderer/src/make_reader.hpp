@@ -49,7 +49,7 @@ void tile_by_tile(const Tiles& tiles, int shift, int k0, int k1, Sweep& sweep) {
 template <bool kBilinear, bool kPeriodic>
 TileReader<kBilinear, kPeriodic> tile_reader(const PinnedView& terrain, int level, const FixedLine& line) {
   const LevelGrid& g = terrain.grid(level);
-  return {{line, g.w, g.h}, &terrain, level, g.texel_tiles.data(), g.texel_stride.data(), g.tiles_x, g.tile_shift};
+  return {{line, g.w, g.h}, &terrain, level, g.texel_tiles.data(), g.texel_stride.data(), g.box, g.tile_shift};
 }
 
 // The readers of the ground line g of `level` over a strip's columns [0, columns), the cheapest

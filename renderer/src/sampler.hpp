@@ -166,7 +166,8 @@ struct TileReader : TiledLine<kBilinear, kPeriodic> {
   int level;
   const Texel* const* tiles;  // LevelGrid::texel_tiles
   const int* stride;          // LevelGrid::texel_stride
-  int tiles_x, shift;         // log2(tile size)
+  TileBox box;                // LevelGrid::box: the tables' slot of a tile
+  int shift;                  // log2(tile size)
   const Texel* at(std::int64_t i, std::int64_t j) const {
     if constexpr (kPeriodic) {
       i &= this->w - 1;
@@ -174,7 +175,7 @@ struct TileReader : TiledLine<kBilinear, kPeriodic> {
     } else {
       this->clamp_if_bounded(i, j);
     }
-    const std::size_t t = std::size_t(j >> shift) * tiles_x + std::size_t(i >> shift);
+    const std::size_t t = box.slot(int(i >> shift), int(j >> shift));
     const std::int64_t mask = (std::int64_t(1) << shift) - 1;
     return tiles[t] ? tiles[t] + ((j & mask) * stride[t] + (i & mask)) : terrain->texel_at(level, i, j);
   }
@@ -183,7 +184,7 @@ struct TileReader : TiledLine<kBilinear, kPeriodic> {
 
 // The tiles under a TileReader's sample k: the cells (tile column, tile row) of its first and of
 // its last texel ((i, j) and, read bilinear, (i + 1, j + 1)), not yet reduced by the period, so
-// that both change monotonically along the line; and a cell's index in the level's tile table.
+// that both change monotonically along the line; and a cell's slot in the level's tile tables.
 struct TileCells {
   std::int64_t x0, y0, x1, y1;
   bool operator==(const TileCells&) const = default;
@@ -202,9 +203,9 @@ TileCells tile_cells(const Reader& r, int k) {
 }
 template <class Reader>
 std::size_t tile_index(const Reader& r, const TileCells& c) {
-  if constexpr (Reader::kWraps)
-    return std::size_t(c.y0 & ((r.h >> r.shift) - 1)) * r.tiles_x + std::size_t(c.x0 & (r.tiles_x - 1));
-  return std::size_t(c.y0) * r.tiles_x + std::size_t(c.x0);
+  if constexpr (Reader::kWraps)  // (power-of-two sides: so are the counts of tiles)
+    return r.box.slot(int(c.x0 & (r.box.tiles_x - 1)), int(c.y0 & (r.box.tiles_y - 1)));
+  return r.box.slot(int(c.x0), int(c.y0));
 }
 
 // Samples [k0, k1) of a TileReader's line in runs under the same tiles: each(a, b, cells). A run's
