@@ -283,17 +283,48 @@ bool PinnedView::for_each_block(int level, std::int64_t i0, std::int64_t i1, std
     if (i1 - i0 >= g.w) i0 = 0, i1 = g.w - 1;
     if (j1 - j0 >= g.h) j0 = 0, j1 = g.h - 1;
   }
-  constexpr std::int64_t kAlign = ~std::int64_t(kCodeBlock - 1);
-  for (std::int64_t j = j0 & kAlign; j <= j1; j += kCodeBlock)
-    for (std::int64_t i = i0 & kAlign; i <= i1; i += kCodeBlock) {
-      std::int64_t wi = i, wj = j;  // in the map already where it is not periodic
-      wrap_or_reject(g, wi, wj);
-      auto [tx, ty, li, lj] = g.one_tile() ? TileIndex{0, 0, int(wi), int(wj)} : split(g, wi, wj);
-      const std::size_t k = g.box.slot(tx, ty);
-      if (!g.code_max[k]) return false;
-      const int bw = (g.texel_stride[k] + kCodeBlock - 1) / kCodeBlock;
-      visit(k, std::size_t(lj / kCodeBlock) * bw + std::size_t(li / kCodeBlock));
+  // An index's tile and place in it, wrapped on periodic maps (in the map already on others):
+  // worked out once per row of blocks and once per run of blocks in a tile.
+  const bool periodic = info_->periodic, one_tile = g.one_tile();
+  auto tile_of = [&](std::int64_t v, std::int64_t n, std::int64_t mask, int& t, unsigned& l) {
+    if (periodic) {
+      if (mask >= 0) {
+        v &= mask;
+      } else {
+        v %= n;
+        if (v < 0) v += n;
+      }
     }
+    if (one_tile) {
+      t = 0, l = unsigned(v);
+    } else if (g.tile_shift >= 0) {
+      t = int(v >> g.tile_shift), l = unsigned(v & (g.tile_size - 1));
+    } else {
+      t = int(v / g.tile_size), l = unsigned(v - std::int64_t(t) * g.tile_size);
+    }
+  };
+  // Row by row of blocks, tile by tile along a row: the tile's slot once, then its blocks.
+  // (code_blocks: a tile's blocks start at its origin, and on periodic maps its width is whole
+  // blocks, so a run of blocks ends at the tile's right edge.)
+  constexpr std::int64_t kAlign = ~std::int64_t(kCodeBlock - 1);
+  constexpr unsigned kBlock = kCodeBlock;
+  for (std::int64_t j = j0 & kAlign; j <= j1; j += kCodeBlock) {
+    int ty;
+    unsigned lj;
+    tile_of(j, g.h, g.hmask, ty, lj);
+    for (std::int64_t i = i0 & kAlign; i <= i1;) {
+      int tx;
+      unsigned li;
+      tile_of(i, g.w, g.wmask, tx, li);
+      const std::size_t k = periodic ? g.box.slot(tx, ty) : g.box.slot<false>(tx, ty);
+      if (!g.code_max[k]) return false;
+      const unsigned bw = (unsigned(g.texel_stride[k]) + kBlock - 1) / kBlock;
+      const unsigned n = std::min(unsigned(std::uint64_t(i1 - i) / kBlock) + 1, bw - li / kBlock);
+      const std::size_t b0 = std::size_t(lj / kBlock) * bw + li / kBlock;
+      for (unsigned b = 0; b < n; ++b) visit(k, b0 + b);
+      i += std::int64_t(n) * kCodeBlock;
+    }
+  }
   return true;
 }
 

@@ -32,12 +32,16 @@ struct TileBox {
   int x0 = 0, y0 = 0, w = 0, h = 0;
   int tiles_x = 0, tiles_y = 0;  // the level's
   std::size_t slots() const { return std::size_t(w) * h + 1; }
-  // Tile (tx, ty) of the level, tx in [0, tiles_x) and ty in [0, tiles_y).
+  // Tile (tx, ty) of the level, tx in [0, tiles_x) and ty in [0, tiles_y). kMayCross false: a
+  // bounded map's, whose box never crosses the seam (an offset below x0 compares as outside).
+  template <bool kMayCross = true>
   std::size_t slot(int tx, int ty) const {
     int dx = tx - x0, dy = ty - y0;
-    dx += dx < 0 ? tiles_x : 0;
-    dy += dy < 0 ? tiles_y : 0;
-    return dx < w && dy < h ? std::size_t(dy) * w + dx : std::size_t(w) * h;
+    if constexpr (kMayCross) {
+      dx += dx < 0 ? tiles_x : 0;
+      dy += dy < 0 ? tiles_y : 0;
+    }
+    return unsigned(dx) < unsigned(w) && unsigned(dy) < unsigned(h) ? std::size_t(dy) * w + dx : std::size_t(w) * h;
   }
 };
 

@@ -25,6 +25,7 @@ set(RENDERER_TESTS
   tolerance_test.cpp
   budget_test.cpp
   tile_header_test.cpp
+  pinned_view_test.cpp
 )
 foreach(src ${RENDERER_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -41,10 +42,11 @@ foreach(src ${RENDERER_TESTS})
     gtest_discover_tests(${name} PROPERTIES LABELS renderer DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
-# transpose_test, sweep_simd_test and strip_writer_test check internal pieces of the renderer (renderer/src).
+# transpose_test, sweep_simd_test, strip_writer_test and pinned_view_test check internal pieces of the renderer (renderer/src).
 target_include_directories(transpose_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 target_include_directories(sweep_simd_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 target_include_directories(strip_writer_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
+target_include_directories(pinned_view_test PRIVATE ${VOXEL_SOURCE_DIR}/renderer/src)
 # Tests that write datasets (ingest's DatasetWriter, or the ingest itself) or PNG maps (codec's write_png).
 foreach(name bad_input_test dataset_test tile_store_test dataset_links_test cli_scene_test ray_oracle_test tile_header_test)
   target_link_libraries(${name} PRIVATE voxel_ingest)
