@@ -40,6 +40,21 @@ std::vector<Point> clip_slab(const std::vector<Point>& poly, int axis, double lo
 
 std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
+// The shortest run of indices mod n holding every value of `v` (indices in [0, n); sorted here):
+// on a periodic map it starts after the widest gap between neighbours, the one across the seam
+// included; else from the first to the last. A TileBox's x0, w (or y0, h).
+void cover(std::vector<int>& v, int n, bool periodic, int& start, int& length) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  start = 0, length = 0;
+  if (v.empty()) return;
+  start = v.front();
+  int gap = n - (v.back() - v.front() + 1);  // across the seam
+  for (std::size_t i = 0; periodic && i + 1 < v.size(); ++i)
+    if (v[i + 1] - v[i] - 1 > gap) gap = v[i + 1] - v[i] - 1, start = v[i + 1];
+  length = n - gap;
+}
+
 }  // namespace
 
 PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View& view, const Quality& quality,
@@ -98,18 +113,6 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
 }
 
 void PinnedView::size_tables() {
-  // The shortest run of indices mod n holding every value of `v` (sorted, each once): on a
-  // periodic map it starts after the widest gap between neighbours, the one across the seam
-  // included; else from the first to the last.
-  auto cover = [periodic = info_->periodic](const std::vector<int>& v, int n, int& start, int& length) {
-    start = 0, length = 0;
-    if (v.empty()) return;
-    start = v.front();
-    int gap = n - (v.back() - v.front() + 1);  // across the seam
-    for (std::size_t i = 0; periodic && i + 1 < v.size(); ++i)
-      if (v[i + 1] - v[i] - 1 > gap) gap = v[i + 1] - v[i] - 1, start = v[i + 1];
-    length = n - gap;
-  };
   std::vector<int> xs, ys;
   for (std::size_t a = 0; a < wanted_.size();) {  // wanted_ is sorted by level, then row
     std::size_t b = a;
@@ -118,11 +121,9 @@ void PinnedView::size_tables() {
       xs.push_back(wanted_[b].tx);
       if (ys.empty() || ys.back() != wanted_[b].ty) ys.push_back(wanted_[b].ty);
     }
-    std::sort(xs.begin(), xs.end());
-    xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
     TileBox& box = grids_[wanted_[a].level].box;
-    cover(xs, box.tiles_x, box.x0, box.w);
-    cover(ys, box.tiles_y, box.y0, box.h);
+    cover(xs, box.tiles_x, info_->periodic, box.x0, box.w);
+    cover(ys, box.tiles_y, info_->periodic, box.y0, box.h);
     a = b;
   }
   for (auto& g : grids_) g.tiles.assign(g.box.slots(), nullptr);
@@ -402,7 +403,30 @@ void PinnedView::build_slope_blocks() {
   const int B = kSlopeBlock;
   blocks_x_ = (g.w + B - 1) / B;
   blocks_y_ = (g.h + B - 1) / B;
-  std::vector<float> own(std::size_t(blocks_x_) * blocks_y_, -1.0f);
+  // The blocks are kept for a box (as the tile tables', over blocks) around the pinned level-0
+  // tiles' blocks and one block more each way: a block outside it has no pinned block among its
+  // 3 x 3 neighbours, so they all share one bound, in the box's last slot.
+  TileBox& box = slope_box_;
+  box = TileBox{.tiles_x = blocks_x_, .tiles_y = blocks_y_};
+  {
+    std::vector<int> bxs, bys;
+    auto blocks_of = [&](std::vector<int>& v, std::int64_t s0, std::int64_t s1, int n) {  // samples [s0, s1)
+      for (std::int64_t b = s0 / B - 1; b <= (s1 - 1) / B + 1; ++b)
+        if (info_->periodic)
+          v.push_back(int((b % n + n) % n));
+        else if (b >= 0 && b < n)
+          v.push_back(int(b));
+    };
+    for (const Wanted& t : wanted_) {
+      if (t.level != 0 || !g.tiles[g.box.slot(t.tx, t.ty)]) continue;
+      const std::int64_t i0 = std::int64_t(t.tx) * g.tile_size, j0 = std::int64_t(t.ty) * g.tile_size;
+      blocks_of(bxs, i0, std::min<std::int64_t>(i0 + g.tile_size, g.w), blocks_x_);
+      blocks_of(bys, j0, std::min<std::int64_t>(j0 + g.tile_size, g.h), blocks_y_);
+    }
+    cover(bxs, blocks_x_, info_->periodic, box.x0, box.w);
+    cover(bys, blocks_y_, info_->periodic, box.y0, box.h);
+  }
+  std::vector<float> own(box.slots(), -1.0f);
   // A sample's code as the surface has it: raised to the sea, nodata at the sea or absent (void).
   auto surface_code = [&](std::int64_t i, std::int64_t j, double& out) {
     std::uint16_t code;
@@ -429,7 +453,7 @@ void PinnedView::build_slope_blocks() {
         if (!surface_code(i + 1, j, r)) r = c;
         if (!surface_code(i, j + 1, b)) b = c;
         const double dx = std::abs(r - c), dy = std::abs(b - c);
-        float& slot = own[std::size_t(j / B) * blocks_x_ + i / B];
+        float& slot = own[box.slot(int(i / B), int(j / B))];
         float v = float(z_scale_ * std::sqrt(dx * dx + dy * dy));
         slot = std::max(slot, v);
         pinned_max = std::max(pinned_max, v);
@@ -439,8 +463,9 @@ void PinnedView::build_slope_blocks() {
   for (auto& v : own)
     if (v < 0) v = pinned_max;
   block_slope_.assign(own.size(), 0.0f);
-  for (int by = 0; by < blocks_y_; ++by)
-    for (int bx = 0; bx < blocks_x_; ++bx) {
+  for (int dy = 0; dy < box.h; ++dy)
+    for (int dx = 0; dx < box.w; ++dx) {
+      const int bx = (box.x0 + dx) % blocks_x_, by = (box.y0 + dy) % blocks_y_;
       float m = 0;
       for (int oy = -1; oy <= 1; ++oy)
         for (int ox = -1; ox <= 1; ++ox) {
@@ -451,10 +476,11 @@ void PinnedView::build_slope_blocks() {
           } else if (nx < 0 || ny < 0 || nx >= blocks_x_ || ny >= blocks_y_) {
             continue;
           }
-          m = std::max(m, own[std::size_t(ny) * blocks_x_ + nx]);
+          m = std::max(m, own[box.slot(nx, ny)]);
         }
-      block_slope_[std::size_t(by) * blocks_x_ + bx] = m * std::sqrt(2.0f) + 1e-6f;
+      block_slope_[box.slot(bx, by)] = m * std::sqrt(2.0f) + 1e-6f;
     }
+  block_slope_.back() = own.back() * std::sqrt(2.0f) + 1e-6f;  // outside: every neighbour unpinned
 }
 
 double PinnedView::lipschitz() const {
@@ -470,7 +496,7 @@ double PinnedView::local_lipschitz(double x, double y) const {
     bx = std::clamp<std::int64_t>(bx, 0, blocks_x_ - 1);
     by = std::clamp<std::int64_t>(by, 0, blocks_y_ - 1);
   }
-  return block_slope_[std::size_t(by) * blocks_x_ + bx];
+  return block_slope_[slope_box_.slot(int(bx), int(by))];
 }
 
 }  // namespace voxel

@@ -185,6 +185,8 @@ class PinnedView {
   // bounds |grad z| within kSlopeBlock cells of (x, y) (the 3 x 3 blocks around it).
   static constexpr int kSlopeBlock = 8;
   void build_slope_blocks();
+  // Blocks kept by build_slope_blocks(): a box around the pinned level-0 tiles, not the level.
+  std::size_t slope_blocks_kept() const { return block_slope_.size(); }
   double local_lipschitz(double x, double y) const;
 
  private:
@@ -274,7 +276,8 @@ class PinnedView {
   double z_scale_ = 1, z_offset_ = 0, z_max_ = 0, z_min_ = 0;
   double inv_focal_ = 1, lod_bias_ = 0;
   int blocks_x_ = 0, blocks_y_ = 0;
-  std::vector<float> block_slope_;  // per block: the 3 x 3 neighbourhood's slope bound
+  TileBox slope_box_;               // the blocks kept in block_slope_ (build_slope_blocks)
+  std::vector<float> block_slope_;  // per block of the box: the 3 x 3 neighbourhood's slope bound
 };
 
 inline bool PinnedView::fetch_clamped(int level, std::int64_t i, std::int64_t j, std::uint16_t& code,

@@ -2,7 +2,8 @@
 // cover the box of the tiles it wants, so what a view allocates and clears does not grow with the
 // dataset (docs/scale.md, "A per-view cost that grows with the dataset"), on bounded maps and on
 // periodic ones where the box crosses the seam; and a read outside the box is a tile the view did
-// not pin (the coarsest level's texel, no block bounds), as a read of an unpinned tile was.
+// not pin (the coarsest level's texel, no block bounds), as a read of an unpinned tile was. The
+// reference's slope blocks likewise cover a box around the pinned tiles.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,6 +59,34 @@ TEST(PinnedView, TablesDoNotGrowWithTheDatasetsTileCount) {
     // not the level: tables over every tile were 21 764 and 1 392 644 slots.
     EXPECT_LE(small_slots, 4 * wanted_small) << wanted_small << " tiles wanted";
     EXPECT_LT(big_slots * 1000, level_tiles(big.info()));
+  }
+}
+
+TEST(PinnedView, ReferenceSlopeBlocksDoNotGrowWithTheDataset) {
+  // The reference's slope bounds, per 8 x 8 samples: over the pinned tiles' box, not level 0
+  // (65536^2 has 67 M such blocks, 268 MB in two arrays of floats).
+  for (bool periodic : {false, true}) {
+    SCOPED_TRACE(periodic ? "periodic" : "bounded");
+    const TiledHills small(8192, 8192, periodic), big(65536, 65536, periodic);
+    const Camera camera{.x = periodic ? 10 : 4000,
+                        .y = 4000,
+                        .z = 120,
+                        .heading_deg = periodic ? 270.0 : 30.0,
+                        .pitch_deg = -15,
+                        .width = 160,
+                        .height = 90,
+                        .distance = 300};
+    std::size_t kept[2];
+    int n = 0;
+    for (const TiledHills* hills : {&small, &big}) {
+      PinnedView pinned(*hills, camera, View(camera), quality_preset("reference"), 1.0, 1);
+      pinned.pin_tiles();
+      pinned.build_slope_blocks();
+      EXPECT_GT(pinned.lipschitz(), 0);
+      kept[n++] = pinned.slope_blocks_kept();
+    }
+    EXPECT_EQ(kept[1], kept[0]);
+    EXPECT_LT(kept[0], std::size_t(8192 / 8) * (8192 / 8) / 10);
   }
 }
 
