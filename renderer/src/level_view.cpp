@@ -317,7 +317,7 @@ bool PinnedView::for_each_block(int level, std::int64_t i0, std::int64_t i1, std
       int tx;
       unsigned li;
       tile_of(i, g.w, g.wmask, tx, li);
-      const std::size_t k = periodic ? g.box.slot(tx, ty) : g.box.slot<false>(tx, ty);
+      const std::size_t k = periodic ? g.box.slot(tx, ty) : g.box.slot<TileBox::Seam::none>(tx, ty);
       if (!g.code_max[k]) return false;
       const unsigned bw = (unsigned(g.texel_stride[k]) + kBlock - 1) / kBlock;
       const unsigned n = std::min(unsigned(std::uint64_t(i1 - i) / kBlock) + 1, bw - li / kBlock);

@@ -32,14 +32,19 @@ struct TileBox {
   int x0 = 0, y0 = 0, w = 0, h = 0;
   int tiles_x = 0, tiles_y = 0;  // the level's
   std::size_t slots() const { return std::size_t(w) * h + 1; }
-  // Tile (tx, ty) of the level, tx in [0, tiles_x) and ty in [0, tiles_y). kMayCross false: a
-  // bounded map's, whose box never crosses the seam (an offset below x0 compares as outside).
-  template <bool kMayCross = true>
+  // Tile (tx, ty) of the level, tx in [0, tiles_x) and ty in [0, tiles_y). How a box across the
+  // seam is undone: `any` for every map; `none` for bounded maps, whose boxes never cross it (an
+  // offset below x0 compares as outside); `pow2` for periodic maps with power-of-two tile counts.
+  enum class Seam { any, none, pow2 };
+  template <Seam kSeam = Seam::any>
   std::size_t slot(int tx, int ty) const {
     int dx = tx - x0, dy = ty - y0;
-    if constexpr (kMayCross) {
+    if constexpr (kSeam == Seam::any) {
       dx += dx < 0 ? tiles_x : 0;
       dy += dy < 0 ? tiles_y : 0;
+    } else if constexpr (kSeam == Seam::pow2) {
+      dx &= tiles_x - 1;
+      dy &= tiles_y - 1;
     }
     return unsigned(dx) < unsigned(w) && unsigned(dy) < unsigned(h) ? std::size_t(dy) * w + dx : std::size_t(w) * h;
   }

@@ -175,7 +175,8 @@ struct TileReader : TiledLine<kBilinear, kPeriodic> {
     } else {
       this->clamp_if_bounded(i, j);
     }
-    const std::size_t t = box.slot<kPeriodic>(int(i >> shift), int(j >> shift));
+    constexpr auto kSeam = kPeriodic ? TileBox::Seam::pow2 : TileBox::Seam::none;  // (periodic: power-of-two sides)
+    const std::size_t t = box.slot<kSeam>(int(i >> shift), int(j >> shift));
     const std::int64_t mask = (std::int64_t(1) << shift) - 1;
     return tiles[t] ? tiles[t] + ((j & mask) * stride[t] + (i & mask)) : terrain->texel_at(level, i, j);
   }
@@ -204,8 +205,8 @@ TileCells tile_cells(const Reader& r, int k) {
 template <class Reader>
 std::size_t tile_index(const Reader& r, const TileCells& c) {
   if constexpr (Reader::kWraps)  // (power-of-two sides: so are the counts of tiles)
-    return r.box.slot(int(c.x0 & (r.box.tiles_x - 1)), int(c.y0 & (r.box.tiles_y - 1)));
-  return r.box.template slot<false>(int(c.x0), int(c.y0));
+    return r.box.template slot<TileBox::Seam::pow2>(int(c.x0 & (r.box.tiles_x - 1)), int(c.y0 & (r.box.tiles_y - 1)));
+  return r.box.template slot<TileBox::Seam::none>(int(c.x0), int(c.y0));
 }
 
 // Samples [k0, k1) of a TileReader's line in runs under the same tiles: each(a, b, cells). A run's
