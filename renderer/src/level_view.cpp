@@ -40,6 +40,21 @@ std::vector<Point> clip_slab(const std::vector<Point>& poly, int axis, double lo
 
 std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
+// The shortest run of indices mod n holding every value of `v` (indices in [0, n); sorted here):
+// on a periodic map it starts after the widest gap between neighbours, the one across the seam
+// included; else from the first to the last. A TileBox's x0, w (or y0, h).
+void cover(std::vector<int>& v, int n, bool periodic, int& start, int& length) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  start = 0, length = 0;
+  if (v.empty()) return;
+  start = v.front();
+  int gap = n - (v.back() - v.front() + 1);  // across the seam
+  for (std::size_t i = 0; periodic && i + 1 < v.size(); ++i)
+    if (v[i + 1] - v[i] - 1 > gap) gap = v[i + 1] - v[i] - 1, start = v[i + 1];
+  length = n - gap;
+}
+
 }  // namespace
 
 PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View& view, const Quality& quality,
@@ -63,6 +78,8 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
     g.tile_size = info.tile_size;
     g.tiles_x = info.tiles_x(k);
     g.tiles_y = info.tiles_y(k);
+    g.box.tiles_x = g.tiles_x;
+    g.box.tiles_y = g.tiles_y;
     g.tile_shift = (info.tile_size & (info.tile_size - 1)) == 0 ? int(std::log2(info.tile_size)) : -1;
     g.inv_cell = std::ldexp(1.0, -k);
     auto pow2 = [](int v) { return v > 0 && (v & (v - 1)) == 0; };
@@ -70,7 +87,6 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
       g.wmask = g.w - 1;
       g.hmask = g.h - 1;
     }
-    g.tiles.assign(std::size_t(g.tiles_x) * g.tiles_y, nullptr);
   }
   // Each level over the depths that read it; the coarsest is also the fallback, so pin it whole
   // when small.
@@ -90,9 +106,33 @@ PinnedView::PinnedView(const Terrain& terrain, const Camera& camera, const View&
   // The coarsest level is the sweep's fallback at level boundaries; level-0-only views
   // (reference, height probes) never read it, so they do not load it.
   const int last = info.levels - 1;
-  if (lod_bias_ >= -1e6 && grids_[last].tiles.size() <= 16) want_all(last);
+  if (lod_bias_ >= -1e6 && std::int64_t(grids_[last].tiles_x) * grids_[last].tiles_y <= 16) want_all(last);
   std::sort(wanted_.begin(), wanted_.end());
   wanted_.erase(std::unique(wanted_.begin(), wanted_.end()), wanted_.end());
+  size_tables();
+}
+
+void PinnedView::size_tables() {
+  std::vector<int> xs, ys;
+  for (std::size_t a = 0; a < wanted_.size();) {  // wanted_ is sorted by level, then row
+    std::size_t b = a;
+    xs.clear(), ys.clear();
+    for (; b < wanted_.size() && wanted_[b].level == wanted_[a].level; ++b) {
+      xs.push_back(wanted_[b].tx);
+      if (ys.empty() || ys.back() != wanted_[b].ty) ys.push_back(wanted_[b].ty);
+    }
+    TileBox& box = grids_[wanted_[a].level].box;
+    cover(xs, box.tiles_x, info_->periodic, box.x0, box.w);
+    cover(ys, box.tiles_y, info_->periodic, box.y0, box.h);
+    a = b;
+  }
+  for (auto& g : grids_) g.tiles.assign(g.box.slots(), nullptr);
+}
+
+std::size_t PinnedView::table_slots() const {
+  std::size_t n = 0;
+  for (const auto& g : grids_) n += g.tiles.size();
+  return n;
 }
 
 void PinnedView::want_all(int k) {
@@ -115,10 +155,10 @@ void PinnedView::pin_tiles() {
   load_wanted([&](int i) { pinned_[i] = terrain_->tile(wanted_[i].level, wanted_[i].tx, wanted_[i].ty); });
   for (std::size_t i = 0; i < wanted_.size(); ++i) {
     LevelGrid& g = grids_[wanted_[i].level];
-    g.tiles[std::size_t(wanted_[i].ty) * g.tiles_x + wanted_[i].tx] = pinned_[i].get();
+    g.tiles[g.box.slot(wanted_[i].tx, wanted_[i].ty)] = pinned_[i].get();
   }
   for (auto& g : grids_)
-    if (g.tiles.size() == 1) g.single = g.tiles[0];
+    if (g.one_tile()) g.single = g.tiles[g.box.slot(0, 0)];
 }
 
 void PinnedView::want_level(int k, double d0, double d1, const Camera& camera, const View& view) {
@@ -208,7 +248,7 @@ void PinnedView::pin_texels() {
   }
   for (std::size_t i = 0; i < wanted_.size(); ++i) {
     LevelGrid& g = grids_[wanted_[i].level];
-    const std::size_t k = std::size_t(wanted_[i].ty) * g.tiles_x + wanted_[i].tx;
+    const std::size_t k = g.box.slot(wanted_[i].tx, wanted_[i].ty);
     g.texel_tiles[k] = packed_[i]->texel.get();
     g.texel_stride[k] = packed_[i]->w;
     // Both or neither: a block is known when its tile has its maxima and minima.
@@ -219,13 +259,13 @@ void PinnedView::pin_texels() {
     g.code_slope[k] = blocks ? packed_[i]->code_slope.data() : nullptr;
   }
   for (auto& g : grids_) {
-    if (g.texel_tiles.size() == 1 && g.texel_tiles[0]) {
-      g.texels = g.texel_tiles[0];
+    if (g.one_tile() && g.texel_tiles[g.box.slot(0, 0)]) {
+      g.texels = g.texel_tiles[g.box.slot(0, 0)];
       if (g.wmask >= 0) g.w_shift = std::countr_zero(unsigned(g.w));
     }
     // Tile origins on the 16-sample grid, and on periodic maps a period of whole blocks, so that
     // a block-aligned index stays block-aligned wrapped.
-    g.code_blocks = (g.tiles.size() == 1 || g.tile_size % kCodeBlock == 0) &&
+    g.code_blocks = (g.one_tile() || g.tile_size % kCodeBlock == 0) &&
                     (!info_->periodic || (g.w % kCodeBlock == 0 && g.h % kCodeBlock == 0));
   }
 }
@@ -244,17 +284,48 @@ bool PinnedView::for_each_block(int level, std::int64_t i0, std::int64_t i1, std
     if (i1 - i0 >= g.w) i0 = 0, i1 = g.w - 1;
     if (j1 - j0 >= g.h) j0 = 0, j1 = g.h - 1;
   }
-  constexpr std::int64_t kAlign = ~std::int64_t(kCodeBlock - 1);
-  for (std::int64_t j = j0 & kAlign; j <= j1; j += kCodeBlock)
-    for (std::int64_t i = i0 & kAlign; i <= i1; i += kCodeBlock) {
-      std::int64_t wi = i, wj = j;  // in the map already where it is not periodic
-      wrap_or_reject(g, wi, wj);
-      auto [tx, ty, li, lj] = g.tiles.size() == 1 ? TileIndex{0, 0, int(wi), int(wj)} : split(g, wi, wj);
-      const std::size_t k = std::size_t(ty) * g.tiles_x + tx;
-      if (!g.code_max[k]) return false;
-      const int bw = (g.texel_stride[k] + kCodeBlock - 1) / kCodeBlock;
-      visit(k, std::size_t(lj / kCodeBlock) * bw + std::size_t(li / kCodeBlock));
+  // An index's tile and place in it, wrapped on periodic maps (in the map already on others):
+  // worked out once per row of blocks and once per run of blocks in a tile.
+  const bool periodic = info_->periodic, one_tile = g.one_tile();
+  auto tile_of = [&](std::int64_t v, std::int64_t n, std::int64_t mask, int& t, unsigned& l) {
+    if (periodic) {
+      if (mask >= 0) {
+        v &= mask;
+      } else {
+        v %= n;
+        if (v < 0) v += n;
+      }
     }
+    if (one_tile) {
+      t = 0, l = unsigned(v);
+    } else if (g.tile_shift >= 0) {
+      t = int(v >> g.tile_shift), l = unsigned(v & (g.tile_size - 1));
+    } else {
+      t = int(v / g.tile_size), l = unsigned(v - std::int64_t(t) * g.tile_size);
+    }
+  };
+  // Row by row of blocks, tile by tile along a row: the tile's slot once, then its blocks.
+  // (code_blocks: a tile's blocks start at its origin, and on periodic maps its width is whole
+  // blocks, so a run of blocks ends at the tile's right edge.)
+  constexpr std::int64_t kAlign = ~std::int64_t(kCodeBlock - 1);
+  constexpr unsigned kBlock = kCodeBlock;
+  for (std::int64_t j = j0 & kAlign; j <= j1; j += kCodeBlock) {
+    int ty;
+    unsigned lj;
+    tile_of(j, g.h, g.hmask, ty, lj);
+    for (std::int64_t i = i0 & kAlign; i <= i1;) {
+      int tx;
+      unsigned li;
+      tile_of(i, g.w, g.wmask, tx, li);
+      const std::size_t k = periodic ? g.box.slot(tx, ty) : g.box.slot<TileBox::Seam::none>(tx, ty);
+      if (!g.code_max[k]) return false;
+      const unsigned bw = (unsigned(g.texel_stride[k]) + kBlock - 1) / kBlock;
+      const unsigned n = std::min(unsigned(std::uint64_t(i1 - i) / kBlock) + 1, bw - li / kBlock);
+      const std::size_t b0 = std::size_t(lj / kBlock) * bw + li / kBlock;
+      for (unsigned b = 0; b < n; ++b) visit(k, b0 + b);
+      i += std::int64_t(n) * kCodeBlock;
+    }
+  }
   return true;
 }
 
@@ -332,7 +403,30 @@ void PinnedView::build_slope_blocks() {
   const int B = kSlopeBlock;
   blocks_x_ = (g.w + B - 1) / B;
   blocks_y_ = (g.h + B - 1) / B;
-  std::vector<float> own(std::size_t(blocks_x_) * blocks_y_, -1.0f);
+  // The blocks are kept for a box (as the tile tables', over blocks) around the pinned level-0
+  // tiles' blocks and one block more each way: a block outside it has no pinned block among its
+  // 3 x 3 neighbours, so they all share one bound, in the box's last slot.
+  TileBox& box = slope_box_;
+  box = TileBox{.tiles_x = blocks_x_, .tiles_y = blocks_y_};
+  {
+    std::vector<int> bxs, bys;
+    auto blocks_of = [&](std::vector<int>& v, std::int64_t s0, std::int64_t s1, int n) {  // samples [s0, s1)
+      for (std::int64_t b = s0 / B - 1; b <= (s1 - 1) / B + 1; ++b)
+        if (info_->periodic)
+          v.push_back(int((b % n + n) % n));
+        else if (b >= 0 && b < n)
+          v.push_back(int(b));
+    };
+    for (const Wanted& t : wanted_) {
+      if (t.level != 0 || !g.tiles[g.box.slot(t.tx, t.ty)]) continue;
+      const std::int64_t i0 = std::int64_t(t.tx) * g.tile_size, j0 = std::int64_t(t.ty) * g.tile_size;
+      blocks_of(bxs, i0, std::min<std::int64_t>(i0 + g.tile_size, g.w), blocks_x_);
+      blocks_of(bys, j0, std::min<std::int64_t>(j0 + g.tile_size, g.h), blocks_y_);
+    }
+    cover(bxs, blocks_x_, info_->periodic, box.x0, box.w);
+    cover(bys, blocks_y_, info_->periodic, box.y0, box.h);
+  }
+  std::vector<float> own(box.slots(), -1.0f);
   // A sample's code as the surface has it: raised to the sea, nodata at the sea or absent (void).
   auto surface_code = [&](std::int64_t i, std::int64_t j, double& out) {
     std::uint16_t code;
@@ -347,31 +441,31 @@ void PinnedView::build_slope_blocks() {
     return true;
   };
   float pinned_max = 0;
-  for (int ty = 0; ty < g.tiles_y; ++ty)
-    for (int tx = 0; tx < g.tiles_x; ++tx) {
-      if (!g.tiles[std::size_t(ty) * g.tiles_x + tx]) continue;
-      const std::int64_t i0 = std::int64_t(tx) * g.tile_size, j0 = std::int64_t(ty) * g.tile_size;
-      const std::int64_t i1 = std::min<std::int64_t>(i0 + g.tile_size, g.w),
-                         j1 = std::min<std::int64_t>(j0 + g.tile_size, g.h);
-      for (std::int64_t j = j0; j < j1; ++j)
-        for (std::int64_t i = i0; i < i1; ++i) {
-          double c = 0, r = 0, b = 0;
-          if (!surface_code(i, j, c)) continue;
-          if (!surface_code(i + 1, j, r)) r = c;
-          if (!surface_code(i, j + 1, b)) b = c;
-          const double dx = std::abs(r - c), dy = std::abs(b - c);
-          float& slot = own[std::size_t(j / B) * blocks_x_ + i / B];
-          float v = float(z_scale_ * std::sqrt(dx * dx + dy * dy));
-          slot = std::max(slot, v);
-          pinned_max = std::max(pinned_max, v);
-        }
-    }
+  for (const Wanted& t : wanted_) {  // the pinned level-0 tiles
+    if (t.level != 0 || !g.tiles[g.box.slot(t.tx, t.ty)]) continue;
+    const std::int64_t i0 = std::int64_t(t.tx) * g.tile_size, j0 = std::int64_t(t.ty) * g.tile_size;
+    const std::int64_t i1 = std::min<std::int64_t>(i0 + g.tile_size, g.w),
+                       j1 = std::min<std::int64_t>(j0 + g.tile_size, g.h);
+    for (std::int64_t j = j0; j < j1; ++j)
+      for (std::int64_t i = i0; i < i1; ++i) {
+        double c = 0, r = 0, b = 0;
+        if (!surface_code(i, j, c)) continue;
+        if (!surface_code(i + 1, j, r)) r = c;
+        if (!surface_code(i, j + 1, b)) b = c;
+        const double dx = std::abs(r - c), dy = std::abs(b - c);
+        float& slot = own[box.slot(int(i / B), int(j / B))];
+        float v = float(z_scale_ * std::sqrt(dx * dx + dy * dy));
+        slot = std::max(slot, v);
+        pinned_max = std::max(pinned_max, v);
+      }
+  }
   // Blocks the view never pinned read the coarsest level: bound them by the largest seen.
   for (auto& v : own)
     if (v < 0) v = pinned_max;
   block_slope_.assign(own.size(), 0.0f);
-  for (int by = 0; by < blocks_y_; ++by)
-    for (int bx = 0; bx < blocks_x_; ++bx) {
+  for (int dy = 0; dy < box.h; ++dy)
+    for (int dx = 0; dx < box.w; ++dx) {
+      const int bx = (box.x0 + dx) % blocks_x_, by = (box.y0 + dy) % blocks_y_;
       float m = 0;
       for (int oy = -1; oy <= 1; ++oy)
         for (int ox = -1; ox <= 1; ++ox) {
@@ -382,10 +476,11 @@ void PinnedView::build_slope_blocks() {
           } else if (nx < 0 || ny < 0 || nx >= blocks_x_ || ny >= blocks_y_) {
             continue;
           }
-          m = std::max(m, own[std::size_t(ny) * blocks_x_ + nx]);
+          m = std::max(m, own[box.slot(nx, ny)]);
         }
-      block_slope_[std::size_t(by) * blocks_x_ + bx] = m * std::sqrt(2.0f) + 1e-6f;
+      block_slope_[box.slot(bx, by)] = m * std::sqrt(2.0f) + 1e-6f;
     }
+  block_slope_.back() = own.back() * std::sqrt(2.0f) + 1e-6f;  // outside: every neighbour unpinned
 }
 
 double PinnedView::lipschitz() const {
@@ -401,7 +496,7 @@ double PinnedView::local_lipschitz(double x, double y) const {
     bx = std::clamp<std::int64_t>(bx, 0, blocks_x_ - 1);
     by = std::clamp<std::int64_t>(by, 0, blocks_y_ - 1);
   }
-  return block_slope_[std::size_t(by) * blocks_x_ + bx];
+  return block_slope_[slope_box_.slot(int(bx), int(by))];
 }
 
 }  // namespace voxel

@@ -23,13 +23,41 @@
 
 namespace voxel {
 
+// The tiles of a level that a view's tables hold: tile columns x0 .. x0 + w - 1 and rows y0 ..
+// y0 + h - 1, modulo the level's tiles_x and tiles_y (on a periodic map a box may cross the seam),
+// the smallest such box around the tiles the view wants, so that a view's tables grow with what it
+// reads, not with the dataset. slot() is the one index into them; a tile outside the box has the
+// last slot, which stays null: it reads as a tile the view did not pin.
+struct TileBox {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+  int tiles_x = 0, tiles_y = 0;  // the level's
+  std::size_t slots() const { return std::size_t(w) * h + 1; }
+  // Tile (tx, ty) of the level, tx in [0, tiles_x) and ty in [0, tiles_y). How a box across the
+  // seam is undone: `any` for every map; `none` for bounded maps, whose boxes never cross it (an
+  // offset below x0 compares as outside); `pow2` for periodic maps with power-of-two tile counts.
+  enum class Seam { any, none, pow2 };
+  template <Seam kSeam = Seam::any>
+  std::size_t slot(int tx, int ty) const {
+    int dx = tx - x0, dy = ty - y0;
+    if constexpr (kSeam == Seam::any) {
+      dx += dx < 0 ? tiles_x : 0;
+      dy += dy < 0 ? tiles_y : 0;
+    } else if constexpr (kSeam == Seam::pow2) {
+      dx &= tiles_x - 1;
+      dy &= tiles_y - 1;
+    }
+    return unsigned(dx) < unsigned(w) && unsigned(dy) < unsigned(h) ? std::size_t(dy) * w + dx : std::size_t(w) * h;
+  }
+};
+
 struct LevelGrid {
   int level = 0;
   int w = 0, h = 0;  // samples in this level
   int tile_size = 1, tiles_x = 0, tiles_y = 0;
   int tile_shift = -1;                  // log2(tile_size) when a power of two, else -1
   double inv_cell = 1;                  // level samples per level-0 cell: 2^-level
-  std::vector<const Tile*> tiles;       // tiles_y * tiles_x, after pin_tiles(); null where not pinned
+  TileBox box;                          // what the per-tile tables below hold (box.slot(tx, ty))
+  std::vector<const Tile*> tiles;       // per slot, after pin_tiles(); null where not pinned
   std::int64_t wmask = -1, hmask = -1;  // w - 1 and h - 1 when both are powers of two, else -1
   const Tile* single = nullptr;         // the level's only tile, when it has one (pinned)
   // The sweep's packed samples (texel.hpp), after PinnedView::pin_texels().
@@ -42,6 +70,7 @@ struct LevelGrid {
   std::vector<const float*> code_min;    // their lowest codes (PackedTile::code_min), likewise
   std::vector<const float*> code_slope;  // their neighbour differences (PackedTile::code_slope)
   bool code_blocks = false;              // the blocks lie on a global 16-sample grid (PinnedView::max_code)
+  bool one_tile() const { return tiles_x == 1 && tiles_y == 1; }  // the level is one tile
 };
 
 // floor() without a libm call (the sweep's general reader converts a position per column).
@@ -69,6 +98,9 @@ class PinnedView {
   bool periodic() const { return info_->periodic; }
   int levels() const { return int(grids_.size()); }
   std::size_t tiles_pinned() const { return wanted_.size(); }
+  // Entries of the per-tile tables over all levels (LevelGrid::box): bounded by the tiles the view
+  // wants, whatever the dataset's size.
+  std::size_t table_slots() const;
   double z_of(std::uint16_t code) const { return z_scale_ * code + z_offset_; }
   double z_max() const { return z_max_; }
   double z_min() const { return z_min_; }
@@ -117,7 +149,7 @@ class PinnedView {
     if (!wrap_or_reject(g, i, j)) return nullptr;
     if (g.texels) return g.texels + (std::size_t(j) * g.w + std::size_t(i));
     auto [tx, ty, li, lj] = split(g, i, j);
-    const std::size_t k = std::size_t(ty) * g.tiles_x + tx;
+    const std::size_t k = g.box.slot(tx, ty);
     const Texel* t = g.texel_tiles[k];
     if (!t) return texel_fallback(level, i, j);
     return t + (std::size_t(lj) * g.texel_stride[k] + li);
@@ -158,6 +190,8 @@ class PinnedView {
   // bounds |grad z| within kSlopeBlock cells of (x, y) (the 3 x 3 blocks around it).
   static constexpr int kSlopeBlock = 8;
   void build_slope_blocks();
+  // Blocks kept by build_slope_blocks(): a box around the pinned level-0 tiles, not the level.
+  std::size_t slope_blocks_kept() const { return block_slope_.size(); }
   double local_lipschitz(double x, double y) const;
 
  private:
@@ -183,7 +217,7 @@ class PinnedView {
       li = int(i - std::int64_t(tx) * g.tile_size);
       lj = int(j - std::int64_t(ty) * g.tile_size);
     }
-    const Tile* t = g.tiles[std::size_t(ty) * g.tiles_x + tx];
+    const Tile* t = g.tiles[g.box.slot(tx, ty)];
     if (!t) return fetch_fallback(level, i, j, code, color);
     const std::size_t k = std::size_t(lj) * t->w + li;
     code = t->code[k];
@@ -229,6 +263,8 @@ class PinnedView {
   };
   void want_level(int k, double d0, double d1, const Camera& camera, const View& view);
   void want_all(int k);
+  // Sets each level's box around its wanted tiles and sizes its tables (all null).
+  void size_tables();
   // Runs load(i) for every wanted tile on the view's threads; the error of the first failing tile
   // (wanted order) is rethrown after all finished.
   void load_wanted(const std::function<void(int)>& load) const;
@@ -245,7 +281,8 @@ class PinnedView {
   double z_scale_ = 1, z_offset_ = 0, z_max_ = 0, z_min_ = 0;
   double inv_focal_ = 1, lod_bias_ = 0;
   int blocks_x_ = 0, blocks_y_ = 0;
-  std::vector<float> block_slope_;  // per block: the 3 x 3 neighbourhood's slope bound
+  TileBox slope_box_;               // the blocks kept in block_slope_ (build_slope_blocks)
+  std::vector<float> block_slope_;  // per block of the box: the 3 x 3 neighbourhood's slope bound
 };
 
 inline bool PinnedView::fetch_clamped(int level, std::int64_t i, std::int64_t j, std::uint16_t& code,
