@@ -8,9 +8,16 @@ a fresh server knows nothing yet: they fit it, and are not counted). With two bi
 goes to both servers in turn (alternating which first), so both see the same views under the same
 load: the comparison is a ratio of one run. Cameras come from a seed: equal runs ask for equal views.
 PRESET `any` (the default) names no quality: the budget picks the preset too (X-Voxel-Quality says
-which). LOG=1 in the environment prints every render (ms, preset, tolerance).
+which). LOG=1 in the environment prints every render (ms, predicted ms, preset, tolerance).
+Each counted miss is classified: `aim` when the model's own prediction (X-Voxel-Predicted-Ms) was
+outside the band (the rung's range or the model's state put it there), else the same view is
+rendered again at the preset and tolerance used, without a budget: `machine` when that render is
+inside the band (the first was preempted or slowed), `view` when it misses too (the view's time is
+not the model's). A server that sends no prediction has its misses counted as `unclassified`.
 usage: budget_hits.py VOXEL_BINARY[,VOXEL_BINARY] COLOR.png HEIGHT.png [ROUNDS] [WARM] [SEED] [N:PRESET ...]"""
-import http.client, json, os, random, re, statistics, subprocess, sys, tempfile, time
+import os, random, statistics, sys
+
+from comanche_server import get, load, random_view, start
 
 binaries = sys.argv[1].split(",")
 color, height = sys.argv[2:4]
@@ -22,64 +29,53 @@ budgets = [(float(a.split(":")[0]), a.split(":")[1]) for a in sys.argv[7:]] or \
 log = os.environ.get("LOG") == "1"
 
 
-def start(binary):
-    work = tempfile.mkdtemp(prefix="voxel-budget-")
-    config = os.path.join(work, "serve.json")
-    with open(config, "w") as f:
-        json.dump({"bind": "127.0.0.1", "port": 0, "datasets": "", "log_level": "warn",
-                   "maps": [{"name": "comanche", "color": color, "height": height}]}, f)
-    out = open(os.path.join(work, "serve.out"), "w+")
-    server = subprocess.Popen([binary, "serve", "--config", config], stdout=out, stderr=subprocess.STDOUT)
-    for _ in range(400):
-        out.seek(0)
-        m = re.search(r"http://127\.0\.0\.1:(\d+)", out.read())
-        if m:
-            return server, http.client.HTTPConnection("127.0.0.1", int(m.group(1)), timeout=60)
-        time.sleep(0.05)
-    server.terminate()
-    sys.exit(f"voxel serve ({binary}) did not start")
-
-
-def load():
-    return " ".join(open("/proc/loadavg").read().split()[:3])
+def inside(ms, budget):
+    return abs(ms - budget) <= 0.25 * budget
 
 
 servers = []
 try:
     for b in binaries:
-        servers.append(start(b))
+        servers.append(start(b, color, height))
     print(f"== machine: {os.cpu_count()} cores, load {load()}")
     rnd = random.Random(seed)
     rows = []
     for budget, preset in budgets:
-        stats = [{"hits": 0, "ms": [], "tols": [], "presets": {}} for _ in binaries]
+        stats = [{"hits": 0, "ms": [], "tols": [], "presets": {}, "why": {}} for _ in binaries]
         for i in range(warm + rounds):
-            path = (f"/v1/render?dataset=comanche&x={rnd.uniform(0, 1024):.1f}&y={rnd.uniform(0, 1024):.1f}"
-                    f"&alt={rnd.uniform(30, 250):.0f}&alt_ref=agl&heading={rnd.uniform(0, 360):.1f}"
-                    f"&pitch={rnd.uniform(-30, 5):.1f}&width=1280&height=720&distance=1000"
-                    + ("" if preset == "any" else f"&quality={preset}") + f"&budget_ms={budget:g}&format=jpeg")
+            view = random_view(rnd)
+            path = view + ("" if preset == "any" else f"&quality={preset}") + f"&budget_ms={budget:g}"
             order = list(range(len(binaries)))
             if i % 2:
                 order.reverse()
             line = []
             for k in order:
                 conn = servers[k][1]
-                conn.request("GET", path)
-                r = conn.getresponse()
-                r.read()
-                if r.status != 200:
-                    print(f"  {r.status} from {binaries[k]} for {path}")
+                status, h = get(conn, path)
+                if status != 200:
+                    print(f"  {status} from {binaries[k]} for {path}")
                     continue
-                ms = float(r.getheader("X-Voxel-Render-Ms"))
-                tol, chosen = r.getheader("X-Voxel-Tolerance"), r.getheader("X-Voxel-Quality")
-                line.append(f"[{k}] {ms:6.2f} ms {chosen} {tol} px")
+                ms = float(h["x-voxel-render-ms"])
+                tol, chosen = h["x-voxel-tolerance"], h["x-voxel-quality"]
+                predicted = float(h["x-voxel-predicted-ms"]) if "x-voxel-predicted-ms" in h else None
+                line.append(f"[{k}] {ms:6.2f} ms (predicted {predicted}) {chosen} {tol} px")
                 if i < warm:
                     continue
                 s = stats[k]
                 s["ms"].append(ms)
                 s["tols"].append(float(tol))
                 s["presets"][chosen] = s["presets"].get(chosen, 0) + 1
-                s["hits"] += abs(ms - budget) <= 0.25 * budget
+                if inside(ms, budget):
+                    s["hits"] += 1
+                    continue
+                if predicted is None:
+                    why = "unclassified"
+                elif not inside(predicted, budget):
+                    why = "aim"
+                else:
+                    again = float(get(conn, f"{view}&quality={chosen}&tolerance={tol}")[1]["x-voxel-render-ms"])
+                    why = "machine" if inside(again, budget) else "view"
+                s["why"][why] = s["why"].get(why, 0) + 1
             if log:
                 print(f"  {budget:g} ms {'warm' if i < warm else 'view'} {i:3d}: " + "; ".join(sorted(line)))
         for k, s in enumerate(stats):
@@ -87,14 +83,16 @@ try:
             q = statistics.quantiles(s["ms"], n=20) if n > 1 else [0] * 19
             rows.append((budget, preset, binaries[k], s["hits"], n, q[0], statistics.median(s["ms"] or [0]), q[18],
                          ", ".join(f"{p} {c}" for p, c in sorted(s["presets"].items())),
-                         statistics.median(s["tols"] or [0])))
+                         statistics.median(s["tols"] or [0]),
+                         ", ".join(f"{w} {c}" for w, c in sorted(s["why"].items()))))
     print(f"== load after: {load()}")
     print("| budget | preset asked | binary | renders in N +- 25 % | render ms p5 / p50 / p95 | presets chosen | "
-          "tolerance (median) |")
-    print("|---|---|---|---|---|---|---|")
-    for budget, preset, b, hits, n, p5, p50, p95, presets, tol in rows:
+          "tolerance (median) | misses |")
+    print("|---|---|---|---|---|---|---|---|")
+    for budget, preset, b, hits, n, p5, p50, p95, presets, tol, why in rows:
         share = f"{hits} / {n} = {100 * hits / n:.0f} %" if n else "0 / 0"
-        print(f"| {budget:g} ms | {preset} | {b} | {share} | {p5:.2f} / {p50:.2f} / {p95:.2f} | {presets} | {tol:g} px |")
+        print(f"| {budget:g} ms | {preset} | {b} | {share} | {p5:.2f} / {p50:.2f} / {p95:.2f} | {presets} | {tol:g} px "
+              f"| {why} |")
 finally:
     for server, _ in servers:
         server.terminate()

@@ -105,7 +105,10 @@ BudgetChoice choose_preset_and_tolerance(CostModels& models, const std::string& 
     const CostModel* model;
     double scale;  // an unrendered rung: the known one's curve, scaled by the priors
     double coarsest, finest;
-    BudgetChoice at(const char* preset, double budget) const { return {preset, model->choose(budget / scale)}; }
+    BudgetChoice at(const char* preset, double budget) const {
+      const double t = model->choose(budget / scale);
+      return {preset, t, *model->predict(t) * scale};
+    }
   };
   auto range = [&](const Rung& r) {
     const CostModel* m = models.find(cost_model_key(dataset, width, height, r.preset));

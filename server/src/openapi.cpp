@@ -164,6 +164,11 @@ json render_operation(const ServerConfig& config) {
       {"description",
        "The preset the render used: quality as given, or the one budget_ms chose when quality was not given"},
       {"schema", {{"type", "string"}}}};
+  op["responses"]["200"]["headers"]["X-Voxel-Predicted-Ms"] = {
+      {"description",
+       "With budget_ms, once the server has rendered this dataset, size and preset: the cost model's time for "
+       "the preset and tolerance it chose, ms (the render's own time is X-Voxel-Render-Ms)"},
+      {"schema", {{"type", "string"}}}};
   op["parameters"] = params;
   op["x-voxel-max-pixels"] = config.limits.max_pixels;  // width * height (the viewer reads it)
   return op;

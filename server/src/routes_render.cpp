@@ -79,16 +79,21 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   RenderRequest request = parse_render_request(query, ctx.config.limits);
   negotiate_format(ctx, req, res, request);
   auto dataset = ctx.catalog->get(request.dataset);
-  CostModel* model = nullptr;  // budget_ms: preset and tolerance from the models, before the ETag names them
+  CostModel* model = nullptr;          // budget_ms: preset and tolerance from the models, before the ETag names them
+  std::optional<double> predicted_ms;  // the model's time for the choice (X-Voxel-Predicted-Ms)
   if (request.budget_ms) {
     if (!request.has_quality) {  // no preset named: the budget picks it (voxel/render/budget.hpp)
       const BudgetChoice choice = choose_preset_and_tolerance(ctx.cost_models, request.dataset, request.width,
                                                               request.height, *request.budget_ms);
       request.quality = quality_preset(choice.preset);
       request.quality.tolerance = choice.tolerance;
+      predicted_ms = choice.predicted_ms;
     }
     model = &ctx.cost_models.at(cost_model_key(request.dataset, request.width, request.height, request.quality.name));
-    if (request.has_quality) request.quality.tolerance = model->choose(*request.budget_ms);
+    if (request.has_quality) {
+      request.quality.tolerance = model->choose(*request.budget_ms);
+      predicted_ms = model->predict(*request.quality.tolerance);
+    }
   }
 
   std::string etag = strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings());
@@ -195,6 +200,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   res.set_header("X-Voxel-Encode-Ms", fixed_text(encode_ms, 3));
   res.set_header("X-Voxel-Tolerance", tolerance_text(request.quality));
   res.set_header("X-Voxel-Quality", request.quality.name);  // the preset: budget_ms may have chosen it
+  if (predicted_ms) res.set_header("X-Voxel-Predicted-Ms", fixed_text(*predicted_ms, 3));
   // A view that shows nothing is still a 200 (RFC 7234's miscellaneous warning, 199), one
   // header per warning (docs/api.md).
   for (const std::string& w : warnings) res.set_header("Warning", "199 voxel \"" + w + "\"");

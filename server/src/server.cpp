@@ -129,7 +129,7 @@ struct RenderServer::Impl {
         {"X-Voxel-Instance", ctx.instance},
         {"Access-Control-Expose-Headers",
          "ETag, X-Voxel-Camera, X-Voxel-Render-Ms, X-Voxel-Queue-Ms, X-Voxel-Encode-Ms, "
-         "X-Voxel-Depth-Scale, X-Voxel-Tolerance, X-Voxel-Quality, X-Voxel-Instance, Warning"}};
+         "X-Voxel-Depth-Scale, X-Voxel-Tolerance, X-Voxel-Quality, X-Voxel-Predicted-Ms, X-Voxel-Instance, Warning"}};
     http.set_default_headers(defaults);
     http.early_reply_headers = defaults;
   }

@@ -77,6 +77,10 @@ TEST_F(ToleranceApi, ABudgetsRenderSaysTheToleranceItChose) {
     EXPECT_GE(t, voxel::kBudgetMinTolerance) << text;
     EXPECT_LE(t, voxel::kBudgetMaxTolerance) << text;
     EXPECT_DOUBLE_EQ(std::exp2(std::round(8 * std::log2(t)) / 8), t) << text;
+    if (i > 0) {  // the model has a render of this key: it says what it expected (X-Voxel-Predicted-Ms)
+      ASSERT_TRUE(res->has_header("X-Voxel-Predicted-Ms"));
+      EXPECT_GT(std::stod(res->get_header_value("X-Voxel-Predicted-Ms")), 0);
+    }
     auto same = c.Get(view("&quality=fast&tolerance=" + text).c_str());
     ASSERT_TRUE(same);
     EXPECT_EQ(same->get_header_value("ETag"), res->get_header_value("ETag")) << text;

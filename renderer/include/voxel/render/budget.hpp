@@ -69,6 +69,9 @@ std::string cost_model_key(const std::string& dataset, int width, int height, co
 struct BudgetChoice {
   std::string preset;
   double tolerance = 1;
+  // The model's time for that preset and tolerance, ms (X-Voxel-Predicted-Ms, so that a miss can be
+  // told from the model's error); nothing before the first render of the key.
+  std::optional<double> predicted_ms;
 };
 inline constexpr double kLadderFit = 0.85;  // the coarsest render within 85 % of the budget: room for the view's spread
 // The ladder's presets, best first.
