@@ -10,6 +10,7 @@
 #include "voxel/codec/png.hpp"
 #include "voxel/core/atomic_file.hpp"
 #include "voxel/core/error.hpp"
+#include "voxel/core/number_text.hpp"
 #include "voxel/overlay/overlay.hpp"
 #include "voxel/render/budget.hpp"
 #include "voxel/render/params.hpp"
@@ -23,13 +24,16 @@ namespace {
 // with its adaptive filters (the server's default is the fast encoder).
 const codec::PngOptions kFilePng{codec::PngEncoder::libpng, 6, 1, {}};
 
-void render_and_write(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality,
+void render_and_write(const Terrain& terrain, const Camera& camera, const Scene& scene, const Quality& quality_in,
                       const ViewFlags& flags, const std::string& out, codec::ImageFormat format, int image_quality,
                       const std::string& depth_out, const overlay::Spec& overlays, const std::string& pose_out) {
   RenderOptions options;
   options.threads = flags.threads;
   options.want_depth = !depth_out.empty() || overlays.any();  // labels and the scale bar read depth
-  RenderOutput result = render(terrain, camera, scene, quality, options);
+  options.pace_ms = flags.budget_ms;                          // a budget paces the sweep by the clock (docs/camera.md)
+  RenderOutput result = render(terrain, camera, scene, quality_in, options);
+  Quality quality = quality_in;  // a paced render's pose names the mean tolerance it swept with
+  if (result.stats.tolerance_widest > 0) quality.tolerance = result.stats.tolerance_mean;
   if (overlays.any())
     for (const std::string& w : overlay::apply(result.image, terrain, camera, scene, result.depth, overlays).warnings)
       std::cerr << "voxel render: warning: " << w << "\n";
@@ -67,7 +71,10 @@ void render_and_write(const Terrain& terrain, const Camera& camera, const Scene&
   for (const std::string& w : view_warnings(result.stats)) std::cerr << "voxel render: warning: " << w << "\n";
   if (cli::quiet()) return;
   std::cout << out << "  (" << camera.width << "x" << camera.height << ", " << quality.name << ", tolerance "
-            << tolerance_text(quality) << ", " << result.stats.ms << " ms, " << result.stats.tiles_used << " tiles)\n";
+            << (result.stats.tolerance_widest > 0
+                    ? "up to " + number_text(result.stats.tolerance_widest) + " (mean " + tolerance_text(quality) + ")"
+                    : tolerance_text(quality))
+            << ", " << result.stats.ms << " ms, " << result.stats.tiles_used << " tiles)\n";
 }
 
 // --budget-ms: a one-shot process has no renders of this view yet, so two probes (1 and 16 px,

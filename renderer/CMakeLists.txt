@@ -15,6 +15,7 @@ add_library(voxel_renderer
   src/tile_failures.cpp
   src/quality.cpp
   src/budget.cpp
+  src/frame_pace.cpp
   src/quality_json.cpp
   src/pose.cpp
   src/suggested_camera.cpp

@@ -110,7 +110,7 @@ std::vector<RenderParam> render_params(int max_width, int max_height, double max
   add({"tolerance", "quality.tolerance", "number", "pixels", 0, kMaxTolerancePx, true, false, nullptr, {}, "", "--tolerance", "render.tolerance",
        "Largest screen-space error from skipped terrain, pixels: the sweep skips depth steps over ground whose height range projects within it (docs/camera.md); default every step of the preset. reference ignores it.", false});
   add({"budget_ms", "", "number", "ms", 0, kMaxBudgetMs, true, false, nullptr, {}, "", "--budget-ms", "",
-       "Render time to aim at: the tolerance (and, without quality, the preset) is chosen from a cost model of this dataset, image size and preset, fitted from its measured renders (docs/camera.md); not with tolerance or quality=reference. Not a flyover spec field.", false});
+       "Render time to aim at: the starting tolerance (and, without quality, the preset) is chosen from a cost model of this dataset, image size and preset, fitted from its measured renders, and the sweep widens or narrows the tolerance by the clock as it goes (docs/camera.md); not with tolerance or quality=reference. Not a flyover spec field.", false});
   // Water and Earth curvature (issue 10).
   add({"sea_level", "scene.sea_level", "number", "metres", kMinMetres, kMaxMetres, false, false, nullptr, {}, "", "--sea-level",
        "render.sea_level",

@@ -57,8 +57,20 @@ double metres_to_cells(const TerrainInfo& info, double metres, double exaggerati
   return metres * exaggeration / info.cell_size_m;
 }
 
-RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene& scene, const Quality& quality,
+namespace {
+
+// A paced render starts at 1 px when no tolerance is given (its levels are pinned for one).
+Quality with_start_tolerance(const Quality& q, const RenderOptions& options) {
+  Quality out = q;
+  if (options.pace_ms && !out.tolerance && !out.reference) out.tolerance = 1.0;
+  return out;
+}
+
+}  // namespace
+
+RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene& scene, const Quality& quality_in,
                     const RenderOptions& options) {
+  const Quality quality = with_start_tolerance(quality_in, options);
   validate(camera_in, options.limits);
   validate_scene(scene);
   if (quality.supersample < 1 || quality.supersample > 8) throw Error("quality.supersample", "must be in [1, 8]");
@@ -123,6 +135,12 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   const int strip = std::clamp(std::min(fit, (camera.width + 7) / 8), 4, 256);
   const int strips = (camera.width + strip - 1) / strip;
   std::vector<std::uint64_t> steps(strips, 0), column_steps(strips, 0), culled(strips, 0), shown(strips, 0);
+  std::optional<FramePace> pace;
+  if (options.pace_ms && *options.pace_ms > 0 && !quality.reference) {
+    pace.emplace(start, *options.pace_ms, strips, options.threads > 0 ? options.threads : pool_threads(),
+                 *quality.tolerance);
+    cx.pace = &*pace;
+  }
   const bool cancellable = options.cancelled || options.deadline;
   std::atomic<int> stopped{0};  // 0: running, 1: cancelled, 2: deadline
   parallel_for(
@@ -156,6 +174,10 @@ RenderOutput render(const Terrain& terrain, const Camera& camera_in, const Scene
   }
   result.stats.camera_below_terrain = quality.reference ? reference_camera_below(cx) : sweep_camera_below(cx);
   result.stats.tiles_used = pinned.tiles_pinned();
+  if (pace) {  // every strip has ended (and reported)
+    result.stats.tolerance_widest = pace->widest_tolerance();
+    result.stats.tolerance_mean = pace->mean_tolerance();
+  }
   result.stats.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <vector>
 
+#include "frame_pace.hpp"
 #include "ground_line.hpp"
 #include "level_view.hpp"
 #include "voxel/core/image.hpp"
@@ -29,6 +30,7 @@ struct RenderContext {
   double inv_fog2 = 0;            // 1 / fog_distance^2, 0 without fog
   double curvature = 0;           // kappa: ground at horizontal distance s cells drops kappa s^2 cells (z)
   std::vector<DepthStep> depths;  // the sweep's depth schedule (ground_line.hpp), every strip's
+  FramePace* pace = nullptr;      // a budgeted render's pacing (frame_pace.hpp); null: the tolerance is fixed
 
   Pixel fogged(Pixel p, double d) const {
     if (inv_fog2 == 0) return p;

@@ -150,6 +150,15 @@ class StripSweep {
         sea_beyond_(!terrain_.periodic() && terrain_.texel_map().has_sea),
         tolerance_(cx.quality->tolerance.value_or(0)) {
     if (!terrain_.periodic()) floor_at_the_edge();
+    if (cx.pace) {
+      pace_.emplace(*cx.pace, cx.pace->next_allowance_ms(), cx.pace->start_step());
+      tolerance_ = pace_->tolerance();
+    }
+  }
+
+  // A budgeted render (cx.pace): the tolerance for the steps after step i, from the clock.
+  void pace(std::size_t i) {
+    if (pace_) tolerance_ = pace_->at(i, cx_.depths.size());
   }
 
   // The step choice: the index of the step after step i of the render's schedule (cx.depths).
@@ -398,7 +407,8 @@ class StripSweep {
   static constexpr std::size_t kMaxSkip = 1024;
   // Nor beyond kMaxReach d_i: the ground one check reads grows with the square of the skip.
   static constexpr double kMaxReach = 1.5;
-  const double tolerance_;
+  double tolerance_;                    // fixed, or paced (pace_)
+  std::optional<StripPace> pace_;       // a budgeted render's controller of this strip
   std::vector<float> lo_, hi_, slope_;  // slope_: the largest neighbour difference (code_slope)
   // Samples of margin on the slope bound: nearest reads cross up to two more sample edges than the
   // ray, and a coarser level's sample (level_for_step) averages the samples up to 2 away.
@@ -424,7 +434,8 @@ StripSteps sweep(const RenderContext& cx, int s0, int s1, Writer& out) {
     if (strip.every_column_full()) break;
     ++steps;
     if ((steps & 15) == 0 && strip.out_of_reach(cx.depths[i].d)) break;
-    next = strip.next_step(i);  // the next depth: the schedule's, or further with a tolerance
+    if ((steps & 15) == 0) strip.pace(i);  // a budget: the tolerance from the clock
+    next = strip.next_step(i);             // the next depth: the schedule's, or further with a tolerance
     const DepthStep step = strip.step_to(i, next);
     const GroundLine line = strip.line_at(step);
     const Projection row = strip.projection_at(step.d_project);

@@ -157,8 +157,9 @@ json render_operation(const ServerConfig& config) {
       {"schema", {{"type", "string"}}}};
   op["responses"]["200"]["headers"]["X-Voxel-Tolerance"] = {
       {"description",
-       "The screen-space tolerance the render worked to, pixels: the tolerance given or the one budget_ms chose; "
-       "0 for a preset's full schedule (no step skipped); exact for quality=reference"},
+       "The screen-space tolerance the render worked to, pixels: the tolerance given, or with budget_ms the "
+       "largest one its paced sweep used; 0 for a preset's full schedule (no step skipped); exact for "
+       "quality=reference"},
       {"schema", {{"type", "string"}}}};
   op["responses"]["200"]["headers"]["X-Voxel-Quality"] = {
       {"description",

@@ -96,12 +96,17 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     }
   }
 
+  // A budget paces the sweep by the clock (RenderOptions::pace_ms): its bytes depend on the
+  // machine, not on the URL alone, so its tag is the bytes' own (set after encoding), not stored.
+  const bool paced = request.budget_ms.has_value();
   std::string etag = strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings());
-  res.set_header("ETag", etag);
-  res.set_header("Cache-Control", "public, max-age=" + std::to_string(ctx.config.cache_max_age_s));
-  if (req.has_header("If-None-Match") && if_none_match_matches(req.get_header_value("If-None-Match"), etag)) {
-    res.status = 304;
-    return;
+  if (!paced) {
+    res.set_header("ETag", etag);
+    res.set_header("Cache-Control", "public, max-age=" + std::to_string(ctx.config.cache_max_age_s));
+    if (req.has_header("If-None-Match") && if_none_match_matches(req.get_header_value("If-None-Match"), etag)) {
+      res.status = 304;
+      return;
+    }
   }
 
   ResolvedView view = resolve_view(request, *dataset, ctx.config.limits.max_distance);
@@ -115,6 +120,7 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
   options.deadline = deadline;
   // The heavy lane's renders yield the cores to interactive ones (low-priority workers).
   options.background = &lane == &ctx.config.lanes.heavy;
+  options.pace_ms = request.budget_ms;
   auto watch = std::make_shared<ClientWatch>(req.local_addr, req.local_port, req.remote_addr, req.remote_port);
   options.cancelled = [watch] { return watch->gone(); };
 
@@ -130,7 +136,8 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     request.quality.tolerance = std::max(kDegradeTolerancePx, request.quality.tolerance.value_or(0) * 4);
     res.headers.erase("ETag");  // set_header adds: the tag and caching of the full render go
     res.headers.erase("Cache-Control");
-    res.set_header("ETag", strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings()));
+    if (!paced)
+      res.set_header("ETag", strong_etag(request.canonical(), dataset->terrain->info().version, ctx.render_settings()));
     res.set_header("Cache-Control", "no-store");  // not the URL's image: a later request gets the full one
     ctx.metrics.count_degraded();
   }
@@ -155,7 +162,10 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     throw HttpError(503, "", "the client went away; the render was stopped");
   }
   ctx.metrics.observe_render(out.stats.ms / 1000);
+  // A paced render learns at the mean tolerance it swept with, and says the widest it used.
+  if (paced) request.quality.tolerance = out.stats.tolerance_mean;
   if (model) model->observe(*request.quality.tolerance, out.stats.ms);
+  const std::string tolerance = paced ? number_text(out.stats.tolerance_widest) : tolerance_text(request.quality);
   permit.reset();  // encoding overlaps the next render
   lane_permit.reset();
   std::vector<std::string> warnings = view_warnings(out.stats);
@@ -192,13 +202,18 @@ void handle_render(ServerContext& ctx, const httplib::Request& req, httplib::Res
     mime = codec::mime_type(format);
   }
   const double encode_ms = ms_between(t_encode, Clock::now());
+  if (paced) {  // the bytes' own tag: equal tags still mean equal bytes
+    res.set_header("ETag", strong_etag(std::string(bytes.begin(), bytes.end()), "", ""));
+    res.headers.erase("Cache-Control");  // (degrade may have set it)
+    res.set_header("Cache-Control", "no-store");
+  }
   ctx.metrics.observe_encode(encode_ms / 1000);
 
   res.set_header("X-Voxel-Camera", camera_header(view));
   res.set_header("X-Voxel-Render-Ms", fixed_text(out.stats.ms, 3));
   res.set_header("X-Voxel-Queue-Ms", fixed_text(queue_ms, 3));
   res.set_header("X-Voxel-Encode-Ms", fixed_text(encode_ms, 3));
-  res.set_header("X-Voxel-Tolerance", tolerance_text(request.quality));
+  res.set_header("X-Voxel-Tolerance", tolerance);
   res.set_header("X-Voxel-Quality", request.quality.name);  // the preset: budget_ms may have chosen it
   if (predicted_ms) res.set_header("X-Voxel-Predicted-Ms", fixed_text(*predicted_ms, 3));
   // A view that shows nothing is still a 200 (RFC 7234's miscellaneous warning, 199), one

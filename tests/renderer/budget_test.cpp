@@ -125,3 +125,33 @@ TEST(ToleranceBudget, WithoutAPresetTheBudgetClimbsTheLadder) {
   EXPECT_EQ(choose_preset_and_tolerance(models, "d", 640, 361, 5).preset, "balanced");
   EXPECT_EQ(choose_preset_and_tolerance(models, "e", 640, 360, 5).preset, "balanced");
 }
+
+// A budget paces the sweep by the clock (RenderOptions::pace_ms, renderer/src/frame_pace.hpp):
+// with no time at all (1 us) every check is behind and widens the tolerance, with a minute every
+// check is ahead and narrows it (no render here takes seconds, even under the sanitizers), so the
+// tiny budget sweeps fewer steps at a larger tolerance; what the render used is in its stats, on the
+// budget's grid, and a render without a budget reports none.
+TEST(ToleranceBudget, APacedRenderWidensWhenBehindAndNarrowsWhenAhead) {
+  const auto terrain = test::hills_terrain();
+  const Camera camera{
+      .x = 100, .y = 180, .z = 110, .heading_deg = 30, .pitch_deg = -5, .width = 640, .height = 360, .distance = 900};
+  const Quality q = quality_preset("balanced");  // no tolerance: a paced render starts at 1 px
+  RenderOptions hurry, leisure;
+  hurry.pace_ms = 1e-3;
+  leisure.pace_ms = 60000;
+  const RenderStats fast = render(*terrain, camera, {}, q, hurry).stats;
+  const RenderStats slow = render(*terrain, camera, {}, q, leisure).stats;
+  EXPECT_GT(fast.tolerance_widest, 1.0);
+  EXPECT_GT(fast.tolerance_mean, 1.0);
+  EXPECT_EQ(slow.tolerance_widest, 1.0);  // its start, narrowed from
+  EXPECT_LT(slow.tolerance_mean, 1.0);
+  EXPECT_LT(fast.depth_steps, slow.depth_steps);
+  for (double t : {fast.tolerance_widest, fast.tolerance_mean, slow.tolerance_widest, slow.tolerance_mean}) {
+    EXPECT_GE(t, kBudgetMinTolerance);
+    EXPECT_LE(t, kBudgetMaxTolerance);
+    EXPECT_DOUBLE_EQ(std::exp2(std::round(8 * std::log2(t)) / 8), t);
+  }
+  const RenderStats fixed = render(*terrain, camera, {}, q).stats;
+  EXPECT_EQ(fixed.tolerance_widest, 0);
+  EXPECT_EQ(fixed.tolerance_mean, 0);
+}

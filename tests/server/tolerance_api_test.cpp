@@ -64,8 +64,9 @@ TEST_F(ToleranceApi, BudgetOutsideItsDomainOrWithAToleranceIsRefusedByName) {
   }
 }
 
-// A budget's render says the tolerance the cost model chose (on the model's grid, in its range),
-// and its ETag is the ETag of that tolerance given outright: same image, same tag.
+// A budget's render says the widest tolerance its paced sweep used (on the model's grid, in its
+// range). Its bytes depend on the clock, not on the URL alone: it is not stored (no-store), and its
+// ETag is its bytes' own, so equal tags are equal bytes and a different image has another tag.
 TEST_F(ToleranceApi, ABudgetsRenderSaysTheToleranceItChose) {
   auto c = client();
   for (int i = 0; i < 4; ++i) {
@@ -81,10 +82,16 @@ TEST_F(ToleranceApi, ABudgetsRenderSaysTheToleranceItChose) {
       ASSERT_TRUE(res->has_header("X-Voxel-Predicted-Ms"));
       EXPECT_GT(std::stod(res->get_header_value("X-Voxel-Predicted-Ms")), 0);
     }
-    auto same = c.Get(view("&quality=fast&tolerance=" + text).c_str());
-    ASSERT_TRUE(same);
-    EXPECT_EQ(same->get_header_value("ETag"), res->get_header_value("ETag")) << text;
-    EXPECT_EQ(same->body, res->body) << text;
+    EXPECT_EQ(res->get_header_value("Cache-Control"), "no-store");
+    const std::string tag = res->get_header_value("ETag");
+    EXPECT_EQ(tag.size(), 34u) << tag;  // "<32 hex digits>"
+    auto again = c.Get(view("&quality=fast&budget_ms=3").c_str());
+    ASSERT_TRUE(again);
+    ASSERT_EQ(again->status, 200) << again->body;
+    EXPECT_EQ(again->get_header_value("ETag") == tag, again->body == res->body) << text;
+    auto other = c.Get(sized_view(97, 64, "&quality=fast&budget_ms=3").c_str());  // another image
+    ASSERT_TRUE(other);
+    EXPECT_NE(other->get_header_value("ETag"), tag);
   }
 }
 
@@ -109,8 +116,8 @@ TEST_F(ToleranceApi, ABiggerBudgetNeverGetsALargerTolerance) {
             std::stod(small->get_header_value("X-Voxel-Tolerance")));
 }
 
-// A budget with a preset named keeps it; without one the response names the preset it chose,
-// and that preset and tolerance given outright are the same image under the same ETag.
+// A budget with a preset named keeps it; without one the response names the preset it chose, one
+// of the ladder's, and the widest tolerance it used, in the budget's range.
 TEST_F(ToleranceApi, WithoutQualityABudgetSaysThePresetItChose) {
   auto c = client();
   auto kept = c.Get(view("&quality=high&budget_ms=0.01").c_str());
@@ -125,10 +132,9 @@ TEST_F(ToleranceApi, WithoutQualityABudgetSaysThePresetItChose) {
     const std::string preset = res->get_header_value("X-Voxel-Quality");
     const auto ladder = voxel::budget_ladder();
     EXPECT_NE(std::find(ladder.begin(), ladder.end(), preset), ladder.end()) << budget << ": " << preset;
-    auto same = c.Get(view("&quality=" + preset + "&tolerance=" + res->get_header_value("X-Voxel-Tolerance")).c_str());
-    ASSERT_TRUE(same);
-    EXPECT_EQ(same->get_header_value("ETag"), res->get_header_value("ETag")) << budget;
-    EXPECT_EQ(same->body, res->body) << budget;
+    const double t = std::stod(res->get_header_value("X-Voxel-Tolerance"));
+    EXPECT_GE(t, voxel::kBudgetMinTolerance) << budget;
+    EXPECT_LE(t, voxel::kBudgetMaxTolerance) << budget;
   }
 }
 

@@ -48,6 +48,9 @@ struct RenderStats {
   // at its own position as the render reads it there. view_warnings() turns them into words.
   std::uint64_t terrain_columns = 0;
   bool camera_below_terrain = false;
+  // A paced render (RenderOptions::pace_ms): the widest tolerance a strip used and the mean of
+  // the tolerance (geometric, over the schedule's steps), px; 0 for any other render.
+  double tolerance_widest = 0, tolerance_mean = 0;
 };
 
 // The warnings of a render that shows nothing (docs/api.md, the Warning header): the CLI prints
@@ -78,6 +81,11 @@ struct RenderOptions {
   // Render on the low-priority workers (kBackgroundNice; the calling thread waits): for slow renders that
   // must not take the CPUs from interactive ones (the server's heavy lane).
   bool background = false;
+  // A time budget inside the frame (issue 28): the sweep aims at pace_ms from the render's start,
+  // widening or narrowing the tolerance (quality.tolerance the first, 1 px unset) as the clock
+  // says (renderer/src/frame_pace.hpp). The image then depends on the machine's speed. Ignored by
+  // `reference` and unless > 0.
+  std::optional<double> pace_ms;
 };
 
 // Thrown by render() when RenderOptions::cancelled or deadline stopped it; no image is produced.
