@@ -16,8 +16,8 @@ Fit fit(double w, double x, double y, double xx, double xy) {
   const double mx = x / w, my = y / w;
   const double sxx = std::max(0.0, xx - x * mx), sxy = xy - x * my;
   return {mx, my,
-          std::min(CostModel::kMaxSlope,
-                   (sxy + CostModel::kPriorWeight * CostModel::kPriorSlope) / (sxx + CostModel::kPriorWeight))};
+          std::clamp((sxy + CostModel::kPriorWeight * CostModel::kPriorSlope) / (sxx + CostModel::kPriorWeight),
+                     CostModel::kMinSlope, CostModel::kMaxSlope)};
 }
 
 }  // namespace

@@ -155,3 +155,14 @@ TEST(ToleranceBudget, APacedRenderWidensWhenBehindAndNarrowsWhenAhead) {
   EXPECT_EQ(fixed.tolerance_widest, 0);
   EXPECT_EQ(fixed.tolerance_mean, 0);
 }
+
+// Two renders at near tolerances and far apart in time (the first of a size, cold, then a warm
+// one: a paced render's mean tolerance follows its time) fit no slope steeper than kMinSlope, so
+// they do not promise a second at the finest tolerance: a 1 s budget gets it.
+TEST(ToleranceBudget, TwoNearRendersDoNotFitACliff) {
+  CostModel model;
+  model.observe(16, 14);
+  model.observe(32, 0.23);
+  EXPECT_EQ(model.choose(1000), kBudgetMinTolerance);
+  EXPECT_LT(*model.predict(kBudgetMinTolerance), 1000);
+}

@@ -26,6 +26,10 @@ inline constexpr double kBudgetMinTolerance = 1.0 / 16, kBudgetMaxTolerance = 25
 class CostModel {
  public:
   static constexpr double kDecay = 0.8, kPriorSlope = -0.2, kPriorWeight = 0.5, kMaxSlope = -0.05;
+  // The steepest slope fitted: twice the steepest view's (8.5x from 256 to 1/16 px, docs/accuracy.md:
+  // -0.26). A paced render's tolerance follows its time, so two renders at near tolerances, the first
+  // of a size slowed by its cold start, would otherwise fit a slope that promises minutes at 1/16 px.
+  static constexpr double kMinSlope = -0.5;
 
   // The tolerance for a render of at most about budget_ms (> 0): non-increasing in budget_ms for a
   // given state; with no observation yet 1 px.
