@@ -16,8 +16,8 @@ Fit fit(double w, double x, double y, double xx, double xy) {
   const double mx = x / w, my = y / w;
   const double sxx = std::max(0.0, xx - x * mx), sxy = xy - x * my;
   return {mx, my,
-          std::min(CostModel::kMaxSlope,
-                   (sxy + CostModel::kPriorWeight * CostModel::kPriorSlope) / (sxx + CostModel::kPriorWeight))};
+          std::clamp((sxy + CostModel::kPriorWeight * CostModel::kPriorSlope) / (sxx + CostModel::kPriorWeight),
+                     CostModel::kMinSlope, CostModel::kMaxSlope)};
 }
 
 }  // namespace
@@ -105,7 +105,10 @@ BudgetChoice choose_preset_and_tolerance(CostModels& models, const std::string& 
     const CostModel* model;
     double scale;  // an unrendered rung: the known one's curve, scaled by the priors
     double coarsest, finest;
-    BudgetChoice at(const char* preset, double budget) const { return {preset, model->choose(budget / scale)}; }
+    BudgetChoice at(const char* preset, double budget) const {
+      const double t = model->choose(budget / scale);
+      return {preset, t, *model->predict(t) * scale};
+    }
   };
   auto range = [&](const Rung& r) {
     const CostModel* m = models.find(cost_model_key(dataset, width, height, r.preset));

@@ -157,12 +157,18 @@ json render_operation(const ServerConfig& config) {
       {"schema", {{"type", "string"}}}};
   op["responses"]["200"]["headers"]["X-Voxel-Tolerance"] = {
       {"description",
-       "The screen-space tolerance the render worked to, pixels: the tolerance given or the one budget_ms chose; "
-       "0 for a preset's full schedule (no step skipped); exact for quality=reference"},
+       "The screen-space tolerance the render worked to, pixels: the tolerance given, or with budget_ms the "
+       "largest one its paced sweep used; 0 for a preset's full schedule (no step skipped); exact for "
+       "quality=reference"},
       {"schema", {{"type", "string"}}}};
   op["responses"]["200"]["headers"]["X-Voxel-Quality"] = {
       {"description",
        "The preset the render used: quality as given, or the one budget_ms chose when quality was not given"},
+      {"schema", {{"type", "string"}}}};
+  op["responses"]["200"]["headers"]["X-Voxel-Predicted-Ms"] = {
+      {"description",
+       "With budget_ms, once the server has rendered this dataset, size and preset: the cost model's time for "
+       "the preset and tolerance it chose, ms (the render's own time is X-Voxel-Render-Ms)"},
       {"schema", {{"type", "string"}}}};
   op["parameters"] = params;
   op["x-voxel-max-pixels"] = config.limits.max_pixels;  // width * height (the viewer reads it)
