@@ -16,7 +16,6 @@ add_library(voxel_ingest
   src/enclosed_voids.cpp
   src/void_components.cpp
   src/pyramid_writer.cpp
-  src/pyramid_feeder.cpp
   src/side_thread.cpp
   src/hillshade.cpp
   src/imagery.cpp

@@ -21,11 +21,11 @@
 #include "imagery.hpp"
 #include "ingest_trace.hpp"
 #include "periodic.hpp"
-#include "pyramid_feeder.hpp"
 #include "pyramid_writer.hpp"
 #include "quantize.hpp"
 #include "relief_colors.hpp"
 #include "sha256.hpp"
+#include "side_thread.hpp"
 #include "source_entry.hpp"
 #include "voxel/core/error.hpp"
 #include "voxel/core/number_text.hpp"
@@ -318,20 +318,26 @@ static std::pair<Raster<float>, RgbRaster> strip_rows(const IngestOptions& o, co
 }
 
 // One pass over the strips of one tile row each, read with their halo rows; each strip's own
-// rows go to the pyramid as heights and colours, on the feeder's thread while the next strip is
-// made on this one (pyramid_feeder.hpp).
+// rows go to the pyramid as heights and colours (its level-0 tiles, the coarser levels, every PNG
+// and texel-store write) on the feeder's thread while the next strip is made on this one, so that
+// neither stage waits for the other's serial steps (docs/ingest.md, "The timeline"). One strip is
+// handed over at a time and pushed in order, so the bytes are those of pushing here; memory: one
+// strip being pushed beside the one being made (7 bytes a sample of its rows).
 void write_strips(const IngestOptions& o, const Grid& grid, const WorkDem& work, const WrapFix& wrap,
                   const ColorPlan& color, const StripShading& shading, HeightRange range, PyramidWriter& pyramid,
                   const ProgressFn& report, int y_begin, int y_end) {
-  PyramidFeeder feeder(pyramid);
+  SideThread feeder;
   for (int y0 = y_begin; y0 < y_end; y0 += o.tile) {
     const int y1 = std::min(y_end, y0 + o.tile);
-    auto [z, rgb] = strip_rows(o, grid, work, wrap, color, shading, range, y0, y1);
+    auto strip = strip_rows(o, grid, work, wrap, color, shading, range, y0, y1);
     TraceSpan span("hand over", y0 / o.tile);
-    feeder.push_level0(std::move(z), std::move(rgb));
+    feeder.wait();  // the previous strip pushed, its error rethrown: no strip pushed after a failed one
+    feeder.run([&pyramid, strip = std::move(strip)]() mutable {
+      pyramid.push_level0(std::move(strip.first), std::move(strip.second));
+    });
     report(0.2 + 0.75 * (y1 - y_begin) / std::max(1, y_end - y_begin), "tiles");
   }
-  feeder.finish();
+  feeder.wait();
 }
 
 // sources[]: each input with its role and checksum (a remote one with its GDAL path instead).
