@@ -110,7 +110,12 @@ void deflate_part_last(const std::uint8_t* begin, std::size_t n, int level, Buff
 void deflate_part_isal(const std::uint8_t* begin, std::size_t n, bool last, Buffer& out) {
   // ISA-L's working tables (it initialises them each call): an unzeroed pool block (see Buffer).
   const std::shared_ptr<std::uint8_t[]> level_buf = make_block_array<std::uint8_t>(ISAL_DEF_LVL1_DEFAULT);
-  isal_zstream s;
+  // Its required part (the tables and the match hash, ISAL_DEF_LVL1_REQ; the rest is token output,
+  // written before it is read) zeroed, and the stream zeroed before its init: a pool block holds
+  // the last call's hash, and equal rows must give equal bytes whatever the block or stack held
+  // (IngestDeterminism, Partition: one height tile's bytes differed between two runs under ASan).
+  std::memset(level_buf.get(), 0, ISAL_DEF_LVL1_REQ);
+  isal_zstream s{};
   isal_deflate_stateless_init(&s);
   // isal_deflate_stateless_init (ISA-L 2.30) leaves hist_bits unset, and a nonzero one caps the
   // match distance at 2^hist_bits: the stack's garbage there changed the streams (valid, but a
