@@ -7,6 +7,7 @@
 
 #include <fcntl.h>
 #include <unistd.h>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 
@@ -83,15 +84,21 @@ void WorkDem::read_source(const DemSource& src, GDALDatasetH ds, int y0, int y1,
   }
   TraceSpan span("void scan");
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Counted here, then added to voids_ atomically: two readers' rows (a part's window need not
+  // start on a strip boundary) can fall in the same strip's counter.
+  const std::size_t first_strip = std::size_t(y0) / std::size_t(strip_);
+  std::vector<std::int64_t> counted(std::size_t(y1 - 1) / std::size_t(strip_) - first_strip + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
     float& v = z[k];
     if (!std::isfinite(v) || (valid.empty() ? test.is_void(v) : valid[k] == 0)) {
       v = nan;
-      ++voids_[std::size_t(y0 + int(k / std::size_t(width_))) / std::size_t(strip_)];
+      ++counted[std::size_t(y0 + int(k / std::size_t(width_))) / std::size_t(strip_) - first_strip];
     } else if (src.has_scale_offset) {
       v = float(src.band_offset + src.band_scale * v);
     }
   }
+  for (std::size_t i = 0; i < counted.size(); ++i)
+    if (counted[i]) std::atomic_ref<std::int64_t>(voids_[first_strip + i]).fetch_add(counted[i]);
 }
 
 WorkDem::WorkDem(const DemSource& src, const std::string& work_dir, const std::string& dem_path, const WorkSpec& spec)
